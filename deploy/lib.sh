@@ -1,0 +1,38 @@
+# Shared by tests/run.sh and deploy/run-local.sh: install missing Debian packages, configure, build.
+# Sourced, not run.
+
+mimic_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+# mimic_install_packages FILE...: apt-get installs every listed package that is not installed.
+mimic_install_packages() {
+  local wanted=() missing=() p
+  for f in "$@"; do
+    while read -r p; do
+      [[ -z "$p" || "$p" == \#* ]] && continue
+      wanted+=("$p")
+    done <"$f"
+  done
+  for p in "${wanted[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  [[ ${#missing[@]} -eq 0 ]] && return 0
+  echo "mimic: installing missing Debian packages: ${missing[*]}"
+  local sudo=""
+  if [[ $(id -u) -ne 0 ]]; then
+    if command -v sudo >/dev/null; then sudo="sudo"; else
+      echo "mimic: not root and no sudo; install these first: ${missing[*]}" >&2
+      return 1
+    fi
+  fi
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+# mimic_build BUILD_DIR [cmake args...]: configure (once) and build Release.
+mimic_build() {
+  local dir="$1"; shift
+  cmake -S "$mimic_root" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" -j "$(nproc)"
+}

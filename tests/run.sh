@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The test command: installs missing Debian packages, builds Release with tests, runs every test.
+# Usage: tests/run.sh [ctest args...]      (environment: BUILD_DIR, default build/)
+set -euo pipefail
+source "$(dirname "$0")/../deploy/lib.sh"
+cd "$mimic_root"
+
+mimic_install_packages deploy/debian-packages.txt
+build_dir="${BUILD_DIR:-build}"
+mimic_build "$build_dir" -DMIMIC_BUILD_TESTS=ON -DMIMIC_BUILD_BENCHMARKS=ON
+cd "$build_dir"
+ctest --output-on-failure -j "$(nproc)" --timeout 600 "$@" | tee ctest.log
+status=${PIPESTATUS[0]}
+echo "---- ctest summary ----"
+grep -E "tests passed|tests failed|Total Test time" ctest.log || true
+exit "$status"
