@@ -9,8 +9,10 @@ mimic_install_packages deploy/debian-packages.txt
 build_dir="${BUILD_DIR:-build}"
 mimic_build "$build_dir" -DMIMIC_BUILD_TESTS=ON -DMIMIC_BUILD_BENCHMARKS=ON
 cd "$build_dir"
-ctest --output-on-failure -j "$(nproc)" --timeout 600 "$@" | tee ctest.log
+set +e
+ctest --output-on-failure -j "$(nproc)" --timeout 600 "$@" 2>&1 | tee ctest.log
 status=${PIPESTATUS[0]}
+set -e
 echo "---- ctest summary ----"
 grep -E "tests passed|tests failed|Total Test time" ctest.log || true
 exit "$status"
