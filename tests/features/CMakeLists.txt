@@ -1,0 +1,1 @@
+mimic_test(features_test SOURCES feature_extractor_test.cc LIBS mimic_features)
