@@ -117,8 +117,9 @@ struct Direction {
   double sin;
 };
 Direction DirectionOf(Vec2 v, double length) {
-  if (length > 0.0) return {v.x / length, v.y / length};
-  return {1.0, 0.0};
+  if (!(length > 0.0)) return {1.0, 0.0};
+  const double inv = 1.0 / length;  // one division instead of two
+  return {v.x * inv, v.y * inv};
 }
 
 // Landmark (SPEC.md 11.2) for the offset d = P - S: the angle a - B via the difference formulas,
