@@ -272,6 +272,14 @@ TEST(FeatureExtractorTest, AngleDifferenceWrapsAround) {
   ExpectLandmark(f, kBall, OfDeg(20.0), Prox(2.0, kPaperDmax));
 }
 
+TEST(FeatureExtractorTest, ZeroOffsetHasDirectionZero) {
+  // A ball exactly at the agent: atan2(0, 0) = 0, so theta = -B; proximity +1.
+  WorldState ws = Agent({20.0, 5.0}, 30.0);
+  ws.ball.pos = ws.self.pos;
+  const std::vector<float> f = Extract(FeatureSpec{}, ws);
+  ExpectLandmark(f, kBall, OfDeg(-30.0), 1.0);
+}
+
 TEST(FeatureExtractorTest, SelfVelocityAngleHasReversedSign) {
   // Body 0, moving toward +y (velocity direction +90, the agent's right): Self_Vel_Ang is
   // sin(B - velDir) = sin(-90) = -1, the opposite of the landmark convention (Q21).
