@@ -1,0 +1,20 @@
+#include "common/policies/deterministic_teacher.h"
+
+#include <cmath>
+
+#include "common/core/geometry.h"
+
+namespace mimic::policies {
+
+world::Action DeterministicTeacher::Act(const world::WorldState& s) {
+  const Vec2 to_ball = s.ball.pos - s.self.pos;
+  if (to_ball.Length() <= options_.kickable_distance) {
+    const Vec2 to_goal = Vec2(52.5, 0.0) - s.self.pos;
+    return world::Action::Kick(options_.kick_power, NormalizeDeg(Rad2Deg(to_goal.Angle()) - s.self.body_deg));
+  }
+  const double angle = NormalizeDeg(Rad2Deg(to_ball.Angle()) - s.self.body_deg);
+  if (std::fabs(angle) > options_.turn_threshold_deg) return world::Action::Turn(angle);
+  return world::Action::Dash(options_.dash_power, 0.0);
+}
+
+}  // namespace mimic::policies

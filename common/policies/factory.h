@@ -1,0 +1,19 @@
+// Policies by name, for the command lines of the actor and the evaluator.
+#pragma once
+
+#include <memory>
+#include <string_view>
+
+#include "common/core/status.h"
+#include "common/world/policy.h"
+
+namespace mimic::policies {
+
+// "deterministic" | "stochastic". (The mimic policy, "mimic:PATH", is made by MakeMimicPolicy.)
+// `seed` seeds a stochastic policy's generator.
+Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t seed);
+
+// The keeper of the keeper task (SPEC.md section 13), seeded.
+std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed);
+
+}  // namespace mimic::policies

@@ -1,0 +1,55 @@
+#include "evaluator/evaluation.h"
+
+#include <fmt/format.h>
+
+namespace mimic::evaluator {
+
+std::string EvalSummary::ToLine() const {
+  return fmt::format(
+      "trials={} goal_pct={:.2f} captured={} out_of_bounds={} out_of_time={} mean_steps={:.2f} "
+      "mean_goal_steps={:.2f}",
+      trials, goal_pct(), captured, out_of_bounds, out_of_time, mean_steps, mean_goal_steps);
+}
+
+void EvalSummary::Add(const TrialRecord& r) {
+  using world::TrialStatus;
+  if (r.status == TrialStatus::kServerDown) {
+    ++server_down;
+    return;
+  }
+  mean_steps = (mean_steps * trials + r.steps) / (trials + 1);
+  ++trials;
+  switch (r.status) {
+    case TrialStatus::kGoal:
+      mean_goal_steps = (mean_goal_steps * goals + r.steps) / (goals + 1);
+      ++goals;
+      break;
+    case TrialStatus::kCapturedByDefense: ++captured; break;
+    case TrialStatus::kOutOfBounds: ++out_of_bounds; break;
+    case TrialStatus::kOutOfTime: ++out_of_time; break;
+    default: break;
+  }
+}
+
+Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int trials,
+                              const StepObserver& observer) {
+  EvalSummary summary;
+  for (int t = 0; t < trials; ++t) {
+    MIMIC_RETURN_IF_ERROR(env.Reset());
+    policy.BeginTrial();
+    world::TrialStatus status = world::TrialStatus::kInGame;
+    while (status == world::TrialStatus::kInGame) {
+      const world::Action action = policy.Act(env.State());
+      if (observer) observer(env.State(), action);
+      env.Act(action);
+      status = env.Step();
+    }
+    if (status == world::TrialStatus::kServerDown) {
+      return env.last_error().ok() ? Status::Unavailable("server down") : env.last_error();
+    }
+    summary.Add({status, env.trial_steps()});
+  }
+  return summary;
+}
+
+}  // namespace mimic::evaluator

@@ -1,0 +1,41 @@
+// Plays trials of a policy in an environment and counts how they end (the paper's evaluation).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/env/environment.h"
+#include "common/world/policy.h"
+
+namespace mimic::evaluator {
+
+struct TrialRecord {
+  world::TrialStatus status = world::TrialStatus::kInGame;
+  int steps = 0;
+};
+
+struct EvalSummary {
+  int trials = 0;
+  int goals = 0;
+  int captured = 0;
+  int out_of_bounds = 0;
+  int out_of_time = 0;
+  int server_down = 0;
+  double mean_steps = 0.0;       // over all completed trials
+  double mean_goal_steps = 0.0;  // over the scoring trials
+  double goal_pct() const { return trials > 0 ? 100.0 * goals / trials : 0.0; }
+  // "trials=N goal_pct=.. captured=.. out_of_bounds=.. out_of_time=.. mean_steps=.. mean_goal_steps=.."
+  std::string ToLine() const;
+  void Add(const TrialRecord& r);
+};
+
+// Called after every step with the state the policy acted on and the action it chose.
+using StepObserver = std::function<void(const world::WorldState&, const world::Action&)>;
+
+// Plays `trials` trials (stops early, with an error, when the environment fails).
+Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int trials,
+                              const StepObserver& observer = {});
+
+}  // namespace mimic::evaluator
