@@ -1,0 +1,167 @@
+// Training throughput of the mimic networks (issue 4), and the machine's peak GEMM rate measured
+// in the same run, so the share of peak training reaches is a same-run figure.
+//
+//   mimic-net-bench [--network unified|separated] [--batch 32] [--threads 2] [--seconds 3]
+//                   [--repeats 5] [--peak]
+//
+// Data: 65536 random samples shaped like the torch peer's (58 features ~ N(0,1), random actions,
+// parameters ~ 10 N(0,1)); no held-out split. Each repeat trains for --seconds after a warm-up;
+// the figure is the median repeat. Heap allocations are counted over all timed steps.
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "CLI/CLI.hpp"
+#include "common/core/rng.h"
+#include "common/net/team.h"
+#include "common/net/trainer.h"
+#include "tests/net/malloc_counter.h"
+
+namespace mimic::net {
+namespace {
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double Gaussian(Rng& rng) {
+  // Sum of 12 uniforms minus 6: close enough to N(0, 1) for benchmark inputs.
+  double s = 0.0;
+  for (int i = 0; i < 12; ++i) s += rng.Uniform01();
+  return s - 6.0;
+}
+
+void FillRandom(Dataset& data, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<float> f(static_cast<size_t>(data.feature_size()));
+  float p[kNumParams];
+  while (data.size() < data.capacity()) {
+    for (float& v : f) v = static_cast<float>(Gaussian(rng));
+    for (float& v : p) v = static_cast<float>(10.0 * Gaussian(rng));
+    const int a = static_cast<int>(rng.UniformInt(kNumActions));
+    if (!data.Add(f.data(), a, p).ok()) std::abort();
+  }
+}
+
+struct TrainFigure {
+  double samples_per_s = 0.0;
+  double gflops = 0.0;
+  double allocs_per_step = 0.0;
+};
+
+TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double seconds, int repeats) {
+  NetworkSpec spec = kind == NetworkKind::kUnified
+                         ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
+                         : NetworkSpec::Separated(58, {1000, 512, 200, 64});
+  Dataset data(58, 65536);
+  FillRandom(data, 7);
+  TrainerOptions o;
+  o.network = spec;
+  o.batch_size = batch;
+  o.threads = threads;
+  o.holdout_fraction = 0.0;
+  o.epochs = 0;
+  auto trainer = Trainer::Create(o, &data);
+  if (!trainer.ok()) {
+    std::fprintf(stderr, "%s\n", trainer.status().ToString().c_str());
+    std::exit(1);
+  }
+  Trainer& t = **trainer;
+  // Warm up: caches, page faults, the first epoch's buffers.
+  const double warm_until = Now() + 0.5;
+  while (Now() < warm_until) (void)t.TrainSteps(20);
+
+  std::vector<double> rates;
+  uint64_t allocs = 0, steps = 0;
+  for (int r = 0; r < repeats; ++r) {
+    const uint64_t samples0 = t.samples_seen();
+    const uint64_t steps0 = t.steps();
+    testing::StartCountingAllocations();
+    const double start = Now();
+    double now = start;
+    while (now - start < seconds) {
+      (void)t.TrainSteps(10);
+      now = Now();
+    }
+    allocs += testing::StopCountingAllocations();
+    steps += t.steps() - steps0;
+    rates.push_back(static_cast<double>(t.samples_seen() - samples0) / (now - start));
+  }
+  TrainFigure f;
+  f.samples_per_s = Median(rates);
+  f.gflops = f.samples_per_s * TrainFlopsPerSample(spec) * 1e-9;
+  f.allocs_per_step = static_cast<double>(allocs) / static_cast<double>(steps);
+  return f;
+}
+
+// C = A B on n x n float matrices, B's columns split among the team: the same Eigen kernel the
+// training step runs, at the size where it is fastest.
+double PeakGemm(int threads, int n, double seconds) {
+  Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n);
+  Eigen::MatrixXf c(n, n);
+  Team team(threads);
+  auto gemm = [&](int member) {
+    const int begin = n * member / threads, end = n * (member + 1) / threads;
+    c.middleCols(begin, end - begin).noalias() = a * b.middleCols(begin, end - begin);
+  };
+  team.Run(gemm);
+  std::vector<double> rates;
+  for (int r = 0; r < 3; ++r) {
+    int runs = 0;
+    const double start = Now();
+    double now = start;
+    while (now - start < seconds) {
+      team.Run(gemm);
+      ++runs;
+      now = Now();
+    }
+    rates.push_back(2.0 * n * n * static_cast<double>(n) * runs / (now - start) * 1e-9);
+  }
+  return *std::max_element(rates.begin(), rates.end());
+}
+
+}  // namespace
+}  // namespace mimic::net
+
+int main(int argc, char** argv) {
+  using namespace mimic::net;
+  CLI::App app{"mimic network training benchmark"};
+  std::string network = "unified";
+  int batch = 32, threads = 2, repeats = 5;
+  double seconds = 3.0;
+  bool peak = false;
+  app.add_option("--network", network, "unified or separated")
+      ->check(CLI::IsMember({"unified", "separated"}));
+  app.add_option("--batch", batch, "minibatch size")->check(CLI::Range(1, 65536));
+  app.add_option("--threads", threads, "training threads")->check(CLI::Range(1, 64));
+  app.add_option("--seconds", seconds, "timed seconds per repeat");
+  app.add_option("--repeats", repeats, "repeats (the median is reported)")
+      ->check(CLI::Range(1, 99));
+  app.add_flag("--peak", peak, "also measure the peak GEMM rate on --threads threads");
+  CLI11_PARSE(app, argc, argv);
+
+  const NetworkKind kind = network == "unified" ? NetworkKind::kUnified : NetworkKind::kSeparated;
+  const NetworkSpec spec = kind == NetworkKind::kUnified
+                               ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
+                               : NetworkSpec::Separated(58, {1000, 512, 200, 64});
+  const TrainFigure f = BenchTraining(kind, batch, threads, seconds, repeats);
+  std::printf(
+      "mimic network=%s inputs=58 hidden=1000-512-200-64 batch=%d threads=%d "
+      "samples_per_s=%.0f train_gflops=%.1f flops_per_sample=%.0f allocs_per_step=%.3f\n",
+      network.c_str(), batch, threads, f.samples_per_s, f.gflops, TrainFlopsPerSample(spec),
+      f.allocs_per_step);
+  if (peak) {
+    const double p = PeakGemm(threads, 2048, 1.0);
+    std::printf("peak_gemm n=2048 threads=%d gflops=%.1f share_of_peak=%.3f\n", threads, p,
+                f.gflops / p);
+  }
+  return 0;
+}

@@ -1,0 +1,72 @@
+#include "common/net/inference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "common/net/loss.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::net {
+
+Result<InferenceNet> InferenceNet::FromSnapshot(const proto::WeightSnapshot& snapshot,
+                                                int expected_input_size, int max_batch) {
+  if (max_batch < 1) return Status::InvalidArgument("inference max batch must be >= 1");
+  Result<Network> net = ReadSnapshot(snapshot);
+  if (!net.ok()) return net.status();
+  if (expected_input_size > 0 && net->spec().input_size != expected_input_size) {
+    return Status::InvalidArgument(
+        "snapshot network takes " + std::to_string(net->spec().input_size) +
+        " features, the policy provides " + std::to_string(expected_input_size));
+  }
+  return InferenceNet(std::move(*net), InfoOf(snapshot), max_batch);
+}
+
+InferenceNet InferenceNet::FromNetwork(Network network, SnapshotInfo info, int max_batch) {
+  return InferenceNet(std::move(network), info, max_batch);
+}
+
+const float* InferenceNet::Run(const float* features, int n) {
+  std::memcpy(workspace_.input(), features,
+              static_cast<size_t>(n) * static_cast<size_t>(input_size()) * sizeof(float));
+  Forward(network_, workspace_, n, Worker{});
+  return workspace_.outputs();
+}
+
+Decision InferenceNet::Decide(const float* outputs) {
+  Decision d;
+  d.action = static_cast<world::ActionType>(ArgmaxAction(outputs));
+  for (int j = 0; j < kNumParams; ++j) {
+    const float lo = static_cast<float>(world::kParamRanges[j].lo);
+    const float hi = static_cast<float>(world::kParamRanges[j].hi);
+    const float v = outputs[kNumActions + j];
+    d.params[j] = std::isnan(v) ? std::clamp(0.0f, lo, hi) : std::clamp(v, lo, hi);
+  }
+  return d;
+}
+
+Decision InferenceNet::Act(const float* features) {
+  return Decide(Run(features, 1));
+}
+
+void InferenceNet::ActBatch(const float* features, int n, Decision* out) {
+  const int cap = workspace_.capacity();
+  for (int start = 0; start < n; start += cap) {
+    const int m = std::min(cap, n - start);
+    const float* o = Run(features + static_cast<size_t>(start) * input_size(), m);
+    for (int j = 0; j < m; ++j) out[start + j] = Decide(o + static_cast<size_t>(j) * kNumOutputs);
+  }
+}
+
+void InferenceNet::Outputs(const float* features, int n, float* out) {
+  const int cap = workspace_.capacity();
+  for (int start = 0; start < n; start += cap) {
+    const int m = std::min(cap, n - start);
+    const float* o = Run(features + static_cast<size_t>(start) * input_size(), m);
+    std::memcpy(out + static_cast<size_t>(start) * kNumOutputs, o,
+                static_cast<size_t>(m) * kNumOutputs * sizeof(float));
+  }
+}
+
+}  // namespace mimic::net

@@ -1,0 +1,69 @@
+// The paper's dual loss (Eqs. 1-3) and the Table 1 metrics.
+//
+//   L_A = -1/N sum_n log softmax(logits_n)[a_n]
+//   L_P = 1/(2N) sum_n sum_{j in slots(a_n)} (p_hat_nj - p_nj)^2     (raw units)
+//   L   = beta L_A + (1 - beta) L_P
+//
+// Only the slots of the teacher's action enter L_P; the other four parameters get zero gradient.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "common/net/spec.h"
+
+namespace mimic::proto {
+class TrainMetrics;
+}
+
+namespace mimic::net {
+
+// The parameter slot's action (Dash for slots 0-1, Turn 2, Tackle 3, Kick 4-5).
+constexpr int OwnerOfParam(int slot) {
+  return slot < 2 ? 0 : slot == 2 ? 1 : slot == 3 ? 2 : 3;
+}
+
+// The action with the largest logit; the lowest index on ties (and when logits are NaN).
+int ArgmaxAction(const float* logits);
+
+// Running sums behind the metrics; adding two is exact bookkeeping (the sums are doubles).
+struct MetricSums {
+  double softmax_loss = 0.0;    // sum over samples of -log p(teacher action)
+  double euclidean_loss = 0.0;  // sum over samples of 1/2 sum_{teacher slots} error^2
+  std::array<uint64_t, kNumActions> action_count{};    // samples per teacher action
+  std::array<uint64_t, kNumActions> action_correct{};  // of those, predicted correctly
+  // Per slot: sum of |p_hat - p| over samples whose teacher action owns the slot and was predicted.
+  std::array<double, kNumParams> param_abs_error{};
+  uint64_t samples = 0;
+
+  void Add(const MetricSums& other);
+};
+
+// Means, as Table 1 prints them.
+struct Metrics {
+  double softmax_loss = 0.0;
+  double euclidean_loss = 0.0;
+  double accuracy = 0.0;                              // over all samples
+  std::array<double, kNumActions> action_accuracy{};  // 0 for an action the teacher never took
+  std::array<uint64_t, kNumActions> action_count{};
+  std::array<double, kNumParams> param_deviation{};  // 0 when no sample qualifies
+  uint64_t samples = 0;
+
+  static Metrics From(const MetricSums& sums);
+  void ToProto(proto::TrainMetrics* out) const;
+};
+
+struct BatchLoss {
+  double softmax = 0.0;    // L_A of the batch
+  double euclidean = 0.0;  // L_P of the batch
+  double total = 0.0;      // beta L_A + (1 - beta) L_P
+};
+
+// Loss of n samples. outputs: kNumOutputs x n column-major (4 logits, 6 parameters per sample);
+// actions: n ids in [0, 4); params: kNumParams x n column-major teacher parameters.
+// Writes dL/d(outputs) to d_outputs (same shape) unless null, adds to *sums unless null.
+// REQUIRES: n >= 1; actions in range.
+BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
+                   float beta, float* d_outputs, MetricSums* sums);
+
+}  // namespace mimic::net

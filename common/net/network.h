@@ -1,0 +1,107 @@
+// The mimic network's parameters and its forward and backward passes over a batch.
+//
+// Data layout: a batch of n samples is a column-major (size x n) matrix, so each sample's values
+// are contiguous (features as a policy computes them). All parameters live in one flat, 64-byte
+// aligned buffer described by ParamLayout; gradients and optimizer accumulators use the same
+// layout, so the optimizer is one loop over one array.
+//
+// Work split: every layer's rows are cut into kParts fixed parts (multiples of 16 rows) and each
+// part is one Eigen product. Members of a Team take parts round-robin, so a pass gives
+// bit-identical results with 1 or 2 threads (and any count up to kParts).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "common/core/rng.h"
+#include "common/core/status.h"
+#include "common/net/buffer.h"
+#include "common/net/spec.h"
+#include "common/net/team.h"
+
+namespace mimic::net {
+
+inline constexpr int kParts = 2;
+
+class Network {
+ public:
+  // All parameters zero. Refused (InvalidArgument) when the spec is outside the limits.
+  static Result<Network> Create(const NetworkSpec& spec);
+
+  const NetworkSpec& spec() const { return spec_; }
+  const ParamLayout& layout() const { return layout_; }
+
+  // The flat parameter buffer (layout().total_floats() values; padding stays zero).
+  float* parameters() { return params_.data(); }
+  const float* parameters() const { return params_.data(); }
+
+  // Weights ~ N(0, stddev^2) drawn from `rng` in tensor order, biases 0 (Caffe's gaussian and
+  // constant fillers).
+  void InitGaussian(float stddev, Rng& rng);
+
+ private:
+  Network(NetworkSpec spec) : spec_(std::move(spec)), layout_(spec_) {}
+  NetworkSpec spec_;
+  ParamLayout layout_;
+  FloatBuffer params_;
+};
+
+// Everything a pass over up to `capacity` samples writes: the input batch, every hidden
+// activation, the outputs, and the gradients flowing back. Allocated once.
+//
+// Thread safety: one workspace per concurrent pass.
+class Workspace {
+ public:
+  // REQUIRES: capacity >= 1.
+  Workspace(const Network& network, int capacity);
+
+  int capacity() const { return capacity_; }
+  int input_size() const { return input_size_; }
+  // input_size() x capacity(), column-major: sample j's features at input() + j * input_size().
+  float* input() { return buffer_.data(); }
+  const float* input() const { return buffer_.data(); }
+  // kNumOutputs x capacity(): sample j's 4 logits then 6 parameters at outputs() + j * 10.
+  const float* outputs() const { return buffer_.data() + outputs_offset_; }
+  float* outputs() { return buffer_.data() + outputs_offset_; }
+  // Same shape: the loss gradient with respect to the outputs, read by Backward.
+  float* d_outputs() { return buffer_.data() + d_outputs_offset_; }
+  const float* d_outputs() const { return buffer_.data() + d_outputs_offset_; }
+
+  // Hidden activation (after leaky ReLU) and its gradient, layer.out x capacity().
+  float* activation(int tower, int layer) {
+    return buffer_.data() + act_offset_[Index(tower, layer)];
+  }
+  float* gradient(int tower, int layer) {
+    return buffer_.data() + grad_offset_[Index(tower, layer)];
+  }
+
+ private:
+  size_t Index(int tower, int layer) const { return tower_base_[tower] + layer; }
+  int capacity_ = 0;
+  int input_size_ = 0;
+  size_t outputs_offset_ = 0;
+  size_t d_outputs_offset_ = 0;
+  std::vector<size_t> tower_base_;
+  std::vector<size_t> act_offset_;
+  std::vector<size_t> grad_offset_;
+  FloatBuffer buffer_;
+};
+
+// [begin, end) rows of part `part` of a layer with `rows` rows.
+struct RowRange {
+  int begin = 0;
+  int end = 0;
+};
+RowRange PartRows(int rows, int part);
+
+// Forward pass of samples 0..n-1 of ws.input() into ws.outputs() (and every activation).
+// Called by every member of a team (each with its Worker) or alone with Worker{}.
+// REQUIRES: 1 <= n <= ws.capacity(); ws made for this network.
+void Forward(const Network& network, Workspace& ws, int n, const Worker& worker);
+
+// Backward pass from ws.d_outputs(): writes the gradient of every parameter to `grads` (a flat
+// buffer of layout().total_floats(); padding untouched). Uses the activations of the last Forward.
+void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker);
+
+}  // namespace mimic::net

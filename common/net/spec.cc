@@ -1,0 +1,233 @@
+#include "common/net/spec.h"
+
+#include <cmath>
+#include <string>
+
+#include "proto/mimic.pb.h"
+
+namespace mimic::net {
+namespace {
+
+constexpr size_t kAlignFloats = 16;  // 64 bytes
+
+size_t AlignUp(size_t n) {
+  return (n + kAlignFloats - 1) / kAlignFloats * kAlignFloats;
+}
+
+// Parameter count of one tower, in size_t so a hostile spec cannot overflow it.
+size_t TowerParameters(int input_size, const std::vector<int>& hidden, int outputs) {
+  size_t total = 0;
+  size_t in = static_cast<size_t>(input_size);
+  for (int h : hidden) {
+    total += in * static_cast<size_t>(h) + static_cast<size_t>(h);
+    in = static_cast<size_t>(h);
+  }
+  return total + in * static_cast<size_t>(outputs) + static_cast<size_t>(outputs);
+}
+
+}  // namespace
+
+NetworkSpec NetworkSpec::Unified(int input_size, std::vector<int> hidden_sizes) {
+  NetworkSpec s;
+  s.kind = NetworkKind::kUnified;
+  s.input_size = input_size;
+  s.hidden_sizes = std::move(hidden_sizes);
+  return s;
+}
+
+NetworkSpec NetworkSpec::Separated(int input_size, std::vector<int> hidden_sizes) {
+  NetworkSpec s = Unified(input_size, std::move(hidden_sizes));
+  s.kind = NetworkKind::kSeparated;
+  return s;
+}
+
+Status ValidateSpec(const NetworkSpec& spec) {
+  if (spec.kind != NetworkKind::kUnified && spec.kind != NetworkKind::kSeparated) {
+    return Status::InvalidArgument("network kind must be unified or separated");
+  }
+  if (spec.input_size < 1 || spec.input_size > kMaxInputSize) {
+    return Status::InvalidArgument("input size " + std::to_string(spec.input_size) +
+                                   " outside [1, " + std::to_string(kMaxInputSize) + "]");
+  }
+  if (spec.hidden_sizes.size() > static_cast<size_t>(kMaxHiddenLayers)) {
+    return Status::InvalidArgument(std::to_string(spec.hidden_sizes.size()) +
+                                   " hidden layers, at most " + std::to_string(kMaxHiddenLayers));
+  }
+  for (int h : spec.hidden_sizes) {
+    if (h < 1 || h > kMaxLayerWidth) {
+      return Status::InvalidArgument("hidden layer width " + std::to_string(h) + " outside [1, " +
+                                     std::to_string(kMaxLayerWidth) + "]");
+    }
+  }
+  if (!std::isfinite(spec.leaky_slope) || spec.leaky_slope < 0.0f || spec.leaky_slope > 1.0f) {
+    return Status::InvalidArgument("leaky slope must be in [0, 1]");
+  }
+  size_t total = 0;
+  for (const MlpSpec& tower : TowersOf(spec)) {
+    int outputs = 0;
+    for (int h : tower.head_sizes) outputs += h;
+    total += TowerParameters(tower.input_size, tower.hidden_sizes, outputs);
+  }
+  if (total > kMaxParameters) {
+    return Status::InvalidArgument("network has " + std::to_string(total) +
+                                   " parameters, at most " + std::to_string(kMaxParameters));
+  }
+  return Status::Ok();
+}
+
+Result<NetworkSpec> SpecFromArchitecture(const proto::Architecture& arch) {
+  NetworkSpec spec;
+  switch (arch.kind()) {
+    case proto::NETWORK_UNIFIED:
+      spec.kind = NetworkKind::kUnified;
+      break;
+    case proto::NETWORK_SEPARATED:
+      spec.kind = NetworkKind::kSeparated;
+      break;
+    default:
+      return Status::InvalidArgument("architecture: unknown network kind " +
+                                     std::to_string(static_cast<int>(arch.kind())));
+  }
+  if (arch.input_size() > static_cast<uint32_t>(kMaxInputSize)) {
+    return Status::InvalidArgument("architecture: input size " + std::to_string(arch.input_size()) +
+                                   " too large");
+  }
+  spec.input_size = static_cast<int>(arch.input_size());
+  if (arch.hidden_sizes_size() > kMaxHiddenLayers) {
+    return Status::InvalidArgument("architecture: too many hidden layers");
+  }
+  spec.hidden_sizes.clear();
+  for (uint32_t h : arch.hidden_sizes()) {
+    if (h > static_cast<uint32_t>(kMaxLayerWidth)) {
+      return Status::InvalidArgument("architecture: hidden width " + std::to_string(h) +
+                                     " too large");
+    }
+    spec.hidden_sizes.push_back(static_cast<int>(h));
+  }
+  spec.leaky_slope = arch.leaky_slope();
+  spec.feature_profile = static_cast<int>(arch.profile());
+  spec.num_teammates = static_cast<int>(arch.num_teammates());
+  spec.num_opponents = static_cast<int>(arch.num_opponents());
+  Status st = ValidateSpec(spec);
+  if (!st.ok()) return Status::InvalidArgument("architecture: " + st.message());
+  return spec;
+}
+
+void SpecToArchitecture(const NetworkSpec& spec, proto::Architecture* arch) {
+  arch->Clear();
+  arch->set_kind(spec.kind == NetworkKind::kUnified ? proto::NETWORK_UNIFIED
+                                                    : proto::NETWORK_SEPARATED);
+  arch->set_input_size(static_cast<uint32_t>(spec.input_size));
+  for (int h : spec.hidden_sizes) arch->add_hidden_sizes(static_cast<uint32_t>(h));
+  arch->set_leaky_slope(spec.leaky_slope);
+  arch->set_profile(static_cast<proto::FeatureProfile>(spec.feature_profile));
+  arch->set_num_teammates(static_cast<uint32_t>(spec.num_teammates));
+  arch->set_num_opponents(static_cast<uint32_t>(spec.num_opponents));
+}
+
+std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
+  std::vector<MlpSpec> towers;
+  if (spec.kind == NetworkKind::kUnified) {
+    MlpSpec t;
+    t.name = "trunk";
+    t.input_size = spec.input_size;
+    t.hidden_sizes = spec.hidden_sizes;
+    t.head_sizes = {kNumActions, kNumParams};
+    t.head_names = {"action", "param"};
+    t.output_offset = 0;
+    t.leaky_slope = spec.leaky_slope;
+    towers.push_back(std::move(t));
+    return towers;
+  }
+  for (int i = 0; i <= kNumParams; ++i) {
+    MlpSpec t;
+    t.name = "tower." + std::to_string(i);
+    t.input_size = spec.input_size;
+    t.hidden_sizes = spec.hidden_sizes;
+    t.head_sizes = {i == 0 ? kNumActions : 1};
+    t.head_names = {t.name + "." + std::to_string(spec.hidden_sizes.size())};
+    t.output_offset = i == 0 ? 0 : kNumActions + i - 1;
+    t.leaky_slope = spec.leaky_slope;
+    towers.push_back(std::move(t));
+  }
+  return towers;
+}
+
+ParamLayout::ParamLayout(const NetworkSpec& spec) {
+  size_t offset = 0;
+  max_width_ = spec.input_size;
+  for (MlpSpec& mlp : TowersOf(spec)) {
+    TowerLayout tower;
+    const int tower_index = static_cast<int>(towers_.size());
+    int in = mlp.input_size;
+    std::vector<int> outs = mlp.hidden_sizes;
+    int head_total = 0;
+    for (int h : mlp.head_sizes) head_total += h;
+    outs.push_back(head_total);
+    for (size_t l = 0; l < outs.size(); ++l) {
+      LayerLayout layer;
+      layer.in = in;
+      layer.out = outs[l];
+      layer.hidden = l + 1 < outs.size();
+      layer.weight_offset = offset;
+      offset = AlignUp(offset + static_cast<size_t>(layer.in) * layer.out);
+      layer.bias_offset = offset;
+      offset = AlignUp(offset + static_cast<size_t>(layer.out));
+      num_parameters_ += static_cast<size_t>(layer.in) * layer.out + layer.out;
+      if (layer.out > max_width_) max_width_ = layer.out;
+      const int layer_index = static_cast<int>(l);
+      if (layer.hidden) {
+        const std::string prefix = mlp.name + "." + std::to_string(l);
+        tensors_.push_back({prefix + ".weight", tower_index, layer_index, false, 0, layer.out, in});
+        tensors_.push_back({prefix + ".bias", tower_index, layer_index, true, 0, layer.out, in});
+      } else {
+        int row = 0;
+        for (size_t h = 0; h < mlp.head_sizes.size(); ++h) {
+          const int rows = mlp.head_sizes[h];
+          tensors_.push_back(
+              {mlp.head_names[h] + ".weight", tower_index, layer_index, false, row, rows, in});
+          tensors_.push_back(
+              {mlp.head_names[h] + ".bias", tower_index, layer_index, true, row, rows, in});
+          row += rows;
+        }
+      }
+      tower.layers.push_back(layer);
+      in = layer.out;
+    }
+    tower.spec = std::move(mlp);
+    towers_.push_back(std::move(tower));
+  }
+  total_floats_ = offset;
+}
+
+size_t ParamLayout::Offset(const TensorLayout& t, int row, int col) const {
+  const LayerLayout& layer = towers_[t.tower].layers[t.layer];
+  const size_t r = static_cast<size_t>(t.row_begin + row);
+  if (t.is_bias) return layer.bias_offset + r;
+  return layer.weight_offset + static_cast<size_t>(col) * layer.out + r;
+}
+
+double ForwardMacsPerSample(const NetworkSpec& spec) {
+  const ParamLayout layout(spec);
+  double macs = 0.0;
+  for (const TowerLayout& tower : layout.towers()) {
+    for (const LayerLayout& layer : tower.layers) macs += static_cast<double>(layer.in) * layer.out;
+  }
+  return macs;
+}
+
+double TrainFlopsPerSample(const NetworkSpec& spec) {
+  const ParamLayout layout(spec);
+  double macs = 0.0;
+  for (const TowerLayout& tower : layout.towers()) {
+    for (size_t l = 0; l < tower.layers.size(); ++l) {
+      const double m = static_cast<double>(tower.layers[l].in) * tower.layers[l].out;
+      macs += m;             // forward
+      macs += m;             // weight gradient
+      if (l > 0) macs += m;  // gradient to the layer's input
+    }
+  }
+  return 2.0 * macs;
+}
+
+}  // namespace mimic::net

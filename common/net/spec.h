@@ -1,0 +1,138 @@
+// What a mimic network is: its kind (unified or separated), input size, hidden sizes and leaky
+// slope, and the parameter layout that follows from it (which tensors exist, where they live in
+// the network's one flat parameter buffer, and their names in a WeightSnapshot).
+//
+// Every network has 10 outputs: 4 action logits (Dash, Turn, Tackle, Kick) then 6 parameters in
+// the paper's order (dash power, dash direction, turn direction, tackle direction, kick power,
+// kick direction), in raw units (power, degrees).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/world/action.h"
+
+namespace mimic::proto {
+class Architecture;
+}
+
+namespace mimic::net {
+
+inline constexpr int kNumActions = world::kNumLearnedActions;  // 4
+inline constexpr int kNumParams = world::kNumParams;           // 6
+inline constexpr int kNumOutputs = kNumActions + kNumParams;   // logits, then parameters
+
+// Limits a spec (and so a snapshot from the outside) must respect before anything is allocated.
+inline constexpr int kMaxInputSize = 4096;
+inline constexpr int kMaxHiddenLayers = 16;
+inline constexpr int kMaxLayerWidth = 16384;
+inline constexpr size_t kMaxParameters = size_t{1} << 27;  // 512 MiB of float32
+
+// Numbered as proto::NetworkKind.
+enum class NetworkKind : uint8_t {
+  kUnified = 1,    // one trunk, a 4-way action head and a 6-way parameter head
+  kSeparated = 2,  // one tower for the actions and one per parameter: 7 towers
+};
+
+struct NetworkSpec {
+  NetworkKind kind = NetworkKind::kUnified;
+  int input_size = 58;
+  // The trunk of the unified network, or each tower of the separated one. Empty: linear heads.
+  std::vector<int> hidden_sizes = {1000, 512, 200, 64};
+  float leaky_slope = 0.01f;  // after every hidden layer; in [0, 1]
+  // Carried to and from the snapshot so a policy knows which features to compute; the network
+  // itself never reads them. feature_profile holds a proto::FeatureProfile value.
+  int feature_profile = 0;
+  int num_teammates = 0;
+  int num_opponents = 0;
+
+  static NetworkSpec Unified(int input_size, std::vector<int> hidden_sizes);
+  static NetworkSpec Separated(int input_size, std::vector<int> hidden_sizes);
+};
+
+// Ok when the spec is inside the limits above (sizes, depth, total parameters, slope).
+Status ValidateSpec(const NetworkSpec& spec);
+// The spec an Architecture message describes; refused (InvalidArgument) when outside the limits.
+Result<NetworkSpec> SpecFromArchitecture(const proto::Architecture& arch);
+void SpecToArchitecture(const NetworkSpec& spec, proto::Architecture* arch);
+
+// One tower: an MLP from the network input through hidden layers (each followed by leaky ReLU)
+// to linear heads whose outputs are stacked and land in the network outputs from output_offset.
+struct MlpSpec {
+  std::string name;  // tensor name prefix of its hidden layers: "trunk", "tower.3"
+  int input_size = 0;
+  std::vector<int> hidden_sizes;
+  std::vector<int> head_sizes;          // e.g. {4, 6} for the unified trunk
+  std::vector<std::string> head_names;  // tensor name prefix of each head: "action", "tower.3.4"
+  int output_offset = 0;
+  float leaky_slope = 0.01f;
+};
+
+// The towers a spec is made of: unified = {trunk with heads action(4), param(6)}; separated =
+// {tower.0 -> 4 logits, tower.1 .. tower.6 -> one parameter each, in slot order}.
+std::vector<MlpSpec> TowersOf(const NetworkSpec& spec);
+
+// One fully connected layer of a tower. Its weights are stored column-major (out x in), its bias
+// right after; both start on a 64-byte boundary of the flat buffer.
+struct LayerLayout {
+  int in = 0;
+  int out = 0;
+  bool hidden = true;  // false for the tower's stacked heads (linear)
+  size_t weight_offset = 0;
+  size_t bias_offset = 0;
+};
+
+struct TowerLayout {
+  MlpSpec spec;
+  std::vector<LayerLayout> layers;  // hidden layers, then the stacked heads
+};
+
+// One tensor as a snapshot names it: rows [row_begin, row_begin + rows) of a layer's weights (shape
+// {rows, cols}, row-major in the snapshot) or of its bias (shape {rows}).
+struct TensorLayout {
+  std::string name;
+  int tower = 0;
+  int layer = 0;
+  bool is_bias = false;
+  int row_begin = 0;
+  int rows = 0;
+  int cols = 0;  // the layer's input size (weights only)
+  size_t size() const { return static_cast<size_t>(rows) * (is_bias ? 1 : cols); }
+};
+
+class ParamLayout {
+ public:
+  // REQUIRES: ValidateSpec(spec).ok().
+  explicit ParamLayout(const NetworkSpec& spec);
+
+  const std::vector<TowerLayout>& towers() const { return towers_; }
+  // In snapshot order: per tower, per layer, weight then bias (the unified head splits into
+  // action.weight, action.bias, param.weight, param.bias).
+  const std::vector<TensorLayout>& tensors() const { return tensors_; }
+  // Floats in the flat buffer, alignment padding included (padding is always zero).
+  size_t total_floats() const { return total_floats_; }
+  // Trainable values (no padding).
+  size_t num_parameters() const { return num_parameters_; }
+  int max_width() const { return max_width_; }  // widest layer output or input
+
+  // Offset in the flat buffer of element (row, col) of a tensor (col ignored for a bias).
+  size_t Offset(const TensorLayout& t, int row, int col) const;
+
+ private:
+  std::vector<TowerLayout> towers_;
+  std::vector<TensorLayout> tensors_;
+  size_t total_floats_ = 0;
+  size_t num_parameters_ = 0;
+  int max_width_ = 0;
+};
+
+// Multiply-adds of one forward pass per sample (all layers, all towers).
+double ForwardMacsPerSample(const NetworkSpec& spec);
+// Floating-point operations of one training sample: forward, backward to the weights and to every
+// hidden activation (the input gradient is not computed), 2 FLOPs per multiply-add.
+double TrainFlopsPerSample(const NetworkSpec& spec);
+
+}  // namespace mimic::net

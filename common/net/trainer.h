@@ -1,0 +1,155 @@
+// Trains a mimic network on a growing Dataset as in the paper (section 6): dual loss with
+// beta = 0.5, AdaDelta (decay 0.95, learning rate 1, epsilon 1e-6), minibatches of 32, Gaussian
+// initialisation (std 0.01), shuffled epochs with a held-out split.
+//
+// Epochs: an epoch starts when TrainSteps finds none in progress. It trains on the non-held-out
+// samples among the first dataset.size() samples present at that moment, in an order shuffled
+// from (seed, epoch number) alone; samples added later join the next epoch. The last minibatch
+// of an epoch may be short. When the epoch's last minibatch is done the trainer evaluates the
+// held-out samples of the same prefix and returns an EpochReport.
+//
+// Held-out split: samples are grouped in blocks of `holdout_block` consecutive samples (about an
+// episode, so neighbouring frames do not straddle the split); block b is held out when the Weyl
+// sequence frac((b + 1) / golden ratio) < holdout_fraction. The split never changes as the
+// dataset grows, and does not depend on the seed.
+//
+// Determinism: with the same options, dataset and binary, results are bit-identical run to run,
+// and identical between threads = 1 and threads = 2 (see network.h). A checkpoint taken at any
+// step boundary resumes bit-exactly (weights, optimizer, epoch order and the epoch's metrics).
+//
+// Steady state: a training step allocates nothing (buffers are made at Create and at the start of
+// an epoch).
+//
+// Thread safety: a Trainer is used by one thread at a time. The Dataset may grow concurrently
+// (one writer), see dataset.h.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/net/adadelta.h"
+#include "common/net/dataset.h"
+#include "common/net/loss.h"
+#include "common/net/network.h"
+#include "common/net/snapshot.h"
+#include "common/net/team.h"
+
+namespace mimic::proto {
+class Checkpoint;
+class OptimizerState;
+class WeightSnapshot;
+}  // namespace mimic::proto
+
+namespace mimic::net {
+
+struct TrainerOptions {
+  NetworkSpec network;  // default: the paper's unified network on 58 inputs
+  int batch_size = 32;  // >= 1
+  float beta = 0.5f;    // weight of the softmax loss, in [0, 1]
+  AdaDeltaOptions adadelta;
+  float init_stddev = 0.01f;      // Gaussian weight initialisation (biases start at 0)
+  uint64_t seed = 1;              // initial weights and every epoch's order
+  int epochs = 30;                // TrainSteps reports finished after this many; 0 = no limit
+  double holdout_fraction = 0.1;  // in [0, 1)
+  int holdout_block = 100;        // >= 1 consecutive samples per split unit
+  int threads = 1;                // 1 or more (2 on the paper-reproduction machine)
+  int eval_batch = 256;           // minibatch of the held-out pass (forward only)
+};
+
+struct EpochReport {
+  uint32_t epoch = 0;         // 1 for the first epoch
+  uint64_t samples_seen = 0;  // training samples processed since initialisation
+  uint64_t dataset_size = 0;  // the prefix this epoch drew from
+  Metrics train;              // accumulated during the epoch's minibatches (before each update)
+  Metrics heldout;            // one forward pass after the epoch
+};
+
+struct StepReport {
+  int64_t steps = 0;        // minibatches trained by this call
+  bool finished = false;    // `epochs` epochs are done; further calls train nothing
+  bool epoch_done = false;  // this call finished an epoch; `epoch` is its report
+  EpochReport epoch;
+};
+
+class Trainer {
+ public:
+  // A trainer with freshly initialised weights. InvalidArgument for bad options or a dataset
+  // whose feature size differs from the network's input size.
+  // REQUIRES: `dataset` outlives the trainer.
+  static Result<std::unique_ptr<Trainer>> Create(const TrainerOptions& options,
+                                                 const Dataset* dataset);
+
+  // Trains up to max_steps minibatches, stopping early at the end of the epoch (then the report
+  // holds the epoch's metrics). FailedPrecondition when an epoch would start with no training
+  // samples.
+  Result<StepReport> TrainSteps(int64_t max_steps);
+  // Trains to the end of the current epoch (a whole one if none is in progress).
+  Result<EpochReport> TrainEpoch();
+
+  // Forward-only metrics of samples [begin, end) of any dataset with the right feature size.
+  Result<Metrics> Evaluate(const Dataset& data, size_t begin, size_t end);
+  // Whether sample i belongs to the held-out split.
+  bool IsHeldOut(size_t i) const;
+
+  // The current weights. created_unix_ms is the caller's clock.
+  void ExportSnapshot(uint64_t version, uint64_t created_unix_ms, proto::WeightSnapshot* out) const;
+
+  // The AdaDelta accumulators and step count.
+  void SaveOptimizer(proto::OptimizerState* out) const;
+  Status RestoreOptimizer(const proto::OptimizerState& in);
+
+  // Everything needed to resume bit-exactly: weights (version 0; set it as you like, it is not
+  // checksummed), optimizer, epoch, epoch_position, epoch_dataset_size, epoch_train_sums,
+  // trainer_seed. Leaves the learner's fields (dataset_records, actors, ...) alone.
+  void SaveCheckpoint(proto::Checkpoint* out) const;
+  // Resumes from a checkpoint. Refused, changing nothing, when it is invalid (InvalidArgument /
+  // Corruption), when its architecture differs from options.network, or when the dataset holds
+  // fewer samples than the epoch in progress drew from (FailedPrecondition). The checkpoint's seed
+  // replaces options.seed.
+  Status RestoreCheckpoint(const proto::Checkpoint& in);
+
+  const Network& network() const { return network_; }
+  const TrainerOptions& options() const { return options_; }
+  uint64_t samples_seen() const { return samples_seen_; }
+  uint64_t steps() const { return optimizer_.steps(); }
+  uint32_t epochs_done() const { return epoch_; }
+  bool in_epoch() const { return epoch_dataset_size_ > 0; }
+  // Minibatches done and total in the current epoch (0, 0 between epochs).
+  int64_t epoch_position() const { return position_; }
+  int64_t epoch_batches() const { return num_batches_; }
+
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+ private:
+  Trainer(const TrainerOptions& options, const Dataset* dataset, Network network);
+  // Builds the epoch's order over the first dataset_size samples. FailedPrecondition when empty.
+  Status StartEpoch(uint64_t dataset_size);
+  void Step(const uint32_t* indices, int n);
+  // Metrics of the samples listed; uses the training workspace.
+  Metrics EvaluateIndices(const Dataset& data, const uint32_t* indices, size_t count);
+  EpochReport FinishEpoch();
+
+  TrainerOptions options_;
+  const Dataset* dataset_;
+  Network network_;
+  AdaDelta optimizer_;
+  Team team_;
+  Workspace workspace_;
+  FloatBuffer grads_;
+  std::vector<uint8_t> batch_actions_;
+  FloatBuffer batch_params_;
+  std::vector<uint32_t> order_;    // the epoch's training samples, shuffled
+  std::vector<uint32_t> scratch_;  // held-out or evaluation indices
+
+  uint64_t samples_seen_ = 0;
+  uint32_t epoch_ = 0;               // epochs completed
+  uint64_t epoch_dataset_size_ = 0;  // 0 between epochs
+  int64_t position_ = 0;
+  int64_t num_batches_ = 0;
+  MetricSums epoch_sums_;
+};
+
+}  // namespace mimic::net

@@ -1,0 +1,180 @@
+// The Eigen passes against the double-precision reference: forward outputs, and gradients against
+// central finite differences of the paper's loss, for both networks and both loss terms; the mask.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "common/net/loss.h"
+#include "common/net/network.h"
+#include "tests/net/reference.h"
+
+namespace mimic::net {
+namespace {
+
+using testing::RandomBatch;
+using testing::RefBatch;
+
+Network MakeNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed) {
+  NetworkSpec spec = kind == NetworkKind::kUnified ? NetworkSpec::Unified(5, std::move(hidden))
+                                                   : NetworkSpec::Separated(5, std::move(hidden));
+  spec.leaky_slope = 0.1f;  // larger than the paper's so the negative side is exercised visibly
+  Result<Network> net = Network::Create(spec);
+  EXPECT_TRUE(net.ok());
+  Rng rng(seed);
+  net->InitGaussian(0.6f, rng);
+  for (const TensorLayout& t : net->layout().tensors()) {
+    if (!t.is_bias) continue;
+    for (int r = 0; r < t.rows; ++r) {
+      net->parameters()[net->layout().Offset(t, r, 0)] = static_cast<float>(rng.Uniform(-0.3, 0.3));
+    }
+  }
+  return std::move(*net);
+}
+
+// Engine gradient of beta L_A + (1 - beta) L_P over the batch.
+std::vector<float> EngineGradient(const Network& net, const RefBatch& b, float beta,
+                                  Workspace* ws_out = nullptr) {
+  Workspace ws(net, b.n);
+  std::copy(b.features.begin(), b.features.end(), ws.input());
+  Forward(net, ws, b.n, Worker{});
+  DualLoss(ws.outputs(), b.actions.data(), b.params.data(), b.n, beta, ws.d_outputs(), nullptr);
+  FloatBuffer grads(net.layout().total_floats());
+  Backward(net, ws, b.n, grads.data(), Worker{});
+  if (ws_out != nullptr) *ws_out = ws;
+  return std::vector<float>(grads.data(), grads.data() + grads.size());
+}
+
+struct Case {
+  NetworkKind kind;
+  std::vector<int> hidden;
+  float beta;
+  std::string name;
+};
+
+class GradientTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(GradientTest, ForwardMatchesReference) {
+  const Case& c = GetParam();
+  const Network net = MakeNetwork(c.kind, c.hidden, 11);
+  const RefBatch b = RandomBatch(5, 9, 12, 2.0);
+  Workspace ws(net, b.n);
+  std::copy(b.features.begin(), b.features.end(), ws.input());
+  Forward(net, ws, b.n, Worker{});
+  const std::vector<double> p = testing::ParamsOf(net);
+  for (int j = 0; j < b.n; ++j) {
+    const std::vector<double> ref = testing::RefOutputs(net, p, b, j);
+    for (int k = 0; k < kNumOutputs; ++k) {
+      EXPECT_NEAR(ws.outputs()[j * kNumOutputs + k], ref[k], 1e-5 * (1.0 + std::fabs(ref[k])))
+          << "sample " << j << " output " << k;
+    }
+  }
+}
+
+TEST_P(GradientTest, MatchesFiniteDifferences) {
+  const Case& c = GetParam();
+  const Network net = MakeNetwork(c.kind, c.hidden, 21);
+  const RefBatch b = RandomBatch(5, 7, 22, 2.0);
+  const std::vector<float> g = EngineGradient(net, b, c.beta);
+  std::vector<double> p = testing::ParamsOf(net);
+
+  const double h = 1e-5;
+  std::vector<double> fd(p.size(), 0.0);
+  double scale = 0.0;
+  for (const TensorLayout& t : net.layout().tensors()) {
+    for (int r = 0; r < t.rows; ++r) {
+      for (int col = 0; col < (t.is_bias ? 1 : t.cols); ++col) {
+        const size_t i = net.layout().Offset(t, r, col);
+        const double saved = p[i];
+        p[i] = saved + h;
+        const double up = testing::RefLoss(net, p, b, c.beta);
+        p[i] = saved - h;
+        const double down = testing::RefLoss(net, p, b, c.beta);
+        p[i] = saved;
+        fd[i] = (up - down) / (2 * h);
+        scale = std::max(scale, std::fabs(fd[i]));
+      }
+    }
+  }
+  ASSERT_GT(scale, 1e-3) << "the loss should depend on the parameters";
+  int checked = 0;
+  for (const TensorLayout& t : net.layout().tensors()) {
+    for (int r = 0; r < t.rows; ++r) {
+      for (int col = 0; col < (t.is_bias ? 1 : t.cols); ++col) {
+        const size_t i = net.layout().Offset(t, r, col);
+        EXPECT_NEAR(g[i], fd[i], 1e-3 * std::fabs(fd[i]) + 2e-5 * scale)
+            << t.name << " (" << r << ", " << col << ")";
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(static_cast<size_t>(checked), net.layout().num_parameters());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Networks, GradientTest,
+    ::testing::Values(Case{NetworkKind::kUnified, {7, 6}, 0.5f, "UnifiedDual"},
+                      Case{NetworkKind::kUnified, {7, 6}, 1.0f, "UnifiedSoftmaxOnly"},
+                      Case{NetworkKind::kUnified, {7, 6}, 0.0f, "UnifiedEuclideanOnly"},
+                      Case{NetworkKind::kUnified, {}, 0.5f, "UnifiedLinear"},
+                      Case{NetworkKind::kUnified, {33, 18, 6}, 0.5f, "UnifiedWideEnoughToSplit"},
+                      Case{NetworkKind::kSeparated, {6, 5}, 0.5f, "SeparatedDual"},
+                      Case{NetworkKind::kSeparated, {6, 5}, 1.0f, "SeparatedSoftmaxOnly"},
+                      Case{NetworkKind::kSeparated, {6, 5}, 0.0f, "SeparatedEuclideanOnly"}),
+    [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
+
+// Slots whose action no sample in the batch took get exactly zero gradient, whatever their targets.
+TEST(MaskTest, OtherActionsParametersGetNoGradient) {
+  for (NetworkKind kind : {NetworkKind::kUnified, NetworkKind::kSeparated}) {
+    const Network net = MakeNetwork(kind, {6, 5}, 31);
+    RefBatch b = RandomBatch(5, 8, 32, 3.0);
+    std::fill(b.actions.begin(), b.actions.end(), uint8_t{3});  // all Kick: slots 4 and 5 only
+    Workspace ws(net, b.n);
+    const std::vector<float> g = EngineGradient(net, b, 0.5f, &ws);
+    for (int j = 0; j < b.n; ++j) {
+      for (int s = 0; s < 4; ++s) EXPECT_EQ(ws.d_outputs()[j * kNumOutputs + 4 + s], 0.0f);
+      EXPECT_NE(ws.d_outputs()[j * kNumOutputs + 4 + 4], 0.0f);
+    }
+    // Wild targets on the masked slots change nothing.
+    RefBatch wild = b;
+    for (int j = 0; j < b.n; ++j) {
+      for (int s = 0; s < 4; ++s) wild.params[j * 6 + s] = 1e6f;
+    }
+    EXPECT_EQ(EngineGradient(net, wild, 0.5f), g);
+
+    for (const TensorLayout& t : net.layout().tensors()) {
+      // The parameter-head rows (unified) or towers (separated) of slots 0-3.
+      std::vector<int> masked_rows;
+      if (kind == NetworkKind::kUnified && t.name.rfind("param.", 0) == 0)
+        masked_rows = {0, 1, 2, 3};
+      if (kind == NetworkKind::kSeparated && t.tower >= 1 && t.tower <= 4) {
+        for (int r = 0; r < t.rows; ++r) masked_rows.push_back(r);
+      }
+      for (int r : masked_rows) {
+        for (int col = 0; col < (t.is_bias ? 1 : t.cols); ++col) {
+          EXPECT_EQ(g[net.layout().Offset(t, r, col)], 0.0f) << t.name << " row " << r;
+        }
+      }
+    }
+  }
+}
+
+TEST(MaskTest, KickSlotsLearnOnlyFromKickSamples) {
+  const Network net = MakeNetwork(NetworkKind::kUnified, {6, 5}, 41);
+  RefBatch b = RandomBatch(5, 8, 42, 3.0);
+  // Perturbing the kick targets of a dash sample changes nothing; of a kick sample, something.
+  b.actions[0] = 0;
+  b.actions[1] = 3;
+  const std::vector<float> g = EngineGradient(net, b, 0.5f);
+  RefBatch dash_changed = b;
+  dash_changed.params[0 * 6 + 4] += 50.0f;
+  EXPECT_EQ(EngineGradient(net, dash_changed, 0.5f), g);
+  RefBatch kick_changed = b;
+  kick_changed.params[1 * 6 + 4] += 50.0f;
+  EXPECT_NE(EngineGradient(net, kick_changed, 0.5f), g);
+}
+
+}  // namespace
+}  // namespace mimic::net

@@ -1,0 +1,108 @@
+// Inference: argmax and clamping, single state against batch, raw outputs against the reference.
+#include "common/net/inference.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "proto/mimic.pb.h"
+#include "tests/net/reference.h"
+
+namespace mimic::net {
+namespace {
+
+using world::ActionType;
+
+InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64) {
+  NetworkSpec spec = kind == NetworkKind::kUnified ? NetworkSpec::Unified(8, {24, 12})
+                                                   : NetworkSpec::Separated(8, {10});
+  Result<Network> net = Network::Create(spec);
+  EXPECT_TRUE(net.ok());
+  Rng rng(seed);
+  net->InitGaussian(0.7f, rng);
+  // Scale the parameter heads' biases into raw units so clamping matters.
+  for (const TensorLayout& t : net->layout().tensors()) {
+    if (!t.is_bias) continue;
+    for (int r = 0; r < t.rows; ++r) {
+      net->parameters()[net->layout().Offset(t, r, 0)] = static_cast<float>(rng.Uniform(-150, 150));
+    }
+  }
+  proto::WeightSnapshot s;
+  WriteSnapshot(*net, SnapshotInfo{4, 1000, 2, 0}, &s);
+  Result<InferenceNet> inf = InferenceNet::FromSnapshot(s, 8, max_batch);
+  EXPECT_TRUE(inf.ok()) << inf.status().ToString();
+  return std::move(*inf);
+}
+
+TEST(DecideTest, ArgmaxAndClampToLegalRanges) {
+  const float out[10] = {0.1f, 2.0f, -1.0f, 1.9f, 150.0f, -200.0f, 181.0f, -179.0f, -5.0f, NAN};
+  const Decision d = InferenceNet::Decide(out);
+  EXPECT_EQ(d.action, ActionType::kTurn);
+  EXPECT_EQ(d.params[world::kDashPower], 100.0f);
+  EXPECT_EQ(d.params[world::kDashDirection], -180.0f);
+  EXPECT_EQ(d.params[world::kTurnDirection], 180.0f);
+  EXPECT_EQ(d.params[world::kTackleDirection], -179.0f);
+  EXPECT_EQ(d.params[world::kKickPower], 0.0f);
+  EXPECT_EQ(d.params[world::kKickDirection], 0.0f);  // NaN
+}
+
+TEST(InferenceTest, MatchesTheReferenceForwardPass) {
+  for (NetworkKind kind : {NetworkKind::kUnified, NetworkKind::kSeparated}) {
+    InferenceNet net = MakeNet(kind, 3);
+    EXPECT_EQ(net.info().version, 4u);
+    EXPECT_EQ(net.info().samples_seen, 1000u);
+    const testing::RefBatch b = testing::RandomBatch(8, 20, 5);
+    const std::vector<double> p = testing::ParamsOf(net.network());
+    std::vector<float> raw(20 * kNumOutputs);
+    net.Outputs(b.features.data(), 20, raw.data());
+    int clamped = 0;
+    for (int j = 0; j < 20; ++j) {
+      const std::vector<double> ref = testing::RefOutputs(net.network(), p, b, j);
+      for (int k = 0; k < kNumOutputs; ++k) {
+        EXPECT_NEAR(raw[j * kNumOutputs + k], ref[k], 1e-4 * (1 + std::fabs(ref[k])));
+      }
+      const Decision d = net.Act(&b.features[j * 8]);
+      int best = 0;
+      for (int k = 1; k < 4; ++k) best = ref[k] > ref[best] ? k : best;
+      EXPECT_EQ(static_cast<int>(d.action), best);
+      for (int s = 0; s < kNumParams; ++s) {
+        const double lo = world::kParamRanges[s].lo, hi = world::kParamRanges[s].hi;
+        const double want = std::min(hi, std::max(lo, ref[4 + s]));
+        clamped += want != ref[4 + s];
+        EXPECT_NEAR(d.params[s], want, 1e-4 * (1 + std::fabs(want)));
+      }
+    }
+    EXPECT_GT(clamped, 0) << "the test should exercise clamping";
+  }
+}
+
+TEST(InferenceTest, BatchEqualsSingleStatesAcrossChunks) {
+  InferenceNet net = MakeNet(NetworkKind::kUnified, 7, /*max_batch=*/16);
+  const int n = 50;  // 4 chunks of 16
+  const testing::RefBatch b = testing::RandomBatch(8, n, 9);
+  std::vector<Decision> batch(n);
+  net.ActBatch(b.features.data(), n, batch.data());
+  for (int j = 0; j < n; ++j) {
+    const Decision single = net.Act(&b.features[j * 8]);
+    EXPECT_EQ(single.action, batch[j].action) << j;
+    for (int s = 0; s < kNumParams; ++s) {
+      EXPECT_NEAR(single.params[s], batch[j].params[s], 1e-4 * (1 + std::fabs(single.params[s])));
+    }
+  }
+  net.ActBatch(b.features.data(), 0, batch.data());  // nothing to do, nothing breaks
+}
+
+TEST(InferenceTest, CopiesAreIndependent) {
+  InferenceNet a = MakeNet(NetworkKind::kSeparated, 11);
+  InferenceNet b = a;
+  const testing::RefBatch x = testing::RandomBatch(8, 2, 12);
+  const Decision da = a.Act(&x.features[0]);
+  b.Act(&x.features[8]);
+  const Decision again = a.Act(&x.features[0]);
+  EXPECT_EQ(da.action, again.action);
+  EXPECT_EQ(da.params, again.params);
+}
+
+}  // namespace
+}  // namespace mimic::net

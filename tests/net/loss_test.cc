@@ -1,0 +1,133 @@
+// The dual loss and the Table 1 metrics on outputs worked out by hand.
+#include "common/net/loss.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "proto/mimic.pb.h"
+
+namespace mimic::net {
+namespace {
+
+TEST(OwnerTest, MatchesTheActionSpace) {
+  for (int s = 0; s < kNumParams; ++s) {
+    for (int a = 0; a < kNumActions; ++a) {
+      EXPECT_EQ(OwnerOfParam(s) == a, world::ParamBelongsTo(static_cast<world::ActionType>(a), s));
+    }
+  }
+}
+
+TEST(ArgmaxTest, LowestIndexWinsTies) {
+  const float tie[4] = {1.0f, 3.0f, 3.0f, 0.0f};
+  EXPECT_EQ(ArgmaxAction(tie), 1);
+  const float kick[4] = {-1.0f, -2.0f, -3.0f, 0.5f};
+  EXPECT_EQ(ArgmaxAction(kick), 3);
+  const float nan[4] = {NAN, NAN, NAN, NAN};
+  EXPECT_EQ(ArgmaxAction(nan), 0);
+}
+
+// One Dash sample with equal logits: L_A = log 4; dash errors (2, -3): L_P = (4 + 9) / 2.
+TEST(DualLossTest, HandComputedSingleSample) {
+  const float out[10] = {0, 0, 0, 0, 52.0f, 7.0f, 99.0f, -40.0f, 1.0f, 2.0f};
+  const uint8_t action[1] = {0};
+  const float target[6] = {50.0f, 10.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  float d[10];
+  MetricSums sums;
+  const BatchLoss loss = DualLoss(out, action, target, 1, 0.5f, d, &sums);
+  EXPECT_NEAR(loss.softmax, 1.3862943611198906, 1e-12);
+  EXPECT_NEAR(loss.euclidean, 6.5, 1e-12);
+  EXPECT_NEAR(loss.total, 0.5 * 1.3862943611198906 + 0.5 * 6.5, 1e-12);
+  // d/dlogit = beta (softmax - onehot) / N; d/dparam = (1 - beta) error / N on the dash slots.
+  EXPECT_FLOAT_EQ(d[0], 0.5f * (0.25f - 1.0f));
+  for (int k = 1; k < 4; ++k) EXPECT_FLOAT_EQ(d[k], 0.5f * 0.25f);
+  EXPECT_FLOAT_EQ(d[4], 0.5f * 2.0f);
+  EXPECT_FLOAT_EQ(d[5], 0.5f * -3.0f);
+  for (int s = 2; s < 6; ++s) EXPECT_EQ(d[4 + s], 0.0f);
+  // Equal logits: argmax is Dash, so it counts as correct.
+  EXPECT_EQ(sums.action_count[0], 1u);
+  EXPECT_EQ(sums.action_correct[0], 1u);
+  EXPECT_DOUBLE_EQ(sums.param_abs_error[0], 2.0);
+  EXPECT_DOUBLE_EQ(sums.param_abs_error[1], 3.0);
+}
+
+// Two samples, N = 2: gradients carry 1/N; losses are batch means.
+TEST(DualLossTest, NormalisesByBatchSize) {
+  const float out[20] = {std::log(3.0f),
+                         0,
+                         0,
+                         0,
+                         0,
+                         0,
+                         5.0f,
+                         0,
+                         0,
+                         0,  // Turn, teacher Turn
+                         0,
+                         0,
+                         0,
+                         0,
+                         0,
+                         0,
+                         0,
+                         0,
+                         30.0f,
+                         -20.0f};  // Kick
+  const uint8_t actions[2] = {1, 3};
+  const float target[12] = {0, 0, 1.0f, 0, 0, 0, 0, 0, 0, 0, 20.0f, -10.0f};
+  float d[20];
+  MetricSums sums;
+  const BatchLoss loss = DualLoss(out, actions, target, 2, 0.25f, d, &sums);
+  // Sample 0: p = (3, 1, 1, 1) / 6, teacher Turn: -log(1/6). Sample 1: uniform: log 4.
+  EXPECT_NEAR(loss.softmax, (std::log(6.0) + std::log(4.0)) / 2, 1e-6);
+  // Sample 0: turn error 4 -> 8; sample 1: kick errors (10, -10) -> 100. Sum / 2.
+  EXPECT_NEAR(loss.euclidean, (8.0 + 100.0) / 2, 1e-5);
+  EXPECT_NEAR(d[1], 0.25 * (1.0 / 6 - 1.0) / 2, 1e-7);
+  EXPECT_NEAR(d[6], 0.75 * 4.0 / 2, 1e-6);
+  EXPECT_NEAR(d[10 + 8], 0.75 * 10.0 / 2, 1e-6);
+  EXPECT_NEAR(d[10 + 9], 0.75 * -10.0 / 2, 1e-6);
+  // Sample 0 predicted Dash (logit log 3), so it is a Turn miss: no turn deviation recorded.
+  EXPECT_EQ(sums.action_correct[1], 0u);
+  EXPECT_EQ(sums.param_abs_error[2], 0.0);
+  // Sample 1's equal logits predict Dash (lowest index), so the Kick is missed too.
+  EXPECT_EQ(sums.action_correct[3], 0u);
+  EXPECT_EQ(sums.action_count[3], 1u);
+}
+
+TEST(MetricsTest, MeansFromSums) {
+  MetricSums s;
+  s.samples = 10;
+  s.softmax_loss = 5.0;
+  s.euclidean_loss = 40.0;
+  s.action_count = {6, 2, 0, 2};
+  s.action_correct = {6, 1, 0, 1};
+  s.param_abs_error = {12.0, 6.0, 3.0, 0.0, 8.0, 4.0};
+  const Metrics m = Metrics::From(s);
+  EXPECT_DOUBLE_EQ(m.softmax_loss, 0.5);
+  EXPECT_DOUBLE_EQ(m.euclidean_loss, 4.0);
+  EXPECT_DOUBLE_EQ(m.accuracy, 0.8);
+  EXPECT_DOUBLE_EQ(m.action_accuracy[0], 1.0);
+  EXPECT_DOUBLE_EQ(m.action_accuracy[1], 0.5);
+  EXPECT_DOUBLE_EQ(m.action_accuracy[2], 0.0);  // never taken: 0, not NaN
+  EXPECT_DOUBLE_EQ(m.param_deviation[0], 2.0);  // over the 6 correct dashes
+  EXPECT_DOUBLE_EQ(m.param_deviation[2], 3.0);  // over the 1 correct turn
+  EXPECT_DOUBLE_EQ(m.param_deviation[3], 0.0);
+  EXPECT_DOUBLE_EQ(m.param_deviation[4], 8.0);
+
+  proto::TrainMetrics p;
+  m.ToProto(&p);
+  ASSERT_EQ(p.action_accuracy_size(), 4);
+  ASSERT_EQ(p.param_deviation_size(), 6);
+  EXPECT_EQ(p.action_count(0), 6u);
+  EXPECT_DOUBLE_EQ(p.param_deviation(5), 4.0);
+  EXPECT_EQ(p.samples(), 10u);
+
+  MetricSums twice = s;
+  twice.Add(s);
+  EXPECT_EQ(twice.samples, 20u);
+  EXPECT_DOUBLE_EQ(Metrics::From(twice).param_deviation[0], 2.0);
+}
+
+}  // namespace
+}  // namespace mimic::net

@@ -1,0 +1,115 @@
+// Network specs: validation limits, the parameter layout and its naming, architecture messages.
+#include "common/net/spec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "common/net/network.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::net {
+namespace {
+
+TEST(SpecTest, PaperNetworksHaveTheExpectedSizes) {
+  const NetworkSpec uni = NetworkSpec::Unified(58, {1000, 512, 200, 64});
+  // 58*1000+1000 + 1000*512+512 + 512*200+200 + 200*64+64 + 64*10+10
+  EXPECT_EQ(ParamLayout(uni).num_parameters(), 687626u);
+  // Per sample: forward 685,840 MACs; backward the same to the weights and all but the first
+  // layer's to the inputs; 2 FLOPs each.
+  EXPECT_DOUBLE_EQ(ForwardMacsPerSample(uni), 685840.0);
+  EXPECT_DOUBLE_EQ(TrainFlopsPerSample(uni), 2.0 * (3 * 685840.0 - 58000.0));
+  const NetworkSpec sep = NetworkSpec::Separated(58, {1000, 512, 200, 64});
+  EXPECT_EQ(ParamLayout(sep).num_parameters(), 7u * 686976u + 4u * 65u + 6u * 65u);
+  EXPECT_EQ(ParamLayout(sep).towers().size(), 7u);
+}
+
+TEST(SpecTest, LayoutIsAlignedDisjointAndNamedInOrder) {
+  for (const NetworkSpec& spec :
+       {NetworkSpec::Unified(13, {33, 7}), NetworkSpec::Separated(13, {9})}) {
+    const ParamLayout layout(spec);
+    std::set<size_t> used;
+    std::set<std::string> names;
+    for (const TensorLayout& t : layout.tensors()) {
+      EXPECT_TRUE(names.insert(t.name).second) << "duplicate " << t.name;
+      for (int r = 0; r < t.rows; ++r) {
+        for (int c = 0; c < (t.is_bias ? 1 : t.cols); ++c) {
+          const size_t off = layout.Offset(t, r, c);
+          EXPECT_LT(off, layout.total_floats());
+          EXPECT_TRUE(used.insert(off).second) << t.name << " overlaps";
+        }
+      }
+    }
+    EXPECT_EQ(used.size(), layout.num_parameters());
+    for (const TowerLayout& tower : layout.towers()) {
+      for (const LayerLayout& l : tower.layers) {
+        EXPECT_EQ(l.weight_offset % 16, 0u);
+        EXPECT_EQ(l.bias_offset % 16, 0u);
+      }
+      EXPECT_FALSE(tower.layers.back().hidden);
+    }
+  }
+  const ParamLayout sep(NetworkSpec::Separated(13, {9}));
+  // Tower k > 0 writes output 4 + k - 1 (parameter slot k - 1).
+  EXPECT_EQ(sep.towers()[3].spec.output_offset, 6);
+  EXPECT_EQ(sep.towers()[0].layers.back().out, 4);
+  EXPECT_EQ(sep.towers()[6].layers.back().out, 1);
+}
+
+TEST(SpecTest, ValidationRefusesOutOfLimits) {
+  EXPECT_TRUE(ValidateSpec(NetworkSpec::Unified(58, {1000, 512, 200, 64})).ok());
+  EXPECT_TRUE(ValidateSpec(NetworkSpec::Unified(3, {})).ok());
+  EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(0, {4})).ok());
+  EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(5000, {4})).ok());
+  EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(5, {4, 0})).ok());
+  EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(5, std::vector<int>(17, 4))).ok());
+  EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(5, {16384, 16384})).ok());  // too many parameters
+  NetworkSpec slope = NetworkSpec::Unified(5, {4});
+  slope.leaky_slope = 1.5f;
+  EXPECT_FALSE(ValidateSpec(slope).ok());
+  slope.leaky_slope = NAN;
+  EXPECT_FALSE(ValidateSpec(slope).ok());
+  EXPECT_EQ(Network::Create(NetworkSpec::Unified(0, {4})).status().code(),
+            Status::Code::kInvalidArgument);
+}
+
+TEST(SpecTest, ArchitectureRoundTrip) {
+  NetworkSpec spec = NetworkSpec::Separated(66, {256, 100, 32});
+  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  spec.num_opponents = 1;
+  proto::Architecture arch;
+  SpecToArchitecture(spec, &arch);
+  EXPECT_EQ(arch.kind(), proto::NETWORK_SEPARATED);
+  Result<NetworkSpec> back = SpecFromArchitecture(arch);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->kind, spec.kind);
+  EXPECT_EQ(back->input_size, 66);
+  EXPECT_EQ(back->hidden_sizes, spec.hidden_sizes);
+  EXPECT_EQ(back->leaky_slope, 0.01f);
+  EXPECT_EQ(back->feature_profile, proto::FEATURE_PROFILE_PAPER);
+  EXPECT_EQ(back->num_opponents, 1);
+  arch.set_kind(static_cast<proto::NetworkKind>(9));
+  EXPECT_FALSE(SpecFromArchitecture(arch).ok());
+}
+
+TEST(PartRowsTest, PartsTileTheRowsOnMultiplesOfSixteen) {
+  for (int rows : {1, 4, 10, 16, 33, 58, 64, 200, 512, 1000, 1001}) {
+    int next = 0;
+    for (int p = 0; p < kParts; ++p) {
+      const RowRange r = PartRows(rows, p);
+      EXPECT_EQ(r.begin, next);
+      EXPECT_LE(r.begin, r.end);
+      if (p + 1 < kParts) {
+        EXPECT_TRUE(r.end % 16 == 0 || r.end == rows);
+      }
+      next = r.end;
+    }
+    EXPECT_EQ(next, rows);
+  }
+  EXPECT_EQ(PartRows(1000, 0).end, 496);
+  EXPECT_EQ(PartRows(512, 0).end, 256);
+}
+
+}  // namespace
+}  // namespace mimic::net

@@ -1,0 +1,344 @@
+// The trainer: learning (overfitting a tiny dataset), epochs and the held-out split, determinism
+// (run to run and 1 vs 2 threads), bit-exact resume from a checkpoint, and refusals.
+#include "common/net/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "common/core/rng.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::net {
+namespace {
+
+constexpr int kFeatures = 6;
+
+void AddRandomSamples(Dataset& data, size_t n, uint64_t seed) {
+  Rng rng(seed);
+  for (size_t i = 0; i < n; ++i) {
+    float f[kFeatures], p[kNumParams];
+    for (float& v : f) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (float& v : p) v = static_cast<float>(rng.Uniform(-50, 50));
+    ASSERT_TRUE(data.Add(f, static_cast<int>(rng.UniformInt(4)), p).ok());
+  }
+}
+
+TrainerOptions SmallOptions() {
+  TrainerOptions o;
+  o.network = NetworkSpec::Unified(kFeatures, {40, 24});
+  o.batch_size = 8;
+  o.holdout_fraction = 0.1;
+  o.holdout_block = 4;
+  o.epochs = 0;
+  o.init_stddev = 0.1f;
+  return o;
+}
+
+std::unique_ptr<Trainer> MakeTrainer(const TrainerOptions& o, const Dataset* data) {
+  Result<std::unique_ptr<Trainer>> t = Trainer::Create(o, data);
+  EXPECT_TRUE(t.ok()) << t.status().ToString();
+  return std::move(*t);
+}
+
+std::string WeightsBytes(const Trainer& t) {
+  proto::WeightSnapshot s;
+  t.ExportSnapshot(1, 0, &s);
+  std::string bytes;
+  s.SerializeToString(&bytes);
+  return bytes;
+}
+
+std::string OptimizerBytes(const Trainer& t) {
+  proto::OptimizerState s;
+  t.SaveOptimizer(&s);
+  std::string bytes;
+  s.SerializeToString(&bytes);
+  return bytes;
+}
+
+void ExpectSameMetrics(const Metrics& a, const Metrics& b) {
+  EXPECT_EQ(a.softmax_loss, b.softmax_loss);
+  EXPECT_EQ(a.euclidean_loss, b.euclidean_loss);
+  EXPECT_EQ(a.action_accuracy, b.action_accuracy);
+  EXPECT_EQ(a.param_deviation, b.param_deviation);
+  EXPECT_EQ(a.samples, b.samples);
+}
+
+TEST(TrainerTest, OverfitsATinyDataset) {
+  Dataset data(kFeatures, 64);
+  AddRandomSamples(data, 64, 1);  // random labels: only memorising gets them right
+  TrainerOptions o = SmallOptions();
+  o.network = NetworkSpec::Unified(kFeatures, {64, 32});
+  o.holdout_fraction = 0.0;
+  o.epochs = 400;
+  auto t = MakeTrainer(o, &data);
+  EpochReport first, last;
+  for (int e = 0; e < o.epochs; ++e) {
+    Result<EpochReport> r = t->TrainEpoch();
+    ASSERT_TRUE(r.ok());
+    if (e == 0) first = *r;
+    last = *r;
+  }
+  Result<Metrics> m = t->Evaluate(data, 0, data.size());
+  ASSERT_TRUE(m.ok());
+  EXPECT_GE(m->accuracy, 0.98);
+  EXPECT_LT(m->softmax_loss, 0.1 * first.train.softmax_loss);
+  EXPECT_LT(m->euclidean_loss, 0.05 * first.train.euclidean_loss);
+  for (int j = 0; j < kNumParams; ++j) EXPECT_LT(m->param_deviation[j], 5.0) << "slot " << j;
+  EXPECT_EQ(last.epoch, 400u);
+  EXPECT_EQ(last.samples_seen, 400u * 64u);
+  Result<StepReport> after = t->TrainSteps(1);
+  ASSERT_TRUE(after.ok());
+  EXPECT_TRUE(after->finished);
+  EXPECT_EQ(after->steps, 0);
+}
+
+TEST(TrainerTest, EpochsCoverTheTrainingSplitOnceAndStopAtTheirEnd) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 203, 2);
+  TrainerOptions o = SmallOptions();
+  auto t = MakeTrainer(o, &data);
+  size_t train = 0, heldout = 0;
+  for (size_t i = 0; i < data.size(); ++i) (t->IsHeldOut(i) ? heldout : train)++;
+  ASSERT_GT(heldout, 0u);
+
+  Result<StepReport> r = t->TrainSteps(5);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->steps, 5);
+  EXPECT_FALSE(r->epoch_done);
+  const int64_t batches = t->epoch_batches();
+  EXPECT_EQ(batches, static_cast<int64_t>((train + 7) / 8));
+  // The epoch ends exactly at its last minibatch even when more steps were asked for.
+  r = t->TrainSteps(1000);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->epoch_done);
+  EXPECT_EQ(r->steps, batches - 5);
+  EXPECT_EQ(r->epoch.epoch, 1u);
+  EXPECT_EQ(r->epoch.train.samples, train);
+  EXPECT_EQ(r->epoch.heldout.samples, heldout);
+  EXPECT_EQ(r->epoch.samples_seen, train);
+  EXPECT_EQ(r->epoch.dataset_size, 203u);
+  uint64_t counted = 0;
+  for (uint64_t c : r->epoch.train.action_count) counted += c;
+  EXPECT_EQ(counted, train);
+  EXPECT_FALSE(t->in_epoch());
+}
+
+TEST(TrainerTest, SamplesAddedDuringAnEpochJoinTheNext) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 100, 3);
+  TrainerOptions o = SmallOptions();
+  o.holdout_fraction = 0.0;
+  auto t = MakeTrainer(o, &data);
+  ASSERT_TRUE(t->TrainSteps(2).ok());
+  const int64_t batches = t->epoch_batches();
+  AddRandomSamples(data, 60, 4);
+  Result<EpochReport> e1 = t->TrainEpoch();
+  ASSERT_TRUE(e1.ok());
+  EXPECT_EQ(e1->train.samples, 100u);
+  EXPECT_EQ(batches, 13);
+  Result<EpochReport> e2 = t->TrainEpoch();
+  ASSERT_TRUE(e2.ok());
+  EXPECT_EQ(e2->train.samples, 160u);
+  EXPECT_EQ(e2->dataset_size, 160u);
+}
+
+TEST(TrainerTest, HeldOutSplitIsStableContiguousAndAboutTheFraction) {
+  Dataset data(kFeatures, 10);
+  TrainerOptions o = SmallOptions();
+  o.holdout_block = 100;
+  auto t = MakeTrainer(o, &data);
+  size_t held = 0;
+  const size_t n = 1000000;
+  for (size_t i = 0; i < n; ++i) {
+    const bool h = t->IsHeldOut(i);
+    held += h;
+    if (i % 100 != 0 && h != t->IsHeldOut(i - 1)) ADD_FAILURE() << "block split at " << i;
+  }
+  EXPECT_NEAR(static_cast<double>(held) / n, 0.1, 0.002);
+  // Another seed, same split.
+  o.seed = 99;
+  auto t2 = MakeTrainer(o, &data);
+  for (size_t i = 0; i < 5000; ++i) EXPECT_EQ(t->IsHeldOut(i), t2->IsHeldOut(i));
+  o.holdout_fraction = 0.0;
+  auto none = MakeTrainer(o, &data);
+  for (size_t i = 0; i < 5000; ++i) EXPECT_FALSE(none->IsHeldOut(i));
+}
+
+TEST(TrainerTest, DeterministicRunToRunAndSeedMatters) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 300, 5);
+  TrainerOptions o = SmallOptions();
+  auto a = MakeTrainer(o, &data);
+  auto b = MakeTrainer(o, &data);
+  for (int e = 0; e < 2; ++e) {
+    Result<EpochReport> ra = a->TrainEpoch(), rb = b->TrainEpoch();
+    ASSERT_TRUE(ra.ok() && rb.ok());
+    ExpectSameMetrics(ra->train, rb->train);
+    ExpectSameMetrics(ra->heldout, rb->heldout);
+  }
+  EXPECT_EQ(WeightsBytes(*a), WeightsBytes(*b));
+  EXPECT_EQ(OptimizerBytes(*a), OptimizerBytes(*b));
+  o.seed = 2;
+  auto c = MakeTrainer(o, &data);
+  ASSERT_TRUE(c->TrainEpoch().ok());
+  ASSERT_TRUE(c->TrainEpoch().ok());
+  EXPECT_NE(WeightsBytes(*a), WeightsBytes(*c));
+}
+
+TEST(TrainerTest, OneAndTwoThreadsGiveTheSameBits) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 300, 6);
+  for (NetworkKind kind : {NetworkKind::kUnified, NetworkKind::kSeparated}) {
+    TrainerOptions o = SmallOptions();
+    o.network = kind == NetworkKind::kUnified ? NetworkSpec::Unified(kFeatures, {70, 33, 20})
+                                              : NetworkSpec::Separated(kFeatures, {40, 17});
+    o.batch_size = 16;
+    auto one = MakeTrainer(o, &data);
+    o.threads = 2;
+    auto two = MakeTrainer(o, &data);
+    for (int e = 0; e < 2; ++e) {
+      Result<EpochReport> r1 = one->TrainEpoch(), r2 = two->TrainEpoch();
+      ASSERT_TRUE(r1.ok() && r2.ok());
+      ExpectSameMetrics(r1->train, r2->train);
+      ExpectSameMetrics(r1->heldout, r2->heldout);
+    }
+    EXPECT_EQ(WeightsBytes(*one), WeightsBytes(*two));
+    EXPECT_EQ(OptimizerBytes(*one), OptimizerBytes(*two));
+  }
+}
+
+TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 250, 7);
+  TrainerOptions o = SmallOptions();
+  o.seed = 17;
+  auto straight = MakeTrainer(o, &data);
+  std::vector<EpochReport> straight_reports;
+  for (int e = 0; e < 3; ++e) straight_reports.push_back(*straight->TrainEpoch());
+
+  auto first = MakeTrainer(o, &data);
+  ASSERT_TRUE(first->TrainEpoch().ok());
+  ASSERT_TRUE(first->TrainSteps(11).ok());  // mid-epoch
+  proto::Checkpoint ckpt;
+  first->SaveCheckpoint(&ckpt);
+  std::string bytes;
+  ASSERT_TRUE(ckpt.SerializeToString(&bytes));
+  first.reset();
+
+  proto::Checkpoint parsed;
+  ASSERT_TRUE(parsed.ParseFromString(bytes));
+  TrainerOptions other_seed = o;
+  other_seed.seed = 12345;  // the checkpoint's seed wins
+  auto resumed = MakeTrainer(other_seed, &data);
+  ASSERT_TRUE(resumed->RestoreCheckpoint(parsed).ok());
+  EXPECT_EQ(resumed->epochs_done(), 1u);
+  EXPECT_EQ(resumed->epoch_position(), 11);
+  Result<EpochReport> e2 = resumed->TrainEpoch();
+  Result<EpochReport> e3 = resumed->TrainEpoch();
+  ASSERT_TRUE(e2.ok() && e3.ok());
+  ExpectSameMetrics(e2->train, straight_reports[1].train);
+  ExpectSameMetrics(e3->train, straight_reports[2].train);
+  ExpectSameMetrics(e3->heldout, straight_reports[2].heldout);
+  EXPECT_EQ(e3->samples_seen, straight_reports[2].samples_seen);
+  EXPECT_EQ(WeightsBytes(*resumed), WeightsBytes(*straight));
+  EXPECT_EQ(OptimizerBytes(*resumed), OptimizerBytes(*straight));
+}
+
+TEST(TrainerTest, RefusedCheckpointsChangeNothing) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 120, 8);
+  TrainerOptions o = SmallOptions();
+  auto t = MakeTrainer(o, &data);
+  ASSERT_TRUE(t->TrainSteps(3).ok());
+  proto::Checkpoint good;
+  t->SaveCheckpoint(&good);
+
+  auto reference = MakeTrainer(o, &data);
+  ASSERT_TRUE(reference->TrainSteps(3).ok());
+
+  // Another architecture.
+  TrainerOptions wide = o;
+  wide.network = NetworkSpec::Unified(kFeatures, {41, 24});
+  Dataset data2(kFeatures, 1000);
+  AddRandomSamples(data2, 120, 8);
+  auto other = MakeTrainer(wide, &data2);
+  proto::Checkpoint other_ckpt;
+  other->SaveCheckpoint(&other_ckpt);
+  EXPECT_EQ(t->RestoreCheckpoint(other_ckpt).code(), Status::Code::kFailedPrecondition);
+  // A dataset smaller than the epoch in progress drew from.
+  proto::Checkpoint future = good;
+  future.set_epoch_dataset_size(5000);
+  EXPECT_EQ(t->RestoreCheckpoint(future).code(), Status::Code::kFailedPrecondition);
+  // Damaged weights, damaged optimizer, position beyond the epoch, bad sums.
+  proto::Checkpoint damaged = good;
+  damaged.mutable_weights()->mutable_tensors(0)->set_data(0, 3.0f);
+  EXPECT_EQ(t->RestoreCheckpoint(damaged).code(), Status::Code::kCorruption);
+  proto::Checkpoint bad_opt = good;
+  bad_opt.mutable_optimizer()->set_kind("sgd");
+  EXPECT_EQ(t->RestoreCheckpoint(bad_opt).code(), Status::Code::kInvalidArgument);
+  proto::Checkpoint far = good;
+  far.set_epoch_position(10000);
+  EXPECT_EQ(t->RestoreCheckpoint(far).code(), Status::Code::kInvalidArgument);
+  proto::Checkpoint bad_sums = good;
+  bad_sums.mutable_epoch_train_sums()->clear_action_count();
+  EXPECT_EQ(t->RestoreCheckpoint(bad_sums).code(), Status::Code::kInvalidArgument);
+
+  // After all those refusals the trainer continues exactly as one that never saw them.
+  ASSERT_TRUE(t->TrainSteps(4).ok());
+  ASSERT_TRUE(reference->TrainSteps(4).ok());
+  EXPECT_EQ(WeightsBytes(*t), WeightsBytes(*reference));
+  EXPECT_EQ(t->epoch_position(), reference->epoch_position());
+}
+
+TEST(TrainerTest, RefusesBadOptionsAndEmptyData) {
+  Dataset data(kFeatures, 100);
+  TrainerOptions o = SmallOptions();
+  auto t = MakeTrainer(o, &data);
+  EXPECT_EQ(t->TrainSteps(1).status().code(), Status::Code::kFailedPrecondition);
+
+  Dataset wrong(kFeatures + 1, 10);
+  EXPECT_EQ(Trainer::Create(o, &wrong).status().code(), Status::Code::kInvalidArgument);
+  TrainerOptions bad = o;
+  bad.batch_size = 0;
+  EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+  bad = o;
+  bad.beta = 1.5f;
+  EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+  bad = o;
+  bad.holdout_fraction = 1.0;
+  EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+  bad = o;
+  bad.network.hidden_sizes = {0};
+  EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+
+  EXPECT_EQ(t->Evaluate(data, 0, 5).status().code(), Status::Code::kOutOfRange);
+  EXPECT_EQ(t->Evaluate(wrong, 0, 0).status().code(), Status::Code::kInvalidArgument);
+}
+
+TEST(DatasetTest, ValidatesAndGrowsToCapacity) {
+  Dataset data(2, 20000);  // more than one chunk
+  const float f[2] = {0.5f, -0.5f};
+  const float p[6] = {1, 2, 3, 4, 5, 6};
+  EXPECT_EQ(data.Add(f, 4, p).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(data.Add(f, -1, p).code(), Status::Code::kInvalidArgument);
+  const float nan_f[2] = {NAN, 0.0f};
+  EXPECT_EQ(data.Add(nan_f, 0, p).code(), Status::Code::kInvalidArgument);
+  const float inf_p[6] = {1, 2, INFINITY, 4, 5, 6};
+  EXPECT_EQ(data.Add(f, 0, inf_p).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(data.size(), 0u);
+  for (int i = 0; i < 20000; ++i) {
+    const float fi[2] = {static_cast<float>(i), 0.0f};
+    ASSERT_TRUE(data.Add(fi, i % 4, p).ok());
+  }
+  EXPECT_EQ(data.Add(f, 0, p).code(), Status::Code::kOutOfRange);
+  EXPECT_EQ(data.features(17000)[0], 17000.0f);
+  EXPECT_EQ(data.action(17001), 1);
+  EXPECT_EQ(data.params(19999)[5], 6.0f);
+}
+
+}  // namespace
+}  // namespace mimic::net
