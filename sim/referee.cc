@@ -18,42 +18,42 @@ constexpr int kClearPlayerTime = 5;
 
 bool IsFreeKickLike(PlayMode m) {
   switch (m) {
-    case PlayMode::kKickOffLeft:
-    case PlayMode::kKickOffRight:
-    case PlayMode::kKickInLeft:
-    case PlayMode::kKickInRight:
-    case PlayMode::kFreeKickLeft:
-    case PlayMode::kFreeKickRight:
-    case PlayMode::kCornerKickLeft:
-    case PlayMode::kCornerKickRight:
-    case PlayMode::kIndirectFreeKickLeft:
-    case PlayMode::kIndirectFreeKickRight:
+    case PlayMode::kKickOffL:
+    case PlayMode::kKickOffR:
+    case PlayMode::kKickInL:
+    case PlayMode::kKickInR:
+    case PlayMode::kFreeKickL:
+    case PlayMode::kFreeKickR:
+    case PlayMode::kCornerKickL:
+    case PlayMode::kCornerKickR:
+    case PlayMode::kIndirectFreeKickL:
+    case PlayMode::kIndirectFreeKickR:
       return true;
     default:
       return false;
   }
 }
 
-bool IsGoalKick(PlayMode m) { return m == PlayMode::kGoalKickLeft || m == PlayMode::kGoalKickRight; }
+bool IsGoalKick(PlayMode m) { return m == PlayMode::kGoalKickL || m == PlayMode::kGoalKickR; }
 
 // The side whose set play `m` is, or kNeutral.
 Side SetPlaySide(PlayMode m) {
   switch (m) {
-    case PlayMode::kKickOffLeft:
-    case PlayMode::kKickInLeft:
-    case PlayMode::kFreeKickLeft:
-    case PlayMode::kIndirectFreeKickLeft:
-    case PlayMode::kCornerKickLeft:
-    case PlayMode::kGoalKickLeft:
-    case PlayMode::kIllegalDefenseRight:
+    case PlayMode::kKickOffL:
+    case PlayMode::kKickInL:
+    case PlayMode::kFreeKickL:
+    case PlayMode::kIndirectFreeKickL:
+    case PlayMode::kCornerKickL:
+    case PlayMode::kGoalKickL:
+    case PlayMode::kIllegalDefenseR:
       return Side::kLeft;
-    case PlayMode::kKickOffRight:
-    case PlayMode::kKickInRight:
-    case PlayMode::kFreeKickRight:
-    case PlayMode::kIndirectFreeKickRight:
-    case PlayMode::kCornerKickRight:
-    case PlayMode::kGoalKickRight:
-    case PlayMode::kIllegalDefenseLeft:
+    case PlayMode::kKickOffR:
+    case PlayMode::kKickInR:
+    case PlayMode::kFreeKickR:
+    case PlayMode::kIndirectFreeKickR:
+    case PlayMode::kCornerKickR:
+    case PlayMode::kGoalKickR:
+    case PlayMode::kIllegalDefenseL:
       return Side::kRight;
     default:
       return Side::kNeutral;
@@ -107,8 +107,8 @@ void World::SetPlayMode(PlayMode mode) {
   const Side s = SetPlaySide(mode);
   if (s != Side::kNeutral) kick_off_side_ = s;
   if (mode == PlayMode::kDropBall) kick_off_side_ = Side::kNeutral;
-  if (mode != PlayMode::kAfterGoalLeft && mode != PlayMode::kAfterGoalRight) {
-    Announce(std::string(PlayModeName(mode)));
+  if (mode != PlayMode::kGoalL && mode != PlayMode::kGoalR) {
+    Announce(std::string(rcss::ToString(mode)));
   }
 }
 
@@ -143,14 +143,14 @@ void World::OnPlayModeChange(PlayMode mode) {
     goal_kick_count_ = 0;
   }
   free_kick_timer_ = (IsFreeKickLike(mode) || IsGoalKick(mode)) ? params_.drop_ball_time : -1;
-  if (mode == PlayMode::kFreeKickFaultLeft || mode == PlayMode::kFreeKickFaultRight) {
+  if (mode == PlayMode::kFreeKickFaultL || mode == PlayMode::kFreeKickFaultR) {
     catcher_ = -1;
     after_free_kick_fault_time_ = 0;
   }
   // TouchRef
   if (mode != PlayMode::kPlayOn) last_toucher_ = -1;
   // CatchRef
-  if (mode == PlayMode::kCatchFaultLeft || mode == PlayMode::kCatchFaultRight) {
+  if (mode == PlayMode::kCatchFaultL || mode == PlayMode::kCatchFaultR) {
     catcher_ = -1;
     after_catch_fault_time_ = 0;
   }
@@ -163,7 +163,7 @@ void World::OnKickTaken(const Player& kicker, double accel_r) {
   const PlayMode pm = play_mode_;
   if (IsPenaltyShootOut(pm)) {
   } else if (IsGoalKick(pm)) {
-    const Side taker_side = pm == PlayMode::kGoalKickLeft ? Side::kLeft : Side::kRight;
+    const Side taker_side = pm == PlayMode::kGoalKickL ? Side::kLeft : Side::kRight;
     if (kicker.side != taker_side) {
       AwardGoalKick(Opposite(kicker.side), ball_.pos);
       goal_kick_count_ = -1;
@@ -176,8 +176,8 @@ void World::OnKickTaken(const Player& kicker, double accel_r) {
         if (params_.proper_goal_kicks) AwardGoalKick(taker.side, ball_.pos);
       } else if (kick_taker_dashes_ != taker.counts.dash) {
         if (params_.free_kick_faults) {
-          PlaceBallForSetPlay(kicker.side == Side::kLeft ? PlayMode::kFreeKickFaultLeft
-                                                         : PlayMode::kFreeKickFaultRight,
+          PlaceBallForSetPlay(kicker.side == Side::kLeft ? PlayMode::kFreeKickFaultL
+                                                         : PlayMode::kFreeKickFaultR,
                               Opposite(kicker.side), MoveOutOfPenalty(kicker.side, TruncateToPitch(ball_.pos)));
         } else if (params_.proper_goal_kicks) {
           AwardGoalKick(taker.side, ball_.pos);
@@ -187,7 +187,7 @@ void World::OnKickTaken(const Player& kicker, double accel_r) {
     kick_taken_ = true;
     kick_taker_ = id;
     kick_taker_dashes_ = kicker.counts.dash;
-  } else if (pm == PlayMode::kOffsideLeft || pm == PlayMode::kOffsideRight) {
+  } else if (pm == PlayMode::kOffsideL || pm == PlayMode::kOffsideR) {
   } else if (pm != PlayMode::kPlayOn) {
     kick_taken_ = true;
     kick_taker_ = id;
@@ -196,8 +196,8 @@ void World::OnKickTaken(const Player& kicker, double accel_r) {
   } else if (kick_taken_) {
     if (kick_taker_ == id && params_.free_kick_faults) {
       if (kicker.counts.dash > kick_taker_dashes_) {
-        PlaceBallForSetPlay(kicker.side == Side::kLeft ? PlayMode::kFreeKickFaultLeft
-                                                       : PlayMode::kFreeKickFaultRight,
+        PlaceBallForSetPlay(kicker.side == Side::kLeft ? PlayMode::kFreeKickFaultL
+                                                       : PlayMode::kFreeKickFaultR,
                             Opposite(kicker.side), MoveOutOfPenalty(kicker.side, TruncateToPitch(ball_.pos)));
       }
     } else {
@@ -221,8 +221,8 @@ void World::OnBallTouched(const Player& player) {
   if (!params_.referees_on()) return;
   const int id = PlayerIndex(player.side, player.unum);
   // FreeKickRef
-  if ((play_mode_ == PlayMode::kGoalKickLeft && player.side != Side::kLeft) ||
-      (play_mode_ == PlayMode::kGoalKickRight && player.side != Side::kRight)) {
+  if ((play_mode_ == PlayMode::kGoalKickL && player.side != Side::kLeft) ||
+      (play_mode_ == PlayMode::kGoalKickR && player.side != Side::kRight)) {
     AwardGoalKick(Opposite(player.side), ball_.pos);
     goal_kick_count_ = -1;
     kick_taken_ = false;
@@ -231,8 +231,8 @@ void World::OnBallTouched(const Player& player) {
   if (kick_taken_) {
     if (kick_taker_ == id && params_.free_kick_faults) {
       if (player.counts.dash > kick_taker_dashes_) {
-        PlaceBallForSetPlay(player.side == Side::kLeft ? PlayMode::kFreeKickFaultLeft
-                                                       : PlayMode::kFreeKickFaultRight,
+        PlaceBallForSetPlay(player.side == Side::kLeft ? PlayMode::kFreeKickFaultL
+                                                       : PlayMode::kFreeKickFaultR,
                             Opposite(player.side), MoveOutOfPenalty(player.side, TruncateToPitch(ball_.pos)));
       }
     } else {
@@ -261,16 +261,16 @@ void World::OnBallCaught(const Player& catcher) {
   if (params_.referees_on() && !IsPenaltyShootOut(play_mode_)) {
     // CatchRef: outside the own penalty area a catch is a fault; otherwise a free kick.
     // (Back passes are not refereed by mimic.)
-    if (play_mode_ != PlayMode::kAfterGoalLeft && play_mode_ != PlayMode::kAfterGoalRight &&
+    if (play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
         play_mode_ != PlayMode::kTimeOver && !InPenaltyArea(catcher.side, ball_.pos, params_.ball_size)) {
-      PlaceBallForSetPlay(catcher.side == Side::kLeft ? PlayMode::kCatchFaultLeft : PlayMode::kCatchFaultRight,
+      PlaceBallForSetPlay(catcher.side == Side::kLeft ? PlayMode::kCatchFaultL : PlayMode::kCatchFaultR,
                           Opposite(catcher.side), MoveOutOfPenalty(catcher.side, TruncateToPitch(ball_.pos)));
       catcher_ = -1;
     } else {
       AwardFreeKick(catcher.side, ball_.pos);
     }
   }
-  if (play_mode_ == PlayMode::kFreeKickLeft || play_mode_ == PlayMode::kFreeKickRight) {
+  if (play_mode_ == PlayMode::kFreeKickL || play_mode_ == PlayMode::kFreeKickR) {
     catcher_ = PlayerIndex(catcher.side, catcher.unum);
   }
 }
@@ -278,9 +278,9 @@ void World::OnBallCaught(const Player& catcher) {
 void World::OnBallPunched(const Player& catcher) {
   OnBallTouched(catcher);
   if (!params_.referees_on() || IsPenaltyShootOut(play_mode_)) return;
-  if (play_mode_ != PlayMode::kAfterGoalLeft && play_mode_ != PlayMode::kAfterGoalRight &&
+  if (play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
       play_mode_ != PlayMode::kTimeOver && !InPenaltyArea(catcher.side, ball_.pos, params_.ball_size)) {
-    PlaceBallForSetPlay(catcher.side == Side::kLeft ? PlayMode::kCatchFaultLeft : PlayMode::kCatchFaultRight,
+    PlaceBallForSetPlay(catcher.side == Side::kLeft ? PlayMode::kCatchFaultL : PlayMode::kCatchFaultR,
                         Opposite(catcher.side), MoveOutOfPenalty(catcher.side, TruncateToPitch(ball_.pos)));
   }
 }
@@ -289,7 +289,7 @@ void World::OnBallPunched(const Player& catcher) {
 
 void World::AwardFreeKick(Side side, Vec2 pos) {
   pos = MoveOutOfPenalty(Opposite(side), TruncateToPitch(pos));
-  PlaceBallForSetPlay(side == Side::kLeft ? PlayMode::kFreeKickLeft : PlayMode::kFreeKickRight, side, pos);
+  PlaceBallForSetPlay(side == Side::kLeft ? PlayMode::kFreeKickL : PlayMode::kFreeKickR, side, pos);
 }
 
 void World::AwardGoalKick(Side side, Vec2 pos) {
@@ -297,10 +297,10 @@ void World::AwardGoalKick(Side side, Vec2 pos) {
   catcher_ = -1;
   if (side == Side::kLeft) {
     pos.x = -kPitchHalfLength + kGoalAreaLength;
-    PlaceBallForSetPlay(PlayMode::kGoalKickLeft, Side::kLeft, pos);
+    PlaceBallForSetPlay(PlayMode::kGoalKickL, Side::kLeft, pos);
   } else {
     pos.x = kPitchHalfLength - kGoalAreaLength;
-    PlaceBallForSetPlay(PlayMode::kGoalKickRight, Side::kRight, pos);
+    PlaceBallForSetPlay(PlayMode::kGoalKickR, Side::kRight, pos);
   }
 }
 
@@ -315,7 +315,7 @@ void World::AwardDropBall(Vec2 pos) {
 void World::AwardKickIn(Side side, Vec2 pos) {
   catcher_ = -1;
   pos = TruncateToPitch(pos);
-  PlaceBallForSetPlay(side == Side::kLeft ? PlayMode::kKickInLeft : PlayMode::kKickInRight, side, pos);
+  PlaceBallForSetPlay(side == Side::kLeft ? PlayMode::kKickInL : PlayMode::kKickInR, side, pos);
 }
 
 void World::AwardCornerKick(Side side, Vec2 pos) {
@@ -323,10 +323,10 @@ void World::AwardCornerKick(Side side, Vec2 pos) {
   pos.y = pos.y > 0 ? kPitchHalfWidth - params_.ckick_margin : -kPitchHalfWidth + params_.ckick_margin;
   if (side == Side::kLeft) {
     pos.x = kPitchHalfLength - params_.ckick_margin;
-    PlaceBallForSetPlay(PlayMode::kCornerKickLeft, Side::kLeft, pos);
+    PlaceBallForSetPlay(PlayMode::kCornerKickL, Side::kLeft, pos);
   } else {
     pos.x = -kPitchHalfLength + params_.ckick_margin;
-    PlaceBallForSetPlay(PlayMode::kCornerKickRight, Side::kRight, pos);
+    PlaceBallForSetPlay(PlayMode::kCornerKickR, Side::kRight, pos);
   }
 }
 
@@ -364,17 +364,17 @@ void World::RefereeTime() {
 void World::RefereeFreeKick() {
   const PlayMode pm = play_mode_;
   if (IsPenaltyShootOut(pm)) return;
-  if (pm == PlayMode::kFreeKickFaultLeft || pm == PlayMode::kFreeKickFaultRight) {
-    const Side offender = pm == PlayMode::kFreeKickFaultLeft ? Side::kLeft : Side::kRight;
+  if (pm == PlayMode::kFreeKickFaultL || pm == PlayMode::kFreeKickFaultR) {
+    const Side offender = pm == PlayMode::kFreeKickFaultL ? Side::kLeft : Side::kRight;
     ++after_free_kick_fault_time_;
     if (after_free_kick_fault_time_ > kAfterFaultWait - kClearPlayerTime) ClearPlayersFromBall(offender);
     if (after_free_kick_fault_time_ > kAfterFaultWait) {
-      SetPlayMode(offender == Side::kLeft ? PlayMode::kFreeKickRight : PlayMode::kFreeKickLeft);
+      SetPlayMode(offender == Side::kLeft ? PlayMode::kFreeKickR : PlayMode::kFreeKickL);
     }
     return;
   }
-  if (pm == PlayMode::kBackPassLeft || pm == PlayMode::kBackPassRight ||
-      pm == PlayMode::kCatchFaultLeft || pm == PlayMode::kCatchFaultRight) {
+  if (pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR ||
+      pm == PlayMode::kCatchFaultL || pm == PlayMode::kCatchFaultR) {
     return;  // the catch referee's
   }
   if (IsGoalKick(pm)) {
@@ -395,7 +395,7 @@ void World::RefereeFreeKick() {
   PlacePlayersInField();
   const PlayMode now = play_mode_;
   if (now == pm && pm != PlayMode::kPlayOn && pm != PlayMode::kTimeOver && !IsGoalKick(pm) &&
-      !IsStoppageMode(pm) && pm != PlayMode::kOffsideLeft && pm != PlayMode::kOffsideRight) {
+      !IsStoppageMode(pm) && pm != PlayMode::kOffsideL && pm != PlayMode::kOffsideR) {
     ClearPlayersFromBall(Opposite(kick_off_side_));
   }
   if (IsFreeKickLike(pm)) {
@@ -426,10 +426,10 @@ void World::RefereeTouch() {
   const Vec2 prev = prev_ball_pos_;
   prev_ball_pos_ = ball_.pos;
   if (IsPenaltyShootOut(pm)) return;
-  if (pm == PlayMode::kAfterGoalLeft || pm == PlayMode::kAfterGoalRight) {
+  if (pm == PlayMode::kGoalL || pm == PlayMode::kGoalR) {
     if (++after_goal_time_ > kAfterGoalWait) {
-      const bool left_scored = pm == PlayMode::kAfterGoalLeft;
-      PlaceBallForSetPlay(left_scored ? PlayMode::kKickOffRight : PlayMode::kKickOffLeft,
+      const bool left_scored = pm == PlayMode::kGoalL;
+      PlaceBallForSetPlay(left_scored ? PlayMode::kKickOffR : PlayMode::kKickOffL,
                           left_scored ? Side::kRight : Side::kLeft, {});
       PlacePlayersInTheirField();
     }
@@ -451,7 +451,7 @@ void World::RefereeTouch() {
       SetPlayMode(params_.golden_goal && time_ >= static_cast<int64_t>(params_.half_time_cycles()) *
                                                       params_.nr_normal_halfs
                       ? PlayMode::kTimeOver
-                      : PlayMode::kAfterGoalRight);
+                      : PlayMode::kGoalR);
       prev_ball_pos_ = ball_.pos;
       return;
     }
@@ -465,7 +465,7 @@ void World::RefereeTouch() {
       SetPlayMode(params_.golden_goal && time_ >= static_cast<int64_t>(params_.half_time_cycles()) *
                                                       params_.nr_normal_halfs
                       ? PlayMode::kTimeOver
-                      : PlayMode::kAfterGoalLeft);
+                      : PlayMode::kGoalL);
       prev_ball_pos_ = ball_.pos;
       return;
     }
@@ -499,20 +499,20 @@ void World::RefereeTouch() {
 void World::RefereeCatch() {
   const PlayMode pm = play_mode_;
   if (IsPenaltyShootOut(pm)) return;
-  if (pm == PlayMode::kCatchFaultLeft || pm == PlayMode::kCatchFaultRight) {
-    const Side offender = pm == PlayMode::kCatchFaultLeft ? Side::kLeft : Side::kRight;
+  if (pm == PlayMode::kCatchFaultL || pm == PlayMode::kCatchFaultR) {
+    const Side offender = pm == PlayMode::kCatchFaultL ? Side::kLeft : Side::kRight;
     ++after_catch_fault_time_;
     if (after_catch_fault_time_ > kAfterFaultWait - kClearPlayerTime) ClearPlayersFromBall(offender);
     if (after_catch_fault_time_ > kAfterFaultWait) {
-      SetPlayMode(offender == Side::kLeft ? PlayMode::kFreeKickRight : PlayMode::kFreeKickLeft);
+      SetPlayMode(offender == Side::kLeft ? PlayMode::kFreeKickR : PlayMode::kFreeKickL);
     }
     return;
   }
-  if (catcher_ >= 0 && pm != PlayMode::kAfterGoalLeft && pm != PlayMode::kAfterGoalRight &&
+  if (catcher_ >= 0 && pm != PlayMode::kGoalL && pm != PlayMode::kGoalR &&
       pm != PlayMode::kTimeOver) {
     const Player& g = players_[catcher_];
     if (!InPenaltyArea(g.side, ball_.pos, params_.ball_size)) {
-      PlaceBallForSetPlay(g.side == Side::kLeft ? PlayMode::kCatchFaultLeft : PlayMode::kCatchFaultRight,
+      PlaceBallForSetPlay(g.side == Side::kLeft ? PlayMode::kCatchFaultL : PlayMode::kCatchFaultR,
                           Opposite(g.side), MoveOutOfPenalty(g.side, TruncateToPitch(ball_.pos)));
     }
   }
@@ -522,11 +522,11 @@ void World::RefereeCatch() {
 
 void World::ClearPlayersFromBall(Side side) {
   const PlayMode pm = play_mode_;
-  const bool near_goal_rule = pm == PlayMode::kIllegalDefenseLeft || pm == PlayMode::kIllegalDefenseRight ||
-                              pm == PlayMode::kBackPassLeft || pm == PlayMode::kBackPassRight;
+  const bool near_goal_rule = pm == PlayMode::kIllegalDefenseL || pm == PlayMode::kIllegalDefenseR ||
+                              pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR;
   const double clear = near_goal_rule ? kGoalAreaLength : kKickOffClearDistance;
-  const bool indirect = pm == PlayMode::kBackPassLeft || pm == PlayMode::kBackPassRight ||
-                        pm == PlayMode::kIndirectFreeKickLeft || pm == PlayMode::kIndirectFreeKickRight;
+  const bool indirect = pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR ||
+                        pm == PlayMode::kIndirectFreeKickL || pm == PlayMode::kIndirectFreeKickR;
   const double max_x = kPitchHalfLength + kPitchMargin;
   const double max_y = kPitchHalfWidth + kPitchMargin;
   for (int loop = 0; loop < 10; ++loop) {
@@ -552,7 +552,7 @@ void World::ClearPlayersFromBall(Side side) {
 
 void World::PlacePlayersInTheirField() {
   const bool kick_off_offside = params_.forbid_kick_off_offside &&
-                                (play_mode_ == PlayMode::kKickOffLeft || play_mode_ == PlayMode::kKickOffRight);
+                                (play_mode_ == PlayMode::kKickOffL || play_mode_ == PlayMode::kKickOffR);
   for (Player& p : players_) {
     if (!p.enabled) continue;
     const double s = static_cast<double>(p.side);
@@ -598,7 +598,7 @@ void World::PlacePlayersInField() {
 }
 
 void World::PlacePlayersForGoalKick() {
-  const bool left_kick = play_mode_ == PlayMode::kGoalKickLeft;
+  const bool left_kick = play_mode_ == PlayMode::kGoalKickL;
   const Side opp = left_kick ? Side::kRight : Side::kLeft;
   const double sign = left_kick ? -1.0 : 1.0;  // which penalty area
   for (Player& p : players_) {

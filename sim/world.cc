@@ -298,8 +298,8 @@ CommandReply World::Tackle(PlayerId id, double power_or_dir_deg, bool foul) {
   const double fail = TackleFailureProbability(params_, to_ball, exponent);
   if (fail >= 1.0 || !rng_.Bernoulli(1.0 - fail)) return CommandReply::kOk;  // tackle fault
 
-  if (KickForbidden(play_mode_) && play_mode_ != PlayMode::kCatchFaultLeft &&
-      play_mode_ != PlayMode::kCatchFaultRight) {
+  if (KickForbidden(play_mode_) && play_mode_ != PlayMode::kCatchFaultL &&
+      play_mode_ != PlayMode::kCatchFaultR) {
     return CommandReply::kOk;
   }
   if (foul) p.tackle_cycles = 0;
@@ -369,15 +369,15 @@ CommandReply World::Move(PlayerId id, double x, double y) {
   if (p.command_done) return CommandReply::kIgnored;
   const double s = static_cast<double>(p.side);
   CommandReply reply = CommandReply::kOk;
-  if (play_mode_ == PlayMode::kBeforeKickOff || play_mode_ == PlayMode::kAfterGoalLeft ||
-      play_mode_ == PlayMode::kAfterGoalRight) {
+  if (play_mode_ == PlayMode::kBeforeKickOff || play_mode_ == PlayMode::kGoalL ||
+      play_mode_ == PlayMode::kGoalR) {
     if (play_mode_ == PlayMode::kBeforeKickOff && params_.forbid_kick_off_offside &&
         x >= -params_.player_size) {
       reply = CommandReply::kWarnMovingToOpponentField;
     }
     p.pos = {x * s, y * s};
     Collisions();
-  } else if ((play_mode_ == PlayMode::kFreeKickLeft || play_mode_ == PlayMode::kFreeKickRight) &&
+  } else if ((play_mode_ == PlayMode::kFreeKickL || play_mode_ == PlayMode::kFreeKickR) &&
              catcher_ == id) {
     if (params_.goalie_max_moves < 0 || p.goalie_moves_since_catch < params_.goalie_max_moves) {
       p.pos = {x * s, y * s};
@@ -464,7 +464,7 @@ void World::KickOff() {
   ball_.vel = {};
   ball_.accel = {};
   kick_off_side_ = left_kicks ? Side::kLeft : Side::kRight;
-  SetPlayMode(left_kicks ? PlayMode::kKickOffLeft : PlayMode::kKickOffRight);
+  SetPlayMode(left_kicks ? PlayMode::kKickOffL : PlayMode::kKickOffR);
 }
 
 void World::ChangePlayMode(PlayMode mode) { SetPlayMode(mode); }

@@ -58,10 +58,10 @@ world::GameMode ToGameMode(sim::PlayMode mode) {
   switch (mode) {
     case sim::PlayMode::kBeforeKickOff: return world::GameMode::kBeforeKickOff;
     case sim::PlayMode::kPlayOn: return world::GameMode::kPlayOn;
-    case sim::PlayMode::kKickOffLeft:
-    case sim::PlayMode::kKickOffRight: return world::GameMode::kKickOff;
-    case sim::PlayMode::kAfterGoalLeft:
-    case sim::PlayMode::kAfterGoalRight: return world::GameMode::kGoal;
+    case sim::PlayMode::kKickOffL:
+    case sim::PlayMode::kKickOffR: return world::GameMode::kKickOff;
+    case sim::PlayMode::kGoalL:
+    case sim::PlayMode::kGoalR: return world::GameMode::kGoal;
     default: return world::GameMode::kOther;
   }
 }

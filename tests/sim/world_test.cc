@@ -318,7 +318,7 @@ TEST(World, GoalieCatchJumpsToBall) {
   w.Catch(g, 0);
   // Verified against rcssserver: the goalie jumps to (49.385, 0), the ball is kept.
   EXPECT_NEAR(w.player(g).pos.x, 49.385, 1e-9);
-  EXPECT_EQ(w.play_mode(), PlayMode::kFreeKickRight);
+  EXPECT_EQ(w.play_mode(), PlayMode::kFreeKickR);
   ASSERT_TRUE(w.ball_catcher().has_value());
   EXPECT_EQ(*w.ball_catcher(), g);
   w.Step();
