@@ -7,6 +7,8 @@
 // Data: 65536 random samples shaped like the torch peer's (58 features ~ N(0,1), random actions,
 // parameters ~ 10 N(0,1)); no held-out split. Each repeat trains for --seconds after a warm-up;
 // the figure is the median repeat. Heap allocations are counted over all timed steps.
+#include <sys/resource.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -16,6 +18,7 @@
 
 #include "CLI/CLI.hpp"
 #include "common/core/rng.h"
+#include "common/net/inference.h"
 #include "common/net/team.h"
 #include "common/net/trainer.h"
 #include "tests/net/malloc_counter.h"
@@ -25,6 +28,24 @@ namespace {
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds used by this process (all threads).
+double CpuSeconds() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+std::string LoadAverage() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (f == nullptr) return "unknown";
+  char buf[64] = {0};
+  const size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  std::string s(buf, n);
+  return s.substr(0, s.find(' '));
 }
 
 double Median(std::vector<double> v) {
@@ -55,6 +76,9 @@ struct TrainFigure {
   double samples_per_s = 0.0;
   double gflops = 0.0;
   double allocs_per_step = 0.0;
+  // CPU time the process got over wall time x threads: near 1 on a quiet machine, lower when
+  // other processes took the cores (then the figure understates the code).
+  double cpu_share = 0.0;
 };
 
 TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double seconds, int repeats) {
@@ -79,12 +103,13 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
   const double warm_until = Now() + 0.5;
   while (Now() < warm_until) (void)t.TrainSteps(20);
 
-  std::vector<double> rates;
+  std::vector<double> rates, shares;
   uint64_t allocs = 0, steps = 0;
   for (int r = 0; r < repeats; ++r) {
     const uint64_t samples0 = t.samples_seen();
     const uint64_t steps0 = t.steps();
     testing::StartCountingAllocations();
+    const double cpu_start = CpuSeconds();
     const double start = Now();
     double now = start;
     while (now - start < seconds) {
@@ -92,6 +117,7 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
       now = Now();
     }
     allocs += testing::StopCountingAllocations();
+    shares.push_back((CpuSeconds() - cpu_start) / ((now - start) * threads));
     steps += t.steps() - steps0;
     rates.push_back(static_cast<double>(t.samples_seen() - samples0) / (now - start));
   }
@@ -99,7 +125,42 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
   f.samples_per_s = Median(rates);
   f.gflops = f.samples_per_s * TrainFlopsPerSample(spec) * 1e-9;
   f.allocs_per_step = static_cast<double>(allocs) / static_cast<double>(steps);
+  f.cpu_share = Median(shares);
   return f;
+}
+
+// Single-state inference calls per second (InferenceNet::Act, one thread), and batch-64 samples/s.
+void BenchInference(NetworkKind kind) {
+  const NetworkSpec spec = kind == NetworkKind::kUnified
+                               ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
+                               : NetworkSpec::Separated(58, {1000, 512, 200, 64});
+  Result<Network> net = Network::Create(spec);
+  if (!net.ok()) std::abort();
+  Rng rng(3);
+  net->InitGaussian(0.01f, rng);
+  InferenceNet inf = InferenceNet::FromNetwork(std::move(*net), {}, 64);
+  std::vector<float> x(58 * 64);
+  for (float& v : x) v = static_cast<float>(Gaussian(rng));
+  std::vector<Decision> out(64);
+  auto rate = [&](int batch) {
+    int calls = 0;
+    const double start = Now();
+    double now = start;
+    while (now - start < 1.0) {
+      for (int i = 0; i < 50; ++i) {
+        if (batch == 1) {
+          out[0] = inf.Act(x.data() + 58 * (i % 64));
+        } else {
+          inf.ActBatch(x.data(), batch, out.data());
+        }
+      }
+      calls += 50;
+      now = Now();
+    }
+    return calls * batch / (now - start);
+  };
+  std::printf("inference network=%s threads=1 act_per_s=%.0f batch64_samples_per_s=%.0f\n",
+              kind == NetworkKind::kUnified ? "unified" : "separated", rate(1), rate(64));
 }
 
 // C = A B on n x n float matrices, B's columns split among the team: the same Eigen kernel the
@@ -137,7 +198,7 @@ int main(int argc, char** argv) {
   std::string network = "unified";
   int batch = 32, threads = 2, repeats = 5;
   double seconds = 3.0;
-  bool peak = false;
+  bool peak = false, inference = false;
   app.add_option("--network", network, "unified or separated")
       ->check(CLI::IsMember({"unified", "separated"}));
   app.add_option("--batch", batch, "minibatch size")->check(CLI::Range(1, 65536));
@@ -146,22 +207,26 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "repeats (the median is reported)")
       ->check(CLI::Range(1, 99));
   app.add_flag("--peak", peak, "also measure the peak GEMM rate on --threads threads");
+  app.add_flag("--inference", inference, "also measure single-state and batch inference");
   CLI11_PARSE(app, argc, argv);
 
   const NetworkKind kind = network == "unified" ? NetworkKind::kUnified : NetworkKind::kSeparated;
   const NetworkSpec spec = kind == NetworkKind::kUnified
                                ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
                                : NetworkSpec::Separated(58, {1000, 512, 200, 64});
+  const std::string load = LoadAverage();
   const TrainFigure f = BenchTraining(kind, batch, threads, seconds, repeats);
   std::printf(
       "mimic network=%s inputs=58 hidden=1000-512-200-64 batch=%d threads=%d "
-      "samples_per_s=%.0f train_gflops=%.1f flops_per_sample=%.0f allocs_per_step=%.3f\n",
+      "samples_per_s=%.0f train_gflops=%.1f flops_per_sample=%.0f allocs_per_step=%.3f "
+      "cpu_share=%.2f load=%s\n",
       network.c_str(), batch, threads, f.samples_per_s, f.gflops, TrainFlopsPerSample(spec),
-      f.allocs_per_step);
+      f.allocs_per_step, f.cpu_share, load.c_str());
   if (peak) {
     const double p = PeakGemm(threads, 2048, 1.0);
     std::printf("peak_gemm n=2048 threads=%d gflops=%.1f share_of_peak=%.3f\n", threads, p,
                 f.gflops / p);
   }
+  if (inference) BenchInference(kind);
   return 0;
 }

@@ -36,7 +36,12 @@ class AdaDelta {
 
   // Updates params[begin, end) from grads[begin, end). REQUIRES: end <= layout.total_floats().
   // Thread safety: disjoint ranges may run concurrently; call FinishStep() once afterwards.
-  void UpdateRange(float* params, const float* grads, size_t begin, size_t end);
+  void UpdateRange(float* params, const float* grads, size_t begin, size_t end) {
+    UpdateSpan(params, begin, grads + begin, end - begin);
+  }
+  // Updates params[offset, offset + count) from grads[0, count) (a gradient held elsewhere, e.g.
+  // a chunk still in cache). Same thread-safety rule.
+  void UpdateSpan(float* params, size_t offset, const float* grads, size_t count);
   void FinishStep() { ++steps_; }
 
   const float* mean_square_grad() const { return mean_square_grad_.data(); }

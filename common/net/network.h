@@ -23,6 +23,11 @@
 namespace mimic::net {
 
 inline constexpr int kParts = 2;
+// Rows of a layer's weight gradient computed at once by BackwardAndUpdate (then applied while in
+// cache); Backward uses the same chunks so both give the same bits.
+inline constexpr int kGradChunkRows = 96;
+
+class AdaDelta;
 
 class Network {
  public:
@@ -75,6 +80,10 @@ class Workspace {
   float* gradient(int tower, int layer) {
     return buffer_.data() + grad_offset_[Index(tower, layer)];
   }
+  // Scratch of one part of BackwardAndUpdate (a weight-gradient chunk and its bias).
+  float* weight_grad_scratch(int part) {
+    return buffer_.data() + scratch_offset_ + scratch_stride_ * static_cast<size_t>(part);
+  }
 
  private:
   size_t Index(int tower, int layer) const { return tower_base_[tower] + layer; }
@@ -82,6 +91,8 @@ class Workspace {
   int input_size_ = 0;
   size_t outputs_offset_ = 0;
   size_t d_outputs_offset_ = 0;
+  size_t scratch_offset_ = 0;
+  size_t scratch_stride_ = 0;
   std::vector<size_t> tower_base_;
   std::vector<size_t> act_offset_;
   std::vector<size_t> grad_offset_;
@@ -103,5 +114,12 @@ void Forward(const Network& network, Workspace& ws, int n, const Worker& worker)
 // Backward pass from ws.d_outputs(): writes the gradient of every parameter to `grads` (a flat
 // buffer of layout().total_floats(); padding untouched). Uses the activations of the last Forward.
 void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker);
+
+// Backward and the optimizer step in one pass: each layer's weight gradient is applied chunk by
+// chunk while in cache, once every member has finished reading that layer's weights. Gives the
+// same parameters, bit for bit, as Backward followed by optimizer.UpdateRange over the whole
+// buffer. Call optimizer.FinishStep() once afterwards. REQUIRES: optimizer made for this layout.
+void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
+                       const Worker& worker);
 
 }  // namespace mimic::net

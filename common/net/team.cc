@@ -9,9 +9,10 @@
 namespace mimic::net {
 namespace {
 
-// About 20-50 microseconds of spinning before sleeping: longer than any gap between the phases of
-// a step, far shorter than the gaps between steps when the learner is busy elsewhere.
-constexpr int kSpinsBeforeSleep = 20000;
+// About 10 microseconds of spinning (a pause is ~25 ns on the benchmark machine) before sleeping:
+// longer than the gap between two phases of a step, short enough that a member whose partner was
+// preempted gives its core back quickly.
+constexpr int kSpinsBeforeSleep = 400;
 
 inline void CpuRelax() {
 #if defined(__x86_64__) || defined(__i386__)

@@ -113,7 +113,6 @@ Trainer::Trainer(const TrainerOptions& options, const Dataset* dataset, Network 
       optimizer_(network_.layout(), options.adadelta),
       team_(options.threads),
       workspace_(network_, std::max(options.batch_size, options.eval_batch)),
-      grads_(network_.layout().total_floats()),
       batch_actions_(static_cast<size_t>(workspace_.capacity())),
       batch_params_(static_cast<size_t>(workspace_.capacity()) * kNumParams) {}
 
@@ -155,7 +154,6 @@ void Trainer::Step(const uint32_t* indices, int n) {
     batch_actions_[j] = static_cast<uint8_t>(data.action(i));
     std::memcpy(batch_params_.data() + j * kNumParams, data.params(i), kNumParams * sizeof(float));
   }
-  const size_t total = network_.layout().total_floats();
   auto step = [&](int member) {
     const Worker w{&team_, member, team_.size()};
     Forward(network_, workspace_, n, w);
@@ -164,13 +162,7 @@ void Trainer::Step(const uint32_t* indices, int n) {
                workspace_.d_outputs(), &epoch_sums_);
     }
     w.Sync();
-    Backward(network_, workspace_, n, grads_.data(), w);
-    for (int p = member; p < kParts; p += w.count) {
-      const RowRange r = PartRows(static_cast<int>(total / 16), p);
-      optimizer_.UpdateRange(network_.parameters(), grads_.data(),
-                             static_cast<size_t>(r.begin) * 16,
-                             p + 1 == kParts ? total : static_cast<size_t>(r.end) * 16);
-    }
+    BackwardAndUpdate(network_, workspace_, n, optimizer_, w);
   };
   team_.Run(step);
   optimizer_.FinishStep();

@@ -138,7 +138,6 @@ class Trainer {
   AdaDelta optimizer_;
   Team team_;
   Workspace workspace_;
-  FloatBuffer grads_;
   std::vector<uint8_t> batch_actions_;
   FloatBuffer batch_params_;
   std::vector<uint32_t> order_;    // the epoch's training samples, shuffled

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include "common/net/adadelta.h"
 #include "common/net/loss.h"
 #include "common/net/network.h"
 #include "tests/net/reference.h"
@@ -124,6 +126,54 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{NetworkKind::kSeparated, {6, 5}, 1.0f, "SeparatedSoftmaxOnly"},
                       Case{NetworkKind::kSeparated, {6, 5}, 0.0f, "SeparatedEuclideanOnly"}),
     [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
+
+// The trainer's fused pass applies exactly the gradient checked above: same bits as Backward
+// followed by a whole-buffer AdaDelta step, on one thread and on two.
+TEST(FusedUpdateTest, EqualsBackwardThenOptimizerStep) {
+  for (NetworkKind kind : {NetworkKind::kUnified, NetworkKind::kSeparated}) {
+    for (int threads : {1, 2}) {
+      // Wider than kGradChunkRows and the part size, so chunks and parts both split rows.
+      Network a = MakeNetwork(
+          kind,
+          kind == NetworkKind::kUnified ? std::vector<int>{230, 40} : std::vector<int>{100, 20},
+          51);
+      Network b = a;
+      const RefBatch batch = RandomBatch(5, 12, 52, 30.0);
+      AdaDelta opt_a(a.layout(), AdaDeltaOptions{}), opt_b(b.layout(), AdaDeltaOptions{});
+      Team team(threads);
+      Workspace ws_a(a, batch.n), ws_b(b, batch.n);
+      FloatBuffer grads(a.layout().total_floats());
+      for (int step = 0; step < 3; ++step) {
+        for (Workspace* ws : {&ws_a, &ws_b}) {
+          std::copy(batch.features.begin(), batch.features.end(), ws->input());
+        }
+        auto run = [&](int member) {
+          const Worker w{&team, member, threads};
+          Forward(a, ws_a, batch.n, w);
+          Forward(b, ws_b, batch.n, w);
+          if (member == 0) {
+            DualLoss(ws_a.outputs(), batch.actions.data(), batch.params.data(), batch.n, 0.5f,
+                     ws_a.d_outputs(), nullptr);
+            DualLoss(ws_b.outputs(), batch.actions.data(), batch.params.data(), batch.n, 0.5f,
+                     ws_b.d_outputs(), nullptr);
+          }
+          w.Sync();
+          Backward(a, ws_a, batch.n, grads.data(), w);
+          BackwardAndUpdate(b, ws_b, batch.n, opt_b, w);
+        };
+        team.Run(run);
+        opt_a.UpdateRange(a.parameters(), grads.data(), 0, grads.size());
+        opt_a.FinishStep();
+        opt_b.FinishStep();
+        ASSERT_EQ(std::memcmp(a.parameters(), b.parameters(), grads.size() * sizeof(float)), 0)
+            << "step " << step << " threads " << threads;
+      }
+      EXPECT_EQ(std::memcmp(opt_a.mean_square_delta(), opt_b.mean_square_delta(),
+                            grads.size() * sizeof(float)),
+                0);
+    }
+  }
+}
 
 // Slots whose action no sample in the batch took get exactly zero gradient, whatever their targets.
 TEST(MaskTest, OtherActionsParametersGetNoGradient) {
