@@ -1,0 +1,5 @@
+# transport: the message codec, framed record files, the dataset log and atomic file replacement,
+# over an injectable file-system seam (Env).
+add_library(mimic_transport
+  atomic_file.cc coding.cc codec.cc dataset_log.cc env.cc fault_env.cc record_file.cc)
+target_link_libraries(mimic_transport PUBLIC mimic_core mimic_proto PRIVATE ZLIB::ZLIB)

@@ -1,0 +1,79 @@
+#include "common/transport/atomic_file.h"
+
+#include <google/protobuf/message_lite.h>
+
+#include "common/transport/record_file.h"
+
+namespace mimic::transport {
+
+Status ReplaceFileAtomically(const std::string& path, std::string_view contents,
+                             const AtomicFileOptions& options, Env* env) {
+  const std::string tmp = path + ".tmp";
+  Status s;
+  {
+    auto file = env->NewWritableFile(tmp, options.permissions);
+    if (!file.ok()) return file.status();
+    s = (*file)->Append(contents);
+    if (s.ok() && options.sync) s = (*file)->Sync();
+    Status closed = (*file)->Close();
+    if (s.ok()) s = closed;
+  }
+  if (s.ok()) s = env->RenameFile(tmp, path);
+  if (!s.ok()) {
+    env->RemoveFile(tmp);  // best effort: a stale temporary is harmless
+    return s;
+  }
+  if (options.sync) return env->SyncDir(DirName(path));
+  return Status::Ok();
+}
+
+Status WriteFramedFile(const std::string& path, uint32_t content, std::string_view payload,
+                       const AtomicFileOptions& options, Env* env) {
+  if (payload.empty() || payload.size() > UINT32_MAX) {
+    return Status::InvalidArgument("framed file " + path + ": payload of " +
+                                   std::to_string(payload.size()) + " bytes (must be 1..2^32-1)");
+  }
+  std::string bytes = EncodeFileHeader(content);
+  bytes.reserve(bytes.size() + kFrameHeaderBytes + payload.size());
+  AppendFrame(payload, &bytes);
+  return ReplaceFileAtomically(path, bytes, options, env);
+}
+
+Status WriteMessageFile(const std::string& path, uint32_t content,
+                        const google::protobuf::MessageLite& message,
+                        const AtomicFileOptions& options, Env* env) {
+  std::string payload;
+  if (!message.SerializeToString(&payload)) {
+    return Status::InvalidArgument("cannot serialize " + message.GetTypeName() + " for " + path);
+  }
+  return WriteFramedFile(path, content, payload, options, env);
+}
+
+Result<std::string> ReadFramedFile(const std::string& path, uint32_t content, uint32_t max_bytes,
+                                   Env* env) {
+  RecordFileOptions options;
+  options.content = content;
+  options.max_record_bytes = max_bytes;
+  auto reader = RecordReader::Open(path, options, env);
+  if (!reader.ok()) return reader.status();
+  std::string_view payload;
+  auto got = (*reader)->Next(&payload);
+  if (!got.ok()) return got.status();
+  if (!*got) {
+    Status why = (*reader)->stop_status();
+    if (why.ok()) return Status::Corruption(path + ": framed file holds no record");
+    return why;
+  }
+  std::string out(payload);
+  std::string_view extra;
+  got = (*reader)->Next(&extra);
+  if (!got.ok()) return got.status();
+  if (*got || (*reader)->stop() != ReadStop::kEndOfFile) {
+    return Status::Corruption(
+        path + ": unexpected bytes after the record at offset " +
+        std::to_string(kRecordFileHeaderBytes + kFrameHeaderBytes + out.size()));
+  }
+  return out;
+}
+
+}  // namespace mimic::transport

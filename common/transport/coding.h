@@ -1,0 +1,31 @@
+// Little-endian fixed-width integers and the CRC32 every mimic file uses (zlib's polynomial, so
+// `python3 -c "import zlib; print(zlib.crc32(data))"` reproduces it).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace mimic::transport {
+
+inline void EncodeFixed32(char* dst, uint32_t v) {
+  for (int i = 0; i < 4; ++i) dst[i] = static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+inline uint32_t DecodeFixed32(const char* src) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i)
+    v |= static_cast<uint32_t>(static_cast<unsigned char>(src[i])) << (8 * i);
+  return v;
+}
+
+inline void PutFixed32(std::string* dst, uint32_t v) {
+  char buf[4];
+  EncodeFixed32(buf, v);
+  dst->append(buf, 4);
+}
+
+// CRC32 (zlib) of data.
+uint32_t Crc32(std::string_view data);
+
+}  // namespace mimic::transport

@@ -1,0 +1,151 @@
+#include "common/transport/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+
+#include "common/transport/codec.h"
+#include "common/transport/fault_env.h"
+#include "common/transport/record_file.h"
+#include "tests/transport/test_util.h"
+
+namespace mimic::transport {
+namespace {
+
+using testing::ReadAll;
+using testing::Resize;
+using testing::SizeOf;
+using testing::TempDir;
+using testing::WriteAll;
+
+TEST(AtomicFile, ReplaceWritesAndReplaces) {
+  TempDir dir;
+  const std::string path = dir.File("plain.txt");
+  ASSERT_TRUE(ReplaceFileAtomically(path, "old").ok());
+  EXPECT_EQ(ReadAll(path), "old");
+  ASSERT_TRUE(ReplaceFileAtomically(path, "new contents").ok());
+  EXPECT_EQ(ReadAll(path), "new contents");
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST(AtomicFile, FramedRoundTripAndContentCheck) {
+  TempDir dir;
+  const std::string path = dir.File("ckpt");
+  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "payload bytes").ok());
+  auto got = ReadFramedFile(path, kCheckpointContent);
+  ASSERT_TRUE(got.ok()) << got.status().ToString();
+  EXPECT_EQ(*got, "payload bytes");
+  EXPECT_TRUE(ReadFramedFile(path, kAnyContent).ok());
+  EXPECT_EQ(ReadFramedFile(path, kSnapshotContent).status().code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(ReadFramedFile(dir.File("missing"), kCheckpointContent).status().code(),
+            Status::Code::kNotFound);
+  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "").code(), Status::Code::kInvalidArgument);
+}
+
+TEST(AtomicFile, MessageFileRoundTripsThroughTheCodec) {
+  TempDir dir;
+  const std::string path = dir.File("checkpoint.pb");
+  proto::Checkpoint c;
+  c.set_schema_version(kSchemaVersion);
+  c.set_dataset_records(1234);
+  c.set_dataset_bytes(98765);
+  c.mutable_weights()->set_schema_version(kSchemaVersion);
+  c.mutable_weights()->set_version(7);
+  ASSERT_TRUE(WriteMessageFile(path, kCheckpointContent, c).ok());
+  auto bytes = ReadFramedFile(path, kCheckpointContent);
+  ASSERT_TRUE(bytes.ok());
+  auto back = Decode<proto::Checkpoint>(*bytes);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->dataset_bytes(), 98765u);
+  EXPECT_EQ(back->weights().version(), 7u);
+}
+
+TEST(AtomicFile, TruncatedFramedFileIsRefusedAtEveryLength) {
+  TempDir dir;
+  const std::string path = dir.File("snap");
+  ASSERT_TRUE(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')).ok());
+  const uint64_t full = SizeOf(path);
+  for (uint64_t cut = full - 1; cut > 0; --cut) {
+    Resize(path, cut);
+    auto got = ReadFramedFile(path, kSnapshotContent);
+    ASSERT_FALSE(got.ok()) << "cut at " << cut;
+    EXPECT_EQ(got.status().code(), Status::Code::kCorruption) << got.status().ToString();
+  }
+}
+
+TEST(AtomicFile, CorruptOrExtendedFramedFileIsRefused) {
+  TempDir dir;
+  const std::string path = dir.File("snap");
+  ASSERT_TRUE(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')).ok());
+  const std::string good = ReadAll(path);
+
+  std::string flipped = good;
+  flipped[good.size() - 50] ^= 0x04;
+  WriteAll(path, flipped);
+  auto got = ReadFramedFile(path, kSnapshotContent);
+  EXPECT_EQ(got.status().code(), Status::Code::kCorruption);
+  EXPECT_NE(got.status().message().find("checksum"), std::string::npos);
+
+  WriteAll(path, good + "x");
+  got = ReadFramedFile(path, kSnapshotContent);
+  EXPECT_EQ(got.status().code(), Status::Code::kCorruption);
+  EXPECT_NE(got.status().message().find("after the record"), std::string::npos)
+      << got.status().ToString();
+
+  WriteAll(path, good.substr(0, kRecordFileHeaderBytes));
+  EXPECT_EQ(ReadFramedFile(path, kSnapshotContent).status().code(), Status::Code::kCorruption);
+}
+
+TEST(AtomicFile, CrashBetweenWriteAndRenameKeepsTheOldFile) {
+  TempDir dir;
+  const std::string path = dir.File("ckpt");
+  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "old checkpoint").ok());
+  // The crash: the new contents were written to the temporary name (here only partly), but the
+  // rename never happened.
+  WriteAll(path + ".tmp", EncodeFileHeader(kCheckpointContent) + "half of a fra");
+  auto got = ReadFramedFile(path, kCheckpointContent);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(*got, "old checkpoint");
+  // The next write replaces the stale temporary and then the file.
+  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "new checkpoint").ok());
+  EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "new checkpoint");
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST(AtomicFile, FailuresLeaveTheOldFileIntact) {
+  TempDir dir;
+  FaultInjectionEnv env;
+  const std::string path = dir.File("ckpt");
+  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "old", {}, &env).ok());
+
+  env.FailNthAppend(1, /*partial_bytes=*/7);
+  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &env).code(),
+            Status::Code::kIoError);
+  EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "old");
+
+  env.FailNthSync(1);
+  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &env).code(),
+            Status::Code::kIoError);
+  EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "old");
+
+  env.set_fail_rename(true);
+  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &env).code(),
+            Status::Code::kIoError);
+  EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "old");
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST(AtomicFile, PermissionsApplyToTheNewFile) {
+  TempDir dir;
+  const std::string path = dir.File("secret");
+  AtomicFileOptions options;
+  options.permissions = 0600;
+  ASSERT_TRUE(ReplaceFileAtomically(path, "s3cret", options).ok());
+  struct stat st = {};
+  ASSERT_EQ(stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+}
+
+}  // namespace
+}  // namespace mimic::transport

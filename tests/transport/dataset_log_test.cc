@@ -1,0 +1,389 @@
+#include "common/transport/dataset_log.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "common/transport/codec.h"
+#include "common/transport/fault_env.h"
+#include "tests/transport/test_util.h"
+
+namespace mimic::transport {
+namespace {
+
+using testing::MakeBatch;
+using testing::ReadAll;
+using testing::SizeOf;
+using testing::TempDir;
+using testing::WriteAll;
+
+struct Opened {
+  std::unique_ptr<DatasetLog> log;
+  std::vector<proto::DatasetRecord> records;
+};
+
+Opened OpenLog(const std::string& path, DatasetLogOptions options = {}, Env* env = Env::Default()) {
+  Opened o;
+  auto log = DatasetLog::Open(
+      path, options,
+      [&](const proto::DatasetRecord& r) {
+        o.records.push_back(r);
+        return Status::Ok();
+      },
+      env);
+  EXPECT_TRUE(log.ok()) << log.status().ToString();
+  if (log.ok()) o.log = std::move(*log);
+  return o;
+}
+
+// The (actor, sequence, step) of every record, to compare logs by content.
+std::vector<std::tuple<uint64_t, uint64_t, uint32_t>> Keys(
+    const std::vector<proto::DatasetRecord>& records) {
+  std::vector<std::tuple<uint64_t, uint64_t, uint32_t>> keys;
+  for (const auto& r : records) {
+    keys.emplace_back(r.transition().actor_id(), r.batch_sequence(), r.transition().step());
+  }
+  return keys;
+}
+
+std::vector<std::tuple<uint64_t, uint64_t, uint32_t>> Keys(
+    const std::vector<proto::TransitionBatch>& batches) {
+  std::vector<std::tuple<uint64_t, uint64_t, uint32_t>> keys;
+  for (const auto& b : batches) {
+    for (const auto& t : b.transitions()) keys.emplace_back(t.actor_id(), b.sequence(), t.step());
+  }
+  return keys;
+}
+
+TEST(DatasetLog, AppendAndReopenRestoresRecordsAndCursors) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  std::vector<proto::TransitionBatch> batches = {MakeBatch(1, 1, 5), MakeBatch(2, 1, 3),
+                                                 MakeBatch(1, 2, 4), MakeBatch(2, 7, 1)};
+  {
+    Opened o = OpenLog(path);
+    ASSERT_TRUE(o.log);
+    EXPECT_TRUE(o.log->recovery().created);
+    for (const auto& b : batches) ASSERT_TRUE(o.log->AppendBatch(b).ok());
+    EXPECT_EQ(o.log->record_count(), 13u);
+    EXPECT_EQ(o.log->size_bytes(), SizeOf(path));
+    EXPECT_EQ(o.log->CommittedSequence(1), 2u);
+    EXPECT_EQ(o.log->CommittedSequence(2), 7u);
+    EXPECT_EQ(o.log->CommittedSequence(3), 0u);
+  }
+  Opened o = OpenLog(path);
+  ASSERT_TRUE(o.log);
+  EXPECT_FALSE(o.log->recovery().created);
+  EXPECT_EQ(o.log->recovery().dropped_bytes, 0u);
+  ASSERT_EQ(o.records.size(), 13u);
+  for (size_t i = 0; i < o.records.size(); ++i) EXPECT_EQ(o.records[i].index(), i);
+  EXPECT_EQ(Keys(o.records), Keys(batches));
+  EXPECT_EQ(o.records[0].transition().SerializeAsString(),
+            batches[0].transitions(0).SerializeAsString());
+  EXPECT_EQ(o.log->record_count(), 13u);
+  EXPECT_EQ(o.log->cursors().size(), 2u);
+  EXPECT_EQ(o.log->CommittedSequence(1), 2u);
+  EXPECT_EQ(o.log->CommittedSequence(2), 7u);
+}
+
+TEST(DatasetLog, CrashAtAnyByteOfACommitKeepsWholeBatchesOnly) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  const std::vector<proto::TransitionBatch> kept = {MakeBatch(1, 1, 3), MakeBatch(2, 1, 2)};
+  const proto::TransitionBatch last = MakeBatch(1, 2, 4);
+  uint64_t committed = 0;
+  {
+    Opened o = OpenLog(path);
+    for (const auto& b : kept) ASSERT_TRUE(o.log->AppendBatch(b).ok());
+    committed = o.log->size_bytes();
+    ASSERT_TRUE(o.log->AppendBatch(last).ok());
+  }
+  const std::string full = ReadAll(path);
+  ASSERT_GT(full.size(), committed);
+  DatasetLogOptions no_fsync;  // ~1,400 reopens: syncing each truncation would take seconds
+  no_fsync.fsync = false;
+  for (uint64_t cut = committed; cut <= full.size(); ++cut) {
+    WriteAll(path, full.substr(0, cut));  // what a crash during the last commit can leave
+    Opened o = OpenLog(path, no_fsync);
+    ASSERT_TRUE(o.log) << "cut at " << cut;
+    if (cut == full.size()) {
+      EXPECT_EQ(o.records.size(), 9u);
+      continue;
+    }
+    ASSERT_EQ(Keys(o.records), Keys(kept)) << "cut at " << cut;
+    EXPECT_EQ(o.log->size_bytes(), committed);
+    EXPECT_EQ(SizeOf(path), committed) << "the torn tail is cut off";
+    EXPECT_EQ(o.log->recovery().dropped_bytes, cut - committed);
+    EXPECT_EQ(o.log->CommittedSequence(1), 1u) << "the torn batch does not advance the cursor";
+  }
+  // After the recovery the log takes the resent batch and keeps it.
+  {
+    WriteAll(path, full.substr(0, full.size() - 1));
+    Opened o = OpenLog(path);
+    EXPECT_EQ(o.log->recovery().dropped_records, 4u) << "complete but uncommitted records";
+    ASSERT_TRUE(o.log->AppendBatch(last).ok());
+  }
+  Opened o = OpenLog(path);
+  std::vector<proto::TransitionBatch> all = kept;
+  all.push_back(last);
+  EXPECT_EQ(Keys(o.records), Keys(all));
+}
+
+TEST(DatasetLog, GroupCommitSyncsOnceForManyBatches) {
+  TempDir dir;
+  FaultInjectionEnv env;
+  Opened o = OpenLog(dir.File("dataset.log"), {}, &env);
+  const int syncs = env.syncs();
+  for (uint64_t actor = 1; actor <= 4; ++actor)
+    ASSERT_TRUE(o.log->Stage(MakeBatch(actor, 1, 10)).ok());
+  EXPECT_EQ(o.log->staged_records(), 40u);
+  EXPECT_EQ(o.log->record_count(), 0u);
+  EXPECT_EQ(o.log->CommittedSequence(2), 0u);
+  EXPECT_EQ(o.log->StagedSequence(2), 1u);
+  ASSERT_TRUE(o.log->Commit().ok());
+  EXPECT_EQ(env.syncs(), syncs + 1);
+  EXPECT_EQ(o.log->record_count(), 40u);
+  EXPECT_EQ(o.log->CommittedSequence(4), 1u);
+  ASSERT_TRUE(o.log->Commit().ok());  // nothing staged: no I/O
+  EXPECT_EQ(env.syncs(), syncs + 1);
+}
+
+TEST(DatasetLog, RefusesDuplicatesAndInconsistentBatches) {
+  TempDir dir;
+  Opened o = OpenLog(dir.File("dataset.log"));
+  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 5, 2)).ok());
+  EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 5, 2)).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 4, 2)).code(), Status::Code::kInvalidArgument);
+  ASSERT_TRUE(o.log->Stage(MakeBatch(1, 6, 2)).ok());
+  EXPECT_EQ(o.log->Stage(MakeBatch(1, 6, 2)).code(), Status::Code::kInvalidArgument)
+      << "a staged batch is a duplicate too";
+  ASSERT_TRUE(o.log->DiscardStaged().ok());
+  EXPECT_EQ(o.log->StagedSequence(1), 5u);
+
+  proto::TransitionBatch mixed = MakeBatch(2, 1, 3);
+  mixed.mutable_transitions(1)->set_actor_id(9);
+  Status s = o.log->AppendBatch(mixed);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("transitions[1] has actor_id 9"), std::string::npos) << s.ToString();
+
+  proto::TransitionBatch old_schema = MakeBatch(2, 1, 3);
+  old_schema.set_schema_version(0);
+  EXPECT_EQ(o.log->AppendBatch(old_schema).code(), Status::Code::kInvalidArgument);
+
+  const uint64_t bytes = o.log->size_bytes();
+  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(3, 1, 0)).ok());
+  EXPECT_EQ(o.log->size_bytes(), bytes) << "an empty batch stores nothing";
+  EXPECT_EQ(o.log->record_count(), 2u);
+}
+
+TEST(DatasetLog, StagingStopsAtMaxCommitBytes) {
+  TempDir dir;
+  DatasetLogOptions options;
+  options.max_commit_bytes = 5000;  // ~13 records of 66 features
+  Opened o = OpenLog(dir.File("dataset.log"), options);
+  ASSERT_TRUE(o.log->Stage(MakeBatch(1, 1, 8)).ok());
+  EXPECT_EQ(o.log->Stage(MakeBatch(2, 1, 8)).code(), Status::Code::kOutOfRange);
+  ASSERT_TRUE(o.log->Commit().ok());
+  ASSERT_TRUE(o.log->Stage(MakeBatch(2, 1, 8)).ok());
+  EXPECT_EQ(o.log->Stage(MakeBatch(3, 1, 40)).code(), Status::Code::kInvalidArgument);
+}
+
+TEST(DatasetLog, FailedWriteOrSyncLeavesTheLogValidAndUsable) {
+  TempDir dir;
+  FaultInjectionEnv env;
+  const std::string path = dir.File("dataset.log");
+  std::vector<proto::TransitionBatch> stored;
+  {
+    Opened o = OpenLog(path, {}, &env);
+    stored.push_back(MakeBatch(1, 1, 3));
+    ASSERT_TRUE(o.log->AppendBatch(stored.back()).ok());
+    const uint64_t bytes = o.log->size_bytes();
+
+    env.FailNthAppend(1, /*partial_bytes=*/200);
+    Status s = o.log->AppendBatch(MakeBatch(1, 2, 3));
+    EXPECT_EQ(s.code(), Status::Code::kIoError);
+    EXPECT_EQ(o.log->record_count(), 3u);
+    EXPECT_EQ(o.log->staged_records(), 0u);
+    EXPECT_EQ(o.log->CommittedSequence(1), 1u);
+    EXPECT_EQ(SizeOf(path), bytes);
+
+    env.FailNthSync(1);
+    EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 2, 3)).code(), Status::Code::kIoError);
+    EXPECT_EQ(o.log->record_count(), 3u);
+    EXPECT_EQ(SizeOf(path), bytes);
+
+    // The actor resends the unacknowledged batch; now it is stored.
+    stored.push_back(MakeBatch(1, 2, 3));
+    ASSERT_TRUE(o.log->AppendBatch(stored.back()).ok());
+    EXPECT_EQ(o.log->record_count(), 6u);
+  }
+  Opened o = OpenLog(path);
+  EXPECT_EQ(Keys(o.records), Keys(stored));
+  EXPECT_EQ(o.log->recovery().dropped_bytes, 0u);
+}
+
+TEST(DatasetLog, FailedRollbackMakesTheLogRefuseFurtherWrites) {
+  TempDir dir;
+  FaultInjectionEnv env;
+  const std::string path = dir.File("dataset.log");
+  {
+    Opened o = OpenLog(path, {}, &env);
+    ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 3)).ok());
+    env.FailNthSync(1);
+    env.set_fail_truncate(true);
+    EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 2, 3)).code(), Status::Code::kIoError);
+    env.Reset();
+    EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 3, 3)).code(), Status::Code::kFailedPrecondition);
+  }
+  // The unsynced batch may or may not have reached the disk; either way the log opens whole.
+  Opened o = OpenLog(path);
+  ASSERT_TRUE(o.log);
+  EXPECT_GE(o.records.size(), 3u);
+  EXPECT_EQ(o.records.size() % 3, 0u);
+}
+
+TEST(DatasetLog, TruncateToACommitBoundary) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  Opened o = OpenLog(path);
+  const uint64_t empty = o.log->size_bytes();
+  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 2)).ok());
+  const uint64_t first = o.log->size_bytes();
+  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(2, 1, 2)).ok());
+  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 2, 2)).ok());
+  const uint64_t full = o.log->size_bytes();
+
+  EXPECT_EQ(o.log->TruncateTo(full + 1).code(), Status::Code::kOutOfRange);
+  Status s = o.log->TruncateTo(first + 10);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("not a commit boundary"), std::string::npos);
+  EXPECT_EQ(o.log->size_bytes(), full);
+
+  ASSERT_TRUE(o.log->Stage(MakeBatch(3, 1, 1)).ok());
+  EXPECT_EQ(o.log->TruncateTo(first).code(), Status::Code::kFailedPrecondition);
+  ASSERT_TRUE(o.log->DiscardStaged().ok());
+
+  ASSERT_TRUE(o.log->TruncateTo(first).ok());
+  EXPECT_EQ(o.log->size_bytes(), first);
+  EXPECT_EQ(SizeOf(path), first);
+  EXPECT_EQ(o.log->record_count(), 2u);
+  EXPECT_EQ(o.log->CommittedSequence(1), 1u);
+  EXPECT_EQ(o.log->CommittedSequence(2), 0u);
+  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(2, 1, 2)).ok()) << "actor 2's batch 1 is gone";
+  EXPECT_EQ(o.log->record_count(), 4u);
+
+  ASSERT_TRUE(o.log->TruncateTo(empty).ok());
+  EXPECT_EQ(o.log->record_count(), 0u);
+  EXPECT_TRUE(o.log->cursors().empty());
+  o.log.reset();
+  Opened again = OpenLog(path);
+  EXPECT_TRUE(again.records.empty());
+}
+
+TEST(DatasetLog, RefusesAFileOfOtherContentWithoutTouchingIt) {
+  TempDir dir;
+  const std::string path = dir.File("stream.rec");
+  {
+    RecordFileOptions options;
+    options.content = kTransitionStreamContent;
+    auto w = RecordWriter::Create(path, options);
+    ASSERT_TRUE(w.ok());
+    ASSERT_TRUE((*w)->AddMessage(MakeBatch(1, 1, 2)).ok());
+    ASSERT_TRUE((*w)->Close().ok());
+  }
+  const std::string before = ReadAll(path);
+  auto log = DatasetLog::Open(path, {}, nullptr);
+  EXPECT_EQ(log.status().code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(ReadAll(path), before);
+}
+
+TEST(DatasetLog, DamageInsideTheFileAboveTheLimitIsRefusedUntouched) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  uint64_t first_commit = 0;
+  {
+    Opened o = OpenLog(path);
+    ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 3)).ok());
+    first_commit = o.log->size_bytes();
+    for (uint64_t seq = 2; seq <= 20; ++seq)
+      ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, seq, 3)).ok());
+  }
+  std::string bytes = ReadAll(path);
+  bytes[first_commit + 40] ^= 0x01;  // inside the second batch's first record
+  WriteAll(path, bytes);
+
+  DatasetLogOptions strict;
+  strict.max_commit_bytes = 2000;
+  strict.max_dropped_bytes = 4000;
+  auto log = DatasetLog::Open(path, strict, nullptr);
+  EXPECT_EQ(log.status().code(), Status::Code::kCorruption);
+  EXPECT_NE(log.status().message().find("max_dropped_bytes"), std::string::npos)
+      << log.status().ToString();
+  EXPECT_EQ(ReadAll(path), bytes);
+
+  DatasetLogRecovery report;
+  ASSERT_TRUE(ReadDatasetLog(path, nullptr, &report).ok());
+  EXPECT_EQ(report.records, 3u);
+  EXPECT_EQ(report.valid_bytes, first_commit);
+  EXPECT_NE(report.stop_reason.find("checksum mismatch"), std::string::npos) << report.stop_reason;
+  EXPECT_EQ(ReadAll(path), bytes) << "ReadDatasetLog changes nothing";
+
+  // A person who decides to salvage the valid prefix raises the limit.
+  Opened salvaged = OpenLog(path);
+  EXPECT_EQ(salvaged.records.size(), 3u);
+  EXPECT_EQ(SizeOf(path), first_commit);
+}
+
+TEST(DatasetLog, ASecondWriterIsLockedOut) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  Opened first = OpenLog(path);
+  ASSERT_TRUE(first.log);
+  auto second = DatasetLog::Open(path, {}, nullptr);
+  EXPECT_EQ(second.status().code(), Status::Code::kFailedPrecondition);
+  first.log.reset();
+  EXPECT_TRUE(DatasetLog::Open(path, {}, nullptr).ok());
+}
+
+TEST(DatasetLog, CallbackErrorAbortsOpenAndMissingFileCanBeRequired) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  {
+    Opened o = OpenLog(path);
+    ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 2)).ok());
+  }
+  auto log = DatasetLog::Open(path, {}, [](const proto::DatasetRecord&) {
+    return Status::InvalidArgument("the learner refuses this record");
+  });
+  EXPECT_EQ(log.status().message(), "the learner refuses this record");
+
+  DatasetLogOptions must_exist;
+  must_exist.create_if_missing = false;
+  EXPECT_EQ(DatasetLog::Open(dir.File("absent.log"), must_exist, nullptr).status().code(),
+            Status::Code::kNotFound);
+}
+
+TEST(DatasetLog, ARecordWithAWrongIndexIsCorruption) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  {
+    RecordFileOptions options;
+    options.content = kDatasetLogContent;
+    auto w = RecordWriter::Create(path, options);
+    ASSERT_TRUE(w.ok());
+    proto::DatasetRecord r;
+    r.set_schema_version(kSchemaVersion);
+    *r.mutable_transition() = testing::MakeTransition(1, 0);
+    r.set_batch_sequence(1);
+    r.set_index(5);  // should be 0
+    ASSERT_TRUE((*w)->AddMessage(r).ok());
+    ASSERT_TRUE((*w)->Close().ok());
+  }
+  auto log = DatasetLog::Open(path, {}, nullptr);
+  EXPECT_EQ(log.status().code(), Status::Code::kCorruption);
+  EXPECT_NE(log.status().message().find("has index 5, expected 0"), std::string::npos)
+      << log.status().ToString();
+}
+
+}  // namespace
+}  // namespace mimic::transport

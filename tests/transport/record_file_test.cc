@@ -1,0 +1,316 @@
+#include "common/transport/record_file.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "common/transport/coding.h"
+#include "common/transport/fault_env.h"
+#include "tests/transport/test_util.h"
+
+namespace mimic::transport {
+namespace {
+
+using testing::ReadAll;
+using testing::Resize;
+using testing::SizeOf;
+using testing::TempDir;
+using testing::WriteAll;
+
+std::string Payload(size_t n, char seed) {
+  std::string s(n, '\0');
+  for (size_t i = 0; i < n; ++i) s[i] = static_cast<char>(seed + static_cast<char>(i * 13));
+  return s;
+}
+
+void WriteFrames(const std::string& path, const std::vector<std::string>& payloads,
+                 RecordFileOptions options = {}) {
+  auto w = RecordWriter::Create(path, options);
+  ASSERT_TRUE(w.ok()) << w.status().ToString();
+  for (const auto& p : payloads) ASSERT_TRUE((*w)->Add(p).ok());
+  ASSERT_TRUE((*w)->Sync().ok());
+  ASSERT_TRUE((*w)->Close().ok());
+}
+
+struct ReadResult {
+  std::vector<std::string> frames;
+  uint64_t valid_bytes = 0;
+  ReadStop stop = ReadStop::kNone;
+  Status stop_status;
+};
+
+ReadResult ReadFrames(const std::string& path, RecordFileOptions options = {}) {
+  ReadResult r;
+  auto reader = RecordReader::Open(path, options);
+  EXPECT_TRUE(reader.ok()) << reader.status().ToString();
+  if (!reader.ok()) return r;
+  std::string_view payload;
+  while (true) {
+    auto got = (*reader)->Next(&payload);
+    EXPECT_TRUE(got.ok());
+    if (!got.ok() || !*got) break;
+    r.frames.emplace_back(payload);
+  }
+  r.valid_bytes = (*reader)->valid_bytes();
+  r.stop = (*reader)->stop();
+  r.stop_status = (*reader)->stop_status();
+  return r;
+}
+
+TEST(RecordFile, RoundTripsFramesOfManySizes) {
+  TempDir dir;
+  const std::string path = dir.File("frames.rec");
+  std::vector<std::string> payloads;
+  for (size_t n : {1, 2, 7, 100, 4095, 4096, 4097, 70000, 3}) {
+    payloads.push_back(Payload(n, static_cast<char>(n)));
+  }
+  RecordFileOptions options;
+  options.buffer_bytes = 4096;  // frames larger than the buffers on both sides
+  WriteFrames(path, payloads, options);
+  ReadResult r = ReadFrames(path, options);
+  EXPECT_EQ(r.frames, payloads);
+  EXPECT_EQ(r.stop, ReadStop::kEndOfFile);
+  EXPECT_TRUE(r.stop_status.ok());
+  EXPECT_EQ(r.valid_bytes, SizeOf(path));
+}
+
+TEST(RecordFile, LayoutIsLengthCrcPayloadLittleEndian) {
+  TempDir dir;
+  const std::string path = dir.File("layout.rec");
+  WriteFrames(path, {"abc"}, RecordFileOptions{.content = ContentTag("TEST")});
+  const std::string bytes = ReadAll(path);
+  ASSERT_EQ(bytes.size(), kRecordFileHeaderBytes + kFrameHeaderBytes + 3);
+  EXPECT_EQ(bytes.substr(0, 8), "MIMICREC");
+  EXPECT_EQ(DecodeFixed32(bytes.data() + 8), kRecordFileVersion);
+  EXPECT_EQ(bytes.substr(12, 4), "TEST");
+  EXPECT_EQ(DecodeFixed32(bytes.data() + 20), 3u);
+  EXPECT_EQ(DecodeFixed32(bytes.data() + 24), 0x352441c2u);  // zlib.crc32(b"abc")
+  EXPECT_EQ(bytes.substr(28), "abc");
+}
+
+TEST(RecordFile, EmptyFileEndsCleanly) {
+  TempDir dir;
+  const std::string path = dir.File("empty.rec");
+  WriteFrames(path, {});
+  ReadResult r = ReadFrames(path);
+  EXPECT_TRUE(r.frames.empty());
+  EXPECT_EQ(r.stop, ReadStop::kEndOfFile);
+  EXPECT_EQ(r.valid_bytes, kRecordFileHeaderBytes);
+}
+
+TEST(RecordFile, TornTailAtEveryOffsetYieldsExactlyTheEarlierFrames) {
+  TempDir dir;
+  const std::string path = dir.File("torn.rec");
+  const std::vector<std::string> payloads = {Payload(40, 'a'), Payload(300, 'b'), Payload(57, 'c')};
+  WriteFrames(path, payloads);
+  const uint64_t full = SizeOf(path);
+  const uint64_t last_start = full - kFrameHeaderBytes - payloads[2].size();
+  for (uint64_t cut = full - 1; cut >= last_start; --cut) {
+    Resize(path, cut);  // shrinking only: each cut keeps the earlier bytes intact
+    ReadResult r = ReadFrames(path);
+    ASSERT_EQ(r.frames.size(), 2u) << "cut at " << cut;
+    EXPECT_EQ(r.frames[0], payloads[0]);
+    EXPECT_EQ(r.frames[1], payloads[1]);
+    EXPECT_EQ(r.valid_bytes, last_start);
+    if (cut == last_start) {
+      EXPECT_EQ(r.stop, ReadStop::kEndOfFile);
+    } else {
+      EXPECT_EQ(r.stop, ReadStop::kTruncatedFrame) << "cut at " << cut;
+      EXPECT_EQ(r.stop_status.code(), Status::Code::kCorruption);
+      EXPECT_NE(r.stop_status.message().find("offset " + std::to_string(last_start)),
+                std::string::npos)
+          << r.stop_status.ToString();
+    }
+  }
+}
+
+TEST(RecordFile, FlippedBitAnywhereInAMiddleFrameIsDetected) {
+  TempDir dir;
+  const std::string path = dir.File("flip.rec");
+  const std::vector<std::string> payloads = {Payload(30, 'x'), Payload(20, 'y'), Payload(25, 'z'),
+                                             Payload(30, 'w')};
+  WriteFrames(path, payloads);
+  const std::string good = ReadAll(path);
+  const size_t start = kRecordFileHeaderBytes + 2 * kFrameHeaderBytes + 30 + 20;  // frame 2
+  for (size_t byte = start; byte < start + kFrameHeaderBytes + 25; ++byte) {
+    for (int bit = 0; bit < 8; ++bit) {
+      std::string bad = good;
+      bad[byte] = static_cast<char>(bad[byte] ^ (1 << bit));
+      WriteAll(path, bad);
+      ReadResult r = ReadFrames(path);
+      ASSERT_EQ(r.frames.size(), 2u) << "byte " << byte << " bit " << bit;
+      EXPECT_EQ(r.valid_bytes, start);
+      EXPECT_NE(r.stop, ReadStop::kEndOfFile);
+      EXPECT_EQ(r.stop_status.code(), Status::Code::kCorruption);
+    }
+  }
+  // A flip in the payload itself is named as a checksum mismatch.
+  std::string bad = good;
+  bad[start + kFrameHeaderBytes + 10] ^= 0x10;
+  WriteAll(path, bad);
+  ReadResult r = ReadFrames(path);
+  EXPECT_EQ(r.stop, ReadStop::kChecksumMismatch);
+  EXPECT_NE(r.stop_status.message().find("checksum mismatch"), std::string::npos);
+}
+
+TEST(RecordFile, ZeroFilledTailIsNotReadAsEmptyRecords) {
+  TempDir dir;
+  const std::string path = dir.File("zeros.rec");
+  WriteFrames(path, {"one", "two"});
+  const uint64_t valid = SizeOf(path);
+  Resize(path, valid + 4096);  // what a crash can leave after a size update without data
+  ReadResult r = ReadFrames(path);
+  EXPECT_EQ(r.frames.size(), 2u);
+  EXPECT_EQ(r.stop, ReadStop::kZeroLength);
+  EXPECT_EQ(r.valid_bytes, valid);
+}
+
+TEST(RecordFile, DamagedLengthAboveTheLimitStopsWithoutAllocating) {
+  TempDir dir;
+  const std::string path = dir.File("huge.rec");
+  WriteFrames(path, {"ok"});
+  std::string bytes = ReadAll(path);
+  std::string frame(8, '\0');
+  EncodeFixed32(frame.data(), 0xfffffff0u);
+  WriteAll(path, bytes + frame + "junk");
+  ReadResult r = ReadFrames(path);
+  EXPECT_EQ(r.frames.size(), 1u);
+  EXPECT_EQ(r.stop, ReadStop::kOversizedFrame);
+  EXPECT_NE(r.stop_status.message().find("limit"), std::string::npos);
+}
+
+TEST(RecordFile, HeaderIsChecked) {
+  TempDir dir;
+  const std::string path = dir.File("header.rec");
+  WriteFrames(path, {"x"}, RecordFileOptions{.content = kDatasetLogContent});
+  const std::string good = ReadAll(path);
+
+  RecordFileOptions want_stream{.content = kTransitionStreamContent};
+  auto wrong_content = RecordReader::Open(path, want_stream);
+  EXPECT_EQ(wrong_content.status().code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(wrong_content.status().message().find("holds DLOG records, expected TBAT"),
+            std::string::npos)
+      << wrong_content.status().ToString();
+
+  WriteAll(path, good.substr(0, 11));
+  EXPECT_EQ(RecordReader::Open(path, {}).status().code(), Status::Code::kCorruption);
+
+  std::string bad_magic = good;
+  bad_magic[0] = 'X';
+  WriteAll(path, bad_magic);
+  EXPECT_NE(RecordReader::Open(path, {}).status().message().find("bad magic"), std::string::npos);
+
+  std::string bad_crc = good;
+  bad_crc[13] ^= 1;
+  WriteAll(path, bad_crc);
+  EXPECT_EQ(RecordReader::Open(path, {}).status().code(), Status::Code::kCorruption);
+
+  std::string v2 = good;
+  EncodeFixed32(v2.data() + 8, 2);
+  EncodeFixed32(v2.data() + 16, Crc32(std::string_view(v2.data(), 16)));
+  WriteAll(path, v2);
+  EXPECT_EQ(RecordReader::Open(path, {}).status().code(), Status::Code::kUnimplemented);
+
+  EXPECT_EQ(RecordReader::Open(dir.File("missing.rec"), {}).status().code(),
+            Status::Code::kNotFound);
+}
+
+TEST(RecordFile, WriterRefusesEmptyAndOversizedRecords) {
+  TempDir dir;
+  RecordFileOptions options;
+  options.max_record_bytes = 10;
+  auto w = RecordWriter::Create(dir.File("limits.rec"), options);
+  ASSERT_TRUE(w.ok());
+  EXPECT_EQ((*w)->Add("").code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ((*w)->Add(std::string(11, 'x')).code(), Status::Code::kInvalidArgument);
+  EXPECT_TRUE((*w)->Add(std::string(10, 'x')).ok());
+  EXPECT_TRUE((*w)->Sync().ok());
+  EXPECT_EQ((*w)->size(), kRecordFileHeaderBytes + kFrameHeaderBytes + 10);
+}
+
+TEST(RecordFile, OpenForAppendDropsTheTornTailAndContinues) {
+  TempDir dir;
+  const std::string path = dir.File("append.rec");
+  WriteFrames(path, {"first", "second"});
+  const uint64_t full = SizeOf(path);
+  Resize(path, full - 3);
+  ReadResult torn = ReadFrames(path);
+  ASSERT_EQ(torn.frames.size(), 1u);
+  auto w = RecordWriter::OpenForAppend(path, torn.valid_bytes, {});
+  ASSERT_TRUE(w.ok()) << w.status().ToString();
+  ASSERT_TRUE((*w)->Add("third").ok());
+  ASSERT_TRUE((*w)->Sync().ok());
+  ReadResult r = ReadFrames(path);
+  EXPECT_EQ(r.frames, (std::vector<std::string>{"first", "third"}));
+  EXPECT_EQ(r.stop, ReadStop::kEndOfFile);
+  EXPECT_EQ(RecordWriter::OpenForAppend(path, 5, {}).status().code(),
+            Status::Code::kInvalidArgument);
+}
+
+TEST(RecordFile, FailedWriteRollsBackToTheLastSync) {
+  TempDir dir;
+  FaultInjectionEnv env;
+  const std::string path = dir.File("fail.rec");
+  auto w = RecordWriter::Create(path, {}, &env);
+  ASSERT_TRUE(w.ok());
+  ASSERT_TRUE((*w)->Add("durable").ok());
+  ASSERT_TRUE((*w)->Sync().ok());
+  const uint64_t synced = (*w)->synced_size();
+
+  env.FailNthAppend(1, /*partial_bytes=*/5);  // half a frame reaches the file
+  ASSERT_TRUE((*w)->Add("lost").ok());
+  Status s = (*w)->Sync();
+  EXPECT_EQ(s.code(), Status::Code::kIoError);
+  EXPECT_NE(s.message().find("rolled back"), std::string::npos) << s.ToString();
+  EXPECT_EQ(SizeOf(path), synced);
+  EXPECT_EQ((*w)->size(), synced);
+
+  env.FailNthSync(1);
+  ASSERT_TRUE((*w)->Add("lost too").ok());
+  EXPECT_EQ((*w)->Sync().code(), Status::Code::kIoError);
+  EXPECT_EQ(SizeOf(path), synced);
+
+  ASSERT_TRUE((*w)->Add("after").ok());
+  ASSERT_TRUE((*w)->Sync().ok());
+  EXPECT_EQ(ReadFrames(path).frames, (std::vector<std::string>{"durable", "after"}));
+}
+
+TEST(RecordFile, FailedRollbackBreaksTheWriter) {
+  TempDir dir;
+  FaultInjectionEnv env;
+  auto w = RecordWriter::Create(dir.File("broken.rec"), {}, &env);
+  ASSERT_TRUE(w.ok());
+  env.FailNthSync(1);
+  env.set_fail_truncate(true);
+  ASSERT_TRUE((*w)->Add("x").ok());
+  EXPECT_EQ((*w)->Sync().code(), Status::Code::kIoError);
+  env.Reset();
+  EXPECT_EQ((*w)->Add("y").code(), Status::Code::kFailedPrecondition);
+  EXPECT_EQ((*w)->Sync().code(), Status::Code::kFailedPrecondition);
+}
+
+TEST(RecordFile, RollbackDropsUnsyncedFrames) {
+  TempDir dir;
+  const std::string path = dir.File("rollback.rec");
+  RecordFileOptions options;
+  options.buffer_bytes = 16;  // the second frame is flushed to the file before the rollback
+  auto w = RecordWriter::Create(path, options);
+  ASSERT_TRUE(w.ok());
+  ASSERT_TRUE((*w)->Add("kept").ok());
+  ASSERT_TRUE((*w)->Sync().ok());
+  ASSERT_TRUE((*w)->Add("dropped, and longer than the buffer").ok());
+  EXPECT_GT(SizeOf(path), (*w)->synced_size());
+  ASSERT_TRUE((*w)->Rollback().ok());
+  EXPECT_EQ(SizeOf(path), (*w)->synced_size());
+  ASSERT_TRUE((*w)->Close().ok());
+  EXPECT_EQ(ReadFrames(path).frames, (std::vector<std::string>{"kept"}));
+}
+
+TEST(RecordFile, ContentTagNames) {
+  EXPECT_EQ(ContentTagName(kDatasetLogContent), "DLOG");
+  EXPECT_EQ(ContentTagName(kAnyContent), "0x00000000");
+}
+
+}  // namespace
+}  // namespace mimic::transport

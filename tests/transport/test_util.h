@@ -1,0 +1,38 @@
+// Helpers shared by the transport tests: a scratch directory per test, whole-file reads and
+// writes, and realistic protos.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "proto/mimic.pb.h"
+
+namespace mimic::transport::testing {
+
+// A fresh directory under /tmp, removed with everything in it on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+std::string ReadAll(const std::string& path);
+void WriteAll(const std::string& path, const std::string& bytes);
+uint64_t SizeOf(const std::string& path);
+// Cuts (or extends) path to size bytes.
+void Resize(const std::string& path, uint64_t size);
+
+// A transition with num_features features and 6 params, values derived from (actor, step).
+proto::Transition MakeTransition(uint64_t actor_id, uint32_t step, int num_features = 66);
+// A batch of n such transitions.
+proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n,
+                                 int num_features = 66);
+
+}  // namespace mimic::transport::testing
