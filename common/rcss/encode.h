@@ -13,7 +13,8 @@ namespace mimic::rcss::internal {
 
 class Out {
  public:
-  explicit Out(std::string* s) : s_(s) {}
+  // (buf_[0] is set only to spare GCC's -Wmaybe-uninitialized a false positive.)
+  explicit Out(std::string* s) : s_(s) { buf_[0] = 0; }
   ~Out() { Flush(); }
   Out(const Out&) = delete;
   Out& operator=(const Out&) = delete;
@@ -61,6 +62,7 @@ class Out {
     p_ = FormatDouble(v, p_);
   }
   void Flush() {
+    if (p_ == buf_) return;
     s_->append(buf_, static_cast<size_t>(p_ - buf_));
     p_ = buf_;
   }

@@ -1,6 +1,7 @@
 // "%.6g" formatting with a fast exact path, and token-to-number conversion; see numbers.h.
 #include "common/rcss/numbers.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <system_error>
@@ -97,7 +98,14 @@ char* FormatInt(int64_t v, char* out) {
 }
 
 char* FormatDoubleShortest(double v, char* out) {
-  return std::to_chars(out, out + kMaxNumberChars, v).ptr;
+  char* end = std::to_chars(out, out + kMaxNumberChars, v).ptr;
+  // Large integral values come out as plain digits ("30000000000000020"), which would read back
+  // as an out-of-range integer token; write those in the exponent form instead.
+  if (std::fabs(v) > 2147483647.0 &&
+      std::find_if(out, end, [](char c) { return c == '.' || c == 'e'; }) == end) {
+    end = std::to_chars(out, out + kMaxNumberChars, v, std::chars_format::scientific).ptr;
+  }
+  return end;
 }
 
 void AppendDoubleShortest(double v, std::string* out) {

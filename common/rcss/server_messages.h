@@ -347,7 +347,8 @@ using ServerMessage =
                  ScoreReply, ClangReply, OtherMessage>;
 
 // Parses one server datagram (one message; trailing NULs and whitespace are fine). `scratch`
-// holds the token array between calls; `*out` is overwritten.
+// holds the token array between calls; `*out` is overwritten (unspecified after a failure).
+// A rejection's position and reason say what is wrong; its `reply` has no meaning here.
 Status ParseServerMessage(std::string_view datagram, SexpDocument* scratch, ServerMessage* out,
                           Rejection* why = nullptr);
 Result<ServerMessage> ParseServerMessage(std::string_view datagram, Rejection* why = nullptr);

@@ -12,7 +12,9 @@
 //  * illegal_mode: change_mode with an unknown play mode.
 // Stricter than rcssserver, which ignores whatever follows what it scanned: extra arguments,
 // trailing junk and a second command in the datagram are rejected (illegal_command_form); integers
-// must be integer tokens ("3.5" is not 3).
+// must be integer tokens ("3.5" is not 3). Numbers follow sexp.h, not scanf's %lf: "1.", hex
+// floats, "nan" and "inf" are not numbers (rcssserver rejects only NaN in move, and would move the
+// ball to infinity).
 //
 // Writing uses the shortest exact number form (numbers.h). REQUIRES finite numbers.
 #pragma once

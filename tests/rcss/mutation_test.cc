@@ -4,7 +4,10 @@
 // stability.h); a crash or hang fails the test, and sanitizer builds make it thorough.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -121,6 +124,22 @@ TEST(Mutation, RandomBytes) {
     for (char& c : s) c = static_cast<char>(rng());
     ASSERT_EQ(testing::CheckAll(s), "");
   }
+}
+
+// The fuzzer's seed corpus and every input it ever found a bug with (tests/rcss/fuzz/).
+TEST(Mutation, FuzzCorpusAndRegressions) {
+  int files = 0;
+  for (const char* dir : {"tests/rcss/fuzz/corpus", "tests/rcss/fuzz/regressions"}) {
+    ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      std::ifstream in(entry.path(), std::ios::binary);
+      std::stringstream bytes;
+      bytes << in.rdbuf();
+      EXPECT_EQ(testing::CheckAll(bytes.str()), "") << entry.path();
+      ++files;
+    }
+  }
+  EXPECT_GT(files, 20);
 }
 
 }  // namespace

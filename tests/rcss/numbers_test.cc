@@ -90,6 +90,17 @@ TEST(Numbers, ShortestReadsBackExactly) {
   s.clear();
   AppendDoubleShortest(1e-7, &s);
   EXPECT_EQ(s, "1e-07");
+  // Found by the fuzzer: integral values beyond int32 must not look like integer tokens.
+  for (double big : {3.0000000000000002e16, 2147483648.0, -1e15, 1e300}) {
+    s.clear();
+    AppendDoubleShortest(big, &s);
+    double back = 0.0;
+    ASSERT_TRUE(ParseRealToken(s, &back)) << s;
+    EXPECT_EQ(back, big) << s;
+  }
+  s.clear();
+  AppendDoubleShortest(2147483647.0, &s);
+  EXPECT_EQ(s, "2147483647");
 }
 
 TEST(Numbers, Ints) {

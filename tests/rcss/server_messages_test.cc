@@ -403,6 +403,92 @@ TEST(ServerMessages, TrainerLookAndSeeGlobal) {
             "((p \"a\" 2) 1 2 0 0 10 0 5 r))");
 }
 
+// One value of every ServerMessage alternative (numbers chosen to survive 6 digits): each writes,
+// parses back to the same value, and rewrites to the same bytes.
+TEST(ServerMessages, EveryMessageRoundTripsFromValues) {
+  SenseBody sb;
+  sb.time = 77;
+  sb.view_quality = ViewQuality::kLow;
+  sb.view_width = ViewWidth::kNarrow;
+  sb.stamina = 6543.5;
+  sb.effort = 0.85;
+  sb.capacity = 120000;
+  sb.speed = 0.57;
+  sb.speed_direction = -12;
+  sb.head_angle = 45;
+  sb.counts = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  sb.arm = {1, 2, 3.5, -90, 4};
+  sb.focus_side = Side::kRight;
+  sb.focus_unum = 9;
+  sb.focus_count = 2;
+  sb.tackle_expires = 3;
+  sb.tackle_count = 5;
+  sb.collision_player = true;
+  sb.foul_charged = 1;
+  sb.card = Card::kRed;
+  sb.focus_point = FocusPoint{5.5, 12};
+
+  Fullstate fs;
+  fs.time = 5;
+  fs.mode = PlayMode::kFreeKickL;
+  fs.goalie_catch_ball = true;
+  fs.num_players = 2;
+  fs.players[0].unum = 1;
+  fs.players[0].goalie = true;
+  fs.players[0].arm = PointingArm{2.5, 0.25};
+  fs.players[1].side = Side::kRight;
+  fs.players[1].unum = 11;
+  fs.players[1].card = Card::kYellow;
+
+  CoachVisual cv;
+  cv.time = 9;
+  cv.num_players = 1;
+  cv.players[0] = VisualPlayer{"base", 4,  true, {1.5, -2},           {0.1, 0},
+                               -170,   30, -45,  PlayerAction::kKick, Card::kYellow};
+
+  const ServerMessage all[] = {
+      InitReply{Side::kRight, 3, PlayMode::kPlayOn},
+      ReconnectReply{Side::kLeft, PlayMode::kKickInR},
+      TrainerInitReply{},
+      ParamMessage{ParamGroup::kPlayer, {{"player_types", 18}, {"seed", -1.5}, {"s", "x"}}},
+      sb,
+      fs,
+      Think{},
+      Hear{3, Hear::Sender::kTeammate, -45.0, 7, std::string("hi"), true},
+      Hear{3, Hear::Sender::kOpponent, 30.0, 0, std::string("x y"), true},
+      Hear{3, Hear::Sender::kTeammate, std::nullopt, 7, std::nullopt, false},
+      Hear{3, Hear::Sender::kOpponent, std::nullopt, 0, std::nullopt, false},
+      Hear{3, Hear::Sender::kSelf, std::nullopt, 0, std::string("me"), true},
+      Hear{3, Hear::Sender::kReferee, std::nullopt, 0, std::string("play_on"), false},
+      Hear{3, Hear::Sender::kCoach, std::nullopt, 0, std::string("go"), true},
+      Hear{3, Hear::Sender::kOnlineCoachRight, std::nullopt, 0, std::string("c"), true},
+      TrainerHear{4, TrainerHear::Sender::kReferee, "", 0, false, "goal_l_1", false},
+      TrainerHear{4, TrainerHear::Sender::kPlayer, "base", 2, false, "hi", true},
+      OkReply{OkReply::What::kEye, true, 0},
+      OkReply{OkReply::What::kCompression, false, 7},
+      ErrorMessage{"unknown_command"},
+      WarningMessage{"compression_unsupported"},
+      cv,
+      CheckBallReply{10, BallPosition::kGoalL},
+      TeamNamesReply{std::string("base"), std::nullopt},
+      ChangePlayerTypeReply{"base", 3, 5},
+      ChangePlayerTypeNotice{4, 2},
+      ScoreReply{100, 0, 1},
+      ClangReply{7, 9},
+      OtherMessage{"see"},
+  };
+  for (const ServerMessage& m : all) {
+    std::string text;
+    Write(m, &text);
+    auto back = ParseServerMessage(text);
+    ASSERT_TRUE(back.ok()) << text << ": " << back.status().ToString();
+    EXPECT_EQ(*back, m) << text;
+    std::string again;
+    Write(*back, &again);
+    EXPECT_EQ(again, text);
+  }
+}
+
 TEST(ServerMessages, OtherMessagesAreNamedNotDecoded) {
   EXPECT_EQ(ParseAs<OtherMessage>("(see 10 ((f c) 10.5 3) ((b) 5 0))").name, "see");
   EXPECT_EQ(ToText(OtherMessage{"see"}), "(see)");

@@ -13,6 +13,20 @@
 namespace mimic::rcss {
 namespace {
 
+// Sanitizer and unoptimized builds are many times slower: print, but do not judge.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(NDEBUG)
+constexpr bool kJudge = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(undefined_behavior_sanitizer)
+constexpr bool kJudge = false;
+#else
+constexpr bool kJudge = true;
+#endif
+#else
+constexpr bool kJudge = true;
+#endif
+
 Fullstate MakeFullstate(int players) {
   Fullstate m;
   m.time = 1234;
@@ -65,8 +79,10 @@ TEST(Speed, FullstateSenseBodyAndCommands) {
     });
     std::printf("fullstate %2d players (%zu bytes): write %.0f ns, parse %.0f ns\n", players,
                 text.size(), write_ns, parse_ns);
-    EXPECT_LT(write_ns, 2500.0 * players);
-    EXPECT_LT(parse_ns, 5000.0 * players);
+    if (kJudge) {
+      EXPECT_LT(write_ns, 2500.0 * players);
+      EXPECT_LT(parse_ns, 5000.0 * players);
+    }
   }
 
   SenseBody sb;
@@ -90,7 +106,9 @@ TEST(Speed, FullstateSenseBodyAndCommands) {
     if (!ParsePlayerCommands("(dash 100)(done)", &scratch, &commands).ok()) std::abort();
   });
   std::printf("(dash 100)(done): parse %.0f ns\n", cmd_parse);
-  EXPECT_LT(cmd_parse, 20000.0);
+  if (kJudge) {
+    EXPECT_LT(cmd_parse, 20000.0);
+  }
 }
 
 }  // namespace
