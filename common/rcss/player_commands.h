@@ -110,7 +110,8 @@ struct ChangeView {
   bool operator==(const ChangeView&) const = default;
 };
 // (say "msg") or (say msg). The message uses [0-9A-Za-z().+-*/?<>_ ] and is not empty (the flex
-// lexer's character set); length against say_msg_size is the server's business.
+// lexer's character set); length against say_msg_size is the server's business. REQUIRES, when
+// writing an unquoted message, balanced parentheses (it is written as is).
 struct Say {
   std::string message;
   bool quoted = true;

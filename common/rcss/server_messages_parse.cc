@@ -76,9 +76,12 @@ bool ReadFocusPoint(Decoder& d, Args& a, FocusPoint* f) {
   return d.Real(a, &f->distance) && d.Real(a, &f->direction) && d.End(a);
 }
 
-// Finds `name` in a table of item names; returns its index or -1.
+// Finds `name` in a table of item names; returns its index or -1. Items usually come in table
+// order, so the one after `previous` is tried first.
 template <size_t N>
-int ItemIndex(const std::array<std::string_view, N>& names, std::string_view name) {
+int ItemIndex(const std::array<std::string_view, N>& names, std::string_view name, int previous) {
+  const size_t next = static_cast<size_t>(previous + 1);
+  if (next < N && names[next] == name) return static_cast<int>(next);
   for (size_t i = 0; i < N; ++i) {
     if (names[i] == name) return static_cast<int>(i);
   }
@@ -216,12 +219,13 @@ bool ReadSenseItem(Decoder& d, int item, Args& in, SenseBody* m) {
 bool DecodeSenseBody(Decoder& d, Args& a, SenseBody* m) {
   if (!d.Int(a, &m->time)) return false;
   uint32_t seen = 0;
+  int item = -1;
   while (!a.empty()) {
     const uint32_t pos = a.position();
     Args in = a;
     std::string_view name;
     if (!d.List(a, &in) || !d.Symbol(in, &name)) return false;
-    const int item = ItemIndex(kSenseItemNames, name);
+    item = ItemIndex(kSenseItemNames, name, item);
     if (item < 0) return d.Fail(pos, "unknown sense_body item");
     if (seen & (1u << item)) return d.Fail(pos, "sense_body item given twice");
     seen |= 1u << item;
@@ -335,6 +339,7 @@ bool ReadFullstatePlayer(Decoder& d, Args& name, Args& a, FullstatePlayer* p) {
 bool DecodeFullstate(Decoder& d, Args& a, Fullstate* m) {
   if (!d.Int(a, &m->time)) return false;
   uint32_t seen = 0;
+  int item = -1;
   while (!a.empty()) {
     const uint32_t pos = a.position();
     Args in = a;
@@ -363,7 +368,7 @@ bool DecodeFullstate(Decoder& d, Args& a, Fullstate* m) {
     }
     std::string_view name;
     if (!d.Symbol(in, &name)) return false;
-    const int item = ItemIndex(kFullstateItemNames, name);
+    item = ItemIndex(kFullstateItemNames, name, item);
     if (item < 0) return d.Fail(pos, "unknown fullstate item");
     if (seen & (1u << item)) return d.Fail(pos, "fullstate item given twice");
     seen |= 1u << item;

@@ -84,6 +84,7 @@ struct TeamNames {
   bool operator==(const TeamNames&) const = default;
 };
 // (say MSG): unquoted, [0-9A-Za-z().+-*/?<>_ ] (rcssserver's scanf set; a quote is an error).
+// REQUIRES balanced parentheses when writing (the message is written as is).
 struct Say {
   std::string message;
   bool operator==(const Say&) const = default;

@@ -4,6 +4,7 @@
 // meaningful on a loaded machine. Run: ctest -R rcss_test --verbose -R Speed
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -53,12 +54,18 @@ Fullstate MakeFullstate(int players) {
   return m;
 }
 
+// The best of ten batches, so that a busy machine disturbs the figure as little as possible.
 template <typename F>
 double NsPerOp(int iterations, F&& f) {
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < iterations; ++i) f();
-  const auto end = std::chrono::steady_clock::now();
-  return std::chrono::duration<double, std::nano>(end - start).count() / iterations;
+  double best = 1e300;
+  for (int batch = 0; batch < 10; ++batch) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < iterations / 10; ++i) f();
+    const auto end = std::chrono::steady_clock::now();
+    best = std::min(
+        best, std::chrono::duration<double, std::nano>(end - start).count() / (iterations / 10));
+  }
+  return best;
 }
 
 TEST(Speed, FullstateSenseBodyAndCommands) {
