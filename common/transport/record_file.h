@@ -101,6 +101,7 @@ class RecordWriter {
                                                              uint64_t valid_bytes,
                                                              const RecordFileOptions& options,
                                                              Env* env = Env::Default());
+  // Closes without flushing: frames not yet written are lost, as in a crash. Call Sync or Close.
   ~RecordWriter();
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
