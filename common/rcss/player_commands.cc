@@ -505,9 +505,9 @@ bool DecodeConnect(Decoder& d, player::Connect* out) {
   if (!is_init && !is_reconnect) {
     return d.Fail(ErrorReply::kUnknownCommand, list.offset, "expected init or reconnect");
   }
-  if (doc.num_top_level() != 1)
-    return d.Fail(list.next < doc.size() ? doc[list.next].offset : 0,
-                  "one command per connect datagram");
+  if (doc.num_top_level() != 1) {
+    return d.Fail(doc[list.next].offset, "one command per connect datagram");
+  }
   a.Next();
   if (is_reconnect) {
     player::Reconnect r;
