@@ -1,5 +1,6 @@
 #include "sim/params.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -49,6 +50,22 @@ Status ParseValue(std::string_view name, std::string_view text, bool* out) {
   return Status::Ok();
 }
 
+struct EchoParam {
+  const char* name;
+  int version;
+  const char* default_text;
+};
+constexpr EchoParam kEchoParams[] = {
+#include "sim/echo_params.inc"
+};
+
+const EchoParam* FindEcho(std::string_view name) {
+  for (const EchoParam& e : kEchoParams) {
+    if (name == e.name) return &e;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::vector<ParamValue> ListServerParams(const ServerParams& p) {
@@ -56,6 +73,11 @@ std::vector<ParamValue> ListServerParams(const ServerParams& p) {
 #define MIMIC_LIST_PARAM(type, name, def, version) out.push_back({#name, version, p.name});
   MIMIC_SERVER_PARAMS(MIMIC_LIST_PARAM)
 #undef MIMIC_LIST_PARAM
+  for (const EchoParam& e : kEchoParams) {
+    auto it = p.echo_overrides.find(e.name);
+    out.push_back({e.name, e.version, std::string(it != p.echo_overrides.end() ? it->second : e.default_text)});
+  }
+  std::sort(out.begin(), out.end(), [](const ParamValue& a, const ParamValue& b) { return a.name < b.name; });
   return out;
 }
 
@@ -70,7 +92,19 @@ Status SetServerParam(ServerParams& params, std::string_view name, std::string_v
   }
   MIMIC_SERVER_PARAMS(MIMIC_SET_PARAM)
 #undef MIMIC_SET_PARAM
-  if (!found) return Status::NotFound("unknown parameter server::" + std::string(name));
+  if (!found) {
+    const EchoParam* echo = FindEcho(name);
+    if (!echo) return Status::NotFound("unknown parameter server::" + std::string(name));
+    // Echo-only: keep the text (quoted when the default is a string), refuse anything that
+    // would break the server_param message.
+    if (value.find_first_of("()\"\n\r") != std::string_view::npos || value.size() > 256) {
+      return Status::InvalidArgument("server::" + std::string(name) + ": '" + std::string(value) +
+                                     "' has characters server_param cannot carry");
+    }
+    const bool quoted = echo->default_text[0] == '"';
+    params.echo_overrides[std::string(name)] = quoted ? "\"" + std::string(value) + "\"" : std::string(value);
+    return Status::Ok();
+  }
   MIMIC_RETURN_IF_ERROR(st);
   MIMIC_RETURN_IF_ERROR(ValidateServerParams(candidate));
   params = candidate;

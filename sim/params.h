@@ -7,6 +7,7 @@
 // 999 marks parameters that it never sends.
 #pragma once
 
+#include <map>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -175,16 +176,21 @@ struct ServerParams {
   bool referees_on() const { return !coach || coach_w_referee; }
   // All noise off: the deterministic mode of HFO.
   void DisableNoise() { player_rand = ball_rand = kick_rand = wind_rand = 0.0; }
+
+  // Overrides of parameters mimic only echoes in server_param (logging, clang, penalties, ...):
+  // name -> value text as it goes on the wire.
+  std::map<std::string, std::string, std::less<>> echo_overrides;
 };
 
-// One parameter's name, protocol version and current value (for `server_param`).
+// One parameter's name, protocol version and current value (for `server_param`). Echo-only
+// parameters carry their wire text (strings quoted).
 struct ParamValue {
   std::string_view name;
   int version;
-  std::variant<int, double, bool> value;
+  std::variant<int, double, bool, std::string> value;
 };
 
-// Every typed parameter, in declaration order.
+// Every parameter rcssserver 19 sends in server_param (typed and echo-only), sorted by name.
 std::vector<ParamValue> ListServerParams(const ServerParams& params);
 
 // Sets `name` (without the "server::" prefix) from its text form. Booleans accept

@@ -10,6 +10,15 @@
 
 namespace mimic::sim {
 
+// rcssserver's normalize_angle, result in [-pi, pi]: -pi stays -pi. (mimic::NormalizeRad maps to
+// (-pi, pi]; the difference flips the sign of sin(pi)-sized residues, which fullstate prints.)
+inline double NormalizeAngle(double a) {
+  if (std::fabs(a) > 2.0 * kPi) a = std::fmod(a, 2.0 * kPi);
+  if (a < -kPi) a += 2.0 * kPi;
+  if (a > kPi) a -= 2.0 * kPi;
+  return a;
+}
+
 // Dash direction rate r(D) of the v19 model, D in degrees in [-180, 180]: 1 at 0, side_dash_rate
 // at +-90, back_dash_rate at 180; clamped to [0, 1].
 inline double DashDirectionRate(const ServerParams& p, double dir_deg) {
@@ -41,7 +50,7 @@ inline Vec2 KickAcceleration(const ServerParams& p, Vec2 player_pos, double body
   power = std::clamp(power, p.minpower, p.maxpower);
   const double dir = Deg2Rad(std::clamp(dir_deg, p.minmoment, p.maxmoment));
   const Vec2 rpos = ball_pos - player_pos;
-  const double dir_diff = std::fabs(NormalizeRad(rpos.Angle() - body));
+  const double dir_diff = std::fabs(NormalizeAngle(rpos.Angle() - body));
   const double dist_ball = rpos.Length() - p.player_size - p.ball_size;
   return Vec2::Polar(power * p.kick_power_rate * KickEffectiveness(p, dir_diff, dist_ball), dir + body);
 }

@@ -1,8 +1,8 @@
 // The referees of rcssserver 19 that mimic implements (SPEC.md section 7): time (halves and the
 // end of normal time), free kicks and set plays (including goal kicks, drop balls and free-kick
-// faults), touch (goals, kick-ins, corners, goal kicks) and catch (free kick or catch fault).
-// Not implemented, each said in docs/SIMULATOR.md: offside, fouls and cards, back passes, ball
-// stuck, illegal defense, extra time and penalty shoot-outs, keepaway.
+// faults), touch (goals, kick-ins, corners, goal kicks) and catch (free kick, catch fault, back
+// pass). Not implemented, each said in docs/SIMULATOR.md: offside, fouls and cards, ball stuck,
+// illegal defense, extra time and penalty shoot-outs, keepaway.
 // With server::coach=true (and not coach_w_referee) no referee runs at all, as in rcssserver.
 #include <algorithm>
 #include <cmath>
@@ -81,6 +81,14 @@ Vec2 MoveOutOfPenalty(Side side, Vec2 p) {
   return p;
 }
 
+// Moves a spot out of the goal area of `side` (kNeutral: both), along x only.
+Vec2 MoveOutOfGoalArea(Side side, Vec2 p) {
+  const double edge = kPitchHalfLength - kGoalAreaLength;
+  if (side != Side::kRight && p.x <= -edge && std::fabs(p.y) <= kGoalAreaHalfWidth) p.x = -edge + kEps;
+  if (side != Side::kLeft && p.x >= edge && std::fabs(p.y) <= kGoalAreaHalfWidth) p.x = edge - kEps;
+  return p;
+}
+
 // Inside the penalty area of `side` (kNeutral: either), grown by the ball's size.
 bool InPenaltyArea(Side side, Vec2 p, double ball_size) {
   const double x0 = kPitchHalfLength - kPenaltyAreaLength - ball_size;
@@ -150,6 +158,7 @@ void World::OnPlayModeChange(PlayMode mode) {
   // TouchRef
   if (mode != PlayMode::kPlayOn) last_toucher_ = -1;
   // CatchRef
+  if (mode != PlayMode::kPlayOn) last_back_passer_ = before_last_back_passer_ = -1;
   if (mode == PlayMode::kCatchFaultL || mode == PlayMode::kCatchFaultR) {
     catcher_ = -1;
     after_catch_fault_time_ = 0;
@@ -204,6 +213,17 @@ void World::OnKickTaken(const Player& kicker, double accel_r) {
       kick_taken_ = false;
     }
   }
+  // CatchRef: who kicked last, for back passes.
+  NoteTeamTouch(kicker.side);
+  if (team_l_touched_ && team_r_touched_) {
+    last_back_passer_ = before_last_back_passer_ = -1;
+  } else {
+    if (last_back_passer_ != id) {
+      before_last_back_passer_ = last_back_passer_;
+      last_back_passer_ = id;
+    }
+    last_back_passer_time_ = time_;
+  }
   // TouchRef: the last toucher; for simultaneous kicks the larger acceleration wins.
   if (std::fabs(ball_.pos.x) <= kPitchHalfLength + params_.ball_size) {
     if (last_touched_time_ == time_ && last_touched_accel_r_ <= accel_r) {
@@ -239,6 +259,9 @@ void World::OnBallTouched(const Player& player) {
       kick_taken_ = false;
     }
   }
+  // CatchRef: a touch by both teams ends a back-pass chain.
+  NoteTeamTouch(player.side);
+  if (team_l_touched_ && team_r_touched_) last_back_passer_ = before_last_back_passer_ = -1;
   // TouchRef
   if (std::fabs(ball_.pos.x) <= kPitchHalfLength + params_.ball_size) {
     if (last_touched_time_ == time_ && last_touched_accel_r_ <= 0.0) {
@@ -252,6 +275,19 @@ void World::OnBallTouched(const Player& player) {
   }
 }
 
+void World::NoteTeamTouch(Side side) {
+  if (side == Side::kLeft) team_l_touched_ = true;
+  if (side == Side::kRight) team_r_touched_ = true;
+}
+
+void World::CallBackPass(Side side) {
+  const Vec2 pos = MoveOutOfGoalArea(side, TruncateToPitch(ball_.pos));
+  catcher_ = -1;
+  PlaceBallForSetPlay(side == Side::kLeft ? PlayMode::kBackPassL : PlayMode::kBackPassR, Opposite(side), pos);
+  last_back_passer_ = -1;
+  after_back_pass_time_ = 0;
+}
+
 void World::OnBallCaught(const Player& catcher) {
   if (!IsPenaltyShootOut(play_mode_)) {
     Announce(std::string("goalie_catch_ball_") + (catcher.side == Side::kLeft ? "l" : "r"));
@@ -259,16 +295,31 @@ void World::OnBallCaught(const Player& catcher) {
   Collisions();
   OnBallTouched(catcher);
   if (params_.referees_on() && !IsPenaltyShootOut(play_mode_)) {
-    // CatchRef: outside the own penalty area a catch is a fault; otherwise a free kick.
-    // (Back passes are not refereed by mimic.)
-    if (play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
-        play_mode_ != PlayMode::kTimeOver && !InPenaltyArea(catcher.side, ball_.pos, params_.ball_size)) {
+    const int id = PlayerIndex(catcher.side, catcher.unum);
+    const bool live = play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
+                      play_mode_ != PlayMode::kTimeOver;
+    // CatchRef: outside the own penalty area a catch is a fault; a teammate's (or the goalie's
+    // own earlier) kick makes it a back pass; otherwise the goalie gets a free kick.
+    if (live && !InPenaltyArea(catcher.side, ball_.pos, params_.ball_size)) {
       PlaceBallForSetPlay(catcher.side == Side::kLeft ? PlayMode::kCatchFaultL : PlayMode::kCatchFaultR,
                           Opposite(catcher.side), MoveOutOfPenalty(catcher.side, TruncateToPitch(ball_.pos)));
       catcher_ = -1;
-    } else {
-      AwardFreeKick(catcher.side, ball_.pos);
+      return;
     }
+    if (params_.back_passes && live && last_back_passer_ >= 0 &&
+        players_[last_back_passer_].side == catcher.side) {
+      const bool before_is_opponent = before_last_back_passer_ >= 0 &&
+                                      players_[before_last_back_passer_].side != catcher.side;
+      const bool own_kick_after_opponent = last_back_passer_ == id && before_is_opponent;
+      const bool simultaneous = time_ == last_back_passer_time_ &&
+                                (before_last_back_passer_ < 0 || before_is_opponent);
+      if (!own_kick_after_opponent && !simultaneous) {
+        CallBackPass(catcher.side);
+        return;
+      }
+    }
+    last_back_passer_ = before_last_back_passer_ = -1;
+    AwardFreeKick(catcher.side, ball_.pos);
   }
   if (play_mode_ == PlayMode::kFreeKickL || play_mode_ == PlayMode::kFreeKickR) {
     catcher_ = PlayerIndex(catcher.side, catcher.unum);
@@ -278,11 +329,22 @@ void World::OnBallCaught(const Player& catcher) {
 void World::OnBallPunched(const Player& catcher) {
   OnBallTouched(catcher);
   if (!params_.referees_on() || IsPenaltyShootOut(play_mode_)) return;
-  if (play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
-      play_mode_ != PlayMode::kTimeOver && !InPenaltyArea(catcher.side, ball_.pos, params_.ball_size)) {
+  const int id = PlayerIndex(catcher.side, catcher.unum);
+  const bool live = play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
+                    play_mode_ != PlayMode::kTimeOver;
+  if (live && !InPenaltyArea(catcher.side, ball_.pos, params_.ball_size)) {
     PlaceBallForSetPlay(catcher.side == Side::kLeft ? PlayMode::kCatchFaultL : PlayMode::kCatchFaultR,
                         Opposite(catcher.side), MoveOutOfPenalty(catcher.side, TruncateToPitch(ball_.pos)));
+    return;
   }
+  if (live && time_ != last_back_passer_time_ && last_back_passer_ >= 0 &&
+      players_[last_back_passer_].side == catcher.side && params_.back_passes) {
+    const bool own_kick_after_opponent = last_back_passer_ == id && before_last_back_passer_ >= 0 &&
+                                         players_[before_last_back_passer_].side != catcher.side;
+    if (!own_kick_after_opponent) CallBackPass(catcher.side);
+    return;
+  }
+  last_back_passer_ = before_last_back_passer_ = -1;
 }
 
 // ---- awards ------------------------------------------------------------------------------------
@@ -498,7 +560,17 @@ void World::RefereeTouch() {
 
 void World::RefereeCatch() {
   const PlayMode pm = play_mode_;
+  team_l_touched_ = team_r_touched_ = false;
   if (IsPenaltyShootOut(pm)) return;
+  if (pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR) {
+    const Side offender = pm == PlayMode::kBackPassL ? Side::kLeft : Side::kRight;
+    ++after_back_pass_time_;
+    if (after_back_pass_time_ > kAfterFaultWait - kClearPlayerTime) ClearPlayersFromBall(offender);
+    if (after_back_pass_time_ > kAfterFaultWait) {
+      SetPlayMode(offender == Side::kLeft ? PlayMode::kIndirectFreeKickR : PlayMode::kIndirectFreeKickL);
+    }
+    return;
+  }
   if (pm == PlayMode::kCatchFaultL || pm == PlayMode::kCatchFaultR) {
     const Side offender = pm == PlayMode::kCatchFaultL ? Side::kLeft : Side::kRight;
     ++after_catch_fault_time_;
@@ -526,20 +598,45 @@ void World::ClearPlayersFromBall(Side side) {
                               pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR;
   const double clear = near_goal_rule ? kGoalAreaLength : kKickOffClearDistance;
   const bool indirect = pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR ||
+                        pm == PlayMode::kFoulChargeL || pm == PlayMode::kFoulChargeR ||
+                        pm == PlayMode::kFoulPushL || pm == PlayMode::kFoulPushR ||
                         pm == PlayMode::kIndirectFreeKickL || pm == PlayMode::kIndirectFreeKickR;
   const double max_x = kPitchHalfLength + kPitchMargin;
   const double max_y = kPitchHalfWidth + kPitchMargin;
+  const Vec2 b = ball_.pos;
+  const bool ball_at_corner = std::fabs(b.x) > max_x - clear && std::fabs(b.y) > max_y - clear;
+  auto mirror_through_ball = [&](Vec2 q) { return b - (q - b); };
   for (int loop = 0; loop < 10; ++loop) {
     bool moved = false;
     for (Player& p : players_) {
       if (!p.enabled || (side != Side::kNeutral && p.side != side)) continue;
+      // A defender may stand on its goal line against an indirect kick.
       if (indirect && std::fabs(p.pos.x) >= kPitchHalfLength) continue;
       const double r = clear + params_.player_size;
-      if (p.pos.DistanceTo(ball_.pos) > r) continue;
-      Vec2 np = NearestCircleEdge(ball_.pos, r + 1.0e-5, p.pos);
-      if (std::fabs(np.x) > max_x || std::fabs(np.y) > max_y) {
-        np = ball_.pos - (np - ball_.pos);  // the other side of the ball
+      if (p.pos.DistanceTo(b) > r) continue;
+      Vec2 np = NearestCircleEdge(b, r + 1.0e-5, p.pos);
+      if (ball_at_corner && std::fabs(np.x) > kPitchHalfLength && std::fabs(np.y) > kPitchHalfWidth) {
+        np = mirror_through_ball(np);
       }
+      if (indirect && std::fabs(np.x) > kPitchHalfLength) {
+        // Onto the goal line, along the line from the ball.
+        const double tangent = (np.y - b.y) / (np.x - b.x);
+        np.x = np.x > 0.0 ? kPitchHalfLength : -kPitchHalfLength;
+        np.y = b.y + tangent * (np.x - b.x);
+      }
+      if (std::fabs(np.x) > max_x) {
+        const double theta = std::acos((max_x - std::fabs(b.x)) / r);
+        const double dy = std::fabs(r * std::sin(theta));
+        np.x = np.x < 0.0 ? -max_x : max_x;
+        np.y = b.y + (np.y < b.y ? -dy - 1.0e-5 : dy + 1.0e-5);
+      }
+      if (std::fabs(np.y) > max_y) {
+        const double theta = std::acos((max_y - std::fabs(b.y)) / r);
+        const double dx = std::fabs(r * std::sin(theta));
+        np.x = b.x + (np.x < b.x ? -dx - 1.0e-5 : dx + 1.0e-5);
+        np.y = np.y < 0.0 ? -max_y : max_y;
+      }
+      if (std::fabs(np.x) > max_x || std::fabs(np.y) > max_y) np = mirror_through_ball(np);
       p.pos = np;
       p.vel = {};
       p.accel = {};

@@ -119,7 +119,7 @@ Result<PlayerId> World::AddPlayer(Side side, int unum, bool goalie) {
   p.goalie = goalie;
   const double s = static_cast<double>(side);
   p.pos = {-3.0 * unum * s, -37.0};
-  p.body = p.body_committed = (side == Side::kLeft ? 0.0 : kPi);
+  p.body = p.body_committed = 0.0;  // both sides face +x on connect (verified on 19.0.0)
   RecoverPlayer(p);
   p.recovery = params_.recover_init;
   p.effort = params_.effort_init;
@@ -186,8 +186,10 @@ void World::ApplyDashEffect(Player& p) {
   double consumed = lc + rc;
   if (consumed < 1.0e-5) return;
   consumed = std::min(consumed, p.stamina + params_.extra_stamina);
+  // As rcssserver: the right share is computed with the left share already rescaled, so a
+  // stamina-limited dash has unequal legs and turns the body (verified on 19.0.0).
   const double lc_share = consumed * lc / (lc + rc);
-  const double rc_share = consumed * rc / (lc + rc);
+  const double rc_share = consumed * rc / (lc_share + rc);
 
   auto leg_accel = [&](double leg_power, double leg_dir, double consumed_share) {
     const double power = Clamp(leg_power < 0.0 ? -consumed_share : consumed_share * 2.0,
@@ -198,7 +200,7 @@ void World::ApplyDashEffect(Player& p) {
       magnitude /= (p.side == Side::kLeft ? params_.slowness_on_top_for_left_team
                                           : params_.slowness_on_top_for_right_team);
     }
-    Vec2 accel = Vec2::Polar(magnitude, NormalizeRad(p.body_committed + Deg2Rad(leg_dir)));
+    Vec2 accel = Vec2::Polar(magnitude, NormalizeAngle(p.body_committed + Deg2Rad(leg_dir)));
     return power < 0.0 ? -accel : accel;
   };
   const Vec2 left_accel = leg_accel(lp, p.left_leg.dash_dir, lc_share);
@@ -214,7 +216,7 @@ void World::ApplyDashEffect(Player& p) {
   if (p.left_leg.command == Leg::Command::kDash) {
     const double omega = (body_unit.Dot(vel_l) - body_unit.Dot(vel_r)) / (params_.player_size * 2.0);
     const double noise = 1.0 + rng_.Uniform(-params_.player_rand, params_.player_rand);
-    p.body = NormalizeRad(p.body_committed + noise * omega);
+    p.body = NormalizeAngle(p.body_committed + noise * omega);
   }
   p.stamina = std::max(0.0, p.stamina - consumed);
 }
@@ -226,7 +228,7 @@ CommandReply World::Turn(PlayerId id, double moment_deg) {
   if (p.right_leg.command == Leg::Command::kNone) p.right_leg.command = Leg::Command::kTurn;
   const double moment = Deg2Rad(Clamp(moment_deg, params_.minmoment, params_.maxmoment));
   const double noise = 1.0 + rng_.Uniform(-params_.player_rand, params_.player_rand);
-  p.body = NormalizeRad(p.body_committed +
+  p.body = NormalizeAngle(p.body_committed +
                         noise * moment / (1.0 + params_.inertia_moment * p.vel.Length()));
   ++p.counts.turn;
   p.command_done = true;
@@ -252,7 +254,7 @@ CommandReply World::Kick(PlayerId id, double power, double dir_deg) {
   if (KickForbidden(play_mode_) || !BallKickable(id)) return CommandReply::kOk;  // kick fault
 
   const Vec2 rpos = ball_.pos - p.pos;
-  const double dir_diff = std::fabs(NormalizeRad(rpos.Angle() - p.body_committed));
+  const double dir_diff = std::fabs(NormalizeAngle(rpos.Angle() - p.body_committed));
   const double dist_ball = rpos.Length() - params_.player_size - params_.ball_size;
   Vec2 accel = KickAcceleration(params_, p.pos, p.body_committed, ball_.pos, power, dir_deg);
 
@@ -622,8 +624,12 @@ void World::IntegrateObject(Vec2& pos, Vec2& vel, Vec2& accel, double size, doub
     const double r = rng_.Uniform(0.0, rand * vel.Length());
     vel += Vec2::Polar(r, rng_.Uniform(-kPi, kPi));
   }
-  // Wind contributes nothing while wind_rand < 1e-10 (Q11).
-  if (params_.wind_rand >= kEps) {
+  // Wind contributes nothing while wind_rand < 1e-10 (Q11); rcssserver still adds a zero vector,
+  // which turns a -0 component (from the -0.1 collision factor) into +0 as it prints.
+  if (params_.wind_rand < kEps) {
+    vel.x += 0.0;
+    vel.y += 0.0;
+  } else {
     const double speed = vel.Length();
     const Vec2 wind_vec = Vec2::Polar(params_.wind_force, Deg2Rad(params_.wind_dir));
     const double weight = (size == params_.ball_size ? params_.ball_weight : params_.player_weight);
@@ -731,7 +737,7 @@ void World::CollidePair(Vec2 a_pos, double a_size, Vec2 b_pos, double b_size, Ve
   if (a_pos == b_pos || (mid2a.Length() < kEps && mid2b.Length() < kEps)) {
     const double a_ang = rng_.Uniform(-kPi, kPi);
     mid2a = Vec2::Polar(half, a_ang);
-    mid2b = Vec2::Polar(half, NormalizeRad(a_ang + kPi));
+    mid2b = Vec2::Polar(half, NormalizeAngle(a_ang + kPi));
   } else {
     mid2a = mid2a.WithLength(half);
     mid2b = mid2b.WithLength(half);

@@ -157,7 +157,7 @@ class World {
 
   // ---- connection -----------------------------------------------------------------------
   // Enables the next free unum of `side` (1, 2, ... in connection order) as rcssserver does on
-  // init: body angle 0 (left) or 180 degrees (right), position (-3 unum s, -37), full stamina.
+  // init: body angle 0 on both sides, position (-3 unum s, -37), full stamina.
   // Fails when the side is full or a second goalie is asked for.
   Result<PlayerId> AddPlayer(Side side, bool goalie);
   // Enables a specific unum (used by tests and reconnect logic).
@@ -264,6 +264,8 @@ class World {
   void OnBallTouched(const Player& player);
   void OnBallCaught(const Player& catcher);
   void OnBallPunched(const Player& catcher);
+  void CallBackPass(Side side);
+  void NoteTeamTouch(Side side);
   void SetPlayMode(PlayMode mode);
   void Announce(std::string text);
   void PlaceBallForSetPlay(PlayMode mode, Side kick_off_side, Vec2 pos);
@@ -307,6 +309,14 @@ class World {
   int half_time_count_ = 0;
   int after_catch_fault_time_ = 0;
   int after_free_kick_fault_time_ = 0;
+  int after_back_pass_time_ = 0;
+  // Back-pass bookkeeping (CatchRef): the last two kickers and whether each team touched the ball
+  // this cycle.
+  int last_back_passer_ = -1;
+  int before_last_back_passer_ = -1;
+  int64_t last_back_passer_time_ = -1;
+  bool team_l_touched_ = false;
+  bool team_r_touched_ = false;
   int goal_kick_count_ = 0;
 };
 

@@ -43,7 +43,7 @@ TEST(World, ConnectPlacesPlayerOffTheField) {
   EXPECT_DOUBLE_EQ(w.player(a).pos.y, -37.0);
   EXPECT_DOUBLE_EQ(w.player(a).body_committed, 0.0);
   EXPECT_DOUBLE_EQ(w.player(b).pos.x, 3.0);
-  EXPECT_DOUBLE_EQ(w.player(b).body_committed, kPi);
+  EXPECT_DOUBLE_EQ(w.player(b).body_committed, 0.0);  // 19.0.0: both sides face +x
   EXPECT_FALSE(w.AddPlayer(Side::kRight, true).ok());  // a second goalie
   EXPECT_EQ(w.play_mode(), PlayMode::kBeforeKickOff);
 }
@@ -431,7 +431,7 @@ TEST(World, DeterminismPinnedHash) {
   EXPECT_EQ(NoisyRunHash(42), NoisyRunHash(42));
   EXPECT_NE(NoisyRunHash(42), NoisyRunHash(43));
   // Pinned: update only for an intended change of physics or of the random stream.
-  EXPECT_EQ(NoisyRunHash(42), 0x20db9049f5b1348dULL) << std::hex << NoisyRunHash(42);
+  EXPECT_EQ(NoisyRunHash(42), 0xa9f6fa26db9eb850ULL) << std::hex << NoisyRunHash(42);
 }
 
 }  // namespace

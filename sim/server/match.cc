@@ -1,0 +1,684 @@
+#include "sim/server/match.h"
+
+#include "sim/physics.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace mimic::server {
+namespace {
+
+using rcss::ErrorReply;
+
+constexpr std::string_view kNotNullTerminated = "(warning message_not_null_terminated)";
+
+struct PlayerParamDefault {
+  const char* name;
+  const char* text;
+};
+constexpr PlayerParamDefault kPlayerParams[] = {
+#include "sim/server/player_params.inc"
+};
+
+std::string ErrorText(ErrorReply e) { return "(error " + std::string(rcss::ToString(e)) + ")"; }
+
+rcss::Side ToRcss(sim::Side s) { return s == sim::Side::kLeft ? rcss::Side::kLeft : rcss::Side::kRight; }
+
+// A wire value: quoted text is a string, a number with '.', 'e' or "inf" a real, else an integer.
+rcss::ParamValue ParseEchoValue(const std::string& text) {
+  if (!text.empty() && text.front() == '"') return text.substr(1, text.size() - 2);
+  int i = 0;
+  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), i);
+  if (ec == std::errc() && p == text.data() + text.size()) return i;
+  double d = 0.0;
+  std::from_chars(text.data(), text.data() + text.size(), d);
+  return d;
+}
+
+// Strips trailing NULs; reports whether there was one.
+std::string_view StripNul(std::string_view d, bool* had_nul) {
+  *had_nul = !d.empty() && d.back() == '\0';
+  while (!d.empty() && d.back() == '\0') d.remove_suffix(1);
+  return d;
+}
+
+std::string QuoteSay(std::string_view msg) { return "\"" + std::string(msg) + "\""; }
+
+}  // namespace
+
+std::vector<std::string_view> SplitTopLevel(std::string_view d) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < d.size()) {
+    while (i < d.size() && (d[i] == ' ' || d[i] == '\t' || d[i] == '\n' || d[i] == '\r')) ++i;
+    if (i >= d.size()) break;
+    if (d[i] != '(') {
+      out.push_back(d.substr(i));  // not an expression: the parser rejects it
+      break;
+    }
+    const size_t start = i;
+    int depth = 0;
+    bool quoted = false;
+    for (; i < d.size(); ++i) {
+      const char c = d[i];
+      if (quoted) {
+        if (c == '"') quoted = false;
+      } else if (c == '"') {
+        quoted = true;
+      } else if (c == '(') {
+        ++depth;
+      } else if (c == ')' && --depth == 0) {
+        ++i;
+        break;
+      }
+    }
+    out.push_back(d.substr(start, i - start));
+    if (depth != 0) break;
+  }
+  return out;
+}
+
+Match::Match(const sim::ServerParams& params, uint64_t seed)
+    : world_(params, seed), player_param_seed_(seed) {}
+
+// ---- players ---------------------------------------------------------------------------------
+
+void Match::AppendInitBurst(int to, double version, std::vector<Outgoing>* out) const {
+  out->push_back({to, rcss::ToText(BuildServerParam(version))});
+  out->push_back({to, rcss::ToText(BuildPlayerParam())});
+  for (int t = 0; t < 18; ++t) out->push_back({to, rcss::ToText(BuildPlayerType(t, version))});
+}
+
+std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
+                                                  std::vector<Outgoing>* out) {
+  bool had_nul = false;
+  datagram = StripNul(datagram, &had_nul);
+  rcss::Rejection why;
+  auto connect = rcss::ParsePlayerConnect(datagram, &why);
+  if (!connect.ok()) {
+    ++counters_.rejected_datagrams;
+    out->push_back({kNewClient, ErrorText(why.reply)});
+    return std::nullopt;
+  }
+  const std::string no_more = "(error no_more_player_or_goalie_or_illegal_client_version)";
+  if (const auto* init = std::get_if<rcss::player::Init>(&*connect)) {
+    const double version = init->version.value_or(3.0);
+    // mimic writes the protocol 15+ formats; older clients are refused like unknown versions.
+    if (version < 15.0 || version >= 20.0) {
+      out->push_back({kNewClient, no_more});
+      return std::nullopt;
+    }
+    sim::Side side;
+    if (team_left_.empty() || team_left_ == init->team) {
+      team_left_ = init->team;
+      side = sim::Side::kLeft;
+    } else if (team_right_.empty() || team_right_ == init->team) {
+      team_right_ = init->team;
+      side = sim::Side::kRight;
+    } else {
+      out->push_back({kNewClient, "(error no_more_team)"});
+      return std::nullopt;
+    }
+    auto id = world_.AddPlayer(side, init->goalie);
+    if (!id.ok()) {
+      out->push_back({kNewClient, no_more});
+      return std::nullopt;
+    }
+    clients_[*id] = {true, version};
+    const int u = world_.player(*id).unum;
+    out->push_back({*id, rcss::ToText(rcss::InitReply{ToRcss(side), u, world_.play_mode()})});
+    AppendInitBurst(*id, version, out);
+    if (version >= 18.0) out->push_back({*id, "(ok synch_see)"});
+    return *id;
+  }
+  const auto& re = std::get<rcss::player::Reconnect>(*connect);
+  const auto side = SideOfTeam(re.team);
+  if (!side || re.unum < 1 || re.unum > sim::kMaxPlayersPerSide ||
+      world_.play_mode() == sim::PlayMode::kPlayOn) {
+    out->push_back({kNewClient, no_more});
+    return std::nullopt;
+  }
+  const sim::PlayerId id = sim::PlayerIndex(*side, re.unum);
+  if (!world_.player(id).enabled) {
+    out->push_back({kNewClient, no_more});
+    return std::nullopt;
+  }
+  clients_[id] = {true, clients_[id].version};
+  out->push_back({id, rcss::ToText(rcss::ReconnectReply{ToRcss(*side), world_.play_mode()})});
+  AppendInitBurst(id, clients_[id].version, out);
+  return id;
+}
+
+void Match::DisconnectPlayer(sim::PlayerId id) {
+  // rcssserver keeps a disconnected player on the field until the game ends; so does mimic.
+  clients_[id].connected = false;
+}
+
+void Match::HandlePlayer(sim::PlayerId id, std::string_view datagram, std::vector<Outgoing>* out,
+                         bool* done, bool* bye) {
+  ++counters_.player_datagrams;
+  bool had_nul = false;
+  datagram = StripNul(datagram, &had_nul);
+  if (!had_nul && !datagram.empty()) out->push_back({id, std::string(kNotNullTerminated)});
+  for (std::string_view piece : SplitTopLevel(datagram)) {
+    if (!rcss::ParsePlayerCommands(piece, &scratch_, &commands_).ok()) {
+      // Like rcssserver's parser: the commands before the bad one have run.
+      ++counters_.rejected_datagrams;
+      out->push_back({id, ErrorText(ErrorReply::kIllegalCommandForm)});
+      break;
+    }
+    for (const rcss::player::Command& c : commands_) RunPlayerCommand(id, c, out, done, bye);
+    FlushReferee(out);
+    if (*bye) break;
+  }
+}
+
+void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& command,
+                             std::vector<Outgoing>* out, bool* done, bool* bye) {
+  namespace pc = rcss::player;
+  const sim::Player& me = world_.player(id);
+  std::visit(
+      [&](const auto& c) {
+        using T = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<T, pc::Dash>) {
+          world_.Dash(id, c.power, c.direction.value_or(0.0));
+        } else if constexpr (std::is_same_v<T, pc::BipedalDash>) {
+          auto leg = [](const std::optional<pc::LegDash>& l) -> std::optional<sim::World::LegDash> {
+            if (!l) return std::nullopt;
+            return sim::World::LegDash{l->power, l->direction};
+          };
+          world_.DashLegs(id, leg(c.left), leg(c.right));
+        } else if constexpr (std::is_same_v<T, pc::Turn>) {
+          world_.Turn(id, c.moment);
+        } else if constexpr (std::is_same_v<T, pc::TurnNeck>) {
+          world_.TurnNeck(id, c.moment);
+        } else if constexpr (std::is_same_v<T, pc::Kick>) {
+          world_.Kick(id, c.power, c.direction);
+        } else if constexpr (std::is_same_v<T, pc::LongKick>) {
+          // Disabled in rcssserver 19: parsed, no effect.
+        } else if constexpr (std::is_same_v<T, pc::Tackle>) {
+          world_.Tackle(id, c.power_or_direction, c.foul.value_or(false));
+        } else if constexpr (std::is_same_v<T, pc::Catch>) {
+          world_.Catch(id, c.direction);
+        } else if constexpr (std::is_same_v<T, pc::Move>) {
+          switch (world_.Move(id, c.x, c.y)) {
+            case sim::CommandReply::kWarnMovingToOpponentField:
+              out->push_back({id, "(warning moving_to_opponent_field)"});
+              break;
+            case sim::CommandReply::kTooManyMoves:
+              out->push_back({id, "(error too_many_moves)"});
+              break;
+            default:
+              break;
+          }
+        } else if constexpr (std::is_same_v<T, pc::ChangeView>) {
+          world_.ChangeView(id, static_cast<int>(c.width),
+                            c.quality.value_or(rcss::ViewQuality::kHigh) == rcss::ViewQuality::kHigh);
+        } else if constexpr (std::is_same_v<T, pc::Say>) {
+          if (static_cast<int>(c.message.size()) > params().say_msg_size) return;
+          world_.Say(id);
+          says_.push_back({id, c.message});
+          if (trainer_.connected && trainer_.ear) {
+            out->push_back({kTrainer, "(hear " + std::to_string(world_.time()) + " (p \"" +
+                                          team_name(me.side) + "\" " + std::to_string(me.unum) +
+                                          ") " + QuoteSay(c.message) + ")"});
+          }
+        } else if constexpr (std::is_same_v<T, pc::SenseBodyRequest>) {
+          out->push_back({id, rcss::ToText(BuildSenseBody(id))});
+        } else if constexpr (std::is_same_v<T, pc::Score>) {
+          const sim::Side opp = me.side == sim::Side::kLeft ? sim::Side::kRight : sim::Side::kLeft;
+          out->push_back({id, rcss::ToText(rcss::ScoreReply{static_cast<int>(world_.time()),
+                                                            world_.score(me.side), world_.score(opp)})});
+        } else if constexpr (std::is_same_v<T, pc::Bye>) {
+          *bye = true;
+          DisconnectPlayer(id);
+        } else if constexpr (std::is_same_v<T, pc::Done>) {
+          *done = true;
+        } else if constexpr (std::is_same_v<T, pc::PointTo>) {
+          if (c.on) {
+            world_.PointTo(id, c.distance, c.direction);
+          } else {
+            world_.PointToOff(id);
+          }
+        } else if constexpr (std::is_same_v<T, pc::AttentionTo>) {
+          if (!c.on) {
+            world_.AttentionToOff(id);
+            return;
+          }
+          const sim::Side opp = me.side == sim::Side::kLeft ? sim::Side::kRight : sim::Side::kLeft;
+          std::optional<sim::Side> side;
+          switch (c.team) {
+            case pc::TeamRef::kOur: side = me.side; break;
+            case pc::TeamRef::kOpp: side = opp; break;
+            case pc::TeamRef::kLeft: side = sim::Side::kLeft; break;
+            case pc::TeamRef::kRight: side = sim::Side::kRight; break;
+            case pc::TeamRef::kNamed: side = SideOfTeam(c.team_name); break;
+            case pc::TeamRef::kNone: break;
+          }
+          if (side && c.unum >= 1 && c.unum <= sim::kMaxPlayersPerSide &&
+              !(*side == me.side && c.unum == me.unum)) {
+            world_.AttentionTo(id, *side, c.unum);
+          }
+        } else if constexpr (std::is_same_v<T, pc::Clang>) {
+          out->push_back({id, rcss::ToText(rcss::ClangReply{c.min_version, c.max_version})});
+        } else if constexpr (std::is_same_v<T, pc::Compression>) {
+          out->push_back({id, "(warning compression_unsupported)"});
+        } else if constexpr (std::is_same_v<T, pc::SynchSee>) {
+          out->push_back({id, "(ok synch_see)"});
+        } else if constexpr (std::is_same_v<T, pc::GaussianSee>) {
+          out->push_back({id, "(ok gaussian_see)"});
+        } else if constexpr (std::is_same_v<T, pc::ChangeFocus>) {
+          world_.ChangeFocus(id);
+        }
+        // Ear: accepted, no reply (mimic delivers every say in range).
+      },
+      command);
+}
+
+// ---- trainer ---------------------------------------------------------------------------------
+
+std::optional<sim::Side> Match::SideOfTeam(std::string_view team) const {
+  if (!team_left_.empty() && team == team_left_) return sim::Side::kLeft;
+  if (!team_right_.empty() && team == team_right_) return sim::Side::kRight;
+  return std::nullopt;
+}
+
+bool Match::ConnectTrainer(std::string_view datagram, std::vector<Outgoing>* out) {
+  if (!params().coach && !params().coach_w_referee) {
+    out->push_back({kNewClient, "(error connected_offline_coach_without_coach_mode)"});
+    return false;
+  }
+  bool had_nul = false;
+  const std::string_view body = StripNul(datagram, &had_nul);
+  const auto pieces = SplitTopLevel(body);
+  rcss::trainer::Command first;
+  const bool parsed =
+      !pieces.empty() && rcss::ParseTrainerCommand(pieces.front(), &scratch_, &first).ok();
+  trainer_ = Trainer{};
+  trainer_.connected = true;
+  if (parsed) {
+    if (const auto* init = std::get_if<rcss::trainer::Init>(&first)) {
+      trainer_.version = init->version.value_or(3.0);
+      out->push_back({kTrainer, "(init ok)"});
+      AppendInitBurst(kTrainer, trainer_.version < 15.0 ? 15.0 : trainer_.version, out);
+      return true;
+    }
+  }
+  // A first datagram that is not init runs as a command, after a kick-off (as rcssserver).
+  world_.KickOff();
+  FlushReferee(out);
+  bool done = false;
+  HandleTrainer(datagram, out, &done);
+  return true;
+}
+
+void Match::DisconnectTrainer() { trainer_ = Trainer{}; }
+
+void Match::HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out, bool* done) {
+  ++counters_.trainer_datagrams;
+  bool had_nul = false;
+  datagram = StripNul(datagram, &had_nul);
+  if (datagram.empty()) return;
+  if (!had_nul) out->push_back({kTrainer, std::string(kNotNullTerminated)});
+  const auto pieces = SplitTopLevel(datagram);
+  rcss::trainer::Command command;
+  rcss::Rejection why;
+  // One command per datagram: rcssserver's trainer reads the first and ignores the rest.
+  if (!rcss::ParseTrainerCommand(pieces.front(), &scratch_, &command, &why).ok()) {
+    ++counters_.rejected_datagrams;
+    out->push_back({kTrainer, ErrorText(why.reply)});
+    return;
+  }
+  RunTrainerCommand(command, out, done);
+}
+
+void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector<Outgoing>* out,
+                              bool* done) {
+  namespace tc = rcss::trainer;
+  std::visit(
+      [&](const auto& c) {
+        using T = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<T, tc::Init>) {
+          out->push_back({kTrainer, ErrorText(ErrorReply::kUnknownCommand)});
+        } else if constexpr (std::is_same_v<T, tc::Start>) {
+          world_.KickOff();
+          FlushReferee(out);
+          out->push_back({kTrainer, "(ok start)"});
+        } else if constexpr (std::is_same_v<T, tc::ChangeMode>) {
+          world_.ChangePlayMode(c.mode);
+          FlushReferee(out);
+          out->push_back({kTrainer, "(ok change_mode)"});
+        } else if constexpr (std::is_same_v<T, tc::MoveBall>) {
+          world_.MoveBall(c.pos, c.velocity.value_or(Vec2{}));
+          out->push_back({kTrainer, "(ok move)"});
+        } else if constexpr (std::is_same_v<T, tc::MovePlayer>) {
+          if (const auto side = SideOfTeam(c.team)) {
+            world_.MovePlayer(*side, c.unum, c.pos, c.body_direction, c.velocity);
+          }
+          out->push_back({kTrainer, "(ok move)"});
+        } else if constexpr (std::is_same_v<T, tc::Look>) {
+          out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(true))});
+        } else if constexpr (std::is_same_v<T, tc::Eye>) {
+          trainer_.eye = c.on;
+          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kEye, c.on, 0})});
+        } else if constexpr (std::is_same_v<T, tc::Ear>) {
+          trainer_.ear = c.on;
+          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kEar, c.on, 0})});
+        } else if constexpr (std::is_same_v<T, tc::Recover>) {
+          world_.RecoverAll();
+          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kRecover, false, 0})});
+        } else if constexpr (std::is_same_v<T, tc::CheckBall>) {
+          rcss::BallPosition pos = rcss::BallPosition::kInField;
+          switch (world_.CheckBall()) {
+            case sim::BallPosition::kInField: pos = rcss::BallPosition::kInField; break;
+            case sim::BallPosition::kGoalLeft: pos = rcss::BallPosition::kGoalL; break;
+            case sim::BallPosition::kGoalRight: pos = rcss::BallPosition::kGoalR; break;
+            case sim::BallPosition::kOutOfField: pos = rcss::BallPosition::kOutOfField; break;
+          }
+          out->push_back({kTrainer, rcss::ToText(rcss::CheckBallReply{static_cast<int>(world_.time()), pos})});
+        } else if constexpr (std::is_same_v<T, tc::TeamNames>) {
+          rcss::TeamNamesReply r;
+          if (!team_left_.empty()) r.left = team_left_;
+          if (!team_right_.empty()) r.right = team_right_;
+          out->push_back({kTrainer, rcss::ToText(r)});
+        } else if constexpr (std::is_same_v<T, tc::Say>) {
+          if (trainer_.ear) {
+            out->push_back({kTrainer, "(hear " + std::to_string(world_.time()) + " referee " +
+                                          QuoteSay(c.message) + ")"});
+          }
+          says_.push_back({kTrainer, c.message});
+          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kSay, false, 0})});
+        } else if constexpr (std::is_same_v<T, tc::Done>) {
+          *done = true;
+        } else if constexpr (std::is_same_v<T, tc::Compression>) {
+          out->push_back({kTrainer, "(warning compression_unsupported)"});
+        } else if constexpr (std::is_same_v<T, tc::ChangePlayerType>) {
+          // Every mimic player stays type 0 (C1); the change is acknowledged as rcssserver does.
+          const auto side = SideOfTeam(c.team);
+          if (c.type < 0 || c.type >= 18) {
+            out->push_back({kTrainer, "(error out_of_range_player_type)"});
+          } else if (!side) {
+            out->push_back({kTrainer, "(warning no_team_found)"});
+          } else if (c.unum < 1 || c.unum > sim::kMaxPlayersPerSide ||
+                     !world_.player(sim::PlayerIndex(*side, c.unum)).enabled) {
+            out->push_back({kTrainer, "(warning no_such_player)"});
+          } else {
+            for (int i = 0; i < sim::kMaxPlayers; ++i) {
+              if (!clients_[i].connected) continue;
+              rcss::ChangePlayerTypeNotice n{c.unum, std::nullopt};
+              if (world_.player(i).side == *side) n.type = c.type;
+              out->push_back({i, rcss::ToText(n)});
+            }
+            out->push_back({kTrainer, rcss::ToText(rcss::ChangePlayerTypeReply{c.team, c.unum, c.type})});
+          }
+        }
+      },
+      command);
+}
+
+// ---- the cycle -------------------------------------------------------------------------------
+
+void Match::FlushReferee(std::vector<Outgoing>* out) {
+  for (const sim::RefereeMessage& m : world_.TakeRefereeMessages()) {
+    const std::string t = std::to_string(m.time);
+    for (int i = 0; i < sim::kMaxPlayers; ++i) {
+      if (clients_[i].connected) out->push_back({i, "(hear " + t + " referee " + m.text + ")"});
+    }
+    if (trainer_.connected && trainer_.ear) {
+      out->push_back({kTrainer, "(hear referee " + t + " " + m.text + ")"});
+    }
+  }
+}
+
+void Match::Step(std::vector<Outgoing>* out) {
+  world_.Step();
+  FlushReferee(out);
+}
+
+void Match::CycleMessages(std::vector<Outgoing>* out) {
+  if (trainer_.connected && trainer_.eye) out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(false))});
+  const std::string t = std::to_string(world_.time());
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (!clients_[i].connected) continue;
+    const sim::Player& p = world_.player(i);
+    out->push_back({i, rcss::ToText(BuildSenseBody(i))});
+    if ((p.side == sim::Side::kLeft && params().fullstate_l) ||
+        (p.side == sim::Side::kRight && params().fullstate_r)) {
+      out->push_back({i, rcss::ToText(BuildFullstate(i))});
+    }
+    // Says of the previous think phase arrive now, after sense_body and fullstate.
+    for (const PendingSay& s : says_) {
+      if (s.from == kTrainer) {
+        out->push_back({i, "(hear " + t + " coach " + QuoteSay(s.message) + ")"});
+        continue;
+      }
+      const sim::Player& from = world_.player(s.from);
+      if (s.from == i) {
+        out->push_back({i, "(hear " + t + " self " + QuoteSay(s.message) + ")"});
+        continue;
+      }
+      const Vec2 d = from.pos - p.pos;
+      if (d.Length() > params().audio_cut_dist) continue;
+      const int dir = rcss::Rad2IDegRound(sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
+      if (from.side == p.side) {
+        out->push_back({i, "(hear " + t + " " + std::to_string(dir) + " our " + std::to_string(from.unum) +
+                               " " + QuoteSay(s.message) + ")"});
+      } else {
+        out->push_back({i, "(hear " + t + " " + std::to_string(dir) + " opp " + QuoteSay(s.message) + ")"});
+      }
+    }
+  }
+  says_.clear();
+}
+
+// ---- message builders ------------------------------------------------------------------------
+
+rcss::SenseBody Match::BuildSenseBody(sim::PlayerId id) const {
+  const sim::Player& p = world_.player(id);
+  const double version = clients_[id].version;
+  rcss::SenseBody m;
+  m.time = static_cast<int>(world_.time());
+  m.view_quality = p.view_quality_high ? rcss::ViewQuality::kHigh : rcss::ViewQuality::kLow;
+  m.view_width = static_cast<rcss::ViewWidth>(p.view_width);
+  m.stamina = p.stamina;
+  m.effort = p.effort;
+  m.capacity = p.capacity;
+  m.speed = rcss::Quantize(p.vel.Length(), 0.01);
+  m.speed_direction = rcss::Rad2IDeg(sim::NormalizeAngle(p.vel.Angle() - p.body_committed - p.neck_committed));
+  m.head_angle = rcss::Rad2IDeg(p.neck_committed);
+  m.counts = {p.counts.kick, p.counts.dash, p.counts.turn, p.counts.say, p.counts.turn_neck,
+              p.counts.catch_ball, p.counts.move, p.counts.change_view, std::nullopt};
+  if (version >= 18.0) m.counts.change_focus = p.counts.change_focus;
+  m.arm.movable = p.arm_movable_in;
+  m.arm.expires = p.arm_expires;
+  if (p.arm_pointing) {
+    const Vec2 d = p.arm_target - p.pos;
+    m.arm.target_distance = d.Length();
+    m.arm.target_direction = rcss::Rad2IDeg(sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
+  }
+  m.arm.count = p.counts.pointto;
+  if (p.focus_side != sim::Side::kNeutral) {
+    m.focus_side = ToRcss(p.focus_side);
+    m.focus_unum = p.focus_unum;
+  }
+  m.focus_count = p.counts.attentionto;
+  m.tackle_expires = p.tackle_cycles;
+  m.tackle_count = p.counts.tackle;
+  const sim::World::SenseFlags f = world_.sense_flags(id);
+  m.collision_ball = f.ball;
+  m.collision_player = f.player;
+  m.collision_post = f.post;
+  m.foul_charged = p.foul_cycles;
+  m.card = static_cast<rcss::Card>(p.card);
+  if (version >= 18.0) m.focus_point = rcss::FocusPoint{0.0, 0.0};
+  return m;
+}
+
+rcss::Fullstate Match::BuildFullstate(sim::PlayerId receiver) const {
+  const sim::Player& me = world_.player(receiver);
+  const double version = clients_[receiver].version;
+  rcss::Fullstate m;
+  m.time = static_cast<int>(world_.time());
+  m.mode = world_.play_mode();
+  m.goalie_catch_ball = world_.ball_catcher().has_value();
+  m.view_quality = me.view_quality_high ? rcss::ViewQuality::kHigh : rcss::ViewQuality::kLow;
+  m.view_width = static_cast<rcss::ViewWidth>(me.view_width);
+  m.counts = {me.counts.kick, me.counts.dash, me.counts.turn, me.counts.say, me.counts.turn_neck,
+              me.counts.catch_ball, me.counts.move, me.counts.change_view, std::nullopt};
+  if (version >= 18.0) m.counts.change_focus = me.counts.change_focus;
+  m.arm.movable = me.arm_movable_in;
+  m.arm.expires = me.arm_expires;
+  m.arm.count = me.counts.pointto;
+  if (me.arm_pointing) {
+    const Vec2 d = me.arm_target - me.pos;
+    m.arm.target_distance = d.Length();
+    m.arm.target_direction = rcss::Rad2IDeg(sim::NormalizeAngle(d.Angle() - me.body_committed - me.neck_committed));
+  }
+  const sim::Side opp = me.side == sim::Side::kLeft ? sim::Side::kRight : sim::Side::kLeft;
+  m.score_own = world_.score(me.side);
+  m.score_opp = world_.score(opp);
+  m.ball_pos = world_.ball().pos;
+  m.ball_vel = world_.ball().vel;
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    const sim::Player& p = world_.player(i);
+    if (!p.enabled) continue;
+    rcss::FullstatePlayer& f = m.players[m.num_players++];
+    f.side = ToRcss(p.side);
+    f.unum = p.unum;
+    f.goalie = p.goalie;
+    f.type = 0;
+    f.pos = p.pos;
+    f.vel = p.vel;
+    f.body = Rad2Deg(p.body_committed);
+    f.neck = Rad2Deg(p.neck_committed);
+    if (p.arm_pointing) {
+      // rcssserver writes the arm's direction in radians here (degrees in sense_body).
+      const Vec2 d = p.arm_target - p.pos;
+      f.arm = rcss::PointingArm{d.Length(), sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed)};
+    }
+    if (version >= 18.0) f.focus_point = rcss::FocusPoint{0.0, 0.0};
+    f.stamina = p.stamina;
+    f.effort = p.effort;
+    f.recovery = p.recovery;
+    f.capacity = p.capacity;
+    f.action = p.Tackling()       ? rcss::PlayerAction::kTackle
+               : p.Kicked()       ? rcss::PlayerAction::kKick
+               : p.FoulCharged()  ? rcss::PlayerAction::kFoulCharged
+                                  : rcss::PlayerAction::kNone;
+    f.card = static_cast<rcss::Card>(p.card);
+  }
+  return m;
+}
+
+rcss::CoachVisual Match::BuildCoachVisual(bool look) const {
+  rcss::CoachVisual m;
+  m.look = look;
+  m.time = static_cast<int>(world_.time());
+  m.ball_pos = world_.ball().pos;
+  m.ball_vel = world_.ball().vel;
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    const sim::Player& p = world_.player(i);
+    if (!p.enabled) continue;
+    rcss::VisualPlayer& v = m.players[m.num_players++];
+    v.team = team_name(p.side);
+    v.unum = p.unum;
+    v.goalie = p.goalie;
+    v.pos = p.pos;
+    v.vel = p.vel;
+    v.body = rcss::Rad2IDegRound(p.body_committed);
+    v.neck = rcss::Rad2IDegRound(p.neck_committed);
+    if (!look) {
+      if (p.arm_pointing) {
+        const Vec2 d = p.arm_target - p.pos;
+        v.point_direction = rcss::Rad2IDegRound(sim::NormalizeAngle(d.Angle()));
+      }
+      v.action = p.Tackling()      ? rcss::PlayerAction::kTackle
+                 : p.Kicked()      ? rcss::PlayerAction::kKick
+                 : p.FoulCharged() ? rcss::PlayerAction::kFoulCharged
+                                   : rcss::PlayerAction::kNone;
+      v.card = static_cast<rcss::Card>(p.card);
+    }
+  }
+  return m;
+}
+
+rcss::ParamMessage Match::BuildServerParam(double version) const {
+  rcss::ParamMessage m;
+  m.group = rcss::ParamGroup::kServer;
+  for (const sim::ParamValue& p : sim::ListServerParams(params())) {
+    if (p.version > version) continue;
+    rcss::ParamValue v = std::visit(
+        [](const auto& x) -> rcss::ParamValue {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, std::string>) {
+            return ParseEchoValue(x);
+          } else {
+            return x;
+          }
+        },
+        p.value);
+    m.params.push_back({std::string(p.name), std::move(v)});
+  }
+  return m;
+}
+
+rcss::ParamMessage Match::BuildPlayerParam() const {
+  rcss::ParamMessage m;
+  m.group = rcss::ParamGroup::kPlayer;
+  for (const PlayerParamDefault& p : kPlayerParams) {
+    if (std::string_view(p.name) == "random_seed") {
+      m.params.push_back({p.name, static_cast<int>(player_param_seed_ & 0x7fffffff)});
+    } else if (std::string_view(p.name) == "allow_mult_default_type") {
+      m.params.push_back({p.name, true});  // every mimic player is type 0 (C1)
+    } else {
+      m.params.push_back({p.name, ParseEchoValue(p.text)});
+    }
+  }
+  return m;
+}
+
+rcss::ParamMessage Match::BuildPlayerType(int id, double version) const {
+  const sim::ServerParams& s = params();
+  rcss::ParamMessage m;
+  m.group = rcss::ParamGroup::kPlayerType;
+  // Every type is type 0 under C1, so all 18 entries carry type 0's values.
+  m.params = {{"id", id},
+              {"player_speed_max", s.player_speed_max},
+              {"stamina_inc_max", s.stamina_inc_max},
+              {"player_decay", s.player_decay},
+              {"inertia_moment", s.inertia_moment},
+              {"dash_power_rate", s.dash_power_rate},
+              {"player_size", s.player_size},
+              {"kickable_margin", s.kickable_margin},
+              {"kick_rand", s.kick_rand},
+              {"extra_stamina", s.extra_stamina},
+              {"effort_max", s.effort_init},
+              {"effort_min", s.effort_min},
+              {"kick_power_rate", s.kick_power_rate},
+              {"foul_detect_probability", s.foul_detect_probability},
+              {"catchable_area_l_stretch", 1.0}};
+  if (version >= 18.0) {
+    // Observation lengths of rcssserver 19's type 0 (v18+), then its noise rates (v19).
+    const double max_len = 125.096;
+    m.params.insert(m.params.end(), {{"unum_far_length", 20.0},
+                                     {"unum_too_far_length", 40.0},
+                                     {"team_far_length", max_len},
+                                     {"team_too_far_length", max_len},
+                                     {"player_max_observation_length", max_len},
+                                     {"ball_vel_far_length", 20.0},
+                                     {"ball_vel_too_far_length", 40.0},
+                                     {"ball_max_observation_length", max_len},
+                                     {"flag_chg_far_length", 20.0},
+                                     {"flag_chg_too_far_length", 40.0},
+                                     {"flag_max_observation_length", max_len}});
+  }
+  if (version >= 19.0) {
+    m.params.insert(m.params.end(), {{"dist_noise_rate", s.dist_noise_rate},
+                                     {"focus_dist_noise_rate", s.focus_dist_noise_rate},
+                                     {"land_dist_noise_rate", s.land_dist_noise_rate},
+                                     {"land_focus_dist_noise_rate", s.land_focus_dist_noise_rate}});
+  }
+  return m;
+}
+
+}  // namespace mimic::server

@@ -1,0 +1,135 @@
+// Protocol behaviour of Match (init handshake, replies, errors), as recorded from rcssserver 19.
+#include <gtest/gtest.h>
+
+#include "sim/server/match.h"
+
+namespace mimic::server {
+namespace {
+
+std::string Z(std::string s) { return s + '\0'; }
+
+TEST(Match, PlayerInitBurst) {
+  Match m(sim::ServerParams{}, 1);
+  std::vector<Outgoing> out;
+  auto id = m.ConnectPlayer(Z("(init TeamA (version 15))"), &out);
+  ASSERT_TRUE(id.has_value());
+  ASSERT_EQ(out.size(), 21u);  // init, server_param, player_param, 18 player_type
+  EXPECT_EQ(out[0].text, "(init l 1 before_kick_off)");
+  EXPECT_EQ(out[1].text.rfind("(server_param (audio_cut_dist 50)(auto_mode 0)(back_dash_rate 0.7)", 0), 0u);
+  EXPECT_EQ(out[3].text,
+            "(player_type (id 0)(player_speed_max 1.05)(stamina_inc_max 45)(player_decay 0.4)(inertia_moment 5)"
+            "(dash_power_rate 0.006)(player_size 0.3)(kickable_margin 0.7)(kick_rand 0.1)(extra_stamina 50)"
+            "(effort_max 1)(effort_min 0.6)(kick_power_rate 0.027)(foul_detect_probability 0.5)"
+            "(catchable_area_l_stretch 1))");
+  out.clear();
+  auto b = m.ConnectPlayer(Z("(init TeamB (version 19) (goalie))"), &out);
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(out[0].text, "(init r 1 before_kick_off)");
+  EXPECT_EQ(out.back().text, "(ok synch_see)");
+  out.clear();
+  EXPECT_FALSE(m.ConnectPlayer(Z("(init TeamC (version 15))"), &out).has_value());
+  EXPECT_EQ(out[0].text, "(error no_more_team)");
+  out.clear();
+  EXPECT_FALSE(m.ConnectPlayer(Z("(init TeamB (version 15) (goalie))"), &out).has_value());
+  EXPECT_EQ(out[0].text, "(error no_more_player_or_goalie_or_illegal_client_version)");
+  out.clear();
+  EXPECT_FALSE(m.ConnectPlayer(Z("(dash 100)"), &out).has_value());
+  EXPECT_EQ(out[0].text, "(error unknown_command)");
+}
+
+TEST(Match, ServerParamListsMatchRcssserver) {
+  Match m(sim::ServerParams{}, 1);
+  // 188 parameters for a v15 client, 200 for v19 (counted on rcssserver 19.0.0).
+  EXPECT_EQ(m.BuildServerParam(15).params.size(), 188u);
+  EXPECT_EQ(m.BuildServerParam(19).params.size(), 200u);
+}
+
+TEST(Match, PlayerErrorsAndPartialExecution) {
+  sim::ServerParams p;
+  p.DisableNoise();
+  Match m(p, 1);
+  std::vector<Outgoing> out;
+  const sim::PlayerId a = *m.ConnectPlayer(Z("(init A (version 15))"), &out);
+  out.clear();
+  bool done = false, bye = false;
+  m.HandlePlayer(a, Z("(dash 100)(bogus)"), &out, &done, &bye);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].text, "(error illegal_command_form)");
+  m.Step(&out);
+  EXPECT_EQ(m.world().player(a).counts.dash, 1) << "the dash before the error ran";
+  out.clear();
+  m.HandlePlayer(a, "(turn 10)", &out, &done, &bye);  // no NUL
+  EXPECT_EQ(out[0].text, "(warning message_not_null_terminated)");
+  out.clear();
+  m.HandlePlayer(a, Z("(dash 5)(done)"), &out, &done, &bye);
+  EXPECT_TRUE(done);
+  EXPECT_TRUE(out.empty());
+  out.clear();
+  m.HandlePlayer(a, Z("(score)"), &out, &done, &bye);
+  EXPECT_EQ(out[0].text, "(score 0 0 0)");
+  out.clear();
+  m.HandlePlayer(a, std::string("\x01\x02\xff garbage\0", 13), &out, &done, &bye);
+  EXPECT_EQ(out.back().text, "(error illegal_command_form)");
+  EXPECT_GE(m.counters().rejected_datagrams, 2u);
+}
+
+TEST(Match, TrainerCommandsAndErrors) {
+  sim::ServerParams p;
+  Match refused(p, 1);
+  std::vector<Outgoing> out;
+  EXPECT_FALSE(refused.ConnectTrainer(Z("(init (version 15))"), &out));
+  EXPECT_EQ(out[0].text, "(error connected_offline_coach_without_coach_mode)");
+
+  p.coach_w_referee = true;
+  Match m(p, 1);
+  out.clear();
+  m.ConnectPlayer(Z("(init A (version 15))"), &out);
+  out.clear();
+  ASSERT_TRUE(m.ConnectTrainer(Z("(init (version 15))"), &out));
+  EXPECT_EQ(out[0].text, "(init ok)");
+  EXPECT_EQ(out.size(), 21u);
+  bool done = false;
+  auto reply = [&](const std::string& cmd) {
+    out.clear();
+    m.HandleTrainer(Z(cmd), &out, &done);
+    return out.empty() ? std::string() : out.back().text;
+  };
+  EXPECT_EQ(reply("(team_names)"), "(ok team_names (team l A))\n");
+  EXPECT_EQ(reply("(change_mode bogus_mode)"), "(error illegal_mode)");
+  EXPECT_EQ(reply("(change_mode)"), "(error illegal_command_form)");
+  EXPECT_EQ(reply("(move (ball) 1 2 0.5 -0.5)"), "(error illegal_command_form)");  // Q9
+  EXPECT_EQ(reply("(move (ball) 1)"), "(error illegal_object_form)");
+  EXPECT_EQ(reply("(move (ball) nan 2)"), "(error illegal_object_form)");
+  EXPECT_EQ(reply("(move (player A 12) 0 0)"), "(error illegal_object_form)");
+  EXPECT_EQ(reply("(move (player Z 1) 0 0)"), "(ok move)");
+  EXPECT_EQ(reply("(move (ball) 1 2 30 0.5 -0.5)"), "(ok move)");
+  EXPECT_EQ(m.world().ball().vel, Vec2(0.5, -0.5));
+  EXPECT_EQ(reply("(recover)"), "(ok recover)\n");  // Q12
+  EXPECT_EQ(reply("(eye on)"), "(ok eye on)");
+  EXPECT_EQ(reply("(unknowncmd)"), "(error unknown_command)");
+  EXPECT_EQ(reply("(check_ball)"), "(ok check_ball 0 in_field)");
+  EXPECT_EQ(reply("(team_names)(look)"), "(ok team_names (team l A))\n");  // one command per datagram
+  out.clear();
+  m.HandleTrainer(Z("(start)"), &out, &done);
+  ASSERT_GE(out.size(), 2u);
+  EXPECT_EQ(out[0].text, "(hear 0 referee kick_off_l)");
+  EXPECT_EQ(out.back().text, "(ok start)");
+  EXPECT_EQ(m.world().play_mode(), sim::PlayMode::kKickOffL);
+  out.clear();
+  m.HandleTrainer(Z("(done)"), &out, &done);
+  EXPECT_TRUE(done);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(Match, SplitTopLevel) {
+  auto parts = SplitTopLevel("(dash 100) (say \"a)b\")(turn (x)) junk");
+  ASSERT_EQ(parts.size(), 4u);
+  EXPECT_EQ(parts[0], "(dash 100)");
+  EXPECT_EQ(parts[1], "(say \"a)b\")");
+  EXPECT_EQ(parts[2], "(turn (x))");
+  EXPECT_EQ(parts[3], "junk");
+  EXPECT_EQ(SplitTopLevel("(dash (").size(), 1u);
+}
+
+}  // namespace
+}  // namespace mimic::server
