@@ -459,7 +459,8 @@ void Match::CycleMessages(std::vector<Outgoing>* out) {
       }
       const Vec2 d = from.pos - p.pos;
       if (d.Length() > params().audio_cut_dist) continue;
-      const int dir = rcss::Rad2IDegRound(sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
+      // Truncated degrees, as rcssserver writes them from protocol 8 on.
+      const int dir = rcss::Rad2IDeg(sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
       if (from.side == p.side) {
         out->push_back({i, "(hear " + t + " " + std::to_string(dir) + " our " + std::to_string(from.unum) +
                                " " + QuoteSay(s.message) + ")"});

@@ -1,0 +1,1 @@
+add_executable(synch_client synch_client.cc)

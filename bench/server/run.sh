@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Server benchmark (issue 2, b): mimic-server in synch mode with fullstate on, one player and a
+# trainer answering each (think) at once over loopback. Prints cycles per second.
+#   bench/server/run.sh [BUILD_DIR] [SECONDS] [PEER_SERVER_BINARY]   (env MIMIC_SERVER_FLAGS: extra flags)
+# With PEER_SERVER_BINARY (e.g. a locally built rcssserver 19.0.0), the same client measures it in
+# the same run, with the same arguments.
+set -euo pipefail
+build="${1:-build}"
+seconds="${2:-10}"
+peer="${3:-}"
+args=(server::synch_mode=true server::coach_w_referee=true server::fullstate_l=true server::fullstate_r=true
+      server::player_rand=0 server::ball_rand=0 server::kick_rand=0)
+
+measure() {  # measure NAME BINARY PORT
+  local name="$1" bin="$2" port="$3"
+  # shellcheck disable=SC2086
+  $bin "${args[@]}" server::port="$port" server::coach_port="$((port + 1))" \
+      server::olcoach_port="$((port + 2))" >/dev/null 2>&1 &
+  local pid=$!
+  sleep 1
+  printf '%s ' "$name"
+  "$build/bench/server/synch_client" 127.0.0.1 "$port" "$((port + 1))" "$seconds" || echo "failed"
+  kill "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+}
+
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+# shellcheck disable=SC2086
+measure mimic-server "$build/sim/server/mimic-server ${MIMIC_SERVER_FLAGS:-}" 17100
+if [[ -n "$peer" ]]; then
+  measure peer "$peer" 17200
+fi

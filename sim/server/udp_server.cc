@@ -1,0 +1,371 @@
+#include "sim/server/udp_server.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include "common/core/signals.h"
+
+namespace mimic::server {
+namespace {
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+bool SameAddress(const sockaddr_in& a, const sockaddr_in& b) {
+  return a.sin_addr.s_addr == b.sin_addr.s_addr && a.sin_port == b.sin_port;
+}
+
+std::string AddressText(const sockaddr_in& a) {
+  char ip[INET_ADDRSTRLEN] = "?";
+  inet_ntop(AF_INET, &a.sin_addr, ip, sizeof ip);
+  return std::string(ip) + ":" + std::to_string(ntohs(a.sin_port));
+}
+
+Result<int> BoundSocket(in_addr addr, int port) {
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) return Status::IoError(std::string("socket: ") + std::strerror(errno));
+  const int size = 1 << 20;
+  setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+  setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &size, sizeof size);
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr = addr;
+  sa.sin_port = htons(static_cast<uint16_t>(port));
+  if (bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0) {
+    const std::string err = std::strerror(errno);
+    close(fd);
+    return Status::Unavailable("bind to port " + std::to_string(port) + ": " + err);
+  }
+  return fd;
+}
+
+int LocalPort(int fd) {
+  sockaddr_in sa{};
+  socklen_t len = sizeof sa;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len);
+  return ntohs(sa.sin_port);
+}
+
+constexpr int kPlayerPort = -10;
+constexpr int kCoachPort = -11;
+constexpr int kTrainerSocket = -12;
+
+}  // namespace
+
+UdpServer::UdpServer(const UdpServerOptions& options)
+    : options_(options), match_(options.params, options.seed), buffer_(65536) {}
+
+UdpServer::~UdpServer() {
+  for (Peer& p : players_) {
+    if (p.fd >= 0) close(p.fd);
+  }
+  if (trainer_.fd >= 0) close(trainer_.fd);
+  if (player_fd_ >= 0) close(player_fd_);
+  if (coach_fd_ >= 0) close(coach_fd_);
+}
+
+Result<std::unique_ptr<UdpServer>> UdpServer::Create(const UdpServerOptions& options) {
+  std::unique_ptr<UdpServer> s(new UdpServer(options));
+  MIMIC_RETURN_IF_ERROR(s->Open());
+  return s;
+}
+
+Status UdpServer::Open() {
+  if (inet_pton(AF_INET, options_.bind_address.c_str(), &bind_addr_) != 1) {
+    return Status::InvalidArgument("bind address '" + options_.bind_address + "' is not an IPv4 address");
+  }
+  auto p = BoundSocket(bind_addr_, options_.params.port);
+  if (!p.ok()) return p.status();
+  player_fd_ = *p;
+  auto c = BoundSocket(bind_addr_, options_.params.coach_port);
+  if (!c.ok()) return c.status();
+  coach_fd_ = *c;
+  player_port_ = LocalPort(player_fd_);
+  coach_port_ = LocalPort(coach_fd_);
+  return Status::Ok();
+}
+
+Result<int> UdpServer::OpenDedicatedSocket() { return BoundSocket(bind_addr_, 0); }
+
+void UdpServer::Stop() { stop_ = true; }
+
+void UdpServer::SendTo(int fd, const sockaddr_in& to, std::string_view text) {
+  send_buffer_.assign(text);
+  send_buffer_.push_back('\0');  // rcssserver terminates every message with a NUL
+  if (sendto(fd, send_buffer_.data(), send_buffer_.size(), MSG_DONTWAIT,
+             reinterpret_cast<const sockaddr*>(&to), sizeof to) < 0) {
+    ++stats_.send_errors;
+  } else {
+    ++stats_.datagrams_out;
+  }
+}
+
+void UdpServer::Send(const std::vector<Outgoing>& out, const sockaddr_in* new_client,
+                     int new_client_fd) {
+  for (const Outgoing& o : out) {
+    if (o.to == kNewClient) {
+      if (new_client) SendTo(new_client_fd, *new_client, o.text);
+    } else if (o.to == kTrainer) {
+      if (trainer_.connected) SendTo(trainer_.fd, trainer_.addr, o.text);
+    } else if (o.to >= 0 && players_[o.to].connected) {
+      SendTo(players_[o.to].fd, players_[o.to].addr, o.text);
+    }
+  }
+}
+
+void UdpServer::LogDrop(const char* what, const sockaddr_in& from) {
+  // Rate-limited: the first 20, then every 1000th.
+  const uint64_t n = stats_.oversized_dropped + stats_.foreign_dropped;
+  if (n <= 20 || n % 1000 == 0) {
+    spdlog::warn("event=datagram_dropped reason={} from={} dropped_total={}", what, AddressText(from), n);
+  }
+}
+
+void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_view data) {
+  ++stats_.datagrams_in;
+  if (data.size() > options_.max_datagram_bytes) {
+    ++stats_.oversized_dropped;
+    LogDrop("oversized", from);
+    return;
+  }
+  out_.clear();
+  if (source == kPlayerPort) {
+    for (int i = 0; i < sim::kMaxPlayers; ++i) {
+      if (players_[i].connected && SameAddress(players_[i].addr, from)) {
+        SendTo(players_[i].fd, from, "(error only_init_allowed_on_init_port)");
+        return;
+      }
+    }
+    const auto id = match_.ConnectPlayer(data, &out_);
+    if (!id) {
+      Send(out_, &from, player_fd_);  // init errors come from the shared port, as rcssserver's
+      return;
+    }
+    auto fd = OpenDedicatedSocket();
+    if (!fd.ok()) {
+      spdlog::error("event=dedicated_socket_failed error={}", fd.status().ToString());
+      match_.DisconnectPlayer(*id);
+      return;
+    }
+    if (players_[*id].fd >= 0) close(players_[*id].fd);  // a reconnect
+    players_[*id] = {*fd, from, true};
+    const sim::Player& p = match_.world().player(*id);
+    spdlog::info("event=player_connected side={} unum={} goalie={} version={} from={}",
+                 p.side == sim::Side::kLeft ? "l" : "r", p.unum, p.goalie, match_.version(*id),
+                 AddressText(from));
+    Send(out_, nullptr, -1);
+    return;
+  }
+  if (source == kCoachPort) {
+    if (trainer_.connected) {
+      SendTo(SameAddress(trainer_.addr, from) ? trainer_.fd : coach_fd_, from,
+             SameAddress(trainer_.addr, from) ? "(error only_init_allowed_on_init_port)"
+                                              : "(error already_have_offline_coach)");
+      return;
+    }
+    // The replies of the first datagram come from the trainer's dedicated port.
+    auto fd = OpenDedicatedSocket();
+    if (!fd.ok()) {
+      spdlog::error("event=dedicated_socket_failed error={}", fd.status().ToString());
+      return;
+    }
+    if (!match_.ConnectTrainer(data, &out_)) {
+      close(*fd);
+      Send(out_, &from, coach_fd_);
+      return;
+    }
+    trainer_ = {*fd, from, true};
+    spdlog::info("event=trainer_connected from={}", AddressText(from));
+    Send(out_, &from, trainer_.fd);
+    return;
+  }
+  if (source == kTrainerSocket) {
+    if (!SameAddress(trainer_.addr, from)) {
+      ++stats_.foreign_dropped;
+      LogDrop("foreign_to_trainer_port", from);
+      return;
+    }
+    bool done = false;
+    match_.HandleTrainer(data, &out_, &done);
+    trainer_done_ |= done;
+    Send(out_, nullptr, -1);
+    return;
+  }
+  Peer& peer = players_[source];
+  if (!SameAddress(peer.addr, from)) {
+    ++stats_.foreign_dropped;
+    LogDrop("foreign_to_player_port", from);
+    return;
+  }
+  bool done = false, bye = false;
+  match_.HandlePlayer(source, data, &out_, &done, &bye);
+  done_[source] = done_[source] || done;
+  Send(out_, nullptr, -1);
+  if (bye) {
+    spdlog::info("event=player_left id={}", source);
+    close(peer.fd);
+    peer = Peer{};
+  }
+}
+
+void UdpServer::Drain(int timeout_ms) {
+  std::array<pollfd, sim::kMaxPlayers + 4> fds;
+  std::array<int, sim::kMaxPlayers + 4> source;
+  int n = 0;
+  fds[n] = {player_fd_, POLLIN, 0};
+  source[n++] = kPlayerPort;
+  fds[n] = {coach_fd_, POLLIN, 0};
+  source[n++] = kCoachPort;
+  if (trainer_.connected) {
+    fds[n] = {trainer_.fd, POLLIN, 0};
+    source[n++] = kTrainerSocket;
+  }
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (players_[i].connected) {
+      fds[n] = {players_[i].fd, POLLIN, 0};
+      source[n++] = i;
+    }
+  }
+  fds[n] = {ShutdownFd(), POLLIN, 0};
+  source[n++] = -100;
+  if (poll(fds.data(), static_cast<nfds_t>(n), timeout_ms) <= 0) return;
+  for (int k = 0; k < n; ++k) {
+    if (!(fds[k].revents & POLLIN) || source[k] == -100) continue;
+    // One datagram per readable socket per poll keeps the syscall count low; poll again for more.
+    sockaddr_in from{};
+    socklen_t len = sizeof from;
+    const ssize_t got = recvfrom(fds[k].fd, buffer_.data(), buffer_.size(), MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr*>(&from), &len);
+    if (got < 0) continue;
+    if (got == 0) continue;  // an empty datagram: rcssserver ignores it
+    HandleDatagram(source[k], from, std::string_view(buffer_.data(), static_cast<size_t>(got)));
+  }
+}
+
+int UdpServer::DrainNow() {
+  int handled = 0;
+  auto read_one = [&](int fd, int source) {
+    sockaddr_in from{};
+    socklen_t len = sizeof from;
+    const ssize_t got = recvfrom(fd, buffer_.data(), buffer_.size(), MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr*>(&from), &len);
+    if (got <= 0) return;
+    ++handled;
+    HandleDatagram(source, from, std::string_view(buffer_.data(), static_cast<size_t>(got)));
+  };
+  if (trainer_.connected) read_one(trainer_.fd, kTrainerSocket);
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (players_[i].connected) read_one(players_[i].fd, i);
+  }
+  return handled;
+}
+
+bool UdpServer::AllDone() const {
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (players_[i].connected && !done_[i]) return false;
+  }
+  return !(trainer_.connected && match_.trainer_eye() && !trainer_done_);
+}
+
+void UdpServer::SynchCycle() {
+  const double cycle_start = Now();
+  out_.clear();
+  done_.fill(false);
+  trainer_done_ = false;
+  match_.Step(&out_);
+  ++stats_.cycles;
+  Send(out_, nullptr, -1);
+  out_.clear();
+  match_.CycleMessages(&out_);
+  Send(out_, nullptr, -1);
+  // (think) to every connected player, then to the trainer if its eye is on.
+  bool anyone = false;
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (!players_[i].connected) continue;
+    SendTo(players_[i].fd, players_[i].addr, Match::kThink);
+    anyone = true;
+  }
+  if (trainer_.connected && match_.trainer_eye()) {
+    SendTo(trainer_.fd, trainer_.addr, Match::kThink);
+    anyone = true;
+  }
+  const bool idle = options_.idle_before_kick_off && match_.world().time() <= 0;
+  // Nobody to wait for: pace at the simulator step so an empty server does not spin.
+  const double min_cycle = idle ? 0.05 : (anyone ? 0.0 : options_.params.simulator_step / 1000.0);
+  const double deadline = cycle_start + options_.synch_timeout_s;
+  while (!stop_ && !ShutdownRequested()) {
+    const double now = Now();
+    if (now >= cycle_start + min_cycle && (AllDone() || !anyone)) break;
+    if (now >= deadline) {
+      ++stats_.missed_cycles;
+      spdlog::warn("event=missed_cycle time={} missed_total={}", match_.world().time(), stats_.missed_cycles);
+      break;
+    }
+    if (!AllDone() && options_.spin_us > 0) {
+      // Spin briefly: the dones usually come within microseconds.
+      const double spin_until = now + options_.spin_us * 1e-6;
+      while (!AllDone() && Now() < spin_until) DrainNow();
+      if (AllDone()) continue;
+    }
+    const double wait_until = AllDone() ? cycle_start + min_cycle : deadline;
+    Drain(std::max(0, static_cast<int>((wait_until - now) * 1000.0) + 1));
+  }
+}
+
+void UdpServer::MaybeLogStats() {
+  if (options_.stats_interval_s <= 0) return;
+  const double now = Now();
+  if (now - last_stats_time_ < options_.stats_interval_s) return;
+  last_stats_time_ = now;
+  spdlog::info(
+      "event=stats time={} play_mode={} cycles={} datagrams_in={} datagrams_out={} rejected={} "
+      "oversized_dropped={} foreign_dropped={} send_errors={} missed_cycles={}",
+      match_.world().time(), rcss::ToString(match_.world().play_mode()), stats_.cycles,
+      stats_.datagrams_in, stats_.datagrams_out, match_.counters().rejected_datagrams,
+      stats_.oversized_dropped, stats_.foreign_dropped, stats_.send_errors, stats_.missed_cycles);
+}
+
+Status UdpServer::Loop(uint64_t max_cycles) {
+  last_stats_time_ = Now();
+  const double step = options_.params.simulator_step / 1000.0;
+  double next_step = Now() + step;
+  while (!stop_ && !ShutdownRequested() && stats_.cycles < max_cycles) {
+    if (options_.params.synch_mode) {
+      SynchCycle();
+    } else {
+      // Real time: commands act on receipt; a step every simulator_step.
+      const double now = Now();
+      if (now < next_step) {
+        Drain(static_cast<int>((next_step - now) * 1000.0) + 1);
+        continue;
+      }
+      next_step += step;
+      if (next_step < now) next_step = now + step;  // fell behind: do not burst
+      out_.clear();
+      match_.Step(&out_);
+      ++stats_.cycles;
+      Send(out_, nullptr, -1);
+      out_.clear();
+      match_.CycleMessages(&out_);
+      Send(out_, nullptr, -1);
+    }
+    MaybeLogStats();
+  }
+  return Status::Ok();
+}
+
+Status UdpServer::Run() { return Loop(UINT64_MAX); }
+
+Status UdpServer::RunCycles(uint64_t cycles) { return Loop(stats_.cycles + cycles); }
+
+}  // namespace mimic::server

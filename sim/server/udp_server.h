@@ -1,0 +1,113 @@
+// UdpServer: mimic-server's transport. It owns the sockets (player port, trainer port and one
+// dedicated reply socket per client, as rcssserver has) and the clock, and runs Match in synch
+// mode (step as soon as every player and an eye-on trainer sent (done), 1.25 s timeout) or in real
+// time (a step every simulator_step ms, commands acting on receipt).
+//
+// Hostile input never stops it: oversized datagrams, datagrams from unknown addresses to a
+// client's dedicated port and unparsable commands are answered with rcssserver's error or dropped,
+// counted and logged (rate-limited).
+#pragma once
+
+#include <netinet/in.h>
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/core/status.h"
+#include "sim/server/match.h"
+
+namespace mimic::server {
+
+struct UdpServerOptions {
+  sim::ServerParams params;        // port, coach_port, synch_mode, ...
+  std::string bind_address = "127.0.0.1";
+  uint64_t seed = 1;               // the simulator's generator
+  size_t max_datagram_bytes = 8192;  // rcssserver's buffer (it crashes beyond; mimic refuses)
+  double synch_timeout_s = 1.25;   // synch mode: how long to wait for every (done)
+  bool idle_before_kick_off = true;  // synch mode: 50 ms per cycle until the first kick-off
+  double stats_interval_s = 10.0;  // a counters log line every so often (0: never)
+  // Synch mode: poll the sockets without sleeping for up to this long before blocking. A
+  // sleep/wake pair costs tens of microseconds in a VM; spinning briefly keeps the (think) ->
+  // (done) round trip short. 0 disables.
+  int spin_us = 200;
+};
+
+struct UdpServerStats {
+  uint64_t cycles = 0;
+  uint64_t datagrams_in = 0;
+  uint64_t datagrams_out = 0;
+  uint64_t oversized_dropped = 0;
+  uint64_t foreign_dropped = 0;   // to a dedicated port from another address
+  uint64_t send_errors = 0;
+  uint64_t missed_cycles = 0;     // synch timeouts
+};
+
+class UdpServer {
+ public:
+  // Binds the player and trainer ports. Port 0 picks free ports (tests); see player_port().
+  static Result<std::unique_ptr<UdpServer>> Create(const UdpServerOptions& options);
+  ~UdpServer();
+  UdpServer(const UdpServer&) = delete;
+  UdpServer& operator=(const UdpServer&) = delete;
+
+  int player_port() const { return player_port_; }
+  int coach_port() const { return coach_port_; }
+
+  // Runs until Stop() or ShutdownRequested() (SIGINT/SIGTERM). Thread safety: Stop() may be
+  // called from another thread; everything else from the running thread.
+  Status Run();
+  void Stop();
+  // Runs at most `cycles` simulation steps (benchmarks and tests), then returns.
+  Status RunCycles(uint64_t cycles);
+
+  const UdpServerStats& stats() const { return stats_; }
+  const Match& match() const { return match_; }
+
+ private:
+  struct Peer {
+    int fd = -1;          // the dedicated socket replies come from
+    sockaddr_in addr{};   // where the client is
+    bool connected = false;
+  };
+
+  explicit UdpServer(const UdpServerOptions& options);
+  Status Open();
+  Status Loop(uint64_t max_cycles);
+  // Reads every pending datagram of every socket; returns false on a fatal socket error.
+  void Drain(int timeout_ms);
+  // Reads whatever is pending on the client sockets without blocking; returns how many datagrams.
+  int DrainNow();
+  void HandleDatagram(int fd_index, const sockaddr_in& from, std::string_view data);
+  void Send(const std::vector<Outgoing>& out, const sockaddr_in* new_client, int new_client_fd);
+  void SendTo(int fd, const sockaddr_in& to, std::string_view text);
+  Result<int> OpenDedicatedSocket();
+  bool AllDone() const;
+  void MaybeLogStats();
+  void SynchCycle();
+  void LogDrop(const char* what, const sockaddr_in& from);
+
+  UdpServerOptions options_;
+  Match match_;
+  int player_fd_ = -1;
+  int coach_fd_ = -1;
+  int player_port_ = 0;
+  int coach_port_ = 0;
+  in_addr bind_addr_{};
+  std::array<Peer, sim::kMaxPlayers> players_{};
+  Peer trainer_;
+  std::array<bool, sim::kMaxPlayers> done_{};
+  bool trainer_done_ = false;
+  std::vector<Outgoing> out_;
+  std::vector<char> buffer_;
+  std::string send_buffer_;
+  std::atomic<bool> stop_{false};
+  UdpServerStats stats_;
+  double last_stats_time_ = 0.0;
+  uint64_t dropped_logged_ = 0;
+  bool kicked_off_ = false;
+};
+
+}  // namespace mimic::server

@@ -1,0 +1,175 @@
+// mimic-server over real UDP sockets on loopback: a trainer and two players go through init,
+// start, placement, synch cycles and a goal; hostile datagrams are refused without a stall.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include "sim/server/udp_server.h"
+
+namespace mimic::server {
+namespace {
+
+// A minimal rcssserver client: sends to the server's init port, then to the reply port.
+class Client {
+ public:
+  explicit Client(int init_port) {
+    fd_ = socket(AF_INET, SOCK_DGRAM, 0);
+    server_.sin_family = AF_INET;
+    server_.sin_port = htons(static_cast<uint16_t>(init_port));
+    inet_pton(AF_INET, "127.0.0.1", &server_.sin_addr);
+  }
+  ~Client() { close(fd_); }
+  void Send(const std::string& text, bool nul = true) {
+    std::string d = text;
+    if (nul) d.push_back('\0');
+    sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&server_), sizeof server_);
+  }
+  void SendRaw(const std::string& bytes) {
+    sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&server_), sizeof server_);
+  }
+  // The next datagram (NULs stripped), or "" after a timeout. Follows the reply port.
+  std::string Receive(int timeout_ms = 3000) {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, timeout_ms) <= 0) return "";
+    char buf[65536];
+    sockaddr_in from{};
+    socklen_t len = sizeof from;
+    const ssize_t n = recvfrom(fd_, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
+    if (n <= 0) return "";
+    server_ = from;  // all further commands go to the dedicated port
+    std::string s(buf, static_cast<size_t>(n));
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    return s;
+  }
+  // Reads until a datagram starting with `prefix`; returns it (or "" on timeout).
+  std::string ReceiveUntil(const std::string& prefix, int max_datagrams = 200) {
+    for (int i = 0; i < max_datagrams; ++i) {
+      std::string s = Receive();
+      if (s.empty()) return "";
+      if (s.rfind(prefix, 0) == 0) return s;
+    }
+    return "";
+  }
+  uint16_t reply_port() const { return ntohs(server_.sin_port); }
+
+ private:
+  int fd_;
+  sockaddr_in server_{};
+};
+
+class UdpServerTest : public ::testing::Test {
+ protected:
+  void Start(sim::ServerParams params) {
+    params.port = 0;
+    params.coach_port = 0;
+    UdpServerOptions o;
+    o.params = params;
+    o.idle_before_kick_off = false;
+    o.stats_interval_s = 0;
+    auto s = UdpServer::Create(o);
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    server_ = std::move(*s);
+    thread_ = std::thread([this] { server_->Run(); });
+  }
+  void TearDown() override {
+    if (server_) server_->Stop();
+    if (thread_.joinable()) thread_.join();
+  }
+  std::unique_ptr<UdpServer> server_;
+  std::thread thread_;
+};
+
+TEST_F(UdpServerTest, TrainerAndTwoPlayersPlayToAGoal) {
+  sim::ServerParams p;
+  p.synch_mode = true;
+  p.coach_w_referee = true;
+  p.fullstate_l = p.fullstate_r = true;
+  p.DisableNoise();
+  Start(p);
+  Client a(server_->player_port()), b(server_->player_port()), t(server_->coach_port());
+  a.Send("(init A (version 15))");
+  EXPECT_EQ(a.Receive(), "(init l 1 before_kick_off)");
+  EXPECT_NE(a.reply_port(), server_->player_port()) << "replies come from a dedicated port";
+  b.Send("(init B (version 15) (goalie))");
+  EXPECT_EQ(b.Receive(), "(init r 1 before_kick_off)");
+  t.Send("(init (version 15))");
+  EXPECT_EQ(t.Receive(), "(init ok)");
+  EXPECT_EQ(t.ReceiveUntil("(player_type (id 17)").empty(), false);
+  t.Send("(eye on)");
+  EXPECT_EQ(t.ReceiveUntil("(ok eye on)"), "(ok eye on)");
+
+  // Kick off (the ball goes to the centre), then place A1 at (40, 0) with the ball 0.5 m ahead and
+  // the goalie far away; then play on.
+  t.Send("(start)");
+  EXPECT_EQ(t.ReceiveUntil("(ok start)"), "(ok start)");
+  t.Send("(move (player A 1) 40 0 0 0 0)");
+  EXPECT_EQ(t.ReceiveUntil("(ok move)"), "(ok move)");
+  t.Send("(move (player B 1) 50 20 180 0 0)");
+  EXPECT_EQ(t.ReceiveUntil("(ok move)"), "(ok move)");
+  t.Send("(move (ball) 40.5 0 0 0 0)");
+  EXPECT_EQ(t.ReceiveUntil("(ok move)"), "(ok move)");
+  t.Send("(change_mode play_on)");
+  EXPECT_EQ(t.ReceiveUntil("(ok change_mode)"), "(ok change_mode)");
+
+  // Synch cycles: everyone answers each (think); A1 kicks once; the ball rolls into the goal.
+  bool goal = false;
+  int kicks = 0;
+  for (int cycle = 0; cycle < 40 && !goal; ++cycle) {
+    const std::string fs = a.ReceiveUntil("(fullstate");
+    ASSERT_FALSE(fs.empty()) << "no fullstate at cycle " << cycle;
+    if (fs.find("(pmode goal_l)") != std::string::npos) goal = true;
+    if (std::getenv("MIMIC_DEBUG")) std::printf("%s\n", fs.c_str());
+    ASSERT_FALSE(a.ReceiveUntil("(think)").empty());
+    a.Send(kicks++ == 0 ? "(kick 100 0)(done)" : "(done)");
+    ASSERT_FALSE(b.ReceiveUntil("(think)").empty());
+    b.Send("(done)");
+    ASSERT_FALSE(t.ReceiveUntil("(think)").empty());
+    t.Send("(done)");
+  }
+  EXPECT_TRUE(goal);
+  t.Send("(check_ball)");
+  EXPECT_EQ(t.ReceiveUntil("(ok check_ball").find("goal_r") != std::string::npos, true);
+  EXPECT_EQ(server_->stats().missed_cycles, 0u);
+}
+
+TEST_F(UdpServerTest, HostileDatagramsAreRefusedAndCounted) {
+  sim::ServerParams p;
+  p.synch_mode = false;  // real time: the server steps on its own clock
+  p.coach = true;
+  Start(p);
+  Client a(server_->player_port());
+  a.Send("(init A (version 15))");
+  ASSERT_EQ(a.Receive(), "(init l 1 before_kick_off)");
+  a.ReceiveUntil("(player_type (id 17)");
+  a.Send("\x01\x02garbage\xff");
+  EXPECT_EQ(a.ReceiveUntil("(error"), "(error illegal_command_form)");
+  a.Send(std::string(20000, '('));  // oversized: dropped (rcssserver 19 crashes on this)
+  a.Send("(dash 100)", false);
+  EXPECT_EQ(a.ReceiveUntil("(warning"), "(warning message_not_null_terminated)");
+  // A stranger writing to A1's dedicated port is ignored.
+  Client stranger(a.reply_port());
+  stranger.Send("(dash 100)");
+  // The server keeps stepping: sense_body times advance.
+  const std::string s1 = a.ReceiveUntil("(sense_body");
+  const std::string s2 = a.ReceiveUntil("(sense_body");
+  EXPECT_FALSE(s1.empty());
+  EXPECT_FALSE(s2.empty());
+  // A trainer on a server with coach=true: accepted; a second one is refused.
+  Client t(server_->coach_port()), t2(server_->coach_port());
+  t.Send("(init (version 15))");
+  EXPECT_EQ(t.Receive(), "(init ok)");
+  t2.Send("(init (version 15))");
+  EXPECT_EQ(t2.Receive(), "(error already_have_offline_coach)");
+  for (int i = 0; i < 50 && server_->stats().foreign_dropped == 0; ++i) usleep(10000);
+  EXPECT_GE(server_->stats().oversized_dropped, 1u);
+  EXPECT_GE(server_->stats().foreign_dropped, 1u);
+}
+
+}  // namespace
+}  // namespace mimic::server
