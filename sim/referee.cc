@@ -1,8 +1,8 @@
 // The referees of rcssserver 19 that mimic implements (SPEC.md section 7): time (halves and the
 // end of normal time), free kicks and set plays (including goal kicks, drop balls and free-kick
 // faults), touch (goals, kick-ins, corners, goal kicks) and catch (free kick, catch fault, back
-// pass). Not implemented, each said in docs/SIMULATOR.md: offside, fouls and cards, ball stuck,
-// illegal defense, extra time and penalty shoot-outs, keepaway.
+// pass) and ball stuck (drop ball). Not implemented, each said in docs/SIMULATOR.md: offside,
+// fouls and cards, illegal defense, extra time and penalty shoot-outs, keepaway.
 // With server::coach=true (and not coach_w_referee) no referee runs at all, as in rcssserver.
 #include <algorithm>
 #include <cmath>
@@ -99,6 +99,13 @@ bool InPenaltyArea(Side side, Vec2 p, double ball_size) {
   return false;
 }
 
+// "goal_l_N". (Built with append: GCC 12 warns falsely about operator+ on a literal, bug 105329.)
+std::string GoalMessage(const char* prefix, int score) {
+  std::string s(prefix);
+  s.append(std::to_string(score));
+  return s;
+}
+
 Vec2 NearestCircleEdge(Vec2 center, double radius, Vec2 p) {
   const Vec2 d = p - center;
   if (d == Vec2{}) return center + Vec2(radius, 0.0);
@@ -131,6 +138,7 @@ void World::PlaceBallForSetPlay(PlayMode mode, Side kick_off_side, Vec2 pos) {
 void World::RunReferees() {
   if (!params_.referees_on()) return;
   RefereeTime();
+  RefereeBallStuck();
   RefereeFreeKick();
   RefereeTouch();
   RefereeCatch();
@@ -421,6 +429,25 @@ void World::RefereeTime() {
   }
 }
 
+// ---- BallStuckRef ------------------------------------------------------------------------------
+
+// A ball that stays within ball_stuck_area of where it was for drop_ball_time cycles of play_on is
+// dropped where it is.
+void World::RefereeBallStuck() {
+  if (params_.ball_stuck_area <= 0.0 || params_.drop_ball_time <= 0) return;
+  if (play_mode_ != PlayMode::kPlayOn ||
+      (ball_.pos - stuck_ball_pos_).SquaredLength() > params_.ball_stuck_area * params_.ball_stuck_area) {
+    stuck_ball_pos_ = ball_.pos;
+    stuck_counter_ = 0;
+    return;
+  }
+  if (++stuck_counter_ >= params_.drop_ball_time) {
+    stuck_ball_pos_ = ball_.pos;
+    stuck_counter_ = 0;
+    AwardDropBall(ball_.pos);
+  }
+}
+
 // ---- FreeKickRef -------------------------------------------------------------------------------
 
 void World::RefereeFreeKick() {
@@ -505,7 +532,7 @@ void World::RefereeTouch() {
     // A goal: Side::kLeft's goal is at x = -52.5, so crossing it scores for the right team.
     if ((!holder || holder->side == Side::kLeft) && CrossedGoalLine(Side::kLeft, prev)) {
       ++score_right_;
-      Announce("goal_r_" + std::to_string(score_right_));
+      Announce(GoalMessage("goal_r_", score_right_));
       after_goal_time_ = 0;
       ball_.vel = {};
       ball_.accel = {};
@@ -519,7 +546,7 @@ void World::RefereeTouch() {
     }
     if ((!holder || holder->side == Side::kRight) && CrossedGoalLine(Side::kRight, prev)) {
       ++score_left_;
-      Announce("goal_l_" + std::to_string(score_left_));
+      Announce(GoalMessage("goal_l_", score_left_));
       after_goal_time_ = 0;
       ball_.vel = {};
       ball_.accel = {};

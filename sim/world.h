@@ -259,6 +259,7 @@ class World {
   void RefereeFreeKick();
   void RefereeTime();
   void RefereeCatch();
+  void RefereeBallStuck();
   void OnPlayModeChange(PlayMode mode);
   void OnKickTaken(const Player& kicker, double accel_r);
   void OnBallTouched(const Player& player);
@@ -307,6 +308,8 @@ class World {
   int kick_taker_ = -1;
   int kick_taker_dashes_ = 0;
   int half_time_count_ = 0;
+  Vec2 stuck_ball_pos_;
+  int stuck_counter_ = 0;
   int after_catch_fault_time_ = 0;
   int after_free_kick_fault_time_ = 0;
   int after_back_pass_time_ = 0;
