@@ -4,6 +4,7 @@
 //   synch_client HOST PLAYER_PORT COACH_PORT SECONDS  ->  prints "cycles=N seconds=S cycles_per_s=R"
 #include <arpa/inet.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -84,7 +85,10 @@ int main(int argc, char** argv) {
   for (;;) {
     // Spin on non-blocking reads first (as the server does) before blocking in poll.
     int ready = 0;
-    for (int spin = 0; spin < 2000 && ready == 0; ++spin) ready = poll(fds, 2, 0);
+    for (int spin = 0; spin < 2000 && ready == 0; ++spin) {
+      ready = poll(fds, 2, 0);
+      if (ready == 0) sched_yield();
+    }
     if (ready == 0 && poll(fds, 2, 2000) <= 0) {
       std::fprintf(stderr, "synch_client: the server went silent\n");
       return 1;

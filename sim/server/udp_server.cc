@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -314,7 +315,10 @@ void UdpServer::SynchCycle() {
     if (!AllDone() && options_.spin_us > 0) {
       // Spin briefly: the dones usually come within microseconds.
       const double spin_until = now + options_.spin_us * 1e-6;
-      while (!AllDone() && Now() < spin_until) DrainNow();
+      // Yield between polls: on a busy machine the client we wait for may need this core.
+      while (!AllDone() && Now() < spin_until) {
+        if (DrainNow() == 0) sched_yield();
+      }
       if (AllDone()) continue;
     }
     const double wait_until = AllDone() ? cycle_start + min_cycle : deadline;
