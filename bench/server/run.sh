@@ -9,7 +9,8 @@ build="${1:-build}"
 seconds="${2:-10}"
 peer="${3:-}"
 args=(server::synch_mode=true server::coach_w_referee=true server::fullstate_l=true server::fullstate_r=true
-      server::player_rand=0 server::ball_rand=0 server::kick_rand=0)
+      server::player_rand=0 server::ball_rand=0 server::kick_rand=0
+      server::game_logging=false server::text_logging=false)
 
 measure() {  # measure NAME BINARY PORT
   local name="$1" bin="$2" port="$3"
