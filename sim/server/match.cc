@@ -1,5 +1,6 @@
 #include "sim/server/match.h"
 
+#include "sim/observation.h"
 #include "sim/physics.h"
 
 #include <charconv>
@@ -42,7 +43,14 @@ std::string_view StripNul(std::string_view d, bool* had_nul) {
   return d;
 }
 
-std::string QuoteSay(std::string_view msg) { return "\"" + std::string(msg) + "\""; }
+std::string QuoteSay(std::string_view msg) {
+  std::string s;  // appended, not operator+: GCC 12 warns falsely there (bug 105329)
+  s.reserve(msg.size() + 2);
+  s.push_back('"');
+  s.append(msg);
+  s.push_back('"');
+  return s;
+}
 
 }  // namespace
 
@@ -435,6 +443,18 @@ void Match::Step(std::vector<Outgoing>* out) {
   FlushReferee(out);
 }
 
+rcss::SenseBody Match::BuildSenseBody(sim::PlayerId id) const {
+  rcss::SenseBody m;
+  sim::MakeSenseBody(world_, id, clients_[id].version, &m);
+  return m;
+}
+
+rcss::Fullstate Match::BuildFullstate(sim::PlayerId receiver) const {
+  rcss::Fullstate m;
+  sim::MakeFullstate(world_, receiver, clients_[receiver].version, &m);
+  return m;
+}
+
 void Match::CycleMessages(std::vector<Outgoing>* out) {
   if (trainer_.connected && trainer_.eye) out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(false))});
   const std::string t = std::to_string(world_.time());
@@ -473,103 +493,6 @@ void Match::CycleMessages(std::vector<Outgoing>* out) {
 }
 
 // ---- message builders ------------------------------------------------------------------------
-
-rcss::SenseBody Match::BuildSenseBody(sim::PlayerId id) const {
-  const sim::Player& p = world_.player(id);
-  const double version = clients_[id].version;
-  rcss::SenseBody m;
-  m.time = static_cast<int>(world_.time());
-  m.view_quality = p.view_quality_high ? rcss::ViewQuality::kHigh : rcss::ViewQuality::kLow;
-  m.view_width = static_cast<rcss::ViewWidth>(p.view_width);
-  m.stamina = p.stamina;
-  m.effort = p.effort;
-  m.capacity = p.capacity;
-  m.speed = rcss::Quantize(p.vel.Length(), 0.01);
-  m.speed_direction = rcss::Rad2IDeg(sim::NormalizeAngle(p.vel.Angle() - p.body_committed - p.neck_committed));
-  m.head_angle = rcss::Rad2IDeg(p.neck_committed);
-  m.counts = {p.counts.kick, p.counts.dash, p.counts.turn, p.counts.say, p.counts.turn_neck,
-              p.counts.catch_ball, p.counts.move, p.counts.change_view, std::nullopt};
-  if (version >= 18.0) m.counts.change_focus = p.counts.change_focus;
-  m.arm.movable = p.arm_movable_in;
-  m.arm.expires = p.arm_expires;
-  if (p.arm_pointing) {
-    const Vec2 d = p.arm_target - p.pos;
-    m.arm.target_distance = d.Length();
-    m.arm.target_direction = rcss::Rad2IDeg(sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
-  }
-  m.arm.count = p.counts.pointto;
-  if (p.focus_side != sim::Side::kNeutral) {
-    m.focus_side = ToRcss(p.focus_side);
-    m.focus_unum = p.focus_unum;
-  }
-  m.focus_count = p.counts.attentionto;
-  m.tackle_expires = p.tackle_cycles;
-  m.tackle_count = p.counts.tackle;
-  const sim::World::SenseFlags f = world_.sense_flags(id);
-  m.collision_ball = f.ball;
-  m.collision_player = f.player;
-  m.collision_post = f.post;
-  m.foul_charged = p.foul_cycles;
-  m.card = static_cast<rcss::Card>(p.card);
-  if (version >= 18.0) m.focus_point = rcss::FocusPoint{0.0, 0.0};
-  return m;
-}
-
-rcss::Fullstate Match::BuildFullstate(sim::PlayerId receiver) const {
-  const sim::Player& me = world_.player(receiver);
-  const double version = clients_[receiver].version;
-  rcss::Fullstate m;
-  m.time = static_cast<int>(world_.time());
-  m.mode = world_.play_mode();
-  m.goalie_catch_ball = world_.ball_catcher().has_value();
-  m.view_quality = me.view_quality_high ? rcss::ViewQuality::kHigh : rcss::ViewQuality::kLow;
-  m.view_width = static_cast<rcss::ViewWidth>(me.view_width);
-  m.counts = {me.counts.kick, me.counts.dash, me.counts.turn, me.counts.say, me.counts.turn_neck,
-              me.counts.catch_ball, me.counts.move, me.counts.change_view, std::nullopt};
-  if (version >= 18.0) m.counts.change_focus = me.counts.change_focus;
-  m.arm.movable = me.arm_movable_in;
-  m.arm.expires = me.arm_expires;
-  m.arm.count = me.counts.pointto;
-  if (me.arm_pointing) {
-    const Vec2 d = me.arm_target - me.pos;
-    m.arm.target_distance = d.Length();
-    m.arm.target_direction = rcss::Rad2IDeg(sim::NormalizeAngle(d.Angle() - me.body_committed - me.neck_committed));
-  }
-  const sim::Side opp = me.side == sim::Side::kLeft ? sim::Side::kRight : sim::Side::kLeft;
-  m.score_own = world_.score(me.side);
-  m.score_opp = world_.score(opp);
-  m.ball_pos = world_.ball().pos;
-  m.ball_vel = world_.ball().vel;
-  for (int i = 0; i < sim::kMaxPlayers; ++i) {
-    const sim::Player& p = world_.player(i);
-    if (!p.enabled) continue;
-    rcss::FullstatePlayer& f = m.players[m.num_players++];
-    f.side = ToRcss(p.side);
-    f.unum = p.unum;
-    f.goalie = p.goalie;
-    f.type = 0;
-    f.pos = p.pos;
-    f.vel = p.vel;
-    f.body = Rad2Deg(p.body_committed);
-    f.neck = Rad2Deg(p.neck_committed);
-    if (p.arm_pointing) {
-      // rcssserver writes the arm's direction in radians here (degrees in sense_body).
-      const Vec2 d = p.arm_target - p.pos;
-      f.arm = rcss::PointingArm{d.Length(), sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed)};
-    }
-    if (version >= 18.0) f.focus_point = rcss::FocusPoint{0.0, 0.0};
-    f.stamina = p.stamina;
-    f.effort = p.effort;
-    f.recovery = p.recovery;
-    f.capacity = p.capacity;
-    f.action = p.Tackling()       ? rcss::PlayerAction::kTackle
-               : p.Kicked()       ? rcss::PlayerAction::kKick
-               : p.FoulCharged()  ? rcss::PlayerAction::kFoulCharged
-                                  : rcss::PlayerAction::kNone;
-    f.card = static_cast<rcss::Card>(p.card);
-  }
-  return m;
-}
 
 rcss::CoachVisual Match::BuildCoachVisual(bool look) const {
   rcss::CoachVisual m;
