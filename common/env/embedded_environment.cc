@@ -1,5 +1,7 @@
 #include "common/env/embedded_environment.h"
 
+#include "sim/observation.h"
+
 namespace mimic::env {
 namespace {
 
@@ -38,7 +40,10 @@ Status EmbeddedEnvironment::Reset() {
   for (const Placement::Player& p : placement.players) {
     const sim::Side side = p.side == world::Side::kLeft ? sim::Side::kLeft : sim::Side::kRight;
     const sim::Player& cur = world_.player(sim::PlayerIndex(side, p.unum));
-    world_.MovePlayer(side, p.unum, p.pos, Rad2Deg(cur.body_committed), Vec2{});
+    // A trainer only knows the body angle as fullstate printed it.
+    double body = Rad2Deg(cur.body_committed);
+    if (options_.precision == ObservationPrecision::kFullstate) body = RoundLikeFullstate(body);
+    world_.MovePlayer(side, p.unum, p.pos, body, Vec2{});
   }
   world_.MoveBall(placement.ball, {});
   world_.RecoverAll();
@@ -98,10 +103,18 @@ world::TrialStatus EmbeddedEnvironment::Step() {
 }
 
 void EmbeddedEnvironment::Observe() {
+  auto observe = [&](sim::PlayerId id, world::WorldState* out) {
+    sim::MakeFullstate(world_, id, 15.0, &fullstate_);
+    sim::MakeSenseBody(world_, id, 15.0, &sense_body_);
+    if (options_.precision == ObservationPrecision::kFullstate) RoundLikeFullstate(&fullstate_);
+    const sim::Player& p = world_.player(id);
+    ToWorldState(fullstate_, sense_body_, p.side == sim::Side::kLeft ? rcss::Side::kLeft : rcss::Side::kRight,
+                 p.unum, out);
+  };
   const bool last = state_.last_action_success;
-  ObserveWorld(world_, offense_, options_.precision, &state_);
+  observe(offense_, &state_);
   state_.last_action_success = last;
-  if (keeper_) ObserveWorld(world_, goalie_, options_.precision, &keeper_state_);
+  if (keeper_) observe(goalie_, &keeper_state_);
 }
 
 }  // namespace mimic::env

@@ -3,44 +3,31 @@
 #include <charconv>
 #include <cmath>
 
+#include "common/core/geometry.h"
+
 namespace mimic::env {
 namespace {
 
-world::Side ToWorldSide(sim::Side s) {
-  return s == sim::Side::kLeft ? world::Side::kLeft : world::Side::kRight;
+world::Side ToWorldSide(rcss::Side s) {
+  return s == rcss::Side::kLeft ? world::Side::kLeft : world::Side::kRight;
 }
 
-struct Frame {
-  bool mirror;
-  double Round(double v) const { return exact ? v : RoundLikeFullstate(v); }
-  Vec2 Pos(Vec2 p) const {
-    p = {Round(p.x), Round(p.y)};
-    return mirror ? -p : p;
-  }
-  // Body angles as fullstate reports them: degrees of the global angle, mirrored by +180.
-  double Angle(double rad) const {
-    double deg = Round(Rad2Deg(rad));
-    return mirror ? NormalizeDeg(deg + 180.0) : NormalizeDeg(deg);
-  }
-  bool exact;
-};
-
-void FillPlayer(const sim::Player& p, const Frame& f, world::PlayerState* out) {
+void FillPlayer(const rcss::FullstatePlayer& p, bool mirror, world::PlayerState* out) {
   out->side = ToWorldSide(p.side);
   out->unum = p.unum;
   out->goalie = p.goalie;
-  out->pos = f.Pos(p.pos);
-  out->vel = f.Pos(p.vel);
+  out->pos = mirror ? -p.pos : p.pos;
+  out->vel = mirror ? -p.vel : p.vel;
   out->vel_valid = true;
-  out->body_deg = f.Angle(p.body_committed);
-  out->neck_deg = f.Round(Rad2Deg(p.neck_committed));
-  out->stamina = f.Round(p.stamina);
-  out->effort = f.Round(p.effort);
-  out->recovery = f.Round(p.recovery);
-  out->capacity = f.Round(p.capacity);
-  out->tackling = p.Tackling();
-  out->kicked = p.Kicked();
-  out->foul_charged = p.FoulCharged();
+  out->body_deg = NormalizeDeg(mirror ? p.body + 180.0 : p.body);
+  out->neck_deg = p.neck;
+  out->stamina = p.stamina;
+  out->effort = p.effort;
+  out->recovery = p.recovery;
+  out->capacity = p.capacity;
+  out->tackling = p.action == rcss::PlayerAction::kTackle;
+  out->kicked = p.action == rcss::PlayerAction::kKick;
+  out->foul_charged = p.action == rcss::PlayerAction::kFoulCharged;
 }
 
 }  // namespace
@@ -54,46 +41,63 @@ double RoundLikeFullstate(double v) {
   return out;
 }
 
-world::GameMode ToGameMode(sim::PlayMode mode) {
+void RoundLikeFullstate(rcss::Fullstate* fs) {
+  auto r = [](Vec2& v) { v = {RoundLikeFullstate(v.x), RoundLikeFullstate(v.y)}; };
+  r(fs->ball_pos);
+  r(fs->ball_vel);
+  for (int i = 0; i < fs->num_players; ++i) {
+    rcss::FullstatePlayer& p = fs->players[i];
+    r(p.pos);
+    r(p.vel);
+    p.body = RoundLikeFullstate(p.body);
+    p.neck = RoundLikeFullstate(p.neck);
+    p.stamina = RoundLikeFullstate(p.stamina);
+    p.effort = RoundLikeFullstate(p.effort);
+    p.recovery = RoundLikeFullstate(p.recovery);
+    p.capacity = RoundLikeFullstate(p.capacity);
+  }
+}
+
+world::GameMode ToGameMode(rcss::PlayMode mode) {
   switch (mode) {
-    case sim::PlayMode::kBeforeKickOff: return world::GameMode::kBeforeKickOff;
-    case sim::PlayMode::kPlayOn: return world::GameMode::kPlayOn;
-    case sim::PlayMode::kKickOffL:
-    case sim::PlayMode::kKickOffR: return world::GameMode::kKickOff;
-    case sim::PlayMode::kGoalL:
-    case sim::PlayMode::kGoalR: return world::GameMode::kGoal;
+    case rcss::PlayMode::kBeforeKickOff: return world::GameMode::kBeforeKickOff;
+    case rcss::PlayMode::kPlayOn: return world::GameMode::kPlayOn;
+    case rcss::PlayMode::kKickOffL:
+    case rcss::PlayMode::kKickOffR: return world::GameMode::kKickOff;
+    case rcss::PlayMode::kGoalL:
+    case rcss::PlayMode::kGoalR: return world::GameMode::kGoal;
     default: return world::GameMode::kOther;
   }
 }
 
-void ObserveWorld(const sim::World& w, sim::PlayerId self, ObservationPrecision precision,
+bool ToWorldState(const rcss::Fullstate& fs, const rcss::SenseBody& sb, rcss::Side side, int unum,
                   world::WorldState* out) {
-  const sim::Player& me = w.player(self);
-  const Frame f{me.side == sim::Side::kRight, precision == ObservationPrecision::kExact};
-  out->cycle = w.time();
-  out->mode = ToGameMode(w.play_mode());
-  out->ball.pos = f.Pos(w.ball().pos);
-  out->ball.vel = f.Pos(w.ball().vel);
+  const bool mirror = side == rcss::Side::kRight;
+  out->cycle = fs.time;
+  out->mode = ToGameMode(fs.mode);
+  out->ball.pos = mirror ? -fs.ball_pos : fs.ball_pos;
+  out->ball.vel = mirror ? -fs.ball_vel : fs.ball_vel;
   out->ball.pos_valid = out->ball.vel_valid = out->ball.seen_this_cycle = true;
-  FillPlayer(me, f, &out->self);
   out->self_pos_valid = out->self_vel_valid = true;
   out->self_invalidated = false;
-  const sim::World::SenseFlags flags = w.sense_flags(self);
-  out->collision_ball = flags.ball;
-  out->collision_player = flags.player;
-  out->collision_post = flags.post;
-  out->tackle_expires = me.tackle_cycles;
-  out->foul_charged_expires = me.foul_cycles;
+  out->collision_ball = sb.collision_ball;
+  out->collision_player = sb.collision_player;
+  out->collision_post = sb.collision_post;
+  out->tackle_expires = sb.tackle_expires;
+  out->foul_charged_expires = sb.foul_charged;
   out->num_teammates = out->num_opponents = 0;
-  for (int i = 0; i < sim::kMaxPlayers; ++i) {
-    const sim::Player& p = w.player(i);
-    if (!p.enabled || i == self) continue;
-    if (p.side == me.side) {
-      FillPlayer(p, f, &out->teammates[out->num_teammates++]);
-    } else {
-      FillPlayer(p, f, &out->opponents[out->num_opponents++]);
+  bool found = false;
+  for (const rcss::FullstatePlayer& p : fs.active_players()) {
+    if (p.side == side && p.unum == unum) {
+      FillPlayer(p, mirror, &out->self);
+      found = true;
+    } else if (p.side == side) {
+      if (out->num_teammates < world::kMaxPlayersPerSide) FillPlayer(p, mirror, &out->teammates[out->num_teammates++]);
+    } else if (out->num_opponents < world::kMaxPlayersPerSide) {
+      FillPlayer(p, mirror, &out->opponents[out->num_opponents++]);
     }
   }
+  return found;
 }
 
 }  // namespace mimic::env
