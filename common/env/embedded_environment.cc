@@ -1,6 +1,5 @@
 #include "common/env/embedded_environment.h"
 
-#include "sim/observation.h"
 
 namespace mimic::env {
 namespace {
@@ -103,18 +102,10 @@ world::TrialStatus EmbeddedEnvironment::Step() {
 }
 
 void EmbeddedEnvironment::Observe() {
-  auto observe = [&](sim::PlayerId id, world::WorldState* out) {
-    sim::MakeFullstate(world_, id, 15.0, &fullstate_);
-    sim::MakeSenseBody(world_, id, 15.0, &sense_body_);
-    if (options_.precision == ObservationPrecision::kFullstate) RoundLikeFullstate(&fullstate_);
-    const sim::Player& p = world_.player(id);
-    ToWorldState(fullstate_, sense_body_, p.side == sim::Side::kLeft ? rcss::Side::kLeft : rcss::Side::kRight,
-                 p.unum, out);
-  };
   const bool last = state_.last_action_success;
-  observe(offense_, &state_);
+  ObserveWorld(world_, offense_, options_.precision, &state_);
   state_.last_action_success = last;
-  if (keeper_) observe(goalie_, &keeper_state_);
+  if (keeper_) ObserveWorld(world_, goalie_, options_.precision, &keeper_state_);
 }
 
 }  // namespace mimic::env

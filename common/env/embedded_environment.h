@@ -52,8 +52,6 @@ class EmbeddedEnvironment final : public Environment {
   sim::PlayerId goalie_ = -1;
   world::WorldState state_;
   world::WorldState keeper_state_;
-  rcss::Fullstate fullstate_;  // scratch: what a fullstate message would carry
-  rcss::SenseBody sense_body_;
   world::Action action_;
   std::array<RefereePlayer, 2> referee_players_{};
   int trial_steps_ = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/core/geometry.h"
+#include "sim/observation.h"
 
 namespace mimic::env {
 namespace {
@@ -98,6 +99,19 @@ bool ToWorldState(const rcss::Fullstate& fs, const rcss::SenseBody& sb, rcss::Si
     }
   }
   return found;
+}
+
+void ObserveWorld(const sim::World& world, sim::PlayerId id, ObservationPrecision precision,
+                  world::WorldState* out) {
+  // thread_local scratch: the structs are large and the embedded environment calls this per step.
+  thread_local rcss::Fullstate fullstate;
+  thread_local rcss::SenseBody sense_body;
+  sim::MakeFullstate(world, id, 15.0, &fullstate);
+  sim::MakeSenseBody(world, id, 15.0, &sense_body);
+  if (precision == ObservationPrecision::kFullstate) RoundLikeFullstate(&fullstate);
+  const sim::Player& p = world.player(id);
+  ToWorldState(fullstate, sense_body, p.side == sim::Side::kLeft ? rcss::Side::kLeft : rcss::Side::kRight,
+               p.unum, out);
 }
 
 }  // namespace mimic::env

@@ -6,6 +6,7 @@
 
 #include "common/rcss/server_messages.h"
 #include "common/world/world_state.h"
+#include "sim/world.h"
 
 namespace mimic::env {
 
@@ -24,5 +25,10 @@ bool ToWorldState(const rcss::Fullstate& fullstate, const rcss::SenseBody& sense
                   rcss::Side side, int unum, world::WorldState* out);
 
 world::GameMode ToGameMode(rcss::PlayMode mode);
+
+// The view of player `id` straight from the simulator, through the same fullstate and sense_body
+// structs a server would send.
+void ObserveWorld(const sim::World& world, sim::PlayerId id, ObservationPrecision precision,
+                  world::WorldState* out);
 
 }  // namespace mimic::env
