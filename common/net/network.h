@@ -29,6 +29,8 @@ inline constexpr int kGradChunkRows = 96;
 
 class AdaDelta;
 
+// Thread safety: any number of concurrent Forward passes over one Network (each with its own
+// Workspace) are safe; BackwardAndUpdate and InitGaussian write the parameters.
 class Network {
  public:
   // All parameters zero. Refused (InvalidArgument) when the spec is outside the limits.

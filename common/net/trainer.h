@@ -20,6 +20,16 @@
 // Steady state: a training step allocates nothing (buffers are made at Create and at the start of
 // an epoch).
 //
+// Usage (the learner):
+//   Dataset data(58, 10'000'000);               // capacity is cheap: memory comes per 16384 samples
+//   TrainerOptions options;                     // the paper's defaults; set threads = 2
+//   auto trainer = Trainer::Create(options, &data);
+//   data.Add(features, action, params);         // from the ingest thread, at any time
+//   Result<StepReport> r = (*trainer)->TrainSteps(200);
+//   if (r.ok() && r->epoch_done) log(r->epoch.train, r->epoch.heldout);
+//   (*trainer)->ExportSnapshot(++version, now_ms, &snapshot);   // publish
+//   (*trainer)->SaveCheckpoint(&checkpoint);    // then add the learner's own fields
+//
 // Thread safety: a Trainer is used by one thread at a time. The Dataset may grow concurrently
 // (one writer), see dataset.h.
 #pragma once

@@ -2,6 +2,7 @@
 // and mismatched snapshots with a clear Status.
 #include "common/net/snapshot.h"
 
+#include <google/protobuf/stubs/logging.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -139,6 +140,7 @@ TEST(SnapshotTest, FlippedBytesNeverCrash) {
   ASSERT_TRUE(s.SerializeToString(&bytes));
   Rng rng(4);
   int refused = 0;
+  google::protobuf::LogSilencer quiet;  // damaged names are invalid UTF-8; protobuf says so
   for (int trial = 0; trial < 300; ++trial) {
     std::string damaged = bytes;
     damaged[rng.UniformInt(damaged.size())] ^= static_cast<char>(1 + rng.UniformInt(255));
