@@ -9,6 +9,7 @@
 
 #include "common/core/logging.h"
 #include "common/env/embedded_environment.h"
+#include "common/env/rcss_environment.h"
 #include "common/policies/factory.h"
 #include "evaluator/evaluation.h"
 
@@ -53,15 +54,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mimic-evaluator: --policy: %s\n", policy.status().message().c_str());
     return 2;
   }
-  if (!server.empty()) {
-    std::fprintf(stderr, "mimic-evaluator: --server is not implemented yet\n");
-    return 2;
-  }
-  env::EmbeddedOptions options;
-  options.task = *task;
-  options.trial.seed = seed;
-  options.sim_seed = Rng::DeriveSeed(seed, 1);
-  if (deterministic_sim) options.params.DisableNoise();
+  env::TrialConfig trial;
+  trial.seed = seed;
   std::unique_ptr<world::Policy> keeper;
   if (*task == env::Task::kKeeper) {
     keeper = policies::MakeKeeper(Rng::DeriveSeed(seed, 3));
@@ -70,8 +64,34 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  env::EmbeddedEnvironment environment(options, keeper.get());
-  auto summary = evaluator::RunTrials(environment, **policy, trials);
+  std::unique_ptr<env::Environment> environment;
+  if (server.empty()) {
+    env::EmbeddedOptions options;
+    options.task = *task;
+    options.trial = trial;
+    options.sim_seed = Rng::DeriveSeed(seed, 1);
+    if (deterministic_sim) options.params.DisableNoise();
+    environment = std::make_unique<env::EmbeddedEnvironment>(options, keeper.get());
+  } else {
+    env::RcssOptions options;
+    options.task = *task;
+    options.trial = trial;
+    if (Status st = env::ParseServerAddress(server, &options); !st.ok()) {
+      std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
+      return 2;
+    }
+    if (deterministic_sim) {
+      std::fprintf(stderr, "mimic-evaluator: --no-noise is a server setting with --server (server::player_rand=0 ...)\n");
+      return 2;
+    }
+    auto rcss = env::RcssEnvironment::Create(options, keeper.get());
+    if (!rcss.ok()) {
+      std::fprintf(stderr, "mimic-evaluator: %s\n", rcss.status().ToString().c_str());
+      return 1;
+    }
+    environment = std::move(*rcss);
+  }
+  auto summary = evaluator::RunTrials(*environment, **policy, trials);
   if (!summary.ok()) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
     return 1;

@@ -1,10 +1,10 @@
 #include "common/env/command_layer.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "common/core/geometry.h"
+#include "common/rcss/codec.h"
 #include "sim/physics.h"
 
 namespace mimic::env {
@@ -30,12 +30,6 @@ double CapPowerForSpeed(const world::WorldState& s, const sim::ServerParams& p, 
   const double a_max = -b + std::sqrt(disc);
   if (a_max <= 0.0) return 0.0;
   return std::min(power, a_max / rate);
-}
-
-void AppendNumber(std::string& out, double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, ec == std::errc() ? end : buf);
 }
 
 }  // namespace
@@ -95,38 +89,16 @@ ServerCommand ToServerCommand(const world::Action& action, const world::WorldSta
 }
 
 std::string FormatCommand(const ServerCommand& c) {
-  std::string out;
+  namespace pc = rcss::player;
   switch (c.kind) {
-    case ServerCommand::Kind::kNone:
-      return out;
-    case ServerCommand::Kind::kDash:
-      out = "(dash ";
-      AppendNumber(out, c.power);
-      out += ' ';
-      AppendNumber(out, c.direction);
-      break;
-    case ServerCommand::Kind::kTurn:
-      out = "(turn ";
-      AppendNumber(out, c.direction);
-      break;
-    case ServerCommand::Kind::kTackle:
-      out = "(tackle ";
-      AppendNumber(out, c.direction);
-      out += c.foul ? " true" : " false";
-      break;
-    case ServerCommand::Kind::kKick:
-      out = "(kick ";
-      AppendNumber(out, c.power);
-      out += ' ';
-      AppendNumber(out, c.direction);
-      break;
-    case ServerCommand::Kind::kCatch:
-      out = "(catch ";
-      AppendNumber(out, c.direction);
-      break;
+    case ServerCommand::Kind::kNone: return "";
+    case ServerCommand::Kind::kDash: return rcss::ToText(pc::Command(pc::Dash{c.power, c.direction}));
+    case ServerCommand::Kind::kTurn: return rcss::ToText(pc::Command(pc::Turn{c.direction}));
+    case ServerCommand::Kind::kTackle: return rcss::ToText(pc::Command(pc::Tackle{c.direction, c.foul}));
+    case ServerCommand::Kind::kKick: return rcss::ToText(pc::Command(pc::Kick{c.power, c.direction}));
+    case ServerCommand::Kind::kCatch: return rcss::ToText(pc::Command(pc::Catch{c.direction}));
   }
-  out += ')';
-  return out;
+  return "";
 }
 
 }  // namespace mimic::env

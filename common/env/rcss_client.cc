@@ -1,0 +1,269 @@
+#include "common/env/rcss_client.h"
+
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
+namespace mimic::env {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int RemainingMs(Clock::time_point deadline) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+  return left > 0 ? static_cast<int>(left) : 0;
+}
+
+std::string ValueText(const rcss::ParamValue& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          return x;
+        } else if constexpr (std::is_same_v<T, bool>) {
+          return x ? "1" : "0";
+        } else if constexpr (std::is_same_v<T, double>) {
+          std::string s;
+          rcss::AppendDoubleShortest(x, &s);
+          return s;
+        } else {
+          return std::to_string(x);
+        }
+      },
+      v);
+}
+
+bool IsErrorOrWarning(const rcss::ServerMessage& m) {
+  return std::holds_alternative<rcss::ErrorMessage>(m) || std::holds_alternative<rcss::WarningMessage>(m);
+}
+
+std::string ErrorText(const rcss::ServerMessage& m) {
+  if (const auto* e = std::get_if<rcss::ErrorMessage>(&m)) return "(error " + e->text + ")";
+  if (const auto* w = std::get_if<rcss::WarningMessage>(&m)) return "(warning " + w->text + ")";
+  return "";
+}
+
+}  // namespace
+
+// ---- UdpLink ---------------------------------------------------------------------------------
+
+UdpLink::~UdpLink() {
+  if (fd_ >= 0) close(fd_);
+}
+
+UdpLink::UdpLink(UdpLink&& o) noexcept : fd_(o.fd_), server_(o.server_), buffer_(std::move(o.buffer_)) {
+  o.fd_ = -1;
+}
+
+UdpLink& UdpLink::operator=(UdpLink&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) close(fd_);
+    fd_ = o.fd_;
+    server_ = o.server_;
+    buffer_ = std::move(o.buffer_);
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+Result<UdpLink> UdpLink::Open(const std::string& host, int port) {
+  UdpLink link;
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* res = nullptr;
+  if (getaddrinfo(host.c_str(), nullptr, &hints, &res) != 0 || !res) {
+    return Status::InvalidArgument("cannot resolve host '" + host + "'");
+  }
+  link.server_ = *reinterpret_cast<sockaddr_in*>(res->ai_addr);
+  freeaddrinfo(res);
+  link.server_.sin_port = htons(static_cast<uint16_t>(port));
+  link.fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (link.fd_ < 0) return Status::IoError(std::string("socket: ") + std::strerror(errno));
+  const int size = 1 << 20;
+  setsockopt(link.fd_, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+  link.buffer_.resize(65536);
+  return link;
+}
+
+Status UdpLink::Send(std::string_view text) {
+  std::string d(text);
+  d.push_back('\0');
+  if (sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&server_), sizeof server_) < 0) {
+    return Status::Unavailable(std::string("send: ") + std::strerror(errno));
+  }
+  return Status::Ok();
+}
+
+Result<std::optional<std::string_view>> UdpLink::Receive(int timeout_ms) {
+  pollfd p{fd_, POLLIN, 0};
+  const int r = poll(&p, 1, timeout_ms);
+  if (r < 0 && errno != EINTR) return Status::IoError(std::string("poll: ") + std::strerror(errno));
+  if (r <= 0) return std::optional<std::string_view>();
+  sockaddr_in from{};
+  socklen_t len = sizeof from;
+  const ssize_t n = recvfrom(fd_, buffer_.data(), buffer_.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+  if (n < 0) return Status::Unavailable(std::string("receive: ") + std::strerror(errno));
+  server_ = from;
+  std::string_view s(buffer_.data(), static_cast<size_t>(n));
+  while (!s.empty() && s.back() == '\0') s.remove_suffix(1);
+  return std::optional<std::string_view>(s);
+}
+
+// ---- parameters ------------------------------------------------------------------------------
+
+void ApplyServerParam(const rcss::ParamMessage& message, sim::ServerParams* params) {
+  for (const rcss::Param& p : message.params) {
+    // Only the names mimic simulates matter to an agent; the rest are echoes.
+    (void)sim::SetServerParam(*params, p.name, ValueText(p.value));
+  }
+}
+
+// ---- player ----------------------------------------------------------------------------------
+
+Result<RcssPlayer> RcssPlayer::Connect(const ConnectOptions& options, const std::string& team, bool goalie) {
+  auto link = UdpLink::Open(options.host, options.port);
+  if (!link.ok()) return link.status();
+  RcssPlayer p;
+  p.link_ = std::move(*link);
+  std::string init = "(init " + team + " (version " + std::to_string(static_cast<int>(options.version)) + ")";
+  if (goalie) init += " (goalie)";
+  init += ")";
+  MIMIC_RETURN_IF_ERROR(p.link_.Send(init));
+  const auto deadline = Clock::now() + std::chrono::milliseconds(options.timeout_ms);
+  bool have_init = false, have_params = false;
+  while (!(have_init && have_params)) {
+    auto d = p.link_.Receive(RemainingMs(deadline));
+    if (!d.ok()) return d.status();
+    if (!d->has_value()) {
+      return Status::Unavailable("no init reply from " + options.host + ":" + std::to_string(options.port) +
+                                 " (is a server running there?)");
+    }
+    if (!rcss::ParseServerMessage(**d, &p.scratch_, &p.message_).ok()) continue;
+    if (const auto* r = std::get_if<rcss::InitReply>(&p.message_)) {
+      p.side_ = r->side;
+      p.unum_ = r->unum;
+      have_init = true;
+    } else if (const auto* m = std::get_if<rcss::ParamMessage>(&p.message_)) {
+      if (m->group == rcss::ParamGroup::kServer) {
+        ApplyServerParam(*m, &p.params_);
+        have_params = true;
+      }
+    } else if (IsErrorOrWarning(p.message_)) {
+      return Status::FailedPrecondition("the server refused " + init + ": " + ErrorText(p.message_));
+    }
+  }
+  return p;
+}
+
+Status RcssPlayer::AwaitThink(int timeout_ms) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+  bool thought = false;
+  for (;;) {
+    // After a (think), only what is already queued: if the server timed out on us there may be a
+    // newer cycle waiting, and answering an old (think) would leave us a cycle behind for good.
+    auto d = link_.Receive(thought ? 0 : RemainingMs(deadline));
+    if (!d.ok()) return d.status();
+    if (!d->has_value()) {
+      if (thought) return Status::Ok();
+      return Status::Unavailable("no (think) from the server within " + std::to_string(timeout_ms) + " ms");
+    }
+    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;  // e.g. see: unused
+    if (std::holds_alternative<rcss::Think>(message_)) {
+      thought = true;
+      continue;
+    }
+    if (auto* f = std::get_if<rcss::Fullstate>(&message_)) {
+      fullstate_ = *f;
+      has_fullstate_ = true;
+    } else if (auto* s = std::get_if<rcss::SenseBody>(&message_)) {
+      sense_body_ = *s;
+    } else if (IsErrorOrWarning(message_)) {
+      errors_.push_back(ErrorText(message_));
+    }
+  }
+}
+
+Status RcssPlayer::SendAndDone(std::string_view commands) {
+  send_buffer_.assign(commands);
+  send_buffer_ += "(done)";
+  return link_.Send(send_buffer_);
+}
+
+std::vector<std::string> RcssPlayer::TakeErrors() {
+  std::vector<std::string> out;
+  out.swap(errors_);
+  return out;
+}
+
+// ---- trainer ---------------------------------------------------------------------------------
+
+Result<RcssTrainer> RcssTrainer::Connect(const ConnectOptions& options) {
+  auto link = UdpLink::Open(options.host, options.port);
+  if (!link.ok()) return link.status();
+  RcssTrainer t;
+  t.link_ = std::move(*link);
+  MIMIC_RETURN_IF_ERROR(t.link_.Send("(init (version " + std::to_string(static_cast<int>(options.version)) + "))"));
+  const auto deadline = Clock::now() + std::chrono::milliseconds(options.timeout_ms);
+  bool have_init = false, have_params = false;
+  while (!(have_init && have_params)) {
+    auto d = t.link_.Receive(RemainingMs(deadline));
+    if (!d.ok()) return d.status();
+    if (!d->has_value()) {
+      return Status::Unavailable("no trainer init reply from " + options.host + ":" + std::to_string(options.port));
+    }
+    if (!rcss::ParseServerMessage(**d, &t.scratch_, &t.message_).ok()) continue;
+    if (std::holds_alternative<rcss::TrainerInitReply>(t.message_)) {
+      have_init = true;
+    } else if (const auto* m = std::get_if<rcss::ParamMessage>(&t.message_)) {
+      if (m->group == rcss::ParamGroup::kServer) {
+        ApplyServerParam(*m, &t.params_);
+        have_params = true;
+      }
+    } else if (IsErrorOrWarning(t.message_)) {
+      return Status::FailedPrecondition("the server refused the trainer: " + ErrorText(t.message_) +
+                                        " (start it with server::coach=true)");
+    }
+  }
+  MIMIC_RETURN_IF_ERROR(t.link_.Send("(eye on)"));
+  return t;
+}
+
+Status RcssTrainer::Command(std::string_view command) { return link_.Send(command); }
+
+Status RcssTrainer::AwaitThink(int timeout_ms) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+  bool thought = false;
+  for (;;) {
+    auto d = link_.Receive(thought ? 0 : RemainingMs(deadline));  // see RcssPlayer::AwaitThink
+    if (!d.ok()) return d.status();
+    if (!d->has_value()) {
+      if (thought) return Status::Ok();
+      return Status::Unavailable("no (think) for the trainer within " + std::to_string(timeout_ms) + " ms");
+    }
+    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;
+    if (std::holds_alternative<rcss::Think>(message_)) {
+      thought = true;
+      continue;
+    }
+    if (auto* v = std::get_if<rcss::CoachVisual>(&message_)) {
+      if (!v->look) see_global_ = *v;
+    } else if (IsErrorOrWarning(message_)) {
+      errors_.push_back(ErrorText(message_));
+    }
+  }
+}
+
+std::vector<std::string> RcssTrainer::TakeErrors() {
+  std::vector<std::string> out;
+  out.swap(errors_);
+  return out;
+}
+
+}  // namespace mimic::env

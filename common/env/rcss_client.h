@@ -1,0 +1,112 @@
+// The rcssserver client: UDP connections of a player and of the trainer to any rcssserver 19
+// compatible server (mimic-server or a real rcssserver) in synch mode. It does the init
+// handshake, follows the dedicated reply port, parses sense_body / fullstate / see_global with
+// the codec, reads server_param into sim::ServerParams (the announced values, C4), and sends
+// commands followed by (done).
+//
+// Thread safety: none; one object per thread.
+#pragma once
+
+#include <netinet/in.h>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/rcss/codec.h"
+#include "sim/params.h"
+
+namespace mimic::env {
+
+// A UDP socket that talks to a server's well-known port and then to whatever port replied.
+class UdpLink {
+ public:
+  UdpLink() = default;
+  ~UdpLink();
+  UdpLink(UdpLink&& o) noexcept;
+  UdpLink& operator=(UdpLink&& o) noexcept;
+  UdpLink(const UdpLink&) = delete;
+  UdpLink& operator=(const UdpLink&) = delete;
+
+  static Result<UdpLink> Open(const std::string& host, int port);
+  // Sends `text` with the NUL terminator rcssserver expects.
+  Status Send(std::string_view text);
+  // The next datagram without its NULs, or nullopt after `timeout_ms`. The view is valid until
+  // the next call. Replies switch the destination to the replying (dedicated) port.
+  Result<std::optional<std::string_view>> Receive(int timeout_ms);
+
+ private:
+  int fd_ = -1;
+  sockaddr_in server_{};
+  std::vector<char> buffer_;
+};
+
+struct ConnectOptions {
+  std::string host = "127.0.0.1";
+  int port = 6000;
+  double version = 15.0;
+  int timeout_ms = 5000;
+};
+
+// A player connection.
+class RcssPlayer {
+ public:
+  static Result<RcssPlayer> Connect(const ConnectOptions& options, const std::string& team, bool goalie);
+
+  rcss::Side side() const { return side_; }
+  int unum() const { return unum_; }
+  const sim::ServerParams& server_params() const { return params_; }
+  // Reads until (think); the last sense_body and fullstate of that cycle are then available.
+  Status AwaitThink(int timeout_ms);
+  const rcss::Fullstate& fullstate() const { return fullstate_; }
+  const rcss::SenseBody& sense_body() const { return sense_body_; }
+  bool has_fullstate() const { return has_fullstate_; }
+  // Sends `commands` (possibly empty) and (done) in one datagram.
+  Status SendAndDone(std::string_view commands);
+  // Error or warning replies seen since the last call (for logs and tests).
+  std::vector<std::string> TakeErrors();
+
+ private:
+  UdpLink link_;
+  rcss::Side side_ = rcss::Side::kLeft;
+  int unum_ = 0;
+  sim::ServerParams params_;
+  rcss::Fullstate fullstate_;
+  rcss::SenseBody sense_body_;
+  bool has_fullstate_ = false;
+  rcss::SexpDocument scratch_;
+  rcss::ServerMessage message_;
+  std::vector<std::string> errors_;
+  std::string send_buffer_;
+};
+
+// The trainer (offline coach) connection, eye on.
+class RcssTrainer {
+ public:
+  static Result<RcssTrainer> Connect(const ConnectOptions& options);
+
+  const sim::ServerParams& server_params() const { return params_; }
+  // Sends one command (rcssserver's trainer reads one command per datagram); its reply is read
+  // with the cycle's messages and any error is kept for TakeErrors().
+  Status Command(std::string_view command);
+  Status Done() { return link_.Send("(done)"); }
+  // Reads until (think); the cycle's see_global is then available.
+  Status AwaitThink(int timeout_ms);
+  const rcss::CoachVisual& see_global() const { return see_global_; }
+  std::vector<std::string> TakeErrors();
+
+ private:
+  UdpLink link_;
+  sim::ServerParams params_;
+  rcss::CoachVisual see_global_;
+  rcss::SexpDocument scratch_;
+  rcss::ServerMessage message_;
+  std::vector<std::string> errors_;
+};
+
+// Reads a server_param message into `params` (unknown names are ignored: they only echo).
+void ApplyServerParam(const rcss::ParamMessage& message, sim::ServerParams* params);
+
+}  // namespace mimic::env

@@ -1,0 +1,174 @@
+#include "common/env/rcss_environment.h"
+
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+
+namespace mimic::env {
+Status ParseServerAddress(std::string_view text, RcssOptions* options) {
+  const size_t colon = text.rfind(':');
+  if (colon == std::string_view::npos || colon == 0 || colon + 1 >= text.size()) {
+    return Status::InvalidArgument("--server: '" + std::string(text) + "' is not HOST:PORT");
+  }
+  int port = 0;
+  const std::string_view p = text.substr(colon + 1);
+  auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), port);
+  if (ec != std::errc() || end != p.data() + p.size() || port <= 0 || port >= 65535) {
+    return Status::InvalidArgument("--server: '" + std::string(p) + "' is not a port number");
+  }
+  options->host = std::string(text.substr(0, colon));
+  options->port = port;
+  options->coach_port = port + 1;
+  return Status::Ok();
+}
+
+RcssEnvironment::RcssEnvironment(const RcssOptions& options, world::Policy* keeper)
+    : options_(options), keeper_(options.task == Task::kKeeper ? keeper : nullptr), referee_(options.trial) {}
+
+Result<std::unique_ptr<RcssEnvironment>> RcssEnvironment::Create(const RcssOptions& options,
+                                                                 world::Policy* keeper) {
+  if (options.task == Task::kKeeper && !keeper) {
+    return Status::InvalidArgument("the keeper task needs a keeper policy");
+  }
+  std::unique_ptr<RcssEnvironment> env(new RcssEnvironment(options, keeper));
+  MIMIC_RETURN_IF_ERROR(env->Connect());
+  return env;
+}
+
+Status RcssEnvironment::Connect() {
+  ConnectOptions player{options_.host, options_.port, 15.0, options_.timeout_ms};
+  auto offense = RcssPlayer::Connect(player, options_.offense_team, false);
+  if (!offense.ok()) return offense.status();
+  offense_.emplace(std::move(*offense));
+  if (offense_->side() != rcss::Side::kLeft) {
+    return Status::FailedPrecondition("the server gave the offense the right side: another team is connected");
+  }
+  params_ = offense_->server_params();
+  auto require = [](bool ok, const char* flag) {
+    return ok ? Status::Ok()
+              : Status::FailedPrecondition(std::string("the server must run with ") + flag +
+                                           " for HFO trials through its trainer");
+  };
+  MIMIC_RETURN_IF_ERROR(require(params_.synch_mode, "server::synch_mode=true"));
+  MIMIC_RETURN_IF_ERROR(require(params_.coach && !params_.coach_w_referee,
+                                "server::coach=true server::coach_w_referee=false (no referees)"));
+  MIMIC_RETURN_IF_ERROR(require(params_.fullstate_l, "server::fullstate_l=true"));
+  if (keeper_) {
+    MIMIC_RETURN_IF_ERROR(require(params_.fullstate_r, "server::fullstate_r=true"));
+    auto goalie = RcssPlayer::Connect(player, options_.defense_team, true);
+    if (!goalie.ok()) return goalie.status();
+    goalie_.emplace(std::move(*goalie));
+  }
+  auto trainer = RcssTrainer::Connect({options_.host, options_.coach_port, 15.0, options_.timeout_ms});
+  if (!trainer.ok()) return trainer.status();
+  trainer_.emplace(std::move(*trainer));
+
+  // Catch up with the server: each AwaitThink takes the newest queued cycle; one common cycle
+  // then puts every client in step.
+  MIMIC_RETURN_IF_ERROR(offense_->AwaitThink(options_.timeout_ms));
+  if (goalie_) MIMIC_RETURN_IF_ERROR(goalie_->AwaitThink(options_.timeout_ms));
+  MIMIC_RETURN_IF_ERROR(trainer_->AwaitThink(options_.timeout_ms));
+  MIMIC_RETURN_IF_ERROR(Cycle("", ""));
+  spdlog::info("event=rcss_connected host={} port={} task={} offense_unum={}{}", options_.host, options_.port,
+               TaskName(options_.task), offense_->unum(),
+               goalie_ ? " keeper_unum=" + std::to_string(goalie_->unum()) : std::string());
+  return Status::Ok();
+}
+
+Status RcssEnvironment::Cycle(const std::string& offense_cmd, const std::string& keeper_cmd) {
+  MIMIC_RETURN_IF_ERROR(offense_->SendAndDone(offense_cmd));
+  if (goalie_) MIMIC_RETURN_IF_ERROR(goalie_->SendAndDone(keeper_cmd));
+  MIMIC_RETURN_IF_ERROR(trainer_->Done());
+  MIMIC_RETURN_IF_ERROR(offense_->AwaitThink(options_.timeout_ms));
+  if (goalie_) MIMIC_RETURN_IF_ERROR(goalie_->AwaitThink(options_.timeout_ms));
+  MIMIC_RETURN_IF_ERROR(trainer_->AwaitThink(options_.timeout_ms));
+  for (const std::string& e : trainer_->TakeErrors()) spdlog::warn("event=trainer_error reply={}", e);
+  for (const std::string& e : offense_->TakeErrors()) spdlog::debug("event=offense_error reply={}", e);
+  return Status::Ok();
+}
+
+Status RcssEnvironment::Observe() {
+  if (!offense_->has_fullstate() ||
+      !ToWorldState(offense_->fullstate(), offense_->sense_body(), offense_->side(), offense_->unum(), &state_)) {
+    return Status::FailedPrecondition("no fullstate of the offense player: is server::fullstate_l on?");
+  }
+  if (goalie_ && (!goalie_->has_fullstate() ||
+                  !ToWorldState(goalie_->fullstate(), goalie_->sense_body(), goalie_->side(), goalie_->unum(),
+                                &keeper_state_))) {
+    return Status::FailedPrecondition("no fullstate of the keeper: is server::fullstate_r on?");
+  }
+  return Status::Ok();
+}
+
+world::TrialStatus RcssEnvironment::Fail(Status st) {
+  error_ = std::move(st);
+  in_trial_ = false;
+  return world::TrialStatus::kServerDown;
+}
+
+Status RcssEnvironment::Reset() {
+  if (!playing_) {
+    MIMIC_RETURN_IF_ERROR(trainer_->Command("(start)"));
+    MIMIC_RETURN_IF_ERROR(trainer_->Command("(change_mode play_on)"));
+    MIMIC_RETURN_IF_ERROR(Cycle("", ""));
+    playing_ = true;
+  }
+  std::vector<std::pair<int, bool>> defense;
+  if (goalie_) defense.push_back({goalie_->unum(), true});
+  const Placement placement = referee_.NextPlacement({offense_->unum()}, defense);
+  for (const Placement::Player& p : placement.players) {
+    const bool left = p.side == world::Side::kLeft;
+    const RcssPlayer& client = left ? *offense_ : *goalie_;
+    // Keep the body angle, as HFO's referee does: the fullstate's global body in degrees.
+    double body = 0.0;
+    for (const rcss::FullstatePlayer& f : client.fullstate().active_players()) {
+      if (f.side == client.side() && f.unum == client.unum()) body = f.body;
+    }
+    rcss::trainer::MovePlayer move{left ? options_.offense_team : options_.defense_team, p.unum, p.pos, body,
+                                   Vec2{}};
+    MIMIC_RETURN_IF_ERROR(trainer_->Command(rcss::ToText(rcss::trainer::Command(move))));
+  }
+  const rcss::trainer::MoveBall ball{placement.ball, 0.0, Vec2{}};
+  MIMIC_RETURN_IF_ERROR(trainer_->Command(rcss::ToText(rcss::trainer::Command(ball))));
+  MIMIC_RETURN_IF_ERROR(trainer_->Command("(recover)"));
+  MIMIC_RETURN_IF_ERROR(Cycle("", ""));  // the dead cycle
+  MIMIC_RETURN_IF_ERROR(Observe());
+  referee_.BeginTrial(state_.cycle, offense_->fullstate().ball_pos);
+  if (keeper_) keeper_->BeginTrial();
+  trial_steps_ = 0;
+  in_trial_ = true;
+  state_.last_action_success = false;
+  action_ = world::Action::Noop();
+  error_ = Status::Ok();
+  return Status::Ok();
+}
+
+world::TrialStatus RcssEnvironment::Step() {
+  if (!in_trial_) return Fail(Status::FailedPrecondition("Step() outside a trial: call Reset() first"));
+  bool success = false;
+  const std::string offense_cmd = FormatCommand(ToServerCommand(action_, state_, params_, &success));
+  std::string keeper_cmd;
+  if (keeper_) keeper_cmd = FormatCommand(ToServerCommand(keeper_->Act(keeper_state_), keeper_state_, params_));
+  if (Status st = Cycle(offense_cmd, keeper_cmd); !st.ok()) return Fail(st);
+  if (Status st = Observe(); !st.ok()) return Fail(st);
+  ++trial_steps_;
+  state_.last_action_success = success;
+  spdlog::trace("event=rcss_step time={} command={} self_x={} self_y={} body={} ball_x={} ball_y={}", state_.cycle,
+                offense_cmd, state_.self.pos.x, state_.self.pos.y, state_.self.body_deg, state_.ball.pos.x,
+                state_.ball.pos.y);
+  action_ = world::Action::Noop();
+
+  const rcss::Fullstate& fs = offense_->fullstate();
+  referee_players_.clear();
+  for (const rcss::FullstatePlayer& p : fs.active_players()) {
+    referee_players_.push_back({p.side == rcss::Side::kLeft ? world::Side::kLeft : world::Side::kRight, p.unum,
+                                p.goalie, p.pos});
+  }
+  const RefereeView view{fs.time, fs.mode == rcss::PlayMode::kPlayOn, fs.ball_pos, referee_players_.data(),
+                         static_cast<int>(referee_players_.size())};
+  const world::TrialStatus status = referee_.Analyse(view);
+  if (status != world::TrialStatus::kInGame) in_trial_ = false;
+  return status;
+}
+
+}  // namespace mimic::env

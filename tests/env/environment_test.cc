@@ -1,0 +1,182 @@
+// The two environments: embedded and through a server (mimic-server over UDP) give the same
+// trajectories with noise off for the same seeds; trials end with HFO's statuses.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "common/env/embedded_environment.h"
+#include "common/env/rcss_environment.h"
+#include "common/policies/factory.h"
+#include "evaluator/evaluation.h"
+#include "sim/server/udp_server.h"
+
+namespace mimic::env {
+namespace {
+
+struct Step {
+  Vec2 self, ball;
+  double body;
+  bool operator==(const Step&) const = default;
+};
+
+struct PlayedTrial {
+  std::vector<Step> steps;
+  std::vector<world::TrialStatus> statuses;
+};
+
+PlayedTrial Play(Environment& env, world::Policy& policy, int trials) {
+  PlayedTrial r;
+  for (int t = 0; t < trials; ++t) {
+    EXPECT_TRUE(env.Reset().ok()) << env.last_error().ToString();
+    policy.BeginTrial();
+    world::TrialStatus s = world::TrialStatus::kInGame;
+    while (s == world::TrialStatus::kInGame) {
+      const world::WorldState& st = env.State();
+      r.steps.push_back({st.self.pos, st.ball.pos, st.self.body_deg});
+      env.Act(policy.Act(st));
+      s = env.Step();
+    }
+    r.statuses.push_back(s);
+    if (s == world::TrialStatus::kServerDown) break;
+  }
+  return r;
+}
+
+class ServerFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    server::UdpServerOptions o;
+    o.params.port = o.params.coach_port = 0;
+    o.params.synch_mode = true;
+    o.params.coach = true;
+    o.params.fullstate_l = o.params.fullstate_r = true;
+    o.params.DisableNoise();
+    o.stats_interval_s = 0;
+    auto s = server::UdpServer::Create(o);
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    server_ = std::move(*s);
+    thread_ = std::thread([this] { server_->Run(); });
+  }
+  void TearDown() override {
+    server_->Stop();
+    thread_.join();
+  }
+  RcssOptions Remote(Task task, uint64_t seed) const {
+    RcssOptions o;
+    o.task = task;
+    o.port = server_->player_port();
+    o.coach_port = server_->coach_port();
+    o.trial.seed = seed;
+    return o;
+  }
+  static EmbeddedOptions Embedded(Task task, uint64_t seed) {
+    EmbeddedOptions o;
+    o.task = task;
+    o.params.DisableNoise();
+    o.trial.seed = seed;
+    o.precision = ObservationPrecision::kFullstate;  // what a client reading fullstate sees
+    return o;
+  }
+  std::unique_ptr<server::UdpServer> server_;
+  std::thread thread_;
+};
+
+TEST_F(ServerFixture, EmbeddedAndServerGiveTheSameTrajectoryEmptyGoal) {
+  auto remote = RcssEnvironment::Create(Remote(Task::kEmptyGoal, 5), nullptr);
+  ASSERT_TRUE(remote.ok()) << remote.status().ToString();
+  EmbeddedEnvironment local(Embedded(Task::kEmptyGoal, 5), nullptr);
+  auto p1 = policies::MakeTeacher("deterministic", 1);
+  auto p2 = policies::MakeTeacher("deterministic", 1);
+  const PlayedTrial a = Play(**remote, **p1, 8);
+  const PlayedTrial b = Play(local, **p2, 8);
+  ASSERT_EQ(a.statuses, b.statuses);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t i = 0; i < a.steps.size(); ++i) ASSERT_EQ(a.steps[i], b.steps[i]) << "step " << i;
+  EXPECT_GT(a.steps.size(), 8u * 30u);
+}
+
+TEST_F(ServerFixture, EmbeddedAndServerGiveTheSameTrajectoryAgainstTheKeeper) {
+  auto k1 = policies::MakeKeeper(3);
+  auto k2 = policies::MakeKeeper(3);
+  ASSERT_TRUE(k1 && k2) << "the keeper is not implemented";
+  auto remote = RcssEnvironment::Create(Remote(Task::kKeeper, 9), k1.get());
+  ASSERT_TRUE(remote.ok()) << remote.status().ToString();
+  EmbeddedEnvironment local(Embedded(Task::kKeeper, 9), k2.get());
+  auto p1 = policies::MakeTeacher("stochastic", 4);
+  auto p2 = policies::MakeTeacher("stochastic", 4);
+  ASSERT_TRUE(p1.ok() && p2.ok());
+  const PlayedTrial a = Play(**remote, **p1, 6);
+  const PlayedTrial b = Play(local, **p2, 6);
+  ASSERT_EQ(a.statuses, b.statuses);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t i = 0; i < a.steps.size(); ++i) ASSERT_EQ(a.steps[i], b.steps[i]) << "step " << i;
+}
+
+TEST_F(ServerFixture, RefusesAServerWithReferees) {
+  // This fixture's server has coach=true; a player on a second, refereed server is refused.
+  server::UdpServerOptions o;
+  o.params.port = o.params.coach_port = 0;
+  o.params.synch_mode = true;
+  o.params.coach_w_referee = true;
+  o.params.fullstate_l = true;
+  o.stats_interval_s = 0;
+  auto s = server::UdpServer::Create(o);
+  ASSERT_TRUE(s.ok());
+  std::thread t([&] { (*s)->Run(); });
+  RcssOptions r;
+  r.port = (*s)->player_port();
+  r.coach_port = (*s)->coach_port();
+  auto env = RcssEnvironment::Create(r, nullptr);
+  (*s)->Stop();
+  t.join();
+  ASSERT_FALSE(env.ok());
+  EXPECT_NE(env.status().message().find("server::coach=true"), std::string::npos) << env.status().ToString();
+}
+
+TEST(EmbeddedEnvironment, DeterministicTeacherScoresOnTheEmptyGoal) {
+  EmbeddedOptions o;  // noise on
+  o.trial.seed = 11;
+  EmbeddedEnvironment env(o, nullptr);
+  auto teacher = policies::MakeTeacher("deterministic", 1);
+  auto s = evaluator::RunTrials(env, **teacher, 200);
+  ASSERT_TRUE(s.ok());
+  EXPECT_GE(s->goal_pct(), 97.0);
+  EXPECT_GT(s->mean_goal_steps, 55.0);
+  EXPECT_LT(s->mean_goal_steps, 85.0);
+}
+
+TEST(EmbeddedEnvironment, SameSeedSameTrialsNoiseOn) {
+  EmbeddedOptions o;
+  o.trial.seed = 3;
+  o.sim_seed = 4;
+  EmbeddedEnvironment a(o, nullptr), b(o, nullptr);
+  auto p1 = policies::MakeTeacher("deterministic", 1);
+  auto p2 = policies::MakeTeacher("deterministic", 1);
+  const PlayedTrial ra = Play(a, **p1, 20), rb = Play(b, **p2, 20);
+  EXPECT_EQ(ra.statuses, rb.statuses);
+  EXPECT_TRUE(ra.steps == rb.steps);
+}
+
+TEST(EmbeddedEnvironment, StepReturnsTheTerminalObservationAndResetPlaysOneDeadCycle) {
+  EmbeddedOptions o;
+  o.params.DisableNoise();
+  EmbeddedEnvironment env(o, nullptr);
+  auto teacher = policies::MakeTeacher("deterministic", 1);
+  ASSERT_TRUE(env.Reset().ok());
+  const int64_t start = env.State().cycle;
+  world::TrialStatus s = world::TrialStatus::kInGame;
+  while (s == world::TrialStatus::kInGame) {
+    env.Act((*teacher)->Act(env.State()));
+    s = env.Step();
+  }
+  EXPECT_EQ(s, world::TrialStatus::kGoal);
+  EXPECT_GT(env.State().ball.pos.x, 52.5) << "the observation is the terminal one";
+  const int64_t end = env.State().cycle;
+  EXPECT_EQ(end - start, env.trial_steps());
+  ASSERT_TRUE(env.Reset().ok());
+  EXPECT_EQ(env.State().cycle, end + 1) << "exactly one dead cycle";
+  EXPECT_LT(env.State().ball.pos.x, 10.6);
+}
+
+}  // namespace
+}  // namespace mimic::env
