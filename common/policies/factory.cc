@@ -3,15 +3,20 @@
 #include <string>
 
 #include "common/policies/deterministic_teacher.h"
+#include "common/policies/keeper.h"
+#include "common/policies/stochastic_teacher.h"
 
 namespace mimic::policies {
 
-Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t /*seed*/) {
+Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t seed) {
   if (name == "deterministic") return std::unique_ptr<world::Policy>(new DeterministicTeacher());
+  if (name == "stochastic") return std::unique_ptr<world::Policy>(new StochasticTeacher(seed));
   return Status::InvalidArgument("unknown teacher '" + std::string(name) +
                                  "' (deterministic or stochastic)");
 }
 
-std::unique_ptr<world::Policy> MakeKeeper(uint64_t /*seed*/) { return nullptr; }
+std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {
+  return std::make_unique<Keeper>(seed);
+}
 
 }  // namespace mimic::policies

@@ -1,0 +1,90 @@
+// Look-ahead for the hand-coded policies: where an untouched ball will be, how far a player can
+// get in n cycles, and the earliest cycle it can reach a moving ball. The closed forms follow the
+// server's step (SPEC.md sections 4 and 5): an object moves by its velocity, then the velocity
+// decays; a dash adds its acceleration before the move. Decay powers are tabulated once, so each
+// query is a few multiplications (the teacher runs inside the actor's hot loop).
+#pragma once
+
+#include <array>
+
+#include "common/core/geometry.h"
+#include "common/world/world_state.h"
+#include "sim/params.h"
+
+namespace mimic::policies {
+
+inline constexpr int kHorizon = 60;  // cycles of look-ahead
+
+struct Interception {
+  int cycles = -1;  // -1: not reachable within the horizon
+  Vec2 point;       // where the ball is then (its resting point when unreachable)
+};
+
+class Motion {
+ public:
+  explicit Motion(const sim::ServerParams& params);
+
+  const sim::ServerParams& params() const { return p_; }
+
+  // The untouched ball after t cycles (0 <= t <= kHorizon).
+  Vec2 BallAfter(Vec2 pos, Vec2 vel, int t) const { return pos + vel * ball_travel_[t]; }
+  // Distance per unit of initial speed that an untouched ball rolls in t cycles.
+  double BallTravel(int t) const { return ball_travel_[t]; }
+  // Where the untouched ball comes to rest.
+  Vec2 BallRest(Vec2 pos, Vec2 vel) const { return pos + vel / (1.0 - p_.ball_decay); }
+
+  // Distance covered along a line in n cycles by a player whose velocity component along it is
+  // u0 (as reported, after decay) and who dashes every cycle with acceleration `accel`.
+  double DashDistance(double u0, double accel, int n) const {
+    return u0 * player_drift_[n] + accel * dash_unit_[n];
+  }
+  // A player's motion state, prepared once for many reach queries in one cycle.
+  struct Mover {
+    Vec2 pos;
+    Vec2 vel;
+    Vec2 facing;  // unit vector along the body
+    double speed = 0.0;
+    double accel = 0.0;  // full-power forward dash acceleration
+    // The most the body can rotate (degrees) in k = 0..3 turn cycles, inertia included.
+    std::array<double, 4> turn_limit{};
+  };
+  Mover Prepare(const world::PlayerState& player) const;
+
+  // Full-power dash acceleration of `player` in direction `dir_deg` relative to its body.
+  double DashAccel(const world::PlayerState& player, double dir_deg) const;
+
+  // How far the player can get toward the direction `unit` in n cycles, the better of dashing
+  // at once in that direction (the v19 dash at its direction rate) and turning first, then
+  // dashing forward. Turns are limited by inertia: 180 / (1 + inertia_moment * speed) per cycle.
+  struct Move {
+    double distance = 0.0;
+    bool turn_first = false;  // turning, then dashing forward, gets farther
+  };
+  Move BestMove(const Mover& mover, Vec2 unit, int n) const;
+  double Reach(const Mover& mover, Vec2 unit, int n) const {
+    return BestMove(mover, unit, n).distance;
+  }
+
+  // The earliest cycle at which the player can be within `radius` of the untouched ball, while
+  // the ball is still at x >= min_x (a keeper cannot play it once it is past its goal line).
+  Interception Intercept(const Mover& mover, Vec2 ball_pos, Vec2 ball_vel, double radius,
+                         double min_x = -1e9) const;
+  Interception Intercept(const world::PlayerState& player, Vec2 ball_pos, Vec2 ball_vel,
+                         double radius, double min_x = -1e9) const {
+    return Intercept(Prepare(player), ball_pos, ball_vel, radius, min_x);
+  }
+
+ private:
+  sim::ServerParams p_;
+  std::array<double, kHorizon + 1> ball_travel_{};   // (1 - d^t) / (1 - d), ball decay d
+  std::array<double, kHorizon + 1> player_drift_{};  // (1 - d^n) / (1 - d), player decay d
+  std::array<double, kHorizon + 1> player_decay_pow_{};
+  std::array<double, kHorizon + 1> dash_unit_{};  // sum over k = 1..n of (1 - d^k) / (1 - d)
+};
+
+// The direction of `v` relative to a body angle, degrees in (-180, 180].
+inline double RelativeDeg(Vec2 v, double body_deg) {
+  return NormalizeDeg(Rad2Deg(v.Angle()) - body_deg);
+}
+
+}  // namespace mimic::policies
