@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mimic-evaluator: --task: %s\n", task.status().message().c_str());
     return 2;
   }
-  auto policy = policies::MakeTeacher(policy_name, Rng::DeriveSeed(seed, 2));
+  auto policy = policies::MakePolicy(policy_name, Rng::DeriveSeed(seed, 2));
   if (!policy.ok()) {
     std::fprintf(stderr, "mimic-evaluator: --policy: %s\n", policy.status().message().c_str());
     return 2;

@@ -4,6 +4,7 @@
 
 #include "common/policies/deterministic_teacher.h"
 #include "common/policies/keeper.h"
+#include "common/policies/mimic_policy.h"
 #include "common/policies/stochastic_teacher.h"
 
 namespace mimic::policies {
@@ -13,6 +14,18 @@ Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64
   if (name == "stochastic") return std::unique_ptr<world::Policy>(new StochasticTeacher(seed));
   return Status::InvalidArgument("unknown teacher '" + std::string(name) +
                                  "' (deterministic or stochastic)");
+}
+
+Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed) {
+  constexpr std::string_view kMimic = "mimic:";
+  if (name.starts_with(kMimic)) {
+    const std::string_view path = name.substr(kMimic.size());
+    if (path.empty()) return Status::InvalidArgument("mimic:PATH needs a snapshot file");
+    return LoadMimicPolicy(std::string(path));
+  }
+  if (name == "deterministic" || name == "stochastic") return MakeTeacher(name, seed);
+  return Status::InvalidArgument("unknown policy '" + std::string(name) +
+                                 "' (deterministic, stochastic or mimic:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

@@ -9,9 +9,13 @@
 
 namespace mimic::policies {
 
-// "deterministic" | "stochastic". (The mimic policy, "mimic:PATH", is made by MakeMimicPolicy.)
-// `seed` seeds a stochastic policy's generator.
+// "deterministic" | "stochastic". `seed` seeds a stochastic policy's generator.
 Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t seed);
+
+// A teacher (as MakeTeacher) or "mimic:PATH", the greedy mimic policy of the WeightSnapshot file
+// PATH (LoadMimicPolicy; `seed` unused). Errors say which name or file was refused and why.
+// (A snapshot already in memory: MakeMimicPolicy in mimic_policy.h.)
+Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed);
 
 // The keeper of the keeper task (SPEC.md section 13), seeded.
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed);

@@ -1,0 +1,99 @@
+#include "common/policies/mimic_policy.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "common/net/snapshot.h"
+#include "common/net/spec.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::policies {
+namespace {
+
+Status WithPath(const std::string& path, const Status& st) {
+  const std::string m = path + ": " + st.message();
+  switch (st.code()) {
+    case Status::Code::kCorruption: return Status::Corruption(m);
+    case Status::Code::kNotFound: return Status::NotFound(m);
+    case Status::Code::kIoError: return Status::IoError(m);
+    default: return Status::InvalidArgument(m);
+  }
+}
+
+}  // namespace
+
+Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec) {
+  features::FeatureSpec f;
+  switch (spec.feature_profile) {
+    case proto::FEATURE_PROFILE_UNSPECIFIED:
+    case proto::FEATURE_PROFILE_PAPER: f.profile = features::FeatureProfile::kPaper; break;
+    case proto::FEATURE_PROFILE_CURRENT: f.profile = features::FeatureProfile::kCurrent; break;
+    default:
+      return Status::InvalidArgument("snapshot: unknown feature profile " +
+                                     std::to_string(spec.feature_profile));
+  }
+  f.num_teammates = spec.num_teammates;
+  f.num_opponents = spec.num_opponents;
+  if (Status st = f.Validate(); !st.ok()) {
+    return Status::InvalidArgument("snapshot: features: " + st.message());
+  }
+  if (f.Size() != spec.input_size) {
+    return Status::InvalidArgument(
+        "snapshot: the network takes " + std::to_string(spec.input_size) + " inputs but the " +
+        std::string(features::FeatureProfileName(f.profile)) + " profile with " +
+        std::to_string(f.num_teammates) + " teammates and " + std::to_string(f.num_opponents) +
+        " opponents gives " + std::to_string(f.Size()) + " features");
+  }
+  return f;
+}
+
+MimicPolicy::MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet net)
+    : extractor_(spec),
+      net_(std::move(net)),
+      features_(static_cast<size_t>(extractor_.size()), 0.0f) {}
+
+world::Action MimicPolicy::Act(const world::WorldState& state) {
+  extractor_.Extract(state, features_.data());
+  const net::Decision d = net_.Act(features_.data());
+  world::Action a;
+  a.type = d.action;
+  // Only the chosen action's slots are carried (world::Action's convention: the others are 0).
+  for (int s = 0; s < world::kNumParams; ++s) {
+    a.params[s] = world::ParamBelongsTo(d.action, s) ? static_cast<double>(d.params[s]) : 0.0;
+  }
+  return a;
+}
+
+Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot& snapshot) {
+  if (!snapshot.has_architecture()) return Status::InvalidArgument("snapshot: no architecture");
+  // The architecture alone decides the features, before any tensor is read.
+  Result<net::NetworkSpec> spec = net::SpecFromArchitecture(snapshot.architecture());
+  if (!spec.ok()) return Status::InvalidArgument("snapshot: " + spec.status().message());
+  Result<features::FeatureSpec> fspec = FeatureSpecOf(*spec);
+  if (!fspec.ok()) return fspec.status();
+  Result<net::InferenceNet> inference =
+      net::InferenceNet::FromSnapshot(snapshot, fspec->Size(), /*max_batch=*/1);
+  if (!inference.ok()) return inference.status();
+  return std::make_unique<MimicPolicy>(*fspec, std::move(*inference));
+}
+
+Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    if (err == ENOENT) return Status::NotFound(path + ": no such snapshot file");
+    return Status::IoError(path + ": cannot open: " + std::strerror(err));
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) return Status::IoError(path + ": read failed");
+  Result<proto::WeightSnapshot> snapshot = net::ParseSnapshot(bytes.str());
+  if (!snapshot.ok()) return WithPath(path, snapshot.status());
+  Result<std::unique_ptr<MimicPolicy>> policy = MakeMimicPolicy(*snapshot);
+  if (!policy.ok()) return WithPath(path, policy.status());
+  return std::unique_ptr<world::Policy>(std::move(*policy));
+}
+
+}  // namespace mimic::policies

@@ -1,0 +1,66 @@
+// The mimic policy: a trained network (a WeightSnapshot) playing greedily. Each Act extracts the
+// HFO low-level features its snapshot's Architecture names (profile, teammates, opponents), runs
+// one forward pass and plays the action with the largest logit, its parameters clamped to their
+// legal ranges (net::InferenceNet). Act allocates nothing.
+//
+// Entry points:
+//   MakeMimicPolicy(snapshot)  an in-memory proto::WeightSnapshot, e.g. one received over ZeroMQ
+//                              by the evaluator daemon or a DAgger actor
+//   LoadMimicPolicy(path)      a file holding one serialized WeightSnapshot, e.g. the learner's
+//                              snapshots/latest.pb (what `--policy mimic:PATH` loads)
+// Both validate everything first: a missing, truncated or corrupt snapshot, or one whose network
+// does not take the number of features its architecture's profile gives, comes back as a Status.
+//
+// Thread safety: one instance per thread (Act uses the instance's scratch).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/features/feature_extractor.h"
+#include "common/net/inference.h"
+#include "common/world/policy.h"
+
+namespace mimic::proto {
+class WeightSnapshot;
+}
+
+namespace mimic::policies {
+
+// The features a network's spec says it was trained on. An unspecified profile is the paper's
+// (the proto's documented default). InvalidArgument for an unknown profile, teammate or opponent
+// counts out of range, or an input size that differs from the profile's feature count.
+Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec);
+
+class MimicPolicy final : public world::Policy {
+ public:
+  // REQUIRES: net.input_size() == features::FeatureExtractor(spec).size() (MakeMimicPolicy
+  // checks it for a snapshot from outside).
+  MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet net);
+
+  world::Action Act(const world::WorldState& state) override;
+  std::string_view name() const override { return "mimic"; }
+
+  const features::FeatureSpec& feature_spec() const { return extractor_.spec(); }
+  // Version, samples seen and epoch of the snapshot being played.
+  const net::SnapshotInfo& info() const { return net_.info(); }
+  // The features of the last Act (for logs and tests).
+  const std::vector<float>& last_features() const { return features_; }
+
+ private:
+  features::FeatureExtractor extractor_;
+  net::InferenceNet net_;
+  std::vector<float> features_;
+};
+
+// The mimic policy of an in-memory snapshot. Errors: InvalidArgument / Corruption from
+// net::ReadSnapshot, InvalidArgument when the architecture's feature profile does not fit.
+Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot& snapshot);
+
+// The mimic policy of a snapshot file. Errors name the path: NotFound / IoError when it cannot be
+// read, Corruption when the bytes are not a WeightSnapshot, then as MakeMimicPolicy.
+Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path);
+
+}  // namespace mimic::policies
