@@ -1,0 +1,308 @@
+// The mimic policy: a hand-set network gives the expected actions and clamped parameters on known
+// states; snapshots that are missing, corrupt, truncated or do not fit their feature profile are
+// refused; MakePolicy("mimic:PATH") loads a file; a small network trained on the deterministic
+// teacher scores.
+#include "common/policies/mimic_policy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "common/core/geometry.h"
+#include "common/features/feature_index.h"
+#include "common/net/snapshot.h"
+#include "common/net/trainer.h"
+#include "common/policies/deterministic_teacher.h"
+#include "common/policies/factory.h"
+#include "proto/mimic.pb.h"
+#include "tests/policies/trials.h"
+
+namespace mimic::policies {
+namespace {
+
+using world::ActionType;
+
+// Sets element (row, col) of the tensor `name` (col ignored for a bias).
+void Set(net::Network& net, const std::string& name, int row, int col, float v) {
+  for (const net::TensorLayout& t : net.layout().tensors()) {
+    if (t.name == name) {
+      net.parameters()[net.layout().Offset(t, row, col)] = v;
+      return;
+    }
+  }
+  FAIL() << "no tensor " << name;
+}
+
+// Linear heads on the paper's 58 features:
+//   logits: dash 1, turn 0, tackle -1, kick 4 * kickable (kickable is +1 or -1)
+//   dash power 60, dash direction 300 * goal_center_sin (clamps), kick power 150 (clamps),
+//   kick direction 90 * goal_center_sin, turn and tackle direction 10.
+proto::WeightSnapshot HandSetSnapshot() {
+  net::NetworkSpec spec = net::NetworkSpec::Unified(58, {});
+  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  Result<net::Network> net = net::Network::Create(spec);
+  EXPECT_TRUE(net.ok());
+  Set(*net, "action.bias", 0, 0, 1.0f);
+  Set(*net, "action.bias", 2, 0, -1.0f);
+  Set(*net, "action.weight", 3, features::kKickable, 4.0f);
+  Set(*net, "param.bias", world::kDashPower, 0, 60.0f);
+  Set(*net, "param.weight", world::kDashDirection, features::kGoalCenterSin, 300.0f);
+  Set(*net, "param.bias", world::kTurnDirection, 0, 10.0f);
+  Set(*net, "param.bias", world::kTackleDirection, 0, 10.0f);
+  Set(*net, "param.bias", world::kKickPower, 0, 150.0f);
+  Set(*net, "param.weight", world::kKickDirection, features::kGoalCenterSin, 90.0f);
+  proto::WeightSnapshot s;
+  net::WriteSnapshot(*net, net::SnapshotInfo{7, 1234, 3, 0}, &s);
+  return s;
+}
+
+world::WorldState State(Vec2 self, double body_deg, Vec2 ball) {
+  world::WorldState s;
+  s.mode = world::GameMode::kPlayOn;
+  s.self.pos = self;
+  s.self.body_deg = body_deg;
+  s.ball.pos = ball;
+  return s;
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("mimic_policy_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::string WriteFile(const std::string& name, const std::string& bytes) {
+  const std::string path = TempPath(name);
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+TEST(MimicPolicyTest, HandSetNetworkKicksWhenKickableAndDashesOtherwise) {
+  auto policy = MakeMimicPolicy(HandSetSnapshot());
+  ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+  EXPECT_EQ((*policy)->name(), "mimic");
+  EXPECT_EQ((*policy)->info().version, 7u);
+  EXPECT_EQ((*policy)->info().samples_seen, 1234u);
+  EXPECT_EQ((*policy)->feature_spec().profile, features::FeatureProfile::kPaper);
+  // From (42.5, 10) facing 0 the goal centre (52.5, 0) is 45 degrees to the left: sin = -0.707.
+  const double goal_sin = std::sin(Deg2Rad(-45.0));
+
+  // Ball 0.8 m ahead: kickable.
+  const world::Action kick = (*policy)->Act(State({42.5, 10.0}, 0.0, {43.3, 10.0}));
+  EXPECT_NEAR((*policy)->last_features()[features::kGoalCenterSin], goal_sin, 1e-5);
+  ASSERT_EQ(kick.type, ActionType::kKick);
+  EXPECT_EQ(kick.params[world::kKickPower], 100.0);  // 150 clamped
+  EXPECT_NEAR(kick.params[world::kKickDirection], 90.0 * goal_sin, 1e-3);
+  // Slots of other actions are not carried.
+  EXPECT_EQ(kick.params[world::kDashPower], 0.0);
+  EXPECT_EQ(kick.params[world::kTurnDirection], 0.0);
+
+  // Ball 12.5 m behind: not kickable, so dash; 300 * -0.707 clamps to -180.
+  const world::Action dash = (*policy)->Act(State({42.5, 10.0}, 0.0, {30.0, 10.0}));
+  ASSERT_EQ(dash.type, ActionType::kDash);
+  EXPECT_NEAR(dash.params[world::kDashPower], 60.0, 1e-4);
+  EXPECT_EQ(dash.params[world::kDashDirection], -180.0);
+  EXPECT_EQ(dash.params[world::kKickPower], 0.0);
+
+  // Facing away from the goal (180): the goal is straight behind, sin ~ 0, and the ball kickable.
+  const world::Action back = (*policy)->Act(State({42.5, 0.0}, 180.0, {42.0, 0.0}));
+  ASSERT_EQ(back.type, ActionType::kKick);
+  EXPECT_NEAR(back.params[world::kKickDirection], 0.0, 1e-3);
+}
+
+TEST(MimicPolicyTest, ActMatchesExtractorThenInference) {
+  // A random net with hidden layers on the current profile with one opponent (58 + 9 + 1 = 68).
+  net::NetworkSpec spec = net::NetworkSpec::Unified(68, {16, 8});
+  spec.feature_profile = proto::FEATURE_PROFILE_CURRENT;
+  spec.num_opponents = 1;
+  Result<net::Network> net = net::Network::Create(spec);
+  ASSERT_TRUE(net.ok());
+  Rng rng(5);
+  net->InitGaussian(1.0f, rng);
+  proto::WeightSnapshot s;
+  net::WriteSnapshot(*net, {}, &s);
+  auto policy = MakeMimicPolicy(s);
+  ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+  EXPECT_EQ((*policy)->feature_spec().profile, features::FeatureProfile::kCurrent);
+  EXPECT_EQ((*policy)->feature_spec().num_opponents, 1);
+
+  features::FeatureExtractor extractor((*policy)->feature_spec());
+  ASSERT_EQ(extractor.size(), 68);
+  Result<net::InferenceNet> reference = net::InferenceNet::FromSnapshot(s, 68);
+  ASSERT_TRUE(reference.ok());
+  std::vector<float> f(68);
+  int kinds[4] = {0, 0, 0, 0};
+  for (int i = 0; i < 200; ++i) {
+    world::WorldState ws = State({rng.Uniform(0, 50), rng.Uniform(-30, 30)}, rng.Uniform(-180, 180),
+                                 {rng.Uniform(0, 50), rng.Uniform(-30, 30)});
+    ws.num_opponents = 1;
+    ws.opponents[0].side = world::Side::kRight;
+    ws.opponents[0].unum = 1;
+    ws.opponents[0].goalie = true;
+    ws.opponents[0].pos = {rng.Uniform(40, 52), rng.Uniform(-10, 10)};
+    const world::Action a = (*policy)->Act(ws);
+    extractor.Extract(ws, f.data());
+    const net::Decision d = reference->Act(f.data());
+    ASSERT_EQ(a.type, d.action) << "state " << i;
+    ++kinds[static_cast<int>(a.type)];
+    for (int slot = 0; slot < world::kNumParams; ++slot) {
+      const double want = world::ParamBelongsTo(d.action, slot) ? d.params[slot] : 0.0;
+      EXPECT_EQ(a.params[slot], want) << "state " << i << " slot " << slot;
+      EXPECT_GE(a.params[slot], world::kParamRanges[slot].lo);
+      EXPECT_LE(a.params[slot], world::kParamRanges[slot].hi);
+    }
+  }
+  EXPECT_GE((kinds[0] > 0) + (kinds[1] > 0) + (kinds[2] > 0) + (kinds[3] > 0), 2)
+      << "the states should reach more than one action";
+}
+
+TEST(MimicPolicyTest, RefusesAnArchitectureThatDoesNotFitItsProfile) {
+  // 58 inputs, but one opponent in the paper profile makes 66 features.
+  proto::WeightSnapshot s = HandSetSnapshot();
+  s.mutable_architecture()->set_num_opponents(1);
+  auto policy = MakeMimicPolicy(s);
+  ASSERT_FALSE(policy.ok());
+  EXPECT_EQ(policy.status().code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(policy.status().message().find("66 features"), std::string::npos)
+      << policy.status().message();
+
+  // 58 inputs in the current profile (which has the last-action bit: 59).
+  s = HandSetSnapshot();
+  s.mutable_architecture()->set_profile(proto::FEATURE_PROFILE_CURRENT);
+  EXPECT_EQ(MakeMimicPolicy(s).status().code(), Status::Code::kInvalidArgument);
+
+  s = HandSetSnapshot();
+  s.mutable_architecture()->set_profile(static_cast<proto::FeatureProfile>(9));
+  policy = MakeMimicPolicy(s);
+  ASSERT_FALSE(policy.ok());
+  EXPECT_NE(policy.status().message().find("profile"), std::string::npos);
+
+  s = HandSetSnapshot();
+  s.mutable_architecture()->set_num_teammates(40);
+  EXPECT_EQ(MakeMimicPolicy(s).status().code(), Status::Code::kInvalidArgument);
+
+  s = HandSetSnapshot();
+  s.clear_architecture();
+  EXPECT_FALSE(MakeMimicPolicy(s).ok());
+
+  // An unspecified profile is the paper's: the hand-set snapshot still loads.
+  s = HandSetSnapshot();
+  s.mutable_architecture()->set_profile(proto::FEATURE_PROFILE_UNSPECIFIED);
+  EXPECT_TRUE(MakeMimicPolicy(s).ok());
+}
+
+TEST(MimicPolicyTest, RefusesCorruptSnapshots) {
+  proto::WeightSnapshot s = HandSetSnapshot();
+  s.mutable_tensors(1)->set_data(0, 2.0f);  // action.bias changed, checksum not
+  auto policy = MakeMimicPolicy(s);
+  ASSERT_FALSE(policy.ok());
+  EXPECT_EQ(policy.status().code(), Status::Code::kCorruption);
+
+  s = HandSetSnapshot();
+  s.mutable_tensors(0)->mutable_data()->RemoveLast();
+  EXPECT_FALSE(MakeMimicPolicy(s).ok());
+
+  s = HandSetSnapshot();
+  s.set_schema_version(99);
+  EXPECT_FALSE(MakeMimicPolicy(s).ok());
+}
+
+TEST(MimicPolicyTest, LoadsFilesAndRefusesMissingTruncatedOrGarbageOnes) {
+  const std::string bytes = HandSetSnapshot().SerializeAsString();
+  const std::string good = WriteFile("good.pb", bytes);
+  auto loaded = LoadMimicPolicy(good);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  EXPECT_EQ((*loaded)->Act(State({42.5, 10.0}, 0.0, {43.3, 10.0})).type, ActionType::kKick);
+
+  // Through the factory, as `--policy mimic:PATH`.
+  auto made = MakePolicy("mimic:" + good, 1);
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  EXPECT_EQ((*made)->name(), "mimic");
+  EXPECT_EQ((*made)->Act(State({42.5, 10.0}, 0.0, {30.0, 10.0})).type, ActionType::kDash);
+
+  const std::string missing = TempPath("missing.pb");
+  auto none = LoadMimicPolicy(missing);
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.status().code(), Status::Code::kNotFound);
+  EXPECT_NE(none.status().message().find(missing), std::string::npos);
+
+  // Every truncation point (a cut at a field boundary still parses, then lacks tensors or values).
+  int refused = 0, cuts = 0;
+  for (size_t n = 0; n < bytes.size(); n += 97) {
+    const std::string path = WriteFile("cut.pb", bytes.substr(0, n));
+    auto cut = LoadMimicPolicy(path);
+    ++cuts;
+    refused += !cut.ok();
+    if (!cut.ok()) {
+      EXPECT_NE(cut.status().message().find(path), std::string::npos);
+    }
+    std::remove(path.c_str());
+  }
+  EXPECT_EQ(refused, cuts);
+
+  const std::string garbage = WriteFile("garbage.pb", "\xff\xff\xff\xff not a snapshot");
+  auto bad = LoadMimicPolicy(garbage);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), Status::Code::kCorruption);
+
+  EXPECT_FALSE(MakePolicy("mimic:", 1).ok());
+  EXPECT_FALSE(MakePolicy("keeper", 1).ok());
+  EXPECT_TRUE(MakePolicy("deterministic", 1).ok());
+  EXPECT_TRUE(MakePolicy("stochastic", 1).ok());
+  std::remove(good.c_str());
+  std::remove(garbage.c_str());
+}
+
+// Imitation end to end: a small network trained on the deterministic teacher's empty-goal trials
+// (300 trials, about 20,000 samples, 60 epochs: about 1.5 s) then plays other trials and scores.
+TEST(MimicPolicyTest, SmallNetworkTrainedOnTheTeacherScores) {
+  const features::FeatureSpec fspec;  // paper, 58
+  const features::FeatureExtractor extractor(fspec);
+  DeterministicTeacher teacher;
+  testing::TrialCounts demo =
+      testing::Play(env::Task::kEmptyGoal, 11, teacher, nullptr, 300, true);
+  ASSERT_GT(demo.goals, 290);
+  net::Dataset data(extractor.size(), demo.steps.size());
+  std::vector<float> f(static_cast<size_t>(extractor.size()));
+  for (const testing::Step& step : demo.steps) {
+    if (step.action.type == ActionType::kNoop) continue;
+    extractor.Extract(step.state, f.data());
+    float p[world::kNumParams];
+    for (int s = 0; s < world::kNumParams; ++s) p[s] = static_cast<float>(step.action.params[s]);
+    ASSERT_TRUE(data.Add(f.data(), static_cast<int>(step.action.type), p).ok());
+  }
+  net::TrainerOptions options;
+  options.network = net::NetworkSpec::Unified(extractor.size(), {128, 32});
+  options.network.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  options.seed = 3;
+  options.epochs = 60;
+  auto trainer = net::Trainer::Create(options, &data);
+  ASSERT_TRUE(trainer.ok()) << trainer.status().ToString();
+  net::EpochReport last;
+  for (int e = 0; e < options.epochs; ++e) {
+    auto r = (*trainer)->TrainEpoch();
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    last = *r;
+  }
+  EXPECT_GT(last.heldout.accuracy, 0.95);
+  proto::WeightSnapshot s;
+  (*trainer)->ExportSnapshot(1, 0, &s);
+  auto policy = MakeMimicPolicy(s);
+  ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+  // Other placements than the demonstrations'.
+  const testing::TrialCounts played =
+      testing::Play(env::Task::kEmptyGoal, 12, **policy, nullptr, 30);
+  RecordProperty("goals_of_30", played.goals);
+  // 28 of 30 on the development machine; an untrained or miswired policy scores none.
+  EXPECT_GE(played.goals, 20) << "heldout accuracy " << last.heldout.accuracy;
+}
+
+}  // namespace
+}  // namespace mimic::policies
