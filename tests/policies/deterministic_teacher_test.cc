@@ -4,16 +4,13 @@
 
 #include <cmath>
 
+#include "tests/policies/trials.h"
+
 namespace mimic::policies {
 namespace {
 
-world::WorldState State(Vec2 self, double body_deg, Vec2 ball) {
-  world::WorldState s;
-  s.mode = world::GameMode::kPlayOn;
-  s.self.pos = self;
-  s.self.body_deg = body_deg;
-  s.ball.pos = ball;
-  return s;
+world::WorldState State(Vec2 self, double body_deg, Vec2 ball, Vec2 ball_vel = {}) {
+  return testing::PlayOnState(self, body_deg, ball, ball_vel);
 }
 
 TEST(DeterministicTeacherTest, TurnsTowardABallMoreThanTenDegreesOff) {

@@ -64,12 +64,7 @@ proto::WeightSnapshot HandSetSnapshot() {
 }
 
 world::WorldState State(Vec2 self, double body_deg, Vec2 ball) {
-  world::WorldState s;
-  s.mode = world::GameMode::kPlayOn;
-  s.self.pos = self;
-  s.self.body_deg = body_deg;
-  s.ball.pos = ball;
-  return s;
+  return testing::PlayOnState(self, body_deg, ball);
 }
 
 std::string TempPath(const std::string& name) {

@@ -17,13 +17,7 @@ using testing::Play;
 using world::ActionType;
 
 world::WorldState State(Vec2 self, double body_deg, Vec2 ball, Vec2 ball_vel = {}) {
-  world::WorldState s;
-  s.mode = world::GameMode::kPlayOn;
-  s.self.pos = self;
-  s.self.body_deg = body_deg;
-  s.ball.pos = ball;
-  s.ball.vel = ball_vel;
-  return s;
+  return testing::PlayOnState(self, body_deg, ball, ball_vel);
 }
 
 bool SameAction(const world::Action& a, const world::Action& b) {

@@ -20,6 +20,17 @@ struct TrialCounts {
   std::vector<Step> steps;  // every step, when recording
 };
 
+// A play-on state with only self (at `self`, facing body_deg) and the ball.
+inline world::WorldState PlayOnState(Vec2 self, double body_deg, Vec2 ball, Vec2 ball_vel = {}) {
+  world::WorldState s;
+  s.mode = world::GameMode::kPlayOn;
+  s.self.pos = self;
+  s.self.body_deg = body_deg;
+  s.ball.pos = ball;
+  s.ball.vel = ball_vel;
+  return s;
+}
+
 inline env::EmbeddedOptions Options(env::Task task, uint64_t seed) {
   env::EmbeddedOptions o;
   o.task = task;
