@@ -1,0 +1,135 @@
+// The learner's ingest: the one network adapter between actors and the dataset. It owns the
+// actors' ROUTER (and the evaluators' PULL), validates what arrives, dedupes batches by
+// (actor id, sequence), appends accepted batches to the dataset log with group commit (every
+// batch drained from the socket in one go shares one fdatasync), and only then adds the tuples to
+// the in-memory Dataset and sends the Acks. Bad input is refused, counted and logged
+// (event=refused reason=..), never stored and never fatal. A failed commit is fatal: nothing of
+// it was acknowledged, so Run returns the error and the learner exits; actors resend after the
+// restart.
+//
+// Message order per connection (proto/mimic.proto): Hello first; a batch from a connection that
+// has not said Hello, or whose actor id is not the Hello's, is refused as unknown_actor or
+// actor_mismatch.
+//
+// Thread safety: Run is called by one thread (which then owns the sockets, the log and the
+// Dataset's writer side); committed(), counters() and refusals() may be called from any thread.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/net/dataset.h"
+#include "common/transport/dataset_log.h"
+#include "common/transport/zmq_socket.h"
+#include "learner/validation.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::learner {
+
+struct IngestOptions {
+  Expectations expect;
+  size_t max_message_bytes = 64u << 20;  // larger messages are refused as oversized
+  int max_group_batches = 256;           // batches staged before a commit, at most
+  uint64_t max_group_bytes = 8u << 20;   // staged bytes that end a drain early
+  double stats_every_s = 5;              // event=ingest lines; 0: none
+  std::string reports_path;              // reports.jsonl (EvalReports appended as JSON lines)
+};
+
+// What is durable: the dataset log's committed records and bytes and each actor's highest stored
+// sequence. A checkpoint records it.
+struct CommitPoint {
+  uint64_t records = 0;
+  uint64_t bytes = 0;
+  std::map<uint64_t, uint64_t> cursors;  // actor id -> highest committed batch sequence
+};
+
+struct IngestCounters {
+  uint64_t tuples = 0;      // stored by this run
+  uint64_t batches = 0;     // stored by this run
+  uint64_t duplicates = 0;  // batches already stored (acknowledged again, not stored)
+  uint64_t refused = 0;     // messages refused, all reasons
+  uint64_t commits = 0;     // group commits (fdatasyncs)
+  uint64_t acks_lost = 0;   // replies that could not be sent (peer gone or not reading)
+  uint64_t reports = 0;     // EvalReports received
+};
+
+class Ingest {
+ public:
+  // router: bound ROUTER for actors; reports: bound PULL or nullopt. next_trial_ids: per actor,
+  // one past the highest trial id in the log (the Learner reads it from the log at open).
+  // REQUIRES log and dataset outlive this object, and dataset holds exactly the log's records.
+  Ingest(const IngestOptions& options, transport::DatasetLog* log, net::Dataset* dataset,
+         std::unordered_map<uint64_t, uint64_t> next_trial_ids, transport::Socket router,
+         std::optional<transport::Socket> reports);
+
+  // Serves until stop is set (checked at least every 50 ms), then returns OK with everything
+  // drained so far committed and acknowledged. Returns the error of a failed commit (nothing
+  // of that group acknowledged) or of a broken socket.
+  Status Run(const std::atomic<bool>& stop);
+
+  CommitPoint committed() const;
+  IngestCounters counters() const;
+  // Refusals per reason ("malformed", "unknown_actor", "non_finite_feature", ...).
+  std::map<std::string, uint64_t> refusals() const;
+
+ private:
+  struct Reply {
+    std::string routing_id;
+    bool hello = false;  // a Hello's ack: cursor and next trial id are filled in at send time
+    uint64_t actor_id = 0;
+    uint64_t sequence = 0;
+    bool accepted = true;
+    bool duplicate = false;
+    std::string error;
+  };
+
+  void HandleMessage(const transport::Message& message);
+  void HandleHello(const std::string& routing_id, const proto::Hello& hello);
+  void HandleBatch(const std::string& routing_id, proto::ActorToLearner& message);
+  void HandleReport(const transport::Message& message);
+  // Counts, logs (rate-limited) and, when there is a peer, queues a refusing Ack.
+  void Refuse(const std::string* routing_id, uint64_t actor_id, uint64_t sequence, bool hello,
+              const Refusal& refusal);
+  // Commits what is staged, feeds the Dataset, publishes the commit point, sends the replies.
+  void CommitGroup();
+  void SendReplies();
+  void MaybeLogStats(std::chrono::steady_clock::time_point now);
+
+  const IngestOptions options_;
+  transport::DatasetLog* const log_;
+  net::Dataset* const dataset_;
+  transport::Socket router_;
+  std::optional<transport::Socket> reports_;
+  transport::Poller poller_;
+  size_t router_item_ = 0, reports_item_ = 0;
+
+  std::unordered_map<std::string, uint64_t> sessions_;   // routing id -> actor id (from Hello)
+  std::unordered_map<uint64_t, uint64_t> next_trial_;    // actor id -> next trial id
+  std::vector<proto::ActorToLearner> group_;             // decoded messages; [0, staged_) staged
+  size_t staged_ = 0;
+  std::vector<Reply> replies_;  // in arrival order, sent after the group's commit
+  std::string scratch_;
+  Status failure_;
+
+  // Refusal log rate limit: at most kRefusalLinesPerSecond full lines per second.
+  std::chrono::steady_clock::time_point refusal_window_;
+  int refusal_lines_ = 0;
+  // Stats interval.
+  std::chrono::steady_clock::time_point last_stats_;
+  uint64_t last_stats_tuples_ = 0;
+
+  mutable std::mutex mu_;  // guards the three below
+  CommitPoint committed_;
+  IngestCounters counters_;
+  std::map<std::string, uint64_t> refusals_;
+};
+
+}  // namespace mimic::learner

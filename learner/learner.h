@@ -1,0 +1,83 @@
+// mimic-learner as a library: opens the state folder (dataset log up to its last commit marker,
+// checkpoint), binds the actors' ROUTER, the snapshots' PUB and the reports' PULL, and runs two
+// threads: ingest (ingest.h) and training (training.h). Stopping stops ingest first (what was
+// drained is committed and acknowledged), then training, then writes a last checkpoint.
+//
+// Restart after a crash, even kill -9: the dataset log gives back every acknowledged tuple and
+// each actor's cursor; the checkpoint gives the trainer's state (see docs/SERVICE.md).
+//
+// Usage (main.cc):
+//   auto learner = Learner::Open(options);
+//   Status st = (*learner)->Run(ShutdownFd());   // until SIGINT/SIGTERM or --exit-when-done
+//
+// Thread safety: Open, Start, Run and Stop from one thread; RequestStop and the accessors from any.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "common/core/status.h"
+#include "common/net/dataset.h"
+#include "common/transport/dataset_log.h"
+#include "common/transport/zmq_socket.h"
+#include "learner/ingest.h"
+#include "learner/options.h"
+#include "learner/training.h"
+
+namespace mimic::learner {
+
+class Learner {
+ public:
+  // Errors: kInvalidArgument for bad options or endpoints; kUnavailable when an address is in
+  // use; the dataset log's errors (kCorruption, kFailedPrecondition when another learner holds
+  // it); kFailedPrecondition when the log holds tuples of another feature size or the checkpoint
+  // does not fit the options (another network) or the log (it covers more than the log holds).
+  static Result<std::unique_ptr<Learner>> Open(const LearnerOptions& options);
+  ~Learner();  // Stop()
+  Learner(const Learner&) = delete;
+  Learner& operator=(const Learner&) = delete;
+
+  // The endpoints as bound (a "*" port replaced by the real one); reports is empty when off.
+  const std::string& ingest_endpoint() const { return ingest_endpoint_; }
+  const std::string& publish_endpoint() const { return publish_endpoint_; }
+  const std::string& reports_endpoint() const { return reports_endpoint_; }
+
+  // Starts the ingest and training threads.
+  void Start();
+  // Start, then wait until RequestStop, wake_fd readable (>= 0, e.g. ShutdownFd()), training done
+  // (--exit-when-done) or a thread failed; then Stop. The first error of any of it.
+  Status Run(int wake_fd = -1);
+  void RequestStop();
+  // Stops ingest (its last group committed and acknowledged), then training, then checkpoints.
+  // Idempotent; returns the first error of the threads or the checkpoint.
+  Status Stop();
+
+  IngestCounters counters() const { return ingest_->counters(); }
+  std::map<std::string, uint64_t> refusals() const { return ingest_->refusals(); }
+  CommitPoint committed() const { return ingest_->committed(); }
+  size_t dataset_size() const { return dataset_->size(); }
+  uint64_t snapshot_version() const { return training_->snapshot_version(); }
+  bool training_done() const { return training_->done(); }
+
+ private:
+  Learner() = default;
+
+  LearnerOptions options_;
+  std::unique_ptr<transport::Context> context_;  // first: destroyed after every socket
+  std::unique_ptr<net::Dataset> dataset_;
+  std::unique_ptr<transport::DatasetLog> log_;
+  std::unique_ptr<Ingest> ingest_;
+  std::unique_ptr<Training> training_;
+  std::string ingest_endpoint_, publish_endpoint_, reports_endpoint_;
+
+  std::thread ingest_thread_, training_thread_;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> stop_ingest_{false}, stop_training_{false};
+  std::atomic<bool> thread_failed_{false};
+  Status ingest_status_, training_status_;
+  bool started_ = false, stopped_ = false;
+};
+
+}  // namespace mimic::learner

@@ -1,0 +1,83 @@
+#include "learner/options.h"
+
+#include <charconv>
+
+namespace mimic::learner {
+
+features::FeatureSpec LearnerOptions::Features() const {
+  features::FeatureSpec spec;
+  spec.profile = profile;
+  spec.num_teammates = 0;
+  spec.num_opponents = task == proto::TASK_KEEPER ? 1 : 0;  // 1v0 or 1v1 against the keeper
+  return spec;
+}
+
+proto::FeatureProfile LearnerOptions::ProtoProfile() const {
+  return profile == features::FeatureProfile::kPaper ? proto::FEATURE_PROFILE_PAPER
+                                                     : proto::FEATURE_PROFILE_CURRENT;
+}
+
+net::NetworkSpec LearnerOptions::Network() const {
+  const features::FeatureSpec f = Features();
+  net::NetworkSpec spec = network == net::NetworkKind::kUnified
+                              ? net::NetworkSpec::Unified(f.Size(), hidden)
+                              : net::NetworkSpec::Separated(f.Size(), hidden);
+  spec.feature_profile = ProtoProfile();
+  spec.num_teammates = f.num_teammates;
+  spec.num_opponents = f.num_opponents;
+  return spec;
+}
+
+Status LearnerOptions::Validate() const {
+  if (dir.empty()) return Status::InvalidArgument("--dir is required");
+  if (ingest_endpoint.empty()) return Status::InvalidArgument("--ingest must not be empty");
+  if (publish_endpoint.empty()) return Status::InvalidArgument("--publish must not be empty");
+  if (task != proto::TASK_EMPTY_GOAL && task != proto::TASK_KEEPER) {
+    return Status::InvalidArgument("task must be empty-goal or keeper");
+  }
+  if (epochs < 0) return Status::InvalidArgument("--epochs must be >= 0");
+  if (batch < 1) return Status::InvalidArgument("--batch must be >= 1");
+  if (threads < 1) return Status::InvalidArgument("--threads must be >= 1");
+  if (!(holdout >= 0 && holdout < 1)) return Status::InvalidArgument("--holdout must be in [0, 1)");
+  if (snapshot_every < 1) return Status::InvalidArgument("--snapshot-every must be >= 1");
+  if (!(checkpoint_every_s >= 0)) return Status::InvalidArgument("--checkpoint-every must be >= 0");
+  if (capacity < 1) return Status::InvalidArgument("--capacity must be >= 1");
+  if (max_group_batches < 1) return Status::InvalidArgument("max_group_batches must be >= 1");
+  if (Status st = Features().Validate(); !st.ok()) return st;
+  if (Status st = net::ValidateSpec(Network()); !st.ok()) {
+    return Status::InvalidArgument("network: " + st.message());
+  }
+  return Status::Ok();
+}
+
+Result<proto::Task> ParseTask(std::string_view name) {
+  if (name == "empty-goal") return proto::TASK_EMPTY_GOAL;
+  if (name == "keeper") return proto::TASK_KEEPER;
+  return Status::InvalidArgument("task '" + std::string(name) + "' is not empty-goal or keeper");
+}
+
+Result<net::NetworkKind> ParseNetworkKind(std::string_view name) {
+  if (name == "unified") return net::NetworkKind::kUnified;
+  if (name == "separated") return net::NetworkKind::kSeparated;
+  return Status::InvalidArgument("network '" + std::string(name) + "' is not unified or separated");
+}
+
+Result<std::vector<int>> ParseHiddenSizes(std::string_view text) {
+  std::vector<int> sizes;
+  while (!text.empty()) {
+    const size_t comma = text.find(',');
+    const std::string_view item = text.substr(0, comma);
+    int value = 0;
+    auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (ec != std::errc() || end != item.data() + item.size() || value < 1) {
+      return Status::InvalidArgument("hidden sizes: '" + std::string(item) +
+                                     "' is not a positive integer");
+    }
+    sizes.push_back(value);
+    if (comma == std::string_view::npos) break;
+    text.remove_prefix(comma + 1);
+  }
+  return sizes;
+}
+
+}  // namespace mimic::learner

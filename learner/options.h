@@ -1,0 +1,68 @@
+// What a mimic-learner is told: where its state lives, where it listens, what it trains and how
+// often it publishes and checkpoints. One field per flag of docs/SERVICE.md (section mimic-learner),
+// with the same defaults, plus a few knobs that only tests and benchmarks turn.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/features/feature_extractor.h"
+#include "common/net/spec.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::learner {
+
+struct LearnerOptions {
+  // State folder: dataset.log, checkpoint.pb, train.jsonl, reports.jsonl, snapshots/.
+  std::string dir;
+  // ROUTER for actors, PUB for snapshots, PULL for EvalReports (empty: no reports). Endpoints
+  // as ResolveEndpoint accepts them; port "*" picks a free one (Learner reports the real one).
+  std::string ingest_endpoint = "tcp://127.0.0.1:5555";
+  std::string publish_endpoint = "tcp://127.0.0.1:5556";
+  std::string reports_endpoint = "tcp://127.0.0.1:5557";
+
+  // What is learned: the task and profile fix the input size (58 or 66 for the paper profile).
+  proto::Task task = proto::TASK_EMPTY_GOAL;
+  features::FeatureProfile profile = features::FeatureProfile::kPaper;
+  net::NetworkKind network = net::NetworkKind::kUnified;
+  std::vector<int> hidden = {1000, 512, 200, 64};
+
+  // Training, as common/net TrainerOptions.
+  int epochs = 30;  // 0: train on forever
+  int batch = 32;
+  int threads = 2;
+  double holdout = 0.1;
+  uint64_t seed = 1;
+  uint64_t min_samples = 10000;   // training starts when the dataset holds this many tuples
+  int64_t snapshot_every = 2000;  // minibatches between snapshots (and one at each epoch's end)
+  double checkpoint_every_s = 30;
+  bool exit_when_done = false;    // with epochs > 0: stop after the final snapshot
+
+  // Ingest.
+  size_t capacity = 100'000'000;        // tuples the in-memory dataset can hold
+  size_t max_message_bytes = 64u << 20;  // larger ActorToLearner messages are refused
+  int max_group_batches = 256;           // batches staged before one group commit at most
+  double stats_every_s = 5;              // seconds between event=ingest lines
+  bool fsync = true;                     // only tests and benchmarks turn this off
+
+  // The feature layout the inputs follow (teammates and opponents follow from the task).
+  features::FeatureSpec Features() const;
+  // The network the trainer builds, carrying the profile and player counts to snapshots.
+  net::NetworkSpec Network() const;
+  proto::FeatureProfile ProtoProfile() const;
+  // kInvalidArgument naming the first bad field.
+  Status Validate() const;
+};
+
+// "empty-goal" or "keeper".
+Result<proto::Task> ParseTask(std::string_view name);
+// "unified" or "separated".
+Result<net::NetworkKind> ParseNetworkKind(std::string_view name);
+// "1000,512,200,64" -> {1000, 512, 200, 64}; "" -> {} (linear heads).
+Result<std::vector<int>> ParseHiddenSizes(std::string_view text);
+
+}  // namespace mimic::learner

@@ -1,0 +1,276 @@
+#include "learner/training.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "common/core/logging.h"
+#include "common/transport/atomic_file.h"
+#include "common/transport/codec.h"
+#include "common/transport/record_file.h"
+
+namespace mimic::learner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Minibatches per TrainSteps call: short enough that a stop request is seen within a fraction of
+// a second even for the paper's network.
+constexpr int64_t kStepsPerCall = 20;
+
+uint64_t UnixMs() {
+  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count());
+}
+
+nlohmann::json MetricsJson(const net::Metrics& m) {
+  return {{"softmax_loss", m.softmax_loss},
+          {"euclidean_loss", m.euclidean_loss},
+          {"accuracy", m.accuracy},
+          {"action_accuracy", m.action_accuracy},
+          {"action_count", m.action_count},
+          {"param_deviation", m.param_deviation},
+          {"samples", m.samples}};
+}
+
+net::Metrics MetricsFromJson(const nlohmann::json& j) {
+  net::Metrics m;
+  m.softmax_loss = j.value("softmax_loss", 0.0);
+  m.euclidean_loss = j.value("euclidean_loss", 0.0);
+  m.accuracy = j.value("accuracy", 0.0);
+  m.samples = j.value("samples", uint64_t{0});
+  if (j.contains("action_accuracy")) m.action_accuracy = j["action_accuracy"];
+  if (j.contains("action_count")) m.action_count = j["action_count"];
+  if (j.contains("param_deviation")) m.param_deviation = j["param_deviation"];
+  return m;
+}
+
+}  // namespace
+
+LearnerPaths::LearnerPaths(const std::string& dir)
+    : dataset_log(dir + "/dataset.log"),
+      checkpoint(dir + "/checkpoint.pb"),
+      train_log(dir + "/train.jsonl"),
+      reports_log(dir + "/reports.jsonl"),
+      latest_snapshot(dir + "/snapshots/latest.pb"),
+      final_snapshot(dir + "/snapshots/final.pb") {}
+
+Result<std::unique_ptr<Training>> Training::Create(const LearnerOptions& options,
+                                                   const net::Dataset* dataset,
+                                                   transport::Socket publisher,
+                                                   std::function<CommitPoint()> commit_point) {
+  net::TrainerOptions t;
+  t.network = options.Network();
+  t.batch_size = options.batch;
+  t.seed = options.seed;
+  t.epochs = options.epochs;
+  t.holdout_fraction = options.holdout;
+  t.threads = options.threads;
+  auto trainer = net::Trainer::Create(t, dataset);
+  if (!trainer.ok()) return trainer.status();
+  return std::unique_ptr<Training>(new Training(options, dataset, std::move(*trainer),
+                                               std::move(publisher), std::move(commit_point)));
+}
+
+Training::Training(const LearnerOptions& options, const net::Dataset* dataset,
+                   std::unique_ptr<net::Trainer> trainer, transport::Socket publisher,
+                   std::function<CommitPoint()> commit_point)
+    : options_(options),
+      paths_(options.dir),
+      dataset_(dataset),
+      trainer_(std::move(trainer)),
+      publisher_(std::move(publisher)),
+      commit_point_(std::move(commit_point)) {}
+
+Status Training::Resume(const std::optional<proto::Checkpoint>& maybe_checkpoint) {
+  // A fresh run trains every epoch again, so no old epoch line stays.
+  if (!maybe_checkpoint) return TrimTrainLog(0);
+  const proto::Checkpoint& checkpoint = *maybe_checkpoint;
+  MIMIC_RETURN_IF_ERROR(trainer_->RestoreCheckpoint(checkpoint));
+  snapshot_version_.store(checkpoint.snapshot_version());
+  MIMIC_RETURN_IF_ERROR(TrimTrainLog(trainer_->epochs_done()));
+  spdlog::info("event=checkpoint_restored epoch={} epoch_position={} samples_seen={} "
+               "snapshot_version={} dataset_records={}",
+               trainer_->epochs_done(), trainer_->epoch_position(), trainer_->samples_seen(),
+               checkpoint.snapshot_version(), checkpoint.dataset_records());
+  return Status::Ok();
+}
+
+Status Training::TrimTrainLog(uint32_t epochs_done) {
+  last_epoch_.reset();
+  std::ifstream in(paths_.train_log);
+  if (!in) return Status::Ok();  // no file yet
+  std::string kept, line;
+  while (std::getline(in, line)) {
+    nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded() || !j.is_object() || j.value("epoch", 0u) > epochs_done ||
+        j.value("epoch", 0u) == 0) {
+      continue;
+    }
+    kept += line + "\n";
+    net::EpochReport report;
+    report.epoch = j.value("epoch", 0u);
+    report.samples_seen = j.value("samples_seen", uint64_t{0});
+    report.dataset_size = j.value("dataset_size", uint64_t{0});
+    if (j.contains("train")) report.train = MetricsFromJson(j["train"]);
+    if (j.contains("heldout")) report.heldout = MetricsFromJson(j["heldout"]);
+    last_epoch_ = report;
+  }
+  in.close();
+  transport::AtomicFileOptions o;
+  o.sync = options_.fsync;
+  return transport::ReplaceFileAtomically(paths_.train_log, kept, o);
+}
+
+Status Training::AppendEpochLine(const net::EpochReport& e) {
+  nlohmann::json j = {{"epoch", e.epoch},
+                      {"samples_seen", e.samples_seen},
+                      {"dataset_size", e.dataset_size},
+                      {"unix_ms", UnixMs()},
+                      {"train", MetricsJson(e.train)},
+                      {"heldout", MetricsJson(e.heldout)}};
+  std::ofstream out(paths_.train_log, std::ios::app);
+  out << j.dump() << '\n';
+  out.flush();
+  if (!out) return Status::IoError(paths_.train_log + ": append failed");
+  return Status::Ok();
+}
+
+Status Training::Publish(bool final) {
+  proto::WeightSnapshot snapshot;
+  const uint64_t version = snapshot_version_.load() + 1;
+  trainer_->ExportSnapshot(version, UnixMs(), &snapshot);
+  if (last_epoch_) {
+    last_epoch_->train.ToProto(snapshot.mutable_train());
+    last_epoch_->heldout.ToProto(snapshot.mutable_heldout());
+  }
+  snapshot.set_final(final);
+  MIMIC_RETURN_IF_ERROR(transport::Encode(snapshot, &scratch_));
+  // Files first: a subscriber told about version N can always read it from latest.pb.
+  transport::AtomicFileOptions o;
+  o.sync = options_.fsync;
+  MIMIC_RETURN_IF_ERROR(transport::ReplaceFileAtomically(paths_.latest_snapshot, scratch_, o));
+  if (final) {
+    MIMIC_RETURN_IF_ERROR(transport::ReplaceFileAtomically(paths_.final_snapshot, scratch_, o));
+  }
+  // PUB never blocks: a slow subscriber misses versions and keeps only the latest anyway.
+  auto sent = publisher_.Send({transport::kSnapshotTopic, scratch_}, transport::Wait::kDontWait);
+  if (!sent.ok()) return sent.status();
+  snapshot_version_.store(version);
+  if (final) final_published_ = true;
+  spdlog::info("event=snapshot version={} samples_seen={} epoch={} final={} bytes={}", version,
+               trainer_->samples_seen(), trainer_->epochs_done(), final, scratch_.size());
+  return Status::Ok();
+}
+
+Status Training::Checkpoint() {
+  const auto start = Clock::now();
+  proto::Checkpoint c;
+  trainer_->SaveCheckpoint(&c);
+  c.set_schema_version(transport::kSchemaVersion);
+  const CommitPoint point = commit_point_();
+  c.set_dataset_records(point.records);
+  c.set_dataset_bytes(point.bytes);
+  for (const auto& [actor, sequence] : point.cursors) {
+    proto::Checkpoint::ActorCursor* cursor = c.add_actors();
+    cursor->set_actor_id(actor);
+    cursor->set_last_sequence(sequence);
+  }
+  c.set_snapshot_version(snapshot_version_.load());
+  std::string bytes;
+  MIMIC_RETURN_IF_ERROR(transport::Encode(c, &bytes));
+  transport::AtomicFileOptions o;
+  o.sync = options_.fsync;
+  MIMIC_RETURN_IF_ERROR(
+      transport::WriteFramedFile(paths_.checkpoint, transport::kCheckpointContent, bytes, o));
+  spdlog::info("event=checkpoint epoch={} epoch_position={} samples_seen={} dataset_records={} "
+               "bytes={} ms={:.1f}",
+               trainer_->epochs_done(), trainer_->epoch_position(), trainer_->samples_seen(),
+               point.records, bytes.size(),
+               std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+  return Status::Ok();
+}
+
+Status Training::Run(const std::atomic<bool>& stop) {
+  const bool fixed_epochs = options_.epochs > 0;
+  // A resumed run has started already, whatever the dataset holds.
+  bool started = trainer_->samples_seen() > 0 || trainer_->epochs_done() > 0;
+  bool finished = false;
+  bool logged_no_samples = false;
+  int64_t since_snapshot = 0;
+  auto last_checkpoint = Clock::now();
+  const auto checkpoint_due = [&] {
+    return options_.checkpoint_every_s > 0 &&
+           std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+               options_.checkpoint_every_s;
+  };
+  while (!stop.load()) {
+    if (!started) {
+      if (dataset_->size() < options_.min_samples) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      started = true;
+      spdlog::info("event=training_start dataset={} min_samples={}", dataset_->size(),
+                   options_.min_samples);
+    }
+    if (finished) {
+      // A resumed run that had finished: its final snapshot is published once more.
+      if (!final_published_) MIMIC_RETURN_IF_ERROR(Publish(/*final=*/true));
+      if (options_.exit_when_done) {
+        done_.store(true);
+        return Status::Ok();
+      }
+      if (checkpoint_due()) {
+        MIMIC_RETURN_IF_ERROR(Checkpoint());
+        last_checkpoint = Clock::now();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    const int64_t steps = std::min(kStepsPerCall, options_.snapshot_every - since_snapshot);
+    Result<net::StepReport> r = trainer_->TrainSteps(std::max<int64_t>(steps, 1));
+    if (!r.ok()) {
+      if (r.status().code() != Status::Code::kFailedPrecondition) return r.status();
+      // No training samples yet (everything so far is held out): wait for more.
+      if (!logged_no_samples) {
+        spdlog::info("event=training_wait reason={}", LogValue(r.status().message()));
+        logged_no_samples = true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    since_snapshot += r->steps;
+    finished = r->finished;
+    if (r->epoch_done) {
+      const net::EpochReport& e = r->epoch;
+      last_epoch_ = e;
+      MIMIC_RETURN_IF_ERROR(AppendEpochLine(e));
+      spdlog::info(
+          "event=epoch epoch={} samples_seen={} dataset={} train_softmax={:.5f} "
+          "train_euclidean={:.5f} heldout_softmax={:.5f} heldout_euclidean={:.5f} "
+          "heldout_accuracy={:.4f}",
+          e.epoch, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
+          e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy);
+    }
+    if (r->epoch_done || since_snapshot >= options_.snapshot_every) {
+      MIMIC_RETURN_IF_ERROR(Publish(/*final=*/fixed_epochs && finished && r->epoch_done));
+      since_snapshot = 0;
+    }
+    if (r->epoch_done || checkpoint_due()) {
+      MIMIC_RETURN_IF_ERROR(Checkpoint());
+      last_checkpoint = Clock::now();
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace mimic::learner

@@ -1,0 +1,86 @@
+// The learner's training side: a common/net Trainer on the in-memory Dataset the ingest fills.
+// It waits for --min-samples tuples, then trains minibatch after minibatch (epochs as the Trainer
+// defines them, a fixed number or forever), writes one train.jsonl line per epoch, publishes a
+// WeightSnapshot every --snapshot-every minibatches and at each epoch's end (PUB topic
+// "snapshot", and snapshots/latest.pb; the last one of a fixed-epoch run is marked final and also
+// written to snapshots/final.pb), and checkpoints every --checkpoint-every seconds and at each
+// epoch's end (checkpoint.pb, atomic).
+//
+// Thread safety: Run is called by one thread, which owns the trainer and the publisher; Checkpoint
+// is called only when Run is not running. snapshot_version() and done() from any thread.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "common/core/status.h"
+#include "common/net/dataset.h"
+#include "common/net/trainer.h"
+#include "common/transport/zmq_socket.h"
+#include "learner/ingest.h"
+#include "learner/options.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::learner {
+
+// The files Training writes in the state folder.
+struct LearnerPaths {
+  explicit LearnerPaths(const std::string& dir);
+  std::string dataset_log, checkpoint, train_log, reports_log, latest_snapshot, final_snapshot;
+};
+
+class Training {
+ public:
+  // commit_point: what the dataset log holds durably, recorded in every checkpoint.
+  // REQUIRES dataset outlives the object.
+  static Result<std::unique_ptr<Training>> Create(const LearnerOptions& options,
+                                                  const net::Dataset* dataset,
+                                                  transport::Socket publisher,
+                                                  std::function<CommitPoint()> commit_point);
+
+  // Resumes from a checkpoint (weights, optimizer, epoch position, snapshot numbering) and keeps
+  // the train.jsonl lines of the epochs it covers (later ones are trained again, and the last
+  // kept line's metrics go into the next snapshots). Without a checkpoint the run starts fresh
+  // and train.jsonl is emptied.
+  Status Resume(const std::optional<proto::Checkpoint>& checkpoint);
+
+  // Trains until stop is set or, with exit_when_done, the final snapshot is out (then done()).
+  // Returns a trainer, publish or file error.
+  Status Run(const std::atomic<bool>& stop);
+
+  // Writes checkpoint.pb atomically.
+  Status Checkpoint();
+
+  uint64_t snapshot_version() const { return snapshot_version_.load(); }
+  bool done() const { return done_.load(); }
+  const net::Trainer& trainer() const { return *trainer_; }
+
+ private:
+  Training(const LearnerOptions& options, const net::Dataset* dataset,
+           std::unique_ptr<net::Trainer> trainer, transport::Socket publisher,
+           std::function<CommitPoint()> commit_point);
+  Status Publish(bool final);
+  Status AppendEpochLine(const net::EpochReport& epoch);
+  // Drops train.jsonl lines after epochs_done and takes the metrics of the last kept one.
+  Status TrimTrainLog(uint32_t epochs_done);
+
+  const LearnerOptions options_;
+  const LearnerPaths paths_;
+  const net::Dataset* dataset_;
+  std::unique_ptr<net::Trainer> trainer_;
+  transport::Socket publisher_;
+  std::function<CommitPoint()> commit_point_;
+
+  std::optional<net::EpochReport> last_epoch_;  // metrics carried by every snapshot
+  bool final_published_ = false;
+  std::atomic<uint64_t> snapshot_version_{0};
+  std::atomic<bool> done_{false};
+  std::string scratch_;
+};
+
+}  // namespace mimic::learner

@@ -1,0 +1,36 @@
+// What the learner accepts from actors, beyond the envelope the codec already checked (schema
+// versions, a body): a Hello that matches this learner's task and features, and batches whose
+// every transition the trainer can learn from. A refusal names a short reason (the `reason=` of
+// the event=refused log line and the counter it is counted under) and a detail for the Ack.
+//
+// Thread safety: pure functions.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "proto/mimic.pb.h"
+
+namespace mimic::learner {
+
+struct Refusal {
+  std::string reason;  // e.g. "feature_range"; no spaces
+  std::string detail;  // e.g. "transitions[3].features[12] = 1.5 is outside [-1, 1]"
+};
+
+struct Expectations {
+  int feature_size = 58;
+  proto::FeatureProfile profile = proto::FEATURE_PROFILE_PAPER;
+  proto::Task task = proto::TASK_EMPTY_GOAL;
+};
+
+// A Hello's feature size, profile and task, where set (0 / unspecified is not checked), must be
+// this learner's.
+std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations& expect);
+
+// Every transition: exactly feature_size finite features in [-1, 1], the profile (where set),
+// an action in [0, 4), exactly 6 finite parameters within world::kParamRanges, the batch's actor
+// id. The batch: sequence >= 1.
+std::optional<Refusal> CheckBatch(const proto::TransitionBatch& batch, const Expectations& expect);
+
+}  // namespace mimic::learner

@@ -1,0 +1,11 @@
+# The transport tests' helpers (scratch folders) are shared, not copied.
+add_library(mimic_learner_test_util STATIC learner_test_util.cc ../transport/test_util.cc)
+target_link_libraries(mimic_learner_test_util PUBLIC mimic_learner GTest::gtest)
+mimic_test(learner_test
+  SOURCES validation_test.cc ingest_test.cc end_to_end_test.cc
+  LIBS mimic_learner_test_util)
+# Runs the real daemon: needs the binary built first.
+mimic_test(learner_process_test SOURCES process_test.cc LIBS mimic_learner_test_util)
+target_compile_definitions(learner_process_test PRIVATE
+                           MIMIC_LEARNER_BINARY="$<TARGET_FILE:mimic-learner>")
+add_dependencies(learner_process_test mimic-learner)

@@ -1,0 +1,194 @@
+// End to end without a simulator: a recorded stream of TransitionBatches (written here in the
+// recorded-stream format, as mimic-actor --record writes it) is replayed into an in-process
+// learner, which trains a tiny network for two epochs and publishes its snapshots; a subscriber
+// receives them and the final one is also on disk. A restart resumes from the checkpoint.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include "common/net/snapshot.h"
+#include "common/transport/codec.h"
+#include "common/transport/record_file.h"
+#include "learner/learner.h"
+#include "tests/learner/learner_test_util.h"
+
+namespace mimic::learner {
+namespace {
+
+using testing::FakeActor;
+using testing::TempDir;
+
+constexpr int kBatches = 12;
+constexpr int kBatchSize = 500;
+
+// Writes the stream: kBatches batches of two actors, alternating.
+void RecordStream(const std::string& path) {
+  transport::RecordFileOptions o;
+  o.content = transport::kTransitionStreamContent;
+  auto writer = transport::RecordWriter::Create(path, o);
+  ASSERT_TRUE(writer.ok()) << writer.status().ToString();
+  for (int i = 0; i < kBatches; ++i) {
+    const uint64_t actor = 1 + i % 2;
+    const uint64_t sequence = 1 + i / 2;
+    auto batch = testing::MakeBatch(actor, sequence, kBatchSize, sequence * 10);
+    ASSERT_TRUE((*writer)->AddMessage(batch).ok());
+  }
+  ASSERT_TRUE((*writer)->Sync().ok());
+}
+
+std::vector<proto::TransitionBatch> ReadStream(const std::string& path) {
+  transport::RecordFileOptions o;
+  o.content = transport::kTransitionStreamContent;
+  auto reader = transport::RecordReader::Open(path, o);
+  EXPECT_TRUE(reader.ok()) << reader.status().ToString();
+  std::vector<proto::TransitionBatch> batches;
+  std::string_view payload;
+  while (true) {
+    auto got = (*reader)->Next(&payload);
+    EXPECT_TRUE(got.ok());
+    if (!got.ok() || !*got) break;
+    auto batch = transport::Decode<proto::TransitionBatch>(payload);
+    EXPECT_TRUE(batch.ok()) << batch.status().ToString();
+    batches.push_back(*batch);
+  }
+  EXPECT_TRUE((*reader)->stop_status().ok());
+  return batches;
+}
+
+// The WeightSnapshots a SUB receives until one is final (or the timeout).
+std::vector<proto::WeightSnapshot> ReceiveUntilFinal(transport::Socket& sub,
+                                                     std::chrono::seconds timeout) {
+  std::vector<proto::WeightSnapshot> got;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto in = sub.Recv(std::chrono::milliseconds(100));
+    if (!in.ok() || !in->has_value()) continue;
+    EXPECT_EQ((**in).size(), 2u);
+    EXPECT_EQ((**in).frame(0), transport::kSnapshotTopic);
+    auto snapshot = transport::Decode<proto::WeightSnapshot>((**in).frame(1));
+    EXPECT_TRUE(snapshot.ok()) << snapshot.status().ToString();
+    if (!snapshot.ok()) break;
+    got.push_back(*snapshot);
+    if (snapshot->final()) break;
+  }
+  return got;
+}
+
+proto::WeightSnapshot ReadSnapshotFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto parsed = net::ParseSnapshot(bytes);
+  EXPECT_TRUE(parsed.ok()) << path << ": " << parsed.status().ToString();
+  return parsed.ok() ? *parsed : proto::WeightSnapshot();
+}
+
+TEST(EndToEnd, ReplayedStreamIsTrainedOnAndSnapshotsArePublished) {
+  TempDir dir;
+  const std::string stream = dir.path() + "/stream.tbat";
+  RecordStream(stream);
+  const std::vector<proto::TransitionBatch> batches = ReadStream(stream);
+  ASSERT_EQ(batches.size(), static_cast<size_t>(kBatches));
+
+  LearnerOptions o = testing::FastOptions(dir.path() + "/learner", kBatches * kBatchSize);
+  o.epochs = 2;
+  o.snapshot_every = 60;  // a few snapshots within each epoch too
+  o.checkpoint_every_s = 0;
+  auto learner = Learner::Open(o);
+  ASSERT_TRUE(learner.ok()) << learner.status().ToString();
+  (*learner)->Start();
+
+  transport::Context context;
+  auto sub = transport::Socket::Create(context, transport::SocketType::kSub);
+  ASSERT_TRUE(sub.ok());
+  ASSERT_TRUE(sub->Connect((*learner)->publish_endpoint()).ok());
+  ASSERT_TRUE(sub->Subscribe(transport::kSnapshotTopic).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the SUB joins before training
+
+  // Replay as mimic-replay would: one connection per actor, Hello, then every batch.
+  FakeActor a1(context, (*learner)->ingest_endpoint());
+  FakeActor a2(context, (*learner)->ingest_endpoint());
+  ASSERT_TRUE(a1.SayHello(1).accepted());
+  ASSERT_TRUE(a2.SayHello(2).accepted());
+  for (const auto& b : batches) {
+    proto::Ack ack = (b.actor_id() == 1 ? a1 : a2).Deliver(b);
+    ASSERT_TRUE(ack.accepted()) << ack.error();
+  }
+
+  std::vector<proto::WeightSnapshot> snapshots = ReceiveUntilFinal(*sub, std::chrono::seconds(20));
+  ASSERT_FALSE(snapshots.empty());
+  const proto::WeightSnapshot& last = snapshots.back();
+  ASSERT_TRUE(last.final());
+  EXPECT_EQ(last.epoch(), 2u);
+  for (size_t i = 1; i < snapshots.size(); ++i) {
+    EXPECT_GT(snapshots[i].version(), snapshots[i - 1].version());
+    EXPECT_GE(snapshots[i].samples_seen(), snapshots[i - 1].samples_seen());
+  }
+  EXPECT_GT(snapshots.size(), 2u);  // mid-epoch snapshots as well as the epochs' ends
+  // The final snapshot carries the last epoch's metrics and is a loadable network.
+  EXPECT_GT(last.train().samples(), 0u);
+  EXPECT_GT(last.heldout().samples(), 0u);
+  EXPECT_EQ(last.train().samples() + last.heldout().samples(),
+            static_cast<uint64_t>(kBatches * kBatchSize));
+  EXPECT_TRUE(net::ReadSnapshot(last).ok());
+
+  // The files agree with what was published.
+  const proto::WeightSnapshot final_file = ReadSnapshotFile(o.dir + "/snapshots/final.pb");
+  EXPECT_EQ(final_file.version(), last.version());
+  EXPECT_TRUE(final_file.final());
+  EXPECT_EQ(ReadSnapshotFile(o.dir + "/snapshots/latest.pb").version(), last.version());
+
+  // train.jsonl: one line per epoch, and the second epoch learned something.
+  std::ifstream train(o.dir + "/train.jsonl");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(train, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_NE(lines[0].find("\"epoch\":1"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("\"epoch\":2"), std::string::npos) << lines[1];
+  EXPECT_LT(last.heldout().softmax_loss(), 1.3);  // below log(4): better than a uniform guess
+
+  ASSERT_TRUE((*learner)->Stop().ok());
+  learner->reset();
+
+  // Restart: the checkpoint says the run is finished; the final snapshot is published again
+  // under the next version, with the same weights and the last epoch's metrics from train.jsonl.
+  auto again = Learner::Open(o);
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_EQ((*again)->dataset_size(), static_cast<size_t>(kBatches * kBatchSize));
+  (*again)->Start();
+  for (int i = 0; i < 200 && (*again)->snapshot_version() <= last.version(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE((*again)->Stop().ok());
+  const proto::WeightSnapshot republished = ReadSnapshotFile(o.dir + "/snapshots/latest.pb");
+  EXPECT_EQ(republished.version(), last.version() + 1);
+  EXPECT_TRUE(republished.final());
+  EXPECT_EQ(republished.checksum(), last.checksum());
+  EXPECT_EQ(republished.samples_seen(), last.samples_seen());
+  EXPECT_DOUBLE_EQ(republished.heldout().softmax_loss(), last.heldout().softmax_loss());
+}
+
+TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
+  TempDir dir;
+  LearnerOptions o = testing::FastOptions(dir.path(), 1000);
+  o.epochs = 1;
+  o.exit_when_done = true;
+  auto learner = Learner::Open(o);
+  ASSERT_TRUE(learner.ok()) << learner.status().ToString();
+  Status run;
+  std::thread runner([&] { run = (*learner)->Run(); });
+  transport::Context context;
+  FakeActor actor(context, (*learner)->ingest_endpoint());
+  const bool delivered =
+      actor.SayHello(1).accepted() && actor.Deliver(testing::MakeBatch(1, 1, 1000)).accepted();
+  EXPECT_TRUE(delivered);
+  if (!delivered) (*learner)->RequestStop();
+  runner.join();  // returns on its own once the final snapshot is out
+  EXPECT_TRUE(run.ok()) << run.ToString();
+  EXPECT_TRUE((*learner)->training_done());
+  EXPECT_TRUE(ReadSnapshotFile(dir.path() + "/snapshots/final.pb").final());
+}
+
+}  // namespace
+}  // namespace mimic::learner

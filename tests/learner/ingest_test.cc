@@ -1,0 +1,355 @@
+// The learner's ingest over real sockets (an in-process Learner on TCP loopback): each kind of bad
+// input is refused with a reason, counted, and leaves the dataset log valid and without it;
+// duplicates are acknowledged and stored once; the Hello ack carries the cursors after a restart.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <set>
+
+#include "common/transport/codec.h"
+#include "learner/learner.h"
+#include "tests/learner/learner_test_util.h"
+
+namespace mimic::learner {
+namespace {
+
+using testing::FakeActor;
+using testing::MakeBatch;
+using testing::ReadLog;
+using testing::TempDir;
+
+class IngestTest : public ::testing::Test {
+ protected:
+  void Open(LearnerOptions options) {
+    auto l = Learner::Open(options);
+    ASSERT_TRUE(l.ok()) << l.status().ToString();
+    learner_ = std::move(*l);
+    learner_->Start();
+  }
+  void Open() { Open(testing::FastOptions(dir_.path())); }
+  void Close() {
+    ASSERT_TRUE(learner_->Stop().ok());
+    learner_.reset();
+  }
+  std::string LogPath() const { return dir_.path() + "/dataset.log"; }
+  uint64_t Refused(const std::string& reason) const {
+    auto r = learner_->refusals();
+    return r.contains(reason) ? r.at(reason) : 0;
+  }
+  // Sends one bad batch between two good ones; checks the refusal and that the log holds exactly
+  // the two good batches afterwards.
+  void ExpectRefusedBetweenGoodBatches(const proto::TransitionBatch& bad,
+                                       const std::string& reason) {
+    Open();
+    FakeActor actor(context_, learner_->ingest_endpoint());
+    ASSERT_TRUE(actor.SayHello(1).accepted());
+    EXPECT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
+    proto::Ack ack = actor.Deliver(bad);
+    EXPECT_FALSE(ack.accepted());
+    EXPECT_EQ(ack.actor_id(), bad.actor_id());
+    EXPECT_EQ(ack.sequence(), bad.sequence());
+    EXPECT_EQ(ack.error().rfind(reason + ":", 0), 0u) << ack.error();
+    EXPECT_TRUE(actor.Deliver(MakeBatch(1, 3, 10, 100)).accepted());
+    EXPECT_EQ(Refused(reason), 1u);
+    EXPECT_EQ(learner_->counters().refused, 1u);
+    EXPECT_EQ(learner_->dataset_size(), 20u);
+    Close();
+    auto records = ReadLog(LogPath());
+    ASSERT_EQ(records.size(), 20u);
+    for (const auto& r : records) EXPECT_NE(r.batch_sequence(), 2u);
+  }
+
+  TempDir dir_;
+  transport::Context context_;
+  std::unique_ptr<Learner> learner_;
+};
+
+TEST_F(IngestTest, StoresAcknowledgedBatchesInOrder) {
+  Open();
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  proto::Ack hello = actor.SayHello(7);
+  EXPECT_TRUE(hello.accepted());
+  EXPECT_EQ(hello.sequence(), 0u);
+  EXPECT_EQ(hello.next_trial_id(), 0u);
+  for (uint64_t s = 1; s <= 5; ++s) {
+    proto::Ack ack = actor.Deliver(MakeBatch(7, s, 20, s * 10));
+    EXPECT_TRUE(ack.accepted());
+    EXPECT_FALSE(ack.duplicate());
+    EXPECT_EQ(ack.actor_id(), 7u);
+    EXPECT_EQ(ack.sequence(), s);
+    EXPECT_EQ(ack.dataset_size(), 20 * s);
+  }
+  Close();
+  auto records = ReadLog(LogPath());
+  ASSERT_EQ(records.size(), 100u);
+  for (size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(records[i].batch_sequence(), i / 20 + 1);
+    EXPECT_EQ(records[i].transition().actor_id(), 7u);
+  }
+}
+
+TEST_F(IngestTest, RefusesGarbageFrames) {
+  Open();
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(1).accepted());
+  actor.SendFrames({"\xff\xff\xff garbage, not a protobuf"});
+  auto ack = actor.NextAck();
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_FALSE(ack->accepted());
+  EXPECT_EQ(ack->actor_id(), 1u);  // the connection's actor, from its Hello
+  EXPECT_EQ(ack->error().rfind("malformed:", 0), 0u) << ack->error();
+  // An envelope without a body is malformed too.
+  actor.Send(proto::ActorToLearner());
+  ack = actor.NextAck();
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_FALSE(ack->accepted());
+  EXPECT_EQ(Refused("malformed"), 2u);
+  // The connection still works.
+  EXPECT_TRUE(actor.Deliver(MakeBatch(1, 1, 5)).accepted());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 5u);
+}
+
+TEST_F(IngestTest, RefusesWrongFrameCounts) {
+  Open();
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(1).accepted());
+  const std::string batch = testing::BatchMessage(MakeBatch(1, 1, 5)).SerializeAsString();
+  actor.SendFrames({batch, batch});
+  auto ack = actor.NextAck();
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_FALSE(ack->accepted());
+  EXPECT_EQ(ack->error().rfind("frame_count:", 0), 0u) << ack->error();
+  // More frames than the socket takes at all: dropped whole, counted, nobody to answer.
+  actor.SendFrames(std::vector<std::string>(12, batch));
+  EXPECT_FALSE(actor.NextAck(std::chrono::milliseconds(300)).has_value());
+  EXPECT_EQ(Refused("frame_count"), 2u);
+  EXPECT_TRUE(actor.Deliver(MakeBatch(1, 1, 5)).accepted());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 5u);
+}
+
+TEST_F(IngestTest, RefusesOversizedMessages) {
+  LearnerOptions o = testing::FastOptions(dir_.path());
+  o.max_message_bytes = 64 << 10;
+  Open(o);
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(1).accepted());
+  const std::string big = testing::BatchMessage(MakeBatch(1, 1, 300)).SerializeAsString();
+  ASSERT_GT(big.size(), 64u << 10);
+  ASSERT_LT(big.size(), 128u << 10);
+  actor.SendFrames({big});
+  auto ack = actor.NextAck();
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_FALSE(ack->accepted());
+  EXPECT_EQ(ack->error().rfind("oversized:", 0), 0u) << ack->error();
+  EXPECT_EQ(Refused("oversized"), 1u);
+  EXPECT_TRUE(actor.Deliver(MakeBatch(1, 1, 100)).accepted());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 100u);
+}
+
+TEST_F(IngestTest, RefusesAWrongSchemaVersionNamingTheBatch) {
+  auto bad = MakeBatch(1, 2, 5);
+  bad.mutable_transitions(3)->set_schema_version(transport::kSchemaVersion + 1);
+  ExpectRefusedBetweenGoodBatches(bad, "schema_version");
+}
+
+TEST_F(IngestTest, RefusesNaNFeatures) {
+  auto bad = MakeBatch(1, 2, 5);
+  bad.mutable_transitions(4)->set_features(10, std::numeric_limits<float>::quiet_NaN());
+  ExpectRefusedBetweenGoodBatches(bad, "non_finite_feature");
+}
+
+TEST_F(IngestTest, RefusesFeaturesOutOfRange) {
+  auto bad = MakeBatch(1, 2, 5);
+  bad.mutable_transitions(0)->set_features(0, -3.0f);
+  ExpectRefusedBetweenGoodBatches(bad, "feature_range");
+}
+
+TEST_F(IngestTest, RefusesAWrongFeatureCount) {
+  ExpectRefusedBetweenGoodBatches(MakeBatch(1, 2, 5, 0, 66), "feature_count");
+}
+
+TEST_F(IngestTest, RefusesOutOfRangeActions) {
+  auto bad = MakeBatch(1, 2, 5);
+  bad.mutable_transitions(2)->set_action(static_cast<proto::ActionType>(9));
+  ExpectRefusedBetweenGoodBatches(bad, "action_range");
+}
+
+TEST_F(IngestTest, RefusesOutOfRangeParams) {
+  auto bad = MakeBatch(1, 2, 5);
+  bad.mutable_transitions(2)->set_params(4, 250.0f);
+  ExpectRefusedBetweenGoodBatches(bad, "param_range");
+}
+
+TEST_F(IngestTest, RefusesBatchesOfUnknownActors) {
+  Open();
+  FakeActor stranger(context_, learner_->ingest_endpoint());
+  proto::Ack ack = stranger.Deliver(MakeBatch(5, 1, 5));  // no Hello first
+  EXPECT_FALSE(ack.accepted());
+  EXPECT_EQ(ack.actor_id(), 5u);
+  EXPECT_EQ(ack.sequence(), 1u);
+  EXPECT_EQ(ack.error().rfind("unknown_actor:", 0), 0u) << ack.error();
+  // Another connection's Hello does not vouch for this one.
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(5).accepted());
+  EXPECT_FALSE(stranger.Deliver(MakeBatch(5, 1, 5)).accepted());
+  // A batch claiming another actor id than the connection's Hello.
+  ack = actor.Deliver(MakeBatch(6, 1, 5));
+  EXPECT_FALSE(ack.accepted());
+  EXPECT_EQ(ack.error().rfind("actor_mismatch:", 0), 0u) << ack.error();
+  EXPECT_EQ(Refused("unknown_actor"), 2u);
+  EXPECT_EQ(Refused("actor_mismatch"), 1u);
+  EXPECT_TRUE(actor.Deliver(MakeBatch(5, 1, 5)).accepted());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 5u);
+}
+
+TEST_F(IngestTest, RefusesAHelloWithAnotherFeatureSize) {
+  Open();
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  proto::Ack ack = actor.SayHello(1, 66);
+  EXPECT_FALSE(ack.accepted());
+  EXPECT_EQ(ack.error().rfind("feature_size:", 0), 0u) << ack.error();
+  // A refused Hello opens no session.
+  EXPECT_FALSE(actor.Deliver(MakeBatch(1, 1, 5)).accepted());
+  EXPECT_EQ(Refused("unknown_actor"), 1u);
+  Close();
+}
+
+TEST_F(IngestTest, DropsDuplicatesAndAcknowledgesThemAgain) {
+  Open();
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(3).accepted());
+  for (uint64_t s = 1; s <= 3; ++s) ASSERT_TRUE(actor.Deliver(MakeBatch(3, s, 10, s)).accepted());
+  // Resent (the actor did not see the acks), and an old one again.
+  for (uint64_t s : {2, 3, 1}) {
+    proto::Ack ack = actor.Deliver(MakeBatch(3, s, 10, s));
+    EXPECT_TRUE(ack.accepted());
+    EXPECT_TRUE(ack.duplicate()) << s;
+    EXPECT_EQ(ack.sequence(), s);
+  }
+  // Duplicates within one group commit: sent back to back before any ack.
+  for (int i = 0; i < 3; ++i) actor.Send(testing::BatchMessage(MakeBatch(3, 4, 10, 4)));
+  int duplicates = 0;
+  for (int i = 0; i < 3; ++i) {
+    auto ack = actor.NextAck();
+    ASSERT_TRUE(ack.has_value());
+    EXPECT_TRUE(ack->accepted());
+    EXPECT_EQ(ack->sequence(), 4u);
+    duplicates += ack->duplicate();
+  }
+  EXPECT_EQ(duplicates, 2);
+  EXPECT_EQ(learner_->counters().duplicates, 5u);
+  Close();
+  auto records = ReadLog(LogPath());
+  ASSERT_EQ(records.size(), 40u);
+  std::multiset<uint64_t> sequences;
+  for (const auto& r : records) sequences.insert(r.batch_sequence());
+  for (uint64_t s = 1; s <= 4; ++s) EXPECT_EQ(sequences.count(s), 10u);
+}
+
+TEST_F(IngestTest, HelloAckCarriesTheCursorsAfterARestart) {
+  Open();
+  {
+    FakeActor a(context_, learner_->ingest_endpoint());
+    FakeActor b(context_, learner_->ingest_endpoint());
+    ASSERT_TRUE(a.SayHello(1).accepted());
+    ASSERT_TRUE(b.SayHello(2).accepted());
+    // Actor 1: sequences 1..3, trials up to 12 (batch 3 holds trials 11 and 12).
+    ASSERT_TRUE(a.Deliver(MakeBatch(1, 1, 50, 0)).accepted());
+    ASSERT_TRUE(a.Deliver(MakeBatch(1, 2, 50, 5)).accepted());
+    ASSERT_TRUE(a.Deliver(MakeBatch(1, 3, 100, 11)).accepted());
+    // Actor 2: sequence 4 only (a gap is allowed: refused batches are never stored).
+    ASSERT_TRUE(b.Deliver(MakeBatch(2, 4, 10, 40)).accepted());
+  }
+  Close();
+  Open();  // a new learner on the same folder
+  EXPECT_EQ(learner_->dataset_size(), 210u);
+  FakeActor a(context_, learner_->ingest_endpoint());
+  proto::Ack hello = a.SayHello(1);
+  EXPECT_TRUE(hello.accepted());
+  EXPECT_EQ(hello.sequence(), 3u);
+  EXPECT_EQ(hello.next_trial_id(), 13u);
+  EXPECT_EQ(hello.dataset_size(), 210u);
+  FakeActor b(context_, learner_->ingest_endpoint());
+  hello = b.SayHello(2);
+  EXPECT_EQ(hello.sequence(), 4u);
+  EXPECT_EQ(hello.next_trial_id(), 41u);
+  FakeActor c(context_, learner_->ingest_endpoint());
+  hello = c.SayHello(3);
+  EXPECT_EQ(hello.sequence(), 0u);
+  EXPECT_EQ(hello.next_trial_id(), 0u);
+  // What was stored before the restart is a duplicate now.
+  EXPECT_TRUE(a.Deliver(MakeBatch(1, 3, 100, 11)).duplicate());
+  EXPECT_FALSE(a.Deliver(MakeBatch(1, 4, 10, 13)).duplicate());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 220u);
+}
+
+TEST_F(IngestTest, GroupCommitsBatchesThatArriveTogether) {
+  Open();
+  constexpr int kActors = 3, kBatches = 20;
+  std::vector<std::unique_ptr<FakeActor>> actors;
+  for (int a = 1; a <= kActors; ++a) {
+    actors.push_back(std::make_unique<FakeActor>(context_, learner_->ingest_endpoint()));
+    ASSERT_TRUE(actors.back()->SayHello(static_cast<uint64_t>(a)).accepted());
+  }
+  // Everything sent before any ack is read.
+  for (int s = 1; s <= kBatches; ++s) {
+    for (int a = 1; a <= kActors; ++a) {
+      actors[a - 1]->Send(testing::BatchMessage(
+          MakeBatch(static_cast<uint64_t>(a), static_cast<uint64_t>(s), 20)));
+    }
+  }
+  for (auto& actor : actors) {
+    for (int s = 1; s <= kBatches; ++s) {
+      auto ack = actor->NextAck();
+      ASSERT_TRUE(ack.has_value());
+      EXPECT_TRUE(ack->accepted());
+      EXPECT_EQ(ack->sequence(), static_cast<uint64_t>(s));  // acks come in order per actor
+    }
+  }
+  const IngestCounters c = learner_->counters();
+  EXPECT_EQ(c.batches, static_cast<uint64_t>(kActors * kBatches));
+  EXPECT_LT(c.commits, c.batches);  // at least some batches shared an fdatasync
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), static_cast<size_t>(kActors * kBatches * 20));
+}
+
+TEST_F(IngestTest, WritesEvalReportsToReportsJsonl) {
+  LearnerOptions o = testing::FastOptions(dir_.path());
+  o.reports_endpoint = "tcp://127.0.0.1:*";
+  Open(o);
+  auto push = transport::Socket::Create(context_, transport::SocketType::kPush);
+  ASSERT_TRUE(push.ok());
+  ASSERT_TRUE(push->Connect(learner_->reports_endpoint()).ok());
+  proto::EvalReport report;
+  report.set_schema_version(transport::kSchemaVersion);
+  report.set_snapshot_version(4);
+  report.set_trials(100);
+  report.set_goals(37);
+  report.set_evaluator_id("eval-1");
+  std::string bytes;
+  ASSERT_TRUE(transport::Encode(report, &bytes).ok());
+  ASSERT_TRUE(push->Send({"garbage"}, transport::Wait::kBlock).ok());
+  ASSERT_TRUE(push->Send({bytes}, transport::Wait::kBlock).ok());
+  for (int i = 0; i < 100 && learner_->counters().reports < 1; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(learner_->counters().reports, 1u);
+  EXPECT_EQ(Refused("report_malformed"), 1u);
+  Close();
+  std::ifstream in(dir_.path() + "/reports.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_NE(line.find("\"snapshot_version\":4"), std::string::npos) << line;
+  EXPECT_NE(line.find("\"goal_pct\":37"), std::string::npos) << line;
+  EXPECT_FALSE(std::getline(in, line));
+}
+
+}  // namespace
+}  // namespace mimic::learner

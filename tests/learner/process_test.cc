@@ -1,0 +1,233 @@
+// The real mimic-learner binary: killed with SIGKILL while batches are in flight and restarted,
+// every acknowledged tuple is in the dataset log exactly once and nothing resent is stored twice;
+// SIGTERM exits 0 with everything acknowledged on disk and a checkpoint that covers it.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/transport/atomic_file.h"
+#include "common/transport/codec.h"
+#include "common/transport/record_file.h"
+#include "tests/learner/learner_test_util.h"
+
+extern char** environ;
+
+namespace mimic::learner {
+namespace {
+
+using testing::FakeActor;
+using testing::MakeBatch;
+using testing::TempDir;
+
+constexpr int kBatchSize = 100;
+constexpr uint64_t kActor = 9;
+
+class LearnerProcess {
+ public:
+  LearnerProcess(const std::string& dir, int ingest_port, int publish_port) {
+    args_ = {MIMIC_LEARNER_BINARY,
+             "--dir", dir,
+             "--ingest", "tcp://127.0.0.1:" + std::to_string(ingest_port),
+             "--publish", "tcp://127.0.0.1:" + std::to_string(publish_port),
+             "--reports", "",
+             "--hidden", "16",
+             "--threads", "1",
+             "--epochs", "0",
+             "--min-samples", "1500",
+             "--snapshot-every", "40",
+             "--checkpoint-every", "0.1",
+             "--stats-every", "0.5",
+             "--log-file", dir + "/learner.log"};
+  }
+  ~LearnerProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  void Start() {
+    std::vector<char*> argv;
+    for (std::string& a : args_) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    // The daemon's stderr goes to /dev/null: its lines are in --log-file.
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    ASSERT_EQ(posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  // Sends sig and returns the exit status (-signal when killed by one).
+  int Signal(int sig) {
+    kill(pid_, sig);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+
+ private:
+  std::vector<std::string> args_;
+  pid_t pid_ = -1;
+};
+
+// An actor as mimic-actor delivers: sequences 1, 2, 3, ..., a window of unacknowledged batches,
+// every unacknowledged batch resent after a reconnect.
+class Delivery {
+ public:
+  // Connects and says Hello; returns the Hello ack's stored sequence.
+  uint64_t Connect(transport::Context& context, const std::string& endpoint) {
+    actor_ = std::make_unique<FakeActor>(context, endpoint, "actor-9");
+    proto::Ack hello = actor_->SayHello(kActor);
+    EXPECT_TRUE(hello.accepted());
+    // Resend what is not acknowledged, oldest first.
+    for (uint64_t s : unacked_) actor_->Send(testing::BatchMessage(Batch(s)));
+    return hello.sequence();
+  }
+  // Sends new batches up to `last`, keeping `window` in flight, until `acks` more acks came
+  // (or everything up to `last` is acknowledged).
+  void Run(uint64_t last, size_t window, size_t acks) {
+    size_t got = 0;
+    while (got < acks && (next_ <= last || !unacked_.empty())) {
+      while (next_ <= last && unacked_.size() < window) {
+        unacked_.insert(next_);
+        actor_->Send(testing::BatchMessage(Batch(next_)));
+        ++next_;
+      }
+      auto ack = actor_->NextAck(std::chrono::seconds(10));
+      ASSERT_TRUE(ack.has_value()) << "no ack; unacked " << unacked_.size();
+      Take(*ack);
+      ++got;
+    }
+  }
+  // Reads acks that are already there (sent before the learner died).
+  void DrainAcks() {
+    while (auto ack = actor_->NextAck(std::chrono::milliseconds(50))) Take(*ack);
+  }
+  const std::set<uint64_t>& acked() const { return acked_; }
+  const std::set<uint64_t>& unacked() const { return unacked_; }
+  int duplicates() const { return duplicates_; }
+
+ private:
+  static proto::TransitionBatch Batch(uint64_t s) { return MakeBatch(kActor, s, kBatchSize, s * 2); }
+  void Take(const proto::Ack& ack) {
+    EXPECT_TRUE(ack.accepted()) << ack.error();
+    EXPECT_EQ(ack.actor_id(), kActor);
+    duplicates_ += ack.duplicate();
+    unacked_.erase(ack.sequence());
+    acked_.insert(ack.sequence());
+  }
+
+  std::unique_ptr<FakeActor> actor_;
+  uint64_t next_ = 1;
+  std::set<uint64_t> acked_, unacked_;
+  int duplicates_ = 0;
+};
+
+// Records per batch sequence, and whether any (trial, step) tuple appears twice.
+struct LogContents {
+  std::map<uint64_t, int> per_sequence;
+  size_t records = 0;
+  bool repeated_tuple = false;
+};
+
+LogContents ReadContents(const std::string& path) {
+  LogContents c;
+  std::set<std::pair<uint64_t, uint32_t>> tuples;
+  for (const proto::DatasetRecord& r : testing::ReadLog(path)) {
+    ++c.per_sequence[r.batch_sequence()];
+    ++c.records;
+    if (!tuples.insert({r.transition().trial_id(), r.transition().step()}).second) {
+      c.repeated_tuple = true;
+    }
+  }
+  return c;
+}
+
+TEST(LearnerProcess, KillNineAndRestartLosesNothingAcknowledgedAndStoresNothingTwice) {
+  TempDir dir;
+  const int ingest_port = testing::FreePort(), publish_port = testing::FreePort();
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(ingest_port);
+  transport::Context context;
+  Delivery delivery;
+  constexpr uint64_t kLast = 90;
+  // Three lives of the learner, the first two ended by SIGKILL with batches in flight.
+  for (int life = 0; life < 3; ++life) {
+    LearnerProcess learner(dir.path(), ingest_port, publish_port);
+    learner.Start();
+    const uint64_t stored = delivery.Connect(context, endpoint);
+    // Everything acknowledged before is stored; the Hello says so.
+    const uint64_t highest_acked = delivery.acked().empty() ? 0 : *delivery.acked().rbegin();
+    EXPECT_GE(stored, highest_acked) << "life " << life;
+    if (life < 2) {
+      delivery.Run(kLast, /*window=*/8, /*acks=*/25);
+      EXPECT_EQ(learner.Signal(SIGKILL), -SIGKILL);
+      delivery.DrainAcks();
+      EXPECT_FALSE(delivery.unacked().empty()) << "the kill should find batches in flight";
+    } else {
+      delivery.Run(kLast, 8, SIZE_MAX);
+      EXPECT_EQ(learner.Signal(SIGTERM), 0);
+    }
+  }
+  EXPECT_TRUE(delivery.unacked().empty());
+  EXPECT_EQ(delivery.acked().size(), kLast);
+  EXPECT_GT(delivery.duplicates(), 0) << "resent batches stored before the kill come back as "
+                                         "duplicates (unless every kill hit before the commit)";
+
+  const LogContents log = ReadContents(dir.path() + "/dataset.log");
+  EXPECT_FALSE(log.repeated_tuple);
+  EXPECT_EQ(log.records, kLast * kBatchSize);
+  for (uint64_t s = 1; s <= kLast; ++s) {
+    EXPECT_EQ(log.per_sequence.contains(s) ? log.per_sequence.at(s) : 0, kBatchSize) << "batch " << s;
+  }
+}
+
+TEST(LearnerProcess, SigtermExitsZeroWithAcknowledgedDataOnDiskAndACheckpoint) {
+  TempDir dir;
+  const int ingest_port = testing::FreePort(), publish_port = testing::FreePort();
+  LearnerProcess learner(dir.path(), ingest_port, publish_port);
+  learner.Start();
+  transport::Context context;
+  FakeActor actor(context, "tcp://127.0.0.1:" + std::to_string(ingest_port));
+  ASSERT_TRUE(actor.SayHello(kActor).accepted());
+  std::set<uint64_t> acked;
+  for (uint64_t s = 1; s <= 20; ++s) {
+    proto::Ack ack = actor.Deliver(MakeBatch(kActor, s, kBatchSize, s * 2));
+    ASSERT_TRUE(ack.accepted());
+    acked.insert(ack.sequence());
+  }
+  // More in flight when the signal comes.
+  for (uint64_t s = 21; s <= 30; ++s) {
+    actor.Send(testing::BatchMessage(MakeBatch(kActor, s, kBatchSize, s * 2)));
+  }
+  EXPECT_EQ(learner.Signal(SIGTERM), 0);
+  while (auto ack = actor.NextAck(std::chrono::milliseconds(100))) acked.insert(ack->sequence());
+
+  const LogContents log = ReadContents(dir.path() + "/dataset.log");
+  EXPECT_FALSE(log.repeated_tuple);
+  for (uint64_t s : acked) EXPECT_EQ(log.per_sequence.at(s), kBatchSize) << "batch " << s;
+  // Whatever was stored is acknowledged or at least whole.
+  for (const auto& [s, n] : log.per_sequence) EXPECT_EQ(n, kBatchSize);
+
+  // The checkpoint written at shutdown covers the whole log.
+  auto bytes = transport::ReadFramedFile(dir.path() + "/checkpoint.pb",
+                                         transport::kCheckpointContent);
+  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  auto checkpoint = transport::Decode<proto::Checkpoint>(*bytes);
+  ASSERT_TRUE(checkpoint.ok()) << checkpoint.status().ToString();
+  EXPECT_EQ(checkpoint->dataset_records(), log.records);
+  ASSERT_EQ(checkpoint->actors_size(), 1);
+  EXPECT_EQ(checkpoint->actors(0).actor_id(), kActor);
+  EXPECT_EQ(checkpoint->actors(0).last_sequence(), log.per_sequence.rbegin()->first);
+}
+
+}  // namespace
+}  // namespace mimic::learner
