@@ -8,6 +8,7 @@
 // parameters ~ 10 N(0,1)); no held-out split. Each repeat trains for --seconds after a warm-up;
 // the figure is the median repeat. Heap allocations are counted over all timed steps.
 #include <sys/resource.h>
+#include <time.h>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -18,7 +19,9 @@
 
 #include "CLI/CLI.hpp"
 #include "common/core/rng.h"
+#include "common/net/adadelta.h"
 #include "common/net/inference.h"
+#include "common/net/loss.h"
 #include "common/net/team.h"
 #include "common/net/trainer.h"
 #include "tests/net/malloc_counter.h"
@@ -163,6 +166,55 @@ void BenchInference(NetworkKind kind) {
               kind == NetworkKind::kUnified ? "unified" : "separated", rate(1), rate(64));
 }
 
+// CPU microseconds per call of each phase of a step, one thread (thread CPU time, so a busy
+// machine inflates it less than wall time): where a step's time goes.
+double ThreadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void BenchPhases(NetworkKind kind, int batch) {
+  const NetworkSpec spec = kind == NetworkKind::kUnified
+                               ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
+                               : NetworkSpec::Separated(58, {1000, 512, 200, 64});
+  Result<Network> made = Network::Create(spec);
+  if (!made.ok()) std::abort();
+  Network& net = *made;
+  Rng rng(3);
+  net.InitGaussian(0.01f, rng);
+  AdaDelta opt(net.layout(), AdaDeltaOptions{});
+  Workspace ws(net, batch);
+  for (int i = 0; i < 58 * batch; ++i) ws.input()[i] = static_cast<float>(Gaussian(rng));
+  std::vector<uint8_t> actions(static_cast<size_t>(batch));
+  std::vector<float> params(static_cast<size_t>(batch) * kNumParams);
+  for (auto& a : actions) a = static_cast<uint8_t>(rng.UniformInt(kNumActions));
+  for (float& p : params) p = static_cast<float>(10.0 * Gaussian(rng));
+  FloatBuffer grads(net.layout().total_floats());
+  auto time = [&](const char* name, auto&& fn) {
+    fn();
+    double best = 1e9;
+    for (int r = 0; r < 5; ++r) {
+      const double start = ThreadCpuSeconds();
+      for (int i = 0; i < 20; ++i) fn();
+      best = std::min(best, (ThreadCpuSeconds() - start) / 20);
+    }
+    std::printf("  %-22s %8.1f us\n", name, best * 1e6);
+    return best;
+  };
+  std::printf("phases network=%s batch=%d threads=1 (best of 5, thread CPU time)\n",
+              kind == NetworkKind::kUnified ? "unified" : "separated", batch);
+  time("forward", [&] { Forward(net, ws, batch, Worker{}); });
+  DualLoss(ws.outputs(), actions.data(), params.data(), batch, 0.5f, ws.d_outputs(), nullptr);
+  time("backward (grads)", [&] { Backward(net, ws, batch, grads.data(), Worker{}); });
+  time("adadelta (whole)", [&] { opt.UpdateRange(net.parameters(), grads.data(), 0, grads.size()); });
+  const double step = time("train step (fused)", [&] {
+    TrainStep(net, ws, batch, actions.data(), params.data(), 0.5f, opt, Worker{});
+  });
+  std::printf("  => %.0f samples per CPU second, %.1f GFLOP/s\n", batch / step,
+              batch / step * TrainFlopsPerSample(spec) * 1e-9);
+}
+
 // C = A B on n x n float matrices, B's columns split among the team: the same Eigen kernel the
 // training step runs, at the size where it is fastest.
 double PeakGemm(int threads, int n, double seconds) {
@@ -198,7 +250,7 @@ int main(int argc, char** argv) {
   std::string network = "unified";
   int batch = 32, threads = 2, repeats = 5;
   double seconds = 3.0;
-  bool peak = false, inference = false;
+  bool peak = false, inference = false, phases = false;
   app.add_option("--network", network, "unified or separated")
       ->check(CLI::IsMember({"unified", "separated"}));
   app.add_option("--batch", batch, "minibatch size")->check(CLI::Range(1, 65536));
@@ -208,6 +260,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 99));
   app.add_flag("--peak", peak, "also measure the peak GEMM rate on --threads threads");
   app.add_flag("--inference", inference, "also measure single-state and batch inference");
+  app.add_flag("--phases", phases, "also time each phase of a step on one thread");
   CLI11_PARSE(app, argc, argv);
 
   const NetworkKind kind = network == "unified" ? NetworkKind::kUnified : NetworkKind::kSeparated;
@@ -228,5 +281,6 @@ int main(int argc, char** argv) {
                 f.gflops / p);
   }
   if (inference) BenchInference(kind);
+  if (phases) BenchPhases(kind, batch);
   return 0;
 }

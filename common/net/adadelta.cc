@@ -22,22 +22,7 @@ AdaDelta::AdaDelta(const ParamLayout& layout, const AdaDeltaOptions& options)
       mean_square_delta_(layout.total_floats()) {}
 
 void AdaDelta::UpdateSpan(float* params, size_t offset, const float* grads, size_t count) {
-  const float decay = options_.decay;
-  const float keep = 1.0f - options_.decay;
-  const float eps = options_.epsilon;
-  const float lr = options_.learning_rate;
-  float* __restrict sg = mean_square_grad_.data() + offset;
-  float* __restrict sd = mean_square_delta_.data() + offset;
-  float* __restrict w = params + offset;
-  const float* __restrict g = grads;
-  for (size_t i = 0; i < count; ++i) {
-    const float gi = g[i];
-    const float eg = decay * sg[i] + keep * (gi * gi);
-    const float delta = std::sqrt((sd[i] + eps) / (eg + eps)) * gi;
-    sg[i] = eg;
-    sd[i] = decay * sd[i] + keep * (delta * delta);
-    w[i] -= lr * delta;
-  }
+  UpdateSpanInline(params, offset, grads, count);
 }
 
 void AdaDelta::Save(proto::OptimizerState* out) const {

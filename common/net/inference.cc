@@ -30,7 +30,7 @@ InferenceNet InferenceNet::FromNetwork(Network network, SnapshotInfo info, int m
 const float* InferenceNet::Run(const float* features, int n) {
   std::memcpy(workspace_.input(), features,
               static_cast<size_t>(n) * static_cast<size_t>(input_size()) * sizeof(float));
-  Forward(network_, workspace_, n, Worker{});
+  ForwardOutputs(network_, workspace_, n);
   return workspace_.outputs();
 }
 

@@ -62,10 +62,13 @@ void Metrics::ToProto(proto::TrainMetrics* out) const {
   out->set_accuracy(accuracy);
 }
 
-BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
-                   float beta, float* d_outputs, MetricSums* sums) {
-  assert(n >= 1);
-  const double inv_n = 1.0 / n;
+namespace {
+
+// DualLoss over n samples with the gradient scaled for a batch of batch_n.
+BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params, int n,
+               int batch_n, float beta, float* d_outputs, MetricSums* sums) {
+  assert(n >= 1 && batch_n >= n);
+  const double inv_n = 1.0 / batch_n;
   const double action_scale = beta * inv_n;
   const double param_scale = (1.0 - beta) * inv_n;
   double softmax_sum = 0.0;
@@ -130,6 +133,18 @@ BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* pa
   loss.euclidean = euclidean_sum * inv_n;
   loss.total = beta * loss.softmax + (1.0 - beta) * loss.euclidean;
   return loss;
+}
+
+}  // namespace
+
+BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
+                   float beta, float* d_outputs, MetricSums* sums) {
+  return Loss(outputs, actions, params, n, n, beta, d_outputs, sums);
+}
+
+void DualLossGradient(const float* outputs, const uint8_t* actions, const float* params, int n,
+                      int batch_n, float beta, float* d_outputs) {
+  Loss(outputs, actions, params, n, batch_n, beta, d_outputs, nullptr);
 }
 
 }  // namespace mimic::net

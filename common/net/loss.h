@@ -66,4 +66,9 @@ struct BatchLoss {
 BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
                    float beta, float* d_outputs, MetricSums* sums);
 
+// DualLoss's d_outputs for n samples of a batch of batch_n (the gradient's 1 / N), bit for bit, so
+// members of a team can each take their own samples. REQUIRES: 1 <= n <= batch_n.
+void DualLossGradient(const float* outputs, const uint8_t* actions, const float* params, int n,
+                      int batch_n, float beta, float* d_outputs);
+
 }  // namespace mimic::net

@@ -5,7 +5,8 @@
 #include <cmath>
 
 #include "common/net/adadelta.h"
-#include "common/net/eigen.h"
+#include "common/net/gemm.h"
+#include "common/net/loss.h"
 
 namespace mimic::net {
 namespace {
@@ -38,110 +39,234 @@ class GaussianSource {
   double spare_ = 0.0;
 };
 
-// Where a layer reads its input and writes its output, as column-major matrices of n columns.
-struct LayerIo {
-  const float* input;
-  int input_ld;
-  float* output;  // pre-activation, then activation in place (hidden layers)
-  int output_ld;
-};
-
-LayerIo IoOf(const TowerLayout& tower, int t, int l, Workspace& ws) {
-  const LayerLayout& layer = tower.layers[l];
-  LayerIo io;
-  io.input = l == 0 ? ws.input() : ws.activation(t, l - 1);
-  io.input_ld = layer.in;
-  if (layer.hidden) {
-    io.output = ws.activation(t, l);
-    io.output_ld = layer.out;
-  } else {
-    io.output = ws.outputs() + tower.spec.output_offset;
-    io.output_ld = kNumOutputs;
-  }
-  return io;
+int RoundUp(int n, int multiple) {
+  return (n + multiple - 1) / multiple * multiple;
 }
 
-void ForwardPart(const Network& network, Workspace& ws, int n, int t, int l, int part) {
+// Member w's share [begin, end) of `total` items, cut at multiples of `grain`; fixed for a given
+// team size, and the values computed never depend on it.
+RowRange ShareOf(int total, const Worker& w, int grain) {
+  const int per = RoundUp((total + w.count - 1) / w.count, grain);
+  const int begin = std::min(total, w.index * per);
+  return {begin, std::min(total, begin + per)};
+}
+
+// The activation function, shared by both forward paths so they agree bit for bit.
+inline float Leaky(float z, float slope) {
+  return std::max(z, z * slope);
+}
+
+// What a layer reads, feature-major: the input batch or the previous layer's activation.
+const float* InputByFeature(Workspace& ws, int t, int l) {
+  return l == 0 ? ws.input_by_feature() : ws.activation(t, l - 1);
+}
+
+// Forward over samples [s.begin, s.end) of every layer of tower t. Products run along samples:
+// C(sample, unit) = sum_in X(sample, in) W(unit, in), W read as rows of W^T (contiguous columns).
+void ForwardSamples(const Network& network, Workspace& ws, int n, int t, RowRange s) {
   const TowerLayout& tower = network.layout().towers()[t];
-  const LayerLayout& layer = tower.layers[l];
-  const RowRange r = PartRows(layer.out, part);
-  const int rows = r.end - r.begin;
-  if (rows <= 0) return;
-  const LayerIo io = IoOf(tower, t, l, ws);
   const float* params = network.parameters();
-  ConstMatrixMap w(params + layer.weight_offset, layer.out, layer.in, Stride(layer.out));
-  ConstMatrixMap x(io.input, layer.in, n, Stride(io.input_ld));
-  MatrixMap z_all(io.output, layer.out, n, Stride(io.output_ld));
-  auto z = z_all.middleRows(r.begin, rows);
-  z.noalias() = w.middleRows(r.begin, rows) * x;
-  z.colwise() += ConstVectorMap(params + layer.bias_offset + r.begin, rows);
-  if (layer.hidden) {
-    const float slope = tower.spec.leaky_slope;
-    z = z.cwiseMax(z * slope);
-  }
-}
-
-// dZ of a layer: its hidden gradient, or its slice of d_outputs for the heads.
-ConstMatrixMap DzOf(const TowerLayout& tower, int t, int l, Workspace& ws, int n) {
-  const LayerLayout& layer = tower.layers[l];
-  if (layer.hidden) return ConstMatrixMap(ws.gradient(t, l), layer.out, n, Stride(layer.out));
-  return ConstMatrixMap(ws.d_outputs() + tower.spec.output_offset, layer.out, n,
-                        Stride(kNumOutputs));
-}
-
-// The gradient to layer l's input rows of part `part`, through the leaky ReLU below it.
-// REQUIRES: l > 0.
-void InputGradPart(const Network& network, Workspace& ws, int n, int t, int l, int part) {
-  const TowerLayout& tower = network.layout().towers()[t];
-  const LayerLayout& layer = tower.layers[l];
-  const RowRange c = PartRows(layer.in, part);
-  const int cols = c.end - c.begin;
-  if (cols <= 0) return;
-  ConstMatrixMap w(network.parameters() + layer.weight_offset, layer.out, layer.in,
-                   Stride(layer.out));
-  MatrixMap g_all(ws.gradient(t, l - 1), layer.in, n, Stride(layer.in));
-  auto g = g_all.middleRows(c.begin, cols);
-  g.noalias() = w.middleCols(c.begin, cols).transpose() * DzOf(tower, t, l, ws, n);
-  // Its output is positive exactly where its input was.
-  ConstMatrixMap h_all(ws.activation(t, l - 1), layer.in, n, Stride(layer.in));
+  const ptrdiff_t ld = ws.sample_stride();
   const float slope = tower.spec.leaky_slope;
-  g = (h_all.middleRows(c.begin, cols).array() > 0.0f).select(g, g * slope);
+  for (size_t l = 0; l < tower.layers.size(); ++l) {
+    const LayerLayout& layer = tower.layers[l];
+    gemm::Operands ops;
+    ops.m = s.end - s.begin;
+    ops.n = layer.out;
+    ops.k = layer.in;
+    ops.a = InputByFeature(ws, t, static_cast<int>(l)) + s.begin;
+    ops.lda = ld;
+    ops.b = params + layer.weight_offset;
+    ops.b_p = layer.out;
+    ops.b_j = 1;
+    const float* bias = params + layer.bias_offset;
+    if (layer.hidden) {
+      float* h = ws.activation(t, static_cast<int>(l)) + s.begin;
+      gemm::Multiply(ops, [&](int i0, int mi, int j0, int nj, const float* tile, int tld) {
+        for (int j = 0; j < nj; ++j) {
+          const float b = bias[j0 + j];
+          float* out = h + (j0 + j) * ld + i0;
+          const float* z = tile + j * tld;
+          for (int i = 0; i < mi; ++i) out[i] = Leaky(z[i] + b, slope);
+        }
+      });
+    } else {
+      float* o = ws.outputs() + tower.spec.output_offset + static_cast<size_t>(s.begin) * kNumOutputs;
+      gemm::Multiply(ops, [&](int i0, int mi, int j0, int nj, const float* tile, int tld) {
+        for (int i = 0; i < mi; ++i) {
+          float* out = o + static_cast<size_t>(i0 + i) * kNumOutputs + j0;
+          for (int j = 0; j < nj; ++j) out[j] = tile[j * tld + i] + bias[j0 + j];
+        }
+      });
+    }
+  }
+  (void)n;
 }
 
-// The weight and bias gradients of part `part` of layer l, chunk by chunk of kGradChunkRows rows.
-// Each chunk goes to `sink(weight_chunk, ld, bias_chunk, row_begin, rows)`; where the chunk is
-// computed is up to `place(row_begin, rows)`, which returns {weight pointer, ld, bias pointer}.
-// Backward places chunks in the flat gradient, BackwardAndUpdate in scratch; the products are the
-// same, so are the bits.
-struct ChunkPlace {
-  float* weights;
-  int ld;
-  float* bias;
-};
-
-template <typename Place, typename Sink>
-void WeightGradPart(const Network& network, Workspace& ws, int n, int t, int l, int part,
-                    Place&& place, Sink&& sink) {
-  const TowerLayout& tower = network.layout().towers()[t];
-  const LayerLayout& layer = tower.layers[l];
-  const LayerIo io = IoOf(tower, t, l, ws);
-  ConstMatrixMap dz = DzOf(tower, t, l, ws, n);
-  ConstMatrixMap x(io.input, layer.in, n, Stride(io.input_ld));
-  const RowRange r = PartRows(layer.out, part);
-  for (int begin = r.begin; begin < r.end; begin += kGradChunkRows) {
-    const int rows = std::min(kGradChunkRows, r.end - begin);
-    const ChunkPlace at = place(begin, rows);
-    MatrixMap dw(at.weights, rows, layer.in, Stride(at.ld));
-    dw.noalias() = dz.middleRows(begin, rows) * x.transpose();
-    // Summed sample by sample: Eigen's row-wise sum would pick its order from the destination's
-    // alignment, and the two placements would differ in the last bit.
-    for (int i = 0; i < rows; ++i) at.bias[i] = 0.0f;
-    for (int j = 0; j < n; ++j) {
-      const float* column = dz.data() + static_cast<size_t>(j) * dz.outerStride() + begin;
-      for (int i = 0; i < rows; ++i) at.bias[i] += column[i];
-    }
-    sink(at, begin, rows);
+// This member's part of a forward pass: its samples, every tower, no barrier.
+void ForwardOwn(const Network& network, Workspace& ws, int n, const Worker& worker) {
+  const RowRange s = ShareOf(n, worker, 16);
+  if (s.begin >= s.end) return;
+  // The input batch, feature-major.
+  const int in = ws.input_size();
+  const ptrdiff_t ld = ws.sample_stride();
+  const float* x = ws.input();
+  float* xt = ws.input_by_feature();
+  for (int j = s.begin; j < s.end; ++j) {
+    for (int c = 0; c < in; ++c) xt[c * ld + j] = x[static_cast<size_t>(j) * in + c];
   }
+  const int towers = static_cast<int>(network.layout().towers().size());
+  for (int t = 0; t < towers; ++t) ForwardSamples(network, ws, n, t, s);
+}
+
+// dst[j * features + f] = src[f * ld + j] for samples j < samples and features f < features, in
+// 16 x 16 blocks so both sides stay in a few cache lines.
+void TransposeSamples(const float* __restrict src, ptrdiff_t ld, int samples, int features,
+                      float* __restrict dst) {
+  for (int j0 = 0; j0 < samples; j0 += 16) {
+    const int j1 = std::min(samples, j0 + 16);
+    for (int f0 = 0; f0 < features; f0 += 16) {
+      const int f1 = std::min(features, f0 + 16);
+      for (int j = j0; j < j1; ++j) {
+        float* out = dst + static_cast<ptrdiff_t>(j) * features;
+        for (int f = f0; f < f1; ++f) out[f] = src[f * ld + j];
+      }
+    }
+  }
+}
+
+// The gradient to every hidden layer's pre-activation for this member's samples, from
+// ws.d_outputs(), in both layouts (feature-major for the next product down, column-major for the
+// weight gradients). C(sample, in) = sum_out dZ(sample, out) W(out, in): W's columns contiguous.
+void BackSamples(const Network& network, Workspace& ws, const Worker& worker, int n) {
+  const RowRange s = ShareOf(n, worker, 16);
+  if (s.begin >= s.end) return;
+  const float* params = network.parameters();
+  const ptrdiff_t ld = ws.sample_stride();
+  const auto& towers = network.layout().towers();
+  for (int t = 0; t < static_cast<int>(towers.size()); ++t) {
+    const TowerLayout& tower = towers[t];
+    const int depth = static_cast<int>(tower.layers.size());
+    const float slope = tower.spec.leaky_slope;
+    // The heads' gradient, feature-major.
+    {
+      const LayerLayout& head = tower.layers[depth - 1];
+      const float* d = ws.d_outputs() + tower.spec.output_offset;
+      float* dt = ws.gradient_by_feature(t, depth - 1);
+      for (int j = s.begin; j < s.end; ++j) {
+        for (int r = 0; r < head.out; ++r) dt[r * ld + j] = d[static_cast<size_t>(j) * kNumOutputs + r];
+      }
+    }
+    for (int l = depth - 1; l > 0; --l) {
+      const LayerLayout& layer = tower.layers[l];
+      gemm::Operands ops;
+      ops.m = s.end - s.begin;
+      ops.n = layer.in;
+      ops.k = layer.out;
+      ops.a = ws.gradient_by_feature(t, l) + s.begin;
+      ops.lda = ld;
+      ops.b = params + layer.weight_offset;
+      ops.b_p = 1;
+      ops.b_j = layer.out;
+      const float* h = ws.activation(t, l - 1) + s.begin;
+      float* dt = ws.gradient_by_feature(t, l - 1) + s.begin;
+      gemm::Multiply(ops, [&](int i0, int mi, int j0, int nj, const float* tile, int tld) {
+        for (int j = 0; j < nj; ++j) {
+          const ptrdiff_t row = (j0 + j) * ld + i0;
+          const float* __restrict g = tile + j * tld;
+          const float* __restrict hr = h + row;
+          float* __restrict out = dt + row;
+          // Its output is positive exactly where its input was.
+          // (Both products computed, so the loop vectorises.)
+          for (int i = 0; i < mi; ++i) {
+            const float scaled = g[i] * slope;
+            out[i] = hr[i] > 0.0f ? g[i] : scaled;
+          }
+        }
+      });
+      // Column-major for the weight gradients.
+      TransposeSamples(dt, ld, s.end - s.begin, layer.in,
+                       ws.gradient(t, l - 1) + static_cast<size_t>(s.begin) * layer.in);
+    }
+  }
+}
+
+// Weight and bias gradients of this member's share of every layer (input columns for weights,
+// output rows for biases), over all n samples: C(out, in) = sum_sample dZ(out, sample) X(in,
+// sample). Each finished piece goes to sink(offset, values, count): values for
+// params[offset, offset + count).
+constexpr int kChunkCols = 8;
+constexpr int kChunkRows = 1008;  // a multiple of every tile height (16, 32, 48)
+
+template <typename Sink>
+void WeightGrads(const Network& network, Workspace& ws, int n, const Worker& worker,
+                 Sink&& sink) {
+  const ptrdiff_t ld = ws.sample_stride();
+  const auto& towers = network.layout().towers();
+  for (int t = 0; t < static_cast<int>(towers.size()); ++t) {
+    const TowerLayout& tower = towers[t];
+    const int depth = static_cast<int>(tower.layers.size());
+    for (int l = depth - 1; l >= 0; --l) {
+      const LayerLayout& layer = tower.layers[l];
+      const bool head = l == depth - 1;
+      const float* dz = head ? ws.d_outputs() + tower.spec.output_offset : ws.gradient(t, l);
+      const ptrdiff_t dz_ld = head ? kNumOutputs : layer.out;
+      const RowRange c = ShareOf(layer.in, worker, 8);
+      // Blocks of 8 columns by up to kChunkRows rows: each is computed into `chunk`, then handed
+      // on column by column (long contiguous spans for the optimizer).
+      alignas(64) float chunk[kChunkCols * kChunkRows];
+      for (int c0 = c.begin; c0 < c.end; c0 += kChunkCols) {
+        const int cols = std::min(kChunkCols, c.end - c0);
+        for (int r0 = 0; r0 < layer.out; r0 += kChunkRows) {
+          const int rows = std::min(kChunkRows, layer.out - r0);
+          gemm::Operands ops;
+          ops.m = rows;
+          ops.n = cols;
+          ops.k = n;
+          ops.a = dz + r0;
+          ops.lda = dz_ld;
+          ops.b = InputByFeature(ws, t, l) + c0 * ld;
+          ops.b_p = 1;
+          ops.b_j = ld;
+          gemm::Multiply(ops, [&](int i0, int mi, int j0, int nj, const float* tile, int tld) {
+            for (int j = 0; j < nj; ++j) {
+              std::copy(tile + j * tld, tile + j * tld + mi, chunk + (j0 + j) * rows + i0);
+            }
+          });
+          const size_t offset = layer.weight_offset + static_cast<size_t>(c0) * layer.out + r0;
+          if (rows == layer.out) {  // whole columns: one contiguous span
+            sink(offset, static_cast<const float*>(chunk), static_cast<size_t>(cols) * rows);
+          } else {
+            for (int j = 0; j < cols; ++j) {
+              sink(offset + static_cast<size_t>(j) * layer.out,
+                   static_cast<const float*>(chunk + j * rows), static_cast<size_t>(rows));
+            }
+          }
+        }
+      }
+      // Summed sample by sample, 64 rows at a time.
+      const RowRange r = ShareOf(layer.out, worker, 16);
+      for (int begin = r.begin; begin < r.end; begin += 64) {
+        const int rows = std::min(64, r.end - begin);
+        alignas(64) float bias[64];
+        for (int i = 0; i < rows; ++i) bias[i] = 0.0f;
+        for (int j = 0; j < n; ++j) {
+          const float* column = dz + static_cast<ptrdiff_t>(j) * dz_ld + begin;
+          for (int i = 0; i < rows; ++i) bias[i] += column[i];
+        }
+        sink(layer.bias_offset + static_cast<size_t>(begin), static_cast<const float*>(bias),
+             static_cast<size_t>(rows));
+      }
+    }
+  }
+}
+
+void UpdateShare(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
+                 const Worker& worker) {
+  float* params = network.parameters();
+  WeightGrads(network, ws, n, worker, [&](size_t offset, const float* g, size_t count) {
+    optimizer.UpdateSpanInline(params, offset, g, count);
+  });
 }
 
 }  // namespace
@@ -183,104 +308,121 @@ Workspace::Workspace(const Network& network, int capacity)
     : capacity_(capacity), input_size_(network.spec().input_size) {
   assert(capacity >= 1);
   const size_t cap = static_cast<size_t>(capacity);
+  stride_ = RoundUp(capacity, 16);
+  const size_t stride = static_cast<size_t>(stride_);
   size_t offset = AlignUp(static_cast<size_t>(input_size_) * cap);
   outputs_offset_ = offset;
   offset += AlignUp(kNumOutputs * cap);
   d_outputs_offset_ = offset;
   offset += AlignUp(kNumOutputs * cap);
+  input_t_offset_ = offset;
+  offset += static_cast<size_t>(input_size_) * stride;
   for (const TowerLayout& tower : network.layout().towers()) {
     tower_base_.push_back(act_offset_.size());
     for (const LayerLayout& layer : tower.layers) {
-      // Heads write into outputs(); their slots here stay empty.
-      const size_t size = layer.hidden ? AlignUp(static_cast<size_t>(layer.out) * cap) : 0;
+      const size_t out = static_cast<size_t>(layer.out);
+      // The heads write into outputs() and read d_outputs(); they keep only a feature-major
+      // gradient.
       act_offset_.push_back(offset);
-      offset += size;
+      if (layer.hidden) offset += out * stride;
       grad_offset_.push_back(offset);
-      offset += size;
+      if (layer.hidden) offset += AlignUp(out * cap);
+      grad_t_offset_.push_back(offset);
+      offset += out * stride;
     }
   }
-  int max_in = 0;
-  for (const TowerLayout& tower : network.layout().towers()) {
-    for (const LayerLayout& layer : tower.layers) max_in = std::max(max_in, layer.in);
-  }
-  // A chunk of weight gradient (kGradChunkRows x max_in) and its bias, per part.
-  scratch_stride_ = AlignUp(static_cast<size_t>(kGradChunkRows) * (max_in + 1));
-  scratch_offset_ = offset;
-  offset += scratch_stride_ * kParts;
+  small_offset_ = offset;
+  small_stride_ = AlignUp(static_cast<size_t>(network.layout().max_width()) *
+                          std::min<size_t>(cap, 16));
+  offset += 2 * small_stride_;
   buffer_ = FloatBuffer(offset);
 }
 
 void Forward(const Network& network, Workspace& ws, int n, const Worker& worker) {
   assert(n >= 1 && n <= ws.capacity());
-  const auto& towers = network.layout().towers();
-  const int depth = static_cast<int>(towers[0].layers.size());
-  for (int l = 0; l < depth; ++l) {
-    for (int t = 0; t < static_cast<int>(towers.size()); ++t) {
-      for (int p = worker.index; p < kParts; p += worker.count)
-        ForwardPart(network, ws, n, t, l, p);
-    }
-    worker.Sync();
-  }
+  ForwardOwn(network, ws, n, worker);
+  worker.Sync();
 }
 
 void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker) {
   assert(n >= 1 && n <= ws.capacity());
-  const auto& towers = network.layout().towers();
-  const int num_towers = static_cast<int>(towers.size());
-  const int depth = static_cast<int>(towers[0].layers.size());
-  for (int l = depth - 1; l >= 0; --l) {
-    for (int t = 0; t < num_towers; ++t) {
-      const LayerLayout& layer = towers[t].layers[l];
-      for (int p = worker.index; p < kParts; p += worker.count) {
-        if (l > 0) InputGradPart(network, ws, n, t, l, p);
-        auto in_place = [&](int begin, int) {
-          return ChunkPlace{grads + layer.weight_offset + begin, layer.out,
-                            grads + layer.bias_offset + begin};
-        };
-        WeightGradPart(network, ws, n, t, l, p, in_place, [](const ChunkPlace&, int, int) {});
-      }
-    }
-    worker.Sync();
-  }
+  BackSamples(network, ws, worker, n);
+  worker.Sync();
+  WeightGrads(network, ws, n, worker, [&](size_t offset, const float* g, size_t count) {
+    std::copy(g, g + count, grads + offset);
+  });
 }
 
 void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
                        const Worker& worker) {
   assert(n >= 1 && n <= ws.capacity());
-  const auto& towers = network.layout().towers();
-  const int num_towers = static_cast<int>(towers.size());
-  const int depth = static_cast<int>(towers[0].layers.size());
-  float* params = network.parameters();
-  for (int l = depth - 1; l >= 0; --l) {
-    if (l > 0) {
-      for (int t = 0; t < num_towers; ++t) {
-        for (int p = worker.index; p < kParts; p += worker.count) {
-          InputGradPart(network, ws, n, t, l, p);
-        }
+  BackSamples(network, ws, worker, n);
+  // Every member is done reading the old weights, and every gradient is whole.
+  worker.Sync();
+  UpdateShare(network, ws, n, optimizer, worker);
+}
+
+void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
+               const float* params, float beta, AdaDelta& optimizer, const Worker& worker) {
+  assert(n >= 1 && n <= ws.capacity());
+  ForwardOwn(network, ws, n, worker);
+  const RowRange s = ShareOf(n, worker, 16);
+  if (s.begin < s.end) {
+    const size_t j = static_cast<size_t>(s.begin);
+    DualLossGradient(ws.outputs() + j * kNumOutputs, actions + j, params + j * kNumParams,
+                     s.end - s.begin, n, beta, ws.d_outputs() + j * kNumOutputs);
+  }
+  BackSamples(network, ws, worker, n);
+  worker.Sync();
+  UpdateShare(network, ws, n, optimizer, worker);
+}
+
+void ForwardOutputs(const Network& network, Workspace& ws, int n) {
+  assert(n >= 1 && n <= ws.capacity());
+  if (n >= 16) {
+    Forward(network, ws, n, Worker{});
+    return;
+  }
+  // Few samples: vectors along each layer's units (weight columns), samples broadcast.
+  const float* params = network.parameters();
+  for (const TowerLayout& tower : network.layout().towers()) {
+    const float slope = tower.spec.leaky_slope;
+    const float* x = ws.input();
+    ptrdiff_t ldx = ws.input_size();
+    for (size_t l = 0; l < tower.layers.size(); ++l) {
+      const LayerLayout& layer = tower.layers[l];
+      gemm::Operands ops;
+      ops.m = layer.out;
+      ops.n = n;
+      ops.k = layer.in;
+      ops.a = params + layer.weight_offset;
+      ops.lda = layer.out;
+      ops.b = x;
+      ops.b_p = 1;
+      ops.b_j = ldx;
+      const float* bias = params + layer.bias_offset;
+      float* out;
+      ptrdiff_t ldo;
+      if (layer.hidden) {
+        out = ws.small_batch_scratch(static_cast<int>(l % 2));
+        ldo = layer.out;
+      } else {
+        out = ws.outputs() + tower.spec.output_offset;
+        ldo = kNumOutputs;
       }
-      // Every member is done reading layer l's weights (and the gradient below is whole).
-      worker.Sync();
-    }
-    for (int t = 0; t < num_towers; ++t) {
-      const LayerLayout& layer = towers[t].layers[l];
-      for (int p = worker.index; p < kParts; p += worker.count) {
-        float* scratch = ws.weight_grad_scratch(p);
-        auto in_scratch = [&](int, int rows) {
-          return ChunkPlace{scratch, rows, scratch + static_cast<size_t>(rows) * layer.in};
-        };
-        auto apply = [&](const ChunkPlace& at, int begin, int rows) {
-          for (int c = 0; c < layer.in; ++c) {
-            optimizer.UpdateSpan(params,
-                                 layer.weight_offset + static_cast<size_t>(c) * layer.out +
-                                     static_cast<size_t>(begin),
-                                 at.weights + static_cast<size_t>(c) * rows,
-                                 static_cast<size_t>(rows));
+      const bool hidden = layer.hidden;
+      gemm::Multiply(ops, [&](int i0, int mi, int j0, int nj, const float* tile, int tld) {
+        for (int j = 0; j < nj; ++j) {
+          float* o = out + (j0 + j) * ldo + i0;
+          const float* z = tile + j * tld;
+          for (int i = 0; i < mi; ++i) {
+            const float v = z[i] + bias[i0 + i];
+            o[i] = hidden ? Leaky(v, slope) : v;
           }
-          optimizer.UpdateSpan(params, layer.bias_offset + static_cast<size_t>(begin), at.bias,
-                               static_cast<size_t>(rows));
-        };
-        WeightGradPart(network, ws, n, t, l, p, in_scratch, apply);
-      }
+        }
+      });
+      x = out;
+      ldx = ldo;
     }
   }
 }

@@ -1,16 +1,23 @@
 // The mimic network's parameters and its forward and backward passes over a batch.
 //
-// Data layout: a batch of n samples is a column-major (size x n) matrix, so each sample's values
-// are contiguous (features as a policy computes them). All parameters live in one flat, 64-byte
-// aligned buffer described by ParamLayout; gradients and optimizer accumulators use the same
-// layout, so the optimizer is one loop over one array.
+// Data layout: the input batch, the outputs and their gradient are column-major (size x n), so
+// each sample's values are contiguous (features as a policy computes them). Hidden activations
+// are feature-major (each feature's samples contiguous, sample_stride() floats per feature), so a
+// pass over a member's samples is a product whose vectors run along samples. All parameters live
+// in one flat, 64-byte aligned buffer described by ParamLayout (weights column-major, out x in);
+// gradients and optimizer accumulators use the same layout, so the optimizer is one loop over one
+// array.
 //
-// Work split: every layer's rows are cut into kParts fixed parts (multiples of 16 rows) and each
-// part is one Eigen product. Members of a Team take parts round-robin, so a pass gives
-// bit-identical results with 1 or 2 threads (and any count up to kParts).
+// Work split (see gemm.h for the products): members of a Team take fixed ranges of the batch's
+// samples (multiples of 16) for the forward pass and for the gradients flowing back to the hidden
+// activations, which need no barrier between layers; then, after one barrier, fixed ranges of
+// every layer's input columns for the weight gradients (and the optimizer step). Every value is
+// computed the same way whoever computes it, so a pass gives bit-identical results with any
+// number of threads.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -23,9 +30,6 @@
 namespace mimic::net {
 
 inline constexpr int kParts = 2;
-// Rows of a layer's weight gradient computed at once by BackwardAndUpdate (then applied while in
-// cache); Backward uses the same chunks so both give the same bits.
-inline constexpr int kGradChunkRows = 96;
 
 class AdaDelta;
 
@@ -65,6 +69,8 @@ class Workspace {
 
   int capacity() const { return capacity_; }
   int input_size() const { return input_size_; }
+  // capacity() rounded up to 16: the floats between two features of a feature-major matrix.
+  int sample_stride() const { return stride_; }
   // input_size() x capacity(), column-major: sample j's features at input() + j * input_size().
   float* input() { return buffer_.data(); }
   const float* input() const { return buffer_.data(); }
@@ -75,29 +81,39 @@ class Workspace {
   float* d_outputs() { return buffer_.data() + d_outputs_offset_; }
   const float* d_outputs() const { return buffer_.data() + d_outputs_offset_; }
 
-  // Hidden activation (after leaky ReLU) and its gradient, layer.out x capacity().
+  // Hidden activation (after leaky ReLU) of a training pass, feature-major: feature f of sample j
+  // at activation() + f * sample_stride() + j.
   float* activation(int tower, int layer) {
     return buffer_.data() + act_offset_[Index(tower, layer)];
   }
+  // The gradient with respect to the layer's pre-activation, column-major (layer.out x capacity()).
   float* gradient(int tower, int layer) {
     return buffer_.data() + grad_offset_[Index(tower, layer)];
   }
-  // Scratch of one part of BackwardAndUpdate (a weight-gradient chunk and its bias).
-  float* weight_grad_scratch(int part) {
-    return buffer_.data() + scratch_offset_ + scratch_stride_ * static_cast<size_t>(part);
+  // The same gradient feature-major, and the input batch feature-major (internal to the passes).
+  float* gradient_by_feature(int tower, int layer) {
+    return buffer_.data() + grad_t_offset_[Index(tower, layer)];
+  }
+  float* input_by_feature() { return buffer_.data() + input_t_offset_; }
+  // Two column-major scratch matrices of max_width x min(capacity, 16) for small inference batches.
+  float* small_batch_scratch(int which) {
+    return buffer_.data() + small_offset_ + small_stride_ * static_cast<size_t>(which);
   }
 
  private:
   size_t Index(int tower, int layer) const { return tower_base_[tower] + layer; }
   int capacity_ = 0;
   int input_size_ = 0;
+  int stride_ = 0;
   size_t outputs_offset_ = 0;
   size_t d_outputs_offset_ = 0;
-  size_t scratch_offset_ = 0;
-  size_t scratch_stride_ = 0;
+  size_t input_t_offset_ = 0;
+  size_t small_offset_ = 0;
+  size_t small_stride_ = 0;
   std::vector<size_t> tower_base_;
   std::vector<size_t> act_offset_;
   std::vector<size_t> grad_offset_;
+  std::vector<size_t> grad_t_offset_;
   FloatBuffer buffer_;
 };
 
@@ -117,11 +133,21 @@ void Forward(const Network& network, Workspace& ws, int n, const Worker& worker)
 // buffer of layout().total_floats(); padding untouched). Uses the activations of the last Forward.
 void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker);
 
-// Backward and the optimizer step in one pass: each layer's weight gradient is applied chunk by
-// chunk while in cache, once every member has finished reading that layer's weights. Gives the
-// same parameters, bit for bit, as Backward followed by optimizer.UpdateRange over the whole
-// buffer. Call optimizer.FinishStep() once afterwards. REQUIRES: optimizer made for this layout.
+// Backward and the optimizer step in one pass: each weight-gradient tile is applied while in
+// cache, after every member has finished reading the old weights. Gives the same parameters, bit
+// for bit, as Backward followed by optimizer.UpdateRange over the whole buffer. Call
+// optimizer.FinishStep() once afterwards. REQUIRES: optimizer made for this layout.
 void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
                        const Worker& worker);
+
+// A whole training step with one barrier: Forward, the loss gradient (DualLoss's, each member
+// for its own samples), BackwardAndUpdate. Same bits as those three calls. Adds no metrics (call
+// DualLoss on ws.outputs() afterwards for them). actions, params: as DualLoss takes them.
+void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
+               const float* params, float beta, AdaDelta& optimizer, const Worker& worker);
+
+// Forward pass for inference alone (one thread): the same outputs, bit for bit, as Forward, with a
+// product shaped for small batches; leaves the activations unspecified.
+void ForwardOutputs(const Network& network, Workspace& ws, int n);
 
 }  // namespace mimic::net

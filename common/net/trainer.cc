@@ -155,16 +155,13 @@ void Trainer::Step(const uint32_t* indices, int n) {
     std::memcpy(batch_params_.data() + j * kNumParams, data.params(i), kNumParams * sizeof(float));
   }
   auto step = [&](int member) {
-    const Worker w{&team_, member, team_.size()};
-    Forward(network_, workspace_, n, w);
-    if (member == 0) {
-      DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.beta,
-               workspace_.d_outputs(), &epoch_sums_);
-    }
-    w.Sync();
-    BackwardAndUpdate(network_, workspace_, n, optimizer_, w);
+    TrainStep(network_, workspace_, n, batch_actions_.data(), batch_params_.data(), options_.beta,
+              optimizer_, Worker{&team_, member, team_.size()});
   };
   team_.Run(step);
+  // The metrics of the outputs the step learned from (the same bits as a DualLoss before it).
+  DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.beta,
+           nullptr, &epoch_sums_);
   optimizer_.FinishStep();
   samples_seen_ += static_cast<uint64_t>(n);
 }

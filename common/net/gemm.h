@@ -1,0 +1,72 @@
+// The register-blocked float GEMM behind every pass of the network (private to common/net and its
+// tests):
+//
+//   C(i, j) = sum_{p < k} A(i, p) B(p, j),   A(i, p) = a[i + p lda],   B(p, j) = b[p b_p + j b_j]
+//
+// A is read as 16-float vectors down its columns (i is the vectorised dimension), B one element at
+// a time, broadcast. One of B's strides must be 1: either B's columns are contiguous (b_p == 1: a
+// weight column, a feature-major activation row) or its rows are (b_j == 1: a weight column read
+// as a row of W^T, a packed panel). The caller picks which matrix plays A so that no pass needs a
+// transposed copy of the weights.
+//
+// Determinism: every C(i, j) is one fused multiply-add chain over p = 0, 1, ..., k-1 starting from
+// +0, whatever the blocking, the tile it falls in, the thread that computes it or the instruction
+// set; the portable build gives the same bits as the AVX-512 one (std::fma is exact).
+//
+// Results arrive tile by tile: epi(i0, mi, j0, nj, tile, ld) receives C(i0 + i, j0 + j) at
+// tile[j * ld + i] for i < mi, j < nj, so the caller adds bias, activation or an optimizer step
+// while the tile is in cache. Nothing allocates.
+#pragma once
+
+#include <cstddef>
+
+namespace mimic::net::gemm {
+
+struct Operands {
+  int m = 0;  // rows of C (vectorised)
+  int n = 0;  // columns of C
+  int k = 0;  // the reduction
+  const float* a = nullptr;
+  ptrdiff_t lda = 0;
+  const float* b = nullptr;
+  ptrdiff_t b_p = 1;  // b_p == 1 or b_j == 1
+  ptrdiff_t b_j = 1;
+};
+
+// Largest tile: 3 vectors (48 rows) x 8 columns, 2 x 12 or 1 x 24 (24 accumulators each).
+inline constexpr int kMaxTileRows = 48;
+inline constexpr int kMaxTileCols = 24;
+
+// The tile kernel: C(i0 .. i0+mi, j0 .. j0+nj) of `ops` into tile (ld = 16 * ceil(mi / 16)).
+// REQUIRES: 1 <= mi <= 48, 1 <= nj <= 24 / ceil(mi / 16).
+void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* tile);
+// The same with scalar std::fma, for the portable build and for tests.
+void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* tile);
+
+// Rows per tile for m rows: 16, 32 or 48; and the columns that go with it.
+inline int TileRows(int m) {
+  return m <= 16 ? 16 : m <= 32 ? 32 : 48;
+}
+inline int TileCols(int tile_rows) {
+  return tile_rows == 16 ? 24 : tile_rows == 32 ? 12 : 8;
+}
+
+// Every tile of C, columns outer (a tile's B columns stay in L1 while A streams past; for a weight
+// gradient the optimizer then walks down whole columns of W).
+template <typename Epi>
+void Multiply(const Operands& ops, Epi&& epi) {
+  if (ops.m <= 0 || ops.n <= 0) return;
+  alignas(64) float tile[kMaxTileRows * kMaxTileCols];
+  const int rows = TileRows(ops.m);
+  const int cols = TileCols(rows);
+  for (int j0 = 0; j0 < ops.n; j0 += cols) {
+    const int nj = ops.n - j0 < cols ? ops.n - j0 : cols;
+    for (int i0 = 0; i0 < ops.m; i0 += rows) {
+      const int mi = ops.m - i0 < rows ? ops.m - i0 : rows;
+      ComputeTile(ops, i0, mi, j0, nj, tile);
+      epi(i0, mi, j0, nj, static_cast<const float*>(tile), (mi + 15) / 16 * 16);
+    }
+  }
+}
+
+}  // namespace mimic::net::gemm
