@@ -11,17 +11,15 @@
 
 namespace mimic::net::gemm {
 
-void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* tile) {
-  const int ld = (mi + 15) / 16 * 16;
+void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* dst,
+                       ptrdiff_t ldd) {
   for (int j = 0; j < nj; ++j) {
-    for (int i = 0; i < ld; ++i) {
+    for (int i = 0; i < mi; ++i) {
       float acc = 0.0f;
-      if (i < mi) {
-        const float* a = ops.a + i0 + i;
-        const float* b = ops.b + static_cast<ptrdiff_t>(j0 + j) * ops.b_j;
-        for (int p = 0; p < ops.k; ++p) acc = std::fma(a[p * ops.lda], b[p * ops.b_p], acc);
-      }
-      tile[j * ld + i] = acc;
+      const float* a = ops.a + i0 + i;
+      const float* b = ops.b + static_cast<ptrdiff_t>(j0 + j) * ops.b_j;
+      for (int p = 0; p < ops.k; ++p) acc = std::fma(a[p * ops.lda], b[p * ops.b_p], acc);
+      dst[j * ldd + i] = acc;
     }
   }
 }
@@ -33,7 +31,7 @@ namespace {
 // B's columns are contiguous (one pointer per column, advancing by one float); otherwise its rows
 // are (one pointer, constant offsets within the row).
 template <int RV, int NR, bool kCols>
-void Kernel(const Operands& ops, int i0, int mi, int j0, float* tile) {
+void Kernel(const Operands& ops, int i0, int mi, int j0, float* dst, ptrdiff_t ldd) {
   __m512 acc[RV][NR];
 #pragma GCC unroll 32
   for (int v = 0; v < RV; ++v) {
@@ -73,11 +71,11 @@ void Kernel(const Operands& ops, int i0, int mi, int j0, float* tile) {
 #pragma GCC unroll 32
   for (int j = 0; j < NR; ++j) {
 #pragma GCC unroll 4
-    for (int v = 0; v < RV; ++v) _mm512_store_ps(tile + (j * RV + v) * 16, acc[v][j]);
+    for (int v = 0; v < RV; ++v) _mm512_mask_storeu_ps(dst + j * ldd + 16 * v, mask[v], acc[v][j]);
   }
 }
 
-using KernelFn = void (*)(const Operands&, int, int, int, float*);
+using KernelFn = void (*)(const Operands&, int, int, int, float*, ptrdiff_t);
 
 template <int RV, bool kCols, size_t... J>
 constexpr std::array<KernelFn, sizeof...(J)> Row(std::index_sequence<J...>) {
@@ -97,21 +95,21 @@ struct Table {
 
 }  // namespace
 
-void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* tile) {
+void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd) {
   const int rv = (mi + 15) / 16;
   assert(rv >= 1 && rv <= 3 && nj >= 1 && nj <= 24 / rv);
   if (ops.b_p == 1) {
-    Table<true>::Get(rv, nj)(ops, i0, mi, j0, tile);
+    Table<true>::Get(rv, nj)(ops, i0, mi, j0, dst, ldd);
   } else {
     assert(ops.b_j == 1);
-    Table<false>::Get(rv, nj)(ops, i0, mi, j0, tile);
+    Table<false>::Get(rv, nj)(ops, i0, mi, j0, dst, ldd);
   }
 }
 
 #else  // no AVX-512: the scalar kernel (same bits, slower)
 
-void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* tile) {
-  ComputeTileScalar(ops, i0, mi, j0, nj, tile);
+void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd) {
+  ComputeTileScalar(ops, i0, mi, j0, nj, dst, ldd);
 }
 
 #endif

@@ -14,8 +14,8 @@
 // set; the portable build gives the same bits as the AVX-512 one (std::fma is exact).
 //
 // Results arrive tile by tile: epi(i0, mi, j0, nj, tile, ld) receives C(i0 + i, j0 + j) at
-// tile[j * ld + i] for i < mi, j < nj, so the caller adds bias, activation or an optimizer step
-// while the tile is in cache. Nothing allocates.
+// tile[j * ld + i] for i < mi, j < nj, so the caller adds bias or activation while the tile is in
+// cache; or straight into a column-major matrix (MultiplyInto). Nothing allocates.
 #pragma once
 
 #include <cstddef>
@@ -37,11 +37,12 @@ struct Operands {
 inline constexpr int kMaxTileRows = 48;
 inline constexpr int kMaxTileCols = 24;
 
-// The tile kernel: C(i0 .. i0+mi, j0 .. j0+nj) of `ops` into tile (ld = 16 * ceil(mi / 16)).
-// REQUIRES: 1 <= mi <= 48, 1 <= nj <= 24 / ceil(mi / 16).
-void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* tile);
+// The tile kernel: C(i0 + i, j0 + j) of `ops` to dst[j * ldd + i] for i < mi, j < nj (nothing
+// else written). REQUIRES: 1 <= mi <= 48, 1 <= nj <= 24 / ceil(mi / 16).
+void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd);
 // The same with scalar std::fma, for the portable build and for tests.
-void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* tile);
+void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* dst,
+                       ptrdiff_t ldd);
 
 // Rows per tile for m rows: 16, 32 or 48; and the columns that go with it.
 inline int TileRows(int m) {
@@ -63,8 +64,23 @@ void Multiply(const Operands& ops, Epi&& epi) {
     const int nj = ops.n - j0 < cols ? ops.n - j0 : cols;
     for (int i0 = 0; i0 < ops.m; i0 += rows) {
       const int mi = ops.m - i0 < rows ? ops.m - i0 : rows;
-      ComputeTile(ops, i0, mi, j0, nj, tile);
-      epi(i0, mi, j0, nj, static_cast<const float*>(tile), (mi + 15) / 16 * 16);
+      const int ld = (mi + 15) / 16 * 16;
+      ComputeTile(ops, i0, mi, j0, nj, tile, ld);
+      epi(i0, mi, j0, nj, static_cast<const float*>(tile), ld);
+    }
+  }
+}
+
+// All of C, column-major, to c[i + j * ldc] (ldc >= m), straight from the registers.
+inline void MultiplyInto(const Operands& ops, float* c, ptrdiff_t ldc) {
+  if (ops.m <= 0 || ops.n <= 0) return;
+  const int rows = TileRows(ops.m);
+  const int cols = TileCols(rows);
+  for (int j0 = 0; j0 < ops.n; j0 += cols) {
+    const int nj = ops.n - j0 < cols ? ops.n - j0 : cols;
+    for (int i0 = 0; i0 < ops.m; i0 += rows) {
+      const int mi = ops.m - i0 < rows ? ops.m - i0 : rows;
+      ComputeTile(ops, i0, mi, j0, nj, c + i0 + j0 * ldc, ldc);
     }
   }
 }

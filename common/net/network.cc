@@ -66,7 +66,7 @@ const float* InputByFeature(Workspace& ws, int t, int l) {
 void ForwardSamples(const Network& network, Workspace& ws, int n, int t, RowRange s) {
   const TowerLayout& tower = network.layout().towers()[t];
   const float* params = network.parameters();
-  const ptrdiff_t ld = ws.sample_stride();
+  const ptrdiff_t ld = Workspace::sample_stride(n);
   const float slope = tower.spec.leaky_slope;
   for (size_t l = 0; l < tower.layers.size(); ++l) {
     const LayerLayout& layer = tower.layers[l];
@@ -100,7 +100,6 @@ void ForwardSamples(const Network& network, Workspace& ws, int n, int t, RowRang
       });
     }
   }
-  (void)n;
 }
 
 // This member's part of a forward pass: its samples, every tower, no barrier.
@@ -109,7 +108,7 @@ void ForwardOwn(const Network& network, Workspace& ws, int n, const Worker& work
   if (s.begin >= s.end) return;
   // The input batch, feature-major.
   const int in = ws.input_size();
-  const ptrdiff_t ld = ws.sample_stride();
+  const ptrdiff_t ld = Workspace::sample_stride(n);
   const float* x = ws.input();
   float* xt = ws.input_by_feature();
   for (int j = s.begin; j < s.end; ++j) {
@@ -142,7 +141,7 @@ void BackSamples(const Network& network, Workspace& ws, const Worker& worker, in
   const RowRange s = ShareOf(n, worker, 16);
   if (s.begin >= s.end) return;
   const float* params = network.parameters();
-  const ptrdiff_t ld = ws.sample_stride();
+  const ptrdiff_t ld = Workspace::sample_stride(n);
   const auto& towers = network.layout().towers();
   for (int t = 0; t < static_cast<int>(towers.size()); ++t) {
     const TowerLayout& tower = towers[t];
@@ -201,7 +200,7 @@ constexpr int kChunkRows = 1008;  // a multiple of every tile height (16, 32, 48
 template <typename Sink>
 void WeightGrads(const Network& network, Workspace& ws, int n, const Worker& worker,
                  Sink&& sink) {
-  const ptrdiff_t ld = ws.sample_stride();
+  const ptrdiff_t ld = Workspace::sample_stride(n);
   const auto& towers = network.layout().towers();
   for (int t = 0; t < static_cast<int>(towers.size()); ++t) {
     const TowerLayout& tower = towers[t];
@@ -228,11 +227,7 @@ void WeightGrads(const Network& network, Workspace& ws, int n, const Worker& wor
           ops.b = InputByFeature(ws, t, l) + c0 * ld;
           ops.b_p = 1;
           ops.b_j = ld;
-          gemm::Multiply(ops, [&](int i0, int mi, int j0, int nj, const float* tile, int tld) {
-            for (int j = 0; j < nj; ++j) {
-              std::copy(tile + j * tld, tile + j * tld + mi, chunk + (j0 + j) * rows + i0);
-            }
-          });
+          gemm::MultiplyInto(ops, chunk, rows);
           const size_t offset = layer.weight_offset + static_cast<size_t>(c0) * layer.out + r0;
           if (rows == layer.out) {  // whole columns: one contiguous span
             sink(offset, static_cast<const float*>(chunk), static_cast<size_t>(cols) * rows);
@@ -308,8 +303,7 @@ Workspace::Workspace(const Network& network, int capacity)
     : capacity_(capacity), input_size_(network.spec().input_size) {
   assert(capacity >= 1);
   const size_t cap = static_cast<size_t>(capacity);
-  stride_ = RoundUp(capacity, 16);
-  const size_t stride = static_cast<size_t>(stride_);
+  const size_t stride = static_cast<size_t>(sample_stride(capacity));
   size_t offset = AlignUp(static_cast<size_t>(input_size_) * cap);
   outputs_offset_ = offset;
   offset += AlignUp(kNumOutputs * cap);

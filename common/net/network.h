@@ -2,7 +2,7 @@
 //
 // Data layout: the input batch, the outputs and their gradient are column-major (size x n), so
 // each sample's values are contiguous (features as a policy computes them). Hidden activations
-// are feature-major (each feature's samples contiguous, sample_stride() floats per feature), so a
+// are feature-major (each feature's samples contiguous, sample_stride(n) floats per feature), so a
 // pass over a member's samples is a product whose vectors run along samples. All parameters live
 // in one flat, 64-byte aligned buffer described by ParamLayout (weights column-major, out x in);
 // gradients and optimizer accumulators use the same layout, so the optimizer is one loop over one
@@ -69,8 +69,9 @@ class Workspace {
 
   int capacity() const { return capacity_; }
   int input_size() const { return input_size_; }
-  // capacity() rounded up to 16: the floats between two features of a feature-major matrix.
-  int sample_stride() const { return stride_; }
+  // The floats between two features of a feature-major matrix in a pass over n samples: n
+  // rounded up to 16 (so a small batch in a large workspace stays dense in cache).
+  static int sample_stride(int n) { return (n + 15) / 16 * 16; }
   // input_size() x capacity(), column-major: sample j's features at input() + j * input_size().
   float* input() { return buffer_.data(); }
   const float* input() const { return buffer_.data(); }
@@ -82,7 +83,7 @@ class Workspace {
   const float* d_outputs() const { return buffer_.data() + d_outputs_offset_; }
 
   // Hidden activation (after leaky ReLU) of a training pass, feature-major: feature f of sample j
-  // at activation() + f * sample_stride() + j.
+  // at activation() + f * sample_stride(n) + j after a pass over n samples.
   float* activation(int tower, int layer) {
     return buffer_.data() + act_offset_[Index(tower, layer)];
   }
@@ -104,7 +105,6 @@ class Workspace {
   size_t Index(int tower, int layer) const { return tower_base_[tower] + layer; }
   int capacity_ = 0;
   int input_size_ = 0;
-  int stride_ = 0;
   size_t outputs_offset_ = 0;
   size_t d_outputs_offset_ = 0;
   size_t input_t_offset_ = 0;

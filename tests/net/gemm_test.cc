@@ -69,6 +69,17 @@ TEST(GemmTest, MatchesAPlainLoopBitForBitOnOddShapes) {
               }
             }
           });
+          // Straight into a matrix with padding rows, which stay untouched.
+          const int ldc = m + 2;
+          std::vector<float> into(static_cast<size_t>(ldc) * n, -7.0f);
+          gemm::MultiplyInto(p.ops, into.data(), ldc);
+          for (int j = 0; j < n; ++j) {
+            ASSERT_EQ(std::memcmp(&into[static_cast<size_t>(j) * ldc], &c[static_cast<size_t>(j) * m],
+                                  m * sizeof(float)),
+                      0);
+            ASSERT_EQ(into[static_cast<size_t>(j) * ldc + m], -7.0f);
+            ASSERT_EQ(into[static_cast<size_t>(j) * ldc + m + 1], -7.0f);
+          }
           for (int j = 0; j < n; ++j) {
             for (int i = 0; i < m; ++i) {
               float ref = 0.0f;
@@ -100,9 +111,9 @@ TEST(GemmTest, ScalarKernelGivesTheSameBits) {
         const Problem p = MakeProblem(m, nj, 37, cols, seed++);
         alignas(64) float fast[gemm::kMaxTileRows * gemm::kMaxTileCols];
         alignas(64) float slow[gemm::kMaxTileRows * gemm::kMaxTileCols];
-        gemm::ComputeTile(p.ops, 0, m, 0, nj, fast);
-        gemm::ComputeTileScalar(p.ops, 0, m, 0, nj, slow);
-        const int ld = (m + 15) / 16 * 16;
+        const int ld = m + 1;
+        gemm::ComputeTile(p.ops, 0, m, 0, nj, fast, ld);
+        gemm::ComputeTileScalar(p.ops, 0, m, 0, nj, slow, ld);
         for (int j = 0; j < nj; ++j) {
           EXPECT_EQ(std::memcmp(fast + j * ld, slow + j * ld, m * sizeof(float)), 0);
         }
