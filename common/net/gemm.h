@@ -53,36 +53,33 @@ inline int TileCols(int tile_rows) {
 }
 
 // Every tile of C, columns outer (a tile's B columns stay in L1 while A streams past; for a weight
-// gradient the optimizer then walks down whole columns of W).
-template <typename Epi>
-void Multiply(const Operands& ops, Epi&& epi) {
+// gradient the optimizer then walks down whole columns of W): fn(i0, mi, j0, nj).
+template <typename Fn>
+void ForEachTile(const Operands& ops, Fn&& fn) {
   if (ops.m <= 0 || ops.n <= 0) return;
-  alignas(64) float tile[kMaxTileRows * kMaxTileCols];
   const int rows = TileRows(ops.m);
   const int cols = TileCols(rows);
   for (int j0 = 0; j0 < ops.n; j0 += cols) {
     const int nj = ops.n - j0 < cols ? ops.n - j0 : cols;
-    for (int i0 = 0; i0 < ops.m; i0 += rows) {
-      const int mi = ops.m - i0 < rows ? ops.m - i0 : rows;
-      const int ld = (mi + 15) / 16 * 16;
-      ComputeTile(ops, i0, mi, j0, nj, tile, ld);
-      epi(i0, mi, j0, nj, static_cast<const float*>(tile), ld);
-    }
+    for (int i0 = 0; i0 < ops.m; i0 += rows) fn(i0, ops.m - i0 < rows ? ops.m - i0 : rows, j0, nj);
   }
+}
+
+template <typename Epi>
+void Multiply(const Operands& ops, Epi&& epi) {
+  alignas(64) float tile[kMaxTileRows * kMaxTileCols];
+  ForEachTile(ops, [&](int i0, int mi, int j0, int nj) {
+    const int ld = (mi + 15) / 16 * 16;
+    ComputeTile(ops, i0, mi, j0, nj, tile, ld);
+    epi(i0, mi, j0, nj, static_cast<const float*>(tile), ld);
+  });
 }
 
 // All of C, column-major, to c[i + j * ldc] (ldc >= m), straight from the registers.
 inline void MultiplyInto(const Operands& ops, float* c, ptrdiff_t ldc) {
-  if (ops.m <= 0 || ops.n <= 0) return;
-  const int rows = TileRows(ops.m);
-  const int cols = TileCols(rows);
-  for (int j0 = 0; j0 < ops.n; j0 += cols) {
-    const int nj = ops.n - j0 < cols ? ops.n - j0 : cols;
-    for (int i0 = 0; i0 < ops.m; i0 += rows) {
-      const int mi = ops.m - i0 < rows ? ops.m - i0 : rows;
-      ComputeTile(ops, i0, mi, j0, nj, c + i0 + j0 * ldc, ldc);
-    }
-  }
+  ForEachTile(ops, [&](int i0, int mi, int j0, int nj) {
+    ComputeTile(ops, i0, mi, j0, nj, c + i0 + j0 * ldc, ldc);
+  });
 }
 
 }  // namespace mimic::net::gemm
