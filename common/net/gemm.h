@@ -44,12 +44,15 @@ void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst
 void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* dst,
                        ptrdiff_t ldd);
 
-// Rows per tile for m rows: 16, 32 or 48; and the columns that go with it.
+// Rows per tile for m rows: 16, 32 or 48; and the columns that go with them.
 inline int TileRows(int m) {
   return m <= 16 ? 16 : m <= 32 ? 32 : 48;
 }
-inline int TileCols(int tile_rows) {
-  return tile_rows == 16 ? 24 : tile_rows == 32 ? 12 : 8;
+// One pointer per B column when B's columns are contiguous: at most 12 of them, so they stay in
+// registers.
+inline int TileCols(int tile_rows, const Operands& ops) {
+  const int cols = tile_rows == 16 ? 24 : tile_rows == 32 ? 12 : 8;
+  return ops.b_p == 1 && cols > 12 ? 12 : cols;
 }
 
 // Every tile of C, columns outer (a tile's B columns stay in L1 while A streams past; for a weight
@@ -58,7 +61,7 @@ template <typename Fn>
 void ForEachTile(const Operands& ops, Fn&& fn) {
   if (ops.m <= 0 || ops.n <= 0) return;
   const int rows = TileRows(ops.m);
-  const int cols = TileCols(rows);
+  const int cols = TileCols(rows, ops);
   for (int j0 = 0; j0 < ops.n; j0 += cols) {
     const int nj = ops.n - j0 < cols ? ops.n - j0 : cols;
     for (int i0 = 0; i0 < ops.m; i0 += rows) fn(i0, ops.m - i0 < rows ? ops.m - i0 : rows, j0, nj);
