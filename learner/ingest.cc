@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <utility>
 
 #include "common/core/logging.h"
@@ -63,6 +64,7 @@ Ingest::Ingest(const IngestOptions& options, transport::DatasetLog* log, net::Da
   router_item_ = poller_.Add(router_);
   if (reports_) reports_item_ = poller_.Add(*reports_);
   group_.resize(static_cast<size_t>(options_.max_group_batches));
+  feeding_.resize(group_.size());
   committed_.records = log_->record_count();
   committed_.bytes = log_->size_bytes();
   for (const auto& [actor, sequence] : log_->cursors()) committed_.cursors[actor] = sequence;
@@ -85,6 +87,21 @@ std::map<std::string, uint64_t> Ingest::refusals() const {
 
 Status Ingest::Run(const std::atomic<bool>& stop) {
   last_stats_ = std::chrono::steady_clock::now();
+  feeder_stop_ = false;
+  std::thread feeder([this] { Feed(); });
+  Status status = Serve(stop);
+  // The Dataset holds everything committed once Run returns.
+  WaitForFeeder();
+  {
+    std::lock_guard lock(feed_mu_);
+    feeder_stop_ = true;
+  }
+  feed_cv_.notify_all();
+  feeder.join();
+  return status.ok() ? failure_ : status;
+}
+
+Status Ingest::Serve(const std::atomic<bool>& stop) {
   while (!stop.load() && failure_.ok()) {
     Result<int> ready = poller_.Wait(kPollTimeout);
     if (!ready.ok()) return ready.status();
@@ -213,7 +230,8 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
     Refuse(&routing_id, batch.actor_id(), batch.sequence(), false, *refusal);
     return;
   }
-  const uint64_t after = dataset_->size() + log_->staged_records() +
+  // The log's records are the Dataset's samples (it may still be copying the last group in).
+  const uint64_t after = log_->record_count() + log_->staged_records() +
                          static_cast<uint64_t>(batch.transitions_size());
   if (after > dataset_->capacity()) {
     Refuse(&routing_id, batch.actor_id(), batch.sequence(), false,
@@ -224,12 +242,13 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
   const uint64_t actor = batch.actor_id(), sequence = batch.sequence();
   Status st = log_->Stage(batch);
   if (st.code() == Status::Code::kOutOfRange) {
-    // The group is full in bytes: commit it (this message, at index staged_, is not part of
-    // it), then this batch starts the next group at index 0.
-    const size_t mine = staged_;
+    // The group is full in bytes: commit it without this message (at index staged_), then
+    // this batch starts the next group at index 0.
+    proto::ActorToLearner current;
+    current.Swap(&group_[staged_]);
     CommitGroup();
     if (!failure_.ok()) return;
-    std::swap(group_[0], group_[mine]);
+    group_[0].Swap(&current);
     st = log_->Stage(group_[0].batch());
   }
   if (st.code() == Status::Code::kInvalidArgument) {
@@ -327,20 +346,55 @@ void Ingest::CommitGroup() {
     const proto::TransitionBatch& batch = group_[i].batch();
     uint64_t& next_trial = next_trial_[batch.actor_id()];
     for (const proto::Transition& t : batch.transitions()) {
-      Status added = dataset_->Add(t.features().data(), static_cast<int>(t.action()),
-                                   t.params().data());
-      if (!added.ok()) {
-        // Validation admits only what the Dataset takes; a mismatch would misalign log and
-        // Dataset, so stop rather than train on the wrong indices.
-        failure_ = Status::FailedPrecondition("dataset refused a validated tuple: " +
-                                              added.message());
-        return;
-      }
       next_trial = std::max(next_trial, t.trial_id() + 1);
     }
   }
-  staged_ = 0;
+  // Durable now: acknowledge, then hand the tuples to the feeder thread, which copies them into
+  // the Dataset (first touches of new memory, the slowest part of ingest) while this thread
+  // receives, stages and fsyncs the next group.
   SendReplies();
+  // The group goes to the feeder; its previous group's messages come back for reuse.
+  WaitForFeeder();
+  {
+    std::lock_guard lock(feed_mu_);
+    std::swap(group_, feeding_);
+    feeding_count_ = staged_;
+    feed_pending_ = true;
+  }
+  feed_cv_.notify_all();
+  staged_ = 0;
+}
+
+void Ingest::WaitForFeeder() {
+  std::unique_lock lock(feed_mu_);
+  feed_cv_.wait(lock, [this] { return !feed_pending_; });
+  if (!feed_status_.ok() && failure_.ok()) failure_ = feed_status_;
+}
+
+void Ingest::Feed() {
+  std::unique_lock lock(feed_mu_);
+  while (true) {
+    feed_cv_.wait(lock, [this] { return feed_pending_ || feeder_stop_; });
+    if (!feed_pending_) return;  // stopping, nothing left
+    lock.unlock();
+    Status status = Status::Ok();
+    for (size_t i = 0; i < feeding_count_ && status.ok(); ++i) {
+      for (const proto::Transition& t : feeding_[i].batch().transitions()) {
+        status = dataset_->Add(t.features().data(), static_cast<int>(t.action()),
+                               t.params().data());
+        if (!status.ok()) break;
+      }
+    }
+    lock.lock();
+    if (!status.ok()) {
+      // Validation admits only what the Dataset takes; a mismatch would misalign log and
+      // Dataset, so the learner stops rather than train on the wrong indices.
+      feed_status_ = Status::FailedPrecondition("dataset refused a validated tuple: " +
+                                                status.message());
+    }
+    feed_pending_ = false;
+    feed_cv_.notify_all();
+  }
 }
 
 void Ingest::SendReplies() {

@@ -11,12 +11,15 @@
 // has not said Hello, or whose actor id is not the Hello's, is refused as unknown_actor or
 // actor_mismatch.
 //
-// Thread safety: Run is called by one thread (which then owns the sockets, the log and the
-// Dataset's writer side); committed(), counters() and refusals() may be called from any thread.
+// Thread safety: Run is called by one thread (which then owns the sockets and the log; a feeder
+// thread it starts is the Dataset's one writer); committed(), counters() and refusals() may be
+// called from any thread. The Dataset may lag the Acks by one group while Run runs, and holds
+// every committed tuple once Run returns.
 #pragma once
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -101,6 +104,12 @@ class Ingest {
   // Commits what is staged, feeds the Dataset, publishes the commit point, sends the replies.
   void CommitGroup();
   void SendReplies();
+  // The receive loop of Run.
+  Status Serve(const std::atomic<bool>& stop);
+  // The feeder thread: copies each committed group into the Dataset (its one writer).
+  void Feed();
+  // Blocks until the feeder has taken in the last group handed over.
+  void WaitForFeeder();
   void MaybeLogStats(std::chrono::steady_clock::time_point now);
 
   const IngestOptions options_;
@@ -114,6 +123,14 @@ class Ingest {
   std::unordered_map<std::string, uint64_t> sessions_;   // routing id -> actor id (from Hello)
   std::unordered_map<uint64_t, uint64_t> next_trial_;    // actor id -> next trial id
   std::vector<proto::ActorToLearner> group_;             // decoded messages; [0, staged_) staged
+  // The last committed group, being copied into the Dataset by the feeder thread.
+  std::mutex feed_mu_;
+  std::condition_variable feed_cv_;
+  std::vector<proto::ActorToLearner> feeding_;  // guarded by feed_mu_ while feed_pending_
+  size_t feeding_count_ = 0;
+  bool feed_pending_ = false;
+  bool feeder_stop_ = false;
+  Status feed_status_;
   size_t staged_ = 0;
   std::vector<Reply> replies_;  // in arrival order, sent after the group's commit
   std::string scratch_;

@@ -54,7 +54,7 @@ class IngestTest : public ::testing::Test {
     EXPECT_TRUE(actor.Deliver(MakeBatch(1, 3, 10, 100)).accepted());
     EXPECT_EQ(Refused(reason), 1u);
     EXPECT_EQ(learner_->counters().refused, 1u);
-    EXPECT_EQ(learner_->dataset_size(), 20u);
+    EXPECT_EQ(learner_->committed().records, 20u);
     Close();
     auto records = ReadLog(LogPath());
     ASSERT_EQ(records.size(), 20u);
