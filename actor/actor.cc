@@ -1,0 +1,154 @@
+#include "actor/actor.h"
+
+#include <spdlog/spdlog.h>
+
+#include <utility>
+
+namespace mimic::actor {
+
+using std::chrono::milliseconds;
+
+Actor::~Actor() = default;
+
+Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
+                                             const ActorOptions& options) {
+  MIMIC_RETURN_IF_ERROR(CheckOptions(options.collect));
+  if (options.batch_size < 1) return Status::InvalidArgument("--batch-size must be at least 1");
+  if (options.queue < 1) return Status::InvalidArgument("--queue must be at least 1");
+  if (options.learner.empty() && options.record.empty()) {
+    return Status::InvalidArgument("nowhere to put the transitions: give --learner or --record");
+  }
+  std::unique_ptr<Actor> actor(new Actor(options));
+  if (!options.learner.empty()) {
+    DeliveryOptions d = options.delivery;
+    d.endpoint = options.learner;
+    d.max_queue = options.queue;
+    d.hello.set_actor_id(options.collect.actor_id);
+    d.hello.set_role("actor");
+    Describe(options.collect, &d.hello);
+    auto delivery = Delivery::Create(context, std::move(d));
+    if (!delivery.ok()) return delivery.status();
+    actor->delivery_ = std::move(*delivery);
+  }
+  if (!options.record.empty()) {
+    auto recorder = StreamRecorder::Open(options.record);
+    if (!recorder.ok()) return recorder.status();
+    actor->recorder_ = std::move(*recorder);
+  }
+  return actor;
+}
+
+Status Actor::Start(const StopFn& stop) {
+  uint64_t next_sequence = 1;
+  uint64_t next_trial_id = 0;
+  if (delivery_) {
+    auto reply = delivery_->ConnectUntil(stop);
+    if (!reply.ok()) return reply.status();
+    next_sequence = reply->stored_sequence + 1;
+    next_trial_id = reply->next_trial_id;
+  } else {
+    next_sequence = recorder_->last_sequence() + 1;
+    next_trial_id = recorder_->next_trial_id();
+  }
+  batcher_.set_next_sequence(next_sequence);
+  auto collector = Collector::Create(options_.collect, next_trial_id);
+  if (!collector.ok()) return collector.status();
+  collector_ = std::move(*collector);
+  spdlog::info("event=start actor_id={} next_sequence={} next_trial_id={} task={} teacher={}",
+               options_.collect.actor_id, next_sequence, next_trial_id,
+               env::TaskName(options_.collect.task), options_.collect.teacher);
+  return Status::Ok();
+}
+
+bool Actor::TrialsPlayed() const {
+  return options_.trials > 0 && !collector_->in_trial() &&
+         collector_->next_trial_id() >= options_.trials;
+}
+
+bool Actor::done() const {
+  return TrialsPlayed() && batcher_.empty() && (!delivery_ || delivery_->idle());
+}
+
+Status Actor::Hand(proto::TransitionBatch batch) {
+  if (recorder_) MIMIC_RETURN_IF_ERROR(recorder_->Write(batch));
+  if (delivery_) MIMIC_RETURN_IF_ERROR(delivery_->Enqueue(batch));
+  ++batches_;
+  return Status::Ok();
+}
+
+Status Actor::Turn(int cycles, milliseconds wait) {
+  bool paused = false;
+  for (int i = 0; i < cycles; ++i) {
+    if (batcher_.full()) {
+      if (!Room()) {
+        paused = true;  // the learner is behind: wait for acks instead of playing on
+        break;
+      }
+      MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
+    }
+    if (TrialsPlayed()) break;
+    MIMIC_RETURN_IF_ERROR(collector_->Step(batcher_));
+  }
+  const bool over = TrialsPlayed();
+  if (over && !batcher_.empty() && Room()) MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
+  if (delivery_) return delivery_->Pump(paused || over ? wait : milliseconds(0));
+  return Status::Ok();
+}
+
+Status Actor::Drain(milliseconds grace) {
+  const Clock::time_point deadline = Clock::now() + grace;
+  if (!batcher_.empty() && Room()) MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
+  Status st;
+  while (delivery_ && !delivery_->idle() && st.ok()) {
+    const auto left = std::chrono::duration_cast<milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) break;
+    st = delivery_->Pump(std::min(left, milliseconds(50)));
+  }
+  if (recorder_) {
+    Status synced = recorder_->Sync();
+    if (st.ok()) st = synced;
+  }
+  return st;
+}
+
+void Actor::LogStats(double seconds) {
+  const CollectorCounters& c = collector_->counters();
+  const double trials_per_s = seconds > 0 ? static_cast<double>(c.trials - last_trials_) / seconds : 0;
+  const double tuples_per_s =
+      seconds > 0 ? static_cast<double>(c.transitions - last_tuples_) / seconds : 0;
+  last_trials_ = c.trials;
+  last_tuples_ = c.transitions;
+  const DeliveryCounters d = delivery_ ? delivery_->counters() : DeliveryCounters{};
+  spdlog::info(
+      "event=stats trials={} trials_per_s={:.2f} tuples={} tuples_per_s={:.1f} acked={} "
+      "batches={} queued={} resent={} duplicates={} refused={} reconnects={} garbage={} "
+      "skipped={} next_trial_id={}",
+      c.trials, trials_per_s, c.transitions, tuples_per_s, d.acked_transitions, batches_,
+      delivery_ ? delivery_->queued() : 0, d.resent, d.duplicates, d.refused, d.reconnects,
+      d.garbage, c.skipped, collector_->next_trial_id());
+}
+
+Status Actor::Run(const StopFn& stop) {
+  MIMIC_RETURN_IF_ERROR(Start(stop));
+  Clock::time_point last_stats = Clock::now();
+  Status st;
+  while (st.ok() && !done() && !(stop && stop())) {
+    st = Turn(64, milliseconds(100));
+    const double since = std::chrono::duration<double>(Clock::now() - last_stats).count();
+    if (options_.stats_every_s > 0 && since >= options_.stats_every_s) {
+      LogStats(since);
+      last_stats = Clock::now();
+    }
+  }
+  if (!done()) {
+    // Stopped (or failed): deliver what is queued for a little while.
+    Status drained = Drain(options_.shutdown_grace);
+    if (st.ok()) st = drained;
+  } else if (recorder_) {
+    MIMIC_RETURN_IF_ERROR(recorder_->Sync());
+  }
+  LogStats(std::chrono::duration<double>(Clock::now() - last_stats).count());
+  return st;
+}
+
+}  // namespace mimic::actor

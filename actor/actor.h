@@ -1,0 +1,93 @@
+// mimic-actor's loop: plays trials with a teacher (Collector), batches the transitions (Batcher),
+// delivers the batches to the learner (Delivery) and/or records them (StreamRecorder).
+//
+// Numbering: with a learner, the Ack of the Hello says where to go on (sequence + 1, and
+// next_trial_id); record-only, the record file does. Play pauses while the delivery queue is
+// full. With a trial limit the actor is done when trials 0 .. trials-1 of its id are played and
+// every batch is answered, so a restarted actor plays only the trials that are left.
+//
+// Thread safety: one thread at a time.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "actor/batcher.h"
+#include "actor/collector.h"
+#include "actor/delivery.h"
+#include "actor/recorded_stream.h"
+#include "common/core/status.h"
+#include "common/transport/zmq_socket.h"
+
+namespace mimic::actor {
+
+struct ActorOptions {
+  CollectorOptions collect;
+  std::string learner = "tcp://127.0.0.1:5555";  // empty: no learner (record only)
+  int batch_size = 512;                           // transitions per TransitionBatch
+  size_t queue = 64;                              // unacknowledged batches held in memory
+  std::string record;                             // also append every batch to this file
+  uint64_t trials = 0;                            // trial ids 0 .. trials-1; 0 plays forever
+  double stats_every_s = 5.0;                     // seconds between event=stats lines; 0: none
+  // After a stop: how long to go on delivering what is queued.
+  std::chrono::milliseconds shutdown_grace{2000};
+  // Timeouts and the like; endpoint, hello and max_queue are filled in from the fields above.
+  DeliveryOptions delivery;
+};
+
+class Actor {
+ public:
+  // Checks the options; connects nothing yet. kInvalidArgument naming what is wrong.
+  static Result<std::unique_ptr<Actor>> Create(transport::Context& context,
+                                               const ActorOptions& options);
+  ~Actor();
+
+  // Says Hello until the learner replies (or stop() says give up: kUnavailable), takes the
+  // numbering from the reply (or the record file) and sets up the collector.
+  Status Start(const StopFn& stop);
+
+  // One turn of the loop: plays up to `cycles` cycles while the queue has room, hands full
+  // batches on, then lets the delivery work, waiting up to `wait` when play is paused or over.
+  Status Turn(int cycles, std::chrono::milliseconds wait);
+
+  // The trial limit is reached and every batch is answered.
+  bool done() const;
+
+  // Hands the partial batch on (when there is room) and delivers for up to `grace`; syncs the
+  // record file.
+  Status Drain(std::chrono::milliseconds grace);
+
+  // Start, turns until done() or stop(), Drain; event=stats lines along the way.
+  Status Run(const StopFn& stop);
+
+  // REQUIRES Start() succeeded.
+  const Collector& collector() const { return *collector_; }
+  // nullptr without a learner.
+  const Delivery* delivery() const { return delivery_.get(); }
+  uint64_t next_sequence() const { return batcher_.next_sequence(); }
+  uint64_t batches() const { return batches_; }
+
+ private:
+  explicit Actor(const ActorOptions& options)
+      : options_(options), batcher_(options.collect.actor_id, options.batch_size, 1) {}
+  bool Room() const { return !delivery_ || !delivery_->full(); }
+  bool TrialsPlayed() const;
+  // Records and queues one batch. REQUIRES Room().
+  Status Hand(proto::TransitionBatch batch);
+  void LogStats(double seconds);
+
+  ActorOptions options_;
+  std::unique_ptr<Delivery> delivery_;
+  std::unique_ptr<StreamRecorder> recorder_;
+  std::unique_ptr<Collector> collector_;
+  Batcher batcher_;
+  uint64_t batches_ = 0;
+  // Counts at the last stats line, for the rates.
+  uint64_t last_trials_ = 0;
+  uint64_t last_tuples_ = 0;
+};
+
+}  // namespace mimic::actor

@@ -1,0 +1,288 @@
+#include "actor/delivery.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <utility>
+
+#include "common/core/signals.h"
+#include "common/transport/codec.h"
+
+namespace mimic::actor {
+namespace {
+
+using std::chrono::duration_cast;
+using std::chrono::milliseconds;
+
+std::string HostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof(name) - 1) != 0) return "";
+  return name;
+}
+
+uint64_t UnixMs() {
+  return static_cast<uint64_t>(duration_cast<milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count());
+}
+
+// Garbage is logged, but a flood of it must not flood the log: the first ten, then every 1000th.
+bool WorthLogging(uint64_t count) { return count <= 10 || count % 1000 == 0; }
+
+}  // namespace
+
+Delivery::Delivery(transport::Context& context, DeliveryOptions options)
+    : context_(context), options_(std::move(options)) {
+  options_.hello.set_schema_version(transport::kSchemaVersion);
+  if (options_.hello.host().empty()) options_.hello.set_host(HostName());
+  if (options_.hello.pid() == 0) options_.hello.set_pid(static_cast<uint32_t>(getpid()));
+}
+
+Result<std::unique_ptr<Delivery>> Delivery::Create(transport::Context& context,
+                                                   DeliveryOptions options) {
+  auto endpoint = transport::ResolveEndpoint(options.endpoint);
+  if (!endpoint.ok()) return endpoint.status();
+  options.endpoint = *endpoint;
+  if (options.max_queue == 0) return Status::InvalidArgument("the delivery queue holds no batch");
+  return std::unique_ptr<Delivery>(new Delivery(context, std::move(options)));
+}
+
+Status Delivery::Renew() {
+  if (socket_) ++counters_.reconnects;
+  socket_.reset();  // linger 0: whatever the old socket still held is dropped; the queue has it
+  transport::SocketOptions o;
+  // No libzmq reconnection: a connection that comes back by itself would carry batches without a
+  // Hello first. Renew() is the only way back.
+  o.reconnect_interval_ms = -1;
+  o.send_hwm = static_cast<int>(options_.max_queue) + 16;
+  o.curve = options_.curve;
+  auto socket = transport::Socket::Create(context_, transport::SocketType::kDealer, o);
+  if (!socket.ok()) return socket.status();
+  MIMIC_RETURN_IF_ERROR(socket->Connect(options_.endpoint));
+  socket_.emplace(std::move(*socket));
+  state_ = State::kHandshaking;
+  unsent_from_ = 0;
+  stalled_since_.reset();
+  return SendHello();
+}
+
+Status Delivery::SendEncoded(const std::string& bytes, bool* sent) {
+  auto r = socket_->Send({bytes});
+  if (!r.ok()) return r.status();
+  *sent = *r;
+  if (*sent) last_send_ = Clock::now();
+  return Status::Ok();
+}
+
+Status Delivery::SendHello() {
+  proto::ActorToLearner message;
+  *message.mutable_hello() = options_.hello;
+  std::string bytes;
+  MIMIC_RETURN_IF_ERROR(transport::Encode(message, &bytes));
+  bool sent = false;
+  MIMIC_RETURN_IF_ERROR(SendEncoded(bytes, &sent));
+  // Sent or not, the Hello's timer runs: an unsendable Hello is retried on a fresh socket.
+  hello_sent_at_ = Clock::now();
+  spdlog::debug("event=hello endpoint={} actor_id={} sent={}", options_.endpoint,
+                options_.hello.actor_id(), sent);
+  return Status::Ok();
+}
+
+Status Delivery::SendQueued() {
+  while (unsent_from_ < queue_.size()) {
+    Pending& p = queue_[unsent_from_];
+    bool sent = false;
+    MIMIC_RETURN_IF_ERROR(SendEncoded(p.encoded, &sent));
+    if (!sent) {
+      // The pipe is full or the connection gone: try again on a later Pump.
+      if (!stalled_since_) stalled_since_ = Clock::now();
+      break;
+    }
+    stalled_since_.reset();
+    if (p.sends++ == 0) {
+      ++counters_.sent;
+    } else {
+      ++counters_.resent;
+    }
+    p.sent_at = last_send_;
+    ++unsent_from_;
+  }
+  return Status::Ok();
+}
+
+Status Delivery::Enqueue(const proto::TransitionBatch& batch) {
+  assert(!full());
+  assert(queue_.empty() || batch.sequence() > queue_.back().sequence);
+  proto::ActorToLearner message;
+  *message.mutable_batch() = batch;
+  Pending p;
+  p.sequence = batch.sequence();
+  p.transitions = batch.transitions_size();
+  MIMIC_RETURN_IF_ERROR(transport::Encode(message, &p.encoded));
+  queue_.push_back(std::move(p));
+  if (state_ == State::kReady) return SendQueued();
+  return Status::Ok();
+}
+
+Result<HelloReply> Delivery::Connect(std::chrono::milliseconds timeout) {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  if (state_ == State::kReady) return *hello_reply_;
+  if (!socket_) MIMIC_RETURN_IF_ERROR(Renew());
+  while (state_ != State::kReady) {
+    const auto left = duration_cast<milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) {
+      return Status::Unavailable("no reply to Hello from " + options_.endpoint);
+    }
+    if (options_.wake_on_shutdown && ShutdownRequested()) {
+      return Status::Unavailable("shutdown requested before the learner replied");
+    }
+    MIMIC_RETURN_IF_ERROR(Pump(std::min(left, milliseconds(100))));
+  }
+  return *hello_reply_;
+}
+
+Result<HelloReply> Delivery::ConnectUntil(const StopFn& stop) {
+  while (true) {
+    auto reply = Connect(milliseconds(200));
+    if (reply.ok() || reply.status().code() != Status::Code::kUnavailable) return reply;
+    if (stop && stop()) return reply.status();
+  }
+}
+
+Status Delivery::Pump(std::chrono::milliseconds wait) {
+  if (!socket_) MIMIC_RETURN_IF_ERROR(Renew());
+  // Wake no later than the next timer.
+  const Clock::time_point now = Clock::now();
+  Clock::time_point due = now + wait;
+  if (state_ == State::kHandshaking) {
+    due = std::min(due, hello_sent_at_ + options_.hello_timeout);
+  } else {
+    if (unsent_from_ > 0) due = std::min(due, queue_.front().sent_at + options_.ack_timeout);
+    if (stalled_since_) due = std::min(due, *stalled_since_ + options_.ack_timeout);
+    due = std::min(due, last_send_ + options_.heartbeat_interval);
+  }
+  const auto timeout = std::max(milliseconds(0), duration_cast<milliseconds>(due - now));
+
+  transport::Poller poller;
+  const size_t socket_item = poller.Add(*socket_);
+  if (options_.wake_on_shutdown && !ShutdownRequested()) poller.AddFd(ShutdownFd());
+  auto ready = poller.Wait(timeout);
+  if (!ready.ok()) return ready.status();
+  if (poller.Ready(socket_item)) MIMIC_RETURN_IF_ERROR(Receive());
+  return HandleTimers();
+}
+
+Status Delivery::Receive() {
+  while (true) {
+    auto received = socket_->Recv(transport::Wait::kDontWait);
+    if (!received.ok()) {
+      if (received.status().code() != Status::Code::kInvalidArgument) return received.status();
+      ++counters_.garbage;  // oversized or too many frames: already consumed and dropped
+      if (WorthLogging(counters_.garbage)) {
+        spdlog::warn("event=garbage garbage={} reason={}", counters_.garbage,
+                     received.status().message());
+      }
+      continue;
+    }
+    if (!received->has_value()) return Status::Ok();
+    const transport::Message& m = **received;
+    // One frame is the contract; tolerate empty delimiter frames before it (REQ-style peers).
+    bool shaped = !m.empty();
+    for (size_t i = 0; shaped && i + 1 < m.size(); ++i) shaped = m.frame(i).empty();
+    proto::LearnerToActor reply;
+    Status st = shaped ? transport::DecodeInto(m.frame(m.size() - 1), &reply)
+                       : Status::InvalidArgument("LearnerToActor: unexpected frames");
+    if (st.ok() && reply.ack().actor_id() != options_.hello.actor_id()) {
+      st = Status::InvalidArgument("Ack for actor " + std::to_string(reply.ack().actor_id()));
+    }
+    if (!st.ok()) {
+      ++counters_.garbage;
+      if (WorthLogging(counters_.garbage)) {
+        spdlog::warn("event=garbage garbage={} reason={}", counters_.garbage, st.message());
+      }
+      continue;
+    }
+    MIMIC_RETURN_IF_ERROR(HandleAck(reply.ack()));
+  }
+}
+
+Status Delivery::HandleAck(const proto::Ack& ack) {
+  if (state_ == State::kHandshaking) {
+    // Nothing but the Hello went out on this socket, so this is its reply.
+    if (!ack.accepted()) {
+      return Status::FailedPrecondition("the learner refused the Hello: " + ack.error());
+    }
+    hello_reply_ = HelloReply{ack.sequence(), ack.next_trial_id()};
+    state_ = State::kReady;
+    // The learner stores a prefix of the stream: everything up to its highest is on disk, even
+    // where the Ack was lost with the old connection.
+    while (!queue_.empty() && queue_.front().sequence <= ack.sequence()) {
+      ++counters_.acked;
+      counters_.acked_transitions += static_cast<uint64_t>(queue_.front().transitions);
+      queue_.pop_front();
+    }
+    spdlog::info("event=connected endpoint={} actor_id={} stored_sequence={} next_trial_id={} "
+                 "resending={}",
+                 options_.endpoint, options_.hello.actor_id(), ack.sequence(),
+                 ack.next_trial_id(), queue_.size());
+    return SendQueued();
+  }
+  const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Pending& p) {
+    return p.sequence == ack.sequence();
+  });
+  if (it == queue_.end() || it->sends == 0) {
+    ++counters_.stale_acks;
+    return Status::Ok();
+  }
+  if (!ack.accepted()) {
+    ++counters_.refused;
+    spdlog::warn("event=refused sequence={} transitions={} reason={}", it->sequence,
+                 it->transitions, ack.error().empty() ? "unknown" : ack.error());
+  } else {
+    ++counters_.acked;
+    counters_.acked_transitions += static_cast<uint64_t>(it->transitions);
+    if (ack.duplicate()) ++counters_.duplicates;
+  }
+  const size_t index = static_cast<size_t>(it - queue_.begin());
+  queue_.erase(it);
+  if (index < unsent_from_) --unsent_from_;
+  return Status::Ok();
+}
+
+Status Delivery::HandleTimers() {
+  const Clock::time_point now = Clock::now();
+  if (state_ == State::kHandshaking) {
+    if (now - hello_sent_at_ >= options_.hello_timeout) return Renew();
+    return Status::Ok();
+  }
+  if (unsent_from_ > 0 && now - queue_.front().sent_at >= options_.ack_timeout) {
+    spdlog::warn("event=ack_timeout sequence={} waited_ms={} queued={}", queue_.front().sequence,
+                 duration_cast<milliseconds>(now - queue_.front().sent_at).count(),
+                 queue_.size());
+    return Renew();
+  }
+  if (stalled_since_ && now - *stalled_since_ >= options_.ack_timeout) {
+    spdlog::warn("event=send_stalled waited_ms={} queued={}",
+                 duration_cast<milliseconds>(now - *stalled_since_).count(), queue_.size());
+    return Renew();
+  }
+  MIMIC_RETURN_IF_ERROR(SendQueued());
+  if (now - last_send_ >= options_.heartbeat_interval) {
+    proto::ActorToLearner message;
+    proto::Heartbeat* h = message.mutable_heartbeat();
+    h->set_schema_version(transport::kSchemaVersion);
+    h->set_actor_id(options_.hello.actor_id());
+    h->set_unix_ms(UnixMs());
+    h->set_transitions_sent(counters_.acked_transitions);
+    std::string bytes;
+    MIMIC_RETURN_IF_ERROR(transport::Encode(message, &bytes));
+    bool sent = false;
+    MIMIC_RETURN_IF_ERROR(SendEncoded(bytes, &sent));
+    if (sent) ++counters_.heartbeats;
+    last_send_ = now;  // an unsendable heartbeat is not retried before the next interval
+  }
+  return Status::Ok();
+}
+
+}  // namespace mimic::actor

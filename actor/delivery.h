@@ -1,0 +1,145 @@
+// Delivery: at-least-once transport of TransitionBatches to the learner over a ZeroMQ DEALER.
+//
+// Every fresh socket starts with a Hello; the learner's Ack of it says which sequences it already
+// stores (sequence = the highest) and which trial id to go on from. Then every queued batch goes
+// out in sequence order and stays queued until its Ack:
+//   accepted           stored: dropped from the queue
+//   duplicate          stored earlier: dropped (counted)
+//   accepted = false   refused: dropped and never resent (counted, logged with the reason)
+// When the oldest sent batch has waited ack_timeout for its Ack (or the Hello hello_timeout for
+// its reply) the socket is thrown away and a new one says Hello and resends the whole queue
+// ("lazy pirate"). libzmq's own reconnection is off, so every connection the learner sees begins
+// with a Hello and carries ascending sequences from the oldest unacknowledged one: the learner
+// stores a prefix of each actor's stream and never sees a gap, even with a high-water-mark dedupe.
+//
+// The queue is bounded (max_queue batches); the caller stops producing while full().
+// Anything the learner sends that does not decode (or names another actor) is counted in
+// `garbage`, logged, and ignored.
+//
+// Thread safety: one thread at a time.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "common/core/status.h"
+#include "common/transport/zmq_socket.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::actor {
+
+using Clock = std::chrono::steady_clock;
+
+struct DeliveryOptions {
+  std::string endpoint = "tcp://127.0.0.1:5555";
+  // actor_id, role, teacher, task, profile and feature_size; Delivery fills in schema version,
+  // host and pid.
+  proto::Hello hello;
+  size_t max_queue = 64;  // unacknowledged batches held in memory
+  // How long the oldest sent batch may wait for its Ack before the connection is renewed and the
+  // queue resent. Above the learner's worst fsync + commit time; a false alarm costs duplicates.
+  std::chrono::milliseconds ack_timeout{5000};
+  // How long a Hello waits for its reply before it is tried again on a fresh socket.
+  std::chrono::milliseconds hello_timeout{1000};
+  // A Heartbeat goes out when nothing else was sent for this long.
+  std::chrono::milliseconds heartbeat_interval{2000};
+  // Pump() also wakes on SIGINT/SIGTERM (mimic::ShutdownFd) until a shutdown is requested.
+  bool wake_on_shutdown = false;
+  transport::CurveOptions curve;
+};
+
+// The learner's reply to a Hello.
+struct HelloReply {
+  uint64_t stored_sequence = 0;  // highest sequence stored for this actor id (0: none)
+  uint64_t next_trial_id = 0;
+};
+
+struct DeliveryCounters {
+  uint64_t sent = 0;            // batches sent the first time
+  uint64_t resent = 0;          // sends after the first
+  uint64_t acked = 0;           // batches stored (accepted, including duplicates)
+  uint64_t acked_transitions = 0;
+  uint64_t duplicates = 0;
+  uint64_t refused = 0;
+  uint64_t reconnects = 0;      // fresh sockets after the first
+  uint64_t garbage = 0;         // messages from the learner that did not decode or fit
+  uint64_t stale_acks = 0;      // acks of batches no longer queued (e.g. after a resend)
+  uint64_t heartbeats = 0;
+};
+
+// Asked between waits whether to give up; the daemons pass mimic::ShutdownRequested.
+using StopFn = std::function<bool()>;
+
+class Delivery {
+ public:
+  // kInvalidArgument for a malformed endpoint or CURVE key. Nothing is sent before Connect().
+  static Result<std::unique_ptr<Delivery>> Create(transport::Context& context,
+                                                  DeliveryOptions options);
+
+  // Says Hello (again every hello_timeout on a fresh socket) until the learner replies or timeout
+  // passes (kUnavailable) or a shutdown is requested with wake_on_shutdown (kUnavailable).
+  // kFailedPrecondition when the learner refuses the Hello.
+  Result<HelloReply> Connect(std::chrono::milliseconds timeout);
+
+  // Connect, retried until the learner replies or stop() says give up (kUnavailable).
+  Result<HelloReply> ConnectUntil(const StopFn& stop);
+
+  // Queues a batch and sends it when connected. REQUIRES !full(), and a sequence above every
+  // earlier batch's. kInvalidArgument when the batch does not encode.
+  Status Enqueue(const proto::TransitionBatch& batch);
+
+  // Waits up to `wait` for the learner (less when a timer is due), handles every message it sent,
+  // then resends, reconnects or heartbeats as due. An error only when the socket breaks or the
+  // learner refuses a Hello.
+  Status Pump(std::chrono::milliseconds wait);
+
+  bool full() const { return queue_.size() >= options_.max_queue; }
+  bool idle() const { return queue_.empty(); }
+  size_t queued() const { return queue_.size(); }
+  bool connected() const { return state_ == State::kReady; }
+  const DeliveryCounters& counters() const { return counters_; }
+  // The reply to the latest Hello, if any came.
+  const std::optional<HelloReply>& hello_reply() const { return hello_reply_; }
+
+ private:
+  enum class State { kHandshaking, kReady };
+  struct Pending {
+    uint64_t sequence = 0;
+    int transitions = 0;
+    std::string encoded;  // the ActorToLearner message
+    int sends = 0;
+    Clock::time_point sent_at;
+  };
+
+  Delivery(transport::Context& context, DeliveryOptions options);
+  // A new socket, a Hello on it; the queue waits for the reply.
+  Status Renew();
+  Status SendHello();
+  // Sends every queued batch not yet sent on this socket.
+  Status SendQueued();
+  Status SendEncoded(const std::string& bytes, bool* sent);
+  Status Receive();
+  Status HandleAck(const proto::Ack& ack);
+  Status HandleTimers();
+
+  transport::Context& context_;
+  DeliveryOptions options_;
+  std::optional<transport::Socket> socket_;
+  State state_ = State::kHandshaking;
+  std::deque<Pending> queue_;
+  size_t unsent_from_ = 0;  // queue_[unsent_from_..] not yet sent on this socket
+  Clock::time_point hello_sent_at_;
+  Clock::time_point last_send_;
+  // Since when a batch could not even be handed to the socket (no connection, with libzmq's
+  // reconnection off): renewed after ack_timeout like a missing Ack.
+  std::optional<Clock::time_point> stalled_since_;
+  std::optional<HelloReply> hello_reply_;
+  DeliveryCounters counters_;
+};
+
+}  // namespace mimic::actor

@@ -1,0 +1,84 @@
+// mimic-actor: plays HFO trials with a teacher and delivers the (state, action, parameters)
+// tuples to mimic-learner, at least once, in acknowledged batches (docs/SERVICE.md).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "actor/actor.h"
+#include "common/core/logging.h"
+#include "common/core/signals.h"
+
+using namespace mimic;
+
+int main(int argc, char** argv) {
+  CLI::App app{"mimic-actor: plays trials with a teacher and delivers the tuples to the learner"};
+  actor::ActorOptions o;
+  std::string task = "empty-goal";
+  std::string profile = "paper";
+  double ack_timeout_s = 5.0;
+  LogOptions log{"actor", "info", ""};
+  app.add_option("--learner", o.learner, "learner ROUTER endpoint (empty: no learner, --record only)")
+      ->capture_default_str();
+  app.add_option("--actor-id", o.collect.actor_id, "stable id; a restarted actor continues its numbering")
+      ->capture_default_str();
+  app.add_option("--task", task, "empty-goal | keeper")->capture_default_str();
+  app.add_option("--teacher", o.collect.teacher, "deterministic | stochastic")->capture_default_str();
+  app.add_option("--profile", profile, "paper | current")->capture_default_str();
+  app.add_option("--seed", o.collect.seed, "trials are seeded from (seed, actor id, trial id)")
+      ->capture_default_str();
+  app.add_option("--trials", o.trials, "play trial ids 0..N-1 of this actor id (0: forever)")
+      ->capture_default_str();
+  app.add_option("--server", o.collect.server, "host:port of mimic-server or rcssserver (default: embedded)");
+  app.add_option("--batch-size", o.batch_size, "transitions per batch")->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--queue", o.queue, "unacknowledged batches held; play pauses while full")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--record", o.record, "also append every batch to this file (replay with mimic-replay)");
+  app.add_option("--stats-every", o.stats_every_s, "seconds between event=stats lines")->capture_default_str();
+  app.add_option("--ack-timeout", ack_timeout_s, "seconds an unacknowledged batch waits before a resend")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--log-level", log.level, "trace|debug|info|warn|error")->capture_default_str();
+  app.add_option("--log-file", log.file, "also append the log to this file");
+  app.set_config("--config", "", "TOML/INI file with the same options");
+  CLI11_PARSE(app, argc, argv);
+
+  if (Status st = SetupLogging(log); !st.ok()) {
+    std::fprintf(stderr, "mimic-actor: %s\n", st.ToString().c_str());
+    return 2;
+  }
+  auto parsed_task = env::ParseTask(task);
+  auto parsed_profile = features::ParseFeatureProfile(profile);
+  if (!parsed_task.ok() || !parsed_profile.ok()) {
+    const Status& bad = parsed_task.ok() ? parsed_profile.status() : parsed_task.status();
+    spdlog::error("event=bad_flag reason={}", LogValue(bad.message()));
+    return 2;
+  }
+  o.collect.task = *parsed_task;
+  o.collect.profile = *parsed_profile;
+  o.delivery.ack_timeout = std::chrono::milliseconds(static_cast<int64_t>(ack_timeout_s * 1000));
+  o.delivery.wake_on_shutdown = true;
+  InstallShutdownHandlers();
+
+  transport::Context context;
+  auto a = actor::Actor::Create(context, o);
+  if (!a.ok()) {
+    spdlog::error("event=bad_flag reason={}", LogValue(a.status().message()));
+    return 2;
+  }
+  const Status st = (*a)->Run(ShutdownRequested);
+  const uint64_t refused = (*a)->delivery() ? (*a)->delivery()->counters().refused : 0;
+  if (!st.ok() && !ShutdownRequested()) {
+    spdlog::error("event=exit status=failed reason={}", LogValue(st.ToString()));
+    return 1;
+  }
+  if (refused > 0) {
+    // The learner refused batches (say, a task or profile it was not started for).
+    spdlog::error("event=exit status=refused refused={}", refused);
+    return 1;
+  }
+  spdlog::info("event=exit status=ok signal={} queued={}", ShutdownSignal(),
+               (*a)->delivery() ? (*a)->delivery()->queued() : 0);
+  return 0;
+}

@@ -1,0 +1,88 @@
+#include "actor/recorded_stream.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "common/transport/codec.h"
+
+namespace mimic::actor {
+namespace {
+
+// Folds one batch into a stream's numbering: its highest sequence and one past its highest trial.
+void NoteNumbering(const proto::TransitionBatch& batch, uint64_t* last_sequence,
+                   uint64_t* next_trial_id) {
+  *last_sequence = std::max(*last_sequence, batch.sequence());
+  for (const proto::Transition& t : batch.transitions()) {
+    *next_trial_id = std::max(*next_trial_id, t.trial_id() + 1);
+  }
+  for (const proto::TrialEnd& e : batch.trial_ends()) {
+    *next_trial_id = std::max(*next_trial_id, e.trial_id() + 1);
+  }
+}
+
+transport::RecordFileOptions StreamOptions() {
+  transport::RecordFileOptions o;
+  o.content = transport::kTransitionStreamContent;
+  return o;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<StreamReader>> StreamReader::Open(const std::string& path) {
+  auto reader = transport::RecordReader::Open(path, StreamOptions());
+  if (!reader.ok()) return reader.status();
+  return std::unique_ptr<StreamReader>(new StreamReader(std::move(*reader)));
+}
+
+Result<bool> StreamReader::Next(proto::TransitionBatch* batch) {
+  while (true) {
+    std::string_view payload;
+    auto more = reader_->Next(&payload);
+    if (!more.ok()) return more.status();
+    if (!*more) return false;
+    Status st = transport::DecodeInto(payload, batch);
+    if (st.ok()) return true;
+    ++skipped_;
+    spdlog::warn("event=bad_record frame={} reason={}", reader_->frames(), st.message());
+  }
+}
+
+Result<std::unique_ptr<StreamRecorder>> StreamRecorder::Open(const std::string& path) {
+  if (!transport::Env::Default()->FileExists(path).ok()) {
+    auto writer = transport::RecordWriter::Create(path, StreamOptions());
+    if (!writer.ok()) return writer.status();
+    return std::unique_ptr<StreamRecorder>(new StreamRecorder(std::move(*writer)));
+  }
+  // Continue the stream: read it through for its numbering and its valid length.
+  auto reader = StreamReader::Open(path);
+  if (!reader.ok()) return reader.status();
+  uint64_t last_sequence = 0;
+  uint64_t next_trial_id = 0;
+  proto::TransitionBatch batch;
+  while (true) {
+    auto more = (*reader)->Next(&batch);
+    if (!more.ok()) return more.status();
+    if (!*more) break;
+    NoteNumbering(batch, &last_sequence, &next_trial_id);
+  }
+  if (!(*reader)->stop_reason().empty()) {
+    spdlog::warn("event=record_truncated path={} reason={}", path, (*reader)->stop_reason());
+  }
+  auto writer =
+      transport::RecordWriter::OpenForAppend(path, (*reader)->valid_bytes(), StreamOptions());
+  if (!writer.ok()) return writer.status();
+  std::unique_ptr<StreamRecorder> recorder(new StreamRecorder(std::move(*writer)));
+  recorder->last_sequence_ = last_sequence;
+  recorder->next_trial_id_ = next_trial_id;
+  return recorder;
+}
+
+Status StreamRecorder::Write(const proto::TransitionBatch& batch) {
+  MIMIC_RETURN_IF_ERROR(writer_->AddMessage(batch));
+  MIMIC_RETURN_IF_ERROR(writer_->Flush());
+  NoteNumbering(batch, &last_sequence_, &next_trial_id_);
+  return Status::Ok();
+}
+
+}  // namespace mimic::actor

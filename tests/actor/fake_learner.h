@@ -1,0 +1,74 @@
+// A small in-test learner: a ROUTER in its own thread that speaks the learner's side of the
+// actor stream (docs/SERVICE.md) and can misbehave on demand: drop acks, refuse a batch or the
+// Hello, send garbage, go away and come back on the same port (what it stored survives, as a
+// learner's dataset log does).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/transport/zmq_socket.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::actor::testing {
+
+class FakeLearner {
+ public:
+  explicit FakeLearner(transport::Context& context);
+  ~FakeLearner();
+
+  // Binds (first time: a free port on 127.0.0.1; later: the same one) and serves.
+  void Start();
+  // Stops serving and closes the socket (a crashed learner).
+  void Stop();
+  const std::string& endpoint() const { return endpoint_; }
+
+  // Misbehaviour.
+  void set_acking(bool on) { acking_ = on; }
+  void DropAcks(int n) { drop_acks_ = n; }  // store the next n batches but send no ack for them
+  void RefuseSequence(uint64_t sequence);
+  void set_refuse_hello(bool on) { refuse_hello_ = on; }
+  void SendGarbage(int n) { garbage_to_send_ = n; }  // to the next peer that sends anything
+
+  // What it holds, in the order stored.
+  std::vector<proto::TransitionBatch> Stored() const;
+  // Every batch sequence that arrived, duplicates and refused ones included.
+  std::vector<uint64_t> Arrivals() const;
+  // Sequences stored or refused: 1..n without a gap when delivery is right.
+  std::set<uint64_t> Answered() const;
+  int hellos() const { return hellos_; }
+  int gaps() const { return gaps_; }  // batches that arrived above highest + 1
+  int batches_before_hello() const { return before_hello_; }
+
+ private:
+  void Serve();
+  void Handle(const std::string& peer, std::string_view payload, transport::Socket& socket);
+
+  transport::Context& context_;
+  std::string endpoint_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> acking_{true};
+  std::atomic<int> drop_acks_{0};
+  std::atomic<bool> refuse_hello_{false};
+  std::atomic<int> garbage_to_send_{0};
+  std::atomic<int> hellos_{0};
+  std::atomic<int> gaps_{0};
+  std::atomic<int> before_hello_{0};
+
+  mutable std::mutex mu_;
+  std::set<uint64_t> refuse_;
+  std::map<uint64_t, uint64_t> highest_;  // per actor id: highest sequence answered
+  std::vector<proto::TransitionBatch> stored_;
+  std::vector<uint64_t> arrivals_;
+  std::set<uint64_t> answered_;
+  std::set<std::string> greeted_;  // peers (routing ids) that said Hello on this run
+};
+
+}  // namespace mimic::actor::testing
