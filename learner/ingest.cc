@@ -173,8 +173,10 @@ void Ingest::HandleMessage(const Message& message) {
       HandleBatch(routing_id, decoded);
       break;
     case proto::ActorToLearner::kHeartbeat:
+      // Heartbeats are never answered, not even a misplaced one (an Ack would look like a
+      // batch's); it is only counted.
       if (!sessions_.contains(routing_id)) {
-        Refuse(&routing_id, decoded.heartbeat().actor_id(), 0, false,
+        Refuse(nullptr, decoded.heartbeat().actor_id(), 0, false,
                {"unknown_actor", "heartbeat before Hello on this connection"});
       }
       break;

@@ -83,7 +83,8 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
         uint64_t& next = next_trial[t.actor_id()];
         next = std::max(next, t.trial_id() + 1);
         return Status::Ok();
-      });
+      },
+      options.dataset_env != nullptr ? options.dataset_env : transport::Env::Default());
   if (!log.ok()) return log.status();
   l->log_ = std::move(*log);
   const transport::DatasetLogRecovery& rec = l->log_->recovery();
@@ -202,6 +203,7 @@ Status Learner::Run(int wake_fd) {
 Status Learner::Stop() {
   if (stopped_) return ingest_status_.ok() ? training_status_ : ingest_status_;
   stopped_ = true;
+  if (!started_) return Status::Ok();  // also a Learner whose Open failed half way
   // Ingest first: whatever it drained is committed and acknowledged before it returns.
   stop_ingest_.store(true);
   if (ingest_thread_.joinable()) ingest_thread_.join();
@@ -209,7 +211,7 @@ Status Learner::Stop() {
   if (training_thread_.joinable()) training_thread_.join();
   Status checkpoint = Status::Ok();
   // A failed commit stops the learner without a new checkpoint: the last one stays valid.
-  if (started_ && ingest_status_.ok()) checkpoint = training_->Checkpoint();
+  if (ingest_status_.ok()) checkpoint = training_->Checkpoint();
   const IngestCounters c = ingest_->counters();
   spdlog::info("event=stopped dataset={} tuples={} batches={} refused={} duplicates={} "
                "snapshot_version={}",

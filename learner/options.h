@@ -12,6 +12,7 @@
 #include "common/core/status.h"
 #include "common/features/feature_extractor.h"
 #include "common/net/spec.h"
+#include "common/transport/env.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::learner {
@@ -48,6 +49,8 @@ struct LearnerOptions {
   int max_group_batches = 256;           // batches staged before one group commit at most
   double stats_every_s = 5;              // seconds between event=ingest lines
   bool fsync = true;                     // only tests and benchmarks turn this off
+  // The file system under the dataset log (null: POSIX). Tests inject faults here.
+  transport::Env* dataset_env = nullptr;
 
   // The feature layout the inputs follow (teammates and opponents follow from the task).
   features::FeatureSpec Features() const;

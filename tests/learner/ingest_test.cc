@@ -9,6 +9,7 @@
 #include <set>
 
 #include "common/transport/codec.h"
+#include "common/transport/fault_env.h"
 #include "learner/learner.h"
 #include "tests/learner/learner_test_util.h"
 
@@ -201,7 +202,13 @@ TEST_F(IngestTest, RefusesBatchesOfUnknownActors) {
   ack = actor.Deliver(MakeBatch(6, 1, 5));
   EXPECT_FALSE(ack.accepted());
   EXPECT_EQ(ack.error().rfind("actor_mismatch:", 0), 0u) << ack.error();
-  EXPECT_EQ(Refused("unknown_actor"), 2u);
+  // A heartbeat before Hello is counted, never answered.
+  proto::ActorToLearner heartbeat;
+  heartbeat.mutable_heartbeat()->set_schema_version(transport::kSchemaVersion);
+  heartbeat.mutable_heartbeat()->set_actor_id(5);
+  stranger.Send(heartbeat);
+  EXPECT_FALSE(stranger.NextAck(std::chrono::milliseconds(200)).has_value());
+  EXPECT_EQ(Refused("unknown_actor"), 3u);
   EXPECT_EQ(Refused("actor_mismatch"), 1u);
   EXPECT_TRUE(actor.Deliver(MakeBatch(5, 1, 5)).accepted());
   Close();
@@ -349,6 +356,56 @@ TEST_F(IngestTest, WritesEvalReportsToReportsJsonl) {
   EXPECT_NE(line.find("\"snapshot_version\":4"), std::string::npos) << line;
   EXPECT_NE(line.find("\"goal_pct\":37"), std::string::npos) << line;
   EXPECT_FALSE(std::getline(in, line));
+}
+
+TEST_F(IngestTest, AFailedCommitAcknowledgesNothingAndStopsTheLearner) {
+  transport::FaultInjectionEnv env;
+  LearnerOptions o = testing::FastOptions(dir_.path());
+  o.dataset_env = &env;
+  Open(o);
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(1).accepted());
+  ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
+  env.FailNthSync(1);  // the next commit's fdatasync
+  actor.Send(testing::BatchMessage(MakeBatch(1, 2, 10)));
+  EXPECT_FALSE(actor.NextAck(std::chrono::milliseconds(500)).has_value());
+  Status stopped = learner_->Stop();
+  EXPECT_EQ(stopped.code(), Status::Code::kIoError) << stopped.ToString();
+  learner_.reset();
+  // The log holds batch 1 only, and a restarted learner takes batch 2 when it is resent.
+  EXPECT_EQ(ReadLog(LogPath()).size(), 10u);
+  Open();
+  FakeActor again(context_, learner_->ingest_endpoint());
+  EXPECT_EQ(again.SayHello(1).sequence(), 1u);
+  proto::Ack ack = again.Deliver(MakeBatch(1, 2, 10));
+  EXPECT_TRUE(ack.accepted());
+  EXPECT_FALSE(ack.duplicate());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 20u);
+}
+
+TEST_F(IngestTest, RefusesToOpenALogOfAnotherFeatureSize) {
+  Open();
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(1).accepted());
+  ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
+  Close();
+  LearnerOptions keeper = testing::FastOptions(dir_.path());
+  keeper.task = proto::TASK_KEEPER;  // 66 features; the log holds 58-feature tuples
+  auto l = Learner::Open(keeper);
+  ASSERT_FALSE(l.ok());
+  EXPECT_EQ(l.status().code(), Status::Code::kFailedPrecondition) << l.status().ToString();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 10u);  // untouched
+}
+
+TEST_F(IngestTest, RefusesACheckpointOfAnotherNetwork) {
+  Open();
+  Close();  // writes checkpoint.pb for hidden 16
+  LearnerOptions wider = testing::FastOptions(dir_.path());
+  wider.hidden = {32};
+  auto l = Learner::Open(wider);
+  ASSERT_FALSE(l.ok());
+  EXPECT_EQ(l.status().code(), Status::Code::kFailedPrecondition) << l.status().ToString();
 }
 
 }  // namespace

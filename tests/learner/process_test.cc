@@ -65,6 +65,7 @@ class LearnerProcess {
     ASSERT_EQ(posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
     posix_spawn_file_actions_destroy(&actions);
   }
+  pid_t pid() const { return pid_; }
   // Sends sig and returns the exit status (-signal when killed by one).
   int Signal(int sig) {
     kill(pid_, sig);
@@ -88,7 +89,12 @@ class Delivery {
     actor_ = std::make_unique<FakeActor>(context, endpoint, "actor-9");
     proto::Ack hello = actor_->SayHello(kActor);
     EXPECT_TRUE(hello.accepted());
-    // Resend what is not acknowledged, oldest first.
+    // Resend what is not acknowledged, oldest first; and the last acknowledged batch, as if its
+    // Ack had been lost, which must come back as a duplicate.
+    if (!acked_.empty()) {
+      actor_->Send(testing::BatchMessage(Batch(*acked_.rbegin())));
+      ++resent_acked_;
+    }
     for (uint64_t s : unacked_) actor_->Send(testing::BatchMessage(Batch(s)));
     return hello.sequence();
   }
@@ -108,6 +114,14 @@ class Delivery {
       ++got;
     }
   }
+  // Sends n new batches without waiting for anything.
+  void Burst(size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+      unacked_.insert(next_);
+      actor_->Send(testing::BatchMessage(Batch(next_)));
+      ++next_;
+    }
+  }
   // Reads acks that are already there (sent before the learner died).
   void DrainAcks() {
     while (auto ack = actor_->NextAck(std::chrono::milliseconds(50))) Take(*ack);
@@ -115,6 +129,7 @@ class Delivery {
   const std::set<uint64_t>& acked() const { return acked_; }
   const std::set<uint64_t>& unacked() const { return unacked_; }
   int duplicates() const { return duplicates_; }
+  int resent_acked() const { return resent_acked_; }
 
  private:
   static proto::TransitionBatch Batch(uint64_t s) { return MakeBatch(kActor, s, kBatchSize, s * 2); }
@@ -130,6 +145,7 @@ class Delivery {
   uint64_t next_ = 1;
   std::set<uint64_t> acked_, unacked_;
   int duplicates_ = 0;
+  int resent_acked_ = 0;
 };
 
 // Records per batch sequence, and whether any (trial, step) tuple appears twice.
@@ -167,11 +183,20 @@ TEST(LearnerProcess, KillNineAndRestartLosesNothingAcknowledgedAndStoresNothingT
     // Everything acknowledged before is stored; the Hello says so.
     const uint64_t highest_acked = delivery.acked().empty() ? 0 : *delivery.acked().rbegin();
     EXPECT_GE(stored, highest_acked) << "life " << life;
-    if (life < 2) {
+    if (life == 0) {
+      // Killed while it works: whatever it was doing (receiving, writing, fsyncing, acking).
       delivery.Run(kLast, /*window=*/8, /*acks=*/25);
+      delivery.Burst(8);
       EXPECT_EQ(learner.Signal(SIGKILL), -SIGKILL);
       delivery.DrainAcks();
-      EXPECT_FALSE(delivery.unacked().empty()) << "the kill should find batches in flight";
+    } else if (life == 1) {
+      // Killed with batches certainly in flight: stopped first, so it cannot take them in.
+      delivery.Run(kLast, 8, 25);
+      kill(learner.pid(), SIGSTOP);
+      delivery.Burst(8);
+      EXPECT_EQ(learner.Signal(SIGKILL), -SIGKILL);
+      delivery.DrainAcks();
+      EXPECT_GE(delivery.unacked().size(), 8u);
     } else {
       delivery.Run(kLast, 8, SIZE_MAX);
       EXPECT_EQ(learner.Signal(SIGTERM), 0);
@@ -179,12 +204,18 @@ TEST(LearnerProcess, KillNineAndRestartLosesNothingAcknowledgedAndStoresNothingT
   }
   EXPECT_TRUE(delivery.unacked().empty());
   EXPECT_EQ(delivery.acked().size(), kLast);
-  EXPECT_GT(delivery.duplicates(), 0) << "resent batches stored before the kill come back as "
-                                         "duplicates (unless every kill hit before the commit)";
+  // At least the deliberately resent acknowledged batches came back as duplicates.
+  EXPECT_GE(delivery.duplicates(), delivery.resent_acked());
+  EXPECT_EQ(delivery.resent_acked(), 2);
 
   const LogContents log = ReadContents(dir.path() + "/dataset.log");
   EXPECT_FALSE(log.repeated_tuple);
   EXPECT_EQ(log.records, kLast * kBatchSize);
+  // Training ran and the restarts resumed it from checkpoints written while it was killed.
+  const std::string lines = transport::testing::ReadAll(dir.path() + "/learner.log");
+  EXPECT_NE(lines.find("event=training_start"), std::string::npos);
+  EXPECT_NE(lines.find("event=checkpoint_restored"), std::string::npos);
+  EXPECT_EQ(lines.find("level=error"), std::string::npos);
   for (uint64_t s = 1; s <= kLast; ++s) {
     EXPECT_EQ(log.per_sequence.contains(s) ? log.per_sequence.at(s) : 0, kBatchSize) << "batch " << s;
   }
