@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Issue 4's benchmark, in one run: mimic's Eigen trainer (mimic-net-bench) beside the PyTorch peer
+# Issue 4's benchmark, in one run: mimic's trainer (mimic-net-bench) beside the PyTorch peer
 # (../shared/bench/torch_mimic.py: the same unified network, loss and optimizer), plus the
-# separated network, minibatch 256 and the machine's peak GEMM rate. Builds nothing.
+# separated network, minibatch 256, one thread and the machine's peak GEMM rate. Builds nothing.
 #
 # Usage: bench/net/compare.sh [BUILD_DIR]        (default: build; the binary must be built)
 # Environment: THREADS (ours, default 2), TORCH_STEPS (default 2000 at batch 32, /8 at 256).
@@ -40,6 +40,9 @@ uni256=$("$bench" --network unified --batch 256 --threads "$threads")
 echo "  $uni256"
 sep32=$("$bench" --network separated --batch 32 --threads "$threads" --seconds 4 --repeats 3)
 echo "  $sep32"
+# One thread: the per-core figure, which a busy machine disturbs less than the team's.
+one32=$("$bench" --network unified --batch 32 --threads 1)
+echo "  $one32"
 echo "peer (torch_mimic.py, 1 and 2 threads):"
 torch32=$(torch_best 32 "$torch_steps")
 torch256=$(torch_best 256 $((torch_steps / 8)))
@@ -55,3 +58,5 @@ printf '  unified   batch 32 : ours %7s  torch %6s  ratio %5.1fx  share of peak 
 printf '  unified   batch 256: ours %7s  torch %6s  ratio %5.1fx\n' \
   "$ours256" "$torch256" "$(echo "$ours256 / $torch256" | bc -l)"
 printf '  separated batch 32 : ours %7s  (no peer)\n' "$(field samples_per_s "$sep32")"
+printf '  unified   batch 32, 1 thread: ours %7s  cpu_share %s (team: %s)\n' \
+  "$(field samples_per_s "$one32")" "$(field cpu_share "$one32")" "$(field cpu_share "$uni32")"
