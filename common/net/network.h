@@ -29,6 +29,7 @@
 
 namespace mimic::net {
 
+// PartRows's split of a layer's rows (the passes themselves split samples and input columns).
 inline constexpr int kParts = 2;
 
 class AdaDelta;
@@ -125,16 +126,17 @@ struct RowRange {
 RowRange PartRows(int rows, int part);
 
 // Forward pass of samples 0..n-1 of ws.input() into ws.outputs() (and every activation).
-// Called by every member of a team (each with its Worker) or alone with Worker{}.
-// REQUIRES: 1 <= n <= ws.capacity(); ws made for this network.
+// Called by every member of a team (each with its Worker) or alone with Worker{}; ends with a
+// barrier, so every member sees all outputs. REQUIRES: 1 <= n <= ws.capacity(); ws made for this
+// network.
 void Forward(const Network& network, Workspace& ws, int n, const Worker& worker);
 
 // Backward pass from ws.d_outputs(): writes the gradient of every parameter to `grads` (a flat
 // buffer of layout().total_floats(); padding untouched). Uses the activations of the last Forward.
 void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker);
 
-// Backward and the optimizer step in one pass: each weight-gradient tile is applied while in
-// cache, after every member has finished reading the old weights. Gives the same parameters, bit
+// Backward and the optimizer step in one pass: each block of weight gradient (8 columns) is applied
+// while in cache, after every member has finished reading the old weights. Gives the same parameters, bit
 // for bit, as Backward followed by optimizer.UpdateRange over the whole buffer. Call
 // optimizer.FinishStep() once afterwards. REQUIRES: optimizer made for this layout.
 void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
