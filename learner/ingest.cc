@@ -191,6 +191,11 @@ void Ingest::HandleHello(const std::string& routing_id, const proto::Hello& hell
     Refuse(&routing_id, hello.actor_id(), 0, true, *refusal);
     return;
   }
+  // One connection per actor: a Hello on a new connection retires the actor's older ones (an
+  // actor renews its socket after an ack timeout), so the session table stays one per actor.
+  std::erase_if(sessions_, [&](const auto& session) {
+    return session.second == hello.actor_id() && session.first != routing_id;
+  });
   sessions_[routing_id] = hello.actor_id();
   spdlog::info("event=hello actor={} role={} host={} pid={} stored_sequence={}", hello.actor_id(),
                LogValue(hello.role()), LogValue(hello.host()), hello.pid(),

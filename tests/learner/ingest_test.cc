@@ -408,5 +408,20 @@ TEST_F(IngestTest, RefusesACheckpointOfAnotherNetwork) {
   EXPECT_EQ(l.status().code(), Status::Code::kFailedPrecondition) << l.status().ToString();
 }
 
+TEST_F(IngestTest, AHelloOnANewConnectionRetiresTheActorsOldOne) {
+  Open();
+  FakeActor old_socket(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(old_socket.SayHello(4).accepted());
+  ASSERT_TRUE(old_socket.Deliver(MakeBatch(4, 1, 5)).accepted());
+  FakeActor new_socket(context_, learner_->ingest_endpoint());  // the actor renewed its socket
+  EXPECT_EQ(new_socket.SayHello(4).sequence(), 1u);
+  proto::Ack stale = old_socket.Deliver(MakeBatch(4, 2, 5));
+  EXPECT_FALSE(stale.accepted());
+  EXPECT_EQ(stale.error().rfind("unknown_actor:", 0), 0u) << stale.error();
+  EXPECT_TRUE(new_socket.Deliver(MakeBatch(4, 2, 5)).accepted());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 10u);
+}
+
 }  // namespace
 }  // namespace mimic::learner
