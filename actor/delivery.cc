@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "common/core/logging.h"
 #include "common/core/signals.h"
 #include "common/transport/codec.h"
 
@@ -181,7 +182,7 @@ Status Delivery::Receive() {
       ++counters_.garbage;  // oversized or too many frames: already consumed and dropped
       if (WorthLogging(counters_.garbage)) {
         spdlog::warn("event=garbage garbage={} reason={}", counters_.garbage,
-                     received.status().message());
+                     LogValue(received.status().message()));
       }
       continue;
     }
@@ -199,7 +200,8 @@ Status Delivery::Receive() {
     if (!st.ok()) {
       ++counters_.garbage;
       if (WorthLogging(counters_.garbage)) {
-        spdlog::warn("event=garbage garbage={} reason={}", counters_.garbage, st.message());
+        spdlog::warn("event=garbage garbage={} reason={}", counters_.garbage,
+                     LogValue(st.message()));
       }
       continue;
     }
@@ -238,7 +240,7 @@ Status Delivery::HandleAck(const proto::Ack& ack) {
   if (!ack.accepted()) {
     ++counters_.refused;
     spdlog::warn("event=refused sequence={} transitions={} reason={}", it->sequence,
-                 it->transitions, ack.error().empty() ? "unknown" : ack.error());
+                 it->transitions, LogValue(ack.error().empty() ? "unknown" : ack.error()));
   } else {
     ++counters_.acked;
     counters_.acked_transitions += static_cast<uint64_t>(it->transitions);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "common/core/logging.h"
 #include "common/transport/codec.h"
 
 namespace mimic::actor {
@@ -44,7 +45,8 @@ Result<bool> StreamReader::Next(proto::TransitionBatch* batch) {
     Status st = transport::DecodeInto(payload, batch);
     if (st.ok()) return true;
     ++skipped_;
-    spdlog::warn("event=bad_record frame={} reason={}", reader_->frames(), st.message());
+    spdlog::warn("event=bad_record frame={} reason={}", reader_->frames(),
+                 LogValue(st.message()));
   }
 }
 
@@ -67,7 +69,8 @@ Result<std::unique_ptr<StreamRecorder>> StreamRecorder::Open(const std::string& 
     NoteNumbering(batch, &last_sequence, &next_trial_id);
   }
   if (!(*reader)->stop_reason().empty()) {
-    spdlog::warn("event=record_truncated path={} reason={}", path, (*reader)->stop_reason());
+    spdlog::warn("event=record_truncated path={} reason={}", path,
+                 LogValue((*reader)->stop_reason()));
   }
   auto writer =
       transport::RecordWriter::OpenForAppend(path, (*reader)->valid_bytes(), StreamOptions());

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "actor/recorded_stream.h"
+#include "common/core/logging.h"
 
 namespace mimic::actor {
 namespace {
@@ -88,7 +89,7 @@ Result<ReplayResult> Replay(transport::Context& context, const ReplayOptions& op
   }
   if (!(*reader)->stop_reason().empty()) {
     spdlog::warn("event=stream_truncated file={} reason={}", options.file,
-                 (*reader)->stop_reason());
+                 LogValue((*reader)->stop_reason()));
   }
   result.bad_frames = (*reader)->skipped();
   result.complete = !stopped && (*delivery)->idle();
