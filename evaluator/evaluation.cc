@@ -32,7 +32,7 @@ void EvalSummary::Add(const TrialRecord& r) {
 }
 
 Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int trials,
-                              const StepObserver& observer) {
+                              const StepObserver& observer, const TrialObserver& trial_observer) {
   EvalSummary summary;
   for (int t = 0; t < trials; ++t) {
     MIMIC_RETURN_IF_ERROR(env.Reset());
@@ -47,7 +47,9 @@ Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int 
     if (status == world::TrialStatus::kServerDown) {
       return env.last_error().ok() ? Status::Unavailable("server down") : env.last_error();
     }
-    summary.Add({status, env.trial_steps()});
+    const TrialRecord record{status, env.trial_steps()};
+    if (trial_observer) trial_observer(env.State(), record);
+    summary.Add(record);
   }
   return summary;
 }

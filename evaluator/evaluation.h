@@ -34,8 +34,12 @@ struct EvalSummary {
 // Called after every step with the state the policy acted on and the action it chose.
 using StepObserver = std::function<void(const world::WorldState&, const world::Action&)>;
 
+// Called when a trial ends with its terminal state (the one after the last step) and record.
+using TrialObserver = std::function<void(const world::WorldState&, const TrialRecord&)>;
+
 // Plays `trials` trials (stops early, with an error, when the environment fails).
 Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int trials,
-                              const StepObserver& observer = {});
+                              const StepObserver& observer = {},
+                              const TrialObserver& trial_observer = {});
 
 }  // namespace mimic::evaluator

@@ -1,6 +1,7 @@
 // mimic-evaluator: plays a policy on HFO trials and reports how they end.
-//   --once: play N trials and print one summary line (issue 3).
-// The daemon mode (subscribe to snapshots, evaluate each) comes with the distributed service.
+//   --once: play N trials of --policy and print one summary line (issue 3).
+//   otherwise a daemon: evaluate every snapshot the learner publishes (evaluator/daemon.h,
+//   docs/SERVICE.md).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -8,12 +9,61 @@
 #include <memory>
 
 #include "common/core/logging.h"
-#include "common/env/embedded_environment.h"
-#include "common/env/rcss_environment.h"
+#include "common/core/signals.h"
 #include "common/policies/factory.h"
+#include "evaluator/arena.h"
+#include "evaluator/daemon.h"
 #include "evaluator/evaluation.h"
 
 using namespace mimic;
+
+namespace {
+
+int RunOnce(const evaluator::ArenaOptions& arena_options, const std::string& policy_name,
+            int trials) {
+  auto policy = policies::MakePolicy(policy_name, evaluator::PolicySeed(arena_options.seed));
+  if (!policy.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: --policy: %s\n", policy.status().message().c_str());
+    return 2;
+  }
+  if (Status st = evaluator::CheckArenaOptions(arena_options); !st.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
+    return 2;
+  }
+  auto arena = evaluator::MakeArena(arena_options);
+  if (!arena.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: %s\n", arena.status().ToString().c_str());
+    return 1;
+  }
+  auto summary = evaluator::RunTrials(*arena->environment, **policy, trials);
+  if (!summary.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
+    return 1;
+  }
+  std::printf("%s\n", summary->ToLine().c_str());
+  return 0;
+}
+
+int RunDaemon(evaluator::DaemonOptions options) {
+  options.wake_on_shutdown = true;
+  InstallShutdownHandlers();
+  transport::Context context;
+  auto daemon = evaluator::Daemon::Create(context, std::move(options));
+  if (!daemon.ok()) {
+    spdlog::error("event=bad_flag reason={}", LogValue(daemon.status().ToString()));
+    return 2;
+  }
+  const Status st = (*daemon)->Run(ShutdownRequested);
+  const evaluator::DaemonCounters& c = (*daemon)->counters();
+  spdlog::info("event=exit status={} evaluated={} received={} superseded={} garbage={} "
+               "bad_snapshots={} reports_sent={} reports_dropped={}",
+               st.ok() ? "ok" : "failed", c.evaluated, c.received, c.superseded, c.garbage,
+               c.bad_snapshots, c.reports_sent, c.reports_dropped);
+  if (!st.ok()) spdlog::error("event=failed reason={}", LogValue(st.ToString()));
+  return st.ok() ? 0 : 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"mimic-evaluator: plays a policy on HFO trials and reports how they end"};
@@ -21,27 +71,30 @@ int main(int argc, char** argv) {
   std::string policy_name = "deterministic";
   std::string task_name = "empty-goal";
   int trials = 100;
-  uint64_t seed = 1;
-  std::string server;
-  bool deterministic_sim = false;
-  std::string log_level = "warn";
+  evaluator::ArenaOptions arena;
+  evaluator::DaemonOptions daemon;
+  LogOptions log{"evaluator", "", ""};
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
-  app.add_option("--policy", policy_name, "deterministic | stochastic | mimic:PATH")->capture_default_str();
+  app.add_option("--policy", policy_name, "--once: deterministic | stochastic | mimic:PATH")->capture_default_str();
   app.add_option("--task", task_name, "empty-goal | keeper")->capture_default_str();
-  app.add_option("--trials", trials, "number of trials")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--seed", seed, "seed of placements, simulator noise and stochastic policies")->capture_default_str();
-  app.add_option("--server", server, "host:port of mimic-server or rcssserver (default: embedded)");
-  app.add_flag("--no-noise", deterministic_sim, "turn all simulator noise off");
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error")->capture_default_str();
+  app.add_option("--trials", trials, "number of trials (per snapshot in the daemon)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--seed", arena.seed, "seed of placements, simulator noise and stochastic policies")->capture_default_str();
+  app.add_option("--server", arena.server, "host:port of mimic-server or rcssserver (default: embedded)");
+  app.add_flag("--no-noise", arena.no_noise, "turn all simulator noise off");
+  app.add_option("--snapshots", daemon.snapshots, "daemon: SUB endpoint of the learner's snapshots")->capture_default_str();
+  app.add_option("--reports", daemon.reports, "daemon: PUSH endpoint for EvalReports (empty: off)")->capture_default_str();
+  app.add_option("--out", daemon.out_dir, "daemon: folder of evaluations.jsonl, learning_curve.svg, trials.svg")->capture_default_str();
+  app.add_flag("--exit-on-final", daemon.exit_on_final, "daemon: exit 0 after evaluating a snapshot marked final");
+  app.add_option("--draw-trials", daemon.drawn_trials, "daemon: trials of each snapshot drawn in trials.svg")->capture_default_str();
+  app.add_option("--evaluator-id", daemon.evaluator_id, "daemon: id in EvalReports (default: host:pid)");
+  app.add_option("--log-level", log.level, "trace|debug|info|warn|error (default: warn with --once, else info)");
+  app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
   CLI11_PARSE(app, argc, argv);
 
-  if (Status st = SetupLogging({"evaluator", log_level, ""}); !st.ok()) {
+  if (log.level.empty()) log.level = once ? "warn" : "info";
+  if (Status st = SetupLogging(log); !st.ok()) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", st.ToString().c_str());
-    return 2;
-  }
-  if (!once) {
-    std::fprintf(stderr, "mimic-evaluator: only --once is implemented so far (the daemon mode is not)\n");
     return 2;
   }
   auto task = env::ParseTask(task_name);
@@ -49,53 +102,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mimic-evaluator: --task: %s\n", task.status().message().c_str());
     return 2;
   }
-  auto policy = policies::MakePolicy(policy_name, Rng::DeriveSeed(seed, 2));
-  if (!policy.ok()) {
-    std::fprintf(stderr, "mimic-evaluator: --policy: %s\n", policy.status().message().c_str());
-    return 2;
-  }
-  env::TrialConfig trial;
-  trial.seed = seed;
-  std::unique_ptr<world::Policy> keeper;
-  if (*task == env::Task::kKeeper) {
-    keeper = policies::MakeKeeper(Rng::DeriveSeed(seed, 3));
-    if (!keeper) {
-      std::fprintf(stderr, "mimic-evaluator: the keeper is not implemented yet\n");
-      return 2;
-    }
-  }
-  std::unique_ptr<env::Environment> environment;
-  if (server.empty()) {
-    env::EmbeddedOptions options;
-    options.task = *task;
-    options.trial = trial;
-    options.sim_seed = Rng::DeriveSeed(seed, 1);
-    if (deterministic_sim) options.params.DisableNoise();
-    environment = std::make_unique<env::EmbeddedEnvironment>(options, keeper.get());
-  } else {
-    env::RcssOptions options;
-    options.task = *task;
-    options.trial = trial;
-    if (Status st = env::ParseServerAddress(server, &options); !st.ok()) {
-      std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
-      return 2;
-    }
-    if (deterministic_sim) {
-      std::fprintf(stderr, "mimic-evaluator: --no-noise is a server setting with --server (server::player_rand=0 ...)\n");
-      return 2;
-    }
-    auto rcss = env::RcssEnvironment::Create(options, keeper.get());
-    if (!rcss.ok()) {
-      std::fprintf(stderr, "mimic-evaluator: %s\n", rcss.status().ToString().c_str());
-      return 1;
-    }
-    environment = std::move(*rcss);
-  }
-  auto summary = evaluator::RunTrials(*environment, **policy, trials);
-  if (!summary.ok()) {
-    std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
-    return 1;
-  }
-  std::printf("%s\n", summary->ToLine().c_str());
-  return 0;
+  arena.task = *task;
+  if (once) return RunOnce(arena, policy_name, trials);
+  daemon.arena = arena;
+  daemon.trials = trials;
+  return RunDaemon(std::move(daemon));
 }

@@ -1,0 +1,291 @@
+#include "evaluator/daemon.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <utility>
+
+#include "common/core/logging.h"
+#include "common/core/signals.h"
+#include "common/policies/mimic_policy.h"
+#include "common/transport/atomic_file.h"
+#include "common/transport/codec.h"
+
+namespace mimic::evaluator {
+namespace {
+
+using std::chrono::milliseconds;
+using Clock = std::chrono::steady_clock;
+
+// Snapshots are megabytes: hold only a few in the socket; the learner's PUB buffers the rest.
+constexpr int kSnapshotQueue = 16;
+// Messages taken per NextSnapshot at most, so a flood cannot keep the evaluator from playing.
+constexpr int kMaxDrain = 1000;
+
+bool WorthLogging(uint64_t count) { return count <= 10 || count % 1000 == 0; }
+
+std::string DefaultEvaluatorId() {
+  char host[256] = {};
+  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
+  return std::string(host) + ":" + std::to_string(getpid());
+}
+
+uint64_t UnixMs() {
+  return static_cast<uint64_t>(std::chrono::duration_cast<milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count());
+}
+
+proto::Task TaskProto(env::Task task) {
+  return task == env::Task::kKeeper ? proto::TASK_KEEPER : proto::TASK_EMPTY_GOAL;
+}
+
+Result<std::unique_ptr<world::Policy>> GreedyMimic(const proto::WeightSnapshot& snapshot) {
+  auto policy = policies::MakeMimicPolicy(snapshot);
+  if (!policy.ok()) return policy.status();
+  return std::unique_ptr<world::Policy>(std::move(*policy));
+}
+
+}  // namespace
+
+Daemon::Daemon(transport::Context&, DaemonOptions options) : options_(std::move(options)) {
+  if (options_.evaluator_id.empty()) options_.evaluator_id = DefaultEvaluatorId();
+  if (!options_.policy_loader) options_.policy_loader = GreedyMimic;
+}
+
+Daemon::~Daemon() = default;
+
+std::string Daemon::jsonl_path() const { return options_.out_dir + "/evaluations.jsonl"; }
+std::string Daemon::learning_curve_path() const { return options_.out_dir + "/learning_curve.svg"; }
+std::string Daemon::trials_path() const { return options_.out_dir + "/trials.svg"; }
+
+Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, DaemonOptions options) {
+  if (options.trials < 1) return Status::InvalidArgument("--trials must be at least 1");
+  if (options.drawn_trials < 0) return Status::InvalidArgument("drawn trials must be >= 0");
+  MIMIC_RETURN_IF_ERROR(CheckArenaOptions(options.arena));
+  std::unique_ptr<Daemon> d(new Daemon(context, std::move(options)));
+  const DaemonOptions& o = d->options_;
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) return Status::IoError("cannot create --out " + o.out_dir + ": " + ec.message());
+
+  auto endpoint = transport::ResolveEndpoint(o.snapshots);
+  if (!endpoint.ok()) return endpoint.status();
+  transport::SocketOptions sub;
+  sub.recv_hwm = kSnapshotQueue;
+  auto snapshots = transport::Socket::Create(context, transport::SocketType::kSub, sub);
+  if (!snapshots.ok()) return snapshots.status();
+  MIMIC_RETURN_IF_ERROR(snapshots->Subscribe(transport::kSnapshotTopic));
+  MIMIC_RETURN_IF_ERROR(snapshots->Connect(*endpoint));
+  d->snapshots_.emplace(std::move(*snapshots));
+
+  if (!o.reports.empty()) {
+    auto reports_endpoint = transport::ResolveEndpoint(o.reports);
+    if (!reports_endpoint.ok()) return reports_endpoint.status();
+    transport::SocketOptions push;
+    push.linger_ms = 1000;  // the last report (of the final snapshot) gets a moment to leave
+    push.send_hwm = 100;
+    auto reports = transport::Socket::Create(context, transport::SocketType::kPush, push);
+    if (!reports.ok()) return reports.status();
+    MIMIC_RETURN_IF_ERROR(reports->Connect(*reports_endpoint));
+    d->reports_.emplace(std::move(*reports));
+  }
+
+  int bad_lines = 0;
+  auto history = LoadJsonLines(d->jsonl_path(), &bad_lines);
+  if (!history.ok()) return history.status();
+  d->history_ = std::move(*history);
+  if (bad_lines > 0) {
+    spdlog::warn("event=history_bad_lines path={} bad_lines={}", d->jsonl_path(), bad_lines);
+  }
+  spdlog::info("event=start snapshots={} reports={} task={} trials={} seed={} server={} out={} "
+               "history={}",
+               *endpoint, o.reports.empty() ? "off" : o.reports, env::TaskName(o.arena.task),
+               o.trials, o.arena.seed, o.arena.server.empty() ? "embedded" : o.arena.server,
+               o.out_dir, d->history_.size());
+  return d;
+}
+
+void Daemon::CountGarbage(const std::string& reason) {
+  ++counters_.garbage;
+  if (WorthLogging(counters_.garbage)) {
+    spdlog::warn("event=garbage garbage={} reason={}", counters_.garbage, LogValue(reason));
+  }
+}
+
+Result<std::optional<proto::WeightSnapshot>> Daemon::NextSnapshot(milliseconds wait) {
+  transport::Poller poller;
+  poller.Add(*snapshots_);
+  if (options_.wake_on_shutdown && !ShutdownRequested()) poller.AddFd(ShutdownFd());
+  auto ready = poller.Wait(wait);
+  if (!ready.ok()) return ready.status();
+
+  std::optional<proto::WeightSnapshot> newest;
+  proto::WeightSnapshot candidate;
+  for (int i = 0; i < kMaxDrain; ++i) {
+    auto received = snapshots_->Recv(transport::Wait::kDontWait);
+    if (!received.ok()) {
+      if (received.status().code() != Status::Code::kInvalidArgument) return received.status();
+      CountGarbage(received.status().message());  // oversized or too many frames: dropped
+      continue;
+    }
+    if (!received->has_value()) break;
+    const transport::Message& m = **received;
+    if (m.size() != 2 || m.frame(0) != transport::kSnapshotTopic) {
+      CountGarbage("not a [snapshot, WeightSnapshot] message (" + std::to_string(m.size()) +
+                   " frames)");
+      continue;
+    }
+    if (Status st = transport::DecodeInto(m.frame(1), &candidate); !st.ok()) {
+      CountGarbage(st.message());
+      continue;
+    }
+    ++counters_.received;
+    if (newest) ++counters_.superseded;
+    newest = std::move(candidate);
+    candidate = proto::WeightSnapshot();
+  }
+  if (newest && last_evaluated_ &&
+      *last_evaluated_ == std::make_pair(newest->version(), newest->checksum())) {
+    ++counters_.repeats;
+    return std::optional<proto::WeightSnapshot>();
+  }
+  return newest;
+}
+
+Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const StopFn& stop) {
+  auto policy = options_.policy_loader(snapshot);
+  if (!policy.ok()) {
+    ++counters_.bad_snapshots;
+    spdlog::warn("event=bad_snapshot version={} reason={}", snapshot.version(),
+                 LogValue(policy.status().ToString()));
+    return policy.status();
+  }
+  const auto failed = [&](const Status& st) {
+    spdlog::error("event=eval_failed version={} reason={}", snapshot.version(),
+                  LogValue(st.ToString()));
+    return st;
+  };
+  // Embedded: a fresh arena per snapshot, so every snapshot plays the same trials.
+  std::optional<Arena> fresh;
+  Arena* arena = nullptr;
+  if (options_.arena.server.empty()) {
+    auto made = MakeArena(options_.arena);
+    if (!made.ok()) return failed(made.status());
+    fresh.emplace(std::move(*made));
+    arena = &*fresh;
+  } else {
+    if (!server_arena_) {
+      auto made = MakeArena(options_.arena);
+      if (!made.ok()) return failed(made.status());
+      server_arena_.emplace(std::move(*made));
+    }
+    arena = &*server_arena_;
+  }
+
+  const Clock::time_point started = Clock::now();
+  EvalSummary summary;
+  std::vector<TrialPath> drawn;
+  TrialPath current;
+  const auto drawing = [&] { return static_cast<int>(drawn.size()) < options_.drawn_trials; };
+  const auto note = [&](const world::WorldState& s) {
+    current.agent.push_back(s.self.pos);
+    current.ball.push_back(s.ball.pos);
+    if (s.num_opponents > 0) current.keeper.push_back(s.opponents[0].pos);
+  };
+  const StepObserver on_step = [&](const world::WorldState& s, const world::Action&) {
+    if (drawing()) note(s);
+  };
+  const TrialObserver on_end = [&](const world::WorldState& s, const TrialRecord& r) {
+    summary.Add(r);
+    if (!drawing()) return;
+    note(s);
+    current.status = r.status;
+    current.steps = r.steps;
+    drawn.push_back(std::move(current));
+    current = TrialPath();
+  };
+  for (int t = 0; t < options_.trials; ++t) {
+    if (stop && stop()) return Status::Unavailable("stopped during an evaluation");
+    auto played = RunTrials(*arena->environment, **policy, 1, on_step, on_end);
+    if (!played.ok()) {
+      server_arena_.reset();  // a server that failed is reconnected for the next snapshot
+      return failed(played.status());
+    }
+  }
+
+  EvalRecord record = RecordOf(snapshot);
+  record.summary = summary;
+  record.eval_s = std::chrono::duration<double>(Clock::now() - started).count();
+  record.unix_ms = UnixMs();
+  ++counters_.evaluated;
+  last_evaluated_ = {snapshot.version(), snapshot.checksum()};
+  spdlog::info("{}", LogLine(record));
+  if (Status st = AppendJsonLine(jsonl_path(), record); !st.ok()) {
+    spdlog::error("event=write_failed path={} reason={}", jsonl_path(), LogValue(st.message()));
+  }
+  SendReport(record);
+  history_.push_back(record);
+  drawn_ = std::move(drawn);
+  WritePictures(snapshot);
+  return record;
+}
+
+void Daemon::SendReport(const EvalRecord& record) {
+  if (!reports_) return;
+  std::string bytes;
+  Status st = transport::Encode(
+      ToEvalReport(record, TaskProto(options_.arena.task), options_.evaluator_id), &bytes);
+  bool sent = false;
+  if (st.ok()) {
+    auto r = reports_->Send({bytes});
+    if (r.ok()) {
+      sent = *r;
+    } else {
+      st = r.status();
+    }
+  }
+  if (sent) {
+    ++counters_.reports_sent;
+  } else {
+    ++counters_.reports_dropped;
+    spdlog::warn("event=report_dropped version={} reason={}", record.version,
+                 st.ok() ? "the learner is not taking reports" : LogValue(st.message()));
+  }
+}
+
+void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
+  transport::AtomicFileOptions no_sync;
+  no_sync.sync = false;  // pictures are redrawn at the next snapshot anyway
+  const std::string title = "snapshot " + std::to_string(snapshot.version()) + " (epoch " +
+                            std::to_string(snapshot.epoch()) + ", " +
+                            std::to_string(snapshot.samples_seen()) + " samples): " +
+                            std::string(env::TaskName(options_.arena.task));
+  for (const auto& [path, svg] :
+       {std::pair{learning_curve_path(), LearningCurveSvg(history_)},
+        std::pair{trials_path(), TrialsSvg(drawn_, title)}}) {
+    if (Status st = transport::ReplaceFileAtomically(path, svg, no_sync); !st.ok()) {
+      spdlog::error("event=write_failed path={} reason={}", path, LogValue(st.message()));
+    }
+  }
+}
+
+Status Daemon::Run(const StopFn& stop) {
+  while (!(stop && stop())) {
+    auto next = NextSnapshot(milliseconds(200));
+    if (!next.ok()) return next.status();
+    if (!next->has_value()) continue;
+    const bool final = (*next)->final();
+    auto record = Evaluate(**next, stop);
+    if (!record.ok()) continue;  // logged; the next snapshot may do better
+    if (final && options_.exit_on_final) {
+      spdlog::info("event=final version={} goal_pct={:.2f}", record->version,
+                   record->summary.goal_pct());
+      return Status::Ok();
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace mimic::evaluator

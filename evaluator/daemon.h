@@ -1,0 +1,109 @@
+// mimic-evaluator's daemon mode: a SUB socket on the learner's snapshots (topic "snapshot");
+// whenever snapshots are waiting, all of them are taken and only the newest is kept; it is played
+// greedily (the mimic policy) on K trials, and the evaluation is written out four ways: one
+// event=eval log line, one evaluations.jsonl record, an EvalReport pushed to the learner (when a
+// reports endpoint is given), and the two pictures (learning_curve.svg over every evaluation so
+// far, trials.svg with a few trials of this snapshot).
+//
+// Every snapshot is played on the same trials (the arena's seed), so goal rates of different
+// snapshots compare directly and equal `mimic-evaluator --once --policy mimic:PATH` with the
+// same seed. Anything on the SUB socket that is not a valid snapshot (wrong frames or topic, not
+// a WeightSnapshot, a network the policy refuses) is counted, logged and skipped.
+//
+// Thread safety: one thread at a time.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/transport/zmq_socket.h"
+#include "common/world/policy.h"
+#include "evaluator/arena.h"
+#include "evaluator/report.h"
+#include "evaluator/svg.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::evaluator {
+
+// Asked between trials and waits whether to stop; the daemon passes mimic::ShutdownRequested.
+using StopFn = std::function<bool()>;
+// The policy a snapshot plays: policies::MakeMimicPolicy unless a test puts in another.
+using PolicyLoader =
+    std::function<Result<std::unique_ptr<world::Policy>>(const proto::WeightSnapshot&)>;
+
+struct DaemonOptions {
+  std::string snapshots = "tcp://127.0.0.1:5556";  // SUB connects here
+  std::string reports = "tcp://127.0.0.1:5557";    // PUSH connects here; empty: no reports
+  ArenaOptions arena;                              // task, seed, server
+  int trials = 100;                                // K trials per snapshot
+  std::string out_dir = ".";                       // evaluations.jsonl, learning_curve.svg, trials.svg
+  bool exit_on_final = false;                      // Run returns after a snapshot marked final
+  int drawn_trials = 5;                            // trials of each snapshot drawn in trials.svg
+  std::string evaluator_id;                        // in EvalReports; empty: host:pid
+  bool wake_on_shutdown = false;                   // waits also wake on SIGINT/SIGTERM
+  PolicyLoader policy_loader;                      // empty: the greedy mimic policy
+};
+
+struct DaemonCounters {
+  uint64_t received = 0;       // valid snapshots received
+  uint64_t superseded = 0;     // received but a newer one came before they were played
+  uint64_t repeats = 0;        // the snapshot last evaluated, again: skipped
+  uint64_t garbage = 0;        // messages that were not a valid snapshot
+  uint64_t bad_snapshots = 0;  // decoded, but the policy refused the network
+  uint64_t evaluated = 0;
+  uint64_t reports_sent = 0;
+  uint64_t reports_dropped = 0;  // the learner was not taking them
+};
+
+class Daemon {
+ public:
+  // Connects the sockets, creates out_dir and reads earlier evaluations from evaluations.jsonl
+  // (a restarted evaluator goes on drawing the same curve). kInvalidArgument for bad options.
+  static Result<std::unique_ptr<Daemon>> Create(transport::Context& context, DaemonOptions options);
+  ~Daemon();
+
+  // Waits up to `wait` for a message, then takes every message waiting and returns the newest
+  // valid snapshot; empty when there is none or it is the one evaluated last.
+  Result<std::optional<proto::WeightSnapshot>> NextSnapshot(std::chrono::milliseconds wait);
+
+  // Plays the snapshot on K trials and writes the log line, the JSONL record, the report and the
+  // pictures. The policy's error for a network it refuses (counted in bad_snapshots), the
+  // environment's when it fails, kUnavailable when stop() said stop.
+  Result<EvalRecord> Evaluate(const proto::WeightSnapshot& snapshot, const StopFn& stop);
+
+  // NextSnapshot and Evaluate until stop(), or until a final snapshot is evaluated with
+  // exit_on_final. An error only when a socket breaks.
+  Status Run(const StopFn& stop);
+
+  const DaemonCounters& counters() const { return counters_; }
+  // Every evaluation, earlier runs' included, in order.
+  const std::vector<EvalRecord>& history() const { return history_; }
+  // The trials drawn for the latest evaluation.
+  const std::vector<TrialPath>& drawn() const { return drawn_; }
+  std::string jsonl_path() const;
+  std::string learning_curve_path() const;
+  std::string trials_path() const;
+
+ private:
+  Daemon(transport::Context& context, DaemonOptions options);
+  void CountGarbage(const std::string& reason);
+  void SendReport(const EvalRecord& record);
+  void WritePictures(const proto::WeightSnapshot& snapshot);
+
+  DaemonOptions options_;
+  std::optional<transport::Socket> snapshots_;
+  std::optional<transport::Socket> reports_;
+  std::optional<Arena> server_arena_;  // with --server: one connection for every evaluation
+  std::vector<EvalRecord> history_;
+  std::vector<TrialPath> drawn_;
+  std::optional<std::pair<uint64_t, uint32_t>> last_evaluated_;  // version, checksum
+  DaemonCounters counters_;
+};
+
+}  // namespace mimic::evaluator

@@ -1,0 +1,244 @@
+#include "evaluator/svg.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace mimic::evaluator {
+namespace {
+
+std::string Escape(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// A few round tick values covering [0, hi].
+std::vector<double> Ticks(double hi) {
+  if (!(hi > 0)) return {0.0};
+  const double raw = hi / 4;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    step = m * magnitude;
+    if (step >= raw) break;
+  }
+  std::vector<double> ticks;
+  for (double t = 0; t <= hi * 1.0001; t += step) ticks.push_back(t);
+  return ticks;
+}
+
+std::string Number(double v) {
+  if (v != 0 && (std::fabs(v) >= 1e5 || std::fabs(v) < 1e-2)) return fmt::format("{:.3g}", v);
+  return fmt::format("{:g}", std::round(v * 1000) / 1000);
+}
+
+std::string Header(double width, double height) {
+  return fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
+      "viewBox=\"0 0 {0} {1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n",
+      width, height);
+}
+
+std::string Text(double x, double y, std::string_view text, std::string_view extra = "") {
+  return fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\"{}{}>{}</text>\n", x, y,
+                     extra.empty() ? "" : " ", extra, Escape(text));
+}
+
+std::string Polyline(const std::vector<std::pair<double, double>>& points, std::string_view style) {
+  std::string d;
+  for (const auto& [x, y] : points) d += fmt::format("{:.1f},{:.1f} ", x, y);
+  if (!d.empty()) d.pop_back();
+  return fmt::format("<polyline points=\"{}\" fill=\"none\" {}/>\n", d, style);
+}
+
+// One panel of the learning curve: a frame, ticks, and one line per series.
+struct Series {
+  std::string label;
+  std::string style;  // stroke attributes
+  std::function<std::optional<double>(const EvalRecord&)> value;
+};
+
+std::string Panel(const std::vector<EvalRecord>& records, double top, std::string_view title,
+                  const std::vector<Series>& series, std::optional<double> y_max) {
+  constexpr double kLeft = 70, kWidth = 600, kHeight = 160;
+  double x_hi = 0, y_hi = y_max.value_or(0);
+  for (const EvalRecord& r : records) {
+    x_hi = std::max(x_hi, static_cast<double>(r.samples_seen));
+    if (!y_max) {
+      for (const Series& s : series) {
+        if (auto v = s.value(r); v && std::isfinite(*v)) y_hi = std::max(y_hi, *v * 1.1);
+      }
+    }
+  }
+  if (x_hi <= 0) x_hi = 1;
+  if (y_hi <= 0) y_hi = 1;
+  const auto px = [&](double x) { return kLeft + kWidth * x / x_hi; };
+  const auto py = [&](double y) { return top + kHeight - kHeight * y / y_hi; };
+
+  std::string out = fmt::format("<g class=\"panel\">\n");
+  out += Text(kLeft, top - 8, title, "font-weight=\"bold\"");
+  out += fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888\"/>\n",
+      kLeft, top, kWidth, kHeight);
+  for (double t : Ticks(y_hi)) {
+    out += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#eee\"/>\n",
+                       kLeft, py(t), kLeft + kWidth, py(t));
+    out += Text(kLeft - 6, py(t) + 4, Number(t), "text-anchor=\"end\"");
+  }
+  for (double t : Ticks(x_hi)) {
+    out += Text(px(t), top + kHeight + 14, Number(t), "text-anchor=\"middle\"");
+  }
+  double legend_x = kLeft + kWidth - 10;
+  for (auto it = series.rbegin(); it != series.rend(); ++it) {
+    std::vector<std::pair<double, double>> points;
+    for (const EvalRecord& r : records) {
+      if (auto v = it->value(r); v && std::isfinite(*v)) {
+        points.push_back({px(static_cast<double>(r.samples_seen)), py(*v)});
+      }
+    }
+    if (points.size() == 1) {
+      out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" {}/>\n", points[0].first,
+                         points[0].second, it->style);
+    } else if (!points.empty()) {
+      out += Polyline(points, it->style);
+    }
+    out += Text(legend_x, top + 16, it->label, "text-anchor=\"end\"");
+    out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" {}/>\n",
+                       legend_x - 90 - 22, top + 12, legend_x - 90, top + 12, it->style);
+    legend_x -= 150;
+  }
+  out += "</g>\n";
+  return out;
+}
+
+// Figure colours for up to eight trials (then they repeat).
+constexpr const char* kTrialColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                         "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+
+std::string_view Outcome(world::TrialStatus s) {
+  switch (s) {
+    case world::TrialStatus::kGoal: return "goal";
+    case world::TrialStatus::kCapturedByDefense: return "captured";
+    case world::TrialStatus::kOutOfBounds: return "out of bounds";
+    case world::TrialStatus::kOutOfTime: return "out of time";
+    default: return "unfinished";
+  }
+}
+
+}  // namespace
+
+std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted) {
+  std::vector<EvalRecord> records = unsorted;
+  std::stable_sort(records.begin(), records.end(), [](const EvalRecord& a, const EvalRecord& b) {
+    return a.samples_seen < b.samples_seen;
+  });
+  const auto loss = [](bool heldout, bool softmax) {
+    return [=](const EvalRecord& r) -> std::optional<double> {
+      const auto& l = heldout ? r.heldout : r.train;
+      if (!l) return std::nullopt;
+      return softmax ? l->softmax_loss : l->euclidean_loss;
+    };
+  };
+  const std::string dashed = "stroke-dasharray=\"6,4\"";
+  std::string out = Header(700, 660);
+  out += Text(70, 24, "mimic: learning curve against training samples",
+              "font-size=\"15\" font-weight=\"bold\"");
+  if (records.empty()) out += Text(70, 44, "no evaluations yet");
+  out += Panel(records, 60, "goal % (greedy mimic policy)",
+               {{"goal %", "stroke=\"#2ca02c\" stroke-width=\"2\" fill=\"#2ca02c\"",
+                 [](const EvalRecord& r) -> std::optional<double> { return r.summary.goal_pct(); }}},
+               100.0);
+  out += Panel(records, 260, "softmax loss (actions)",
+               {{"held-out", "stroke=\"#1f77b4\" stroke-width=\"2\" fill=\"#1f77b4\"", loss(true, true)},
+                {"train", "stroke=\"#1f77b4\" stroke-width=\"1.5\" fill=\"#1f77b4\" " + dashed,
+                 loss(false, true)}},
+               std::nullopt);
+  out += Panel(records, 460, "euclidean loss (parameters)",
+               {{"held-out", "stroke=\"#d62728\" stroke-width=\"2\" fill=\"#d62728\"", loss(true, false)},
+                {"train", "stroke=\"#d62728\" stroke-width=\"1.5\" fill=\"#d62728\" " + dashed,
+                 loss(false, false)}},
+               std::nullopt);
+  out += Text(370, 650, "training samples seen", "text-anchor=\"middle\"");
+  out += "</svg>\n";
+  return out;
+}
+
+std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view title) {
+  // The attacking half, x in [-2, 57.5], y in [-36, 36]; 10 px per metre, y down as on the
+  // soccer monitor.
+  constexpr double kScale = 10, kX0 = -2, kY0 = -36, kTop = 40;
+  const auto px = [](double x) { return (x - kX0) * kScale; };
+  const auto py = [](double y) { return kTop + (y - kY0) * kScale; };
+  const auto rect = [&](double x0, double y0, double x1, double y1, std::string_view style) {
+    return fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" {}/>\n",
+                       px(x0), py(y0), (x1 - x0) * kScale, (y1 - y0) * kScale, style);
+  };
+  const double width = px(57.5) + 220;  // room for the legend
+  const double height = py(36) + 10;
+  std::string out = Header(width, height);
+  out += Text(10, 24, title, "font-size=\"15\" font-weight=\"bold\"");
+  // The field: half-way line at x = 0, penalty and goal areas, the goal, the penalty spot.
+  const std::string line = "fill=\"none\" stroke=\"white\" stroke-width=\"2\"";
+  out += rect(kX0, kY0, 57.5, 36, "fill=\"#3a8f3a\"");
+  out += rect(0, -34, 52.5, 34, line);
+  out += rect(52.5 - 16.5, -20.16, 52.5, 20.16, line);
+  out += rect(52.5 - 5.5, -9.16, 52.5, 9.16, line);
+  out += rect(52.5, -7.01, 54.5, 7.01, "fill=\"#ddd\" stroke=\"white\" stroke-width=\"2\"");
+  out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2\" fill=\"white\"/>\n", px(41.5), py(0));
+  out += fmt::format("<path d=\"M {:.1f} {:.1f} A {:.1f} {:.1f} 0 0 1 {:.1f} {:.1f}\" {}/>\n", px(0),
+                     py(-9.15), 9.15 * kScale, 9.15 * kScale, px(0), py(9.15), line);
+
+  const auto points = [&](const std::vector<Vec2>& path) {
+    std::vector<std::pair<double, double>> p;
+    for (const Vec2& v : path) p.push_back({px(v.x), py(v.y)});
+    return p;
+  };
+  const double legend_x = px(57.5) + 16;
+  out += Text(legend_x, 60, "agent: solid, ball: dashed,");
+  out += Text(legend_x, 76, "keeper: dotted; o start, x end");
+  for (size_t i = 0; i < trials.size(); ++i) {
+    const TrialPath& t = trials[i];
+    const std::string colour = kTrialColours[i % std::size(kTrialColours)];
+    out += fmt::format("<g class=\"trial\" data-outcome=\"{}\">\n", Outcome(t.status));
+    if (!t.keeper.empty()) {
+      out += Polyline(points(t.keeper),
+                      "stroke=\"" + colour + "\" stroke-width=\"1.5\" stroke-dasharray=\"1,3\"");
+    }
+    out += Polyline(points(t.ball), "stroke=\"" + colour + "\" stroke-width=\"1.5\" stroke-dasharray=\"5,3\"");
+    out += Polyline(points(t.agent), "stroke=\"" + colour + "\" stroke-width=\"2\"");
+    if (!t.agent.empty()) {
+      out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"none\" stroke=\"{}\"/>\n",
+                         px(t.agent.front().x), py(t.agent.front().y), colour);
+    }
+    if (!t.ball.empty()) {
+      const double x = px(t.ball.back().x), y = py(t.ball.back().y);
+      out += fmt::format(
+          "<path d=\"M {:.1f} {:.1f} l 8 8 m 0 -8 l -8 8\" stroke=\"{}\" stroke-width=\"2.5\"/>\n",
+          x - 4, y - 4, colour);
+    }
+    const double ly = 110 + 20 * static_cast<double>(i);
+    out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
+                       "stroke-width=\"3\"/>\n",
+                       legend_x, ly - 4, legend_x + 20, ly - 4, colour);
+    out += Text(legend_x + 26, ly, fmt::format("trial {}: {} ({} steps)", i + 1, Outcome(t.status), t.steps));
+    out += "</g>\n";
+  }
+  if (trials.empty()) out += Text(legend_x, 110, "no trials recorded");
+  out += "</svg>\n";
+  return out;
+}
+
+}  // namespace mimic::evaluator

@@ -1,0 +1,34 @@
+// The evaluator's two pictures, written as plain SVG by hand:
+//   learning_curve.svg  goal % and the two losses (softmax, euclidean; train dashed, held-out
+//                       solid) against training samples, one panel each
+//   trials.svg          a few trials of one snapshot on the half field: the agent's, the ball's
+//                       and the keeper's paths and how each trial ended (the paper's Figure 5)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/core/geometry.h"
+#include "common/world/action.h"
+#include "evaluator/report.h"
+
+namespace mimic::evaluator {
+
+// One trial as drawn: positions per step in the global frame (the offense attacks +x).
+struct TrialPath {
+  std::vector<Vec2> agent;
+  std::vector<Vec2> ball;
+  std::vector<Vec2> keeper;  // empty without a keeper
+  world::TrialStatus status = world::TrialStatus::kInGame;
+  int steps = 0;
+};
+
+// REQUIRES nothing: no records give empty axes with a note.
+std::string LearningCurveSvg(const std::vector<EvalRecord>& records);
+
+// `title` names the snapshot, e.g. "snapshot 12 (samples 480000)".
+std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view title);
+
+}  // namespace mimic::evaluator

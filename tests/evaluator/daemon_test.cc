@@ -1,0 +1,406 @@
+// The evaluator daemon: only the newest snapshot waiting is played, garbage on the SUB socket is
+// counted and skipped, every evaluation gives a valid JSONL record, an EvalReport and well-formed
+// SVGs, it scores a snapshot as --once does, and it exits after a final snapshot when told to.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "common/core/rng.h"
+#include "common/net/network.h"
+#include "common/net/snapshot.h"
+#include "common/policies/mimic_policy.h"
+#include "common/transport/codec.h"
+#include "evaluator/arena.h"
+#include "evaluator/daemon.h"
+#include "evaluator/evaluation.h"
+#include "evaluator/report.h"
+#include "evaluator/svg.h"
+
+namespace mimic::evaluator {
+namespace {
+
+using std::chrono::milliseconds;
+
+// A tiny network (58 inputs, one hidden layer of 8) with random weights, as a learner publishes it.
+proto::WeightSnapshot TinySnapshot(uint64_t version, bool final = false) {
+  net::NetworkSpec spec = net::NetworkSpec::Unified(58, {8});
+  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  auto network = net::Network::Create(spec);
+  EXPECT_TRUE(network.ok()) << network.status().ToString();
+  Rng rng(version);
+  network->InitGaussian(0.5f, rng);
+  proto::WeightSnapshot s;
+  net::WriteSnapshot(*network, {version, 1000 * version, static_cast<uint32_t>(version), 0}, &s);
+  s.set_final(final);
+  if (version > 1) {
+    s.mutable_train()->set_softmax_loss(1.0 / static_cast<double>(version));
+    s.mutable_train()->set_euclidean_loss(50.0 / static_cast<double>(version));
+    s.mutable_heldout()->set_softmax_loss(1.2 / static_cast<double>(version));
+    s.mutable_heldout()->set_euclidean_loss(60.0 / static_cast<double>(version));
+  }
+  return s;
+}
+
+std::string Encoded(const proto::WeightSnapshot& s) {
+  std::string bytes;
+  EXPECT_TRUE(transport::Encode(s, &bytes).ok());
+  return bytes;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Basic XML structure: one root <svg>, every tag closed in order, no stray '<'.
+testing::AssertionResult WellFormedSvg(const std::string& text) {
+  if (text.rfind("<?xml", 0) != 0) return testing::AssertionFailure() << "no XML declaration";
+  std::vector<std::string> open;
+  int roots = 0;
+  size_t i = text.find("?>") + 2;
+  while ((i = text.find('<', i)) != std::string::npos) {
+    const size_t end = text.find('>', i);
+    if (end == std::string::npos) return testing::AssertionFailure() << "unclosed tag at " << i;
+    const std::string tag = text.substr(i + 1, end - i - 1);
+    if (tag.find('<') != std::string::npos) return testing::AssertionFailure() << "'<' in a tag";
+    if (tag[0] == '/') {
+      if (open.empty() || open.back() != tag.substr(1)) {
+        return testing::AssertionFailure() << "</" << tag.substr(1) << "> closes nothing open";
+      }
+      open.pop_back();
+    } else {
+      const std::string name = tag.substr(0, tag.find_first_of(" \n/"));
+      if (open.empty()) ++roots;
+      if (open.empty() && name != "svg") return testing::AssertionFailure() << "root " << name;
+      if (tag.back() != '/') open.push_back(name);
+    }
+    i = end + 1;
+  }
+  if (!open.empty()) return testing::AssertionFailure() << "<" << open.back() << "> not closed";
+  if (roots != 1) return testing::AssertionFailure() << roots << " roots";
+  return testing::AssertionSuccess();
+}
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t i = text.find(what); i != std::string::npos; i = text.find(what, i + 1)) ++n;
+  return n;
+}
+
+class DaemonTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    out_ = (std::filesystem::temp_directory_path() /
+            ("mimic_evaluator_test_" + std::to_string(getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name()))
+               .string();
+    std::filesystem::remove_all(out_);
+    auto pub = transport::Socket::Create(context_, transport::SocketType::kPub);
+    ASSERT_TRUE(pub.ok());
+    ASSERT_TRUE(pub->Bind("tcp://127.0.0.1:*").ok());
+    publish_endpoint_ = *pub->LastEndpoint();
+    pub_.emplace(std::move(*pub));
+  }
+  // MIMIC_KEEP_TEST_OUTPUT=1 keeps the files, to look at the pictures.
+  void TearDown() override {
+    if (!std::getenv("MIMIC_KEEP_TEST_OUTPUT")) std::filesystem::remove_all(out_);
+  }
+
+  DaemonOptions Options() const {
+    DaemonOptions o;
+    o.snapshots = publish_endpoint_;
+    o.reports = "";
+    o.trials = 6;
+    o.drawn_trials = 3;
+    o.out_dir = out_;
+    return o;
+  }
+  std::unique_ptr<Daemon> Make(const DaemonOptions& o) {
+    auto d = Daemon::Create(context_, o);
+    EXPECT_TRUE(d.ok()) << d.status().ToString();
+    return std::move(*d);
+  }
+  void Publish(const std::string& payload) {
+    ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, payload}).ok());
+  }
+  // PUB/SUB drops what is sent before the subscription arrives: publish a probe until one gets
+  // through, so what follows is seen.
+  void Subscribed(Daemon& d) {
+    for (int i = 0; i < 200; ++i) {
+      Publish(Encoded(TinySnapshot(999)));
+      auto got = d.NextSnapshot(milliseconds(10));
+      ASSERT_TRUE(got.ok());
+      if (got->has_value()) return;
+    }
+    FAIL() << "the subscription never came through";
+  }
+  // Everything published so far has arrived (tcp over loopback).
+  static void Settle() { std::this_thread::sleep_for(milliseconds(100)); }
+
+  transport::Context context_;
+  std::optional<transport::Socket> pub_;
+  std::string publish_endpoint_;
+  std::string out_;
+};
+
+TEST_F(DaemonTest, KeepsOnlyTheNewestSnapshotWaiting) {
+  auto d = Make(Options());
+  Subscribed(*d);
+  const uint64_t before = d->counters().received;
+  for (uint64_t v = 1; v <= 3; ++v) Publish(Encoded(TinySnapshot(v)));
+  Settle();
+  auto got = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(got.ok());
+  ASSERT_TRUE(got->has_value());
+  EXPECT_EQ((*got)->version(), 3u);
+  EXPECT_EQ(d->counters().received - before, 3u);
+  EXPECT_GE(d->counters().superseded, 2u);
+  auto none = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->has_value());
+}
+
+TEST_F(DaemonTest, SurvivesGarbageOnItsSocket) {
+  auto d = Make(Options());
+  Subscribed(*d);
+  const uint64_t garbage = d->counters().garbage;
+  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic}).ok());                 // one frame
+  ASSERT_TRUE(pub_->Send({"snapshot-other", "x"}).ok());                     // other topic
+  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, "\x08\xff\xff"}).ok()); // not a protobuf
+  proto::WeightSnapshot unversioned = TinySnapshot(4);
+  unversioned.set_schema_version(0);
+  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, unversioned.SerializeAsString()}).ok());
+  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, "a", "b"}).ok());       // three frames
+  Settle();
+  auto got = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(got.ok());
+  EXPECT_FALSE(got->has_value());
+  EXPECT_EQ(d->counters().garbage - garbage, 5u);
+
+  // A snapshot whose tensors do not fit its architecture: refused by the policy, counted.
+  proto::WeightSnapshot broken = TinySnapshot(5);
+  broken.mutable_tensors(0)->mutable_data()->RemoveLast();
+  Publish(Encoded(broken));
+  Settle();
+  got = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(got.ok() && got->has_value());
+  EXPECT_FALSE(d->Evaluate(**got, {}).ok());
+  EXPECT_EQ(d->counters().bad_snapshots, 1u);
+
+  // And a good one after all that is played as usual.
+  Publish(Encoded(TinySnapshot(6)));
+  Settle();
+  got = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(got.ok() && got->has_value());
+  auto record = d->Evaluate(**got, {});
+  ASSERT_TRUE(record.ok()) << record.status().ToString();
+  EXPECT_EQ(record->version, 6u);
+}
+
+TEST_F(DaemonTest, WritesJsonlAndWellFormedSvgs) {
+  auto d = Make(Options());
+  for (uint64_t v = 1; v <= 3; ++v) ASSERT_TRUE(d->Evaluate(TinySnapshot(v), {}).ok());
+
+  std::ifstream in(d->jsonl_path());
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    const nlohmann::json j = nlohmann::json::parse(line);  // throws (fails) when invalid
+    EXPECT_EQ(j.at("version").get<uint64_t>(), static_cast<uint64_t>(lines));
+    EXPECT_EQ(j.at("samples_seen").get<uint64_t>(), 1000u * lines);
+    EXPECT_EQ(j.at("trials").get<int>(), 6);
+    EXPECT_GE(j.at("goal_pct").get<double>(), 0.0);
+    EXPECT_EQ(j.at("captured").get<int>() + j.at("out_of_bounds").get<int>() +
+                  j.at("out_of_time").get<int>() + j.at("goals").get<int>(),
+              6);
+    if (lines == 1) {
+      EXPECT_TRUE(j.at("heldout").is_null());  // no epoch finished before the first snapshot
+    } else {
+      EXPECT_NEAR(j.at("heldout").at("softmax_loss").get<double>(), 1.2 / lines, 1e-12);
+      EXPECT_NEAR(j.at("train").at("euclidean_loss").get<double>(), 50.0 / lines, 1e-12);
+    }
+  }
+  EXPECT_EQ(lines, 3);
+
+  const std::string curve = Slurp(d->learning_curve_path());
+  EXPECT_TRUE(WellFormedSvg(curve));
+  EXPECT_EQ(Count(curve, "class=\"panel\""), 3u);
+  EXPECT_EQ(Count(curve, "<polyline"), 5u);  // goal %, and train + held-out of both losses
+
+  const std::string trials = Slurp(d->trials_path());
+  EXPECT_TRUE(WellFormedSvg(trials));
+  EXPECT_EQ(Count(trials, "class=\"trial\""), 3u);  // drawn_trials of the latest snapshot
+  EXPECT_EQ(Count(trials, "<polyline"), 6u);        // agent and ball each (no keeper)
+  ASSERT_EQ(d->drawn().size(), 3u);
+  for (const TrialPath& t : d->drawn()) {
+    EXPECT_EQ(t.agent.size(), static_cast<size_t>(t.steps) + 1);  // every step and the end
+    EXPECT_NE(t.status, world::TrialStatus::kInGame);
+    EXPECT_NE(Count(trials, "data-outcome=\""), 0u);
+  }
+}
+
+TEST_F(DaemonTest, KeeperTrialsDrawTheKeeper) {
+  DaemonOptions o = Options();
+  o.arena.task = env::Task::kKeeper;
+  auto d = Make(o);
+  net::NetworkSpec spec = net::NetworkSpec::Unified(66, {8});
+  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  spec.num_opponents = 1;
+  auto network = net::Network::Create(spec);
+  ASSERT_TRUE(network.ok());
+  Rng rng(3);
+  network->InitGaussian(0.5f, rng);
+  proto::WeightSnapshot s;
+  net::WriteSnapshot(*network, {1, 10, 1, 0}, &s);
+  ASSERT_TRUE(d->Evaluate(s, {}).ok());
+  const std::string trials = Slurp(d->trials_path());
+  EXPECT_TRUE(WellFormedSvg(trials));
+  EXPECT_EQ(Count(trials, "<polyline"), 9u);  // agent, ball and keeper of 3 trials
+  for (const TrialPath& t : d->drawn()) EXPECT_EQ(t.keeper.size(), t.agent.size());
+}
+
+TEST_F(DaemonTest, ScoresASnapshotAsOnceDoes) {
+  DaemonOptions o = Options();
+  o.trials = 10;
+  o.arena.seed = 7;
+  auto d = Make(o);
+  const proto::WeightSnapshot s = TinySnapshot(2);
+  auto record = d->Evaluate(s, {});
+  ASSERT_TRUE(record.ok());
+  // The same trials again: one arena of the same seed, the policy of the same snapshot.
+  auto arena = MakeArena(o.arena);
+  ASSERT_TRUE(arena.ok());
+  auto policy = policies::MakeMimicPolicy(s);
+  ASSERT_TRUE(policy.ok());
+  auto once = RunTrials(*arena->environment, **policy, 10);
+  ASSERT_TRUE(once.ok());
+  EXPECT_EQ(record->summary.ToLine(), once->ToLine());
+  // And a second evaluation of another snapshot plays the same placements (a fresh arena).
+  auto again = d->Evaluate(s, {});
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->summary.ToLine(), record->summary.ToLine());
+}
+
+TEST_F(DaemonTest, SkipsTheSnapshotItJustEvaluated) {
+  auto d = Make(Options());
+  Subscribed(*d);
+  Publish(Encoded(TinySnapshot(2)));
+  Settle();
+  auto got = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(got.ok() && got->has_value());
+  ASSERT_TRUE(d->Evaluate(**got, {}).ok());
+  Publish(Encoded(TinySnapshot(2)));  // republished
+  Settle();
+  got = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(got.ok());
+  EXPECT_FALSE(got->has_value());
+  EXPECT_EQ(d->counters().repeats, 1u);
+}
+
+TEST_F(DaemonTest, PushesAnEvalReportPerSnapshot) {
+  auto pull = transport::Socket::Create(context_, transport::SocketType::kPull);
+  ASSERT_TRUE(pull.ok());
+  ASSERT_TRUE(pull->Bind("tcp://127.0.0.1:*").ok());
+  DaemonOptions o = Options();
+  o.reports = *pull->LastEndpoint();
+  o.evaluator_id = "eval-test";
+  auto d = Make(o);
+  auto record = d->Evaluate(TinySnapshot(4), {});
+  ASSERT_TRUE(record.ok());
+  auto m = pull->Recv(milliseconds(2000));
+  ASSERT_TRUE(m.ok() && m->has_value());
+  ASSERT_EQ((*m)->size(), 1u);
+  auto report = transport::Decode<proto::EvalReport>((*m)->frame(0));
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_EQ(report->snapshot_version(), 4u);
+  EXPECT_EQ(report->samples_seen(), 4000u);
+  EXPECT_EQ(report->trials(), 6u);
+  EXPECT_EQ(report->goals(), static_cast<uint32_t>(record->summary.goals));
+  EXPECT_EQ(report->evaluator_id(), "eval-test");
+  EXPECT_EQ(report->task(), proto::TASK_EMPTY_GOAL);
+  EXPECT_EQ(d->counters().reports_sent, 1u);
+}
+
+TEST_F(DaemonTest, RestartedDaemonKeepsItsCurveAndSkipsATornLine) {
+  {
+    auto d = Make(Options());
+    ASSERT_TRUE(d->Evaluate(TinySnapshot(1), {}).ok());
+    ASSERT_TRUE(d->Evaluate(TinySnapshot(2), {}).ok());
+  }
+  {
+    std::ofstream torn(out_ + "/evaluations.jsonl", std::ios::app);
+    torn << "{\"version\": 3, \"samples";  // a crash in the middle of a line
+  }
+  auto d = Make(Options());
+  ASSERT_EQ(d->history().size(), 2u);
+  EXPECT_EQ(d->history()[1].version, 2u);
+}
+
+TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
+  DaemonOptions o = Options();
+  o.exit_on_final = true;
+  auto d = Make(o);
+  std::atomic<bool> done{false};
+  Status result;
+  std::thread runner([&] {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    result = d->Run([&] { return std::chrono::steady_clock::now() > give_up; });
+    done = true;
+  });
+  // Publish until the final one has been played (the first ones may beat the subscription).
+  for (int i = 0; i < 400 && !done; ++i) {
+    Publish(Encoded(TinySnapshot(1)));
+    Publish(Encoded(TinySnapshot(2, /*final=*/true)));
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  runner.join();
+  EXPECT_TRUE(result.ok()) << result.ToString();
+  ASSERT_FALSE(d->history().empty());
+  EXPECT_TRUE(d->history().back().final);
+  EXPECT_EQ(d->history().back().version, 2u);
+}
+
+TEST(Report, JsonLineRoundTripsAndGarbageIsRefused) {
+  EvalRecord r;
+  r.version = 9;
+  r.samples_seen = 123456;
+  r.epoch = 3;
+  r.final = true;
+  r.summary.Add({world::TrialStatus::kGoal, 40});
+  r.summary.Add({world::TrialStatus::kOutOfTime, 1000});
+  r.eval_s = 1.25;
+  r.unix_ms = 42;
+  r.heldout = EpochLosses{0.5, 12.0, 0.9};
+  auto back = ParseJsonLine(JsonLine(r));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(JsonLine(*back), JsonLine(r));
+  EXPECT_FALSE(back->train.has_value());
+  EXPECT_EQ(back->heldout, r.heldout);
+  for (const char* bad : {"", "[]", "{", "{\"version\": \"x\"}", "nonsense", "{\"version\": 1}"}) {
+    EXPECT_FALSE(ParseJsonLine(bad).ok()) << bad;
+  }
+  EXPECT_NE(LogLine(r).find("event=eval version=9 samples_seen=123456 epoch=3 goal_pct=50.00"),
+            std::string::npos);
+}
+
+TEST(Svg, EmptyInputsStillDrawWellFormedPictures) {
+  EXPECT_TRUE(WellFormedSvg(LearningCurveSvg({})));
+  EXPECT_TRUE(WellFormedSvg(TrialsSvg({}, "nothing <yet> & more")));
+  EvalRecord one;
+  one.samples_seen = 10;
+  EXPECT_TRUE(WellFormedSvg(LearningCurveSvg({one})));
+}
+
+}  // namespace
+}  // namespace mimic::evaluator
