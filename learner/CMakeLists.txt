@@ -1,6 +1,6 @@
 # learner: ingest (validation, dedupe, dataset log, acks), training (trainer, snapshots,
 # checkpoints) and the thin mimic-learner executable.
-add_library(mimic_learner options.cc validation.cc ingest.cc training.cc learner.cc)
+add_library(mimic_learner options.cc validation.cc ingest.cc training.cc learner.cc huge_pages.cc)
 target_link_libraries(mimic_learner PUBLIC mimic_transport mimic_net mimic_features mimic_world
                       mimic_core mimic_proto PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
 add_executable(mimic-learner main.cc)

@@ -8,11 +8,13 @@
 
 #include "common/core/logging.h"
 #include "common/core/signals.h"
+#include "learner/huge_pages.h"
 #include "learner/learner.h"
 
 using namespace mimic;
 
 int main(int argc, char** argv) {
+  learner::ReexecWithHugePageMalloc(argv);
   CLI::App app{"mimic-learner: dataset ingest, training and snapshot publishing"};
   learner::LearnerOptions o;
   std::string task = "empty-goal", profile = "paper", network = "unified",

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "common/transport/codec.h"
+#include "learner/huge_pages.h"
 #include "learner/learner.h"
 
 using namespace mimic;
@@ -162,6 +163,9 @@ Result<RunResult> RunOnce(const std::string& dir, const Load& load, bool train) 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The heap as mimic-learner runs with it (learner/huge_pages.h); GLIBC_TUNABLES= (empty)
+  // measures ordinary pages.
+  learner::ReexecWithHugePageMalloc(argv);
   CLI::App app{"learner ingest throughput: N senders over TCP loopback, fsync, acks"};
   Load load;
   int runs = 3;
