@@ -118,7 +118,8 @@ Status Ingest::Serve(const std::atomic<bool>& stop) {
       }
     }
     // Drain what has arrived (one group), commit it with one fdatasync, then acknowledge it.
-    while (failure_.ok() && staged_ < group_.size() &&
+    // Replies are bounded too, so a flood of duplicates or refusals is answered as it comes.
+    while (failure_.ok() && staged_ < group_.size() && replies_.size() < 4 * group_.size() &&
            log_->staged_bytes() < options_.max_group_bytes) {
       auto in = router_.Recv(Wait::kDontWait);
       if (!in.ok()) {
