@@ -2,11 +2,14 @@
 // input is refused with a reason, counted, and leaves the dataset log valid and without it;
 // duplicates are acknowledged and stored once; the Hello ack carries the cursors after a restart.
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <set>
+#include <thread>
 
 #include "common/transport/codec.h"
 #include "common/transport/fault_env.h"
@@ -421,6 +424,74 @@ TEST_F(IngestTest, AHelloOnANewConnectionRetiresTheActorsOldOne) {
   EXPECT_TRUE(new_socket.Deliver(MakeBatch(4, 2, 5)).accepted());
   Close();
   EXPECT_EQ(ReadLog(LogPath()).size(), 10u);
+}
+
+TEST_F(IngestTest, ATornTailIsCutAndIngestGoesOn) {
+  Open();
+  {
+    FakeActor actor(context_, learner_->ingest_endpoint());
+    ASSERT_TRUE(actor.SayHello(1).accepted());
+    ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
+  }
+  Close();
+  // What a crash in the middle of the next commit leaves: a partial frame after the last marker.
+  const uint64_t committed = transport::testing::SizeOf(LogPath());
+  {
+    std::ofstream out(LogPath(), std::ios::binary | std::ios::app);
+    out << std::string("\x40\x01\x00\x00torn", 8);
+  }
+  Open();
+  EXPECT_EQ(learner_->dataset_size(), 10u);
+  EXPECT_EQ(transport::testing::SizeOf(LogPath()), committed);
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  EXPECT_EQ(actor.SayHello(1).sequence(), 1u);
+  EXPECT_TRUE(actor.Deliver(MakeBatch(1, 2, 10)).accepted());
+  Close();
+  EXPECT_EQ(ReadLog(LogPath()).size(), 20u);
+}
+
+// Captures the learner's log lines (it logs through spdlog's default logger).
+class LogCapture {
+ public:
+  LogCapture() : sink_(std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(10000)) {
+    previous_ = spdlog::default_logger();
+    auto logger = std::make_shared<spdlog::logger>("capture", sink_);
+    logger->set_pattern("%v");
+    spdlog::set_default_logger(logger);
+  }
+  ~LogCapture() { spdlog::set_default_logger(previous_); }
+  std::string Lines() const {
+    std::string all;
+    for (const std::string& line : sink_->last_formatted()) all += line;
+    return all;
+  }
+
+ private:
+  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_;
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+TEST_F(IngestTest, LogsEveryRefusalAndPeriodicIngestStats) {
+  LogCapture capture;
+  LearnerOptions o = testing::FastOptions(dir_.path());
+  o.stats_every_s = 0.05;
+  Open(o);
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(2).accepted());
+  ASSERT_TRUE(actor.Deliver(MakeBatch(2, 1, 30)).accepted());
+  auto bad = MakeBatch(2, 2, 5);
+  bad.mutable_transitions(1)->set_features(3, std::numeric_limits<float>::infinity());
+  EXPECT_FALSE(actor.Deliver(bad).accepted());
+  EXPECT_TRUE(actor.Deliver(MakeBatch(2, 1, 30)).duplicate());
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  Close();
+  const std::string lines = capture.Lines();
+  EXPECT_NE(lines.find("event=refused reason=non_finite_feature actor=2 sequence=2 detail="),
+            std::string::npos)
+      << lines;
+  EXPECT_NE(lines.find("event=hello actor=2 role=actor"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("event=ingest tuples=30 tuples_per_s="), std::string::npos) << lines;
+  EXPECT_NE(lines.find("actors=1 refused=1 duplicates=1 batches=1"), std::string::npos) << lines;
 }
 
 }  // namespace
