@@ -135,8 +135,11 @@ Status Ingest::Serve(const std::atomic<bool>& stop) {
       HandleMessage(**in);
     }
     CommitGroup();
-    MaybeLogStats(std::chrono::steady_clock::now());
+    const auto now = std::chrono::steady_clock::now();
+    RollRefusalWindow(now);
+    MaybeLogStats(now);
   }
+  RollRefusalWindow(std::chrono::steady_clock::time_point::max());
   return failure_;
 }
 
@@ -297,6 +300,17 @@ void Ingest::HandleReport(const Message& message) {
   ++counters_.reports;
 }
 
+void Ingest::RollRefusalWindow(std::chrono::steady_clock::time_point now) {
+  if (now - refusal_window_ < std::chrono::seconds(1)) return;
+  if (refusal_lines_ > kRefusalLinesPerSecond) {
+    // The refusals of a flood that got no line of their own are still accounted for.
+    spdlog::warn("event=refused_unlogged count={} (at most {} event=refused lines a second)",
+                 refusal_lines_ - kRefusalLinesPerSecond, kRefusalLinesPerSecond);
+  }
+  refusal_window_ = now;
+  refusal_lines_ = 0;
+}
+
 void Ingest::Refuse(const std::string* routing_id, uint64_t actor_id, uint64_t sequence,
                     bool hello, const Refusal& refusal) {
   {
@@ -305,10 +319,7 @@ void Ingest::Refuse(const std::string* routing_id, uint64_t actor_id, uint64_t s
     ++refusals_[refusal.reason];
   }
   const auto now = std::chrono::steady_clock::now();
-  if (now - refusal_window_ > std::chrono::seconds(1)) {
-    refusal_window_ = now;
-    refusal_lines_ = 0;
-  }
+  RollRefusalWindow(now);
   if (++refusal_lines_ <= kRefusalLinesPerSecond) {
     spdlog::warn("event=refused reason={} actor={} sequence={} detail={}", refusal.reason,
                  actor_id, sequence, LogValue(refusal.detail));

@@ -111,6 +111,9 @@ class Ingest {
   // Blocks until the feeder has taken in the last group handed over.
   void WaitForFeeder();
   void MaybeLogStats(std::chrono::steady_clock::time_point now);
+  // Starts a new one-second window of refusal lines once the last is over, first logging how
+  // many refusals it left without a line.
+  void RollRefusalWindow(std::chrono::steady_clock::time_point now);
 
   const IngestOptions options_;
   transport::DatasetLog* const log_;

@@ -494,5 +494,26 @@ TEST_F(IngestTest, LogsEveryRefusalAndPeriodicIngestStats) {
   EXPECT_NE(lines.find("actors=1 refused=1 duplicates=1 batches=1"), std::string::npos) << lines;
 }
 
+TEST_F(IngestTest, AFloodOfRefusalsIsLoggedAtARateButAllAccountedFor) {
+  LogCapture capture;
+  Open();
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(1).accepted());
+  auto bad = MakeBatch(1, 1, 2);
+  bad.mutable_transitions(0)->set_action(static_cast<proto::ActionType>(7));
+  for (int i = 0; i < 50; ++i) actor.Send(testing::BatchMessage(bad));
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(actor.NextAck().has_value());
+  EXPECT_EQ(Refused("action_range"), 50u);
+  Close();
+  const std::string lines = capture.Lines();
+  size_t logged = 0;
+  for (size_t at = lines.find("event=refused reason="); at != std::string::npos;
+       at = lines.find("event=refused reason=", at + 1)) {
+    ++logged;
+  }
+  EXPECT_EQ(logged, 20u);
+  EXPECT_NE(lines.find("event=refused_unlogged count=30"), std::string::npos) << lines;
+}
+
 }  // namespace
 }  // namespace mimic::learner
