@@ -13,14 +13,16 @@ namespace mimic::net::gemm {
 
 void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* dst,
                        ptrdiff_t ldd) {
+  // p outside i, so the compiler can vectorise the chains along i where the target has FMA.
   for (int j = 0; j < nj; ++j) {
-    for (int i = 0; i < mi; ++i) {
-      float acc = 0.0f;
-      const float* a = ops.a + i0 + i;
-      const float* b = ops.b + static_cast<ptrdiff_t>(j0 + j) * ops.b_j;
-      for (int p = 0; p < ops.k; ++p) acc = std::fma(a[p * ops.lda], b[p * ops.b_p], acc);
-      dst[j * ldd + i] = acc;
+    float acc[kMaxTileRows] = {};
+    const float* b = ops.b + static_cast<ptrdiff_t>(j0 + j) * ops.b_j;
+    for (int p = 0; p < ops.k; ++p) {
+      const float* a = ops.a + i0 + p * ops.lda;
+      const float bp = b[p * ops.b_p];
+      for (int i = 0; i < mi; ++i) acc[i] = std::fma(a[i], bp, acc[i]);
     }
+    for (int i = 0; i < mi; ++i) dst[j * ldd + i] = acc[i];
   }
 }
 
