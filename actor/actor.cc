@@ -122,10 +122,10 @@ void Actor::LogStats(double seconds) {
   spdlog::info(
       "event=stats trials={} trials_per_s={:.2f} tuples={} tuples_per_s={:.1f} acked={} "
       "batches={} queued={} resent={} duplicates={} refused={} reconnects={} garbage={} "
-      "skipped={} next_trial_id={}",
+      "skipped={} clamped={} next_trial_id={}",
       c.trials, trials_per_s, c.transitions, tuples_per_s, d.acked_transitions, batches_,
       delivery_ ? delivery_->queued() : 0, d.resent, d.duplicates, d.refused, d.reconnects,
-      d.garbage, c.skipped, collector_->next_trial_id());
+      d.garbage, c.skipped, c.clamped, collector_->next_trial_id());
 }
 
 Status Actor::Run(const StopFn& stop) {

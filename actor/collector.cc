@@ -1,6 +1,8 @@
 #include "actor/collector.h"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <utility>
 
 #include "common/core/rng.h"
@@ -15,6 +17,10 @@ namespace {
 enum SeedStream : uint64_t { kPlacement = 1, kSimulator = 2, kTeacher = 3, kKeeper = 4 };
 
 bool IsLearned(world::ActionType a) { return static_cast<int>(a) < world::kNumLearnedActions; }
+
+bool ParamsFinite(const world::Action& a) {
+  return std::all_of(a.params.begin(), a.params.end(), [](double p) { return std::isfinite(p); });
+}
 
 }  // namespace
 
@@ -136,14 +142,22 @@ Status Collector::Step(Batcher& batch) {
   const world::Action action = teacher_->Act(state);
   const int step = env_->trial_steps();
   bool recorded = false;
-  if (IsLearned(action.type)) {
+  if (IsLearned(action.type) && ParamsFinite(action)) {
     extractor_.Extract(state, features_);
     if (features::AllInRange(features_)) {
       proto::Transition* t = batch.AddTransition();
       t->mutable_features()->Add(features_.begin(), features_.end());
       t->set_profile(ToProto(options_.profile));
       t->set_action(static_cast<proto::ActionType>(static_cast<int>(action.type)));
-      for (double p : action.params) t->add_params(static_cast<float>(p));
+      for (int i = 0; i < world::kNumParams; ++i) {
+        // The teacher's jitter can step just past a range (a turn of -181 degrees); the learner
+        // refuses a whole batch for one such value, so the label is clamped as the server would.
+        const world::ParamRange r = world::kParamRanges[static_cast<size_t>(i)];
+        const double p = action.params[static_cast<size_t>(i)];
+        const double clamped = std::clamp(p, r.lo, r.hi);
+        if (clamped != p) ++counters_.clamped;
+        t->add_params(static_cast<float>(clamped));
+      }
       t->set_trial_id(trial_id_);
       t->set_step(static_cast<uint32_t>(step));
       t->set_teacher(teacher_kind_);

@@ -62,9 +62,11 @@ struct CollectorCounters {
   uint64_t trials = 0;       // finished trials
   uint64_t transitions = 0;  // tuples written
   uint64_t cycles = 0;       // cycles played
-  // Cycles not recorded: the teacher chose no learned action, or a feature fell outside [-1, 1]
-  // (HFO's guard; the learner would refuse the whole batch for it).
+  // Cycles not recorded: the teacher chose no learned action, a parameter was not a number, or
+  // a feature fell outside [-1, 1] (HFO's guard; the learner would refuse the whole batch).
   uint64_t skipped = 0;
+  // Parameters pulled back into their legal range (world::kParamRanges) before recording.
+  uint64_t clamped = 0;
 };
 
 // Thread safety: one thread at a time.

@@ -165,6 +165,24 @@ TEST(Collector, ContinuingFromATrialIdPlaysTheSameTrials) {
   for (const auto& [trial, transitions] : rest) EXPECT_EQ(transitions, all.at(trial)) << trial;
 }
 
+TEST(Collector, TuplesStayInsideTheLearnersRanges) {
+  // Seed 1, actor 1: the stochastic teacher's turn jitter reaches -181 degrees in these trials.
+  CollectorOptions o;
+  auto c = Collector::Create(o, 0);
+  ASSERT_TRUE(c.ok());
+  Batcher batcher(1, 1 << 30, 1);
+  while ((*c)->counters().trials < 100) ASSERT_TRUE((*c)->Step(batcher).ok());
+  const proto::TransitionBatch b = batcher.Take();
+  for (const proto::Transition& t : b.transitions()) {
+    for (float f : t.features()) ASSERT_TRUE(f >= -1.0f && f <= 1.0f) << f;
+    for (int i = 0; i < world::kNumParams; ++i) {
+      const world::ParamRange r = world::kParamRanges[static_cast<size_t>(i)];
+      ASSERT_TRUE(t.params(i) >= r.lo && t.params(i) <= r.hi) << i << ": " << t.params(i);
+    }
+  }
+  EXPECT_GT((*c)->counters().clamped, 0u);
+}
+
 TEST(Collector, RefusesUnknownTeacherAndBadServer) {
   CollectorOptions o;
   o.teacher = "nobody";
