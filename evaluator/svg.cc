@@ -67,8 +67,13 @@ std::string Polyline(const std::vector<std::pair<double, double>>& points, std::
 // One panel of the learning curve: a frame, ticks, and one line per series.
 struct Series {
   std::string label;
-  std::string style;  // stroke attributes
+  std::string colour;
+  bool dashed = false;  // train dashed, held-out solid
   std::function<std::optional<double>(const EvalRecord&)> value;
+  std::string Stroke() const {
+    return fmt::format("stroke=\"{}\" stroke-width=\"2\"{}", colour,
+                       dashed ? " stroke-dasharray=\"6,4\"" : "");
+  }
 };
 
 std::string Panel(const std::vector<EvalRecord>& records, double top, std::string_view title,
@@ -110,15 +115,16 @@ std::string Panel(const std::vector<EvalRecord>& records, double top, std::strin
       }
     }
     if (points.size() == 1) {
-      out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" {}/>\n", points[0].first,
-                         points[0].second, it->style);
+      out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"/>\n",
+                         points[0].first, points[0].second, it->colour);
     } else if (!points.empty()) {
-      out += Polyline(points, it->style);
+      out += Polyline(points, it->Stroke());
     }
     out += Text(legend_x, top + 16, it->label, "text-anchor=\"end\"");
+    const double line_end = legend_x - 8.0 * static_cast<double>(it->label.size()) - 6;
     out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" {}/>\n",
-                       legend_x - 90 - 22, top + 12, legend_x - 90, top + 12, it->style);
-    legend_x -= 150;
+                       line_end - 24, top + 12, line_end, top + 12, it->Stroke());
+    legend_x = line_end - 40;
   }
   out += "</g>\n";
   return out;
@@ -152,24 +158,21 @@ std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted) {
       return softmax ? l->softmax_loss : l->euclidean_loss;
     };
   };
-  const std::string dashed = "stroke-dasharray=\"6,4\"";
   std::string out = Header(700, 660);
   out += Text(70, 24, "mimic: learning curve against training samples",
               "font-size=\"15\" font-weight=\"bold\"");
   if (records.empty()) out += Text(70, 44, "no evaluations yet");
   out += Panel(records, 60, "goal % (greedy mimic policy)",
-               {{"goal %", "stroke=\"#2ca02c\" stroke-width=\"2\" fill=\"#2ca02c\"",
+               {{"goal %", "#2ca02c", false,
                  [](const EvalRecord& r) -> std::optional<double> { return r.summary.goal_pct(); }}},
                100.0);
   out += Panel(records, 260, "softmax loss (actions)",
-               {{"held-out", "stroke=\"#1f77b4\" stroke-width=\"2\" fill=\"#1f77b4\"", loss(true, true)},
-                {"train", "stroke=\"#1f77b4\" stroke-width=\"1.5\" fill=\"#1f77b4\" " + dashed,
-                 loss(false, true)}},
+               {{"held-out", "#1f77b4", false, loss(true, true)},
+                {"train", "#1f77b4", true, loss(false, true)}},
                std::nullopt);
   out += Panel(records, 460, "euclidean loss (parameters)",
-               {{"held-out", "stroke=\"#d62728\" stroke-width=\"2\" fill=\"#d62728\"", loss(true, false)},
-                {"train", "stroke=\"#d62728\" stroke-width=\"1.5\" fill=\"#d62728\" " + dashed,
-                 loss(false, false)}},
+               {{"held-out", "#d62728", false, loss(true, false)},
+                {"train", "#d62728", true, loss(false, false)}},
                std::nullopt);
   out += Text(370, 650, "training samples seen", "text-anchor=\"middle\"");
   out += "</svg>\n";
@@ -186,7 +189,7 @@ std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view tit
     return fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" {}/>\n",
                        px(x0), py(y0), (x1 - x0) * kScale, (y1 - y0) * kScale, style);
   };
-  const double width = px(57.5) + 220;  // room for the legend
+  const double width = px(57.5) + 270;  // room for the legend
   const double height = py(36) + 10;
   std::string out = Header(width, height);
   out += Text(10, 24, title, "font-size=\"15\" font-weight=\"bold\"");
@@ -206,9 +209,10 @@ std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view tit
     for (const Vec2& v : path) p.push_back({px(v.x), py(v.y)});
     return p;
   };
-  const double legend_x = px(57.5) + 16;
-  out += Text(legend_x, 60, "agent: solid, ball: dashed,");
-  out += Text(legend_x, 76, "keeper: dotted; o start, x end");
+  // Paths that leave the picture (a ball kicked out, an agent running off) are cut at its edge.
+  out += fmt::format("<defs><clipPath id=\"field\">{}</clipPath></defs>\n",
+                     rect(kX0, kY0, 57.5, 36, "fill=\"none\""));
+  out += "<g clip-path=\"url(#field)\">\n";
   for (size_t i = 0; i < trials.size(); ++i) {
     const TrialPath& t = trials[i];
     const std::string colour = kTrialColours[i % std::size(kTrialColours)];
@@ -229,12 +233,21 @@ std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view tit
           "<path d=\"M {:.1f} {:.1f} l 8 8 m 0 -8 l -8 8\" stroke=\"{}\" stroke-width=\"2.5\"/>\n",
           x - 4, y - 4, colour);
     }
+    out += "</g>\n";
+  }
+  out += "</g>\n";
+  const double legend_x = px(57.5) + 16;
+  out += Text(legend_x, 60, "agent: solid, ball: dashed,");
+  out += Text(legend_x, 76, "keeper: dotted; o start, x ball's end");
+  for (size_t i = 0; i < trials.size(); ++i) {
+    const TrialPath& t = trials[i];
     const double ly = 110 + 20 * static_cast<double>(i);
     out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
                        "stroke-width=\"3\"/>\n",
-                       legend_x, ly - 4, legend_x + 20, ly - 4, colour);
-    out += Text(legend_x + 26, ly, fmt::format("trial {}: {} ({} steps)", i + 1, Outcome(t.status), t.steps));
-    out += "</g>\n";
+                       legend_x, ly - 4, legend_x + 20, ly - 4,
+                       kTrialColours[i % std::size(kTrialColours)]);
+    out += Text(legend_x + 26, ly,
+                fmt::format("trial {}: {} ({} steps)", i + 1, Outcome(t.status), t.steps));
   }
   if (trials.empty()) out += Text(legend_x, 110, "no trials recorded");
   out += "</svg>\n";

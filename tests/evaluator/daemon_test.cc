@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -80,6 +81,13 @@ testing::AssertionResult WellFormedSvg(const std::string& text) {
       open.pop_back();
     } else {
       const std::string name = tag.substr(0, tag.find_first_of(" \n/"));
+      std::set<std::string> attributes;
+      static const std::regex kAttribute(R"(\s([a-z:-]+)=")");
+      for (std::sregex_iterator a(tag.begin(), tag.end(), kAttribute), e; a != e; ++a) {
+        if (!attributes.insert((*a)[1].str()).second) {
+          return testing::AssertionFailure() << "<" << name << "> repeats " << (*a)[1].str();
+        }
+      }
       if (open.empty()) ++roots;
       if (open.empty() && name != "svg") return testing::AssertionFailure() << "root " << name;
       if (tag.back() != '/') open.push_back(name);
