@@ -204,12 +204,10 @@ TEST(Actor, DeliversEveryBatchOnceInOrder) {
   EXPECT_EQ(learner.hellos(), 1);
   EXPECT_EQ(a->delivery()->counters().acked, n);
   // Every trial's end arrived, trial ids 0..11.
-  std::set<uint64_t> ended;
-  for (const auto& b : learner.Stored()) {
-    for (const auto& e : b.trial_ends()) ended.insert(e.trial_id());
-  }
-  EXPECT_EQ(ended.size(), 12u);
-  EXPECT_EQ(*ended.rbegin(), 11u);
+  const std::vector<uint64_t> ended = learner.EndedTrials();
+  ASSERT_EQ(ended.size(), 12u);
+  EXPECT_EQ(std::set<uint64_t>(ended.begin(), ended.end()).size(), 12u);
+  EXPECT_EQ(ended.back(), 11u);
 }
 
 TEST(Actor, ResendsAfterADroppedAck) {

@@ -134,6 +134,15 @@ std::vector<uint64_t> FakeLearner::Arrivals() const {
   return arrivals_;
 }
 
+std::vector<uint64_t> FakeLearner::EndedTrials() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<uint64_t> ended;
+  for (const auto& b : stored_) {
+    for (const auto& e : b.trial_ends()) ended.push_back(e.trial_id());
+  }
+  return ended;
+}
+
 std::set<uint64_t> FakeLearner::Answered() const {
   std::lock_guard<std::mutex> lock(mu_);
   return answered_;

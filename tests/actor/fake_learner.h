@@ -40,6 +40,8 @@ class FakeLearner {
   std::vector<proto::TransitionBatch> Stored() const;
   // Every batch sequence that arrived, duplicates and refused ones included.
   std::vector<uint64_t> Arrivals() const;
+  // Trial ids of the stored trial ends, in the order stored.
+  std::vector<uint64_t> EndedTrials() const;
   // Sequences stored or refused: 1..n without a gap when delivery is right.
   std::set<uint64_t> Answered() const;
   int hellos() const { return hellos_; }

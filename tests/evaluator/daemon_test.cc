@@ -14,9 +14,6 @@
 #include <sstream>
 #include <thread>
 
-#include "common/core/rng.h"
-#include "common/net/network.h"
-#include "common/net/snapshot.h"
 #include "common/policies/mimic_policy.h"
 #include "common/transport/codec.h"
 #include "evaluator/arena.h"
@@ -24,23 +21,16 @@
 #include "evaluator/evaluation.h"
 #include "evaluator/report.h"
 #include "evaluator/svg.h"
+#include "tests/evaluator/tiny_snapshot.h"
 
 namespace mimic::evaluator {
 namespace {
 
 using std::chrono::milliseconds;
 
-// A tiny network (58 inputs, one hidden layer of 8) with random weights, as a learner publishes it.
+// A tiny snapshot with the last epoch's losses (from version 2 on, falling with the version).
 proto::WeightSnapshot TinySnapshot(uint64_t version, bool final = false) {
-  net::NetworkSpec spec = net::NetworkSpec::Unified(58, {8});
-  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
-  auto network = net::Network::Create(spec);
-  EXPECT_TRUE(network.ok()) << network.status().ToString();
-  Rng rng(version);
-  network->InitGaussian(0.5f, rng);
-  proto::WeightSnapshot s;
-  net::WriteSnapshot(*network, {version, 1000 * version, static_cast<uint32_t>(version), 0}, &s);
-  s.set_final(final);
+  proto::WeightSnapshot s = evaluator::TinySnapshot(version, 0, final);
   if (version > 1) {
     s.mutable_train()->set_softmax_loss(1.0 / static_cast<double>(version));
     s.mutable_train()->set_euclidean_loss(50.0 / static_cast<double>(version));
@@ -262,15 +252,7 @@ TEST_F(DaemonTest, KeeperTrialsDrawTheKeeper) {
   DaemonOptions o = Options();
   o.arena.task = env::Task::kKeeper;
   auto d = Make(o);
-  net::NetworkSpec spec = net::NetworkSpec::Unified(66, {8});
-  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
-  spec.num_opponents = 1;
-  auto network = net::Network::Create(spec);
-  ASSERT_TRUE(network.ok());
-  Rng rng(3);
-  network->InitGaussian(0.5f, rng);
-  proto::WeightSnapshot s;
-  net::WriteSnapshot(*network, {1, 10, 1, 0}, &s);
+  const proto::WeightSnapshot s = evaluator::TinySnapshot(1, /*opponents=*/1);
   ASSERT_TRUE(d->Evaluate(s, {}).ok());
   const std::string trials = Slurp(d->trials_path());
   EXPECT_TRUE(WellFormedSvg(trials));
