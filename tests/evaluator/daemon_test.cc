@@ -21,6 +21,7 @@
 #include "evaluator/evaluation.h"
 #include "evaluator/report.h"
 #include "evaluator/svg.h"
+#include "sim/server/udp_server.h"
 #include "tests/evaluator/tiny_snapshot.h"
 
 namespace mimic::evaluator {
@@ -359,6 +360,36 @@ TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
   ASSERT_FALSE(d->history().empty());
   EXPECT_TRUE(d->history().back().final);
   EXPECT_EQ(d->history().back().version, 2u);
+}
+
+TEST_F(DaemonTest, PlaysThroughAServerWithOneConnection) {
+  server::UdpServerOptions so;
+  // ParseServerAddress takes the trainer on port + 1: a pair of ports of this process's own.
+  const int port = 20000 + 2 * static_cast<int>(getpid() % 10000);
+  so.params.port = port;
+  so.params.coach_port = port + 1;
+  so.params.synch_mode = true;
+  so.params.coach = true;
+  so.params.fullstate_l = so.params.fullstate_r = true;
+  so.stats_interval_s = 0;
+  so.idle_before_kick_off = false;
+  auto srv = server::UdpServer::Create(so);
+  ASSERT_TRUE(srv.ok()) << srv.status().ToString();
+  std::thread serving([&] { (*srv)->Run(); });
+  {
+    DaemonOptions o = Options();
+    o.trials = 3;
+    o.arena.server = "127.0.0.1:" + std::to_string(port);
+    auto d = Make(o);
+    for (uint64_t v = 1; v <= 2; ++v) {
+      auto record = d->Evaluate(TinySnapshot(v), {});
+      ASSERT_TRUE(record.ok()) << record.status().ToString();
+      EXPECT_EQ(record->summary.trials, 3);
+    }
+    EXPECT_EQ(d->drawn().size(), 3u);
+  }
+  (*srv)->Stop();
+  serving.join();
 }
 
 TEST(Report, JsonLineRoundTripsAndGarbageIsRefused) {
