@@ -37,6 +37,12 @@ class IngestTest : public ::testing::Test {
     ASSERT_TRUE(learner_->Stop().ok());
     learner_.reset();
   }
+  // A connection to the learner that has said Hello as actor_id, accepted.
+  FakeActor& Connect(uint64_t actor_id) {
+    actors_.push_back(std::make_unique<FakeActor>(context_, learner_->ingest_endpoint()));
+    EXPECT_TRUE(actors_.back()->SayHello(actor_id).accepted());
+    return *actors_.back();
+  }
   std::string LogPath() const { return dir_.path() + "/dataset.log"; }
   uint64_t Refused(const std::string& reason) const {
     auto r = learner_->refusals();
@@ -47,8 +53,7 @@ class IngestTest : public ::testing::Test {
   void ExpectRefusedBetweenGoodBatches(const proto::TransitionBatch& bad,
                                        const std::string& reason) {
     Open();
-    FakeActor actor(context_, learner_->ingest_endpoint());
-    ASSERT_TRUE(actor.SayHello(1).accepted());
+    FakeActor& actor = Connect(1);
     EXPECT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
     proto::Ack ack = actor.Deliver(bad);
     EXPECT_FALSE(ack.accepted());
@@ -68,6 +73,7 @@ class IngestTest : public ::testing::Test {
   TempDir dir_;
   transport::Context context_;
   std::unique_ptr<Learner> learner_;
+  std::vector<std::unique_ptr<FakeActor>> actors_;  // Connect's, closed before context_
 };
 
 TEST_F(IngestTest, StoresAcknowledgedBatchesInOrder) {
@@ -96,8 +102,7 @@ TEST_F(IngestTest, StoresAcknowledgedBatchesInOrder) {
 
 TEST_F(IngestTest, RefusesGarbageFrames) {
   Open();
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(1).accepted());
+  FakeActor& actor = Connect(1);
   actor.SendFrames({"\xff\xff\xff garbage, not a protobuf"});
   auto ack = actor.NextAck();
   ASSERT_TRUE(ack.has_value());
@@ -118,8 +123,7 @@ TEST_F(IngestTest, RefusesGarbageFrames) {
 
 TEST_F(IngestTest, RefusesWrongFrameCounts) {
   Open();
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(1).accepted());
+  FakeActor& actor = Connect(1);
   const std::string batch = testing::BatchMessage(MakeBatch(1, 1, 5)).SerializeAsString();
   actor.SendFrames({batch, batch});
   auto ack = actor.NextAck();
@@ -139,8 +143,7 @@ TEST_F(IngestTest, RefusesOversizedMessages) {
   LearnerOptions o = testing::FastOptions(dir_.path());
   o.max_message_bytes = 64 << 10;
   Open(o);
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(1).accepted());
+  FakeActor& actor = Connect(1);
   const std::string big = testing::BatchMessage(MakeBatch(1, 1, 300)).SerializeAsString();
   ASSERT_GT(big.size(), 64u << 10);
   ASSERT_LT(big.size(), 128u << 10);
@@ -198,8 +201,7 @@ TEST_F(IngestTest, RefusesBatchesOfUnknownActors) {
   EXPECT_EQ(ack.sequence(), 1u);
   EXPECT_EQ(ack.error().rfind("unknown_actor:", 0), 0u) << ack.error();
   // Another connection's Hello does not vouch for this one.
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(5).accepted());
+  FakeActor& actor = Connect(5);
   EXPECT_FALSE(stranger.Deliver(MakeBatch(5, 1, 5)).accepted());
   // A batch claiming another actor id than the connection's Hello.
   ack = actor.Deliver(MakeBatch(6, 1, 5));
@@ -232,8 +234,7 @@ TEST_F(IngestTest, RefusesAHelloWithAnotherFeatureSize) {
 
 TEST_F(IngestTest, DropsDuplicatesAndAcknowledgesThemAgain) {
   Open();
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(3).accepted());
+  FakeActor& actor = Connect(3);
   for (uint64_t s = 1; s <= 3; ++s) ASSERT_TRUE(actor.Deliver(MakeBatch(3, s, 10, s)).accepted());
   // Resent (the actor did not see the acks), and an old one again.
   for (uint64_t s : {2, 3, 1}) {
@@ -366,8 +367,7 @@ TEST_F(IngestTest, AFailedCommitAcknowledgesNothingAndStopsTheLearner) {
   LearnerOptions o = testing::FastOptions(dir_.path());
   o.dataset_env = &env;
   Open(o);
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(1).accepted());
+  FakeActor& actor = Connect(1);
   ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
   env.FailNthSync(1);  // the next commit's fdatasync
   actor.Send(testing::BatchMessage(MakeBatch(1, 2, 10)));
@@ -389,8 +389,7 @@ TEST_F(IngestTest, AFailedCommitAcknowledgesNothingAndStopsTheLearner) {
 
 TEST_F(IngestTest, RefusesToOpenALogOfAnotherFeatureSize) {
   Open();
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(1).accepted());
+  FakeActor& actor = Connect(1);
   ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
   Close();
   LearnerOptions keeper = testing::FastOptions(dir_.path());
@@ -413,8 +412,7 @@ TEST_F(IngestTest, RefusesACheckpointOfAnotherNetwork) {
 
 TEST_F(IngestTest, AHelloOnANewConnectionRetiresTheActorsOldOne) {
   Open();
-  FakeActor old_socket(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(old_socket.SayHello(4).accepted());
+  FakeActor& old_socket = Connect(4);
   ASSERT_TRUE(old_socket.Deliver(MakeBatch(4, 1, 5)).accepted());
   FakeActor new_socket(context_, learner_->ingest_endpoint());  // the actor renewed its socket
   EXPECT_EQ(new_socket.SayHello(4).sequence(), 1u);
@@ -429,8 +427,7 @@ TEST_F(IngestTest, AHelloOnANewConnectionRetiresTheActorsOldOne) {
 TEST_F(IngestTest, ATornTailIsCutAndIngestGoesOn) {
   Open();
   {
-    FakeActor actor(context_, learner_->ingest_endpoint());
-    ASSERT_TRUE(actor.SayHello(1).accepted());
+    FakeActor& actor = Connect(1);
     ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
   }
   Close();
@@ -476,8 +473,7 @@ TEST_F(IngestTest, LogsEveryRefusalAndPeriodicIngestStats) {
   LearnerOptions o = testing::FastOptions(dir_.path());
   o.stats_every_s = 0.05;
   Open(o);
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(2).accepted());
+  FakeActor& actor = Connect(2);
   ASSERT_TRUE(actor.Deliver(MakeBatch(2, 1, 30)).accepted());
   auto bad = MakeBatch(2, 2, 5);
   bad.mutable_transitions(1)->set_features(3, std::numeric_limits<float>::infinity());
@@ -497,8 +493,7 @@ TEST_F(IngestTest, LogsEveryRefusalAndPeriodicIngestStats) {
 TEST_F(IngestTest, AFloodOfRefusalsIsLoggedAtARateButAllAccountedFor) {
   LogCapture capture;
   Open();
-  FakeActor actor(context_, learner_->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(1).accepted());
+  FakeActor& actor = Connect(1);
   auto bad = MakeBatch(1, 1, 2);
   bad.mutable_transitions(0)->set_action(static_cast<proto::ActionType>(7));
   for (int i = 0; i < 50; ++i) actor.Send(testing::BatchMessage(bad));
