@@ -38,8 +38,9 @@ world::Action StochasticTeacher::Intercept(const world::WorldState& s) {
   const double dist = diff.Length();
   const double rel = RelativeDeg(diff, me.body_deg);
   if (std::fabs(rel) > options_.omni_dash_deg && dist > options_.control_radius) {
-    return world::Action::Turn(rel +
-                               rng_.Uniform(-options_.turn_jitter_deg, options_.turn_jitter_deg));
+    // The jitter may carry a turn near 180 past it; wrap so the action stays in its legal range.
+    return world::Action::Turn(
+        NormalizeDeg(rel + rng_.Uniform(-options_.turn_jitter_deg, options_.turn_jitter_deg)));
   }
   double power = FullDashPower();
   if (icpt.cycles <= 1) {

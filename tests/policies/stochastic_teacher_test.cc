@@ -126,3 +126,41 @@ TEST(StochasticTeacherTest, ScoresOnTheEmptyGoal) {
 
 }  // namespace
 }  // namespace mimic::policies
+
+namespace mimic::policies {
+namespace {
+
+// The learner refuses a tuple whose parameters leave their legal ranges. A ball right behind the
+// player asks for a turn of about 180 degrees, which the turn jitter once carried past 180.
+TEST(StochasticTeacherTest, TurnsNear180StayInTheLegalRange) {
+  StochasticTeacher teacher(5);
+  int turns = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double side = (i % 2 == 0) ? 0.01 : -0.01;
+    const world::Action a = teacher.Act(State({10, 0}, 0.0, {-10, side}));
+    if (a.type != ActionType::kTurn) continue;
+    ++turns;
+    ASSERT_GE(a.params[world::kTurnDirection], world::kParamRanges[world::kTurnDirection].lo);
+    ASSERT_LE(a.params[world::kTurnDirection], world::kParamRanges[world::kTurnDirection].hi);
+  }
+  EXPECT_GT(turns, 300);
+}
+
+// Whole trials on both tasks: every parameter of every action inside its range.
+TEST(StochasticTeacherTest, EveryActionStaysInItsLegalRanges) {
+  for (const env::Task task : {env::Task::kEmptyGoal, env::Task::kKeeper}) {
+    StochasticTeacher teacher(5);
+    Keeper keeper(6);
+    const auto counts = testing::Play(task, 3, teacher, &keeper, 150, /*record=*/true);
+    ASSERT_GT(counts.steps.size(), 5000u);
+    for (const auto& step : counts.steps) {
+      for (size_t slot = 0; slot < world::kNumParams; ++slot) {
+        ASSERT_GE(step.action.params[slot], world::kParamRanges[slot].lo) << "slot " << slot;
+        ASSERT_LE(step.action.params[slot], world::kParamRanges[slot].hi) << "slot " << slot;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mimic::policies
