@@ -364,16 +364,23 @@ TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
 
 TEST_F(DaemonTest, PlaysThroughAServerWithOneConnection) {
   server::UdpServerOptions so;
-  // ParseServerAddress takes the trainer on port + 1: a pair of ports of this process's own.
-  const int port = 20000 + 2 * static_cast<int>(getpid() % 10000);
-  so.params.port = port;
-  so.params.coach_port = port + 1;
   so.params.synch_mode = true;
   so.params.coach = true;
   so.params.fullstate_l = so.params.fullstate_r = true;
   so.stats_interval_s = 0;
   so.idle_before_kick_off = false;
-  auto srv = server::UdpServer::Create(so);
+  // ParseServerAddress takes the trainer on port + 1: a free pair, starting from one of this
+  // process's own.
+  const int first = 20000 + 2 * static_cast<int>(getpid() % 10000);
+  int port = first;
+  Result<std::unique_ptr<server::UdpServer>> srv = Status::Unavailable("no port tried");
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    port = first + 2 * attempt;
+    so.params.port = port;
+    so.params.coach_port = port + 1;
+    srv = server::UdpServer::Create(so);
+    if (srv.ok()) break;
+  }
   ASSERT_TRUE(srv.ok()) << srv.status().ToString();
   std::thread serving([&] { (*srv)->Run(); });
   {
