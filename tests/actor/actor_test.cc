@@ -166,7 +166,8 @@ TEST(Collector, ContinuingFromATrialIdPlaysTheSameTrials) {
 }
 
 TEST(Collector, TuplesStayInsideTheLearnersRanges) {
-  // Seed 1, actor 1: the stochastic teacher's turn jitter reaches -181 degrees in these trials.
+  // Seed 1, actor 1: the stochastic teacher's turn jitter once reached -181 degrees here (the
+  // teacher wraps it now; the collector clamps whatever still gets past).
   CollectorOptions o;
   auto c = Collector::Create(o, 0);
   ASSERT_TRUE(c.ok());
@@ -180,7 +181,6 @@ TEST(Collector, TuplesStayInsideTheLearnersRanges) {
       ASSERT_TRUE(t.params(i) >= r.lo && t.params(i) <= r.hi) << i << ": " << t.params(i);
     }
   }
-  EXPECT_GT((*c)->counters().clamped, 0u);
 }
 
 TEST(Collector, RefusesUnknownTeacherAndBadServer) {
@@ -311,6 +311,7 @@ TEST(Actor, IgnoresGarbageFromTheLearner) {
   learner.SendGarbage(3);
   auto a = RunToEnd(context, Options(learner, 6));
   EXPECT_EQ(a->delivery()->counters().garbage, 6u);
+  EXPECT_EQ(a->delivery()->counters().stale_acks, 3u);
   ExpectNoGaps(learner, a->batches());
 }
 

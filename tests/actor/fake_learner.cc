@@ -62,12 +62,19 @@ void FakeLearner::Stop() {
 
 void FakeLearner::Handle(const std::string& peer, std::string_view payload,
                          transport::Socket& socket) {
-  for (; garbage_to_send_ > 0; --garbage_to_send_) {
-    (void)socket.Send({peer, "\xff\x01garbage"});
-    (void)socket.Send({peer, "", "two frames"});
-  }
   auto in = transport::Decode<proto::ActorToLearner>(payload);
   if (!in.ok()) return;
+  // Garbage goes to a peer that has said Hello, so its Hello's reply is not the garbage.
+  for (; garbage_to_send_ > 0 && !in->has_hello(); --garbage_to_send_) {
+    (void)socket.Send({peer, "\xff\x01garbage"});
+    (void)socket.Send({peer, "", "two frames"});
+    proto::LearnerToActor stray;  // a well-formed Ack of a batch nobody sent
+    stray.mutable_ack()->set_schema_version(transport::kSchemaVersion);
+    stray.mutable_ack()->set_actor_id(in->has_batch() ? in->batch().actor_id() : 0);
+    stray.mutable_ack()->set_sequence(1u << 30);
+    stray.mutable_ack()->set_accepted(true);
+    (void)socket.Send({peer, stray.SerializeAsString()});
+  }
   proto::LearnerToActor out;
   proto::Ack* ack = out.mutable_ack();
   ack->set_schema_version(transport::kSchemaVersion);

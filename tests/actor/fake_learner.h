@@ -34,7 +34,9 @@ class FakeLearner {
   void DropAcks(int n) { drop_acks_ = n; }  // store the next n batches but send no ack for them
   void RefuseSequence(uint64_t sequence);
   void set_refuse_hello(bool on) { refuse_hello_ = on; }
-  void SendGarbage(int n) { garbage_to_send_ = n; }  // to the next peer that sends anything
+  // Before answering the next n batches: two undecodable messages and an Ack of a sequence
+  // nobody sent.
+  void SendGarbage(int n) { garbage_to_send_ = n; }
 
   // What it holds, in the order stored.
   std::vector<proto::TransitionBatch> Stored() const;
