@@ -41,6 +41,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--snapshot-every", o.snapshot_every, "minibatches between snapshots")
       ->capture_default_str();
+  app.add_option("--average-decay", o.average_decay,
+                 "per-step decay of the weight average snapshots carry (0: raw weights)")
+      ->capture_default_str();
+  app.add_option("--average-every", o.average_every, "minibatches between folds of the average")
+      ->capture_default_str();
   app.add_option("--checkpoint-every", o.checkpoint_every_s, "seconds between checkpoints")
       ->capture_default_str();
   app.add_flag("--exit-when-done", o.exit_when_done,

@@ -40,6 +40,10 @@ Status LearnerOptions::Validate() const {
   if (threads < 1) return Status::InvalidArgument("--threads must be >= 1");
   if (!(holdout >= 0 && holdout < 1)) return Status::InvalidArgument("--holdout must be in [0, 1)");
   if (snapshot_every < 1) return Status::InvalidArgument("--snapshot-every must be >= 1");
+  if (!(average_decay >= 0 && average_decay < 1)) {
+    return Status::InvalidArgument("--average-decay must be in [0, 1)");
+  }
+  if (average_every < 1) return Status::InvalidArgument("--average-every must be >= 1");
   if (!(checkpoint_every_s >= 0)) return Status::InvalidArgument("--checkpoint-every must be >= 0");
   if (capacity < 1) return Status::InvalidArgument("--capacity must be >= 1");
   if (max_group_batches < 1) return Status::InvalidArgument("max_group_batches must be >= 1");

@@ -40,6 +40,11 @@ struct LearnerOptions {
   uint64_t seed = 1;
   uint64_t min_samples = 10000;   // training starts when the dataset holds this many tuples
   int64_t snapshot_every = 2000;  // minibatches between snapshots (and one at each epoch's end)
+  // Snapshots carry a moving average of the weights (common/net/weight_average.h) with this
+  // per-step decay, folded in every average_every minibatches; 0 publishes the raw weights, as
+  // the paper did.
+  double average_decay = 0.9997;
+  int64_t average_every = 200;
   double checkpoint_every_s = 30;
   bool exit_when_done = false;    // with epochs > 0: stop after the final snapshot
 

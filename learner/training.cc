@@ -88,13 +88,17 @@ Training::Training(const LearnerOptions& options, const net::Dataset* dataset,
       dataset_(dataset),
       trainer_(std::move(trainer)),
       publisher_(std::move(publisher)),
-      commit_point_(std::move(commit_point)) {}
+      commit_point_(std::move(commit_point)),
+      average_(options.average_decay) {}
 
 Status Training::Resume(const std::optional<proto::Checkpoint>& maybe_checkpoint) {
   // A fresh run trains every epoch again, so no old epoch line stays.
   if (!maybe_checkpoint) return TrimTrainLog(0);
   const proto::Checkpoint& checkpoint = *maybe_checkpoint;
   MIMIC_RETURN_IF_ERROR(trainer_->RestoreCheckpoint(checkpoint));
+  if (options_.average_decay > 0 && checkpoint.has_average()) {
+    MIMIC_RETURN_IF_ERROR(average_.Restore(checkpoint.average()));
+  }
   snapshot_version_.store(checkpoint.snapshot_version());
   MIMIC_RETURN_IF_ERROR(TrimTrainLog(trainer_->epochs_done()));
   spdlog::info("event=checkpoint_restored epoch={} epoch_position={} samples_seen={} "
@@ -144,10 +148,22 @@ Status Training::AppendEpochLine(const net::EpochReport& e) {
   return Status::Ok();
 }
 
+void Training::FoldAverage(bool exported) {
+  if (average_.step() == trainer_->steps() && !average_.empty()) return;  // folded already
+  if (!exported) trainer_->ExportSnapshot(0, 0, &raw_);
+  average_.Update(raw_, trainer_->steps());
+}
+
 Status Training::Publish(bool final) {
   proto::WeightSnapshot snapshot;
   const uint64_t version = snapshot_version_.load() + 1;
-  trainer_->ExportSnapshot(version, UnixMs(), &snapshot);
+  trainer_->ExportSnapshot(version, UnixMs(), &raw_);
+  if (options_.average_decay > 0) {
+    FoldAverage(/*exported=*/true);
+    average_.Export(raw_, &snapshot);
+  } else {
+    snapshot = raw_;
+  }
   if (last_epoch_) {
     last_epoch_->train.ToProto(snapshot.mutable_train());
     last_epoch_->heldout.ToProto(snapshot.mutable_heldout());
@@ -185,6 +201,7 @@ Status Training::Checkpoint() {
     cursor->set_last_sequence(sequence);
   }
   c.set_snapshot_version(snapshot_version_.load());
+  if (options_.average_decay > 0 && !average_.empty()) average_.Save(c.mutable_average());
   std::string bytes;
   MIMIC_RETURN_IF_ERROR(transport::Encode(c, &bytes));
   transport::AtomicFileOptions o;
@@ -250,6 +267,10 @@ Status Training::Run(const std::atomic<bool>& stop) {
     }
     since_snapshot += r->steps;
     finished = r->finished;
+    if (options_.average_decay > 0 &&
+        trainer_->steps() >= average_.step() + static_cast<uint64_t>(options_.average_every)) {
+      FoldAverage(/*exported=*/false);
+    }
     if (r->epoch_done) {
       const net::EpochReport& e = r->epoch;
       last_epoch_ = e;

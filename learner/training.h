@@ -21,6 +21,7 @@
 #include "common/core/status.h"
 #include "common/net/dataset.h"
 #include "common/net/trainer.h"
+#include "common/net/weight_average.h"
 #include "common/transport/zmq_socket.h"
 #include "learner/ingest.h"
 #include "learner/options.h"
@@ -65,6 +66,8 @@ class Training {
            std::unique_ptr<net::Trainer> trainer, transport::Socket publisher,
            std::function<CommitPoint()> commit_point);
   Status Publish(bool final);
+  // Folds the trainer's current weights into the average (exported: raw_ holds them already).
+  void FoldAverage(bool exported);
   Status AppendEpochLine(const net::EpochReport& epoch);
   // Drops train.jsonl lines after epochs_done and takes the metrics of the last kept one.
   Status TrimTrainLog(uint32_t epochs_done);
@@ -77,6 +80,8 @@ class Training {
   std::function<CommitPoint()> commit_point_;
 
   std::optional<net::EpochReport> last_epoch_;  // metrics carried by every snapshot
+  net::WeightAverage average_;                   // what snapshots publish (decay 0: the raw weights)
+  proto::WeightSnapshot raw_;                    // scratch: the trainer's current weights
   bool final_published_ = false;
   std::atomic<uint64_t> snapshot_version_{0};
   std::atomic<bool> done_{false};
