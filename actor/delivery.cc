@@ -159,8 +159,8 @@ Status Delivery::Pump(std::chrono::milliseconds wait) {
   if (state_ == State::kHandshaking) {
     due = std::min(due, hello_sent_at_ + options_.hello_timeout);
   } else {
-    if (unsent_from_ > 0) due = std::min(due, queue_.front().sent_at + options_.ack_timeout);
-    if (stalled_since_) due = std::min(due, *stalled_since_ + options_.ack_timeout);
+    if (unsent_from_ > 0) due = std::min(due, queue_.front().sent_at + AckTimeout());
+    if (stalled_since_) due = std::min(due, *stalled_since_ + AckTimeout());
     due = std::min(due, last_send_ + options_.heartbeat_interval);
   }
   const auto timeout = std::max(milliseconds(0), duration_cast<milliseconds>(due - now));
@@ -246,6 +246,7 @@ Status Delivery::HandleAck(const proto::Ack& ack) {
     counters_.acked_transitions += static_cast<uint64_t>(it->transitions);
     if (ack.duplicate()) ++counters_.duplicates;
   }
+  ack_timeout_scale_ = 1;  // the learner answers again
   const size_t index = static_cast<size_t>(it - queue_.begin());
   queue_.erase(it);
   if (index < unsent_from_) --unsent_from_;
@@ -258,13 +259,14 @@ Status Delivery::HandleTimers() {
     if (now - hello_sent_at_ >= options_.hello_timeout) return Renew();
     return Status::Ok();
   }
-  if (unsent_from_ > 0 && now - queue_.front().sent_at >= options_.ack_timeout) {
+  if (unsent_from_ > 0 && now - queue_.front().sent_at >= AckTimeout()) {
     spdlog::warn("event=ack_timeout sequence={} waited_ms={} queued={}", queue_.front().sequence,
                  duration_cast<milliseconds>(now - queue_.front().sent_at).count(),
                  queue_.size());
+    ack_timeout_scale_ = std::min(ack_timeout_scale_ * 2, 8);
     return Renew();
   }
-  if (stalled_since_ && now - *stalled_since_ >= options_.ack_timeout) {
+  if (stalled_since_ && now - *stalled_since_ >= AckTimeout()) {
     spdlog::warn("event=send_stalled waited_ms={} queued={}",
                  duration_cast<milliseconds>(now - *stalled_since_).count(), queue_.size());
     return Renew();

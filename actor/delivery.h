@@ -43,6 +43,8 @@ struct DeliveryOptions {
   size_t max_queue = 64;  // unacknowledged batches held in memory
   // How long the oldest sent batch may wait for its Ack before the connection is renewed and the
   // queue resent. Above the learner's worst fsync + commit time; a false alarm costs duplicates.
+  // Each renewal for want of an Ack doubles the wait (up to 8x) until an Ack comes, so a slow
+  // learner is not buried in resends.
   std::chrono::milliseconds ack_timeout{5000};
   // How long a Hello waits for its reply before it is tried again on a fresh socket.
   std::chrono::milliseconds hello_timeout{1000};
@@ -126,6 +128,7 @@ class Delivery {
   Status Receive();
   Status HandleAck(const proto::Ack& ack);
   Status HandleTimers();
+  std::chrono::milliseconds AckTimeout() const { return options_.ack_timeout * ack_timeout_scale_; }
 
   transport::Context& context_;
   DeliveryOptions options_;
@@ -139,6 +142,7 @@ class Delivery {
   // reconnection off): renewed after ack_timeout like a missing Ack.
   std::optional<Clock::time_point> stalled_since_;
   std::optional<HelloReply> hello_reply_;
+  int ack_timeout_scale_ = 1;  // 1, 2, 4, 8: see DeliveryOptions::ack_timeout
   DeliveryCounters counters_;
 };
 
