@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "common/net/snapshot.h"
+#include "common/transport/atomic_file.h"
 #include "common/transport/codec.h"
 #include "common/transport/record_file.h"
 #include "learner/learner.h"
@@ -188,6 +189,51 @@ TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
   EXPECT_TRUE(run.ok()) << run.ToString();
   EXPECT_TRUE((*learner)->training_done());
   EXPECT_TRUE(ReadSnapshotFile(dir.path() + "/snapshots/final.pb").final());
+}
+
+// Trains one epoch with the given --average-decay and returns (final snapshot, checkpoint).
+std::pair<proto::WeightSnapshot, proto::Checkpoint> TrainOneEpoch(const std::string& dir,
+                                                                   double average_decay) {
+  LearnerOptions o = testing::FastOptions(dir, 3000);
+  o.epochs = 1;
+  o.average_decay = average_decay;
+  o.average_every = 10;
+  auto learner = Learner::Open(o);
+  EXPECT_TRUE(learner.ok()) << learner.status().ToString();
+  if (!learner.ok()) return {};
+  (*learner)->Start();
+  transport::Context context;
+  FakeActor actor(context, (*learner)->ingest_endpoint());
+  EXPECT_TRUE(actor.SayHello(1).accepted());
+  EXPECT_TRUE(actor.Deliver(testing::MakeBatch(1, 1, 3000)).accepted());
+  for (int i = 0; i < 250 && !(*learner)->training_done() && (*learner)->snapshot_version() == 0;
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE((*learner)->Stop().ok());
+  auto bytes = transport::ReadFramedFile(dir + "/checkpoint.pb", transport::kCheckpointContent);
+  EXPECT_TRUE(bytes.ok()) << bytes.status().ToString();
+  auto checkpoint = transport::Decode<proto::Checkpoint>(bytes.ok() ? *bytes : "");
+  EXPECT_TRUE(checkpoint.ok()) << checkpoint.status().ToString();
+  return {ReadSnapshotFile(dir + "/snapshots/final.pb"),
+          checkpoint.ok() ? *checkpoint : proto::Checkpoint()};
+}
+
+TEST(EndToEnd, SnapshotsPublishTheWeightAverageAndCheckpointsKeepBoth) {
+  TempDir raw_dir, averaged_dir;
+  // --average-decay 0: the snapshot holds exactly the weights training goes on from.
+  auto [raw, raw_checkpoint] = TrainOneEpoch(raw_dir.path(), 0.0);
+  ASSERT_GT(raw.tensors_size(), 0);
+  EXPECT_EQ(raw.checksum(), net::SnapshotChecksum(raw_checkpoint.weights()));
+  // With averaging the same run (same seed, same data) publishes other weights, which the
+  // checkpoint keeps beside the raw ones; the raw ones are the same as without averaging.
+  auto [averaged, checkpoint] = TrainOneEpoch(averaged_dir.path(), 0.99);
+  ASSERT_GT(averaged.tensors_size(), 0);
+  EXPECT_TRUE(net::ReadSnapshot(averaged).ok());
+  EXPECT_NE(averaged.checksum(), raw.checksum());
+  EXPECT_EQ(net::SnapshotChecksum(checkpoint.weights()), raw.checksum());
+  ASSERT_TRUE(checkpoint.has_average());
+  EXPECT_EQ(checkpoint.average().tensors_size(), averaged.tensors_size());
 }
 
 }  // namespace
