@@ -162,13 +162,14 @@ Result<RcssPlayer> RcssPlayer::Connect(const ConnectOptions& options, const std:
   return p;
 }
 
-Status RcssPlayer::AwaitThink(int timeout_ms) {
+Status RcssPlayer::AwaitThink(int timeout_ms, int quiet_ms) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   bool thought = false;
   for (;;) {
-    // After a (think), only what is already queued: if the server timed out on us there may be a
-    // newer cycle waiting, and answering an old (think) would leave us a cycle behind for good.
-    auto d = link_.Receive(thought ? 0 : RemainingMs(deadline));
+    // After a (think), only what is already queued (or arrives within quiet_ms): if the server
+    // timed out on us there may be a newer cycle waiting, and answering an old (think) would
+    // leave us a cycle behind for good.
+    auto d = link_.Receive(thought ? quiet_ms : RemainingMs(deadline));
     if (!d.ok()) return d.status();
     if (!d->has_value()) {
       if (thought) return Status::Ok();
@@ -184,6 +185,26 @@ Status RcssPlayer::AwaitThink(int timeout_ms) {
       has_fullstate_ = true;
     } else if (auto* s = std::get_if<rcss::SenseBody>(&message_)) {
       sense_body_ = *s;
+    } else if (IsErrorOrWarning(message_)) {
+      errors_.push_back(ErrorText(message_));
+    }
+  }
+}
+
+Result<bool> RcssPlayer::TakeQueued() {
+  bool thought = false;
+  for (;;) {
+    auto d = link_.Receive(0);
+    if (!d.ok()) return d.status();
+    if (!d->has_value()) return thought;
+    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;
+    if (std::holds_alternative<rcss::Think>(message_)) {
+      thought = true;
+    } else if (auto* f = std::get_if<rcss::Fullstate>(&message_)) {
+      fullstate_ = *f;
+      has_fullstate_ = true;
+    } else if (auto* sb = std::get_if<rcss::SenseBody>(&message_)) {
+      sense_body_ = *sb;
     } else if (IsErrorOrWarning(message_)) {
       errors_.push_back(ErrorText(message_));
     }
@@ -237,11 +258,11 @@ Result<RcssTrainer> RcssTrainer::Connect(const ConnectOptions& options) {
 
 Status RcssTrainer::Command(std::string_view command) { return link_.Send(command); }
 
-Status RcssTrainer::AwaitThink(int timeout_ms) {
+Status RcssTrainer::AwaitThink(int timeout_ms, int quiet_ms) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   bool thought = false;
   for (;;) {
-    auto d = link_.Receive(thought ? 0 : RemainingMs(deadline));  // see RcssPlayer::AwaitThink
+    auto d = link_.Receive(thought ? quiet_ms : RemainingMs(deadline));  // see RcssPlayer
     if (!d.ok()) return d.status();
     if (!d->has_value()) {
       if (thought) return Status::Ok();
@@ -253,6 +274,23 @@ Status RcssTrainer::AwaitThink(int timeout_ms) {
       continue;
     }
     if (auto* v = std::get_if<rcss::CoachVisual>(&message_)) {
+      if (!v->look) see_global_ = *v;
+    } else if (IsErrorOrWarning(message_)) {
+      errors_.push_back(ErrorText(message_));
+    }
+  }
+}
+
+Result<bool> RcssTrainer::TakeQueued() {
+  bool thought = false;
+  for (;;) {
+    auto d = link_.Receive(0);
+    if (!d.ok()) return d.status();
+    if (!d->has_value()) return thought;
+    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;
+    if (std::holds_alternative<rcss::Think>(message_)) {
+      thought = true;
+    } else if (auto* v = std::get_if<rcss::CoachVisual>(&message_)) {
       if (!v->look) see_global_ = *v;
     } else if (IsErrorOrWarning(message_)) {
       errors_.push_back(ErrorText(message_));

@@ -59,7 +59,12 @@ class RcssPlayer {
   int unum() const { return unum_; }
   const sim::ServerParams& server_params() const { return params_; }
   // Reads until (think); the last sense_body and fullstate of that cycle are then available.
-  Status AwaitThink(int timeout_ms);
+  // With quiet_ms > 0 it goes on reading until nothing has come for quiet_ms, so a cycle still in
+  // flight is not missed (used once after connecting, see RcssEnvironment::Connect).
+  Status AwaitThink(int timeout_ms, int quiet_ms = 0);
+  // Reads what is queued without waiting; true when it held a (think): the server moved on
+  // without us (its synch timeout), and the cycle read is the one to answer.
+  Result<bool> TakeQueued();
   const rcss::Fullstate& fullstate() const { return fullstate_; }
   const rcss::SenseBody& sense_body() const { return sense_body_; }
   bool has_fullstate() const { return has_fullstate_; }
@@ -92,8 +97,9 @@ class RcssTrainer {
   // with the cycle's messages and any error is kept for TakeErrors().
   Status Command(std::string_view command);
   Status Done() { return link_.Send("(done)"); }
-  // Reads until (think); the cycle's see_global is then available.
-  Status AwaitThink(int timeout_ms);
+  // Reads until (think); the cycle's see_global is then available. quiet_ms: see RcssPlayer.
+  Status AwaitThink(int timeout_ms, int quiet_ms = 0);
+  Result<bool> TakeQueued();  // see RcssPlayer
   const rcss::CoachVisual& see_global() const { return see_global_; }
   std::vector<std::string> TakeErrors();
 

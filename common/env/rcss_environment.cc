@@ -63,11 +63,16 @@ Status RcssEnvironment::Connect() {
   if (!trainer.ok()) return trainer.status();
   trainer_.emplace(std::move(*trainer));
 
-  // Catch up with the server: each AwaitThink takes the newest queued cycle; one common cycle
-  // then puts every client in step.
-  MIMIC_RETURN_IF_ERROR(offense_->AwaitThink(options_.timeout_ms));
-  if (goalie_) MIMIC_RETURN_IF_ERROR(goalie_->AwaitThink(options_.timeout_ms));
-  MIMIC_RETURN_IF_ERROR(trainer_->AwaitThink(options_.timeout_ms));
+  // Catch up with the server. While the clients connected one by one, the server (synch mode)
+  // waited for (done)s that could not come and moved on after its 1.25 s timeout, so a newer
+  // cycle may still be in flight: taking only what is queued then left a client answering each
+  // (think) one cycle late for the whole run. So read until the line has been quiet for
+  // kConnectQuietMs (far below the timeout, and nothing else makes the server move on); one
+  // common cycle then puts every client in step.
+  constexpr int kConnectQuietMs = 60;
+  MIMIC_RETURN_IF_ERROR(offense_->AwaitThink(options_.timeout_ms, kConnectQuietMs));
+  if (goalie_) MIMIC_RETURN_IF_ERROR(goalie_->AwaitThink(options_.timeout_ms, kConnectQuietMs));
+  MIMIC_RETURN_IF_ERROR(trainer_->AwaitThink(options_.timeout_ms, kConnectQuietMs));
   MIMIC_RETURN_IF_ERROR(Cycle("", ""));
   spdlog::info("event=rcss_connected host={} port={} task={} offense_unum={}{}", options_.host, options_.port,
                TaskName(options_.task), offense_->unum(),
@@ -76,6 +81,21 @@ Status RcssEnvironment::Connect() {
 }
 
 Status RcssEnvironment::Cycle(const std::string& offense_cmd, const std::string& keeper_cmd) {
+  // In synch mode nothing but replies arrives before our (done), unless the server gave up
+  // waiting (1.25 s, e.g. on a machine too busy to run us) and started the next cycle. Answering
+  // the old (think) then would leave us a cycle behind for good, so take the newer cycle now
+  // and answer that one (this cycle's commands were chosen a cycle early, once).
+  for (auto* client : {&offense_, &goalie_}) {
+    if (!*client) continue;
+    Result<bool> moved_on = (*client)->TakeQueued();
+    if (!moved_on.ok()) return moved_on.status();
+    if (*moved_on) {
+      ++resyncs_;
+      spdlog::warn("event=rcss_resync client={} time={} resyncs={}", client == &offense_ ? "offense" : "keeper",
+                   (*client)->fullstate().time, resyncs_);
+    }
+  }
+  if (Result<bool> moved_on = trainer_->TakeQueued(); !moved_on.ok()) return moved_on.status();
   MIMIC_RETURN_IF_ERROR(offense_->SendAndDone(offense_cmd));
   if (goalie_) MIMIC_RETURN_IF_ERROR(goalie_->SendAndDone(keeper_cmd));
   MIMIC_RETURN_IF_ERROR(trainer_->Done());

@@ -68,6 +68,7 @@ class RcssEnvironment final : public Environment {
   world::Action action_;
   std::vector<RefereePlayer> referee_players_;
   int trial_steps_ = 0;
+  int64_t resyncs_ = 0;  // cycles the server started without waiting for us (see Cycle)
   bool in_trial_ = false;
   bool playing_ = false;
   Status error_;
