@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <utility>
 
@@ -59,6 +60,7 @@ Daemon::~Daemon() = default;
 std::string Daemon::jsonl_path() const { return options_.out_dir + "/evaluations.jsonl"; }
 std::string Daemon::learning_curve_path() const { return options_.out_dir + "/learning_curve.svg"; }
 std::string Daemon::trials_path() const { return options_.out_dir + "/trials.svg"; }
+std::string Daemon::best_snapshot_path() const { return options_.out_dir + "/best-snapshot.pb"; }
 
 Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, DaemonOptions options) {
   if (options.trials < 1) return Status::InvalidArgument("--trials must be at least 1");
@@ -96,6 +98,10 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
   auto history = LoadJsonLines(d->jsonl_path(), &bad_lines);
   if (!history.ok()) return history.status();
   d->history_ = std::move(*history);
+  // A restarted evaluator keeps the best snapshot of its earlier life unless a new one beats it.
+  if (std::filesystem::exists(d->best_snapshot_path())) {
+    for (const EvalRecord& r : d->history_) d->best_goal_pct_ = std::max(d->best_goal_pct_, r.summary.goal_pct());
+  }
   if (bad_lines > 0) {
     spdlog::warn("event=history_bad_lines path={} bad_lines={}", d->jsonl_path(), bad_lines);
   }
@@ -226,10 +232,26 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
     spdlog::error("event=write_failed path={} reason={}", jsonl_path(), LogValue(st.message()));
   }
   SendReport(record);
+  KeepIfBest(snapshot, record);
   history_.push_back(record);
   drawn_ = std::move(drawn);
   WritePictures(snapshot);
   return record;
+}
+
+void Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record) {
+  const double goal_pct = record.summary.goal_pct();
+  if (goal_pct < best_goal_pct_) return;
+  std::string bytes;
+  Status st = transport::Encode(snapshot, &bytes);
+  if (st.ok()) st = transport::ReplaceFileAtomically(best_snapshot_path(), bytes, {});
+  if (!st.ok()) {
+    spdlog::error("event=write_failed path={} reason={}", best_snapshot_path(), LogValue(st.message()));
+    return;
+  }
+  best_goal_pct_ = goal_pct;
+  spdlog::info("event=best version={} goal_pct={:.2f} path={}", record.version, goal_pct,
+               best_snapshot_path());
 }
 
 void Daemon::SendReport(const EvalRecord& record) {

@@ -89,12 +89,16 @@ class Daemon {
   std::string jsonl_path() const;
   std::string learning_curve_path() const;
   std::string trials_path() const;
+  // The snapshot that has scored best so far (the later one on a tie): what a run keeps when
+  // the goal rate moves from snapshot to snapshot while training goes on.
+  std::string best_snapshot_path() const;
 
  private:
   Daemon(transport::Context& context, DaemonOptions options);
   void CountGarbage(const std::string& reason);
   void SendReport(const EvalRecord& record);
   void WritePictures(const proto::WeightSnapshot& snapshot);
+  void KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record);
 
   DaemonOptions options_;
   std::optional<transport::Socket> snapshots_;
@@ -104,6 +108,7 @@ class Daemon {
   std::vector<TrialPath> drawn_;
   std::optional<std::pair<uint64_t, uint32_t>> last_evaluated_;  // version, checksum
   DaemonCounters counters_;
+  double best_goal_pct_ = -1.0;  // of best_snapshot_path(); -1 before the first
 };
 
 }  // namespace mimic::evaluator

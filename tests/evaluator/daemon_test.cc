@@ -283,6 +283,34 @@ TEST_F(DaemonTest, ScoresASnapshotAsOnceDoes) {
   EXPECT_EQ(again->summary.ToLine(), record->summary.ToLine());
 }
 
+// The best snapshot so far is kept on disk (the later one on a tie), and a restarted evaluator
+// does not replace it with a worse one.
+TEST_F(DaemonTest, KeepsTheBestSnapshotSoFar) {
+  const auto stored_version = [&] {
+    std::ifstream in(out_ + "/best-snapshot.pb", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto s = transport::Decode<proto::WeightSnapshot>(bytes);
+    return s.ok() ? s->version() : 0u;
+  };
+  {
+    auto d = Make(Options());
+    EXPECT_FALSE(std::filesystem::exists(d->best_snapshot_path()));
+    auto first = d->Evaluate(TinySnapshot(2), {});
+    ASSERT_TRUE(first.ok());
+    EXPECT_EQ(stored_version(), 2u);
+    auto second = d->Evaluate(TinySnapshot(3), {});
+    ASSERT_TRUE(second.ok());
+    // Same network, same trials: a tie, so the later snapshot is kept.
+    ASSERT_EQ(second->summary.goal_pct(), first->summary.goal_pct());
+    EXPECT_EQ(stored_version(), 3u);
+  }
+  // Restarted: its history says 3 scored as well as anything, so a tie still replaces it, and
+  // the file is a valid snapshot throughout.
+  auto d = Make(Options());
+  ASSERT_TRUE(d->Evaluate(TinySnapshot(4), {}).ok());
+  EXPECT_EQ(stored_version(), 4u);
+}
+
 TEST_F(DaemonTest, SkipsTheSnapshotItJustEvaluated) {
   auto d = Make(Options());
   Subscribed(*d);
