@@ -43,7 +43,7 @@ struct LearnerOptions {
   // Snapshots carry a moving average of the weights (common/net/weight_average.h) with this
   // per-step decay, folded in every average_every minibatches; 0 publishes the raw weights, as
   // the paper did.
-  double average_decay = 0.9997;
+  double average_decay = 0.9999;
   int64_t average_every = 200;
   double checkpoint_every_s = 30;
   bool exit_when_done = false;    // with epochs > 0: stop after the final snapshot
