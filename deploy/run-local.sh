@@ -147,7 +147,7 @@ show_progress() {
     n=$(wc -l <"$log")
     if (( n > ${shown[$log]:-0} )); then
       sed -n "$(( ${shown[$log]:-0} + 1 )),${n}p" "$log" |
-        grep -E "event=(stats|training_start|epoch|snapshot|eval|refused|exit)|level=(error|critical)" |
+        grep -E "event=(stats|training_start|epoch|eval|best|refused|exit)|level=(error|critical)" |
         sed -E 's/^[0-9T:.-]+ level=[a-z]+ //' || true
       shown[$log]=$n
     fi
@@ -186,15 +186,24 @@ if [[ ! -f "$final" ]]; then
 fi
 cp "$final" "$run_dir/final-snapshot.pb"
 
-echo "run-local: final evaluation, $final_trials trials each of the mimic and the teacher ..."
+# The evaluator keeps the snapshot that scored best on its trials; the table's row is that one,
+# scored afresh on other trials (another seed), beside the final snapshot and the teacher.
+best="$run_dir/evaluator/best-snapshot.pb"
+[[ -f "$best" ]] || best="$final"
+cp "$best" "$run_dir/best-snapshot.pb"
+echo "run-local: final evaluation, $final_trials trials each of the best and final snapshots and the teacher ..."
 eval_seed=$((seed + 2000))
-mimic_line=$("$evaluator_bin" --once --policy "mimic:$final" --task "$task" --trials "$final_trials" \
-  --seed "$eval_seed" | tail -n 1)
-teacher_line=$("$evaluator_bin" --once --policy "$teacher" --task "$task" --trials "$final_trials" \
-  --seed "$eval_seed" | tail -n 1)
-echo "mimic:   $mimic_line" | tee "$run_dir/final-eval.txt"
-echo "teacher: $teacher_line" | tee -a "$run_dir/final-eval.txt"
+once() { "$evaluator_bin" --once --policy "$1" --task "$task" --trials "$final_trials" --seed "$eval_seed" | tail -n 1; }
+mimic_line=$(once "mimic:$best")
+final_line=$(once "mimic:$final")
+teacher_line=$(once "$teacher")
+{
+  echo "best snapshot:  $mimic_line"
+  echo "final snapshot: $final_line"
+  echo "teacher:        $teacher_line"
+} | tee "$run_dir/final-eval.txt"
 
+best_version() { grep -o "event=best version=[0-9]*" "$run_dir/evaluator.log" | tail -n 1 | cut -d= -f3; }
 field() { sed -n "s/.*\b$1=\([^ ]*\).*/\1/p" <<<"$2"; }
 last_epoch=$(tail -n 1 "$run_dir/learner/train.jsonl")
 h() { jq -r ".heldout.$1" <<<"$last_epoch"; }
@@ -207,8 +216,9 @@ goalie=$([[ "$task" == keeper ]] && echo Y || echo N)
   echo "$arch mimic ($hidden) of the $teacher teacher, task $task, $epochs epochs on" \
     "$(jq -r .dataset_size <<<"$last_epoch") tuples from $actors actors x $trials trials;" \
     "wall time $((train_s / 60)) min $((train_s % 60)) s to the final snapshot."
-  echo "Losses, accuracies (%) and deviations are the held-out split's at the last epoch;"
-  echo "score and trial time come from $final_trials trials (teacher's in parentheses, same seed)."
+  echo "Losses, accuracies (%) and deviations are the held-out split's at the last epoch; score and"
+  echo "trial time are the best snapshot's (the one the evaluator daemon scored highest) over"
+  echo "$final_trials other trials, the teacher's in parentheses on the same trials."
   echo
   echo "| Arch | Teacher | Goalie | Softmax loss | Euclidean loss | Dash acc | Turn acc | Kick acc | Dash power | Dash angle | Turn angle | Kick power | Kick angle | Score % | Avg trial time |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -225,13 +235,16 @@ goalie=$([[ "$task" == keeper ]] && echo Y || echo N)
     "$(field goal_pct "$mimic_line")" "$(field goal_pct "$teacher_line")" \
     "$(field mean_steps "$mimic_line")" "$(field mean_steps "$teacher_line")"
   echo
-  echo "Outcomes: mimic $(field trials "$mimic_line") trials: goal $(field goal_pct "$mimic_line")%," \
-    "captured $(field captured "$mimic_line"), out of bounds $(field out_of_bounds "$mimic_line")," \
-    "out of time $(field out_of_time "$mimic_line")."
+  echo "Outcomes of the best snapshot (version $(best_version)), $(field trials "$mimic_line") trials:" \
+    "goal $(field goal_pct "$mimic_line")%, captured $(field captured "$mimic_line")," \
+    "out of bounds $(field out_of_bounds "$mimic_line"), out of time $(field out_of_time "$mimic_line")."
+  echo "The final snapshot scored $(field goal_pct "$final_line")% ($(field mean_steps "$final_line") steps)" \
+    "on the same trials."
   echo
   echo "Files: learner.log, evaluator.log, actor-*.log; learner/train.jsonl (per epoch),"
   echo "evaluator/evaluations.jsonl (per snapshot), evaluator/learning_curve.svg,"
-  echo "evaluator/trials.svg, final-snapshot.pb (play it: mimic-evaluator --once --policy mimic:PATH)."
+  echo "evaluator/trials.svg, best-snapshot.pb and final-snapshot.pb (play one:
+mimic-evaluator --once --policy mimic:PATH)."
 } >"$run_dir/summary.md"
 echo
 cat "$run_dir/summary.md"
