@@ -162,53 +162,51 @@ Result<RcssPlayer> RcssPlayer::Connect(const ConnectOptions& options, const std:
   return p;
 }
 
-Status RcssPlayer::AwaitThink(int timeout_ms, int quiet_ms) {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+namespace {
+
+// Reads one cycle's datagrams, handing each parsed message to `absorb` (true for a (think)): waits
+// up to wait_ms for a (think), then takes what is queued or arrives within quiet_ms. After a
+// (think) it does not wait for more: if the server timed out on us a newer cycle may be queued,
+// and answering an old (think) would leave us a cycle behind for good. Returns whether a (think)
+// came. Unparsable datagrams (e.g. see messages, unused) are skipped.
+template <typename Absorb>
+Result<bool> ReadCycle(UdpLink& link, rcss::SexpDocument& scratch, rcss::ServerMessage& message, int wait_ms,
+                       int quiet_ms, Absorb absorb) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(wait_ms);
   bool thought = false;
   for (;;) {
-    // After a (think), only what is already queued (or arrives within quiet_ms): if the server
-    // timed out on us there may be a newer cycle waiting, and answering an old (think) would
-    // leave us a cycle behind for good.
-    auto d = link_.Receive(thought ? quiet_ms : RemainingMs(deadline));
+    auto d = link.Receive(thought ? quiet_ms : RemainingMs(deadline));
     if (!d.ok()) return d.status();
-    if (!d->has_value()) {
-      if (thought) return Status::Ok();
-      return Status::Unavailable("no (think) from the server within " + std::to_string(timeout_ms) + " ms");
-    }
-    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;  // e.g. see: unused
-    if (std::holds_alternative<rcss::Think>(message_)) {
-      thought = true;
-      continue;
-    }
-    if (auto* f = std::get_if<rcss::Fullstate>(&message_)) {
-      fullstate_ = *f;
-      has_fullstate_ = true;
-    } else if (auto* s = std::get_if<rcss::SenseBody>(&message_)) {
-      sense_body_ = *s;
-    } else if (IsErrorOrWarning(message_)) {
-      errors_.push_back(ErrorText(message_));
-    }
+    if (!d->has_value()) return thought;
+    if (!rcss::ParseServerMessage(**d, &scratch, &message).ok()) continue;
+    thought |= absorb();
   }
 }
 
+}  // namespace
+
+Status RcssPlayer::AwaitThink(int timeout_ms, int quiet_ms) {
+  auto thought = ReadCycle(link_, scratch_, message_, timeout_ms, quiet_ms, [this] { return Absorb(); });
+  if (!thought.ok()) return thought.status();
+  if (!*thought) return Status::Unavailable("no (think) from the server within " + std::to_string(timeout_ms) + " ms");
+  return Status::Ok();
+}
+
 Result<bool> RcssPlayer::TakeQueued() {
-  bool thought = false;
-  for (;;) {
-    auto d = link_.Receive(0);
-    if (!d.ok()) return d.status();
-    if (!d->has_value()) return thought;
-    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;
-    if (std::holds_alternative<rcss::Think>(message_)) {
-      thought = true;
-    } else if (auto* f = std::get_if<rcss::Fullstate>(&message_)) {
-      fullstate_ = *f;
-      has_fullstate_ = true;
-    } else if (auto* sb = std::get_if<rcss::SenseBody>(&message_)) {
-      sense_body_ = *sb;
-    } else if (IsErrorOrWarning(message_)) {
-      errors_.push_back(ErrorText(message_));
-    }
+  return ReadCycle(link_, scratch_, message_, 0, 0, [this] { return Absorb(); });
+}
+
+bool RcssPlayer::Absorb() {
+  if (std::holds_alternative<rcss::Think>(message_)) return true;
+  if (auto* f = std::get_if<rcss::Fullstate>(&message_)) {
+    fullstate_ = *f;
+    has_fullstate_ = true;
+  } else if (auto* s = std::get_if<rcss::SenseBody>(&message_)) {
+    sense_body_ = *s;
+  } else if (IsErrorOrWarning(message_)) {
+    errors_.push_back(ErrorText(message_));
   }
+  return false;
 }
 
 Status RcssPlayer::SendAndDone(std::string_view commands) {
@@ -259,43 +257,24 @@ Result<RcssTrainer> RcssTrainer::Connect(const ConnectOptions& options) {
 Status RcssTrainer::Command(std::string_view command) { return link_.Send(command); }
 
 Status RcssTrainer::AwaitThink(int timeout_ms, int quiet_ms) {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
-  bool thought = false;
-  for (;;) {
-    auto d = link_.Receive(thought ? quiet_ms : RemainingMs(deadline));  // see RcssPlayer
-    if (!d.ok()) return d.status();
-    if (!d->has_value()) {
-      if (thought) return Status::Ok();
-      return Status::Unavailable("no (think) for the trainer within " + std::to_string(timeout_ms) + " ms");
-    }
-    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;
-    if (std::holds_alternative<rcss::Think>(message_)) {
-      thought = true;
-      continue;
-    }
-    if (auto* v = std::get_if<rcss::CoachVisual>(&message_)) {
-      if (!v->look) see_global_ = *v;
-    } else if (IsErrorOrWarning(message_)) {
-      errors_.push_back(ErrorText(message_));
-    }
-  }
+  auto thought = ReadCycle(link_, scratch_, message_, timeout_ms, quiet_ms, [this] { return Absorb(); });
+  if (!thought.ok()) return thought.status();
+  if (!*thought) return Status::Unavailable("no (think) for the trainer within " + std::to_string(timeout_ms) + " ms");
+  return Status::Ok();
 }
 
 Result<bool> RcssTrainer::TakeQueued() {
-  bool thought = false;
-  for (;;) {
-    auto d = link_.Receive(0);
-    if (!d.ok()) return d.status();
-    if (!d->has_value()) return thought;
-    if (!rcss::ParseServerMessage(**d, &scratch_, &message_).ok()) continue;
-    if (std::holds_alternative<rcss::Think>(message_)) {
-      thought = true;
-    } else if (auto* v = std::get_if<rcss::CoachVisual>(&message_)) {
-      if (!v->look) see_global_ = *v;
-    } else if (IsErrorOrWarning(message_)) {
-      errors_.push_back(ErrorText(message_));
-    }
+  return ReadCycle(link_, scratch_, message_, 0, 0, [this] { return Absorb(); });
+}
+
+bool RcssTrainer::Absorb() {
+  if (std::holds_alternative<rcss::Think>(message_)) return true;
+  if (auto* v = std::get_if<rcss::CoachVisual>(&message_)) {
+    if (!v->look) see_global_ = *v;
+  } else if (IsErrorOrWarning(message_)) {
+    errors_.push_back(ErrorText(message_));
   }
+  return false;
 }
 
 std::vector<std::string> RcssTrainer::TakeErrors() {

@@ -85,6 +85,9 @@ class RcssPlayer {
   rcss::ServerMessage message_;
   std::vector<std::string> errors_;
   std::string send_buffer_;
+
+  // Takes message_ in; true when it is a (think).
+  bool Absorb();
 };
 
 // The trainer (offline coach) connection, eye on.
@@ -110,6 +113,8 @@ class RcssTrainer {
   rcss::SexpDocument scratch_;
   rcss::ServerMessage message_;
   std::vector<std::string> errors_;
+
+  bool Absorb();  // see RcssPlayer
 };
 
 // Reads a server_param message into `params` (unknown names are ignored: they only echo).
