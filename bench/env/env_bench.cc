@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/load_average.h"
 #include "CLI/CLI.hpp"
 #include "common/core/rng.h"
 #include "common/env/embedded_environment.h"
@@ -41,15 +42,7 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string LoadAverage() {
-  std::FILE* f = std::fopen("/proc/loadavg", "r");
-  if (f == nullptr) return "unknown";
-  char buf[64] = {0};
-  const size_t n = std::fread(buf, 1, sizeof buf - 1, f);
-  std::fclose(f);
-  std::string s(buf, n);
-  return s.substr(0, s.find(' '));
-}
+using bench::LoadAverage;
 
 struct Case {
   std::string name;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/load_average.h"
 #include "CLI/CLI.hpp"
 #include "common/core/rng.h"
 #include "common/net/adadelta.h"
@@ -41,15 +42,7 @@ double CpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-std::string LoadAverage() {
-  std::FILE* f = std::fopen("/proc/loadavg", "r");
-  if (f == nullptr) return "unknown";
-  char buf[64] = {0};
-  const size_t n = std::fread(buf, 1, sizeof buf - 1, f);
-  std::fclose(f);
-  std::string s(buf, n);
-  return s.substr(0, s.find(' '));
-}
+using bench::LoadAverage;
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
