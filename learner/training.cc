@@ -267,7 +267,9 @@ Status Training::Run(const std::atomic<bool>& stop) {
     }
     since_snapshot += r->steps;
     finished = r->finished;
-    if (options_.average_decay > 0 &&
+    const bool publish = r->epoch_done || since_snapshot >= options_.snapshot_every;
+    // Publish folds the weights it exports anyway; fold here only between snapshots.
+    if (!publish && options_.average_decay > 0 &&
         trainer_->steps() >= average_.step() + static_cast<uint64_t>(options_.average_every)) {
       FoldAverage(/*exported=*/false);
     }
@@ -282,7 +284,7 @@ Status Training::Run(const std::atomic<bool>& stop) {
           e.epoch, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
           e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy);
     }
-    if (r->epoch_done || since_snapshot >= options_.snapshot_every) {
+    if (publish) {
       MIMIC_RETURN_IF_ERROR(Publish(/*final=*/fixed_epochs && finished && r->epoch_done));
       since_snapshot = 0;
     }
