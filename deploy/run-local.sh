@@ -224,14 +224,14 @@ goalie=$([[ "$task" == keeper ]] && echo Y || echo N)
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf '| %s | %s | %s | %.4f | %.2f | %.2f | %.2f | %.2f | %.4f | %.4f | %.3f | %.3f | %.3f | %s (%s) | %s (%s) |\n' \
     "$arch" "$teach" "$goalie" "$(h softmax_loss)" "$(h euclidean_loss)" \
-    "$(jq -r '.heldout.action_accuracy[0] * 100' <<<"$last_epoch")" \
-    "$(jq -r '.heldout.action_accuracy[1] * 100' <<<"$last_epoch")" \
-    "$(jq -r '.heldout.action_accuracy[3] * 100' <<<"$last_epoch")" \
-    "$(jq -r '.heldout.param_deviation[0]' <<<"$last_epoch")" \
-    "$(jq -r '.heldout.param_deviation[1]' <<<"$last_epoch")" \
-    "$(jq -r '.heldout.param_deviation[2]' <<<"$last_epoch")" \
-    "$(jq -r '.heldout.param_deviation[4]' <<<"$last_epoch")" \
-    "$(jq -r '.heldout.param_deviation[5]' <<<"$last_epoch")" \
+    "$(h 'action_accuracy[0] * 100')" \
+    "$(h 'action_accuracy[1] * 100')" \
+    "$(h 'action_accuracy[3] * 100')" \
+    "$(h 'param_deviation[0]')" \
+    "$(h 'param_deviation[1]')" \
+    "$(h 'param_deviation[2]')" \
+    "$(h 'param_deviation[4]')" \
+    "$(h 'param_deviation[5]')" \
     "$(field goal_pct "$mimic_line")" "$(field goal_pct "$teacher_line")" \
     "$(field mean_steps "$mimic_line")" "$(field mean_steps "$teacher_line")"
   echo
