@@ -8,12 +8,17 @@
 // gradients and optimizer accumulators use the same layout, so the optimizer is one loop over one
 // array.
 //
-// Work split (see gemm.h for the products): members of a Team take fixed ranges of the batch's
-// samples (multiples of 16) for the forward pass and for the gradients flowing back to the hidden
-// activations, which need no barrier between layers; then, after one barrier, fixed ranges of
-// every layer's input columns for the weight gradients (and the optimizer step). Every value is
-// computed the same way whoever computes it, so a pass gives bit-identical results with any
-// number of threads.
+// Work split (see gemm.h for the products): every layer's input columns are cut into two fixed
+// halves (PartRows), and a layer's pre-activation is the sum of its two halves' partial products,
+// (P0 + P1) + bias, whoever computes them. A member of a Team owns one half of every layer (alone,
+// both): it computes the partial sums over its columns of W, then, after a barrier, the units that
+// are its half of the next layer's columns, so the next layer reads only what it wrote. The
+// backward pass goes down the same way: the gradient through its columns, then their weight
+// gradient and optimizer step. A member never reads a column of W another member writes: on a
+// machine whose cores share no cache (this one's two cores answer each other in about 250 ns),
+// only activations and gradients cross, never weights. One barrier per layer each way. More
+// members than halves split the samples within a half. Every value is computed the same way
+// whoever computes it, so a pass gives bit-identical results with any number of threads.
 #pragma once
 
 #include <cstddef>
@@ -29,7 +34,8 @@
 
 namespace mimic::net {
 
-// PartRows's split of a layer's rows (the passes themselves split samples and input columns).
+// The halves every layer's input columns are cut into (PartRows). Fixed, so the sums, and the
+// bits, do not depend on the number of threads.
 inline constexpr int kParts = 2;
 
 class AdaDelta;
@@ -97,13 +103,23 @@ class Workspace {
     return buffer_.data() + grad_t_offset_[Index(tower, layer)];
   }
   float* input_by_feature() { return buffer_.data() + input_t_offset_; }
-  // Two column-major scratch matrices of max_width x min(capacity, 16) for small inference batches.
+  // A layer's partial sums over the input columns of half h (PartRows), feature-major like an
+  // activation (internal to the forward pass).
+  float* partial(int tower, int layer, int half) {
+    return buffer_.data() + partial_offset_[Index(tower, layer)] +
+           static_cast<size_t>(half) * partial_stride(tower, layer);
+  }
+  // Four column-major scratch matrices of max_width x min(capacity, 16) for small inference
+  // batches: two for activations, two for partial sums.
   float* small_batch_scratch(int which) {
     return buffer_.data() + small_offset_ + small_stride_ * static_cast<size_t>(which);
   }
 
  private:
   size_t Index(int tower, int layer) const { return tower_base_[tower] + layer; }
+  size_t partial_stride(int tower, int layer) const {
+    return static_cast<size_t>(layer_out_[Index(tower, layer)]) * sample_stride(capacity_);
+  }
   int capacity_ = 0;
   int input_size_ = 0;
   size_t outputs_offset_ = 0;
@@ -115,14 +131,18 @@ class Workspace {
   std::vector<size_t> act_offset_;
   std::vector<size_t> grad_offset_;
   std::vector<size_t> grad_t_offset_;
+  std::vector<size_t> partial_offset_;
+  std::vector<int> layer_out_;
   FloatBuffer buffer_;
 };
 
-// [begin, end) rows of part `part` of a layer with `rows` rows.
+// A range [begin, end) of rows, columns or samples.
 struct RowRange {
   int begin = 0;
   int end = 0;
 };
+// [begin, end) of part `part` of `rows` input columns (or units): cut at multiples of 16 (whole
+// cache lines of a column-major row), as even as that allows; a part may be empty when rows < 16.
 RowRange PartRows(int rows, int part);
 
 // Forward pass of samples 0..n-1 of ws.input() into ws.outputs() (and every activation).
@@ -136,15 +156,15 @@ void Forward(const Network& network, Workspace& ws, int n, const Worker& worker)
 void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker);
 
 // Backward and the optimizer step in one pass: each block of weight gradient (8 columns) is applied
-// while in cache, after every member has finished reading the old weights. Gives the same parameters, bit
-// for bit, as Backward followed by optimizer.UpdateRange over the whole buffer. Call
+// while in cache, once the member that owns those columns has read their old weights (no other
+// member reads them). Gives the same parameters, bit for bit, as Backward followed by optimizer.UpdateRange over the whole buffer. Call
 // optimizer.FinishStep() once afterwards. REQUIRES: optimizer made for this layout.
 void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
                        const Worker& worker);
 
-// A whole training step with one barrier: Forward, the loss gradient (DualLoss's, each member
-// for its own samples), BackwardAndUpdate. Same bits as those three calls. Adds no metrics (call
-// DualLoss on ws.outputs() afterwards for them). actions, params: as DualLoss takes them.
+// A whole training step: Forward, the loss gradient (DualLoss's, each member for the samples
+// whose outputs it finished), BackwardAndUpdate, one barrier fewer than the three calls and the
+// same bits. Adds no metrics (call DualLoss on ws.outputs() afterwards for them). actions, params: as DualLoss takes them.
 void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
                const float* params, float beta, AdaDelta& optimizer, const Worker& worker);
 

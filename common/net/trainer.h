@@ -14,7 +14,7 @@
 // dataset grows, and does not depend on the seed.
 //
 // Determinism: with the same options, dataset and binary, results are bit-identical run to run,
-// and identical between threads = 1 and threads = 2 (see network.h). A checkpoint taken at any
+// and identical on any number of threads (see network.h). A checkpoint taken at any
 // step boundary resumes bit-exactly (weights, optimizer, epoch order and the epoch's metrics).
 //
 // Steady state: a training step allocates nothing (buffers are made at Create and at the start of

@@ -180,7 +180,8 @@ TEST(PassesTest, TrainStepEqualsItsPartsOnAnyThreadCount) {
         5);
     for (int n : {1, 15, 17, 33, 50}) {
       const StepResult ref = RunTrainSteps(start, n, 1, false);
-      for (int threads : {1, 2, 3}) {
+      // 3 and 4: members sharing a half split its samples.
+      for (int threads : {1, 2, 3, 4}) {
         for (bool fused : {false, true}) {
           const StepResult got = RunTrainSteps(start, n, threads, fused);
           EXPECT_TRUE(got.params == ref.params && got.msd == ref.msd && got.outputs == ref.outputs)
