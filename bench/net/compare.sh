@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 4's benchmark, in one run: mimic's trainer (mimic-net-bench) beside the PyTorch peer
 # (../shared/bench/torch_mimic.py: the same unified network, loss and optimizer), plus the
-# separated network, minibatch 256, one thread and the machine's peak GEMM rate. Builds nothing.
+# separated network, minibatch 256, one thread and the machine's peak GEMM rate (mimic's tiles and
+# Eigen, the faster taken) and FMA ceiling. Builds nothing.
 #
 # Usage: bench/net/compare.sh [BUILD_DIR]        (default: build; the binary must be built)
 # Environment: THREADS (ours, default 2), TORCH_STEPS (default 2000 at batch 32, /8 at 256).
@@ -52,9 +53,11 @@ ours32=$(field samples_per_s "$uni32")
 ours256=$(field samples_per_s "$uni256")
 echo
 echo "summary (samples/s; ratio = ours / PyTorch's faster thread count)"
-printf '  unified   batch 32 : ours %7s  torch %6s  ratio %5.1fx  share of peak GEMM %s (peak %s GFLOP/s)\n' \
-  "$ours32" "$torch32" "$(echo "$ours32 / $torch32" | bc -l)" "$(field share_of_peak "$uni32")" \
-  "$(field gflops "$(grep peak_gemm <<<"$uni32")")"
+peakline=$(grep peak_gemm <<<"$uni32")
+printf '  unified   batch 32 : ours %7s  torch %6s  ratio %5.1fx  share of peak GEMM %s (peak %s GFLOP/s; FMA ceiling %s, share %s)\n' \
+  "$ours32" "$torch32" "$(echo "$ours32 / $torch32" | bc -l)" "$(field share_of_peak "$peakline")" \
+  "$(field gflops "$peakline")" "$(field fma_ceiling_gflops "$peakline")" \
+  "$(field share_of_fma_ceiling "$peakline")"
 printf '  unified   batch 256: ours %7s  torch %6s  ratio %5.1fx\n' \
   "$ours256" "$torch256" "$(echo "$ours256 / $torch256" | bc -l)"
 printf '  separated batch 32 : ours %7s  (no peer)\n' "$(field samples_per_s "$sep32")"

@@ -1,5 +1,7 @@
 // Training throughput of the mimic networks (issue 4), and the machine's peak GEMM rate measured
-// in the same run, so the share of peak training reaches is a same-run figure.
+// in the same run (the faster of mimic's own tiles on an L2-sized product and Eigen's large
+// GEMM, beside the cores' FMA ceiling), so the share of peak training reaches is a same-run
+// figure.
 //
 //   mimic-net-bench [--network unified|separated] [--batch 32] [--threads 2] [--seconds 3]
 //                   [--repeats 5] [--peak]
@@ -11,6 +13,9 @@
 #include <time.h>
 
 #include <Eigen/Core>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +26,7 @@
 #include "CLI/CLI.hpp"
 #include "common/core/rng.h"
 #include "common/net/adadelta.h"
+#include "common/net/gemm.h"
 #include "common/net/inference.h"
 #include "common/net/loss.h"
 #include "common/net/team.h"
@@ -208,30 +214,94 @@ void BenchPhases(NetworkKind kind, int batch) {
               batch / step * TrainFlopsPerSample(spec) * 1e-9);
 }
 
-// C = A B on n x n float matrices, B's columns split among the team: the same Eigen kernel the
-// training step runs, at the size where it is fastest.
-double PeakGemm(int threads, int n, double seconds) {
-  Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n);
-  Eigen::MatrixXf c(n, n);
-  Team team(threads);
-  auto gemm = [&](int member) {
-    const int begin = n * member / threads, end = n * (member + 1) / threads;
-    c.middleCols(begin, end - begin).noalias() = a * b.middleCols(begin, end - begin);
-  };
-  team.Run(gemm);
-  std::vector<double> rates;
+// The best of `repeats` timed runs of fn() on every member of a team, in GFLOP/s (flops per run
+// on each member).
+template <typename Fn>
+double TeamRate(Team& team, double flops_per_member, double seconds, Fn&& fn) {
+  team.Run(fn);
+  double best = 0.0;
   for (int r = 0; r < 3; ++r) {
     int runs = 0;
     const double start = Now();
     double now = start;
     while (now - start < seconds) {
-      team.Run(gemm);
+      team.Run(fn);
       ++runs;
       now = Now();
     }
-    rates.push_back(2.0 * n * n * static_cast<double>(n) * runs / (now - start) * 1e-9);
+    best = std::max(best, flops_per_member * team.size() * runs / (now - start) * 1e-9);
   }
-  return *std::max_element(rates.begin(), rates.end());
+  return best;
+}
+
+// The machine's peak rates on `threads` threads, measured in the same run as the training figure.
+struct PeakRates {
+  double kernel = 0.0;       // mimic's GEMM tiles (gemm.h), each thread its own L2-sized product
+  double eigen = 0.0;        // Eigen's 2048 x 2048 GEMM, B's columns split among the threads
+  double fma_ceiling = 0.0;  // independent 16-lane FMAs on registers: what the cores can issue
+  double gemm() const { return std::max(kernel, eigen); }
+};
+
+PeakRates MeasurePeaks(int threads, double seconds) {
+  Team team(threads);
+  PeakRates p;
+  {
+    // 96 x 512 times 512 x 96 per thread: 384 KB of operands, resident in L2, the tile's best shape.
+    constexpr int m = 96, k = 512, n = 96;
+    std::vector<std::vector<float>> a(threads, std::vector<float>(m * k, 0.5f));
+    std::vector<std::vector<float>> b(threads, std::vector<float>(k * n, 0.25f));
+    std::vector<std::vector<float>> c(threads, std::vector<float>(m * n));
+    auto gemm = [&](int member) {
+      gemm::Operands ops;
+      ops.m = m;
+      ops.n = n;
+      ops.k = k;
+      ops.a = a[member].data();
+      ops.lda = m;
+      ops.b = b[member].data();
+      ops.b_p = 1;
+      ops.b_j = k;
+      for (int i = 0; i < 20; ++i) gemm::MultiplyInto(ops, c[member].data(), m);
+    };
+    p.kernel = TeamRate(team, 20 * 2.0 * m * n * k, seconds, gemm);
+  }
+  {
+    constexpr int n = 2048;
+    Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n);
+    Eigen::MatrixXf c(n, n);
+    auto gemm = [&](int member) {
+      const int begin = n * member / threads, end = n * (member + 1) / threads;
+      c.middleCols(begin, end - begin).noalias() = a * b.middleCols(begin, end - begin);
+    };
+    p.eigen = TeamRate(team, 2.0 * n * n * n / threads, seconds, gemm);
+  }
+  {
+    constexpr int kIters = 1 << 20;
+    std::vector<float> sink(static_cast<size_t>(threads));
+    auto fma = [&](int member) {
+#if defined(__AVX512F__)
+      __m512 acc[12];
+      for (int i = 0; i < 12; ++i) acc[i] = _mm512_set1_ps(1.0f + 1e-7f * i);
+      const __m512 x = _mm512_set1_ps(0.9999999f), y = _mm512_set1_ps(1e-7f);
+      for (int it = 0; it < kIters; ++it) {
+#pragma GCC unroll 12
+        for (int i = 0; i < 12; ++i) acc[i] = _mm512_fmadd_ps(acc[i], x, y);
+      }
+      // Keep the chains live (GCC 12 warns falsely on _mm512_reduce_add_ps).
+      alignas(64) float lanes[16];
+      float s = 0.0f;
+      for (int i = 0; i < 12; ++i) {
+        _mm512_store_ps(lanes, acc[i]);
+        s += lanes[i];
+      }
+      sink[member] = s;
+#else
+      sink[member] = 0.0f;
+#endif
+    };
+    p.fma_ceiling = TeamRate(team, 2.0 * 16 * 12 * kIters, seconds, fma);
+  }
+  return p;
 }
 
 }  // namespace
@@ -269,9 +339,12 @@ int main(int argc, char** argv) {
       network.c_str(), batch, threads, f.samples_per_s, f.gflops, TrainFlopsPerSample(spec),
       f.allocs_per_step, f.cpu_share, load.c_str());
   if (peak) {
-    const double p = PeakGemm(threads, 2048, 1.0);
-    std::printf("peak_gemm n=2048 threads=%d gflops=%.1f share_of_peak=%.3f\n", threads, p,
-                f.gflops / p);
+    const PeakRates p = MeasurePeaks(threads, 1.0);
+    std::printf(
+        "peak_gemm threads=%d gflops=%.1f kernel_gflops=%.1f eigen_gflops=%.1f share_of_peak=%.3f "
+        "fma_ceiling_gflops=%.1f share_of_fma_ceiling=%.3f\n",
+        threads, p.gemm(), p.kernel, p.eigen, f.gflops / p.gemm(), p.fma_ceiling,
+        f.gflops / p.fma_ceiling);
   }
   if (inference) BenchInference(kind);
   if (phases) BenchPhases(kind, batch);
