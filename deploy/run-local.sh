@@ -178,6 +178,12 @@ show_progress
 cleanup
 trap - EXIT
 train_s=$((SECONDS - start_s))
+# A failed or stopped run gets no table: snapshots left in a reused run folder by an earlier run
+# would be scored as if they were this run's.
+if (( status != 0 )); then
+  echo "run-local: no final evaluation or summary; see the logs in $run_dir" >&2
+  exit "$status"
+fi
 
 final="$run_dir/learner/snapshots/final.pb"
 if [[ ! -f "$final" ]]; then

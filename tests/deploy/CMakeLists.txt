@@ -1,0 +1,5 @@
+# deploy/run-local.sh itself, on a tiny run with the binaries of this build.
+add_test(NAME deploy.run_local
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_local_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.run_local PROPERTIES TIMEOUT 300)
