@@ -362,10 +362,12 @@ void BiasGrads(const Network& network, Workspace& ws, int n, int t, int l, RowRa
 
 // The backward pass from the heads' gradient (already feature-major), level by level from the
 // heads down. At each, a member computes the gradient flowing through its half of every layer's
-// input columns to the layer below, then those columns' weight gradient (sink) and the bias of
-// the units it finished in the forward pass: it reads and updates only its own columns of W. One
-// barrier per level (the next level down reads the whole gradient), and one more between the
-// reads and the updates when members share a half.
+// input columns to the layer below (for its samples), then the weight gradient (sink) of its
+// share of those columns and the bias of its share of the units that are its half of the next
+// layer's columns (the heads' biases: a share by member index). Only the members of a half read
+// or write that half's columns of W. A barrier after every level but the last (the next level
+// down reads the whole gradient), and one more between the reads of W and its updates when
+// members share a half.
 template <typename Sink>
 void BackwardLevels(const Network& network, Workspace& ws, int n, const Worker& worker,
                     Sink&& sink) {

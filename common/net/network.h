@@ -17,7 +17,8 @@
 // gradient and optimizer step. A member never reads a column of W another member writes: on a
 // machine whose cores share no cache (this one's two cores answer each other in about 250 ns),
 // only activations and gradients cross, never weights. One barrier per layer each way. More
-// members than halves split the samples within a half. Every value is computed the same way
+// members than halves split the samples within a half (and the columns for the update, with one
+// more barrier per layer going down). Every value is computed the same way
 // whoever computes it, so a pass gives bit-identical results with any number of threads.
 #pragma once
 
@@ -156,8 +157,8 @@ void Forward(const Network& network, Workspace& ws, int n, const Worker& worker)
 void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker);
 
 // Backward and the optimizer step in one pass: each block of weight gradient (8 columns) is applied
-// while in cache, once the member that owns those columns has read their old weights (no other
-// member reads them). Gives the same parameters, bit for bit, as Backward followed by optimizer.UpdateRange over the whole buffer. Call
+// while in cache, once the members of its half have read the old weights of those columns (on two
+// threads that is its own member alone). Gives the same parameters, bit for bit, as Backward followed by optimizer.UpdateRange over the whole buffer. Call
 // optimizer.FinishStep() once afterwards. REQUIRES: optimizer made for this layout.
 void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
                        const Worker& worker);

@@ -128,14 +128,15 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 // The trainer's fused pass applies exactly the gradient checked above: same bits as Backward
-// followed by a whole-buffer AdaDelta step, on one thread and on two.
+// followed by a whole-buffer AdaDelta step, on 1 to 4 threads (3 and 4: members share a half).
 TEST(FusedUpdateTest, EqualsBackwardThenOptimizerStep) {
   for (NetworkKind kind : {NetworkKind::kUnified, NetworkKind::kSeparated}) {
-    for (int threads : {1, 2}) {
-      // Wider than kGradChunkRows and the part size, so chunks and parts both split rows.
+    for (int threads : {1, 2, 3, 4}) {
+      // Wider than kChunkRows (1008) in the unified trunk, so a weight gradient's columns are cut
+      // into row chunks; the 5 inputs all fall in one column half, the hidden layers fill both.
       Network a = MakeNetwork(
           kind,
-          kind == NetworkKind::kUnified ? std::vector<int>{230, 40} : std::vector<int>{100, 20},
+          kind == NetworkKind::kUnified ? std::vector<int>{1100, 40} : std::vector<int>{100, 20},
           51);
       Network b = a;
       const RefBatch batch = RandomBatch(5, 12, 52, 30.0);
