@@ -98,14 +98,12 @@ int MaxDepth(const ParamLayout& layout) {
   return most;
 }
 
-// Input features [f.begin, f.end) of samples [s.begin, s.end), feature-major.
-void TransposeInput(Workspace& ws, int n, RowRange f, RowRange s) {
-  const int in = ws.input_size();
-  const ptrdiff_t ld = Workspace::sample_stride(n);
-  const float* x = ws.input();
-  float* xt = ws.input_by_feature();
+// Values [f.begin, f.end) of samples [s.begin, s.end) of a column-major matrix (sample j's values
+// at src + j * src_ld), feature-major into dst (value f of sample j at dst[f * ld + j]).
+void ToFeatureMajor(const float* src, ptrdiff_t src_ld, RowRange f, RowRange s, float* dst,
+                    ptrdiff_t ld) {
   for (int j = s.begin; j < s.end; ++j) {
-    for (int c = f.begin; c < f.end; ++c) xt[c * ld + j] = x[static_cast<size_t>(j) * in + c];
+    for (int c = f.begin; c < f.end; ++c) dst[c * ld + j] = src[j * src_ld + c];
   }
 }
 
@@ -193,7 +191,8 @@ void FinishHeads(const Network& network, Workspace& ws, int n, int t, RowRange s
 void ForwardLevels(const Network& network, Workspace& ws, int n, const Worker& worker) {
   const Role role = RoleOf(worker, n);
   for (int h = role.half_begin; h < role.half_end; ++h) {
-    TransposeInput(ws, n, PartRows(ws.input_size(), h), role.samples);
+    ToFeatureMajor(ws.input(), ws.input_size(), PartRows(ws.input_size(), h), role.samples,
+                   ws.input_by_feature(), Workspace::sample_stride(n));
   }
   const RowRange own = Share(n, worker.index, worker.count, 16);
   const auto& towers = network.layout().towers();
@@ -227,11 +226,8 @@ void TransposeHeadGradients(const Network& network, Workspace& ws, int n, RowRan
   for (int t = 0; t < static_cast<int>(towers.size()); ++t) {
     const TowerLayout& tower = towers[t];
     const LayerLayout& head = tower.layers[Depth(tower) - 1];
-    const float* d = ws.d_outputs() + tower.spec.output_offset;
-    float* dt = ws.gradient_by_feature(t, Depth(tower) - 1);
-    for (int j = s.begin; j < s.end; ++j) {
-      for (int r = 0; r < head.out; ++r) dt[r * ld + j] = d[static_cast<size_t>(j) * kNumOutputs + r];
-    }
+    ToFeatureMajor(ws.d_outputs() + tower.spec.output_offset, kNumOutputs, {0, head.out}, s,
+                   ws.gradient_by_feature(t, Depth(tower) - 1), ld);
   }
 }
 
@@ -407,12 +403,14 @@ void BackwardLevels(const Network& network, Workspace& ws, int n, const Worker& 
   }
 }
 
-void UpdateShare(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
-                 const Worker& worker) {
-  float* params = network.parameters();
-  BackwardLevels(network, ws, n, worker, [&](size_t offset, const float* g, size_t count) {
-    optimizer.UpdateSpanInline(params, offset, g, count);
-  });
+// Backward from ws.d_outputs(), complete for every sample: each member's samples of the heads'
+// gradient feature-major, a barrier, then the levels.
+template <typename Sink>
+void BackwardFromOutputs(const Network& network, Workspace& ws, int n, const Worker& worker,
+                         Sink&& sink) {
+  TransposeHeadGradients(network, ws, n, Share(n, worker.index, worker.count, 16));
+  worker.Sync();
+  BackwardLevels(network, ws, n, worker, sink);
 }
 
 }  // namespace
@@ -494,9 +492,7 @@ void Forward(const Network& network, Workspace& ws, int n, const Worker& worker)
 
 void Backward(const Network& network, Workspace& ws, int n, float* grads, const Worker& worker) {
   assert(n >= 1 && n <= ws.capacity());
-  TransposeHeadGradients(network, ws, n, Share(n, worker.index, worker.count, 16));
-  worker.Sync();
-  BackwardLevels(network, ws, n, worker, [&](size_t offset, const float* g, size_t count) {
+  BackwardFromOutputs(network, ws, n, worker, [&](size_t offset, const float* g, size_t count) {
     std::copy(g, g + count, grads + offset);
   });
 }
@@ -504,9 +500,10 @@ void Backward(const Network& network, Workspace& ws, int n, float* grads, const 
 void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimizer,
                        const Worker& worker) {
   assert(n >= 1 && n <= ws.capacity());
-  TransposeHeadGradients(network, ws, n, Share(n, worker.index, worker.count, 16));
-  worker.Sync();
-  UpdateShare(network, ws, n, optimizer, worker);
+  float* params = network.parameters();
+  BackwardFromOutputs(network, ws, n, worker, [&](size_t offset, const float* g, size_t count) {
+    optimizer.UpdateSpanInline(params, offset, g, count);
+  });
 }
 
 void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
@@ -520,9 +517,9 @@ void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
     DualLossGradient(ws.outputs() + j * kNumOutputs, actions + j, params + j * kNumParams,
                      s.end - s.begin, n, beta, ws.d_outputs() + j * kNumOutputs);
   }
-  TransposeHeadGradients(network, ws, n, s);
-  worker.Sync();
-  UpdateShare(network, ws, n, optimizer, worker);
+  // Each member's loss gradient is for the samples it transposes next, so the barrier after
+  // that is the only one between the loss and the backward pass.
+  BackwardAndUpdate(network, ws, n, optimizer, worker);
 }
 
 void ForwardOutputs(const Network& network, Workspace& ws, int n) {
