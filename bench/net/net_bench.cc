@@ -214,8 +214,8 @@ void BenchPhases(NetworkKind kind, int batch) {
               batch / step * TrainFlopsPerSample(spec) * 1e-9);
 }
 
-// The best of `repeats` timed runs of fn() on every member of a team, in GFLOP/s (flops per run
-// on each member).
+// The best of 3 timed runs of `seconds` each of fn() on every member of a team, in GFLOP/s
+// (flops_per_member: what one call of fn does on one member).
 template <typename Fn>
 double TeamRate(Team& team, double flops_per_member, double seconds, Fn&& fn) {
   team.Run(fn);
@@ -238,7 +238,7 @@ double TeamRate(Team& team, double flops_per_member, double seconds, Fn&& fn) {
 struct PeakRates {
   double kernel = 0.0;       // mimic's GEMM tiles (gemm.h), each thread its own L2-sized product
   double eigen = 0.0;        // Eigen's 2048 x 2048 GEMM, B's columns split among the threads
-  double fma_ceiling = 0.0;  // independent 16-lane FMAs on registers: what the cores can issue
+  double fma_ceiling = 0.0;  // independent 16-lane FMAs on registers (0: not an AVX-512 build)
   double gemm() const { return std::max(kernel, eigen); }
 };
 
@@ -275,11 +275,11 @@ PeakRates MeasurePeaks(int threads, double seconds) {
     };
     p.eigen = TeamRate(team, 2.0 * n * n * n / threads, seconds, gemm);
   }
+#if defined(__AVX512F__)
   {
     constexpr int kIters = 1 << 20;
     std::vector<float> sink(static_cast<size_t>(threads));
     auto fma = [&](int member) {
-#if defined(__AVX512F__)
       __m512 acc[12];
       for (int i = 0; i < 12; ++i) acc[i] = _mm512_set1_ps(1.0f + 1e-7f * i);
       const __m512 x = _mm512_set1_ps(0.9999999f), y = _mm512_set1_ps(1e-7f);
@@ -295,12 +295,10 @@ PeakRates MeasurePeaks(int threads, double seconds) {
         s += lanes[i];
       }
       sink[member] = s;
-#else
-      sink[member] = 0.0f;
-#endif
     };
     p.fma_ceiling = TeamRate(team, 2.0 * 16 * 12 * kIters, seconds, fma);
   }
+#endif
   return p;
 }
 
@@ -344,7 +342,7 @@ int main(int argc, char** argv) {
         "peak_gemm threads=%d gflops=%.1f kernel_gflops=%.1f eigen_gflops=%.1f share_of_peak=%.3f "
         "fma_ceiling_gflops=%.1f share_of_fma_ceiling=%.3f\n",
         threads, p.gemm(), p.kernel, p.eigen, f.gflops / p.gemm(), p.fma_ceiling,
-        f.gflops / p.fma_ceiling);
+        p.fma_ceiling > 0.0 ? f.gflops / p.fma_ceiling : 0.0);
   }
   if (inference) BenchInference(kind);
   if (phases) BenchPhases(kind, batch);
