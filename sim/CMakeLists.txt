@@ -1,3 +1,4 @@
-# sim: the pure simulator core (no sockets, files, threads or clocks).
-add_library(mimic_sim params.cc play_mode.cc world.cc referee.cc observation.cc)
-target_link_libraries(mimic_sim PUBLIC mimic_core mimic_rcss)
+# sim: the pure simulator core (no codec, sockets, files, threads or clocks): core and the
+# game's vocabulary only. tests/layering checks that it stays so.
+add_library(mimic_sim world.cc referee.cc)
+target_link_libraries(mimic_sim PUBLIC mimic_core mimic_soccer)

@@ -60,20 +60,18 @@ Side SetPlaySide(PlayMode m) {
   }
 }
 
-Side Opposite(Side s) { return static_cast<Side>(-static_cast<int>(s)); }
-
 Vec2 TruncateToPitch(Vec2 p) {
-  return {std::clamp(p.x, -kPitchHalfLength, kPitchHalfLength),
-          std::clamp(p.y, -kPitchHalfWidth, kPitchHalfWidth)};
+  return {std::clamp(p.x, -soccer::kPitchHalfLength, soccer::kPitchHalfLength),
+          std::clamp(p.y, -soccer::kPitchHalfWidth, soccer::kPitchHalfWidth)};
 }
 
 // Moves a free-kick spot out of the penalty area of `side` (kNeutral: both).
 Vec2 MoveOutOfPenalty(Side side, Vec2 p) {
-  const double edge = kPitchHalfLength - kPenaltyAreaLength;
+  const double edge = soccer::kPitchHalfLength - soccer::kPenaltyAreaLength;
   auto out = [&](double sign) {
-    if (sign * p.x >= edge && std::fabs(p.y) <= kPenaltyAreaHalfWidth) {
+    if (sign * p.x >= edge && std::fabs(p.y) <= soccer::kPenaltyAreaHalfWidth) {
       p.x = sign * (edge + kEps);
-      p.y = p.y > 0 ? kPenaltyAreaHalfWidth + kEps : -kPenaltyAreaHalfWidth - kEps;
+      p.y = p.y > 0 ? soccer::kPenaltyAreaHalfWidth + kEps : -soccer::kPenaltyAreaHalfWidth - kEps;
     }
   };
   if (side != Side::kRight) out(-1.0);
@@ -83,17 +81,19 @@ Vec2 MoveOutOfPenalty(Side side, Vec2 p) {
 
 // Moves a spot out of the goal area of `side` (kNeutral: both), along x only.
 Vec2 MoveOutOfGoalArea(Side side, Vec2 p) {
-  const double edge = kPitchHalfLength - kGoalAreaLength;
-  if (side != Side::kRight && p.x <= -edge && std::fabs(p.y) <= kGoalAreaHalfWidth) p.x = -edge + kEps;
-  if (side != Side::kLeft && p.x >= edge && std::fabs(p.y) <= kGoalAreaHalfWidth) p.x = edge - kEps;
+  const double edge = soccer::kPitchHalfLength - soccer::kGoalAreaLength;
+  if (side != Side::kRight && p.x <= -edge && std::fabs(p.y) <= soccer::kGoalAreaHalfWidth)
+    p.x = -edge + kEps;
+  if (side != Side::kLeft && p.x >= edge && std::fabs(p.y) <= soccer::kGoalAreaHalfWidth)
+    p.x = edge - kEps;
   return p;
 }
 
 // Inside the penalty area of `side` (kNeutral: either), grown by the ball's size.
 bool InPenaltyArea(Side side, Vec2 p, double ball_size) {
-  const double x0 = kPitchHalfLength - kPenaltyAreaLength - ball_size;
-  const double x1 = kPitchHalfLength + ball_size;
-  const double hw = kPenaltyAreaHalfWidth + ball_size;
+  const double x0 = soccer::kPitchHalfLength - soccer::kPenaltyAreaLength - ball_size;
+  const double x1 = soccer::kPitchHalfLength + ball_size;
+  const double hw = soccer::kPenaltyAreaHalfWidth + ball_size;
   if (side != Side::kRight && p.x >= -x1 && p.x <= -x0 && std::fabs(p.y) <= hw) return true;
   if (side != Side::kLeft && p.x >= x0 && p.x <= x1 && std::fabs(p.y) <= hw) return true;
   return false;
@@ -123,7 +123,7 @@ void World::SetPlayMode(PlayMode mode) {
   if (s != Side::kNeutral) kick_off_side_ = s;
   if (mode == PlayMode::kDropBall) kick_off_side_ = Side::kNeutral;
   if (mode != PlayMode::kGoalL && mode != PlayMode::kGoalR) {
-    Announce(std::string(rcss::ToString(mode)));
+    Announce(std::string(soccer::PlayModeName(mode)));
   }
 }
 
@@ -178,7 +178,7 @@ void World::OnKickTaken(const Player& kicker, double accel_r) {
   const int id = PlayerIndex(kicker.side, kicker.unum);
   // FreeKickRef
   const PlayMode pm = play_mode_;
-  if (IsPenaltyShootOut(pm)) {
+  if (soccer::IsPenaltyShootOut(pm)) {
   } else if (IsGoalKick(pm)) {
     const Side taker_side = pm == PlayMode::kGoalKickL ? Side::kLeft : Side::kRight;
     if (kicker.side != taker_side) {
@@ -233,7 +233,7 @@ void World::OnKickTaken(const Player& kicker, double accel_r) {
     last_back_passer_time_ = time_;
   }
   // TouchRef: the last toucher; for simultaneous kicks the larger acceleration wins.
-  if (std::fabs(ball_.pos.x) <= kPitchHalfLength + params_.ball_size) {
+  if (std::fabs(ball_.pos.x) <= soccer::kPitchHalfLength + params_.ball_size) {
     if (last_touched_time_ == time_ && last_touched_accel_r_ <= accel_r) {
       last_toucher_ = id;
       last_touched_accel_r_ = accel_r;
@@ -271,7 +271,7 @@ void World::OnBallTouched(const Player& player) {
   NoteTeamTouch(player.side);
   if (team_l_touched_ && team_r_touched_) last_back_passer_ = before_last_back_passer_ = -1;
   // TouchRef
-  if (std::fabs(ball_.pos.x) <= kPitchHalfLength + params_.ball_size) {
+  if (std::fabs(ball_.pos.x) <= soccer::kPitchHalfLength + params_.ball_size) {
     if (last_touched_time_ == time_ && last_touched_accel_r_ <= 0.0) {
       last_toucher_ = id;
       last_touched_accel_r_ = 0.0;
@@ -297,12 +297,12 @@ void World::CallBackPass(Side side) {
 }
 
 void World::OnBallCaught(const Player& catcher) {
-  if (!IsPenaltyShootOut(play_mode_)) {
+  if (!soccer::IsPenaltyShootOut(play_mode_)) {
     Announce(std::string("goalie_catch_ball_") + (catcher.side == Side::kLeft ? "l" : "r"));
   }
   Collisions();
   OnBallTouched(catcher);
-  if (params_.referees_on() && !IsPenaltyShootOut(play_mode_)) {
+  if (params_.referees_on() && !soccer::IsPenaltyShootOut(play_mode_)) {
     const int id = PlayerIndex(catcher.side, catcher.unum);
     const bool live = play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
                       play_mode_ != PlayMode::kTimeOver;
@@ -336,7 +336,7 @@ void World::OnBallCaught(const Player& catcher) {
 
 void World::OnBallPunched(const Player& catcher) {
   OnBallTouched(catcher);
-  if (!params_.referees_on() || IsPenaltyShootOut(play_mode_)) return;
+  if (!params_.referees_on() || soccer::IsPenaltyShootOut(play_mode_)) return;
   const int id = PlayerIndex(catcher.side, catcher.unum);
   const bool live = play_mode_ != PlayMode::kGoalL && play_mode_ != PlayMode::kGoalR &&
                     play_mode_ != PlayMode::kTimeOver;
@@ -363,13 +363,13 @@ void World::AwardFreeKick(Side side, Vec2 pos) {
 }
 
 void World::AwardGoalKick(Side side, Vec2 pos) {
-  pos.y = pos.y > 0 ? kGoalAreaHalfWidth : -kGoalAreaHalfWidth;
+  pos.y = pos.y > 0 ? soccer::kGoalAreaHalfWidth : -soccer::kGoalAreaHalfWidth;
   catcher_ = -1;
   if (side == Side::kLeft) {
-    pos.x = -kPitchHalfLength + kGoalAreaLength;
+    pos.x = -soccer::kPitchHalfLength + soccer::kGoalAreaLength;
     PlaceBallForSetPlay(PlayMode::kGoalKickL, Side::kLeft, pos);
   } else {
-    pos.x = kPitchHalfLength - kGoalAreaLength;
+    pos.x = soccer::kPitchHalfLength - soccer::kGoalAreaLength;
     PlaceBallForSetPlay(PlayMode::kGoalKickR, Side::kRight, pos);
   }
 }
@@ -379,7 +379,7 @@ void World::AwardDropBall(Vec2 pos) {
   pos = MoveOutOfPenalty(Side::kNeutral, TruncateToPitch(pos));
   PlaceBallForSetPlay(PlayMode::kDropBall, Side::kNeutral, pos);
   PlacePlayersInField();
-  if (!IsPenaltyShootOut(play_mode_)) SetPlayMode(PlayMode::kPlayOn);
+  if (!soccer::IsPenaltyShootOut(play_mode_)) SetPlayMode(PlayMode::kPlayOn);
 }
 
 void World::AwardKickIn(Side side, Vec2 pos) {
@@ -390,12 +390,13 @@ void World::AwardKickIn(Side side, Vec2 pos) {
 
 void World::AwardCornerKick(Side side, Vec2 pos) {
   catcher_ = -1;
-  pos.y = pos.y > 0 ? kPitchHalfWidth - params_.ckick_margin : -kPitchHalfWidth + params_.ckick_margin;
+  pos.y = pos.y > 0 ? soccer::kPitchHalfWidth - params_.ckick_margin
+                    : -soccer::kPitchHalfWidth + params_.ckick_margin;
   if (side == Side::kLeft) {
-    pos.x = kPitchHalfLength - params_.ckick_margin;
+    pos.x = soccer::kPitchHalfLength - params_.ckick_margin;
     PlaceBallForSetPlay(PlayMode::kCornerKickL, Side::kLeft, pos);
   } else {
-    pos.x = -kPitchHalfLength + params_.ckick_margin;
+    pos.x = -soccer::kPitchHalfLength + params_.ckick_margin;
     PlaceBallForSetPlay(PlayMode::kCornerKickR, Side::kRight, pos);
   }
 }
@@ -404,7 +405,8 @@ void World::AwardCornerKick(Side side, Vec2 pos) {
 
 void World::RefereeTime() {
   const PlayMode pm = play_mode_;
-  if (pm == PlayMode::kBeforeKickOff || pm == PlayMode::kTimeOver || IsStoppageMode(pm)) return;
+  if (pm == PlayMode::kBeforeKickOff || pm == PlayMode::kTimeOver || soccer::IsStoppageMode(pm))
+    return;
   const int half = params_.half_time_cycles();
   if (half <= 0) return;
   const int64_t normal_time = static_cast<int64_t>(half) * params_.nr_normal_halfs;
@@ -452,7 +454,7 @@ void World::RefereeBallStuck() {
 
 void World::RefereeFreeKick() {
   const PlayMode pm = play_mode_;
-  if (IsPenaltyShootOut(pm)) return;
+  if (soccer::IsPenaltyShootOut(pm)) return;
   if (pm == PlayMode::kFreeKickFaultL || pm == PlayMode::kFreeKickFaultR) {
     const Side offender = pm == PlayMode::kFreeKickFaultL ? Side::kLeft : Side::kRight;
     ++after_free_kick_fault_time_;
@@ -478,13 +480,13 @@ void World::RefereeFreeKick() {
     return;
   }
   if (pm != PlayMode::kPlayOn && pm != PlayMode::kBeforeKickOff && pm != PlayMode::kTimeOver &&
-      !IsStoppageMode(pm)) {
+      !soccer::IsStoppageMode(pm)) {
     if (ball_.vel.x != 0.0 || ball_.vel.y != 0.0) SetPlayMode(PlayMode::kPlayOn);
   }
   PlacePlayersInField();
   const PlayMode now = play_mode_;
   if (now == pm && pm != PlayMode::kPlayOn && pm != PlayMode::kTimeOver && !IsGoalKick(pm) &&
-      !IsStoppageMode(pm) && pm != PlayMode::kOffsideL && pm != PlayMode::kOffsideR) {
+      !soccer::IsStoppageMode(pm) && pm != PlayMode::kOffsideL && pm != PlayMode::kOffsideR) {
     ClearPlayersFromBall(Opposite(kick_off_side_));
   }
   if (IsFreeKickLike(pm)) {
@@ -497,13 +499,13 @@ void World::RefereeFreeKick() {
 
 bool World::CrossedGoalLine(Side side, Vec2 prev) const {
   const Vec2 b = ball_.pos;
-  const double line = kPitchHalfLength + params_.ball_size;
-  const double mouth = params_.goal_width * 0.5 + kGoalPostRadius;
+  const double line = soccer::kPitchHalfLength + params_.ball_size;
+  const double mouth = params_.goal_width * 0.5 + soccer::kGoalPostRadius;
   if (prev.x == b.x) return false;
   if (std::fabs(b.x) <= line) return false;
   if (std::fabs(prev.x) > line) return false;
   if (static_cast<double>(side) * b.x >= 0) return false;
-  if (std::fabs(prev.y) > mouth && std::fabs(prev.x) > kPitchHalfLength) return false;
+  if (std::fabs(prev.y) > mouth && std::fabs(prev.x) > soccer::kPitchHalfLength) return false;
   const double gradient = (b.y - prev.y) / (b.x - prev.x);
   const double offset = prev.y - gradient * prev.x;
   const double x = line * -static_cast<double>(side);
@@ -514,7 +516,7 @@ void World::RefereeTouch() {
   const PlayMode pm = play_mode_;
   const Vec2 prev = prev_ball_pos_;
   prev_ball_pos_ = ball_.pos;
-  if (IsPenaltyShootOut(pm)) return;
+  if (soccer::IsPenaltyShootOut(pm)) return;
   if (pm == PlayMode::kGoalL || pm == PlayMode::kGoalR) {
     if (++after_goal_time_ > kAfterGoalWait) {
       const bool left_scored = pm == PlayMode::kGoalL;
@@ -526,7 +528,7 @@ void World::RefereeTouch() {
   }
   if (pm == PlayMode::kTimeOver) return;
 
-  const double line = kPitchHalfLength + params_.ball_size;
+  const double line = soccer::kPitchHalfLength + params_.ball_size;
   if (std::fabs(ball_.pos.x) > line) {
     const Player* holder = catcher_ >= 0 ? &players_[catcher_] : nullptr;
     // A goal: Side::kLeft's goal is at x = -52.5, so crossing it scores for the right team.
@@ -565,14 +567,14 @@ void World::RefereeTouch() {
       } else if (!holder) {
         AwardGoalKick(Side::kRight, ball_.pos);
       }
-    } else if (ball_.pos.x < kPitchHalfLength - params_.ball_size) {
+    } else if (ball_.pos.x < soccer::kPitchHalfLength - params_.ball_size) {
       if (touched == Side::kLeft) {
         AwardCornerKick(Side::kRight, ball_.pos);
       } else if (!holder) {
         AwardGoalKick(Side::kLeft, ball_.pos);
       }
     }
-  } else if (std::fabs(ball_.pos.y) > kPitchHalfWidth + params_.ball_size) {
+  } else if (std::fabs(ball_.pos.y) > soccer::kPitchHalfWidth + params_.ball_size) {
     const Side touched = last_toucher_ >= 0 ? players_[last_toucher_].side : Side::kNeutral;
     if (touched == Side::kNeutral) {
       AwardDropBall(ball_.pos);
@@ -588,7 +590,7 @@ void World::RefereeTouch() {
 void World::RefereeCatch() {
   const PlayMode pm = play_mode_;
   team_l_touched_ = team_r_touched_ = false;
-  if (IsPenaltyShootOut(pm)) return;
+  if (soccer::IsPenaltyShootOut(pm)) return;
   if (pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR) {
     const Side offender = pm == PlayMode::kBackPassL ? Side::kLeft : Side::kRight;
     ++after_back_pass_time_;
@@ -623,13 +625,13 @@ void World::ClearPlayersFromBall(Side side) {
   const PlayMode pm = play_mode_;
   const bool near_goal_rule = pm == PlayMode::kIllegalDefenseL || pm == PlayMode::kIllegalDefenseR ||
                               pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR;
-  const double clear = near_goal_rule ? kGoalAreaLength : kKickOffClearDistance;
+  const double clear = near_goal_rule ? soccer::kGoalAreaLength : soccer::kKickOffClearDistance;
   const bool indirect = pm == PlayMode::kBackPassL || pm == PlayMode::kBackPassR ||
                         pm == PlayMode::kFoulChargeL || pm == PlayMode::kFoulChargeR ||
                         pm == PlayMode::kFoulPushL || pm == PlayMode::kFoulPushR ||
                         pm == PlayMode::kIndirectFreeKickL || pm == PlayMode::kIndirectFreeKickR;
-  const double max_x = kPitchHalfLength + kPitchMargin;
-  const double max_y = kPitchHalfWidth + kPitchMargin;
+  const double max_x = soccer::kPitchHalfLength + soccer::kPitchMargin;
+  const double max_y = soccer::kPitchHalfWidth + soccer::kPitchMargin;
   const Vec2 b = ball_.pos;
   const bool ball_at_corner = std::fabs(b.x) > max_x - clear && std::fabs(b.y) > max_y - clear;
   auto mirror_through_ball = [&](Vec2 q) { return b - (q - b); };
@@ -638,17 +640,18 @@ void World::ClearPlayersFromBall(Side side) {
     for (Player& p : players_) {
       if (!p.enabled || (side != Side::kNeutral && p.side != side)) continue;
       // A defender may stand on its goal line against an indirect kick.
-      if (indirect && std::fabs(p.pos.x) >= kPitchHalfLength) continue;
+      if (indirect && std::fabs(p.pos.x) >= soccer::kPitchHalfLength) continue;
       const double r = clear + params_.player_size;
       if (p.pos.DistanceTo(b) > r) continue;
       Vec2 np = NearestCircleEdge(b, r + 1.0e-5, p.pos);
-      if (ball_at_corner && std::fabs(np.x) > kPitchHalfLength && std::fabs(np.y) > kPitchHalfWidth) {
+      if (ball_at_corner && std::fabs(np.x) > soccer::kPitchHalfLength &&
+          std::fabs(np.y) > soccer::kPitchHalfWidth) {
         np = mirror_through_ball(np);
       }
-      if (indirect && std::fabs(np.x) > kPitchHalfLength) {
+      if (indirect && std::fabs(np.x) > soccer::kPitchHalfLength) {
         // Onto the goal line, along the line from the ball.
         const double tangent = (np.y - b.y) / (np.x - b.x);
-        np.x = np.x > 0.0 ? kPitchHalfLength : -kPitchHalfLength;
+        np.x = np.x > 0.0 ? soccer::kPitchHalfLength : -soccer::kPitchHalfLength;
         np.y = b.y + tangent * (np.x - b.x);
       }
       if (std::fabs(np.x) > max_x) {
@@ -684,13 +687,14 @@ void World::PlacePlayersInTheirField() {
       if (kick_off_offside) {
         p.pos = {-s * params_.player_size, p.pos.y};
       } else {
-        p.pos = {-s * rng_.Uniform(0.0, kPitchHalfLength), rng_.Uniform(-kPitchHalfWidth, kPitchHalfWidth)};
+        p.pos = {-s * rng_.Uniform(0.0, soccer::kPitchHalfLength),
+                 rng_.Uniform(-soccer::kPitchHalfWidth, soccer::kPitchHalfWidth)};
       }
       p.vel = {};
       p.accel = {};
     }
     if (p.side != kick_off_side_) {
-      const double r = kKickOffClearDistance + params_.player_size;
+      const double r = soccer::kKickOffClearDistance + params_.player_size;
       if (p.pos.Length() <= r) {
         p.pos = NearestCircleEdge({}, r, p.pos);
         p.vel = {};
@@ -701,8 +705,8 @@ void World::PlacePlayersInTheirField() {
 }
 
 void World::PlacePlayersInField() {
-  const double max_x = kPitchHalfLength + kPitchMargin;
-  const double max_y = kPitchHalfWidth + kPitchMargin;
+  const double max_x = soccer::kPitchHalfLength + soccer::kPitchMargin;
+  const double max_y = soccer::kPitchHalfWidth + soccer::kPitchMargin;
   for (Player& p : players_) {
     if (!p.enabled) continue;
     if (std::fabs(p.pos.x) <= max_x && std::fabs(p.pos.y) <= max_y) continue;
@@ -728,10 +732,11 @@ void World::PlacePlayersForGoalKick() {
   for (Player& p : players_) {
     if (!p.enabled || p.side != opp) continue;
     const double size = params_.player_size;
-    const double x_in = sign * (kPitchHalfLength - kPenaltyAreaLength);
-    const double x_out = sign * kPitchHalfLength;
+    const double x_in = sign * (soccer::kPitchHalfLength - soccer::kPenaltyAreaLength);
+    const double x_out = sign * soccer::kPitchHalfLength;
     const double left = std::min(x_in, x_out) - size, right = std::max(x_in, x_out) + size;
-    const double top = -kPenaltyAreaHalfWidth - size, bottom = kPenaltyAreaHalfWidth + size;
+    const double top = -soccer::kPenaltyAreaHalfWidth - size,
+                 bottom = soccer::kPenaltyAreaHalfWidth + size;
     if (!(p.pos.x >= left && p.pos.x <= right && p.pos.y >= top && p.pos.y <= bottom)) continue;
     const double dl = std::fabs(p.pos.x - left), dr = std::fabs(p.pos.x - right);
     const double dt = std::fabs(p.pos.y - top), db = std::fabs(p.pos.y - bottom);
@@ -742,7 +747,8 @@ void World::PlacePlayersForGoalKick() {
       np = {p.pos.x, dt < db ? top : bottom};
     }
     const double os = static_cast<double>(opp);
-    if (np.x * os >= kPitchHalfLength) np.x = (kPitchHalfLength - kPenaltyAreaLength - size) * os;
+    if (np.x * os >= soccer::kPitchHalfLength)
+      np.x = (soccer::kPitchHalfLength - soccer::kPenaltyAreaLength - size) * os;
     p.pos = np;
     p.vel = {};
     p.accel = {};

@@ -1,10 +1,10 @@
 #include "sim/world.h"
 
-#include "sim/physics.h"
-
 #include <algorithm>
 #include <cmath>
 #include <utility>
+
+#include "common/soccer/physics.h"
 
 namespace mimic::sim {
 namespace {
@@ -67,9 +67,9 @@ bool IntersectSegmentCircle(Vec2 begin, Vec2 end, const Circle& c, Vec2* inter) 
 
 // The goal post nearest to `pos`, grown by the object's size.
 Circle NearestPost(Vec2 pos, double size, double goal_width) {
-  const double px = kPitchHalfLength - kGoalPostRadius;
-  const double py = goal_width * 0.5 + kGoalPostRadius;
-  return {{pos.x > 0 ? px : -px, pos.y > 0 ? py : -py}, kGoalPostRadius + size};
+  const double px = soccer::kPitchHalfLength - soccer::kGoalPostRadius;
+  const double py = goal_width * 0.5 + soccer::kGoalPostRadius;
+  return {{pos.x > 0 ? px : -px, pos.y > 0 ? py : -py}, soccer::kGoalPostRadius + size};
 }
 
 // Reflects v about the normal pointing from the object to the post centre.
@@ -163,7 +163,7 @@ CommandReply World::DashLegs(PlayerId id, std::optional<LegDash> left,
     if (leg.command != Leg::Command::kNone) return false;
     leg.command = Leg::Command::kDash;
     leg.dash_power = Clamp(d.power, params_.min_dash_power, params_.max_dash_power);
-    leg.dash_dir = QuantizeDashDirection(params_, d.dir_deg);
+    leg.dash_dir = soccer::QuantizeDashDirection(params_, d.dir_deg);
     p.dash_cycles = 1;
     p.command_done = true;
     return true;
@@ -194,13 +194,14 @@ void World::ApplyDashEffect(Player& p) {
   auto leg_accel = [&](double leg_power, double leg_dir, double consumed_share) {
     const double power = Clamp(leg_power < 0.0 ? -consumed_share : consumed_share * 2.0,
                                params_.min_dash_power, params_.max_dash_power);
-    const double rate = DashDirectionRate(params_, leg_dir);
+    const double rate = soccer::DashDirectionRate(params_, leg_dir);
     double magnitude = std::fabs(p.effort * power * rate * params_.dash_power_rate);
     if (p.pos.y < 0.0) {
       magnitude /= (p.side == Side::kLeft ? params_.slowness_on_top_for_left_team
                                           : params_.slowness_on_top_for_right_team);
     }
-    Vec2 accel = Vec2::Polar(magnitude, NormalizeAngle(p.body_committed + Deg2Rad(leg_dir)));
+    Vec2 accel =
+        Vec2::Polar(magnitude, soccer::NormalizeAngle(p.body_committed + Deg2Rad(leg_dir)));
     return power < 0.0 ? -accel : accel;
   };
   const Vec2 left_accel = leg_accel(lp, p.left_leg.dash_dir, lc_share);
@@ -216,7 +217,7 @@ void World::ApplyDashEffect(Player& p) {
   if (p.left_leg.command == Leg::Command::kDash) {
     const double omega = (body_unit.Dot(vel_l) - body_unit.Dot(vel_r)) / (params_.player_size * 2.0);
     const double noise = 1.0 + rng_.Uniform(-params_.player_rand, params_.player_rand);
-    p.body = NormalizeAngle(p.body_committed + noise * omega);
+    p.body = soccer::NormalizeAngle(p.body_committed + noise * omega);
   }
   p.stamina = std::max(0.0, p.stamina - consumed);
 }
@@ -228,8 +229,8 @@ CommandReply World::Turn(PlayerId id, double moment_deg) {
   if (p.right_leg.command == Leg::Command::kNone) p.right_leg.command = Leg::Command::kTurn;
   const double moment = Deg2Rad(Clamp(moment_deg, params_.minmoment, params_.maxmoment));
   const double noise = 1.0 + rng_.Uniform(-params_.player_rand, params_.player_rand);
-  p.body = NormalizeAngle(p.body_committed +
-                        noise * moment / (1.0 + params_.inertia_moment * p.vel.Length()));
+  p.body = soccer::NormalizeAngle(p.body_committed +
+                                  noise * moment / (1.0 + params_.inertia_moment * p.vel.Length()));
   ++p.counts.turn;
   p.command_done = true;
   return CommandReply::kOk;
@@ -251,12 +252,14 @@ CommandReply World::Kick(PlayerId id, double power, double dir_deg) {
   p.command_done = true;
   p.kick_cycles = 1;
   power = Clamp(power, params_.minpower, params_.maxpower);
-  if (KickForbidden(play_mode_) || !BallKickable(id)) return CommandReply::kOk;  // kick fault
+  if (soccer::KickForbidden(play_mode_) || !BallKickable(id))
+    return CommandReply::kOk;  // kick fault
 
   const Vec2 rpos = ball_.pos - p.pos;
-  const double dir_diff = std::fabs(NormalizeAngle(rpos.Angle() - p.body_committed));
+  const double dir_diff = std::fabs(soccer::NormalizeAngle(rpos.Angle() - p.body_committed));
   const double dist_ball = rpos.Length() - params_.player_size - params_.ball_size;
-  Vec2 accel = KickAcceleration(params_, p.pos, p.body_committed, ball_.pos, power, dir_deg);
+  Vec2 accel =
+      soccer::KickAcceleration(params_, p.pos, p.body_committed, ball_.pos, power, dir_deg);
 
   const double pos_rate = 0.5 + 0.25 * (dir_diff / kPi + dist_ball / params_.kickable_margin);
   const double speed_rate =
@@ -297,10 +300,10 @@ CommandReply World::Tackle(PlayerId id, double power_or_dir_deg, bool foul) {
       }
     }
   }
-  const double fail = TackleFailureProbability(params_, to_ball, exponent);
+  const double fail = soccer::TackleFailureProbability(params_, to_ball, exponent);
   if (fail >= 1.0 || !rng_.Bernoulli(1.0 - fail)) return CommandReply::kOk;  // tackle fault
 
-  if (KickForbidden(play_mode_) && play_mode_ != PlayMode::kCatchFaultL &&
+  if (soccer::KickForbidden(play_mode_) && play_mode_ != PlayMode::kCatchFaultL &&
       play_mode_ != PlayMode::kCatchFaultR) {
     return CommandReply::kOk;
   }
@@ -335,7 +338,7 @@ CommandReply World::Catch(PlayerId id, double dir_deg) {
   const double dir = Clamp(dir_deg, params_.min_catch_angle, params_.max_catch_angle);
   p.command_done = true;
   if (!p.goalie || p.goalie_catch_ban > 0 ||
-      (play_mode_ != PlayMode::kPlayOn && !IsPenaltyShootOut(play_mode_))) {
+      (play_mode_ != PlayMode::kPlayOn && !soccer::IsPenaltyShootOut(play_mode_))) {
     return CommandReply::kOk;  // catch fault
   }
   p.goalie_catch_ban = params_.catch_ban_cycle;
@@ -345,7 +348,7 @@ CommandReply World::Catch(PlayerId id, double dir_deg) {
   const double half_w = params_.catchable_area_w * 0.5;
   // Outside the (type 0: only) rectangle nothing else happens (Q4).
   if (!InRect(rotated, 0.0, params_.catchable_area_l, -half_w, half_w)) return CommandReply::kOk;
-  if (rng_.Bernoulli(CatchProbability(params_, rotated))) {
+  if (rng_.Bernoulli(soccer::CatchProbability(params_, rotated))) {
     Vec2 to_ball = ball_.pos - p.pos;
     const double mag = to_ball.Length() - params_.ball_size - params_.player_size;
     to_ball = to_ball.WithLength(mag);
@@ -502,14 +505,16 @@ void World::RecoverAll() {
 
 BallPosition World::CheckBall() const {
   const Vec2 b = ball_.pos;
-  const double gx = kPitchHalfLength + kGoalDepth * 0.5 + params_.ball_size;
-  const double half_goal = (params_.goal_width + kGoalPostRadius) * 0.5;
+  const double gx = soccer::kPitchHalfLength + soccer::kGoalDepth * 0.5 + params_.ball_size;
+  const double half_goal = (params_.goal_width + soccer::kGoalPostRadius) * 0.5;
   auto in_goal = [&](double cx) {
-    return InRect(b, cx - kGoalDepth * 0.5, cx + kGoalDepth * 0.5, -half_goal, half_goal);
+    return InRect(b, cx - soccer::kGoalDepth * 0.5, cx + soccer::kGoalDepth * 0.5, -half_goal,
+                  half_goal);
   };
-  if (in_goal(-gx)) return BallPosition::kGoalLeft;
-  if (in_goal(gx)) return BallPosition::kGoalRight;
-  const double hx = kPitchHalfLength + params_.ball_size, hy = kPitchHalfWidth + params_.ball_size;
+  if (in_goal(-gx)) return BallPosition::kGoalL;
+  if (in_goal(gx)) return BallPosition::kGoalR;
+  const double hx = soccer::kPitchHalfLength + params_.ball_size,
+               hy = soccer::kPitchHalfWidth + params_.ball_size;
   if (!InRect(b, -hx, hx, -hy, hy)) return BallPosition::kOutOfField;
   return BallPosition::kInField;
 }
@@ -555,7 +560,7 @@ void World::Step() {
     TurnMovableObjects();
     ++stoppage_time_;
     RunReferees();
-  } else if (IsStoppageMode(pm)) {
+  } else if (soccer::IsStoppageMode(pm)) {
     catcher_ = -1;
     IncMovableObjects();
     ++stoppage_time_;
@@ -737,7 +742,7 @@ void World::CollidePair(Vec2 a_pos, double a_size, Vec2 b_pos, double b_size, Ve
   if (a_pos == b_pos || (mid2a.Length() < kEps && mid2b.Length() < kEps)) {
     const double a_ang = rng_.Uniform(-kPi, kPi);
     mid2a = Vec2::Polar(half, a_ang);
-    mid2b = Vec2::Polar(half, NormalizeAngle(a_ang + kPi));
+    mid2b = Vec2::Polar(half, soccer::NormalizeAngle(a_ang + kPi));
   } else {
     mid2a = mid2a.WithLength(half);
     mid2b = mid2b.WithLength(half);

@@ -19,27 +19,22 @@
 #include "common/core/geometry.h"
 #include "common/core/rng.h"
 #include "common/core/status.h"
-#include "sim/params.h"
-#include "sim/play_mode.h"
+#include "common/soccer/field.h"
+#include "common/soccer/play_mode.h"
+#include "common/soccer/server_params.h"
+#include "common/soccer/types.h"
 
 namespace mimic::sim {
 
-enum class Side : int8_t { kLeft = 1, kNeutral = 0, kRight = -1 };
+// The game's vocabulary (common/soccer), used unqualified in the simulator.
+using soccer::BallPosition;
+using soccer::Card;
+using soccer::kMaxPlayersPerSide;
+using soccer::PlayMode;
+using soccer::ServerParams;
+using soccer::Side;
 
-inline constexpr int kMaxPlayersPerSide = 11;
 inline constexpr int kMaxPlayers = 2 * kMaxPlayersPerSide;
-
-// Compile-time field geometry (SPEC.md section 2).
-inline constexpr double kPitchHalfLength = 52.5;
-inline constexpr double kPitchHalfWidth = 34.0;
-inline constexpr double kPitchMargin = 5.0;
-inline constexpr double kKickOffClearDistance = 9.15;
-inline constexpr double kPenaltyAreaLength = 16.5;
-inline constexpr double kPenaltyAreaHalfWidth = 20.16;
-inline constexpr double kGoalAreaLength = 5.5;
-inline constexpr double kGoalAreaHalfWidth = 9.16;
-inline constexpr double kGoalDepth = 2.44;
-inline constexpr double kGoalPostRadius = 0.06;
 
 // Index of a player in the World: 0..10 left unum 1..11, 11..21 right unum 1..11.
 using PlayerId = int;
@@ -66,8 +61,6 @@ struct CommandCounts {
   int kick = 0, dash = 0, turn = 0, say = 0, turn_neck = 0, catch_ball = 0, move = 0,
       change_view = 0, change_focus = 0, tackle = 0, pointto = 0, attentionto = 0;
 };
-
-enum class Card : uint8_t { kNone, kYellow, kRed };
 
 struct Player {
   bool enabled = false;
@@ -137,9 +130,6 @@ enum class CommandReply : uint8_t {
   kWarnMovingToOpponentField,  // "(warning moving_to_opponent_field)"
   kTooManyMoves,             // "(error too_many_moves)"
 };
-
-// Where the ball is, for the trainer's check_ball.
-enum class BallPosition : uint8_t { kInField, kGoalLeft, kGoalRight, kOutOfField };
 
 // A referee announcement: the host forwards it as (hear T referee MSG) to players and
 // (hear referee T MSG) to an ear-on trainer.

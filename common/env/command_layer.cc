@@ -5,7 +5,7 @@
 
 #include "common/core/geometry.h"
 #include "common/rcss/codec.h"
-#include "sim/physics.h"
+#include "common/soccer/physics.h"
 
 namespace mimic::env {
 namespace {
@@ -13,9 +13,9 @@ namespace {
 double Round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 // Reduces `power` so that the velocity after this dash stays within player_speed_max.
-double CapPowerForSpeed(const world::WorldState& s, const sim::ServerParams& p, double power,
+double CapPowerForSpeed(const world::WorldState& s, const soccer::ServerParams& p, double power,
                         double dir_deg) {
-  const double rate = sim::DashDirectionRate(p, dir_deg) * s.self.effort * p.dash_power_rate;
+  const double rate = soccer::DashDirectionRate(p, dir_deg) * s.self.effort * p.dash_power_rate;
   if (rate <= 0.0 || power <= 0.0) return power;
   // v_next = v + u * a with |u| = 1 along body + dir; solve |v + u a| = speed_max for a.
   const Vec2 u = Vec2::Polar(1.0, Deg2Rad(s.self.body_deg + dir_deg));
@@ -34,21 +34,22 @@ double CapPowerForSpeed(const world::WorldState& s, const sim::ServerParams& p, 
 
 }  // namespace
 
-bool AgentKickable(const world::WorldState& s, const sim::ServerParams& p) {
+bool AgentKickable(const world::WorldState& s, const soccer::ServerParams& p) {
   if (!s.ball.pos_valid) return false;
   const double buffer = s.ball.seen_this_cycle ? 0.055 : 0.155;
   return (s.ball.pos - s.self.pos).Length() <= p.kickable_area() - buffer;
 }
 
 ServerCommand ToServerCommand(const world::Action& action, const world::WorldState& s,
-                              const sim::ServerParams& p, bool* success) {
+                              const soccer::ServerParams& p, bool* success) {
   ServerCommand cmd;
   bool ok = !s.Frozen();
   switch (action.type) {
     case world::ActionType::kDash: {
       if (!ok) break;
       double power = std::clamp(action.params[world::kDashPower], p.min_dash_power, p.max_dash_power);
-      const double dir = sim::QuantizeDashDirection(p, NormalizeDeg(action.params[world::kDashDirection]));
+      const double dir =
+          soccer::QuantizeDashDirection(p, NormalizeDeg(action.params[world::kDashDirection]));
       // Conserve stamina: a forward dash costs its power, a backward one twice.
       const double available = s.self.stamina + p.extra_stamina;
       const double cost = power < 0.0 ? -2.0 * power : power;

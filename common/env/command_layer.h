@@ -6,9 +6,9 @@
 
 #include <string>
 
+#include "common/soccer/server_params.h"
 #include "common/world/action.h"
 #include "common/world/world_state.h"
-#include "sim/params.h"
 
 namespace mimic::env {
 
@@ -23,12 +23,12 @@ struct ServerCommand {
 // `params` are the values the server announced in server_param (C4: never hard-coded ones).
 // The last-action success (SPEC.md 11.5) is returned in `success` when not null.
 ServerCommand ToServerCommand(const world::Action& action, const world::WorldState& self,
-                              const sim::ServerParams& params, bool* success = nullptr);
+                              const soccer::ServerParams& params, bool* success = nullptr);
 
 // The rcssserver protocol text of a command, e.g. "(dash 100 -45)"; "" for kNone.
 std::string FormatCommand(const ServerCommand& command);
 
 // Whether the agent believes it can kick: distance <= kickable_area minus the feature buffer.
-bool AgentKickable(const world::WorldState& self, const sim::ServerParams& params);
+bool AgentKickable(const world::WorldState& self, const soccer::ServerParams& params);
 
 }  // namespace mimic::env

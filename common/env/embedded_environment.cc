@@ -4,7 +4,7 @@
 namespace mimic::env {
 namespace {
 
-sim::ServerParams TrainerParams(sim::ServerParams p) {
+soccer::ServerParams TrainerParams(soccer::ServerParams p) {
   p.coach = true;  // HFO over a stock server: referees off, the trainer runs the trial (10.9)
   p.coach_w_referee = false;
   return p;
@@ -25,9 +25,9 @@ EmbeddedEnvironment::EmbeddedEnvironment(const EmbeddedOptions& options, world::
       world_(TrainerParams(options.params), options.sim_seed),
       referee_(options.trial),
       keeper_(options.task == Task::kKeeper ? keeper : nullptr) {
-  offense_ = *world_.AddPlayer(sim::Side::kLeft, false);
-  if (keeper_) goalie_ = *world_.AddPlayer(sim::Side::kRight, true);
-  world_.ChangePlayMode(sim::PlayMode::kPlayOn);
+  offense_ = *world_.AddPlayer(soccer::Side::kLeft, false);
+  if (keeper_) goalie_ = *world_.AddPlayer(soccer::Side::kRight, true);
+  world_.ChangePlayMode(soccer::PlayMode::kPlayOn);
 }
 
 Status EmbeddedEnvironment::Reset() {
@@ -37,12 +37,11 @@ Status EmbeddedEnvironment::Reset() {
   // As the trainer does it: move with the current body angle and zero velocity, place the ball
   // at rest, recover everyone, then one dead cycle in which nobody acts.
   for (const Placement::Player& p : placement.players) {
-    const sim::Side side = p.side == world::Side::kLeft ? sim::Side::kLeft : sim::Side::kRight;
-    const sim::Player& cur = world_.player(sim::PlayerIndex(side, p.unum));
+    const sim::Player& cur = world_.player(sim::PlayerIndex(p.side, p.unum));
     // A trainer only knows the body angle as fullstate printed it.
     double body = Rad2Deg(cur.body_committed);
     if (options_.precision == ObservationPrecision::kFullstate) body = RoundLikeFullstate(body);
-    world_.MovePlayer(side, p.unum, p.pos, body, Vec2{});
+    world_.MovePlayer(p.side, p.unum, p.pos, body, Vec2{});
   }
   world_.MoveBall(placement.ball, {});
   world_.RecoverAll();
@@ -88,12 +87,12 @@ world::TrialStatus EmbeddedEnvironment::Step() {
 
   int n = 0;
   const sim::Player& o = world_.player(offense_);
-  referee_players_[n++] = {world::Side::kLeft, o.unum, false, o.pos};
+  referee_players_[n++] = {soccer::Side::kLeft, o.unum, false, o.pos};
   if (keeper_) {
     const sim::Player& g = world_.player(goalie_);
-    referee_players_[n++] = {world::Side::kRight, g.unum, true, g.pos};
+    referee_players_[n++] = {soccer::Side::kRight, g.unum, true, g.pos};
   }
-  const RefereeView view{world_.time(), world_.play_mode() == sim::PlayMode::kPlayOn,
+  const RefereeView view{world_.time(), world_.play_mode() == soccer::PlayMode::kPlayOn,
                          world_.ball().pos, referee_players_.data(), n};
   const world::TrialStatus status = referee_.Analyse(view);
   if (status != world::TrialStatus::kInGame) in_trial_ = false;

@@ -17,7 +17,7 @@ namespace mimic::env {
 
 struct EmbeddedOptions {
   Task task = Task::kEmptyGoal;
-  sim::ServerParams params;  // coach mode (referees off) is forced, as HFO's trainer needs
+  soccer::ServerParams params;  // coach mode (referees off) is forced, as HFO's trainer needs
   TrialConfig trial;
   uint64_t sim_seed = 1;
   ObservationPrecision precision = ObservationPrecision::kExact;

@@ -4,17 +4,13 @@
 #include <cmath>
 
 #include "common/core/geometry.h"
-#include "sim/observation.h"
+#include "sim/protocol/observation.h"
 
 namespace mimic::env {
 namespace {
 
-world::Side ToWorldSide(rcss::Side s) {
-  return s == rcss::Side::kLeft ? world::Side::kLeft : world::Side::kRight;
-}
-
 void FillPlayer(const rcss::FullstatePlayer& p, bool mirror, world::PlayerState* out) {
-  out->side = ToWorldSide(p.side);
+  out->side = p.side;
   out->unum = p.unum;
   out->goalie = p.goalie;
   out->pos = mirror ? -p.pos : p.pos;
@@ -59,21 +55,25 @@ void RoundLikeFullstate(rcss::Fullstate* fs) {
   }
 }
 
-world::GameMode ToGameMode(rcss::PlayMode mode) {
+world::GameMode ToGameMode(soccer::PlayMode mode) {
   switch (mode) {
-    case rcss::PlayMode::kBeforeKickOff: return world::GameMode::kBeforeKickOff;
-    case rcss::PlayMode::kPlayOn: return world::GameMode::kPlayOn;
-    case rcss::PlayMode::kKickOffL:
-    case rcss::PlayMode::kKickOffR: return world::GameMode::kKickOff;
-    case rcss::PlayMode::kGoalL:
-    case rcss::PlayMode::kGoalR: return world::GameMode::kGoal;
+    case soccer::PlayMode::kBeforeKickOff:
+      return world::GameMode::kBeforeKickOff;
+    case soccer::PlayMode::kPlayOn:
+      return world::GameMode::kPlayOn;
+    case soccer::PlayMode::kKickOffL:
+    case soccer::PlayMode::kKickOffR:
+      return world::GameMode::kKickOff;
+    case soccer::PlayMode::kGoalL:
+    case soccer::PlayMode::kGoalR:
+      return world::GameMode::kGoal;
     default: return world::GameMode::kOther;
   }
 }
 
-bool ToWorldState(const rcss::Fullstate& fs, const rcss::SenseBody& sb, rcss::Side side, int unum,
+bool ToWorldState(const rcss::Fullstate& fs, const rcss::SenseBody& sb, soccer::Side side, int unum,
                   world::WorldState* out) {
-  const bool mirror = side == rcss::Side::kRight;
+  const bool mirror = side == soccer::Side::kRight;
   out->cycle = fs.time;
   out->mode = ToGameMode(fs.mode);
   out->ball.pos = mirror ? -fs.ball_pos : fs.ball_pos;
@@ -93,8 +93,9 @@ bool ToWorldState(const rcss::Fullstate& fs, const rcss::SenseBody& sb, rcss::Si
       FillPlayer(p, mirror, &out->self);
       found = true;
     } else if (p.side == side) {
-      if (out->num_teammates < world::kMaxPlayersPerSide) FillPlayer(p, mirror, &out->teammates[out->num_teammates++]);
-    } else if (out->num_opponents < world::kMaxPlayersPerSide) {
+      if (out->num_teammates < soccer::kMaxPlayersPerSide)
+        FillPlayer(p, mirror, &out->teammates[out->num_teammates++]);
+    } else if (out->num_opponents < soccer::kMaxPlayersPerSide) {
       FillPlayer(p, mirror, &out->opponents[out->num_opponents++]);
     }
   }
@@ -106,12 +107,11 @@ void ObserveWorld(const sim::World& world, sim::PlayerId id, ObservationPrecisio
   // thread_local scratch: the structs are large and the embedded environment calls this per step.
   thread_local rcss::Fullstate fullstate;
   thread_local rcss::SenseBody sense_body;
-  sim::MakeFullstate(world, id, 15.0, &fullstate);
-  sim::MakeSenseBody(world, id, 15.0, &sense_body);
+  protocol::MakeFullstate(world, id, 15.0, &fullstate);
+  protocol::MakeSenseBody(world, id, 15.0, &sense_body);
   if (precision == ObservationPrecision::kFullstate) RoundLikeFullstate(&fullstate);
   const sim::Player& p = world.player(id);
-  ToWorldState(fullstate, sense_body, p.side == sim::Side::kLeft ? rcss::Side::kLeft : rcss::Side::kRight,
-               p.unum, out);
+  ToWorldState(fullstate, sense_body, p.side, p.unum, out);
 }
 
 }  // namespace mimic::env

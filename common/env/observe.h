@@ -1,7 +1,8 @@
 // Builds an agent's WorldState (its own frame) from what the server sends each cycle: fullstate
 // (global positions, velocities, angles, stamina, flags) and sense_body (collisions, tackle and
 // foul locks). Both environments go through here: the UDP one with parsed messages, the embedded
-// one with the same structs built in-process (sim/observation.h), so they observe identically.
+// one with the same structs built in-process (sim/protocol/observation.h), so they observe
+// identically.
 #pragma once
 
 #include "common/rcss/server_messages.h"
@@ -22,9 +23,9 @@ void RoundLikeFullstate(rcss::Fullstate* fullstate);
 // REQUIRES: the fullstate lists the player (side, unum). A right-side agent's view is mirrored.
 // Returns false when the player is not in the fullstate.
 bool ToWorldState(const rcss::Fullstate& fullstate, const rcss::SenseBody& sense_body,
-                  rcss::Side side, int unum, world::WorldState* out);
+                  soccer::Side side, int unum, world::WorldState* out);
 
-world::GameMode ToGameMode(rcss::PlayMode mode);
+world::GameMode ToGameMode(soccer::PlayMode mode);
 
 // The view of player `id` straight from the simulator, through the same fullstate and sense_body
 // structs a server would send.

@@ -118,10 +118,10 @@ Result<std::optional<std::string_view>> UdpLink::Receive(int timeout_ms) {
 
 // ---- parameters ------------------------------------------------------------------------------
 
-void ApplyServerParam(const rcss::ParamMessage& message, sim::ServerParams* params) {
+void ApplyServerParam(const rcss::ParamMessage& message, soccer::ServerParams* params) {
   for (const rcss::Param& p : message.params) {
     // Only the names mimic simulates matter to an agent; the rest are echoes.
-    (void)sim::SetServerParam(*params, p.name, ValueText(p.value));
+    (void)soccer::SetServerParam(*params, p.name, ValueText(p.value));
   }
 }
 

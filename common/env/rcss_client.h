@@ -1,7 +1,7 @@
 // The rcssserver client: UDP connections of a player and of the trainer to any rcssserver 19
 // compatible server (mimic-server or a real rcssserver) in synch mode. It does the init
 // handshake, follows the dedicated reply port, parses sense_body / fullstate / see_global with
-// the codec, reads server_param into sim::ServerParams (the announced values, C4), and sends
+// the codec, reads server_param into soccer::ServerParams (the announced values, C4), and sends
 // commands followed by (done).
 //
 // Thread safety: none; one object per thread.
@@ -16,7 +16,7 @@
 
 #include "common/core/status.h"
 #include "common/rcss/codec.h"
-#include "sim/params.h"
+#include "common/soccer/server_params.h"
 
 namespace mimic::env {
 
@@ -55,9 +55,9 @@ class RcssPlayer {
  public:
   static Result<RcssPlayer> Connect(const ConnectOptions& options, const std::string& team, bool goalie);
 
-  rcss::Side side() const { return side_; }
+  soccer::Side side() const { return side_; }
   int unum() const { return unum_; }
-  const sim::ServerParams& server_params() const { return params_; }
+  const soccer::ServerParams& server_params() const { return params_; }
   // Reads until (think); the last sense_body and fullstate of that cycle are then available.
   // With quiet_ms > 0 it goes on reading until nothing has come for quiet_ms, so a cycle still in
   // flight is not missed (used once after connecting, see RcssEnvironment::Connect).
@@ -75,9 +75,9 @@ class RcssPlayer {
 
  private:
   UdpLink link_;
-  rcss::Side side_ = rcss::Side::kLeft;
+  soccer::Side side_ = soccer::Side::kLeft;
   int unum_ = 0;
-  sim::ServerParams params_;
+  soccer::ServerParams params_;
   rcss::Fullstate fullstate_;
   rcss::SenseBody sense_body_;
   bool has_fullstate_ = false;
@@ -95,7 +95,7 @@ class RcssTrainer {
  public:
   static Result<RcssTrainer> Connect(const ConnectOptions& options);
 
-  const sim::ServerParams& server_params() const { return params_; }
+  const soccer::ServerParams& server_params() const { return params_; }
   // Sends one command (rcssserver's trainer reads one command per datagram); its reply is read
   // with the cycle's messages and any error is kept for TakeErrors().
   Status Command(std::string_view command);
@@ -108,7 +108,7 @@ class RcssTrainer {
 
  private:
   UdpLink link_;
-  sim::ServerParams params_;
+  soccer::ServerParams params_;
   rcss::CoachVisual see_global_;
   rcss::SexpDocument scratch_;
   rcss::ServerMessage message_;
@@ -118,6 +118,6 @@ class RcssTrainer {
 };
 
 // Reads a server_param message into `params` (unknown names are ignored: they only echo).
-void ApplyServerParam(const rcss::ParamMessage& message, sim::ServerParams* params);
+void ApplyServerParam(const rcss::ParamMessage& message, soccer::ServerParams* params);
 
 }  // namespace mimic::env

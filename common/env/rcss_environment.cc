@@ -40,7 +40,7 @@ Status RcssEnvironment::Connect() {
   auto offense = RcssPlayer::Connect(player, options_.offense_team, false);
   if (!offense.ok()) return offense.status();
   offense_.emplace(std::move(*offense));
-  if (offense_->side() != rcss::Side::kLeft) {
+  if (offense_->side() != soccer::Side::kLeft) {
     return Status::FailedPrecondition("the server gave the offense the right side: another team is connected");
   }
   params_ = offense_->server_params();
@@ -137,7 +137,7 @@ Status RcssEnvironment::Reset() {
   if (goalie_) defense.push_back({goalie_->unum(), true});
   const Placement placement = referee_.NextPlacement({offense_->unum()}, defense);
   for (const Placement::Player& p : placement.players) {
-    const bool left = p.side == world::Side::kLeft;
+    const bool left = p.side == soccer::Side::kLeft;
     const RcssPlayer& client = left ? *offense_ : *goalie_;
     // Keep the body angle, as HFO's referee does: the fullstate's global body in degrees.
     double body = 0.0;
@@ -181,11 +181,10 @@ world::TrialStatus RcssEnvironment::Step() {
   const rcss::Fullstate& fs = offense_->fullstate();
   referee_players_.clear();
   for (const rcss::FullstatePlayer& p : fs.active_players()) {
-    referee_players_.push_back({p.side == rcss::Side::kLeft ? world::Side::kLeft : world::Side::kRight, p.unum,
-                                p.goalie, p.pos});
+    referee_players_.push_back({p.side, p.unum, p.goalie, p.pos});
   }
-  const RefereeView view{fs.time, fs.mode == rcss::PlayMode::kPlayOn, fs.ball_pos, referee_players_.data(),
-                         static_cast<int>(referee_players_.size())};
+  const RefereeView view{fs.time, fs.mode == soccer::PlayMode::kPlayOn, fs.ball_pos,
+                         referee_players_.data(), static_cast<int>(referee_players_.size())};
   const world::TrialStatus status = referee_.Analyse(view);
   if (status != world::TrialStatus::kInGame) in_trial_ = false;
   return status;

@@ -61,7 +61,7 @@ class RcssEnvironment final : public Environment {
   std::optional<RcssPlayer> offense_;
   std::optional<RcssPlayer> goalie_;
   std::optional<RcssTrainer> trainer_;
-  sim::ServerParams params_;  // as the server announced them
+  soccer::ServerParams params_;  // as the server announced them
   TrialReferee referee_;
   world::WorldState state_;
   world::WorldState keeper_state_;

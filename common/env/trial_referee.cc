@@ -43,12 +43,12 @@ Placement TrialReferee::NextPlacement(const std::vector<int>& offense,
     pos.x = std::clamp(pos.x, -0.1, kHalfLength);
     pos.y = std::clamp(pos.y, -y_limit, y_limit);
     if (k == on_ball) pos = {bx - 0.1, by};
-    out.players.push_back({world::Side::kLeft, offense[static_cast<size_t>(k)], pos});
+    out.players.push_back({soccer::Side::kLeft, offense[static_cast<size_t>(k)], pos});
   }
   for (const auto& [unum, goalie] : defense) {
     Vec2 pos = goalie ? Vec2{kHalfLength, 0.0}
                       : Vec2{rng_.Uniform(42.0, kHalfLength), rng_.Uniform(-y_limit, y_limit)};
-    out.players.push_back({world::Side::kRight, unum, pos});
+    out.players.push_back({soccer::Side::kRight, unum, pos});
   }
   return out;
 }
@@ -58,7 +58,7 @@ void TrialReferee::BeginTrial(int64_t time, Vec2 ball) {
   prev_ball_ = ball;
   untouched_ = 0;
   take_time_ = 0;
-  holder_side_ = world::Side::kNeutral;
+  holder_side_ = soccer::Side::kNeutral;
   holder_unum_ = -1;
 }
 
@@ -101,7 +101,7 @@ world::TrialStatus TrialReferee::Analyse(const RefereeView& v) {
     holder_side_ = p.side;
     holder_unum_ = p.unum;
     untouched_ = 0;
-    if (p.side == world::Side::kLeft) {
+    if (p.side == soccer::Side::kLeft) {
       offense_possession = true;
     } else {
       offense_possession = false;
@@ -111,7 +111,7 @@ world::TrialStatus TrialReferee::Analyse(const RefereeView& v) {
   }
   if (offense_possession) take_time_ = 0;
   // The keeper (defense unum 1) within kickable distance captures at once (Q17).
-  if (holder_side_ == world::Side::kRight && holder_unum_ == 1) {
+  if (holder_side_ == soccer::Side::kRight && holder_unum_ == 1) {
     status = TrialStatus::kCapturedByDefense;
   }
   return status;

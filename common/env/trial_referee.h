@@ -28,7 +28,7 @@ struct TrialConfig {
 
 // One player as the referee sees it (global frame).
 struct RefereePlayer {
-  world::Side side;
+  soccer::Side side;
   int unum;
   bool goalie;
   Vec2 pos;
@@ -46,7 +46,7 @@ struct RefereeView {
 struct Placement {
   Vec2 ball;
   struct Player {
-    world::Side side;
+    soccer::Side side;
     int unum;
     Vec2 pos;
   };
@@ -71,7 +71,7 @@ class TrialReferee {
 
   int64_t trial_start() const { return trial_start_; }
   // The side and unum of the last player within kickable distance (HFO's playerOnBall).
-  world::Side holder_side() const { return holder_side_; }
+  soccer::Side holder_side() const { return holder_side_; }
   int holder_unum() const { return holder_unum_; }
   int episode() const { return episode_; }
 
@@ -87,7 +87,7 @@ class TrialReferee {
   Vec2 prev_ball_;
   int untouched_ = 0;
   int take_time_ = 0;
-  world::Side holder_side_ = world::Side::kNeutral;
+  soccer::Side holder_side_ = soccer::Side::kNeutral;
   int holder_unum_ = -1;
   int episode_ = 0;
 };

@@ -5,16 +5,18 @@
 #include <cassert>
 #include <cmath>
 
+#include "common/soccer/field.h"
+
 namespace mimic::features {
 namespace {
 
-// Field geometry (SPEC.md section 2).
-constexpr double kHalfLength = 52.5;             // L
-constexpr double kHalfWidth = 34.0;              // W
-constexpr double kPitchWidth = 68.0;             // PW
-constexpr double kGoalHalfWidth = 7.01;          // G
-constexpr double kPenaltyAreaLength = 16.5;      // PAL
-constexpr double kPenaltyAreaHalfWidth = 20.16;  // PAW / 2
+// Field geometry (SPEC.md section 2) under the names of HFO's feature formulas.
+constexpr double kHalfLength = soccer::kPitchHalfLength;                 // L
+constexpr double kHalfWidth = soccer::kPitchHalfWidth;                   // W
+constexpr double kPitchWidth = 2.0 * soccer::kPitchHalfWidth;            // PW
+constexpr double kGoalHalfWidth = soccer::kGoalHalfWidth;                // G
+constexpr double kPenaltyAreaLength = soccer::kPenaltyAreaLength;        // PAL
+constexpr double kPenaltyAreaHalfWidth = soccer::kPenaltyAreaHalfWidth;  // PAW / 2
 
 // In feature order, starting at index kFirstLandmark.
 constexpr std::array<Vec2, kNumLandmarks> kLandmarkPos = {{
@@ -184,11 +186,11 @@ Status FeatureSpec::Validate() const {
   if (profile != FeatureProfile::kPaper && profile != FeatureProfile::kCurrent) {
     return Status::InvalidArgument("feature spec: unknown profile");
   }
-  if (num_teammates < 0 || num_teammates > world::kMaxPlayersPerSide - 1) {
+  if (num_teammates < 0 || num_teammates > soccer::kMaxPlayersPerSide - 1) {
     return Status::InvalidArgument("feature spec: num_teammates " + std::to_string(num_teammates) +
                                    " outside [0, 10]");
   }
-  if (num_opponents < 0 || num_opponents > world::kMaxPlayersPerSide) {
+  if (num_opponents < 0 || num_opponents > soccer::kMaxPlayersPerSide) {
     return Status::InvalidArgument("feature spec: num_opponents " + std::to_string(num_opponents) +
                                    " outside [0, 11]");
   }
@@ -245,7 +247,7 @@ Result<FeatureExtractor> FeatureExtractor::Create(const FeatureSpec& spec) {
 int FeatureExtractor::SelectPlayers(const world::PlayerState* players, int count, Vec2 self_pos,
                                     int max_players, int* order) {
   // Insertion sort of the eligible players by distance; strict comparison keeps list order on ties.
-  std::array<double, world::kMaxPlayersPerSide> dist2;
+  std::array<double, soccer::kMaxPlayersPerSide> dist2;
   int n = 0;
   for (int i = 0; i < count; ++i) {
     const world::PlayerState& p = players[i];
@@ -358,14 +360,14 @@ void FeatureExtractor::Extract(const world::WorldState& ws, std::span<float> out
   }
 
   // Players, closest first, zero-padded (SPEC.md 11.4).
-  std::array<int, world::kMaxPlayersPerSide> mates;
-  std::array<int, world::kMaxPlayersPerSide> opps;
-  const int num_mates =
-      SelectPlayers(ws.teammates.data(), std::clamp(ws.num_teammates, 0, world::kMaxPlayersPerSide),
-                    s, spec_.num_teammates, mates.data());
-  const int num_opps =
-      SelectPlayers(ws.opponents.data(), std::clamp(ws.num_opponents, 0, world::kMaxPlayersPerSide),
-                    s, spec_.num_opponents, opps.data());
+  std::array<int, soccer::kMaxPlayersPerSide> mates;
+  std::array<int, soccer::kMaxPlayersPerSide> opps;
+  const int num_mates = SelectPlayers(ws.teammates.data(),
+                                      std::clamp(ws.num_teammates, 0, soccer::kMaxPlayersPerSide),
+                                      s, spec_.num_teammates, mates.data());
+  const int num_opps = SelectPlayers(ws.opponents.data(),
+                                     std::clamp(ws.num_opponents, 0, soccer::kMaxPlayersPerSide), s,
+                                     spec_.num_opponents, opps.data());
   float* block = f + kNumCoreFeatures;
   for (int i = 0; i < num_mates; ++i, block += kFeaturesPerPlayer) {
     WritePlayer(ws.teammates[mates[i]], landmarks_known, s, sin_b, cos_b, block);

@@ -3,15 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/physics.h"
+#include "common/soccer/field.h"
+#include "common/soccer/physics.h"
 
 namespace mimic::policies {
 namespace {
 
-// Own-frame field geometry (SPEC.md section 2): the keeper's goal line is x = -52.5.
-constexpr double kGoalLineX = -52.5;
-constexpr double kPenaltyAreaLength = 16.5;
-constexpr double kPenaltyAreaHalfWidth = 20.16;
+// Own frame (SPEC.md section 2): the keeper's goal line is x = -52.5.
+constexpr double kGoalLineX = -soccer::kPitchHalfLength;
+using soccer::kPenaltyAreaHalfWidth;
+using soccer::kPenaltyAreaLength;
 constexpr int kNoReach = kHorizon + 1;
 
 bool InPenaltyArea(Vec2 p, double margin) {
@@ -65,7 +66,7 @@ Vec2 Keeper::GuardPoint(Vec2 ball) const {
 
 world::Action Keeper::Act(const world::WorldState& s) {
   if (s.Frozen()) return world::Action::Noop();
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   View v{s,       s.ball.pos, s.ball.vel, s.ball.pos.DistanceTo(s.self.pos),
          nullptr, {},         kNoReach,   kNoReach};
   double nearest = 1e9;
@@ -101,7 +102,7 @@ world::Action Keeper::Act(const world::WorldState& s) {
 }
 
 bool Keeper::CatchDirection(const world::WorldState& s, double* dir_deg) const {
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   const Vec2 to_ball = s.ball.pos - s.self.pos;
   const double d = to_ball.Length();
   const double length = p.catchable_area_l - 0.01;
@@ -122,10 +123,10 @@ bool Keeper::CatchDirection(const world::WorldState& s, double* dir_deg) const {
 }
 
 bool Keeper::TackleDirection(const world::WorldState& s, double* dir_deg) const {
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   const double body = Deg2Rad(s.self.body_deg);
   const Vec2 rel = (s.ball.pos - s.self.pos).Rotated(-body);
-  const double fail = sim::TackleFailureProbability(p, rel, p.tackle_exponent);
+  const double fail = soccer::TackleFailureProbability(p, rel, p.tackle_exponent);
   if (1.0 - fail < options_.tackle_min_probability) return false;
   // The direction that sends the ball farthest away from the goal.
   const Vec2 away = (s.ball.pos - Vec2{aim_x_, 0.0}).WithLength(1.0);
@@ -197,7 +198,7 @@ world::Action Keeper::Chase(const View& v) {
 
 world::Action Keeper::BasicMove(const View& v) {
   const world::WorldState& s = v.s;
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   double dir = 0.0;
   if (TackleDirection(s, &dir)) return world::Action::Tackle(dir);
 

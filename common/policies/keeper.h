@@ -19,15 +19,15 @@
 
 #include "common/core/rng.h"
 #include "common/policies/motion.h"
+#include "common/soccer/server_params.h"
 #include "common/world/policy.h"
-#include "sim/params.h"
 
 namespace mimic::policies {
 
 class Keeper final : public world::Policy {
  public:
   struct Options {
-    sim::ServerParams params;             // the values the server announced
+    soccer::ServerParams params;          // the values the server announced
     double guard_line_x = -49.8;          // 2.7 m in front of the goal line
     double guard_line_jitter = 0.3;       // per-trial depth drawn in +-this
     double aim_behind_goal = 7.0;         // the guard line aims at a point this far behind

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/physics.h"
+#include "common/soccer/physics.h"
 
 namespace mimic::policies {
 namespace {
@@ -19,7 +19,7 @@ double AcosDeg(double x) {
 
 }  // namespace
 
-Motion::Motion(const sim::ServerParams& params) : p_(params) {
+Motion::Motion(const soccer::ServerParams& params) : p_(params) {
   double ball_pow = 1.0;
   double player_pow = 1.0;
   for (int t = 0; t <= kHorizon; ++t) {
@@ -51,7 +51,7 @@ Motion::Mover Motion::Prepare(const world::PlayerState& player) const {
 
 double Motion::DashAccel(const world::PlayerState& player, double dir_deg) const {
   return p_.max_dash_power * p_.dash_power_rate * player.effort *
-         sim::DashDirectionRate(p_, std::clamp(dir_deg, -180.0, 180.0));
+         soccer::DashDirectionRate(p_, std::clamp(dir_deg, -180.0, 180.0));
 }
 
 Motion::Move Motion::BestMove(const Mover& m, Vec2 unit, int n) const {
@@ -59,7 +59,7 @@ Motion::Move Motion::BestMove(const Mover& m, Vec2 unit, int n) const {
   n = std::min(n, kHorizon);
   const double off_deg = AcosDeg(m.facing.Dot(unit));
   const double u0 = m.vel.Dot(unit);
-  Move best{DashDistance(u0, m.accel * sim::DashDirectionRate(p_, off_deg), n), false};
+  Move best{DashDistance(u0, m.accel * soccer::DashDirectionRate(p_, off_deg), n), false};
   // Turning first: the player drifts while it turns, then dashes forward at the full rate.
   int k = 1;
   while (k < static_cast<int>(m.turn_limit.size()) - 1 && m.turn_limit[k] < off_deg) ++k;

@@ -8,8 +8,8 @@
 #include <array>
 
 #include "common/core/geometry.h"
+#include "common/soccer/server_params.h"
 #include "common/world/world_state.h"
-#include "sim/params.h"
 
 namespace mimic::policies {
 
@@ -22,9 +22,9 @@ struct Interception {
 
 class Motion {
  public:
-  explicit Motion(const sim::ServerParams& params);
+  explicit Motion(const soccer::ServerParams& params);
 
-  const sim::ServerParams& params() const { return p_; }
+  const soccer::ServerParams& params() const { return p_; }
 
   // The untouched ball after t cycles (0 <= t <= kHorizon).
   Vec2 BallAfter(Vec2 pos, Vec2 vel, int t) const { return pos + vel * ball_travel_[t]; }
@@ -75,7 +75,7 @@ class Motion {
   }
 
  private:
-  sim::ServerParams p_;
+  soccer::ServerParams p_;
   std::array<double, kHorizon + 1> ball_travel_{};   // (1 - d^t) / (1 - d), ball decay d
   std::array<double, kHorizon + 1> player_drift_{};  // (1 - d^n) / (1 - d), player decay d
   std::array<double, kHorizon + 1> player_decay_pow_{};

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/physics.h"
+#include "common/soccer/field.h"
+#include "common/soccer/physics.h"
 
 namespace mimic::policies {
 namespace {
 
-constexpr double kGoalX = 52.5;
+constexpr double kGoalX = soccer::kPitchHalfLength;  // the goal line attacked
 
 }  // namespace
 
@@ -103,15 +104,15 @@ world::Action StochasticTeacher::OnBall(const world::WorldState& s,
 }
 
 double StochasticTeacher::KickPowerRate(const world::WorldState& s) const {
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   const Vec2 rel = s.ball.pos - s.self.pos;
   const double dir_diff = std::fabs(NormalizeRad(rel.Angle() - Deg2Rad(s.self.body_deg)));
   const double dist_ball = rel.Length() - p.player_size - p.ball_size;
-  return p.kick_power_rate * sim::KickEffectiveness(p, dir_diff, dist_ball);
+  return p.kick_power_rate * soccer::KickEffectiveness(p, dir_diff, dist_ball);
 }
 
 Vec2 StochasticTeacher::FullSpeed(const world::WorldState& s, double rate, Vec2 unit) const {
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   const double max_accel = std::min(p.maxpower * rate, p.ball_accel_max);
   // The largest speed along `unit` that an acceleration of at most max_accel reaches.
   const Vec2 v = s.ball.vel;
@@ -123,7 +124,7 @@ Vec2 StochasticTeacher::FullSpeed(const world::WorldState& s, double rate, Vec2 
 }
 
 world::Action StochasticTeacher::KickTo(const world::WorldState& s, Vec2 ball_vel) const {
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   const double rate = KickPowerRate(s);
   Vec2 accel = ball_vel - s.ball.vel;
   const double max_accel = std::min(p.maxpower * rate, p.ball_accel_max);
@@ -138,7 +139,7 @@ world::Action StochasticTeacher::Shoot(const world::WorldState& s, double target
 }
 
 world::Action StochasticTeacher::Dribble(const world::WorldState& s, Vec2 toward, double speed) {
-  const sim::ServerParams& p = options_.params;
+  const soccer::ServerParams& p = options_.params;
   const double heading =
       (toward - s.ball.pos).Angle() +
       Deg2Rad(rng_.Uniform(-options_.dribble_jitter_deg, options_.dribble_jitter_deg));

@@ -18,15 +18,15 @@
 
 #include "common/core/rng.h"
 #include "common/policies/motion.h"
+#include "common/soccer/server_params.h"
 #include "common/world/policy.h"
-#include "sim/params.h"
 
 namespace mimic::policies {
 
 class StochasticTeacher final : public world::Policy {
  public:
   struct Options {
-    sim::ServerParams params;                  // the values the server announced
+    soccer::ServerParams params;               // the values the server announced
     double kickable_distance = 1.085 - 0.055;  // what the kickable feature shows (SPEC 11.3)
     double control_radius = 0.7;               // intercept: have the ball this close
     double omni_dash_deg = 25.0;               // dash off-axis up to this angle, else turn

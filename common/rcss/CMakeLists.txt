@@ -9,4 +9,4 @@ add_library(mimic_rcss
   server_messages_write.cc
   sexp.cc
   trainer_commands.cc)
-target_link_libraries(mimic_rcss PUBLIC mimic_core)
+target_link_libraries(mimic_rcss PUBLIC mimic_core mimic_soccer)

@@ -1,76 +1,29 @@
-// Small enumerations of the rcss protocol with their wire strings: play modes (SPEC.md section 7;
-// the simulator reuses rcss::PlayMode as its own), sides, view modes, cards, check_ball results.
-// ToString gives the exact wire spelling; Parse* returns nullopt for anything else.
+// The wire strings of the enumerations the rcss protocol carries: the game's own (play modes,
+// sides, cards, check_ball results; defined once in common/soccer) and the protocol's (view
+// modes, the fullstate action flag). ToString gives the exact wire spelling; Parse* returns
+// nullopt for anything else.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string_view>
 
+#include "common/soccer/play_mode.h"
+#include "common/soccer/types.h"
+
 namespace mimic::rcss {
 
-// In rcssserver's order (its PlayMode enum minus PM_Null), so the values are stable.
-enum class PlayMode : uint8_t {
-  kBeforeKickOff,
-  kTimeOver,
-  kPlayOn,
-  kKickOffL,
-  kKickOffR,
-  kKickInL,
-  kKickInR,
-  kFreeKickL,
-  kFreeKickR,
-  kCornerKickL,
-  kCornerKickR,
-  kGoalKickL,
-  kGoalKickR,
-  kGoalL,  // after a goal by the left team ("goal_l")
-  kGoalR,
-  kDropBall,
-  kOffsideL,
-  kOffsideR,
-  kPenaltyKickL,
-  kPenaltyKickR,
-  kFirstHalfOver,
-  kPause,
-  kHumanJudge,
-  kFoulChargeL,
-  kFoulChargeR,
-  kFoulPushL,
-  kFoulPushR,
-  kFoulMultipleAttackL,
-  kFoulMultipleAttackR,
-  kFoulBallOutL,
-  kFoulBallOutR,
-  kBackPassL,
-  kBackPassR,
-  kFreeKickFaultL,
-  kFreeKickFaultR,
-  kCatchFaultL,
-  kCatchFaultR,
-  kIndirectFreeKickL,
-  kIndirectFreeKickR,
-  kPenaltySetupL,
-  kPenaltySetupR,
-  kPenaltyReadyL,
-  kPenaltyReadyR,
-  kPenaltyTakenL,
-  kPenaltyTakenR,
-  kPenaltyMissL,
-  kPenaltyMissR,
-  kPenaltyScoreL,
-  kPenaltyScoreR,
-  kIllegalDefenseL,
-  kIllegalDefenseR,
-};
-inline constexpr int kNumPlayModes = static_cast<int>(PlayMode::kIllegalDefenseR) + 1;
+// The codec speaks the game's vocabulary.
+using soccer::BallPosition;
+using soccer::Card;
+using soccer::PlayMode;
+using soccer::Side;
 
-// "before_kick_off", "kick_off_l", ...
+// "before_kick_off", "kick_off_l", ... (soccer::PlayModeName).
 std::string_view ToString(PlayMode m);
 std::optional<PlayMode> ParsePlayMode(std::string_view s);
 
-enum class Side : uint8_t { kLeft, kRight };
-// "l" / "r".
+// "l" / "r"; Side::kNeutral has no spelling ("").
 std::string_view ToString(Side s);
 std::optional<Side> ParseSide(std::string_view s);
 
@@ -82,7 +35,6 @@ enum class ViewQuality : uint8_t { kHigh, kLow };
 std::string_view ToString(ViewQuality q);
 std::optional<ViewQuality> ParseViewQuality(std::string_view s);
 
-enum class Card : uint8_t { kNone, kYellow, kRed };
 // "none" / "yellow" / "red" (sense_body); fullstate and see_global write only "y" / "r".
 std::string_view ToString(Card c);
 std::optional<Card> ParseCard(std::string_view s);
@@ -91,8 +43,7 @@ std::optional<Card> ParseCard(std::string_view s);
 // else 'f' foul-charged (rcssserver writes at most one of them).
 enum class PlayerAction : uint8_t { kNone, kTackle, kKick, kFoulCharged };
 
-// The trainer's (check_ball) answer.
-enum class BallPosition : uint8_t { kInField, kGoalL, kGoalR, kOutOfField };
+// "in_field", "goal_l", "goal_r", "out_of_field".
 std::string_view ToString(BallPosition b);
 std::optional<BallPosition> ParseBallPosition(std::string_view s);
 

@@ -9,15 +9,13 @@
 #include <cstdint>
 
 #include "common/core/geometry.h"
+#include "common/soccer/field.h"
+#include "common/soccer/types.h"
 
 namespace mimic::world {
 
-inline constexpr int kMaxPlayersPerSide = 11;
-
-enum class Side : int8_t { kLeft = 1, kNeutral = 0, kRight = -1 };
-
 struct PlayerState {
-  Side side = Side::kLeft;
+  soccer::Side side = soccer::Side::kLeft;
   int unum = 0;          // 0 = unknown
   bool goalie = false;
   Vec2 pos;
@@ -67,9 +65,9 @@ struct WorldState {
   int tackle_expires = 0;        // cycles left of the tackle lock
   int foul_charged_expires = 0;  // cycles left of a foul charge
   // Teammates exclude self. Order: as the server lists them (the feature extractor sorts).
-  std::array<PlayerState, kMaxPlayersPerSide> teammates{};
+  std::array<PlayerState, soccer::kMaxPlayersPerSide> teammates{};
   int num_teammates = 0;
-  std::array<PlayerState, kMaxPlayersPerSide> opponents{};
+  std::array<PlayerState, soccer::kMaxPlayersPerSide> opponents{};
   int num_opponents = 0;
   // Last_Action_Success_Possible (the current feature profile's last bit).
   bool last_action_success = false;

@@ -51,7 +51,7 @@ Status ApplySetting(Settings& s, std::string_view key, std::string_view value) {
   while (!key.empty() && key.front() == '-') key.remove_prefix(1);
   if (key.rfind("server::", 0) == 0) {
     key.remove_prefix(8);
-    return sim::SetServerParam(s.options.params, key, value);
+    return soccer::SetServerParam(s.options.params, key, value);
   }
   if (key.rfind("player::", 0) == 0) {
     spdlog::info("event=player_param_ignored name={} value={} reason=\"every mimic player is type 0\"",
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
     spdlog::error("event=start_failed error={}", LogValue(srv.status().ToString()));
     return 1;
   }
-  const sim::ServerParams& p = options.params;
+  const soccer::ServerParams& p = options.params;
   spdlog::info(
       "event=start bind={} port={} coach_port={} synch_mode={} fullstate_l={} fullstate_r={} coach={} "
       "coach_w_referee={} player_rand={} ball_rand={} kick_rand={} seed={}",

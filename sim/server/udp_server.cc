@@ -111,12 +111,12 @@ void UdpServer::SendTo(int fd, const sockaddr_in& to, std::string_view text) {
   }
 }
 
-void UdpServer::Send(const std::vector<Outgoing>& out, const sockaddr_in* new_client,
+void UdpServer::Send(const std::vector<protocol::Outgoing>& out, const sockaddr_in* new_client,
                      int new_client_fd) {
-  for (const Outgoing& o : out) {
-    if (o.to == kNewClient) {
+  for (const protocol::Outgoing& o : out) {
+    if (o.to == protocol::kNewClient) {
       if (new_client) SendTo(new_client_fd, *new_client, o.text);
-    } else if (o.to == kTrainer) {
+    } else if (o.to == protocol::kTrainer) {
       if (trainer_.connected) SendTo(trainer_.fd, trainer_.addr, o.text);
     } else if (o.to >= 0 && players_[o.to].connected) {
       SendTo(players_[o.to].fd, players_[o.to].addr, o.text);
@@ -162,7 +162,7 @@ void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_
     players_[*id] = {*fd, from, true};
     const sim::Player& p = match_.world().player(*id);
     spdlog::info("event=player_connected side={} unum={} goalie={} version={} from={}",
-                 p.side == sim::Side::kLeft ? "l" : "r", p.unum, p.goalie, match_.version(*id),
+                 p.side == soccer::Side::kLeft ? "l" : "r", p.unum, p.goalie, match_.version(*id),
                  AddressText(from));
     Send(out_, nullptr, -1);
     return;
@@ -293,11 +293,11 @@ void UdpServer::SynchCycle() {
   bool anyone = false;
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (!players_[i].connected) continue;
-    SendTo(players_[i].fd, players_[i].addr, Match::kThink);
+    SendTo(players_[i].fd, players_[i].addr, protocol::Match::kThink);
     anyone = true;
   }
   if (trainer_.connected && match_.trainer_eye()) {
-    SendTo(trainer_.fd, trainer_.addr, Match::kThink);
+    SendTo(trainer_.fd, trainer_.addr, protocol::Match::kThink);
     anyone = true;
   }
   const bool idle = options_.idle_before_kick_off && match_.world().time() <= 0;

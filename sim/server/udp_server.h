@@ -17,12 +17,12 @@
 #include <vector>
 
 #include "common/core/status.h"
-#include "sim/server/match.h"
+#include "sim/protocol/match.h"
 
 namespace mimic::server {
 
 struct UdpServerOptions {
-  sim::ServerParams params;        // port, coach_port, synch_mode, ...
+  soccer::ServerParams params;  // port, coach_port, synch_mode, ...
   std::string bind_address = "127.0.0.1";
   uint64_t seed = 1;               // the simulator's generator
   size_t max_datagram_bytes = 8192;  // rcssserver's buffer (it crashes beyond; mimic refuses)
@@ -64,7 +64,7 @@ class UdpServer {
   Status RunCycles(uint64_t cycles);
 
   const UdpServerStats& stats() const { return stats_; }
-  const Match& match() const { return match_; }
+  const protocol::Match& match() const { return match_; }
 
  private:
   struct Peer {
@@ -81,7 +81,8 @@ class UdpServer {
   // Reads whatever is pending on the client sockets without blocking; returns how many datagrams.
   int DrainNow();
   void HandleDatagram(int fd_index, const sockaddr_in& from, std::string_view data);
-  void Send(const std::vector<Outgoing>& out, const sockaddr_in* new_client, int new_client_fd);
+  void Send(const std::vector<protocol::Outgoing>& out, const sockaddr_in* new_client,
+            int new_client_fd);
   void SendTo(int fd, const sockaddr_in& to, std::string_view text);
   Result<int> OpenDedicatedSocket();
   bool AllDone() const;
@@ -90,7 +91,7 @@ class UdpServer {
   void LogDrop(const char* what, const sockaddr_in& from);
 
   UdpServerOptions options_;
-  Match match_;
+  protocol::Match match_;
   int player_fd_ = -1;
   int coach_fd_ = -1;
   int player_port_ = 0;
@@ -100,7 +101,7 @@ class UdpServer {
   Peer trainer_;
   std::array<bool, sim::kMaxPlayers> done_{};
   bool trainer_done_ = false;
-  std::vector<Outgoing> out_;
+  std::vector<protocol::Outgoing> out_;
   std::vector<char> buffer_;
   std::string send_buffer_;
   std::atomic<bool> stop_{false};

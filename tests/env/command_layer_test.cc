@@ -14,7 +14,7 @@ world::WorldState AtRest() {
 }
 
 TEST(CommandLayer, TurnCompensatesInertia) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   world::WorldState s = AtRest();
   s.self.vel = {0.2, 0};  // k = 1 + 5 * 0.2 = 2
   const ServerCommand c = ToServerCommand(world::Action::Turn(30), s, p);
@@ -24,7 +24,7 @@ TEST(CommandLayer, TurnCompensatesInertia) {
 }
 
 TEST(CommandLayer, DashIsClampedQuantizedAndConserved) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   world::WorldState s = AtRest();
   ServerCommand c = ToServerCommand(world::Action::Dash(150, 37.4), s, p);
   EXPECT_DOUBLE_EQ(c.power, 100);
@@ -39,7 +39,7 @@ TEST(CommandLayer, DashIsClampedQuantizedAndConserved) {
 }
 
 TEST(CommandLayer, KickOnlyWhenKickable) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   world::WorldState s = AtRest();
   bool ok = true;
   EXPECT_EQ(ToServerCommand(world::Action::Kick(100, 0), s, p, &ok).kind, ServerCommand::Kind::kNone);
@@ -53,7 +53,7 @@ TEST(CommandLayer, KickOnlyWhenKickable) {
 }
 
 TEST(CommandLayer, NothingWhenFrozen) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   world::WorldState s = AtRest();
   s.tackle_expires = 3;
   bool ok = true;

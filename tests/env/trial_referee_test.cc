@@ -6,7 +6,7 @@
 namespace mimic::env {
 namespace {
 
-using world::Side;
+using soccer::Side;
 using world::TrialStatus;
 
 struct View {

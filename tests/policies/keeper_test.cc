@@ -8,7 +8,7 @@
 #include "common/env/observe.h"
 #include "common/policies/deterministic_teacher.h"
 #include "common/policies/stochastic_teacher.h"
-#include "sim/physics.h"
+#include "common/soccer/physics.h"
 #include "sim/world.h"
 #include "tests/policies/trials.h"
 
@@ -30,7 +30,7 @@ world::WorldState State(Vec2 self, double body_deg, Vec2 ball, Vec2 ball_vel = {
   world::WorldState s;
   s.cycle = cycle;
   s.mode = world::GameMode::kPlayOn;
-  s.self.side = world::Side::kRight;
+  s.self.side = soccer::Side::kRight;
   s.self.goalie = true;
   s.self.pos = self;
   s.self.body_deg = body_deg;
@@ -56,12 +56,12 @@ TEST(KeeperTest, GuardPointIsOnTheLineFromTheBallToBehindTheGoal) {
 // The keeper in the simulator (global frame: it defends x = +52.5), an attacker standing on a
 // still ball; the keeper plays its own actions through the command layer.
 Vec2 KeeperSettlesAt(Vec2 ball_global, uint64_t seed) {
-  sim::ServerParams params;
+  soccer::ServerParams params;
   params.coach = true;  // referees off, as for HFO over a trainer
   sim::World world(params, seed);
-  const sim::PlayerId attacker = *world.AddPlayer(sim::Side::kLeft, false);
-  const sim::PlayerId goalie = *world.AddPlayer(sim::Side::kRight, true);
-  world.ChangePlayMode(sim::PlayMode::kPlayOn);
+  const sim::PlayerId attacker = *world.AddPlayer(soccer::Side::kLeft, false);
+  const sim::PlayerId goalie = *world.AddPlayer(soccer::Side::kRight, true);
+  world.ChangePlayMode(soccer::PlayMode::kPlayOn);
   world.PlacePlayer(goalie, {52.5, 0.0});
   world.PlacePlayer(attacker, ball_global - Vec2{0.7, 0.0});
   world.PlaceBall(ball_global);
@@ -96,7 +96,7 @@ TEST(KeeperTest, PositionsBetweenBallAndGoalCentre) {
 }
 
 TEST(KeeperTest, CatchesOnlyWhenAllowed) {
-  const sim::ServerParams params;
+  const soccer::ServerParams params;
   Keeper keeper(1, Exact());
   keeper.BeginTrial();
   // Ball 1.1 m straight ahead of a keeper facing +y, in the penalty area.
@@ -119,7 +119,7 @@ TEST(KeeperTest, CatchesOnlyWhenAllowed) {
   const world::Action b = keeper.Act(off);
   ASSERT_EQ(b.type, ActionType::kCatch);
   const Vec2 in_catch_frame = rel.Rotated(-Deg2Rad(90.0 + b.catch_direction));
-  EXPECT_GT(sim::CatchProbability(params, in_catch_frame), 0.0);
+  EXPECT_GT(soccer::CatchProbability(params, in_catch_frame), 0.0);
 
   // Not allowed: ball behind the body, outside the penalty area shrunk by 1 m, too far, or
   // not in play_on.

@@ -28,7 +28,7 @@ TEST(MimicPolicyAllocTest, ActAllocatesNothing) {
   world::WorldState ws;
   ws.mode = world::GameMode::kPlayOn;
   ws.num_opponents = 1;
-  ws.opponents[0].side = world::Side::kRight;
+  ws.opponents[0].side = soccer::Side::kRight;
   ws.opponents[0].unum = 1;
   ws.opponents[0].goalie = true;
   ws.opponents[0].pos = {50, 0};

@@ -138,7 +138,7 @@ TEST(MimicPolicyTest, ActMatchesExtractorThenInference) {
     world::WorldState ws = State({rng.Uniform(0, 50), rng.Uniform(-30, 30)}, rng.Uniform(-180, 180),
                                  {rng.Uniform(0, 50), rng.Uniform(-30, 30)});
     ws.num_opponents = 1;
-    ws.opponents[0].side = world::Side::kRight;
+    ws.opponents[0].side = soccer::Side::kRight;
     ws.opponents[0].unum = 1;
     ws.opponents[0].goalie = true;
     ws.opponents[0].pos = {rng.Uniform(40, 52), rng.Uniform(-10, 10)};

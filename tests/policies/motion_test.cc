@@ -18,7 +18,7 @@ world::PlayerState Player(Vec2 pos, double body_deg, Vec2 vel = {}) {
 }
 
 TEST(MotionTest, BallAfterFollowsTheServerStep) {
-  const Motion motion{sim::ServerParams{}};
+  const Motion motion{soccer::ServerParams{}};
   Vec2 pos{1.0, -2.0};
   Vec2 vel{2.0, 0.5};
   const Vec2 start = pos;
@@ -35,7 +35,7 @@ TEST(MotionTest, BallAfterFollowsTheServerStep) {
 }
 
 TEST(MotionTest, DashDistanceFollowsTheServerStep) {
-  const Motion motion{sim::ServerParams{}};
+  const Motion motion{soccer::ServerParams{}};
   // From a reported speed of 0.3 along the line, full-power dashes (0.6 per cycle).
   double v = 0.3;
   double x = 0.0;
@@ -51,7 +51,7 @@ TEST(MotionTest, DashDistanceFollowsTheServerStep) {
 }
 
 TEST(MotionTest, InterceptOfAStillBallAhead) {
-  const Motion motion{sim::ServerParams{}};
+  const Motion motion{soccer::ServerParams{}};
   // 10 m straight ahead, from rest: n - (2/3)(1 - 0.4^n) >= 10 - 0.7 first holds at n = 10.
   const Interception i = motion.Intercept(Player({0, 0}, 0.0), {10.0, 0.0}, {}, 0.7);
   EXPECT_EQ(i.cycles, 10);
@@ -61,7 +61,7 @@ TEST(MotionTest, InterceptOfAStillBallAhead) {
 }
 
 TEST(MotionTest, BallBehindCostsATurn) {
-  const Motion motion{sim::ServerParams{}};
+  const Motion motion{soccer::ServerParams{}};
   const world::PlayerState facing = Player({0, 0}, 0.0);
   const world::PlayerState away = Player({0, 0}, 180.0);
   const Motion::Mover f = motion.Prepare(facing);
@@ -78,7 +78,7 @@ TEST(MotionTest, BallBehindCostsATurn) {
 
 // The skipping in Intercept must keep the earliest cycle: compare with a plain scan.
 TEST(MotionTest, InterceptIsTheEarliestReachableCycle) {
-  const Motion motion{sim::ServerParams{}};
+  const Motion motion{soccer::ServerParams{}};
   Rng rng(7);
   for (int k = 0; k < 2000; ++k) {
     const world::PlayerState p =

@@ -7,7 +7,7 @@
 
 #include "common/env/command_layer.h"
 #include "common/policies/keeper.h"
-#include "sim/physics.h"
+#include "common/soccer/physics.h"
 #include "tests/policies/trials.h"
 
 namespace mimic::policies {
@@ -27,10 +27,10 @@ bool SameAction(const world::Action& a, const world::Action& b) {
 
 // The ball velocity a kick action gives, without noise.
 Vec2 BallVelocityAfter(const world::WorldState& s, const world::Action& kick) {
-  const sim::ServerParams p;
-  return s.ball.vel + sim::KickAcceleration(p, s.self.pos, Deg2Rad(s.self.body_deg), s.ball.pos,
-                                            kick.params[world::kKickPower],
-                                            kick.params[world::kKickDirection]);
+  const soccer::ServerParams p;
+  return s.ball.vel + soccer::KickAcceleration(p, s.self.pos, Deg2Rad(s.self.body_deg), s.ball.pos,
+                                               kick.params[world::kKickPower],
+                                               kick.params[world::kKickDirection]);
 }
 
 TEST(StochasticTeacherTest, SameSeedSameActionsBitForBit) {
@@ -58,7 +58,7 @@ TEST(StochasticTeacherTest, OtherSeedsActOtherwiseOnTheSameStates) {
 }
 
 TEST(StochasticTeacherTest, KicksOnlyWhenKickableAndUsesOnlyThePaperActions) {
-  const sim::ServerParams params;
+  const soccer::ServerParams params;
   for (const env::Task task : {env::Task::kEmptyGoal, env::Task::kKeeper}) {
     Keeper keeper(2);
     StochasticTeacher teacher(9);

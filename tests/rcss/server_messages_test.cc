@@ -162,7 +162,7 @@ Fullstate RandomFullstate(std::mt19937_64& rng, bool v18) {
   std::uniform_int_distribution<int> n(0, 50);
   Fullstate m;
   m.time = n(rng) * 100;
-  m.mode = static_cast<PlayMode>(n(rng) % kNumPlayModes);
+  m.mode = static_cast<PlayMode>(n(rng) % soccer::kNumPlayModes);
   m.counts = {n(rng), n(rng), n(rng),
               n(rng), n(rng), n(rng),
               n(rng), n(rng), v18 ? std::optional<int>(n(rng)) : std::nullopt};

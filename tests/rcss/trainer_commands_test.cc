@@ -122,7 +122,7 @@ TEST(TrainerCommands, SayKeepsRawText) {
 }
 
 TEST(TrainerCommands, EveryPlayModeRoundTrips) {
-  for (int i = 0; i < kNumPlayModes; ++i) {
+  for (int i = 0; i < soccer::kNumPlayModes; ++i) {
     const auto mode = static_cast<PlayMode>(i);
     const Command c = ChangeMode{mode};
     EXPECT_EQ(ParseOk(ToText(c)), c);

@@ -65,7 +65,7 @@ class Client {
 
 class UdpServerTest : public ::testing::Test {
  protected:
-  void Start(sim::ServerParams params) {
+  void Start(soccer::ServerParams params) {
     params.port = 0;
     params.coach_port = 0;
     UdpServerOptions o;
@@ -86,7 +86,7 @@ class UdpServerTest : public ::testing::Test {
 };
 
 TEST_F(UdpServerTest, TrainerAndTwoPlayersPlayToAGoal) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   p.synch_mode = true;
   p.coach_w_referee = true;
   p.fullstate_l = p.fullstate_r = true;
@@ -139,7 +139,7 @@ TEST_F(UdpServerTest, TrainerAndTwoPlayersPlayToAGoal) {
 }
 
 TEST_F(UdpServerTest, HostileDatagramsAreRefusedAndCounted) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   p.synch_mode = false;  // real time: the server steps on its own clock
   p.coach = true;
   Start(p);

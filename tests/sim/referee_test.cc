@@ -115,7 +115,7 @@ TEST(Referee, CoachModeHasNoReferee) {
   w.MoveBall({51.5, 0}, {2, 0});
   w.Step();
   EXPECT_EQ(w.play_mode(), PlayMode::kPlayOn);
-  EXPECT_EQ(w.CheckBall(), BallPosition::kGoalRight);
+  EXPECT_EQ(w.CheckBall(), BallPosition::kGoalR);
 }
 
 TEST(Referee, HalfTimeAndTimeOver) {

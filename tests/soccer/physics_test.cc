@@ -1,17 +1,17 @@
 // The action-model formulas against values computed by hand from SPEC.md section 5.
-#include "sim/physics.h"
+#include "common/soccer/physics.h"
 
 #include <gtest/gtest.h>
 
-namespace mimic::sim {
+namespace mimic::soccer {
 namespace {
 
 TEST(DashDirectionRate, FrontSideBack) {
   ServerParams p;
   EXPECT_DOUBLE_EQ(DashDirectionRate(p, 0), 1.0);
-  EXPECT_DOUBLE_EQ(DashDirectionRate(p, 90), 0.4);    // side_dash_rate
+  EXPECT_DOUBLE_EQ(DashDirectionRate(p, 90), 0.4);  // side_dash_rate
   EXPECT_DOUBLE_EQ(DashDirectionRate(p, -90), 0.4);
-  EXPECT_DOUBLE_EQ(DashDirectionRate(p, 180), 0.7);   // back_dash_rate (19.0.0)
+  EXPECT_DOUBLE_EQ(DashDirectionRate(p, 180), 0.7);  // back_dash_rate (19.0.0)
   EXPECT_DOUBLE_EQ(DashDirectionRate(p, 45), 0.4 + 0.6 * 0.5);
   EXPECT_DOUBLE_EQ(DashDirectionRate(p, 135), 0.7 - 0.3 * 0.5);
 }
@@ -70,4 +70,4 @@ TEST(Catch, Rectangle) {
 }
 
 }  // namespace
-}  // namespace mimic::sim
+}  // namespace mimic::soccer

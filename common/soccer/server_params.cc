@@ -1,11 +1,11 @@
-#include "sim/params.h"
+#include "common/soccer/server_params.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
 
-namespace mimic::sim {
+namespace mimic::soccer {
 namespace {
 
 Status ParseValue(std::string_view name, std::string_view text, int* out) {
@@ -56,7 +56,7 @@ struct EchoParam {
   const char* default_text;
 };
 constexpr EchoParam kEchoParams[] = {
-#include "sim/echo_params.inc"
+#include "common/soccer/echo_params.inc"
 };
 
 const EchoParam* FindEcho(std::string_view name) {
@@ -75,9 +75,11 @@ std::vector<ParamValue> ListServerParams(const ServerParams& p) {
 #undef MIMIC_LIST_PARAM
   for (const EchoParam& e : kEchoParams) {
     auto it = p.echo_overrides.find(e.name);
-    out.push_back({e.name, e.version, std::string(it != p.echo_overrides.end() ? it->second : e.default_text)});
+    out.push_back({e.name, e.version,
+                   std::string(it != p.echo_overrides.end() ? it->second : e.default_text)});
   }
-  std::sort(out.begin(), out.end(), [](const ParamValue& a, const ParamValue& b) { return a.name < b.name; });
+  std::sort(out.begin(), out.end(),
+            [](const ParamValue& a, const ParamValue& b) { return a.name < b.name; });
   return out;
 }
 
@@ -85,9 +87,9 @@ Status SetServerParam(ServerParams& params, std::string_view name, std::string_v
   ServerParams candidate = params;
   bool found = false;
   Status st;
-#define MIMIC_SET_PARAM(type, pname, def, version) \
-  if (!found && name == #pname) {                  \
-    found = true;                                  \
+#define MIMIC_SET_PARAM(type, pname, def, version)  \
+  if (!found && name == #pname) {                   \
+    found = true;                                   \
     st = ParseValue(name, value, &candidate.pname); \
   }
   MIMIC_SERVER_PARAMS(MIMIC_SET_PARAM)
@@ -102,7 +104,8 @@ Status SetServerParam(ServerParams& params, std::string_view name, std::string_v
                                      "' has characters server_param cannot carry");
     }
     const bool quoted = echo->default_text[0] == '"';
-    params.echo_overrides[std::string(name)] = quoted ? "\"" + std::string(value) + "\"" : std::string(value);
+    params.echo_overrides[std::string(name)] =
+        quoted ? "\"" + std::string(value) + "\"" : std::string(value);
     return Status::Ok();
   }
   MIMIC_RETURN_IF_ERROR(st);
@@ -116,23 +119,32 @@ Status ValidateServerParams(const ServerParams& p) {
     return ok ? Status::Ok() : Status::InvalidArgument(std::string("server::") + what);
   };
   MIMIC_RETURN_IF_ERROR(require(p.simulator_step > 0, "simulator_step must be > 0"));
-  MIMIC_RETURN_IF_ERROR(require(p.ball_size > 0 && p.player_size > 0, "ball_size and player_size must be > 0"));
-  MIMIC_RETURN_IF_ERROR(require(p.ball_decay >= 0 && p.ball_decay <= 1, "ball_decay must be in [0, 1]"));
-  MIMIC_RETURN_IF_ERROR(require(p.player_decay >= 0 && p.player_decay <= 1, "player_decay must be in [0, 1]"));
-  MIMIC_RETURN_IF_ERROR(require(p.ball_rand >= 0 && p.player_rand >= 0 && p.kick_rand >= 0 && p.wind_rand >= 0,
-                                "noise rates (ball_rand, player_rand, kick_rand, wind_rand) must be >= 0"));
-  MIMIC_RETURN_IF_ERROR(require(p.ball_speed_max > 0 && p.player_speed_max > 0, "max speeds must be > 0"));
+  MIMIC_RETURN_IF_ERROR(
+      require(p.ball_size > 0 && p.player_size > 0, "ball_size and player_size must be > 0"));
+  MIMIC_RETURN_IF_ERROR(
+      require(p.ball_decay >= 0 && p.ball_decay <= 1, "ball_decay must be in [0, 1]"));
+  MIMIC_RETURN_IF_ERROR(
+      require(p.player_decay >= 0 && p.player_decay <= 1, "player_decay must be in [0, 1]"));
+  MIMIC_RETURN_IF_ERROR(
+      require(p.ball_rand >= 0 && p.player_rand >= 0 && p.kick_rand >= 0 && p.wind_rand >= 0,
+              "noise rates (ball_rand, player_rand, kick_rand, wind_rand) must be >= 0"));
+  MIMIC_RETURN_IF_ERROR(
+      require(p.ball_speed_max > 0 && p.player_speed_max > 0, "max speeds must be > 0"));
   MIMIC_RETURN_IF_ERROR(require(p.kickable_margin > 0, "kickable_margin must be > 0"));
   MIMIC_RETURN_IF_ERROR(require(p.stamina_max > 0, "stamina_max must be > 0"));
-  MIMIC_RETURN_IF_ERROR(require(p.min_dash_power <= p.max_dash_power, "min_dash_power must be <= max_dash_power"));
+  MIMIC_RETURN_IF_ERROR(
+      require(p.min_dash_power <= p.max_dash_power, "min_dash_power must be <= max_dash_power"));
   MIMIC_RETURN_IF_ERROR(require(p.minpower <= p.maxpower, "minpower must be <= maxpower"));
   MIMIC_RETURN_IF_ERROR(require(p.minmoment <= p.maxmoment, "minmoment must be <= maxmoment"));
   MIMIC_RETURN_IF_ERROR(require(p.dash_angle_step >= 0, "dash_angle_step must be >= 0"));
   MIMIC_RETURN_IF_ERROR(require(p.tackle_width > 0, "tackle_width must be > 0"));
-  MIMIC_RETURN_IF_ERROR(require(p.catchable_area_l > 0 && p.catchable_area_w > 0, "catchable area must be > 0"));
-  MIMIC_RETURN_IF_ERROR(require(p.port > 0 && p.port < 65536 && p.coach_port > 0 && p.coach_port < 65536 &&
-                                p.olcoach_port > 0 && p.olcoach_port < 65536, "ports must be in 1..65535"));
+  MIMIC_RETURN_IF_ERROR(
+      require(p.catchable_area_l > 0 && p.catchable_area_w > 0, "catchable area must be > 0"));
+  MIMIC_RETURN_IF_ERROR(require(p.port > 0 && p.port < 65536 && p.coach_port > 0 &&
+                                    p.coach_port < 65536 && p.olcoach_port > 0 &&
+                                    p.olcoach_port < 65536,
+                                "ports must be in 1..65535"));
   return Status::Ok();
 }
 
-}  // namespace mimic::sim
+}  // namespace mimic::soccer

@@ -1,12 +1,12 @@
-#include "sim/server/match.h"
-
-#include "sim/observation.h"
-#include "sim/physics.h"
+#include "sim/protocol/match.h"
 
 #include <charconv>
 #include <cmath>
 
-namespace mimic::server {
+#include "common/soccer/physics.h"
+#include "sim/protocol/observation.h"
+
+namespace mimic::protocol {
 namespace {
 
 using rcss::ErrorReply;
@@ -18,12 +18,12 @@ struct PlayerParamDefault {
   const char* text;
 };
 constexpr PlayerParamDefault kPlayerParams[] = {
-#include "sim/server/player_params.inc"
+#include "sim/protocol/player_params.inc"
 };
 
-std::string ErrorText(ErrorReply e) { return "(error " + std::string(rcss::ToString(e)) + ")"; }
-
-rcss::Side ToRcss(sim::Side s) { return s == sim::Side::kLeft ? rcss::Side::kLeft : rcss::Side::kRight; }
+std::string ErrorText(ErrorReply e) {
+  return "(error " + std::string(rcss::ToString(e)) + ")";
+}
 
 // A wire value: quoted text is a string, a number with '.', 'e' or "inf" a real, else an integer.
 rcss::ParamValue ParseEchoValue(const std::string& text) {
@@ -86,7 +86,7 @@ std::vector<std::string_view> SplitTopLevel(std::string_view d) {
   return out;
 }
 
-Match::Match(const sim::ServerParams& params, uint64_t seed)
+Match::Match(const soccer::ServerParams& params, uint64_t seed)
     : world_(params, seed), player_param_seed_(seed) {}
 
 // ---- players ---------------------------------------------------------------------------------
@@ -116,13 +116,13 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
       out->push_back({kNewClient, no_more});
       return std::nullopt;
     }
-    sim::Side side;
+    soccer::Side side;
     if (team_left_.empty() || team_left_ == init->team) {
       team_left_ = init->team;
-      side = sim::Side::kLeft;
+      side = soccer::Side::kLeft;
     } else if (team_right_.empty() || team_right_ == init->team) {
       team_right_ = init->team;
-      side = sim::Side::kRight;
+      side = soccer::Side::kRight;
     } else {
       out->push_back({kNewClient, "(error no_more_team)"});
       return std::nullopt;
@@ -134,15 +134,15 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     }
     clients_[*id] = {true, version};
     const int u = world_.player(*id).unum;
-    out->push_back({*id, rcss::ToText(rcss::InitReply{ToRcss(side), u, world_.play_mode()})});
+    out->push_back({*id, rcss::ToText(rcss::InitReply{side, u, world_.play_mode()})});
     AppendInitBurst(*id, version, out);
     if (version >= 18.0) out->push_back({*id, "(ok synch_see)"});
     return *id;
   }
   const auto& re = std::get<rcss::player::Reconnect>(*connect);
   const auto side = SideOfTeam(re.team);
-  if (!side || re.unum < 1 || re.unum > sim::kMaxPlayersPerSide ||
-      world_.play_mode() == sim::PlayMode::kPlayOn) {
+  if (!side || re.unum < 1 || re.unum > soccer::kMaxPlayersPerSide ||
+      world_.play_mode() == soccer::PlayMode::kPlayOn) {
     out->push_back({kNewClient, no_more});
     return std::nullopt;
   }
@@ -152,7 +152,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     return std::nullopt;
   }
   clients_[id] = {true, clients_[id].version};
-  out->push_back({id, rcss::ToText(rcss::ReconnectReply{ToRcss(*side), world_.play_mode()})});
+  out->push_back({id, rcss::ToText(rcss::ReconnectReply{*side, world_.play_mode()})});
   AppendInitBurst(id, clients_[id].version, out);
   return id;
 }
@@ -220,8 +220,9 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
               break;
           }
         } else if constexpr (std::is_same_v<T, pc::ChangeView>) {
-          world_.ChangeView(id, static_cast<int>(c.width),
-                            c.quality.value_or(rcss::ViewQuality::kHigh) == rcss::ViewQuality::kHigh);
+          world_.ChangeView(
+              id, static_cast<int>(c.width),
+              c.quality.value_or(rcss::ViewQuality::kHigh) == rcss::ViewQuality::kHigh);
         } else if constexpr (std::is_same_v<T, pc::Say>) {
           if (static_cast<int>(c.message.size()) > params().say_msg_size) return;
           world_.Say(id);
@@ -234,9 +235,10 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
         } else if constexpr (std::is_same_v<T, pc::SenseBodyRequest>) {
           out->push_back({id, rcss::ToText(BuildSenseBody(id))});
         } else if constexpr (std::is_same_v<T, pc::Score>) {
-          const sim::Side opp = me.side == sim::Side::kLeft ? sim::Side::kRight : sim::Side::kLeft;
-          out->push_back({id, rcss::ToText(rcss::ScoreReply{static_cast<int>(world_.time()),
-                                                            world_.score(me.side), world_.score(opp)})});
+          const soccer::Side opp = soccer::Opposite(me.side);
+          out->push_back(
+              {id, rcss::ToText(rcss::ScoreReply{static_cast<int>(world_.time()),
+                                                 world_.score(me.side), world_.score(opp)})});
         } else if constexpr (std::is_same_v<T, pc::Bye>) {
           *bye = true;
           DisconnectPlayer(id);
@@ -253,17 +255,28 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
             world_.AttentionToOff(id);
             return;
           }
-          const sim::Side opp = me.side == sim::Side::kLeft ? sim::Side::kRight : sim::Side::kLeft;
-          std::optional<sim::Side> side;
+          const soccer::Side opp = soccer::Opposite(me.side);
+          std::optional<soccer::Side> side;
           switch (c.team) {
-            case pc::TeamRef::kOur: side = me.side; break;
-            case pc::TeamRef::kOpp: side = opp; break;
-            case pc::TeamRef::kLeft: side = sim::Side::kLeft; break;
-            case pc::TeamRef::kRight: side = sim::Side::kRight; break;
-            case pc::TeamRef::kNamed: side = SideOfTeam(c.team_name); break;
-            case pc::TeamRef::kNone: break;
+            case pc::TeamRef::kOur:
+              side = me.side;
+              break;
+            case pc::TeamRef::kOpp:
+              side = opp;
+              break;
+            case pc::TeamRef::kLeft:
+              side = soccer::Side::kLeft;
+              break;
+            case pc::TeamRef::kRight:
+              side = soccer::Side::kRight;
+              break;
+            case pc::TeamRef::kNamed:
+              side = SideOfTeam(c.team_name);
+              break;
+            case pc::TeamRef::kNone:
+              break;
           }
-          if (side && c.unum >= 1 && c.unum <= sim::kMaxPlayersPerSide &&
+          if (side && c.unum >= 1 && c.unum <= soccer::kMaxPlayersPerSide &&
               !(*side == me.side && c.unum == me.unum)) {
             world_.AttentionTo(id, *side, c.unum);
           }
@@ -285,9 +298,9 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
 
 // ---- trainer ---------------------------------------------------------------------------------
 
-std::optional<sim::Side> Match::SideOfTeam(std::string_view team) const {
-  if (!team_left_.empty() && team == team_left_) return sim::Side::kLeft;
-  if (!team_right_.empty() && team == team_right_) return sim::Side::kRight;
+std::optional<soccer::Side> Match::SideOfTeam(std::string_view team) const {
+  if (!team_left_.empty() && team == team_left_) return soccer::Side::kLeft;
+  if (!team_right_.empty() && team == team_right_) return soccer::Side::kRight;
   return std::nullopt;
 }
 
@@ -320,7 +333,9 @@ bool Match::ConnectTrainer(std::string_view datagram, std::vector<Outgoing>* out
   return true;
 }
 
-void Match::DisconnectTrainer() { trainer_ = Trainer{}; }
+void Match::DisconnectTrainer() {
+  trainer_ = Trainer{};
+}
 
 void Match::HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out, bool* done) {
   ++counters_.trainer_datagrams;
@@ -368,22 +383,19 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
           out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(true))});
         } else if constexpr (std::is_same_v<T, tc::Eye>) {
           trainer_.eye = c.on;
-          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kEye, c.on, 0})});
+          out->push_back(
+              {kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kEye, c.on, 0})});
         } else if constexpr (std::is_same_v<T, tc::Ear>) {
           trainer_.ear = c.on;
-          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kEar, c.on, 0})});
+          out->push_back(
+              {kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kEar, c.on, 0})});
         } else if constexpr (std::is_same_v<T, tc::Recover>) {
           world_.RecoverAll();
-          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kRecover, false, 0})});
+          out->push_back(
+              {kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kRecover, false, 0})});
         } else if constexpr (std::is_same_v<T, tc::CheckBall>) {
-          rcss::BallPosition pos = rcss::BallPosition::kInField;
-          switch (world_.CheckBall()) {
-            case sim::BallPosition::kInField: pos = rcss::BallPosition::kInField; break;
-            case sim::BallPosition::kGoalLeft: pos = rcss::BallPosition::kGoalL; break;
-            case sim::BallPosition::kGoalRight: pos = rcss::BallPosition::kGoalR; break;
-            case sim::BallPosition::kOutOfField: pos = rcss::BallPosition::kOutOfField; break;
-          }
-          out->push_back({kTrainer, rcss::ToText(rcss::CheckBallReply{static_cast<int>(world_.time()), pos})});
+          out->push_back({kTrainer, rcss::ToText(rcss::CheckBallReply{
+                                        static_cast<int>(world_.time()), world_.CheckBall()})});
         } else if constexpr (std::is_same_v<T, tc::TeamNames>) {
           rcss::TeamNamesReply r;
           if (!team_left_.empty()) r.left = team_left_;
@@ -395,7 +407,8 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
                                           QuoteSay(c.message) + ")"});
           }
           says_.push_back({kTrainer, c.message});
-          out->push_back({kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kSay, false, 0})});
+          out->push_back(
+              {kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kSay, false, 0})});
         } else if constexpr (std::is_same_v<T, tc::Done>) {
           *done = true;
         } else if constexpr (std::is_same_v<T, tc::Compression>) {
@@ -407,7 +420,7 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
             out->push_back({kTrainer, "(error out_of_range_player_type)"});
           } else if (!side) {
             out->push_back({kTrainer, "(warning no_team_found)"});
-          } else if (c.unum < 1 || c.unum > sim::kMaxPlayersPerSide ||
+          } else if (c.unum < 1 || c.unum > soccer::kMaxPlayersPerSide ||
                      !world_.player(sim::PlayerIndex(*side, c.unum)).enabled) {
             out->push_back({kTrainer, "(warning no_such_player)"});
           } else {
@@ -417,7 +430,8 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
               if (world_.player(i).side == *side) n.type = c.type;
               out->push_back({i, rcss::ToText(n)});
             }
-            out->push_back({kTrainer, rcss::ToText(rcss::ChangePlayerTypeReply{c.team, c.unum, c.type})});
+            out->push_back(
+                {kTrainer, rcss::ToText(rcss::ChangePlayerTypeReply{c.team, c.unum, c.type})});
           }
         }
       },
@@ -445,25 +459,26 @@ void Match::Step(std::vector<Outgoing>* out) {
 
 rcss::SenseBody Match::BuildSenseBody(sim::PlayerId id) const {
   rcss::SenseBody m;
-  sim::MakeSenseBody(world_, id, clients_[id].version, &m);
+  MakeSenseBody(world_, id, clients_[id].version, &m);
   return m;
 }
 
 rcss::Fullstate Match::BuildFullstate(sim::PlayerId receiver) const {
   rcss::Fullstate m;
-  sim::MakeFullstate(world_, receiver, clients_[receiver].version, &m);
+  MakeFullstate(world_, receiver, clients_[receiver].version, &m);
   return m;
 }
 
 void Match::CycleMessages(std::vector<Outgoing>* out) {
-  if (trainer_.connected && trainer_.eye) out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(false))});
+  if (trainer_.connected && trainer_.eye)
+    out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(false))});
   const std::string t = std::to_string(world_.time());
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (!clients_[i].connected) continue;
     const sim::Player& p = world_.player(i);
     out->push_back({i, rcss::ToText(BuildSenseBody(i))});
-    if ((p.side == sim::Side::kLeft && params().fullstate_l) ||
-        (p.side == sim::Side::kRight && params().fullstate_r)) {
+    if ((p.side == soccer::Side::kLeft && params().fullstate_l) ||
+        (p.side == soccer::Side::kRight && params().fullstate_r)) {
       out->push_back({i, rcss::ToText(BuildFullstate(i))});
     }
     // Says of the previous think phase arrive now, after sense_body and fullstate.
@@ -480,12 +495,14 @@ void Match::CycleMessages(std::vector<Outgoing>* out) {
       const Vec2 d = from.pos - p.pos;
       if (d.Length() > params().audio_cut_dist) continue;
       // Truncated degrees, as rcssserver writes them from protocol 8 on.
-      const int dir = rcss::Rad2IDeg(sim::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
+      const int dir =
+          rcss::Rad2IDeg(soccer::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
       if (from.side == p.side) {
-        out->push_back({i, "(hear " + t + " " + std::to_string(dir) + " our " + std::to_string(from.unum) +
-                               " " + QuoteSay(s.message) + ")"});
+        out->push_back({i, "(hear " + t + " " + std::to_string(dir) + " our " +
+                               std::to_string(from.unum) + " " + QuoteSay(s.message) + ")"});
       } else {
-        out->push_back({i, "(hear " + t + " " + std::to_string(dir) + " opp " + QuoteSay(s.message) + ")"});
+        out->push_back(
+            {i, "(hear " + t + " " + std::to_string(dir) + " opp " + QuoteSay(s.message) + ")"});
       }
     }
   }
@@ -514,13 +531,13 @@ rcss::CoachVisual Match::BuildCoachVisual(bool look) const {
     if (!look) {
       if (p.arm_pointing) {
         const Vec2 d = p.arm_target - p.pos;
-        v.point_direction = rcss::Rad2IDegRound(sim::NormalizeAngle(d.Angle()));
+        v.point_direction = rcss::Rad2IDegRound(soccer::NormalizeAngle(d.Angle()));
       }
       v.action = p.Tackling()      ? rcss::PlayerAction::kTackle
                  : p.Kicked()      ? rcss::PlayerAction::kKick
                  : p.FoulCharged() ? rcss::PlayerAction::kFoulCharged
                                    : rcss::PlayerAction::kNone;
-      v.card = static_cast<rcss::Card>(p.card);
+      v.card = p.card;
     }
   }
   return m;
@@ -529,7 +546,7 @@ rcss::CoachVisual Match::BuildCoachVisual(bool look) const {
 rcss::ParamMessage Match::BuildServerParam(double version) const {
   rcss::ParamMessage m;
   m.group = rcss::ParamGroup::kServer;
-  for (const sim::ParamValue& p : sim::ListServerParams(params())) {
+  for (const soccer::ParamValue& p : soccer::ListServerParams(params())) {
     if (p.version > version) continue;
     rcss::ParamValue v = std::visit(
         [](const auto& x) -> rcss::ParamValue {
@@ -562,7 +579,7 @@ rcss::ParamMessage Match::BuildPlayerParam() const {
 }
 
 rcss::ParamMessage Match::BuildPlayerType(int id, double version) const {
-  const sim::ServerParams& s = params();
+  const soccer::ServerParams& s = params();
   rcss::ParamMessage m;
   m.group = rcss::ParamGroup::kPlayerType;
   // Every type is type 0 under C1, so all 18 entries carry type 0's values.
@@ -605,4 +622,4 @@ rcss::ParamMessage Match::BuildPlayerType(int id, double version) const {
   return m;
 }
 
-}  // namespace mimic::server
+}  // namespace mimic::protocol

@@ -1,24 +1,30 @@
 // Protocol behaviour of Match (init handshake, replies, errors), as recorded from rcssserver 19.
+#include "sim/protocol/match.h"
+
 #include <gtest/gtest.h>
 
-#include "sim/server/match.h"
-
-namespace mimic::server {
+namespace mimic::protocol {
 namespace {
 
-std::string Z(std::string s) { return s + '\0'; }
+std::string Z(std::string s) {
+  return s + '\0';
+}
 
 TEST(Match, PlayerInitBurst) {
-  Match m(sim::ServerParams{}, 1);
+  Match m(soccer::ServerParams{}, 1);
   std::vector<Outgoing> out;
   auto id = m.ConnectPlayer(Z("(init TeamA (version 15))"), &out);
   ASSERT_TRUE(id.has_value());
   ASSERT_EQ(out.size(), 21u);  // init, server_param, player_param, 18 player_type
   EXPECT_EQ(out[0].text, "(init l 1 before_kick_off)");
-  EXPECT_EQ(out[1].text.rfind("(server_param (audio_cut_dist 50)(auto_mode 0)(back_dash_rate 0.7)", 0), 0u);
+  EXPECT_EQ(
+      out[1].text.rfind("(server_param (audio_cut_dist 50)(auto_mode 0)(back_dash_rate 0.7)", 0),
+      0u);
   EXPECT_EQ(out[3].text,
-            "(player_type (id 0)(player_speed_max 1.05)(stamina_inc_max 45)(player_decay 0.4)(inertia_moment 5)"
-            "(dash_power_rate 0.006)(player_size 0.3)(kickable_margin 0.7)(kick_rand 0.1)(extra_stamina 50)"
+            "(player_type (id 0)(player_speed_max 1.05)(stamina_inc_max 45)(player_decay "
+            "0.4)(inertia_moment 5)"
+            "(dash_power_rate 0.006)(player_size 0.3)(kickable_margin 0.7)(kick_rand "
+            "0.1)(extra_stamina 50)"
             "(effort_max 1)(effort_min 0.6)(kick_power_rate 0.027)(foul_detect_probability 0.5)"
             "(catchable_area_l_stretch 1))");
   out.clear();
@@ -38,14 +44,14 @@ TEST(Match, PlayerInitBurst) {
 }
 
 TEST(Match, ServerParamListsMatchRcssserver) {
-  Match m(sim::ServerParams{}, 1);
+  Match m(soccer::ServerParams{}, 1);
   // 188 parameters for a v15 client, 200 for v19 (counted on rcssserver 19.0.0).
   EXPECT_EQ(m.BuildServerParam(15).params.size(), 188u);
   EXPECT_EQ(m.BuildServerParam(19).params.size(), 200u);
 }
 
 TEST(Match, PlayerErrorsAndPartialExecution) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   p.DisableNoise();
   Match m(p, 1);
   std::vector<Outgoing> out;
@@ -74,7 +80,7 @@ TEST(Match, PlayerErrorsAndPartialExecution) {
 }
 
 TEST(Match, TrainerCommandsAndErrors) {
-  sim::ServerParams p;
+  soccer::ServerParams p;
   Match refused(p, 1);
   std::vector<Outgoing> out;
   EXPECT_FALSE(refused.ConnectTrainer(Z("(init (version 15))"), &out));
@@ -108,13 +114,14 @@ TEST(Match, TrainerCommandsAndErrors) {
   EXPECT_EQ(reply("(eye on)"), "(ok eye on)");
   EXPECT_EQ(reply("(unknowncmd)"), "(error unknown_command)");
   EXPECT_EQ(reply("(check_ball)"), "(ok check_ball 0 in_field)");
-  EXPECT_EQ(reply("(team_names)(look)"), "(ok team_names (team l A))\n");  // one command per datagram
+  EXPECT_EQ(reply("(team_names)(look)"),
+            "(ok team_names (team l A))\n");  // one command per datagram
   out.clear();
   m.HandleTrainer(Z("(start)"), &out, &done);
   ASSERT_GE(out.size(), 2u);
   EXPECT_EQ(out[0].text, "(hear 0 referee kick_off_l)");
   EXPECT_EQ(out.back().text, "(ok start)");
-  EXPECT_EQ(m.world().play_mode(), sim::PlayMode::kKickOffL);
+  EXPECT_EQ(m.world().play_mode(), soccer::PlayMode::kKickOffL);
   out.clear();
   m.HandleTrainer(Z("(done)"), &out, &done);
   EXPECT_TRUE(done);
@@ -132,4 +139,4 @@ TEST(Match, SplitTopLevel) {
 }
 
 }  // namespace
-}  // namespace mimic::server
+}  // namespace mimic::protocol

@@ -1,8 +1,8 @@
-#include "sim/params.h"
+#include "common/soccer/server_params.h"
 
 #include <gtest/gtest.h>
 
-namespace mimic::sim {
+namespace mimic::soccer {
 namespace {
 
 TEST(ServerParams, DefaultsOfRcssserver19) {
@@ -51,4 +51,4 @@ TEST(ServerParams, ListHasEveryParameterOnce) {
 }
 
 }  // namespace
-}  // namespace mimic::sim
+}  // namespace mimic::soccer

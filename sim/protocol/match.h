@@ -17,7 +17,7 @@
 #include "common/rcss/codec.h"
 #include "sim/world.h"
 
-namespace mimic::server {
+namespace mimic::protocol {
 
 inline constexpr int kTrainer = -1;    // Outgoing::to for the trainer
 inline constexpr int kNewClient = -2;  // Outgoing::to for the sender of a first datagram
@@ -36,11 +36,11 @@ struct MatchCounters {
 
 class Match {
  public:
-  Match(const sim::ServerParams& params, uint64_t seed);
+  Match(const soccer::ServerParams& params, uint64_t seed);
 
   sim::World& world() { return world_; }
   const sim::World& world() const { return world_; }
-  const sim::ServerParams& params() const { return world_.params(); }
+  const soccer::ServerParams& params() const { return world_.params(); }
   const MatchCounters& counters() const { return counters_; }
 
   // ---- players ---------------------------------------------------------------------------
@@ -83,8 +83,8 @@ class Match {
   rcss::ParamMessage BuildPlayerParam() const;
   rcss::ParamMessage BuildPlayerType(int id, double version) const;
 
-  const std::string& team_name(sim::Side side) const {
-    return side == sim::Side::kLeft ? team_left_ : team_right_;
+  const std::string& team_name(soccer::Side side) const {
+    return side == soccer::Side::kLeft ? team_left_ : team_right_;
   }
 
  private:
@@ -103,12 +103,12 @@ class Match {
     std::string message;
   };
 
-  void RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& c, std::vector<Outgoing>* out,
-                        bool* done, bool* bye);
+  void RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& c,
+                        std::vector<Outgoing>* out, bool* done, bool* bye);
   void RunTrainerCommand(const rcss::trainer::Command& c, std::vector<Outgoing>* out, bool* done);
   void FlushReferee(std::vector<Outgoing>* out);
   void AppendInitBurst(int to, double version, std::vector<Outgoing>* out) const;
-  std::optional<sim::Side> SideOfTeam(std::string_view team) const;
+  std::optional<soccer::Side> SideOfTeam(std::string_view team) const;
 
   sim::World world_;
   std::array<Client, sim::kMaxPlayers> clients_{};
@@ -126,4 +126,4 @@ class Match {
 // so commands can run one by one up to the first bad one.
 std::vector<std::string_view> SplitTopLevel(std::string_view datagram);
 
-}  // namespace mimic::server
+}  // namespace mimic::protocol

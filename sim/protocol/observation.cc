@@ -1,16 +1,17 @@
-#include "sim/observation.h"
+#include "sim/protocol/observation.h"
 
 #include "common/rcss/numbers.h"
-#include "sim/physics.h"
+#include "common/soccer/physics.h"
 
-namespace mimic::sim {
-namespace {
+namespace mimic::protocol {
 
-rcss::Side ToRcss(Side s) { return s == Side::kLeft ? rcss::Side::kLeft : rcss::Side::kRight; }
+using sim::kMaxPlayers;
+using sim::Player;
+using sim::World;
+using soccer::NormalizeAngle;
+using soccer::Side;
 
-}  // namespace
-
-void MakeSenseBody(const World& world, PlayerId id, double version, rcss::SenseBody* out) {
+void MakeSenseBody(const World& world, sim::PlayerId id, double version, rcss::SenseBody* out) {
   const Player& p = world.player(id);
   rcss::SenseBody& m = *out;
   m = rcss::SenseBody{};
@@ -21,21 +22,24 @@ void MakeSenseBody(const World& world, PlayerId id, double version, rcss::SenseB
   m.effort = p.effort;
   m.capacity = p.capacity;
   m.speed = rcss::Quantize(p.vel.Length(), 0.01);
-  m.speed_direction = rcss::Rad2IDeg(NormalizeAngle(p.vel.Angle() - p.body_committed - p.neck_committed));
+  m.speed_direction =
+      rcss::Rad2IDeg(NormalizeAngle(p.vel.Angle() - p.body_committed - p.neck_committed));
   m.head_angle = rcss::Rad2IDeg(p.neck_committed);
-  m.counts = {p.counts.kick, p.counts.dash, p.counts.turn, p.counts.say, p.counts.turn_neck,
-              p.counts.catch_ball, p.counts.move, p.counts.change_view, std::nullopt};
+  m.counts = {p.counts.kick, p.counts.dash,        p.counts.turn,
+              p.counts.say,  p.counts.turn_neck,   p.counts.catch_ball,
+              p.counts.move, p.counts.change_view, std::nullopt};
   if (version >= 18.0) m.counts.change_focus = p.counts.change_focus;
   m.arm.movable = p.arm_movable_in;
   m.arm.expires = p.arm_expires;
   if (p.arm_pointing) {
     const Vec2 d = p.arm_target - p.pos;
     m.arm.target_distance = d.Length();
-    m.arm.target_direction = rcss::Rad2IDeg(NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
+    m.arm.target_direction =
+        rcss::Rad2IDeg(NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
   }
   m.arm.count = p.counts.pointto;
   if (p.focus_side != Side::kNeutral) {
-    m.focus_side = ToRcss(p.focus_side);
+    m.focus_side = p.focus_side;
     m.focus_unum = p.focus_unum;
   }
   m.focus_count = p.counts.attentionto;
@@ -46,11 +50,12 @@ void MakeSenseBody(const World& world, PlayerId id, double version, rcss::SenseB
   m.collision_player = f.player;
   m.collision_post = f.post;
   m.foul_charged = p.foul_cycles;
-  m.card = static_cast<rcss::Card>(p.card);
+  m.card = p.card;
   if (version >= 18.0) m.focus_point = rcss::FocusPoint{0.0, 0.0};
 }
 
-void MakeFullstate(const World& world, PlayerId receiver, double version, rcss::Fullstate* out) {
+void MakeFullstate(const World& world, sim::PlayerId receiver, double version,
+                   rcss::Fullstate* out) {
   const Player& me = world.player(receiver);
   rcss::Fullstate& m = *out;
   m.num_players = 0;
@@ -59,8 +64,9 @@ void MakeFullstate(const World& world, PlayerId receiver, double version, rcss::
   m.goalie_catch_ball = world.ball_catcher().has_value();
   m.view_quality = me.view_quality_high ? rcss::ViewQuality::kHigh : rcss::ViewQuality::kLow;
   m.view_width = static_cast<rcss::ViewWidth>(me.view_width);
-  m.counts = {me.counts.kick, me.counts.dash, me.counts.turn, me.counts.say, me.counts.turn_neck,
-              me.counts.catch_ball, me.counts.move, me.counts.change_view, std::nullopt};
+  m.counts = {me.counts.kick, me.counts.dash,        me.counts.turn,
+              me.counts.say,  me.counts.turn_neck,   me.counts.catch_ball,
+              me.counts.move, me.counts.change_view, std::nullopt};
   if (version >= 18.0) m.counts.change_focus = me.counts.change_focus;
   m.arm.movable = me.arm_movable_in;
   m.arm.expires = me.arm_expires;
@@ -68,9 +74,10 @@ void MakeFullstate(const World& world, PlayerId receiver, double version, rcss::
   if (me.arm_pointing) {
     const Vec2 d = me.arm_target - me.pos;
     m.arm.target_distance = d.Length();
-    m.arm.target_direction = rcss::Rad2IDeg(NormalizeAngle(d.Angle() - me.body_committed - me.neck_committed));
+    m.arm.target_direction =
+        rcss::Rad2IDeg(NormalizeAngle(d.Angle() - me.body_committed - me.neck_committed));
   }
-  const Side opp = me.side == Side::kLeft ? Side::kRight : Side::kLeft;
+  const Side opp = soccer::Opposite(me.side);
   m.score_own = world.score(me.side);
   m.score_opp = world.score(opp);
   m.ball_pos = world.ball().pos;
@@ -79,7 +86,7 @@ void MakeFullstate(const World& world, PlayerId receiver, double version, rcss::
     const Player& p = world.player(i);
     if (!p.enabled) continue;
     rcss::FullstatePlayer& f = m.players[m.num_players++];
-    f.side = ToRcss(p.side);
+    f.side = p.side;
     f.unum = p.unum;
     f.goalie = p.goalie;
     f.type = 0;
@@ -90,19 +97,20 @@ void MakeFullstate(const World& world, PlayerId receiver, double version, rcss::
     if (p.arm_pointing) {
       // rcssserver writes the arm's direction in radians here (degrees in sense_body).
       const Vec2 d = p.arm_target - p.pos;
-      f.arm = rcss::PointingArm{d.Length(), NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed)};
+      f.arm = rcss::PointingArm{d.Length(),
+                                NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed)};
     }
     if (version >= 18.0) f.focus_point = rcss::FocusPoint{0.0, 0.0};
     f.stamina = p.stamina;
     f.effort = p.effort;
     f.recovery = p.recovery;
     f.capacity = p.capacity;
-    f.action = p.Tackling()       ? rcss::PlayerAction::kTackle
-               : p.Kicked()       ? rcss::PlayerAction::kKick
-               : p.FoulCharged()  ? rcss::PlayerAction::kFoulCharged
-                                  : rcss::PlayerAction::kNone;
-    f.card = static_cast<rcss::Card>(p.card);
+    f.action = p.Tackling()      ? rcss::PlayerAction::kTackle
+               : p.Kicked()      ? rcss::PlayerAction::kKick
+               : p.FoulCharged() ? rcss::PlayerAction::kFoulCharged
+                                 : rcss::PlayerAction::kNone;
+    f.card = p.card;
   }
 }
 
-}  // namespace mimic::sim
+}  // namespace mimic::protocol

@@ -11,18 +11,18 @@
 #include <string>
 #include <vector>
 
-#include "sim/server/match.h"
+#include "sim/protocol/match.h"
 
-namespace mimic::server {
+namespace mimic::protocol {
 namespace {
 
 namespace fs = std::filesystem;
 
 const fs::path kTraceDir = "tests/data/rcss19";
 
-sim::ServerParams TraceParams() {
+soccer::ServerParams TraceParams() {
   // The command line in every trace header.
-  sim::ServerParams p;
+  soccer::ServerParams p;
   p.synch_mode = true;
   p.coach_w_referee = true;
   p.DisableNoise();
@@ -121,8 +121,10 @@ ReplayResult Replay(const Trace& t) {
       if (!trainer_replies.empty()) {
         std::string mine = trainer_replies.front();
         trainer_replies.erase(trainer_replies.begin());
-        if (mine == line.text) ++r.trainer_replies_equal;
-        else if (r.first_mismatches.size() < 5) r.first_mismatches.push_back("trainer: rcss " + line.text + " | mimic " + mine);
+        if (mine == line.text)
+          ++r.trainer_replies_equal;
+        else if (r.first_mismatches.size() < 5)
+          r.first_mismatches.push_back("trainer: rcss " + line.text + " | mimic " + mine);
       }
       continue;
     }
@@ -141,7 +143,8 @@ ReplayResult Replay(const Trace& t) {
     bool close = a.size() == b.size();
     for (size_t i = 0; close && i < a.size(); ++i) close = std::fabs(a[i] - b[i]) <= 1e-3;
     if (close) ++r.within_tolerance;
-    if (r.first_mismatches.size() < 5) r.first_mismatches.push_back("rcss  " + line.text + "\nmimic " + mine);
+    if (r.first_mismatches.size() < 5)
+      r.first_mismatches.push_back("rcss  " + line.text + "\nmimic " + mine);
   }
   return r;
 }
@@ -178,4 +181,4 @@ INSTANTIATE_TEST_SUITE_P(Rcss19, TraceReplay, ::testing::ValuesIn(TraceNames()),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
-}  // namespace mimic::server
+}  // namespace mimic::protocol

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "common/core/geometry.h"
-#include "sim/params.h"
+#include "common/soccer/server_params.h"
 
-namespace mimic::sim {
+namespace mimic::soccer {
 
 // rcssserver's normalize_angle, result in [-pi, pi]: -pi stays -pi. (mimic::NormalizeRad maps to
 // (-pi, pi]; the difference flips the sign of sin(pi)-sized residues, which fullstate prints.)
@@ -23,9 +23,9 @@ inline double NormalizeAngle(double a) {
 // at +-90, back_dash_rate at 180; clamped to [0, 1].
 inline double DashDirectionRate(const ServerParams& p, double dir_deg) {
   const double a = std::fabs(dir_deg);
-  const double r = a > 90.0
-                       ? p.back_dash_rate - (p.back_dash_rate - p.side_dash_rate) * (1.0 - (a - 90.0) / 90.0)
-                       : p.side_dash_rate + (1.0 - p.side_dash_rate) * (1.0 - a / 90.0);
+  const double r = a > 90.0 ? p.back_dash_rate -
+                                  (p.back_dash_rate - p.side_dash_rate) * (1.0 - (a - 90.0) / 90.0)
+                            : p.side_dash_rate + (1.0 - p.side_dash_rate) * (1.0 - a / 90.0);
   return std::clamp(r, 0.0, 1.0);
 }
 
@@ -38,7 +38,8 @@ inline double QuantizeDashDirection(const ServerParams& p, double dir_deg) {
 }
 
 // Kick effectiveness: the factor multiplying power * kick_power_rate, for the ball at angle
-// `dir_diff` (radians, |relative to the body|) and `dist_ball` = distance - player_size - ball_size.
+// `dir_diff` (radians, |relative to the body|) and `dist_ball` = distance - player_size -
+// ball_size.
 inline double KickEffectiveness(const ServerParams& p, double dir_diff, double dist_ball) {
   return 1.0 - 0.25 * dir_diff / kPi - 0.25 * dist_ball / p.kickable_margin;
 }
@@ -52,7 +53,8 @@ inline Vec2 KickAcceleration(const ServerParams& p, Vec2 player_pos, double body
   const Vec2 rpos = ball_pos - player_pos;
   const double dir_diff = std::fabs(NormalizeAngle(rpos.Angle() - body));
   const double dist_ball = rpos.Length() - p.player_size - p.ball_size;
-  return Vec2::Polar(power * p.kick_power_rate * KickEffectiveness(p, dir_diff, dist_ball), dir + body);
+  return Vec2::Polar(power * p.kick_power_rate * KickEffectiveness(p, dir_diff, dist_ball),
+                     dir + body);
 }
 
 // Tackle failure probability for the ball at `rel` in the tackler's body frame (x forward);
@@ -60,7 +62,8 @@ inline Vec2 KickAcceleration(const ServerParams& p, Vec2 player_pos, double body
 inline double TackleFailureProbability(const ServerParams& p, Vec2 rel, double exponent) {
   const double reach = rel.x > 0.0 ? p.tackle_dist : p.tackle_back_dist;
   if (std::fabs(reach) <= 1.0e-5) return 1.0;
-  return std::pow(std::fabs(rel.x) / reach, exponent) + std::pow(std::fabs(rel.y) / p.tackle_width, exponent);
+  return std::pow(std::fabs(rel.x) / reach, exponent) +
+         std::pow(std::fabs(rel.y) / p.tackle_width, exponent);
 }
 
 // Goalie catch success probability for the ball at `rel` in the catch frame (x along the catch
@@ -73,7 +76,8 @@ inline double CatchProbability(const ServerParams& p, Vec2 rel, double stretch =
   const double half_w = p.catchable_area_w * 0.5;
   if (!(rel.x >= 0.0 && rel.x <= l_max && rel.y >= -half_w && rel.y <= half_w)) return 0.0;
   if (rel.x <= l_min) return p.catch_probability;
-  return std::clamp(p.catch_probability - p.catch_probability * ((rel.x - l_min) / (l_max - l_min)), 0.0, 1.0);
+  return std::clamp(p.catch_probability - p.catch_probability * ((rel.x - l_min) / (l_max - l_min)),
+                    0.0, 1.0);
 }
 
-}  // namespace mimic::sim
+}  // namespace mimic::soccer
