@@ -7,6 +7,12 @@
 // loop: player and trainer commands act at receipt (turn, kick, tackle, catch and move compute
 // their effect at once; dash only records the legs), then Step() advances one simulator cycle.
 //
+// One class, its methods in one file per concept: world.cc (connection, the step's order),
+// player_commands.cc, trainer.cc (trainer commands and the in-process HFO placements),
+// movement.cc (dash effects, motion, collisions, stamina), referee.cc (the referees and the ball
+// events they judge) and set_plays.cc (play modes and set-play placements); pitch.h holds the
+// geometry they share.
+//
 // Thread safety: none; one World belongs to one thread.
 #pragma once
 
@@ -154,7 +160,7 @@ class World {
   Result<PlayerId> AddPlayer(Side side, int unum, bool goalie);
   void RemovePlayer(PlayerId id);
 
-  // ---- player commands (act at receipt; SPEC.md section 4) ------------------------------
+  // ---- player commands (act at receipt; SPEC.md section 4; player_commands.cc) ----------
   // `(dash P D)`: both legs get (P, D).
   CommandReply Dash(PlayerId id, double power, double dir_deg);
   // `(dash (l P D) (r P D))`, either leg optional.
@@ -178,7 +184,7 @@ class World {
   void AttentionToOff(PlayerId id);
   void ChangeFocus(PlayerId id);
 
-  // ---- trainer commands ----------------------------------------------------------------
+  // ---- trainer commands (trainer.cc) -----------------------------------------------------
   // `(start)`: kick-off at the current time (kick_off_l at time 0), with full recovery.
   void KickOff();
   // `(change_mode M)`: only sets the mode, with the referees' side effects.
@@ -227,37 +233,39 @@ class World {
   Rng& rng() { return rng_; }
 
  private:
-  // Step phases.
+  // Step phases (movement.cc; ResetCommandFlags in world.cc).
   void ApplyDashEffect(Player& p);
   void ResetCommandFlags(Player& p);
   void TurnMovableObjects();
   void IncMovableObjects();
-  void MoveBallObject();
-  void MovePlayerObject(Player& p);
   // rcssserver's MPObject::_inc for one object: clamp, noise, posts, move, decay.
   template <typename CollidePost>
   void IntegrateObject(Vec2& pos, Vec2& vel, Vec2& accel, double size, double decay, double rand,
                        double max_accel, double max_speed, CollidePost on_post);
   void UpdateStamina(Player& p);
   void Collisions();
-  void CollideBallWithPlayer(Player& p);
   void CollidePair(Vec2 a_pos, double a_size, Vec2 b_pos, double b_size, Vec2* a_out, Vec2* b_out);
+  void RecoverPlayer(Player& p);
 
-  // Referees (SPEC.md section 7; only those listed in docs are implemented).
+  // Referees and the ball events they judge (referee.cc; SPEC.md section 7, only those listed in
+  // docs/SIMULATOR.md are implemented).
   void RunReferees();
   void RefereeTouch();
   void RefereeFreeKick();
   void RefereeTime();
   void RefereeCatch();
   void RefereeBallStuck();
-  void OnPlayModeChange(PlayMode mode);
+  bool CrossedGoalLine(Side side, Vec2 prev) const;
   void OnKickTaken(const Player& kicker, double accel_r);
   void OnBallTouched(const Player& player);
   void OnBallCaught(const Player& catcher);
   void OnBallPunched(const Player& catcher);
   void CallBackPass(Side side);
   void NoteTeamTouch(Side side);
+
+  // Play modes and set plays (set_plays.cc).
   void SetPlayMode(PlayMode mode);
+  void OnPlayModeChange(PlayMode mode);
   void Announce(std::string text);
   void PlaceBallForSetPlay(PlayMode mode, Side kick_off_side, Vec2 pos);
   void AwardKickIn(Side side, Vec2 pos);
@@ -265,13 +273,10 @@ class World {
   void AwardGoalKick(Side side, Vec2 pos);
   void AwardDropBall(Vec2 pos);
   void AwardFreeKick(Side side, Vec2 pos);
-  bool CrossedGoalLine(Side side, Vec2 prev) const;
   void ClearPlayersFromBall(Side side);
   void PlacePlayersInTheirField();
   void PlacePlayersInField();
   void PlacePlayersForGoalKick();
-  void RecoverPlayer(Player& p);
-  void ReleasePlayerCommand(Player& p);
 
   ServerParams params_;
   Rng rng_;

@@ -106,4 +106,49 @@ bool IsPenaltyShootOut(PlayMode m) {
          i <= static_cast<int>(PlayMode::kPenaltyScoreR);
 }
 
+bool IsFreeKickLike(PlayMode m) {
+  switch (m) {
+    case PlayMode::kKickOffL:
+    case PlayMode::kKickOffR:
+    case PlayMode::kKickInL:
+    case PlayMode::kKickInR:
+    case PlayMode::kFreeKickL:
+    case PlayMode::kFreeKickR:
+    case PlayMode::kCornerKickL:
+    case PlayMode::kCornerKickR:
+    case PlayMode::kIndirectFreeKickL:
+    case PlayMode::kIndirectFreeKickR:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool IsGoalKick(PlayMode m) {
+  return m == PlayMode::kGoalKickL || m == PlayMode::kGoalKickR;
+}
+
+Side SetPlaySide(PlayMode m) {
+  switch (m) {
+    case PlayMode::kKickOffL:
+    case PlayMode::kKickInL:
+    case PlayMode::kFreeKickL:
+    case PlayMode::kIndirectFreeKickL:
+    case PlayMode::kCornerKickL:
+    case PlayMode::kGoalKickL:
+    case PlayMode::kIllegalDefenseR:
+      return Side::kLeft;
+    case PlayMode::kKickOffR:
+    case PlayMode::kKickInR:
+    case PlayMode::kFreeKickR:
+    case PlayMode::kIndirectFreeKickR:
+    case PlayMode::kCornerKickR:
+    case PlayMode::kGoalKickR:
+    case PlayMode::kIllegalDefenseL:
+      return Side::kRight;
+    default:
+      return Side::kNeutral;
+  }
+}
+
 }  // namespace mimic::soccer

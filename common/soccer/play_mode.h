@@ -7,6 +7,8 @@
 #include <optional>
 #include <string_view>
 
+#include "common/soccer/types.h"
+
 namespace mimic::soccer {
 
 // In rcssserver's order (its PlayMode enum minus PM_Null), so the values are stable.
@@ -75,5 +77,11 @@ bool IsStoppageMode(PlayMode mode);
 // Modes in which a kick fails ("kick fault").
 bool KickForbidden(PlayMode mode);
 bool IsPenaltyShootOut(PlayMode mode);
+// Kick-offs, kick-ins, free kicks, indirect free kicks and corner kicks (not goal kicks).
+bool IsFreeKickLike(PlayMode mode);
+bool IsGoalKick(PlayMode mode);
+// The side whose set play `mode` is (kick-off, kick-in, free kick, corner, goal kick, and the
+// free kick after an illegal defense), or kNeutral.
+Side SetPlaySide(PlayMode mode);
 
 }  // namespace mimic::soccer
