@@ -50,9 +50,9 @@ include_directories(${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 # Libraries first (dependency order), then executables. MIMIC_SKIP_DIRS (a ;-list) leaves folders
 # out, e.g. one that is being rewritten.
 set(MIMIC_SKIP_DIRS "" CACHE STRING "Folders not to build")
-foreach(dir proto common/core common/soccer common/rcss common/world sim sim/protocol
-            common/features common/net common/policies common/env common/transport sim/server
-            actor learner evaluator)
+foreach(dir common/core proto common/soccer common/rcss common/storage common/transport
+            common/world sim sim/protocol common/features common/net common/policies common/env
+            sim/server actor learner evaluator)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST MIMIC_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()

@@ -3,7 +3,7 @@
 #include <cassert>
 #include <utility>
 
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 namespace mimic::actor {
 
@@ -14,14 +14,14 @@ Batcher::Batcher(uint64_t actor_id, int batch_size, uint64_t next_sequence)
 
 proto::Transition* Batcher::AddTransition() {
   proto::Transition* t = batch_.add_transitions();
-  t->set_schema_version(transport::kSchemaVersion);
+  t->set_schema_version(proto::kSchemaVersion);
   t->set_actor_id(actor_id_);
   return t;
 }
 
 proto::TrialEnd* Batcher::AddTrialEnd() {
   proto::TrialEnd* e = batch_.add_trial_ends();
-  e->set_schema_version(transport::kSchemaVersion);
+  e->set_schema_version(proto::kSchemaVersion);
   e->set_actor_id(actor_id_);
   return e;
 }
@@ -29,7 +29,7 @@ proto::TrialEnd* Batcher::AddTrialEnd() {
 proto::TransitionBatch Batcher::Take() {
   proto::TransitionBatch out;
   out.Swap(&batch_);
-  out.set_schema_version(transport::kSchemaVersion);
+  out.set_schema_version(proto::kSchemaVersion);
   out.set_actor_id(actor_id_);
   out.set_sequence(next_sequence_++);
   return out;

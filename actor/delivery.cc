@@ -8,7 +8,7 @@
 
 #include "common/core/logging.h"
 #include "common/core/signals.h"
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 namespace mimic::actor {
 namespace {
@@ -35,7 +35,7 @@ bool WorthLogging(uint64_t count) { return count <= 10 || count % 1000 == 0; }
 
 Delivery::Delivery(transport::Context& context, DeliveryOptions options)
     : context_(context), options_(std::move(options)) {
-  options_.hello.set_schema_version(transport::kSchemaVersion);
+  options_.hello.set_schema_version(proto::kSchemaVersion);
   if (options_.hello.host().empty()) options_.hello.set_host(HostName());
   if (options_.hello.pid() == 0) options_.hello.set_pid(static_cast<uint32_t>(getpid()));
 }
@@ -80,7 +80,7 @@ Status Delivery::SendHello() {
   proto::ActorToLearner message;
   *message.mutable_hello() = options_.hello;
   std::string bytes;
-  MIMIC_RETURN_IF_ERROR(transport::Encode(message, &bytes));
+  MIMIC_RETURN_IF_ERROR(proto::Encode(message, &bytes));
   bool sent = false;
   MIMIC_RETURN_IF_ERROR(SendEncoded(bytes, &sent));
   // Sent or not, the Hello's timer runs: an unsendable Hello is retried on a fresh socket.
@@ -120,7 +120,7 @@ Status Delivery::Enqueue(const proto::TransitionBatch& batch) {
   Pending p;
   p.sequence = batch.sequence();
   p.transitions = batch.transitions_size();
-  MIMIC_RETURN_IF_ERROR(transport::Encode(message, &p.encoded));
+  MIMIC_RETURN_IF_ERROR(proto::Encode(message, &p.encoded));
   queue_.push_back(std::move(p));
   if (state_ == State::kReady) return SendQueued();
   return Status::Ok();
@@ -192,7 +192,7 @@ Status Delivery::Receive() {
     bool shaped = !m.empty();
     for (size_t i = 0; shaped && i + 1 < m.size(); ++i) shaped = m.frame(i).empty();
     proto::LearnerToActor reply;
-    Status st = shaped ? transport::DecodeInto(m.frame(m.size() - 1), &reply)
+    Status st = shaped ? proto::DecodeInto(m.frame(m.size() - 1), &reply)
                        : Status::InvalidArgument("LearnerToActor: unexpected frames");
     if (st.ok() && reply.ack().actor_id() != options_.hello.actor_id()) {
       st = Status::InvalidArgument("Ack for actor " + std::to_string(reply.ack().actor_id()));
@@ -275,12 +275,12 @@ Status Delivery::HandleTimers() {
   if (now - last_send_ >= options_.heartbeat_interval) {
     proto::ActorToLearner message;
     proto::Heartbeat* h = message.mutable_heartbeat();
-    h->set_schema_version(transport::kSchemaVersion);
+    h->set_schema_version(proto::kSchemaVersion);
     h->set_actor_id(options_.hello.actor_id());
     h->set_unix_ms(UnixMs());
     h->set_transitions_sent(counters_.acked_transitions);
     std::string bytes;
-    MIMIC_RETURN_IF_ERROR(transport::Encode(message, &bytes));
+    MIMIC_RETURN_IF_ERROR(proto::Encode(message, &bytes));
     bool sent = false;
     MIMIC_RETURN_IF_ERROR(SendEncoded(bytes, &sent));
     if (sent) ++counters_.heartbeats;

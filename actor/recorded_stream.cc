@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "common/core/logging.h"
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 namespace mimic::actor {
 namespace {
@@ -22,16 +22,16 @@ void NoteNumbering(const proto::TransitionBatch& batch, uint64_t* last_sequence,
   }
 }
 
-transport::RecordFileOptions StreamOptions() {
-  transport::RecordFileOptions o;
-  o.content = transport::kTransitionStreamContent;
+storage::RecordFileOptions StreamOptions() {
+  storage::RecordFileOptions o;
+  o.content = storage::kTransitionStreamContent;
   return o;
 }
 
 }  // namespace
 
 Result<std::unique_ptr<StreamReader>> StreamReader::Open(const std::string& path) {
-  auto reader = transport::RecordReader::Open(path, StreamOptions());
+  auto reader = storage::RecordReader::Open(path, StreamOptions());
   if (!reader.ok()) return reader.status();
   return std::unique_ptr<StreamReader>(new StreamReader(std::move(*reader)));
 }
@@ -42,7 +42,7 @@ Result<bool> StreamReader::Next(proto::TransitionBatch* batch) {
     auto more = reader_->Next(&payload);
     if (!more.ok()) return more.status();
     if (!*more) return false;
-    Status st = transport::DecodeInto(payload, batch);
+    Status st = proto::DecodeInto(payload, batch);
     if (st.ok()) return true;
     ++skipped_;
     spdlog::warn("event=bad_record frame={} reason={}", reader_->frames(),
@@ -51,8 +51,8 @@ Result<bool> StreamReader::Next(proto::TransitionBatch* batch) {
 }
 
 Result<std::unique_ptr<StreamRecorder>> StreamRecorder::Open(const std::string& path) {
-  if (!transport::Env::Default()->FileExists(path).ok()) {
-    auto writer = transport::RecordWriter::Create(path, StreamOptions());
+  if (!storage::FileSystem::Default()->FileExists(path).ok()) {
+    auto writer = storage::RecordWriter::Create(path, StreamOptions());
     if (!writer.ok()) return writer.status();
     return std::unique_ptr<StreamRecorder>(new StreamRecorder(std::move(*writer)));
   }
@@ -73,7 +73,7 @@ Result<std::unique_ptr<StreamRecorder>> StreamRecorder::Open(const std::string& 
                  LogValue((*reader)->stop_reason()));
   }
   auto writer =
-      transport::RecordWriter::OpenForAppend(path, (*reader)->valid_bytes(), StreamOptions());
+      storage::RecordWriter::OpenForAppend(path, (*reader)->valid_bytes(), StreamOptions());
   if (!writer.ok()) return writer.status();
   std::unique_ptr<StreamRecorder> recorder(new StreamRecorder(std::move(*writer)));
   recorder->last_sequence_ = last_sequence;

@@ -1,5 +1,5 @@
 // Recorded streams (mimic-actor --record, replayed by mimic-replay): TransitionBatches in the
-// record file framing (common/transport/record_file.h) with content tag TBAT.
+// record file framing (common/storage/record_file.h) with content tag TBAT.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <string>
 
 #include "common/core/status.h"
-#include "common/transport/record_file.h"
+#include "common/storage/record_file.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::actor {
@@ -30,9 +30,9 @@ class StreamReader {
   uint64_t valid_bytes() const { return reader_->valid_bytes(); }
 
  private:
-  explicit StreamReader(std::unique_ptr<transport::RecordReader> reader)
+  explicit StreamReader(std::unique_ptr<storage::RecordReader> reader)
       : reader_(std::move(reader)) {}
-  std::unique_ptr<transport::RecordReader> reader_;
+  std::unique_ptr<storage::RecordReader> reader_;
   uint64_t skipped_ = 0;
 };
 
@@ -55,9 +55,9 @@ class StreamRecorder {
   uint64_t next_trial_id() const { return next_trial_id_; }
 
  private:
-  explicit StreamRecorder(std::unique_ptr<transport::RecordWriter> writer)
+  explicit StreamRecorder(std::unique_ptr<storage::RecordWriter> writer)
       : writer_(std::move(writer)) {}
-  std::unique_ptr<transport::RecordWriter> writer_;
+  std::unique_ptr<storage::RecordWriter> writer_;
   uint64_t last_sequence_ = 0;
   uint64_t next_trial_id_ = 0;
 };

@@ -10,8 +10,8 @@
 #include "common/core/logging.h"
 #include "common/core/signals.h"
 #include "common/policies/mimic_policy.h"
-#include "common/transport/atomic_file.h"
-#include "common/transport/codec.h"
+#include "common/storage/atomic_file.h"
+#include "proto/codec.h"
 
 namespace mimic::evaluator {
 namespace {
@@ -143,7 +143,7 @@ Result<std::optional<proto::WeightSnapshot>> Daemon::NextSnapshot(milliseconds w
                    " frames)");
       continue;
     }
-    if (Status st = transport::DecodeInto(m.frame(1), &candidate); !st.ok()) {
+    if (Status st = proto::DecodeInto(m.frame(1), &candidate); !st.ok()) {
       CountGarbage(st.message());
       continue;
     }
@@ -243,8 +243,8 @@ void Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord&
   const double goal_pct = record.summary.goal_pct();
   if (goal_pct < best_goal_pct_) return;
   std::string bytes;
-  Status st = transport::Encode(snapshot, &bytes);
-  if (st.ok()) st = transport::ReplaceFileAtomically(best_snapshot_path(), bytes, {});
+  Status st = proto::Encode(snapshot, &bytes);
+  if (st.ok()) st = storage::ReplaceFileAtomically(best_snapshot_path(), bytes, {});
   if (!st.ok()) {
     spdlog::error("event=write_failed path={} reason={}", best_snapshot_path(), LogValue(st.message()));
     return;
@@ -257,7 +257,7 @@ void Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord&
 void Daemon::SendReport(const EvalRecord& record) {
   if (!reports_) return;
   std::string bytes;
-  Status st = transport::Encode(
+  Status st = proto::Encode(
       ToEvalReport(record, TaskProto(options_.arena.task), options_.evaluator_id), &bytes);
   bool sent = false;
   if (st.ok()) {
@@ -278,7 +278,7 @@ void Daemon::SendReport(const EvalRecord& record) {
 }
 
 void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
-  transport::AtomicFileOptions no_sync;
+  storage::AtomicFileOptions no_sync;
   no_sync.sync = false;  // pictures are redrawn at the next snapshot anyway
   const std::string title = "snapshot " + std::to_string(snapshot.version()) + " (epoch " +
                             std::to_string(snapshot.epoch()) + ", " +
@@ -287,7 +287,7 @@ void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
   for (const auto& [path, svg] :
        {std::pair{learning_curve_path(), LearningCurveSvg(history_)},
         std::pair{trials_path(), TrialsSvg(drawn_, title)}}) {
-    if (Status st = transport::ReplaceFileAtomically(path, svg, no_sync); !st.ok()) {
+    if (Status st = storage::ReplaceFileAtomically(path, svg, no_sync); !st.ok()) {
       spdlog::error("event=write_failed path={} reason={}", path, LogValue(st.message()));
     }
   }

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 namespace mimic::evaluator {
 namespace {
@@ -132,7 +132,7 @@ Result<std::vector<EvalRecord>> LoadJsonLines(const std::string& path, int* bad_
 proto::EvalReport ToEvalReport(const EvalRecord& r, proto::Task task,
                                const std::string& evaluator_id) {
   proto::EvalReport report;
-  report.set_schema_version(transport::kSchemaVersion);
+  report.set_schema_version(proto::kSchemaVersion);
   report.set_snapshot_version(r.version);
   report.set_samples_seen(r.samples_seen);
   report.set_trials(static_cast<uint32_t>(r.summary.trials));

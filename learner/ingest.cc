@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "common/core/logging.h"
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 namespace mimic::learner {
 namespace {
@@ -52,7 +52,7 @@ nlohmann::json ReportJson(const proto::EvalReport& r) {
 
 }  // namespace
 
-Ingest::Ingest(const IngestOptions& options, transport::DatasetLog* log, net::Dataset* dataset,
+Ingest::Ingest(const IngestOptions& options, storage::DatasetLog* log, net::Dataset* dataset,
                std::unordered_map<uint64_t, uint64_t> next_trial_ids, transport::Socket router,
                std::optional<transport::Socket> reports)
     : options_(options),
@@ -154,7 +154,7 @@ void Ingest::HandleMessage(const Message& message) {
   }
   const std::string routing_id(message.frame(0));
   proto::ActorToLearner& decoded = group_[staged_];
-  Status st = transport::DecodeInto(message.frame(1), &decoded, options_.max_message_bytes);
+  Status st = proto::DecodeInto(message.frame(1), &decoded, options_.max_message_bytes);
   if (!st.ok()) {
     const std::string reason = DecodeReason(st);
     // A wrong version still parsed: the Ack can say which batch it refuses.
@@ -277,7 +277,7 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
 void Ingest::HandleReport(const Message& message) {
   proto::EvalReport report;
   Status st = message.size() == 1
-                  ? transport::DecodeInto(message.frame(0), &report, options_.max_message_bytes)
+                  ? proto::DecodeInto(message.frame(0), &report, options_.max_message_bytes)
                   : Status::InvalidArgument("EvalReport: expected 1 frame, got " +
                                             std::to_string(message.size()));
   if (!st.ok()) {
@@ -422,7 +422,7 @@ void Ingest::SendReplies() {
   uint64_t lost = 0;
   for (const Reply& r : replies_) {
     ack.Clear();
-    ack.set_schema_version(transport::kSchemaVersion);
+    ack.set_schema_version(proto::kSchemaVersion);
     ack.set_actor_id(r.actor_id);
     ack.set_accepted(r.accepted);
     ack.set_duplicate(r.duplicate);
@@ -436,7 +436,7 @@ void Ingest::SendReplies() {
     } else {
       ack.set_sequence(r.sequence);
     }
-    if (Status st = transport::Encode(out, &scratch_); !st.ok()) {
+    if (Status st = proto::Encode(out, &scratch_); !st.ok()) {
       spdlog::error("event=ack_encode_failed error={}", LogValue(st.ToString()));
       ++lost;
       continue;

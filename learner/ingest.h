@@ -30,7 +30,7 @@
 
 #include "common/core/status.h"
 #include "common/net/dataset.h"
-#include "common/transport/dataset_log.h"
+#include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
 #include "learner/validation.h"
 #include "proto/mimic.pb.h"
@@ -69,7 +69,7 @@ class Ingest {
   // router: bound ROUTER for actors; reports: bound PULL or nullopt. next_trial_ids: per actor,
   // one past the highest trial id in the log (the Learner reads it from the log at open).
   // REQUIRES log and dataset outlive this object, and dataset holds exactly the log's records.
-  Ingest(const IngestOptions& options, transport::DatasetLog* log, net::Dataset* dataset,
+  Ingest(const IngestOptions& options, storage::DatasetLog* log, net::Dataset* dataset,
          std::unordered_map<uint64_t, uint64_t> next_trial_ids, transport::Socket router,
          std::optional<transport::Socket> reports);
 
@@ -116,7 +116,7 @@ class Ingest {
   void RollRefusalWindow(std::chrono::steady_clock::time_point now);
 
   const IngestOptions options_;
-  transport::DatasetLog* const log_;
+  storage::DatasetLog* const log_;
   net::Dataset* const dataset_;
   transport::Socket router_;
   std::optional<transport::Socket> reports_;

@@ -11,9 +11,9 @@
 #include <utility>
 
 #include "common/core/logging.h"
-#include "common/transport/atomic_file.h"
-#include "common/transport/codec.h"
-#include "common/transport/record_file.h"
+#include "common/storage/atomic_file.h"
+#include "common/storage/record_file.h"
+#include "proto/codec.h"
 
 namespace mimic::learner {
 namespace {
@@ -38,10 +38,10 @@ Result<Socket> BindSocket(transport::Context& context, SocketType type,
 
 // The checkpoint, or nullopt when there is none yet.
 Result<std::optional<proto::Checkpoint>> ReadCheckpoint(const std::string& path) {
-  auto bytes = transport::ReadFramedFile(path, transport::kCheckpointContent);
+  auto bytes = storage::ReadFramedFile(path, storage::kCheckpointContent);
   if (bytes.status().code() == Status::Code::kNotFound) return std::optional<proto::Checkpoint>();
   if (!bytes.ok()) return bytes.status();
-  auto checkpoint = transport::Decode<proto::Checkpoint>(*bytes);
+  auto checkpoint = proto::Decode<proto::Checkpoint>(*bytes);
   if (!checkpoint.ok()) {
     return Status::Corruption(path + ": " + checkpoint.status().message());
   }
@@ -64,10 +64,11 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   const int feature_size = options.Features().Size();
   l->dataset_ = std::make_unique<net::Dataset>(feature_size, options.capacity);
   std::unordered_map<uint64_t, uint64_t> next_trial;
-  transport::DatasetLogOptions log_options;
+  storage::DatasetLogOptions log_options;
   log_options.fsync = options.fsync;
-  auto log = transport::DatasetLog::Open(
-      paths.dataset_log, log_options, [&](const proto::DatasetRecord& record) -> Status {
+  auto log = storage::DatasetLog::Open(
+      paths.dataset_log, log_options,
+      [&](const proto::DatasetRecord& record) -> Status {
         const proto::Transition& t = record.transition();
         if (t.features_size() != feature_size) {
           return Status::FailedPrecondition(
@@ -84,10 +85,10 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
         next = std::max(next, t.trial_id() + 1);
         return Status::Ok();
       },
-      options.dataset_env != nullptr ? options.dataset_env : transport::Env::Default());
+      options.dataset_env != nullptr ? options.dataset_env : storage::FileSystem::Default());
   if (!log.ok()) return log.status();
   l->log_ = std::move(*log);
-  const transport::DatasetLogRecovery& rec = l->log_->recovery();
+  const storage::DatasetLogRecovery& rec = l->log_->recovery();
   spdlog::info("event=dataset_open path={} records={} bytes={} actors={} created={} "
                "dropped_bytes={} dropped_records={}",
                paths.dataset_log, rec.records, rec.valid_bytes, l->log_->cursors().size(),

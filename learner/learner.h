@@ -20,7 +20,7 @@
 
 #include "common/core/status.h"
 #include "common/net/dataset.h"
-#include "common/transport/dataset_log.h"
+#include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
 #include "learner/ingest.h"
 #include "learner/options.h"
@@ -67,7 +67,7 @@ class Learner {
   LearnerOptions options_;
   std::unique_ptr<transport::Context> context_;  // first: destroyed after every socket
   std::unique_ptr<net::Dataset> dataset_;
-  std::unique_ptr<transport::DatasetLog> log_;
+  std::unique_ptr<storage::DatasetLog> log_;
   std::unique_ptr<Ingest> ingest_;
   std::unique_ptr<Training> training_;
   std::string ingest_endpoint_, publish_endpoint_, reports_endpoint_;

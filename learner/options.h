@@ -12,7 +12,7 @@
 #include "common/core/status.h"
 #include "common/features/feature_extractor.h"
 #include "common/net/spec.h"
-#include "common/transport/env.h"
+#include "common/storage/file_system.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::learner {
@@ -55,7 +55,7 @@ struct LearnerOptions {
   double stats_every_s = 5;              // seconds between event=ingest lines
   bool fsync = true;                     // only tests and benchmarks turn this off
   // The file system under the dataset log (null: POSIX). Tests inject faults here.
-  transport::Env* dataset_env = nullptr;
+  storage::FileSystem* dataset_env = nullptr;
 
   // The feature layout the inputs follow (teammates and opponents follow from the task).
   features::FeatureSpec Features() const;

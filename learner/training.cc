@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "common/core/logging.h"
-#include "common/transport/atomic_file.h"
-#include "common/transport/codec.h"
-#include "common/transport/record_file.h"
+#include "common/storage/atomic_file.h"
+#include "common/storage/record_file.h"
+#include "proto/codec.h"
 
 namespace mimic::learner {
 namespace {
@@ -129,9 +129,9 @@ Status Training::TrimTrainLog(uint32_t epochs_done) {
     last_epoch_ = report;
   }
   in.close();
-  transport::AtomicFileOptions o;
+  storage::AtomicFileOptions o;
   o.sync = options_.fsync;
-  return transport::ReplaceFileAtomically(paths_.train_log, kept, o);
+  return storage::ReplaceFileAtomically(paths_.train_log, kept, o);
 }
 
 Status Training::AppendEpochLine(const net::EpochReport& e) {
@@ -169,13 +169,13 @@ Status Training::Publish(bool final) {
     last_epoch_->heldout.ToProto(snapshot.mutable_heldout());
   }
   snapshot.set_final(final);
-  MIMIC_RETURN_IF_ERROR(transport::Encode(snapshot, &scratch_));
+  MIMIC_RETURN_IF_ERROR(proto::Encode(snapshot, &scratch_));
   // Files first: a subscriber told about version N can always read it from latest.pb.
-  transport::AtomicFileOptions o;
+  storage::AtomicFileOptions o;
   o.sync = options_.fsync;
-  MIMIC_RETURN_IF_ERROR(transport::ReplaceFileAtomically(paths_.latest_snapshot, scratch_, o));
+  MIMIC_RETURN_IF_ERROR(storage::ReplaceFileAtomically(paths_.latest_snapshot, scratch_, o));
   if (final) {
-    MIMIC_RETURN_IF_ERROR(transport::ReplaceFileAtomically(paths_.final_snapshot, scratch_, o));
+    MIMIC_RETURN_IF_ERROR(storage::ReplaceFileAtomically(paths_.final_snapshot, scratch_, o));
   }
   // PUB never blocks: a slow subscriber misses versions and keeps only the latest anyway.
   auto sent = publisher_.Send({transport::kSnapshotTopic, scratch_}, transport::Wait::kDontWait);
@@ -191,7 +191,7 @@ Status Training::Checkpoint() {
   const auto start = Clock::now();
   proto::Checkpoint c;
   trainer_->SaveCheckpoint(&c);
-  c.set_schema_version(transport::kSchemaVersion);
+  c.set_schema_version(proto::kSchemaVersion);
   const CommitPoint point = commit_point_();
   c.set_dataset_records(point.records);
   c.set_dataset_bytes(point.bytes);
@@ -203,11 +203,11 @@ Status Training::Checkpoint() {
   c.set_snapshot_version(snapshot_version_.load());
   if (options_.average_decay > 0 && !average_.empty()) average_.Save(c.mutable_average());
   std::string bytes;
-  MIMIC_RETURN_IF_ERROR(transport::Encode(c, &bytes));
-  transport::AtomicFileOptions o;
+  MIMIC_RETURN_IF_ERROR(proto::Encode(c, &bytes));
+  storage::AtomicFileOptions o;
   o.sync = options_.fsync;
   MIMIC_RETURN_IF_ERROR(
-      transport::WriteFramedFile(paths_.checkpoint, transport::kCheckpointContent, bytes, o));
+      storage::WriteFramedFile(paths_.checkpoint, storage::kCheckpointContent, bytes, o));
   spdlog::info("event=checkpoint epoch={} epoch_position={} samples_seen={} dataset_records={} "
                "bytes={} ms={:.1f}",
                trainer_->epochs_done(), trainer_->epoch_position(), trainer_->samples_seen(),

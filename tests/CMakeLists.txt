@@ -1,11 +1,12 @@
 # Each library's suite lives in tests/<name>/ with its own CMakeLists.txt.
 include(GoogleTest)
 
-# mimic_test(NAME SOURCES... LIBS ...): one GoogleTest binary registered with ctest.
+# mimic_test(NAME SOURCES... LIBS ...): one GoogleTest binary registered with ctest, with the
+# shared testing library (tests/testing).
 function(mimic_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} mimic_testing GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 

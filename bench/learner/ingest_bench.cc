@@ -24,9 +24,9 @@
 #include <thread>
 #include <vector>
 
-#include "common/transport/codec.h"
 #include "learner/huge_pages.h"
 #include "learner/learner.h"
+#include "proto/codec.h"
 
 using namespace mimic;
 
@@ -45,11 +45,11 @@ std::vector<std::string> EncodeStream(uint64_t actor, const Load& load, int feat
   std::vector<std::string> out;
   proto::ActorToLearner m;
   proto::TransitionBatch& b = *m.mutable_batch();
-  b.set_schema_version(transport::kSchemaVersion);
+  b.set_schema_version(proto::kSchemaVersion);
   b.set_actor_id(actor);
   for (int i = 0; i < load.batch_size; ++i) {
     proto::Transition* t = b.add_transitions();
-    t->set_schema_version(transport::kSchemaVersion);
+    t->set_schema_version(proto::kSchemaVersion);
     for (int f = 0; f < features; ++f) t->add_features(std::sin(0.37f * (i + 3 * f)));
     t->set_profile(proto::FEATURE_PROFILE_PAPER);
     t->set_action(static_cast<proto::ActionType>(i % 4));
@@ -63,7 +63,7 @@ std::vector<std::string> EncodeStream(uint64_t actor, const Load& load, int feat
     b.set_sequence(static_cast<uint64_t>(s) + 1);
     for (auto& t : *b.mutable_transitions()) t.set_trial_id(static_cast<uint64_t>(s));
     std::string bytes;
-    if (!transport::Encode(m, &bytes).ok()) std::abort();
+    if (!proto::Encode(m, &bytes).ok()) std::abort();
     out.push_back(std::move(bytes));
   }
   return out;
@@ -76,16 +76,16 @@ bool Send(transport::Context& context, const std::string& endpoint, uint64_t act
   auto dealer = transport::Socket::Create(context, transport::SocketType::kDealer);
   if (!dealer.ok() || !dealer->Connect(endpoint).ok()) return false;
   proto::ActorToLearner hello;
-  hello.mutable_hello()->set_schema_version(transport::kSchemaVersion);
+  hello.mutable_hello()->set_schema_version(proto::kSchemaVersion);
   hello.mutable_hello()->set_actor_id(actor);
   hello.mutable_hello()->set_role("bench");
   std::string bytes;
-  if (!transport::Encode(hello, &bytes).ok()) return false;
+  if (!proto::Encode(hello, &bytes).ok()) return false;
   if (!dealer->Send({bytes}, transport::Wait::kBlock).ok()) return false;
   proto::LearnerToActor ack;
   auto recv_ack = [&] {
     auto in = dealer->Recv(std::chrono::milliseconds(10000));
-    return in.ok() && in->has_value() && transport::DecodeInto((**in).frame(0), &ack).ok() &&
+    return in.ok() && in->has_value() && proto::DecodeInto((**in).frame(0), &ack).ok() &&
            ack.ack().accepted();
   };
   if (!recv_ack()) return false;

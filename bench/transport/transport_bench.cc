@@ -22,9 +22,9 @@
 #include <thread>
 #include <vector>
 
-#include "common/transport/codec.h"
-#include "common/transport/dataset_log.h"
+#include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
+#include "proto/codec.h"
 
 namespace mimic::transport {
 namespace {
@@ -41,12 +41,12 @@ std::string BenchDir() {
 
 proto::TransitionBatch MakeBatch(uint64_t actor, uint64_t sequence, int n) {
   proto::TransitionBatch b;
-  b.set_schema_version(kSchemaVersion);
+  b.set_schema_version(proto::kSchemaVersion);
   b.set_actor_id(actor);
   b.set_sequence(sequence);
   for (int i = 0; i < n; ++i) {
     proto::Transition* t = b.add_transitions();
-    t->set_schema_version(kSchemaVersion);
+    t->set_schema_version(proto::kSchemaVersion);
     for (int f = 0; f < kFeatures; ++f)
       t->add_features(static_cast<float>((i * 7 + f) % 200) / 100 - 1);
     t->set_profile(proto::FEATURE_PROFILE_PAPER);
@@ -66,7 +66,7 @@ void BM_DatasetLogCommit(benchmark::State& state) {
   const std::string dir = BenchDir();
   const std::string path = dir + "/dataset.log";
   std::filesystem::remove(path);
-  auto log = DatasetLog::Open(path, {}, nullptr);
+  auto log = storage::DatasetLog::Open(path, {}, nullptr);
   if (!log.ok()) {
     state.SkipWithError(log.status().ToString().c_str());
     return;
@@ -101,7 +101,7 @@ void BM_RawWriteSync(benchmark::State& state) {
   proto::TransitionBatch batch = MakeBatch(1, 1, n);
   std::string bytes;
   proto::DatasetRecord r;
-  r.set_schema_version(kSchemaVersion);
+  r.set_schema_version(proto::kSchemaVersion);
   for (const auto& t : batch.transitions()) {
     *r.mutable_transition() = t;
     r.set_index(1000000);
@@ -170,7 +170,7 @@ constexpr int kWindow = 4;
 // One run of the learner's ingest loop against kActors actor threads; the log's record count.
 Result<uint64_t> IngestOnce(const std::string& path) {
   std::filesystem::remove(path);
-  auto log = DatasetLog::Open(path, {}, nullptr);
+  auto log = storage::DatasetLog::Open(path, {}, nullptr);
   if (!log.ok()) return log.status();
   Context ctx;
   auto router = Socket::Create(ctx, SocketType::kRouter);
@@ -185,7 +185,7 @@ Result<uint64_t> IngestOnce(const std::string& path) {
   }
   proto::ActorToLearner in;
   proto::LearnerToActor ack;
-  ack.mutable_ack()->set_schema_version(kSchemaVersion);
+  ack.mutable_ack()->set_schema_version(proto::kSchemaVersion);
   ack.mutable_ack()->set_accepted(true);
   struct Pending {
     std::string routing_id;

@@ -1,6 +1,4 @@
-# transport: ZeroMQ sockets, the message codec, CURVE keys, framed record files, the dataset log
-# and atomic file replacement, over an injectable file-system seam (Env).
-add_library(mimic_transport
-  atomic_file.cc coding.cc codec.cc curve.cc dataset_log.cc env.cc fault_env.cc record_file.cc
-  zmq_socket.cc)
-target_link_libraries(mimic_transport PUBLIC mimic_core mimic_proto cppzmq PRIVATE ZLIB::ZLIB)
+# transport: ZeroMQ sockets (the one cppzmq wrapper) and CURVE keys and authentication. The
+# messages and their codec are proto/'s; key files are written through common/storage.
+add_library(mimic_transport curve.cc zmq_socket.cc)
+target_link_libraries(mimic_transport PUBLIC mimic_core mimic_proto mimic_storage cppzmq)

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "common/core/logging.h"
-#include "common/transport/atomic_file.h"
+#include "common/storage/atomic_file.h"
 
 namespace mimic::transport {
 namespace {
@@ -73,20 +73,21 @@ Result<std::string> CurvePublicKey(std::string_view secret_key) {
   return std::string(pub);
 }
 
-Status WriteCurveKeyFile(const std::string& path, const CurveKeyPair& keys, Env* env) {
+Status WriteCurveKeyFile(const std::string& path, const CurveKeyPair& keys,
+                         storage::FileSystem* fs) {
   MIMIC_RETURN_IF_ERROR(ValidateCurveKey(keys.public_key, "public key"));
   std::string text = "# mimic CURVE key (Z85)\npublic-key = " + keys.public_key + "\n";
-  AtomicFileOptions options;
+  storage::AtomicFileOptions options;
   if (!keys.secret_key.empty()) {
     MIMIC_RETURN_IF_ERROR(ValidateCurveKey(keys.secret_key, "secret key"));
     text += "secret-key = " + keys.secret_key + "\n";
     options.permissions = 0600;
   }
-  return ReplaceFileAtomically(path, text, options, env);
+  return storage::ReplaceFileAtomically(path, text, options, fs);
 }
 
-Result<CurveKeyPair> ReadCurveKeyFile(const std::string& path, Env* env) {
-  auto text = ReadFileToString(env, path);
+Result<CurveKeyPair> ReadCurveKeyFile(const std::string& path, storage::FileSystem* fs) {
+  auto text = storage::ReadFileToString(fs, path);
   if (!text.ok()) return text.status();
   CurveKeyPair keys;
   std::istringstream in(*text);

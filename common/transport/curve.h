@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "common/core/status.h"
-#include "common/transport/env.h"
+#include "common/storage/file_system.h"
 #include "common/transport/zmq_socket.h"
 
 namespace mimic::transport {
@@ -42,10 +42,11 @@ Status ValidateCurveKey(std::string_view key, std::string_view what);
 // Key files are text: "public-key = <z85>" and, for a secret file, "secret-key = <z85>"; lines
 // starting with '#' are comments. Written atomically; a file with a secret key gets mode 0600.
 Status WriteCurveKeyFile(const std::string& path, const CurveKeyPair& keys,
-                         Env* env = Env::Default());
+                         storage::FileSystem* fs = storage::FileSystem::Default());
 // Reads a key file. kInvalidArgument for a malformed file or a public key that does not belong to
 // the secret key.
-Result<CurveKeyPair> ReadCurveKeyFile(const std::string& path, Env* env = Env::Default());
+Result<CurveKeyPair> ReadCurveKeyFile(const std::string& path,
+                                      storage::FileSystem* fs = storage::FileSystem::Default());
 
 // Answers libzmq's ZAP requests (inproc://zeromq.zap.01) on a Context from its own thread: CURVE
 // clients whose public key is allowed complete the handshake, every other client is refused.

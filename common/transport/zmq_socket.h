@@ -20,6 +20,9 @@
 
 namespace mimic::transport {
 
+// The PUB/SUB topic frame of WeightSnapshot messages (learner -> evaluators).
+inline constexpr std::string_view kSnapshotTopic = "snapshot";
+
 // ---- Endpoints ----
 
 // Where daemons bind when a flag gives only a port: loopback, so nothing is exposed by accident.

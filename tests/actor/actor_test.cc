@@ -1,6 +1,8 @@
 // mimic-actor's library: batching and sequence numbers, seeded trials, delivery against a fake
 // learner that drops acks, refuses batches, restarts and sends garbage; the bounded queue; record
 // files replayed through mimic-replay's code.
+#include "actor/actor.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,13 +11,12 @@
 #include <map>
 #include <thread>
 
-#include "actor/actor.h"
 #include "actor/batcher.h"
 #include "actor/collector.h"
 #include "actor/delivery.h"
 #include "actor/recorded_stream.h"
 #include "actor/replay.h"
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 #include "tests/actor/fake_learner.h"
 
 namespace mimic::actor {
@@ -109,7 +110,7 @@ TEST(Batcher, NumbersBatchesFromTheNextSequenceAndFillsInTheActor) {
   EXPECT_EQ(first.transitions_size(), 3);
   EXPECT_EQ(first.transitions(2).actor_id(), 7u);
   EXPECT_EQ(first.trial_ends(0).actor_id(), 7u);
-  EXPECT_TRUE(transport::Validate(first).ok());
+  EXPECT_TRUE(proto::Validate(first).ok());
   EXPECT_TRUE(b.empty());
   b.AddTransition();
   const proto::TransitionBatch second = b.Take();
@@ -128,7 +129,7 @@ TEST(Collector, TransitionsCarryFeaturesActionAndNumbering) {
   while ((*c)->counters().trials < 2) ASSERT_TRUE((*c)->Step(batcher).ok());
   const proto::TransitionBatch b = batcher.Take();
   ASSERT_GT(b.transitions_size(), 0);
-  EXPECT_TRUE(transport::Validate(b).ok());
+  EXPECT_TRUE(proto::Validate(b).ok());
   const proto::Transition& t = b.transitions(0);
   EXPECT_EQ(t.features_size(), 66);  // 58 + 8 for the keeper (paper profile)
   EXPECT_EQ(t.params_size(), 6);

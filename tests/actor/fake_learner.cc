@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 namespace mimic::actor::testing {
 
@@ -62,14 +62,14 @@ void FakeLearner::Stop() {
 
 void FakeLearner::Handle(const std::string& peer, std::string_view payload,
                          transport::Socket& socket) {
-  auto in = transport::Decode<proto::ActorToLearner>(payload);
+  auto in = proto::Decode<proto::ActorToLearner>(payload);
   if (!in.ok()) return;
   // Garbage goes to a peer that has said Hello, so its Hello's reply is not the garbage.
   for (; garbage_to_send_ > 0 && !in->has_hello(); --garbage_to_send_) {
     (void)socket.Send({peer, "\xff\x01garbage"});
     (void)socket.Send({peer, "", "two frames"});
     proto::LearnerToActor stray;  // a well-formed Ack of a batch nobody sent
-    stray.mutable_ack()->set_schema_version(transport::kSchemaVersion);
+    stray.mutable_ack()->set_schema_version(proto::kSchemaVersion);
     stray.mutable_ack()->set_actor_id(in->has_batch() ? in->batch().actor_id() : 0);
     stray.mutable_ack()->set_sequence(1u << 30);
     stray.mutable_ack()->set_accepted(true);
@@ -77,7 +77,7 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
   }
   proto::LearnerToActor out;
   proto::Ack* ack = out.mutable_ack();
-  ack->set_schema_version(transport::kSchemaVersion);
+  ack->set_schema_version(proto::kSchemaVersion);
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (in->has_hello()) {
@@ -127,7 +127,7 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
     return;
   }
   std::string bytes;
-  ASSERT_TRUE(transport::Encode(out, &bytes).ok());
+  ASSERT_TRUE(proto::Encode(out, &bytes).ok());
   (void)socket.Send({peer, bytes});
 }
 

@@ -1,6 +1,8 @@
 // The evaluator daemon: only the newest snapshot waiting is played, garbage on the SUB socket is
 // counted and skipped, every evaluation gives a valid JSONL record, an EvalReport and well-formed
 // SVGs, it scores a snapshot as --once does, and it exits after a final snapshot when told to.
+#include "evaluator/daemon.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,14 +17,13 @@
 #include <thread>
 
 #include "common/policies/mimic_policy.h"
-#include "common/transport/codec.h"
 #include "evaluator/arena.h"
-#include "evaluator/daemon.h"
 #include "evaluator/evaluation.h"
 #include "evaluator/report.h"
 #include "evaluator/svg.h"
+#include "proto/codec.h"
 #include "sim/server/udp_server.h"
-#include "tests/evaluator/tiny_snapshot.h"
+#include "tests/testing/snapshots.h"
 
 namespace mimic::evaluator {
 namespace {
@@ -31,7 +32,7 @@ using std::chrono::milliseconds;
 
 // A tiny snapshot with the last epoch's losses (from version 2 on, falling with the version).
 proto::WeightSnapshot TinySnapshot(uint64_t version, bool final = false) {
-  proto::WeightSnapshot s = evaluator::TinySnapshot(version, 0, final);
+  proto::WeightSnapshot s = test::TinySnapshot(version, 0, final);
   if (version > 1) {
     s.mutable_train()->set_softmax_loss(1.0 / static_cast<double>(version));
     s.mutable_train()->set_euclidean_loss(50.0 / static_cast<double>(version));
@@ -43,7 +44,7 @@ proto::WeightSnapshot TinySnapshot(uint64_t version, bool final = false) {
 
 std::string Encoded(const proto::WeightSnapshot& s) {
   std::string bytes;
-  EXPECT_TRUE(transport::Encode(s, &bytes).ok());
+  EXPECT_TRUE(proto::Encode(s, &bytes).ok());
   return bytes;
 }
 
@@ -253,7 +254,7 @@ TEST_F(DaemonTest, KeeperTrialsDrawTheKeeper) {
   DaemonOptions o = Options();
   o.arena.task = env::Task::kKeeper;
   auto d = Make(o);
-  const proto::WeightSnapshot s = evaluator::TinySnapshot(1, /*opponents=*/1);
+  const proto::WeightSnapshot s = test::TinySnapshot(1, /*opponents=*/1);
   ASSERT_TRUE(d->Evaluate(s, {}).ok());
   const std::string trials = Slurp(d->trials_path());
   EXPECT_TRUE(WellFormedSvg(trials));
@@ -289,7 +290,7 @@ TEST_F(DaemonTest, KeepsTheBestSnapshotSoFar) {
   const auto stored_version = [&] {
     std::ifstream in(out_ + "/best-snapshot.pb", std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    auto s = transport::Decode<proto::WeightSnapshot>(bytes);
+    auto s = proto::Decode<proto::WeightSnapshot>(bytes);
     return s.ok() ? s->version() : 0u;
   };
   {
@@ -340,7 +341,7 @@ TEST_F(DaemonTest, PushesAnEvalReportPerSnapshot) {
   auto m = pull->Recv(milliseconds(2000));
   ASSERT_TRUE(m.ok() && m->has_value());
   ASSERT_EQ((*m)->size(), 1u);
-  auto report = transport::Decode<proto::EvalReport>((*m)->frame(0));
+  auto report = proto::Decode<proto::EvalReport>((*m)->frame(0));
   ASSERT_TRUE(report.ok()) << report.status().ToString();
   EXPECT_EQ(report->snapshot_version(), 4u);
   EXPECT_EQ(report->samples_seen(), 4000u);

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <thread>
 
-#include "common/transport/codec.h"
 #include "common/transport/zmq_socket.h"
+#include "proto/codec.h"
 #include "tests/actor/child_process.h"
-#include "tests/evaluator/tiny_snapshot.h"
+#include "tests/testing/snapshots.h"
 
 namespace mimic::evaluator {
 namespace {
@@ -21,7 +21,7 @@ using std::chrono::milliseconds;
 
 std::string FinalSnapshot() {
   std::string bytes;
-  EXPECT_TRUE(transport::Encode(TinySnapshot(7, 0, /*final=*/true), &bytes).ok());
+  EXPECT_TRUE(proto::Encode(test::TinySnapshot(7, 0, /*final=*/true), &bytes).ok());
   return bytes;
 }
 

@@ -1,6 +1,6 @@
 # The transport tests' helpers (scratch folders) are shared, not copied.
-add_library(mimic_learner_test_util STATIC learner_test_util.cc ../transport/test_util.cc)
-target_link_libraries(mimic_learner_test_util PUBLIC mimic_learner GTest::gtest)
+add_library(mimic_learner_test_util STATIC learner_test_util.cc)
+target_link_libraries(mimic_learner_test_util PUBLIC mimic_learner mimic_testing GTest::gtest)
 mimic_test(learner_test
   SOURCES validation_test.cc ingest_test.cc end_to_end_test.cc
   LIBS mimic_learner_test_util)

@@ -9,26 +9,26 @@
 #include <thread>
 
 #include "common/net/snapshot.h"
-#include "common/transport/atomic_file.h"
-#include "common/transport/codec.h"
-#include "common/transport/record_file.h"
+#include "common/storage/atomic_file.h"
+#include "common/storage/record_file.h"
 #include "learner/learner.h"
+#include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
 
 namespace mimic::learner {
 namespace {
 
+using test::TempDir;
 using testing::FakeActor;
-using testing::TempDir;
 
 constexpr int kBatches = 12;
 constexpr int kBatchSize = 500;
 
 // Writes the stream: kBatches batches of two actors, alternating.
 void RecordStream(const std::string& path) {
-  transport::RecordFileOptions o;
-  o.content = transport::kTransitionStreamContent;
-  auto writer = transport::RecordWriter::Create(path, o);
+  storage::RecordFileOptions o;
+  o.content = storage::kTransitionStreamContent;
+  auto writer = storage::RecordWriter::Create(path, o);
   ASSERT_TRUE(writer.ok()) << writer.status().ToString();
   for (int i = 0; i < kBatches; ++i) {
     const uint64_t actor = 1 + i % 2;
@@ -40,9 +40,9 @@ void RecordStream(const std::string& path) {
 }
 
 std::vector<proto::TransitionBatch> ReadStream(const std::string& path) {
-  transport::RecordFileOptions o;
-  o.content = transport::kTransitionStreamContent;
-  auto reader = transport::RecordReader::Open(path, o);
+  storage::RecordFileOptions o;
+  o.content = storage::kTransitionStreamContent;
+  auto reader = storage::RecordReader::Open(path, o);
   EXPECT_TRUE(reader.ok()) << reader.status().ToString();
   std::vector<proto::TransitionBatch> batches;
   std::string_view payload;
@@ -50,7 +50,7 @@ std::vector<proto::TransitionBatch> ReadStream(const std::string& path) {
     auto got = (*reader)->Next(&payload);
     EXPECT_TRUE(got.ok());
     if (!got.ok() || !*got) break;
-    auto batch = transport::Decode<proto::TransitionBatch>(payload);
+    auto batch = proto::Decode<proto::TransitionBatch>(payload);
     EXPECT_TRUE(batch.ok()) << batch.status().ToString();
     batches.push_back(*batch);
   }
@@ -68,7 +68,7 @@ std::vector<proto::WeightSnapshot> ReceiveUntilFinal(transport::Socket& sub,
     if (!in.ok() || !in->has_value()) continue;
     EXPECT_EQ((**in).size(), 2u);
     EXPECT_EQ((**in).frame(0), transport::kSnapshotTopic);
-    auto snapshot = transport::Decode<proto::WeightSnapshot>((**in).frame(1));
+    auto snapshot = proto::Decode<proto::WeightSnapshot>((**in).frame(1));
     EXPECT_TRUE(snapshot.ok()) << snapshot.status().ToString();
     if (!snapshot.ok()) break;
     got.push_back(*snapshot);
@@ -211,9 +211,9 @@ std::pair<proto::WeightSnapshot, proto::Checkpoint> TrainOneEpoch(const std::str
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_TRUE((*learner)->Stop().ok());
-  auto bytes = transport::ReadFramedFile(dir + "/checkpoint.pb", transport::kCheckpointContent);
+  auto bytes = storage::ReadFramedFile(dir + "/checkpoint.pb", storage::kCheckpointContent);
   EXPECT_TRUE(bytes.ok()) << bytes.status().ToString();
-  auto checkpoint = transport::Decode<proto::Checkpoint>(bytes.ok() ? *bytes : "");
+  auto checkpoint = proto::Decode<proto::Checkpoint>(bytes.ok() ? *bytes : "");
   EXPECT_TRUE(checkpoint.ok()) << checkpoint.status().ToString();
   return {ReadSnapshotFile(dir + "/snapshots/final.pb"),
           checkpoint.ok() ? *checkpoint : proto::Checkpoint()};

@@ -11,18 +11,18 @@
 #include <set>
 #include <thread>
 
-#include "common/transport/codec.h"
-#include "common/transport/fault_env.h"
+#include "common/storage/fault_file_system.h"
 #include "learner/learner.h"
+#include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
 
 namespace mimic::learner {
 namespace {
 
+using test::TempDir;
 using testing::FakeActor;
 using testing::MakeBatch;
 using testing::ReadLog;
-using testing::TempDir;
 
 class IngestTest : public ::testing::Test {
  protected:
@@ -160,7 +160,7 @@ TEST_F(IngestTest, RefusesOversizedMessages) {
 
 TEST_F(IngestTest, RefusesAWrongSchemaVersionNamingTheBatch) {
   auto bad = MakeBatch(1, 2, 5);
-  bad.mutable_transitions(3)->set_schema_version(transport::kSchemaVersion + 1);
+  bad.mutable_transitions(3)->set_schema_version(proto::kSchemaVersion + 1);
   ExpectRefusedBetweenGoodBatches(bad, "schema_version");
 }
 
@@ -209,7 +209,7 @@ TEST_F(IngestTest, RefusesBatchesOfUnknownActors) {
   EXPECT_EQ(ack.error().rfind("actor_mismatch:", 0), 0u) << ack.error();
   // A heartbeat before Hello is counted, never answered.
   proto::ActorToLearner heartbeat;
-  heartbeat.mutable_heartbeat()->set_schema_version(transport::kSchemaVersion);
+  heartbeat.mutable_heartbeat()->set_schema_version(proto::kSchemaVersion);
   heartbeat.mutable_heartbeat()->set_actor_id(5);
   stranger.Send(heartbeat);
   EXPECT_FALSE(stranger.NextAck(std::chrono::milliseconds(200)).has_value());
@@ -339,13 +339,13 @@ TEST_F(IngestTest, WritesEvalReportsToReportsJsonl) {
   ASSERT_TRUE(push.ok());
   ASSERT_TRUE(push->Connect(learner_->reports_endpoint()).ok());
   proto::EvalReport report;
-  report.set_schema_version(transport::kSchemaVersion);
+  report.set_schema_version(proto::kSchemaVersion);
   report.set_snapshot_version(4);
   report.set_trials(100);
   report.set_goals(37);
   report.set_evaluator_id("eval-1");
   std::string bytes;
-  ASSERT_TRUE(transport::Encode(report, &bytes).ok());
+  ASSERT_TRUE(proto::Encode(report, &bytes).ok());
   ASSERT_TRUE(push->Send({"garbage"}, transport::Wait::kBlock).ok());
   ASSERT_TRUE(push->Send({bytes}, transport::Wait::kBlock).ok());
   for (int i = 0; i < 100 && learner_->counters().reports < 1; ++i) {
@@ -363,7 +363,7 @@ TEST_F(IngestTest, WritesEvalReportsToReportsJsonl) {
 }
 
 TEST_F(IngestTest, AFailedCommitAcknowledgesNothingAndStopsTheLearner) {
-  transport::FaultInjectionEnv env;
+  storage::FaultInjectionFileSystem env;
   LearnerOptions o = testing::FastOptions(dir_.path());
   o.dataset_env = &env;
   Open(o);
@@ -432,14 +432,14 @@ TEST_F(IngestTest, ATornTailIsCutAndIngestGoesOn) {
   }
   Close();
   // What a crash in the middle of the next commit leaves: a partial frame after the last marker.
-  const uint64_t committed = transport::testing::SizeOf(LogPath());
+  const uint64_t committed = test::SizeOf(LogPath());
   {
     std::ofstream out(LogPath(), std::ios::binary | std::ios::app);
     out << std::string("\x40\x01\x00\x00torn", 8);
   }
   Open();
   EXPECT_EQ(learner_->dataset_size(), 10u);
-  EXPECT_EQ(transport::testing::SizeOf(LogPath()), committed);
+  EXPECT_EQ(test::SizeOf(LogPath()), committed);
   FakeActor actor(context_, learner_->ingest_endpoint());
   EXPECT_EQ(actor.SayHello(1).sequence(), 1u);
   EXPECT_TRUE(actor.Deliver(MakeBatch(1, 2, 10)).accepted());

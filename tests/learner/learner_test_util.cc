@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "common/transport/codec.h"
-#include "common/transport/dataset_log.h"
+#include "common/storage/dataset_log.h"
+#include "proto/codec.h"
 
 namespace mimic::learner::testing {
 
@@ -30,7 +30,7 @@ LearnerOptions FastOptions(const std::string& dir, uint64_t min_samples) {
 proto::Transition MakeTransition(uint64_t actor_id, uint64_t trial_id, uint32_t step,
                                  int num_features) {
   proto::Transition t;
-  t.set_schema_version(transport::kSchemaVersion);
+  t.set_schema_version(proto::kSchemaVersion);
   for (int f = 0; f < num_features; ++f) {
     t.add_features(static_cast<float>(std::sin(0.1 * step + 0.7 * f + 0.3 * trial_id)));
   }
@@ -52,7 +52,7 @@ proto::Transition MakeTransition(uint64_t actor_id, uint64_t trial_id, uint32_t 
 proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n,
                                  uint64_t first_trial, int num_features) {
   proto::TransitionBatch b;
-  b.set_schema_version(transport::kSchemaVersion);
+  b.set_schema_version(proto::kSchemaVersion);
   b.set_actor_id(actor_id);
   b.set_sequence(sequence);
   for (int i = 0; i < n; ++i) {
@@ -65,7 +65,7 @@ proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n,
 proto::ActorToLearner HelloMessage(uint64_t actor_id, uint32_t feature_size) {
   proto::ActorToLearner m;
   proto::Hello& h = *m.mutable_hello();
-  h.set_schema_version(transport::kSchemaVersion);
+  h.set_schema_version(proto::kSchemaVersion);
   h.set_actor_id(actor_id);
   h.set_role("actor");
   h.set_host("test");
@@ -118,7 +118,7 @@ void FakeActor::SendFrames(const std::vector<std::string>& frames) {
 std::optional<proto::Ack> FakeActor::NextAck(std::chrono::milliseconds timeout) {
   auto in = socket_.Recv(timeout);
   if (!in.ok() || !in->has_value()) return std::nullopt;
-  auto decoded = transport::Decode<proto::LearnerToActor>((**in).frame(0));
+  auto decoded = proto::Decode<proto::LearnerToActor>((**in).frame(0));
   EXPECT_TRUE(decoded.ok()) << decoded.status().ToString();
   if (!decoded.ok()) return std::nullopt;
   return decoded->ack();
@@ -140,7 +140,7 @@ proto::Ack FakeActor::Deliver(const proto::TransitionBatch& batch) {
 
 std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {
   std::vector<proto::DatasetRecord> records;
-  Status st = transport::ReadDatasetLog(
+  Status st = storage::ReadDatasetLog(
       path,
       [&](const proto::DatasetRecord& r) {
         records.push_back(r);

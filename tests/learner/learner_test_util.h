@@ -11,12 +11,12 @@
 #include "common/transport/zmq_socket.h"
 #include "learner/options.h"
 #include "proto/mimic.pb.h"
-#include "tests/transport/test_util.h"
+#include "tests/testing/files.h"
 
 namespace mimic::learner::testing {
 
 // Scratch folders: the transport tests' TempDir (removed with its contents on destruction).
-using transport::testing::TempDir;
+using test::TempDir;
 
 // Options for a fast in-process learner: the empty-goal task (58 features), hidden 16, free
 // loopback ports, no reports endpoint, no training until min_samples.

@@ -1,22 +1,21 @@
 // The real mimic-learner binary: killed with SIGKILL while batches are in flight and restarted,
 // every acknowledged tuple is in the dataset log exactly once and nothing resent is stored twice;
 // SIGTERM exits 0 with everything acknowledged on disk and a checkpoint that covers it.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fcntl.h>
-
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "common/transport/atomic_file.h"
-#include "common/transport/codec.h"
-#include "common/transport/record_file.h"
+#include "common/storage/atomic_file.h"
+#include "common/storage/record_file.h"
+#include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
 
 extern char** environ;
@@ -24,9 +23,9 @@ extern char** environ;
 namespace mimic::learner {
 namespace {
 
+using test::TempDir;
 using testing::FakeActor;
 using testing::MakeBatch;
-using testing::TempDir;
 
 constexpr int kBatchSize = 100;
 constexpr uint64_t kActor = 9;
@@ -212,7 +211,7 @@ TEST(LearnerProcess, KillNineAndRestartLosesNothingAcknowledgedAndStoresNothingT
   EXPECT_FALSE(log.repeated_tuple);
   EXPECT_EQ(log.records, kLast * kBatchSize);
   // Training ran and the restarts resumed it from checkpoints written while it was killed.
-  const std::string lines = transport::testing::ReadAll(dir.path() + "/learner.log");
+  const std::string lines = test::ReadAll(dir.path() + "/learner.log");
   EXPECT_NE(lines.find("event=training_start"), std::string::npos);
   EXPECT_NE(lines.find("event=checkpoint_restored"), std::string::npos);
   EXPECT_EQ(lines.find("level=error"), std::string::npos);
@@ -249,10 +248,9 @@ TEST(LearnerProcess, SigtermExitsZeroWithAcknowledgedDataOnDiskAndACheckpoint) {
   for (const auto& [s, n] : log.per_sequence) EXPECT_EQ(n, kBatchSize);
 
   // The checkpoint written at shutdown covers the whole log.
-  auto bytes = transport::ReadFramedFile(dir.path() + "/checkpoint.pb",
-                                         transport::kCheckpointContent);
+  auto bytes = storage::ReadFramedFile(dir.path() + "/checkpoint.pb", storage::kCheckpointContent);
   ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
-  auto checkpoint = transport::Decode<proto::Checkpoint>(*bytes);
+  auto checkpoint = proto::Decode<proto::Checkpoint>(*bytes);
   ASSERT_TRUE(checkpoint.ok()) << checkpoint.status().ToString();
   EXPECT_EQ(checkpoint->dataset_records(), log.records);
   ASSERT_EQ(checkpoint->actors_size(), 1);

@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include "tests/transport/test_util.h"
+#include "tests/testing/files.h"
 
 namespace mimic::transport {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::TempDir;
+using test::TempDir;
 
 #define SKIP_WITHOUT_CURVE() \
   if (!CurveAvailable()) GTEST_SKIP() << "libzmq without CURVE"
@@ -91,11 +91,11 @@ TEST(Curve, KeyFilesRoundTripAndSecretsArePrivate) {
   ASSERT_TRUE(back.ok());
   EXPECT_TRUE(back->secret_key.empty());
 
-  testing::WriteAll(public_path,
-                    "public-key = " + Keys().public_key + "\nsecret-key = " + k.secret_key + "\n");
+  test::WriteAll(public_path,
+                 "public-key = " + Keys().public_key + "\nsecret-key = " + k.secret_key + "\n");
   EXPECT_NE(ReadCurveKeyFile(public_path).status().message().find("does not belong"),
             std::string::npos);
-  testing::WriteAll(public_path, "colour = blue\n");
+  test::WriteAll(public_path, "colour = blue\n");
   EXPECT_EQ(ReadCurveKeyFile(public_path).status().code(), Status::Code::kInvalidArgument);
 }
 

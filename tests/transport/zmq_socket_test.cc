@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "common/core/signals.h"
-#include "common/transport/codec.h"
-#include "tests/transport/test_util.h"
+#include "proto/codec.h"
+#include "tests/testing/files.h"
 
 namespace mimic::transport {
 namespace {
@@ -208,7 +208,7 @@ TEST(Zmq, GarbageBytesFromAPeerAreAClearDecodeError) {
   ASSERT_TRUE(*dealer.Send({garbage}, Wait::kBlock));
   Message in = RecvOne(router);
   ASSERT_EQ(in.size(), 2u);
-  auto decoded = Decode<proto::ActorToLearner>(in.frame(1));
+  auto decoded = proto::Decode<proto::ActorToLearner>(in.frame(1));
   EXPECT_EQ(decoded.status().code(), Status::Code::kInvalidArgument);
   EXPECT_NE(decoded.status().message().find("ActorToLearner: not a valid protobuf (64 bytes)"),
             std::string::npos)
@@ -222,14 +222,14 @@ TEST(Zmq, EncodedEnvelopesCrossTheWire) {
   Socket dealer = Make(ctx, SocketType::kDealer);
   ASSERT_TRUE(dealer.Connect("inproc://envelopes").ok());
   proto::ActorToLearner out;
-  *out.mutable_batch() = testing::MakeBatch(4, 1, 100);
+  *out.mutable_batch() = test::MakeBatch(4, 1, 100);
   std::string bytes;
-  ASSERT_TRUE(Encode(out, &bytes).ok());
+  ASSERT_TRUE(proto::Encode(out, &bytes).ok());
   Message m;
   m.Add(std::move(bytes));
   ASSERT_TRUE(*dealer.Send(m, Wait::kBlock));
   Message in = RecvOne(router);
-  auto decoded = Decode<proto::ActorToLearner>(in.frame(1));
+  auto decoded = proto::Decode<proto::ActorToLearner>(in.frame(1));
   ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
   EXPECT_EQ(decoded->batch().transitions_size(), 100);
 }

@@ -1,60 +1,60 @@
-#include "common/transport/fault_env.h"
+#include "common/storage/fault_file_system.h"
 
 #include <algorithm>
 
-namespace mimic::transport {
+namespace mimic::storage {
 
-class FaultInjectionEnv::File final : public WritableFile {
+class FaultInjectionFileSystem::File final : public WritableFile {
  public:
-  File(FaultInjectionEnv* env, std::unique_ptr<WritableFile> base)
-      : env_(env), base_(std::move(base)) {}
+  File(FaultInjectionFileSystem* fs, std::unique_ptr<WritableFile> base)
+      : fs_(fs), base_(std::move(base)) {}
 
   Status Append(std::string_view data) override {
     size_t partial = 0;
-    if (env_->NextAppendFails(&partial)) {
+    if (fs_->NextAppendFails(&partial)) {
       if (partial > 0) MIMIC_RETURN_IF_ERROR(base_->Append(data.substr(0, partial)));
       return Status::IoError("injected write failure");
     }
     return base_->Append(data);
   }
   Status Sync() override {
-    if (env_->NextSyncFails()) return Status::IoError("injected fdatasync failure");
+    if (fs_->NextSyncFails()) return Status::IoError("injected fdatasync failure");
     return base_->Sync();
   }
   Status Truncate(uint64_t size) override {
-    if (env_->TruncateFails()) return Status::IoError("injected ftruncate failure");
+    if (fs_->TruncateFails()) return Status::IoError("injected ftruncate failure");
     return base_->Truncate(size);
   }
   uint64_t Size() const override { return base_->Size(); }
   Status Close() override { return base_->Close(); }
 
  private:
-  FaultInjectionEnv* env_;
+  FaultInjectionFileSystem* fs_;
   std::unique_ptr<WritableFile> base_;
 };
 
-void FaultInjectionEnv::FailNthAppend(int n, size_t partial_bytes) {
+void FaultInjectionFileSystem::FailNthAppend(int n, size_t partial_bytes) {
   std::lock_guard<std::mutex> lock(mu_);
   fail_append_at_ = appends_ + std::max(n, 1);
   partial_bytes_ = partial_bytes;
 }
 
-void FaultInjectionEnv::FailNthSync(int n) {
+void FaultInjectionFileSystem::FailNthSync(int n) {
   std::lock_guard<std::mutex> lock(mu_);
   fail_sync_at_ = syncs_ + std::max(n, 1);
 }
 
-void FaultInjectionEnv::set_fail_truncate(bool fail) {
+void FaultInjectionFileSystem::set_fail_truncate(bool fail) {
   std::lock_guard<std::mutex> lock(mu_);
   fail_truncate_ = fail;
 }
 
-void FaultInjectionEnv::set_fail_rename(bool fail) {
+void FaultInjectionFileSystem::set_fail_rename(bool fail) {
   std::lock_guard<std::mutex> lock(mu_);
   fail_rename_ = fail;
 }
 
-void FaultInjectionEnv::Reset() {
+void FaultInjectionFileSystem::Reset() {
   std::lock_guard<std::mutex> lock(mu_);
   fail_append_at_ = 0;
   fail_sync_at_ = 0;
@@ -62,17 +62,17 @@ void FaultInjectionEnv::Reset() {
   fail_rename_ = false;
 }
 
-int FaultInjectionEnv::appends() const {
+int FaultInjectionFileSystem::appends() const {
   std::lock_guard<std::mutex> lock(mu_);
   return appends_;
 }
 
-int FaultInjectionEnv::syncs() const {
+int FaultInjectionFileSystem::syncs() const {
   std::lock_guard<std::mutex> lock(mu_);
   return syncs_;
 }
 
-bool FaultInjectionEnv::NextAppendFails(size_t* partial) {
+bool FaultInjectionFileSystem::NextAppendFails(size_t* partial) {
   std::lock_guard<std::mutex> lock(mu_);
   ++appends_;
   if (appends_ != fail_append_at_) return false;
@@ -81,7 +81,7 @@ bool FaultInjectionEnv::NextAppendFails(size_t* partial) {
   return true;
 }
 
-bool FaultInjectionEnv::NextSyncFails() {
+bool FaultInjectionFileSystem::NextSyncFails() {
   std::lock_guard<std::mutex> lock(mu_);
   ++syncs_;
   if (syncs_ != fail_sync_at_) return false;
@@ -89,31 +89,31 @@ bool FaultInjectionEnv::NextSyncFails() {
   return true;
 }
 
-bool FaultInjectionEnv::TruncateFails() {
+bool FaultInjectionFileSystem::TruncateFails() {
   std::lock_guard<std::mutex> lock(mu_);
   return fail_truncate_;
 }
 
-Result<std::unique_ptr<SequentialFile>> FaultInjectionEnv::NewSequentialFile(
+Result<std::unique_ptr<SequentialFile>> FaultInjectionFileSystem::NewSequentialFile(
     const std::string& path) {
   return base_->NewSequentialFile(path);
 }
 
-Result<std::unique_ptr<WritableFile>> FaultInjectionEnv::NewWritableFile(const std::string& path,
-                                                                         int permissions) {
+Result<std::unique_ptr<WritableFile>> FaultInjectionFileSystem::NewWritableFile(
+    const std::string& path, int permissions) {
   auto f = base_->NewWritableFile(path, permissions);
   if (!f.ok()) return f.status();
   return std::unique_ptr<WritableFile>(new File(this, std::move(*f)));
 }
 
-Result<std::unique_ptr<WritableFile>> FaultInjectionEnv::ReopenWritableFile(
+Result<std::unique_ptr<WritableFile>> FaultInjectionFileSystem::ReopenWritableFile(
     const std::string& path) {
   auto f = base_->ReopenWritableFile(path);
   if (!f.ok()) return f.status();
   return std::unique_ptr<WritableFile>(new File(this, std::move(*f)));
 }
 
-Status FaultInjectionEnv::RenameFile(const std::string& from, const std::string& to) {
+Status FaultInjectionFileSystem::RenameFile(const std::string& from, const std::string& to) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (fail_rename_) return Status::IoError("injected rename failure");
@@ -121,4 +121,4 @@ Status FaultInjectionEnv::RenameFile(const std::string& from, const std::string&
   return base_->RenameFile(from, to);
 }
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

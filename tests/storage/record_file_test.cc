@@ -1,22 +1,22 @@
-#include "common/transport/record_file.h"
+#include "common/storage/record_file.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "common/transport/coding.h"
-#include "common/transport/fault_env.h"
-#include "tests/transport/test_util.h"
+#include "common/storage/coding.h"
+#include "common/storage/fault_file_system.h"
+#include "tests/testing/files.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 namespace {
 
-using testing::ReadAll;
-using testing::Resize;
-using testing::SizeOf;
-using testing::TempDir;
-using testing::WriteAll;
+using test::ReadAll;
+using test::Resize;
+using test::SizeOf;
+using test::TempDir;
+using test::WriteAll;
 
 std::string Payload(size_t n, char seed) {
   std::string s(n, '\0');
@@ -250,15 +250,15 @@ TEST(RecordFile, OpenForAppendDropsTheTornTailAndContinues) {
 
 TEST(RecordFile, FailedWriteRollsBackToTheLastSync) {
   TempDir dir;
-  FaultInjectionEnv env;
+  FaultInjectionFileSystem fs;
   const std::string path = dir.File("fail.rec");
-  auto w = RecordWriter::Create(path, {}, &env);
+  auto w = RecordWriter::Create(path, {}, &fs);
   ASSERT_TRUE(w.ok());
   ASSERT_TRUE((*w)->Add("durable").ok());
   ASSERT_TRUE((*w)->Sync().ok());
   const uint64_t synced = (*w)->synced_size();
 
-  env.FailNthAppend(1, /*partial_bytes=*/5);  // half a frame reaches the file
+  fs.FailNthAppend(1, /*partial_bytes=*/5);  // half a frame reaches the file
   ASSERT_TRUE((*w)->Add("lost").ok());
   Status s = (*w)->Sync();
   EXPECT_EQ(s.code(), Status::Code::kIoError);
@@ -266,7 +266,7 @@ TEST(RecordFile, FailedWriteRollsBackToTheLastSync) {
   EXPECT_EQ(SizeOf(path), synced);
   EXPECT_EQ((*w)->size(), synced);
 
-  env.FailNthSync(1);
+  fs.FailNthSync(1);
   ASSERT_TRUE((*w)->Add("lost too").ok());
   EXPECT_EQ((*w)->Sync().code(), Status::Code::kIoError);
   EXPECT_EQ(SizeOf(path), synced);
@@ -278,14 +278,14 @@ TEST(RecordFile, FailedWriteRollsBackToTheLastSync) {
 
 TEST(RecordFile, FailedRollbackBreaksTheWriter) {
   TempDir dir;
-  FaultInjectionEnv env;
-  auto w = RecordWriter::Create(dir.File("broken.rec"), {}, &env);
+  FaultInjectionFileSystem fs;
+  auto w = RecordWriter::Create(dir.File("broken.rec"), {}, &fs);
   ASSERT_TRUE(w.ok());
-  env.FailNthSync(1);
-  env.set_fail_truncate(true);
+  fs.FailNthSync(1);
+  fs.set_fail_truncate(true);
   ASSERT_TRUE((*w)->Add("x").ok());
   EXPECT_EQ((*w)->Sync().code(), Status::Code::kIoError);
-  env.Reset();
+  fs.Reset();
   EXPECT_EQ((*w)->Add("y").code(), Status::Code::kFailedPrecondition);
   EXPECT_EQ((*w)->Sync().code(), Status::Code::kFailedPrecondition);
 }
@@ -313,4 +313,4 @@ TEST(RecordFile, ContentTagNames) {
 }
 
 }  // namespace
-}  // namespace mimic::transport
+}  // namespace mimic::storage

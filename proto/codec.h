@@ -1,7 +1,9 @@
-// The proto envelopes at the process boundary: encoding with a check that the sender filled in what
-// receivers require, and decoding with validation, so a receiver never looks inside a message that
-// is too large, unparsable, without a body, or of a schema version it does not know. Every
-// failure is kInvalidArgument with a message naming the message type and what is wrong, e.g.
+// The proto envelopes at the process boundary, on the wire and on disk alike (so both
+// common/transport and common/storage use it): encoding with a check that the sender filled in
+// what receivers require, and decoding with validation, so a receiver never looks inside a
+// message that is too large, unparsable, without a body, or of a schema version it does not
+// know. Every failure is kInvalidArgument with a message naming the message type and what is wrong,
+// e.g.
 //   "ActorToLearner: 70000000 bytes exceeds the limit of 67108864"
 //   "ActorToLearner: not a valid protobuf (12 bytes)"
 //   "ActorToLearner: no body set"
@@ -24,25 +26,23 @@
 #include "common/core/status.h"
 #include "proto/mimic.pb.h"
 
-namespace mimic::transport {
+namespace mimic::proto {
 
 // The schema_version every top-level message (and every nested message that has the field)
 // carries. Receivers refuse any other value, including 0 (not set).
 inline constexpr uint32_t kSchemaVersion = 1;
 // Default size limit of one encoded message (a WeightSnapshot of the paper's network is ~3 MB).
 inline constexpr size_t kMaxMessageBytes = 64u << 20;
-// The PUB/SUB topic frame of WeightSnapshot messages.
-inline constexpr std::string_view kSnapshotTopic = "snapshot";
 
 // Checks the body is set (for the oneof envelopes) and every schema_version is kSchemaVersion.
 // A DatasetRecord may lack a transition (DatasetLog writes such records as commit markers).
-Status Validate(const proto::ActorToLearner& message);
-Status Validate(const proto::LearnerToActor& message);
-Status Validate(const proto::WeightSnapshot& message);
-Status Validate(const proto::EvalReport& message);
-Status Validate(const proto::TransitionBatch& message);
-Status Validate(const proto::DatasetRecord& message);
-Status Validate(const proto::Checkpoint& message);
+Status Validate(const ActorToLearner& message);
+Status Validate(const LearnerToActor& message);
+Status Validate(const WeightSnapshot& message);
+Status Validate(const EvalReport& message);
+Status Validate(const TransitionBatch& message);
+Status Validate(const DatasetRecord& message);
+Status Validate(const Checkpoint& message);
 
 // Validates message and serializes it into *out (replacing its contents); kInvalidArgument when it
 // is invalid or its encoding exceeds max_bytes.
@@ -64,8 +64,8 @@ Result<Message> Decode(std::string_view bytes, size_t max_bytes = kMaxMessageByt
 }
 
 // "hello", "batch", "heartbeat", or "none": for log lines.
-const char* BodyName(const proto::ActorToLearner& message);
+const char* BodyName(const ActorToLearner& message);
 // "ack" or "none".
-const char* BodyName(const proto::LearnerToActor& message);
+const char* BodyName(const LearnerToActor& message);
 
-}  // namespace mimic::transport
+}  // namespace mimic::proto

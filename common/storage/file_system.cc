@@ -1,4 +1,4 @@
-#include "common/transport/env.h"
+#include "common/storage/file_system.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace mimic::transport {
+namespace mimic::storage {
 namespace {
 
 Status PosixError(const std::string& what, const std::string& path, int err) {
@@ -93,7 +93,7 @@ class PosixFileLock final : public FileLock {
   int fd_;
 };
 
-class PosixEnv final : public Env {
+class PosixFileSystem final : public FileSystem {
  public:
   Result<std::unique_ptr<SequentialFile>> NewSequentialFile(const std::string& path) override {
     int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -169,9 +169,10 @@ class PosixEnv final : public Env {
 
 }  // namespace
 
-Env* Env::Default() {
-  static Env* const env = new PosixEnv;  // never destroyed: usable from other statics' destructors
-  return env;
+FileSystem* FileSystem::Default() {
+  static FileSystem* const fs =
+      new PosixFileSystem;  // never destroyed: usable from other statics' destructors
+  return fs;
 }
 
 std::string DirName(const std::string& path) {
@@ -181,8 +182,8 @@ std::string DirName(const std::string& path) {
   return path.substr(0, slash);
 }
 
-Result<std::string> ReadFileToString(Env* env, const std::string& path) {
-  auto file = env->NewSequentialFile(path);
+Result<std::string> ReadFileToString(FileSystem* fs, const std::string& path) {
+  auto file = fs->NewSequentialFile(path);
   if (!file.ok()) return file.status();
   std::string out;
   constexpr size_t kChunk = 1 << 16;
@@ -196,4 +197,4 @@ Result<std::string> ReadFileToString(Env* env, const std::string& path) {
   }
 }
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

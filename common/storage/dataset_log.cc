@@ -1,13 +1,13 @@
-#include "common/transport/dataset_log.h"
+#include "common/storage/dataset_log.h"
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 
 #include "common/core/logging.h"
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 namespace {
 
 RecordFileOptions FileOptions(const DatasetLogOptions& o) {
@@ -32,9 +32,9 @@ struct ScanResult {
 // Scans path's committed prefix, or its first limit bytes, calling on_record per committed record.
 // Records wait in a reused pool until their commit marker, so a callback never sees an
 // uncommitted record.
-Status Scan(const std::string& path, const DatasetLogOptions& options, Env* env, uint64_t limit,
-            const DatasetRecordCallback& on_record, ScanResult* out) {
-  auto reader = RecordReader::Open(path, FileOptions(options), env);
+Status Scan(const std::string& path, const DatasetLogOptions& options, FileSystem* fs,
+            uint64_t limit, const DatasetRecordCallback& on_record, ScanResult* out) {
+  auto reader = RecordReader::Open(path, FileOptions(options), fs);
   if (!reader.ok()) return reader.status();
   RecordReader& r = **reader;
   std::vector<proto::DatasetRecord> pool;
@@ -84,11 +84,11 @@ Status Scan(const std::string& path, const DatasetLogOptions& options, Env* env,
   return Status::Ok();
 }
 
-Status ScanForRecovery(const std::string& path, const DatasetLogOptions& options, Env* env,
+Status ScanForRecovery(const std::string& path, const DatasetLogOptions& options, FileSystem* fs,
                        const DatasetRecordCallback& on_record, ScanResult* scan,
                        DatasetLogRecovery* recovery) {
-  MIMIC_RETURN_IF_ERROR(Scan(path, options, env, UINT64_MAX, on_record, scan));
-  auto size = env->FileSize(path);
+  MIMIC_RETURN_IF_ERROR(Scan(path, options, fs, UINT64_MAX, on_record, scan));
+  auto size = fs->FileSize(path);
   if (!size.ok()) return size.status();
   recovery->records = scan->committed_records;
   recovery->valid_bytes = scan->committed_bytes;
@@ -109,23 +109,23 @@ Status ScanForRecovery(const std::string& path, const DatasetLogOptions& options
 
 }  // namespace
 
-DatasetLog::DatasetLog(std::string path, const DatasetLogOptions& options, Env* env)
-    : path_(std::move(path)), options_(options), env_(env) {}
+DatasetLog::DatasetLog(std::string path, const DatasetLogOptions& options, FileSystem* fs)
+    : path_(std::move(path)), options_(options), fs_(fs) {}
 
 DatasetLog::~DatasetLog() = default;
 
 Result<std::unique_ptr<DatasetLog>> DatasetLog::Open(const std::string& path,
                                                      const DatasetLogOptions& options,
                                                      const DatasetRecordCallback& on_record,
-                                                     Env* env) {
-  std::unique_ptr<DatasetLog> log(new DatasetLog(path, options, env));
-  Status exists = env->FileExists(path);
+                                                     FileSystem* fs) {
+  std::unique_ptr<DatasetLog> log(new DatasetLog(path, options, fs));
+  Status exists = fs->FileExists(path);
   if (!exists.ok() && exists.code() != Status::Code::kNotFound) return exists;
   if (!exists.ok()) {
     if (!options.create_if_missing) return Status::NotFound("dataset log " + path + " not found");
-    auto writer = RecordWriter::Create(path, FileOptions(options), env);
+    auto writer = RecordWriter::Create(path, FileOptions(options), fs);
     if (!writer.ok()) return writer.status();
-    auto lock = env->LockFile(path);
+    auto lock = fs->LockFile(path);
     if (!lock.ok()) return lock.status();
     log->lock_ = std::move(*lock);
     log->writer_ = std::move(*writer);
@@ -136,11 +136,11 @@ Result<std::unique_ptr<DatasetLog>> DatasetLog::Open(const std::string& path,
     return log;
   }
 
-  auto lock = env->LockFile(path);
+  auto lock = fs->LockFile(path);
   if (!lock.ok()) return lock.status();
   log->lock_ = std::move(*lock);
   ScanResult scan;
-  MIMIC_RETURN_IF_ERROR(ScanForRecovery(path, options, env, on_record, &scan, &log->recovery_));
+  MIMIC_RETURN_IF_ERROR(ScanForRecovery(path, options, fs, on_record, &scan, &log->recovery_));
   const DatasetLogRecovery& rec = log->recovery_;
   if (rec.dropped_bytes > 0) {
     spdlog::warn(
@@ -149,7 +149,7 @@ Result<std::unique_ptr<DatasetLog>> DatasetLog::Open(const std::string& path,
         LogValue(path), rec.valid_bytes, rec.dropped_bytes, rec.dropped_records,
         LogValue(rec.stop_reason));
   }
-  auto writer = RecordWriter::OpenForAppend(path, scan.committed_bytes, FileOptions(options), env);
+  auto writer = RecordWriter::OpenForAppend(path, scan.committed_bytes, FileOptions(options), fs);
   if (!writer.ok()) return writer.status();
   log->writer_ = std::move(*writer);
   log->committed_bytes_ = scan.committed_bytes;
@@ -224,7 +224,7 @@ Status DatasetLog::Stage(const proto::TransitionBatch& batch) {
     return Status::OutOfRange(where() + " would take the staged bytes past max_commit_bytes=" +
                               std::to_string(options_.max_commit_bytes) + "; commit first");
   }
-  scratch_.set_schema_version(kSchemaVersion);
+  scratch_.set_schema_version(proto::kSchemaVersion);
   scratch_.set_batch_sequence(batch.sequence());
   for (const proto::Transition& t : batch.transitions()) {
     *scratch_.mutable_transition() = t;  // reuses the repeated fields' capacity
@@ -245,7 +245,7 @@ Status DatasetLog::Commit() {
   MIMIC_RETURN_IF_ERROR(Usable());
   if (next_index_ == record_count_) return Status::Ok();
   proto::DatasetRecord marker;
-  marker.set_schema_version(kSchemaVersion);
+  marker.set_schema_version(proto::kSchemaVersion);
   marker.set_index(next_index_);
   Status s = writer_->AddMessage(marker);
   if (s.ok()) s = writer_->Sync();
@@ -290,14 +290,14 @@ Status DatasetLog::TruncateTo(uint64_t bytes) {
   if (bytes == committed_bytes_) return Status::Ok();
   MIMIC_RETURN_IF_ERROR(writer_->Flush());
   ScanResult scan;
-  MIMIC_RETURN_IF_ERROR(Scan(path_, options_, env_, bytes, nullptr, &scan));
+  MIMIC_RETURN_IF_ERROR(Scan(path_, options_, fs_, bytes, nullptr, &scan));
   if (scan.committed_bytes != bytes || scan.frames_end != bytes) {
     return Status::InvalidArgument(std::to_string(bytes) + " is not a commit boundary of " + path_ +
                                    " (the nearest one below is " +
                                    std::to_string(scan.committed_bytes) + ")");
   }
   writer_.reset();
-  auto writer = RecordWriter::OpenForAppend(path_, bytes, FileOptions(options_), env_);
+  auto writer = RecordWriter::OpenForAppend(path_, bytes, FileOptions(options_), fs_);
   if (!writer.ok()) {
     broken_ = "reopening after TruncateTo failed: " + writer.status().ToString();
     return writer.status();
@@ -314,14 +314,15 @@ Status DatasetLog::TruncateTo(uint64_t bytes) {
 }
 
 Status ReadDatasetLog(const std::string& path, const DatasetRecordCallback& on_record,
-                      DatasetLogRecovery* recovery, const DatasetLogOptions& options, Env* env) {
+                      DatasetLogRecovery* recovery, const DatasetLogOptions& options,
+                      FileSystem* fs) {
   ScanResult scan;
   DatasetLogRecovery local;
   DatasetLogOptions unlimited = options;
   unlimited.max_dropped_bytes = UINT64_MAX;  // reading drops nothing, so any tail is reportable
-  MIMIC_RETURN_IF_ERROR(ScanForRecovery(path, unlimited, env, on_record, &scan, &local));
+  MIMIC_RETURN_IF_ERROR(ScanForRecovery(path, unlimited, fs, on_record, &scan, &local));
   if (recovery) *recovery = local;
   return Status::Ok();
 }
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

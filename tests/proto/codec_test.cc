@@ -1,15 +1,15 @@
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "tests/transport/test_util.h"
+#include "tests/testing/files.h"
 
-namespace mimic::transport {
+namespace mimic::proto {
 namespace {
 
-using testing::MakeBatch;
+using test::MakeBatch;
 
 proto::ActorToLearner Hello() {
   proto::ActorToLearner m;
@@ -189,4 +189,4 @@ TEST(Codec, DatasetRecordMayBeACommitMarker) {
 }
 
 }  // namespace
-}  // namespace mimic::transport
+}  // namespace mimic::proto

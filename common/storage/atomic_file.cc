@@ -1,34 +1,34 @@
-#include "common/transport/atomic_file.h"
+#include "common/storage/atomic_file.h"
 
 #include <google/protobuf/message_lite.h>
 
-#include "common/transport/record_file.h"
+#include "common/storage/record_file.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 Status ReplaceFileAtomically(const std::string& path, std::string_view contents,
-                             const AtomicFileOptions& options, Env* env) {
+                             const AtomicFileOptions& options, FileSystem* fs) {
   const std::string tmp = path + ".tmp";
   Status s;
   {
-    auto file = env->NewWritableFile(tmp, options.permissions);
+    auto file = fs->NewWritableFile(tmp, options.permissions);
     if (!file.ok()) return file.status();
     s = (*file)->Append(contents);
     if (s.ok() && options.sync) s = (*file)->Sync();
     Status closed = (*file)->Close();
     if (s.ok()) s = closed;
   }
-  if (s.ok()) s = env->RenameFile(tmp, path);
+  if (s.ok()) s = fs->RenameFile(tmp, path);
   if (!s.ok()) {
-    env->RemoveFile(tmp);  // best effort: a stale temporary is harmless
+    fs->RemoveFile(tmp);  // best effort: a stale temporary is harmless
     return s;
   }
-  if (options.sync) return env->SyncDir(DirName(path));
+  if (options.sync) return fs->SyncDir(DirName(path));
   return Status::Ok();
 }
 
 Status WriteFramedFile(const std::string& path, uint32_t content, std::string_view payload,
-                       const AtomicFileOptions& options, Env* env) {
+                       const AtomicFileOptions& options, FileSystem* fs) {
   if (payload.empty() || payload.size() > UINT32_MAX) {
     return Status::InvalidArgument("framed file " + path + ": payload of " +
                                    std::to_string(payload.size()) + " bytes (must be 1..2^32-1)");
@@ -36,25 +36,25 @@ Status WriteFramedFile(const std::string& path, uint32_t content, std::string_vi
   std::string bytes = EncodeFileHeader(content);
   bytes.reserve(bytes.size() + kFrameHeaderBytes + payload.size());
   AppendFrame(payload, &bytes);
-  return ReplaceFileAtomically(path, bytes, options, env);
+  return ReplaceFileAtomically(path, bytes, options, fs);
 }
 
 Status WriteMessageFile(const std::string& path, uint32_t content,
                         const google::protobuf::MessageLite& message,
-                        const AtomicFileOptions& options, Env* env) {
+                        const AtomicFileOptions& options, FileSystem* fs) {
   std::string payload;
   if (!message.SerializeToString(&payload)) {
     return Status::InvalidArgument("cannot serialize " + message.GetTypeName() + " for " + path);
   }
-  return WriteFramedFile(path, content, payload, options, env);
+  return WriteFramedFile(path, content, payload, options, fs);
 }
 
 Result<std::string> ReadFramedFile(const std::string& path, uint32_t content, uint32_t max_bytes,
-                                   Env* env) {
+                                   FileSystem* fs) {
   RecordFileOptions options;
   options.content = content;
   options.max_record_bytes = max_bytes;
-  auto reader = RecordReader::Open(path, options, env);
+  auto reader = RecordReader::Open(path, options, fs);
   if (!reader.ok()) return reader.status();
   std::string_view payload;
   auto got = (*reader)->Next(&payload);
@@ -76,4 +76,4 @@ Result<std::string> ReadFramedFile(const std::string& path, uint32_t content, ui
   return out;
 }
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

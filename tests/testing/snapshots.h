@@ -11,7 +11,7 @@
 #include "common/net/snapshot.h"
 #include "proto/mimic.pb.h"
 
-namespace mimic::evaluator {
+namespace mimic::test {
 
 // Version v has samples_seen 1000 v and epoch v; opponents 1 gives the keeper task's 66 inputs.
 inline proto::WeightSnapshot TinySnapshot(uint64_t version, int opponents = 0, bool final = false) {
@@ -28,4 +28,4 @@ inline proto::WeightSnapshot TinySnapshot(uint64_t version, int opponents = 0, b
   return s;
 }
 
-}  // namespace mimic::evaluator
+}  // namespace mimic::test

@@ -1,8 +1,8 @@
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
 #include <climits>
 
-namespace mimic::transport {
+namespace mimic::proto {
 namespace {
 
 // "ActorToLearner" for mimic.proto.ActorToLearner; only built for error messages.
@@ -30,7 +30,7 @@ std::string Indexed(const std::string& prefix, const char* field, int i) {
   return prefix + "." + field + "[" + std::to_string(i) + "]";
 }
 
-Status ValidateBatch(const proto::TransitionBatch& b, const std::string& where) {
+Status ValidateBatch(const TransitionBatch& b, const std::string& where) {
   MIMIC_RETURN_IF_ERROR(CheckVersion(b.schema_version(), [&] { return where; }));
   for (int i = 0; i < b.transitions_size(); ++i) {
     MIMIC_RETURN_IF_ERROR(CheckVersion(b.transitions(i).schema_version(),
@@ -45,44 +45,44 @@ Status ValidateBatch(const proto::TransitionBatch& b, const std::string& where) 
 
 }  // namespace
 
-Status Validate(const proto::ActorToLearner& m) {
+Status Validate(const ActorToLearner& m) {
   switch (m.body_case()) {
-    case proto::ActorToLearner::kHello:
+    case ActorToLearner::kHello:
       return CheckVersion(m.hello().schema_version(), [] { return "ActorToLearner.hello"; });
-    case proto::ActorToLearner::kBatch:
+    case ActorToLearner::kBatch:
       return ValidateBatch(m.batch(), "ActorToLearner.batch");
-    case proto::ActorToLearner::kHeartbeat:
+    case ActorToLearner::kHeartbeat:
       return CheckVersion(m.heartbeat().schema_version(),
                           [] { return "ActorToLearner.heartbeat"; });
-    case proto::ActorToLearner::BODY_NOT_SET:
+    case ActorToLearner::BODY_NOT_SET:
       break;
   }
   return Status::InvalidArgument("ActorToLearner: no body set");
 }
 
-Status Validate(const proto::LearnerToActor& m) {
+Status Validate(const LearnerToActor& m) {
   switch (m.body_case()) {
-    case proto::LearnerToActor::kAck:
+    case LearnerToActor::kAck:
       return CheckVersion(m.ack().schema_version(), [] { return "LearnerToActor.ack"; });
-    case proto::LearnerToActor::BODY_NOT_SET:
+    case LearnerToActor::BODY_NOT_SET:
       break;
   }
   return Status::InvalidArgument("LearnerToActor: no body set");
 }
 
-Status Validate(const proto::WeightSnapshot& m) {
+Status Validate(const WeightSnapshot& m) {
   return CheckVersion(m.schema_version(), [] { return "WeightSnapshot"; });
 }
 
-Status Validate(const proto::EvalReport& m) {
+Status Validate(const EvalReport& m) {
   return CheckVersion(m.schema_version(), [] { return "EvalReport"; });
 }
 
-Status Validate(const proto::TransitionBatch& m) {
+Status Validate(const TransitionBatch& m) {
   return ValidateBatch(m, "TransitionBatch");
 }
 
-Status Validate(const proto::DatasetRecord& m) {
+Status Validate(const DatasetRecord& m) {
   MIMIC_RETURN_IF_ERROR(CheckVersion(m.schema_version(), [] { return "DatasetRecord"; }));
   if (m.has_transition()) {
     MIMIC_RETURN_IF_ERROR(
@@ -91,7 +91,7 @@ Status Validate(const proto::DatasetRecord& m) {
   return Status::Ok();
 }
 
-Status Validate(const proto::Checkpoint& m) {
+Status Validate(const Checkpoint& m) {
   MIMIC_RETURN_IF_ERROR(CheckVersion(m.schema_version(), [] { return "Checkpoint"; }));
   if (m.has_weights()) {
     MIMIC_RETURN_IF_ERROR(
@@ -130,31 +130,31 @@ Status DecodeInto(std::string_view bytes, Message* out, size_t max_bytes) {
 #define MIMIC_CODEC_INSTANTIATE(T)                                           \
   template Status Encode<T>(const T& message, std::string* out, size_t max); \
   template Status DecodeInto<T>(std::string_view bytes, T * out, size_t max);
-MIMIC_CODEC_INSTANTIATE(proto::ActorToLearner)
-MIMIC_CODEC_INSTANTIATE(proto::LearnerToActor)
-MIMIC_CODEC_INSTANTIATE(proto::WeightSnapshot)
-MIMIC_CODEC_INSTANTIATE(proto::EvalReport)
-MIMIC_CODEC_INSTANTIATE(proto::TransitionBatch)
-MIMIC_CODEC_INSTANTIATE(proto::DatasetRecord)
-MIMIC_CODEC_INSTANTIATE(proto::Checkpoint)
+MIMIC_CODEC_INSTANTIATE(ActorToLearner)
+MIMIC_CODEC_INSTANTIATE(LearnerToActor)
+MIMIC_CODEC_INSTANTIATE(WeightSnapshot)
+MIMIC_CODEC_INSTANTIATE(EvalReport)
+MIMIC_CODEC_INSTANTIATE(TransitionBatch)
+MIMIC_CODEC_INSTANTIATE(DatasetRecord)
+MIMIC_CODEC_INSTANTIATE(Checkpoint)
 #undef MIMIC_CODEC_INSTANTIATE
 
-const char* BodyName(const proto::ActorToLearner& m) {
+const char* BodyName(const ActorToLearner& m) {
   switch (m.body_case()) {
-    case proto::ActorToLearner::kHello:
+    case ActorToLearner::kHello:
       return "hello";
-    case proto::ActorToLearner::kBatch:
+    case ActorToLearner::kBatch:
       return "batch";
-    case proto::ActorToLearner::kHeartbeat:
+    case ActorToLearner::kHeartbeat:
       return "heartbeat";
-    case proto::ActorToLearner::BODY_NOT_SET:
+    case ActorToLearner::BODY_NOT_SET:
       break;
   }
   return "none";
 }
 
-const char* BodyName(const proto::LearnerToActor& m) {
-  return m.body_case() == proto::LearnerToActor::kAck ? "ack" : "none";
+const char* BodyName(const LearnerToActor& m) {
+  return m.body_case() == LearnerToActor::kAck ? "ack" : "none";
 }
 
-}  // namespace mimic::transport
+}  // namespace mimic::proto

@@ -1,4 +1,4 @@
-#include "common/transport/record_file.h"
+#include "common/storage/record_file.h"
 
 #include <google/protobuf/message_lite.h>
 
@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <cstring>
 
-#include "common/transport/atomic_file.h"
-#include "common/transport/coding.h"
+#include "common/storage/atomic_file.h"
+#include "common/storage/coding.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 std::string ContentTagName(uint32_t tag) {
   std::string name;
@@ -74,12 +74,11 @@ RecordWriter::~RecordWriter() {
 
 Result<std::unique_ptr<RecordWriter>> RecordWriter::Create(const std::string& path,
                                                            const RecordFileOptions& options,
-                                                           Env* env) {
+                                                           FileSystem* fs) {
   AtomicFileOptions atomic;
   atomic.sync = options.fsync;
-  MIMIC_RETURN_IF_ERROR(
-      ReplaceFileAtomically(path, EncodeFileHeader(options.content), atomic, env));
-  auto file = env->ReopenWritableFile(path);
+  MIMIC_RETURN_IF_ERROR(ReplaceFileAtomically(path, EncodeFileHeader(options.content), atomic, fs));
+  auto file = fs->ReopenWritableFile(path);
   if (!file.ok()) return file.status();
   return std::unique_ptr<RecordWriter>(new RecordWriter(path, std::move(*file), options));
 }
@@ -87,12 +86,12 @@ Result<std::unique_ptr<RecordWriter>> RecordWriter::Create(const std::string& pa
 Result<std::unique_ptr<RecordWriter>> RecordWriter::OpenForAppend(const std::string& path,
                                                                   uint64_t valid_bytes,
                                                                   const RecordFileOptions& options,
-                                                                  Env* env) {
+                                                                  FileSystem* fs) {
   if (valid_bytes < kRecordFileHeaderBytes) {
     return Status::InvalidArgument("append to " + path + " after " + std::to_string(valid_bytes) +
                                    " bytes: inside the file header");
   }
-  auto file = env->ReopenWritableFile(path);
+  auto file = fs->ReopenWritableFile(path);
   if (!file.ok()) return file.status();
   WritableFile& f = **file;
   if (f.Size() < valid_bytes) {
@@ -216,8 +215,8 @@ RecordReader::~RecordReader() = default;
 
 Result<std::unique_ptr<RecordReader>> RecordReader::Open(const std::string& path,
                                                          const RecordFileOptions& options,
-                                                         Env* env) {
-  auto file = env->NewSequentialFile(path);
+                                                         FileSystem* fs) {
+  auto file = fs->NewSequentialFile(path);
   if (!file.ok()) return file.status();
   std::unique_ptr<RecordReader> r(new RecordReader(path, std::move(*file), options));
   auto have = r->Fill(kRecordFileHeaderBytes);
@@ -328,4 +327,4 @@ Status RecordReader::stop_status() const {
   return Status::Corruption(path_ + ": " + stop_reason());
 }
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

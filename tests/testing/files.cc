@@ -1,4 +1,4 @@
-#include "tests/transport/test_util.h"
+#include "tests/testing/files.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -8,12 +8,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/transport/codec.h"
+#include "proto/codec.h"
 
-namespace mimic::transport::testing {
+namespace mimic::test {
 
 TempDir::TempDir() {
-  std::string pattern = "/tmp/mimic-transport-test-XXXXXX";
+  std::string pattern = "/tmp/mimic-test-XXXXXX";
   char* made = mkdtemp(pattern.data());
   if (made == nullptr) ADD_FAILURE() << "mkdtemp failed";
   path_ = pattern;
@@ -50,7 +50,7 @@ void Resize(const std::string& path, uint64_t size) {
 
 proto::Transition MakeTransition(uint64_t actor_id, uint32_t step, int num_features) {
   proto::Transition t;
-  t.set_schema_version(kSchemaVersion);
+  t.set_schema_version(proto::kSchemaVersion);
   for (int i = 0; i < num_features; ++i) {
     t.add_features(static_cast<float>((static_cast<int>(step) * 31 + i * 7) % 200) / 100.0f - 1.0f);
   }
@@ -67,7 +67,7 @@ proto::Transition MakeTransition(uint64_t actor_id, uint32_t step, int num_featu
 
 proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n, int num_features) {
   proto::TransitionBatch b;
-  b.set_schema_version(kSchemaVersion);
+  b.set_schema_version(proto::kSchemaVersion);
   b.set_actor_id(actor_id);
   b.set_sequence(sequence);
   for (int i = 0; i < n; ++i) {
@@ -77,4 +77,4 @@ proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n, in
   return b;
 }
 
-}  // namespace mimic::transport::testing
+}  // namespace mimic::test

@@ -24,11 +24,11 @@
 #include <vector>
 
 #include "common/core/status.h"
-#include "common/transport/env.h"
-#include "common/transport/record_file.h"
+#include "common/storage/file_system.h"
+#include "common/storage/record_file.h"
 #include "proto/mimic.pb.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 struct DatasetLogOptions {
   // Largest encoded DatasetRecord (one is ~330 bytes with 66 features); longer frames are
@@ -73,7 +73,7 @@ class DatasetLog {
   static Result<std::unique_ptr<DatasetLog>> Open(const std::string& path,
                                                   const DatasetLogOptions& options,
                                                   const DatasetRecordCallback& on_record,
-                                                  Env* env = Env::Default());
+                                                  FileSystem* fs = FileSystem::Default());
   ~DatasetLog();  // drops whatever is staged and not committed
   DatasetLog(const DatasetLog&) = delete;
   DatasetLog& operator=(const DatasetLog&) = delete;
@@ -117,13 +117,13 @@ class DatasetLog {
   const std::string& path() const { return path_; }
 
  private:
-  DatasetLog(std::string path, const DatasetLogOptions& options, Env* env);
+  DatasetLog(std::string path, const DatasetLogOptions& options, FileSystem* fs);
   Status Usable() const;
   void ForgetStaged();
 
   std::string path_;
   DatasetLogOptions options_;
-  Env* env_;
+  FileSystem* fs_;
   std::unique_ptr<FileLock> lock_;  // declared first: released last
   std::unique_ptr<RecordWriter> writer_;
   DatasetLogRecovery recovery_;
@@ -141,6 +141,6 @@ class DatasetLog {
 // and tests); *recovery (may be null) says what Open would drop. Errors as for Open.
 Status ReadDatasetLog(const std::string& path, const DatasetRecordCallback& on_record,
                       DatasetLogRecovery* recovery, const DatasetLogOptions& options = {},
-                      Env* env = Env::Default());
+                      FileSystem* fs = FileSystem::Default());
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "common/transport/dataset_log.h"
-#include "tests/transport/test_util.h"
+#include "common/storage/dataset_log.h"
+#include "tests/testing/files.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -25,16 +25,16 @@ void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
 
-namespace mimic::transport {
+namespace mimic::storage {
 namespace {
 
 TEST(DatasetLogAllocations, StageAndCommitDoNotAllocatePerRecord) {
-  testing::TempDir dir;
+  test::TempDir dir;
   DatasetLogOptions options;
   options.fsync = false;  // counting allocations, not waiting for the disk
   auto log = DatasetLog::Open(dir.File("dataset.log"), options, nullptr);
   ASSERT_TRUE(log.ok());
-  proto::TransitionBatch batch = testing::MakeBatch(1, 1, 256);
+  proto::TransitionBatch batch = test::MakeBatch(1, 1, 256);
   ASSERT_TRUE((*log)->AppendBatch(batch).ok());  // warm-up: buffers and the cursor exist now
   for (uint64_t sequence = 2; sequence <= 4; ++sequence) {
     batch.set_sequence(sequence);
@@ -47,4 +47,4 @@ TEST(DatasetLogAllocations, StageAndCommitDoNotAllocatePerRecord) {
 }
 
 }  // namespace
-}  // namespace mimic::transport
+}  // namespace mimic::storage

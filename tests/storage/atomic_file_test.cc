@@ -1,23 +1,23 @@
-#include "common/transport/atomic_file.h"
+#include "common/storage/atomic_file.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <filesystem>
 
-#include "common/transport/codec.h"
-#include "common/transport/fault_env.h"
-#include "common/transport/record_file.h"
-#include "tests/transport/test_util.h"
+#include "common/storage/fault_file_system.h"
+#include "common/storage/record_file.h"
+#include "proto/codec.h"
+#include "tests/testing/files.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 namespace {
 
-using testing::ReadAll;
-using testing::Resize;
-using testing::SizeOf;
-using testing::TempDir;
-using testing::WriteAll;
+using test::ReadAll;
+using test::Resize;
+using test::SizeOf;
+using test::TempDir;
+using test::WriteAll;
 
 TEST(AtomicFile, ReplaceWritesAndReplaces) {
   TempDir dir;
@@ -47,15 +47,15 @@ TEST(AtomicFile, MessageFileRoundTripsThroughTheCodec) {
   TempDir dir;
   const std::string path = dir.File("checkpoint.pb");
   proto::Checkpoint c;
-  c.set_schema_version(kSchemaVersion);
+  c.set_schema_version(proto::kSchemaVersion);
   c.set_dataset_records(1234);
   c.set_dataset_bytes(98765);
-  c.mutable_weights()->set_schema_version(kSchemaVersion);
+  c.mutable_weights()->set_schema_version(proto::kSchemaVersion);
   c.mutable_weights()->set_version(7);
   ASSERT_TRUE(WriteMessageFile(path, kCheckpointContent, c).ok());
   auto bytes = ReadFramedFile(path, kCheckpointContent);
   ASSERT_TRUE(bytes.ok());
-  auto back = Decode<proto::Checkpoint>(*bytes);
+  auto back = proto::Decode<proto::Checkpoint>(*bytes);
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(back->dataset_bytes(), 98765u);
   EXPECT_EQ(back->weights().version(), 7u);
@@ -115,22 +115,22 @@ TEST(AtomicFile, CrashBetweenWriteAndRenameKeepsTheOldFile) {
 
 TEST(AtomicFile, FailuresLeaveTheOldFileIntact) {
   TempDir dir;
-  FaultInjectionEnv env;
+  FaultInjectionFileSystem fs;
   const std::string path = dir.File("ckpt");
-  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "old", {}, &env).ok());
+  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "old", {}, &fs).ok());
 
-  env.FailNthAppend(1, /*partial_bytes=*/7);
-  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &env).code(),
+  fs.FailNthAppend(1, /*partial_bytes=*/7);
+  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &fs).code(),
             Status::Code::kIoError);
   EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "old");
 
-  env.FailNthSync(1);
-  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &env).code(),
+  fs.FailNthSync(1);
+  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &fs).code(),
             Status::Code::kIoError);
   EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "old");
 
-  env.set_fail_rename(true);
-  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &env).code(),
+  fs.set_fail_rename(true);
+  EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &fs).code(),
             Status::Code::kIoError);
   EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "old");
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
@@ -148,4 +148,4 @@ TEST(AtomicFile, PermissionsApplyToTheNewFile) {
 }
 
 }  // namespace
-}  // namespace mimic::transport
+}  // namespace mimic::storage

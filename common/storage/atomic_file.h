@@ -8,13 +8,13 @@
 #include <string_view>
 
 #include "common/core/status.h"
-#include "common/transport/env.h"
+#include "common/storage/file_system.h"
 
 namespace google::protobuf {
 class MessageLite;
 }
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 struct AtomicFileOptions {
   int permissions = 0644;  // of the new file (0600 for secret keys)
@@ -27,21 +27,25 @@ struct AtomicFileOptions {
 // may be left and is overwritten by the next call. On error path is untouched and the temporary
 // file removed when the error came before the rename. REQUIRES one writer per path at a time.
 Status ReplaceFileAtomically(const std::string& path, std::string_view contents,
-                             const AtomicFileOptions& options = {}, Env* env = Env::Default());
+                             const AtomicFileOptions& options = {},
+                             FileSystem* fs = FileSystem::Default());
 
 // Replaces path atomically by a record file (record_file.h) tagged content that holds payload as
 // its single frame. REQUIRES 1 <= payload.size() < 4 GiB.
 Status WriteFramedFile(const std::string& path, uint32_t content, std::string_view payload,
-                       const AtomicFileOptions& options = {}, Env* env = Env::Default());
+                       const AtomicFileOptions& options = {},
+                       FileSystem* fs = FileSystem::Default());
 // WriteFramedFile of message's serialization.
 Status WriteMessageFile(const std::string& path, uint32_t content,
                         const google::protobuf::MessageLite& message,
-                        const AtomicFileOptions& options = {}, Env* env = Env::Default());
+                        const AtomicFileOptions& options = {},
+                        FileSystem* fs = FileSystem::Default());
 
 // The payload of a file WriteFramedFile wrote. kNotFound when path does not exist; kCorruption
 // when it is truncated, fails a checksum, or has bytes after the frame; kInvalidArgument when it
 // holds other content (content kAnyContent accepts any). A frame above max_bytes is corruption.
 Result<std::string> ReadFramedFile(const std::string& path, uint32_t content,
-                                   uint32_t max_bytes = 1u << 30, Env* env = Env::Default());
+                                   uint32_t max_bytes = 1u << 30,
+                                   FileSystem* fs = FileSystem::Default());
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 inline void EncodeFixed32(char* dst, uint32_t v) {
   for (int i = 0; i < 4; ++i) dst[i] = static_cast<char>((v >> (8 * i)) & 0xff);
@@ -28,4 +28,4 @@ inline void PutFixed32(std::string* dst, uint32_t v) {
 // CRC32 (zlib) of data.
 uint32_t Crc32(std::string_view data);
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

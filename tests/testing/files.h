@@ -1,5 +1,5 @@
-// Helpers shared by the transport tests: a scratch directory per test, whole-file reads and
-// writes, and realistic protos.
+// Files for tests: a scratch directory per test, whole-file reads and writes, and realistic
+// transitions and batches for the storage and transport suites.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 
 #include "proto/mimic.pb.h"
 
-namespace mimic::transport::testing {
+namespace mimic::test {
 
 // A fresh directory under /tmp, removed with everything in it on destruction.
 class TempDir {
@@ -35,4 +35,4 @@ proto::Transition MakeTransition(uint64_t actor_id, uint32_t step, int num_featu
 proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n,
                                  int num_features = 66);
 
-}  // namespace mimic::transport::testing
+}  // namespace mimic::test

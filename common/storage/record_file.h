@@ -18,13 +18,13 @@
 #include <string_view>
 
 #include "common/core/status.h"
-#include "common/transport/env.h"
+#include "common/storage/file_system.h"
 
 namespace google::protobuf {
 class MessageLite;
 }
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 inline constexpr std::string_view kRecordFileMagic = "MIMICREC";
 inline constexpr uint32_t kRecordFileVersion = 1;
@@ -93,14 +93,13 @@ class RecordWriter {
   // crash path either is what it was before or is a valid empty record file.
   static Result<std::unique_ptr<RecordWriter>> Create(const std::string& path,
                                                       const RecordFileOptions& options,
-                                                      Env* env = Env::Default());
+                                                      FileSystem* fs = FileSystem::Default());
   // Continues the record file at path after its first valid_bytes bytes: a longer file (a torn or
   // corrupt tail) is truncated to valid_bytes and the truncation synced.
   // REQUIRES valid_bytes is RecordReader::valid_bytes() of this file (a frame boundary).
-  static Result<std::unique_ptr<RecordWriter>> OpenForAppend(const std::string& path,
-                                                             uint64_t valid_bytes,
-                                                             const RecordFileOptions& options,
-                                                             Env* env = Env::Default());
+  static Result<std::unique_ptr<RecordWriter>> OpenForAppend(
+      const std::string& path, uint64_t valid_bytes, const RecordFileOptions& options,
+      FileSystem* fs = FileSystem::Default());
   // Closes without flushing: frames not yet written are lost, as in a crash. Call Sync or Close.
   ~RecordWriter();
   RecordWriter(const RecordWriter&) = delete;
@@ -152,7 +151,7 @@ class RecordReader {
   // options.content is set and the file holds other content.
   static Result<std::unique_ptr<RecordReader>> Open(const std::string& path,
                                                     const RecordFileOptions& options,
-                                                    Env* env = Env::Default());
+                                                    FileSystem* fs = FileSystem::Default());
   ~RecordReader();
   RecordReader(const RecordReader&) = delete;
   RecordReader& operator=(const RecordReader&) = delete;
@@ -196,4 +195,4 @@ class RecordReader {
   std::string stop_detail_;
 };
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

@@ -1,8 +1,8 @@
-#include "common/transport/coding.h"
+#include "common/storage/coding.h"
 
 #include <zlib.h>
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 uint32_t Crc32(std::string_view data) {
   uLong crc = crc32_z(0L, Z_NULL, 0);
@@ -10,4 +10,4 @@ uint32_t Crc32(std::string_view data) {
   return static_cast<uint32_t>(crc);
 }
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

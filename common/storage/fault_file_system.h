@@ -1,7 +1,7 @@
-// An Env for tests that fails on purpose. It wraps another Env (normally Env::Default()) and makes
-// a chosen write, sync, truncate or rename fail, so a test can check that the caller returns a
-// Status and leaves its files valid. A failing write can first put part of its data in the file,
-// as a full disk or a crash mid-write does.
+// An FileSystem for tests that fails on purpose. It wraps another FileSystem (normally
+// FileSystem::Default()) and makes a chosen write, sync, truncate or rename fail, so a test can
+// check that the caller returns a Status and leaves its files valid. A failing write can first put
+// part of its data in the file, as a full disk or a crash mid-write does.
 //
 // Thread safety: thread-safe.
 #pragma once
@@ -9,13 +9,13 @@
 #include <cstddef>
 #include <mutex>
 
-#include "common/transport/env.h"
+#include "common/storage/file_system.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 
-class FaultInjectionEnv final : public Env {
+class FaultInjectionFileSystem final : public FileSystem {
  public:
-  explicit FaultInjectionEnv(Env* base = Env::Default()) : base_(base) {}
+  explicit FaultInjectionFileSystem(FileSystem* base = FileSystem::Default()) : base_(base) {}
 
   // The n-th WritableFile::Append from now (n >= 1) fails once with kIoError, after writing its
   // first partial_bytes bytes.
@@ -31,7 +31,7 @@ class FaultInjectionEnv final : public Env {
   int appends() const;
   int syncs() const;
 
-  // Env
+  // FileSystem
   Result<std::unique_ptr<SequentialFile>> NewSequentialFile(const std::string& path) override;
   Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
                                                         int permissions) override;
@@ -52,7 +52,7 @@ class FaultInjectionEnv final : public Env {
   bool NextSyncFails();
   bool TruncateFails();
 
-  Env* base_;
+  FileSystem* base_;
   mutable std::mutex mu_;
   int appends_ = 0;
   int syncs_ = 0;
@@ -63,4 +63,4 @@ class FaultInjectionEnv final : public Env {
   bool fail_rename_ = false;
 };
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage

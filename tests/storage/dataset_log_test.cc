@@ -1,28 +1,29 @@
-#include "common/transport/dataset_log.h"
+#include "common/storage/dataset_log.h"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "common/transport/codec.h"
-#include "common/transport/fault_env.h"
-#include "tests/transport/test_util.h"
+#include "common/storage/fault_file_system.h"
+#include "proto/codec.h"
+#include "tests/testing/files.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 namespace {
 
-using testing::MakeBatch;
-using testing::ReadAll;
-using testing::SizeOf;
-using testing::TempDir;
-using testing::WriteAll;
+using test::MakeBatch;
+using test::ReadAll;
+using test::SizeOf;
+using test::TempDir;
+using test::WriteAll;
 
 struct Opened {
   std::unique_ptr<DatasetLog> log;
   std::vector<proto::DatasetRecord> records;
 };
 
-Opened OpenLog(const std::string& path, DatasetLogOptions options = {}, Env* env = Env::Default()) {
+Opened OpenLog(const std::string& path, DatasetLogOptions options = {},
+               FileSystem* fs = FileSystem::Default()) {
   Opened o;
   auto log = DatasetLog::Open(
       path, options,
@@ -30,7 +31,7 @@ Opened OpenLog(const std::string& path, DatasetLogOptions options = {}, Env* env
         o.records.push_back(r);
         return Status::Ok();
       },
-      env);
+      fs);
   EXPECT_TRUE(log.ok()) << log.status().ToString();
   if (log.ok()) o.log = std::move(*log);
   return o;
@@ -131,9 +132,9 @@ TEST(DatasetLog, CrashAtAnyByteOfACommitKeepsWholeBatchesOnly) {
 
 TEST(DatasetLog, GroupCommitSyncsOnceForManyBatches) {
   TempDir dir;
-  FaultInjectionEnv env;
-  Opened o = OpenLog(dir.File("dataset.log"), {}, &env);
-  const int syncs = env.syncs();
+  FaultInjectionFileSystem fs;
+  Opened o = OpenLog(dir.File("dataset.log"), {}, &fs);
+  const int syncs = fs.syncs();
   for (uint64_t actor = 1; actor <= 4; ++actor)
     ASSERT_TRUE(o.log->Stage(MakeBatch(actor, 1, 10)).ok());
   EXPECT_EQ(o.log->staged_records(), 40u);
@@ -141,11 +142,11 @@ TEST(DatasetLog, GroupCommitSyncsOnceForManyBatches) {
   EXPECT_EQ(o.log->CommittedSequence(2), 0u);
   EXPECT_EQ(o.log->StagedSequence(2), 1u);
   ASSERT_TRUE(o.log->Commit().ok());
-  EXPECT_EQ(env.syncs(), syncs + 1);
+  EXPECT_EQ(fs.syncs(), syncs + 1);
   EXPECT_EQ(o.log->record_count(), 40u);
   EXPECT_EQ(o.log->CommittedSequence(4), 1u);
   ASSERT_TRUE(o.log->Commit().ok());  // nothing staged: no I/O
-  EXPECT_EQ(env.syncs(), syncs + 1);
+  EXPECT_EQ(fs.syncs(), syncs + 1);
 }
 
 TEST(DatasetLog, RefusesDuplicatesAndInconsistentBatches) {
@@ -190,16 +191,16 @@ TEST(DatasetLog, StagingStopsAtMaxCommitBytes) {
 
 TEST(DatasetLog, FailedWriteOrSyncLeavesTheLogValidAndUsable) {
   TempDir dir;
-  FaultInjectionEnv env;
+  FaultInjectionFileSystem fs;
   const std::string path = dir.File("dataset.log");
   std::vector<proto::TransitionBatch> stored;
   {
-    Opened o = OpenLog(path, {}, &env);
+    Opened o = OpenLog(path, {}, &fs);
     stored.push_back(MakeBatch(1, 1, 3));
     ASSERT_TRUE(o.log->AppendBatch(stored.back()).ok());
     const uint64_t bytes = o.log->size_bytes();
 
-    env.FailNthAppend(1, /*partial_bytes=*/200);
+    fs.FailNthAppend(1, /*partial_bytes=*/200);
     Status s = o.log->AppendBatch(MakeBatch(1, 2, 3));
     EXPECT_EQ(s.code(), Status::Code::kIoError);
     EXPECT_EQ(o.log->record_count(), 3u);
@@ -207,7 +208,7 @@ TEST(DatasetLog, FailedWriteOrSyncLeavesTheLogValidAndUsable) {
     EXPECT_EQ(o.log->CommittedSequence(1), 1u);
     EXPECT_EQ(SizeOf(path), bytes);
 
-    env.FailNthSync(1);
+    fs.FailNthSync(1);
     EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 2, 3)).code(), Status::Code::kIoError);
     EXPECT_EQ(o.log->record_count(), 3u);
     EXPECT_EQ(SizeOf(path), bytes);
@@ -224,15 +225,15 @@ TEST(DatasetLog, FailedWriteOrSyncLeavesTheLogValidAndUsable) {
 
 TEST(DatasetLog, FailedRollbackMakesTheLogRefuseFurtherWrites) {
   TempDir dir;
-  FaultInjectionEnv env;
+  FaultInjectionFileSystem fs;
   const std::string path = dir.File("dataset.log");
   {
-    Opened o = OpenLog(path, {}, &env);
+    Opened o = OpenLog(path, {}, &fs);
     ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 3)).ok());
-    env.FailNthSync(1);
-    env.set_fail_truncate(true);
+    fs.FailNthSync(1);
+    fs.set_fail_truncate(true);
     EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 2, 3)).code(), Status::Code::kIoError);
-    env.Reset();
+    fs.Reset();
     EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 3, 3)).code(), Status::Code::kFailedPrecondition);
   }
   // The unsynced batch may or may not have reached the disk; either way the log opens whole.
@@ -372,8 +373,8 @@ TEST(DatasetLog, ARecordWithAWrongIndexIsCorruption) {
     auto w = RecordWriter::Create(path, options);
     ASSERT_TRUE(w.ok());
     proto::DatasetRecord r;
-    r.set_schema_version(kSchemaVersion);
-    *r.mutable_transition() = testing::MakeTransition(1, 0);
+    r.set_schema_version(proto::kSchemaVersion);
+    *r.mutable_transition() = test::MakeTransition(1, 0);
     r.set_batch_sequence(1);
     r.set_index(5);  // should be 0
     ASSERT_TRUE((*w)->AddMessage(r).ok());
@@ -386,4 +387,4 @@ TEST(DatasetLog, ARecordWithAWrongIndexIsCorruption) {
 }
 
 }  // namespace
-}  // namespace mimic::transport
+}  // namespace mimic::storage

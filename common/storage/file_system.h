@@ -1,9 +1,10 @@
-// The file-system seam (LevelDB's Env idea): everything in common/transport that touches files goes
-// through an Env, so tests can inject a failing write or fsync (FaultInjectionEnv in fault_env.h)
-// and check that the caller gets a Status and the file stays valid. Env::Default() is POSIX.
+// The file-system seam (LevelDB's Env idea): every file the daemons write, and the files they
+// read back, go through a FileSystem, so tests can inject a failing write or fsync
+// (FaultInjectionFileSystem in fault_file_system.h) and check that the caller gets a Status and
+// the file stays valid. FileSystem::Default() is POSIX.
 //
-// Thread safety: Env implementations are thread-safe. A file object is used by one thread at a
-// time.
+// Thread safety: FileSystem implementations are thread-safe. A file object is used by one thread
+// at a time.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +14,7 @@
 
 #include "common/core/status.h"
 
-namespace mimic::transport {
+namespace mimic::storage {
 
 // Reads a file front to back.
 class SequentialFile {
@@ -46,11 +47,11 @@ class FileLock {
   virtual ~FileLock() = default;
 };
 
-class Env {
+class FileSystem {
  public:
-  virtual ~Env() = default;
+  virtual ~FileSystem() = default;
   // The POSIX environment (a process-wide object that is never destroyed).
-  static Env* Default();
+  static FileSystem* Default();
 
   virtual Result<std::unique_ptr<SequentialFile>> NewSequentialFile(const std::string& path) = 0;
   // Creates path or truncates it to zero bytes. permissions apply when the file is created.
@@ -74,7 +75,7 @@ class Env {
 // The directory part of path ("." when it has none).
 std::string DirName(const std::string& path);
 
-// Reads the whole file through env.
-Result<std::string> ReadFileToString(Env* env, const std::string& path);
+// Reads the whole file through fs.
+Result<std::string> ReadFileToString(FileSystem* fs, const std::string& path);
 
-}  // namespace mimic::transport
+}  // namespace mimic::storage
