@@ -1,7 +1,9 @@
 # learner: ingest (validation, dedupe, dataset log, acks), training (trainer, snapshots,
-# checkpoints) and the thin mimic-learner executable.
-add_library(mimic_learner options.cc validation.cc ingest.cc training.cc learner.cc huge_pages.cc)
-target_link_libraries(mimic_learner PUBLIC mimic_storage mimic_transport mimic_net mimic_features mimic_world
-                      mimic_core mimic_proto PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
+# checkpoints), the state folder that holds their files, and the thin mimic-learner executable.
+add_library(mimic_learner
+  options.cc validation.cc state_folder.cc ingest.cc training.cc learner.cc huge_pages.cc)
+target_link_libraries(mimic_learner PUBLIC mimic_storage mimic_transport mimic_net mimic_features
+                      mimic_world mimic_core mimic_proto nlohmann_json::nlohmann_json
+                      PRIVATE spdlog::spdlog)
 add_executable(mimic-learner main.cc)
 target_link_libraries(mimic-learner PRIVATE mimic_learner CLI11::CLI11 spdlog::spdlog)

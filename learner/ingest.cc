@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <utility>
@@ -52,10 +51,11 @@ nlohmann::json ReportJson(const proto::EvalReport& r) {
 
 }  // namespace
 
-Ingest::Ingest(const IngestOptions& options, storage::DatasetLog* log, net::Dataset* dataset,
-               std::unordered_map<uint64_t, uint64_t> next_trial_ids, transport::Socket router,
-               std::optional<transport::Socket> reports)
+Ingest::Ingest(const IngestOptions& options, const StateFolder* folder, storage::DatasetLog* log,
+               net::Dataset* dataset, std::unordered_map<uint64_t, uint64_t> next_trial_ids,
+               transport::Socket router, std::optional<transport::Socket> reports)
     : options_(options),
+      folder_(folder),
       log_(log),
       dataset_(dataset),
       router_(std::move(router)),
@@ -291,10 +291,9 @@ void Ingest::HandleReport(const Message& message) {
       report.snapshot_version(), report.samples_seen(), report.epoch(), report.trials(), goal_pct,
       report.captured(), report.out_of_bounds(), report.out_of_time(),
       LogValue(report.evaluator_id()));
-  if (!options_.reports_path.empty()) {
-    std::ofstream out(options_.reports_path, std::ios::app);
-    out << ReportJson(report).dump() << '\n';
-    if (!out) spdlog::warn("event=report_write_failed path={}", options_.reports_path);
+  if (Status written = folder_->AppendReport(ReportJson(report)); !written.ok()) {
+    spdlog::warn("event=report_write_failed path={} error={}", folder_->reports_log(),
+                 LogValue(written.ToString()));
   }
   std::lock_guard lock(mu_);
   ++counters_.reports;

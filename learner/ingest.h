@@ -32,6 +32,7 @@
 #include "common/net/dataset.h"
 #include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
+#include "learner/state_folder.h"
 #include "learner/validation.h"
 #include "proto/mimic.pb.h"
 
@@ -43,15 +44,6 @@ struct IngestOptions {
   int max_group_batches = 256;           // batches staged before a commit, at most
   uint64_t max_group_bytes = 8u << 20;   // staged bytes that end a drain early
   double stats_every_s = 5;              // event=ingest lines; 0: none
-  std::string reports_path;              // reports.jsonl (EvalReports appended as JSON lines)
-};
-
-// What is durable: the dataset log's committed records and bytes and each actor's highest stored
-// sequence. A checkpoint records it.
-struct CommitPoint {
-  uint64_t records = 0;
-  uint64_t bytes = 0;
-  std::map<uint64_t, uint64_t> cursors;  // actor id -> highest committed batch sequence
 };
 
 struct IngestCounters {
@@ -66,12 +58,14 @@ struct IngestCounters {
 
 class Ingest {
  public:
-  // router: bound ROUTER for actors; reports: bound PULL or nullopt. next_trial_ids: per actor,
-  // one past the highest trial id in the log (the Learner reads it from the log at open).
-  // REQUIRES log and dataset outlive this object, and dataset holds exactly the log's records.
-  Ingest(const IngestOptions& options, storage::DatasetLog* log, net::Dataset* dataset,
-         std::unordered_map<uint64_t, uint64_t> next_trial_ids, transport::Socket router,
-         std::optional<transport::Socket> reports);
+  // router: bound ROUTER for actors; reports: bound PULL or nullopt (EvalReports are appended to
+  // the folder's reports.jsonl). next_trial_ids: per actor, one past the highest trial id in the
+  // log (the Learner reads it from the log at open).
+  // REQUIRES folder, log and dataset outlive this object, and dataset holds exactly the log's
+  // records.
+  Ingest(const IngestOptions& options, const StateFolder* folder, storage::DatasetLog* log,
+         net::Dataset* dataset, std::unordered_map<uint64_t, uint64_t> next_trial_ids,
+         transport::Socket router, std::optional<transport::Socket> reports);
 
   // Serves until stop is set (checked at least every 50 ms), then returns OK with everything
   // drained so far committed and acknowledged. Returns the error of a failed commit (nothing
@@ -116,6 +110,7 @@ class Ingest {
   void RollRefusalWindow(std::chrono::steady_clock::time_point now);
 
   const IngestOptions options_;
+  const StateFolder* const folder_;
   storage::DatasetLog* const log_;
   net::Dataset* const dataset_;
   transport::Socket router_;

@@ -5,15 +5,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
-#include <system_error>
 #include <unordered_map>
 #include <utility>
 
 #include "common/core/logging.h"
-#include "common/storage/atomic_file.h"
-#include "common/storage/record_file.h"
-#include "proto/codec.h"
 
 namespace mimic::learner {
 namespace {
@@ -36,133 +31,119 @@ Result<Socket> BindSocket(transport::Context& context, SocketType type,
   return socket;
 }
 
-// The checkpoint, or nullopt when there is none yet.
-Result<std::optional<proto::Checkpoint>> ReadCheckpoint(const std::string& path) {
-  auto bytes = storage::ReadFramedFile(path, storage::kCheckpointContent);
-  if (bytes.status().code() == Status::Code::kNotFound) return std::optional<proto::Checkpoint>();
-  if (!bytes.ok()) return bytes.status();
-  auto checkpoint = proto::Decode<proto::Checkpoint>(*bytes);
-  if (!checkpoint.ok()) {
-    return Status::Corruption(path + ": " + checkpoint.status().message());
-  }
-  return std::optional<proto::Checkpoint>(std::move(*checkpoint));
-}
-
 }  // namespace
 
 Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   MIMIC_RETURN_IF_ERROR(options.Validate());
   std::unique_ptr<Learner> l(new Learner());
   l->options_ = options;
-  const LearnerPaths paths(options.dir);
-  std::error_code ec;
-  std::filesystem::create_directories(options.dir + "/snapshots", ec);
-  if (ec) return Status::IoError(options.dir + ": cannot create: " + ec.message());
+  auto folder = StateFolder::Create(options.dir, options.fsync, options.file_system);
+  if (!folder.ok()) return folder.status();
+  l->folder_ = std::make_unique<StateFolder>(std::move(*folder));
 
-  // The dataset: every committed tuple of the log, in log order (index i of the log is sample i
-  // of the Dataset, which the trainer's held-out split and epoch order depend on).
-  const int feature_size = options.Features().Size();
-  l->dataset_ = std::make_unique<net::Dataset>(feature_size, options.capacity);
   std::unordered_map<uint64_t, uint64_t> next_trial;
-  storage::DatasetLogOptions log_options;
-  log_options.fsync = options.fsync;
-  auto log = storage::DatasetLog::Open(
-      paths.dataset_log, log_options,
-      [&](const proto::DatasetRecord& record) -> Status {
-        const proto::Transition& t = record.transition();
-        if (t.features_size() != feature_size) {
-          return Status::FailedPrecondition(
-              paths.dataset_log + " holds tuples of " + std::to_string(t.features_size()) +
-              " features; this learner (--task, --profile) takes " + std::to_string(feature_size));
-        }
-        if (Status st = l->dataset_->Add(t.features().data(), static_cast<int>(t.action()),
-                                         t.params().data());
-            !st.ok()) {
-          return Status::Corruption(paths.dataset_log + ": record " +
-                                    std::to_string(record.index()) + ": " + st.message());
-        }
-        uint64_t& next = next_trial[t.actor_id()];
-        next = std::max(next, t.trial_id() + 1);
-        return Status::Ok();
-      },
-      options.dataset_env != nullptr ? options.dataset_env : storage::FileSystem::Default());
-  if (!log.ok()) return log.status();
-  l->log_ = std::move(*log);
-  const storage::DatasetLogRecovery& rec = l->log_->recovery();
-  spdlog::info("event=dataset_open path={} records={} bytes={} actors={} created={} "
-               "dropped_bytes={} dropped_records={}",
-               paths.dataset_log, rec.records, rec.valid_bytes, l->log_->cursors().size(),
-               rec.created, rec.dropped_bytes, rec.dropped_records);
-
-  auto checkpoint = ReadCheckpoint(paths.checkpoint);
+  MIMIC_RETURN_IF_ERROR(l->OpenDataset(&next_trial));
+  auto checkpoint = l->folder_->ReadCheckpoint();
   if (!checkpoint.ok()) return checkpoint.status();
   if (checkpoint->has_value()) {
-    // The log is the truth about what was acknowledged; a checkpoint that covers more than it
-    // holds means acknowledged data went missing, for a person to look at.
-    const proto::Checkpoint& c = **checkpoint;
-    if (c.dataset_records() > l->log_->record_count()) {
-      return Status::FailedPrecondition(
-          paths.checkpoint + " covers " + std::to_string(c.dataset_records()) + " records; " +
-          paths.dataset_log + " holds only " + std::to_string(l->log_->record_count()));
-    }
-    for (const auto& cursor : c.actors()) {
-      if (l->log_->CommittedSequence(cursor.actor_id()) < cursor.last_sequence()) {
-        return Status::FailedPrecondition(
-            paths.checkpoint + ": actor " + std::to_string(cursor.actor_id()) + " had sequence " +
-            std::to_string(cursor.last_sequence()) + " stored; the log ends at " +
-            std::to_string(l->log_->CommittedSequence(cursor.actor_id())));
-      }
-    }
+    MIMIC_RETURN_IF_ERROR(CheckCommitPoint(*l->folder_, **checkpoint, *l->log_));
   }
 
   l->context_ = std::make_unique<transport::Context>();
-  SocketOptions router_options;
-  // Frames a little above the message limit still arrive, so an oversized batch gets a refusing
-  // Ack; far larger ones are dropped by libzmq with the connection.
-  router_options.max_frame_bytes = static_cast<int64_t>(options.max_message_bytes) * 2;
-  auto router = BindSocket(*l->context_, SocketType::kRouter, router_options,
-                           options.ingest_endpoint, &l->ingest_endpoint_);
-  if (!router.ok()) return router.status();
-  SocketOptions pub_options;
-  pub_options.send_hwm = 16;      // snapshots are large; subscribers keep only the latest
-  pub_options.linger_ms = 1000;  // so the final snapshot leaves before an --exit-when-done exit
-  auto publisher = BindSocket(*l->context_, SocketType::kPub, pub_options,
-                              options.publish_endpoint, &l->publish_endpoint_);
-  if (!publisher.ok()) return publisher.status();
-  std::optional<Socket> reports;
-  if (!options.reports_endpoint.empty()) {
-    auto pull = BindSocket(*l->context_, SocketType::kPull, {}, options.reports_endpoint,
-                           &l->reports_endpoint_);
-    if (!pull.ok()) return pull.status();
-    reports = std::move(*pull);
-  }
+  Sockets sockets;
+  MIMIC_RETURN_IF_ERROR(l->BindSockets(&sockets));
 
   IngestOptions ingest;
-  ingest.expect.feature_size = feature_size;
+  ingest.expect.feature_size = options.Features().Size();
   ingest.expect.profile = options.ProtoProfile();
   ingest.expect.task = options.task;
   ingest.max_message_bytes = options.max_message_bytes;
   ingest.max_group_batches = options.max_group_batches;
   ingest.stats_every_s = options.stats_every_s;
-  ingest.reports_path = paths.reports_log;
-  l->ingest_ = std::make_unique<Ingest>(ingest, l->log_.get(), l->dataset_.get(),
-                                        std::move(next_trial), std::move(*router),
-                                        std::move(reports));
-
+  l->ingest_ = std::make_unique<Ingest>(ingest, l->folder_.get(), l->log_.get(), l->dataset_.get(),
+                                        std::move(next_trial), std::move(*sockets.router),
+                                        std::move(sockets.reports));
   Ingest* ingest_ptr = l->ingest_.get();
-  auto training = Training::Create(options, l->dataset_.get(), std::move(*publisher),
-                                   [ingest_ptr] { return ingest_ptr->committed(); });
+  auto training =
+      Training::Create(options, l->folder_.get(), l->dataset_.get(), std::move(*sockets.publisher),
+                       [ingest_ptr] { return ingest_ptr->committed(); });
   if (!training.ok()) return training.status();
   l->training_ = std::move(*training);
   MIMIC_RETURN_IF_ERROR(l->training_->Resume(*checkpoint));
 
-  spdlog::info("event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
-               "network={} epochs={} min_samples={}",
-               options.dir, l->ingest_endpoint_, l->publish_endpoint_,
-               l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
-               feature_size, options.network == net::NetworkKind::kUnified ? "unified" : "separated",
-               options.epochs, options.min_samples);
+  spdlog::info(
+      "event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
+      "network={} epochs={} min_samples={}",
+      options.dir, l->ingest_endpoint_, l->publish_endpoint_,
+      l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
+      ingest.expect.feature_size,
+      options.network == net::NetworkKind::kUnified ? "unified" : "separated", options.epochs,
+      options.min_samples);
   return l;
+}
+
+Status Learner::OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial) {
+  // The dataset: every committed tuple of the log, in log order (index i of the log is sample i
+  // of the Dataset, which the trainer's held-out split and epoch order depend on).
+  const int feature_size = options_.Features().Size();
+  const std::string path = folder_->dataset_log();
+  dataset_ = std::make_unique<net::Dataset>(feature_size, options_.capacity);
+  storage::DatasetLogOptions log_options;
+  log_options.fsync = options_.fsync;
+  auto log = storage::DatasetLog::Open(
+      path, log_options,
+      [&](const proto::DatasetRecord& record) -> Status {
+        const proto::Transition& t = record.transition();
+        if (t.features_size() != feature_size) {
+          return Status::FailedPrecondition(
+              path + " holds tuples of " + std::to_string(t.features_size()) +
+              " features; this learner (--task, --profile) takes " + std::to_string(feature_size));
+        }
+        if (Status st =
+                dataset_->Add(t.features().data(), static_cast<int>(t.action()), t.params().data());
+            !st.ok()) {
+          return Status::Corruption(path + ": record " + std::to_string(record.index()) + ": " +
+                                    st.message());
+        }
+        uint64_t& next = (*next_trial)[t.actor_id()];
+        next = std::max(next, t.trial_id() + 1);
+        return Status::Ok();
+      },
+      folder_->fs());
+  if (!log.ok()) return log.status();
+  log_ = std::move(*log);
+  const storage::DatasetLogRecovery& rec = log_->recovery();
+  spdlog::info(
+      "event=dataset_open path={} records={} bytes={} actors={} created={} "
+      "dropped_bytes={} dropped_records={}",
+      path, rec.records, rec.valid_bytes, log_->cursors().size(), rec.created, rec.dropped_bytes,
+      rec.dropped_records);
+  return Status::Ok();
+}
+
+Status Learner::BindSockets(Sockets* out) {
+  SocketOptions router_options;
+  // Frames a little above the message limit still arrive, so an oversized batch gets a refusing
+  // Ack; far larger ones are dropped by libzmq with the connection.
+  router_options.max_frame_bytes = static_cast<int64_t>(options_.max_message_bytes) * 2;
+  auto router = BindSocket(*context_, SocketType::kRouter, router_options, options_.ingest_endpoint,
+                           &ingest_endpoint_);
+  if (!router.ok()) return router.status();
+  out->router = std::move(*router);
+  SocketOptions pub_options;
+  pub_options.send_hwm = 16;      // snapshots are large; subscribers keep only the latest
+  pub_options.linger_ms = 1000;  // so the final snapshot leaves before an --exit-when-done exit
+  auto publisher = BindSocket(*context_, SocketType::kPub, pub_options, options_.publish_endpoint,
+                              &publish_endpoint_);
+  if (!publisher.ok()) return publisher.status();
+  out->publisher = std::move(*publisher);
+  if (!options_.reports_endpoint.empty()) {
+    auto pull =
+        BindSocket(*context_, SocketType::kPull, {}, options_.reports_endpoint, &reports_endpoint_);
+    if (!pull.ok()) return pull.status();
+    out->reports = std::move(*pull);
+  }
+  return Status::Ok();
 }
 
 Learner::~Learner() { Stop(); }

@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <unordered_map>
 
 #include "common/core/status.h"
 #include "common/net/dataset.h"
@@ -24,6 +25,7 @@
 #include "common/transport/zmq_socket.h"
 #include "learner/ingest.h"
 #include "learner/options.h"
+#include "learner/state_folder.h"
 #include "learner/training.h"
 
 namespace mimic::learner {
@@ -62,10 +64,18 @@ class Learner {
   bool training_done() const { return training_->done(); }
 
  private:
+  struct Sockets {
+    std::optional<transport::Socket> router, publisher, reports;
+  };
+
   Learner() = default;
+  // The dataset log replayed into the in-memory Dataset; per actor, one past its last trial id.
+  Status OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial);
+  Status BindSockets(Sockets* out);
 
   LearnerOptions options_;
-  std::unique_ptr<transport::Context> context_;  // first: destroyed after every socket
+  std::unique_ptr<StateFolder> folder_;
+  std::unique_ptr<transport::Context> context_;  // before the sockets' owners: destroyed after them
   std::unique_ptr<net::Dataset> dataset_;
   std::unique_ptr<storage::DatasetLog> log_;
   std::unique_ptr<Ingest> ingest_;

@@ -54,8 +54,8 @@ struct LearnerOptions {
   int max_group_batches = 256;           // batches staged before one group commit at most
   double stats_every_s = 5;              // seconds between event=ingest lines
   bool fsync = true;                     // only tests and benchmarks turn this off
-  // The file system under the dataset log (null: POSIX). Tests inject faults here.
-  storage::FileSystem* dataset_env = nullptr;
+  // The file system under every file of the state folder (null: POSIX). Tests inject faults here.
+  storage::FileSystem* file_system = nullptr;
 
   // The feature layout the inputs follow (teammates and opponents follow from the task).
   features::FeatureSpec Features() const;

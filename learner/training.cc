@@ -3,17 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <thread>
 #include <utility>
 #include <vector>
 
 #include "common/core/logging.h"
-#include "common/storage/atomic_file.h"
-#include "common/storage/record_file.h"
 #include "proto/codec.h"
 
 namespace mimic::learner {
@@ -55,15 +50,8 @@ net::Metrics MetricsFromJson(const nlohmann::json& j) {
 
 }  // namespace
 
-LearnerPaths::LearnerPaths(const std::string& dir)
-    : dataset_log(dir + "/dataset.log"),
-      checkpoint(dir + "/checkpoint.pb"),
-      train_log(dir + "/train.jsonl"),
-      reports_log(dir + "/reports.jsonl"),
-      latest_snapshot(dir + "/snapshots/latest.pb"),
-      final_snapshot(dir + "/snapshots/final.pb") {}
-
 Result<std::unique_ptr<Training>> Training::Create(const LearnerOptions& options,
+                                                   const StateFolder* folder,
                                                    const net::Dataset* dataset,
                                                    transport::Socket publisher,
                                                    std::function<CommitPoint()> commit_point) {
@@ -76,15 +64,15 @@ Result<std::unique_ptr<Training>> Training::Create(const LearnerOptions& options
   t.threads = options.threads;
   auto trainer = net::Trainer::Create(t, dataset);
   if (!trainer.ok()) return trainer.status();
-  return std::unique_ptr<Training>(new Training(options, dataset, std::move(*trainer),
-                                               std::move(publisher), std::move(commit_point)));
+  return std::unique_ptr<Training>(new Training(options, folder, dataset, std::move(*trainer),
+                                                std::move(publisher), std::move(commit_point)));
 }
 
-Training::Training(const LearnerOptions& options, const net::Dataset* dataset,
-                   std::unique_ptr<net::Trainer> trainer, transport::Socket publisher,
-                   std::function<CommitPoint()> commit_point)
+Training::Training(const LearnerOptions& options, const StateFolder* folder,
+                   const net::Dataset* dataset, std::unique_ptr<net::Trainer> trainer,
+                   transport::Socket publisher, std::function<CommitPoint()> commit_point)
     : options_(options),
-      paths_(options.dir),
+      folder_(folder),
       dataset_(dataset),
       trainer_(std::move(trainer)),
       publisher_(std::move(publisher)),
@@ -95,7 +83,7 @@ Status Training::Resume(const std::optional<proto::Checkpoint>& maybe_checkpoint
   // A fresh run trains every epoch again, so no old epoch line stays.
   if (!maybe_checkpoint) return TrimTrainLog(0);
   const proto::Checkpoint& checkpoint = *maybe_checkpoint;
-  MIMIC_RETURN_IF_ERROR(trainer_->RestoreCheckpoint(checkpoint));
+  MIMIC_RETURN_IF_ERROR(trainer_->RestoreState(TrainerStateOf(checkpoint)));
   if (options_.average_decay > 0 && checkpoint.has_average()) {
     MIMIC_RETURN_IF_ERROR(average_.Restore(checkpoint.average()));
   }
@@ -110,16 +98,14 @@ Status Training::Resume(const std::optional<proto::Checkpoint>& maybe_checkpoint
 
 Status Training::TrimTrainLog(uint32_t epochs_done) {
   last_epoch_.reset();
-  std::ifstream in(paths_.train_log);
-  if (!in) return Status::Ok();  // no file yet
-  std::string kept, line;
-  while (std::getline(in, line)) {
-    nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded() || !j.is_object() || j.value("epoch", 0u) > epochs_done ||
-        j.value("epoch", 0u) == 0) {
-      continue;
-    }
-    kept += line + "\n";
+  auto log = folder_->ReadTrainLog();
+  if (!log.ok()) return log.status();
+  if (log->lines.empty() && log->bad_lines == 0) return Status::Ok();  // no file yet
+  std::vector<std::string> kept;
+  for (const storage::JsonLine& line : log->lines) {
+    const nlohmann::json& j = line.value;
+    if (j.value("epoch", 0u) > epochs_done || j.value("epoch", 0u) == 0) continue;
+    kept.push_back(line.text);
     net::EpochReport report;
     report.epoch = j.value("epoch", 0u);
     report.samples_seen = j.value("samples_seen", uint64_t{0});
@@ -128,10 +114,7 @@ Status Training::TrimTrainLog(uint32_t epochs_done) {
     if (j.contains("heldout")) report.heldout = MetricsFromJson(j["heldout"]);
     last_epoch_ = report;
   }
-  in.close();
-  storage::AtomicFileOptions o;
-  o.sync = options_.fsync;
-  return storage::ReplaceFileAtomically(paths_.train_log, kept, o);
+  return folder_->ReplaceTrainLog(kept);
 }
 
 Status Training::AppendEpochLine(const net::EpochReport& e) {
@@ -141,11 +124,7 @@ Status Training::AppendEpochLine(const net::EpochReport& e) {
                       {"unix_ms", UnixMs()},
                       {"train", MetricsJson(e.train)},
                       {"heldout", MetricsJson(e.heldout)}};
-  std::ofstream out(paths_.train_log, std::ios::app);
-  out << j.dump() << '\n';
-  out.flush();
-  if (!out) return Status::IoError(paths_.train_log + ": append failed");
-  return Status::Ok();
+  return folder_->AppendTrainLine(j);
 }
 
 void Training::FoldAverage(bool exported) {
@@ -171,12 +150,7 @@ Status Training::Publish(bool final) {
   snapshot.set_final(final);
   MIMIC_RETURN_IF_ERROR(proto::Encode(snapshot, &scratch_));
   // Files first: a subscriber told about version N can always read it from latest.pb.
-  storage::AtomicFileOptions o;
-  o.sync = options_.fsync;
-  MIMIC_RETURN_IF_ERROR(storage::ReplaceFileAtomically(paths_.latest_snapshot, scratch_, o));
-  if (final) {
-    MIMIC_RETURN_IF_ERROR(storage::ReplaceFileAtomically(paths_.final_snapshot, scratch_, o));
-  }
+  MIMIC_RETURN_IF_ERROR(folder_->WriteSnapshot(scratch_, final));
   // PUB never blocks: a slow subscriber misses versions and keeps only the latest anyway.
   auto sent = publisher_.Send({transport::kSnapshotTopic, scratch_}, transport::Wait::kDontWait);
   if (!sent.ok()) return sent.status();
@@ -189,30 +163,20 @@ Status Training::Publish(bool final) {
 
 Status Training::Checkpoint() {
   const auto start = Clock::now();
-  proto::Checkpoint c;
-  trainer_->SaveCheckpoint(&c);
-  c.set_schema_version(proto::kSchemaVersion);
+  net::TrainerState state;
+  trainer_->SaveState(&state);
   const CommitPoint point = commit_point_();
-  c.set_dataset_records(point.records);
-  c.set_dataset_bytes(point.bytes);
-  for (const auto& [actor, sequence] : point.cursors) {
-    proto::Checkpoint::ActorCursor* cursor = c.add_actors();
-    cursor->set_actor_id(actor);
-    cursor->set_last_sequence(sequence);
-  }
-  c.set_snapshot_version(snapshot_version_.load());
-  if (options_.average_decay > 0 && !average_.empty()) average_.Save(c.mutable_average());
-  std::string bytes;
-  MIMIC_RETURN_IF_ERROR(proto::Encode(c, &bytes));
-  storage::AtomicFileOptions o;
-  o.sync = options_.fsync;
-  MIMIC_RETURN_IF_ERROR(
-      storage::WriteFramedFile(paths_.checkpoint, storage::kCheckpointContent, bytes, o));
-  spdlog::info("event=checkpoint epoch={} epoch_position={} samples_seen={} dataset_records={} "
-               "bytes={} ms={:.1f}",
-               trainer_->epochs_done(), trainer_->epoch_position(), trainer_->samples_seen(),
-               point.records, bytes.size(),
-               std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+  proto::WeightSnapshot average;
+  const bool averaged = options_.average_decay > 0 && !average_.empty();
+  if (averaged) average_.Save(&average);
+  const proto::Checkpoint c = MakeCheckpoint(std::move(state), point, snapshot_version_.load(),
+                                             averaged ? &average : nullptr);
+  MIMIC_RETURN_IF_ERROR(folder_->WriteCheckpoint(c));
+  spdlog::info(
+      "event=checkpoint epoch={} epoch_position={} samples_seen={} dataset_records={} "
+      "bytes={} ms={:.1f}",
+      trainer_->epochs_done(), trainer_->epoch_position(), trainer_->samples_seen(), point.records,
+      c.ByteSizeLong(), std::chrono::duration<double, std::milli>(Clock::now() - start).count());
   return Status::Ok();
 }
 

@@ -25,21 +25,17 @@
 #include "common/transport/zmq_socket.h"
 #include "learner/ingest.h"
 #include "learner/options.h"
+#include "learner/state_folder.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::learner {
 
-// The files Training writes in the state folder.
-struct LearnerPaths {
-  explicit LearnerPaths(const std::string& dir);
-  std::string dataset_log, checkpoint, train_log, reports_log, latest_snapshot, final_snapshot;
-};
-
 class Training {
  public:
   // commit_point: what the dataset log holds durably, recorded in every checkpoint.
-  // REQUIRES dataset outlives the object.
+  // REQUIRES dataset and folder outlive the object.
   static Result<std::unique_ptr<Training>> Create(const LearnerOptions& options,
+                                                  const StateFolder* folder,
                                                   const net::Dataset* dataset,
                                                   transport::Socket publisher,
                                                   std::function<CommitPoint()> commit_point);
@@ -54,7 +50,7 @@ class Training {
   // Returns a trainer, publish or file error.
   Status Run(const std::atomic<bool>& stop);
 
-  // Writes checkpoint.pb atomically.
+  // Writes checkpoint.pb (StateFolder::WriteCheckpoint).
   Status Checkpoint();
 
   uint64_t snapshot_version() const { return snapshot_version_.load(); }
@@ -62,7 +58,7 @@ class Training {
   const net::Trainer& trainer() const { return *trainer_; }
 
  private:
-  Training(const LearnerOptions& options, const net::Dataset* dataset,
+  Training(const LearnerOptions& options, const StateFolder* folder, const net::Dataset* dataset,
            std::unique_ptr<net::Trainer> trainer, transport::Socket publisher,
            std::function<CommitPoint()> commit_point);
   Status Publish(bool final);
@@ -73,7 +69,7 @@ class Training {
   Status TrimTrainLog(uint32_t epochs_done);
 
   const LearnerOptions options_;
-  const LearnerPaths paths_;
+  const StateFolder* const folder_;
   const net::Dataset* dataset_;
   std::unique_ptr<net::Trainer> trainer_;
   transport::Socket publisher_;

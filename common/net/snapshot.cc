@@ -1,39 +1,30 @@
 #include "common/net/snapshot.h"
 
-#include <zlib.h>
-
 #include <bit>
 #include <cstring>
 #include <string>
 
 #include "common/net/tensor_io.h"
+#include "common/storage/coding.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::net {
 namespace {
 
-uLong CrcBytes(uLong crc, const void* data, size_t n) {
-  const auto* p = static_cast<const Bytef*>(data);
-  while (n > 0) {
-    const uInt chunk = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
-    crc = crc32(crc, p, chunk);
-    p += chunk;
-    n -= chunk;
-  }
-  return crc;
+uint32_t CrcBytes(uint32_t crc, const void* data, size_t n) {
+  return storage::Crc32(std::string_view(static_cast<const char*>(data), n), crc);
 }
 
-uLong CrcU32(uLong crc, uint32_t v) {
-  const unsigned char le[4] = {static_cast<unsigned char>(v), static_cast<unsigned char>(v >> 8),
-                               static_cast<unsigned char>(v >> 16),
-                               static_cast<unsigned char>(v >> 24)};
+uint32_t CrcU32(uint32_t crc, uint32_t v) {
+  char le[4];
+  storage::EncodeFixed32(le, v);
   return CrcBytes(crc, le, 4);
 }
 
 }  // namespace
 
 uint32_t SnapshotChecksum(const proto::WeightSnapshot& snapshot) {
-  uLong crc = crc32(0L, Z_NULL, 0);
+  uint32_t crc = 0;
   for (const proto::Tensor& t : snapshot.tensors()) {
     crc = CrcBytes(crc, t.name().data(), t.name().size());
     for (uint32_t d : t.shape()) crc = CrcU32(crc, d);
@@ -43,7 +34,7 @@ uint32_t SnapshotChecksum(const proto::WeightSnapshot& snapshot) {
       for (float v : t.data()) crc = CrcU32(crc, std::bit_cast<uint32_t>(v));
     }
   }
-  return static_cast<uint32_t>(crc);
+  return crc;
 }
 
 void WriteSnapshot(const Network& network, const SnapshotInfo& info, proto::WeightSnapshot* out) {

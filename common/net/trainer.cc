@@ -278,34 +278,34 @@ Status Trainer::RestoreOptimizer(const proto::OptimizerState& in) {
   return optimizer_.Restore(in);
 }
 
-void Trainer::SaveCheckpoint(proto::Checkpoint* out) const {
-  ExportSnapshot(0, 0, out->mutable_weights());
-  optimizer_.Save(out->mutable_optimizer());
-  out->set_epoch(epoch_);
-  out->set_epoch_position(static_cast<uint64_t>(position_));
-  out->set_epoch_dataset_size(epoch_dataset_size_);
-  SumsToProto(epoch_sums_, out->mutable_epoch_train_sums());
-  out->set_trainer_seed(options_.seed);
+void Trainer::SaveState(TrainerState* out) const {
+  ExportSnapshot(0, 0, &out->weights);
+  optimizer_.Save(&out->optimizer);
+  out->epoch = epoch_;
+  out->epoch_position = static_cast<uint64_t>(position_);
+  out->epoch_dataset_size = epoch_dataset_size_;
+  SumsToProto(epoch_sums_, &out->epoch_train_sums);
+  out->seed = options_.seed;
 }
 
-Status Trainer::RestoreCheckpoint(const proto::Checkpoint& in) {
-  if (!in.has_weights()) return Status::InvalidArgument("checkpoint: no weights");
-  Result<Network> net = ReadSnapshot(in.weights());
+Status Trainer::RestoreState(const TrainerState& in) {
+  if (in.weights.tensors_size() == 0) return Status::InvalidArgument("checkpoint: no weights");
+  Result<Network> net = ReadSnapshot(in.weights);
   if (!net.ok()) return Prefixed("checkpoint: ", net.status());
   if (!SameNetwork(net->spec(), options_.network)) {
     return Status::FailedPrecondition(
         "checkpoint: its network architecture differs from the trainer's");
   }
   AdaDelta optimizer(net->layout(), options_.adadelta);
-  MIMIC_RETURN_IF_ERROR(Prefixed("checkpoint: ", optimizer.Restore(in.optimizer())));
-  Result<MetricSums> sums = SumsFromProto(in.epoch_train_sums());
+  MIMIC_RETURN_IF_ERROR(Prefixed("checkpoint: ", optimizer.Restore(in.optimizer)));
+  Result<MetricSums> sums = SumsFromProto(in.epoch_train_sums);
   if (!sums.ok()) return sums.status();
-  if (in.epoch_dataset_size() > dataset_->size()) {
+  if (in.epoch_dataset_size > dataset_->size()) {
     return Status::FailedPrecondition(
-        "checkpoint: the epoch in progress drew from " + std::to_string(in.epoch_dataset_size()) +
+        "checkpoint: the epoch in progress drew from " + std::to_string(in.epoch_dataset_size) +
         " samples, the dataset holds " + std::to_string(dataset_->size()));
   }
-  if (in.epoch_dataset_size() == 0 && in.epoch_position() != 0) {
+  if (in.epoch_dataset_size == 0 && in.epoch_position != 0) {
     return Status::InvalidArgument("checkpoint: an epoch position without an epoch in progress");
   }
 
@@ -315,17 +315,17 @@ Status Trainer::RestoreCheckpoint(const proto::Checkpoint& in) {
   std::vector<uint32_t> saved_order = order_;
   const uint64_t saved_dataset_size = epoch_dataset_size_;
   const int64_t saved_position = position_, saved_batches = num_batches_;
-  options_.seed = in.trainer_seed();
-  epoch_ = in.epoch();
+  options_.seed = in.seed;
+  epoch_ = in.epoch;
   epoch_dataset_size_ = 0;
   position_ = 0;
   num_batches_ = 0;
   Status st = Status::Ok();
-  if (in.epoch_dataset_size() > 0) {
-    st = StartEpoch(in.epoch_dataset_size());
-    if (st.ok() && static_cast<int64_t>(in.epoch_position()) > num_batches_) {
+  if (in.epoch_dataset_size > 0) {
+    st = StartEpoch(in.epoch_dataset_size);
+    if (st.ok() && static_cast<int64_t>(in.epoch_position) > num_batches_) {
       st = Status::InvalidArgument("checkpoint: epoch position " +
-                                   std::to_string(in.epoch_position()) + " beyond the epoch's " +
+                                   std::to_string(in.epoch_position) + " beyond the epoch's " +
                                    std::to_string(num_batches_) + " minibatches");
     }
   }
@@ -338,12 +338,12 @@ Status Trainer::RestoreCheckpoint(const proto::Checkpoint& in) {
     num_batches_ = saved_batches;
     return st;
   }
-  position_ = static_cast<int64_t>(in.epoch_position());
+  position_ = static_cast<int64_t>(in.epoch_position);
   std::memcpy(network_.parameters(), net->parameters(),
               network_.layout().total_floats() * sizeof(float));
   optimizer_ = std::move(optimizer);
   epoch_sums_ = *sums;
-  samples_seen_ = in.weights().samples_seen();
+  samples_seen_ = in.weights.samples_seen();
   return Status::Ok();
 }
 

@@ -21,14 +21,15 @@
 // an epoch).
 //
 // Usage (the learner):
-//   Dataset data(58, 10'000'000);               // capacity is cheap: memory comes per 16384 samples
-//   TrainerOptions options;                     // the paper's defaults; set threads = 2
+//   Dataset data(58, 10'000'000);               // capacity is cheap: memory comes per 16384
+//   samples TrainerOptions options;                     // the paper's defaults; set threads = 2
 //   auto trainer = Trainer::Create(options, &data);
 //   data.Add(features, action, params);         // from the ingest thread, at any time
 //   Result<StepReport> r = (*trainer)->TrainSteps(200);
 //   if (r.ok() && r->epoch_done) log(r->epoch.train, r->epoch.heldout);
 //   (*trainer)->ExportSnapshot(++version, now_ms, &snapshot);   // publish
-//   (*trainer)->SaveCheckpoint(&checkpoint);    // then add the learner's own fields
+//   TrainerState state;
+//   (*trainer)->SaveState(&state);              // the learner checkpoints it with its own fields
 //
 // Thread safety: a Trainer is used by one thread at a time. The Dataset may grow concurrently
 // (one writer), see dataset.h.
@@ -45,14 +46,21 @@
 #include "common/net/network.h"
 #include "common/net/snapshot.h"
 #include "common/net/team.h"
-
-namespace mimic::proto {
-class Checkpoint;
-class OptimizerState;
-class WeightSnapshot;
-}  // namespace mimic::proto
+#include "proto/mimic.pb.h"
 
 namespace mimic::net {
+
+// Everything a Trainer needs to resume bit-exactly. The learner keeps it in its checkpoint,
+// beside its own fields (learner/state_folder.h); nothing here knows that file's format.
+struct TrainerState {
+  proto::WeightSnapshot weights;  // version 0 (not checksummed; a holder may set it)
+  proto::OptimizerState optimizer;
+  uint32_t epoch = 0;                       // epochs done
+  uint64_t epoch_position = 0;              // minibatches done in the epoch in progress
+  uint64_t epoch_dataset_size = 0;          // samples the epoch in progress draws from; 0: none
+  proto::TrainMetricSums epoch_train_sums;  // the epoch in progress so far
+  uint64_t seed = 0;                        // an epoch's order is drawn from (seed, epoch)
+};
 
 struct TrainerOptions {
   NetworkSpec network;  // default: the paper's unified network on 58 inputs
@@ -110,15 +118,13 @@ class Trainer {
   void SaveOptimizer(proto::OptimizerState* out) const;
   Status RestoreOptimizer(const proto::OptimizerState& in);
 
-  // Everything needed to resume bit-exactly: weights (version 0; set it as you like, it is not
-  // checksummed), optimizer, epoch, epoch_position, epoch_dataset_size, epoch_train_sums,
-  // trainer_seed. Leaves the learner's fields (dataset_records, actors, ...) alone.
-  void SaveCheckpoint(proto::Checkpoint* out) const;
-  // Resumes from a checkpoint. Refused, changing nothing, when it is invalid (InvalidArgument /
+  // Everything needed to resume bit-exactly.
+  void SaveState(TrainerState* out) const;
+  // Resumes from a saved state. Refused, changing nothing, when it is invalid (InvalidArgument /
   // Corruption), when its architecture differs from options.network, or when the dataset holds
-  // fewer samples than the epoch in progress drew from (FailedPrecondition). The checkpoint's seed
+  // fewer samples than the epoch in progress drew from (FailedPrecondition). The state's seed
   // replaces options.seed.
-  Status RestoreCheckpoint(const proto::Checkpoint& in);
+  Status RestoreState(const TrainerState& in);
 
   const Network& network() const { return network_; }
   const TrainerOptions& options() const { return options_; }

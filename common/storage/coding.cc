@@ -4,10 +4,10 @@
 
 namespace mimic::storage {
 
-uint32_t Crc32(std::string_view data) {
-  uLong crc = crc32_z(0L, Z_NULL, 0);
-  crc = crc32_z(crc, reinterpret_cast<const Bytef*>(data.data()), data.size());
-  return static_cast<uint32_t>(crc);
+uint32_t Crc32(std::string_view data, uint32_t crc) {
+  // crc32_z takes a size_t length: no chunking needed for data over 4 GiB.
+  return static_cast<uint32_t>(
+      crc32_z(crc, reinterpret_cast<const Bytef*>(data.data()), data.size()));
 }
 
 }  // namespace mimic::storage

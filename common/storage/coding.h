@@ -1,5 +1,5 @@
-// Little-endian fixed-width integers and the CRC32 every mimic file uses (zlib's polynomial, so
-// `python3 -c "import zlib; print(zlib.crc32(data))"` reproduces it).
+// Little-endian fixed-width integers and the CRC32 every mimic file and snapshot uses (zlib's
+// polynomial, so `python3 -c "import zlib; print(zlib.crc32(data))"` reproduces it).
 #pragma once
 
 #include <cstdint>
@@ -25,7 +25,8 @@ inline void PutFixed32(std::string* dst, uint32_t v) {
   dst->append(buf, 4);
 }
 
-// CRC32 (zlib) of data.
-uint32_t Crc32(std::string_view data);
+// CRC32 (zlib) of data; with `crc`, of everything before (whose CRC32 that is) followed by data,
+// so Crc32(b, Crc32(a)) == Crc32(a + b). Any length.
+uint32_t Crc32(std::string_view data, uint32_t crc = 0);
 
 }  // namespace mimic::storage

@@ -41,6 +41,7 @@ class FaultInjectionFileSystem final : public FileSystem {
   Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
   Status RenameFile(const std::string& from, const std::string& to) override;
   Status SyncDir(const std::string& dir) override { return base_->SyncDir(dir); }
+  Status CreateDirs(const std::string& dir) override { return base_->CreateDirs(dir); }
   Result<std::unique_ptr<FileLock>> LockFile(const std::string& path) override {
     return base_->LockFile(path);
   }

@@ -67,6 +67,8 @@ class FileSystem {
   virtual Status RenameFile(const std::string& from, const std::string& to) = 0;
   // fsyncs a directory so a create or rename inside it is durable.
   virtual Status SyncDir(const std::string& dir) = 0;
+  // mkdir -p: creates dir and its missing parents; OK when it exists already.
+  virtual Status CreateDirs(const std::string& dir) = 0;
   // flock(LOCK_EX | LOCK_NB) on path, which must exist; kFailedPrecondition when another open
   // file (this process or another) holds it.
   virtual Result<std::unique_ptr<FileLock>> LockFile(const std::string& path) = 0;

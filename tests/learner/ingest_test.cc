@@ -365,7 +365,7 @@ TEST_F(IngestTest, WritesEvalReportsToReportsJsonl) {
 TEST_F(IngestTest, AFailedCommitAcknowledgesNothingAndStopsTheLearner) {
   storage::FaultInjectionFileSystem env;
   LearnerOptions o = testing::FastOptions(dir_.path());
-  o.dataset_env = &env;
+  o.file_system = &env;
   Open(o);
   FakeActor& actor = Connect(1);
   ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());

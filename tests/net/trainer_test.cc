@@ -223,18 +223,23 @@ TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
   auto first = MakeTrainer(o, &data);
   ASSERT_TRUE(first->TrainEpoch().ok());
   ASSERT_TRUE(first->TrainSteps(11).ok());  // mid-epoch
-  proto::Checkpoint ckpt;
-  first->SaveCheckpoint(&ckpt);
-  std::string bytes;
-  ASSERT_TRUE(ckpt.SerializeToString(&bytes));
+  TrainerState saved;
+  first->SaveState(&saved);
+  // Through bytes, as a checkpoint file carries it.
+  std::string weights, optimizer, sums;
+  ASSERT_TRUE(saved.weights.SerializeToString(&weights));
+  ASSERT_TRUE(saved.optimizer.SerializeToString(&optimizer));
+  ASSERT_TRUE(saved.epoch_train_sums.SerializeToString(&sums));
   first.reset();
 
-  proto::Checkpoint parsed;
-  ASSERT_TRUE(parsed.ParseFromString(bytes));
+  TrainerState parsed = saved;
+  ASSERT_TRUE(parsed.weights.ParseFromString(weights));
+  ASSERT_TRUE(parsed.optimizer.ParseFromString(optimizer));
+  ASSERT_TRUE(parsed.epoch_train_sums.ParseFromString(sums));
   TrainerOptions other_seed = o;
-  other_seed.seed = 12345;  // the checkpoint's seed wins
+  other_seed.seed = 12345;  // the saved seed wins
   auto resumed = MakeTrainer(other_seed, &data);
-  ASSERT_TRUE(resumed->RestoreCheckpoint(parsed).ok());
+  ASSERT_TRUE(resumed->RestoreState(parsed).ok());
   EXPECT_EQ(resumed->epochs_done(), 1u);
   EXPECT_EQ(resumed->epoch_position(), 11);
   Result<EpochReport> e2 = resumed->TrainEpoch();
@@ -254,8 +259,8 @@ TEST(TrainerTest, RefusedCheckpointsChangeNothing) {
   TrainerOptions o = SmallOptions();
   auto t = MakeTrainer(o, &data);
   ASSERT_TRUE(t->TrainSteps(3).ok());
-  proto::Checkpoint good;
-  t->SaveCheckpoint(&good);
+  TrainerState good;
+  t->SaveState(&good);
 
   auto reference = MakeTrainer(o, &data);
   ASSERT_TRUE(reference->TrainSteps(3).ok());
@@ -266,26 +271,29 @@ TEST(TrainerTest, RefusedCheckpointsChangeNothing) {
   Dataset data2(kFeatures, 1000);
   AddRandomSamples(data2, 120, 8);
   auto other = MakeTrainer(wide, &data2);
-  proto::Checkpoint other_ckpt;
-  other->SaveCheckpoint(&other_ckpt);
-  EXPECT_EQ(t->RestoreCheckpoint(other_ckpt).code(), Status::Code::kFailedPrecondition);
+  TrainerState other_state;
+  other->SaveState(&other_state);
+  EXPECT_EQ(t->RestoreState(other_state).code(), Status::Code::kFailedPrecondition);
   // A dataset smaller than the epoch in progress drew from.
-  proto::Checkpoint future = good;
-  future.set_epoch_dataset_size(5000);
-  EXPECT_EQ(t->RestoreCheckpoint(future).code(), Status::Code::kFailedPrecondition);
-  // Damaged weights, damaged optimizer, position beyond the epoch, bad sums.
-  proto::Checkpoint damaged = good;
-  damaged.mutable_weights()->mutable_tensors(0)->set_data(0, 3.0f);
-  EXPECT_EQ(t->RestoreCheckpoint(damaged).code(), Status::Code::kCorruption);
-  proto::Checkpoint bad_opt = good;
-  bad_opt.mutable_optimizer()->set_kind("sgd");
-  EXPECT_EQ(t->RestoreCheckpoint(bad_opt).code(), Status::Code::kInvalidArgument);
-  proto::Checkpoint far = good;
-  far.set_epoch_position(10000);
-  EXPECT_EQ(t->RestoreCheckpoint(far).code(), Status::Code::kInvalidArgument);
-  proto::Checkpoint bad_sums = good;
-  bad_sums.mutable_epoch_train_sums()->clear_action_count();
-  EXPECT_EQ(t->RestoreCheckpoint(bad_sums).code(), Status::Code::kInvalidArgument);
+  TrainerState future = good;
+  future.epoch_dataset_size = 5000;
+  EXPECT_EQ(t->RestoreState(future).code(), Status::Code::kFailedPrecondition);
+  // No weights, damaged weights, damaged optimizer, position beyond the epoch, bad sums.
+  TrainerState empty = good;
+  empty.weights.Clear();
+  EXPECT_EQ(t->RestoreState(empty).code(), Status::Code::kInvalidArgument);
+  TrainerState damaged = good;
+  damaged.weights.mutable_tensors(0)->set_data(0, 3.0f);
+  EXPECT_EQ(t->RestoreState(damaged).code(), Status::Code::kCorruption);
+  TrainerState bad_opt = good;
+  bad_opt.optimizer.set_kind("sgd");
+  EXPECT_EQ(t->RestoreState(bad_opt).code(), Status::Code::kInvalidArgument);
+  TrainerState far = good;
+  far.epoch_position = 10000;
+  EXPECT_EQ(t->RestoreState(far).code(), Status::Code::kInvalidArgument);
+  TrainerState bad_sums = good;
+  bad_sums.epoch_train_sums.clear_action_count();
+  EXPECT_EQ(t->RestoreState(bad_sums).code(), Status::Code::kInvalidArgument);
 
   // After all those refusals the trainer continues exactly as one that never saw them.
   ASSERT_TRUE(t->TrainSteps(4).ok());
