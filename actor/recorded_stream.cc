@@ -28,52 +28,59 @@ storage::RecordFileOptions StreamOptions() {
   return o;
 }
 
+// The next frame of reader that is a valid TransitionBatch; frames that are not are skipped,
+// counted and logged. false at the end of the valid prefix.
+Result<bool> NextBatch(storage::RecordReader& reader, proto::TransitionBatch* batch,
+                       uint64_t* skipped) {
+  while (true) {
+    std::string_view payload;
+    auto more = reader.Next(&payload);
+    if (!more.ok()) return more.status();
+    if (!*more) return false;
+    Status st = proto::DecodeInto(payload, batch);
+    if (st.ok()) return true;
+    ++*skipped;
+    spdlog::warn("event=bad_record frame={} reason={}", reader.frames(), LogValue(st.message()));
+  }
+}
+
 }  // namespace
 
-Result<std::unique_ptr<StreamReader>> StreamReader::Open(const std::string& path) {
-  auto reader = storage::RecordReader::Open(path, StreamOptions());
+Result<std::unique_ptr<StreamReader>> StreamReader::Open(const std::string& path,
+                                                         storage::FileSystem* fs) {
+  auto reader = storage::RecordReader::Open(path, StreamOptions(), fs);
   if (!reader.ok()) return reader.status();
   return std::unique_ptr<StreamReader>(new StreamReader(std::move(*reader)));
 }
 
 Result<bool> StreamReader::Next(proto::TransitionBatch* batch) {
-  while (true) {
-    std::string_view payload;
-    auto more = reader_->Next(&payload);
-    if (!more.ok()) return more.status();
-    if (!*more) return false;
-    Status st = proto::DecodeInto(payload, batch);
-    if (st.ok()) return true;
-    ++skipped_;
-    spdlog::warn("event=bad_record frame={} reason={}", reader_->frames(),
-                 LogValue(st.message()));
-  }
+  return NextBatch(*reader_, batch, &skipped_);
 }
 
-Result<std::unique_ptr<StreamRecorder>> StreamRecorder::Open(const std::string& path) {
-  if (!storage::FileSystem::Default()->FileExists(path).ok()) {
-    auto writer = storage::RecordWriter::Create(path, StreamOptions());
-    if (!writer.ok()) return writer.status();
-    return std::unique_ptr<StreamRecorder>(new StreamRecorder(std::move(*writer)));
-  }
-  // Continue the stream: read it through for its numbering and its valid length.
-  auto reader = StreamReader::Open(path);
-  if (!reader.ok()) return reader.status();
+Result<std::unique_ptr<StreamRecorder>> StreamRecorder::Open(const std::string& path,
+                                                             storage::FileSystem* fs) {
+  // Continue the stream after its last valid frame, read through for its numbering.
   uint64_t last_sequence = 0;
   uint64_t next_trial_id = 0;
-  proto::TransitionBatch batch;
-  while (true) {
-    auto more = (*reader)->Next(&batch);
-    if (!more.ok()) return more.status();
-    if (!*more) break;
-    NoteNumbering(batch, &last_sequence, &next_trial_id);
-  }
-  if (!(*reader)->stop_reason().empty()) {
-    spdlog::warn("event=record_truncated path={} reason={}", path,
-                 LogValue((*reader)->stop_reason()));
-  }
-  auto writer =
-      storage::RecordWriter::OpenForAppend(path, (*reader)->valid_bytes(), StreamOptions());
+  storage::RecordFileRecovery recovery;
+  auto writer = storage::ContinueRecordFile(
+      path, StreamOptions(), /*create=*/true,
+      [&](storage::RecordReader& reader) -> Result<uint64_t> {
+        proto::TransitionBatch batch;
+        uint64_t skipped = 0;
+        while (true) {
+          auto more = NextBatch(reader, &batch, &skipped);
+          if (!more.ok()) return more.status();
+          if (!*more) break;
+          NoteNumbering(batch, &last_sequence, &next_trial_id);
+        }
+        if (!reader.stop_reason().empty()) {
+          spdlog::warn("event=record_truncated path={} reason={}", path,
+                       LogValue(reader.stop_reason()));
+        }
+        return reader.valid_bytes();
+      },
+      &recovery, /*lock=*/nullptr, fs);
   if (!writer.ok()) return writer.status();
   std::unique_ptr<StreamRecorder> recorder(new StreamRecorder(std::move(*writer)));
   recorder->last_sequence_ = last_sequence;

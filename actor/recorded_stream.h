@@ -19,7 +19,8 @@ namespace mimic::actor {
 class StreamReader {
  public:
   // kNotFound, kCorruption (not a record file), kInvalidArgument (a record file of other content).
-  static Result<std::unique_ptr<StreamReader>> Open(const std::string& path);
+  static Result<std::unique_ptr<StreamReader>> Open(
+      const std::string& path, storage::FileSystem* fs = storage::FileSystem::Default());
 
   // true: *batch holds the next batch. false: the stream has ended.
   Result<bool> Next(proto::TransitionBatch* batch);
@@ -42,8 +43,10 @@ class StreamReader {
 // Thread safety: one thread at a time.
 class StreamRecorder {
  public:
-  // kInvalidArgument when path holds something other than a recorded stream.
-  static Result<std::unique_ptr<StreamRecorder>> Open(const std::string& path);
+  // kInvalidArgument when path holds something other than a recorded stream. A torn or corrupt
+  // tail (a crash mid-write) is cut (storage::ContinueRecordFile).
+  static Result<std::unique_ptr<StreamRecorder>> Open(
+      const std::string& path, storage::FileSystem* fs = storage::FileSystem::Default());
 
   // Buffers the batch and writes it to the file (no fsync: Sync does that).
   Status Write(const proto::TransitionBatch& batch);

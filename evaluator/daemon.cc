@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <utility>
 
 #include "common/core/logging.h"
@@ -50,7 +49,9 @@ Result<std::unique_ptr<world::Policy>> GreedyMimic(const proto::WeightSnapshot& 
 
 }  // namespace
 
-Daemon::Daemon(transport::Context&, DaemonOptions options) : options_(std::move(options)) {
+Daemon::Daemon(transport::Context&, DaemonOptions options)
+    : options_(std::move(options)),
+      fs_(options_.file_system ? options_.file_system : storage::FileSystem::Default()) {
   if (options_.evaluator_id.empty()) options_.evaluator_id = DefaultEvaluatorId();
   if (!options_.policy_loader) options_.policy_loader = GreedyMimic;
 }
@@ -68,9 +69,9 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
   MIMIC_RETURN_IF_ERROR(CheckArenaOptions(options.arena));
   std::unique_ptr<Daemon> d(new Daemon(context, std::move(options)));
   const DaemonOptions& o = d->options_;
-  std::error_code ec;
-  std::filesystem::create_directories(o.out_dir, ec);
-  if (ec) return Status::IoError("cannot create --out " + o.out_dir + ": " + ec.message());
+  if (Status made = d->fs_->CreateDirs(o.out_dir); !made.ok()) {
+    return Status::IoError("cannot create --out " + o.out_dir + ": " + made.message());
+  }
 
   auto endpoint = transport::ResolveEndpoint(o.snapshots);
   if (!endpoint.ok()) return endpoint.status();
@@ -95,11 +96,11 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
   }
 
   int bad_lines = 0;
-  auto history = LoadJsonLines(d->jsonl_path(), &bad_lines);
+  auto history = LoadRecords(d->jsonl_path(), &bad_lines, d->fs_);
   if (!history.ok()) return history.status();
   d->history_ = std::move(*history);
   // A restarted evaluator keeps the best snapshot of its earlier life unless a new one beats it.
-  if (std::filesystem::exists(d->best_snapshot_path())) {
+  if (d->fs_->FileExists(d->best_snapshot_path()).ok()) {
     for (const EvalRecord& r : d->history_) d->best_goal_pct_ = std::max(d->best_goal_pct_, r.summary.goal_pct());
   }
   if (bad_lines > 0) {
@@ -228,7 +229,7 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
   ++counters_.evaluated;
   last_evaluated_ = {snapshot.version(), snapshot.checksum()};
   spdlog::info("{}", LogLine(record));
-  if (Status st = AppendJsonLine(jsonl_path(), record); !st.ok()) {
+  if (Status st = AppendRecord(jsonl_path(), record, fs_); !st.ok()) {
     spdlog::error("event=write_failed path={} reason={}", jsonl_path(), LogValue(st.message()));
   }
   SendReport(record);
@@ -244,7 +245,7 @@ void Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord&
   if (goal_pct < best_goal_pct_) return;
   std::string bytes;
   Status st = proto::Encode(snapshot, &bytes);
-  if (st.ok()) st = storage::ReplaceFileAtomically(best_snapshot_path(), bytes, {});
+  if (st.ok()) st = storage::ReplaceFileAtomically(best_snapshot_path(), bytes, {}, fs_);
   if (!st.ok()) {
     spdlog::error("event=write_failed path={} reason={}", best_snapshot_path(), LogValue(st.message()));
     return;
@@ -287,7 +288,7 @@ void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
   for (const auto& [path, svg] :
        {std::pair{learning_curve_path(), LearningCurveSvg(history_)},
         std::pair{trials_path(), TrialsSvg(drawn_, title)}}) {
-    if (Status st = storage::ReplaceFileAtomically(path, svg, no_sync); !st.ok()) {
+    if (Status st = storage::ReplaceFileAtomically(path, svg, no_sync, fs_); !st.ok()) {
       spdlog::error("event=write_failed path={} reason={}", path, LogValue(st.message()));
     }
   }

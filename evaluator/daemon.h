@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "common/core/status.h"
+#include "common/storage/file_system.h"
 #include "common/transport/zmq_socket.h"
 #include "common/world/policy.h"
 #include "evaluator/arena.h"
@@ -48,6 +49,7 @@ struct DaemonOptions {
   std::string evaluator_id;                        // in EvalReports; empty: host:pid
   bool wake_on_shutdown = false;                   // waits also wake on SIGINT/SIGTERM
   PolicyLoader policy_loader;                      // empty: the greedy mimic policy
+  storage::FileSystem* file_system = nullptr;      // under every file written; null: POSIX
 };
 
 struct DaemonCounters {
@@ -101,6 +103,7 @@ class Daemon {
   void KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record);
 
   DaemonOptions options_;
+  storage::FileSystem* fs_;
   std::optional<transport::Socket> snapshots_;
   std::optional<transport::Socket> reports_;
   std::optional<Arena> server_arena_;  // with --server: one connection for every evaluation

@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/storage/json_lines.h"
 #include "proto/codec.h"
 
 namespace mimic::evaluator {
@@ -54,31 +54,30 @@ std::string LogLine(const EvalRecord& r) {
       s.out_of_time, s.mean_steps, s.mean_goal_steps, r.eval_s, s.trials, r.final);
 }
 
-std::string JsonLine(const EvalRecord& r) {
+namespace {
+
+json RecordJson(const EvalRecord& r) {
   const EvalSummary& s = r.summary;
-  const json j = {{"version", r.version},
-                  {"samples_seen", r.samples_seen},
-                  {"epoch", r.epoch},
-                  {"final", r.final},
-                  {"trials", s.trials},
-                  {"goals", s.goals},
-                  {"goal_pct", s.goal_pct()},
-                  {"captured", s.captured},
-                  {"out_of_bounds", s.out_of_bounds},
-                  {"out_of_time", s.out_of_time},
-                  {"mean_steps", s.mean_steps},
-                  {"mean_goal_steps", s.mean_goal_steps},
-                  {"eval_s", r.eval_s},
-                  {"unix_ms", r.unix_ms},
-                  {"train", LossesJson(r.train)},
-                  {"heldout", LossesJson(r.heldout)}};
-  return j.dump();
+  return {{"version", r.version},
+          {"samples_seen", r.samples_seen},
+          {"epoch", r.epoch},
+          {"final", r.final},
+          {"trials", s.trials},
+          {"goals", s.goals},
+          {"goal_pct", s.goal_pct()},
+          {"captured", s.captured},
+          {"out_of_bounds", s.out_of_bounds},
+          {"out_of_time", s.out_of_time},
+          {"mean_steps", s.mean_steps},
+          {"mean_goal_steps", s.mean_goal_steps},
+          {"eval_s", r.eval_s},
+          {"unix_ms", r.unix_ms},
+          {"train", LossesJson(r.train)},
+          {"heldout", LossesJson(r.heldout)}};
 }
 
-Result<EvalRecord> ParseJsonLine(std::string_view line) {
-  // No exceptions escape: a line that does not parse, or lacks a field, is just refused.
-  const json j = json::parse(line, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) return Status::InvalidArgument("not a JSON object");
+// No exceptions escape: an object that lacks a field, or holds one of another type, is refused.
+Result<EvalRecord> RecordFromJson(const json& j) {
   try {
     EvalRecord r;
     r.version = j.at("version").get<uint64_t>();
@@ -102,30 +101,36 @@ Result<EvalRecord> ParseJsonLine(std::string_view line) {
   }
 }
 
-Status AppendJsonLine(const std::string& path, const EvalRecord& record) {
-  std::ofstream out(path, std::ios::app);
-  out << JsonLine(record) << '\n';
-  out.flush();
-  if (!out) return Status::IoError("cannot append to " + path);
-  return Status::Ok();
+}  // namespace
+
+std::string JsonLine(const EvalRecord& record) {
+  return RecordJson(record).dump();
 }
 
-Result<std::vector<EvalRecord>> LoadJsonLines(const std::string& path, int* bad_lines) {
-  *bad_lines = 0;
+Result<EvalRecord> ParseJsonLine(std::string_view line) {
+  const json j = json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) return Status::InvalidArgument("not a JSON object");
+  return RecordFromJson(j);
+}
+
+Status AppendRecord(const std::string& path, const EvalRecord& record, storage::FileSystem* fs) {
+  return storage::AppendJsonLine(path, RecordJson(record), fs);
+}
+
+Result<std::vector<EvalRecord>> LoadRecords(const std::string& path, int* bad_lines,
+                                            storage::FileSystem* fs) {
+  auto lines = storage::ReadJsonLines(path, fs);
+  if (!lines.ok()) return lines.status();
+  *bad_lines = lines->bad_lines;
   std::vector<EvalRecord> records;
-  std::ifstream in(path);
-  if (!in) return records;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    auto r = ParseJsonLine(line);
+  for (const storage::JsonLine& line : lines->lines) {
+    auto r = RecordFromJson(line.value);
     if (r.ok()) {
       records.push_back(std::move(*r));
     } else {
       ++*bad_lines;
     }
   }
-  if (in.bad()) return Status::IoError("cannot read " + path);
   return records;
 }
 

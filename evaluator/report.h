@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/core/status.h"
+#include "common/storage/file_system.h"
 #include "evaluator/evaluation.h"
 #include "proto/mimic.pb.h"
 
@@ -49,10 +50,13 @@ std::string JsonLine(const EvalRecord& record);
 Result<EvalRecord> ParseJsonLine(std::string_view line);
 
 // Appends JsonLine + '\n' to path (created when missing).
-Status AppendJsonLine(const std::string& path, const EvalRecord& record);
+Status AppendRecord(const std::string& path, const EvalRecord& record,
+                    storage::FileSystem* fs = storage::FileSystem::Default());
 // The records of a JSONL file in file order; unreadable lines (a torn last line) are skipped and
 // counted in *bad_lines. A missing file is no records.
-Result<std::vector<EvalRecord>> LoadJsonLines(const std::string& path, int* bad_lines);
+Result<std::vector<EvalRecord>> LoadRecords(
+    const std::string& path, int* bad_lines,
+    storage::FileSystem* fs = storage::FileSystem::Default());
 
 proto::EvalReport ToEvalReport(const EvalRecord& record, proto::Task task,
                                const std::string& evaluator_id);

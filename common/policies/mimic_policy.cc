@@ -1,10 +1,5 @@
 #include "common/policies/mimic_policy.h"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-
 #include "common/net/snapshot.h"
 #include "common/net/spec.h"
 #include "proto/mimic.pb.h"
@@ -79,17 +74,14 @@ Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot
   return std::make_unique<MimicPolicy>(*fspec, std::move(*inference));
 }
 
-Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    if (err == ENOENT) return Status::NotFound(path + ": no such snapshot file");
-    return Status::IoError(path + ": cannot open: " + std::strerror(err));
+Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path,
+                                                       storage::FileSystem* fs) {
+  Result<std::string> bytes = storage::ReadFileToString(fs, path);
+  if (bytes.status().code() == Status::Code::kNotFound) {
+    return Status::NotFound(path + ": no such snapshot file");
   }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) return Status::IoError(path + ": read failed");
-  Result<proto::WeightSnapshot> snapshot = net::ParseSnapshot(bytes.str());
+  if (!bytes.ok()) return bytes.status();
+  Result<proto::WeightSnapshot> snapshot = net::ParseSnapshot(*bytes);
   if (!snapshot.ok()) return WithPath(path, snapshot.status());
   Result<std::unique_ptr<MimicPolicy>> policy = MakeMimicPolicy(*snapshot);
   if (!policy.ok()) return WithPath(path, policy.status());

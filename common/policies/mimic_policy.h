@@ -21,6 +21,7 @@
 #include "common/core/status.h"
 #include "common/features/feature_extractor.h"
 #include "common/net/inference.h"
+#include "common/storage/file_system.h"
 #include "common/world/policy.h"
 
 namespace mimic::proto {
@@ -61,6 +62,7 @@ Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot
 
 // The mimic policy of a snapshot file. Errors name the path: NotFound / IoError when it cannot be
 // read, Corruption when the bytes are not a WeightSnapshot, then as MakeMimicPolicy.
-Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path);
+Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(
+    const std::string& path, storage::FileSystem* fs = storage::FileSystem::Default());
 
 }  // namespace mimic::policies

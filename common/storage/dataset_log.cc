@@ -29,14 +29,11 @@ struct ScanResult {
   std::unordered_map<uint64_t, uint64_t> cursors;
 };
 
-// Scans path's committed prefix, or its first limit bytes, calling on_record per committed record.
-// Records wait in a reused pool until their commit marker, so a callback never sees an
-// uncommitted record.
-Status Scan(const std::string& path, const DatasetLogOptions& options, FileSystem* fs,
-            uint64_t limit, const DatasetRecordCallback& on_record, ScanResult* out) {
-  auto reader = RecordReader::Open(path, FileOptions(options), fs);
-  if (!reader.ok()) return reader.status();
-  RecordReader& r = **reader;
+// Scans the committed prefix of the log r reads (path names it in errors), or its first limit
+// bytes, calling on_record per committed record. Records wait in a reused pool until their
+// commit marker, so a callback never sees an uncommitted record.
+Status ScanFrames(RecordReader& r, const std::string& path, const DatasetLogOptions& options,
+                  uint64_t limit, const DatasetRecordCallback& on_record, ScanResult* out) {
   std::vector<proto::DatasetRecord> pool;
   size_t pending = 0;
   std::string_view payload;
@@ -84,10 +81,19 @@ Status Scan(const std::string& path, const DatasetLogOptions& options, FileSyste
   return Status::Ok();
 }
 
-Status ScanForRecovery(const std::string& path, const DatasetLogOptions& options, FileSystem* fs,
-                       const DatasetRecordCallback& on_record, ScanResult* scan,
-                       DatasetLogRecovery* recovery) {
-  MIMIC_RETURN_IF_ERROR(Scan(path, options, fs, UINT64_MAX, on_record, scan));
+Status Scan(const std::string& path, const DatasetLogOptions& options, FileSystem* fs,
+            uint64_t limit, const DatasetRecordCallback& on_record, ScanResult* out) {
+  auto reader = RecordReader::Open(path, FileOptions(options), fs);
+  if (!reader.ok()) return reader.status();
+  return ScanFrames(**reader, path, options, limit, on_record, out);
+}
+
+// Scans the whole log r reads and says what recovery keeps and drops; kCorruption, before
+// anything is dropped, when the damaged tail is above max_dropped_bytes.
+Status Recover(RecordReader& r, const std::string& path, const DatasetLogOptions& options,
+               FileSystem* fs, const DatasetRecordCallback& on_record, ScanResult* scan,
+               DatasetLogRecovery* recovery) {
+  MIMIC_RETURN_IF_ERROR(ScanFrames(r, path, options, UINT64_MAX, on_record, scan));
   auto size = fs->FileSize(path);
   if (!size.ok()) return size.status();
   recovery->records = scan->committed_records;
@@ -119,28 +125,29 @@ Result<std::unique_ptr<DatasetLog>> DatasetLog::Open(const std::string& path,
                                                      const DatasetRecordCallback& on_record,
                                                      FileSystem* fs) {
   std::unique_ptr<DatasetLog> log(new DatasetLog(path, options, fs));
-  Status exists = fs->FileExists(path);
-  if (!exists.ok() && exists.code() != Status::Code::kNotFound) return exists;
-  if (!exists.ok()) {
-    if (!options.create_if_missing) return Status::NotFound("dataset log " + path + " not found");
-    auto writer = RecordWriter::Create(path, FileOptions(options), fs);
-    if (!writer.ok()) return writer.status();
-    auto lock = fs->LockFile(path);
-    if (!lock.ok()) return lock.status();
-    log->lock_ = std::move(*lock);
-    log->writer_ = std::move(*writer);
+  ScanResult scan;
+  RecordFileRecovery file;
+  auto writer = ContinueRecordFile(
+      path, FileOptions(options), options.create_if_missing,
+      [&](RecordReader& r) -> Result<uint64_t> {
+        MIMIC_RETURN_IF_ERROR(Recover(r, path, options, fs, on_record, &scan, &log->recovery_));
+        return scan.committed_bytes;
+      },
+      &file, &log->lock_, fs);
+  if (!writer.ok()) {
+    if (writer.status().code() == Status::Code::kNotFound && !options.create_if_missing) {
+      return Status::NotFound("dataset log " + writer.status().message());
+    }
+    return writer.status();
+  }
+  log->writer_ = std::move(*writer);
+  if (file.created) {
     log->recovery_.created = true;
     log->recovery_.valid_bytes = kRecordFileHeaderBytes;
     log->committed_bytes_ = kRecordFileHeaderBytes;
     spdlog::info("event=dataset_log_created path={}", LogValue(path));
     return log;
   }
-
-  auto lock = fs->LockFile(path);
-  if (!lock.ok()) return lock.status();
-  log->lock_ = std::move(*lock);
-  ScanResult scan;
-  MIMIC_RETURN_IF_ERROR(ScanForRecovery(path, options, fs, on_record, &scan, &log->recovery_));
   const DatasetLogRecovery& rec = log->recovery_;
   if (rec.dropped_bytes > 0) {
     spdlog::warn(
@@ -149,9 +156,6 @@ Result<std::unique_ptr<DatasetLog>> DatasetLog::Open(const std::string& path,
         LogValue(path), rec.valid_bytes, rec.dropped_bytes, rec.dropped_records,
         LogValue(rec.stop_reason));
   }
-  auto writer = RecordWriter::OpenForAppend(path, scan.committed_bytes, FileOptions(options), fs);
-  if (!writer.ok()) return writer.status();
-  log->writer_ = std::move(*writer);
   log->committed_bytes_ = scan.committed_bytes;
   log->record_count_ = scan.committed_records;
   log->next_index_ = scan.committed_records;
@@ -320,7 +324,9 @@ Status ReadDatasetLog(const std::string& path, const DatasetRecordCallback& on_r
   DatasetLogRecovery local;
   DatasetLogOptions unlimited = options;
   unlimited.max_dropped_bytes = UINT64_MAX;  // reading drops nothing, so any tail is reportable
-  MIMIC_RETURN_IF_ERROR(ScanForRecovery(path, unlimited, fs, on_record, &scan, &local));
+  auto reader = RecordReader::Open(path, FileOptions(unlimited), fs);
+  if (!reader.ok()) return reader.status();
+  MIMIC_RETURN_IF_ERROR(Recover(**reader, path, unlimited, fs, on_record, &scan, &local));
   if (recovery) *recovery = local;
   return Status::Ok();
 }

@@ -106,6 +106,45 @@ Result<std::unique_ptr<RecordWriter>> RecordWriter::OpenForAppend(const std::str
   return std::unique_ptr<RecordWriter>(new RecordWriter(path, std::move(*file), options));
 }
 
+Result<std::unique_ptr<RecordWriter>> ContinueRecordFile(
+    const std::string& path, const RecordFileOptions& options, bool create, const KeepPrefix& keep,
+    RecordFileRecovery* recovery, std::unique_ptr<FileLock>* lock, FileSystem* fs) {
+  *recovery = {};
+  const Status exists = fs->FileExists(path);
+  if (!exists.ok() && exists.code() != Status::Code::kNotFound) return exists;
+  if (!exists.ok()) {
+    if (!create) return Status::NotFound(path + " not found");
+    auto writer = RecordWriter::Create(path, options, fs);
+    if (!writer.ok()) return writer.status();
+    if (lock != nullptr) {
+      auto held = fs->LockFile(path);
+      if (!held.ok()) return held.status();
+      *lock = std::move(*held);
+    }
+    recovery->created = true;
+    recovery->kept_bytes = kRecordFileHeaderBytes;
+    return writer;
+  }
+  if (lock != nullptr) {
+    auto held = fs->LockFile(path);
+    if (!held.ok()) return held.status();
+    *lock = std::move(*held);
+  }
+  uint64_t keep_bytes = 0;
+  {
+    auto reader = RecordReader::Open(path, options, fs);
+    if (!reader.ok()) return reader.status();
+    auto kept = keep(**reader);
+    if (!kept.ok()) return kept.status();
+    keep_bytes = *kept;
+  }
+  auto size = fs->FileSize(path);
+  if (!size.ok()) return size.status();
+  recovery->kept_bytes = keep_bytes;
+  recovery->dropped_bytes = *size > keep_bytes ? *size - keep_bytes : 0;
+  return RecordWriter::OpenForAppend(path, keep_bytes, options, fs);
+}
+
 Status RecordWriter::Usable() const {
   if (broken_) {
     return Status::FailedPrecondition("record file " + path_ +

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -194,5 +195,28 @@ class RecordReader {
   ReadStop stop_ = ReadStop::kNone;
   std::string stop_detail_;
 };
+
+// How ContinueRecordFile found a record file.
+struct RecordFileRecovery {
+  bool created = false;        // it did not exist and was created empty
+  uint64_t kept_bytes = 0;     // the prefix kept (a frame boundary)
+  uint64_t dropped_bytes = 0;  // what followed it and was cut before appending
+};
+
+// Reads an existing record file's frames (through reader) and returns the length of the prefix
+// to keep: a frame boundary, reader.valid_bytes() after the last frame worth keeping.
+using KeepPrefix = std::function<Result<uint64_t>(RecordReader& reader)>;
+
+// Opens path for appending after its recovered prefix: the one way mimic continues a record file
+// after a crash (the learner's dataset log, an actor's recorded stream). A missing file is
+// created empty (kNotFound instead when !create). An existing one is locked first when lock is
+// not null (FileSystem::LockFile, held in *lock), read through keep, and cut after the prefix
+// keep returns. An error of keep, or of reading, leaves the file untouched.
+Result<std::unique_ptr<RecordWriter>> ContinueRecordFile(const std::string& path,
+                                                         const RecordFileOptions& options,
+                                                         bool create, const KeepPrefix& keep,
+                                                         RecordFileRecovery* recovery,
+                                                         std::unique_ptr<FileLock>* lock = nullptr,
+                                                         FileSystem* fs = FileSystem::Default());
 
 }  // namespace mimic::storage

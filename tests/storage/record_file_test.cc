@@ -8,6 +8,7 @@
 #include "common/storage/coding.h"
 #include "common/storage/fault_file_system.h"
 #include "tests/testing/files.h"
+#include "tests/testing/status.h"
 
 namespace mimic::storage {
 namespace {
@@ -246,6 +247,85 @@ TEST(RecordFile, OpenForAppendDropsTheTornTailAndContinues) {
   EXPECT_EQ(r.stop, ReadStop::kEndOfFile);
   EXPECT_EQ(RecordWriter::OpenForAppend(path, 5, {}).status().code(),
             Status::Code::kInvalidArgument);
+}
+
+// Keeps every frame but the last: a recovery rule that decides something of its own.
+Result<uint64_t> KeepAllButTheLastFrame(RecordReader& reader) {
+  uint64_t before_last = reader.valid_bytes();
+  std::string_view payload;
+  while (true) {
+    const uint64_t at = reader.valid_bytes();
+    auto got = reader.Next(&payload);
+    if (!got.ok()) return got.status();
+    if (!*got) return before_last;
+    before_last = at;
+  }
+}
+
+TEST(RecordFile, ContinueCreatesAMissingFileOrRefusesWithoutCreate) {
+  TempDir dir;
+  const std::string path = dir.File("new.rec");
+  RecordFileRecovery recovery;
+  auto refused = ContinueRecordFile(path, {}, /*create=*/false, KeepAllButTheLastFrame, &recovery);
+  EXPECT_EQ(refused.status().code(), Status::Code::kNotFound);
+  EXPECT_FALSE(FileSystem::Default()->FileExists(path).ok());
+
+  auto w = ContinueRecordFile(path, {}, /*create=*/true, KeepAllButTheLastFrame, &recovery);
+  ASSERT_OK(w);
+  EXPECT_TRUE(recovery.created);
+  EXPECT_EQ(recovery.kept_bytes, kRecordFileHeaderBytes);
+  ASSERT_OK((*w)->Add("first"));
+  ASSERT_OK((*w)->Sync());
+  EXPECT_EQ(ReadFrames(path).frames, std::vector<std::string>{"first"});
+}
+
+TEST(RecordFile, ContinueCutsAfterThePrefixTheRuleKeepsAndAppendsThere) {
+  TempDir dir;
+  const std::string path = dir.File("s.rec");
+  WriteFrames(path, {"a", "bb", "ccc"});
+  const uint64_t whole = SizeOf(path);
+  std::string torn = ReadAll(path) + std::string("\x05\x00\x00", 3);  // a torn frame header
+  WriteAll(path, torn);
+  RecordFileRecovery recovery;
+  auto w = ContinueRecordFile(path, {}, true, KeepAllButTheLastFrame, &recovery);
+  ASSERT_OK(w);
+  EXPECT_FALSE(recovery.created);
+  EXPECT_EQ(recovery.kept_bytes, whole - (8 + 3));  // "ccc" and its frame header went
+  EXPECT_EQ(recovery.dropped_bytes, 8u + 3u + 3u);
+  ASSERT_OK((*w)->Add("dd"));
+  ASSERT_OK((*w)->Sync());
+  EXPECT_EQ(ReadFrames(path).frames, (std::vector<std::string>{"a", "bb", "dd"}));
+}
+
+TEST(RecordFile, ContinueLeavesTheFileUntouchedWhenTheRuleRefuses) {
+  TempDir dir;
+  const std::string path = dir.File("s.rec");
+  WriteFrames(path, {"a", "bb"});
+  WriteAll(path, ReadAll(path) + "garbage");
+  const std::string before = ReadAll(path);
+  RecordFileRecovery recovery;
+  auto w = ContinueRecordFile(
+      path, {}, true,
+      [](RecordReader&) -> Result<uint64_t> { return Status::Corruption("not this one"); },
+      &recovery);
+  EXPECT_EQ(w.status().code(), Status::Code::kCorruption);
+  EXPECT_EQ(ReadAll(path), before);
+}
+
+TEST(RecordFile, ContinueHoldsTheLockItWasAskedFor) {
+  TempDir dir;
+  const std::string path = dir.File("s.rec");
+  WriteFrames(path, {"a"});
+  RecordFileRecovery recovery;
+  std::unique_ptr<FileLock> lock;
+  auto first = ContinueRecordFile(path, {}, true, KeepAllButTheLastFrame, &recovery, &lock);
+  ASSERT_OK(first);
+  ASSERT_NE(lock, nullptr);
+  std::unique_ptr<FileLock> second_lock;
+  auto second = ContinueRecordFile(path, {}, true, KeepAllButTheLastFrame, &recovery, &second_lock);
+  EXPECT_EQ(second.status().code(), Status::Code::kFailedPrecondition);
+  lock.reset();
+  EXPECT_OK(ContinueRecordFile(path, {}, true, KeepAllButTheLastFrame, &recovery, &second_lock));
 }
 
 TEST(RecordFile, FailedWriteRollsBackToTheLastSync) {
