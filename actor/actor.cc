@@ -96,11 +96,11 @@ Status Actor::Turn(int cycles, milliseconds wait) {
 }
 
 Status Actor::Drain(milliseconds grace) {
-  const Clock::time_point deadline = Clock::now() + grace;
+  const Clock::TimePoint deadline = clock_->Now() + grace;
   if (!batcher_.empty() && Room()) MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
   Status st;
   while (delivery_ && !delivery_->idle() && st.ok()) {
-    const auto left = std::chrono::duration_cast<milliseconds>(deadline - Clock::now());
+    const auto left = std::chrono::duration_cast<milliseconds>(deadline - clock_->Now());
     if (left.count() <= 0) break;
     st = delivery_->Pump(std::min(left, milliseconds(50)));
   }
@@ -130,14 +130,14 @@ void Actor::LogStats(double seconds) {
 
 Status Actor::Run(const StopFn& stop) {
   MIMIC_RETURN_IF_ERROR(Start(stop));
-  Clock::time_point last_stats = Clock::now();
+  Clock::TimePoint last_stats = clock_->Now();
   Status st;
   while (st.ok() && !done() && !(stop && stop())) {
     st = Turn(64, milliseconds(100));
-    const double since = std::chrono::duration<double>(Clock::now() - last_stats).count();
+    const double since = std::chrono::duration<double>(clock_->Now() - last_stats).count();
     if (options_.stats_every_s > 0 && since >= options_.stats_every_s) {
       LogStats(since);
-      last_stats = Clock::now();
+      last_stats = clock_->Now();
     }
   }
   if (!done()) {
@@ -147,7 +147,7 @@ Status Actor::Run(const StopFn& stop) {
   } else if (recorder_) {
     MIMIC_RETURN_IF_ERROR(recorder_->Sync());
   }
-  LogStats(std::chrono::duration<double>(Clock::now() - last_stats).count());
+  LogStats(std::chrono::duration<double>(clock_->Now() - last_stats).count());
   return st;
 }
 

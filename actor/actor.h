@@ -72,7 +72,9 @@ class Actor {
 
  private:
   explicit Actor(const ActorOptions& options)
-      : options_(options), batcher_(options.collect.actor_id, options.batch_size, 1) {}
+      : options_(options),
+        clock_(options.delivery.clock ? options.delivery.clock : Clock::Steady()),
+        batcher_(options.collect.actor_id, options.batch_size, 1) {}
   bool Room() const { return !delivery_ || !delivery_->full(); }
   bool TrialsPlayed() const;
   // Records and queues one batch. REQUIRES Room().
@@ -80,6 +82,7 @@ class Actor {
   void LogStats(double seconds);
 
   ActorOptions options_;
+  Clock* const clock_;  // the delivery's: options_.delivery.clock, or the steady clock
   std::unique_ptr<Delivery> delivery_;
   std::unique_ptr<StreamRecorder> recorder_;
   std::unique_ptr<Collector> collector_;

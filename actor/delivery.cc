@@ -34,7 +34,9 @@ bool WorthLogging(uint64_t count) { return count <= 10 || count % 1000 == 0; }
 }  // namespace
 
 Delivery::Delivery(transport::Context& context, DeliveryOptions options)
-    : context_(context), options_(std::move(options)) {
+    : context_(context),
+      options_(std::move(options)),
+      clock_(options_.clock ? options_.clock : Clock::Steady()) {
   options_.hello.set_schema_version(proto::kSchemaVersion);
   if (options_.hello.host().empty()) options_.hello.set_host(HostName());
   if (options_.hello.pid() == 0) options_.hello.set_pid(static_cast<uint32_t>(getpid()));
@@ -72,7 +74,7 @@ Status Delivery::SendEncoded(const std::string& bytes, bool* sent) {
   auto r = socket_->Send({bytes});
   if (!r.ok()) return r.status();
   *sent = *r;
-  if (*sent) last_send_ = Clock::now();
+  if (*sent) last_send_ = clock_->Now();
   return Status::Ok();
 }
 
@@ -84,7 +86,7 @@ Status Delivery::SendHello() {
   bool sent = false;
   MIMIC_RETURN_IF_ERROR(SendEncoded(bytes, &sent));
   // Sent or not, the Hello's timer runs: an unsendable Hello is retried on a fresh socket.
-  hello_sent_at_ = Clock::now();
+  hello_sent_at_ = clock_->Now();
   spdlog::debug("event=hello endpoint={} actor_id={} sent={}", options_.endpoint,
                 options_.hello.actor_id(), sent);
   return Status::Ok();
@@ -97,7 +99,7 @@ Status Delivery::SendQueued() {
     MIMIC_RETURN_IF_ERROR(SendEncoded(p.encoded, &sent));
     if (!sent) {
       // The pipe is full or the connection gone: try again on a later Pump.
-      if (!stalled_since_) stalled_since_ = Clock::now();
+      if (!stalled_since_) stalled_since_ = clock_->Now();
       break;
     }
     stalled_since_.reset();
@@ -127,11 +129,11 @@ Status Delivery::Enqueue(const proto::TransitionBatch& batch) {
 }
 
 Result<HelloReply> Delivery::Connect(std::chrono::milliseconds timeout) {
-  const Clock::time_point deadline = Clock::now() + timeout;
+  const Clock::TimePoint deadline = clock_->Now() + timeout;
   if (state_ == State::kReady) return *hello_reply_;
   if (!socket_) MIMIC_RETURN_IF_ERROR(Renew());
   while (state_ != State::kReady) {
-    const auto left = duration_cast<milliseconds>(deadline - Clock::now());
+    const auto left = duration_cast<milliseconds>(deadline - clock_->Now());
     if (left.count() <= 0) {
       return Status::Unavailable("no reply to Hello from " + options_.endpoint);
     }
@@ -154,8 +156,8 @@ Result<HelloReply> Delivery::ConnectUntil(const StopFn& stop) {
 Status Delivery::Pump(std::chrono::milliseconds wait) {
   if (!socket_) MIMIC_RETURN_IF_ERROR(Renew());
   // Wake no later than the next timer.
-  const Clock::time_point now = Clock::now();
-  Clock::time_point due = now + wait;
+  const Clock::TimePoint now = clock_->Now();
+  Clock::TimePoint due = now + wait;
   if (state_ == State::kHandshaking) {
     due = std::min(due, hello_sent_at_ + options_.hello_timeout);
   } else {
@@ -254,7 +256,7 @@ Status Delivery::HandleAck(const proto::Ack& ack) {
 }
 
 Status Delivery::HandleTimers() {
-  const Clock::time_point now = Clock::now();
+  const Clock::TimePoint now = clock_->Now();
   if (state_ == State::kHandshaking) {
     if (now - hello_sent_at_ >= options_.hello_timeout) return Renew();
     return Status::Ok();

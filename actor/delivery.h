@@ -27,13 +27,12 @@
 #include <optional>
 #include <string>
 
+#include "common/core/clock.h"
 #include "common/core/status.h"
 #include "common/transport/zmq_socket.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::actor {
-
-using Clock = std::chrono::steady_clock;
 
 struct DeliveryOptions {
   std::string endpoint = "tcp://127.0.0.1:5555";
@@ -52,6 +51,8 @@ struct DeliveryOptions {
   std::chrono::milliseconds heartbeat_interval{2000};
   // Pump() also wakes on SIGINT/SIGTERM (mimic::ShutdownFd) until a shutdown is requested.
   bool wake_on_shutdown = false;
+  // Every timer above runs on this clock (null: Clock::Steady()); tests move a ManualClock.
+  Clock* clock = nullptr;
   transport::CurveOptions curve;
 };
 
@@ -105,6 +106,7 @@ class Delivery {
   size_t queued() const { return queue_.size(); }
   bool connected() const { return state_ == State::kReady; }
   const DeliveryCounters& counters() const { return counters_; }
+  Clock* clock() const { return clock_; }
   // The reply to the latest Hello, if any came.
   const std::optional<HelloReply>& hello_reply() const { return hello_reply_; }
 
@@ -115,7 +117,7 @@ class Delivery {
     int transitions = 0;
     std::string encoded;  // the ActorToLearner message
     int sends = 0;
-    Clock::time_point sent_at;
+    Clock::TimePoint sent_at;
   };
 
   Delivery(transport::Context& context, DeliveryOptions options);
@@ -132,15 +134,16 @@ class Delivery {
 
   transport::Context& context_;
   DeliveryOptions options_;
+  Clock* const clock_;
   std::optional<transport::Socket> socket_;
   State state_ = State::kHandshaking;
   std::deque<Pending> queue_;
   size_t unsent_from_ = 0;  // queue_[unsent_from_..] not yet sent on this socket
-  Clock::time_point hello_sent_at_;
-  Clock::time_point last_send_;
+  Clock::TimePoint hello_sent_at_;
+  Clock::TimePoint last_send_;
   // Since when a batch could not even be handed to the socket (no connection, with libzmq's
   // reconnection off): renewed after ack_timeout like a missing Ack.
-  std::optional<Clock::time_point> stalled_since_;
+  std::optional<Clock::TimePoint> stalled_since_;
   std::optional<HelloReply> hello_reply_;
   int ack_timeout_scale_ = 1;  // 1, 2, 4, 8: see DeliveryOptions::ack_timeout
   DeliveryCounters counters_;

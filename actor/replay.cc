@@ -82,8 +82,9 @@ Result<ReplayResult> Replay(transport::Context& context, const ReplayOptions& op
     MIMIC_RETURN_IF_ERROR((*delivery)->Pump(milliseconds(100)));
   }
   if (stopped) {
-    const Clock::time_point deadline = Clock::now() + options.shutdown_grace;
-    while (!(*delivery)->idle() && Clock::now() < deadline) {
+    Clock* clock = (*delivery)->clock();
+    const Clock::TimePoint deadline = clock->Now() + options.shutdown_grace;
+    while (!(*delivery)->idle() && clock->Now() < deadline) {
       MIMIC_RETURN_IF_ERROR((*delivery)->Pump(milliseconds(50)));
     }
   }

@@ -61,9 +61,9 @@ ActorOptions Options(const FakeLearner& learner, uint64_t trials) {
 }
 
 // A stop predicate that turns true after `d`.
-StopFn GiveUpAfter(Clock::duration d) {
-  const auto deadline = Clock::now() + d;
-  return [deadline] { return Clock::now() > deadline; };
+StopFn GiveUpAfter(std::chrono::steady_clock::duration d) {
+  const auto deadline = std::chrono::steady_clock::now() + d;
+  return [deadline] { return std::chrono::steady_clock::now() > deadline; };
 }
 
 // An actor without a learner that records to a fresh file at path.
@@ -234,12 +234,13 @@ TEST(Actor, SurvivesARestartedLearnerWithoutGaps) {
   // Play until a few batches are stored, then take the learner away for a while.
   while (learner.Stored().size() < 3) ASSERT_TRUE((*a)->Turn(8, milliseconds(5)).ok());
   learner.Stop();
-  const auto back = Clock::now() + milliseconds(400);
-  while (Clock::now() < back) ASSERT_TRUE((*a)->Turn(8, milliseconds(5)).ok());
+  const auto back = std::chrono::steady_clock::now() + milliseconds(400);
+  while (std::chrono::steady_clock::now() < back) ASSERT_TRUE((*a)->Turn(8, milliseconds(5)).ok());
   EXPECT_TRUE((*a)->delivery()->full());  // it played until the queue was full, then waited
   learner.Start();
-  const auto give_up = Clock::now() + std::chrono::seconds(10);
-  while (!(*a)->done() && Clock::now() < give_up) ASSERT_TRUE((*a)->Turn(64, milliseconds(10)).ok());
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!(*a)->done() && std::chrono::steady_clock::now() < give_up)
+    ASSERT_TRUE((*a)->Turn(64, milliseconds(10)).ok());
   ASSERT_TRUE((*a)->done());
   ExpectNoGaps(learner, (*a)->batches());
   EXPECT_GE((*a)->delivery()->counters().reconnects, 1u);
@@ -278,8 +279,9 @@ TEST(Actor, BoundedQueuePausesPlay) {
   EXPECT_EQ((*a)->collector().counters().cycles, cycles);  // paused
   // Answers make room again (the Hello after the ack timeout says both are stored): play goes on.
   learner.set_acking(true);
-  const auto give_up = Clock::now() + std::chrono::seconds(5);
-  while ((*a)->collector().counters().cycles == cycles && Clock::now() < give_up) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while ((*a)->collector().counters().cycles == cycles &&
+         std::chrono::steady_clock::now() < give_up) {
     ASSERT_TRUE((*a)->Turn(16, milliseconds(10)).ok());
   }
   EXPECT_GT((*a)->collector().counters().cycles, cycles);
@@ -334,9 +336,9 @@ TEST(Actor, StopDeliversWhatIsQueuedWithinTheGrace) {
   int turns = 0;
   auto a = Actor::Create(context, o);
   ASSERT_TRUE(a.ok());
-  const auto started = Clock::now();
+  const auto started = std::chrono::steady_clock::now();
   ASSERT_TRUE((*a)->Run([&] { return ++turns > 40; }).ok());
-  EXPECT_LT(Clock::now() - started, std::chrono::seconds(3));
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(3));
   EXPECT_TRUE((*a)->delivery()->idle());
   ExpectNoGaps(learner, (*a)->batches());  // the partial batch went too
 }

@@ -1,0 +1,195 @@
+// Delivery's timers on a ManualClock: the Hello retry, the ack timeout that renews the connection
+// and doubles its next wait, the reset after an Ack, and the idle heartbeat, each checked on the
+// exact millisecond. Nothing here sleeps; the only waits are for messages on the socket.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <string>
+#include <utility>
+
+#include "actor/delivery.h"
+#include "common/core/clock.h"
+#include "proto/codec.h"
+#include "tests/testing/status.h"
+
+namespace mimic::actor {
+namespace {
+
+using std::chrono::milliseconds;
+
+constexpr uint64_t kActor = 7;
+constexpr milliseconds kAckTimeout{5000};
+constexpr milliseconds kHelloTimeout{1000};
+constexpr milliseconds kHeartbeat{2000};
+constexpr milliseconds kNoHeartbeat{3'600'000};  // for the tests of the other timers
+
+// The learner's side, driven by hand: a ROUTER on inproc.
+class HandLearner {
+ public:
+  explicit HandLearner(transport::Context& context) {
+    auto socket = transport::Socket::Create(context, transport::SocketType::kRouter);
+    EXPECT_OK(socket);
+    socket_.emplace(std::move(*socket));
+    EXPECT_OK(socket_->Bind(kEndpoint));
+  }
+
+  // The next message from the actor (waiting for it to arrive), with its peer.
+  std::pair<std::string, proto::ActorToLearner> Next() {
+    auto m = socket_->Recv(milliseconds(5000));
+    EXPECT_OK(m);
+    if (!m.ok() || !m->has_value() || (**m).size() != 2) {
+      ADD_FAILURE() << "no message from the actor";
+      return {};
+    }
+    auto decoded = proto::Decode<proto::ActorToLearner>((**m).frame(1));
+    EXPECT_OK(decoded);
+    return {std::string((**m).frame(0)), decoded.ok() ? *decoded : proto::ActorToLearner()};
+  }
+  // Nothing more has arrived.
+  bool Quiet() {
+    auto m = socket_->Recv(milliseconds(50));
+    return m.ok() && !m->has_value();
+  }
+  void Ack(const std::string& peer, uint64_t sequence) {
+    proto::LearnerToActor reply;
+    proto::Ack* ack = reply.mutable_ack();
+    ack->set_schema_version(proto::kSchemaVersion);
+    ack->set_actor_id(kActor);
+    ack->set_sequence(sequence);
+    ack->set_accepted(true);
+    std::string bytes;
+    ASSERT_OK(proto::Encode(reply, &bytes));
+    ASSERT_OK(socket_->Send({peer, bytes}));
+  }
+
+  static constexpr const char* kEndpoint = "inproc://delivery-timers";
+
+ private:
+  std::optional<transport::Socket> socket_;
+};
+
+proto::TransitionBatch Batch(uint64_t sequence) {
+  proto::TransitionBatch b;
+  b.set_schema_version(proto::kSchemaVersion);
+  b.set_actor_id(kActor);
+  b.set_sequence(sequence);
+  return b;
+}
+
+class DeliveryTimers : public ::testing::Test {
+ protected:
+  void SetUp() override { Create(kNoHeartbeat); }
+
+  void Create(milliseconds heartbeat) {
+    DeliveryOptions o;
+    o.endpoint = HandLearner::kEndpoint;
+    o.hello.set_actor_id(kActor);
+    o.ack_timeout = kAckTimeout;
+    o.hello_timeout = kHelloTimeout;
+    o.heartbeat_interval = heartbeat;
+    o.clock = &clock_;
+    auto d = Delivery::Create(context_, o);
+    ASSERT_OK(d);
+    delivery_ = std::move(*d);
+  }
+
+  // Pumps (without waiting on the clock) until the Delivery is connected: the learner answers
+  // the Hello it receives with `stored`.
+  void Handshake(uint64_t stored = 0) {
+    ASSERT_OK(delivery_->Pump(milliseconds(0)));
+    auto [peer, hello] = learner_.Next();
+    ASSERT_TRUE(hello.has_hello());
+    peer_ = peer;
+    learner_.Ack(peer, stored);
+    for (int i = 0; i < 100 && !delivery_->connected(); ++i) {
+      ASSERT_OK(delivery_->Pump(milliseconds(20)));
+    }
+    ASSERT_TRUE(delivery_->connected());
+  }
+
+  void Advance(milliseconds d) {
+    clock_.Advance(d);
+    ASSERT_OK(delivery_->Pump(milliseconds(0)));
+  }
+
+  transport::Context context_;
+  HandLearner learner_{context_};
+  ManualClock clock_;
+  std::unique_ptr<Delivery> delivery_;
+  std::string peer_;
+};
+
+TEST_F(DeliveryTimers, AHelloWithoutReplyIsSentAgainAfterTheHelloTimeout) {
+  ASSERT_OK(delivery_->Pump(milliseconds(0)));
+  ASSERT_TRUE(learner_.Next().second.has_hello());
+  Advance(kHelloTimeout - milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 0u);
+  EXPECT_TRUE(learner_.Quiet());
+  Advance(milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 1u);
+  EXPECT_TRUE(learner_.Next().second.has_hello());  // on the fresh socket
+  EXPECT_FALSE(delivery_->connected());
+}
+
+TEST_F(DeliveryTimers, AMissingAckRenewsTheConnectionAndDoublesTheNextWait) {
+  Handshake();
+  ASSERT_OK(delivery_->Enqueue(Batch(1)));
+  ASSERT_EQ(learner_.Next().second.batch().sequence(), 1u);  // sent at once, never acked
+
+  Advance(kAckTimeout - milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 0u);
+  Advance(milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 1u);
+  // The fresh connection says Hello; the learner stored nothing, so the batch goes again.
+  Handshake(/*stored=*/0);
+  EXPECT_EQ(learner_.Next().second.batch().sequence(), 1u);
+  EXPECT_EQ(delivery_->counters().resent, 1u);
+
+  // Still no Ack: the wait is twice as long now.
+  Advance(kAckTimeout);
+  EXPECT_EQ(delivery_->counters().reconnects, 1u);
+  Advance(kAckTimeout - milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 1u);
+  Advance(milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 2u);
+}
+
+TEST_F(DeliveryTimers, AnAckBringsTheWaitBackToTheAckTimeout) {
+  Handshake();
+  ASSERT_OK(delivery_->Enqueue(Batch(1)));
+  ASSERT_EQ(learner_.Next().second.batch().sequence(), 1u);
+  Advance(kAckTimeout);  // renewed; the next wait is doubled
+  ASSERT_EQ(delivery_->counters().reconnects, 1u);
+  Handshake(0);
+  ASSERT_EQ(learner_.Next().second.batch().sequence(), 1u);
+  learner_.Ack(peer_, 1);
+  for (int i = 0; i < 100 && !delivery_->idle(); ++i) ASSERT_OK(delivery_->Pump(milliseconds(20)));
+  ASSERT_TRUE(delivery_->idle());
+  EXPECT_EQ(delivery_->counters().acked, 1u);
+
+  ASSERT_OK(delivery_->Enqueue(Batch(2)));
+  ASSERT_EQ(learner_.Next().second.batch().sequence(), 2u);
+  Advance(kAckTimeout - milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 1u);
+  Advance(milliseconds(1));
+  EXPECT_EQ(delivery_->counters().reconnects, 2u);  // after one ack timeout, not two
+}
+
+TEST_F(DeliveryTimers, AnIdleConnectionSendsAHeartbeatEveryInterval) {
+  Create(kHeartbeat);
+  Handshake();
+  Advance(kHeartbeat - milliseconds(1));
+  EXPECT_EQ(delivery_->counters().heartbeats, 0u);
+  EXPECT_TRUE(learner_.Quiet());
+  Advance(milliseconds(1));
+  EXPECT_EQ(delivery_->counters().heartbeats, 1u);
+  const proto::ActorToLearner beat = learner_.Next().second;
+  ASSERT_TRUE(beat.has_heartbeat());
+  EXPECT_EQ(beat.heartbeat().actor_id(), kActor);
+  Advance(kHeartbeat);
+  EXPECT_EQ(delivery_->counters().heartbeats, 2u);
+  EXPECT_EQ(delivery_->counters().reconnects, 0u);  // heartbeats need no answer
+}
+
+}  // namespace
+}  // namespace mimic::actor
