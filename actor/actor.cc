@@ -31,7 +31,8 @@ Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
     actor->delivery_ = std::move(*delivery);
   }
   if (!options.record.empty()) {
-    auto recorder = StreamRecorder::Open(options.record);
+    auto recorder = StreamRecorder::Open(
+        options.record, options.file_system ? options.file_system : storage::FileSystem::Default());
     if (!recorder.ok()) return recorder.status();
     actor->recorder_ = std::move(*recorder);
   }

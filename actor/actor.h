@@ -36,6 +36,8 @@ struct ActorOptions {
   std::chrono::milliseconds shutdown_grace{2000};
   // Timeouts and the like; endpoint, hello and max_queue are filled in from the fields above.
   DeliveryOptions delivery;
+  // The file system under the record file (null: POSIX).
+  storage::FileSystem* file_system = nullptr;
 };
 
 class Actor {
