@@ -4,6 +4,8 @@
 
 #include <utility>
 
+#include "actor/hello.h"
+
 namespace mimic::actor {
 
 using std::chrono::milliseconds;
@@ -23,9 +25,7 @@ Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
     DeliveryOptions d = options.delivery;
     d.endpoint = options.learner;
     d.max_queue = options.queue;
-    d.hello.set_actor_id(options.collect.actor_id);
-    d.hello.set_role("actor");
-    Describe(options.collect, &d.hello);
+    d.hello = MakeHello(options.collect.actor_id, "actor", KindOf(options.collect));
     auto delivery = Delivery::Create(context, std::move(d));
     if (!delivery.ok()) return delivery.status();
     actor->delivery_ = std::move(*delivery);

@@ -5,16 +5,12 @@
 #include <cmath>
 #include <utility>
 
-#include "common/core/rng.h"
-#include "common/env/embedded_environment.h"
-#include "common/env/rcss_environment.h"
+#include "common/env/proto_enums.h"
+#include "common/features/profile_proto.h"
 #include "common/policies/factory.h"
 
 namespace mimic::actor {
 namespace {
-
-// Stream ids under one trial's seed, one per consumer of randomness.
-enum SeedStream : uint64_t { kPlacement = 1, kSimulator = 2, kTeacher = 3, kKeeper = 4 };
 
 bool IsLearned(world::ActionType a) { return static_cast<int>(a) < world::kNumLearnedActions; }
 
@@ -22,115 +18,71 @@ bool ParamsFinite(const world::Action& a) {
   return std::all_of(a.params.begin(), a.params.end(), [](double p) { return std::isfinite(p); });
 }
 
+env::TaskOptions TaskOptionsOf(const CollectorOptions& options) {
+  env::TaskOptions t;
+  t.task = options.task;
+  t.seed = options.seed;
+  t.stream = options.actor_id;
+  t.server = options.server;
+  return t;
+}
+
 }  // namespace
 
-TrialSeeds SeedsFor(uint64_t seed, uint64_t actor_id, uint64_t trial_id) {
-  const uint64_t trial = Rng::DeriveSeed(Rng::DeriveSeed(seed, actor_id), trial_id);
-  return {Rng::DeriveSeed(trial, kPlacement), Rng::DeriveSeed(trial, kSimulator),
-          Rng::DeriveSeed(trial, kTeacher), Rng::DeriveSeed(trial, kKeeper)};
-}
-
-proto::Task ToProto(env::Task task) {
-  return task == env::Task::kKeeper ? proto::TASK_KEEPER : proto::TASK_EMPTY_GOAL;
-}
-
-proto::FeatureProfile ToProto(features::FeatureProfile profile) {
-  return profile == features::FeatureProfile::kCurrent ? proto::FEATURE_PROFILE_CURRENT
-                                                       : proto::FEATURE_PROFILE_PAPER;
-}
-
-proto::TrialStatus ToProto(world::TrialStatus status) {
-  // The wire enum is numbered as world::TrialStatus (both follow HFO's codes).
-  return static_cast<proto::TrialStatus>(static_cast<int>(status));
-}
-
-proto::Teacher TeacherFromName(std::string_view name) {
-  if (name == "deterministic") return proto::TEACHER_DETERMINISTIC;
-  if (name == "stochastic") return proto::TEACHER_STOCHASTIC;
-  return proto::TEACHER_UNSPECIFIED;
-}
-
-features::FeatureSpec FeatureSpecFor(const CollectorOptions& options) {
-  features::FeatureSpec spec;
-  spec.profile = options.profile;
-  spec.num_opponents = options.task == env::Task::kKeeper ? 1 : 0;
-  return spec;
-}
-
-void Describe(const CollectorOptions& options, proto::Hello* hello) {
-  hello->set_teacher(TeacherFromName(options.teacher));
-  hello->set_task(ToProto(options.task));
-  hello->set_profile(ToProto(options.profile));
-  hello->set_feature_size(static_cast<uint32_t>(FeatureSpecFor(options).Size()));
-}
-
 Status CheckOptions(const CollectorOptions& options) {
-  if (TeacherFromName(options.teacher) == proto::TEACHER_UNSPECIFIED) {
+  if (env::TeacherFromName(options.teacher) == proto::TEACHER_UNSPECIFIED) {
     return Status::InvalidArgument("unknown teacher '" + options.teacher +
                                    "' (deterministic or stochastic)");
   }
-  if (!options.server.empty()) {
-    env::RcssOptions rcss;
-    MIMIC_RETURN_IF_ERROR(env::ParseServerAddress(options.server, &rcss));
+  if (options.actor_id == env::kEvaluationStream) {
+    return Status::InvalidArgument("--actor-id " + std::to_string(options.actor_id) +
+                                   " is the evaluators' seed stream; take another id");
   }
-  return FeatureSpecFor(options).Validate();
+  MIMIC_RETURN_IF_ERROR(env::CheckTaskOptions(TaskOptionsOf(options)));
+  return env::FeatureSpecOf(options.task, options.profile).Validate();
 }
 
-Collector::Collector(const CollectorOptions& options, features::FeatureExtractor extractor,
-                     uint64_t first_trial_id)
+Collector::Collector(const CollectorOptions& options, features::FeatureExtractor extractor)
     : options_(options),
       extractor_(std::move(extractor)),
-      teacher_kind_(TeacherFromName(options.teacher)),
-      features_(static_cast<size_t>(extractor_.size())),
-      next_trial_id_(first_trial_id) {}
+      teacher_kind_(env::TeacherFromName(options.teacher)),
+      features_(static_cast<size_t>(extractor_.size())) {}
 
 Collector::~Collector() = default;
 
 Result<std::unique_ptr<Collector>> Collector::Create(const CollectorOptions& options,
                                                      uint64_t first_trial_id) {
   MIMIC_RETURN_IF_ERROR(CheckOptions(options));
-  auto extractor = features::FeatureExtractor::Create(FeatureSpecFor(options));
+  auto extractor =
+      features::FeatureExtractor::Create(env::FeatureSpecOf(options.task, options.profile));
   if (!extractor.ok()) return extractor.status();
-  std::unique_ptr<Collector> c(new Collector(options, std::move(*extractor), first_trial_id));
+  std::unique_ptr<Collector> c(new Collector(options, std::move(*extractor)));
+  auto environment = env::TaskEnvironment::Create(TaskOptionsOf(options), first_trial_id);
+  if (!environment.ok()) return environment.status();
+  c->env_ = std::move(*environment);
   if (!options.server.empty()) {
-    // One connection for the whole run: seed the policies and placements once.
-    env::RcssOptions rcss;
-    rcss.task = options.task;
-    MIMIC_RETURN_IF_ERROR(env::ParseServerAddress(options.server, &rcss));
-    const TrialSeeds seeds = SeedsFor(options.seed, options.actor_id, first_trial_id);
-    rcss.trial.seed = seeds.placement;
-    auto teacher = policies::MakeTeacher(options.teacher, seeds.teacher);
+    // One connection for the whole run: the teacher too is seeded once.
+    auto teacher = policies::MakeTeacher(
+        options.teacher, env::SeedsFor(options.seed, options.actor_id, first_trial_id).policy);
     if (!teacher.ok()) return teacher.status();
     c->teacher_ = std::move(*teacher);
-    if (options.task == env::Task::kKeeper) c->keeper_ = policies::MakeKeeper(seeds.keeper);
-    auto environment = env::RcssEnvironment::Create(rcss, c->keeper_.get());
-    if (!environment.ok()) return environment.status();
-    c->env_ = std::move(*environment);
   }
   return c;
 }
 
 void Collector::set_next_trial_id(uint64_t trial_id) {
   assert(!in_trial_);
-  next_trial_id_ = trial_id;
+  env_->set_next_trial_id(trial_id);
 }
 
 Status Collector::BeginTrial() {
-  trial_id_ = next_trial_id_++;
+  MIMIC_RETURN_IF_ERROR(env_->Reset());
   if (options_.server.empty()) {
-    // A fresh simulator and fresh policies per trial, so trial k depends on k alone.
-    const TrialSeeds seeds = SeedsFor(options_.seed, options_.actor_id, trial_id_);
-    auto teacher = policies::MakeTeacher(options_.teacher, seeds.teacher);
+    // A fresh teacher per trial, so trial k depends on k alone.
+    auto teacher = policies::MakeTeacher(options_.teacher, env_->seeds().policy);
     if (!teacher.ok()) return teacher.status();
     teacher_ = std::move(*teacher);
-    if (options_.task == env::Task::kKeeper) keeper_ = policies::MakeKeeper(seeds.keeper);
-    env::EmbeddedOptions embedded;
-    embedded.task = options_.task;
-    embedded.trial.seed = seeds.placement;
-    embedded.sim_seed = seeds.simulator;
-    env_ = std::make_unique<env::EmbeddedEnvironment>(embedded, keeper_.get());
   }
-  MIMIC_RETURN_IF_ERROR(env_->Reset());
   teacher_->BeginTrial();
   in_trial_ = true;
   return Status::Ok();
@@ -147,7 +99,7 @@ Status Collector::Step(Batcher& batch) {
     if (features::AllInRange(features_)) {
       proto::Transition* t = batch.AddTransition();
       t->mutable_features()->Add(features_.begin(), features_.end());
-      t->set_profile(ToProto(options_.profile));
+      t->set_profile(features::ToProto(options_.profile));
       t->set_action(static_cast<proto::ActionType>(static_cast<int>(action.type)));
       for (int i = 0; i < world::kNumParams; ++i) {
         // The teacher's jitter can step just past a range (a turn of -181 degrees); the learner
@@ -158,10 +110,10 @@ Status Collector::Step(Batcher& batch) {
         if (clamped != p) ++counters_.clamped;
         t->add_params(static_cast<float>(clamped));
       }
-      t->set_trial_id(trial_id_);
+      t->set_trial_id(env_->trial_id());
       t->set_step(static_cast<uint32_t>(step));
       t->set_teacher(teacher_kind_);
-      t->set_task(ToProto(options_.task));
+      t->set_task(env::ToProto(options_.task));
       recorded = true;
       ++counters_.transitions;
     }
@@ -176,8 +128,8 @@ Status Collector::Step(Batcher& batch) {
   }
   if (status != world::TrialStatus::kInGame) {
     proto::TrialEnd* end = batch.AddTrialEnd();
-    end->set_trial_id(trial_id_);
-    end->set_status(ToProto(status));
+    end->set_trial_id(env_->trial_id());
+    end->set_status(env::ToProto(status));
     end->set_steps(static_cast<uint32_t>(env_->trial_steps()));
     in_trial_ = false;
     ++counters_.trials;

@@ -2,13 +2,11 @@
 // each cycle the teacher plays into one Transition (state features, action, six parameters), and
 // each finished trial into a TrialEnd.
 //
-// Trials are numbered 0, 1, 2, ... per actor id and each trial draws every random choice
-// (placement, simulator noise, teacher, keeper) from seeds derived from (seed, actor id, trial id)
-// alone, so trial k plays the same whatever came before it: a restarted actor that goes on from
-// the learner's next_trial_id plays exactly the trials a never-stopped one would have. That holds
-// for the embedded simulator (a fresh one per trial). Against a server (--server) the connection
-// lives across trials: placements and policies are seeded once from the first trial id, and the
-// server's own noise is the server's.
+// Trials are numbered 0, 1, 2, ... per actor id and seeded as env/task.h says, with the actor id
+// as the stream: a restarted actor that goes on from the learner's next_trial_id plays exactly
+// the trials a never-stopped one would have (embedded; against a server the connection lives
+// across trials, see env/task_environment.h). The teacher is made afresh for every trial from
+// the trial's policy seed (once, from the first trial's, against a server).
 #pragma once
 
 #include <cstdint>
@@ -18,7 +16,7 @@
 
 #include "actor/batcher.h"
 #include "common/core/status.h"
-#include "common/env/environment.h"
+#include "common/env/task_environment.h"
 #include "common/features/feature_extractor.h"
 #include "common/world/policy.h"
 #include "proto/mimic.pb.h"
@@ -34,28 +32,7 @@ struct CollectorOptions {
   std::string server;  // "host:port" of mimic-server or rcssserver; empty: the embedded simulator
 };
 
-// The seeds of one trial, all derived from (seed, actor id, trial id).
-struct TrialSeeds {
-  uint64_t placement = 0;
-  uint64_t simulator = 0;
-  uint64_t teacher = 0;
-  uint64_t keeper = 0;
-};
-TrialSeeds SeedsFor(uint64_t seed, uint64_t actor_id, uint64_t trial_id);
-
-// Conversions to the wire enums.
-proto::Task ToProto(env::Task task);
-proto::FeatureProfile ToProto(features::FeatureProfile profile);
-proto::TrialStatus ToProto(world::TrialStatus status);
-// TEACHER_UNSPECIFIED for an unknown name.
-proto::Teacher TeacherFromName(std::string_view name);
-
-// The features the actor writes for these options (the paper's T = 0, O = 0 or 1).
-features::FeatureSpec FeatureSpecFor(const CollectorOptions& options);
-// Hello fields that describe what an actor with these options plays (teacher, task, profile,
-// feature size).
-void Describe(const CollectorOptions& options, proto::Hello* hello);
-// The options' teacher name and server address are well formed (nothing is connected).
+// The options' teacher name, actor id and server address are well formed (nothing is connected).
 Status CheckOptions(const CollectorOptions& options);
 
 struct CollectorCounters {
@@ -85,25 +62,21 @@ class Collector {
 
   // Renumbers the trials from here on. REQUIRES !in_trial().
   void set_next_trial_id(uint64_t trial_id);
-  uint64_t next_trial_id() const { return next_trial_id_; }
+  uint64_t next_trial_id() const { return env_->next_trial_id(); }
   bool in_trial() const { return in_trial_; }
   int feature_size() const { return extractor_.size(); }
   const CollectorCounters& counters() const { return counters_; }
 
  private:
-  Collector(const CollectorOptions& options, features::FeatureExtractor extractor,
-            uint64_t first_trial_id);
+  Collector(const CollectorOptions& options, features::FeatureExtractor extractor);
   Status BeginTrial();
 
   CollectorOptions options_;
   features::FeatureExtractor extractor_;
   proto::Teacher teacher_kind_;
   std::unique_ptr<world::Policy> teacher_;
-  std::unique_ptr<world::Policy> keeper_;
-  std::unique_ptr<env::Environment> env_;
+  std::unique_ptr<env::TaskEnvironment> env_;
   std::vector<float> features_;
-  uint64_t next_trial_id_;
-  uint64_t trial_id_ = 0;  // the trial in progress
   bool in_trial_ = false;
   CollectorCounters counters_;
 };

@@ -1,7 +1,6 @@
 #include "actor/delivery.h"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <utility>
@@ -15,12 +14,6 @@ namespace {
 
 using std::chrono::duration_cast;
 using std::chrono::milliseconds;
-
-std::string HostName() {
-  char name[256] = {};
-  if (gethostname(name, sizeof(name) - 1) != 0) return "";
-  return name;
-}
 
 uint64_t UnixMs() {
   return static_cast<uint64_t>(duration_cast<milliseconds>(
@@ -36,11 +29,7 @@ bool WorthLogging(uint64_t count) { return count <= 10 || count % 1000 == 0; }
 Delivery::Delivery(transport::Context& context, DeliveryOptions options)
     : context_(context),
       options_(std::move(options)),
-      clock_(options_.clock ? options_.clock : Clock::Steady()) {
-  options_.hello.set_schema_version(proto::kSchemaVersion);
-  if (options_.hello.host().empty()) options_.hello.set_host(HostName());
-  if (options_.hello.pid() == 0) options_.hello.set_pid(static_cast<uint32_t>(getpid()));
-}
+      clock_(options_.clock ? options_.clock : Clock::Steady()) {}
 
 Result<std::unique_ptr<Delivery>> Delivery::Create(transport::Context& context,
                                                    DeliveryOptions options) {

@@ -36,8 +36,7 @@ namespace mimic::actor {
 
 struct DeliveryOptions {
   std::string endpoint = "tcp://127.0.0.1:5555";
-  // actor_id, role, teacher, task, profile and feature_size; Delivery fills in schema version,
-  // host and pid.
+  // Said first on every connection, as given (MakeHello in hello.h fills one in).
   proto::Hello hello;
   size_t max_queue = 64;  // unacknowledged batches held in memory
   // How long the oldest sent batch may wait for its Ack before the connection is renewed and the

@@ -4,6 +4,7 @@
 
 #include <utility>
 
+#include "actor/hello.h"
 #include "actor/recorded_stream.h"
 #include "common/core/logging.h"
 
@@ -16,16 +17,6 @@ void Relabel(uint64_t actor_id, proto::TransitionBatch* batch) {
   batch->set_actor_id(actor_id);
   for (proto::Transition& t : *batch->mutable_transitions()) t.set_actor_id(actor_id);
   for (proto::TrialEnd& e : *batch->mutable_trial_ends()) e.set_actor_id(actor_id);
-}
-
-// What the Hello says about the stream: taken from its first transition.
-void DescribeStream(const proto::TransitionBatch& first, proto::Hello* hello) {
-  if (first.transitions_size() == 0) return;
-  const proto::Transition& t = first.transitions(0);
-  hello->set_teacher(t.teacher());
-  hello->set_task(t.task());
-  hello->set_profile(t.profile());
-  hello->set_feature_size(static_cast<uint32_t>(t.features_size()));
 }
 
 }  // namespace
@@ -48,9 +39,9 @@ Result<ReplayResult> Replay(transport::Context& context, const ReplayOptions& op
   DeliveryOptions d = options.delivery;
   d.endpoint = options.learner;
   d.max_queue = options.queue;
-  d.hello.set_actor_id(actor_id);
-  d.hello.set_role("replay");
-  DescribeStream(batch, &d.hello);
+  // What the stream holds, read off its first transition.
+  d.hello = MakeHello(actor_id, "replay",
+                      batch.transitions_size() > 0 ? KindOf(batch.transitions(0)) : StreamKind{});
   auto delivery = Delivery::Create(context, std::move(d));
   if (!delivery.ok()) return delivery.status();
   auto reply = (*delivery)->ConnectUntil(stop);

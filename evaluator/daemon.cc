@@ -8,6 +8,7 @@
 
 #include "common/core/logging.h"
 #include "common/core/signals.h"
+#include "common/env/proto_enums.h"
 #include "common/policies/mimic_policy.h"
 #include "common/storage/atomic_file.h"
 #include "proto/codec.h"
@@ -37,10 +38,6 @@ uint64_t UnixMs() {
                                    .count());
 }
 
-proto::Task TaskProto(env::Task task) {
-  return task == env::Task::kKeeper ? proto::TASK_KEEPER : proto::TASK_EMPTY_GOAL;
-}
-
 Result<std::unique_ptr<world::Policy>> GreedyMimic(const proto::WeightSnapshot& snapshot) {
   auto policy = policies::MakeMimicPolicy(snapshot);
   if (!policy.ok()) return policy.status();
@@ -66,7 +63,7 @@ std::string Daemon::best_snapshot_path() const { return options_.out_dir + "/bes
 Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, DaemonOptions options) {
   if (options.trials < 1) return Status::InvalidArgument("--trials must be at least 1");
   if (options.drawn_trials < 0) return Status::InvalidArgument("drawn trials must be >= 0");
-  MIMIC_RETURN_IF_ERROR(CheckArenaOptions(options.arena));
+  MIMIC_RETURN_IF_ERROR(env::CheckTaskOptions(options.environment));
   std::unique_ptr<Daemon> d(new Daemon(context, std::move(options)));
   const DaemonOptions& o = d->options_;
   if (Status made = d->fs_->CreateDirs(o.out_dir); !made.ok()) {
@@ -106,11 +103,12 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
   if (bad_lines > 0) {
     spdlog::warn("event=history_bad_lines path={} bad_lines={}", d->jsonl_path(), bad_lines);
   }
-  spdlog::info("event=start snapshots={} reports={} task={} trials={} seed={} server={} out={} "
-               "history={}",
-               *endpoint, o.reports.empty() ? "off" : o.reports, env::TaskName(o.arena.task),
-               o.trials, o.arena.seed, o.arena.server.empty() ? "embedded" : o.arena.server,
-               o.out_dir, d->history_.size());
+  spdlog::info(
+      "event=start snapshots={} reports={} task={} trials={} seed={} server={} out={} "
+      "history={}",
+      *endpoint, o.reports.empty() ? "off" : o.reports, env::TaskName(o.environment.task), o.trials,
+      o.environment.seed, o.environment.server.empty() ? "embedded" : o.environment.server,
+      o.out_dir, d->history_.size());
   return d;
 }
 
@@ -174,22 +172,12 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
                   LogValue(st.ToString()));
     return st;
   };
-  // Embedded: a fresh arena per snapshot, so every snapshot plays the same trials.
-  std::optional<Arena> fresh;
-  Arena* arena = nullptr;
-  if (options_.arena.server.empty()) {
-    auto made = MakeArena(options_.arena);
+  if (!environment_) {
+    auto made = env::TaskEnvironment::Create(options_.environment);
     if (!made.ok()) return failed(made.status());
-    fresh.emplace(std::move(*made));
-    arena = &*fresh;
-  } else {
-    if (!server_arena_) {
-      auto made = MakeArena(options_.arena);
-      if (!made.ok()) return failed(made.status());
-      server_arena_.emplace(std::move(*made));
-    }
-    arena = &*server_arena_;
+    environment_ = std::move(*made);
   }
+  environment_->set_next_trial_id(0);  // every snapshot plays the same trials
 
   const Clock::time_point started = Clock::now();
   EvalSummary summary;
@@ -215,9 +203,9 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
   };
   for (int t = 0; t < options_.trials; ++t) {
     if (stop && stop()) return Status::Unavailable("stopped during an evaluation");
-    auto played = RunTrials(*arena->environment, **policy, 1, on_step, on_end);
+    auto played = RunTrials(*environment_, **policy, 1, on_step, on_end);
     if (!played.ok()) {
-      server_arena_.reset();  // a server that failed is reconnected for the next snapshot
+      environment_.reset();  // a server that failed is reconnected for the next snapshot
       return failed(played.status());
     }
   }
@@ -259,7 +247,7 @@ void Daemon::SendReport(const EvalRecord& record) {
   if (!reports_) return;
   std::string bytes;
   Status st = proto::Encode(
-      ToEvalReport(record, TaskProto(options_.arena.task), options_.evaluator_id), &bytes);
+      ToEvalReport(record, env::ToProto(options_.environment.task), options_.evaluator_id), &bytes);
   bool sent = false;
   if (st.ok()) {
     auto r = reports_->Send({bytes});
@@ -283,8 +271,8 @@ void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
   no_sync.sync = false;  // pictures are redrawn at the next snapshot anyway
   const std::string title = "snapshot " + std::to_string(snapshot.version()) + " (epoch " +
                             std::to_string(snapshot.epoch()) + ", " +
-                            std::to_string(snapshot.samples_seen()) + " samples): " +
-                            std::string(env::TaskName(options_.arena.task));
+                            std::to_string(snapshot.samples_seen()) +
+                            " samples): " + std::string(env::TaskName(options_.environment.task));
   for (const auto& [path, svg] :
        {std::pair{learning_curve_path(), LearningCurveSvg(history_)},
         std::pair{trials_path(), TrialsSvg(drawn_, title)}}) {

@@ -5,10 +5,11 @@
 // reports endpoint is given), and the two pictures (learning_curve.svg over every evaluation so
 // far, trials.svg with a few trials of this snapshot).
 //
-// Every snapshot is played on the same trials (the arena's seed), so goal rates of different
-// snapshots compare directly and equal `mimic-evaluator --once --policy mimic:PATH` with the
-// same seed. Anything on the SUB socket that is not a valid snapshot (wrong frames or topic, not
-// a WeightSnapshot, a network the policy refuses) is counted, logged and skipped.
+// Every snapshot is played on the same trials (ids 0..K-1 of the evaluation stream of the seed,
+// env/task.h), so goal rates of different snapshots compare directly and equal
+// `mimic-evaluator --once --policy mimic:PATH` with the same seed. Anything on the SUB socket that
+// is not a valid snapshot (wrong frames or topic, not a WeightSnapshot, a network the policy
+// refuses) is counted, logged and skipped.
 //
 // Thread safety: one thread at a time.
 #pragma once
@@ -22,10 +23,10 @@
 #include <vector>
 
 #include "common/core/status.h"
+#include "common/env/task_environment.h"
 #include "common/storage/file_system.h"
 #include "common/transport/zmq_socket.h"
 #include "common/world/policy.h"
-#include "evaluator/arena.h"
 #include "evaluator/report.h"
 #include "evaluator/svg.h"
 #include "proto/mimic.pb.h"
@@ -41,7 +42,7 @@ using PolicyLoader =
 struct DaemonOptions {
   std::string snapshots = "tcp://127.0.0.1:5556";  // SUB connects here
   std::string reports = "tcp://127.0.0.1:5557";    // PUSH connects here; empty: no reports
-  ArenaOptions arena;                              // task, seed, server
+  env::TaskOptions environment;                    // task, seed, server
   int trials = 100;                                // K trials per snapshot
   std::string out_dir = ".";                       // evaluations.jsonl, learning_curve.svg, trials.svg
   bool exit_on_final = false;                      // Run returns after a snapshot marked final
@@ -106,7 +107,8 @@ class Daemon {
   storage::FileSystem* fs_;
   std::optional<transport::Socket> snapshots_;
   std::optional<transport::Socket> reports_;
-  std::optional<Arena> server_arena_;  // with --server: one connection for every evaluation
+  // Made at the first evaluation and kept (with --server: one connection for all of them).
+  std::unique_ptr<env::TaskEnvironment> environment_;
   std::vector<EvalRecord> history_;
   std::vector<TrialPath> drawn_;
   std::optional<std::pair<uint64_t, uint32_t>> last_evaluated_;  // version, checksum

@@ -2,16 +2,16 @@
 //   --once: play N trials of --policy and print one summary line (issue 3).
 //   otherwise a daemon: evaluate every snapshot the learner publishes (evaluator/daemon.h,
 //   docs/SERVICE.md).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 
 #include "common/core/logging.h"
 #include "common/core/signals.h"
+#include "common/env/task_environment.h"
 #include "common/policies/factory.h"
-#include "evaluator/arena.h"
 #include "evaluator/daemon.h"
 #include "evaluator/evaluation.h"
 
@@ -19,23 +19,24 @@ using namespace mimic;
 
 namespace {
 
-int RunOnce(const evaluator::ArenaOptions& arena_options, const std::string& policy_name,
-            int trials) {
-  auto policy = policies::MakePolicy(policy_name, evaluator::PolicySeed(arena_options.seed));
+int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int trials) {
+  // One policy for every trial, seeded from the first trial's policy seed (env/task.h).
+  const uint64_t policy_seed = env::SeedsFor(task.seed, task.stream, 0).policy;
+  auto policy = policies::MakePolicy(policy_name, policy_seed);
   if (!policy.ok()) {
     std::fprintf(stderr, "mimic-evaluator: --policy: %s\n", policy.status().message().c_str());
     return 2;
   }
-  if (Status st = evaluator::CheckArenaOptions(arena_options); !st.ok()) {
+  if (Status st = env::CheckTaskOptions(task); !st.ok()) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
     return 2;
   }
-  auto arena = evaluator::MakeArena(arena_options);
-  if (!arena.ok()) {
-    std::fprintf(stderr, "mimic-evaluator: %s\n", arena.status().ToString().c_str());
+  auto environment = env::TaskEnvironment::Create(task);
+  if (!environment.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: %s\n", environment.status().ToString().c_str());
     return 1;
   }
-  auto summary = evaluator::RunTrials(*arena->environment, **policy, trials);
+  auto summary = evaluator::RunTrials(**environment, **policy, trials);
   if (!summary.ok()) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
     return 1;
@@ -71,16 +72,18 @@ int main(int argc, char** argv) {
   std::string policy_name = "deterministic";
   std::string task_name = "empty-goal";
   int trials = 100;
-  evaluator::ArenaOptions arena;
+  env::TaskOptions task;  // stream: the evaluations' (env/task.h)
   evaluator::DaemonOptions daemon;
   LogOptions log{"evaluator", "", ""};
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
   app.add_option("--policy", policy_name, "--once: deterministic | stochastic | mimic:PATH")->capture_default_str();
   app.add_option("--task", task_name, "empty-goal | keeper")->capture_default_str();
   app.add_option("--trials", trials, "number of trials (per snapshot in the daemon)")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--seed", arena.seed, "seed of placements, simulator noise and stochastic policies")->capture_default_str();
-  app.add_option("--server", arena.server, "host:port of mimic-server or rcssserver (default: embedded)");
-  app.add_flag("--no-noise", arena.no_noise, "turn all simulator noise off");
+  app.add_option("--seed", task.seed, "seed of placements, simulator noise and stochastic policies")
+      ->capture_default_str();
+  app.add_option("--server", task.server,
+                 "host:port of mimic-server or rcssserver (default: embedded)");
+  app.add_flag("--no-noise", task.no_noise, "turn all simulator noise off");
   app.add_option("--snapshots", daemon.snapshots, "daemon: SUB endpoint of the learner's snapshots")->capture_default_str();
   app.add_option("--reports", daemon.reports, "daemon: PUSH endpoint for EvalReports (empty: off)")->capture_default_str();
   app.add_option("--out", daemon.out_dir, "daemon: folder of evaluations.jsonl, learning_curve.svg, trials.svg")->capture_default_str();
@@ -97,14 +100,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", st.ToString().c_str());
     return 2;
   }
-  auto task = env::ParseTask(task_name);
-  if (!task.ok()) {
-    std::fprintf(stderr, "mimic-evaluator: --task: %s\n", task.status().message().c_str());
+  auto parsed_task = env::ParseTask(task_name);
+  if (!parsed_task.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: --task: %s\n", parsed_task.status().message().c_str());
     return 2;
   }
-  arena.task = *task;
-  if (once) return RunOnce(arena, policy_name, trials);
-  daemon.arena = arena;
+  task.task = *parsed_task;
+  if (once) return RunOnce(task, policy_name, trials);
+  daemon.environment = task;
   daemon.trials = trials;
   return RunDaemon(std::move(daemon));
 }

@@ -2,7 +2,7 @@
 # checkpoints), the state folder that holds their files, and the thin mimic-learner executable.
 add_library(mimic_learner
   options.cc validation.cc state_folder.cc ingest.cc training.cc learner.cc huge_pages.cc)
-target_link_libraries(mimic_learner PUBLIC mimic_storage mimic_transport mimic_net mimic_features
+target_link_libraries(mimic_learner PUBLIC mimic_env mimic_storage mimic_transport mimic_net mimic_features
                       mimic_world mimic_core mimic_proto nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)
 add_executable(mimic-learner main.cc)

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "common/core/logging.h"
+#include "common/env/proto_enums.h"
 
 namespace mimic::learner {
 namespace {
@@ -56,7 +57,7 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   IngestOptions ingest;
   ingest.expect.feature_size = options.Features().Size();
   ingest.expect.profile = options.ProtoProfile();
-  ingest.expect.task = options.task;
+  ingest.expect.task = env::ToProto(options.task);
   ingest.max_message_bytes = options.max_message_bytes;
   ingest.max_group_batches = options.max_group_batches;
   ingest.stats_every_s = options.stats_every_s;

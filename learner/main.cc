@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.fsync = !no_fsync;
-  auto parsed_task = learner::ParseTask(task);
+  auto parsed_task = env::ParseTask(task);
   auto parsed_profile = features::ParseFeatureProfile(profile);
   auto parsed_network = learner::ParseNetworkKind(network);
   auto parsed_hidden = learner::ParseHiddenSizes(hidden);

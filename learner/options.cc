@@ -2,19 +2,16 @@
 
 #include <charconv>
 
+#include "common/features/profile_proto.h"
+
 namespace mimic::learner {
 
 features::FeatureSpec LearnerOptions::Features() const {
-  features::FeatureSpec spec;
-  spec.profile = profile;
-  spec.num_teammates = 0;
-  spec.num_opponents = task == proto::TASK_KEEPER ? 1 : 0;  // 1v0 or 1v1 against the keeper
-  return spec;
+  return env::FeatureSpecOf(task, profile);
 }
 
 proto::FeatureProfile LearnerOptions::ProtoProfile() const {
-  return profile == features::FeatureProfile::kPaper ? proto::FEATURE_PROFILE_PAPER
-                                                     : proto::FEATURE_PROFILE_CURRENT;
+  return features::ToProto(profile);
 }
 
 net::NetworkSpec LearnerOptions::Network() const {
@@ -32,9 +29,6 @@ Status LearnerOptions::Validate() const {
   if (dir.empty()) return Status::InvalidArgument("--dir is required");
   if (ingest_endpoint.empty()) return Status::InvalidArgument("--ingest must not be empty");
   if (publish_endpoint.empty()) return Status::InvalidArgument("--publish must not be empty");
-  if (task != proto::TASK_EMPTY_GOAL && task != proto::TASK_KEEPER) {
-    return Status::InvalidArgument("task must be empty-goal or keeper");
-  }
   if (epochs < 0) return Status::InvalidArgument("--epochs must be >= 0");
   if (batch < 1) return Status::InvalidArgument("--batch must be >= 1");
   if (threads < 1) return Status::InvalidArgument("--threads must be >= 1");
@@ -52,12 +46,6 @@ Status LearnerOptions::Validate() const {
     return Status::InvalidArgument("network: " + st.message());
   }
   return Status::Ok();
-}
-
-Result<proto::Task> ParseTask(std::string_view name) {
-  if (name == "empty-goal") return proto::TASK_EMPTY_GOAL;
-  if (name == "keeper") return proto::TASK_KEEPER;
-  return Status::InvalidArgument("task '" + std::string(name) + "' is not empty-goal or keeper");
 }
 
 Result<net::NetworkKind> ParseNetworkKind(std::string_view name) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/core/status.h"
+#include "common/env/task.h"
 #include "common/features/feature_extractor.h"
 #include "common/net/spec.h"
 #include "common/storage/file_system.h"
@@ -27,7 +28,7 @@ struct LearnerOptions {
   std::string reports_endpoint = "tcp://127.0.0.1:5557";
 
   // What is learned: the task and profile fix the input size (58 or 66 for the paper profile).
-  proto::Task task = proto::TASK_EMPTY_GOAL;
+  env::Task task = env::Task::kEmptyGoal;
   features::FeatureProfile profile = features::FeatureProfile::kPaper;
   net::NetworkKind network = net::NetworkKind::kUnified;
   std::vector<int> hidden = {1000, 512, 200, 64};
@@ -66,8 +67,6 @@ struct LearnerOptions {
   Status Validate() const;
 };
 
-// "empty-goal" or "keeper".
-Result<proto::Task> ParseTask(std::string_view name);
 // "unified" or "separated".
 Result<net::NetworkKind> ParseNetworkKind(std::string_view name);
 // "1000,512,200,64" -> {1000, 512, 200, 64}; "" -> {} (linear heads).

@@ -117,7 +117,7 @@ Result<RunResult> RunOnce(const std::string& dir, const Load& load, bool train) 
   o.ingest_endpoint = "tcp://127.0.0.1:*";
   o.publish_endpoint = "tcp://127.0.0.1:*";
   o.reports_endpoint = "";
-  o.task = load.keeper ? proto::TASK_KEEPER : proto::TASK_EMPTY_GOAL;
+  o.task = load.keeper ? env::Task::kKeeper : env::Task::kEmptyGoal;
   o.min_samples = train ? 10000 : UINT64_MAX;
   o.epochs = 0;
   o.threads = 1;

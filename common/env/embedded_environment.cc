@@ -12,14 +12,6 @@ soccer::ServerParams TrainerParams(soccer::ServerParams p) {
 
 }  // namespace
 
-std::string_view TaskName(Task task) { return task == Task::kKeeper ? "keeper" : "empty-goal"; }
-
-Result<Task> ParseTask(std::string_view name) {
-  if (name == "empty-goal" || name == "empty_goal" || name == "1v0") return Task::kEmptyGoal;
-  if (name == "keeper" || name == "1v1") return Task::kKeeper;
-  return Status::InvalidArgument("unknown task '" + std::string(name) + "' (empty-goal or keeper)");
-}
-
 EmbeddedEnvironment::EmbeddedEnvironment(const EmbeddedOptions& options, world::Policy* keeper)
     : options_(options),
       world_(TrainerParams(options.params), options.sim_seed),

@@ -9,6 +9,7 @@
 #include "common/env/command_layer.h"
 #include "common/env/environment.h"
 #include "common/env/observe.h"
+#include "common/env/task.h"
 #include "common/env/trial_referee.h"
 #include "common/world/policy.h"
 #include "sim/world.h"

@@ -13,14 +13,6 @@
 
 namespace mimic::env {
 
-enum class Task : uint8_t {
-  kEmptyGoal,  // 1v0
-  kKeeper,     // 1v1 against the keeper
-};
-
-std::string_view TaskName(Task task);
-Result<Task> ParseTask(std::string_view name);
-
 class Environment {
  public:
   virtual ~Environment() = default;

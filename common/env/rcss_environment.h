@@ -16,6 +16,7 @@
 #include "common/env/environment.h"
 #include "common/env/observe.h"
 #include "common/env/rcss_client.h"
+#include "common/env/task.h"
 #include "common/env/trial_referee.h"
 #include "common/world/policy.h"
 

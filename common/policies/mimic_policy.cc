@@ -1,5 +1,6 @@
 #include "common/policies/mimic_policy.h"
 
+#include "common/features/profile_proto.h"
 #include "common/net/snapshot.h"
 #include "common/net/spec.h"
 #include "proto/mimic.pb.h"
@@ -21,14 +22,9 @@ Status WithPath(const std::string& path, const Status& st) {
 
 Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec) {
   features::FeatureSpec f;
-  switch (spec.feature_profile) {
-    case proto::FEATURE_PROFILE_UNSPECIFIED:
-    case proto::FEATURE_PROFILE_PAPER: f.profile = features::FeatureProfile::kPaper; break;
-    case proto::FEATURE_PROFILE_CURRENT: f.profile = features::FeatureProfile::kCurrent; break;
-    default:
-      return Status::InvalidArgument("snapshot: unknown feature profile " +
-                                     std::to_string(spec.feature_profile));
-  }
+  Result<features::FeatureProfile> profile = features::ProfileFromProto(spec.feature_profile);
+  if (!profile.ok()) return Status::InvalidArgument("snapshot: " + profile.status().message());
+  f.profile = *profile;
   f.num_teammates = spec.num_teammates;
   f.num_opponents = spec.num_opponents;
   if (Status st = f.Validate(); !st.ok()) {

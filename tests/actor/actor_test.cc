@@ -184,13 +184,17 @@ TEST(Collector, TuplesStayInsideTheLearnersRanges) {
   }
 }
 
-TEST(Collector, RefusesUnknownTeacherAndBadServer) {
+TEST(Collector, RefusesUnknownTeacherBadServerAndTheEvaluationStream) {
   CollectorOptions o;
   o.teacher = "nobody";
   EXPECT_EQ(Collector::Create(o, 0).status().code(), Status::Code::kInvalidArgument);
   o.teacher = "deterministic";
   o.server = "no-port";
   EXPECT_FALSE(CheckOptions(o).ok());
+  o.server.clear();
+  EXPECT_TRUE(CheckOptions(o).ok());
+  o.actor_id = env::kEvaluationStream;  // evaluations must never play an actor's trials
+  EXPECT_EQ(CheckOptions(o).code(), Status::Code::kInvalidArgument);
 }
 
 TEST(Actor, DeliversEveryBatchOnceInOrder) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "actor/delivery.h"
+#include "actor/hello.h"
 #include "common/core/clock.h"
 #include "proto/codec.h"
 #include "tests/testing/status.h"
@@ -83,7 +84,7 @@ class DeliveryTimers : public ::testing::Test {
   void Create(milliseconds heartbeat) {
     DeliveryOptions o;
     o.endpoint = HandLearner::kEndpoint;
-    o.hello.set_actor_id(kActor);
+    o.hello = MakeHello(kActor, "test", {});
     o.ack_timeout = kAckTimeout;
     o.hello_timeout = kHelloTimeout;
     o.heartbeat_interval = heartbeat;

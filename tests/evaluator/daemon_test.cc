@@ -16,8 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "common/env/task_environment.h"
 #include "common/policies/mimic_policy.h"
-#include "evaluator/arena.h"
 #include "evaluator/evaluation.h"
 #include "evaluator/report.h"
 #include "evaluator/svg.h"
@@ -252,7 +252,7 @@ TEST_F(DaemonTest, WritesJsonlAndWellFormedSvgs) {
 
 TEST_F(DaemonTest, KeeperTrialsDrawTheKeeper) {
   DaemonOptions o = Options();
-  o.arena.task = env::Task::kKeeper;
+  o.environment.task = env::Task::kKeeper;
   auto d = Make(o);
   const proto::WeightSnapshot s = test::TinySnapshot(1, /*opponents=*/1);
   ASSERT_TRUE(d->Evaluate(s, {}).ok());
@@ -265,20 +265,20 @@ TEST_F(DaemonTest, KeeperTrialsDrawTheKeeper) {
 TEST_F(DaemonTest, ScoresASnapshotAsOnceDoes) {
   DaemonOptions o = Options();
   o.trials = 10;
-  o.arena.seed = 7;
+  o.environment.seed = 7;
   auto d = Make(o);
   const proto::WeightSnapshot s = TinySnapshot(2);
   auto record = d->Evaluate(s, {});
   ASSERT_TRUE(record.ok());
-  // The same trials again: one arena of the same seed, the policy of the same snapshot.
-  auto arena = MakeArena(o.arena);
-  ASSERT_TRUE(arena.ok());
+  // The same trials again: an environment of the same seed, the policy of the same snapshot.
+  auto environment = env::TaskEnvironment::Create(o.environment);
+  ASSERT_TRUE(environment.ok());
   auto policy = policies::MakeMimicPolicy(s);
   ASSERT_TRUE(policy.ok());
-  auto once = RunTrials(*arena->environment, **policy, 10);
+  auto once = RunTrials(**environment, **policy, 10);
   ASSERT_TRUE(once.ok());
   EXPECT_EQ(record->summary.ToLine(), once->ToLine());
-  // And a second evaluation of another snapshot plays the same placements (a fresh arena).
+  // And a second evaluation of the snapshot plays the same trials again.
   auto again = d->Evaluate(s, {});
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->summary.ToLine(), record->summary.ToLine());
@@ -415,7 +415,7 @@ TEST_F(DaemonTest, PlaysThroughAServerWithOneConnection) {
   {
     DaemonOptions o = Options();
     o.trials = 3;
-    o.arena.server = "127.0.0.1:" + std::to_string(port);
+    o.environment.server = "127.0.0.1:" + std::to_string(port);
     auto d = Make(o);
     for (uint64_t v = 1; v <= 2; ++v) {
       auto record = d->Evaluate(TinySnapshot(v), {});

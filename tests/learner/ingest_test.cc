@@ -393,7 +393,7 @@ TEST_F(IngestTest, RefusesToOpenALogOfAnotherFeatureSize) {
   ASSERT_TRUE(actor.Deliver(MakeBatch(1, 1, 10)).accepted());
   Close();
   LearnerOptions keeper = testing::FastOptions(dir_.path());
-  keeper.task = proto::TASK_KEEPER;  // 66 features; the log holds 58-feature tuples
+  keeper.task = env::Task::kKeeper;  // 66 features; the log holds 58-feature tuples
   auto l = Learner::Open(keeper);
   ASSERT_FALSE(l.ok());
   EXPECT_EQ(l.status().code(), Status::Code::kFailedPrecondition) << l.status().ToString();

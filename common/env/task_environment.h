@@ -1,0 +1,80 @@
+// The one place that builds a task's environment, for the actors and the evaluators alike: the
+// keeper of the keeper task, and either the embedded simulator or a connection to a server
+// (mimic-server or rcssserver), every trial seeded by the scheme of task.h.
+//
+//   embedded   each trial gets a fresh simulator and keeper seeded from its TrialSeeds, so trial
+//              k plays the same whatever came before it
+//   --server   one connection for every trial: placements and the keeper are seeded once, from
+//              the first trial's seeds, and the server's noise is the server's
+//
+// The acting policy is the caller's: seeds().policy is the trial's seed for it (an actor builds
+// its teacher per trial from it; an evaluation plays one policy object on all its trials).
+//
+// Usage:
+//   auto env = TaskEnvironment::Create({.task = Task::kKeeper, .seed = 1, .stream = actor_id});
+//   (*env)->Reset();                      // trial 0 (next_trial_id() is then 1)
+//   ... Act / Step until a terminal status ...
+//
+// Thread safety: one thread at a time.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "common/env/environment.h"
+#include "common/env/rcss_environment.h"
+#include "common/env/task.h"
+#include "common/world/policy.h"
+
+namespace mimic::env {
+
+struct TaskOptions {
+  Task task = Task::kEmptyGoal;
+  uint64_t seed = 1;
+  uint64_t stream = kEvaluationStream;  // an actor's id; kEvaluationStream for evaluations
+  std::string server;                   // "host:port"; empty: the embedded simulator
+  bool no_noise = false;                // embedded only: all simulator noise off
+};
+
+// kInvalidArgument for options that do not fit: a bad server address, --no-noise with a server.
+Status CheckTaskOptions(const TaskOptions& options);
+
+class TaskEnvironment final : public Environment {
+ public:
+  // CheckTaskOptions' error, or the server's when it cannot be reached or is misconfigured.
+  static Result<std::unique_ptr<TaskEnvironment>> Create(const TaskOptions& options,
+                                                         uint64_t first_trial_id = 0);
+  ~TaskEnvironment() override;
+
+  // Starts trial next_trial_id() (then counts it).
+  Status Reset() override;
+  const world::WorldState& State() const override { return env_->State(); }
+  void Act(const world::Action& action) override { env_->Act(action); }
+  world::TrialStatus Step() override { return env_->Step(); }
+  int trial_steps() const override { return env_->trial_steps(); }
+  const Status& last_error() const override { return env_->last_error(); }
+  const world::WorldState* KeeperState() const override { return env_->KeeperState(); }
+
+  // The trial in progress (after Reset) and its seeds.
+  uint64_t trial_id() const { return trial_id_; }
+  const TrialSeeds& seeds() const { return seeds_; }
+  uint64_t next_trial_id() const { return next_trial_id_; }
+  void set_next_trial_id(uint64_t trial_id) { next_trial_id_ = trial_id; }
+  const TaskOptions& options() const { return options_; }
+
+ private:
+  explicit TaskEnvironment(const TaskOptions& options, uint64_t first_trial_id);
+  // Embedded: a simulator and keeper for a trial of these seeds.
+  void Build(const TrialSeeds& seeds);
+
+  TaskOptions options_;
+  RcssOptions rcss_;                       // the parsed server address, with --server
+  std::unique_ptr<world::Policy> keeper_;  // declared first: it outlives the environment
+  std::unique_ptr<Environment> env_;
+  uint64_t next_trial_id_;
+  uint64_t trial_id_ = 0;
+  TrialSeeds seeds_;
+};
+
+}  // namespace mimic::env
