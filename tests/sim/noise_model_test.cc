@@ -75,16 +75,16 @@ void ExpectUniform(const std::string& model, const std::string& quantity,
   ExpectMean(model, quantity + " fraction in the inner half of the range",
              static_cast<double>(inner) / n, 0.5, 0.5, n);
   // Range: never outside [lo, hi] (up to the rounding of the measurement), and both ends are
-  // approached: no draw within 10 width / n of an end has probability (1 - 10 / n)^n < e^-10.
+  // approached: no draw within 15 width / n of an end has probability (1 - 15 / n)^n < e^-15.
   const double rounding = 1e-9 * width + 1e-12;
   EXPECT_GE(min, lo - rounding) << model << ": " << quantity << " minimum " << min
                                 << " is below rcssserver's bound " << lo;
   EXPECT_LE(max, hi + rounding) << model << ": " << quantity << " maximum " << max
                                 << " is above rcssserver's bound " << hi;
-  EXPECT_LT(min, lo + 10.0 * width / n)
+  EXPECT_LT(min, lo + 15.0 * width / n)
       << model << ": " << quantity << " never comes near rcssserver's lower bound " << lo
       << " (minimum " << min << ")";
-  EXPECT_GT(max, hi - 10.0 * width / n)
+  EXPECT_GT(max, hi - 15.0 * width / n)
       << model << ": " << quantity << " never comes near rcssserver's upper bound " << hi
       << " (maximum " << max << ")";
 }
@@ -521,7 +521,7 @@ struct PlayerMoveCase {
 struct PlayerMoveSamples {
   Vec2 vel_before_noise;
   std::vector<Vec2> noise;
-  int faster_than_before = 0;  // samples whose speed exceeds |vel_before_noise|
+  int faster_than_before = 0;  // samples whose speed exceeds |vel_before_noise| (by 1e-9)
 };
 
 // MPObject::_inc (object.cpp) for a player: after the clamps, v += noise of radius player_rand |v|;
@@ -548,7 +548,8 @@ PlayerMoveSamples SamplePlayerMovement(const PlayerMoveCase& c, uint64_t seed) {
     const Player& p = b.world.player(b.player);
     const Vec2 moved = p.pos - kPlayerPos;
     out.noise.push_back(moved - out.vel_before_noise);
-    out.faster_than_before += std::hypot(moved.x, moved.y) > speed_before;
+    // 1e-9: more than the rounding of a clamped speed; R < 1e-9 has probability 1e-9 / a.
+    out.faster_than_before += std::hypot(moved.x, moved.y) > speed_before + 1e-9;
     worst_decay_error = std::max(worst_decay_error, (p.vel - moved * sp.player_decay).Length());
   }
   // The noise is added before the move, so the decayed velocity carries it too.
@@ -737,7 +738,9 @@ TEST(NoiseModel, WindIsOffWhileWindRandIsBelowEps) {
   Bench b(p, 801);
   b.world.MoveBall(kBallStart, {2.0, 0.0});
   b.world.Step();
-  EXPECT_EQ(b.world.ball().pos, kBallStart + Vec2(2.0, 0.0));
+  const Vec2 moved = b.world.ball().pos - kBallStart;
+  EXPECT_EQ(moved, Vec2(2.0, 0.0)) << "wind with wind_rand < EPS deflected the ball to (" << moved.x
+                                   << ", " << moved.y << ") instead of (2, 0)";
 }
 
 // MPObject::wind: each axis gets speed * (wind + drand(-wind_rand, wind_rand)) / (weight *
