@@ -166,7 +166,10 @@ TEST_F(UdpServerTest, HostileDatagramsAreRefusedAndCounted) {
   EXPECT_EQ(t.Receive(), "(init ok)");
   t2.Send("(init (version 15))");
   EXPECT_EQ(t2.Receive(), "(error already_have_offline_coach)");
-  for (int i = 0; i < 50 && server_->stats().foreign_dropped == 0; ++i) usleep(10000);
+  // stats() belongs to the server's thread: stop it first. The stranger's datagram was next on
+  // A1's port after A's, which were answered; the server has stepped and polled since.
+  server_->Stop();
+  thread_.join();
   EXPECT_GE(server_->stats().oversized_dropped, 1u);
   EXPECT_GE(server_->stats().foreign_dropped, 1u);
 }
