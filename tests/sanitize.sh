@@ -57,11 +57,6 @@ mimic_install_packages deploy/debian-packages.txt
 tsan_suites=(net_test learner_test learner_process_test transport_test actor_test
              actor_process_test actor_replay_into_learner_test evaluator_test
              evaluator_process_test server_test env_test)
-# Left out under ThreadSanitizer: they assert that no ack timeout (200 ms) fires while the actor
-# plays 64 simulator cycles between two looks at its socket, which the instrumented simulator,
-# 5 to 10 times slower, does not do in 200 ms on a busy machine. Their code runs in the other
-# actor tests here (the resend, restart, refusal and stop tests) and in the Release run.
-tsan_exclude='^actor_test\.Actor\.(DeliversEveryBatchOnceInOrder|IgnoresGarbageFromTheLearner)$'
 # The parser suites: the rcss codec (with the fuzz corpus and regressions), record files, the
 # dataset log and the wire codec (transport_test), the feature extractor, the server and match
 # that parse players' and trainers' datagrams, and the simulator they drive.
@@ -72,11 +67,7 @@ if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cc
 
 declare -A result
 failed=0
-# Per tree, set before run_tree: the sanitizer options (NAME=VALUE), a ctest -E regex (or empty),
-# and how often a failing test is tried in all (1: no retry).
-tree_env=()
-tree_exclude=""
-tree_tries=1
+tree_env=()  # the sanitizer options (NAME=VALUE) of the tree being run, set before run_tree
 
 # run_tree NAME DIR SANITIZE EXTRA_CXX_FLAGS SUITE... : configure, build, run, check reports.
 run_tree() {
@@ -115,8 +106,6 @@ run_tree() {
   mkdir -p "$logs"
   local ctest_args=(-R "^($(IFS='|'; echo "${suites[*]}"))\\." --output-on-failure -j "$jobs"
                     --timeout 1800)
-  [[ -n "$tree_exclude" ]] && ctest_args+=(-E "$tree_exclude")
-  [[ $tree_tries -gt 1 ]] && ctest_args+=(--repeat "until-pass:$tree_tries")
   echo "==== $name: ctest ${ctest_args[*]} (log in $dir/ctest.log)"
   echo "     ${tree_env[*]}"
   local status
@@ -135,12 +124,6 @@ run_tree() {
   printed=$(grep -cE "runtime error:|ERROR: (Address|Leak)Sanitizer|WARNING: ThreadSanitizer" \
             "$dir/ctest.log" || true)
   reports=$((reports + printed))
-  # Tests that failed a try but passed a later one (timing under the sanitizer's slowdown).
-  local final flaky
-  final=$(sed -n '/The following tests FAILED/,$p' "$dir/ctest.log" | sed -n 's/.* - \([^ ]*\) .*/\1/p')
-  flaky=$(sed -n 's/.*Test *#[0-9]*: \([^ ]*\) .*\*\*\*.*/\1/p' "$dir/ctest.log" | sort -u |
-          grep -vxF -f <(echo "$final") || true)
-  [[ -n "$flaky" ]] && note+="; passed on a retry: $(echo $flaky)"
   local line
   line=$(grep -E "tests passed" "$dir/ctest.log" | tail -n 1 || true)
   local took=$((SECONDS - start))
@@ -157,15 +140,10 @@ if [[ $run_tsan -eq 1 ]]; then
   dir="$(realpath -m "${TSAN_BUILD_DIR:-build-tsan}")"
   # halt_on_error: the first report ends the process (exit 66), failing its test. log_path: the
   # reports go to files, one per process, which are checked whatever the exit codes were.
-  # history_size=7 (the most): the earlier access of a race keeps its stack, which is what the
-  # libzmq entry of tests/tsan.supp matches on ("failed to restore the stack" matches nothing).
-  tsan_options="halt_on_error=1 second_deadlock_stack=1 history_size=7"
+  # tests/tsan.supp says what is suppressed (libzmq and spdlog internals) and why.
+  tsan_options="halt_on_error=1 second_deadlock_stack=1"
   tsan_options+=" suppressions=$mimic_root/tests/tsan.supp log_path=$dir/sanitizer-logs/tsan"
   tree_env=("TSAN_OPTIONS=$tsan_options")
-  tree_exclude="$tsan_exclude"
-  # A test that fails is tried up to 3 times in all: the instrumented build is 5 to 10 times
-  # slower and some tests wait 100 ms for a message. A report in any try still fails the run.
-  tree_tries=3
   run_tree tsan "$dir" thread "" "${tsan_suites[@]}"
 fi
 if [[ $run_asan -eq 1 ]]; then
@@ -173,8 +151,6 @@ if [[ $run_asan -eq 1 ]]; then
   tree_env=(
     "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:log_path=$dir/sanitizer-logs/asan"
     "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=$dir/sanitizer-logs/ubsan")
-  tree_exclude=""
-  tree_tries=1
   run_tree asan "$dir" address,undefined "-fno-sanitize-recover=undefined" "${asan_suites[@]}"
 fi
 
