@@ -145,7 +145,8 @@ void World::TurnMovableObjects() {
 
 template <typename CollidePost>
 void World::IntegrateObject(Vec2& pos, Vec2& vel, Vec2& accel, double size, double decay,
-                            double rand, double max_accel, double max_speed, CollidePost on_post) {
+                            double rand, double weight, double max_accel, double max_speed,
+                            CollidePost on_post) {
   if (accel.x != 0.0 || accel.y != 0.0) {
     const double a = accel.Length();
     if (a > max_accel) accel *= max_accel / a;
@@ -166,10 +167,10 @@ void World::IntegrateObject(Vec2& pos, Vec2& vel, Vec2& accel, double size, doub
   } else {
     const double speed = vel.Length();
     const Vec2 wind_vec = Vec2::Polar(params_.wind_force, Deg2Rad(params_.wind_dir));
-    const double weight = (size == params_.ball_size ? params_.ball_weight : params_.player_weight);
+    const double w = weight * soccer::kWindWeight;
     const double wx = rng_.Uniform(-params_.wind_rand, params_.wind_rand);
     const double wy = rng_.Uniform(-params_.wind_rand, params_.wind_rand);
-    vel += Vec2(speed * (wind_vec.x + wx) / weight, speed * (wind_vec.y + wy) / weight);
+    vel += Vec2(speed * (wind_vec.x + wx) / w, speed * (wind_vec.y + wy) / w);
   }
 
   // Goal posts: push out of an overlap, then reflect the path at each post it meets.
@@ -217,7 +218,8 @@ void World::IncMovableObjects() {
   // rcssserver shuffles the objects first; each object's update is independent of the others,
   // so a fixed order (ball, then players by index) gives the same distribution of outcomes.
   IntegrateObject(ball_.pos, ball_.vel, ball_.accel, params_.ball_size, params_.ball_decay,
-                  params_.ball_rand, params_.ball_accel_max, params_.ball_speed_max, [] {});
+                  params_.ball_rand, params_.ball_weight, params_.ball_accel_max,
+                  params_.ball_speed_max, [] {});
   for (Player& p : players_) {
     if (!p.enabled) continue;
     p.body_committed = p.body;
@@ -228,7 +230,8 @@ void World::IncMovableObjects() {
     const double max_accel = params_.player_accel_max * (on_top ? slowness : 1.0);
     const double max_speed = params_.player_speed_max * (on_top ? slowness : 1.0);
     IntegrateObject(p.pos, p.vel, p.accel, params_.player_size, params_.player_decay,
-                    params_.player_rand, max_accel, max_speed, [&p] { p.collided_post = true; });
+                    params_.player_rand, params_.player_weight, max_accel, max_speed,
+                    [&p] { p.collided_post = true; });
   }
   Collisions();
   if (catcher_ >= 0) {

@@ -238,10 +238,10 @@ class World {
   void ResetCommandFlags(Player& p);
   void TurnMovableObjects();
   void IncMovableObjects();
-  // rcssserver's MPObject::_inc for one object: clamp, noise, posts, move, decay.
+  // rcssserver's MPObject::_inc for one object: clamp, noise, wind, posts, move, decay.
   template <typename CollidePost>
   void IntegrateObject(Vec2& pos, Vec2& vel, Vec2& accel, double size, double decay, double rand,
-                       double max_accel, double max_speed, CollidePost on_post);
+                       double weight, double max_accel, double max_speed, CollidePost on_post);
   void UpdateStamina(Player& p);
   void Collisions();
   void CollidePair(Vec2 a_pos, double a_size, Vec2 b_pos, double b_size, Vec2* a_out, Vec2* b_out);

@@ -33,8 +33,10 @@ class Rng {
   // Uniform in [0, 1).
   double Uniform01() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
 
-  // Uniform in [lo, hi); the midpoint when hi - lo < 1e-10, as rcssserver's drand().
+  // Uniform in [lo, hi), as rcssserver's drand(): bounds given the wrong way round are swapped,
+  // and the midpoint comes back (drawing nothing) when hi - lo < 1e-10.
   double Uniform(double lo, double hi) {
+    if (lo > hi) std::swap(lo, hi);
     if (hi - lo < 1e-10) return 0.5 * (lo + hi);
     return lo + (hi - lo) * Uniform01();
   }

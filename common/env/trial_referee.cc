@@ -19,10 +19,11 @@ Placement TrialReferee::NextPlacement(const std::vector<int>& offense,
                                       const std::vector<std::pair<int, bool>>& defense) {
   ++episode_;
   Placement out;
+  // A maximum below its minimum is raised to it, as HFO's resetField does.
   const double bx_lo = std::clamp(config_.min_ball_x, 0.0, 1.0) * kHalfLength;
-  const double bx_hi = std::clamp(config_.max_ball_x, 0.0, 1.0) * kHalfLength;
+  const double bx_hi = std::max(std::clamp(config_.max_ball_x, 0.0, 1.0) * kHalfLength, bx_lo);
   const double by_lo = std::clamp(config_.min_ball_y, -1.0, 1.0) * kHalfWidth;
-  const double by_hi = std::clamp(config_.max_ball_y, -1.0, 1.0) * kHalfWidth;
+  const double by_hi = std::max(std::clamp(config_.max_ball_y, -1.0, 1.0) * kHalfWidth, by_lo);
   const double bx = rng_.Uniform(bx_lo, bx_hi);
   const double by = rng_.Uniform(by_lo, by_hi);
   out.ball = {bx, by};

@@ -10,6 +10,10 @@
 
 namespace mimic::soccer {
 
+// rcssserver's wind_weight: the wind's push on an object is divided by its weight times this
+// (a constant there; no server parameter sets it).
+inline constexpr double kWindWeight = 10000.0;
+
 // rcssserver's normalize_angle, result in [-pi, pi]: -pi stays -pi. (mimic::NormalizeRad maps to
 // (-pi, pi]; the difference flips the sign of sin(pi)-sized residues, which fullstate prints.)
 inline double NormalizeAngle(double a) {

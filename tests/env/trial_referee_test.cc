@@ -229,9 +229,8 @@ TEST(TrialReferee, BallFractionsAreClampedToTheHalfField) {
 }
 
 // HFORef raises the maximum to the minimum (max_ball_x = max(max_ball_x, min_ball_x), same for
-// y), so the ball goes to the minimum. TrialReferee passes the inverted range to Rng::Uniform,
-// which returns its midpoint. Disabled until NextPlacement follows HFORef here.
-TEST(TrialReferee, DISABLED_BallRangeWithTheMaximumBelowTheMinimumUsesTheMinimum) {
+// y), so the ball goes to the minimum (TrialReferee once drew from the inverted range).
+TEST(TrialReferee, BallRangeWithTheMaximumBelowTheMinimumUsesTheMinimum) {
   TrialConfig c;
   c.min_ball_x = 0.5, c.max_ball_x = 0.2;
   c.min_ball_y = 0.5, c.max_ball_y = -0.5;

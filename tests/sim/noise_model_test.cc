@@ -334,9 +334,8 @@ TEST(NoiseModel, KickNoiseScalesWithKickRand) {
 
 // rcssserver's drand(0, max_rand) swaps its bounds when max_rand < 0 (random.h), so a negative
 // power kick gets a radius uniform on [max_rand, 0], in a uniform direction: the same law as for
-// |max_rand|. Disabled: mimic's Rng::Uniform returns the midpoint instead of swapping, so the
-// radius is always |max_rand| / 2 (see the report on branch tests-noise).
-TEST(NoiseModel, DISABLED_KickNoiseOfANegativePower) {
+// |max_rand| (mimic's Rng::Uniform swaps as drand does; it used to return the midpoint).
+TEST(NoiseModel, KickNoiseOfANegativePower) {
   ExpectKickNoise(
       {"power -100, ball 0.5 m ahead at rest", Noisy(), 0.0, {0.5, 0.0}, {}, -100.0, 0.0}, 107);
 }
@@ -745,9 +744,8 @@ TEST(NoiseModel, WindIsOffWhileWindRandIsBelowEps) {
 
 // MPObject::wind: each axis gets speed * (wind + drand(-wind_rand, wind_rand)) / (weight *
 // wind_weight), wind = polar(wind_force, wind_dir) and wind_weight = ServerParam::WIND_WEIGHT =
-// 10000 (serverparam.cpp; not a settable parameter). Disabled: mimic divides by the weight only,
-// so its wind is 10000 times too strong (see the report on branch tests-noise).
-TEST(NoiseModel, DISABLED_WindDividesByWeightTimesWindWeight) {
+// 10000 (serverparam.cpp; not a settable parameter; mimic once divided by the weight only).
+TEST(NoiseModel, WindDividesByWeightTimesWindWeight) {
   ServerParams p = Noisy();
   p.ball_rand = 0.0;
   p.wind_force = 20.0;
