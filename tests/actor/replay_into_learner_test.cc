@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "actor/recorded_stream.h"
-#include "common/transport/dataset_log.h"
+#include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
 #include "proto/mimic.pb.h"
 #include "tests/actor/child_process.h"
@@ -95,8 +95,8 @@ class Learner {
 
 std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {
   std::vector<proto::DatasetRecord> records;
-  transport::DatasetLogRecovery recovery;
-  const Status st = transport::ReadDatasetLog(
+  storage::DatasetLogRecovery recovery;
+  const Status st = storage::ReadDatasetLog(
       path,
       [&](const proto::DatasetRecord& r) {
         records.push_back(r);
