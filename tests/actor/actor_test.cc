@@ -18,6 +18,7 @@
 #include "actor/replay.h"
 #include "proto/codec.h"
 #include "tests/actor/fake_learner.h"
+#include "tests/testing/status.h"
 
 namespace mimic::actor {
 namespace {
@@ -28,10 +29,10 @@ using testing::FakeLearner;
 // Plays trials [first, first + n) of a fresh collector and returns their transitions by trial id.
 std::map<uint64_t, std::string> PlayTrials(const CollectorOptions& o, uint64_t first, int n) {
   auto c = Collector::Create(o, first);
-  EXPECT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_OK(c);
   Batcher batcher(o.actor_id, 1 << 30, 1);
   while ((*c)->counters().trials < static_cast<uint64_t>(n)) {
-    EXPECT_TRUE((*c)->Step(batcher).ok());
+    EXPECT_OK((*c)->Step(batcher));
   }
   std::map<uint64_t, std::string> by_trial;
   const proto::TransitionBatch batch = batcher.Take();
@@ -81,9 +82,9 @@ ActorOptions RecordOnly(const std::string& path, uint64_t trials) {
 // Runs an actor to the end (a few seconds at most).
 std::unique_ptr<Actor> RunToEnd(transport::Context& context, const ActorOptions& o) {
   auto a = Actor::Create(context, o);
-  EXPECT_TRUE(a.ok()) << a.status().ToString();
+  EXPECT_OK(a);
   const Status st = (*a)->Run(GiveUpAfter(std::chrono::seconds(10)));
-  EXPECT_TRUE(st.ok()) << st.ToString();
+  EXPECT_OK(st);
   EXPECT_TRUE((*a)->done());
   return std::move(*a);
 }
@@ -110,7 +111,7 @@ TEST(Batcher, NumbersBatchesFromTheNextSequenceAndFillsInTheActor) {
   EXPECT_EQ(first.transitions_size(), 3);
   EXPECT_EQ(first.transitions(2).actor_id(), 7u);
   EXPECT_EQ(first.trial_ends(0).actor_id(), 7u);
-  EXPECT_TRUE(proto::Validate(first).ok());
+  EXPECT_OK(proto::Validate(first));
   EXPECT_TRUE(b.empty());
   b.AddTransition();
   const proto::TransitionBatch second = b.Take();
@@ -124,12 +125,12 @@ TEST(Collector, TransitionsCarryFeaturesActionAndNumbering) {
   o.task = env::Task::kKeeper;
   o.actor_id = 3;
   auto c = Collector::Create(o, 10);
-  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  ASSERT_OK(c);
   Batcher batcher(3, 1 << 30, 1);
-  while ((*c)->counters().trials < 2) ASSERT_TRUE((*c)->Step(batcher).ok());
+  while ((*c)->counters().trials < 2) ASSERT_OK((*c)->Step(batcher));
   const proto::TransitionBatch b = batcher.Take();
   ASSERT_GT(b.transitions_size(), 0);
-  EXPECT_TRUE(proto::Validate(b).ok());
+  EXPECT_OK(proto::Validate(b));
   const proto::Transition& t = b.transitions(0);
   EXPECT_EQ(t.features_size(), 66);  // 58 + 8 for the keeper (paper profile)
   EXPECT_EQ(t.params_size(), 6);
@@ -171,9 +172,9 @@ TEST(Collector, TuplesStayInsideTheLearnersRanges) {
   // teacher wraps it now; the collector clamps whatever still gets past).
   CollectorOptions o;
   auto c = Collector::Create(o, 0);
-  ASSERT_TRUE(c.ok());
+  ASSERT_OK(c);
   Batcher batcher(1, 1 << 30, 1);
-  while ((*c)->counters().trials < 100) ASSERT_TRUE((*c)->Step(batcher).ok());
+  while ((*c)->counters().trials < 100) ASSERT_OK((*c)->Step(batcher));
   const proto::TransitionBatch b = batcher.Take();
   for (const proto::Transition& t : b.transitions()) {
     for (float f : t.features()) ASSERT_TRUE(f >= -1.0f && f <= 1.0f) << f;
@@ -192,7 +193,7 @@ TEST(Collector, RefusesUnknownTeacherBadServerAndTheEvaluationStream) {
   o.server = "no-port";
   EXPECT_FALSE(CheckOptions(o).ok());
   o.server.clear();
-  EXPECT_TRUE(CheckOptions(o).ok());
+  EXPECT_OK(CheckOptions(o));
   o.actor_id = env::kEvaluationStream;  // evaluations must never play an actor's trials
   EXPECT_EQ(CheckOptions(o).code(), Status::Code::kInvalidArgument);
 }
@@ -233,18 +234,18 @@ TEST(Actor, SurvivesARestartedLearnerWithoutGaps) {
   learner.Start();
   ActorOptions o = Options(learner, 40);
   auto a = Actor::Create(context, o);
-  ASSERT_TRUE(a.ok());
-  ASSERT_TRUE((*a)->Start(GiveUpAfter(std::chrono::seconds(5))).ok());
+  ASSERT_OK(a);
+  ASSERT_OK((*a)->Start(GiveUpAfter(std::chrono::seconds(5))));
   // Play until a few batches are stored, then take the learner away for a while.
-  while (learner.Stored().size() < 3) ASSERT_TRUE((*a)->Turn(8, milliseconds(5)).ok());
+  while (learner.Stored().size() < 3) ASSERT_OK((*a)->Turn(8, milliseconds(5)));
   learner.Stop();
   const auto back = std::chrono::steady_clock::now() + milliseconds(400);
-  while (std::chrono::steady_clock::now() < back) ASSERT_TRUE((*a)->Turn(8, milliseconds(5)).ok());
+  while (std::chrono::steady_clock::now() < back) ASSERT_OK((*a)->Turn(8, milliseconds(5)));
   EXPECT_TRUE((*a)->delivery()->full());  // it played until the queue was full, then waited
   learner.Start();
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (!(*a)->done() && std::chrono::steady_clock::now() < give_up)
-    ASSERT_TRUE((*a)->Turn(64, milliseconds(10)).ok());
+    ASSERT_OK((*a)->Turn(64, milliseconds(10)));
   ASSERT_TRUE((*a)->done());
   ExpectNoGaps(learner, (*a)->batches());
   EXPECT_GE((*a)->delivery()->counters().reconnects, 1u);
@@ -272,21 +273,21 @@ TEST(Actor, BoundedQueuePausesPlay) {
   o.batch_size = 8;
   o.delivery.ack_timeout = milliseconds(300);
   auto a = Actor::Create(context, o);
-  ASSERT_TRUE(a.ok());
-  ASSERT_TRUE((*a)->Start(GiveUpAfter(std::chrono::seconds(5))).ok());
+  ASSERT_OK(a);
+  ASSERT_OK((*a)->Start(GiveUpAfter(std::chrono::seconds(5))));
   learner.set_acking(false);
-  for (int i = 0; i < 50; ++i) ASSERT_TRUE((*a)->Turn(16, milliseconds(1)).ok());
+  for (int i = 0; i < 50; ++i) ASSERT_OK((*a)->Turn(16, milliseconds(1)));
   const uint64_t cycles = (*a)->collector().counters().cycles;
   EXPECT_EQ((*a)->delivery()->queued(), 2u);
   EXPECT_LE((*a)->collector().counters().transitions, 3u * 8u);  // 2 queued + 1 being filled
-  for (int i = 0; i < 50; ++i) ASSERT_TRUE((*a)->Turn(16, milliseconds(1)).ok());
+  for (int i = 0; i < 50; ++i) ASSERT_OK((*a)->Turn(16, milliseconds(1)));
   EXPECT_EQ((*a)->collector().counters().cycles, cycles);  // paused
   // Answers make room again (the Hello after the ack timeout says both are stored): play goes on.
   learner.set_acking(true);
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while ((*a)->collector().counters().cycles == cycles &&
          std::chrono::steady_clock::now() < give_up) {
-    ASSERT_TRUE((*a)->Turn(16, milliseconds(10)).ok());
+    ASSERT_OK((*a)->Turn(16, milliseconds(10)));
   }
   EXPECT_GT((*a)->collector().counters().cycles, cycles);
 }
@@ -328,7 +329,7 @@ TEST(Actor, RefusedHelloStopsTheStart) {
   learner.Start();
   learner.set_refuse_hello(true);
   auto a = Actor::Create(context, Options(learner, 3));
-  ASSERT_TRUE(a.ok());
+  ASSERT_OK(a);
   EXPECT_EQ((*a)->Start(GiveUpAfter(std::chrono::seconds(5))).code(), Status::Code::kFailedPrecondition);
 }
 
@@ -339,9 +340,9 @@ TEST(Actor, StopDeliversWhatIsQueuedWithinTheGrace) {
   ActorOptions o = Options(learner, 0);
   int turns = 0;
   auto a = Actor::Create(context, o);
-  ASSERT_TRUE(a.ok());
+  ASSERT_OK(a);
   const auto started = std::chrono::steady_clock::now();
-  ASSERT_TRUE((*a)->Run([&] { return ++turns > 40; }).ok());
+  ASSERT_OK((*a)->Run([&] { return ++turns > 40; }));
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(3));
   EXPECT_TRUE((*a)->delivery()->idle());
   ExpectNoGaps(learner, (*a)->batches());  // the partial batch went too
@@ -364,7 +365,7 @@ TEST(Replay, RecordFileReplaysIdentically) {
   r.learner = other.endpoint();
   r.delivery.ack_timeout = milliseconds(200);
   auto result = Replay(context, r, GiveUpAfter(std::chrono::seconds(10)));
-  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  ASSERT_OK(result);
   EXPECT_TRUE(result->complete);
   EXPECT_EQ(result->batches, a->batches());
   const auto want = live.Stored();
@@ -375,7 +376,7 @@ TEST(Replay, RecordFileReplaysIdentically) {
   }
   // Again: the learner has it all, so nothing is even sent.
   auto again = Replay(context, r, GiveUpAfter(std::chrono::seconds(10)));
-  ASSERT_TRUE(again.ok());
+  ASSERT_OK(again);
   EXPECT_EQ(again->stored, a->batches());
   EXPECT_EQ(other.Stored().size(), want.size());
   std::filesystem::remove(path);
@@ -389,7 +390,7 @@ TEST(Replay, RecordOnlyActorContinuesTheFile) {
   o.trials = 6;
   RunToEnd(context, o);
   auto reader = StreamReader::Open(path);
-  ASSERT_TRUE(reader.ok());
+  ASSERT_OK(reader);
   proto::TransitionBatch b;
   uint64_t expected_sequence = 1;
   std::set<uint64_t> ended;
@@ -413,7 +414,7 @@ TEST(Replay, TornTailDeliversTheCompletePrefix) {
   r.file = path;
   r.learner = learner.endpoint();
   auto result = Replay(context, r, GiveUpAfter(std::chrono::seconds(10)));
-  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  ASSERT_OK(result);
   EXPECT_EQ(result->batches, a->batches() - 1);
   ExpectNoGaps(learner, a->batches() - 1);
   std::filesystem::remove(path);

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "proto/codec.h"
+#include "tests/testing/status.h"
 
 namespace mimic::actor::testing {
 
@@ -21,7 +22,7 @@ void FakeLearner::RefuseSequence(uint64_t sequence) {
 void FakeLearner::Start() {
   ASSERT_FALSE(running_);
   auto socket = transport::Socket::Create(context_, transport::SocketType::kRouter);
-  ASSERT_TRUE(socket.ok()) << socket.status().ToString();
+  ASSERT_OK(socket);
   const std::string where = endpoint_.empty() ? "tcp://127.0.0.1:*" : endpoint_;
   // The port of a just-closed socket can take a moment to come free.
   Status bound;
@@ -30,7 +31,7 @@ void FakeLearner::Start() {
     if (bound.ok()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_TRUE(bound.ok()) << bound.ToString();
+  ASSERT_OK(bound);
   endpoint_ = *socket->LastEndpoint();
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -127,7 +128,7 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
     return;
   }
   std::string bytes;
-  ASSERT_TRUE(proto::Encode(out, &bytes).ok());
+  ASSERT_OK(proto::Encode(out, &bytes));
   (void)socket.Send({peer, bytes});
 }
 

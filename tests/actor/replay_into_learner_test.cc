@@ -19,6 +19,7 @@
 #include "common/transport/zmq_socket.h"
 #include "proto/mimic.pb.h"
 #include "tests/actor/child_process.h"
+#include "tests/testing/status.h"
 
 namespace mimic::actor {
 namespace {
@@ -54,12 +55,12 @@ class ScratchDir {
 int FreePort() {
   transport::Context context;
   auto socket = transport::Socket::Create(context, transport::SocketType::kRouter);
-  EXPECT_TRUE(socket.ok());
-  EXPECT_TRUE(socket->Bind("tcp://127.0.0.1:*").ok());
+  EXPECT_OK(socket);
+  EXPECT_OK(socket->Bind("tcp://127.0.0.1:*"));
   auto endpoint = socket->LastEndpoint();
-  EXPECT_TRUE(endpoint.ok());
+  EXPECT_OK(endpoint);
   auto address = transport::ParseTcpEndpoint(*endpoint);
-  EXPECT_TRUE(address.ok());
+  EXPECT_OK(address);
   return address->port;
 }
 
@@ -103,7 +104,7 @@ std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {
         return Status::Ok();
       },
       &recovery);
-  EXPECT_TRUE(st.ok()) << path << ": " << st.ToString();
+  EXPECT_OK(st) << path << ": " << st.ToString();
   EXPECT_EQ(recovery.dropped_bytes, 0u) << path << ": " << recovery.stop_reason;
   return records;
 }
@@ -112,12 +113,12 @@ std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {
 std::vector<proto::DatasetRecord> ReadRecording(const std::string& path) {
   std::vector<proto::DatasetRecord> records;
   auto reader = StreamReader::Open(path);
-  EXPECT_TRUE(reader.ok()) << path << ": " << reader.status().ToString();
+  EXPECT_OK(reader) << path << ": " << reader.status().ToString();
   if (!reader.ok()) return records;
   proto::TransitionBatch batch;
   for (;;) {
     auto more = (*reader)->Next(&batch);
-    EXPECT_TRUE(more.ok()) << more.status().ToString();
+    EXPECT_OK(more);
     if (!more.ok() || !*more) break;
     for (const proto::Transition& t : batch.transitions()) {
       proto::DatasetRecord& r = records.emplace_back();

@@ -9,6 +9,7 @@
 #include "common/policies/factory.h"
 #include "evaluator/evaluation.h"
 #include "sim/server/udp_server.h"
+#include "tests/testing/status.h"
 
 namespace mimic::env {
 namespace {
@@ -27,7 +28,7 @@ struct PlayedTrial {
 PlayedTrial Play(Environment& env, world::Policy& policy, int trials) {
   PlayedTrial r;
   for (int t = 0; t < trials; ++t) {
-    EXPECT_TRUE(env.Reset().ok()) << env.last_error().ToString();
+    EXPECT_OK(env.Reset()) << env.last_error().ToString();
     policy.BeginTrial();
     world::TrialStatus s = world::TrialStatus::kInGame;
     while (s == world::TrialStatus::kInGame) {
@@ -53,7 +54,7 @@ class ServerFixture : public ::testing::Test {
     o.params.DisableNoise();
     o.stats_interval_s = 0;
     auto s = server::UdpServer::Create(o);
-    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    ASSERT_OK(s);
     server_ = std::move(*s);
     thread_ = std::thread([this] { server_->Run(); });
   }
@@ -83,7 +84,7 @@ class ServerFixture : public ::testing::Test {
 
 TEST_F(ServerFixture, EmbeddedAndServerGiveTheSameTrajectoryEmptyGoal) {
   auto remote = RcssEnvironment::Create(Remote(Task::kEmptyGoal, 5), nullptr);
-  ASSERT_TRUE(remote.ok()) << remote.status().ToString();
+  ASSERT_OK(remote);
   EmbeddedEnvironment local(Embedded(Task::kEmptyGoal, 5), nullptr);
   auto p1 = policies::MakeTeacher("deterministic", 1);
   auto p2 = policies::MakeTeacher("deterministic", 1);
@@ -100,11 +101,12 @@ TEST_F(ServerFixture, EmbeddedAndServerGiveTheSameTrajectoryAgainstTheKeeper) {
   auto k2 = policies::MakeKeeper(3);
   ASSERT_TRUE(k1 && k2) << "the keeper is not implemented";
   auto remote = RcssEnvironment::Create(Remote(Task::kKeeper, 9), k1.get());
-  ASSERT_TRUE(remote.ok()) << remote.status().ToString();
+  ASSERT_OK(remote);
   EmbeddedEnvironment local(Embedded(Task::kKeeper, 9), k2.get());
   auto p1 = policies::MakeTeacher("stochastic", 4);
   auto p2 = policies::MakeTeacher("stochastic", 4);
-  ASSERT_TRUE(p1.ok() && p2.ok());
+  ASSERT_OK(p1);
+  ASSERT_OK(p2);
   const PlayedTrial a = Play(**remote, **p1, 6);
   const PlayedTrial b = Play(local, **p2, 6);
   ASSERT_EQ(a.statuses, b.statuses);
@@ -121,7 +123,7 @@ TEST_F(ServerFixture, RefusesAServerWithReferees) {
   o.params.fullstate_l = true;
   o.stats_interval_s = 0;
   auto s = server::UdpServer::Create(o);
-  ASSERT_TRUE(s.ok());
+  ASSERT_OK(s);
   std::thread t([&] { (*s)->Run(); });
   RcssOptions r;
   r.port = (*s)->player_port();
@@ -139,7 +141,7 @@ TEST(EmbeddedEnvironment, DeterministicTeacherScoresOnTheEmptyGoal) {
   EmbeddedEnvironment env(o, nullptr);
   auto teacher = policies::MakeTeacher("deterministic", 1);
   auto s = evaluator::RunTrials(env, **teacher, 200);
-  ASSERT_TRUE(s.ok());
+  ASSERT_OK(s);
   EXPECT_GE(s->goal_pct(), 97.0);
   EXPECT_GT(s->mean_goal_steps, 55.0);
   EXPECT_LT(s->mean_goal_steps, 85.0);
@@ -162,7 +164,7 @@ TEST(EmbeddedEnvironment, StepReturnsTheTerminalObservationAndResetPlaysOneDeadC
   o.params.DisableNoise();
   EmbeddedEnvironment env(o, nullptr);
   auto teacher = policies::MakeTeacher("deterministic", 1);
-  ASSERT_TRUE(env.Reset().ok());
+  ASSERT_OK(env.Reset());
   const int64_t start = env.State().cycle;
   world::TrialStatus s = world::TrialStatus::kInGame;
   while (s == world::TrialStatus::kInGame) {
@@ -173,7 +175,7 @@ TEST(EmbeddedEnvironment, StepReturnsTheTerminalObservationAndResetPlaysOneDeadC
   EXPECT_GT(env.State().ball.pos.x, 52.5) << "the observation is the terminal one";
   const int64_t end = env.State().cycle;
   EXPECT_EQ(end - start, env.trial_steps());
-  ASSERT_TRUE(env.Reset().ok());
+  ASSERT_OK(env.Reset());
   EXPECT_EQ(env.State().cycle, end + 1) << "exactly one dead cycle";
   EXPECT_LT(env.State().ball.pos.x, 10.6);
 }

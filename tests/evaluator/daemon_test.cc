@@ -24,6 +24,7 @@
 #include "proto/codec.h"
 #include "sim/server/udp_server.h"
 #include "tests/testing/snapshots.h"
+#include "tests/testing/status.h"
 
 namespace mimic::evaluator {
 namespace {
@@ -44,7 +45,7 @@ proto::WeightSnapshot TinySnapshot(uint64_t version, bool final = false) {
 
 std::string Encoded(const proto::WeightSnapshot& s) {
   std::string bytes;
-  EXPECT_TRUE(proto::Encode(s, &bytes).ok());
+  EXPECT_OK(proto::Encode(s, &bytes));
   return bytes;
 }
 
@@ -106,8 +107,8 @@ class DaemonTest : public ::testing::Test {
                .string();
     std::filesystem::remove_all(out_);
     auto pub = transport::Socket::Create(context_, transport::SocketType::kPub);
-    ASSERT_TRUE(pub.ok());
-    ASSERT_TRUE(pub->Bind("tcp://127.0.0.1:*").ok());
+    ASSERT_OK(pub);
+    ASSERT_OK(pub->Bind("tcp://127.0.0.1:*"));
     publish_endpoint_ = *pub->LastEndpoint();
     pub_.emplace(std::move(*pub));
   }
@@ -127,11 +128,11 @@ class DaemonTest : public ::testing::Test {
   }
   std::unique_ptr<Daemon> Make(const DaemonOptions& o) {
     auto d = Daemon::Create(context_, o);
-    EXPECT_TRUE(d.ok()) << d.status().ToString();
+    EXPECT_OK(d);
     return std::move(*d);
   }
   void Publish(const std::string& payload) {
-    ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, payload}).ok());
+    ASSERT_OK(pub_->Send({transport::kSnapshotTopic, payload}));
   }
   // PUB/SUB drops what is sent before the subscription arrives: publish a probe until one gets
   // through, so what follows is seen.
@@ -139,7 +140,7 @@ class DaemonTest : public ::testing::Test {
     for (int i = 0; i < 200; ++i) {
       Publish(Encoded(TinySnapshot(999)));
       auto got = d.NextSnapshot(milliseconds(10));
-      ASSERT_TRUE(got.ok());
+      ASSERT_OK(got);
       if (got->has_value()) return;
     }
     FAIL() << "the subscription never came through";
@@ -160,13 +161,13 @@ TEST_F(DaemonTest, KeepsOnlyTheNewestSnapshotWaiting) {
   for (uint64_t v = 1; v <= 3; ++v) Publish(Encoded(TinySnapshot(v)));
   Settle();
   auto got = d->NextSnapshot(milliseconds(0));
-  ASSERT_TRUE(got.ok());
+  ASSERT_OK(got);
   ASSERT_TRUE(got->has_value());
   EXPECT_EQ((*got)->version(), 3u);
   EXPECT_EQ(d->counters().received - before, 3u);
   EXPECT_GE(d->counters().superseded, 2u);
   auto none = d->NextSnapshot(milliseconds(0));
-  ASSERT_TRUE(none.ok());
+  ASSERT_OK(none);
   EXPECT_FALSE(none->has_value());
 }
 
@@ -174,16 +175,16 @@ TEST_F(DaemonTest, SurvivesGarbageOnItsSocket) {
   auto d = Make(Options());
   Subscribed(*d);
   const uint64_t garbage = d->counters().garbage;
-  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic}).ok());                 // one frame
-  ASSERT_TRUE(pub_->Send({"snapshot-other", "x"}).ok());                     // other topic
-  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, "\x08\xff\xff"}).ok()); // not a protobuf
+  ASSERT_OK(pub_->Send({transport::kSnapshotTopic}));                  // one frame
+  ASSERT_OK(pub_->Send({"snapshot-other", "x"}));                      // other topic
+  ASSERT_OK(pub_->Send({transport::kSnapshotTopic, "\x08\xff\xff"}));  // not a protobuf
   proto::WeightSnapshot unversioned = TinySnapshot(4);
   unversioned.set_schema_version(0);
-  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, unversioned.SerializeAsString()}).ok());
-  ASSERT_TRUE(pub_->Send({transport::kSnapshotTopic, "a", "b"}).ok());       // three frames
+  ASSERT_OK(pub_->Send({transport::kSnapshotTopic, unversioned.SerializeAsString()}));
+  ASSERT_OK(pub_->Send({transport::kSnapshotTopic, "a", "b"}));  // three frames
   Settle();
   auto got = d->NextSnapshot(milliseconds(0));
-  ASSERT_TRUE(got.ok());
+  ASSERT_OK(got);
   EXPECT_FALSE(got->has_value());
   EXPECT_EQ(d->counters().garbage - garbage, 5u);
 
@@ -203,13 +204,13 @@ TEST_F(DaemonTest, SurvivesGarbageOnItsSocket) {
   got = d->NextSnapshot(milliseconds(0));
   ASSERT_TRUE(got.ok() && got->has_value());
   auto record = d->Evaluate(**got, {});
-  ASSERT_TRUE(record.ok()) << record.status().ToString();
+  ASSERT_OK(record);
   EXPECT_EQ(record->version, 6u);
 }
 
 TEST_F(DaemonTest, WritesJsonlAndWellFormedSvgs) {
   auto d = Make(Options());
-  for (uint64_t v = 1; v <= 3; ++v) ASSERT_TRUE(d->Evaluate(TinySnapshot(v), {}).ok());
+  for (uint64_t v = 1; v <= 3; ++v) ASSERT_OK(d->Evaluate(TinySnapshot(v), {}));
 
   std::ifstream in(d->jsonl_path());
   std::string line;
@@ -255,7 +256,7 @@ TEST_F(DaemonTest, KeeperTrialsDrawTheKeeper) {
   o.environment.task = env::Task::kKeeper;
   auto d = Make(o);
   const proto::WeightSnapshot s = test::TinySnapshot(1, /*opponents=*/1);
-  ASSERT_TRUE(d->Evaluate(s, {}).ok());
+  ASSERT_OK(d->Evaluate(s, {}));
   const std::string trials = Slurp(d->trials_path());
   EXPECT_TRUE(WellFormedSvg(trials));
   EXPECT_EQ(Count(trials, "<polyline"), 9u);  // agent, ball and keeper of 3 trials
@@ -269,18 +270,18 @@ TEST_F(DaemonTest, ScoresASnapshotAsOnceDoes) {
   auto d = Make(o);
   const proto::WeightSnapshot s = TinySnapshot(2);
   auto record = d->Evaluate(s, {});
-  ASSERT_TRUE(record.ok());
+  ASSERT_OK(record);
   // The same trials again: an environment of the same seed, the policy of the same snapshot.
   auto environment = env::TaskEnvironment::Create(o.environment);
-  ASSERT_TRUE(environment.ok());
+  ASSERT_OK(environment);
   auto policy = policies::MakeMimicPolicy(s);
-  ASSERT_TRUE(policy.ok());
+  ASSERT_OK(policy);
   auto once = RunTrials(**environment, **policy, 10);
-  ASSERT_TRUE(once.ok());
+  ASSERT_OK(once);
   EXPECT_EQ(record->summary.ToLine(), once->ToLine());
   // And a second evaluation of the snapshot plays the same trials again.
   auto again = d->Evaluate(s, {});
-  ASSERT_TRUE(again.ok());
+  ASSERT_OK(again);
   EXPECT_EQ(again->summary.ToLine(), record->summary.ToLine());
 }
 
@@ -297,10 +298,10 @@ TEST_F(DaemonTest, KeepsTheBestSnapshotSoFar) {
     auto d = Make(Options());
     EXPECT_FALSE(std::filesystem::exists(d->best_snapshot_path()));
     auto first = d->Evaluate(TinySnapshot(2), {});
-    ASSERT_TRUE(first.ok());
+    ASSERT_OK(first);
     EXPECT_EQ(stored_version(), 2u);
     auto second = d->Evaluate(TinySnapshot(3), {});
-    ASSERT_TRUE(second.ok());
+    ASSERT_OK(second);
     // Same network, same trials: a tie, so the later snapshot is kept.
     ASSERT_EQ(second->summary.goal_pct(), first->summary.goal_pct());
     EXPECT_EQ(stored_version(), 3u);
@@ -308,7 +309,7 @@ TEST_F(DaemonTest, KeepsTheBestSnapshotSoFar) {
   // Restarted: its history says 3 scored as well as anything, so a tie still replaces it, and
   // the file is a valid snapshot throughout.
   auto d = Make(Options());
-  ASSERT_TRUE(d->Evaluate(TinySnapshot(4), {}).ok());
+  ASSERT_OK(d->Evaluate(TinySnapshot(4), {}));
   EXPECT_EQ(stored_version(), 4u);
 }
 
@@ -319,30 +320,30 @@ TEST_F(DaemonTest, SkipsTheSnapshotItJustEvaluated) {
   Settle();
   auto got = d->NextSnapshot(milliseconds(0));
   ASSERT_TRUE(got.ok() && got->has_value());
-  ASSERT_TRUE(d->Evaluate(**got, {}).ok());
+  ASSERT_OK(d->Evaluate(**got, {}));
   Publish(Encoded(TinySnapshot(2)));  // republished
   Settle();
   got = d->NextSnapshot(milliseconds(0));
-  ASSERT_TRUE(got.ok());
+  ASSERT_OK(got);
   EXPECT_FALSE(got->has_value());
   EXPECT_EQ(d->counters().repeats, 1u);
 }
 
 TEST_F(DaemonTest, PushesAnEvalReportPerSnapshot) {
   auto pull = transport::Socket::Create(context_, transport::SocketType::kPull);
-  ASSERT_TRUE(pull.ok());
-  ASSERT_TRUE(pull->Bind("tcp://127.0.0.1:*").ok());
+  ASSERT_OK(pull);
+  ASSERT_OK(pull->Bind("tcp://127.0.0.1:*"));
   DaemonOptions o = Options();
   o.reports = *pull->LastEndpoint();
   o.evaluator_id = "eval-test";
   auto d = Make(o);
   auto record = d->Evaluate(TinySnapshot(4), {});
-  ASSERT_TRUE(record.ok());
+  ASSERT_OK(record);
   auto m = pull->Recv(milliseconds(2000));
   ASSERT_TRUE(m.ok() && m->has_value());
   ASSERT_EQ((*m)->size(), 1u);
   auto report = proto::Decode<proto::EvalReport>((*m)->frame(0));
-  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  ASSERT_OK(report);
   EXPECT_EQ(report->snapshot_version(), 4u);
   EXPECT_EQ(report->samples_seen(), 4000u);
   EXPECT_EQ(report->trials(), 6u);
@@ -355,8 +356,8 @@ TEST_F(DaemonTest, PushesAnEvalReportPerSnapshot) {
 TEST_F(DaemonTest, RestartedDaemonKeepsItsCurveAndSkipsATornLine) {
   {
     auto d = Make(Options());
-    ASSERT_TRUE(d->Evaluate(TinySnapshot(1), {}).ok());
-    ASSERT_TRUE(d->Evaluate(TinySnapshot(2), {}).ok());
+    ASSERT_OK(d->Evaluate(TinySnapshot(1), {}));
+    ASSERT_OK(d->Evaluate(TinySnapshot(2), {}));
   }
   {
     std::ofstream torn(out_ + "/evaluations.jsonl", std::ios::app);
@@ -385,7 +386,7 @@ TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
     std::this_thread::sleep_for(milliseconds(20));
   }
   runner.join();
-  EXPECT_TRUE(result.ok()) << result.ToString();
+  EXPECT_OK(result);
   ASSERT_FALSE(d->history().empty());
   EXPECT_TRUE(d->history().back().final);
   EXPECT_EQ(d->history().back().version, 2u);
@@ -410,7 +411,7 @@ TEST_F(DaemonTest, PlaysThroughAServerWithOneConnection) {
     srv = server::UdpServer::Create(so);
     if (srv.ok()) break;
   }
-  ASSERT_TRUE(srv.ok()) << srv.status().ToString();
+  ASSERT_OK(srv);
   std::thread serving([&] { (*srv)->Run(); });
   {
     DaemonOptions o = Options();
@@ -419,7 +420,7 @@ TEST_F(DaemonTest, PlaysThroughAServerWithOneConnection) {
     auto d = Make(o);
     for (uint64_t v = 1; v <= 2; ++v) {
       auto record = d->Evaluate(TinySnapshot(v), {});
-      ASSERT_TRUE(record.ok()) << record.status().ToString();
+      ASSERT_OK(record);
       EXPECT_EQ(record->summary.trials, 3);
     }
     EXPECT_EQ(d->drawn().size(), 3u);
@@ -440,7 +441,7 @@ TEST(Report, JsonLineRoundTripsAndGarbageIsRefused) {
   r.unix_ms = 42;
   r.heldout = EpochLosses{0.5, 12.0, 0.9};
   auto back = ParseJsonLine(JsonLine(r));
-  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_OK(back);
   EXPECT_EQ(JsonLine(*back), JsonLine(r));
   EXPECT_FALSE(back->train.has_value());
   EXPECT_EQ(back->heldout, r.heldout);

@@ -11,6 +11,7 @@
 #include "proto/codec.h"
 #include "tests/actor/child_process.h"
 #include "tests/testing/snapshots.h"
+#include "tests/testing/status.h"
 
 namespace mimic::evaluator {
 namespace {
@@ -21,7 +22,7 @@ using std::chrono::milliseconds;
 
 std::string FinalSnapshot() {
   std::string bytes;
-  EXPECT_TRUE(proto::Encode(test::TinySnapshot(7, 0, /*final=*/true), &bytes).ok());
+  EXPECT_OK(proto::Encode(test::TinySnapshot(7, 0, /*final=*/true), &bytes));
   return bytes;
 }
 
@@ -36,15 +37,15 @@ TEST(EvaluatorProcess, ExitsZeroAfterTheFinalSnapshot) {
   std::filesystem::remove_all(out);
   transport::Context context;
   auto pub = transport::Socket::Create(context, transport::SocketType::kPub);
-  ASSERT_TRUE(pub.ok());
-  ASSERT_TRUE(pub->Bind("tcp://127.0.0.1:*").ok());
+  ASSERT_OK(pub);
+  ASSERT_OK(pub->Bind("tcp://127.0.0.1:*"));
   const pid_t pid = Spawn(MIMIC_EVALUATOR_BIN,
                           {"--snapshots", *pub->LastEndpoint(), "--reports", "", "--trials", "4",
                            "--out", out, "--exit-on-final", "--log-level", "warn"});
   const std::string snapshot = FinalSnapshot();
   int code = -1;
   for (int i = 0; i < 500; ++i) {  // until the subscription is through and it has played it
-    ASSERT_TRUE(pub->Send({transport::kSnapshotTopic, snapshot}).ok());
+    ASSERT_OK(pub->Send({transport::kSnapshotTopic, snapshot}));
     int status = 0;
     if (waitpid(pid, &status, WNOHANG) == pid) {
       code = WIFEXITED(status) ? WEXITSTATUS(status) : -2;

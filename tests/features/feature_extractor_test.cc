@@ -9,6 +9,8 @@
 #include <random>
 #include <vector>
 
+#include "tests/testing/status.h"
+
 namespace mimic::features {
 namespace {
 
@@ -85,7 +87,7 @@ void ExpectZeros(const std::vector<float>& f, int first, int count) {
 }
 
 TEST(FeatureProfileTest, ParsesAndNames) {
-  ASSERT_TRUE(ParseFeatureProfile("paper").ok());
+  ASSERT_OK(ParseFeatureProfile("paper"));
   EXPECT_EQ(*ParseFeatureProfile("paper"), FeatureProfile::kPaper);
   EXPECT_EQ(*ParseFeatureProfile("current"), FeatureProfile::kCurrent);
   EXPECT_EQ(ParseFeatureProfile("Paper").status().code(), Status::Code::kInvalidArgument);
@@ -124,7 +126,7 @@ TEST(FeatureSpecTest, Sizes) {
 }
 
 TEST(FeatureSpecTest, Validate) {
-  EXPECT_TRUE((FeatureSpec{FeatureProfile::kPaper, 10, 11}).Validate().ok());
+  EXPECT_OK((FeatureSpec{FeatureProfile::kPaper, 10, 11}).Validate());
   EXPECT_FALSE((FeatureSpec{FeatureProfile::kPaper, 11, 0}).Validate().ok());
   EXPECT_FALSE((FeatureSpec{FeatureProfile::kPaper, 0, 12}).Validate().ok());
   EXPECT_FALSE((FeatureSpec{FeatureProfile::kPaper, -1, 0}).Validate().ok());
@@ -132,7 +134,7 @@ TEST(FeatureSpecTest, Validate) {
   EXPECT_FALSE((FeatureSpec{FeatureProfile::kPaper, 0, 0, NAN}).Validate().ok());
   EXPECT_EQ(FeatureExtractor::Create(FeatureSpec{FeatureProfile::kPaper, 0, 12}).status().code(),
             Status::Code::kInvalidArgument);
-  ASSERT_TRUE(FeatureExtractor::Create(FeatureSpec{FeatureProfile::kCurrent, 1, 1}).ok());
+  ASSERT_OK(FeatureExtractor::Create(FeatureSpec{FeatureProfile::kCurrent, 1, 1}));
 }
 
 TEST(FeatureNameTest, Names) {

@@ -14,6 +14,7 @@
 #include "learner/learner.h"
 #include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
+#include "tests/testing/status.h"
 
 namespace mimic::learner {
 namespace {
@@ -29,32 +30,32 @@ void RecordStream(const std::string& path) {
   storage::RecordFileOptions o;
   o.content = storage::kTransitionStreamContent;
   auto writer = storage::RecordWriter::Create(path, o);
-  ASSERT_TRUE(writer.ok()) << writer.status().ToString();
+  ASSERT_OK(writer);
   for (int i = 0; i < kBatches; ++i) {
     const uint64_t actor = 1 + i % 2;
     const uint64_t sequence = 1 + i / 2;
     auto batch = testing::MakeBatch(actor, sequence, kBatchSize, sequence * 10);
-    ASSERT_TRUE((*writer)->AddMessage(batch).ok());
+    ASSERT_OK((*writer)->AddMessage(batch));
   }
-  ASSERT_TRUE((*writer)->Sync().ok());
+  ASSERT_OK((*writer)->Sync());
 }
 
 std::vector<proto::TransitionBatch> ReadStream(const std::string& path) {
   storage::RecordFileOptions o;
   o.content = storage::kTransitionStreamContent;
   auto reader = storage::RecordReader::Open(path, o);
-  EXPECT_TRUE(reader.ok()) << reader.status().ToString();
+  EXPECT_OK(reader);
   std::vector<proto::TransitionBatch> batches;
   std::string_view payload;
   while (true) {
     auto got = (*reader)->Next(&payload);
-    EXPECT_TRUE(got.ok());
+    EXPECT_OK(got);
     if (!got.ok() || !*got) break;
     auto batch = proto::Decode<proto::TransitionBatch>(payload);
-    EXPECT_TRUE(batch.ok()) << batch.status().ToString();
+    EXPECT_OK(batch);
     batches.push_back(*batch);
   }
-  EXPECT_TRUE((*reader)->stop_status().ok());
+  EXPECT_OK((*reader)->stop_status());
   return batches;
 }
 
@@ -69,7 +70,7 @@ std::vector<proto::WeightSnapshot> ReceiveUntilFinal(transport::Socket& sub,
     EXPECT_EQ((**in).size(), 2u);
     EXPECT_EQ((**in).frame(0), transport::kSnapshotTopic);
     auto snapshot = proto::Decode<proto::WeightSnapshot>((**in).frame(1));
-    EXPECT_TRUE(snapshot.ok()) << snapshot.status().ToString();
+    EXPECT_OK(snapshot);
     if (!snapshot.ok()) break;
     got.push_back(*snapshot);
     if (snapshot->final()) break;
@@ -81,7 +82,7 @@ proto::WeightSnapshot ReadSnapshotFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto parsed = net::ParseSnapshot(bytes);
-  EXPECT_TRUE(parsed.ok()) << path << ": " << parsed.status().ToString();
+  EXPECT_OK(parsed) << path << ": " << parsed.status().ToString();
   return parsed.ok() ? *parsed : proto::WeightSnapshot();
 }
 
@@ -97,14 +98,14 @@ TEST(EndToEnd, ReplayedStreamIsTrainedOnAndSnapshotsArePublished) {
   o.snapshot_every = 60;  // a few snapshots within each epoch too
   o.checkpoint_every_s = 0;
   auto learner = Learner::Open(o);
-  ASSERT_TRUE(learner.ok()) << learner.status().ToString();
+  ASSERT_OK(learner);
   (*learner)->Start();
 
   transport::Context context;
   auto sub = transport::Socket::Create(context, transport::SocketType::kSub);
-  ASSERT_TRUE(sub.ok());
-  ASSERT_TRUE(sub->Connect((*learner)->publish_endpoint()).ok());
-  ASSERT_TRUE(sub->Subscribe(transport::kSnapshotTopic).ok());
+  ASSERT_OK(sub);
+  ASSERT_OK(sub->Connect((*learner)->publish_endpoint()));
+  ASSERT_OK(sub->Subscribe(transport::kSnapshotTopic));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the SUB joins before training
 
   // Replay as mimic-replay would: one connection per actor, Hello, then every batch.
@@ -132,7 +133,7 @@ TEST(EndToEnd, ReplayedStreamIsTrainedOnAndSnapshotsArePublished) {
   EXPECT_GT(last.heldout().samples(), 0u);
   EXPECT_EQ(last.train().samples() + last.heldout().samples(),
             static_cast<uint64_t>(kBatches * kBatchSize));
-  EXPECT_TRUE(net::ReadSnapshot(last).ok());
+  EXPECT_OK(net::ReadSnapshot(last));
 
   // The files agree with what was published.
   const proto::WeightSnapshot final_file = ReadSnapshotFile(o.dir + "/snapshots/final.pb");
@@ -149,19 +150,19 @@ TEST(EndToEnd, ReplayedStreamIsTrainedOnAndSnapshotsArePublished) {
   EXPECT_NE(lines[1].find("\"epoch\":2"), std::string::npos) << lines[1];
   EXPECT_LT(last.heldout().softmax_loss(), 1.3);  // below log(4): better than a uniform guess
 
-  ASSERT_TRUE((*learner)->Stop().ok());
+  ASSERT_OK((*learner)->Stop());
   learner->reset();
 
   // Restart: the checkpoint says the run is finished; the final snapshot is published again
   // under the next version, with the same weights and the last epoch's metrics from train.jsonl.
   auto again = Learner::Open(o);
-  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  ASSERT_OK(again);
   EXPECT_EQ((*again)->dataset_size(), static_cast<size_t>(kBatches * kBatchSize));
   (*again)->Start();
   for (int i = 0; i < 200 && (*again)->snapshot_version() <= last.version(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_TRUE((*again)->Stop().ok());
+  ASSERT_OK((*again)->Stop());
   const proto::WeightSnapshot republished = ReadSnapshotFile(o.dir + "/snapshots/latest.pb");
   EXPECT_EQ(republished.version(), last.version() + 1);
   EXPECT_TRUE(republished.final());
@@ -176,7 +177,7 @@ TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
   o.epochs = 1;
   o.exit_when_done = true;
   auto learner = Learner::Open(o);
-  ASSERT_TRUE(learner.ok()) << learner.status().ToString();
+  ASSERT_OK(learner);
   Status run;
   std::thread runner([&] { run = (*learner)->Run(); });
   transport::Context context;
@@ -186,7 +187,7 @@ TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
   EXPECT_TRUE(delivered);
   if (!delivered) (*learner)->RequestStop();
   runner.join();  // returns on its own once the final snapshot is out
-  EXPECT_TRUE(run.ok()) << run.ToString();
+  EXPECT_OK(run);
   EXPECT_TRUE((*learner)->training_done());
   EXPECT_TRUE(ReadSnapshotFile(dir.path() + "/snapshots/final.pb").final());
 }
@@ -199,7 +200,7 @@ std::pair<proto::WeightSnapshot, proto::Checkpoint> TrainOneEpoch(const std::str
   o.average_decay = average_decay;
   o.average_every = 10;
   auto learner = Learner::Open(o);
-  EXPECT_TRUE(learner.ok()) << learner.status().ToString();
+  EXPECT_OK(learner);
   if (!learner.ok()) return {};
   (*learner)->Start();
   transport::Context context;
@@ -210,11 +211,11 @@ std::pair<proto::WeightSnapshot, proto::Checkpoint> TrainOneEpoch(const std::str
        ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  EXPECT_TRUE((*learner)->Stop().ok());
+  EXPECT_OK((*learner)->Stop());
   auto bytes = storage::ReadFramedFile(dir + "/checkpoint.pb", storage::kCheckpointContent);
-  EXPECT_TRUE(bytes.ok()) << bytes.status().ToString();
+  EXPECT_OK(bytes);
   auto checkpoint = proto::Decode<proto::Checkpoint>(bytes.ok() ? *bytes : "");
-  EXPECT_TRUE(checkpoint.ok()) << checkpoint.status().ToString();
+  EXPECT_OK(checkpoint);
   return {ReadSnapshotFile(dir + "/snapshots/final.pb"),
           checkpoint.ok() ? *checkpoint : proto::Checkpoint()};
 }
@@ -229,7 +230,7 @@ TEST(EndToEnd, SnapshotsPublishTheWeightAverageAndCheckpointsKeepBoth) {
   // checkpoint keeps beside the raw ones; the raw ones are the same as without averaging.
   auto [averaged, checkpoint] = TrainOneEpoch(averaged_dir.path(), 0.99);
   ASSERT_GT(averaged.tensors_size(), 0);
-  EXPECT_TRUE(net::ReadSnapshot(averaged).ok());
+  EXPECT_OK(net::ReadSnapshot(averaged));
   EXPECT_NE(averaged.checksum(), raw.checksum());
   EXPECT_EQ(net::SnapshotChecksum(checkpoint.weights()), raw.checksum());
   ASSERT_TRUE(checkpoint.has_average());

@@ -15,6 +15,7 @@
 #include "learner/learner.h"
 #include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
+#include "tests/testing/status.h"
 
 namespace mimic::learner {
 namespace {
@@ -28,13 +29,13 @@ class IngestTest : public ::testing::Test {
  protected:
   void Open(LearnerOptions options) {
     auto l = Learner::Open(options);
-    ASSERT_TRUE(l.ok()) << l.status().ToString();
+    ASSERT_OK(l);
     learner_ = std::move(*l);
     learner_->Start();
   }
   void Open() { Open(testing::FastOptions(dir_.path())); }
   void Close() {
-    ASSERT_TRUE(learner_->Stop().ok());
+    ASSERT_OK(learner_->Stop());
     learner_.reset();
   }
   // A connection to the learner that has said Hello as actor_id, accepted.
@@ -336,8 +337,8 @@ TEST_F(IngestTest, WritesEvalReportsToReportsJsonl) {
   o.reports_endpoint = "tcp://127.0.0.1:*";
   Open(o);
   auto push = transport::Socket::Create(context_, transport::SocketType::kPush);
-  ASSERT_TRUE(push.ok());
-  ASSERT_TRUE(push->Connect(learner_->reports_endpoint()).ok());
+  ASSERT_OK(push);
+  ASSERT_OK(push->Connect(learner_->reports_endpoint()));
   proto::EvalReport report;
   report.set_schema_version(proto::kSchemaVersion);
   report.set_snapshot_version(4);
@@ -345,9 +346,9 @@ TEST_F(IngestTest, WritesEvalReportsToReportsJsonl) {
   report.set_goals(37);
   report.set_evaluator_id("eval-1");
   std::string bytes;
-  ASSERT_TRUE(proto::Encode(report, &bytes).ok());
-  ASSERT_TRUE(push->Send({"garbage"}, transport::Wait::kBlock).ok());
-  ASSERT_TRUE(push->Send({bytes}, transport::Wait::kBlock).ok());
+  ASSERT_OK(proto::Encode(report, &bytes));
+  ASSERT_OK(push->Send({"garbage"}, transport::Wait::kBlock));
+  ASSERT_OK(push->Send({bytes}, transport::Wait::kBlock));
   for (int i = 0; i < 100 && learner_->counters().reports < 1; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

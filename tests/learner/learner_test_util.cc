@@ -10,6 +10,7 @@
 
 #include "common/storage/dataset_log.h"
 #include "proto/codec.h"
+#include "tests/testing/status.h"
 
 namespace mimic::learner::testing {
 
@@ -94,7 +95,7 @@ transport::Socket ConnectedDealer(transport::Context& context, const std::string
     std::abort();
   }
   Status st = s->Connect(endpoint);
-  EXPECT_TRUE(st.ok()) << st.ToString();
+  EXPECT_OK(st);
   return std::move(*s);
 }
 
@@ -119,7 +120,7 @@ std::optional<proto::Ack> FakeActor::NextAck(std::chrono::milliseconds timeout) 
   auto in = socket_.Recv(timeout);
   if (!in.ok() || !in->has_value()) return std::nullopt;
   auto decoded = proto::Decode<proto::LearnerToActor>((**in).frame(0));
-  EXPECT_TRUE(decoded.ok()) << decoded.status().ToString();
+  EXPECT_OK(decoded);
   if (!decoded.ok()) return std::nullopt;
   return decoded->ack();
 }
@@ -147,15 +148,15 @@ std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {
         return Status::Ok();
       },
       nullptr);
-  EXPECT_TRUE(st.ok()) << st.ToString();
+  EXPECT_OK(st);
   return records;
 }
 
 int FreePort() {
   transport::Context context;
   auto s = transport::Socket::Create(context, transport::SocketType::kRouter);
-  EXPECT_TRUE(s.ok());
-  EXPECT_TRUE(s->Bind("tcp://127.0.0.1:*").ok());
+  EXPECT_OK(s);
+  EXPECT_OK(s->Bind("tcp://127.0.0.1:*"));
   auto endpoint = s->LastEndpoint();
   auto address = transport::ParseTcpEndpoint(*endpoint);
   return address->port;

@@ -17,6 +17,7 @@
 #include "common/storage/record_file.h"
 #include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
+#include "tests/testing/status.h"
 
 extern char** environ;
 
@@ -249,9 +250,9 @@ TEST(LearnerProcess, SigtermExitsZeroWithAcknowledgedDataOnDiskAndACheckpoint) {
 
   // The checkpoint written at shutdown covers the whole log.
   auto bytes = storage::ReadFramedFile(dir.path() + "/checkpoint.pb", storage::kCheckpointContent);
-  ASSERT_TRUE(bytes.ok()) << bytes.status().ToString();
+  ASSERT_OK(bytes);
   auto checkpoint = proto::Decode<proto::Checkpoint>(*bytes);
-  ASSERT_TRUE(checkpoint.ok()) << checkpoint.status().ToString();
+  ASSERT_OK(checkpoint);
   EXPECT_EQ(checkpoint->dataset_records(), log.records);
   ASSERT_EQ(checkpoint->actors_size(), 1);
   EXPECT_EQ(checkpoint->actors(0).actor_id(), kActor);

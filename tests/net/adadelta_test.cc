@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "proto/mimic.pb.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -93,7 +94,7 @@ TEST(AdaDeltaTest, SaveRestoreRoundTrip) {
   EXPECT_EQ(state.accumulators(1).name(), "trunk.0.weight.mean_square_delta");
 
   AdaDelta restored(layout, AdaDeltaOptions{});
-  ASSERT_TRUE(restored.Restore(state).ok());
+  ASSERT_OK(restored.Restore(state));
   EXPECT_EQ(restored.steps(), 1u);
   // Both continue identically.
   std::vector<float> w2 = w;

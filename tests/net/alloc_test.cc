@@ -9,6 +9,7 @@
 #include "common/net/trainer.h"
 #include "proto/mimic.pb.h"
 #include "tests/net/malloc_counter.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -23,7 +24,7 @@ void Fill(Dataset& data, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     for (float& v : f) v = static_cast<float>(rng.Uniform(-1, 1));
     for (float& v : p) v = static_cast<float>(rng.Uniform(-90, 90));
-    ASSERT_TRUE(data.Add(f.data(), static_cast<int>(rng.UniformInt(4)), p).ok());
+    ASSERT_OK(data.Add(f.data(), static_cast<int>(rng.UniformInt(4)), p));
   }
 }
 
@@ -50,14 +51,15 @@ TEST(AllocTest, TrainingStepsAllocateNothing) {
       o.threads = threads;
       o.epochs = 0;
       Result<std::unique_ptr<Trainer>> t = Trainer::Create(o, &data);
-      ASSERT_TRUE(t.ok());
-      ASSERT_TRUE((*t)->TrainEpoch().ok());  // the first epoch sizes its index buffers
+      ASSERT_OK(t);
+      ASSERT_OK((*t)->TrainEpoch());  // the first epoch sizes its index buffers
       StartCountingAllocations();
       // The rest of a second epoch, its end (held-out pass) and the start of a third.
       Result<StepReport> r = (*t)->TrainSteps(100000);
       Result<StepReport> r2 = (*t)->TrainSteps(10);
       const uint64_t n = StopCountingAllocations();
-      ASSERT_TRUE(r.ok() && r2.ok());
+      ASSERT_OK(r);
+      ASSERT_OK(r2);
       EXPECT_TRUE(r->epoch_done);
       EXPECT_EQ(n, 0u) << "threads " << threads;
     }
@@ -66,7 +68,7 @@ TEST(AllocTest, TrainingStepsAllocateNothing) {
 
 TEST(AllocTest, InferenceCallsAllocateNothing) {
   Result<Network> net = Network::Create(NetworkSpec::Unified(58, {1000, 512, 200, 64}));
-  ASSERT_TRUE(net.ok());
+  ASSERT_OK(net);
   Rng rng(2);
   net->InitGaussian(0.01f, rng);
   InferenceNet inf = InferenceNet::FromNetwork(std::move(*net), {}, 32);

@@ -16,6 +16,7 @@
 #include "common/net/network.h"
 #include "common/net/team.h"
 #include "tests/net/reference.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -127,7 +128,7 @@ Network RandomNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed) 
                                                    : NetworkSpec::Separated(7, std::move(hidden));
   spec.leaky_slope = 0.1f;
   Result<Network> net = Network::Create(spec);
-  EXPECT_TRUE(net.ok());
+  EXPECT_OK(net);
   Rng rng(seed);
   net->InitGaussian(0.4f, rng);
   return std::move(*net);

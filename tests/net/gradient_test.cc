@@ -12,6 +12,7 @@
 #include "common/net/loss.h"
 #include "common/net/network.h"
 #include "tests/net/reference.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -24,7 +25,7 @@ Network MakeNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed) {
                                                    : NetworkSpec::Separated(5, std::move(hidden));
   spec.leaky_slope = 0.1f;  // larger than the paper's so the negative side is exercised visibly
   Result<Network> net = Network::Create(spec);
-  EXPECT_TRUE(net.ok());
+  EXPECT_OK(net);
   Rng rng(seed);
   net->InitGaussian(0.6f, rng);
   for (const TensorLayout& t : net->layout().tensors()) {

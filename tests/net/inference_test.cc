@@ -8,6 +8,7 @@
 
 #include "proto/mimic.pb.h"
 #include "tests/net/reference.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -18,7 +19,7 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64) {
   NetworkSpec spec = kind == NetworkKind::kUnified ? NetworkSpec::Unified(8, {24, 12})
                                                    : NetworkSpec::Separated(8, {10});
   Result<Network> net = Network::Create(spec);
-  EXPECT_TRUE(net.ok());
+  EXPECT_OK(net);
   Rng rng(seed);
   net->InitGaussian(0.7f, rng);
   // Scale the parameter heads' biases into raw units so clamping matters.
@@ -31,7 +32,7 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64) {
   proto::WeightSnapshot s;
   WriteSnapshot(*net, SnapshotInfo{4, 1000, 2, 0}, &s);
   Result<InferenceNet> inf = InferenceNet::FromSnapshot(s, 8, max_batch);
-  EXPECT_TRUE(inf.ok()) << inf.status().ToString();
+  EXPECT_OK(inf);
   return std::move(*inf);
 }
 

@@ -11,13 +11,14 @@
 
 #include "common/net/inference.h"
 #include "proto/mimic.pb.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
 
 Network RandomNetwork(const NetworkSpec& spec, uint64_t seed) {
   Result<Network> net = Network::Create(spec);
-  EXPECT_TRUE(net.ok());
+  EXPECT_OK(net);
   Rng rng(seed);
   net->InitGaussian(0.5f, rng);
   for (const TensorLayout& t : net->layout().tensors()) {
@@ -55,9 +56,9 @@ TEST(SnapshotTest, RoundTripIsBitExact) {
     std::string bytes;
     ASSERT_TRUE(s.SerializeToString(&bytes));
     Result<proto::WeightSnapshot> parsed = ParseSnapshot(bytes);
-    ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+    ASSERT_OK(parsed);
     Result<Network> back = ReadSnapshot(*parsed);
-    ASSERT_TRUE(back.ok()) << back.status().ToString();
+    ASSERT_OK(back);
     EXPECT_TRUE(SameBits(net, *back));
     EXPECT_EQ(back->spec().hidden_sizes, spec.hidden_sizes);
     EXPECT_EQ(back->spec().kind, spec.kind);
@@ -203,7 +204,7 @@ TEST(SnapshotTest, MismatchedSnapshotsAreRefusedWithAReason) {
 
 TEST(SnapshotTest, InferenceRefusesAnotherFeatureSize) {
   const proto::WeightSnapshot s = SnapshotOf(RandomNetwork(NetworkSpec::Unified(5, {6}), 8));
-  EXPECT_TRUE(InferenceNet::FromSnapshot(s, 5).ok());
+  EXPECT_OK(InferenceNet::FromSnapshot(s, 5));
   Result<InferenceNet> r = InferenceNet::FromSnapshot(s, 66);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), Status::Code::kInvalidArgument);
@@ -215,7 +216,7 @@ TEST(SnapshotTest, GarbageBytesAreRefused) {
             Status::Code::kCorruption);
   // The empty message parses, and is then refused as having no schema version.
   Result<proto::WeightSnapshot> empty = ParseSnapshot("");
-  ASSERT_TRUE(empty.ok());
+  ASSERT_OK(empty);
   EXPECT_FALSE(ReadSnapshot(*empty).ok());
 }
 

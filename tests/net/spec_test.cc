@@ -8,6 +8,7 @@
 
 #include "common/net/network.h"
 #include "proto/mimic.pb.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -58,8 +59,8 @@ TEST(SpecTest, LayoutIsAlignedDisjointAndNamedInOrder) {
 }
 
 TEST(SpecTest, ValidationRefusesOutOfLimits) {
-  EXPECT_TRUE(ValidateSpec(NetworkSpec::Unified(58, {1000, 512, 200, 64})).ok());
-  EXPECT_TRUE(ValidateSpec(NetworkSpec::Unified(3, {})).ok());
+  EXPECT_OK(ValidateSpec(NetworkSpec::Unified(58, {1000, 512, 200, 64})));
+  EXPECT_OK(ValidateSpec(NetworkSpec::Unified(3, {})));
   EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(0, {4})).ok());
   EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(5000, {4})).ok());
   EXPECT_FALSE(ValidateSpec(NetworkSpec::Unified(5, {4, 0})).ok());
@@ -82,7 +83,7 @@ TEST(SpecTest, ArchitectureRoundTrip) {
   SpecToArchitecture(spec, &arch);
   EXPECT_EQ(arch.kind(), proto::NETWORK_SEPARATED);
   Result<NetworkSpec> back = SpecFromArchitecture(arch);
-  ASSERT_TRUE(back.ok());
+  ASSERT_OK(back);
   EXPECT_EQ(back->kind, spec.kind);
   EXPECT_EQ(back->input_size, 66);
   EXPECT_EQ(back->hidden_sizes, spec.hidden_sizes);

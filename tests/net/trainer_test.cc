@@ -10,6 +10,7 @@
 
 #include "common/core/rng.h"
 #include "proto/mimic.pb.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -22,7 +23,7 @@ void AddRandomSamples(Dataset& data, size_t n, uint64_t seed) {
     float f[kFeatures], p[kNumParams];
     for (float& v : f) v = static_cast<float>(rng.Uniform(-1, 1));
     for (float& v : p) v = static_cast<float>(rng.Uniform(-50, 50));
-    ASSERT_TRUE(data.Add(f, static_cast<int>(rng.UniformInt(4)), p).ok());
+    ASSERT_OK(data.Add(f, static_cast<int>(rng.UniformInt(4)), p));
   }
 }
 
@@ -39,7 +40,7 @@ TrainerOptions SmallOptions() {
 
 std::unique_ptr<Trainer> MakeTrainer(const TrainerOptions& o, const Dataset* data) {
   Result<std::unique_ptr<Trainer>> t = Trainer::Create(o, data);
-  EXPECT_TRUE(t.ok()) << t.status().ToString();
+  EXPECT_OK(t);
   return std::move(*t);
 }
 
@@ -78,12 +79,12 @@ TEST(TrainerTest, OverfitsATinyDataset) {
   EpochReport first, last;
   for (int e = 0; e < o.epochs; ++e) {
     Result<EpochReport> r = t->TrainEpoch();
-    ASSERT_TRUE(r.ok());
+    ASSERT_OK(r);
     if (e == 0) first = *r;
     last = *r;
   }
   Result<Metrics> m = t->Evaluate(data, 0, data.size());
-  ASSERT_TRUE(m.ok());
+  ASSERT_OK(m);
   EXPECT_GE(m->accuracy, 0.98);
   EXPECT_LT(m->softmax_loss, 0.1 * first.train.softmax_loss);
   EXPECT_LT(m->euclidean_loss, 0.05 * first.train.euclidean_loss);
@@ -91,7 +92,7 @@ TEST(TrainerTest, OverfitsATinyDataset) {
   EXPECT_EQ(last.epoch, 400u);
   EXPECT_EQ(last.samples_seen, 400u * 64u);
   Result<StepReport> after = t->TrainSteps(1);
-  ASSERT_TRUE(after.ok());
+  ASSERT_OK(after);
   EXPECT_TRUE(after->finished);
   EXPECT_EQ(after->steps, 0);
 }
@@ -106,14 +107,14 @@ TEST(TrainerTest, EpochsCoverTheTrainingSplitOnceAndStopAtTheirEnd) {
   ASSERT_GT(heldout, 0u);
 
   Result<StepReport> r = t->TrainSteps(5);
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   EXPECT_EQ(r->steps, 5);
   EXPECT_FALSE(r->epoch_done);
   const int64_t batches = t->epoch_batches();
   EXPECT_EQ(batches, static_cast<int64_t>((train + 7) / 8));
   // The epoch ends exactly at its last minibatch even when more steps were asked for.
   r = t->TrainSteps(1000);
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   EXPECT_TRUE(r->epoch_done);
   EXPECT_EQ(r->steps, batches - 5);
   EXPECT_EQ(r->epoch.epoch, 1u);
@@ -133,15 +134,15 @@ TEST(TrainerTest, SamplesAddedDuringAnEpochJoinTheNext) {
   TrainerOptions o = SmallOptions();
   o.holdout_fraction = 0.0;
   auto t = MakeTrainer(o, &data);
-  ASSERT_TRUE(t->TrainSteps(2).ok());
+  ASSERT_OK(t->TrainSteps(2));
   const int64_t batches = t->epoch_batches();
   AddRandomSamples(data, 60, 4);
   Result<EpochReport> e1 = t->TrainEpoch();
-  ASSERT_TRUE(e1.ok());
+  ASSERT_OK(e1);
   EXPECT_EQ(e1->train.samples, 100u);
   EXPECT_EQ(batches, 13);
   Result<EpochReport> e2 = t->TrainEpoch();
-  ASSERT_TRUE(e2.ok());
+  ASSERT_OK(e2);
   EXPECT_EQ(e2->train.samples, 160u);
   EXPECT_EQ(e2->dataset_size, 160u);
 }
@@ -176,7 +177,8 @@ TEST(TrainerTest, DeterministicRunToRunAndSeedMatters) {
   auto b = MakeTrainer(o, &data);
   for (int e = 0; e < 2; ++e) {
     Result<EpochReport> ra = a->TrainEpoch(), rb = b->TrainEpoch();
-    ASSERT_TRUE(ra.ok() && rb.ok());
+    ASSERT_OK(ra);
+    ASSERT_OK(rb);
     ExpectSameMetrics(ra->train, rb->train);
     ExpectSameMetrics(ra->heldout, rb->heldout);
   }
@@ -184,8 +186,8 @@ TEST(TrainerTest, DeterministicRunToRunAndSeedMatters) {
   EXPECT_EQ(OptimizerBytes(*a), OptimizerBytes(*b));
   o.seed = 2;
   auto c = MakeTrainer(o, &data);
-  ASSERT_TRUE(c->TrainEpoch().ok());
-  ASSERT_TRUE(c->TrainEpoch().ok());
+  ASSERT_OK(c->TrainEpoch());
+  ASSERT_OK(c->TrainEpoch());
   EXPECT_NE(WeightsBytes(*a), WeightsBytes(*c));
 }
 
@@ -202,7 +204,8 @@ TEST(TrainerTest, OneAndTwoThreadsGiveTheSameBits) {
     auto two = MakeTrainer(o, &data);
     for (int e = 0; e < 2; ++e) {
       Result<EpochReport> r1 = one->TrainEpoch(), r2 = two->TrainEpoch();
-      ASSERT_TRUE(r1.ok() && r2.ok());
+      ASSERT_OK(r1);
+      ASSERT_OK(r2);
       ExpectSameMetrics(r1->train, r2->train);
       ExpectSameMetrics(r1->heldout, r2->heldout);
     }
@@ -221,8 +224,8 @@ TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
   for (int e = 0; e < 3; ++e) straight_reports.push_back(*straight->TrainEpoch());
 
   auto first = MakeTrainer(o, &data);
-  ASSERT_TRUE(first->TrainEpoch().ok());
-  ASSERT_TRUE(first->TrainSteps(11).ok());  // mid-epoch
+  ASSERT_OK(first->TrainEpoch());
+  ASSERT_OK(first->TrainSteps(11));  // mid-epoch
   TrainerState saved;
   first->SaveState(&saved);
   // Through bytes, as a checkpoint file carries it.
@@ -239,12 +242,13 @@ TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
   TrainerOptions other_seed = o;
   other_seed.seed = 12345;  // the saved seed wins
   auto resumed = MakeTrainer(other_seed, &data);
-  ASSERT_TRUE(resumed->RestoreState(parsed).ok());
+  ASSERT_OK(resumed->RestoreState(parsed));
   EXPECT_EQ(resumed->epochs_done(), 1u);
   EXPECT_EQ(resumed->epoch_position(), 11);
   Result<EpochReport> e2 = resumed->TrainEpoch();
   Result<EpochReport> e3 = resumed->TrainEpoch();
-  ASSERT_TRUE(e2.ok() && e3.ok());
+  ASSERT_OK(e2);
+  ASSERT_OK(e3);
   ExpectSameMetrics(e2->train, straight_reports[1].train);
   ExpectSameMetrics(e3->train, straight_reports[2].train);
   ExpectSameMetrics(e3->heldout, straight_reports[2].heldout);
@@ -258,12 +262,12 @@ TEST(TrainerTest, RefusedCheckpointsChangeNothing) {
   AddRandomSamples(data, 120, 8);
   TrainerOptions o = SmallOptions();
   auto t = MakeTrainer(o, &data);
-  ASSERT_TRUE(t->TrainSteps(3).ok());
+  ASSERT_OK(t->TrainSteps(3));
   TrainerState good;
   t->SaveState(&good);
 
   auto reference = MakeTrainer(o, &data);
-  ASSERT_TRUE(reference->TrainSteps(3).ok());
+  ASSERT_OK(reference->TrainSteps(3));
 
   // Another architecture.
   TrainerOptions wide = o;
@@ -296,8 +300,8 @@ TEST(TrainerTest, RefusedCheckpointsChangeNothing) {
   EXPECT_EQ(t->RestoreState(bad_sums).code(), Status::Code::kInvalidArgument);
 
   // After all those refusals the trainer continues exactly as one that never saw them.
-  ASSERT_TRUE(t->TrainSteps(4).ok());
-  ASSERT_TRUE(reference->TrainSteps(4).ok());
+  ASSERT_OK(t->TrainSteps(4));
+  ASSERT_OK(reference->TrainSteps(4));
   EXPECT_EQ(WeightsBytes(*t), WeightsBytes(*reference));
   EXPECT_EQ(t->epoch_position(), reference->epoch_position());
 }
@@ -340,7 +344,7 @@ TEST(DatasetTest, ValidatesAndGrowsToCapacity) {
   EXPECT_EQ(data.size(), 0u);
   for (int i = 0; i < 20000; ++i) {
     const float fi[2] = {static_cast<float>(i), 0.0f};
-    ASSERT_TRUE(data.Add(fi, i % 4, p).ok());
+    ASSERT_OK(data.Add(fi, i % 4, p));
   }
   EXPECT_EQ(data.Add(f, 0, p).code(), Status::Code::kOutOfRange);
   EXPECT_EQ(data.features(17000)[0], 17000.0f);

@@ -9,6 +9,7 @@
 #include "common/net/snapshot.h"
 #include "common/net/spec.h"
 #include "proto/mimic.pb.h"
+#include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
@@ -16,7 +17,7 @@ namespace {
 // A small network's snapshot with every weight equal to `value`.
 proto::WeightSnapshot Filled(float value, uint64_t version = 1) {
   Result<Network> n = Network::Create(NetworkSpec::Unified(5, {4, 3}));
-  EXPECT_TRUE(n.ok());
+  EXPECT_OK(n);
   proto::WeightSnapshot s;
   WriteSnapshot(*n, SnapshotInfo{version, 0, 0, 0}, &s);
   for (auto& t : *s.mutable_tensors()) {
@@ -50,7 +51,7 @@ TEST(WeightAverage, LateInTrainingTheCapHolds) {
   avg.Export(Filled(5.0f, 9), &out);
   EXPECT_NEAR(First(out), 0.99, 1e-6);
   EXPECT_EQ(out.version(), 9u);  // bookkeeping comes from the current snapshot
-  EXPECT_TRUE(ReadSnapshot(out).ok()) << "the exported checksum covers the averaged tensors";
+  EXPECT_OK(ReadSnapshot(out)) << "the exported checksum covers the averaged tensors";
 }
 
 TEST(WeightAverage, ZeroDecayFollowsTheWeights) {
@@ -68,7 +69,7 @@ TEST(WeightAverage, SaveRestoreContinuesIdentically) {
   a.Update(Filled(2.0f), 250);
   proto::WeightSnapshot saved;
   a.Save(&saved);
-  ASSERT_TRUE(b.Restore(saved).ok());
+  ASSERT_OK(b.Restore(saved));
   EXPECT_EQ(b.step(), 250u);
   a.Update(Filled(4.0f), 450);
   b.Update(Filled(4.0f), 450);
@@ -94,7 +95,7 @@ TEST(WeightAverage, ArchitectureChangeRestartsTheAverage) {
   WeightAverage avg(0.999);
   avg.Update(Filled(1.0f), 10);
   Result<Network> other = Network::Create(NetworkSpec::Unified(5, {6}));
-  ASSERT_TRUE(other.ok());
+  ASSERT_OK(other);
   proto::WeightSnapshot s;
   WriteSnapshot(*other, SnapshotInfo{}, &s);
   avg.Update(s, 20);

@@ -9,6 +9,7 @@
 #include "common/policies/mimic_policy.h"
 #include "proto/mimic.pb.h"
 #include "tests/net/malloc_counter.h"
+#include "tests/testing/status.h"
 
 namespace mimic::policies {
 namespace {
@@ -18,13 +19,13 @@ TEST(MimicPolicyAllocTest, ActAllocatesNothing) {
   spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
   spec.num_opponents = 1;
   Result<net::Network> net = net::Network::Create(spec);
-  ASSERT_TRUE(net.ok());
+  ASSERT_OK(net);
   Rng rng(2);
   net->InitGaussian(0.05f, rng);
   proto::WeightSnapshot s;
   net::WriteSnapshot(*net, {}, &s);
   auto policy = MakeMimicPolicy(s);
-  ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+  ASSERT_OK(policy);
   world::WorldState ws;
   ws.mode = world::GameMode::kPlayOn;
   ws.num_opponents = 1;

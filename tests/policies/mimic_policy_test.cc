@@ -5,6 +5,7 @@
 #include "common/policies/mimic_policy.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,8 +13,6 @@
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include "common/core/geometry.h"
 #include "common/features/feature_index.h"
@@ -23,6 +22,7 @@
 #include "common/policies/factory.h"
 #include "proto/mimic.pb.h"
 #include "tests/policies/trials.h"
+#include "tests/testing/status.h"
 
 namespace mimic::policies {
 namespace {
@@ -48,7 +48,7 @@ proto::WeightSnapshot HandSetSnapshot() {
   net::NetworkSpec spec = net::NetworkSpec::Unified(58, {});
   spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
   Result<net::Network> net = net::Network::Create(spec);
-  EXPECT_TRUE(net.ok());
+  EXPECT_OK(net);
   Set(*net, "action.bias", 0, 0, 1.0f);
   Set(*net, "action.bias", 2, 0, -1.0f);
   Set(*net, "action.weight", 3, features::kKickable, 4.0f);
@@ -81,7 +81,7 @@ std::string WriteFile(const std::string& name, const std::string& bytes) {
 
 TEST(MimicPolicyTest, HandSetNetworkKicksWhenKickableAndDashesOtherwise) {
   auto policy = MakeMimicPolicy(HandSetSnapshot());
-  ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+  ASSERT_OK(policy);
   EXPECT_EQ((*policy)->name(), "mimic");
   EXPECT_EQ((*policy)->info().version, 7u);
   EXPECT_EQ((*policy)->info().samples_seen, 1234u);
@@ -118,20 +118,20 @@ TEST(MimicPolicyTest, ActMatchesExtractorThenInference) {
   spec.feature_profile = proto::FEATURE_PROFILE_CURRENT;
   spec.num_opponents = 1;
   Result<net::Network> net = net::Network::Create(spec);
-  ASSERT_TRUE(net.ok());
+  ASSERT_OK(net);
   Rng rng(5);
   net->InitGaussian(1.0f, rng);
   proto::WeightSnapshot s;
   net::WriteSnapshot(*net, {}, &s);
   auto policy = MakeMimicPolicy(s);
-  ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+  ASSERT_OK(policy);
   EXPECT_EQ((*policy)->feature_spec().profile, features::FeatureProfile::kCurrent);
   EXPECT_EQ((*policy)->feature_spec().num_opponents, 1);
 
   features::FeatureExtractor extractor((*policy)->feature_spec());
   ASSERT_EQ(extractor.size(), 68);
   Result<net::InferenceNet> reference = net::InferenceNet::FromSnapshot(s, 68);
-  ASSERT_TRUE(reference.ok());
+  ASSERT_OK(reference);
   std::vector<float> f(68);
   int kinds[4] = {0, 0, 0, 0};
   for (int i = 0; i < 200; ++i) {
@@ -190,7 +190,7 @@ TEST(MimicPolicyTest, RefusesAnArchitectureThatDoesNotFitItsProfile) {
   // An unspecified profile is the paper's: the hand-set snapshot still loads.
   s = HandSetSnapshot();
   s.mutable_architecture()->set_profile(proto::FEATURE_PROFILE_UNSPECIFIED);
-  EXPECT_TRUE(MakeMimicPolicy(s).ok());
+  EXPECT_OK(MakeMimicPolicy(s));
 }
 
 TEST(MimicPolicyTest, RefusesCorruptSnapshots) {
@@ -213,12 +213,12 @@ TEST(MimicPolicyTest, LoadsFilesAndRefusesMissingTruncatedOrGarbageOnes) {
   const std::string bytes = HandSetSnapshot().SerializeAsString();
   const std::string good = WriteFile("good.pb", bytes);
   auto loaded = LoadMimicPolicy(good);
-  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  ASSERT_OK(loaded);
   EXPECT_EQ((*loaded)->Act(State({42.5, 10.0}, 0.0, {43.3, 10.0})).type, ActionType::kKick);
 
   // Through the factory, as `--policy mimic:PATH`.
   auto made = MakePolicy("mimic:" + good, 1);
-  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  ASSERT_OK(made);
   EXPECT_EQ((*made)->name(), "mimic");
   EXPECT_EQ((*made)->Act(State({42.5, 10.0}, 0.0, {30.0, 10.0})).type, ActionType::kDash);
 
@@ -249,8 +249,8 @@ TEST(MimicPolicyTest, LoadsFilesAndRefusesMissingTruncatedOrGarbageOnes) {
 
   EXPECT_FALSE(MakePolicy("mimic:", 1).ok());
   EXPECT_FALSE(MakePolicy("keeper", 1).ok());
-  EXPECT_TRUE(MakePolicy("deterministic", 1).ok());
-  EXPECT_TRUE(MakePolicy("stochastic", 1).ok());
+  EXPECT_OK(MakePolicy("deterministic", 1));
+  EXPECT_OK(MakePolicy("stochastic", 1));
   std::remove(good.c_str());
   std::remove(garbage.c_str());
 }
@@ -271,7 +271,7 @@ TEST(MimicPolicyTest, SmallNetworkTrainedOnTheTeacherScores) {
     extractor.Extract(step.state, f.data());
     float p[world::kNumParams];
     for (int s = 0; s < world::kNumParams; ++s) p[s] = static_cast<float>(step.action.params[s]);
-    ASSERT_TRUE(data.Add(f.data(), static_cast<int>(step.action.type), p).ok());
+    ASSERT_OK(data.Add(f.data(), static_cast<int>(step.action.type), p));
   }
   net::TrainerOptions options;
   options.network = net::NetworkSpec::Unified(extractor.size(), {128, 32});
@@ -279,18 +279,18 @@ TEST(MimicPolicyTest, SmallNetworkTrainedOnTheTeacherScores) {
   options.seed = 3;
   options.epochs = 60;
   auto trainer = net::Trainer::Create(options, &data);
-  ASSERT_TRUE(trainer.ok()) << trainer.status().ToString();
+  ASSERT_OK(trainer);
   net::EpochReport last;
   for (int e = 0; e < options.epochs; ++e) {
     auto r = (*trainer)->TrainEpoch();
-    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_OK(r);
     last = *r;
   }
   EXPECT_GT(last.heldout.accuracy, 0.95);
   proto::WeightSnapshot s;
   (*trainer)->ExportSnapshot(1, 0, &s);
   auto policy = MakeMimicPolicy(s);
-  ASSERT_TRUE(policy.ok()) << policy.status().ToString();
+  ASSERT_OK(policy);
   // Other placements than the demonstrations'.
   const testing::TrialCounts played =
       testing::Play(env::Task::kEmptyGoal, 12, **policy, nullptr, 30);

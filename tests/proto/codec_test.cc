@@ -5,6 +5,7 @@
 #include <random>
 
 #include "tests/testing/files.h"
+#include "tests/testing/status.h"
 
 namespace mimic::proto {
 namespace {
@@ -32,7 +33,7 @@ proto::ActorToLearner Batch() {
 
 std::string Encoded(const proto::ActorToLearner& m) {
   std::string out;
-  EXPECT_TRUE(Encode(m, &out).ok());
+  EXPECT_OK(Encode(m, &out));
   return out;
 }
 
@@ -44,39 +45,39 @@ void ExpectInvalid(const Status& s, const std::string& fragment) {
 
 TEST(Codec, RoundTripsEveryEnvelope) {
   auto hello = Decode<proto::ActorToLearner>(Encoded(Hello()));
-  ASSERT_TRUE(hello.ok()) << hello.status().ToString();
+  ASSERT_OK(hello);
   EXPECT_EQ(hello->hello().actor_id(), 3u);
   EXPECT_STREQ(BodyName(*hello), "hello");
 
   auto batch = Decode<proto::ActorToLearner>(Encoded(Batch()));
-  ASSERT_TRUE(batch.ok());
+  ASSERT_OK(batch);
   EXPECT_EQ(batch->batch().transitions_size(), 4);
   EXPECT_EQ(batch->batch().transitions(2).features_size(), 66);
 
   proto::ActorToLearner hb;
   hb.mutable_heartbeat()->set_schema_version(kSchemaVersion);
-  EXPECT_TRUE(Decode<proto::ActorToLearner>(Encoded(hb)).ok());
+  EXPECT_OK(Decode<proto::ActorToLearner>(Encoded(hb)));
 
   proto::LearnerToActor ack;
   ack.mutable_ack()->set_schema_version(kSchemaVersion);
   ack.mutable_ack()->set_sequence(9);
   std::string bytes;
-  ASSERT_TRUE(Encode(ack, &bytes).ok());
+  ASSERT_OK(Encode(ack, &bytes));
   auto ack_back = Decode<proto::LearnerToActor>(bytes);
-  ASSERT_TRUE(ack_back.ok());
+  ASSERT_OK(ack_back);
   EXPECT_EQ(ack_back->ack().sequence(), 9u);
   EXPECT_STREQ(BodyName(*ack_back), "ack");
 
   proto::WeightSnapshot snap;
   snap.set_schema_version(kSchemaVersion);
   snap.set_version(5);
-  ASSERT_TRUE(Encode(snap, &bytes).ok());
+  ASSERT_OK(Encode(snap, &bytes));
   EXPECT_EQ(Decode<proto::WeightSnapshot>(bytes)->version(), 5u);
 
   proto::EvalReport report;
   report.set_schema_version(kSchemaVersion);
   report.set_goals(17);
-  ASSERT_TRUE(Encode(report, &bytes).ok());
+  ASSERT_OK(Encode(report, &bytes));
   EXPECT_EQ(Decode<proto::EvalReport>(bytes)->goals(), 17u);
 }
 
@@ -140,7 +141,7 @@ TEST(Codec, ToleratesUnknownFieldsFromNewerSenders) {
   std::string bytes = Encoded(Hello());
   bytes += std::string("\xa8\x06\x01", 3);  // field 101, varint 1: not in this schema
   auto got = Decode<proto::ActorToLearner>(bytes);
-  ASSERT_TRUE(got.ok()) << got.status().ToString();
+  ASSERT_OK(got);
   EXPECT_EQ(got->hello().actor_id(), 3u);
 }
 
@@ -155,7 +156,7 @@ TEST(Codec, GarbageNeverCrashesAndMostlyFails) {
     Status s = DecodeInto(garbage, &scratch);
     if (s.ok()) {
       ++accepted;
-      EXPECT_TRUE(Validate(scratch).ok());
+      EXPECT_OK(Validate(scratch));
     } else {
       EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
     }
@@ -182,7 +183,7 @@ TEST(Codec, DatasetRecordMayBeACommitMarker) {
   proto::DatasetRecord marker;
   marker.set_schema_version(kSchemaVersion);
   marker.set_index(10);
-  EXPECT_TRUE(Validate(marker).ok());
+  EXPECT_OK(Validate(marker));
   proto::DatasetRecord record = marker;
   record.mutable_transition()->set_schema_version(0);
   ExpectInvalid(Validate(record), "DatasetRecord.transition.schema_version is 0");

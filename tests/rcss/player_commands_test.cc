@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/rcss/codec.h"
+#include "tests/testing/status.h"
 
 namespace mimic::rcss {
 namespace {
@@ -17,7 +18,7 @@ using namespace player;  // NOLINT: test brevity
 
 std::vector<Command> Parse(std::string_view text) {
   auto r = ParsePlayerCommands(text);
-  EXPECT_TRUE(r.ok()) << text << ": " << r.status().ToString();
+  EXPECT_OK(r) << text << ": " << r.status().ToString();
   return r.ok() ? *r : std::vector<Command>{};
 }
 
@@ -141,11 +142,11 @@ TEST(PlayerCommands, GrammarForms) {
 TEST(PlayerCommands, ReusableScratch) {
   SexpDocument scratch;
   std::vector<Command> out;
-  ASSERT_TRUE(ParsePlayerCommands("(turn 5)(done)", &scratch, &out).ok());
+  ASSERT_OK(ParsePlayerCommands("(turn 5)(done)", &scratch, &out));
   EXPECT_EQ(out.size(), 2u);
   ASSERT_FALSE(ParsePlayerCommands("(turn x)", &scratch, &out).ok());
   EXPECT_TRUE(out.empty());
-  ASSERT_TRUE(ParsePlayerCommands("(kick 10 20)", &scratch, &out).ok());
+  ASSERT_OK(ParsePlayerCommands("(kick 10 20)", &scratch, &out));
   EXPECT_EQ(out, (std::vector<Command>{Kick{10, 20}}));
 }
 
@@ -220,29 +221,29 @@ TEST(PlayerCommands, HostileInputIsRejectedCleanly) {
   std::string long_atom = "(dash " + std::string(50000, '1') + ")";
   EXPECT_EQ(Reject(long_atom).reason, "integer out of range");
   std::string long_real = "(dash 0." + std::string(50000, '1') + ")";
-  EXPECT_TRUE(ParsePlayerCommands(long_real).ok());
+  EXPECT_OK(ParsePlayerCommands(long_real));
 }
 
 TEST(PlayerConnect, InitAndReconnect) {
   auto r = ParsePlayerConnect("(init HELIOS (version 15))");
-  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_OK(r);
   EXPECT_EQ(std::get<Init>(*r), (Init{"HELIOS", 15.0, false}));
   r = ParsePlayerConnect(std::string_view("(init base (version 19) (goalie))\0", 34));
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   EXPECT_EQ(std::get<Init>(*r), (Init{"base", 19.0, true}));
   r = ParsePlayerConnect("(init base (goalie) (version 18.5))");
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   EXPECT_EQ(std::get<Init>(*r), (Init{"base", 18.5, true}));
   r = ParsePlayerConnect("(init base)");
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   EXPECT_EQ(std::get<Init>(*r), (Init{"base", std::nullopt, false}));
   r = ParsePlayerConnect("(init 2024)");  // digits are team characters
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   EXPECT_EQ(std::get<Init>(*r).team, "2024");
   r = ParsePlayerConnect("(init a.b/c:d@[e]^_)");  // scanf's "+-_" range
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   r = ParsePlayerConnect("(reconnect base 7)");
-  ASSERT_TRUE(r.ok());
+  ASSERT_OK(r);
   EXPECT_EQ(std::get<Reconnect>(*r), (Reconnect{"base", 7}));
 
   for (const Connect& c : {Connect{Init{"HELIOS", 15.0, true}}, Connect{Init{"x", {}, false}},
@@ -250,7 +251,7 @@ TEST(PlayerConnect, InitAndReconnect) {
     std::string text;
     Write(c, &text);
     auto back = ParsePlayerConnect(text);
-    ASSERT_TRUE(back.ok()) << text;
+    ASSERT_OK(back) << text;
     EXPECT_EQ(*back, c);
   }
   EXPECT_EQ(ToText(Init{"HELIOS", 15.0, true}), "(init HELIOS (version 15) (goalie))");
@@ -287,7 +288,7 @@ TEST(PlayerConnect, ErrorsAsTheStadiumAnswers) {
     EXPECT_FALSE(r.ok()) << c.text;
     EXPECT_EQ(why.reply, c.reply) << c.text << ": " << r.status().ToString();
   }
-  EXPECT_TRUE(ParsePlayerConnect("(init abcdefghijklmno)").ok());  // 15 chars
+  EXPECT_OK(ParsePlayerConnect("(init abcdefghijklmno)"));  // 15 chars
 }
 
 }  // namespace

@@ -8,13 +8,14 @@
 #include <string>
 
 #include "common/rcss/codec.h"
+#include "tests/testing/status.h"
 
 namespace mimic::rcss {
 namespace {
 
 ServerMessage ParseOk(std::string_view text) {
   auto r = ParseServerMessage(text);
-  EXPECT_TRUE(r.ok()) << text << "\n" << r.status().ToString();
+  EXPECT_OK(r) << text << "\n" << r.status().ToString();
   return r.ok() ? *r : ServerMessage{OtherMessage{"<failed>"}};
 }
 
@@ -481,7 +482,7 @@ TEST(ServerMessages, EveryMessageRoundTripsFromValues) {
     std::string text;
     Write(m, &text);
     auto back = ParseServerMessage(text);
-    ASSERT_TRUE(back.ok()) << text << ": " << back.status().ToString();
+    ASSERT_OK(back) << text << ": " << back.status().ToString();
     EXPECT_EQ(*back, m) << text;
     std::string again;
     Write(*back, &again);

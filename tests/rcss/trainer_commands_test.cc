@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/rcss/codec.h"
+#include "tests/testing/status.h"
 
 namespace mimic::rcss {
 namespace {
@@ -16,7 +17,7 @@ using namespace trainer;  // NOLINT: test brevity
 
 Command ParseOk(std::string_view text) {
   auto r = ParseTrainerCommand(text);
-  EXPECT_TRUE(r.ok()) << text << ": " << r.status().ToString();
+  EXPECT_OK(r) << text << ": " << r.status().ToString();
   return r.ok() ? *r : Command{};
 }
 

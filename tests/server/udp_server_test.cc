@@ -1,5 +1,7 @@
 // mimic-server over real UDP sockets on loopback: a trainer and two players go through init,
 // start, placement, synch cycles and a goal; hostile datagrams are refused without a stall.
+#include "sim/server/udp_server.h"
+
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -10,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "sim/server/udp_server.h"
+#include "tests/testing/status.h"
 
 namespace mimic::server {
 namespace {
@@ -73,7 +75,7 @@ class UdpServerTest : public ::testing::Test {
     o.idle_before_kick_off = false;
     o.stats_interval_s = 0;
     auto s = UdpServer::Create(o);
-    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    ASSERT_OK(s);
     server_ = std::move(*s);
     thread_ = std::thread([this] { server_->Run(); });
   }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "common/core/hash.h"
+#include "tests/testing/scenarios.h"
 
 namespace mimic::sim {
 namespace {
@@ -389,31 +390,17 @@ TEST(World, TrainerMoveKeepsOrSetsVelocity) {
 uint64_t NoisyRunHash(uint64_t seed) {
   ServerParams p;  // all noise on
   p.coach = true;
-  World w(p, seed);
-  const PlayerId a = *w.AddPlayer(Side::kLeft, false);
-  const PlayerId g = *w.AddPlayer(Side::kRight, true);
-  w.ChangePlayMode(PlayMode::kPlayOn);
-  w.MovePlayer(Side::kLeft, 1, {30, 5}, 0.0, Vec2{});
-  w.MovePlayer(Side::kRight, 1, {50, 0}, 180.0, Vec2{});
-  w.MoveBall({32, 4}, {});
+  test::StrikerVsGoalie scene(p, seed, {32, 4});
+  World& w = scene.world;
+  const PlayerId a = scene.striker, g = scene.goalie;
   Fnv1a h;
   for (int t = 0; t < 1000; ++t) {
-    const Player& pa = w.player(a);
-    const Vec2 to_ball = w.ball().pos - pa.pos;
-    const double rel = Rad2Deg(NormalizeRad(to_ball.Angle() - pa.body_committed));
-    if (w.BallKickable(a)) {
-      w.Kick(a, 60, Rad2Deg(NormalizeRad((Vec2(52.5, 0) - pa.pos).Angle() - pa.body_committed)));
-    } else if (std::fabs(rel) > 10) {
-      w.Turn(a, rel);
-    } else {
-      w.Dash(a, 100, 0);
-    }
-    const Player& pg = w.player(g);
-    const Vec2 gb = w.ball().pos - pg.pos;
+    scene.StrikerActs(60);
+    const Vec2 gb = w.ball().pos - w.player(g).pos;
     if (gb.Length() < 1.0) {
-      w.Catch(g, Rad2Deg(NormalizeRad(gb.Angle() - pg.body_committed)));
+      w.Catch(g, scene.GoalieToBall());
     } else {
-      w.Dash(g, 60, Rad2Deg(NormalizeRad(gb.Angle() - pg.body_committed)));
+      w.Dash(g, 60, scene.GoalieToBall());
     }
     if (t % 200 == 199) w.MoveBall({20 + t / 100.0, -5}, {});
     w.Step();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/testing/status.h"
+
 namespace mimic::soccer {
 namespace {
 
@@ -17,13 +19,13 @@ TEST(ServerParams, DefaultsOfRcssserver19) {
 
 TEST(ServerParams, SetByName) {
   ServerParams p;
-  ASSERT_TRUE(SetServerParam(p, "player_rand", "0").ok());
+  ASSERT_OK(SetServerParam(p, "player_rand", "0"));
   EXPECT_DOUBLE_EQ(p.player_rand, 0.0);
-  ASSERT_TRUE(SetServerParam(p, "synch_mode", "true").ok());
+  ASSERT_OK(SetServerParam(p, "synch_mode", "true"));
   EXPECT_TRUE(p.synch_mode);
-  ASSERT_TRUE(SetServerParam(p, "synch_mode", "0").ok());
+  ASSERT_OK(SetServerParam(p, "synch_mode", "0"));
   EXPECT_FALSE(p.synch_mode);
-  ASSERT_TRUE(SetServerParam(p, "port", "7000").ok());
+  ASSERT_OK(SetServerParam(p, "port", "7000"));
   EXPECT_EQ(p.port, 7000);
 }
 

@@ -8,6 +8,7 @@
 
 #include "common/storage/dataset_log.h"
 #include "tests/testing/files.h"
+#include "tests/testing/status.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -33,14 +34,14 @@ TEST(DatasetLogAllocations, StageAndCommitDoNotAllocatePerRecord) {
   DatasetLogOptions options;
   options.fsync = false;  // counting allocations, not waiting for the disk
   auto log = DatasetLog::Open(dir.File("dataset.log"), options, nullptr);
-  ASSERT_TRUE(log.ok());
+  ASSERT_OK(log);
   proto::TransitionBatch batch = test::MakeBatch(1, 1, 256);
-  ASSERT_TRUE((*log)->AppendBatch(batch).ok());  // warm-up: buffers and the cursor exist now
+  ASSERT_OK((*log)->AppendBatch(batch));  // warm-up: buffers and the cursor exist now
   for (uint64_t sequence = 2; sequence <= 4; ++sequence) {
     batch.set_sequence(sequence);
     const long before = g_allocations.load();
-    ASSERT_TRUE((*log)->Stage(batch).ok());
-    ASSERT_TRUE((*log)->Commit().ok());
+    ASSERT_OK((*log)->Stage(batch));
+    ASSERT_OK((*log)->Commit());
     EXPECT_LE(g_allocations.load() - before, 2) << "sequence " << sequence;  // the staged cursor
   }
   EXPECT_EQ((*log)->record_count(), 4u * 256u);

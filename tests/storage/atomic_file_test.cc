@@ -9,6 +9,7 @@
 #include "common/storage/record_file.h"
 #include "proto/codec.h"
 #include "tests/testing/files.h"
+#include "tests/testing/status.h"
 
 namespace mimic::storage {
 namespace {
@@ -22,9 +23,9 @@ using test::WriteAll;
 TEST(AtomicFile, ReplaceWritesAndReplaces) {
   TempDir dir;
   const std::string path = dir.File("plain.txt");
-  ASSERT_TRUE(ReplaceFileAtomically(path, "old").ok());
+  ASSERT_OK(ReplaceFileAtomically(path, "old"));
   EXPECT_EQ(ReadAll(path), "old");
-  ASSERT_TRUE(ReplaceFileAtomically(path, "new contents").ok());
+  ASSERT_OK(ReplaceFileAtomically(path, "new contents"));
   EXPECT_EQ(ReadAll(path), "new contents");
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 }
@@ -32,11 +33,11 @@ TEST(AtomicFile, ReplaceWritesAndReplaces) {
 TEST(AtomicFile, FramedRoundTripAndContentCheck) {
   TempDir dir;
   const std::string path = dir.File("ckpt");
-  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "payload bytes").ok());
+  ASSERT_OK(WriteFramedFile(path, kCheckpointContent, "payload bytes"));
   auto got = ReadFramedFile(path, kCheckpointContent);
-  ASSERT_TRUE(got.ok()) << got.status().ToString();
+  ASSERT_OK(got);
   EXPECT_EQ(*got, "payload bytes");
-  EXPECT_TRUE(ReadFramedFile(path, kAnyContent).ok());
+  EXPECT_OK(ReadFramedFile(path, kAnyContent));
   EXPECT_EQ(ReadFramedFile(path, kSnapshotContent).status().code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(ReadFramedFile(dir.File("missing"), kCheckpointContent).status().code(),
             Status::Code::kNotFound);
@@ -52,11 +53,11 @@ TEST(AtomicFile, MessageFileRoundTripsThroughTheCodec) {
   c.set_dataset_bytes(98765);
   c.mutable_weights()->set_schema_version(proto::kSchemaVersion);
   c.mutable_weights()->set_version(7);
-  ASSERT_TRUE(WriteMessageFile(path, kCheckpointContent, c).ok());
+  ASSERT_OK(WriteMessageFile(path, kCheckpointContent, c));
   auto bytes = ReadFramedFile(path, kCheckpointContent);
-  ASSERT_TRUE(bytes.ok());
+  ASSERT_OK(bytes);
   auto back = proto::Decode<proto::Checkpoint>(*bytes);
-  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_OK(back);
   EXPECT_EQ(back->dataset_bytes(), 98765u);
   EXPECT_EQ(back->weights().version(), 7u);
 }
@@ -64,7 +65,7 @@ TEST(AtomicFile, MessageFileRoundTripsThroughTheCodec) {
 TEST(AtomicFile, TruncatedFramedFileIsRefusedAtEveryLength) {
   TempDir dir;
   const std::string path = dir.File("snap");
-  ASSERT_TRUE(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')).ok());
+  ASSERT_OK(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')));
   const uint64_t full = SizeOf(path);
   for (uint64_t cut = full - 1; cut > 0; --cut) {
     Resize(path, cut);
@@ -77,7 +78,7 @@ TEST(AtomicFile, TruncatedFramedFileIsRefusedAtEveryLength) {
 TEST(AtomicFile, CorruptOrExtendedFramedFileIsRefused) {
   TempDir dir;
   const std::string path = dir.File("snap");
-  ASSERT_TRUE(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')).ok());
+  ASSERT_OK(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')));
   const std::string good = ReadAll(path);
 
   std::string flipped = good;
@@ -100,15 +101,15 @@ TEST(AtomicFile, CorruptOrExtendedFramedFileIsRefused) {
 TEST(AtomicFile, CrashBetweenWriteAndRenameKeepsTheOldFile) {
   TempDir dir;
   const std::string path = dir.File("ckpt");
-  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "old checkpoint").ok());
+  ASSERT_OK(WriteFramedFile(path, kCheckpointContent, "old checkpoint"));
   // The crash: the new contents were written to the temporary name (here only partly), but the
   // rename never happened.
   WriteAll(path + ".tmp", EncodeFileHeader(kCheckpointContent) + "half of a fra");
   auto got = ReadFramedFile(path, kCheckpointContent);
-  ASSERT_TRUE(got.ok());
+  ASSERT_OK(got);
   EXPECT_EQ(*got, "old checkpoint");
   // The next write replaces the stale temporary and then the file.
-  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "new checkpoint").ok());
+  ASSERT_OK(WriteFramedFile(path, kCheckpointContent, "new checkpoint"));
   EXPECT_EQ(*ReadFramedFile(path, kCheckpointContent), "new checkpoint");
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 }
@@ -117,7 +118,7 @@ TEST(AtomicFile, FailuresLeaveTheOldFileIntact) {
   TempDir dir;
   FaultInjectionFileSystem fs;
   const std::string path = dir.File("ckpt");
-  ASSERT_TRUE(WriteFramedFile(path, kCheckpointContent, "old", {}, &fs).ok());
+  ASSERT_OK(WriteFramedFile(path, kCheckpointContent, "old", {}, &fs));
 
   fs.FailNthAppend(1, /*partial_bytes=*/7);
   EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "new", {}, &fs).code(),
@@ -141,7 +142,7 @@ TEST(AtomicFile, PermissionsApplyToTheNewFile) {
   const std::string path = dir.File("secret");
   AtomicFileOptions options;
   options.permissions = 0600;
-  ASSERT_TRUE(ReplaceFileAtomically(path, "s3cret", options).ok());
+  ASSERT_OK(ReplaceFileAtomically(path, "s3cret", options));
   struct stat st = {};
   ASSERT_EQ(stat(path.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u);

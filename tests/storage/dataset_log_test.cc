@@ -7,6 +7,7 @@
 #include "common/storage/fault_file_system.h"
 #include "proto/codec.h"
 #include "tests/testing/files.h"
+#include "tests/testing/status.h"
 
 namespace mimic::storage {
 namespace {
@@ -32,7 +33,7 @@ Opened OpenLog(const std::string& path, DatasetLogOptions options = {},
         return Status::Ok();
       },
       fs);
-  EXPECT_TRUE(log.ok()) << log.status().ToString();
+  EXPECT_OK(log);
   if (log.ok()) o.log = std::move(*log);
   return o;
 }
@@ -65,7 +66,7 @@ TEST(DatasetLog, AppendAndReopenRestoresRecordsAndCursors) {
     Opened o = OpenLog(path);
     ASSERT_TRUE(o.log);
     EXPECT_TRUE(o.log->recovery().created);
-    for (const auto& b : batches) ASSERT_TRUE(o.log->AppendBatch(b).ok());
+    for (const auto& b : batches) ASSERT_OK(o.log->AppendBatch(b));
     EXPECT_EQ(o.log->record_count(), 13u);
     EXPECT_EQ(o.log->size_bytes(), SizeOf(path));
     EXPECT_EQ(o.log->CommittedSequence(1), 2u);
@@ -95,9 +96,9 @@ TEST(DatasetLog, CrashAtAnyByteOfACommitKeepsWholeBatchesOnly) {
   uint64_t committed = 0;
   {
     Opened o = OpenLog(path);
-    for (const auto& b : kept) ASSERT_TRUE(o.log->AppendBatch(b).ok());
+    for (const auto& b : kept) ASSERT_OK(o.log->AppendBatch(b));
     committed = o.log->size_bytes();
-    ASSERT_TRUE(o.log->AppendBatch(last).ok());
+    ASSERT_OK(o.log->AppendBatch(last));
   }
   const std::string full = ReadAll(path);
   ASSERT_GT(full.size(), committed);
@@ -122,7 +123,7 @@ TEST(DatasetLog, CrashAtAnyByteOfACommitKeepsWholeBatchesOnly) {
     WriteAll(path, full.substr(0, full.size() - 1));
     Opened o = OpenLog(path);
     EXPECT_EQ(o.log->recovery().dropped_records, 4u) << "complete but uncommitted records";
-    ASSERT_TRUE(o.log->AppendBatch(last).ok());
+    ASSERT_OK(o.log->AppendBatch(last));
   }
   Opened o = OpenLog(path);
   std::vector<proto::TransitionBatch> all = kept;
@@ -135,30 +136,29 @@ TEST(DatasetLog, GroupCommitSyncsOnceForManyBatches) {
   FaultInjectionFileSystem fs;
   Opened o = OpenLog(dir.File("dataset.log"), {}, &fs);
   const int syncs = fs.syncs();
-  for (uint64_t actor = 1; actor <= 4; ++actor)
-    ASSERT_TRUE(o.log->Stage(MakeBatch(actor, 1, 10)).ok());
+  for (uint64_t actor = 1; actor <= 4; ++actor) ASSERT_OK(o.log->Stage(MakeBatch(actor, 1, 10)));
   EXPECT_EQ(o.log->staged_records(), 40u);
   EXPECT_EQ(o.log->record_count(), 0u);
   EXPECT_EQ(o.log->CommittedSequence(2), 0u);
   EXPECT_EQ(o.log->StagedSequence(2), 1u);
-  ASSERT_TRUE(o.log->Commit().ok());
+  ASSERT_OK(o.log->Commit());
   EXPECT_EQ(fs.syncs(), syncs + 1);
   EXPECT_EQ(o.log->record_count(), 40u);
   EXPECT_EQ(o.log->CommittedSequence(4), 1u);
-  ASSERT_TRUE(o.log->Commit().ok());  // nothing staged: no I/O
+  ASSERT_OK(o.log->Commit());  // nothing staged: no I/O
   EXPECT_EQ(fs.syncs(), syncs + 1);
 }
 
 TEST(DatasetLog, RefusesDuplicatesAndInconsistentBatches) {
   TempDir dir;
   Opened o = OpenLog(dir.File("dataset.log"));
-  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 5, 2)).ok());
+  ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 5, 2)));
   EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 5, 2)).code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 4, 2)).code(), Status::Code::kInvalidArgument);
-  ASSERT_TRUE(o.log->Stage(MakeBatch(1, 6, 2)).ok());
+  ASSERT_OK(o.log->Stage(MakeBatch(1, 6, 2)));
   EXPECT_EQ(o.log->Stage(MakeBatch(1, 6, 2)).code(), Status::Code::kInvalidArgument)
       << "a staged batch is a duplicate too";
-  ASSERT_TRUE(o.log->DiscardStaged().ok());
+  ASSERT_OK(o.log->DiscardStaged());
   EXPECT_EQ(o.log->StagedSequence(1), 5u);
 
   proto::TransitionBatch mixed = MakeBatch(2, 1, 3);
@@ -172,7 +172,7 @@ TEST(DatasetLog, RefusesDuplicatesAndInconsistentBatches) {
   EXPECT_EQ(o.log->AppendBatch(old_schema).code(), Status::Code::kInvalidArgument);
 
   const uint64_t bytes = o.log->size_bytes();
-  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(3, 1, 0)).ok());
+  ASSERT_OK(o.log->AppendBatch(MakeBatch(3, 1, 0)));
   EXPECT_EQ(o.log->size_bytes(), bytes) << "an empty batch stores nothing";
   EXPECT_EQ(o.log->record_count(), 2u);
 }
@@ -182,10 +182,10 @@ TEST(DatasetLog, StagingStopsAtMaxCommitBytes) {
   DatasetLogOptions options;
   options.max_commit_bytes = 5000;  // ~13 records of 66 features
   Opened o = OpenLog(dir.File("dataset.log"), options);
-  ASSERT_TRUE(o.log->Stage(MakeBatch(1, 1, 8)).ok());
+  ASSERT_OK(o.log->Stage(MakeBatch(1, 1, 8)));
   EXPECT_EQ(o.log->Stage(MakeBatch(2, 1, 8)).code(), Status::Code::kOutOfRange);
-  ASSERT_TRUE(o.log->Commit().ok());
-  ASSERT_TRUE(o.log->Stage(MakeBatch(2, 1, 8)).ok());
+  ASSERT_OK(o.log->Commit());
+  ASSERT_OK(o.log->Stage(MakeBatch(2, 1, 8)));
   EXPECT_EQ(o.log->Stage(MakeBatch(3, 1, 40)).code(), Status::Code::kInvalidArgument);
 }
 
@@ -197,7 +197,7 @@ TEST(DatasetLog, FailedWriteOrSyncLeavesTheLogValidAndUsable) {
   {
     Opened o = OpenLog(path, {}, &fs);
     stored.push_back(MakeBatch(1, 1, 3));
-    ASSERT_TRUE(o.log->AppendBatch(stored.back()).ok());
+    ASSERT_OK(o.log->AppendBatch(stored.back()));
     const uint64_t bytes = o.log->size_bytes();
 
     fs.FailNthAppend(1, /*partial_bytes=*/200);
@@ -215,7 +215,7 @@ TEST(DatasetLog, FailedWriteOrSyncLeavesTheLogValidAndUsable) {
 
     // The actor resends the unacknowledged batch; now it is stored.
     stored.push_back(MakeBatch(1, 2, 3));
-    ASSERT_TRUE(o.log->AppendBatch(stored.back()).ok());
+    ASSERT_OK(o.log->AppendBatch(stored.back()));
     EXPECT_EQ(o.log->record_count(), 6u);
   }
   Opened o = OpenLog(path);
@@ -229,7 +229,7 @@ TEST(DatasetLog, FailedRollbackMakesTheLogRefuseFurtherWrites) {
   const std::string path = dir.File("dataset.log");
   {
     Opened o = OpenLog(path, {}, &fs);
-    ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 3)).ok());
+    ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 1, 3)));
     fs.FailNthSync(1);
     fs.set_fail_truncate(true);
     EXPECT_EQ(o.log->AppendBatch(MakeBatch(1, 2, 3)).code(), Status::Code::kIoError);
@@ -248,10 +248,10 @@ TEST(DatasetLog, TruncateToACommitBoundary) {
   const std::string path = dir.File("dataset.log");
   Opened o = OpenLog(path);
   const uint64_t empty = o.log->size_bytes();
-  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 2)).ok());
+  ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 1, 2)));
   const uint64_t first = o.log->size_bytes();
-  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(2, 1, 2)).ok());
-  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 2, 2)).ok());
+  ASSERT_OK(o.log->AppendBatch(MakeBatch(2, 1, 2)));
+  ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 2, 2)));
   const uint64_t full = o.log->size_bytes();
 
   EXPECT_EQ(o.log->TruncateTo(full + 1).code(), Status::Code::kOutOfRange);
@@ -260,20 +260,20 @@ TEST(DatasetLog, TruncateToACommitBoundary) {
   EXPECT_NE(s.message().find("not a commit boundary"), std::string::npos);
   EXPECT_EQ(o.log->size_bytes(), full);
 
-  ASSERT_TRUE(o.log->Stage(MakeBatch(3, 1, 1)).ok());
+  ASSERT_OK(o.log->Stage(MakeBatch(3, 1, 1)));
   EXPECT_EQ(o.log->TruncateTo(first).code(), Status::Code::kFailedPrecondition);
-  ASSERT_TRUE(o.log->DiscardStaged().ok());
+  ASSERT_OK(o.log->DiscardStaged());
 
-  ASSERT_TRUE(o.log->TruncateTo(first).ok());
+  ASSERT_OK(o.log->TruncateTo(first));
   EXPECT_EQ(o.log->size_bytes(), first);
   EXPECT_EQ(SizeOf(path), first);
   EXPECT_EQ(o.log->record_count(), 2u);
   EXPECT_EQ(o.log->CommittedSequence(1), 1u);
   EXPECT_EQ(o.log->CommittedSequence(2), 0u);
-  ASSERT_TRUE(o.log->AppendBatch(MakeBatch(2, 1, 2)).ok()) << "actor 2's batch 1 is gone";
+  ASSERT_OK(o.log->AppendBatch(MakeBatch(2, 1, 2))) << "actor 2's batch 1 is gone";
   EXPECT_EQ(o.log->record_count(), 4u);
 
-  ASSERT_TRUE(o.log->TruncateTo(empty).ok());
+  ASSERT_OK(o.log->TruncateTo(empty));
   EXPECT_EQ(o.log->record_count(), 0u);
   EXPECT_TRUE(o.log->cursors().empty());
   o.log.reset();
@@ -288,9 +288,9 @@ TEST(DatasetLog, RefusesAFileOfOtherContentWithoutTouchingIt) {
     RecordFileOptions options;
     options.content = kTransitionStreamContent;
     auto w = RecordWriter::Create(path, options);
-    ASSERT_TRUE(w.ok());
-    ASSERT_TRUE((*w)->AddMessage(MakeBatch(1, 1, 2)).ok());
-    ASSERT_TRUE((*w)->Close().ok());
+    ASSERT_OK(w);
+    ASSERT_OK((*w)->AddMessage(MakeBatch(1, 1, 2)));
+    ASSERT_OK((*w)->Close());
   }
   const std::string before = ReadAll(path);
   auto log = DatasetLog::Open(path, {}, nullptr);
@@ -304,10 +304,9 @@ TEST(DatasetLog, DamageInsideTheFileAboveTheLimitIsRefusedUntouched) {
   uint64_t first_commit = 0;
   {
     Opened o = OpenLog(path);
-    ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 3)).ok());
+    ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 1, 3)));
     first_commit = o.log->size_bytes();
-    for (uint64_t seq = 2; seq <= 20; ++seq)
-      ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, seq, 3)).ok());
+    for (uint64_t seq = 2; seq <= 20; ++seq) ASSERT_OK(o.log->AppendBatch(MakeBatch(1, seq, 3)));
   }
   std::string bytes = ReadAll(path);
   bytes[first_commit + 40] ^= 0x01;  // inside the second batch's first record
@@ -323,7 +322,7 @@ TEST(DatasetLog, DamageInsideTheFileAboveTheLimitIsRefusedUntouched) {
   EXPECT_EQ(ReadAll(path), bytes);
 
   DatasetLogRecovery report;
-  ASSERT_TRUE(ReadDatasetLog(path, nullptr, &report).ok());
+  ASSERT_OK(ReadDatasetLog(path, nullptr, &report));
   EXPECT_EQ(report.records, 3u);
   EXPECT_EQ(report.valid_bytes, first_commit);
   EXPECT_NE(report.stop_reason.find("checksum mismatch"), std::string::npos) << report.stop_reason;
@@ -343,7 +342,7 @@ TEST(DatasetLog, ASecondWriterIsLockedOut) {
   auto second = DatasetLog::Open(path, {}, nullptr);
   EXPECT_EQ(second.status().code(), Status::Code::kFailedPrecondition);
   first.log.reset();
-  EXPECT_TRUE(DatasetLog::Open(path, {}, nullptr).ok());
+  EXPECT_OK(DatasetLog::Open(path, {}, nullptr));
 }
 
 TEST(DatasetLog, CallbackErrorAbortsOpenAndMissingFileCanBeRequired) {
@@ -351,7 +350,7 @@ TEST(DatasetLog, CallbackErrorAbortsOpenAndMissingFileCanBeRequired) {
   const std::string path = dir.File("dataset.log");
   {
     Opened o = OpenLog(path);
-    ASSERT_TRUE(o.log->AppendBatch(MakeBatch(1, 1, 2)).ok());
+    ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 1, 2)));
   }
   auto log = DatasetLog::Open(path, {}, [](const proto::DatasetRecord&) {
     return Status::InvalidArgument("the learner refuses this record");
@@ -371,14 +370,14 @@ TEST(DatasetLog, ARecordWithAWrongIndexIsCorruption) {
     RecordFileOptions options;
     options.content = kDatasetLogContent;
     auto w = RecordWriter::Create(path, options);
-    ASSERT_TRUE(w.ok());
+    ASSERT_OK(w);
     proto::DatasetRecord r;
     r.set_schema_version(proto::kSchemaVersion);
     *r.mutable_transition() = test::MakeTransition(1, 0);
     r.set_batch_sequence(1);
     r.set_index(5);  // should be 0
-    ASSERT_TRUE((*w)->AddMessage(r).ok());
-    ASSERT_TRUE((*w)->Close().ok());
+    ASSERT_OK((*w)->AddMessage(r));
+    ASSERT_OK((*w)->Close());
   }
   auto log = DatasetLog::Open(path, {}, nullptr);
   EXPECT_EQ(log.status().code(), Status::Code::kCorruption);

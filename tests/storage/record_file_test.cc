@@ -28,10 +28,10 @@ std::string Payload(size_t n, char seed) {
 void WriteFrames(const std::string& path, const std::vector<std::string>& payloads,
                  RecordFileOptions options = {}) {
   auto w = RecordWriter::Create(path, options);
-  ASSERT_TRUE(w.ok()) << w.status().ToString();
-  for (const auto& p : payloads) ASSERT_TRUE((*w)->Add(p).ok());
-  ASSERT_TRUE((*w)->Sync().ok());
-  ASSERT_TRUE((*w)->Close().ok());
+  ASSERT_OK(w);
+  for (const auto& p : payloads) ASSERT_OK((*w)->Add(p));
+  ASSERT_OK((*w)->Sync());
+  ASSERT_OK((*w)->Close());
 }
 
 struct ReadResult {
@@ -44,12 +44,12 @@ struct ReadResult {
 ReadResult ReadFrames(const std::string& path, RecordFileOptions options = {}) {
   ReadResult r;
   auto reader = RecordReader::Open(path, options);
-  EXPECT_TRUE(reader.ok()) << reader.status().ToString();
+  EXPECT_OK(reader);
   if (!reader.ok()) return r;
   std::string_view payload;
   while (true) {
     auto got = (*reader)->Next(&payload);
-    EXPECT_TRUE(got.ok());
+    EXPECT_OK(got);
     if (!got.ok() || !*got) break;
     r.frames.emplace_back(payload);
   }
@@ -72,7 +72,7 @@ TEST(RecordFile, RoundTripsFramesOfManySizes) {
   ReadResult r = ReadFrames(path, options);
   EXPECT_EQ(r.frames, payloads);
   EXPECT_EQ(r.stop, ReadStop::kEndOfFile);
-  EXPECT_TRUE(r.stop_status.ok());
+  EXPECT_OK(r.stop_status);
   EXPECT_EQ(r.valid_bytes, SizeOf(path));
 }
 
@@ -222,11 +222,11 @@ TEST(RecordFile, WriterRefusesEmptyAndOversizedRecords) {
   RecordFileOptions options;
   options.max_record_bytes = 10;
   auto w = RecordWriter::Create(dir.File("limits.rec"), options);
-  ASSERT_TRUE(w.ok());
+  ASSERT_OK(w);
   EXPECT_EQ((*w)->Add("").code(), Status::Code::kInvalidArgument);
   EXPECT_EQ((*w)->Add(std::string(11, 'x')).code(), Status::Code::kInvalidArgument);
-  EXPECT_TRUE((*w)->Add(std::string(10, 'x')).ok());
-  EXPECT_TRUE((*w)->Sync().ok());
+  EXPECT_OK((*w)->Add(std::string(10, 'x')));
+  EXPECT_OK((*w)->Sync());
   EXPECT_EQ((*w)->size(), kRecordFileHeaderBytes + kFrameHeaderBytes + 10);
 }
 
@@ -239,9 +239,9 @@ TEST(RecordFile, OpenForAppendDropsTheTornTailAndContinues) {
   ReadResult torn = ReadFrames(path);
   ASSERT_EQ(torn.frames.size(), 1u);
   auto w = RecordWriter::OpenForAppend(path, torn.valid_bytes, {});
-  ASSERT_TRUE(w.ok()) << w.status().ToString();
-  ASSERT_TRUE((*w)->Add("third").ok());
-  ASSERT_TRUE((*w)->Sync().ok());
+  ASSERT_OK(w);
+  ASSERT_OK((*w)->Add("third"));
+  ASSERT_OK((*w)->Sync());
   ReadResult r = ReadFrames(path);
   EXPECT_EQ(r.frames, (std::vector<std::string>{"first", "third"}));
   EXPECT_EQ(r.stop, ReadStop::kEndOfFile);
@@ -333,13 +333,13 @@ TEST(RecordFile, FailedWriteRollsBackToTheLastSync) {
   FaultInjectionFileSystem fs;
   const std::string path = dir.File("fail.rec");
   auto w = RecordWriter::Create(path, {}, &fs);
-  ASSERT_TRUE(w.ok());
-  ASSERT_TRUE((*w)->Add("durable").ok());
-  ASSERT_TRUE((*w)->Sync().ok());
+  ASSERT_OK(w);
+  ASSERT_OK((*w)->Add("durable"));
+  ASSERT_OK((*w)->Sync());
   const uint64_t synced = (*w)->synced_size();
 
   fs.FailNthAppend(1, /*partial_bytes=*/5);  // half a frame reaches the file
-  ASSERT_TRUE((*w)->Add("lost").ok());
+  ASSERT_OK((*w)->Add("lost"));
   Status s = (*w)->Sync();
   EXPECT_EQ(s.code(), Status::Code::kIoError);
   EXPECT_NE(s.message().find("rolled back"), std::string::npos) << s.ToString();
@@ -347,12 +347,12 @@ TEST(RecordFile, FailedWriteRollsBackToTheLastSync) {
   EXPECT_EQ((*w)->size(), synced);
 
   fs.FailNthSync(1);
-  ASSERT_TRUE((*w)->Add("lost too").ok());
+  ASSERT_OK((*w)->Add("lost too"));
   EXPECT_EQ((*w)->Sync().code(), Status::Code::kIoError);
   EXPECT_EQ(SizeOf(path), synced);
 
-  ASSERT_TRUE((*w)->Add("after").ok());
-  ASSERT_TRUE((*w)->Sync().ok());
+  ASSERT_OK((*w)->Add("after"));
+  ASSERT_OK((*w)->Sync());
   EXPECT_EQ(ReadFrames(path).frames, (std::vector<std::string>{"durable", "after"}));
 }
 
@@ -360,10 +360,10 @@ TEST(RecordFile, FailedRollbackBreaksTheWriter) {
   TempDir dir;
   FaultInjectionFileSystem fs;
   auto w = RecordWriter::Create(dir.File("broken.rec"), {}, &fs);
-  ASSERT_TRUE(w.ok());
+  ASSERT_OK(w);
   fs.FailNthSync(1);
   fs.set_fail_truncate(true);
-  ASSERT_TRUE((*w)->Add("x").ok());
+  ASSERT_OK((*w)->Add("x"));
   EXPECT_EQ((*w)->Sync().code(), Status::Code::kIoError);
   fs.Reset();
   EXPECT_EQ((*w)->Add("y").code(), Status::Code::kFailedPrecondition);
@@ -376,14 +376,14 @@ TEST(RecordFile, RollbackDropsUnsyncedFrames) {
   RecordFileOptions options;
   options.buffer_bytes = 16;  // the second frame is flushed to the file before the rollback
   auto w = RecordWriter::Create(path, options);
-  ASSERT_TRUE(w.ok());
-  ASSERT_TRUE((*w)->Add("kept").ok());
-  ASSERT_TRUE((*w)->Sync().ok());
-  ASSERT_TRUE((*w)->Add("dropped, and longer than the buffer").ok());
+  ASSERT_OK(w);
+  ASSERT_OK((*w)->Add("kept"));
+  ASSERT_OK((*w)->Sync());
+  ASSERT_OK((*w)->Add("dropped, and longer than the buffer"));
   EXPECT_GT(SizeOf(path), (*w)->synced_size());
-  ASSERT_TRUE((*w)->Rollback().ok());
+  ASSERT_OK((*w)->Rollback());
   EXPECT_EQ(SizeOf(path), (*w)->synced_size());
-  ASSERT_TRUE((*w)->Close().ok());
+  ASSERT_OK((*w)->Close());
   EXPECT_EQ(ReadFrames(path).frames, (std::vector<std::string>{"kept"}));
 }
 

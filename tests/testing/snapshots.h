@@ -10,6 +10,7 @@
 #include "common/net/network.h"
 #include "common/net/snapshot.h"
 #include "proto/mimic.pb.h"
+#include "tests/testing/status.h"
 
 namespace mimic::test {
 
@@ -19,7 +20,7 @@ inline proto::WeightSnapshot TinySnapshot(uint64_t version, int opponents = 0, b
   spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
   spec.num_opponents = opponents;
   auto network = net::Network::Create(spec);
-  EXPECT_TRUE(network.ok()) << network.status().ToString();
+  EXPECT_OK(network);
   Rng rng(version);
   network->InitGaussian(0.5f, rng);
   proto::WeightSnapshot s;

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include "tests/testing/files.h"
+#include "tests/testing/status.h"
 
 namespace mimic::transport {
 namespace {
@@ -16,13 +17,13 @@ using test::TempDir;
 
 CurveKeyPair Keys() {
   auto k = GenerateCurveKeyPair();
-  EXPECT_TRUE(k.ok()) << k.status().ToString();
+  EXPECT_OK(k);
   return *k;
 }
 
 Socket Make(Context& ctx, SocketType type, const SocketOptions& options = {}) {
   auto s = Socket::Create(ctx, type, options);
-  EXPECT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_OK(s);
   return std::move(*s);
 }
 
@@ -37,7 +38,7 @@ Server StartServer(Context& ctx, const CurveKeyPair& keys) {
   o.curve.role = CurveOptions::Role::kServer;
   o.curve.secret_key = keys.secret_key;
   Server s{Make(ctx, SocketType::kRouter, o), ""};
-  EXPECT_TRUE(s.socket.Bind("tcp://127.0.0.1:*").ok());
+  EXPECT_OK(s.socket.Bind("tcp://127.0.0.1:*"));
   s.endpoint = *s.socket.LastEndpoint();
   return s;
 }
@@ -53,9 +54,9 @@ Socket Client(Context& ctx, const CurveKeyPair& client, const std::string& serve
 // Whether a message sent by client reaches server within the timeout.
 bool Delivered(Socket& client, Socket& server, std::chrono::milliseconds timeout) {
   auto sent = client.Send({"secret payload"});
-  EXPECT_TRUE(sent.ok());
+  EXPECT_OK(sent);
   auto got = server.Recv(timeout);
-  EXPECT_TRUE(got.ok());
+  EXPECT_OK(got);
   return got.ok() && got->has_value() && (**got).frame(1) == "secret payload";
 }
 
@@ -76,19 +77,19 @@ TEST(Curve, KeyFilesRoundTripAndSecretsArePrivate) {
   TempDir dir;
   CurveKeyPair k = Keys();
   const std::string secret_path = dir.File("learner.key");
-  ASSERT_TRUE(WriteCurveKeyFile(secret_path, k).ok());
+  ASSERT_OK(WriteCurveKeyFile(secret_path, k));
   struct stat st = {};
   ASSERT_EQ(stat(secret_path.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u);
   auto back = ReadCurveKeyFile(secret_path);
-  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_OK(back);
   EXPECT_EQ(back->public_key, k.public_key);
   EXPECT_EQ(back->secret_key, k.secret_key);
 
   const std::string public_path = dir.File("learner.pub");
-  ASSERT_TRUE(WriteCurveKeyFile(public_path, {k.public_key, ""}).ok());
+  ASSERT_OK(WriteCurveKeyFile(public_path, {k.public_key, ""}));
   back = ReadCurveKeyFile(public_path);
-  ASSERT_TRUE(back.ok());
+  ASSERT_OK(back);
   EXPECT_TRUE(back->secret_key.empty());
 
   test::WriteAll(public_path,
@@ -105,7 +106,7 @@ TEST(Curve, EncryptedRoundTripWithTheRightServerKey) {
   CurveKeyPair server_keys = Keys();
   Server server = StartServer(ctx, server_keys);
   Socket client = Client(ctx, Keys(), server_keys.public_key);
-  ASSERT_TRUE(client.Connect(server.endpoint).ok());
+  ASSERT_OK(client.Connect(server.endpoint));
   EXPECT_TRUE(Delivered(client, server.socket, 3000ms));
 }
 
@@ -114,11 +115,11 @@ TEST(Curve, AClientWithTheWrongServerKeyNeverGetsThrough) {
   Context ctx;
   Server server = StartServer(ctx, Keys());
   Socket client = Client(ctx, Keys(), Keys().public_key);
-  ASSERT_TRUE(client.Connect(server.endpoint).ok());
+  ASSERT_OK(client.Connect(server.endpoint));
   EXPECT_FALSE(Delivered(client, server.socket, 300ms));
 
   Socket plain = Make(ctx, SocketType::kDealer);
-  ASSERT_TRUE(plain.Connect(server.endpoint).ok());
+  ASSERT_OK(plain.Connect(server.endpoint));
   EXPECT_FALSE(Delivered(plain, server.socket, 300ms));
 }
 
@@ -128,16 +129,16 @@ TEST(Curve, AuthenticatorAdmitsOnlyAllowedClients) {
   CurveKeyPair server_keys = Keys();
   CurveKeyPair allowed = Keys();
   auto auth = CurveAuthenticator::Start(ctx, {allowed.public_key});
-  ASSERT_TRUE(auth.ok()) << auth.status().ToString();
+  ASSERT_OK(auth);
   {
     Server server = StartServer(ctx, server_keys);
     Socket stranger = Client(ctx, Keys(), server_keys.public_key);
-    ASSERT_TRUE(stranger.Connect(server.endpoint).ok());
+    ASSERT_OK(stranger.Connect(server.endpoint));
     EXPECT_FALSE(Delivered(stranger, server.socket, 300ms));
     EXPECT_GE((*auth)->refused(), 1u);
 
     Socket friend_ = Client(ctx, allowed, server_keys.public_key);
-    ASSERT_TRUE(friend_.Connect(server.endpoint).ok());
+    ASSERT_OK(friend_.Connect(server.endpoint));
     EXPECT_TRUE(Delivered(friend_, server.socket, 3000ms));
     EXPECT_GE((*auth)->accepted(), 1u);
   }

@@ -12,6 +12,7 @@
 #include "common/core/signals.h"
 #include "proto/codec.h"
 #include "tests/testing/files.h"
+#include "tests/testing/status.h"
 
 namespace mimic::transport {
 namespace {
@@ -20,14 +21,14 @@ using namespace std::chrono_literals;
 
 Socket Make(Context& ctx, SocketType type, const SocketOptions& options = {}) {
   auto s = Socket::Create(ctx, type, options);
-  EXPECT_TRUE(s.ok()) << s.status().ToString();
+  EXPECT_OK(s);
   return std::move(*s);
 }
 
 // Receives with a generous timeout (the peer already sent: this only waits for delivery).
 Message RecvOne(Socket& s) {
   auto got = s.Recv(2000ms);
-  EXPECT_TRUE(got.ok()) << got.status().ToString();
+  EXPECT_OK(got);
   if (!got.ok() || !got->has_value()) {
     ADD_FAILURE() << "no message within 2 s";
     return {};
@@ -44,11 +45,11 @@ std::vector<std::string> Frames(const Message& m) {
 TEST(Zmq, DealerRouterRoundTripWithRoutingId) {
   Context ctx;
   Socket router = Make(ctx, SocketType::kRouter);
-  ASSERT_TRUE(router.Bind("inproc://dealer-router").ok());
+  ASSERT_OK(router.Bind("inproc://dealer-router"));
   SocketOptions o;
   o.routing_id = "actor-7";
   Socket dealer = Make(ctx, SocketType::kDealer, o);
-  ASSERT_TRUE(dealer.Connect("inproc://dealer-router").ok());
+  ASSERT_OK(dealer.Connect("inproc://dealer-router"));
 
   auto sent = dealer.Send({"hello"});
   ASSERT_TRUE(sent.ok() && *sent);
@@ -62,17 +63,17 @@ TEST(Zmq, DealerRouterRoundTripWithRoutingId) {
 TEST(Zmq, PubSubDeliversOnlyTheSubscribedTopic) {
   Context ctx;
   Socket pub = Make(ctx, SocketType::kPub);
-  ASSERT_TRUE(pub.Bind("inproc://snapshots").ok());
+  ASSERT_OK(pub.Bind("inproc://snapshots"));
   Socket sub = Make(ctx, SocketType::kSub);
-  ASSERT_TRUE(sub.Connect("inproc://snapshots").ok());
-  ASSERT_TRUE(sub.Subscribe(kSnapshotTopic).ok());
+  ASSERT_OK(sub.Connect("inproc://snapshots"));
+  ASSERT_OK(sub.Subscribe(kSnapshotTopic));
   // A subscription reaches the publisher asynchronously: publish until the first one arrives.
   std::optional<Message> first;
   for (int attempt = 0; attempt < 200 && !first; ++attempt) {
-    ASSERT_TRUE(pub.Send({"other-topic", "x"}).ok());
-    ASSERT_TRUE(pub.Send({kSnapshotTopic, "v1"}).ok());
+    ASSERT_OK(pub.Send({"other-topic", "x"}));
+    ASSERT_OK(pub.Send({kSnapshotTopic, "v1"}));
     auto got = sub.Recv(10ms);
-    ASSERT_TRUE(got.ok());
+    ASSERT_OK(got);
     first = std::move(*got);
   }
   ASSERT_TRUE(first.has_value());
@@ -83,9 +84,9 @@ TEST(Zmq, PubSubDeliversOnlyTheSubscribedTopic) {
 TEST(Zmq, PushPullCarriesMultipartMessagesWhole) {
   Context ctx;
   Socket pull = Make(ctx, SocketType::kPull);
-  ASSERT_TRUE(pull.Bind("inproc://reports").ok());
+  ASSERT_OK(pull.Bind("inproc://reports"));
   Socket push = Make(ctx, SocketType::kPush);
-  ASSERT_TRUE(push.Connect("inproc://reports").ok());
+  ASSERT_OK(push.Connect("inproc://reports"));
   Message m{"a", "", "ccc"};
   std::string big(1 << 20, 'z');
   m.Add(std::move(big));  // sent without a copy
@@ -103,19 +104,19 @@ TEST(Zmq, PushPullCarriesMultipartMessagesWhole) {
 TEST(Zmq, NothingThereIsAnEmptyOptionalNotAnError) {
   Context ctx;
   Socket pull = Make(ctx, SocketType::kPull);
-  ASSERT_TRUE(pull.Bind("inproc://quiet").ok());
+  ASSERT_OK(pull.Bind("inproc://quiet"));
   auto got = pull.Recv(Wait::kDontWait);
-  ASSERT_TRUE(got.ok());
+  ASSERT_OK(got);
   EXPECT_FALSE(got->has_value());
   got = pull.Recv(5ms);
-  ASSERT_TRUE(got.ok());
+  ASSERT_OK(got);
   EXPECT_FALSE(got->has_value());
 
   // A DEALER with no connection cannot queue anything: the send would block.
   Socket lonely = Make(ctx, SocketType::kDealer);
   Message m{"x"};
   auto sent = lonely.Send(m);
-  ASSERT_TRUE(sent.ok());
+  ASSERT_OK(sent);
   EXPECT_FALSE(*sent);
   EXPECT_EQ(m.size(), 1u) << "a refused message stays with the caller";
 }
@@ -126,13 +127,13 @@ TEST(Zmq, HighWaterMarkMakesSendsWouldBlock) {
   small.send_hwm = 2;
   small.recv_hwm = 2;
   Socket pull = Make(ctx, SocketType::kPull, small);
-  ASSERT_TRUE(pull.Bind("inproc://hwm").ok());
+  ASSERT_OK(pull.Bind("inproc://hwm"));
   Socket push = Make(ctx, SocketType::kPush, small);
-  ASSERT_TRUE(push.Connect("inproc://hwm").ok());
+  ASSERT_OK(push.Connect("inproc://hwm"));
   int queued = 0;
   while (queued < 1000) {
     auto sent = push.Send({"m"});
-    ASSERT_TRUE(sent.ok());
+    ASSERT_OK(sent);
     if (!*sent) break;
     ++queued;
   }
@@ -151,7 +152,7 @@ TEST(Zmq, HighWaterMarkMakesSendsWouldBlock) {
 TEST(Zmq, RouterMandatoryReportsAnUnknownPeer) {
   Context ctx;
   Socket router = Make(ctx, SocketType::kRouter);
-  ASSERT_TRUE(router.Bind("inproc://mandatory").ok());
+  ASSERT_OK(router.Bind("inproc://mandatory"));
   auto sent = router.Send({"nobody", "ack"});
   EXPECT_EQ(sent.status().code(), Status::Code::kUnavailable);
   EXPECT_NE(sent.status().message().find("routing id"), std::string::npos)
@@ -163,9 +164,9 @@ TEST(Zmq, OversizedFrameIsRefusedAndTheSocketStaysUsable) {
   SocketOptions limited;
   limited.max_frame_bytes = 1024;
   Socket pull = Make(ctx, SocketType::kPull, limited);
-  ASSERT_TRUE(pull.Bind("inproc://big").ok());
+  ASSERT_OK(pull.Bind("inproc://big"));
   Socket push = Make(ctx, SocketType::kPush);
-  ASSERT_TRUE(push.Connect("inproc://big").ok());
+  ASSERT_OK(push.Connect("inproc://big"));
   ASSERT_TRUE(*push.Send({"small", std::string(2048, 'b')}, Wait::kBlock));
   ASSERT_TRUE(*push.Send({"after"}, Wait::kBlock));
   auto got = pull.Recv(2000ms);
@@ -181,9 +182,9 @@ TEST(Zmq, TooManyFramesAreRefused) {
   SocketOptions limited;
   limited.max_frames = 3;
   Socket pull = Make(ctx, SocketType::kPull, limited);
-  ASSERT_TRUE(pull.Bind("inproc://frames").ok());
+  ASSERT_OK(pull.Bind("inproc://frames"));
   Socket push = Make(ctx, SocketType::kPush);
-  ASSERT_TRUE(push.Connect("inproc://frames").ok());
+  ASSERT_OK(push.Connect("inproc://frames"));
   ASSERT_TRUE(*push.Send({"1", "2", "3", "4", "5"}, Wait::kBlock));
   ASSERT_TRUE(*push.Send({"ok"}, Wait::kBlock));
   auto got = pull.Recv(2000ms);
@@ -197,9 +198,9 @@ TEST(Zmq, TooManyFramesAreRefused) {
 TEST(Zmq, GarbageBytesFromAPeerAreAClearDecodeError) {
   Context ctx;
   Socket router = Make(ctx, SocketType::kRouter);
-  ASSERT_TRUE(router.Bind("inproc://garbage").ok());
+  ASSERT_OK(router.Bind("inproc://garbage"));
   Socket dealer = Make(ctx, SocketType::kDealer);
-  ASSERT_TRUE(dealer.Connect("inproc://garbage").ok());
+  ASSERT_OK(dealer.Connect("inproc://garbage"));
   std::mt19937 rng(7);
   std::string garbage(64, '\0');
   for (char& c : garbage) c = static_cast<char>(rng());
@@ -218,19 +219,19 @@ TEST(Zmq, GarbageBytesFromAPeerAreAClearDecodeError) {
 TEST(Zmq, EncodedEnvelopesCrossTheWire) {
   Context ctx;
   Socket router = Make(ctx, SocketType::kRouter);
-  ASSERT_TRUE(router.Bind("inproc://envelopes").ok());
+  ASSERT_OK(router.Bind("inproc://envelopes"));
   Socket dealer = Make(ctx, SocketType::kDealer);
-  ASSERT_TRUE(dealer.Connect("inproc://envelopes").ok());
+  ASSERT_OK(dealer.Connect("inproc://envelopes"));
   proto::ActorToLearner out;
   *out.mutable_batch() = test::MakeBatch(4, 1, 100);
   std::string bytes;
-  ASSERT_TRUE(proto::Encode(out, &bytes).ok());
+  ASSERT_OK(proto::Encode(out, &bytes));
   Message m;
   m.Add(std::move(bytes));
   ASSERT_TRUE(*dealer.Send(m, Wait::kBlock));
   Message in = RecvOne(router);
   auto decoded = proto::Decode<proto::ActorToLearner>(in.frame(1));
-  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  ASSERT_OK(decoded);
   EXPECT_EQ(decoded->batch().transitions_size(), 100);
 }
 
@@ -239,11 +240,11 @@ TEST(Zmq, EncodedEnvelopesCrossTheWire) {
 TEST(Zmq, RawTcpGarbageDoesNotDisturbARouter) {
   Context ctx;
   Socket router = Make(ctx, SocketType::kRouter);
-  ASSERT_TRUE(router.Bind("tcp://127.0.0.1:*").ok());
+  ASSERT_OK(router.Bind("tcp://127.0.0.1:*"));
   auto endpoint = router.LastEndpoint();
-  ASSERT_TRUE(endpoint.ok());
+  ASSERT_OK(endpoint);
   auto address = ParseTcpEndpoint(*endpoint);
-  ASSERT_TRUE(address.ok()) << address.status().ToString();
+  ASSERT_OK(address);
   ASSERT_GT(address->port, 0);
 
   int fd = socket(AF_INET, SOCK_STREAM, 0);
@@ -257,7 +258,7 @@ TEST(Zmq, RawTcpGarbageDoesNotDisturbARouter) {
   EXPECT_GT(write(fd, junk.data(), junk.size()), 0);
 
   Socket dealer = Make(ctx, SocketType::kDealer);
-  ASSERT_TRUE(dealer.Connect(*endpoint).ok());
+  ASSERT_OK(dealer.Connect(*endpoint));
   ASSERT_TRUE(*dealer.Send({"real"}, Wait::kBlock));
   Message in = RecvOne(router);
   ASSERT_EQ(in.size(), 2u);
@@ -271,16 +272,16 @@ TEST(Zmq, MaxMessageSizeOverTcpDropsTheOffendingPeer) {
   SocketOptions limited;
   limited.max_frame_bytes = 1000;
   Socket pull = Make(ctx, SocketType::kPull, limited);
-  ASSERT_TRUE(pull.Bind("tcp://127.0.0.1:*").ok());
+  ASSERT_OK(pull.Bind("tcp://127.0.0.1:*"));
   const std::string endpoint = *pull.LastEndpoint();
   Socket big = Make(ctx, SocketType::kPush);
-  ASSERT_TRUE(big.Connect(endpoint).ok());
+  ASSERT_OK(big.Connect(endpoint));
   ASSERT_TRUE(*big.Send({std::string(5000, 'x')}, Wait::kBlock));
   auto got = pull.Recv(300ms);
-  ASSERT_TRUE(got.ok());
+  ASSERT_OK(got);
   EXPECT_FALSE(got->has_value());
   Socket good = Make(ctx, SocketType::kPush);
-  ASSERT_TRUE(good.Connect(endpoint).ok());
+  ASSERT_OK(good.Connect(endpoint));
   ASSERT_TRUE(*good.Send({"fine"}, Wait::kBlock));
   EXPECT_EQ(Frames(RecvOne(pull)), (std::vector<std::string>{"fine"}));
 }
@@ -288,9 +289,9 @@ TEST(Zmq, MaxMessageSizeOverTcpDropsTheOffendingPeer) {
 TEST(Zmq, PollerWaitsOnSocketsAndFileDescriptors) {
   Context ctx;
   Socket pull = Make(ctx, SocketType::kPull);
-  ASSERT_TRUE(pull.Bind("inproc://poll").ok());
+  ASSERT_OK(pull.Bind("inproc://poll"));
   Socket push = Make(ctx, SocketType::kPush);
-  ASSERT_TRUE(push.Connect("inproc://poll").ok());
+  ASSERT_OK(push.Connect("inproc://poll"));
   int fds[2];
   ASSERT_EQ(pipe(fds), 0);
 
@@ -298,19 +299,19 @@ TEST(Zmq, PollerWaitsOnSocketsAndFileDescriptors) {
   const size_t s = poller.Add(pull);
   const size_t f = poller.AddFd(fds[0]);
   auto ready = poller.Wait(5ms);
-  ASSERT_TRUE(ready.ok());
+  ASSERT_OK(ready);
   EXPECT_EQ(*ready, 0);
 
   ASSERT_EQ(write(fds[1], "!", 1), 1);
   ready = poller.Wait(1000ms);
-  ASSERT_TRUE(ready.ok());
+  ASSERT_OK(ready);
   EXPECT_EQ(*ready, 1);
   EXPECT_TRUE(poller.Ready(f));
   EXPECT_FALSE(poller.Ready(s));
 
   ASSERT_TRUE(*push.Send({"m"}, Wait::kBlock));
   ready = poller.Wait(1000ms);
-  ASSERT_TRUE(ready.ok());
+  ASSERT_OK(ready);
   EXPECT_TRUE(poller.Ready(s));
   close(fds[0]);
   close(fds[1]);
@@ -319,7 +320,7 @@ TEST(Zmq, PollerWaitsOnSocketsAndFileDescriptors) {
 TEST(Zmq, ShutdownFdWakesAPoller) {
   Context ctx;
   Socket pull = Make(ctx, SocketType::kPull);
-  ASSERT_TRUE(pull.Bind("inproc://daemon").ok());
+  ASSERT_OK(pull.Bind("inproc://daemon"));
   Poller poller;
   poller.Add(pull);
   const size_t shutdown = poller.AddFd(ShutdownFd());
@@ -329,7 +330,7 @@ TEST(Zmq, ShutdownFdWakesAPoller) {
   });
   auto ready = poller.Wait(5000ms);
   stopper.join();
-  ASSERT_TRUE(ready.ok());
+  ASSERT_OK(ready);
   EXPECT_TRUE(poller.Ready(shutdown));
   EXPECT_TRUE(ShutdownRequested());
 }
@@ -337,7 +338,7 @@ TEST(Zmq, ShutdownFdWakesAPoller) {
 TEST(Zmq, ContextShutdownUnblocksABlockedReceive) {
   Context ctx;
   Socket pull = Make(ctx, SocketType::kPull);
-  ASSERT_TRUE(pull.Bind("inproc://blocked").ok());
+  ASSERT_OK(pull.Bind("inproc://blocked"));
   Status status;
   std::thread receiver([&] {
     auto got = pull.Recv(Wait::kBlock);
@@ -359,8 +360,8 @@ TEST(Zmq, OptionsAreAppliedAndBadOnesRefused) {
   o.reconnect_interval_ms = 50;
   o.reconnect_interval_max_ms = 2000;
   o.immediate = true;
-  EXPECT_TRUE(Socket::Create(ctx, SocketType::kDealer, o).ok());
-  EXPECT_TRUE(Socket::Create(ctx, SocketType::kRouter, o).ok());
+  EXPECT_OK(Socket::Create(ctx, SocketType::kDealer, o));
+  EXPECT_OK(Socket::Create(ctx, SocketType::kRouter, o));
 
   SocketOptions bad;
   bad.send_hwm = -1;
@@ -371,7 +372,7 @@ TEST(Zmq, OptionsAreAppliedAndBadOnesRefused) {
   EXPECT_EQ(ok.Bind("nonsense://x").code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(ok.Connect("tcp://127.0.0.1").code(), Status::Code::kInvalidArgument);
   Socket first = Make(ctx, SocketType::kPull);
-  ASSERT_TRUE(first.Bind("inproc://taken").ok());
+  ASSERT_OK(first.Bind("inproc://taken"));
   EXPECT_FALSE(ok.Bind("inproc://taken").ok());
 }
 
@@ -393,7 +394,7 @@ TEST(Zmq, ResolveEndpoint) {
   EXPECT_EQ(TcpEndpoint("127.0.0.1", 80), "tcp://127.0.0.1:80");
   EXPECT_EQ(TcpEndpoint("::1", 80), "tcp://[::1]:80");
   auto a = ParseTcpEndpoint("tcp://[::1]:81");
-  ASSERT_TRUE(a.ok());
+  ASSERT_OK(a);
   EXPECT_EQ(a->host, "::1");
   EXPECT_EQ(a->port, 81);
 }
