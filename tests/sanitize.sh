@@ -57,10 +57,12 @@ mimic_install_packages deploy/debian-packages.txt
 tsan_suites=(net_test learner_test learner_process_test transport_test actor_test
              actor_process_test actor_replay_into_learner_test evaluator_test
              evaluator_process_test server_test env_test)
-# The parser suites: the rcss codec (with the fuzz corpus and regressions), record files, the
-# dataset log and the wire codec (transport_test), the feature extractor, the server and match
-# that parse players' and trainers' datagrams, and the simulator they drive.
-asan_suites=(rcss_test transport_test features_test server_test sim_test)
+# The parser suites: the rcss codec (with the fuzz corpus and regressions), the message codec
+# (proto_test), record files, the dataset log and JSON lines (storage_test), the feature
+# extractor, Match and the UDP server that parse players' and trainers' datagrams (protocol_test,
+# server_test), and the simulator and the game vocabulary they drive.
+asan_suites=(rcss_test proto_test storage_test features_test protocol_test server_test sim_test
+             soccer_test)
 
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi

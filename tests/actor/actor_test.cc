@@ -370,6 +370,7 @@ TEST(Replay, RecordFileReplaysIdentically) {
   EXPECT_EQ(result->batches, a->batches());
   const auto want = live.Stored();
   const auto got = other.Stored();
+  ASSERT_FALSE(want.empty());  // an empty stream compares equal to anything
   ASSERT_EQ(got.size(), want.size());
   for (size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(got[i].SerializeAsString(), want[i].SerializeAsString()) << i;

@@ -124,6 +124,7 @@ TEST(ReplayProcess, RecordedStreamReachesAnotherLearnerWhole) {
             0);
   const auto want = live.Stored();
   const auto got = other.Stored();
+  ASSERT_FALSE(want.empty());  // an empty stream compares equal to anything
   ASSERT_EQ(got.size(), want.size());
   for (size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(got[i].SerializeAsString(), want[i].SerializeAsString()) << i;

@@ -19,6 +19,8 @@
 #include "common/transport/zmq_socket.h"
 #include "proto/mimic.pb.h"
 #include "tests/actor/child_process.h"
+#include "tests/testing/files.h"
+#include "tests/testing/ports.h"
 #include "tests/testing/status.h"
 
 namespace mimic::actor {
@@ -33,49 +35,37 @@ constexpr int kTrials = 6;
 constexpr uint64_t kActorId = 4;
 
 // A fresh folder under the temp directory, removed with its contents.
-class ScratchDir {
- public:
-  ScratchDir() {
-    path_ = (std::filesystem::temp_directory_path() /
-             ("mimic_replay_into_learner_" + std::to_string(getpid()) + "_" +
-              std::to_string(counter_++)))
-                .string();
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() { std::filesystem::remove_all(path_); }
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  static inline int counter_ = 0;
-  std::string path_;
-};
-
-// A free TCP port on 127.0.0.1 (bound, then released).
-int FreePort() {
-  transport::Context context;
-  auto socket = transport::Socket::Create(context, transport::SocketType::kRouter);
-  EXPECT_OK(socket);
-  EXPECT_OK(socket->Bind("tcp://127.0.0.1:*"));
-  auto endpoint = socket->LastEndpoint();
-  EXPECT_OK(endpoint);
-  auto address = transport::ParseTcpEndpoint(*endpoint);
-  EXPECT_OK(address);
-  return address->port;
-}
-
 std::string Endpoint(int port) { return "tcp://127.0.0.1:" + std::to_string(port); }
 
 // mimic-learner on folder dir, a small network; it trains a little once 256 tuples are in, so
 // ingest runs beside a training thread as it does in service.
 class Learner {
  public:
-  explicit Learner(const std::string& dir) : ingest_(Endpoint(FreePort())) {
-    pid_ = Spawn(MIMIC_LEARNER_BIN,
-                 {"--dir", dir, "--ingest", ingest_, "--publish", Endpoint(FreePort()),
-                  "--reports", "", "--hidden", "16", "--threads", "1", "--epochs", "2",
-                  "--min-samples", "256", "--seed", "3", "--checkpoint-every", "0",
-                  "--stats-every", "60", "--log-level", "warn"});
+  explicit Learner(const std::string& dir) : ingest_(Endpoint(test::FreeTcpPort())) {
+    pid_ = Spawn(MIMIC_LEARNER_BIN, {"--dir",
+                                     dir,
+                                     "--ingest",
+                                     ingest_,
+                                     "--publish",
+                                     Endpoint(test::FreeTcpPort()),
+                                     "--reports",
+                                     "",
+                                     "--hidden",
+                                     "16",
+                                     "--threads",
+                                     "1",
+                                     "--epochs",
+                                     "2",
+                                     "--min-samples",
+                                     "256",
+                                     "--seed",
+                                     "3",
+                                     "--checkpoint-every",
+                                     "0",
+                                     "--stats-every",
+                                     "60",
+                                     "--log-level",
+                                     "warn"});
   }
   ~Learner() {
     if (pid_ > 0) Stop();
@@ -193,7 +183,7 @@ int Replay(const std::string& file, const std::string& learner) {
 }
 
 TEST(ReplayIntoLearner, LiveRecordingReplayedIntoAFreshLearnerGivesTheSameDataset) {
-  ScratchDir scratch;
+  test::TempDir scratch;
   const std::string recording = scratch.File("stream.tbat");
   const std::string live_dir = scratch.File("live"), replay_dir = scratch.File("replayed");
   std::filesystem::create_directories(live_dir);
@@ -221,7 +211,7 @@ TEST(ReplayIntoLearner, LiveRecordingReplayedIntoAFreshLearnerGivesTheSameDatase
 // Record-only (no learner), then the recording replayed twice: the learner stores it whole once;
 // the second replay is already stored and adds nothing.
 TEST(ReplayIntoLearner, RecordOnlyStreamReplayedTwiceIsStoredOnce) {
-  ScratchDir scratch;
+  test::TempDir scratch;
   const std::string recording = scratch.File("stream.tbat");
   const std::string dir = scratch.File("learner");
   std::filesystem::create_directories(dir);

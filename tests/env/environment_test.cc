@@ -112,6 +112,7 @@ TEST_F(ServerFixture, EmbeddedAndServerGiveTheSameTrajectoryAgainstTheKeeper) {
   ASSERT_EQ(a.statuses, b.statuses);
   ASSERT_EQ(a.steps.size(), b.steps.size());
   for (size_t i = 0; i < a.steps.size(); ++i) ASSERT_EQ(a.steps[i], b.steps[i]) << "step " << i;
+  EXPECT_GT(a.steps.size(), 6u * 10u);  // equal because both played, not because neither did
 }
 
 TEST_F(ServerFixture, RefusesAServerWithReferees) {

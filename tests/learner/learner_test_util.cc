@@ -152,14 +152,4 @@ std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {
   return records;
 }
 
-int FreePort() {
-  transport::Context context;
-  auto s = transport::Socket::Create(context, transport::SocketType::kRouter);
-  EXPECT_OK(s);
-  EXPECT_OK(s->Bind("tcp://127.0.0.1:*"));
-  auto endpoint = s->LastEndpoint();
-  auto address = transport::ParseTcpEndpoint(*endpoint);
-  return address->port;
-}
-
 }  // namespace mimic::learner::testing

@@ -55,7 +55,4 @@ class FakeActor {
 // The committed records of a dataset log.
 std::vector<proto::DatasetRecord> ReadLog(const std::string& path);
 
-// A free TCP port on 127.0.0.1 (bound and released; for the daemon tests).
-int FreePort();
-
 }  // namespace mimic::learner::testing

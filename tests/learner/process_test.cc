@@ -17,6 +17,7 @@
 #include "common/storage/record_file.h"
 #include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
+#include "tests/testing/ports.h"
 #include "tests/testing/status.h"
 
 extern char** environ;
@@ -170,7 +171,7 @@ LogContents ReadContents(const std::string& path) {
 
 TEST(LearnerProcess, KillNineAndRestartLosesNothingAcknowledgedAndStoresNothingTwice) {
   TempDir dir;
-  const int ingest_port = testing::FreePort(), publish_port = testing::FreePort();
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
   const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(ingest_port);
   transport::Context context;
   Delivery delivery;
@@ -223,7 +224,7 @@ TEST(LearnerProcess, KillNineAndRestartLosesNothingAcknowledgedAndStoresNothingT
 
 TEST(LearnerProcess, SigtermExitsZeroWithAcknowledgedDataOnDiskAndACheckpoint) {
   TempDir dir;
-  const int ingest_port = testing::FreePort(), publish_port = testing::FreePort();
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
   LearnerProcess learner(dir.path(), ingest_port, publish_port);
   learner.Start();
   transport::Context context;

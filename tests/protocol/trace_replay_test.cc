@@ -158,8 +158,11 @@ TEST_P(TraceReplay, MatchesRcssserver19) {
   std::string detail;
   for (const auto& m : r.first_mismatches) detail += m + "\n";
   EXPECT_GT(r.fullstates, 10);
-  // Positions, velocities, body angles, stamina and counters within 1e-3 in every cycle.
-  EXPECT_EQ(r.within_tolerance, r.fullstates) << detail;
+  // Every fullstate line as rcssserver printed it, byte for byte (docs/SIMULATOR.md). The
+  // tolerance count says how far off a regression is: numbers within 1e-3 or not.
+  EXPECT_EQ(r.exact, r.fullstates)
+      << r.within_tolerance << " of " << r.fullstates << " within 1e-3\n"
+      << detail;
   EXPECT_EQ(r.trainer_replies_equal, r.trainer_replies) << detail;
   RecordProperty("exact_fullstates", r.exact);
   if (std::getenv("MIMIC_TRACE_DETAIL")) std::printf("%s", detail.c_str());
