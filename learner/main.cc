@@ -13,24 +13,29 @@
 
 using namespace mimic;
 
-int main(int argc, char** argv) {
-  learner::ReexecWithHugePageMalloc(argv);
-  CLI::App app{"mimic-learner: dataset ingest, training and snapshot publishing"};
-  learner::LearnerOptions o;
+namespace {
+
+// The flags as typed; ToOptions parses the ones that are names or lists.
+struct Flags {
+  learner::LearnerOptions options;
   std::string task = "empty-goal", profile = "paper", network = "unified",
               hidden = "1000,512,200,64";
   std::string log_level = "info", log_file;
   bool no_fsync = false;
+};
+
+void AddFlags(CLI::App& app, Flags* f) {
+  learner::LearnerOptions& o = f->options;
   app.add_option("--dir", o.dir, "state folder (dataset.log, checkpoint.pb, snapshots/, ...)")
       ->required();
   app.add_option("--ingest", o.ingest_endpoint, "ROUTER bound for actors")->capture_default_str();
   app.add_option("--publish", o.publish_endpoint, "PUB bound for snapshots")->capture_default_str();
   app.add_option("--reports", o.reports_endpoint, "PULL bound for EvalReports (empty: off)")
       ->capture_default_str();
-  app.add_option("--task", task, "empty-goal | keeper")->capture_default_str();
-  app.add_option("--profile", profile, "paper | current feature profile")->capture_default_str();
-  app.add_option("--network", network, "unified | separated")->capture_default_str();
-  app.add_option("--hidden", hidden, "hidden layer sizes (per tower when separated)")
+  app.add_option("--task", f->task, "empty-goal | keeper")->capture_default_str();
+  app.add_option("--profile", f->profile, "paper | current feature profile")->capture_default_str();
+  app.add_option("--network", f->network, "unified | separated")->capture_default_str();
+  app.add_option("--hidden", f->hidden, "hidden layer sizes (per tower when separated)")
       ->capture_default_str();
   app.add_option("--epochs", o.epochs, "epochs to train; 0 trains on forever")->capture_default_str();
   app.add_option("--batch", o.batch, "minibatch")->capture_default_str();
@@ -54,39 +59,54 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--stats-every", o.stats_every_s, "seconds between event=ingest lines")
       ->capture_default_str();
-  app.add_flag("--no-fsync", no_fsync, "do not fsync (benchmarks of everything but the disk only)");
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error")->capture_default_str();
-  app.add_option("--log-file", log_file, "also append the log to this file");
+  app.add_flag("--no-fsync", f->no_fsync,
+               "do not fsync (benchmarks of everything but the disk only)");
+  app.add_option("--log-level", f->log_level, "trace|debug|info|warn|error")->capture_default_str();
+  app.add_option("--log-file", f->log_file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
+}
+
+// The learner's options, or the error of the first flag that does not parse or fit.
+Result<learner::LearnerOptions> ToOptions(const Flags& f) {
+  learner::LearnerOptions o = f.options;
+  o.fsync = !f.no_fsync;
+  auto task = env::ParseTask(f.task);
+  auto profile = features::ParseFeatureProfile(f.profile);
+  auto network = learner::ParseNetworkKind(f.network);
+  auto hidden = learner::ParseHiddenSizes(f.hidden);
+  for (const Status* st :
+       {&task.status(), &profile.status(), &network.status(), &hidden.status()}) {
+    if (!st->ok()) return *st;
+  }
+  o.task = *task;
+  o.profile = *profile;
+  o.network = *network;
+  o.hidden = *hidden;
+  MIMIC_RETURN_IF_ERROR(o.Validate());
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  learner::ReexecWithHugePageMalloc(argv);
+  CLI::App app{"mimic-learner: dataset ingest, training and snapshot publishing"};
+  Flags flags;
+  AddFlags(app, &flags);
   CLI11_PARSE(app, argc, argv);
 
-  if (Status st = SetupLogging({"learner", log_level, log_file}); !st.ok()) {
+  if (Status st = SetupLogging({"learner", flags.log_level, flags.log_file}); !st.ok()) {
     std::fprintf(stderr, "mimic-learner: %s\n", st.ToString().c_str());
     return 2;
   }
-  o.fsync = !no_fsync;
-  auto parsed_task = env::ParseTask(task);
-  auto parsed_profile = features::ParseFeatureProfile(profile);
-  auto parsed_network = learner::ParseNetworkKind(network);
-  auto parsed_hidden = learner::ParseHiddenSizes(hidden);
-  for (const Status* st : {&parsed_task.status(), &parsed_profile.status(),
-                           &parsed_network.status(), &parsed_hidden.status()}) {
-    if (!st->ok()) {
-      std::fprintf(stderr, "mimic-learner: %s\n", st->message().c_str());
-      return 2;
-    }
-  }
-  o.task = *parsed_task;
-  o.profile = *parsed_profile;
-  o.network = *parsed_network;
-  o.hidden = *parsed_hidden;
-  if (Status st = o.Validate(); !st.ok()) {
-    std::fprintf(stderr, "mimic-learner: %s\n", st.message().c_str());
+  auto options = ToOptions(flags);
+  if (!options.ok()) {
+    std::fprintf(stderr, "mimic-learner: %s\n", options.status().message().c_str());
     return 2;
   }
 
   InstallShutdownHandlers();
-  auto learner = learner::Learner::Open(o);
+  auto learner = learner::Learner::Open(*options);
   if (!learner.ok()) {
     spdlog::error("event=open_failed error={}", LogValue(learner.status().ToString()));
     return 1;

@@ -45,7 +45,6 @@ inline constexpr uint32_t kAnyContent = 0;
 inline constexpr uint32_t kDatasetLogContent = ContentTag("DLOG");        // DatasetRecord*
 inline constexpr uint32_t kTransitionStreamContent = ContentTag("TBAT");  // TransitionBatch*
 inline constexpr uint32_t kCheckpointContent = ContentTag("CKPT");        // one Checkpoint
-inline constexpr uint32_t kSnapshotContent = ContentTag("WSNP");          // one WeightSnapshot
 // "DLOG" for a tag, "0x00000001" when it is not four printable characters.
 std::string ContentTagName(uint32_t tag);
 

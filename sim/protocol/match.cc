@@ -43,6 +43,18 @@ std::string_view StripNul(std::string_view d, bool* had_nul) {
   return d;
 }
 
+// What a player hears back after (move X Y), or nothing.
+std::string_view MoveReply(sim::CommandReply reply) {
+  switch (reply) {
+    case sim::CommandReply::kWarnMovingToOpponentField:
+      return "(warning moving_to_opponent_field)";
+    case sim::CommandReply::kTooManyMoves:
+      return "(error too_many_moves)";
+    default:
+      return "";
+  }
+}
+
 std::string QuoteSay(std::string_view msg) {
   std::string s;  // appended, not operator+: GCC 12 warns falsely there (bug 105329)
   s.reserve(msg.size() + 2);
@@ -181,6 +193,38 @@ void Match::HandlePlayer(sim::PlayerId id, std::string_view datagram, std::vecto
   }
 }
 
+void Match::PlayerSays(sim::PlayerId id, const std::string& message, std::vector<Outgoing>* out) {
+  if (static_cast<int>(message.size()) > params().say_msg_size) return;
+  const sim::Player& me = world_.player(id);
+  world_.Say(id);
+  says_.push_back({id, message});
+  if (trainer_.connected && trainer_.ear) {
+    out->push_back({kTrainer, "(hear " + std::to_string(world_.time()) + " (p \"" +
+                                  team_name(me.side) + "\" " + std::to_string(me.unum) + ") " +
+                                  QuoteSay(message) + ")"});
+  }
+}
+
+std::optional<soccer::Side> Match::AttentionSide(const sim::Player& me,
+                                                 const rcss::player::AttentionTo& c) const {
+  namespace pc = rcss::player;
+  switch (c.team) {
+    case pc::TeamRef::kOur:
+      return me.side;
+    case pc::TeamRef::kOpp:
+      return soccer::Opposite(me.side);
+    case pc::TeamRef::kLeft:
+      return soccer::Side::kLeft;
+    case pc::TeamRef::kRight:
+      return soccer::Side::kRight;
+    case pc::TeamRef::kNamed:
+      return SideOfTeam(c.team_name);
+    case pc::TeamRef::kNone:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& command,
                              std::vector<Outgoing>* out, bool* done, bool* bye) {
   namespace pc = rcss::player;
@@ -209,29 +253,14 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
         } else if constexpr (std::is_same_v<T, pc::Catch>) {
           world_.Catch(id, c.direction);
         } else if constexpr (std::is_same_v<T, pc::Move>) {
-          switch (world_.Move(id, c.x, c.y)) {
-            case sim::CommandReply::kWarnMovingToOpponentField:
-              out->push_back({id, "(warning moving_to_opponent_field)"});
-              break;
-            case sim::CommandReply::kTooManyMoves:
-              out->push_back({id, "(error too_many_moves)"});
-              break;
-            default:
-              break;
-          }
+          const std::string_view reply = MoveReply(world_.Move(id, c.x, c.y));
+          if (!reply.empty()) out->push_back({id, std::string(reply)});
         } else if constexpr (std::is_same_v<T, pc::ChangeView>) {
           world_.ChangeView(
               id, static_cast<int>(c.width),
               c.quality.value_or(rcss::ViewQuality::kHigh) == rcss::ViewQuality::kHigh);
         } else if constexpr (std::is_same_v<T, pc::Say>) {
-          if (static_cast<int>(c.message.size()) > params().say_msg_size) return;
-          world_.Say(id);
-          says_.push_back({id, c.message});
-          if (trainer_.connected && trainer_.ear) {
-            out->push_back({kTrainer, "(hear " + std::to_string(world_.time()) + " (p \"" +
-                                          team_name(me.side) + "\" " + std::to_string(me.unum) +
-                                          ") " + QuoteSay(c.message) + ")"});
-          }
+          PlayerSays(id, c.message, out);
         } else if constexpr (std::is_same_v<T, pc::SenseBodyRequest>) {
           out->push_back({id, rcss::ToText(BuildSenseBody(id))});
         } else if constexpr (std::is_same_v<T, pc::Score>) {
@@ -255,27 +284,7 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
             world_.AttentionToOff(id);
             return;
           }
-          const soccer::Side opp = soccer::Opposite(me.side);
-          std::optional<soccer::Side> side;
-          switch (c.team) {
-            case pc::TeamRef::kOur:
-              side = me.side;
-              break;
-            case pc::TeamRef::kOpp:
-              side = opp;
-              break;
-            case pc::TeamRef::kLeft:
-              side = soccer::Side::kLeft;
-              break;
-            case pc::TeamRef::kRight:
-              side = soccer::Side::kRight;
-              break;
-            case pc::TeamRef::kNamed:
-              side = SideOfTeam(c.team_name);
-              break;
-            case pc::TeamRef::kNone:
-              break;
-          }
+          const std::optional<soccer::Side> side = AttentionSide(me, c);
           if (side && c.unum >= 1 && c.unum <= soccer::kMaxPlayersPerSide &&
               !(*side == me.side && c.unum == me.unum)) {
             world_.AttentionTo(id, *side, c.unum);

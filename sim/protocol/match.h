@@ -1,8 +1,8 @@
 // Match: rcssserver's protocol semantics over the simulator core, without any sockets.
 // It turns datagram texts from players and the trainer into World calls and reply texts, and
 // builds each cycle's sense_body, fullstate, see_global and think (SPEC.md sections 8-9, and the
-// behaviour recorded from rcssserver 19.0.0 in tests/data/rcss19/). mimic-server (server.h) is
-// only the UDP transport around it, and tests drive it directly.
+// behaviour recorded from rcssserver 19.0.0 in tests/data/rcss19/). mimic-server
+// (sim/server/udp_server.h) is only the UDP transport around it, and tests drive it directly.
 //
 // Thread safety: none.
 #pragma once
@@ -103,6 +103,11 @@ class Match {
     std::string message;
   };
 
+  // (say MSG): heard by the players in the next cycle's messages, by an ear-on trainer now.
+  void PlayerSays(sim::PlayerId id, const std::string& message, std::vector<Outgoing>* out);
+  // The side (attentionto TEAM UNUM) names, if any.
+  std::optional<soccer::Side> AttentionSide(const sim::Player& me,
+                                            const rcss::player::AttentionTo& c) const;
   void RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& c,
                         std::vector<Outgoing>* out, bool* done, bool* bye);
   void RunTrainerCommand(const rcss::trainer::Command& c, std::vector<Outgoing>* out, bool* done);

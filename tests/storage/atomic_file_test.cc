@@ -14,6 +14,9 @@
 namespace mimic::storage {
 namespace {
 
+// A tag of a kind of file no daemon writes, to tell contents apart.
+constexpr uint32_t kOtherContent = ContentTag("TEST");
+
 using test::ReadAll;
 using test::Resize;
 using test::SizeOf;
@@ -38,7 +41,7 @@ TEST(AtomicFile, FramedRoundTripAndContentCheck) {
   ASSERT_OK(got);
   EXPECT_EQ(*got, "payload bytes");
   EXPECT_OK(ReadFramedFile(path, kAnyContent));
-  EXPECT_EQ(ReadFramedFile(path, kSnapshotContent).status().code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(ReadFramedFile(path, kOtherContent).status().code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(ReadFramedFile(dir.File("missing"), kCheckpointContent).status().code(),
             Status::Code::kNotFound);
   EXPECT_EQ(WriteFramedFile(path, kCheckpointContent, "").code(), Status::Code::kInvalidArgument);
@@ -65,11 +68,11 @@ TEST(AtomicFile, MessageFileRoundTripsThroughTheCodec) {
 TEST(AtomicFile, TruncatedFramedFileIsRefusedAtEveryLength) {
   TempDir dir;
   const std::string path = dir.File("snap");
-  ASSERT_OK(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')));
+  ASSERT_OK(WriteFramedFile(path, kOtherContent, std::string(100, 's')));
   const uint64_t full = SizeOf(path);
   for (uint64_t cut = full - 1; cut > 0; --cut) {
     Resize(path, cut);
-    auto got = ReadFramedFile(path, kSnapshotContent);
+    auto got = ReadFramedFile(path, kOtherContent);
     ASSERT_FALSE(got.ok()) << "cut at " << cut;
     EXPECT_EQ(got.status().code(), Status::Code::kCorruption) << got.status().ToString();
   }
@@ -78,24 +81,24 @@ TEST(AtomicFile, TruncatedFramedFileIsRefusedAtEveryLength) {
 TEST(AtomicFile, CorruptOrExtendedFramedFileIsRefused) {
   TempDir dir;
   const std::string path = dir.File("snap");
-  ASSERT_OK(WriteFramedFile(path, kSnapshotContent, std::string(100, 's')));
+  ASSERT_OK(WriteFramedFile(path, kOtherContent, std::string(100, 's')));
   const std::string good = ReadAll(path);
 
   std::string flipped = good;
   flipped[good.size() - 50] ^= 0x04;
   WriteAll(path, flipped);
-  auto got = ReadFramedFile(path, kSnapshotContent);
+  auto got = ReadFramedFile(path, kOtherContent);
   EXPECT_EQ(got.status().code(), Status::Code::kCorruption);
   EXPECT_NE(got.status().message().find("checksum"), std::string::npos);
 
   WriteAll(path, good + "x");
-  got = ReadFramedFile(path, kSnapshotContent);
+  got = ReadFramedFile(path, kOtherContent);
   EXPECT_EQ(got.status().code(), Status::Code::kCorruption);
   EXPECT_NE(got.status().message().find("after the record"), std::string::npos)
       << got.status().ToString();
 
   WriteAll(path, good.substr(0, kRecordFileHeaderBytes));
-  EXPECT_EQ(ReadFramedFile(path, kSnapshotContent).status().code(), Status::Code::kCorruption);
+  EXPECT_EQ(ReadFramedFile(path, kOtherContent).status().code(), Status::Code::kCorruption);
 }
 
 TEST(AtomicFile, CrashBetweenWriteAndRenameKeepsTheOldFile) {
