@@ -67,14 +67,15 @@ for n in actors trials epochs eval_trials final_trials seed threads base_port ti
 done
 (( actors >= 1 && trials >= 1 && epochs >= 1 )) || { echo "run-local: --actors, --trials and --epochs must be at least 1" >&2; exit 2; }
 
-start_s=$SECONDS
 mimic_install_packages deploy/debian-packages.txt
 if (( build )); then
   echo "run-local: building (Release) in $build_dir ..."
+  build_s=$SECONDS
   # A first build leaves the tests and benchmarks out (tests/run.sh turns them on in the same folder).
   extra=()
   [[ -f "$build_dir/CMakeCache.txt" ]] || extra=(-DMIMIC_BUILD_TESTS=OFF -DMIMIC_BUILD_BENCHMARKS=OFF)
   mimic_build "$build_dir" "${extra[@]}" >/dev/null
+  echo "run-local: built in $((SECONDS - build_s)) s"
 fi
 bin="$build_dir"
 learner_bin="$bin/learner/mimic-learner"
@@ -94,6 +95,8 @@ ingest="tcp://127.0.0.1:$base_port"
 publish="tcp://127.0.0.1:$((base_port + 1))"
 reports="tcp://127.0.0.1:$((base_port + 2))"
 
+# The job's clock (first 90% snapshot, final snapshot) starts here, after any build.
+start_s=$SECONDS
 run_dir="${run_dir:-runs/$(date +%Y%m%d-%H%M%S)}"
 mkdir -p "$run_dir/learner" "$run_dir/evaluator"
 run_dir="$(cd "$run_dir" && pwd)"

@@ -5,15 +5,25 @@
 
 namespace mimic::env {
 
-Status CheckTaskOptions(const TaskOptions& options) {
-  if (options.server.empty()) return Status::Ok();
+namespace {
+
+// The connection options of --server (its address parsed), or the error of options that do not
+// fit. REQUIRES !options.server.empty().
+Result<RcssOptions> ServerOptionsOf(const TaskOptions& options) {
   RcssOptions rcss;
+  rcss.task = options.task;
   MIMIC_RETURN_IF_ERROR(ParseServerAddress(options.server, &rcss));
   if (options.no_noise) {
     return Status::InvalidArgument(
         "--no-noise is a server setting with --server (server::player_rand=0 ...)");
   }
-  return Status::Ok();
+  return rcss;
+}
+
+}  // namespace
+
+Status CheckTaskOptions(const TaskOptions& options) {
+  return options.server.empty() ? Status::Ok() : ServerOptionsOf(options).status();
 }
 
 TaskEnvironment::TaskEnvironment(const TaskOptions& options, uint64_t first_trial_id)
@@ -23,19 +33,18 @@ TaskEnvironment::~TaskEnvironment() = default;
 
 Result<std::unique_ptr<TaskEnvironment>> TaskEnvironment::Create(const TaskOptions& options,
                                                                  uint64_t first_trial_id) {
-  MIMIC_RETURN_IF_ERROR(CheckTaskOptions(options));
   std::unique_ptr<TaskEnvironment> t(new TaskEnvironment(options, first_trial_id));
+  const TrialSeeds first = SeedsFor(options.seed, options.stream, first_trial_id);
   if (options.server.empty()) {
-    t->Build(SeedsFor(options.seed, options.stream, first_trial_id));  // State() before Reset()
+    t->Build(first);  // so State() is defined before the first Reset()
     return t;
   }
   // One connection for every trial: placements and the keeper are seeded once.
-  const TrialSeeds first = SeedsFor(options.seed, options.stream, first_trial_id);
-  t->rcss_.task = options.task;
-  MIMIC_RETURN_IF_ERROR(ParseServerAddress(options.server, &t->rcss_));
-  t->rcss_.trial.seed = first.placement;
+  auto rcss = ServerOptionsOf(options);
+  if (!rcss.ok()) return rcss.status();
+  rcss->trial.seed = first.placement;
   if (options.task == Task::kKeeper) t->keeper_ = policies::MakeKeeper(first.keeper);
-  auto remote = RcssEnvironment::Create(t->rcss_, t->keeper_.get());
+  auto remote = RcssEnvironment::Create(*rcss, t->keeper_.get());
   if (!remote.ok()) return remote.status();
   t->env_ = std::move(*remote);
   return t;
