@@ -4,7 +4,6 @@
 #include "common/policies/factory.h"
 
 namespace mimic::env {
-
 namespace {
 
 // The connection options of --server (its address parsed), or the error of options that do not
