@@ -137,6 +137,8 @@ TEST_F(UdpServerTest, TrainerAndTwoPlayersPlayToAGoal) {
   EXPECT_TRUE(goal);
   t.Send("(check_ball)");
   EXPECT_EQ(t.ReceiveUntil("(ok check_ball").find("goal_r") != std::string::npos, true);
+  server_->Stop();  // stats() belongs to the server's thread while it runs
+  thread_.join();
   EXPECT_EQ(server_->stats().missed_cycles, 0u);
 }
 
