@@ -17,17 +17,18 @@ Result<StateFolder> StateFolder::Create(const std::string& dir, bool fsync,
 
 Result<std::optional<proto::Checkpoint>> StateFolder::ReadCheckpoint() const {
   const std::string path = checkpoint();
-  auto bytes = storage::ReadFramedFile(path, storage::kCheckpointContent, 1u << 30, fs_);
+  auto bytes =
+      storage::ReadFramedFile(path, storage::kCheckpointContent, proto::kMaxCheckpointBytes, fs_);
   if (bytes.status().code() == Status::Code::kNotFound) return std::optional<proto::Checkpoint>();
   if (!bytes.ok()) return bytes.status();
-  auto decoded = proto::Decode<proto::Checkpoint>(*bytes);
+  auto decoded = proto::Decode<proto::Checkpoint>(*bytes, proto::kMaxCheckpointBytes);
   if (!decoded.ok()) return Status::Corruption(path + ": " + decoded.status().message());
   return std::optional<proto::Checkpoint>(std::move(*decoded));
 }
 
 Status StateFolder::WriteCheckpoint(const proto::Checkpoint& c) const {
   std::string bytes;
-  MIMIC_RETURN_IF_ERROR(proto::Encode(c, &bytes));
+  MIMIC_RETURN_IF_ERROR(proto::Encode(c, &bytes, proto::kMaxCheckpointBytes));
   storage::AtomicFileOptions o;
   o.sync = fsync_;
   return storage::WriteFramedFile(checkpoint(), storage::kCheckpointContent, bytes, o, fs_);

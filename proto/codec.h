@@ -33,6 +33,9 @@ namespace mimic::proto {
 inline constexpr uint32_t kSchemaVersion = 1;
 // Default size limit of one encoded message (a WeightSnapshot of the paper's network is ~3 MB).
 inline constexpr size_t kMaxMessageBytes = 64u << 20;
+// A checkpoint is read only from the learner's own folder, behind a CRC, and holds four copies
+// of the weights (common/net/spec.h kMaxParameters), so its limit is larger than a message's.
+inline constexpr size_t kMaxCheckpointBytes = 256u << 20;
 
 // Checks the body is set (for the oneof envelopes) and every schema_version is kSchemaVersion.
 // A DatasetRecord may lack a transition (DatasetLog writes such records as commit markers).

@@ -29,7 +29,11 @@ inline constexpr int kNumOutputs = kNumActions + kNumParams;   // logits, then p
 inline constexpr int kMaxInputSize = 4096;
 inline constexpr int kMaxHiddenLayers = 16;
 inline constexpr int kMaxLayerWidth = 16384;
-inline constexpr size_t kMaxParameters = size_t{1} << 27;  // 512 MiB of float32
+// 32 MiB of float32: a snapshot (one copy) then fits a 64 MiB message (proto::kMaxMessageBytes)
+// and a checkpoint (weights, two AdaDelta accumulators and the average: four copies) fits
+// proto::kMaxCheckpointBytes. The largest network of the paper, SEP with seven 1000-512-200-64
+// towers, has 4.9 million parameters.
+inline constexpr size_t kMaxParameters = size_t{1} << 23;
 
 // Numbered as proto::NetworkKind.
 enum class NetworkKind : uint8_t {

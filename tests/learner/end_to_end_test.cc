@@ -9,9 +9,11 @@
 #include <thread>
 
 #include "common/net/snapshot.h"
+#include "common/net/trainer.h"
 #include "common/storage/atomic_file.h"
 #include "common/storage/record_file.h"
 #include "learner/learner.h"
+#include "learner/state_folder.h"
 #include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
 #include "tests/testing/status.h"
@@ -235,6 +237,92 @@ TEST(EndToEnd, SnapshotsPublishTheWeightAverageAndCheckpointsKeepBoth) {
   EXPECT_EQ(net::SnapshotChecksum(checkpoint.weights()), raw.checksum());
   ASSERT_TRUE(checkpoint.has_average());
   EXPECT_EQ(checkpoint.average().tensors_size(), averaged.tensors_size());
+}
+
+// The paper's separated network (seven 1000-512-200-64 towers, 4.9 million parameters) through
+// the real learner: its checkpoint (weights, two accumulators, the average: about 78 MB) is
+// written, read back and resumed from. It once died at its first checkpoint, over the 64 MiB
+// limit of a message.
+TEST(EndToEnd, TheSeparatedNetworkTrainsCheckpointsAndResumes) {
+  TempDir dir;
+  LearnerOptions o = testing::FastOptions(dir.path(), 320);
+  o.network = net::NetworkKind::kSeparated;
+  o.hidden = {1000, 512, 200, 64};
+  o.epochs = 1;
+  o.average_decay = 0.99;
+  o.exit_when_done = true;
+  {
+    auto learner = Learner::Open(o);
+    ASSERT_OK(learner);
+    Status run;
+    std::thread runner([&] { run = (*learner)->Run(); });
+    transport::Context context;
+    FakeActor actor(context, (*learner)->ingest_endpoint());
+    const bool delivered =
+        actor.SayHello(1).accepted() && actor.Deliver(testing::MakeBatch(1, 1, 320)).accepted();
+    EXPECT_TRUE(delivered);
+    if (!delivered) (*learner)->RequestStop();
+    runner.join();
+    ASSERT_OK(run);
+    ASSERT_TRUE((*learner)->training_done());
+  }
+  auto folder = StateFolder::Create(dir.path(), false, nullptr);
+  ASSERT_OK(folder);
+  auto checkpoint = folder->ReadCheckpoint();
+  ASSERT_OK(checkpoint);
+  ASSERT_TRUE(checkpoint->has_value());
+  EXPECT_GT((**checkpoint).ByteSizeLong(), proto::kMaxMessageBytes);
+  EXPECT_TRUE((**checkpoint).has_average());
+  const proto::WeightSnapshot final_file = ReadSnapshotFile(dir.path() + "/snapshots/final.pb");
+  EXPECT_OK(net::ReadSnapshot(final_file));
+  EXPECT_EQ(final_file.architecture().kind(), proto::NETWORK_SEPARATED);
+
+  // A restart resumes from that checkpoint: the run is finished, so the same weights are
+  // published again under the next version.
+  o.exit_when_done = false;
+  auto again = Learner::Open(o);
+  ASSERT_OK(again);
+  EXPECT_EQ((*again)->dataset_size(), 320u);
+  (*again)->Start();
+  for (int i = 0; i < 500 && (*again)->snapshot_version() <= final_file.version(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_OK((*again)->Stop());
+  const proto::WeightSnapshot republished = ReadSnapshotFile(dir.path() + "/snapshots/latest.pb");
+  EXPECT_EQ(republished.version(), final_file.version() + 1);
+  EXPECT_EQ(republished.checksum(), final_file.checksum());
+}
+
+// The largest network net::ValidateSpec accepts: its snapshot fits a message and its checkpoint
+// (four copies of the weights) round-trips through the state folder.
+TEST(EndToEnd, TheLargestAllowedNetworkFitsItsSnapshotAndCheckpoint) {
+  net::TrainerOptions t;
+  t.network = net::NetworkSpec::Unified(58, {2800, 2800});
+  ASSERT_OK(net::ValidateSpec(t.network));
+  ASSERT_FALSE(
+      net::ValidateSpec(net::NetworkSpec::Unified(58, {2900, 2900})).ok());  // near the limit
+  net::Dataset data(58, 1);
+  auto trainer = net::Trainer::Create(t, &data);
+  ASSERT_OK(trainer);
+
+  proto::WeightSnapshot snapshot;
+  (*trainer)->ExportSnapshot(1, 0, &snapshot);
+  std::string bytes;
+  EXPECT_OK(proto::Encode(snapshot, &bytes));
+
+  net::TrainerState state;
+  (*trainer)->SaveState(&state);
+  proto::WeightSnapshot average = snapshot;
+  proto::Checkpoint checkpoint = MakeCheckpoint(std::move(state), CommitPoint{}, 1, &average);
+  TempDir dir;
+  auto folder = StateFolder::Create(dir.path(), false, nullptr);
+  ASSERT_OK(folder);
+  ASSERT_OK(folder->WriteCheckpoint(checkpoint));
+  auto back = folder->ReadCheckpoint();
+  ASSERT_OK(back);
+  ASSERT_TRUE(back->has_value());
+  EXPECT_EQ((**back).weights().tensors_size(), snapshot.tensors_size());
+  EXPECT_EQ(net::SnapshotChecksum((**back).average()), net::SnapshotChecksum(snapshot));
 }
 
 }  // namespace
