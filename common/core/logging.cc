@@ -4,6 +4,7 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -33,12 +34,48 @@ Status SetupLogging(const LogOptions& options) {
   return Status::Ok();
 }
 
+namespace {
+
+// Bytes that may stand in a value unquoted: printable ASCII but the space, '"', '=' and '\\'.
+bool Bare(unsigned char c) {
+  return c > ' ' && c < 0x7f && c != '"' && c != '=' && c != '\\';
+}
+
+}  // namespace
+
 std::string LogValue(const std::string& v) {
-  if (!v.empty() && v.find_first_of(" \t\"=") == std::string::npos) return v;
+  if (!v.empty() && std::all_of(v.begin(), v.end(), [](char c) { return Bare(c); })) return v;
+  static constexpr char kHex[] = "0123456789abcdef";
   std::string out = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+  for (const char ch : v) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (c >= ' ' && c < 0x7f) {
+          out += ch;
+        } else {
+          // Control bytes and everything above ASCII: no byte of a value can end a line or
+          // look like one (U+2028 and the like are bytes >= 0x80).
+          out += "\\x";
+          out += kHex[c >> 4];
+          out += kHex[c & 0xf];
+        }
+    }
   }
   return out + "\"";
 }

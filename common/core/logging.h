@@ -17,7 +17,11 @@ struct LogOptions {
 
 Status SetupLogging(const LogOptions& options);
 
-// Quotes a value for a key=value line when it holds spaces, quotes or '='.
+// A value for a key=value line, safe whatever its bytes (every string that came from the network
+// or a file goes through it): as it is when it is printable ASCII without spaces, '"', '=' or
+// '\\'; otherwise in double quotes with '"' and '\\' backslash-escaped, newline, return and tab as
+// \n \r \t, and every other control or non-ASCII byte as \xHH. So a value is always one token of
+// one line, and reading it back gives the bytes that went in. Empty: "".
 std::string LogValue(const std::string& v);
 
 }  // namespace mimic

@@ -18,6 +18,7 @@
 #include "actor/replay.h"
 #include "proto/codec.h"
 #include "tests/actor/fake_learner.h"
+#include "tests/testing/log_capture.h"
 #include "tests/testing/status.h"
 
 namespace mimic::actor {
@@ -331,6 +332,30 @@ TEST(Actor, RefusedHelloStopsTheStart) {
   auto a = Actor::Create(context, Options(learner, 3));
   ASSERT_OK(a);
   EXPECT_EQ((*a)->Start(GiveUpAfter(std::chrono::seconds(5))).code(), Status::Code::kFailedPrecondition);
+}
+
+TEST(Actor, TheLearnersErrorsCannotForgeItsLogLines) {
+  const std::string forged =
+      "refused\n2026-12-12T08:00:00.000 level=critical daemon=actor event=exit status=ok x=1";
+  test::LogCapture capture("actor");
+  transport::Context context;
+  FakeLearner learner(context);
+  learner.Start();
+  learner.RefuseSequence(2);
+  learner.set_refusal_error(forged);
+  RunToEnd(context, Options(learner, 6));
+  std::vector<std::string> refusals;
+  for (const std::string& line : capture.Lines()) {
+    EXPECT_EQ(line.find(" level="), 23u) << line;  // each line starts with the actor's own stamp
+    EXPECT_NE(test::KeyValues(line)["level"], "critical") << line;  // read as a parser would
+    if (line.find("event=refused") != std::string::npos) refusals.push_back(line);
+  }
+  ASSERT_EQ(refusals.size(), 1u);
+  const auto kv = test::KeyValues(refusals[0]);
+  EXPECT_EQ(kv.at("reason"), forged) << refusals[0];
+  EXPECT_EQ(kv.at("sequence"), "2");
+  EXPECT_FALSE(kv.contains("x")) << refusals[0];
+  EXPECT_FALSE(kv.contains("status")) << refusals[0];
 }
 
 TEST(Actor, StopDeliversWhatIsQueuedWithinTheGrace) {

@@ -19,6 +19,11 @@ void FakeLearner::RefuseSequence(uint64_t sequence) {
   refuse_.insert(sequence);
 }
 
+void FakeLearner::set_refusal_error(const std::string& error) {
+  std::lock_guard<std::mutex> lock(mu_);
+  refusal_error_ = error;
+}
+
 void FakeLearner::Start() {
   ASSERT_FALSE(running_);
   auto socket = transport::Socket::Create(context_, transport::SocketType::kRouter);
@@ -87,7 +92,7 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
       const uint64_t actor = in->hello().actor_id();
       ack->set_actor_id(actor);
       ack->set_accepted(!refuse_hello_);
-      if (refuse_hello_) ack->set_error("refused for the test");
+      if (refuse_hello_) ack->set_error(refusal_error_);
       ack->set_sequence(highest_[actor]);
       uint64_t next_trial = 0;
       for (const auto& b : stored_) {
@@ -112,7 +117,7 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
         answered_.insert(b.sequence());
         if (refuse_.count(b.sequence())) {
           ack->set_accepted(false);
-          ack->set_error("refused for the test");
+          ack->set_error(refusal_error_);
         } else {
           ack->set_accepted(true);
           stored_.push_back(b);

@@ -33,6 +33,8 @@ class FakeLearner {
   void set_acking(bool on) { acking_ = on; }
   void DropAcks(int n) { drop_acks_ = n; }  // store the next n batches but send no ack for them
   void RefuseSequence(uint64_t sequence);
+  // The error text of refusing Acks (default "refused for the test").
+  void set_refusal_error(const std::string& error);
   void set_refuse_hello(bool on) { refuse_hello_ = on; }
   // Before answering the next n batches: two undecodable messages and an Ack of a sequence
   // nobody sent.
@@ -68,6 +70,7 @@ class FakeLearner {
 
   mutable std::mutex mu_;
   std::set<uint64_t> refuse_;
+  std::string refusal_error_ = "refused for the test";
   std::map<uint64_t, uint64_t> highest_;  // per actor id: highest sequence answered
   std::vector<proto::TransitionBatch> stored_;
   std::vector<uint64_t> arrivals_;

@@ -1,9 +1,8 @@
 // The learner's ingest over real sockets (an in-process Learner on TCP loopback): each kind of bad
 // input is refused with a reason, counted, and leaves the dataset log valid and without it;
-// duplicates are acknowledged and stored once; the Hello ack carries the cursors after a restart.
+// duplicates are acknowledged and stored once; the Hello ack carries the cursors after a restart;
+// strings from the network cannot forge log lines.
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ringbuffer_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <fstream>
 #include <limits>
@@ -15,11 +14,14 @@
 #include "learner/learner.h"
 #include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
+#include "tests/testing/log_capture.h"
 #include "tests/testing/status.h"
 
 namespace mimic::learner {
 namespace {
 
+using test::KeyValues;
+using test::LogCapture;
 using test::TempDir;
 using testing::FakeActor;
 using testing::MakeBatch;
@@ -448,29 +450,8 @@ TEST_F(IngestTest, ATornTailIsCutAndIngestGoesOn) {
   EXPECT_EQ(ReadLog(LogPath()).size(), 20u);
 }
 
-// Captures the learner's log lines (it logs through spdlog's default logger).
-class LogCapture {
- public:
-  LogCapture() : sink_(std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(10000)) {
-    previous_ = spdlog::default_logger();
-    auto logger = std::make_shared<spdlog::logger>("capture", sink_);
-    logger->set_pattern("%v");
-    spdlog::set_default_logger(logger);
-  }
-  ~LogCapture() { spdlog::set_default_logger(previous_); }
-  std::string Lines() const {
-    std::string all;
-    for (const std::string& line : sink_->last_formatted()) all += line;
-    return all;
-  }
-
- private:
-  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_;
-  std::shared_ptr<spdlog::logger> previous_;
-};
-
 TEST_F(IngestTest, LogsEveryRefusalAndPeriodicIngestStats) {
-  LogCapture capture;
+  LogCapture capture("learner");
   LearnerOptions o = testing::FastOptions(dir_.path());
   o.stats_every_s = 0.05;
   Open(o);
@@ -482,7 +463,7 @@ TEST_F(IngestTest, LogsEveryRefusalAndPeriodicIngestStats) {
   EXPECT_TRUE(actor.Deliver(MakeBatch(2, 1, 30)).duplicate());
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   Close();
-  const std::string lines = capture.Lines();
+  const std::string lines = capture.Text();
   EXPECT_NE(lines.find("event=refused reason=non_finite_feature actor=2 sequence=2 detail="),
             std::string::npos)
       << lines;
@@ -492,7 +473,7 @@ TEST_F(IngestTest, LogsEveryRefusalAndPeriodicIngestStats) {
 }
 
 TEST_F(IngestTest, AFloodOfRefusalsIsLoggedAtARateButAllAccountedFor) {
-  LogCapture capture;
+  LogCapture capture("learner");
   Open();
   FakeActor& actor = Connect(1);
   auto bad = MakeBatch(1, 1, 2);
@@ -501,7 +482,7 @@ TEST_F(IngestTest, AFloodOfRefusalsIsLoggedAtARateButAllAccountedFor) {
   for (int i = 0; i < 50; ++i) ASSERT_TRUE(actor.NextAck().has_value());
   EXPECT_EQ(Refused("action_range"), 50u);
   Close();
-  const std::string lines = capture.Lines();
+  const std::string lines = capture.Text();
   size_t logged = 0;
   for (size_t at = lines.find("event=refused reason="); at != std::string::npos;
        at = lines.find("event=refused reason=", at + 1)) {
@@ -509,6 +490,62 @@ TEST_F(IngestTest, AFloodOfRefusalsIsLoggedAtARateButAllAccountedFor) {
   }
   EXPECT_EQ(logged, 20u);
   EXPECT_NE(lines.find("event=refused_unlogged count=30"), std::string::npos) << lines;
+}
+
+TEST_F(IngestTest, StringsFromTheNetworkCannotForgeLogLines) {
+  const std::string forged_role =
+      "actor\n2026-12-12T08:00:00.000 level=critical daemon=learner event=exit status=forged";
+  const std::string forged_host = "h0st role=admin\r\nevent=hello actor=99 x=\"y\"\\";
+  const std::string forged_evaluator = "eval\nlevel=critical event=exit status=forged2 \x01\x7f";
+  LogCapture capture("learner");
+  LearnerOptions o = testing::FastOptions(dir_.path());
+  o.reports_endpoint = "tcp://127.0.0.1:*";
+  Open(o);
+  FakeActor actor(context_, learner_->ingest_endpoint());
+  proto::ActorToLearner hello = testing::HelloMessage(3);
+  hello.mutable_hello()->set_role(forged_role);
+  hello.mutable_hello()->set_host(forged_host);
+  actor.Send(hello);
+  auto ack = actor.NextAck();
+  ASSERT_TRUE(ack.has_value());
+
+  auto push = transport::Socket::Create(context_, transport::SocketType::kPush);
+  ASSERT_OK(push);
+  ASSERT_OK(push->Connect(learner_->reports_endpoint()));
+  proto::EvalReport report;
+  report.set_schema_version(proto::kSchemaVersion);
+  report.set_snapshot_version(4);
+  report.set_trials(10);
+  report.set_evaluator_id(forged_evaluator);
+  std::string bytes;
+  ASSERT_OK(proto::Encode(report, &bytes));
+  ASSERT_OK(push->Send({bytes}, transport::Wait::kBlock));
+  for (int i = 0; i < 250 && learner_->counters().reports < 1; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(learner_->counters().reports, 1u);
+  Close();
+
+  std::vector<std::string> hellos, reports;
+  for (const std::string& line : capture.Lines()) {
+    // Every line is one of the learner's: its own timestamp and level first.
+    EXPECT_EQ(line.find(" level="), 23u) << line;
+    EXPECT_NE(test::KeyValues(line)["level"], "critical") << line;  // read as a parser would
+    if (line.find("event=hello") != std::string::npos) hellos.push_back(line);
+    if (line.find("event=report") != std::string::npos) reports.push_back(line);
+  }
+  ASSERT_EQ(hellos.size(), 1u);
+  ASSERT_EQ(reports.size(), 1u);
+  // The values read back are the strings sent, and they added no key of their own.
+  auto kv = KeyValues(hellos[0]);
+  EXPECT_EQ(kv["role"], forged_role) << hellos[0];
+  EXPECT_EQ(kv["host"], forged_host) << hellos[0];
+  EXPECT_EQ(kv["actor"], "3") << hellos[0];
+  EXPECT_FALSE(kv.contains("status")) << hellos[0];
+  EXPECT_FALSE(kv.contains("x")) << hellos[0];
+  kv = KeyValues(reports[0]);
+  EXPECT_EQ(kv["evaluator"], forged_evaluator) << reports[0];
+  EXPECT_FALSE(kv.contains("status")) << reports[0];
 }
 
 }  // namespace
