@@ -54,6 +54,8 @@ Status Validate(const ActorToLearner& m) {
     case ActorToLearner::kHeartbeat:
       return CheckVersion(m.heartbeat().schema_version(),
                           [] { return "ActorToLearner.heartbeat"; });
+    case ActorToLearner::kBye:
+      return CheckVersion(m.bye().schema_version(), [] { return "ActorToLearner.bye"; });
     case ActorToLearner::BODY_NOT_SET:
       break;
   }
@@ -100,6 +102,10 @@ Status Validate(const Checkpoint& m) {
   return Status::Ok();
 }
 
+Status Validate(const ActorIdState& m) {
+  return CheckVersion(m.schema_version(), [] { return "ActorIdState"; });
+}
+
 template <typename Message>
 Status Encode(const Message& message, std::string* out, size_t max_bytes) {
   MIMIC_RETURN_IF_ERROR(Validate(message));
@@ -137,6 +143,7 @@ MIMIC_CODEC_INSTANTIATE(EvalReport)
 MIMIC_CODEC_INSTANTIATE(TransitionBatch)
 MIMIC_CODEC_INSTANTIATE(DatasetRecord)
 MIMIC_CODEC_INSTANTIATE(Checkpoint)
+MIMIC_CODEC_INSTANTIATE(ActorIdState)
 #undef MIMIC_CODEC_INSTANTIATE
 
 const char* BodyName(const ActorToLearner& m) {
@@ -147,6 +154,8 @@ const char* BodyName(const ActorToLearner& m) {
       return "batch";
     case ActorToLearner::kHeartbeat:
       return "heartbeat";
+    case ActorToLearner::kBye:
+      return "bye";
     case ActorToLearner::BODY_NOT_SET:
       break;
   }

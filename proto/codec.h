@@ -12,8 +12,8 @@
 // receiver; this layer only guarantees the envelope.
 //
 // Supported message types: ActorToLearner, LearnerToActor, WeightSnapshot, EvalReport,
-// TransitionBatch (recorded streams), DatasetRecord and Checkpoint (files). Encode/Decode of any
-// other type does not link.
+// TransitionBatch (recorded streams), DatasetRecord, Checkpoint and ActorIdState (files).
+// Encode/Decode of any other type does not link.
 //
 // Thread safety: all functions are reentrant.
 #pragma once
@@ -43,6 +43,7 @@ Status Validate(const EvalReport& message);
 Status Validate(const TransitionBatch& message);
 Status Validate(const DatasetRecord& message);
 Status Validate(const Checkpoint& message);
+Status Validate(const ActorIdState& message);
 
 // Validates message and serializes it into *out (replacing its contents); kInvalidArgument when it
 // is invalid or its encoding exceeds max_bytes.
@@ -63,7 +64,7 @@ Result<Message> Decode(std::string_view bytes, size_t max_bytes = kMaxMessageByt
   return m;
 }
 
-// "hello", "batch", "heartbeat", or "none": for log lines.
+// "hello", "batch", "heartbeat", "bye", or "none": for log lines.
 const char* BodyName(const ActorToLearner& message);
 // "ack" or "none".
 const char* BodyName(const LearnerToActor& message);
