@@ -1,7 +1,9 @@
-# learner: ingest (validation, dedupe, dataset log, acks), training (trainer, snapshots,
-# checkpoints), the state folder that holds their files, and the thin mimic-learner executable.
+# learner: ingest (validation, sessions and sequence windows, dedupe, dataset log, acks), training
+# (trainer, snapshots, checkpoints), the dataset's capacity, the state folder that holds their
+# files, and the thin mimic-learner executable.
 add_library(mimic_learner
-  options.cc validation.cc state_folder.cc ingest.cc training.cc learner.cc huge_pages.cc)
+  options.cc capacity.cc validation.cc sessions.cc state_folder.cc ingest.cc training.cc learner.cc
+  huge_pages.cc)
 target_link_libraries(mimic_learner PUBLIC mimic_env mimic_storage mimic_transport mimic_net mimic_features
                       mimic_world mimic_core mimic_proto nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/core/logging.h"
+#include "common/env/task.h"
 #include "proto/codec.h"
 
 namespace mimic::learner {
@@ -18,6 +19,10 @@ using transport::Wait;
 
 constexpr int kRefusalLinesPerSecond = 20;
 constexpr std::chrono::milliseconds kPollTimeout{50};
+// How often lapsed sessions are looked for (they may outlive the timeout by this much).
+constexpr std::chrono::seconds kExpiryEvery{1};
+// Lapsed sessions logged one by one per sweep; the rest are summed in one line.
+constexpr size_t kLapsedLinesPerSweep = 20;
 
 // The codec's error names what is wrong; the reason is the short kind of it.
 std::string DecodeReason(const Status& st) {
@@ -29,6 +34,27 @@ std::string DecodeReason(const Status& st) {
 
 double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
+}
+
+// "host=alpha pid=123", both as log values.
+std::string PeerName(const Peer& peer) {
+  return "host=" + LogValue(peer.host) + " pid=" + std::to_string(peer.pid);
+}
+
+const char* OutcomeName(SessionTable::Outcome outcome) {
+  switch (outcome) {
+    case SessionTable::Outcome::kOpened:
+      return "opened";
+    case SessionTable::Outcome::kResumed:
+      return "resumed";
+    case SessionTable::Outcome::kTakenOver:
+      return "taken_over";
+    case SessionTable::Outcome::kConflict:
+      return "conflict";
+    case SessionTable::Outcome::kFull:
+      return "full";
+  }
+  return "?";
 }
 
 nlohmann::json ReportJson(const proto::EvalReport& r) {
@@ -52,15 +78,20 @@ nlohmann::json ReportJson(const proto::EvalReport& r) {
 }  // namespace
 
 Ingest::Ingest(const IngestOptions& options, const StateFolder* folder, storage::DatasetLog* log,
-               net::Dataset* dataset, std::unordered_map<uint64_t, uint64_t> next_trial_ids,
-               transport::Socket router, std::optional<transport::Socket> reports)
+               net::Dataset* dataset, IngestState state, transport::Socket router,
+               std::optional<transport::Socket> reports)
     : options_(options),
       folder_(folder),
       log_(log),
       dataset_(dataset),
       router_(std::move(router)),
       reports_(std::move(reports)),
-      next_trial_(std::move(next_trial_ids)) {
+      clock_(options.clock != nullptr ? options.clock : Clock::Steady()),
+      sessions_(options.sessions),
+      last_expiry_(clock_->Now()),
+      stored_(std::move(state.stored)),
+      next_trial_(std::move(state.next_trial_ids)),
+      last_assigned_actor_id_(state.last_assigned_actor_id) {
   router_item_ = poller_.Add(router_);
   if (reports_) reports_item_ = poller_.Add(*reports_);
   group_.resize(static_cast<size_t>(options_.max_group_batches));
@@ -138,12 +169,18 @@ Status Ingest::Serve(const std::atomic<bool>& stop) {
     const auto now = std::chrono::steady_clock::now();
     RollRefusalWindow(now);
     MaybeLogStats(now);
+    if (const Clock::TimePoint t = clock_->Now(); t - last_expiry_ >= kExpiryEvery) {
+      ExpireSessions(t);
+      last_expiry_ = t;
+    }
   }
   RollRefusalWindow(std::chrono::steady_clock::time_point::max());
   return failure_;
 }
 
 void Ingest::HandleMessage(const Message& message) {
+  // Whatever a connection sends, even garbage, shows its process is there.
+  if (!message.empty()) sessions_.Heard(std::string(message.frame(0)), clock_->Now());
   // ROUTER frames: routing id, then the one ActorToLearner payload.
   if (message.size() != 2) {
     std::string routing_id(message.frame(0));
@@ -162,8 +199,8 @@ void Ingest::HandleMessage(const Message& message) {
     if (reason == "schema_version" && decoded.has_batch()) {
       actor = decoded.batch().actor_id();
       sequence = decoded.batch().sequence();
-    } else if (auto s = sessions_.find(routing_id); s != sessions_.end()) {
-      actor = s->second;
+    } else if (const Session* session = sessions_.Find(routing_id)) {
+      actor = session->actor_id;
     }
     Refuse(&routing_id, actor, sequence, reason == "schema_version" && decoded.has_hello(),
            {reason, st.message()});
@@ -178,11 +215,14 @@ void Ingest::HandleMessage(const Message& message) {
       break;
     case proto::ActorToLearner::kHeartbeat:
       // Heartbeats are never answered, not even a misplaced one (an Ack would look like a
-      // batch's); it is only counted.
-      if (!sessions_.contains(routing_id)) {
+      // batch's); it is only counted. A good one has kept its session live above.
+      if (sessions_.Find(routing_id) == nullptr) {
         Refuse(nullptr, decoded.heartbeat().actor_id(), 0, false,
-               {"unknown_actor", "heartbeat before Hello on this connection"});
+               {"unknown_actor", "heartbeat without a session on this connection"});
       }
+      break;
+    case proto::ActorToLearner::kBye:
+      HandleBye(routing_id, decoded.bye());
       break;
     case proto::ActorToLearner::BODY_NOT_SET:
       break;  // the codec refuses it
@@ -191,52 +231,148 @@ void Ingest::HandleMessage(const Message& message) {
 
 void Ingest::HandleHello(const std::string& routing_id, const proto::Hello& hello) {
   if (auto refusal = CheckHello(hello, options_.expect)) {
-    sessions_.erase(routing_id);
+    sessions_.End(routing_id);  // a refused Hello leaves its connection without a session
+    PublishSessionCounts();
     Refuse(&routing_id, hello.actor_id(), 0, true, *refusal);
     return;
   }
-  // One connection per actor: a Hello on a new connection retires the actor's older ones (an
-  // actor renews its socket after an ack timeout), so the session table stays one per actor.
-  std::erase_if(sessions_, [&](const auto& session) {
-    return session.second == hello.actor_id() && session.first != routing_id;
-  });
-  sessions_[routing_id] = hello.actor_id();
-  spdlog::info("event=hello actor={} role={} host={} pid={} stored_sequence={}", hello.actor_id(),
-               LogValue(hello.role()), LogValue(hello.host()), hello.pid(),
-               log_->StagedSequence(hello.actor_id()));
+  const Peer peer{hello.host(), hello.pid(), hello.instance(), hello.role()};
+  const Clock::TimePoint now = clock_->Now();
+  uint64_t actor_id = hello.actor_id();
+  const Session* held = actor_id == 0 ? sessions_.FindProcess(peer) : nullptr;
+  // A process that asks again (its first reply was lost) gets the id it was given.
+  if (held != nullptr) actor_id = held->actor_id;
+  if ((actor_id == 0 || sessions_.FindActor(actor_id) == nullptr) &&
+      sessions_.size() >= sessions_.options().max_sessions) {
+    ExpireSessions(now);
+    if (sessions_.size() >= sessions_.options().max_sessions) {
+      Refuse(&routing_id, hello.actor_id(), 0, true,
+             {"sessions_full", std::to_string(sessions_.size()) +
+                                   " sessions are live, the most this learner keeps "
+                                   "(--max-sessions); try again once one ends or lapses"});
+      return;
+    }
+  }
+  const bool assigned = actor_id == 0;
+  if (assigned) {
+    actor_id = AssignActorId();
+    if (actor_id == 0) {
+      Refuse(&routing_id, 0, 0, true, {"actor_id", "no actor id is left to assign"});
+      return;
+    }
+  }
+  const uint64_t stored = log_->StagedSequence(actor_id);
+  SessionTable::OpenResult opened = sessions_.Open(routing_id, actor_id, peer, stored, now);
+  PublishSessionCounts();
+  if (opened.outcome == SessionTable::Outcome::kFull) {
+    // Checked above; kept so a table that fills another way still refuses rather than crashes.
+    Refuse(&routing_id, hello.actor_id(), 0, true,
+           {"sessions_full",
+            std::to_string(sessions_.size()) + " sessions are live (--max-sessions)"});
+    return;
+  }
+  if (opened.outcome == SessionTable::Outcome::kConflict) {
+    const Session& live = opened.previous;
+    Refuse(&routing_id, actor_id, 0, true,
+           {"session_conflict",
+            "actor " + std::to_string(actor_id) + " has a live session from " +
+                PeerName(live.peer) + " (heard " +
+                std::to_string(
+                    std::chrono::duration_cast<std::chrono::milliseconds>(now - live.last_heard)
+                        .count()) +
+                " ms ago; a session lapses after " +
+                std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   sessions_.options().timeout)
+                                   .count()) +
+                " ms without a message); this Hello came from " + PeerName(peer) +
+                ": give each actor its own --actor-id, or none to have the learner assign one"});
+    return;
+  }
+  if (opened.outcome == SessionTable::Outcome::kTakenOver) {
+    spdlog::warn(
+        "event=session_taken_over actor={} session={} {} from_session={} from_{} "
+        "silent_ms={}",
+        actor_id, opened.session->id, PeerName(peer), opened.previous.id,
+        PeerName(opened.previous.peer),
+        std::chrono::duration_cast<std::chrono::milliseconds>(now - opened.previous.last_heard)
+            .count());
+  }
+  if (assigned) {
+    std::lock_guard lock(mu_);
+    ++counters_.actor_ids_assigned;
+  }
+  spdlog::info(
+      "event=hello actor={} role={} host={} pid={} stored_sequence={} session={} "
+      "session_start={} assigned={}",
+      actor_id, LogValue(hello.role()), LogValue(hello.host()), hello.pid(), stored,
+      opened.session->id, OutcomeName(opened.outcome), assigned);
   Reply reply;
   reply.routing_id = routing_id;
   reply.hello = true;
-  reply.actor_id = hello.actor_id();
+  reply.actor_id = actor_id;
+  reply.session_id = opened.session->id;
   replies_.push_back(std::move(reply));
 }
 
 void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& message) {
   const proto::TransitionBatch& batch = message.batch();
-  const auto session = sessions_.find(routing_id);
-  if (session == sessions_.end()) {
+  Session* session = sessions_.Find(routing_id);
+  if (session == nullptr) {
+    // The actor says Hello again on a fresh connection and resends (actor/delivery.h).
     Refuse(&routing_id, batch.actor_id(), batch.sequence(), false,
-           {"unknown_actor", "no Hello on this connection before the batch"});
+           {"unknown_actor",
+            "no session on this connection (no Hello before the batch, or the session ended or "
+            "lapsed): say Hello again"});
     return;
   }
-  if (session->second != batch.actor_id()) {
+  if (session->actor_id != batch.actor_id()) {
     Refuse(&routing_id, batch.actor_id(), batch.sequence(), false,
            {"actor_mismatch", "batch.actor_id " + std::to_string(batch.actor_id()) +
-                                  " is not the Hello's " + std::to_string(session->second)});
+                                  " is not the session's " + std::to_string(session->actor_id)});
+    return;
+  }
+  const uint64_t actor = batch.actor_id(), sequence = batch.sequence();
+  if (sequence == 0) {
+    Refuse(&routing_id, actor, 0, false, {"sequence", "batch.sequence is 0; sequences start at 1"});
     return;
   }
   Reply reply;
   reply.routing_id = routing_id;
-  reply.actor_id = batch.actor_id();
-  reply.sequence = batch.sequence();
-  if (batch.sequence() != 0 && batch.sequence() <= log_->StagedSequence(batch.actor_id())) {
-    // Delivery is at least once: a resent batch is acknowledged again, stored once.
-    reply.duplicate = true;
-    replies_.push_back(std::move(reply));
-    std::lock_guard lock(mu_);
-    ++counters_.duplicates;
-    return;
+  reply.actor_id = actor;
+  reply.sequence = sequence;
+  reply.session_id = session->id;
+  const uint64_t stored = log_->StagedSequence(actor);
+  const uint64_t window = options_.expect.sequence_window;
+  switch (Admit(sequence, stored, stored_.Contains(actor, sequence), session->cursor, window)) {
+    case Admission::kDuplicate: {
+      // Delivery is at least once: a resent batch is acknowledged again, stored once.
+      reply.duplicate = true;
+      replies_.push_back(std::move(reply));
+      std::lock_guard lock(mu_);
+      ++counters_.duplicates;
+      return;
+    }
+    case Admission::kBehind:
+      Refuse(&routing_id, actor, sequence, false,
+             {"sequence_behind", "batch " + std::to_string(sequence) + " of actor " +
+                                     std::to_string(actor) + " is at or below its stored cursor " +
+                                     std::to_string(stored) +
+                                     " but was never stored (refused or skipped earlier); the "
+                                     "log takes each actor's batches in ascending order only"});
+      return;
+    case Admission::kOutOfWindow:
+      Refuse(&routing_id, actor, sequence, false,
+             {"sequence_out_of_window",
+              "batch " + std::to_string(sequence) + " of actor " + std::to_string(actor) +
+                  " is more than " + std::to_string(window) + " above the session's cursor " +
+                  std::to_string(std::max(stored, session->cursor)) +
+                  " (--sequence-window); a restarted actor goes on from the Hello's sequence"});
+      return;
+    case Admission::kAdmit:
+      break;
   }
+  // From here the sequence is answered, stored or refused: the window moves past it.
+  session->cursor = std::max(session->cursor, sequence);
   if (auto refusal = CheckBatch(batch, options_.expect)) {
     Refuse(&routing_id, batch.actor_id(), batch.sequence(), false, *refusal);
     return;
@@ -247,10 +383,12 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
   if (after > dataset_->capacity()) {
     Refuse(&routing_id, batch.actor_id(), batch.sequence(), false,
            {"dataset_full", "the dataset holds its capacity of " +
-                                std::to_string(dataset_->capacity()) + " tuples"});
+                                std::to_string(dataset_->capacity()) +
+                                " tuples; a learner with a larger --capacity or --memory-budget "
+                                "takes more"});
     return;
   }
-  const uint64_t actor = batch.actor_id(), sequence = batch.sequence();
+  const bool stores = batch.transitions_size() > 0;  // an empty batch leaves no record
   Status st = log_->Stage(batch);
   if (st.code() == Status::Code::kOutOfRange) {
     // The group is full in bytes: commit it without this message (at index staged_), then
@@ -270,8 +408,67 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
     failure_ = st;
     return;
   }
+  if (stores) stored_.Add(actor, sequence);
   ++staged_;
   replies_.push_back(std::move(reply));
+}
+
+void Ingest::HandleBye(const std::string& routing_id, const proto::Bye& bye) {
+  const Session* session = sessions_.Find(routing_id);
+  if (session == nullptr) {
+    // Nothing to end; like a heartbeat, not answered.
+    Refuse(nullptr, bye.actor_id(), 0, false,
+           {"unknown_actor", "Bye without a session on this connection"});
+    return;
+  }
+  Reply reply;
+  reply.routing_id = routing_id;
+  reply.actor_id = session->actor_id;
+  reply.session_id = session->id;
+  reply.session_ended = true;
+  spdlog::info("event=bye actor={} session={} {}", session->actor_id, session->id,
+               PeerName(session->peer));
+  sessions_.End(routing_id);
+  PublishSessionCounts();
+  replies_.push_back(std::move(reply));
+}
+
+uint64_t Ingest::AssignActorId() {
+  uint64_t id = last_assigned_actor_id_;
+  do {
+    ++id;
+  } while (id != 0 && (id == env::kEvaluationStream || stored_.Knows(id) ||
+                       sessions_.FindActor(id) != nullptr));
+  if (id == 0) return 0;  // every id above the last assigned one is taken
+  last_assigned_actor_id_ = id;
+  actor_ids_dirty_ = true;
+  return id;
+}
+
+void Ingest::ExpireSessions(Clock::TimePoint now) {
+  const std::vector<Session> lapsed = sessions_.Expire(now);
+  if (lapsed.empty()) return;
+  for (size_t i = 0; i < lapsed.size() && i < kLapsedLinesPerSweep; ++i) {
+    const Session& s = lapsed[i];
+    spdlog::info("event=session_lapsed actor={} session={} {} silent_ms={}", s.actor_id, s.id,
+                 PeerName(s.peer),
+                 std::chrono::duration_cast<std::chrono::milliseconds>(now - s.last_heard).count());
+  }
+  if (lapsed.size() > kLapsedLinesPerSweep) {
+    spdlog::info("event=sessions_lapsed count={} unlogged={} live={}", lapsed.size(),
+                 lapsed.size() - kLapsedLinesPerSweep, sessions_.size());
+  }
+  {
+    std::lock_guard lock(mu_);
+    counters_.sessions_lapsed += lapsed.size();
+  }
+  PublishSessionCounts();
+}
+
+void Ingest::PublishSessionCounts() {
+  std::lock_guard lock(mu_);
+  counters_.sessions = sessions_.size();
+  counters_.session_routes = sessions_.routes();
 }
 
 void Ingest::HandleReport(const Message& message) {
@@ -326,6 +523,7 @@ void Ingest::Refuse(const std::string* routing_id, uint64_t actor_id, uint64_t s
   if (routing_id == nullptr) return;
   Reply reply;
   reply.routing_id = *routing_id;
+  if (const Session* session = sessions_.Find(*routing_id)) reply.session_id = session->id;
   reply.hello = hello;
   reply.actor_id = actor_id;
   reply.sequence = sequence;
@@ -336,6 +534,18 @@ void Ingest::Refuse(const std::string* routing_id, uint64_t actor_id, uint64_t s
 
 void Ingest::CommitGroup() {
   if (staged_ == 0 && replies_.empty()) return;
+  if (actor_ids_dirty_) {
+    // Before any Ack names an assigned id: after a crash it is never handed out again.
+    if (Status st = folder_->WriteLastAssignedActorId(last_assigned_actor_id_); !st.ok()) {
+      spdlog::error("event=actor_ids_write_failed path={} error={}", LogValue(folder_->actor_ids()),
+                    LogValue(st.ToString()));
+      failure_ = st;
+      staged_ = 0;
+      replies_.clear();
+      return;
+    }
+    actor_ids_dirty_ = false;
+  }
   if (Status st = log_->Commit(); !st.ok()) {
     // Nothing of the group is on disk (the log rolled it back) and nothing was acknowledged.
     spdlog::error("event=commit_failed batches={} error={}", staged_, LogValue(st.ToString()));
@@ -427,7 +637,15 @@ void Ingest::SendReplies() {
     ack.set_duplicate(r.duplicate);
     ack.set_error(r.error);
     ack.set_dataset_size(log_->record_count());
+    ack.set_session_id(r.session_id);
+    ack.set_session_ended(r.session_ended);
+    if (r.hello) {
+      ack.set_session_timeout_ms(static_cast<uint32_t>(
+          std::chrono::duration_cast<std::chrono::milliseconds>(sessions_.options().timeout)
+              .count()));
+    }
     if (r.hello && r.accepted) {
+      ack.set_sequence_window(options_.expect.sequence_window);
       // Everything before the Hello in this connection's stream is committed by now.
       ack.set_sequence(log_->CommittedSequence(r.actor_id));
       auto next = next_trial_.find(r.actor_id);
@@ -455,12 +673,10 @@ void Ingest::MaybeLogStats(std::chrono::steady_clock::time_point now) {
   const double elapsed = Seconds(now - last_stats_);
   if (elapsed < options_.stats_every_s) return;
   IngestCounters c = counters();
-  std::unordered_map<uint64_t, bool> actors;
-  for (const auto& [routing_id, actor] : sessions_) actors[actor] = true;
   spdlog::info(
       "event=ingest tuples={} tuples_per_s={:.0f} actors={} refused={} duplicates={} batches={} "
       "commits={} dataset={} acks_lost={}",
-      c.tuples, static_cast<double>(c.tuples - last_stats_tuples_) / elapsed, actors.size(),
+      c.tuples, static_cast<double>(c.tuples - last_stats_tuples_) / elapsed, sessions_.size(),
       c.refused, c.duplicates, c.batches, c.commits, log_->record_count(), c.acks_lost);
   last_stats_ = now;
   last_stats_tuples_ = c.tuples;

@@ -7,9 +7,14 @@
 // it was acknowledged, so Run returns the error and the learner exits; actors resend after the
 // restart.
 //
-// Message order per connection (proto/mimic.proto): Hello first; a batch from a connection that
-// has not said Hello, or whose actor id is not the Hello's, is refused as unknown_actor or
-// actor_mismatch.
+// Message order per connection (proto/mimic.proto): Hello first, which opens (or resumes) the
+// actor id's session (learner/sessions.h: one live session per actor id, refused to any other
+// process as session_conflict; released on Bye or after the session timeout); a batch from a
+// connection without a session, or whose actor id is not the session's, is refused as
+// unknown_actor or actor_mismatch. A batch's sequence must lie in the window above its session's
+// cursor (sequence_out_of_window otherwise), and "duplicate" is answered only for a batch the log
+// holds (sequence_behind for one below the cursor that it does not). A Hello with actor id 0 is
+// given a free id, persisted in the state folder before the Hello's Ack goes out.
 //
 // Thread safety: Run is called by one thread (which then owns the sockets and the log; a feeder
 // thread it starts is the Dataset's one writer); committed(), counters() and refusals() may be
@@ -28,10 +33,12 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/core/clock.h"
 #include "common/core/status.h"
 #include "common/net/dataset.h"
 #include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
+#include "learner/sessions.h"
 #include "learner/state_folder.h"
 #include "learner/validation.h"
 #include "proto/mimic.pb.h"
@@ -39,7 +46,9 @@
 namespace mimic::learner {
 
 struct IngestOptions {
-  Expectations expect;
+  Expectations expect;  // expect.sequence_window is the window batches are admitted in
+  SessionOptions sessions;
+  Clock* clock = nullptr;                // what sessions lapse by (null: Clock::Steady())
   size_t max_message_bytes = 64u << 20;  // larger messages are refused as oversized
   int max_group_batches = 256;           // batches staged before a commit, at most
   uint64_t max_group_bytes = 8u << 20;   // staged bytes that end a drain early
@@ -54,18 +63,31 @@ struct IngestCounters {
   uint64_t commits = 0;     // group commits (fdatasyncs)
   uint64_t acks_lost = 0;   // replies that could not be sent (peer gone or not reading)
   uint64_t reports = 0;     // EvalReports received
+  uint64_t sessions = 0;    // live sessions now
+  uint64_t session_routes = 0;   // routing ids with a session now (the same number, another map)
+  uint64_t sessions_lapsed = 0;  // sessions released after the timeout
+  uint64_t actor_ids_assigned = 0;
+};
+
+// What the Learner read from its state folder for ingest.
+struct IngestState {
+  // Per actor: one past the highest trial id in the log.
+  std::unordered_map<uint64_t, uint64_t> next_trial_ids;
+  // Per actor: the batch sequences in the log.
+  StoredBatches stored;
+  // The last actor id assigned to a Hello without one (actor_ids.pb).
+  uint64_t last_assigned_actor_id = 0;
 };
 
 class Ingest {
  public:
   // router: bound ROUTER for actors; reports: bound PULL or nullopt (EvalReports are appended to
-  // the folder's reports.jsonl). next_trial_ids: per actor, one past the highest trial id in the
-  // log (the Learner reads it from the log at open).
-  // REQUIRES folder, log and dataset outlive this object, and dataset holds exactly the log's
-  // records.
+  // the folder's reports.jsonl). state: what the log and the folder hold (the Learner reads it at
+  // open). REQUIRES folder, log and dataset outlive this object, and dataset and state hold
+  // exactly the log's records.
   Ingest(const IngestOptions& options, const StateFolder* folder, storage::DatasetLog* log,
-         net::Dataset* dataset, std::unordered_map<uint64_t, uint64_t> next_trial_ids,
-         transport::Socket router, std::optional<transport::Socket> reports);
+         net::Dataset* dataset, IngestState state, transport::Socket router,
+         std::optional<transport::Socket> reports);
 
   // Serves until stop is set (checked at least every 50 ms), then returns OK with everything
   // drained so far committed and acknowledged. Returns the error of a failed commit (nothing
@@ -83,14 +105,23 @@ class Ingest {
     bool hello = false;  // a Hello's ack: cursor and next trial id are filled in at send time
     uint64_t actor_id = 0;
     uint64_t sequence = 0;
+    uint64_t session_id = 0;
     bool accepted = true;
     bool duplicate = false;
+    bool session_ended = false;  // a Bye's ack
     std::string error;
   };
 
   void HandleMessage(const transport::Message& message);
   void HandleHello(const std::string& routing_id, const proto::Hello& hello);
   void HandleBatch(const std::string& routing_id, proto::ActorToLearner& message);
+  void HandleBye(const std::string& routing_id, const proto::Bye& bye);
+  // A free actor id above the last assigned one (none with a session or in the log, never the
+  // evaluations' stream); 0 when none is left.
+  uint64_t AssignActorId();
+  // Releases lapsed sessions (and logs them).
+  void ExpireSessions(Clock::TimePoint now);
+  void PublishSessionCounts();
   void HandleReport(const transport::Message& message);
   // Counts, logs (rate-limited) and, when there is a peer, queues a refusing Ack.
   void Refuse(const std::string* routing_id, uint64_t actor_id, uint64_t sequence, bool hello,
@@ -118,8 +149,13 @@ class Ingest {
   transport::Poller poller_;
   size_t router_item_ = 0, reports_item_ = 0;
 
-  std::unordered_map<std::string, uint64_t> sessions_;   // routing id -> actor id (from Hello)
+  Clock* const clock_;
+  SessionTable sessions_;
+  Clock::TimePoint last_expiry_;
+  StoredBatches stored_;                                 // actor id -> sequences in the log
   std::unordered_map<uint64_t, uint64_t> next_trial_;    // actor id -> next trial id
+  uint64_t last_assigned_actor_id_ = 0;
+  bool actor_ids_dirty_ = false;  // an id was assigned since actor_ids.pb was last written
   std::vector<proto::ActorToLearner> group_;             // decoded messages; [0, staged_) staged
   // The last committed group, being copied into the Dataset by the feeder thread.
   std::mutex feed_mu_;

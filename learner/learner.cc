@@ -10,6 +10,7 @@
 
 #include "common/core/logging.h"
 #include "common/env/proto_enums.h"
+#include "learner/capacity.h"
 
 namespace mimic::learner {
 namespace {
@@ -42,8 +43,14 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   if (!folder.ok()) return folder.status();
   l->folder_ = std::make_unique<StateFolder>(std::move(*folder));
 
-  std::unordered_map<uint64_t, uint64_t> next_trial;
-  MIMIC_RETURN_IF_ERROR(l->OpenDataset(&next_trial));
+  std::string capacity_source;
+  auto capacity = options.DatasetCapacity(&capacity_source);
+  if (!capacity.ok()) return capacity.status();
+  IngestState state;
+  MIMIC_RETURN_IF_ERROR(l->OpenDataset(*capacity, &state));
+  auto last_assigned = l->folder_->ReadLastAssignedActorId();
+  if (!last_assigned.ok()) return last_assigned.status();
+  state.last_assigned_actor_id = *last_assigned;
   auto checkpoint = l->folder_->ReadCheckpoint();
   if (!checkpoint.ok()) return checkpoint.status();
   if (checkpoint->has_value()) {
@@ -58,11 +65,16 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   ingest.expect.feature_size = options.Features().Size();
   ingest.expect.profile = options.ProtoProfile();
   ingest.expect.task = env::ToProto(options.task);
+  ingest.expect.sequence_window = options.sequence_window;
+  ingest.sessions.timeout = std::chrono::duration_cast<Clock::Duration>(
+      std::chrono::duration<double>(options.session_timeout_s));
+  ingest.sessions.max_sessions = options.max_sessions;
+  ingest.clock = options.clock;
   ingest.max_message_bytes = options.max_message_bytes;
   ingest.max_group_batches = options.max_group_batches;
   ingest.stats_every_s = options.stats_every_s;
   l->ingest_ = std::make_unique<Ingest>(ingest, l->folder_.get(), l->log_.get(), l->dataset_.get(),
-                                        std::move(next_trial), std::move(*sockets.router),
+                                        std::move(state), std::move(*sockets.router),
                                         std::move(sockets.reports));
   Ingest* ingest_ptr = l->ingest_.get();
   auto training =
@@ -74,21 +86,24 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
 
   spdlog::info(
       "event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
-      "network={} epochs={} min_samples={}",
-      options.dir, l->ingest_endpoint_, l->publish_endpoint_,
+      "network={} epochs={} min_samples={} capacity={} capacity_from={} bytes_per_tuple={} "
+      "session_timeout_s={} sequence_window={} last_assigned_actor_id={}",
+      LogValue(options.dir), l->ingest_endpoint_, l->publish_endpoint_,
       l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
       ingest.expect.feature_size,
       options.network == net::NetworkKind::kUnified ? "unified" : "separated", options.epochs,
-      options.min_samples);
+      options.min_samples, l->dataset_->capacity(), capacity_source,
+      BytesPerTuple(ingest.expect.feature_size), options.session_timeout_s, options.sequence_window,
+      *last_assigned);
   return l;
 }
 
-Status Learner::OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial) {
+Status Learner::OpenDataset(size_t capacity, IngestState* state) {
   // The dataset: every committed tuple of the log, in log order (index i of the log is sample i
   // of the Dataset, which the trainer's held-out split and epoch order depend on).
   const int feature_size = options_.Features().Size();
   const std::string path = folder_->dataset_log();
-  dataset_ = std::make_unique<net::Dataset>(feature_size, options_.capacity);
+  dataset_ = std::make_unique<net::Dataset>(feature_size, capacity);
   storage::DatasetLogOptions log_options;
   log_options.fsync = options_.fsync;
   auto log = storage::DatasetLog::Open(
@@ -100,14 +115,24 @@ Status Learner::OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial) 
               path + " holds tuples of " + std::to_string(t.features_size()) +
               " features; this learner (--task, --profile) takes " + std::to_string(feature_size));
         }
+        if (dataset_->size() >= dataset_->capacity()) {
+          return Status::FailedPrecondition(
+              path + " holds more tuples than the dataset's capacity of " +
+              std::to_string(dataset_->capacity()) +
+              "; give a larger --capacity or --memory-budget (the log is untouched)");
+        }
         if (Status st =
                 dataset_->Add(t.features().data(), static_cast<int>(t.action()), t.params().data());
             !st.ok()) {
           return Status::Corruption(path + ": record " + std::to_string(record.index()) + ": " +
                                     st.message());
         }
-        uint64_t& next = (*next_trial)[t.actor_id()];
+        uint64_t& next = state->next_trial_ids[t.actor_id()];
         next = std::max(next, t.trial_id() + 1);
+        // Records of one batch share its sequence; the log keeps each actor's ascending.
+        if (record.batch_sequence() > state->stored.Highest(t.actor_id())) {
+          state->stored.Add(t.actor_id(), record.batch_sequence());
+        }
         return Status::Ok();
       },
       folder_->fs());

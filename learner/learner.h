@@ -60,6 +60,7 @@ class Learner {
   std::map<std::string, uint64_t> refusals() const { return ingest_->refusals(); }
   CommitPoint committed() const { return ingest_->committed(); }
   size_t dataset_size() const { return dataset_->size(); }
+  size_t dataset_capacity() const { return dataset_->capacity(); }
   uint64_t snapshot_version() const { return training_->snapshot_version(); }
   bool training_done() const { return training_->done(); }
 
@@ -69,8 +70,9 @@ class Learner {
   };
 
   Learner() = default;
-  // The dataset log replayed into the in-memory Dataset; per actor, one past its last trial id.
-  Status OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial);
+  // The dataset log replayed into the in-memory Dataset of `capacity` tuples; per actor, one past
+  // its last trial id and its stored batch sequences.
+  Status OpenDataset(size_t capacity, IngestState* state);
   Status BindSockets(Sockets* out);
 
   LearnerOptions options_;

@@ -55,7 +55,21 @@ void AddFlags(CLI::App& app, Flags* f) {
       ->capture_default_str();
   app.add_flag("--exit-when-done", o.exit_when_done,
                "with --epochs: exit 0 after the final snapshot is published and written");
-  app.add_option("--capacity", o.capacity, "tuples the in-memory dataset can hold")
+  app.add_option("--capacity", o.capacity,
+                 "tuples the in-memory dataset can hold (0: what --memory-budget holds)")
+      ->capture_default_str();
+  app.add_option("--memory-budget", o.memory_budget,
+                 "bytes the dataset may take when --capacity is 0, e.g. 12GiB (0: half of "
+                 "MemTotal)")
+      ->transform(CLI::AsSizeValue(false))
+      ->capture_default_str();
+  app.add_option("--session-timeout", o.session_timeout_s,
+                 "seconds without a message after which an actor's session lapses")
+      ->capture_default_str();
+  app.add_option("--sequence-window", o.sequence_window,
+                 "batch sequences admitted above a session's cursor (at least the actors' --queue)")
+      ->capture_default_str();
+  app.add_option("--max-sessions", o.max_sessions, "actor sessions open at once, at most")
       ->capture_default_str();
   app.add_option("--stats-every", o.stats_every_s, "seconds between event=ingest lines")
       ->capture_default_str();

@@ -1,8 +1,11 @@
 #include "learner/options.h"
 
 #include <charconv>
+#include <cmath>
+#include <limits>
 
 #include "common/features/profile_proto.h"
+#include "learner/capacity.h"
 
 namespace mimic::learner {
 
@@ -39,13 +42,45 @@ Status LearnerOptions::Validate() const {
   }
   if (average_every < 1) return Status::InvalidArgument("--average-every must be >= 1");
   if (!(checkpoint_every_s >= 0)) return Status::InvalidArgument("--checkpoint-every must be >= 0");
-  if (capacity < 1) return Status::InvalidArgument("--capacity must be >= 1");
+  if (capacity > std::numeric_limits<uint32_t>::max()) {
+    return Status::InvalidArgument(
+        "--capacity must be at most 4294967295 (the trainer indexes "
+        "samples with 32 bits)");
+  }
+  if (!(session_timeout_s > 0 && session_timeout_s <= 86400)) {
+    return Status::InvalidArgument("--session-timeout must be in (0, 86400] seconds");
+  }
+  if (max_sessions < 1) return Status::InvalidArgument("--max-sessions must be >= 1");
+  if (sequence_window < 1) return Status::InvalidArgument("--sequence-window must be >= 1");
   if (max_group_batches < 1) return Status::InvalidArgument("max_group_batches must be >= 1");
   if (Status st = Features().Validate(); !st.ok()) return st;
   if (Status st = net::ValidateSpec(Network()); !st.ok()) {
     return Status::InvalidArgument("network: " + st.message());
   }
   return Status::Ok();
+}
+
+Result<size_t> LearnerOptions::DatasetCapacity(std::string* source) const {
+  std::string from = "--capacity";
+  uint64_t tuples = capacity;
+  if (tuples == 0) {
+    uint64_t budget = memory_budget;
+    from = "--memory-budget";
+    if (budget == 0) {
+      auto memory = MachineMemoryBytes();
+      if (!memory.ok()) {
+        return Status::FailedPrecondition("cannot size the dataset from the machine's memory (" +
+                                          memory.status().message() +
+                                          "): give --capacity or --memory-budget");
+      }
+      budget =
+          static_cast<uint64_t>(std::floor(static_cast<double>(*memory) * kDefaultMemoryShare));
+      from = "MemTotal/2";
+    }
+    tuples = CapacityFor(budget, Features().Size());
+  }
+  if (source != nullptr) *source = from;
+  return static_cast<size_t>(tuples);
 }
 
 Result<net::NetworkKind> ParseNetworkKind(std::string_view name) {

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/core/clock.h"
 #include "common/core/status.h"
 #include "common/env/task.h"
 #include "common/features/feature_extractor.h"
@@ -50,13 +51,26 @@ struct LearnerOptions {
   bool exit_when_done = false;    // with epochs > 0: stop after the final snapshot
 
   // Ingest.
-  size_t capacity = 100'000'000;        // tuples the in-memory dataset can hold
+  // Tuples the in-memory dataset can hold (at most 2^32 - 1); 0: as many as memory_budget holds
+  // (learner/capacity.h). Batches beyond it are refused as dataset_full.
+  size_t capacity = 0;
+  // Bytes the dataset may take when capacity is 0; 0: half of the machine's memory (MemTotal).
+  uint64_t memory_budget = 0;
+  // Sessions (learner/sessions.h): a session lapses after this long without a message from its
+  // connection (5 of the actors' 2 s heartbeats); at most max_sessions are open at once.
+  double session_timeout_s = 10;
+  size_t max_sessions = 10000;
+  // A batch's sequence is admitted up to this far above its session's cursor (16 times the
+  // actors' default --queue of 64; a Hello with a larger queue is refused).
+  uint64_t sequence_window = 1024;
   size_t max_message_bytes = 64u << 20;  // larger ActorToLearner messages are refused
   int max_group_batches = 256;           // batches staged before one group commit at most
   double stats_every_s = 5;              // seconds between event=ingest lines
   bool fsync = true;                     // only tests and benchmarks turn this off
   // The file system under every file of the state folder (null: POSIX). Tests inject faults here.
   storage::FileSystem* file_system = nullptr;
+  // The clock sessions lapse by (null: Clock::Steady()). Tests move a ManualClock.
+  Clock* clock = nullptr;
 
   // The feature layout the inputs follow (teammates and opponents follow from the task).
   features::FeatureSpec Features() const;
@@ -65,6 +79,9 @@ struct LearnerOptions {
   proto::FeatureProfile ProtoProfile() const;
   // kInvalidArgument naming the first bad field.
   Status Validate() const;
+  // capacity, or (when 0) what memory_budget holds, or half of MemTotal; where it came from in
+  // *source ("--capacity", "--memory-budget", "MemTotal/2") when not null.
+  Result<size_t> DatasetCapacity(std::string* source = nullptr) const;
 };
 
 // "unified" or "separated".

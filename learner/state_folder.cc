@@ -7,6 +7,11 @@
 #include "proto/codec.h"
 
 namespace mimic::learner {
+namespace {
+
+constexpr uint32_t kActorIdsContent = storage::ContentTag("AIDS");
+
+}  // namespace
 
 Result<StateFolder> StateFolder::Create(const std::string& dir, bool fsync,
                                         storage::FileSystem* fs) {
@@ -60,6 +65,27 @@ Status StateFolder::ReplaceTrainLog(const std::vector<std::string>& lines) const
 
 Status StateFolder::AppendReport(const nlohmann::json& line) const {
   return storage::AppendJsonLine(reports_log(), line, fs_);
+}
+
+Result<uint64_t> StateFolder::ReadLastAssignedActorId() const {
+  const std::string path = actor_ids();
+  auto bytes = storage::ReadFramedFile(path, kActorIdsContent, 1u << 16, fs_);
+  if (bytes.status().code() == Status::Code::kNotFound) return uint64_t{0};
+  if (!bytes.ok()) return bytes.status();
+  auto decoded = proto::Decode<proto::ActorIdState>(*bytes);
+  if (!decoded.ok()) return Status::Corruption(path + ": " + decoded.status().message());
+  return decoded->last_assigned();
+}
+
+Status StateFolder::WriteLastAssignedActorId(uint64_t id) const {
+  proto::ActorIdState state;
+  state.set_schema_version(proto::kSchemaVersion);
+  state.set_last_assigned(id);
+  std::string bytes;
+  MIMIC_RETURN_IF_ERROR(proto::Encode(state, &bytes));
+  storage::AtomicFileOptions o;
+  o.sync = fsync_;
+  return storage::WriteFramedFile(actor_ids(), kActorIdsContent, bytes, o, fs_);
 }
 
 proto::Checkpoint MakeCheckpoint(net::TrainerState state, const CommitPoint& committed,

@@ -6,6 +6,8 @@
 //   reports.jsonl         one JSON line per EvalReport received
 //   snapshots/latest.pb   the newest WeightSnapshot, replaced atomically
 //   snapshots/final.pb    the final one of a fixed-epoch run
+//   actor_ids.pb          the last actor id assigned to an actor that asked for one (record file
+//                         "AIDS" of one ActorIdState), replaced atomically
 //
 // The commit point: a checkpoint records how much of the dataset log it covers (records, bytes,
 // each actor's highest stored sequence). The log is the truth about what was acknowledged, so a
@@ -56,6 +58,7 @@ class StateFolder {
   std::string reports_log() const { return dir_ + "/reports.jsonl"; }
   std::string latest_snapshot() const { return dir_ + "/snapshots/latest.pb"; }
   std::string final_snapshot() const { return dir_ + "/snapshots/final.pb"; }
+  std::string actor_ids() const { return dir_ + "/actor_ids.pb"; }
   storage::FileSystem* fs() const { return fs_; }
   bool fsync() const { return fsync_; }
 
@@ -70,6 +73,13 @@ class StateFolder {
   // Replaces train.jsonl atomically by these lines (each without its newline).
   Status ReplaceTrainLog(const std::vector<std::string>& lines) const;
   Status AppendReport(const nlohmann::json& line) const;
+
+  // The last actor id assigned (0 when none was, or there is no file yet); kCorruption for a
+  // damaged file.
+  Result<uint64_t> ReadLastAssignedActorId() const;
+  // Replaces actor_ids.pb, synced (unless fsync is off) before it returns: an id is acknowledged
+  // only once it can never be handed out again.
+  Status WriteLastAssignedActorId(uint64_t id) const;
 
  private:
   StateFolder(std::string dir, bool fsync, storage::FileSystem* fs)

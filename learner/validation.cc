@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/env/task.h"
 #include "common/world/action.h"
 
 namespace mimic::learner {
@@ -31,6 +32,25 @@ std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations&
   if (hello.task() != proto::TASK_UNSPECIFIED && hello.task() != expect.task) {
     return Refusal{"task", "hello.task is " + proto::Task_Name(hello.task()) +
                                "; this learner learns " + proto::Task_Name(expect.task)};
+  }
+  if (hello.role().size() > kMaxHelloRoleBytes || hello.host().size() > kMaxHelloHostBytes) {
+    return Refusal{"hello_field", "hello.role has " + std::to_string(hello.role().size()) +
+                                      " bytes and hello.host " +
+                                      std::to_string(hello.host().size()) + "; at most " +
+                                      std::to_string(kMaxHelloRoleBytes) + " and " +
+                                      std::to_string(kMaxHelloHostBytes)};
+  }
+  if (hello.actor_id() == env::kEvaluationStream) {
+    return Refusal{"actor_id", "actor id " + std::to_string(hello.actor_id()) +
+                                   " is the evaluations' seed stream; take another"};
+  }
+  if (hello.max_queue() > expect.sequence_window) {
+    return Refusal{"sequence_window",
+                   "the actor holds up to " + std::to_string(hello.max_queue()) +
+                       " unacknowledged batches (--queue), more than this learner's sequence "
+                       "window of " +
+                       std::to_string(expect.sequence_window) +
+                       " (--sequence-window): lower the one or raise the other"};
   }
   return std::nullopt;
 }

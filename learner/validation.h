@@ -22,10 +22,18 @@ struct Expectations {
   int feature_size = 58;
   proto::FeatureProfile profile = proto::FEATURE_PROFILE_PAPER;
   proto::Task task = proto::TASK_EMPTY_GOAL;
+  uint64_t sequence_window = 1024;  // a Hello's max_queue may not exceed it
 };
 
+// The longest role and host a Hello may carry (a host name is at most 253 bytes): both are kept
+// for the session.
+inline constexpr size_t kMaxHelloRoleBytes = 255;
+inline constexpr size_t kMaxHelloHostBytes = 255;
+
 // A Hello's feature size, profile and task, where set (0 / unspecified is not checked), must be
-// this learner's.
+// this learner's (reasons feature_size, profile, task); its role and host short enough
+// (hello_field: they are kept for the session and logged); its actor id not the evaluations' seed
+// stream (actor_id); its max_queue, where set, within the sequence window (sequence_window).
 std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations& expect);
 
 // Every transition: exactly feature_size finite features in [-1, 1], the profile (where set),

@@ -63,14 +63,15 @@ proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n,
   return b;
 }
 
-proto::ActorToLearner HelloMessage(uint64_t actor_id, uint32_t feature_size) {
+proto::ActorToLearner HelloMessage(uint64_t actor_id, uint32_t feature_size, const Peer& peer) {
   proto::ActorToLearner m;
   proto::Hello& h = *m.mutable_hello();
   h.set_schema_version(proto::kSchemaVersion);
   h.set_actor_id(actor_id);
   h.set_role("actor");
-  h.set_host("test");
-  h.set_pid(static_cast<uint32_t>(getpid()));
+  h.set_host(peer.host);
+  h.set_pid(peer.pid != 0 ? peer.pid : static_cast<uint32_t>(getpid()));
+  h.set_instance(peer.instance);
   h.set_task(proto::TASK_EMPTY_GOAL);
   h.set_profile(proto::FEATURE_PROFILE_PAPER);
   h.set_feature_size(feature_size);
@@ -125,8 +126,8 @@ std::optional<proto::Ack> FakeActor::NextAck(std::chrono::milliseconds timeout) 
   return decoded->ack();
 }
 
-proto::Ack FakeActor::SayHello(uint64_t actor_id, uint32_t feature_size) {
-  Send(HelloMessage(actor_id, feature_size));
+proto::Ack FakeActor::SayHello(uint64_t actor_id, uint32_t feature_size, const Peer& peer) {
+  Send(HelloMessage(actor_id, feature_size, peer));
   auto ack = NextAck();
   EXPECT_TRUE(ack.has_value()) << "no Ack for the Hello";
   return ack.value_or(proto::Ack());
@@ -137,6 +138,14 @@ proto::Ack FakeActor::Deliver(const proto::TransitionBatch& batch) {
   auto ack = NextAck();
   EXPECT_TRUE(ack.has_value()) << "no Ack for batch " << batch.sequence();
   return ack.value_or(proto::Ack());
+}
+
+std::optional<proto::Ack> FakeActor::SayBye(uint64_t actor_id, std::chrono::milliseconds timeout) {
+  proto::ActorToLearner m;
+  m.mutable_bye()->set_schema_version(proto::kSchemaVersion);
+  m.mutable_bye()->set_actor_id(actor_id);
+  Send(m);
+  return NextAck(timeout);
 }
 
 std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {

@@ -30,7 +30,15 @@ proto::Transition MakeTransition(uint64_t actor_id, uint64_t trial_id, uint32_t 
 proto::TransitionBatch MakeBatch(uint64_t actor_id, uint64_t sequence, int n,
                                  uint64_t first_trial = 0, int num_features = 58);
 
-proto::ActorToLearner HelloMessage(uint64_t actor_id, uint32_t feature_size = 58);
+// Who says Hello: the learner tells processes apart by host, pid and instance.
+struct Peer {
+  std::string host = "test";
+  uint32_t pid = 0;  // 0: this process's
+  uint64_t instance = 0;
+};
+
+proto::ActorToLearner HelloMessage(uint64_t actor_id, uint32_t feature_size = 58,
+                                   const Peer& peer = {});
 proto::ActorToLearner BatchMessage(const proto::TransitionBatch& batch);
 
 // An actor's DEALER connected to a learner's ingest endpoint.
@@ -44,9 +52,12 @@ class FakeActor {
   // The next Ack, or nullopt after timeout.
   std::optional<proto::Ack> NextAck(std::chrono::milliseconds timeout = std::chrono::seconds(5));
   // Hello, then its Ack (which must come).
-  proto::Ack SayHello(uint64_t actor_id, uint32_t feature_size = 58);
+  proto::Ack SayHello(uint64_t actor_id, uint32_t feature_size = 58, const Peer& peer = {});
   // Sends the batch and returns its Ack.
   proto::Ack Deliver(const proto::TransitionBatch& batch);
+  // Sends a Bye and returns its Ack (nullopt when none comes within timeout).
+  std::optional<proto::Ack> SayBye(uint64_t actor_id,
+                                   std::chrono::milliseconds timeout = std::chrono::seconds(5));
 
  private:
   transport::Socket socket_;

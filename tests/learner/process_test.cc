@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -34,7 +35,8 @@ constexpr uint64_t kActor = 9;
 
 class LearnerProcess {
  public:
-  LearnerProcess(const std::string& dir, int ingest_port, int publish_port) {
+  LearnerProcess(const std::string& dir, int ingest_port, int publish_port,
+                 const std::vector<std::string>& extra = {}) {
     args_ = {MIMIC_LEARNER_BINARY,
              "--dir", dir,
              "--ingest", "tcp://127.0.0.1:" + std::to_string(ingest_port),
@@ -48,6 +50,7 @@ class LearnerProcess {
              "--checkpoint-every", "0.1",
              "--stats-every", "0.5",
              "--log-file", dir + "/learner.log"};
+    args_.insert(args_.end(), extra.begin(), extra.end());
   }
   ~LearnerProcess() {
     if (pid_ > 0) {
@@ -258,6 +261,154 @@ TEST(LearnerProcess, SigtermExitsZeroWithAcknowledgedDataOnDiskAndACheckpoint) {
   ASSERT_EQ(checkpoint->actors_size(), 1);
   EXPECT_EQ(checkpoint->actors(0).actor_id(), kActor);
   EXPECT_EQ(checkpoint->actors(0).last_sequence(), log.per_sequence.rbegin()->first);
+}
+
+// The value of key in the first line of text that holds `event`, or "" when there is none.
+std::string LogField(const std::string& text, const std::string& event, const std::string& key) {
+  const size_t line = text.find(event);
+  if (line == std::string::npos) return "";
+  const size_t end = text.find('\n', line);
+  const std::string l = text.substr(line, end == std::string::npos ? end : end - line);
+  const size_t at = l.find(" " + key + "=");
+  if (at == std::string::npos) return "";
+  const size_t from = at + key.size() + 2;
+  return l.substr(from, l.find(' ', from) - from);
+}
+
+TEST(LearnerProcess, AMemoryBudgetSetsTheCapacityAndAFullDatasetRefusesClearly) {
+  TempDir dir;
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
+  constexpr uint64_t kBudget = 1 << 20;
+  LearnerProcess learner(dir.path(), ingest_port, publish_port,
+                         {"--memory-budget", std::to_string(kBudget)});
+  learner.Start();
+  transport::Context context;
+  FakeActor actor(context, "tcp://127.0.0.1:" + std::to_string(ingest_port));
+  ASSERT_TRUE(actor.SayHello(kActor).accepted());
+  uint64_t stored = 0;
+  proto::Ack refused;
+  for (uint64_t s = 1; s <= 1000; ++s) {
+    proto::Ack ack = actor.Deliver(MakeBatch(kActor, s, kBatchSize, s * 2));
+    if (!ack.accepted()) {
+      refused = ack;
+      break;
+    }
+    stored += kBatchSize;
+  }
+  EXPECT_EQ(refused.error().rfind("dataset_full:", 0), 0u) << refused.error();
+  // It says what to change.
+  EXPECT_NE(refused.error().find("--memory-budget"), std::string::npos) << refused.error();
+  // Full stays full: the next batch is refused the same way.
+  EXPECT_EQ(actor.Deliver(MakeBatch(kActor, 1001, kBatchSize)).error().rfind("dataset_full:", 0),
+            0u);
+  EXPECT_EQ(learner.Signal(SIGTERM), 0);
+
+  // The capacity is what the budget holds at the bytes a tuple takes, and the learner says so.
+  const std::string log = test::ReadAll(dir.path() + "/learner.log");
+  const std::string capacity = LogField(log, "event=start", "capacity");
+  const std::string bytes_per_tuple = LogField(log, "event=start", "bytes_per_tuple");
+  ASSERT_FALSE(capacity.empty()) << log;
+  ASSERT_FALSE(bytes_per_tuple.empty()) << log;
+  EXPECT_GE(std::stoull(bytes_per_tuple), 4u * (58 + 6));  // at least the features and params
+  EXPECT_EQ(std::stoull(capacity), kBudget / std::stoull(bytes_per_tuple));
+  EXPECT_EQ(stored, std::stoull(capacity) / kBatchSize * kBatchSize);
+  EXPECT_EQ(ReadContents(dir.path() + "/dataset.log").records, stored);
+}
+
+TEST(LearnerProcess, ASequenceOf2To64Minus1IsRefusedAndLaterBatchesAreStoredAlsoAfterARestart) {
+  TempDir dir;
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(ingest_port);
+  transport::Context context;
+  {
+    LearnerProcess learner(dir.path(), ingest_port, publish_port);
+    learner.Start();
+    FakeActor actor(context, endpoint);
+    ASSERT_TRUE(actor.SayHello(kActor).accepted());
+    ASSERT_TRUE(actor.Deliver(MakeBatch(kActor, 1, kBatchSize, 0)).accepted());
+    const proto::Ack far =
+        actor.Deliver(MakeBatch(kActor, std::numeric_limits<uint64_t>::max(), kBatchSize, 1));
+    EXPECT_FALSE(far.accepted());
+    EXPECT_EQ(far.error().rfind("sequence_out_of_window:", 0), 0u) << far.error();
+    const proto::Ack next = actor.Deliver(MakeBatch(kActor, 2, kBatchSize, 2));
+    EXPECT_TRUE(next.accepted()) << next.error();
+    EXPECT_FALSE(next.duplicate()) << "shadowed by the far-out sequence";
+    EXPECT_EQ(learner.Signal(SIGTERM), 0);
+  }
+  {
+    LearnerProcess learner(dir.path(), ingest_port, publish_port);
+    learner.Start();
+    FakeActor actor(context, endpoint);
+    const proto::Ack hello = actor.SayHello(kActor);
+    ASSERT_TRUE(hello.accepted()) << hello.error();
+    EXPECT_EQ(hello.sequence(), 2u);  // the real cursor, not 2^64 - 1
+    const proto::Ack third = actor.Deliver(MakeBatch(kActor, 3, kBatchSize, 3));
+    EXPECT_TRUE(third.accepted()) << third.error();
+    EXPECT_FALSE(third.duplicate());
+    EXPECT_EQ(learner.Signal(SIGTERM), 0);
+  }
+  const LogContents log = ReadContents(dir.path() + "/dataset.log");
+  EXPECT_EQ(log.per_sequence,
+            (std::map<uint64_t, int>{{1, kBatchSize}, {2, kBatchSize}, {3, kBatchSize}}));
+}
+
+TEST(LearnerProcess, ForgedHellosForALiveActorLeaveItsStreamWholeAndForgeNoLogLine) {
+  TempDir dir;
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(ingest_port);
+  LearnerProcess learner(dir.path(), ingest_port, publish_port);
+  learner.Start();
+  transport::Context context;
+  FakeActor actor(context, endpoint);
+  ASSERT_TRUE(actor.SayHello(kActor, 58, {"real", 100, 1}).accepted());
+  // A fake line that would claim the learner exited, and key=value fragments.
+  const std::string forged_line =
+      "2026-12-12T08:00:00.000 level=critical daemon=learner event=exit";
+  constexpr uint64_t kBatches = 40;
+  int refused_hellos = 0;
+  for (uint64_t s = 1; s <= kBatches; ++s) {
+    const proto::Ack ack = actor.Deliver(MakeBatch(kActor, s, kBatchSize, s));
+    ASSERT_TRUE(ack.accepted()) << s << ": " << ack.error();
+    ASSERT_FALSE(ack.duplicate()) << s;
+    if (s % 4 == 0) {
+      // Another connection, unauthenticated, claims the live actor's id.
+      FakeActor forger(context, endpoint);
+      proto::ActorToLearner hello =
+          testing::HelloMessage(kActor, 58, {"evil\n" + forged_line, 666, 2});
+      hello.mutable_hello()->set_role("actor\n" + forged_line + " role=x");
+      forger.Send(hello);
+      const auto reply = forger.NextAck();
+      ASSERT_TRUE(reply.has_value());
+      EXPECT_FALSE(reply->accepted());
+      EXPECT_EQ(reply->error().rfind("session_conflict:", 0), 0u) << reply->error();
+      ++refused_hellos;
+      // And one that asks for an id, so its role and host reach the event=hello line.
+      FakeActor asker(context, endpoint);
+      proto::ActorToLearner ask = testing::HelloMessage(0, 58, {"evil\n" + forged_line, 667, s});
+      ask.mutable_hello()->set_role("actor\n" + forged_line + " role=x");
+      asker.Send(ask);
+      ASSERT_TRUE(asker.NextAck().has_value());
+    }
+  }
+  EXPECT_EQ(learner.Signal(SIGTERM), 0);
+  const LogContents log = ReadContents(dir.path() + "/dataset.log");
+  EXPECT_EQ(log.records, kBatches * kBatchSize);
+  for (uint64_t s = 1; s <= kBatches; ++s) EXPECT_EQ(log.per_sequence.at(s), kBatchSize) << s;
+  // Every line of learner.log is one the learner wrote: none starts with the forged timestamp.
+  const std::string text = test::ReadAll(dir.path() + "/learner.log");
+  EXPECT_NE(text.find("reason=session_conflict"), std::string::npos) << text;
+  EXPECT_NE(text.find("assigned=true"), std::string::npos) << text;
+  size_t lines = 0;
+  for (size_t at = 0; at < text.size();) {
+    const size_t end = text.find('\n', at);
+    const std::string line = text.substr(at, end == std::string::npos ? end : end - at);
+    EXPECT_NE(line.rfind("2026-12-12T08:00:00.000", 0), 0u) << line;
+    // "TIMESTAMP level=.. daemon=learner ...": the line's own level is never the forged one.
+    EXPECT_NE(line.find(" level=critical"), line.find(' ')) << line;
+    ++lines;
+    at = end == std::string::npos ? text.size() : end + 1;
+  }
+  EXPECT_GT(lines, static_cast<size_t>(refused_hellos));
 }
 
 }  // namespace

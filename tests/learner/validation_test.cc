@@ -1,4 +1,5 @@
-// CheckHello / CheckBatch: one test per kind of tuple the trainer cannot learn from.
+// CheckHello / CheckBatch: one test per kind of Hello the learner refuses and of tuple the trainer
+// cannot learn from.
 #include "learner/validation.h"
 
 #include <gtest/gtest.h>
@@ -12,7 +13,7 @@ namespace {
 
 using testing::MakeBatch;
 
-const Expectations kExpect{58, proto::FEATURE_PROFILE_PAPER, proto::TASK_EMPTY_GOAL};
+const Expectations kExpect{58, proto::FEATURE_PROFILE_PAPER, proto::TASK_EMPTY_GOAL, 1024};
 
 std::string ReasonOf(const proto::TransitionBatch& b) {
   auto r = CheckBatch(b, kExpect);
@@ -109,6 +110,27 @@ TEST(CheckHello, ChecksFeatureSizeProfileAndTaskWhereSet) {
   hello.set_task(proto::TASK_EMPTY_GOAL);
   hello.set_profile(proto::FEATURE_PROFILE_CURRENT);
   EXPECT_EQ(CheckHello(hello, kExpect)->reason, "profile");
+}
+
+TEST(CheckHello, BoundsWhatASessionKeepsAndRefusesTheEvaluationsStream) {
+  auto hello = testing::HelloMessage(1).hello();
+  hello.set_host(std::string(kMaxHelloHostBytes, 'h'));
+  hello.set_role(std::string(kMaxHelloRoleBytes, 'r'));
+  EXPECT_FALSE(CheckHello(hello, kExpect).has_value());
+  hello.set_host(std::string(kMaxHelloHostBytes + 1, 'h'));
+  EXPECT_EQ(CheckHello(hello, kExpect)->reason, "hello_field");
+  hello.set_host("h");
+  hello.set_role(std::string(1 << 20, 'r'));
+  EXPECT_EQ(CheckHello(hello, kExpect)->reason, "hello_field");
+  hello.set_role("actor");
+  hello.set_actor_id(std::numeric_limits<uint64_t>::max());
+  EXPECT_EQ(CheckHello(hello, kExpect)->reason, "actor_id");
+  hello.set_actor_id(0);  // asks for one: fine
+  EXPECT_FALSE(CheckHello(hello, kExpect).has_value());
+  hello.set_max_queue(1025);
+  EXPECT_EQ(CheckHello(hello, kExpect)->reason, "sequence_window");
+  hello.set_max_queue(1024);
+  EXPECT_FALSE(CheckHello(hello, kExpect).has_value());
 }
 
 }  // namespace
