@@ -20,6 +20,10 @@ Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
   if (options.learner.empty() && options.record.empty()) {
     return Status::InvalidArgument("nowhere to put the transitions: give --learner or --record");
   }
+  if (options.learner.empty() && options.collect.actor_id == 0) {
+    return Status::InvalidArgument(
+        "a record-only actor needs --actor-id: without a learner nobody assigns one");
+  }
   std::unique_ptr<Actor> actor(new Actor(options));
   if (!options.learner.empty()) {
     DeliveryOptions d = options.delivery;
@@ -42,11 +46,17 @@ Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
 Status Actor::Start(const StopFn& stop) {
   uint64_t next_sequence = 1;
   uint64_t next_trial_id = 0;
+  const bool assigned = options_.collect.actor_id == 0;
   if (delivery_) {
     auto reply = delivery_->ConnectUntil(stop);
     if (!reply.ok()) return reply.status();
     next_sequence = reply->stored_sequence + 1;
     next_trial_id = reply->next_trial_id;
+    if (assigned) {
+      // Batches, transitions and the trials' seed stream all take the learner's id.
+      options_.collect.actor_id = reply->actor_id;
+      batcher_ = Batcher(reply->actor_id, options_.batch_size, next_sequence);
+    }
   } else {
     next_sequence = recorder_->last_sequence() + 1;
     next_trial_id = recorder_->next_trial_id();
@@ -55,9 +65,10 @@ Status Actor::Start(const StopFn& stop) {
   auto collector = Collector::Create(options_.collect, next_trial_id);
   if (!collector.ok()) return collector.status();
   collector_ = std::move(*collector);
-  spdlog::info("event=start actor_id={} next_sequence={} next_trial_id={} task={} teacher={}",
-               options_.collect.actor_id, next_sequence, next_trial_id,
-               env::TaskName(options_.collect.task), options_.collect.teacher);
+  spdlog::info(
+      "event=start actor_id={} assigned={} next_sequence={} next_trial_id={} task={} teacher={}",
+      options_.collect.actor_id, assigned, next_sequence, next_trial_id,
+      env::TaskName(options_.collect.task), options_.collect.teacher);
   return Status::Ok();
 }
 
@@ -149,6 +160,8 @@ Status Actor::Run(const StopFn& stop) {
     MIMIC_RETURN_IF_ERROR(recorder_->Sync());
   }
   LogStats(std::chrono::duration<double>(clock_->Now() - last_stats).count());
+  // The id is free for the next process at once (a restart need not wait for a timeout).
+  if (delivery_) delivery_->Close(milliseconds(200));
   return st;
 }
 

@@ -2,9 +2,12 @@
 // delivers the batches to the learner (Delivery) and/or records them (StreamRecorder).
 //
 // Numbering: with a learner, the Ack of the Hello says where to go on (sequence + 1, and
-// next_trial_id); record-only, the record file does. Play pauses while the delivery queue is
-// full. With a trial limit the actor is done when trials 0 .. trials-1 of its id are played and
-// every batch is answered, so a restarted actor plays only the trials that are left.
+// next_trial_id); record-only, the record file does. Without an actor id (collect.actor_id 0) the
+// learner assigns one in that Ack, and the actor plays and delivers as that id: its batches and
+// its trials' seed stream (env/task.h), so actors started alike play different trials. A
+// record-only actor has no one to assign it an id and needs one given. Play pauses while the
+// delivery queue is full. With a trial limit the actor is done when trials 0 .. trials-1 of its id
+// are played and every batch is answered, so a restarted actor plays only the trials that are left.
 //
 // Thread safety: one thread at a time.
 #pragma once
@@ -25,7 +28,7 @@
 namespace mimic::actor {
 
 struct ActorOptions {
-  CollectorOptions collect;
+  CollectorOptions collect;                      // collect.actor_id 0: assigned by the learner
   std::string learner = "tcp://127.0.0.1:5555";  // empty: no learner (record only)
   int batch_size = 512;                           // transitions per TransitionBatch
   size_t queue = 64;                              // unacknowledged batches held in memory
@@ -48,7 +51,8 @@ class Actor {
   ~Actor();
 
   // Says Hello until the learner replies (or stop() says give up: kUnavailable), takes the
-  // numbering from the reply (or the record file) and sets up the collector.
+  // numbering (and an assigned actor id) from the reply, or the numbering from the record file,
+  // and sets up the collector.
   Status Start(const StopFn& stop);
 
   // One turn of the loop: plays up to `cycles` cycles while the queue has room, hands full
@@ -62,7 +66,8 @@ class Actor {
   // record file.
   Status Drain(std::chrono::milliseconds grace);
 
-  // Start, turns until done() or stop(), Drain; event=stats lines along the way.
+  // Start, turns until done() or stop(), Drain, then a Bye that ends the session; event=stats
+  // lines along the way.
   Status Run(const StopFn& stop);
 
   // REQUIRES Start() succeeded.
@@ -70,6 +75,8 @@ class Actor {
   // nullptr without a learner.
   const Delivery* delivery() const { return delivery_.get(); }
   uint64_t next_sequence() const { return batcher_.next_sequence(); }
+  // The id it plays and delivers as (the learner's assignment after Start, when it asked).
+  uint64_t actor_id() const { return options_.collect.actor_id; }
   uint64_t batches() const { return batches_; }
 
  private:

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <string_view>
 #include <utility>
 
 #include "common/core/logging.h"
@@ -24,6 +25,13 @@ uint64_t UnixMs() {
 // Garbage is logged, but a flood of it must not flood the log: the first ten, then every 1000th.
 bool WorthLogging(uint64_t count) { return count <= 10 || count % 1000 == 0; }
 
+// An Ack's error is "reason: detail".
+bool HasReason(const proto::Ack& ack, std::string_view reason) {
+  const std::string& e = ack.error();
+  return e.size() > reason.size() && e.compare(0, reason.size(), reason) == 0 &&
+         e[reason.size()] == ':';
+}
+
 }  // namespace
 
 Delivery::Delivery(transport::Context& context, DeliveryOptions options)
@@ -37,6 +45,7 @@ Result<std::unique_ptr<Delivery>> Delivery::Create(transport::Context& context,
   if (!endpoint.ok()) return endpoint.status();
   options.endpoint = *endpoint;
   if (options.max_queue == 0) return Status::InvalidArgument("the delivery queue holds no batch");
+  options.hello.set_max_queue(static_cast<uint32_t>(options.max_queue));
   return std::unique_ptr<Delivery>(new Delivery(context, std::move(options)));
 }
 
@@ -185,7 +194,9 @@ Status Delivery::Receive() {
     proto::LearnerToActor reply;
     Status st = shaped ? proto::DecodeInto(m.frame(m.size() - 1), &reply)
                        : Status::InvalidArgument("LearnerToActor: unexpected frames");
-    if (st.ok() && reply.ack().actor_id() != options_.hello.actor_id()) {
+    // Before an assigned id is known, the Hello's reply may name any id.
+    const bool any_id = state_ == State::kHandshaking && options_.hello.actor_id() == 0;
+    if (st.ok() && !any_id && reply.ack().actor_id() != options_.hello.actor_id()) {
       st = Status::InvalidArgument("Ack for actor " + std::to_string(reply.ack().actor_id()));
     }
     if (!st.ok()) {
@@ -200,26 +211,56 @@ Status Delivery::Receive() {
   }
 }
 
+Status Delivery::HandleHelloAck(const proto::Ack& ack) {
+  // Nothing but the Hello went out on this socket, so this is its reply.
+  if (!ack.accepted()) {
+    if (HasReason(ack, "session_conflict") && ack.session_timeout_ms() > 0) {
+      // The other process may be gone without a Bye (killed): its session lapses within the
+      // timeout. Until then the Hello timer tries again on a fresh socket.
+      const Clock::TimePoint now = clock_->Now();
+      const auto patience = milliseconds(ack.session_timeout_ms()) + 2 * options_.hello_timeout;
+      if (!conflict_since_) {
+        conflict_since_ = now;
+        spdlog::warn("event=hello_refused retrying_ms={} reason={}", patience.count(),
+                     LogValue(ack.error()));
+      }
+      ++counters_.hello_conflicts;
+      if (now - *conflict_since_ < patience) return Status::Ok();
+    }
+    return Status::FailedPrecondition("the learner refused the Hello: " + ack.error());
+  }
+  conflict_since_.reset();
+  if (options_.hello.actor_id() == 0) {
+    if (ack.actor_id() == 0) {
+      return Status::FailedPrecondition(
+          "the learner assigned no actor id (a learner without actor id assignment?): give "
+          "--actor-id");
+    }
+    options_.hello.set_actor_id(ack.actor_id());  // every later Hello and Heartbeat says it
+  }
+  hello_reply_ = HelloReply{ack.sequence(),   ack.next_trial_id(),   ack.actor_id(),
+                            ack.session_id(), ack.sequence_window(), ack.session_timeout_ms()};
+  state_ = State::kReady;
+  // The learner stores a prefix of the stream: everything up to its highest is on disk, even
+  // where the Ack was lost with the old connection.
+  while (!queue_.empty() && queue_.front().sequence <= ack.sequence()) {
+    ++counters_.acked;
+    counters_.acked_transitions += static_cast<uint64_t>(queue_.front().transitions);
+    queue_.pop_front();
+  }
+  spdlog::info(
+      "event=connected endpoint={} actor_id={} session={} stored_sequence={} "
+      "next_trial_id={} resending={}",
+      options_.endpoint, options_.hello.actor_id(), ack.session_id(), ack.sequence(),
+      ack.next_trial_id(), queue_.size());
+  return SendQueued();
+}
+
 Status Delivery::HandleAck(const proto::Ack& ack) {
-  if (state_ == State::kHandshaking) {
-    // Nothing but the Hello went out on this socket, so this is its reply.
-    if (!ack.accepted()) {
-      return Status::FailedPrecondition("the learner refused the Hello: " + ack.error());
-    }
-    hello_reply_ = HelloReply{ack.sequence(), ack.next_trial_id()};
-    state_ = State::kReady;
-    // The learner stores a prefix of the stream: everything up to its highest is on disk, even
-    // where the Ack was lost with the old connection.
-    while (!queue_.empty() && queue_.front().sequence <= ack.sequence()) {
-      ++counters_.acked;
-      counters_.acked_transitions += static_cast<uint64_t>(queue_.front().transitions);
-      queue_.pop_front();
-    }
-    spdlog::info("event=connected endpoint={} actor_id={} stored_sequence={} next_trial_id={} "
-                 "resending={}",
-                 options_.endpoint, options_.hello.actor_id(), ack.sequence(),
-                 ack.next_trial_id(), queue_.size());
-    return SendQueued();
+  if (state_ == State::kHandshaking) return HandleHelloAck(ack);
+  if (ack.session_ended()) {
+    session_ended_ = true;  // the reply to Close's Bye
+    return Status::Ok();
   }
   const auto it = std::find_if(queue_.begin(), queue_.end(), [&](const Pending& p) {
     return p.sequence == ack.sequence();
@@ -227,6 +268,24 @@ Status Delivery::HandleAck(const proto::Ack& ack) {
   if (it == queue_.end() || it->sends == 0) {
     ++counters_.stale_acks;
     return Status::Ok();
+  }
+  if (!ack.accepted() && HasReason(ack, "unknown_actor")) {
+    // Not stored: the learner lost this connection's session (it restarted, or the session
+    // lapsed). A fresh socket says Hello and resends the queue.
+    ++counters_.sessions_lost;
+    spdlog::warn("event=session_lost sequence={} reason={}", it->sequence, LogValue(ack.error()));
+    return Renew();
+  }
+  if (!ack.accepted() && HasReason(ack, "sequence_out_of_window")) {
+    const uint64_t sequence = it->sequence;
+    ++counters_.refused;
+    const size_t index = static_cast<size_t>(it - queue_.begin());
+    queue_.erase(it);
+    if (index < unsent_from_) --unsent_from_;
+    return Status::FailedPrecondition(
+        "the learner refused batch " + std::to_string(sequence) + ": " + ack.error() +
+        "; this actor's numbering ran ahead of what the learner stores (many refused batches, "
+        "then a learner restart): restart the actor to go on from the learner's cursor");
   }
   if (!ack.accepted()) {
     ++counters_.refused;
@@ -242,6 +301,30 @@ Status Delivery::HandleAck(const proto::Ack& ack) {
   queue_.erase(it);
   if (index < unsent_from_) --unsent_from_;
   return Status::Ok();
+}
+
+bool Delivery::Close(milliseconds timeout) {
+  if (!socket_ || state_ != State::kReady) return false;
+  proto::ActorToLearner message;
+  proto::Bye* bye = message.mutable_bye();
+  bye->set_schema_version(proto::kSchemaVersion);
+  bye->set_actor_id(options_.hello.actor_id());
+  std::string bytes;
+  bool sent = false;
+  if (!proto::Encode(message, &bytes).ok() || !SendEncoded(bytes, &sent).ok() || !sent) {
+    return false;
+  }
+  // Counted in polls rather than on the clock: a shutdown wait, bounded even on a ManualClock.
+  constexpr milliseconds kPoll{10};
+  for (milliseconds waited{0}; !session_ended_ && waited < timeout; waited += kPoll) {
+    transport::Poller poller;
+    const size_t item = poller.Add(*socket_);
+    auto ready = poller.Wait(kPoll);
+    if (!ready.ok()) return false;
+    if (poller.Ready(item) && !Receive().ok()) return false;
+  }
+  spdlog::debug("event=bye actor_id={} ended={}", options_.hello.actor_id(), session_ended_);
+  return session_ended_;
 }
 
 Status Delivery::HandleTimers() {

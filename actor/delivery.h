@@ -1,11 +1,24 @@
 // Delivery: at-least-once transport of TransitionBatches to the learner over a ZeroMQ DEALER.
 //
-// Every fresh socket starts with a Hello; the learner's Ack of it says which sequences it already
-// stores (sequence = the highest) and which trial id to go on from. Then every queued batch goes
-// out in sequence order and stays queued until its Ack:
+// Every fresh socket starts with a Hello, which opens (or resumes) the actor's session at the
+// learner; its Ack says which sequences the learner already stores (sequence = the highest) and
+// which trial id to go on from, and, for a Hello with actor id 0, the id the learner assigned
+// (used from then on, reconnections included). Then every queued batch goes out in sequence order
+// and stays queued until its Ack:
 //   accepted           stored: dropped from the queue
 //   duplicate          stored earlier: dropped (counted)
-//   accepted = false   refused: dropped and never resent (counted, logged with the reason)
+//   accepted = false   refused: dropped and never resent (counted, logged with the reason), but
+//     unknown_actor            the learner has no session for this connection (it restarted, or
+//                              the session lapsed): a fresh socket says Hello and resends
+//     sequence_out_of_window   the actor's numbering ran ahead of the learner's cursor (many
+//                              refusals, then a learner restart): Pump fails, so the actor exits
+//                              and a restart goes on from the learner's cursor
+// A Hello refused as session_conflict (another process holds a live session for the actor id)
+// is tried again every hello_timeout for as long as such a session could still lapse (the Ack's
+// session_timeout_ms, plus two retries): a restarted actor whose predecessor was killed gets in
+// once that one's session lapses; a real clash fails with the learner's reason, naming both
+// processes. Any other refused Hello fails at once. Close() says Bye, which ends the session, so
+// the next process on the actor id need not wait.
 // When the oldest sent batch has waited ack_timeout for its Ack (or the Hello hello_timeout for
 // its reply) the socket is thrown away and a new one says Hello and resends the whole queue
 // ("lazy pirate"). libzmq's own reconnection is off, so every connection the learner sees begins
@@ -36,7 +49,8 @@ namespace mimic::actor {
 
 struct DeliveryOptions {
   std::string endpoint = "tcp://127.0.0.1:5555";
-  // Said first on every connection, as given (MakeHello in hello.h fills one in).
+  // Said first on every connection (MakeHello in hello.h fills one in), with max_queue; actor id
+  // 0 asks the learner for one.
   proto::Hello hello;
   size_t max_queue = 64;  // unacknowledged batches held in memory
   // How long the oldest sent batch may wait for its Ack before the connection is renewed and the
@@ -59,6 +73,10 @@ struct DeliveryOptions {
 struct HelloReply {
   uint64_t stored_sequence = 0;  // highest sequence stored for this actor id (0: none)
   uint64_t next_trial_id = 0;
+  uint64_t actor_id = 0;  // the Hello's, or the one the learner assigned
+  uint64_t session_id = 0;
+  uint64_t sequence_window = 0;  // 0 from a learner that does not say
+  uint32_t session_timeout_ms = 0;
 };
 
 struct DeliveryCounters {
@@ -72,6 +90,8 @@ struct DeliveryCounters {
   uint64_t garbage = 0;         // messages from the learner that did not decode or fit
   uint64_t stale_acks = 0;      // acks of batches no longer queued (e.g. after a resend)
   uint64_t heartbeats = 0;
+  uint64_t sessions_lost = 0;    // unknown_actor replies: the connection was renewed
+  uint64_t hello_conflicts = 0;  // Hellos refused as session_conflict and tried again
 };
 
 // Asked between waits whether to give up; the daemons pass mimic::ShutdownRequested.
@@ -83,9 +103,10 @@ class Delivery {
   static Result<std::unique_ptr<Delivery>> Create(transport::Context& context,
                                                   DeliveryOptions options);
 
-  // Says Hello (again every hello_timeout on a fresh socket) until the learner replies or timeout
-  // passes (kUnavailable) or a shutdown is requested with wake_on_shutdown (kUnavailable).
-  // kFailedPrecondition when the learner refuses the Hello.
+  // Says Hello (again every hello_timeout on a fresh socket) until the learner accepts it or
+  // timeout passes (kUnavailable) or a shutdown is requested with wake_on_shutdown (kUnavailable).
+  // kFailedPrecondition when the learner refuses the Hello (a session_conflict only once it has
+  // outlasted the other session's timeout).
   Result<HelloReply> Connect(std::chrono::milliseconds timeout);
 
   // Connect, retried until the learner replies or stop() says give up (kUnavailable).
@@ -96,15 +117,21 @@ class Delivery {
   Status Enqueue(const proto::TransitionBatch& batch);
 
   // Waits up to `wait` for the learner (less when a timer is due), handles every message it sent,
-  // then resends, reconnects or heartbeats as due. An error only when the socket breaks or the
-  // learner refuses a Hello.
+  // then resends, reconnects or heartbeats as due. An error only when the socket breaks, the
+  // learner refuses a Hello, or a batch is out of the learner's sequence window.
   Status Pump(std::chrono::milliseconds wait);
+
+  // Says Bye when connected and waits up to `timeout` for the learner to end the session (what is
+  // still queued stays unacknowledged). Best effort: true when the learner confirmed.
+  bool Close(std::chrono::milliseconds timeout);
 
   bool full() const { return queue_.size() >= options_.max_queue; }
   bool idle() const { return queue_.empty(); }
   size_t queued() const { return queue_.size(); }
   bool connected() const { return state_ == State::kReady; }
   const DeliveryCounters& counters() const { return counters_; }
+  // The actor id batches must carry: the Hello's, or the learner's assignment once it came.
+  uint64_t actor_id() const { return options_.hello.actor_id(); }
   Clock* clock() const { return clock_; }
   // The reply to the latest Hello, if any came.
   const std::optional<HelloReply>& hello_reply() const { return hello_reply_; }
@@ -128,6 +155,7 @@ class Delivery {
   Status SendEncoded(const std::string& bytes, bool* sent);
   Status Receive();
   Status HandleAck(const proto::Ack& ack);
+  Status HandleHelloAck(const proto::Ack& ack);
   Status HandleTimers();
   std::chrono::milliseconds AckTimeout() const { return options_.ack_timeout * ack_timeout_scale_; }
 
@@ -144,6 +172,9 @@ class Delivery {
   // reconnection off): renewed after ack_timeout like a missing Ack.
   std::optional<Clock::TimePoint> stalled_since_;
   std::optional<HelloReply> hello_reply_;
+  // Since when Hellos are refused as session_conflict (reset by an accepted one).
+  std::optional<Clock::TimePoint> conflict_since_;
+  bool session_ended_ = false;  // the learner answered Close's Bye
   int ack_timeout_scale_ = 1;  // 1, 2, 4, 8: see DeliveryOptions::ack_timeout
   DeliveryCounters counters_;
 };

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <random>
 #include <string>
 
 #include "common/env/proto_enums.h"
@@ -15,6 +16,19 @@ std::string HostName() {
   char name[256] = {};
   if (gethostname(name, sizeof(name) - 1) != 0) return "";
   return name;
+}
+
+// Drawn once per process. It tells the learner two processes apart that share a host name and a
+// pid (containers); it decides nothing reproducible, so it comes from the OS's entropy, not a
+// seed.
+uint64_t ProcessInstance() {
+  static const uint64_t instance = [] {
+    std::random_device entropy;
+    uint64_t v = 0;
+    while (v == 0) v = (uint64_t{entropy()} << 32) ^ entropy();
+    return v;
+  }();
+  return instance;
 }
 
 }  // namespace
@@ -40,6 +54,7 @@ proto::Hello MakeHello(uint64_t actor_id, std::string_view role, const StreamKin
   hello.set_feature_size(kind.feature_size);
   hello.set_host(HostName());
   hello.set_pid(static_cast<uint32_t>(getpid()));
+  hello.set_instance(ProcessInstance());
   return hello;
 }
 

@@ -24,7 +24,8 @@ StreamKind KindOf(const CollectorOptions& options);
 // What a recorded stream holds, read off one of its transitions.
 StreamKind KindOf(const proto::Transition& transition);
 
-// A Hello for actor_id in role ("actor", "replay"), with this process's host and pid.
+// A Hello for actor_id (0: the learner assigns one) in role ("actor", "replay"), with this
+// process's host, pid and instance (random, drawn once per process).
 proto::Hello MakeHello(uint64_t actor_id, std::string_view role, const StreamKind& kind);
 
 }  // namespace mimic::actor

@@ -21,8 +21,10 @@ int main(int argc, char** argv) {
   LogOptions log{"actor", "info", ""};
   app.add_option("--learner", o.learner, "learner ROUTER endpoint (empty: no learner, --record only)")
       ->capture_default_str();
-  app.add_option("--actor-id", o.collect.actor_id, "stable id; a restarted actor continues its numbering")
-      ->capture_default_str();
+  o.collect.actor_id = 0;  // not given: the learner assigns one
+  app.add_option("--actor-id", o.collect.actor_id,
+                 "stable id; a restarted actor with the same id continues its numbering "
+                 "(default: the learner assigns a free one; required without a learner)");
   app.add_option("--task", task, "empty-goal | keeper")->capture_default_str();
   app.add_option("--teacher", o.collect.teacher, "deterministic | stochastic")->capture_default_str();
   app.add_option("--profile", profile, "paper | current")->capture_default_str();

@@ -35,6 +35,10 @@ Result<ReplayResult> Replay(transport::Context& context, const ReplayOptions& op
     return result;  // an empty stream: nothing to deliver
   }
   const uint64_t actor_id = options.actor_id.value_or(batch.actor_id());
+  if (actor_id == 0) {
+    return Status::InvalidArgument(options.file +
+                                   ": the recording's actor id is 0; give --actor-id");
+  }
 
   DeliveryOptions d = options.delivery;
   d.endpoint = options.learner;
@@ -86,6 +90,7 @@ Result<ReplayResult> Replay(transport::Context& context, const ReplayOptions& op
   result.bad_frames = (*reader)->skipped();
   result.complete = !stopped && (*delivery)->idle();
   result.delivery = (*delivery)->counters();
+  (*delivery)->Close(milliseconds(200));  // the actor id is free again at once
   return result;
 }
 

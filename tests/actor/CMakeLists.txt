@@ -12,3 +12,9 @@ target_compile_definitions(actor_replay_into_learner_test PRIVATE
                            MIMIC_REPLAY_BIN="$<TARGET_FILE:mimic-replay>"
                            MIMIC_LEARNER_BIN="$<TARGET_FILE:mimic-learner>")
 add_dependencies(actor_replay_into_learner_test mimic-actor mimic-replay mimic-learner)
+# Actors against the real learner: ids assigned by the learner, sessions that keep one id to one
+# process.
+mimic_test(actor_learner_test SOURCES actor_learner_test.cc LIBS mimic_actor)
+target_compile_definitions(actor_learner_test PRIVATE MIMIC_ACTOR_BIN="$<TARGET_FILE:mimic-actor>"
+                                                      MIMIC_LEARNER_BIN="$<TARGET_FILE:mimic-learner>")
+add_dependencies(actor_learner_test mimic-actor mimic-learner)

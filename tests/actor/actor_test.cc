@@ -334,6 +334,107 @@ TEST(Actor, RefusedHelloStopsTheStart) {
   EXPECT_EQ((*a)->Start(GiveUpAfter(std::chrono::seconds(5))).code(), Status::Code::kFailedPrecondition);
 }
 
+TEST(Actor, WithoutAnIdItPlaysAndDeliversAsTheIdTheLearnerAssigns) {
+  transport::Context context;
+  FakeLearner learner(context);
+  learner.Start();
+  ActorOptions o = Options(learner, 3);
+  o.collect.actor_id = 0;
+  auto first = RunToEnd(context, o);
+  auto second = RunToEnd(context, o);  // the same options: another id, other trials
+  const std::vector<uint64_t> ids = learner.HelloActorIds();
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_NE(ids[0], ids[1]);
+  EXPECT_EQ(first->actor_id(), ids[0]);
+  EXPECT_EQ(second->actor_id(), ids[1]);
+  std::map<uint64_t, std::map<uint64_t, std::string>> stored;  // actor -> trial -> transitions
+  for (const auto& b : learner.Stored()) {
+    for (const auto& t : b.transitions()) {
+      EXPECT_EQ(t.actor_id(), b.actor_id());
+      stored[b.actor_id()][t.trial_id()] += t.SerializeAsString();
+    }
+  }
+  ASSERT_EQ(stored.size(), 2u);
+  // Each played the trials of its own seed stream, exactly as a collector with that id plays them.
+  for (const uint64_t id : ids) {
+    CollectorOptions c = o.collect;
+    c.actor_id = id;
+    EXPECT_EQ(stored[id], PlayTrials(c, 0, 3)) << "actor " << id;
+  }
+  EXPECT_NE(stored[ids[0]].at(0), stored[ids[1]].at(0));
+}
+
+TEST(Actor, ARecordOnlyActorNeedsAnId) {
+  transport::Context context;
+  ActorOptions o = RecordOnly(TempPath("no_id.tbat"), 1);
+  o.collect.actor_id = 0;
+  EXPECT_EQ(Actor::Create(context, o).status().code(), Status::Code::kInvalidArgument);
+}
+
+TEST(Actor, SaysByeWhenDoneSoTheIdIsFreeAtOnce) {
+  transport::Context context;
+  FakeLearner learner(context);
+  learner.Start();
+  RunToEnd(context, Options(learner, 2));
+  EXPECT_EQ(learner.byes(), 1);
+}
+
+TEST(Actor, TriesAConflictedHelloAgainUntilTheOtherSessionLapses) {
+  transport::Context context;
+  FakeLearner learner(context);
+  learner.Start();
+  learner.ConflictHellos(2, 300);  // a killed predecessor's session, lapsing soon
+  auto a = RunToEnd(context, Options(learner, 3));
+  EXPECT_EQ(a->delivery()->counters().hello_conflicts, 2u);
+  EXPECT_EQ(learner.hellos(), 3);
+  ExpectNoGaps(learner, a->batches());
+}
+
+TEST(Actor, AClashThatOutlivesTheSessionTimeoutFailsWithTheLearnersReason) {
+  transport::Context context;
+  FakeLearner learner(context);
+  learner.Start();
+  learner.ConflictHellos(1000, 200);  // another live process holds the id
+  auto a = Actor::Create(context, Options(learner, 3));
+  ASSERT_OK(a);
+  const auto started = std::chrono::steady_clock::now();
+  const Status st = (*a)->Start(GiveUpAfter(std::chrono::seconds(10)));
+  EXPECT_EQ(st.code(), Status::Code::kFailedPrecondition) << st.ToString();
+  EXPECT_NE(st.message().find("session_conflict: actor 1 has a live session from host=other"),
+            std::string::npos)
+      << st.ToString();
+  // It gave up once such a session would have lapsed (200 ms, and two Hello retries of 200 ms).
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(3));
+  EXPECT_TRUE(learner.Stored().empty());
+}
+
+TEST(Actor, SaysHelloAgainWhenTheLearnerLostItsSession) {
+  transport::Context context;
+  FakeLearner learner(context);
+  learner.Start();
+  learner.ForgetSessions(2);
+  auto a = RunToEnd(context, Options(learner, 8));
+  EXPECT_EQ(a->delivery()->counters().sessions_lost, 2u);
+  EXPECT_EQ(a->delivery()->counters().refused, 0u);  // nothing dropped: the batches went again
+  EXPECT_GE(learner.hellos(), 3);
+  EXPECT_EQ(learner.Stored().size(), a->batches());
+  const std::set<uint64_t> answered = learner.Answered();
+  EXPECT_EQ(answered.size(), a->batches());
+}
+
+TEST(Actor, ABatchOutOfTheLearnersWindowStopsTheActorWithTheReason) {
+  transport::Context context;
+  FakeLearner learner(context);
+  learner.Start();
+  learner.set_out_of_window(3);
+  auto a = Actor::Create(context, Options(learner, 20));
+  ASSERT_OK(a);
+  const Status st = (*a)->Run(GiveUpAfter(std::chrono::seconds(10)));
+  EXPECT_EQ(st.code(), Status::Code::kFailedPrecondition) << st.ToString();
+  EXPECT_NE(st.message().find("sequence_out_of_window"), std::string::npos) << st.ToString();
+  EXPECT_NE(st.message().find("restart the actor"), std::string::npos) << st.ToString();
+}
+
 TEST(Actor, TheLearnersErrorsCannotForgeItsLogLines) {
   const std::string forged =
       "refused\n2026-12-12T08:00:00.000 level=critical daemon=actor event=exit status=ok x=1";

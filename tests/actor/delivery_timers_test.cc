@@ -120,6 +120,15 @@ class DeliveryTimers : public ::testing::Test {
   std::string peer_;
 };
 
+TEST_F(DeliveryTimers, TheHelloCarriesTheQueueBoundAndTheProcessInstance) {
+  ASSERT_OK(delivery_->Pump(milliseconds(0)));
+  const proto::ActorToLearner hello = learner_.Next().second;
+  ASSERT_TRUE(hello.has_hello());
+  EXPECT_EQ(hello.hello().max_queue(), 64u);  // DeliveryOptions::max_queue
+  EXPECT_NE(hello.hello().instance(), 0u);
+  EXPECT_EQ(hello.hello().instance(), MakeHello(1, "other", {}).instance());  // one per process
+}
+
 TEST_F(DeliveryTimers, AHelloWithoutReplyIsSentAgainAfterTheHelloTimeout) {
   ASSERT_OK(delivery_->Pump(milliseconds(0)));
   ASSERT_TRUE(learner_.Next().second.has_hello());

@@ -88,11 +88,24 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
     std::lock_guard<std::mutex> lock(mu_);
     if (in->has_hello()) {
       ++hellos_;
-      greeted_.insert(peer);
-      const uint64_t actor = in->hello().actor_id();
+      uint64_t actor = in->hello().actor_id();
+      if (actor == 0) actor = ++last_assigned_;
       ack->set_actor_id(actor);
-      ack->set_accepted(!refuse_hello_);
-      if (refuse_hello_) ack->set_error(refusal_error_);
+      ack->set_session_timeout_ms(1000);
+      if (conflicts_to_send_ > 0) {
+        --conflicts_to_send_;
+        ack->set_accepted(false);
+        ack->set_session_timeout_ms(conflict_timeout_ms_);
+        ack->set_error("session_conflict: actor " + std::to_string(actor) +
+                       " has a live session from host=other pid=1 (refused for the test)");
+      } else {
+        greeted_.insert(peer);
+        hello_actor_ids_.push_back(actor);
+        ack->set_accepted(!refuse_hello_);
+        if (refuse_hello_) ack->set_error(refusal_error_);
+        ack->set_session_id(++last_session_);
+        ack->set_sequence_window(1024);
+      }
       ack->set_sequence(highest_[actor]);
       uint64_t next_trial = 0;
       for (const auto& b : stored_) {
@@ -101,6 +114,13 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
         for (const auto& e : b.trial_ends()) next_trial = std::max(next_trial, e.trial_id() + 1);
       }
       ack->set_next_trial_id(next_trial);
+    } else if (in->has_bye()) {
+      ++byes_;
+      if (!greeted_.count(peer)) return;  // no session: no answer
+      greeted_.erase(peer);
+      ack->set_actor_id(in->bye().actor_id());
+      ack->set_accepted(true);
+      ack->set_session_ended(true);
     } else if (in->has_batch()) {
       const proto::TransitionBatch& b = in->batch();
       if (!greeted_.count(peer)) ++before_hello_;
@@ -108,7 +128,18 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
       uint64_t& highest = highest_[b.actor_id()];
       ack->set_actor_id(b.actor_id());
       ack->set_sequence(b.sequence());
-      if (b.sequence() <= highest) {
+      if (sessions_to_forget_ > 0 && b.sequence() > highest && !forgotten_.count(peer)) {
+        --sessions_to_forget_;
+        forgotten_.insert(peer);
+      }
+      if (forgotten_.count(peer)) {
+        ack->set_accepted(false);
+        ack->set_error("unknown_actor: no session on this connection (for the test)");
+      } else if (out_of_window_ != 0 && b.sequence() == out_of_window_) {
+        ack->set_accepted(false);
+        ack->set_error("sequence_out_of_window: batch " + std::to_string(b.sequence()) +
+                       " is out of the window (for the test)");
+      } else if (b.sequence() <= highest) {
         ack->set_accepted(true);
         ack->set_duplicate(true);
       } else {
@@ -140,6 +171,11 @@ void FakeLearner::Handle(const std::string& peer, std::string_view payload,
 std::vector<proto::TransitionBatch> FakeLearner::Stored() const {
   std::lock_guard<std::mutex> lock(mu_);
   return stored_;
+}
+
+std::vector<uint64_t> FakeLearner::HelloActorIds() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return hello_actor_ids_;
 }
 
 std::vector<uint64_t> FakeLearner::Arrivals() const {

@@ -1,7 +1,8 @@
 // A small in-test learner: a ROUTER in its own thread that speaks the learner's side of the
-// actor stream (docs/SERVICE.md) and can misbehave on demand: drop acks, refuse a batch or the
-// Hello, send garbage, go away and come back on the same port (what it stored survives, as a
-// learner's dataset log does).
+// actor stream (docs/SERVICE.md: session ids, assigned actor ids for a Hello without one, Byes)
+// and can misbehave on demand: drop acks, refuse a batch or the Hello, refuse Hellos as a session
+// conflict, forget sessions, send garbage, go away and come back on the same port (what it stored
+// survives, as a learner's dataset log does).
 #pragma once
 
 #include <atomic>
@@ -39,6 +40,17 @@ class FakeLearner {
   // Before answering the next n batches: two undecodable messages and an Ack of a sequence
   // nobody sent.
   void SendGarbage(int n) { garbage_to_send_ = n; }
+  // Refuses the next n Hellos as session_conflict, saying sessions lapse after timeout_ms.
+  void ConflictHellos(int n, uint32_t timeout_ms) {
+    conflict_timeout_ms_ = timeout_ms;
+    conflicts_to_send_ = n;
+  }
+  // Loses the session of the next n connections at their next new batch, as a learner that
+  // restarted or let the session lapse: that batch and every later one on the connection are
+  // answered unknown_actor, not stored.
+  void ForgetSessions(int n) { sessions_to_forget_ = n; }
+  // Answers this batch sequence_out_of_window (not stored).
+  void set_out_of_window(uint64_t sequence) { out_of_window_ = sequence; }
 
   // What it holds, in the order stored.
   std::vector<proto::TransitionBatch> Stored() const;
@@ -49,6 +61,9 @@ class FakeLearner {
   // Sequences stored or refused: 1..n without a gap when delivery is right.
   std::set<uint64_t> Answered() const;
   int hellos() const { return hellos_; }
+  int byes() const { return byes_; }
+  // The actor ids of the Hellos' Acks, in order (assigned ones included).
+  std::vector<uint64_t> HelloActorIds() const;
   int gaps() const { return gaps_; }  // batches that arrived above highest + 1
   int batches_before_hello() const { return before_hello_; }
 
@@ -65,6 +80,11 @@ class FakeLearner {
   std::atomic<bool> refuse_hello_{false};
   std::atomic<int> garbage_to_send_{0};
   std::atomic<int> hellos_{0};
+  std::atomic<int> byes_{0};
+  std::atomic<int> conflicts_to_send_{0};
+  std::atomic<uint32_t> conflict_timeout_ms_{0};
+  std::atomic<int> sessions_to_forget_{0};
+  std::atomic<uint64_t> out_of_window_{0};
   std::atomic<int> gaps_{0};
   std::atomic<int> before_hello_{0};
 
@@ -76,6 +96,10 @@ class FakeLearner {
   std::vector<uint64_t> arrivals_;
   std::set<uint64_t> answered_;
   std::set<std::string> greeted_;  // peers (routing ids) that said Hello on this run
+  std::vector<uint64_t> hello_actor_ids_;
+  std::set<std::string> forgotten_;  // connections whose session was lost
+  uint64_t last_assigned_ = 100;     // assigned ids: 101, 102, ...
+  uint64_t last_session_ = 0;
 };
 
 }  // namespace mimic::actor::testing

@@ -132,6 +132,25 @@ TEST(ReplayProcess, RecordedStreamReachesAnotherLearnerWhole) {
   std::filesystem::remove(path);
 }
 
+TEST(ActorProcess, ARecordOnlyActorNeedsAnActorId) {
+  // Without a learner nobody can hand out an id, and two such actors on the default one would
+  // record the same trials under the same id.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("mimic_process_test_id_" + std::to_string(getpid()) + ".tbat"))
+                               .string();
+  std::filesystem::remove(path);
+  EXPECT_EQ(WaitFor(Spawn(MIMIC_ACTOR_BIN, {"--learner", "", "--record", path, "--trials", "1",
+                                            "--log-level", "off"}),
+                    std::chrono::seconds(10)),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_EQ(WaitFor(Spawn(MIMIC_ACTOR_BIN, {"--learner", "", "--record", path, "--trials", "1",
+                                            "--actor-id", "3", "--log-level", "off"}),
+                    std::chrono::seconds(20)),
+            0);
+  std::filesystem::remove(path);
+}
+
 TEST(ActorProcess, BadFlagsExitTwo) {
   EXPECT_EQ(WaitFor(Spawn(MIMIC_ACTOR_BIN, {"--teacher", "nobody", "--log-level", "off"}),
                     std::chrono::seconds(5)),

@@ -4,7 +4,6 @@
 // the same order (features, action, params, actor id, trial id, step, batch sequence). All three
 // daemons run as child processes, the binaries of this build.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -15,12 +14,11 @@
 #include <vector>
 
 #include "actor/recorded_stream.h"
-#include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
 #include "proto/mimic.pb.h"
 #include "tests/actor/child_process.h"
+#include "tests/actor/learner_process.h"
 #include "tests/testing/files.h"
-#include "tests/testing/ports.h"
 #include "tests/testing/status.h"
 
 namespace mimic::actor {
@@ -29,74 +27,18 @@ namespace {
 using mimic::testing::Spawn;
 using mimic::testing::WaitFor;
 
-// Generous: a run takes about a second, but the sanitizer builds run these binaries too.
-constexpr std::chrono::seconds kLimit(120);
+constexpr std::chrono::seconds kLimit = mimic::testing::kDaemonLimit;
 constexpr int kTrials = 6;
 constexpr uint64_t kActorId = 4;
 
-// A fresh folder under the temp directory, removed with its contents.
-std::string Endpoint(int port) { return "tcp://127.0.0.1:" + std::to_string(port); }
-
-// mimic-learner on folder dir, a small network; it trains a little once 256 tuples are in, so
-// ingest runs beside a training thread as it does in service.
-class Learner {
+// mimic-learner on folder dir (tests/actor/learner_process.h).
+class Learner : public mimic::testing::LearnerProcess {
  public:
-  explicit Learner(const std::string& dir) : ingest_(Endpoint(test::FreeTcpPort())) {
-    pid_ = Spawn(MIMIC_LEARNER_BIN, {"--dir",
-                                     dir,
-                                     "--ingest",
-                                     ingest_,
-                                     "--publish",
-                                     Endpoint(test::FreeTcpPort()),
-                                     "--reports",
-                                     "",
-                                     "--hidden",
-                                     "16",
-                                     "--threads",
-                                     "1",
-                                     "--epochs",
-                                     "2",
-                                     "--min-samples",
-                                     "256",
-                                     "--seed",
-                                     "3",
-                                     "--checkpoint-every",
-                                     "0",
-                                     "--stats-every",
-                                     "60",
-                                     "--log-level",
-                                     "warn"});
-  }
-  ~Learner() {
-    if (pid_ > 0) Stop();
-  }
-  const std::string& ingest() const { return ingest_; }
-  // SIGTERM: commits and acknowledges what it drained, checkpoints, exits 0.
-  int Stop() {
-    kill(pid_, SIGTERM);
-    const int code = WaitFor(pid_, kLimit);
-    pid_ = -1;
-    return code;
-  }
-
- private:
-  std::string ingest_;
-  pid_t pid_ = -1;
+  explicit Learner(const std::string& dir) : LearnerProcess(MIMIC_LEARNER_BIN, dir) {}
 };
 
 std::vector<proto::DatasetRecord> ReadLog(const std::string& path) {
-  std::vector<proto::DatasetRecord> records;
-  storage::DatasetLogRecovery recovery;
-  const Status st = storage::ReadDatasetLog(
-      path,
-      [&](const proto::DatasetRecord& r) {
-        records.push_back(r);
-        return Status::Ok();
-      },
-      &recovery);
-  EXPECT_OK(st) << path << ": " << st.ToString();
-  EXPECT_EQ(recovery.dropped_bytes, 0u) << path << ": " << recovery.stop_reason;
-  return records;
+  return mimic::testing::ReadDatasetRecords(path);
 }
 
 // The transitions of a recorded stream, in order, each with its batch's sequence.
