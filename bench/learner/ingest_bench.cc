@@ -9,6 +9,10 @@
 // Training is off (--min-samples above the stream) unless --train, which runs the paper's network
 // on the same two cores at the same time.
 //
+// It also reports what the learner's resident memory grew by per stored tuple (VmRSS after the
+// last Ack and the dataset's last copy, minus before the first send): the figure behind the
+// default --capacity (learner/capacity.h).
+//
 //   build-learner/bench/learner/learner_ingest_bench --senders 4 --batches 100 --runs 3
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -20,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -108,7 +113,22 @@ struct RunResult {
   uint64_t tuples = 0;
   double seconds = 0;
   learner::IngestCounters counters;
+  int64_t rss_growth = 0;  // bytes
 };
+
+// This process's resident set (VmRSS), in bytes; 0 when /proc does not say.
+int64_t ResidentBytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string key; status >> key;) {
+    if (key == "VmRSS:") {
+      int64_t kib = 0;
+      status >> kib;
+      return kib * 1024;
+    }
+    status.ignore(1 << 20, '\n');
+  }
+  return 0;
+}
 
 Result<RunResult> RunOnce(const std::string& dir, const Load& load, bool train) {
   std::filesystem::remove_all(dir);
@@ -146,6 +166,7 @@ Result<RunResult> RunOnce(const std::string& dir, const Load& load, bool train) 
     });
   }
   while (ready.load() < load.senders) std::this_thread::yield();
+  const int64_t rss_before = ResidentBytes();
   const auto start = std::chrono::steady_clock::now();
   go.store(true);
   for (auto& t : senders) t.join();
@@ -154,7 +175,8 @@ Result<RunResult> RunOnce(const std::string& dir, const Load& load, bool train) 
   r.seconds = std::chrono::duration<double>(end - start).count();
   r.counters = learner.counters();
   r.tuples = r.counters.tuples;
-  MIMIC_RETURN_IF_ERROR(learner.Stop());
+  MIMIC_RETURN_IF_ERROR(learner.Stop());  // the dataset holds every stored tuple now
+  r.rss_growth = ResidentBytes() - rss_before;
   if (failures.load() > 0) return Status::Unavailable("a sender failed");
   std::filesystem::remove_all(dir);
   return r;
@@ -179,8 +201,15 @@ int main(int argc, char** argv) {
   app.add_option("--window", load.window, "unacknowledged batches per sender")->capture_default_str();
   app.add_option("--runs", runs, "repetitions")->capture_default_str();
   app.add_flag("--train", train, "train the paper's network at the same time");
+  std::string task = "keeper";
+  app.add_option("--task", task, "keeper (66 features) | empty-goal (58)")->capture_default_str();
   app.add_option("--dir", dir, "state folder (on the disk under test)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (task != "keeper" && task != "empty-goal") {
+    std::fprintf(stderr, "--task: keeper or empty-goal\n");
+    return 2;
+  }
+  load.keeper = task == "keeper";
   spdlog::set_level(spdlog::level::warn);
 
   std::vector<double> rates;
@@ -192,12 +221,14 @@ int main(int argc, char** argv) {
     }
     const double rate = static_cast<double>(r->tuples) / r->seconds;
     rates.push_back(rate);
-    std::printf("run=%d tuples=%llu seconds=%.3f tuples_per_s=%.0f commits=%llu "
-                "batches_per_commit=%.1f\n",
-                run, static_cast<unsigned long long>(r->tuples), r->seconds, rate,
-                static_cast<unsigned long long>(r->counters.commits),
-                static_cast<double>(r->counters.batches) /
-                    static_cast<double>(std::max<uint64_t>(r->counters.commits, 1)));
+    std::printf(
+        "run=%d tuples=%llu seconds=%.3f tuples_per_s=%.0f commits=%llu "
+        "batches_per_commit=%.1f rss_growth_bytes_per_tuple=%.0f\n",
+        run, static_cast<unsigned long long>(r->tuples), r->seconds, rate,
+        static_cast<unsigned long long>(r->counters.commits),
+        static_cast<double>(r->counters.batches) /
+            static_cast<double>(std::max<uint64_t>(r->counters.commits, 1)),
+        static_cast<double>(r->rss_growth) / static_cast<double>(r->tuples));
   }
   std::sort(rates.begin(), rates.end());
   std::printf("senders=%d batch_size=%d window=%d features=%d train=%d median_tuples_per_s=%.0f "
