@@ -27,6 +27,49 @@ Status ReplaceFileAtomically(const std::string& path, std::string_view contents,
   return Status::Ok();
 }
 
+namespace {
+
+// Streams from into a new file at to (no sync, no rename).
+Status CopyContents(const std::string& from, const std::string& to, int permissions, bool sync,
+                    FileSystem* fs) {
+  auto in = fs->NewSequentialFile(from);
+  if (!in.ok()) return in.status();
+  auto out = fs->NewWritableFile(to, permissions);
+  if (!out.ok()) return out.status();
+  std::string chunk(1u << 20, '\0');
+  while (true) {
+    auto n = (*in)->Read(chunk.data(), chunk.size());
+    if (!n.ok()) return n.status();
+    if (*n == 0) break;
+    MIMIC_RETURN_IF_ERROR((*out)->Append(std::string_view(chunk.data(), *n)));
+  }
+  if (sync) MIMIC_RETURN_IF_ERROR((*out)->Sync());
+  return (*out)->Close();
+}
+
+}  // namespace
+
+Status KeepFileAs(const std::string& path, const std::string& kept_as,
+                  const AtomicFileOptions& options, FileSystem* fs) {
+  const Status exists = fs->FileExists(kept_as);
+  if (exists.ok()) return Status::FailedPrecondition(kept_as + " exists already");
+  if (exists.code() != Status::Code::kNotFound) return exists;
+  Status linked = fs->LinkFile(path, kept_as);
+  if (!linked.ok()) {
+    if (linked.code() != Status::Code::kUnimplemented) return linked;
+    // No hard links here: a whole copy, complete under its name or not there at all.
+    const std::string tmp = kept_as + ".tmp";
+    Status s = CopyContents(path, tmp, options.permissions, options.sync, fs);
+    if (s.ok()) s = fs->RenameFile(tmp, kept_as);
+    if (!s.ok()) {
+      fs->RemoveFile(tmp);  // best effort
+      return s;
+    }
+  }
+  if (options.sync) return fs->SyncDir(DirName(kept_as));
+  return Status::Ok();
+}
+
 Status WriteFramedFile(const std::string& path, uint32_t content, std::string_view payload,
                        const AtomicFileOptions& options, FileSystem* fs) {
   if (payload.empty() || payload.size() > UINT32_MAX) {

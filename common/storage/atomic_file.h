@@ -30,6 +30,14 @@ Status ReplaceFileAtomically(const std::string& path, std::string_view contents,
                              const AtomicFileOptions& options = {},
                              FileSystem* fs = FileSystem::Default());
 
+// Keeps the current contents of path under the new name kept_as, so that a later replacement of
+// path (a rename over it) does not take them away: a hard link where the file system has them
+// (FileSystem::LinkFile, no copy), else a copy written as ReplaceFileAtomically writes (streamed,
+// not held in memory); then the directory is synced. kFailedPrecondition, nothing done, when
+// kept_as exists. path itself is never written.
+Status KeepFileAs(const std::string& path, const std::string& kept_as,
+                  const AtomicFileOptions& options = {}, FileSystem* fs = FileSystem::Default());
+
 // Replaces path atomically by a record file (record_file.h) tagged content that holds payload as
 // its single frame. REQUIRES 1 <= payload.size() < 4 GiB.
 Status WriteFramedFile(const std::string& path, uint32_t content, std::string_view payload,

@@ -54,12 +54,18 @@ void FaultInjectionFileSystem::set_fail_rename(bool fail) {
   fail_rename_ = fail;
 }
 
+void FaultInjectionFileSystem::set_no_links(bool no_links) {
+  std::lock_guard<std::mutex> lock(mu_);
+  no_links_ = no_links;
+}
+
 void FaultInjectionFileSystem::Reset() {
   std::lock_guard<std::mutex> lock(mu_);
   fail_append_at_ = 0;
   fail_sync_at_ = 0;
   fail_truncate_ = false;
   fail_rename_ = false;
+  no_links_ = false;
 }
 
 int FaultInjectionFileSystem::appends() const {
@@ -119,6 +125,14 @@ Status FaultInjectionFileSystem::RenameFile(const std::string& from, const std::
     if (fail_rename_) return Status::IoError("injected rename failure");
   }
   return base_->RenameFile(from, to);
+}
+
+Status FaultInjectionFileSystem::LinkFile(const std::string& from, const std::string& to) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (no_links_) return Status::Unimplemented("injected: no hard links");
+  }
+  return base_->LinkFile(from, to);
 }
 
 }  // namespace mimic::storage

@@ -25,6 +25,8 @@ class FaultInjectionFileSystem final : public FileSystem {
   // While set, every WritableFile::Truncate / RenameFile fails with kIoError.
   void set_fail_truncate(bool fail);
   void set_fail_rename(bool fail);
+  // While set, LinkFile answers kUnimplemented, as a file system without hard links does.
+  void set_no_links(bool no_links);
   // Clears every planned fault.
   void Reset();
   // Calls seen since construction.
@@ -40,6 +42,7 @@ class FaultInjectionFileSystem final : public FileSystem {
   Status FileExists(const std::string& path) override { return base_->FileExists(path); }
   Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
   Status RenameFile(const std::string& from, const std::string& to) override;
+  Status LinkFile(const std::string& from, const std::string& to) override;
   Status SyncDir(const std::string& dir) override { return base_->SyncDir(dir); }
   Status CreateDirs(const std::string& dir) override { return base_->CreateDirs(dir); }
   Result<std::unique_ptr<FileLock>> LockFile(const std::string& path) override {
@@ -62,6 +65,7 @@ class FaultInjectionFileSystem final : public FileSystem {
   int fail_sync_at_ = 0;
   bool fail_truncate_ = false;
   bool fail_rename_ = false;
+  bool no_links_ = false;
 };
 
 }  // namespace mimic::storage

@@ -144,6 +144,17 @@ class PosixFileSystem final : public FileSystem {
     return Status::Ok();
   }
 
+  Status LinkFile(const std::string& from, const std::string& to) override {
+    if (link(from.c_str(), to.c_str()) != 0) {
+      const int err = errno;
+      if (err == EPERM || err == EOPNOTSUPP || err == EXDEV) {
+        return Status::Unimplemented("link to " + to + " from " + from + ": " + std::strerror(err));
+      }
+      return PosixError("link to " + to, from, err);
+    }
+    return Status::Ok();
+  }
+
   Status CreateDirs(const std::string& dir) override {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
@@ -176,6 +187,10 @@ class PosixFileSystem final : public FileSystem {
 };
 
 }  // namespace
+
+Status FileSystem::LinkFile(const std::string& from, const std::string& to) {
+  return Status::Unimplemented("no hard links here: cannot link " + from + " to " + to);
+}
 
 FileSystem* FileSystem::Default() {
   static FileSystem* const fs =

@@ -65,6 +65,10 @@ class FileSystem {
   virtual Status RemoveFile(const std::string& path) = 0;
   // rename(2): atomically replaces to when both are in the same file system.
   virtual Status RenameFile(const std::string& from, const std::string& to) = 0;
+  // link(2): gives the file at from a second name to (same file system; to must not exist), so
+  // a later rename over from keeps the old contents under to without copying them.
+  // kUnimplemented where the file system has no hard links (the default); callers copy instead.
+  virtual Status LinkFile(const std::string& from, const std::string& to);
   // fsyncs a directory so a create or rename inside it is durable.
   virtual Status SyncDir(const std::string& dir) = 0;
   // mkdir -p: creates dir and its missing parents; OK when it exists already.

@@ -151,5 +151,27 @@ TEST(AtomicFile, PermissionsApplyToTheNewFile) {
   EXPECT_EQ(st.st_mode & 0777, 0600u);
 }
 
+TEST(AtomicFile, KeepFileAsSurvivesAReplacementWithOrWithoutHardLinks) {
+  for (bool links : {true, false}) {
+    TempDir dir;
+    FaultInjectionFileSystem fs;
+    fs.set_no_links(!links);
+    const std::string path = dir.File("log");
+    const std::string kept = dir.File("log.kept");
+    const std::string big(3u << 20, 'x');  // more than one chunk of the copy
+    WriteAll(path, big + "original");
+    ASSERT_OK(KeepFileAs(path, kept, {}, &fs));
+    struct stat st = {};
+    ASSERT_EQ(stat(kept.c_str(), &st), 0);
+    EXPECT_EQ(st.st_nlink, links ? 2u : 1u) << "a link where there are links, else a copy";
+    EXPECT_EQ(ReadAll(path), big + "original") << "the file itself is not touched";
+    ASSERT_OK(ReplaceFileAtomically(path, "replaced", {}, &fs));
+    EXPECT_EQ(ReadAll(kept), big + "original");
+    EXPECT_EQ(KeepFileAs(path, kept, {}, &fs).code(), Status::Code::kFailedPrecondition);
+    EXPECT_EQ(ReadAll(kept), big + "original") << "an existing name is never overwritten";
+    EXPECT_FALSE(std::filesystem::exists(kept + ".tmp"));
+  }
+}
+
 }  // namespace
 }  // namespace mimic::storage
