@@ -107,14 +107,22 @@ Result<std::string> ReadFramedFile(const std::string& path, uint32_t content, ui
     if (why.ok()) return Status::Corruption(path + ": framed file holds no record");
     return why;
   }
+  // A file written whole holds its frame right after the header: anything skipped before it is
+  // damage (a resynchronising reader found a later frame).
+  if (!(*reader)->skipped().empty()) {
+    const DamagedRange& d = (*reader)->skipped().front();
+    return Status::Corruption(path + ": damaged bytes " + std::to_string(d.offset) + " to " +
+                              std::to_string(d.offset + d.bytes) + " before its record (" +
+                              d.reason + ")");
+  }
   std::string out(payload);
+  const uint64_t record_end = (*reader)->valid_bytes();
   std::string_view extra;
   got = (*reader)->Next(&extra);
   if (!got.ok()) return got.status();
   if (*got || (*reader)->stop() != ReadStop::kEndOfFile) {
-    return Status::Corruption(
-        path + ": unexpected bytes after the record at offset " +
-        std::to_string(kRecordFileHeaderBytes + kFrameHeaderBytes + out.size()));
+    return Status::Corruption(path + ": unexpected bytes after the record at offset " +
+                              std::to_string(record_end));
   }
   return out;
 }

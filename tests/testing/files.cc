@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/storage/coding.h"
 #include "proto/codec.h"
 
 namespace mimic::test {
@@ -46,6 +47,19 @@ uint64_t SizeOf(const std::string& path) {
 
 void Resize(const std::string& path, uint64_t size) {
   std::filesystem::resize_file(path, size);
+}
+
+std::string EncodeVersion1RecordFile(uint32_t content, const std::vector<std::string>& payloads) {
+  std::string f = "MIMICREC";
+  storage::PutFixed32(&f, 1);
+  storage::PutFixed32(&f, content);
+  storage::PutFixed32(&f, storage::Crc32(f));
+  for (const std::string& p : payloads) {
+    storage::PutFixed32(&f, static_cast<uint32_t>(p.size()));
+    storage::PutFixed32(&f, storage::Crc32(p));
+    f += p;
+  }
+  return f;
 }
 
 proto::Transition MakeTransition(uint64_t actor_id, uint32_t step, int num_features) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "proto/mimic.pb.h"
 
@@ -28,6 +29,10 @@ void WriteAll(const std::string& path, const std::string& bytes);
 uint64_t SizeOf(const std::string& path);
 // Cuts (or extends) path to size bytes.
 void Resize(const std::string& path, uint64_t size);
+
+// A whole record file in format version 1 (what mimic wrote before the sync markers): the file
+// header and one frame (u32 length, u32 crc32, payload) per payload. For tests of old files.
+std::string EncodeVersion1RecordFile(uint32_t content, const std::vector<std::string>& payloads);
 
 // A transition with num_features features and 6 params, values derived from (actor, step).
 proto::Transition MakeTransition(uint64_t actor_id, uint32_t step, int num_features = 66);
