@@ -19,101 +19,186 @@ RecordFileOptions FileOptions(const DatasetLogOptions& o) {
   return f;
 }
 
-// What a scan of the committed prefix found.
-struct ScanResult {
-  uint64_t committed_bytes = kRecordFileHeaderBytes;
-  uint64_t committed_records = 0;
-  uint64_t pending_records = 0;                  // complete records after the last commit marker
-  uint64_t frames_end = kRecordFileHeaderBytes;  // end of the last complete frame
+// A lost record took at least a frame header and a byte of a damaged range, so a range of n bytes
+// can have held at most n / kMinRecordFrameBytes: a frame after damage claiming more is no frame
+// of this log (a forged one inside a payload, say).
+constexpr uint64_t kMinRecordFrameBytes = kFrameHeaderBytes + 1;
+
+// What a walk through the log found.
+struct Walk {
+  uint64_t kept_records = 0;
+  uint64_t committed_bytes = kRecordFileHeaderBytes;  // end of the last intact commit marker
+  uint64_t pending_records = 0;                       // complete records after it
+  uint64_t frames_end = kRecordFileHeaderBytes;       // end of the last good frame
   std::string stop_reason;                       // empty at a clean end of file
-  std::unordered_map<uint64_t, uint64_t> cursors;
+  std::vector<DatasetLogLoss> lost;              // damaged ranges before committed_bytes
+  std::unordered_map<uint64_t, uint64_t> cursors;  // of the kept records
+  bool broken_tail = false;  // a frame after the last marker broke the log's rules
 };
 
-// Scans the committed prefix of the log r reads (path names it in errors), or its first limit
-// bytes, calling on_record per committed record. Records wait in a reused pool until their
-// commit marker, so a callback never sees an uncommitted record.
-Status ScanFrames(RecordReader& r, const std::string& path, const DatasetLogOptions& options,
-                  uint64_t limit, const DatasetRecordCallback& on_record, ScanResult* out) {
+// The one reading of the log's rules (the header comment's), shared by Scan, the rewrite and
+// TruncateTo: walks the frames r reads up to limit bytes, calls emit for every kept record (its
+// index set to its position in the recovered log) and emit_commit(records kept so far) after the
+// kept records of each intact commit marker. Records wait in a reused pool until a marker comes,
+// so nothing uncommitted is ever emitted.
+Status WalkLog(RecordReader& r, const DatasetLogOptions& options, uint64_t limit,
+               const DatasetRecordCallback& emit,
+               const std::function<Status(uint64_t records)>& emit_commit, Walk* out) {
   std::vector<proto::DatasetRecord> pool;
   size_t pending = 0;
+  uint64_t expected = 0;                           // the original index the next frame should have
+  std::unordered_map<uint64_t, uint64_t> seen;     // per actor, the last sequence of any record
+  std::vector<DatasetLogLoss> uncommitted_damage;  // damage since the last marker
+  uint64_t broken_frames = 0;  // frames since the last marker that broke the rules
   std::string_view payload;
   while (r.valid_bytes() < limit) {
-    const uint64_t offset = r.valid_bytes();
     auto got = r.Next(&payload);
     if (!got.ok()) return got.status();
     if (!*got) {
       out->stop_reason = r.stop_reason();
       break;
     }
+    // A frame that passes its checksums but not the log's rules is damage too: found by searching
+    // through damage, it may be a payload's bytes that look like a frame; right after a good
+    // frame, it is no torn write either (a crash never writes one), so a tail holding one is
+    // damage, not a torn commit.
+    const bool searched = r.resynchronised();
+    auto reject = [&](const std::string& why) -> Status {
+      if (!searched) ++broken_frames;
+      return r.Reject(why);
+    };
     if (pending == pool.size()) pool.emplace_back();
     proto::DatasetRecord& record = pool[pending];
-    auto where = [&] { return path + ": record at offset " + std::to_string(offset); };
-    Status s = DecodeInto(payload, &record, options.max_record_bytes);
-    if (!s.ok()) return Status::Corruption(where() + ": " + s.message());
-    const uint64_t expected = out->committed_records + pending;
-    if (record.index() != expected) {
-      return Status::Corruption(where() + " has index " + std::to_string(record.index()) +
-                                ", expected " + std::to_string(expected));
-    }
-    if (record.has_transition()) {
-      ++pending;
+    if (Status s = DecodeInto(payload, &record, options.max_record_bytes); !s.ok()) {
+      MIMIC_RETURN_IF_ERROR(reject("not a DatasetRecord: " + s.message()));
       continue;
     }
-    // A commit marker: everything pending is committed.
-    for (size_t i = 0; i < pending; ++i) {
-      const proto::DatasetRecord& rec = pool[i];
-      uint64_t& cursor = out->cursors[rec.transition().actor_id()];
-      if (rec.batch_sequence() < cursor) {
-        return Status::Corruption(path + ": record " + std::to_string(rec.index()) + " of actor " +
-                                  std::to_string(rec.transition().actor_id()) + " has batch " +
-                                  std::to_string(rec.batch_sequence()) + " after batch " +
-                                  std::to_string(cursor));
+    uint64_t lost_here = 0;
+    if (searched) {
+      const DamagedRange& d = r.skipped().back();
+      if (record.index() < expected || record.index() - expected > d.bytes / kMinRecordFrameBytes) {
+        MIMIC_RETURN_IF_ERROR(reject("index " + std::to_string(record.index()) +
+                                     " does not follow " + std::to_string(expected) + " across " +
+                                     std::to_string(d.bytes) + " damaged bytes"));
+        continue;
       }
-      cursor = rec.batch_sequence();
-      if (on_record) MIMIC_RETURN_IF_ERROR(on_record(rec));
+      lost_here = record.index() - expected;
+    } else if (record.index() != expected) {
+      MIMIC_RETURN_IF_ERROR(reject("has index " + std::to_string(record.index()) + ", expected " +
+                                   std::to_string(expected)));
+      continue;
     }
-    out->committed_records += pending;
+    if (record.has_transition()) {
+      auto it = seen.find(record.transition().actor_id());
+      if (it != seen.end() && record.batch_sequence() < it->second) {
+        MIMIC_RETURN_IF_ERROR(reject("record " + std::to_string(record.index()) + " of actor " +
+                                     std::to_string(record.transition().actor_id()) +
+                                     " has batch " + std::to_string(record.batch_sequence()) +
+                                     " after batch " + std::to_string(it->second)));
+        continue;
+      }
+    }
+    // The frame is taken.
+    if (searched) {
+      const DamagedRange& d = r.skipped().back();
+      uncommitted_damage.push_back({d.offset, d.bytes, lost_here, expected, d.reason});
+      expected = record.index();
+    }
+    if (record.has_transition()) {
+      seen[record.transition().actor_id()] = record.batch_sequence();
+      ++pending;
+      ++expected;
+      continue;
+    }
+    // A commit marker: everything pending is committed, and so is every damaged range before it.
+    for (size_t i = 0; i < pending; ++i) {
+      proto::DatasetRecord& rec = pool[i];
+      out->cursors[rec.transition().actor_id()] = rec.batch_sequence();
+      rec.set_index(out->kept_records++);
+      if (emit) MIMIC_RETURN_IF_ERROR(emit(rec));
+    }
+    if (emit_commit) MIMIC_RETURN_IF_ERROR(emit_commit(out->kept_records));
+    out->lost.insert(out->lost.end(), uncommitted_damage.begin(), uncommitted_damage.end());
+    uncommitted_damage.clear();
+    broken_frames = 0;
     out->committed_bytes = r.valid_bytes();
     pending = 0;
   }
   out->pending_records = pending;
   out->frames_end = r.valid_bytes();
+  out->broken_tail = broken_frames > 0 || r.stop() == ReadStop::kRejected;
   return Status::Ok();
 }
 
-Status Scan(const std::string& path, const DatasetLogOptions& options, FileSystem* fs,
-            uint64_t limit, const DatasetRecordCallback& on_record, ScanResult* out) {
-  auto reader = RecordReader::Open(path, FileOptions(options), fs);
-  if (!reader.ok()) return reader.status();
-  return ScanFrames(**reader, path, options, limit, on_record, out);
-}
-
-// Scans the whole log r reads and says what recovery keeps and drops; kCorruption, before
-// anything is dropped, when the damaged tail is above max_dropped_bytes.
+// Walks the whole log r reads for Scan and ReadDatasetLog and says what recovery keeps and drops.
 Status Recover(RecordReader& r, const std::string& path, const DatasetLogOptions& options,
-               FileSystem* fs, const DatasetRecordCallback& on_record, ScanResult* scan,
+               FileSystem* fs, const DatasetRecordCallback& on_record, Walk* walk,
                DatasetLogRecovery* recovery) {
-  MIMIC_RETURN_IF_ERROR(ScanFrames(r, path, options, UINT64_MAX, on_record, scan));
+  MIMIC_RETURN_IF_ERROR(WalkLog(r, options, UINT64_MAX, on_record, nullptr, walk));
   auto size = fs->FileSize(path);
   if (!size.ok()) return size.status();
-  recovery->records = scan->committed_records;
-  recovery->valid_bytes = scan->committed_bytes;
-  recovery->dropped_bytes = *size - scan->committed_bytes;
-  recovery->dropped_records = scan->pending_records;
+  recovery->format_version = r.version();
+  recovery->records = walk->kept_records;
+  recovery->valid_bytes = walk->committed_bytes;
+  recovery->dropped_bytes = *size > walk->committed_bytes ? *size - walk->committed_bytes : 0;
+  recovery->dropped_records = walk->pending_records;
   if (recovery->dropped_bytes > 0) {
     recovery->stop_reason =
-        scan->stop_reason.empty() ? "records after the last commit marker" : scan->stop_reason;
+        walk->stop_reason.empty() ? "records after the last commit marker" : walk->stop_reason;
   }
-  if (recovery->dropped_bytes > options.max_dropped_bytes) {
-    return Status::Corruption(
-        path + ": the damaged tail after offset " + std::to_string(scan->committed_bytes) + " is " +
-        std::to_string(recovery->dropped_bytes) + " bytes, above max_dropped_bytes=" +
-        std::to_string(options.max_dropped_bytes) + " (" + recovery->stop_reason + ")");
+  if (recovery->dropped_bytes > options.max_torn_bytes) {
+    recovery->tail_is_damage = true;
+    recovery->tail_damage = "longer than one commit can tear (max_torn_bytes=" +
+                            std::to_string(options.max_torn_bytes) + ")";
+  } else if (walk->broken_tail) {
+    recovery->tail_is_damage = true;
+    recovery->tail_damage = "holds a frame that breaks the log's rules, which no crash writes";
+  }
+  recovery->lost = walk->lost;
+  // A damaged file header is damage even when no commit follows it (it is no torn write), so the
+  // rewrite gives the log a good header again.
+  if (!r.skipped().empty() && r.skipped().front().offset == 0 &&
+      (recovery->lost.empty() || recovery->lost.front().offset != 0)) {
+    const DamagedRange& h = r.skipped().front();
+    recovery->lost.insert(recovery->lost.begin(), {h.offset, h.bytes, 0, 0, h.reason});
+  }
+  recovery->renumbered_from = walk->kept_records;
+  for (const DatasetLogLoss& loss : recovery->lost) {
+    recovery->lost_bytes += loss.bytes;
+    recovery->lost_records += loss.records;
+    if (loss.records > 0)
+      recovery->renumbered_from = std::min(recovery->renumbered_from, loss.first_index);
   }
   return Status::Ok();
 }
 
 }  // namespace
+
+std::string DatasetLogRecovery::LostRanges() const {
+  std::string out;
+  for (const DatasetLogLoss& loss : lost) {
+    if (!out.empty()) out += ',';
+    out += std::to_string(loss.offset) + "-" + std::to_string(loss.offset + loss.bytes);
+  }
+  return out;
+}
+
+std::string DatasetLogRecovery::DescribeDamage() const {
+  std::string out;
+  for (const DatasetLogLoss& loss : lost) {
+    if (!out.empty()) out += "; ";
+    out += "bytes " + std::to_string(loss.offset) + " to " +
+           std::to_string(loss.offset + loss.bytes) + " are damaged (" + loss.reason + "), " +
+           std::to_string(loss.records) + " records lost";
+  }
+  if (tail_is_damage) {
+    if (!out.empty()) out += "; ";
+    out += "the last " + std::to_string(dropped_bytes) + " bytes from offset " +
+           std::to_string(valid_bytes) + " are damaged: " + tail_damage + " (" + stop_reason +
+           "), " + std::to_string(dropped_records) + " complete records in them";
+  }
+  return out;
+}
 
 DatasetLog::DatasetLog(std::string path, const DatasetLogOptions& options, FileSystem* fs)
     : path_(std::move(path)), options_(options), fs_(fs) {}
@@ -124,50 +209,158 @@ Result<std::unique_ptr<DatasetLog>> DatasetLog::Open(const std::string& path,
                                                      const DatasetLogOptions& options,
                                                      const DatasetRecordCallback& on_record,
                                                      FileSystem* fs) {
+  auto log = Scan(path, options, on_record, fs);
+  if (!log.ok()) return log.status();
+  MIMIC_RETURN_IF_ERROR((*log)->ApplyRecovery());
+  return log;
+}
+
+Result<std::unique_ptr<DatasetLog>> DatasetLog::Scan(const std::string& path,
+                                                     const DatasetLogOptions& options,
+                                                     const DatasetRecordCallback& on_record,
+                                                     FileSystem* fs) {
   std::unique_ptr<DatasetLog> log(new DatasetLog(path, options, fs));
-  ScanResult scan;
-  RecordFileRecovery file;
-  auto writer = ContinueRecordFile(
-      path, FileOptions(options), options.create_if_missing,
-      [&](RecordReader& r) -> Result<uint64_t> {
-        MIMIC_RETURN_IF_ERROR(Recover(r, path, options, fs, on_record, &scan, &log->recovery_));
-        return scan.committed_bytes;
-      },
-      &file, &log->lock_, fs);
-  if (!writer.ok()) {
-    if (writer.status().code() == Status::Code::kNotFound && !options.create_if_missing) {
-      return Status::NotFound("dataset log " + writer.status().message());
-    }
-    return writer.status();
-  }
-  log->writer_ = std::move(*writer);
-  if (file.created) {
+  const Status exists = fs->FileExists(path);
+  if (!exists.ok() && exists.code() != Status::Code::kNotFound) return exists;
+  if (!exists.ok()) {
+    if (!options.create_if_missing) return Status::NotFound("dataset log " + path + " not found");
     log->recovery_.created = true;
+    log->recovery_.format_version = kRecordFileVersion;
     log->recovery_.valid_bytes = kRecordFileHeaderBytes;
     log->committed_bytes_ = kRecordFileHeaderBytes;
-    spdlog::info("event=dataset_log_created path={}", LogValue(path));
     return log;
   }
-  const DatasetLogRecovery& rec = log->recovery_;
-  if (rec.dropped_bytes > 0) {
-    spdlog::warn(
-        "event=dataset_log_truncated path={} valid_bytes={} dropped_bytes={} "
-        "dropped_records={} reason={}",
-        LogValue(path), rec.valid_bytes, rec.dropped_bytes, rec.dropped_records,
-        LogValue(rec.stop_reason));
+  auto lock = fs->LockFile(path);
+  if (!lock.ok()) return lock.status();
+  log->lock_ = std::move(*lock);
+  Walk walk;
+  {
+    auto reader = RecordReader::Open(path, FileOptions(options), fs);
+    if (!reader.ok()) return reader.status();
+    MIMIC_RETURN_IF_ERROR(Recover(**reader, path, options, fs, on_record, &walk, &log->recovery_));
   }
-  log->committed_bytes_ = scan.committed_bytes;
-  log->record_count_ = scan.committed_records;
-  log->next_index_ = scan.committed_records;
-  log->cursors_ = std::move(scan.cursors);
-  spdlog::info("event=dataset_log_opened path={} records={} bytes={} actors={}", LogValue(path),
-               log->record_count_, log->committed_bytes_, log->cursors_.size());
+  log->committed_bytes_ = walk.committed_bytes;
+  log->record_count_ = walk.kept_records;
+  log->next_index_ = walk.kept_records;
+  log->cursors_ = std::move(walk.cursors);
   return log;
+}
+
+Status DatasetLog::ApplyRecovery(bool keep_original) {
+  if (applied_)
+    return Status::FailedPrecondition("dataset log " + path_ + ": recovery applied already");
+  applied_ = true;
+  const DatasetLogRecovery& rec = recovery_;
+  const RecordFileOptions file_options = FileOptions(options_);
+  if (rec.created) {
+    auto writer = RecordWriter::Create(path_, file_options, fs_);
+    if (!writer.ok()) {
+      broken_ = "creating it failed: " + writer.status().ToString();
+      return writer.status();
+    }
+    auto lock = fs_->LockFile(path_);
+    if (!lock.ok()) {
+      broken_ = "locking it failed: " + lock.status().ToString();
+      return lock.status();
+    }
+    lock_ = std::move(*lock);
+    writer_ = std::move(*writer);
+    spdlog::info("event=dataset_log_created path={}", LogValue(path_));
+    return Status::Ok();
+  }
+  const bool rewrite = rec.format_version != kRecordFileVersion || rec.damaged() || keep_original;
+  if (rewrite) {
+    Status s = Rewrite(rec.damaged() || keep_original ? ".damaged" : ".v1");
+    if (!s.ok()) {
+      broken_ = "its recovery failed: " + s.ToString();
+      return s;
+    }
+  } else {
+    // Intact, or a torn last commit: cut in place (OpenForAppend syncs the cut).
+    auto writer = RecordWriter::OpenForAppend(path_, rec.valid_bytes, file_options, fs_);
+    if (!writer.ok()) {
+      broken_ = "reopening it failed: " + writer.status().ToString();
+      return writer.status();
+    }
+    writer_ = std::move(*writer);
+    if (rec.dropped_bytes > 0) {
+      spdlog::warn(
+          "event=dataset_log_truncated path={} valid_bytes={} dropped_bytes={} "
+          "dropped_records={} reason={}",
+          LogValue(path_), rec.valid_bytes, rec.dropped_bytes, rec.dropped_records,
+          LogValue(rec.stop_reason));
+    }
+  }
+  spdlog::info("event=dataset_log_opened path={} records={} bytes={} actors={}", LogValue(path_),
+               record_count_, committed_bytes_, cursors_.size());
+  return Status::Ok();
+}
+
+Status DatasetLog::Rewrite(const std::string& suffix) {
+  auto kept_as = KeptFileName(path_, suffix, fs_);
+  if (!kept_as.ok()) return kept_as.status();
+  const RecordFileOptions file_options = FileOptions(options_);
+  Walk again;
+  auto size = ReplaceRecordFileKeepingOriginal(
+      path_, *kept_as, file_options,
+      [&](RecordWriter& writer) -> Status {
+        auto reader = RecordReader::Open(path_, file_options, fs_);
+        if (!reader.ok()) return reader.status();
+        proto::DatasetRecord marker;
+        marker.set_schema_version(proto::kSchemaVersion);
+        MIMIC_RETURN_IF_ERROR(WalkLog(
+            **reader, options_, UINT64_MAX,
+            [&](const proto::DatasetRecord& record) { return writer.AddMessage(record); },
+            [&](uint64_t records) {
+              marker.set_index(records);
+              return writer.AddMessage(marker);
+            },
+            &again));
+        // The lock kept writers out, so a different reading means the disk is failing now.
+        if (again.kept_records != record_count_ || again.cursors != cursors_) {
+          return Status::Corruption(path_ + " read differently while it was rewritten (" +
+                                    std::to_string(again.kept_records) + " records, scanned " +
+                                    std::to_string(record_count_) + ")");
+        }
+        return Status::Ok();
+      },
+      &lock_, fs_);
+  if (!size.ok()) return size.status();
+  auto writer = RecordWriter::OpenForAppend(path_, *size, file_options, fs_);
+  if (!writer.ok()) return writer.status();
+  writer_ = std::move(*writer);
+  committed_bytes_ = *size;
+  recovery_.rewritten = true;
+  recovery_.kept_original = *kept_as;
+  const DatasetLogRecovery& rec = recovery_;
+  if (rec.damaged()) {
+    spdlog::error(
+        "event=dataset_log_recovered path={} format_version={} records={} lost_bytes={} "
+        "lost_ranges={} lost_records={} renumbered_from={} dropped_bytes={} dropped_records={} "
+        "tail_is_damage={} kept_original={} reason={}",
+        LogValue(path_), rec.format_version, rec.records, rec.lost_bytes,
+        rec.LostRanges().empty() ? "none" : rec.LostRanges(), rec.lost_records, rec.renumbered_from,
+        rec.dropped_bytes, rec.dropped_records, rec.tail_is_damage, LogValue(rec.kept_original),
+        LogValue(rec.DescribeDamage()));
+  } else {
+    spdlog::warn(
+        "event=dataset_log_rewritten path={} format_version={} records={} dropped_bytes={} "
+        "dropped_records={} kept_original={} reason={}",
+        LogValue(path_), rec.format_version, rec.records, rec.dropped_bytes, rec.dropped_records,
+        LogValue(rec.kept_original),
+        rec.format_version != kRecordFileVersion ? "converted to format version 2"
+                                                 : "kept the tail the caller asked to keep");
+  }
+  return Status::Ok();
 }
 
 Status DatasetLog::Usable() const {
   if (!broken_.empty()) {
     return Status::FailedPrecondition("dataset log " + path_ + " is unusable: " + broken_);
+  }
+  if (!writer_) {
+    return Status::FailedPrecondition("dataset log " + path_ +
+                                      " is scanned, not open for appending (ApplyRecovery)");
   }
   return Status::Ok();
 }
@@ -201,8 +394,8 @@ Status DatasetLog::Stage(const proto::TransitionBatch& batch) {
     return Status::InvalidArgument(where() + " is not after the last stored batch " +
                                    std::to_string(last));
   }
-  // A framed DatasetRecord is the transition plus at most 8 + 2 + 11 + 11 + 11 bytes.
-  constexpr size_t kEnvelopeBytes = 48;
+  // A framed DatasetRecord is the transition plus at most 16 + 2 + 11 + 11 + 11 bytes.
+  constexpr size_t kEnvelopeBytes = 56;
   uint64_t batch_bytes = 0;
   for (int i = 0; i < batch.transitions_size(); ++i) {
     const proto::Transition& t = batch.transitions(i);
@@ -293,12 +486,16 @@ Status DatasetLog::TruncateTo(uint64_t bytes) {
   }
   if (bytes == committed_bytes_) return Status::Ok();
   MIMIC_RETURN_IF_ERROR(writer_->Flush());
-  ScanResult scan;
-  MIMIC_RETURN_IF_ERROR(Scan(path_, options_, fs_, bytes, nullptr, &scan));
-  if (scan.committed_bytes != bytes || scan.frames_end != bytes) {
+  Walk walk;
+  {
+    auto reader = RecordReader::Open(path_, FileOptions(options_), fs_);
+    if (!reader.ok()) return reader.status();
+    MIMIC_RETURN_IF_ERROR(WalkLog(**reader, options_, bytes, nullptr, nullptr, &walk));
+  }
+  if (walk.committed_bytes != bytes || walk.frames_end != bytes) {
     return Status::InvalidArgument(std::to_string(bytes) + " is not a commit boundary of " + path_ +
                                    " (the nearest one below is " +
-                                   std::to_string(scan.committed_bytes) + ")");
+                                   std::to_string(walk.committed_bytes) + ")");
   }
   writer_.reset();
   auto writer = RecordWriter::OpenForAppend(path_, bytes, FileOptions(options_), fs_);
@@ -308,25 +505,22 @@ Status DatasetLog::TruncateTo(uint64_t bytes) {
   }
   writer_ = std::move(*writer);
   spdlog::info("event=dataset_log_truncated_to path={} bytes={} records={} dropped_records={}",
-               LogValue(path_), bytes, scan.committed_records,
-               record_count_ - scan.committed_records);
+               LogValue(path_), bytes, walk.kept_records, record_count_ - walk.kept_records);
   committed_bytes_ = bytes;
-  record_count_ = scan.committed_records;
+  record_count_ = walk.kept_records;
   next_index_ = record_count_;
-  cursors_ = std::move(scan.cursors);
+  cursors_ = std::move(walk.cursors);
   return Status::Ok();
 }
 
 Status ReadDatasetLog(const std::string& path, const DatasetRecordCallback& on_record,
                       DatasetLogRecovery* recovery, const DatasetLogOptions& options,
                       FileSystem* fs) {
-  ScanResult scan;
+  Walk walk;
   DatasetLogRecovery local;
-  DatasetLogOptions unlimited = options;
-  unlimited.max_dropped_bytes = UINT64_MAX;  // reading drops nothing, so any tail is reportable
-  auto reader = RecordReader::Open(path, FileOptions(unlimited), fs);
+  auto reader = RecordReader::Open(path, FileOptions(options), fs);
   if (!reader.ok()) return reader.status();
-  MIMIC_RETURN_IF_ERROR(Recover(**reader, path, unlimited, fs, on_record, &scan, &local));
+  MIMIC_RETURN_IF_ERROR(Recover(**reader, path, options, fs, on_record, &walk, &local));
   if (recovery) *recovery = local;
   return Status::Ok();
 }

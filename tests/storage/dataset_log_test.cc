@@ -298,40 +298,64 @@ TEST(DatasetLog, RefusesAFileOfOtherContentWithoutTouchingIt) {
   EXPECT_EQ(ReadAll(path), before);
 }
 
-TEST(DatasetLog, DamageInsideTheFileAboveTheLimitIsRefusedUntouched) {
+TEST(DatasetLog, DamageInsideTheFileLosesOnlyTheRecordItHitAndKeepsTheOriginal) {
   TempDir dir;
   const std::string path = dir.File("dataset.log");
   uint64_t first_commit = 0;
+  std::vector<proto::TransitionBatch> batches;
   {
     Opened o = OpenLog(path);
-    ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 1, 3)));
-    first_commit = o.log->size_bytes();
-    for (uint64_t seq = 2; seq <= 20; ++seq) ASSERT_OK(o.log->AppendBatch(MakeBatch(1, seq, 3)));
+    for (uint64_t seq = 1; seq <= 20; ++seq) {
+      batches.push_back(MakeBatch(1, seq, 3));
+      ASSERT_OK(o.log->AppendBatch(batches.back()));
+      if (seq == 1) first_commit = o.log->size_bytes();
+    }
   }
   std::string bytes = ReadAll(path);
   bytes[first_commit + 40] ^= 0x01;  // inside the second batch's first record
   WriteAll(path, bytes);
 
-  DatasetLogOptions strict;
-  strict.max_commit_bytes = 2000;
-  strict.max_dropped_bytes = 4000;
-  auto log = DatasetLog::Open(path, strict, nullptr);
-  EXPECT_EQ(log.status().code(), Status::Code::kCorruption);
-  EXPECT_NE(log.status().message().find("max_dropped_bytes"), std::string::npos)
-      << log.status().ToString();
-  EXPECT_EQ(ReadAll(path), bytes);
-
+  // Reading changes nothing and says what recovery would do.
   DatasetLogRecovery report;
-  ASSERT_OK(ReadDatasetLog(path, nullptr, &report));
-  EXPECT_EQ(report.records, 3u);
-  EXPECT_EQ(report.valid_bytes, first_commit);
-  EXPECT_NE(report.stop_reason.find("checksum mismatch"), std::string::npos) << report.stop_reason;
-  EXPECT_EQ(ReadAll(path), bytes) << "ReadDatasetLog changes nothing";
+  std::vector<proto::DatasetRecord> read;
+  ASSERT_OK(ReadDatasetLog(
+      path,
+      [&](const proto::DatasetRecord& r) {
+        read.push_back(r);
+        return Status::Ok();
+      },
+      &report));
+  EXPECT_EQ(ReadAll(path), bytes);
+  EXPECT_EQ(report.records, 59u);
+  EXPECT_EQ(report.lost_records, 1u);
+  ASSERT_EQ(report.lost.size(), 1u);
+  EXPECT_EQ(report.lost[0].offset, first_commit);
+  EXPECT_EQ(report.lost[0].first_index, 3u);
+  EXPECT_NE(report.lost[0].reason.find("checksum_mismatch"), std::string::npos)
+      << report.lost[0].reason;
+  EXPECT_EQ(report.renumbered_from, 3u);
+  EXPECT_TRUE(report.damaged());
+  EXPECT_EQ(report.dropped_bytes, 0u);
 
-  // A person who decides to salvage the valid prefix raises the limit.
-  Opened salvaged = OpenLog(path);
-  EXPECT_EQ(salvaged.records.size(), 3u);
-  EXPECT_EQ(SizeOf(path), first_commit);
+  Opened o = OpenLog(path);
+  ASSERT_TRUE(o.log);
+  const DatasetLogRecovery& rec = o.log->recovery();
+  EXPECT_TRUE(rec.rewritten);
+  EXPECT_EQ(ReadAll(rec.kept_original), bytes) << "the damaged file is kept whole";
+  EXPECT_NE(rec.kept_original.find("dataset.log.damaged-"), std::string::npos) << rec.kept_original;
+  // Every record but the damaged one, in order, numbered 0, 1, 2, ... again.
+  auto expected = Keys(batches);
+  expected.erase(expected.begin() + 3);
+  EXPECT_EQ(Keys(o.records), expected);
+  for (size_t i = 0; i < o.records.size(); ++i) EXPECT_EQ(o.records[i].index(), i);
+  EXPECT_EQ(o.log->CommittedSequence(1), 20u);
+  ASSERT_OK(o.log->AppendBatch(MakeBatch(1, 21, 3)));
+  o.log.reset();
+  // The rewritten log is intact.
+  Opened again = OpenLog(path);
+  EXPECT_FALSE(again.log->recovery().damaged());
+  EXPECT_FALSE(again.log->recovery().rewritten);
+  EXPECT_EQ(again.records.size(), 62u);
 }
 
 TEST(DatasetLog, ASecondWriterIsLockedOut) {
@@ -363,26 +387,61 @@ TEST(DatasetLog, CallbackErrorAbortsOpenAndMissingFileCanBeRequired) {
             Status::Code::kNotFound);
 }
 
-TEST(DatasetLog, ARecordWithAWrongIndexIsCorruption) {
+// A frame that passes its checksums but breaks the log's rules: never a refusal to start.
+TEST(DatasetLog, ARecordThatBreaksTheRulesIsDamageNotARefusal) {
   TempDir dir;
   const std::string path = dir.File("dataset.log");
-  {
-    RecordFileOptions options;
-    options.content = kDatasetLogContent;
-    auto w = RecordWriter::Create(path, options);
-    ASSERT_OK(w);
+  RecordFileOptions options;
+  options.content = kDatasetLogContent;
+  auto record = [](uint64_t index) {
     proto::DatasetRecord r;
     r.set_schema_version(proto::kSchemaVersion);
-    *r.mutable_transition() = test::MakeTransition(1, 0);
+    *r.mutable_transition() = test::MakeTransition(1, static_cast<uint32_t>(index));
     r.set_batch_sequence(1);
-    r.set_index(5);  // should be 0
-    ASSERT_OK((*w)->AddMessage(r));
+    r.set_index(index);
+    return r;
+  };
+  auto marker = [](uint64_t index) {
+    proto::DatasetRecord r;
+    r.set_schema_version(proto::kSchemaVersion);
+    r.set_index(index);
+    return r;
+  };
+  {
+    auto w = RecordWriter::Create(path, options);
+    ASSERT_OK(w);
+    ASSERT_OK((*w)->AddMessage(record(5)));  // should be 0
     ASSERT_OK((*w)->Close());
   }
-  auto log = DatasetLog::Open(path, {}, nullptr);
-  EXPECT_EQ(log.status().code(), Status::Code::kCorruption);
-  EXPECT_NE(log.status().message().find("has index 5, expected 0"), std::string::npos)
-      << log.status().ToString();
+  DatasetLogRecovery report;
+  ASSERT_OK(ReadDatasetLog(path, nullptr, &report));
+  EXPECT_EQ(report.records, 0u);
+  EXPECT_TRUE(report.tail_is_damage) << "no crash writes such a frame: not a torn commit";
+  EXPECT_NE(report.stop_reason.find("has index 5, expected 0"), std::string::npos)
+      << report.stop_reason;
+  const std::string before = ReadAll(path);
+  Opened o = OpenLog(path);
+  ASSERT_TRUE(o.log);
+  EXPECT_EQ(ReadAll(o.log->recovery().kept_original), before);
+
+  // Inside the log: the bad frame is a lost range of no records, the rest is kept.
+  {
+    auto w = RecordWriter::Create(path, options);
+    ASSERT_OK(w);
+    ASSERT_OK((*w)->AddMessage(record(0)));
+    ASSERT_OK((*w)->AddMessage(marker(1)));
+    ASSERT_OK((*w)->AddMessage(record(7)));
+    ASSERT_OK((*w)->AddMessage(record(1)));
+    ASSERT_OK((*w)->AddMessage(marker(2)));
+    ASSERT_OK((*w)->Close());
+  }
+  o.log.reset();
+  ASSERT_OK(ReadDatasetLog(path, nullptr, &report));
+  EXPECT_EQ(report.records, 2u);
+  ASSERT_EQ(report.lost.size(), 1u);
+  EXPECT_EQ(report.lost[0].records, 0u);
+  EXPECT_NE(report.lost[0].reason.find("has index 7, expected 1"), std::string::npos)
+      << report.lost[0].reason;
 }
 
 }  // namespace
