@@ -34,6 +34,7 @@ struct Walk {
   std::vector<DatasetLogLoss> lost;              // damaged ranges before committed_bytes
   std::unordered_map<uint64_t, uint64_t> cursors;  // of the kept records
   bool broken_tail = false;  // a frame after the last marker broke the log's rules
+  uint64_t kept_as_acknowledged = 0;  // committed by options.acknowledged_records, not a marker
 };
 
 // The one reading of the log's rules (the header comment's), shared by Scan, the rewrite and
@@ -50,6 +51,31 @@ Status WalkLog(RecordReader& r, const DatasetLogOptions& options, uint64_t limit
   std::unordered_map<uint64_t, uint64_t> seen;     // per actor, the last sequence of any record
   std::vector<DatasetLogLoss> uncommitted_damage;  // damage since the last marker
   uint64_t broken_frames = 0;  // frames since the last marker that broke the rules
+  uint64_t taken_end = kRecordFileHeaderBytes;  // end of the last frame taken
+  const uint64_t acknowledged = options.acknowledged_records;
+  // Everything pending is committed, and so is every damaged range before it: at a marker, or
+  // where the acknowledged count says a lost marker stood (end: where the commit ends).
+  auto commit = [&](uint64_t end, bool by_marker) -> Status {
+    for (size_t i = 0; i < pending; ++i) {
+      proto::DatasetRecord& rec = pool[i];
+      out->cursors[rec.transition().actor_id()] = rec.batch_sequence();
+      rec.set_index(out->kept_records++);
+      if (emit) MIMIC_RETURN_IF_ERROR(emit(rec));
+    }
+    // A later marker proves the earlier commits too.
+    out->kept_as_acknowledged = by_marker ? 0 : out->kept_as_acknowledged + pending;
+    if (emit_commit) MIMIC_RETURN_IF_ERROR(emit_commit(out->kept_records));
+    out->lost.insert(out->lost.end(), uncommitted_damage.begin(), uncommitted_damage.end());
+    uncommitted_damage.clear();
+    broken_frames = 0;
+    out->committed_bytes = end;
+    pending = 0;
+    return Status::Ok();
+  };
+  // Pending records all below the acknowledged count, with no marker after them (yet).
+  auto pending_acknowledged = [&] {
+    return pending > 0 && pool[pending - 1].index() < acknowledged;
+  };
   std::string_view payload;
   while (r.valid_bytes() < limit) {
     auto got = r.Next(&payload);
@@ -98,7 +124,12 @@ Status WalkLog(RecordReader& r, const DatasetLogOptions& options, uint64_t limit
         continue;
       }
     }
-    // The frame is taken.
+    // The frame is taken. A record at or past the acknowledged count after acknowledged pending
+    // ones: their marker was lost (a marker here would have committed them).
+    if (record.has_transition() && record.index() >= acknowledged && pending_acknowledged()) {
+      MIMIC_RETURN_IF_ERROR(commit(taken_end, /*by_marker=*/false));
+    }
+    taken_end = r.valid_bytes();
     if (searched) {
       const DamagedRange& d = r.skipped().back();
       uncommitted_damage.push_back({d.offset, d.bytes, lost_here, expected, d.reason});
@@ -110,20 +141,9 @@ Status WalkLog(RecordReader& r, const DatasetLogOptions& options, uint64_t limit
       ++expected;
       continue;
     }
-    // A commit marker: everything pending is committed, and so is every damaged range before it.
-    for (size_t i = 0; i < pending; ++i) {
-      proto::DatasetRecord& rec = pool[i];
-      out->cursors[rec.transition().actor_id()] = rec.batch_sequence();
-      rec.set_index(out->kept_records++);
-      if (emit) MIMIC_RETURN_IF_ERROR(emit(rec));
-    }
-    if (emit_commit) MIMIC_RETURN_IF_ERROR(emit_commit(out->kept_records));
-    out->lost.insert(out->lost.end(), uncommitted_damage.begin(), uncommitted_damage.end());
-    uncommitted_damage.clear();
-    broken_frames = 0;
-    out->committed_bytes = r.valid_bytes();
-    pending = 0;
+    MIMIC_RETURN_IF_ERROR(commit(r.valid_bytes(), /*by_marker=*/true));
   }
+  if (pending_acknowledged()) MIMIC_RETURN_IF_ERROR(commit(taken_end, /*by_marker=*/false));
   out->pending_records = pending;
   out->frames_end = r.valid_bytes();
   out->broken_tail = broken_frames > 0 || r.stop() == ReadStop::kRejected;
@@ -169,6 +189,22 @@ Status Recover(RecordReader& r, const std::string& path, const DatasetLogOptions
     if (loss.records > 0)
       recovery->renumbered_from = std::min(recovery->renumbered_from, loss.first_index);
   }
+  // The acknowledged count against what the walk accounted for: kept records and those lost in
+  // damage before the last commit; the rest was in the tail.
+  recovery->kept_as_acknowledged = walk->kept_as_acknowledged;
+  const uint64_t accounted = walk->kept_records + recovery->lost_records;
+  if (options.acknowledged_records > accounted) {
+    recovery->acknowledged_missing = options.acknowledged_records - accounted;
+  }
+  if (recovery->kept_as_acknowledged > 0 || recovery->acknowledged_missing > 0) {
+    recovery->tail_is_damage = true;
+    recovery->tail_damage =
+        "the log's last commit marker covers fewer than the " +
+        std::to_string(options.acknowledged_records) +
+        " records known to be acknowledged: " + std::to_string(recovery->kept_as_acknowledged) +
+        " intact records kept without their marker, " +
+        std::to_string(recovery->acknowledged_missing) + " missing";
+  }
   return Status::Ok();
 }
 
@@ -191,7 +227,10 @@ std::string DatasetLogRecovery::DescribeDamage() const {
            std::to_string(loss.offset + loss.bytes) + " are damaged (" + loss.reason + "), " +
            std::to_string(loss.records) + " records lost";
   }
-  if (tail_is_damage) {
+  if (tail_is_damage && dropped_bytes == 0) {
+    if (!out.empty()) out += "; ";
+    out += "the log ends at offset " + std::to_string(valid_bytes) + ": " + tail_damage;
+  } else if (tail_is_damage) {
     if (!out.empty()) out += "; ";
     out += "the last " + std::to_string(dropped_bytes) + " bytes from offset " +
            std::to_string(valid_bytes) + " are damaged: " + tail_damage + " (" + stop_reason +
@@ -268,9 +307,13 @@ Status DatasetLog::ApplyRecovery(bool keep_original) {
     spdlog::info("event=dataset_log_created path={}", LogValue(path_));
     return Status::Ok();
   }
-  const bool rewrite = rec.format_version != kRecordFileVersion || rec.damaged() || keep_original;
+  // Damage that leaves bytes to move aside or a marker to restore (a log that merely ends early,
+  // at a commit boundary, has neither).
+  const bool damage_to_keep = !rec.lost.empty() || rec.kept_as_acknowledged > 0 ||
+                              (rec.tail_is_damage && rec.dropped_bytes > 0);
+  const bool rewrite = rec.format_version != kRecordFileVersion || damage_to_keep || keep_original;
   if (rewrite) {
-    Status s = Rewrite(rec.damaged() || keep_original ? ".damaged" : ".v1");
+    Status s = Rewrite(damage_to_keep || keep_original ? ".damaged" : ".v1");
     if (!s.ok()) {
       broken_ = "its recovery failed: " + s.ToString();
       return s;
@@ -289,6 +332,12 @@ Status DatasetLog::ApplyRecovery(bool keep_original) {
           "dropped_records={} reason={}",
           LogValue(path_), rec.valid_bytes, rec.dropped_bytes, rec.dropped_records,
           LogValue(rec.stop_reason));
+    }
+    if (rec.damaged()) {
+      spdlog::error(
+          "event=dataset_log_recovered path={} records={} acknowledged_missing={} "
+          "kept_original=none reason={}",
+          LogValue(path_), rec.records, rec.acknowledged_missing, LogValue(rec.DescribeDamage()));
     }
   }
   spdlog::info("event=dataset_log_opened path={} records={} bytes={} actors={}", LogValue(path_),
@@ -337,11 +386,12 @@ Status DatasetLog::Rewrite(const std::string& suffix) {
     spdlog::error(
         "event=dataset_log_recovered path={} format_version={} records={} lost_bytes={} "
         "lost_ranges={} lost_records={} renumbered_from={} dropped_bytes={} dropped_records={} "
-        "tail_is_damage={} kept_original={} reason={}",
+        "tail_is_damage={} kept_as_acknowledged={} acknowledged_missing={} kept_original={} "
+        "reason={}",
         LogValue(path_), rec.format_version, rec.records, rec.lost_bytes,
         rec.LostRanges().empty() ? "none" : rec.LostRanges(), rec.lost_records, rec.renumbered_from,
-        rec.dropped_bytes, rec.dropped_records, rec.tail_is_damage, LogValue(rec.kept_original),
-        LogValue(rec.DescribeDamage()));
+        rec.dropped_bytes, rec.dropped_records, rec.tail_is_damage, rec.kept_as_acknowledged,
+        rec.acknowledged_missing, LogValue(rec.kept_original), LogValue(rec.DescribeDamage()));
   } else {
     spdlog::warn(
         "event=dataset_log_rewritten path={} format_version={} records={} dropped_bytes={} "
@@ -490,7 +540,9 @@ Status DatasetLog::TruncateTo(uint64_t bytes) {
   {
     auto reader = RecordReader::Open(path_, FileOptions(options_), fs_);
     if (!reader.ok()) return reader.status();
-    MIMIC_RETURN_IF_ERROR(WalkLog(**reader, options_, bytes, nullptr, nullptr, &walk));
+    DatasetLogOptions live = options_;
+    live.acknowledged_records = 0;  // the live log's markers are whole
+    MIMIC_RETURN_IF_ERROR(WalkLog(**reader, live, bytes, nullptr, nullptr, &walk));
   }
   if (walk.committed_bytes != bytes || walk.frames_end != bytes) {
     return Status::InvalidArgument(std::to_string(bytes) + " is not a commit boundary of " + path_ +

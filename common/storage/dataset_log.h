@@ -19,6 +19,10 @@
 //     records each damaged range held follows exactly from the indices of the frames around it.
 //   - a torn tail longer than max_torn_bytes cannot be one interrupted commit, nor can one that
 //     holds a frame breaking the invariants below: such a tail is damage too.
+//   - acknowledged elsewhere: with options.acknowledged_records = N (what a checkpoint covered),
+//     the intact records of original index below N count as committed whatever became of their
+//     markers, and a log holding fewer than N is damaged at its end: a checkpoint proves the tail
+//     was no unacknowledged commit.
 // With damage, for a version 1 log, or when asked, ApplyRecovery writes the kept records into a new
 // log that replaces the file and keeps the original, whole, beside it as
 // "<path>.damaged-<UTC time>" (an undamaged version 1 log: "<path>.v1-<UTC time>"); a hard link
@@ -68,6 +72,10 @@ struct DatasetLogOptions {
   bool fsync = true;
   // A missing file is created (otherwise kNotFound).
   bool create_if_missing = true;
+  // Records known to have been acknowledged (a checkpoint's dataset_records; 0: none known). The
+  // intact records below this original index are kept even when the commit marker after them is
+  // lost, and a log that holds fewer is damaged (recovery().acknowledged_missing).
+  uint64_t acknowledged_records = 0;
 };
 
 // A damaged range inside the log (before its last intact commit marker).
@@ -100,6 +108,11 @@ struct DatasetLogRecovery {
   // The first position whose record moved down (the original index of the first lost record);
   // records when none did.
   uint64_t renumbered_from = 0;
+  // With options.acknowledged_records: records kept only because that count covers them (their
+  // commit marker was lost), and acknowledged records the log no longer holds at all (torn off
+  // or damaged after the last commit it keeps). Either makes the tail damage.
+  uint64_t kept_as_acknowledged = 0;
+  uint64_t acknowledged_missing = 0;
   // Set by ApplyRecovery: the log was rewritten, and the original kept under this name.
   bool rewritten = false;
   std::string kept_original;

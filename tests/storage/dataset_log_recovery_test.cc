@@ -520,5 +520,95 @@ TEST(DatasetLogFaults, AVersion1LogStopsAtDamageAndKeepsEverythingAside) {
   EXPECT_NE(rec.kept_original.find(".damaged-"), std::string::npos);
 }
 
+// A checkpoint says how many records were acknowledged: a tail that holds some of them is no
+// torn commit. Cut at every offset with all 10 acknowledged, every whole record comes back
+// (marker or not), the missing ones are counted exactly, and the original is kept when the cut
+// left bytes or a record without its marker.
+TEST(DatasetLogFaults, AcknowledgedRecordsInTheTailAreKeptAndTheMissingOnesCounted) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  const Layout l = WriteLog(path);
+  DatasetLogOptions o = Fast();
+  o.acknowledged_records = l.records().size();
+  for (uint64_t cut = kRecordFileHeaderBytes; cut <= l.bytes.size(); ++cut) {
+    const std::string what = "cut at " + std::to_string(cut);
+    const std::string bytes = l.bytes.substr(0, cut);
+    WriteAll(path, bytes);
+    std::vector<Key> expected;  // every whole record frame
+    uint64_t marker_end = kRecordFileHeaderBytes, record_end = kRecordFileHeaderBytes;
+    size_t after_marker = 0;  // whole records after the last whole marker
+    for (const Frame& f : l.frames) {
+      if (f.end > cut) break;
+      if (f.marker) {
+        marker_end = f.end;
+        after_marker = 0;
+      } else {
+        expected.push_back(f.key);
+        record_end = f.end;
+        ++after_marker;
+      }
+    }
+    std::vector<Key> got;
+    auto log = DatasetLog::Scan(path, o, [&](const proto::DatasetRecord& r) {
+      got.push_back(KeyOf(r));
+      return Status::Ok();
+    });
+    ASSERT_OK(log) << what;
+    const DatasetLogRecovery& rec = (*log)->recovery();
+    EXPECT_EQ(got, expected) << what;
+    EXPECT_EQ(rec.records, expected.size()) << what;
+    EXPECT_EQ(rec.kept_as_acknowledged, after_marker) << what;
+    EXPECT_EQ(rec.acknowledged_missing, l.records().size() - expected.size()) << what;
+    const bool whole = cut == l.bytes.size();
+    EXPECT_EQ(rec.tail_is_damage, !whole) << what;
+    EXPECT_EQ(rec.valid_bytes, after_marker > 0 ? record_end : marker_end) << what;
+    EXPECT_EQ(ReadAll(path), bytes) << what << ": Scan wrote";
+    ASSERT_OK((*log)->ApplyRecovery()) << what;
+    const bool moved = after_marker > 0 || cut > marker_end;
+    EXPECT_EQ(rec.rewritten, moved) << what;
+    if (moved) {
+      EXPECT_EQ(ReadAll(rec.kept_original), bytes) << what;
+      std::filesystem::remove(rec.kept_original);
+    } else {
+      EXPECT_EQ(ReadAll(path), bytes) << what << ": nothing to move, nothing changed";
+    }
+    log->reset();
+    const Read after = ReadBack(path);  // without the count: the markers are whole again
+    EXPECT_EQ(after.keys, expected) << what;
+    EXPECT_FALSE(after.recovery.damaged()) << what;
+    EXPECT_EQ(after.recovery.dropped_bytes, 0u) << what;
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+// A flipped bit in a commit marker the checkpoint covers costs no record: the count stands in
+// for the marker.
+TEST(DatasetLogFaults, ADamagedMarkerOfAnAcknowledgedCommitCostsNothing) {
+  TempDir dir;
+  const std::string path = dir.File("dataset.log");
+  const Layout l = WriteLog(path);
+  const Frame& last = l.frames.back();
+  ASSERT_TRUE(last.marker);
+  std::string bad = l.bytes;
+  bad[last.start + 5] ^= 0x10;
+  WriteAll(path, bad);
+  DatasetLogOptions o = Fast();
+  DatasetLogRecovery without;  // no count: the last commit is a torn one
+  ASSERT_OK(ReadDatasetLog(path, nullptr, &without, o));
+  EXPECT_EQ(without.records, 8u);
+  EXPECT_FALSE(without.damaged());
+  o.acknowledged_records = 10;
+  auto log = DatasetLog::Open(path, o, nullptr);
+  ASSERT_OK(log);
+  const DatasetLogRecovery& rec = (*log)->recovery();
+  EXPECT_EQ(rec.records, 10u);
+  EXPECT_EQ(rec.kept_as_acknowledged, 2u);
+  EXPECT_EQ(rec.acknowledged_missing, 0u);
+  EXPECT_TRUE(rec.tail_is_damage);
+  EXPECT_EQ(ReadAll(rec.kept_original), bad);
+  log->reset();
+  EXPECT_EQ(ReadBack(path).keys, l.records());
+}
+
 }  // namespace
 }  // namespace mimic::storage
