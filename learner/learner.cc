@@ -42,11 +42,12 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   if (!folder.ok()) return folder.status();
   l->folder_ = std::make_unique<StateFolder>(std::move(*folder));
 
-  std::unordered_map<uint64_t, uint64_t> next_trial;
-  MIMIC_RETURN_IF_ERROR(l->OpenDataset(&next_trial));
+  // The checkpoint first: what it covers decides what the dataset log's tail was.
   auto checkpoint = l->folder_->ReadCheckpoint();
   if (!checkpoint.ok()) return checkpoint.status();
-  if (checkpoint->has_value()) {
+  std::unordered_map<uint64_t, uint64_t> next_trial;
+  MIMIC_RETURN_IF_ERROR(l->OpenDataset(&*checkpoint, &next_trial));
+  if (checkpoint->has_value() && !l->log_->recovery().damaged()) {
     MIMIC_RETURN_IF_ERROR(CheckCommitPoint(*l->folder_, **checkpoint, *l->log_));
   }
 
@@ -83,7 +84,8 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   return l;
 }
 
-Status Learner::OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial) {
+Status Learner::OpenDataset(std::optional<proto::Checkpoint>* checkpoint,
+                            std::unordered_map<uint64_t, uint64_t>* next_trial) {
   // The dataset: every committed tuple of the log, in log order (index i of the log is sample i
   // of the Dataset, which the trainer's held-out split and epoch order depend on).
   const int feature_size = options_.Features().Size();
@@ -91,7 +93,9 @@ Status Learner::OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial) 
   dataset_ = std::make_unique<net::Dataset>(feature_size, options_.capacity);
   storage::DatasetLogOptions log_options;
   log_options.fsync = options_.fsync;
-  auto log = storage::DatasetLog::Open(
+  const uint64_t covered = checkpoint->has_value() ? (*checkpoint)->dataset_records() : 0;
+  log_options.acknowledged_records = covered;
+  auto log = storage::DatasetLog::Scan(
       path, log_options,
       [&](const proto::DatasetRecord& record) -> Status {
         const proto::Transition& t = record.transition();
@@ -112,12 +116,46 @@ Status Learner::OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial) 
       },
       folder_->fs());
   if (!log.ok()) return log.status();
+  // Decided before a byte is written.
+  const storage::DatasetLogRecovery& rec = (*log)->recovery();
+  if (rec.damaged() && options_.paranoid) {
+    return Status::Corruption(path + " is damaged and --paranoid refuses to start; nothing was " +
+                              "written. " + rec.DescribeDamage() +
+                              ". Without --paranoid the learner keeps every intact record and " +
+                              "the damaged file beside the log");
+  }
+  MIMIC_RETURN_IF_ERROR((*log)->ApplyRecovery());
   log_ = std::move(*log);
-  const storage::DatasetLogRecovery& rec = log_->recovery();
+  if (rec.damaged()) {
+    const bool lost = rec.lost_records + rec.acknowledged_missing > 0;
+    spdlog::log(
+        lost ? spdlog::level::err : spdlog::level::warn,
+        "event=dataset_recovered path={} records={} lost_ranges={} lost_bytes={} lost_records={} "
+        "tail_bytes={} tail_records={} tail_is_damage={} acknowledged={} kept_as_acknowledged={} "
+        "acknowledged_missing={} renumbered_from={} kept_original={} reason={}",
+        LogValue(path), rec.records, rec.LostRanges().empty() ? "none" : rec.LostRanges(),
+        rec.lost_bytes, rec.lost_records, rec.dropped_bytes, rec.dropped_records,
+        rec.tail_is_damage, covered, rec.kept_as_acknowledged, rec.acknowledged_missing,
+        rec.renumbered_from, LogValue(rec.kept_original.empty() ? "none" : rec.kept_original),
+        LogValue(rec.DescribeDamage()));
+    // An epoch in progress drew its order from record indices that moved (or are gone): it
+    // starts again over the recovered dataset (its sums are reset then); the weights and the
+    // optimizer stay.
+    if (checkpoint->has_value() && (*checkpoint)->epoch_dataset_size() > 0 &&
+        (rec.renumbered_from < covered || rec.records < covered)) {
+      proto::Checkpoint& c = **checkpoint;
+      spdlog::warn(
+          "event=checkpoint_epoch_restarted epoch={} epoch_position={} "
+          "checkpoint_records={} dataset_records={}",
+          c.epoch(), c.epoch_position(), covered, rec.records);
+      c.set_epoch_position(0);
+      c.set_epoch_dataset_size(0);
+    }
+  }
   spdlog::info(
       "event=dataset_open path={} records={} bytes={} actors={} created={} "
       "dropped_bytes={} dropped_records={}",
-      path, rec.records, rec.valid_bytes, log_->cursors().size(), rec.created, rec.dropped_bytes,
+      path, rec.records, log_->size_bytes(), log_->cursors().size(), rec.created, rec.dropped_bytes,
       rec.dropped_records);
   return Status::Ok();
 }

@@ -6,6 +6,12 @@
 // Restart after a crash, even kill -9: the dataset log gives back every acknowledged tuple and
 // each actor's cursor; the checkpoint gives the trainer's state (see docs/SERVICE.md).
 //
+// A damaged dataset log: Open reads the checkpoint, then scans the log (writing nothing), then
+// decides. With --paranoid, any damage refuses the start and leaves the file as it was found.
+// Otherwise the log keeps every intact record (those the checkpoint covers even without their
+// commit marker), the original is kept beside it (storage::DatasetLog), event=dataset_recovered
+// says what was lost, and a checkpoint whose records moved restarts its epoch in progress.
+//
 // Usage (main.cc):
 //   auto learner = Learner::Open(options);
 //   Status st = (*learner)->Run(ShutdownFd());   // until SIGINT/SIGTERM or --exit-when-done
@@ -15,6 +21,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -35,7 +42,8 @@ class Learner {
   // Errors: kInvalidArgument for bad options or endpoints; kUnavailable when an address is in
   // use; the dataset log's errors (kCorruption, kFailedPrecondition when another learner holds
   // it); kFailedPrecondition when the log holds tuples of another feature size or the checkpoint
-  // does not fit the options (another network) or the log (it covers more than the log holds).
+  // does not fit the options (another network); kCorruption with --paranoid when the dataset
+  // log is damaged (nothing written).
   static Result<std::unique_ptr<Learner>> Open(const LearnerOptions& options);
   ~Learner();  // Stop()
   Learner(const Learner&) = delete;
@@ -70,7 +78,11 @@ class Learner {
 
   Learner() = default;
   // The dataset log replayed into the in-memory Dataset; per actor, one past its last trial id.
-  Status OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial);
+  // Scans the dataset log with what the checkpoint (may be empty) covers, decides, and only then
+  // applies the recovery; *checkpoint loses its epoch in progress when the records it drew from
+  // moved.
+  Status OpenDataset(std::optional<proto::Checkpoint>* checkpoint,
+                     std::unordered_map<uint64_t, uint64_t>* next_trial);
   Status BindSockets(Sockets* out);
 
   LearnerOptions options_;

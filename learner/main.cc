@@ -59,6 +59,8 @@ void AddFlags(CLI::App& app, Flags* f) {
       ->capture_default_str();
   app.add_option("--stats-every", o.stats_every_s, "seconds between event=ingest lines")
       ->capture_default_str();
+  app.add_flag("--paranoid", o.paranoid,
+               "refuse to start on a damaged dataset log (file untouched) instead of recovering");
   app.add_flag("--no-fsync", f->no_fsync,
                "do not fsync (benchmarks of everything but the disk only)");
   app.add_option("--log-level", f->log_level, "trace|debug|info|warn|error")->capture_default_str();

@@ -55,6 +55,9 @@ struct LearnerOptions {
   int max_group_batches = 256;           // batches staged before one group commit at most
   double stats_every_s = 5;              // seconds between event=ingest lines
   bool fsync = true;                     // only tests and benchmarks turn this off
+  // Refuse to start on a dataset log damaged anywhere but a torn last commit (the file is left
+  // exactly as found, for a person to look at) instead of recovering every intact record.
+  bool paranoid = false;
   // The file system under every file of the state folder (null: POSIX). Tests inject faults here.
   storage::FileSystem* file_system = nullptr;
 

@@ -1,6 +1,10 @@
 // The real mimic-learner binary: killed with SIGKILL while batches are in flight and restarted,
 // every acknowledged tuple is in the dataset log exactly once and nothing resent is stored twice;
-// SIGTERM exits 0 with everything acknowledged on disk and a checkpoint that covers it.
+// SIGTERM exits 0 with everything acknowledged on disk and a checkpoint that covers it; a dataset
+// log damaged between two lives loses only the damaged record (or refuses, with --paranoid).
+//
+// MIMIC_LEARNER_BINARY in the environment runs another build of the daemon (e.g. an older one,
+// to see which of these tests it fails).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -8,6 +12,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <string>
@@ -34,20 +41,35 @@ constexpr uint64_t kActor = 9;
 
 class LearnerProcess {
  public:
-  LearnerProcess(const std::string& dir, int ingest_port, int publish_port) {
-    args_ = {MIMIC_LEARNER_BINARY,
-             "--dir", dir,
-             "--ingest", "tcp://127.0.0.1:" + std::to_string(ingest_port),
-             "--publish", "tcp://127.0.0.1:" + std::to_string(publish_port),
-             "--reports", "",
-             "--hidden", "16",
-             "--threads", "1",
-             "--epochs", "0",
-             "--min-samples", "1500",
-             "--snapshot-every", "40",
-             "--checkpoint-every", "0.1",
-             "--stats-every", "0.5",
-             "--log-file", dir + "/learner.log"};
+  LearnerProcess(const std::string& dir, int ingest_port, int publish_port,
+                 std::vector<std::string> extra = {}) {
+    const char* binary = std::getenv("MIMIC_LEARNER_BINARY");
+    args_ = {binary != nullptr ? binary : MIMIC_LEARNER_BINARY,
+             "--dir",
+             dir,
+             "--ingest",
+             "tcp://127.0.0.1:" + std::to_string(ingest_port),
+             "--publish",
+             "tcp://127.0.0.1:" + std::to_string(publish_port),
+             "--reports",
+             "",
+             "--hidden",
+             "16",
+             "--threads",
+             "1",
+             "--epochs",
+             "0",
+             "--min-samples",
+             "1500",
+             "--snapshot-every",
+             "40",
+             "--checkpoint-every",
+             "0.1",
+             "--stats-every",
+             "0.5",
+             "--log-file",
+             dir + "/learner.log"};
+    args_.insert(args_.end(), extra.begin(), extra.end());
   }
   ~LearnerProcess() {
     if (pid_ > 0) {
@@ -63,13 +85,21 @@ class LearnerProcess {
     posix_spawn_file_actions_init(&actions);
     // The daemon's stderr goes to /dev/null: its lines are in --log-file.
     posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    ASSERT_EQ(posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
+    const int spawned = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) pid_ = -1;
+    ASSERT_EQ(spawned, 0) << "cannot run " << args_[0];
   }
   pid_t pid() const { return pid_; }
   // Sends sig and returns the exit status (-signal when killed by one).
   int Signal(int sig) {
+    if (pid_ <= 0) return -1000;  // never kill(-1, ...): that signals every process of the user
     kill(pid_, sig);
+    return Wait();
+  }
+  // Waits for the process to exit by itself and returns its exit status.
+  int Wait() {
+    if (pid_ <= 0) return -1000;  // not started (see Start's failure)
     int status = 0;
     waitpid(pid_, &status, 0);
     pid_ = -1;
@@ -258,6 +288,209 @@ TEST(LearnerProcess, SigtermExitsZeroWithAcknowledgedDataOnDiskAndACheckpoint) {
   ASSERT_EQ(checkpoint->actors_size(), 1);
   EXPECT_EQ(checkpoint->actors(0).actor_id(), kActor);
   EXPECT_EQ(checkpoint->actors(0).last_sequence(), log.per_sequence.rbegin()->first);
+}
+
+// Issue 10, case 1: a dataset log damaged between two lives of the learner.
+
+constexpr uint64_t kStoredBatches = 30;
+
+// A first life that stores batches 1..kStoredBatches and exits on SIGTERM with a checkpoint that
+// covers them all.
+void StoreBatches(const std::string& dir, int ingest_port, int publish_port) {
+  LearnerProcess learner(dir, ingest_port, publish_port);
+  learner.Start();
+  transport::Context context;
+  FakeActor actor(context, "tcp://127.0.0.1:" + std::to_string(ingest_port));
+  ASSERT_TRUE(actor.SayHello(kActor).accepted());
+  for (uint64_t s = 1; s <= kStoredBatches; ++s) {
+    ASSERT_TRUE(actor.Deliver(MakeBatch(kActor, s, kBatchSize, s * 2)).accepted());
+  }
+  ASSERT_EQ(learner.Signal(SIGTERM), 0);
+  ASSERT_EQ(test::ReadAll(dir + "/learner.log").find("level=error"), std::string::npos);
+}
+
+// (batch sequence, step) of a stored tuple.
+using Tuple = std::pair<uint64_t, uint32_t>;
+
+std::vector<Tuple> TuplesOf(const std::string& log_path) {
+  std::vector<Tuple> out;
+  for (const proto::DatasetRecord& r : testing::ReadLog(log_path)) {
+    out.push_back({r.batch_sequence(), r.transition().step()});
+  }
+  return out;
+}
+
+// The record frame around the middle of the log: [start, end) and its tuple.
+struct HitRecord {
+  uint64_t start = 0, end = 0;
+  Tuple tuple;
+};
+
+HitRecord RecordInTheMiddle(const std::string& log_path) {
+  HitRecord hit;
+  auto reader = storage::RecordReader::Open(log_path, {});
+  EXPECT_OK(reader);
+  if (!reader.ok()) return hit;
+  const uint64_t middle = test::SizeOf(log_path) / 2;
+  std::string_view payload;
+  while (true) {
+    auto got = (*reader)->Next(&payload);
+    EXPECT_OK(got);
+    if (!got.ok() || !*got) break;
+    auto record = proto::Decode<proto::DatasetRecord>(payload);
+    EXPECT_OK(record);
+    // The first record frame that ends past the middle (a marker there is skipped).
+    if ((*reader)->valid_bytes() > middle && record.ok() && record->has_transition()) {
+      hit.start = (*reader)->frame_offset();
+      hit.end = (*reader)->valid_bytes();
+      hit.tuple = {record->batch_sequence(), record->transition().step()};
+      break;
+    }
+  }
+  EXPECT_GT(hit.end, 0u) << "no record past the middle of " << log_path;
+  return hit;
+}
+
+std::vector<std::string> FilesStartingWith(const std::string& dir, const std::string& prefix) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0) out.push_back(e.path().string());
+  }
+  return out;
+}
+
+TEST(LearnerProcess, AFlippedBitMidLogCostsOneRecordAndTheRestartKeepsEveryOther) {
+  TempDir dir;
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
+  StoreBatches(dir.path(), ingest_port, publish_port);
+  const std::string log_path = dir.path() + "/dataset.log";
+  std::vector<Tuple> expected = TuplesOf(log_path);
+  ASSERT_EQ(expected.size(), kStoredBatches * kBatchSize);
+  const HitRecord hit = RecordInTheMiddle(log_path);
+  std::string damaged = test::ReadAll(log_path);
+  const uint64_t flip = (hit.start + hit.end) / 2;
+  damaged[flip] = static_cast<char>(damaged[flip] ^ 0x04);
+  test::WriteAll(log_path, damaged);
+  expected.erase(std::find(expected.begin(), expected.end(), hit.tuple));
+
+  // The second life: it starts, every intact acknowledged tuple is there, and it takes more.
+  {
+    LearnerProcess learner(dir.path(), ingest_port, publish_port);
+    learner.Start();
+    transport::Context context;
+    FakeActor actor(context, "tcp://127.0.0.1:" + std::to_string(ingest_port));
+    proto::Ack hello = actor.SayHello(kActor);
+    ASSERT_TRUE(hello.accepted()) << test::ReadAll(dir.path() + "/learner.log");
+    EXPECT_EQ(hello.sequence(), kStoredBatches);
+    for (uint64_t s = kStoredBatches + 1; s <= kStoredBatches + 5; ++s) {
+      ASSERT_TRUE(actor.Deliver(MakeBatch(kActor, s, kBatchSize, s * 2)).accepted());
+    }
+    EXPECT_EQ(learner.Signal(SIGTERM), 0);
+  }
+  const std::vector<Tuple> got = TuplesOf(log_path);
+  // The old tuples exactly, in order; then the new batches whole.
+  const size_t old_count = expected.size();
+  ASSERT_EQ(got.size(), old_count + 5 * kBatchSize);
+  EXPECT_TRUE(std::equal(expected.begin(), expected.end(), got.begin()));
+  for (size_t i = old_count; i < got.size(); ++i) EXPECT_GT(got[i].first, kStoredBatches);
+
+  // The damaged file is kept whole beside the log, and the log line says what was lost.
+  const std::vector<std::string> kept = FilesStartingWith(dir.path(), "dataset.log.damaged-");
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(test::ReadAll(kept[0]), damaged);
+  const std::string lines = test::ReadAll(dir.path() + "/learner.log");
+  const size_t at = lines.find("event=dataset_recovered");
+  ASSERT_NE(at, std::string::npos) << lines;
+  const std::string line = lines.substr(at, lines.find('\n', at) - at);
+  EXPECT_NE(line.find("lost_ranges=" + std::to_string(hit.start) + "-" + std::to_string(hit.end)),
+            std::string::npos)
+      << line;
+  EXPECT_NE(line.find("lost_records=1 "), std::string::npos) << line;
+  EXPECT_NE(line.find("kept_original=" + kept[0]), std::string::npos) << line;
+  EXPECT_NE(lines.find("event=checkpoint_restored"), std::string::npos);
+}
+
+TEST(LearnerProcess, ParanoidRefusesADamagedLogAndLeavesEveryFileAsItWas) {
+  TempDir dir;
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
+  StoreBatches(dir.path(), ingest_port, publish_port);
+  const std::string log_path = dir.path() + "/dataset.log";
+  const std::string checkpoint = test::ReadAll(dir.path() + "/checkpoint.pb");
+  std::string damaged = test::ReadAll(log_path);
+  const HitRecord hit = RecordInTheMiddle(log_path);
+  damaged[hit.start + 20] = static_cast<char>(damaged[hit.start + 20] ^ 0x80);
+  // Both the flipped bit and a cut into the last commit (which the checkpoint covers).
+  for (const std::string& bytes : {damaged, damaged.substr(0, damaged.size() - 7),
+                                   test::ReadAll(log_path).substr(0, damaged.size() - 7)}) {
+    test::WriteAll(log_path, bytes);
+    LearnerProcess learner(dir.path(), ingest_port, publish_port, {"--paranoid"});
+    learner.Start();
+    EXPECT_EQ(learner.Wait(), 1);
+    EXPECT_EQ(test::ReadAll(log_path), bytes) << "the log was written";
+    EXPECT_EQ(test::ReadAll(dir.path() + "/checkpoint.pb"), checkpoint);
+    EXPECT_TRUE(FilesStartingWith(dir.path(), "dataset.log.").empty());
+    const std::string lines = test::ReadAll(dir.path() + "/learner.log");
+    const size_t at = lines.rfind("event=open_failed");
+    ASSERT_NE(at, std::string::npos) << lines;
+    EXPECT_NE(lines.find("--paranoid refuses to start", at), std::string::npos) << lines;
+  }
+}
+
+TEST(LearnerProcess, ATornTailIsCutAndAnAcknowledgedTailIsKept) {
+  TempDir dir;
+  const int ingest_port = test::FreeTcpPort(), publish_port = test::FreeTcpPort();
+  StoreBatches(dir.path(), ingest_port, publish_port);
+  const std::string log_path = dir.path() + "/dataset.log";
+  const std::string intact = test::ReadAll(log_path);
+  const std::vector<Tuple> stored = TuplesOf(log_path);
+
+  // An unacknowledged commit torn by a crash: two records of batch 31, the second cut short.
+  std::string torn = intact;
+  for (uint32_t step = 0; step < 2; ++step) {
+    proto::DatasetRecord r;
+    r.set_schema_version(proto::kSchemaVersion);
+    r.set_index(stored.size() + step);
+    r.set_batch_sequence(kStoredBatches + 1);
+    *r.mutable_transition() = testing::MakeTransition(kActor, 99, step);
+    std::string frame;
+    storage::AppendFrame(r.SerializeAsString(), &frame);
+    torn += step == 0 ? frame : frame.substr(0, frame.size() / 2);
+  }
+  test::WriteAll(log_path, torn);
+  {
+    LearnerProcess learner(dir.path(), ingest_port, publish_port);
+    learner.Start();
+    transport::Context context;
+    FakeActor actor(context, "tcp://127.0.0.1:" + std::to_string(ingest_port));
+    EXPECT_EQ(actor.SayHello(kActor).sequence(), kStoredBatches);
+    EXPECT_EQ(learner.Signal(SIGTERM), 0);
+  }
+  EXPECT_EQ(test::ReadAll(log_path), intact) << "the torn commit is cut, as after any crash";
+  EXPECT_TRUE(FilesStartingWith(dir.path(), "dataset.log.").empty());
+  EXPECT_EQ(test::ReadAll(dir.path() + "/learner.log").find("event=dataset_recovered"),
+            std::string::npos);
+
+  // The last bytes cut off: the checkpoint says the last commit was acknowledged, so its records
+  // stay (all of them are whole) and the cut file is kept.
+  const std::string cut = intact.substr(0, intact.size() - 7);
+  test::WriteAll(log_path, cut);
+  {
+    LearnerProcess learner(dir.path(), ingest_port, publish_port);
+    learner.Start();
+    transport::Context context;
+    FakeActor actor(context, "tcp://127.0.0.1:" + std::to_string(ingest_port));
+    EXPECT_EQ(actor.SayHello(kActor).sequence(), kStoredBatches);
+    EXPECT_EQ(learner.Signal(SIGTERM), 0);
+  }
+  EXPECT_EQ(TuplesOf(log_path), stored);
+  const std::vector<std::string> kept = FilesStartingWith(dir.path(), "dataset.log.damaged-");
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(test::ReadAll(kept[0]), cut);
+  const std::string lines = test::ReadAll(dir.path() + "/learner.log");
+  EXPECT_NE(lines.find("event=dataset_recovered"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("kept_as_acknowledged=" + std::to_string(kBatchSize)), std::string::npos)
+      << lines;
 }
 
 }  // namespace
