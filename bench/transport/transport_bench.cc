@@ -7,6 +7,9 @@
 //   BM_IngestLoopback         4 actor threads -> DEALER/ROUTER over TCP loopback -> decode ->
 //                             Stage -> one Commit per drained group -> Ack; actors keep 4 batches
 //                             of 512 in flight (what the learner's ingest path costs end to end)
+//   BM_OpenLog/damaged:0|1    DatasetLog::Open of an 80 MB log (245,760 records), intact or with
+//                             one bit flipped in its middle (the scan, the rewrite of the kept
+//                             records, the original kept beside it), as the learner's restart
 //
 // Files go to $MIMIC_BENCH_DIR (default /tmp), which should be on the disk the learner uses.
 // Run: build-tr/bench/transport/transport_bench --benchmark_counters_tabular=true
@@ -18,6 +21,8 @@
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -247,11 +252,69 @@ void BM_IngestLoopback(benchmark::State& state) {
 }
 BENCHMARK(BM_IngestLoopback)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
+void BM_OpenLog(benchmark::State& state) {
+  const bool damaged = state.range(0) != 0;
+  const std::string dir = BenchDir();
+  const std::string path = dir + "/dataset.log";
+  storage::DatasetLogOptions options;
+  options.fsync = false;  // writing the 80 MB is not what is measured
+  {
+    auto log = storage::DatasetLog::Open(path, options, nullptr);
+    if (!log.ok()) {
+      state.SkipWithError(log.status().ToString().c_str());
+      return;
+    }
+    proto::TransitionBatch batch = MakeBatch(1, 1, 4096);
+    for (uint64_t s = 1; s <= 60; ++s) {
+      batch.set_sequence(s);
+      if (Status st = (*log)->AppendBatch(batch); !st.ok()) {
+        state.SkipWithError(st.ToString().c_str());
+        return;
+      }
+    }
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  if (damaged) bytes[bytes.size() / 2] ^= 0x10;
+  uint64_t records = 0, lost = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    {
+      std::ofstream out(path, std::ios::binary);
+      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    }
+    state.ResumeTiming();
+    auto log = storage::DatasetLog::Open(path, storage::DatasetLogOptions{}, nullptr);
+    if (!log.ok()) {
+      state.SkipWithError(log.status().ToString().c_str());
+      break;
+    }
+    records = (*log)->recovery().records;
+    lost = (*log)->recovery().lost_records;
+  }
+  state.counters["file_mb"] = static_cast<double>(bytes.size()) / 1e6;
+  state.counters["records"] = static_cast<double>(records);
+  state.counters["lost_records"] = static_cast<double>(lost);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_OpenLog)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("damaged")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
 }  // namespace
 }  // namespace mimic::transport
 
 int main(int argc, char** argv) {
-  spdlog::set_level(spdlog::level::warn);  // the log's open/create lines would break the table
+  spdlog::set_level(spdlog::level::off);  // the log's lines would break the table
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
