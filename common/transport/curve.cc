@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 #include <zmq.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "common/core/logging.h"
@@ -76,11 +78,19 @@ Result<std::string> CurvePublicKey(std::string_view secret_key) {
 Status WriteCurveKeyFile(const std::string& path, const CurveKeyPair& keys,
                          storage::FileSystem* fs) {
   MIMIC_RETURN_IF_ERROR(ValidateCurveKey(keys.public_key, "public key"));
-  std::string text = "# mimic CURVE key (Z85)\npublic-key = " + keys.public_key + "\n";
+  const bool secret = !keys.secret_key.empty();
+  if (secret) MIMIC_RETURN_IF_ERROR(ValidateCurveKey(keys.secret_key, "secret key"));
+  // Z85 has no '"', so the keys quote as they are.
+  std::string text =
+      secret ? "#   ZeroMQ CURVE **Secret** Certificate (mimic)\n"
+               "#   Keep it on the machine of the daemon it names, readable by that daemon only.\n"
+             : "#   ZeroMQ CURVE Public Certificate (mimic)\n"
+               "#   Give it to the daemons that must recognise this one; check that it arrived\n"
+               "#   unchanged.\n";
+  text += "\nmetadata\ncurve\n    public-key = \"" + keys.public_key + "\"\n";
   storage::AtomicFileOptions options;
-  if (!keys.secret_key.empty()) {
-    MIMIC_RETURN_IF_ERROR(ValidateCurveKey(keys.secret_key, "secret key"));
-    text += "secret-key = " + keys.secret_key + "\n";
+  if (secret) {
+    text += "    secret-key = \"" + keys.secret_key + "\"\n";
     options.permissions = 0600;
   }
   return storage::ReplaceFileAtomically(path, text, options, fs);
@@ -92,22 +102,34 @@ Result<CurveKeyPair> ReadCurveKeyFile(const std::string& path, storage::FileSyst
   CurveKeyPair keys;
   std::istringstream in(*text);
   std::string line;
+  std::string section;  // the top-level ZPL section the line is in; "" before any
   int number = 0;
+  auto trim = [](const std::string& s) {
+    size_t b = s.find_first_not_of(" \t\r");
+    size_t e = s.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
   while (std::getline(in, line)) {
     ++number;
     auto bad = [&](const std::string& why) {
       return Status::InvalidArgument(path + ":" + std::to_string(number) + ": " + why);
     };
-    if (line.empty() || line[0] == '#') continue;
-    size_t eq = line.find('=');
-    if (eq == std::string::npos) return bad("expected name = value");
-    auto trim = [](std::string s) {
-      size_t b = s.find_first_not_of(" \t\r");
-      size_t e = s.find_last_not_of(" \t\r");
-      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-    };
-    std::string name = trim(line.substr(0, eq));
-    std::string value = trim(line.substr(eq + 1));
+    const std::string content = trim(line);
+    if (content.empty() || content[0] == '#') continue;
+    const bool indented = line[0] == ' ' || line[0] == '\t';
+    size_t eq = content.find('=');
+    if (eq == std::string::npos) {
+      // A section name; only top-level ones matter (metadata, curve).
+      if (!indented) section = content;
+      continue;
+    }
+    if (indented && section != "curve") continue;  // metadata and anything else: not ours
+    std::string name = trim(content.substr(0, eq));
+    std::string value = trim(content.substr(eq + 1));
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
+        value.back() == value.front()) {
+      value = value.substr(1, value.size() - 2);
+    }
     if (name == "public-key") {
       keys.public_key = value;
     } else if (name == "secret-key") {
@@ -129,23 +151,99 @@ Result<CurveKeyPair> ReadCurveKeyFile(const std::string& path, storage::FileSyst
   return keys;
 }
 
+Result<std::vector<std::string>> ReadCurvePublicKeys(const std::vector<std::string>& paths,
+                                                     storage::FileSystem* fs) {
+  std::vector<std::string> keys;
+  auto add = [&](const std::string& file) -> Status {
+    auto k = ReadCurveKeyFile(file, fs);
+    if (!k.ok()) return k.status();
+    // A key listed twice (a file and its folder) counts once.
+    if (std::find(keys.begin(), keys.end(), k->public_key) == keys.end()) {
+      keys.push_back(k->public_key);
+    }
+    return Status::Ok();
+  };
+  for (const std::string& path : paths) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(path, ec)) {
+      MIMIC_RETURN_IF_ERROR(add(path));
+      continue;
+    }
+    // Sorted, so the keys (and any error) come in the same order on every start.
+    std::vector<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(path, ec)) {
+      if (entry.path().extension() == ".pub" && entry.is_regular_file(ec)) {
+        files.push_back(entry.path().string());
+      }
+    }
+    if (ec) return Status::IoError("cannot list " + path + ": " + ec.message());
+    if (files.empty()) return Status::InvalidArgument(path + " holds no *.pub key file");
+    std::sort(files.begin(), files.end());
+    for (const std::string& file : files) MIMIC_RETURN_IF_ERROR(add(file));
+  }
+  return keys;
+}
+
+Result<CurveOptions> CurveClientOptions(const std::string& key_file,
+                                        const std::string& server_key_file,
+                                        storage::FileSystem* fs) {
+  CurveOptions options;
+  if (key_file.empty() && server_key_file.empty()) return options;
+  if (key_file.empty() || server_key_file.empty()) {
+    return Status::InvalidArgument(
+        "a CURVE client needs both its own key file and the server's public key file");
+  }
+  auto own = ReadCurveKeyFile(key_file, fs);
+  if (!own.ok()) return own.status();
+  if (own->secret_key.empty()) {
+    return Status::InvalidArgument(key_file +
+                                   " holds no secret-key (give the .key file, not .pub)");
+  }
+  auto server = ReadCurveKeyFile(server_key_file, fs);
+  if (!server.ok()) return server.status();
+  options.role = CurveOptions::Role::kClient;
+  options.secret_key = own->secret_key;
+  options.server_public_key = server->public_key;
+  return options;
+}
+
 // ---- CurveAuthenticator ----
 
 CurveAuthenticator::CurveAuthenticator(Socket zap, Socket stop_receiver, Socket stop_sender,
-                                       std::set<std::string> allowed)
+                                       KeySet everywhere, std::map<std::string, KeySet> by_domain)
     : zap_(std::move(zap)),
       stop_receiver_(std::move(stop_receiver)),
       stop_sender_(std::move(stop_sender)),
-      allowed_(std::move(allowed)) {}
+      everywhere_(std::move(everywhere)),
+      by_domain_(std::move(by_domain)) {}
 
 Result<std::unique_ptr<CurveAuthenticator>> CurveAuthenticator::Start(
     Context& context, const std::vector<std::string>& allowed_public_keys) {
   if (!CurveAvailable()) return NoCurve();
-  std::set<std::string> allowed;
+  KeySet everywhere;
   for (const std::string& key : allowed_public_keys) {
     MIMIC_RETURN_IF_ERROR(ValidateCurveKey(key, "allowed client key"));
-    allowed.insert(DecodeKey(key));
+    everywhere.insert(DecodeKey(key));
   }
+  return Launch(context, std::move(everywhere), {});
+}
+
+Result<std::unique_ptr<CurveAuthenticator>> CurveAuthenticator::StartPerDomain(
+    Context& context, const std::vector<CurveAllowList>& allow_lists) {
+  if (!CurveAvailable()) return NoCurve();
+  std::map<std::string, KeySet> by_domain;
+  for (const CurveAllowList& list : allow_lists) {
+    KeySet& keys = by_domain[list.domain];
+    for (const std::string& key : list.public_keys) {
+      MIMIC_RETURN_IF_ERROR(ValidateCurveKey(key, "allowed client key of " + list.domain));
+      keys.insert(DecodeKey(key));
+    }
+  }
+  return Launch(context, {}, std::move(by_domain));
+}
+
+Result<std::unique_ptr<CurveAuthenticator>> CurveAuthenticator::Launch(
+    Context& context, KeySet everywhere, std::map<std::string, KeySet> by_domain) {
   SocketOptions options;
   options.max_frames = 16;
   auto zap = Socket::Create(context, SocketType::kRep, options);
@@ -160,8 +258,9 @@ Result<std::unique_ptr<CurveAuthenticator>> CurveAuthenticator::Start(
   auto sender = Socket::Create(context, SocketType::kPair);
   if (!sender.ok()) return sender.status();
   MIMIC_RETURN_IF_ERROR(sender->Connect(stop_endpoint));
-  std::unique_ptr<CurveAuthenticator> auth(new CurveAuthenticator(
-      std::move(*zap), std::move(*receiver), std::move(*sender), std::move(allowed)));
+  std::unique_ptr<CurveAuthenticator> auth(
+      new CurveAuthenticator(std::move(*zap), std::move(*receiver), std::move(*sender),
+                             std::move(everywhere), std::move(by_domain)));
   auth->thread_ = std::thread([a = auth.get()] { a->Run(); });
   return auth;
 }
@@ -177,27 +276,45 @@ CurveAuthenticator::~CurveAuthenticator() {
 Message CurveAuthenticator::Answer(const Message& request) {
   // ZAP 1.0 (RFC 27): version, request id, domain, address, routing id, mechanism, credentials.
   std::string_view request_id = request.size() > 1 ? request.frame(1) : "";
+  std::string_view domain = request.size() > 2 ? request.frame(2) : "";
+  std::string_view address = request.size() > 3 ? request.frame(3) : "";
   bool ok = false;
-  std::string user;
+  std::string client_key;
   std::string why = "malformed ZAP request";
   if (request.size() >= 7 && request.frame(0) == "1.0") {
+    const std::string key(request.frame(6));
+    if (key.size() == kBinaryKeyBytes) client_key = EncodeKey(key);
+    const auto list = by_domain_.find(std::string(domain));
     if (request.frame(5) != "CURVE") {
       why = "only CURVE clients are accepted";
-    } else if (request.frame(6).size() != kBinaryKeyBytes ||
-               allowed_.count(std::string(request.frame(6))) == 0) {
-      why = "client key not allowed";
-    } else {
+    } else if (key.size() != kBinaryKeyBytes) {
+      why = "malformed client key";
+    } else if (everywhere_.count(key) > 0 ||
+               (list != by_domain_.end() && list->second.count(key) > 0)) {
       ok = true;
-      user = EncodeKey(request.frame(6));
+    } else {
+      why = everywhere_.empty() && list == by_domain_.end() ? "no client is allowed on this socket"
+                                                            : "client key not allowed";
     }
   }
   if (ok) {
     accepted_.fetch_add(1);
+    spdlog::debug("event=curve_client_accepted domain={} address={} client_key={}",
+                  LogValue(std::string(domain)), LogValue(std::string(address)),
+                  LogValue(client_key));
   } else {
-    refused_.fetch_add(1);
-    spdlog::warn("event=curve_client_refused reason={}", LogValue(why));
+    const uint64_t refused = refused_.fetch_add(1) + 1;
+    // A client retries its handshake; its refusals would otherwise fill the log.
+    if (refused <= 10 || refused % 1000 == 0) {
+      spdlog::warn(
+          "event=curve_client_refused domain={} address={} client_key={} reason={} "
+          "refused={}",
+          LogValue(std::string(domain)), LogValue(std::string(address)),
+          LogValue(client_key.empty() ? "none" : client_key), LogValue(why), refused);
+    }
   }
-  return Message{"1.0", request_id, ok ? "200" : "400", ok ? "OK" : why, user, ""};
+  // The user id (the client's key) becomes the connection's User-Id property.
+  return Message{"1.0", request_id, ok ? "200" : "400", ok ? "OK" : why, ok ? client_key : "", ""};
 }
 
 void CurveAuthenticator::Run() {

@@ -129,6 +129,7 @@ Status SetCurve(zmq::socket_t& s, const CurveOptions& c) {
   if (!pub.ok()) return pub.status();
   if (c.role == CurveOptions::Role::kServer) {
     s.set(zmq::sockopt::curve_server, true);
+    if (!c.zap_domain.empty()) s.set(zmq::sockopt::zap_domain, c.zap_domain);
   } else {
     MIMIC_RETURN_IF_ERROR(ValidateCurveKey(c.server_public_key, "server public key"));
     s.set(zmq::sockopt::curve_serverkey, c.server_public_key);
@@ -150,6 +151,25 @@ Result<TcpAddress> ParseTcpEndpoint(std::string_view endpoint) {
     return Status::InvalidArgument("endpoint '" + std::string(endpoint) + "' is not tcp://");
   }
   return ParseHostPort(endpoint.substr(kTcp.size()), endpoint);
+}
+
+bool IsLoopbackOnly(std::string_view endpoint) {
+  if (endpoint.substr(0, 6) == "ipc://" || endpoint.substr(0, 9) == "inproc://") return true;
+  auto a = ParseTcpEndpoint(endpoint);
+  if (!a.ok()) return false;
+  const std::string& h = a->host;
+  if (h == "localhost" || h == "::1") return true;
+  // 127.0.0.0/8: four dotted decimal parts, the first 127.
+  if (h.rfind("127.", 0) != 0) return false;
+  int parts = 2;  // "127" and the one after its dot
+  for (size_t i = 4; i < h.size(); ++i) {
+    if (h[i] == '.') {
+      if (h[i - 1] == '.' || ++parts > 4) return false;
+    } else if (h[i] < '0' || h[i] > '9') {
+      return false;
+    }
+  }
+  return parts == 4 && h.back() != '.';
 }
 
 Result<std::string> ResolveEndpoint(std::string_view spec, std::string_view default_host) {

@@ -47,6 +47,11 @@ struct TcpAddress {
 // Splits "tcp://host:port"; kInvalidArgument for anything else.
 Result<TcpAddress> ParseTcpEndpoint(std::string_view endpoint);
 
+// Whether only this machine can reach the endpoint: tcp on a loopback host (127.0.0.0/8, ::1,
+// "localhost"), ipc and inproc. False for "*", 0.0.0.0, interface names and any other host, so a
+// daemon that binds there without CURVE can say that the network can reach it.
+bool IsLoopbackOnly(std::string_view endpoint);
+
 // ---- CURVE (encryption and server authentication; client authentication with a
 //      CurveAuthenticator in curve.h) ----
 
@@ -57,6 +62,9 @@ struct CurveOptions {
   std::string secret_key;
   // kClient: the server's public key, Z85. A client with the wrong one never connects.
   std::string server_public_key;
+  // kServer: the ZAP domain (ZMQ_ZAP_DOMAIN) under which a CurveAuthenticator looks up the
+  // clients this socket admits, so one process can admit different clients on each socket.
+  std::string zap_domain;
 };
 
 // ---- Sockets ----

@@ -399,5 +399,18 @@ TEST(Zmq, ResolveEndpoint) {
   EXPECT_EQ(a->port, 81);
 }
 
+TEST(Zmq, LoopbackOnlyEndpoints) {
+  for (const char* local : {"tcp://127.0.0.1:5555", "tcp://127.1.2.3:*", "tcp://localhost:1",
+                            "tcp://[::1]:5555", "ipc:///tmp/learner", "inproc://x"}) {
+    EXPECT_TRUE(IsLoopbackOnly(local)) << local;
+  }
+  for (const char* exposed :
+       {"tcp://0.0.0.0:5555", "tcp://*:5555", "tcp://10.0.0.7:5555", "tcp://learner.lan:5555",
+        "tcp://eth0:5555", "tcp://[::]:5555", "tcp://127.0.0.1.evil.com:1", "tcp://127..0.1:1",
+        "tcp://127.0.0.1.:1", "tcp://127.0.0:1", "tcp://1270.0.0.1:1", "5555", ""}) {
+    EXPECT_FALSE(IsLoopbackOnly(exposed)) << exposed;
+  }
+}
+
 }  // namespace
 }  // namespace mimic::transport
