@@ -18,6 +18,7 @@ declare -A allowed=(
   [common/storage]="common/core proto"
   [common/world]="common/core common/soccer"
   [common/transport]="common/core proto common/storage"
+  [common/transport/keygen]="common/core common/storage common/transport"
   [sim]="common/core common/soccer"
   [common/features]="common/core common/soccer common/world proto"
   [common/net]="common/core common/world common/storage proto"
