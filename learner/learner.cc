@@ -18,6 +18,11 @@ using transport::Socket;
 using transport::SocketOptions;
 using transport::SocketType;
 
+// The ZAP domains of the three sockets (CurveOptions::zap_domain).
+constexpr const char* kIngestDomain = "ingest";
+constexpr const char* kPublishDomain = "snapshots";
+constexpr const char* kReportsDomain = "reports";
+
 Result<Socket> BindSocket(transport::Context& context, SocketType type,
                           const SocketOptions& options, const std::string& spec,
                           std::string* bound) {
@@ -51,6 +56,15 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   }
 
   l->context_ = std::make_unique<transport::Context>();
+  if (!options.curve_secret_key.empty()) {
+    // Before the sockets bind, so no client ever meets a CURVE server without its allow-list.
+    auto auth = transport::CurveAuthenticator::StartPerDomain(
+        *l->context_, {{kIngestDomain, options.curve_actor_keys},
+                       {kPublishDomain, options.curve_evaluator_keys},
+                       {kReportsDomain, options.curve_evaluator_keys}});
+    if (!auth.ok()) return auth.status();
+    l->authenticator_ = std::move(*auth);
+  }
   Sockets sockets;
   MIMIC_RETURN_IF_ERROR(l->BindSockets(&sockets));
 
@@ -74,12 +88,16 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
 
   spdlog::info(
       "event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
-      "network={} epochs={} min_samples={}",
+      "network={} epochs={} min_samples={} curve={}",
       options.dir, l->ingest_endpoint_, l->publish_endpoint_,
       l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
       ingest.expect.feature_size,
       options.network == net::NetworkKind::kUnified ? "unified" : "separated", options.epochs,
-      options.min_samples);
+      options.min_samples, l->authenticator_ ? "on" : "off");
+  if (l->authenticator_) {
+    spdlog::info("event=curve allowed_actors={} allowed_evaluators={}",
+                 options.curve_actor_keys.size(), options.curve_evaluator_keys.size());
+  }
   return l;
 }
 
@@ -123,26 +141,50 @@ Status Learner::OpenDataset(std::unordered_map<uint64_t, uint64_t>* next_trial) 
 }
 
 Status Learner::BindSockets(Sockets* out) {
+  // Each socket is a CURVE server under its own ZAP domain, so the authenticator admits actors
+  // on ingest only and evaluators on snapshots and reports only.
+  auto secure = [&](SocketOptions o, const char* domain) {
+    if (!options_.curve_secret_key.empty()) {
+      o.curve.role = transport::CurveOptions::Role::kServer;
+      o.curve.secret_key = options_.curve_secret_key;
+      o.curve.zap_domain = domain;
+    }
+    return o;
+  };
+  // Without CURVE an address other hosts reach lets them store tuples, read every snapshot or
+  // write reports: say so once at start.
+  auto warn_if_exposed = [&](const char* socket, const std::string& endpoint, const char* risk) {
+    if (options_.curve_secret_key.empty() && !transport::IsLoopbackOnly(endpoint)) {
+      spdlog::warn(
+          "event=insecure_bind socket={} endpoint={} curve=off risk={} "
+          "fix={}",
+          socket, endpoint, LogValue(risk),
+          LogValue("bind 127.0.0.1, or turn CURVE on (--curve-key, docs/SERVICE.md)"));
+    }
+  };
   SocketOptions router_options;
   // Frames a little above the message limit still arrive, so an oversized batch gets a refusing
   // Ack; far larger ones are dropped by libzmq with the connection.
   router_options.max_frame_bytes = static_cast<int64_t>(options_.max_message_bytes) * 2;
-  auto router = BindSocket(*context_, SocketType::kRouter, router_options, options_.ingest_endpoint,
-                           &ingest_endpoint_);
+  auto router = BindSocket(*context_, SocketType::kRouter, secure(router_options, kIngestDomain),
+                           options_.ingest_endpoint, &ingest_endpoint_);
   if (!router.ok()) return router.status();
   out->router = std::move(*router);
+  warn_if_exposed("ingest", ingest_endpoint_, "anyone who reaches it can store tuples");
   SocketOptions pub_options;
   pub_options.send_hwm = 16;      // snapshots are large; subscribers keep only the latest
   pub_options.linger_ms = 1000;  // so the final snapshot leaves before an --exit-when-done exit
-  auto publisher = BindSocket(*context_, SocketType::kPub, pub_options, options_.publish_endpoint,
-                              &publish_endpoint_);
+  auto publisher = BindSocket(*context_, SocketType::kPub, secure(pub_options, kPublishDomain),
+                              options_.publish_endpoint, &publish_endpoint_);
   if (!publisher.ok()) return publisher.status();
   out->publisher = std::move(*publisher);
+  warn_if_exposed("publish", publish_endpoint_, "anyone who reaches it can read every snapshot");
   if (!options_.reports_endpoint.empty()) {
-    auto pull =
-        BindSocket(*context_, SocketType::kPull, {}, options_.reports_endpoint, &reports_endpoint_);
+    auto pull = BindSocket(*context_, SocketType::kPull, secure({}, kReportsDomain),
+                           options_.reports_endpoint, &reports_endpoint_);
     if (!pull.ok()) return pull.status();
     out->reports = std::move(*pull);
+    warn_if_exposed("reports", reports_endpoint_, "anyone who reaches it can write reports.jsonl");
   }
   return Status::Ok();
 }

@@ -22,6 +22,7 @@
 #include "common/core/status.h"
 #include "common/net/dataset.h"
 #include "common/storage/dataset_log.h"
+#include "common/transport/curve.h"
 #include "common/transport/zmq_socket.h"
 #include "learner/ingest.h"
 #include "learner/options.h"
@@ -56,6 +57,10 @@ class Learner {
   // Idempotent; returns the first error of the threads or the checkpoint.
   Status Stop();
 
+  // Handshakes of CURVE clients admitted and refused (0 with CURVE off).
+  uint64_t curve_accepted() const { return authenticator_ ? authenticator_->accepted() : 0; }
+  uint64_t curve_refused() const { return authenticator_ ? authenticator_->refused() : 0; }
+
   IngestCounters counters() const { return ingest_->counters(); }
   std::map<std::string, uint64_t> refusals() const { return ingest_->refusals(); }
   CommitPoint committed() const { return ingest_->committed(); }
@@ -76,6 +81,7 @@ class Learner {
   LearnerOptions options_;
   std::unique_ptr<StateFolder> folder_;
   std::unique_ptr<transport::Context> context_;  // before the sockets' owners: destroyed after them
+  std::unique_ptr<transport::CurveAuthenticator> authenticator_;  // with CURVE only
   std::unique_ptr<net::Dataset> dataset_;
   std::unique_ptr<storage::DatasetLog> log_;
   std::unique_ptr<Ingest> ingest_;

@@ -1,13 +1,15 @@
 // mimic-learner: ingests actors' transitions into a durable dataset, trains the mimic network on
 // it and publishes snapshots. Flags, files and log lines: docs/SERVICE.md (section mimic-learner).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "common/core/logging.h"
 #include "common/core/signals.h"
+#include "common/transport/curve.h"
 #include "learner/huge_pages.h"
 #include "learner/learner.h"
 
@@ -22,6 +24,9 @@ struct Flags {
               hidden = "1000,512,200,64";
   std::string log_level = "info", log_file;
   bool no_fsync = false;
+  // CURVE: the learner's secret key file and the allow-lists (key files or folders of *.pub).
+  std::string curve_key;
+  std::vector<std::string> curve_actors, curve_evaluators;
 };
 
 void AddFlags(CLI::App& app, Flags* f) {
@@ -32,6 +37,13 @@ void AddFlags(CLI::App& app, Flags* f) {
   app.add_option("--publish", o.publish_endpoint, "PUB bound for snapshots")->capture_default_str();
   app.add_option("--reports", o.reports_endpoint, "PULL bound for EvalReports (empty: off)")
       ->capture_default_str();
+  app.add_option("--curve-key", f->curve_key,
+                 "CURVE on every socket: the learner's secret key file (mimic-keygen)");
+  app.add_option(
+      "--curve-actors", f->curve_actors,
+      "with --curve-key: actors' public key files or folders of *.pub, admitted on --ingest");
+  app.add_option("--curve-evaluators", f->curve_evaluators,
+                 "with --curve-key: evaluators' public keys, admitted on --publish and --reports");
   app.add_option("--task", f->task, "empty-goal | keeper")->capture_default_str();
   app.add_option("--profile", f->profile, "paper | current feature profile")->capture_default_str();
   app.add_option("--network", f->network, "unified | separated")->capture_default_str();
@@ -77,6 +89,26 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   for (const Status* st :
        {&task.status(), &profile.status(), &network.status(), &hidden.status()}) {
     if (!st->ok()) return *st;
+  }
+  if (!f.curve_key.empty()) {
+    auto keys = transport::ReadCurveKeyFile(f.curve_key);
+    if (!keys.ok()) return Status::InvalidArgument("--curve-key: " + keys.status().message());
+    if (keys->secret_key.empty()) {
+      return Status::InvalidArgument("--curve-key: " + f.curve_key +
+                                     " holds no secret-key (give the .key file, not .pub)");
+    }
+    o.curve_secret_key = keys->secret_key;
+    auto actors = transport::ReadCurvePublicKeys(f.curve_actors);
+    if (!actors.ok())
+      return Status::InvalidArgument("--curve-actors: " + actors.status().message());
+    auto evaluators = transport::ReadCurvePublicKeys(f.curve_evaluators);
+    if (!evaluators.ok()) {
+      return Status::InvalidArgument("--curve-evaluators: " + evaluators.status().message());
+    }
+    o.curve_actor_keys = *actors;
+    o.curve_evaluator_keys = *evaluators;
+  } else if (!f.curve_actors.empty() || !f.curve_evaluators.empty()) {
+    return Status::InvalidArgument("--curve-actors and --curve-evaluators need --curve-key");
   }
   o.task = *task;
   o.profile = *profile;

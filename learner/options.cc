@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "common/features/profile_proto.h"
+#include "common/transport/curve.h"
 
 namespace mimic::learner {
 
@@ -29,6 +30,18 @@ Status LearnerOptions::Validate() const {
   if (dir.empty()) return Status::InvalidArgument("--dir is required");
   if (ingest_endpoint.empty()) return Status::InvalidArgument("--ingest must not be empty");
   if (publish_endpoint.empty()) return Status::InvalidArgument("--publish must not be empty");
+  if (curve_secret_key.empty() && !(curve_actor_keys.empty() && curve_evaluator_keys.empty())) {
+    return Status::InvalidArgument("--curve-actors and --curve-evaluators need --curve-key");
+  }
+  if (!curve_secret_key.empty()) {
+    MIMIC_RETURN_IF_ERROR(
+        transport::ValidateCurveKey(curve_secret_key, "--curve-key's secret key"));
+    for (const auto* keys : {&curve_actor_keys, &curve_evaluator_keys}) {
+      for (const std::string& key : *keys) {
+        MIMIC_RETURN_IF_ERROR(transport::ValidateCurveKey(key, "an allowed client key"));
+      }
+    }
+  }
   if (epochs < 0) return Status::InvalidArgument("--epochs must be >= 0");
   if (batch < 1) return Status::InvalidArgument("--batch must be >= 1");
   if (threads < 1) return Status::InvalidArgument("--threads must be >= 1");

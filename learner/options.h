@@ -26,6 +26,12 @@ struct LearnerOptions {
   std::string ingest_endpoint = "tcp://127.0.0.1:5555";
   std::string publish_endpoint = "tcp://127.0.0.1:5556";
   std::string reports_endpoint = "tcp://127.0.0.1:5557";
+  // CURVE on all three sockets when the learner's secret key (Z85) is set; empty: plain TCP, as
+  // without flags. Only the listed client public keys (Z85) complete the handshake: actors on
+  // ingest, evaluators on publish and reports. A list may be empty (that socket admits nobody).
+  std::string curve_secret_key;
+  std::vector<std::string> curve_actor_keys;
+  std::vector<std::string> curve_evaluator_keys;
 
   // What is learned: the task and profile fix the input size (58 or 66 for the paper profile).
   env::Task task = env::Task::kEmptyGoal;
