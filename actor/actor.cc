@@ -55,9 +55,11 @@ Status Actor::Start(const StopFn& stop) {
   auto collector = Collector::Create(options_.collect, next_trial_id);
   if (!collector.ok()) return collector.status();
   collector_ = std::move(*collector);
-  spdlog::info("event=start actor_id={} next_sequence={} next_trial_id={} task={} teacher={}",
-               options_.collect.actor_id, next_sequence, next_trial_id,
-               env::TaskName(options_.collect.task), options_.collect.teacher);
+  spdlog::info(
+      "event=start actor_id={} next_sequence={} next_trial_id={} task={} teacher={} curve={}",
+      options_.collect.actor_id, next_sequence, next_trial_id, env::TaskName(options_.collect.task),
+      options_.collect.teacher,
+      options_.delivery.curve.role == transport::CurveOptions::Role::kNone ? "off" : "on");
   return Status::Ok();
 }
 

@@ -37,6 +37,11 @@ Result<std::unique_ptr<Delivery>> Delivery::Create(transport::Context& context,
   if (!endpoint.ok()) return endpoint.status();
   options.endpoint = *endpoint;
   if (options.max_queue == 0) return Status::InvalidArgument("the delivery queue holds no batch");
+  if (options.curve.role == transport::CurveOptions::Role::kNone &&
+      !transport::IsLoopbackOnly(options.endpoint)) {
+    spdlog::warn("event=insecure_connect endpoint={} curve=off risk={}", options.endpoint,
+                 LogValue("unencrypted, and whoever answers there gets the tuples"));
+  }
   return std::unique_ptr<Delivery>(new Delivery(context, std::move(options)));
 }
 

@@ -1,14 +1,15 @@
 // mimic-actor: plays HFO trials with a teacher and delivers the (state, action, parameters)
 // tuples to mimic-learner, at least once, in acknowledged batches (docs/SERVICE.md).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 
 #include "actor/actor.h"
 #include "common/core/logging.h"
 #include "common/core/signals.h"
+#include "common/transport/curve.h"
 
 using namespace mimic;
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   std::string profile = "paper";
   double ack_timeout_s = 5.0;
   LogOptions log{"actor", "info", ""};
+  std::string curve_key, learner_key;
   app.add_option("--learner", o.learner, "learner ROUTER endpoint (empty: no learner, --record only)")
       ->capture_default_str();
   app.add_option("--actor-id", o.collect.actor_id, "stable id; a restarted actor continues its numbering")
@@ -39,6 +41,8 @@ int main(int argc, char** argv) {
   app.add_option("--stats-every", o.stats_every_s, "seconds between event=stats lines")->capture_default_str();
   app.add_option("--ack-timeout", ack_timeout_s, "seconds an unacknowledged batch waits before a resend")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--curve-key", curve_key, "CURVE: this actor's secret key file (mimic-keygen)");
+  app.add_option("--learner-key", learner_key, "CURVE: the learner's public key file");
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
@@ -55,6 +59,13 @@ int main(int argc, char** argv) {
     spdlog::error("event=bad_flag reason={}", LogValue(bad.message()));
     return 2;
   }
+  auto curve = transport::CurveClientOptions(curve_key, learner_key);
+  if (!curve.ok()) {
+    spdlog::error("event=bad_flag reason={}",
+                  LogValue("--curve-key/--learner-key: " + curve.status().message()));
+    return 2;
+  }
+  o.delivery.curve = *curve;
   o.collect.task = *parsed_task;
   o.collect.profile = *parsed_profile;
   o.delivery.ack_timeout = std::chrono::milliseconds(static_cast<int64_t>(ack_timeout_s * 1000));

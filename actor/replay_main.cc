@@ -1,13 +1,14 @@
 // mimic-replay: delivers a recorded stream (mimic-actor --record) to mimic-learner with the
 // actor's delivery and exits 0 once all of it is acknowledged (docs/SERVICE.md).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "actor/replay.h"
 #include "common/core/logging.h"
 #include "common/core/signals.h"
+#include "common/transport/curve.h"
 
 using namespace mimic;
 
@@ -16,11 +17,14 @@ int main(int argc, char** argv) {
   actor::ReplayOptions o;
   uint64_t actor_id = 0;
   LogOptions log{"replay", "info", ""};
+  std::string curve_key, learner_key;
   app.add_option("--file", o.file, "recorded stream (mimic-actor --record)")->required();
   app.add_option("--learner", o.learner, "learner ROUTER endpoint")->capture_default_str();
   auto* id = app.add_option("--actor-id", actor_id, "deliver under this actor id (default: as recorded)");
   app.add_option("--queue", o.queue, "unacknowledged batches held")->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--curve-key", curve_key, "CURVE: this sender's secret key file (mimic-keygen)");
+  app.add_option("--learner-key", learner_key, "CURVE: the learner's public key file");
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
@@ -31,6 +35,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (*id) o.actor_id = actor_id;
+  auto curve = transport::CurveClientOptions(curve_key, learner_key);
+  if (!curve.ok()) {
+    spdlog::error("event=bad_flag reason={}",
+                  LogValue("--curve-key/--learner-key: " + curve.status().message()));
+    return 2;
+  }
+  o.delivery.curve = *curve;
   o.delivery.wake_on_shutdown = true;
   InstallShutdownHandlers();
 
