@@ -72,8 +72,14 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
 
   auto endpoint = transport::ResolveEndpoint(o.snapshots);
   if (!endpoint.ok()) return endpoint.status();
+  if (o.curve.role == transport::CurveOptions::Role::kNone &&
+      !transport::IsLoopbackOnly(*endpoint)) {
+    spdlog::warn("event=insecure_connect endpoint={} curve=off risk={}", *endpoint,
+                 LogValue("whoever answers there chooses the snapshots this evaluator plays"));
+  }
   transport::SocketOptions sub;
   sub.recv_hwm = kSnapshotQueue;
+  sub.curve = o.curve;
   auto snapshots = transport::Socket::Create(context, transport::SocketType::kSub, sub);
   if (!snapshots.ok()) return snapshots.status();
   MIMIC_RETURN_IF_ERROR(snapshots->Subscribe(transport::kSnapshotTopic));
@@ -86,6 +92,7 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
     transport::SocketOptions push;
     push.linger_ms = 1000;  // the last report (of the final snapshot) gets a moment to leave
     push.send_hwm = 100;
+    push.curve = o.curve;
     auto reports = transport::Socket::Create(context, transport::SocketType::kPush, push);
     if (!reports.ok()) return reports.status();
     MIMIC_RETURN_IF_ERROR(reports->Connect(*reports_endpoint));
@@ -103,12 +110,13 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
   if (bad_lines > 0) {
     spdlog::warn("event=history_bad_lines path={} bad_lines={}", d->jsonl_path(), bad_lines);
   }
+  const bool curve = o.curve.role != transport::CurveOptions::Role::kNone;
   spdlog::info(
       "event=start snapshots={} reports={} task={} trials={} seed={} server={} out={} "
-      "history={}",
+      "history={} curve={}",
       *endpoint, o.reports.empty() ? "off" : o.reports, env::TaskName(o.environment.task), o.trials,
       o.environment.seed, o.environment.server.empty() ? "embedded" : o.environment.server,
-      o.out_dir, d->history_.size());
+      o.out_dir, d->history_.size(), curve ? "on" : "off");
   return d;
 }
 

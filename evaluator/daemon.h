@@ -51,6 +51,10 @@ struct DaemonOptions {
   bool wake_on_shutdown = false;                   // waits also wake on SIGINT/SIGTERM
   PolicyLoader policy_loader;                      // empty: the greedy mimic policy
   storage::FileSystem* file_system = nullptr;      // under every file written; null: POSIX
+  // CURVE client options of both sockets (role kNone: plain TCP). With them only a learner that
+  // holds the secret key of server_public_key reaches this evaluator, and only if it admits
+  // this evaluator's key.
+  transport::CurveOptions curve;
 };
 
 struct DaemonCounters {

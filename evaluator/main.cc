@@ -12,6 +12,7 @@
 #include "common/core/signals.h"
 #include "common/env/task_environment.h"
 #include "common/policies/factory.h"
+#include "common/transport/curve.h"
 #include "evaluator/daemon.h"
 #include "evaluator/evaluation.h"
 
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
   env::TaskOptions task;  // stream: the evaluations' (env/task.h)
   evaluator::DaemonOptions daemon;
   LogOptions log{"evaluator", "", ""};
+  std::string curve_key, learner_key;
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
   app.add_option("--policy", policy_name, "--once: deterministic | stochastic | mimic:PATH")->capture_default_str();
   app.add_option("--task", task_name, "empty-goal | keeper")->capture_default_str();
@@ -90,6 +92,9 @@ int main(int argc, char** argv) {
   app.add_flag("--exit-on-final", daemon.exit_on_final, "daemon: exit 0 after evaluating a snapshot marked final");
   app.add_option("--draw-trials", daemon.drawn_trials, "daemon: trials of each snapshot drawn in trials.svg")->capture_default_str();
   app.add_option("--evaluator-id", daemon.evaluator_id, "daemon: id in EvalReports (default: host:pid)");
+  app.add_option("--curve-key", curve_key,
+                 "daemon, CURVE: this evaluator's secret key file (mimic-keygen)");
+  app.add_option("--learner-key", learner_key, "daemon, CURVE: the learner's public key file");
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error (default: warn with --once, else info)");
   app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
@@ -107,6 +112,13 @@ int main(int argc, char** argv) {
   }
   task.task = *parsed_task;
   if (once) return RunOnce(task, policy_name, trials);
+  auto curve = transport::CurveClientOptions(curve_key, learner_key);
+  if (!curve.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: --curve-key/--learner-key: %s\n",
+                 curve.status().message().c_str());
+    return 2;
+  }
+  daemon.curve = *curve;
   daemon.environment = task;
   daemon.trials = trials;
   return RunDaemon(std::move(daemon));

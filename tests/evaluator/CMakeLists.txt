@@ -1,4 +1,4 @@
-mimic_test(evaluator_test SOURCES daemon_test.cc LIBS mimic_evaluator mimic_net mimic_server
+mimic_test(evaluator_test SOURCES daemon_test.cc curve_test.cc LIBS mimic_evaluator mimic_net mimic_server
            nlohmann_json::nlohmann_json)
 # The executable itself, run as a child process.
 mimic_test(evaluator_process_test SOURCES process_test.cc LIBS mimic_net mimic_transport)
