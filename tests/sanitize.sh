@@ -52,11 +52,12 @@ mimic_install_packages deploy/debian-packages.txt
 # thread; the process test spawns mimic-learner), the zmq and CURVE transport (libzmq's I/O
 # threads, the ZAP handler thread), the actor and its fake learner thread (the process tests spawn
 # mimic-actor, mimic-replay and mimic-learner), the evaluator daemon (and mimic-evaluator as a
-# child), the UDP server and the UDP environment (a mimic-server thread each). The process tests
-# spawn the binaries of the same tree, so the daemons run under ThreadSanitizer too.
+# child), every daemon with CURVE (curve_process_test), the UDP server and the UDP environment (a
+# mimic-server thread each). The process tests spawn the binaries of the same tree, so the daemons
+# run under ThreadSanitizer too.
 tsan_suites=(net_test learner_test learner_process_test transport_test actor_test
              actor_process_test actor_replay_into_learner_test evaluator_test
-             evaluator_process_test server_test env_test)
+             evaluator_process_test curve_process_test server_test env_test)
 # The parser suites: the rcss codec (with the fuzz corpus and regressions), the message codec
 # (proto_test), record files, the dataset log and JSON lines (storage_test), the feature
 # extractor, Match and the UDP server that parse players' and trainers' datagrams (protocol_test,
