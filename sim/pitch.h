@@ -8,12 +8,22 @@
 #include "common/core/geometry.h"
 #include "common/soccer/field.h"
 #include "common/soccer/types.h"
+#include "sim/world.h"
 
 namespace mimic::sim {
 
 // min(max(v, lo), hi), as rcssserver clamps (also when lo > hi, unlike std::clamp).
 inline double Clamp(double v, double lo, double hi) {
   return std::min(std::max(v, lo), hi);
+}
+
+// A coordinate, velocity component or distance a command sets, within +-kMaxCommandMagnitude
+// (world.h); values inside the bound pass unchanged, bit for bit.
+inline double ClampCommand(double v) {
+  return Clamp(v, -kMaxCommandMagnitude, kMaxCommandMagnitude);
+}
+inline Vec2 ClampCommand(Vec2 v) {
+  return {ClampCommand(v.x), ClampCommand(v.y)};
 }
 
 inline bool InRect(Vec2 p, double left, double right, double top, double bottom) {

@@ -190,6 +190,8 @@ CommandReply World::Move(PlayerId id, double x, double y) {
   Player& p = players_[id];
   if (p.command_done) return CommandReply::kIgnored;
   const double s = static_cast<double>(p.side);
+  x = ClampCommand(x);
+  y = ClampCommand(y);
   CommandReply reply = CommandReply::kOk;
   if (play_mode_ == PlayMode::kBeforeKickOff || play_mode_ == PlayMode::kGoalL ||
       play_mode_ == PlayMode::kGoalR) {
@@ -232,7 +234,9 @@ void World::PointTo(PlayerId id, double dist, double dir_deg) {
   Player& p = players_[id];
   if (p.arm_movable_in > 0) return;
   p.arm_pointing = true;
-  p.arm_target = p.pos + Vec2::Polar(dist, p.body_committed + p.neck_committed + Deg2Rad(dir_deg));
+  // rcssserver takes any distance; its square overflows from about 1e154 on.
+  p.arm_target = p.pos + Vec2::Polar(ClampCommand(dist),
+                                     p.body_committed + p.neck_committed + Deg2Rad(dir_deg));
   p.arm_expires = 20;    // rcssserver's point_to_duration
   p.arm_movable_in = 5;  // point_to_ban
   ++p.counts.pointto;

@@ -41,8 +41,9 @@ void World::ChangePlayMode(PlayMode mode) {
 
 void World::MoveBall(Vec2 pos, Vec2 vel) {
   catcher_ = -1;
-  ball_.pos = pos;
-  ball_.vel = vel;
+  // rcssserver takes any position and velocity; a speed near 1e154 or above overflows its square.
+  ball_.pos = ClampCommand(pos);
+  ball_.vel = ClampCommand(vel);
   ball_.accel = {};
 }
 
@@ -51,13 +52,13 @@ bool World::MovePlayer(Side side, int unum, Vec2 pos, std::optional<double> body
   if (side == Side::kNeutral || unum < 1 || unum > kMaxPlayersPerSide) return false;
   Player& p = players_[PlayerIndex(side, unum)];
   if (!p.enabled) return false;
-  p.pos = pos;
+  p.pos = ClampCommand(pos);
   if (body_deg) {
     p.body = p.body_committed = Deg2Rad(Clamp(*body_deg, params_.minmoment, params_.maxmoment));
   } else {
     p.body = p.body_committed;
   }
-  if (vel) p.vel = *vel;
+  if (vel) p.vel = ClampCommand(*vel);
   Collisions();
   return true;
 }

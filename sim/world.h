@@ -42,6 +42,12 @@ using soccer::Side;
 
 inline constexpr int kMaxPlayers = 2 * kMaxPlayersPerSide;
 
+// The largest coordinate, velocity component or arm distance a command may set (a million metres:
+// far beyond any place a client can mean, far below where squares and sums overflow). rcssserver
+// bounds none of these; mimic clamps each to +-this at receipt, as rcssserver clamps the
+// arguments it does bound (dash power, turn moment, ...), so every number it writes stays finite.
+inline constexpr double kMaxCommandMagnitude = 1e6;
+
 // Index of a player in the World: 0..10 left unum 1..11, 11..21 right unum 1..11.
 using PlayerId = int;
 inline constexpr PlayerId PlayerIndex(Side side, int unum) {
@@ -174,10 +180,12 @@ class World {
   CommandReply Kick(PlayerId id, double power, double dir_deg);
   CommandReply Tackle(PlayerId id, double power_or_dir_deg, bool foul);
   CommandReply Catch(PlayerId id, double dir_deg);
+  // x and y are clamped to +-kMaxCommandMagnitude.
   CommandReply Move(PlayerId id, double x, double y);
   // Protocol-only commands: counters and arm/view/attention state.
   void ChangeView(PlayerId id, int width, bool high_quality);
   void Say(PlayerId id);
+  // dist is clamped to +-kMaxCommandMagnitude.
   void PointTo(PlayerId id, double dist, double dir_deg);
   void PointToOff(PlayerId id);
   void AttentionTo(PlayerId id, Side side, int unum);
@@ -189,7 +197,8 @@ class World {
   void KickOff();
   // `(change_mode M)`: only sets the mode, with the referees' side effects.
   void ChangePlayMode(PlayMode mode);
-  // `(move (ball) ...)`: releases a held ball.
+  // `(move (ball) ...)`: releases a held ball. Each coordinate of pos and vel, here and in
+  // MovePlayer, is clamped to +-kMaxCommandMagnitude.
   void MoveBall(Vec2 pos, Vec2 vel);
   // `(move (player T U) X Y [DIR [VX VY]])`; false when there is no such enabled player.
   bool MovePlayer(Side side, int unum, Vec2 pos, std::optional<double> body_deg,
