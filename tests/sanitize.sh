@@ -61,9 +61,10 @@ tsan_suites=(net_test learner_test learner_process_test transport_test actor_tes
 # The parser suites: the rcss codec (with the fuzz corpus and regressions), the message codec
 # (proto_test), record files, the dataset log and JSON lines (storage_test), the feature
 # extractor, Match and the UDP server that parse players' and trainers' datagrams (protocol_test,
-# server_test), and the simulator and the game vocabulary they drive.
+# server_test), the simulator and the game vocabulary they drive, and the fuzzers' corpora and
+# regressions (fuzz_replay_test).
 asan_suites=(rcss_test proto_test storage_test features_test protocol_test server_test sim_test
-             soccer_test)
+             soccer_test fuzz_replay_test)
 
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi

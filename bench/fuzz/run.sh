@@ -38,6 +38,7 @@ for t in "${targets[@]}"; do
   [[ -n "${binary[$t]:-}" ]] || { echo "unknown target $t (rcss envelope match storage)" >&2; exit 2; }
 done
 
+command -v clang++ >/dev/null || { echo "bench/fuzz/run.sh needs clang (apt-get install clang)" >&2; exit 2; }
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release \
@@ -76,7 +77,7 @@ for t in "${targets[@]}"; do
   crashes="$(find "$dir" -maxdepth 1 -name 'crash-*' -o -maxdepth 1 -name 'timeout-*' \
                -o -maxdepth 1 -name 'oom-*' -o -maxdepth 1 -name 'leak-*' | wc -l)"
   cpu="$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%.1f", u + s }')"
-  rate="$(awk -v n="${executions:-0}" -v w="$wall" 'BEGIN { printf "%.0f", w > 0 ? n / w : 0 }')"
+  rate="$(awk -v n="${executions:-0}" -v w="$wall" 'BEGIN { printf "%.0f", (w > 0 ? n / w : 0) }')"
   printf '%-9s %12s %8s %8s %8s %8s %9s %9s %s\n' "$t" "${executions:-?}" "${cov:-?}" "${ft:-?}" \
     "${corpus:-?}" "$crashes" "$wall" "$cpu" "$rate"
   if [[ $status -ne 0 || $crashes -ne 0 ]]; then
