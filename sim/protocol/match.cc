@@ -355,8 +355,10 @@ void Match::HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out,
   const auto pieces = SplitTopLevel(datagram);
   rcss::trainer::Command command;
   rcss::Rejection why;
-  // One command per datagram: rcssserver's trainer reads the first and ignores the rest.
-  if (!rcss::ParseTrainerCommand(pieces.front(), &scratch_, &command, &why).ok()) {
+  // One command per datagram: rcssserver's trainer reads the first and ignores the rest. A
+  // datagram of whitespace holds none; the parser refuses it as it stands.
+  const std::string_view first = pieces.empty() ? datagram : pieces.front();
+  if (!rcss::ParseTrainerCommand(first, &scratch_, &command, &why).ok()) {
     ++counters_.rejected_datagrams;
     out->push_back({kTrainer, ErrorText(why.reply)});
     return;

@@ -116,6 +116,10 @@ TEST(Match, TrainerCommandsAndErrors) {
   EXPECT_EQ(reply("(check_ball)"), "(ok check_ball 0 in_field)");
   EXPECT_EQ(reply("(team_names)(look)"),
             "(ok team_names (team l A))\n");  // one command per datagram
+  // Only whitespace: no command, refused like any other bad form (match_fuzz found it read the
+  // first command of none).
+  EXPECT_EQ(reply(" "), "(error illegal_command_form)");
+  EXPECT_EQ(reply(" \r\n\t "), "(error illegal_command_form)");
   out.clear();
   m.HandleTrainer(Z("(start)"), &out, &done);
   ASSERT_GE(out.size(), 2u);
