@@ -68,7 +68,7 @@ for t in "${targets[@]}"; do
   status=0
   /usr/bin/time -f '%e %U %S' -o "$dir/time" \
     "$build/${binary[$t]}" "${options[@]}" "${inputs[@]}" >"$dir/log" 2>&1 || status=$?
-  read -r wall user sys <"$dir/time"
+  read -r wall user sys < <(tail -1 "$dir/time")  # after "Command exited with ..." on a crash
   last="$(grep -E '^#[0-9]+' "$dir/log" | grep 'cov:' | tail -1)"
   executions="$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/log" | tail -1)"
   cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")"
