@@ -66,9 +66,11 @@ Status Actor::Start(const StopFn& stop) {
   if (!collector.ok()) return collector.status();
   collector_ = std::move(*collector);
   spdlog::info(
-      "event=start actor_id={} assigned={} next_sequence={} next_trial_id={} task={} teacher={}",
+      "event=start actor_id={} assigned={} next_sequence={} next_trial_id={} task={} teacher={} "
+      "curve={}",
       options_.collect.actor_id, assigned, next_sequence, next_trial_id,
-      env::TaskName(options_.collect.task), options_.collect.teacher);
+      env::TaskName(options_.collect.task), options_.collect.teacher,
+      options_.delivery.curve.role == transport::CurveOptions::Role::kNone ? "off" : "on");
   return Status::Ok();
 }
 

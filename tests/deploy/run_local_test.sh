@@ -11,10 +11,11 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -n 20 "$f" >&2; done; exit 1; }
 
-# Three consecutive ports nobody listens on.
+# Three consecutive ports nobody listens on, below the kernel's ephemeral range (32768 and up on
+# Linux), where the other tests' "port 0" binds land while this one runs.
 port=""
 for _ in $(seq 1 50); do
-  p=$((20000 + RANDOM % 40000))
+  p=$((20000 + RANDOM % 12000))
   busy=0
   for q in "$p" $((p + 1)) $((p + 2)); do
     if (exec 3<>"/dev/tcp/127.0.0.1/$q") 2>/dev/null; then busy=1; fi
