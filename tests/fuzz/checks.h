@@ -22,6 +22,7 @@
 #include "common/storage/record_file.h"
 #include "proto/codec.h"
 #include "sim/protocol/match.h"
+#include "tests/testing/non_finite.h"
 
 namespace mimic::fuzz {
 
@@ -82,24 +83,7 @@ inline std::string CheckEnvelope(std::string_view bytes) {
 
 // ---- a mimic-server session --------------------------------------------------------------------
 
-// The first token of text that is a non-finite number as printf writes one ("inf", "-nan", ...),
-// or "".
-inline std::string NonFiniteToken(std::string_view text) {
-  std::string token;
-  for (size_t i = 0; i <= text.size(); ++i) {
-    const char c = i < text.size() ? text[i] : ' ';
-    if (c == ' ' || c == '(' || c == ')' || c == '\n' || c == '"') {
-      std::string number;
-      for (char t : token) number += static_cast<char>(std::tolower(static_cast<unsigned char>(t)));
-      if (!number.empty() && (number[0] == '-' || number[0] == '+')) number.erase(0, 1);
-      if (number == "inf" || number == "infinity" || number == "nan") return token;
-      token.clear();
-    } else {
-      token += c;
-    }
-  }
-  return "";
-}
+using test::NonFiniteToken;
 
 inline bool FiniteVec(Vec2 v) {
   return std::isfinite(v.x) && std::isfinite(v.y);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/protocol/match.h"
+#include "tests/testing/non_finite.h"
 
 namespace mimic::protocol {
 namespace {
@@ -25,24 +26,7 @@ bool Finite(Vec2 v) {
   return std::isfinite(v.x) && std::isfinite(v.y);
 }
 
-// The first token of text that is a non-finite number as printf writes one ("inf", "-nan", ...),
-// or "".
-std::string NonFiniteToken(std::string_view text) {
-  std::string token;
-  for (size_t i = 0; i <= text.size(); ++i) {
-    const char c = i < text.size() ? text[i] : ' ';
-    if (c == ' ' || c == '(' || c == ')' || c == '\n' || c == '"') {
-      std::string number;
-      for (char t : token) number += static_cast<char>(std::tolower(static_cast<unsigned char>(t)));
-      if (!number.empty() && (number[0] == '-' || number[0] == '+')) number.erase(0, 1);
-      if (number == "inf" || number == "infinity" || number == "nan") return token;
-      token.clear();
-    } else {
-      token += c;
-    }
-  }
-  return "";
-}
+using test::NonFiniteToken;
 
 struct Hostile {
   std::string name;
