@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,12 +26,18 @@ inline pid_t Spawn(const std::string& binary, std::vector<std::string> args) {
     execv(argv[0], argv.data());
     _exit(127);
   }
+  // A pid of -1 must never reach kill(): kill(-1, sig) signals every process the user may signal.
+  if (pid < 0) {
+    std::perror("fork");
+    std::abort();
+  }
   return pid;
 }
 
 // The exit code; -2 when a signal ended it; -1 when it did not exit within `limit` (it is then
 // killed).
 inline int WaitFor(pid_t pid, std::chrono::milliseconds limit) {
+  if (pid <= 0) return -1;
   const auto deadline = std::chrono::steady_clock::now() + limit;
   while (std::chrono::steady_clock::now() < deadline) {
     int status = 0;
