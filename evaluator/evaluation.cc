@@ -11,6 +11,18 @@ std::string EvalSummary::ToLine() const {
       trials, goal_pct(), captured, out_of_bounds, out_of_time, mean_steps, mean_goal_steps);
 }
 
+std::string EvalSummary::ActionMixLine() const {
+  int64_t total = 0;
+  for (const int64_t n : actions) total += n;
+  const auto pct = [&](world::ActionType a) {
+    return total > 0 ? 100.0 * actions[static_cast<size_t>(a)] / total : 0.0;
+  };
+  using world::ActionType;
+  return fmt::format("actions={} dash={:.2f}% turn={:.2f}% tackle={:.2f}% kick={:.2f}%", total,
+                     pct(ActionType::kDash), pct(ActionType::kTurn), pct(ActionType::kTackle),
+                     pct(ActionType::kKick));
+}
+
 void EvalSummary::Add(const TrialRecord& r) {
   using world::TrialStatus;
   if (r.status == TrialStatus::kServerDown) {
@@ -41,6 +53,7 @@ Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int 
     while (status == world::TrialStatus::kInGame) {
       const world::Action action = policy.Act(env.State());
       if (observer) observer(env.State(), action);
+      ++summary.actions[static_cast<size_t>(action.type)];
       env.Act(action);
       status = env.Step();
     }

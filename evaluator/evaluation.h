@@ -1,6 +1,7 @@
 // Plays trials of a policy in an environment and counts how they end (the paper's evaluation).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,9 +26,13 @@ struct EvalSummary {
   int server_down = 0;
   double mean_steps = 0.0;       // over all completed trials
   double mean_goal_steps = 0.0;  // over the scoring trials
+  // Actions the policy chose, by world::ActionType (RunTrials counts them; Add does not).
+  std::array<int64_t, 6> actions{};
   double goal_pct() const { return trials > 0 ? 100.0 * goals / trials : 0.0; }
   // "trials=N goal_pct=.. captured=.. out_of_bounds=.. out_of_time=.. mean_steps=.. mean_goal_steps=.."
   std::string ToLine() const;
+  // "actions=N dash=..% turn=..% tackle=..% kick=..%" (shares of all actions chosen)
+  std::string ActionMixLine() const;
   void Add(const TrialRecord& r);
 };
 

@@ -42,7 +42,7 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
     std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
     return 1;
   }
-  std::printf("%s\n", summary->ToLine().c_str());
+  std::printf("%s %s\n", summary->ToLine().c_str(), summary->ActionMixLine().c_str());
   return 0;
 }
 
