@@ -32,7 +32,7 @@ env::TaskOptions TaskOptionsOf(const CollectorOptions& options) {
 Status CheckOptions(const CollectorOptions& options) {
   if (env::TeacherFromName(options.teacher) == proto::TEACHER_UNSPECIFIED) {
     return Status::InvalidArgument("unknown teacher '" + options.teacher +
-                                   "' (deterministic or stochastic)");
+                                   "' (deterministic, stochastic or helios)");
   }
   if (options.actor_id == env::kEvaluationStream) {
     return Status::InvalidArgument("--actor-id " + std::to_string(options.actor_id) +

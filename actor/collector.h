@@ -25,7 +25,7 @@ namespace mimic::actor {
 
 struct CollectorOptions {
   env::Task task = env::Task::kEmptyGoal;
-  std::string teacher = "stochastic";  // "deterministic" | "stochastic"
+  std::string teacher = "stochastic";  // "deterministic" | "stochastic" | "helios"
   features::FeatureProfile profile = features::FeatureProfile::kPaper;
   uint64_t seed = 1;
   uint64_t actor_id = 1;

@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
                  "stable id; a restarted actor with the same id continues its numbering "
                  "(default: the learner assigns a free one; required without a learner)");
   app.add_option("--task", task, "empty-goal | keeper")->capture_default_str();
-  app.add_option("--teacher", o.collect.teacher, "deterministic | stochastic")->capture_default_str();
+  app.add_option("--teacher", o.collect.teacher, "deterministic | stochastic | helios")
+      ->capture_default_str();
   app.add_option("--profile", profile, "paper | current")->capture_default_str();
   app.add_option("--seed", o.collect.seed, "trials are seeded from (seed, actor id, trial id)")
       ->capture_default_str();

@@ -18,7 +18,7 @@ usage() {
   cat <<EOF
 Usage: deploy/run-local.sh [options]
   --task empty-goal|keeper      HFO task (default $task)
-  --teacher stochastic|deterministic
+  --teacher stochastic|deterministic|helios
                                 the policy the actors play (default $teacher)
   --network unified|separated   mimic network (default $network)
   --hidden LIST                 hidden sizes, per tower for separated (default $hidden)
@@ -60,7 +60,7 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 case "$task" in empty-goal|keeper) ;; *) echo "run-local: --task must be empty-goal or keeper, not '$task'" >&2; exit 2 ;; esac
-case "$teacher" in stochastic|deterministic) ;; *) echo "run-local: --teacher must be stochastic or deterministic, not '$teacher'" >&2; exit 2 ;; esac
+case "$teacher" in stochastic|deterministic|helios) ;; *) echo "run-local: --teacher must be stochastic, deterministic or helios, not '$teacher'" >&2; exit 2 ;; esac
 case "$network" in unified|separated) ;; *) echo "run-local: --network must be unified or separated, not '$network'" >&2; exit 2 ;; esac
 for n in actors trials epochs eval_trials final_trials seed threads base_port timeout_min; do
   [[ "${!n}" =~ ^[0-9]+$ ]] || { echo "run-local: --${n//_/-} must be a whole number, not '${!n}'" >&2; exit 2; }
@@ -217,7 +217,7 @@ field() { sed -n "s/.*\b$1=\([^ ]*\).*/\1/p" <<<"$2"; }
 last_epoch=$(tail -n 1 "$run_dir/learner/train.jsonl")
 h() { jq -r ".heldout.$1" <<<"$last_epoch"; }
 arch=$([[ "$network" == unified ]] && echo UNI || echo SEP)
-teach=$([[ "$teacher" == stochastic ]] && echo STO || echo DET)
+case "$teacher" in stochastic) teach=STO ;; helios) teach=HEL ;; *) teach=DET ;; esac
 goalie=$([[ "$task" == keeper ]] && echo Y || echo N)
 {
   echo "# mimic run $(basename "$run_dir")"

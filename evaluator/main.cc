@@ -78,7 +78,9 @@ int main(int argc, char** argv) {
   LogOptions log{"evaluator", "", ""};
   std::string curve_key, learner_key;
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
-  app.add_option("--policy", policy_name, "--once: deterministic | stochastic | mimic:PATH")->capture_default_str();
+  app.add_option("--policy", policy_name,
+                 "--once: deterministic | stochastic | helios | mimic:PATH")
+      ->capture_default_str();
   app.add_option("--task", task_name, "empty-goal | keeper")->capture_default_str();
   app.add_option("--trials", trials, "number of trials (per snapshot in the daemon)")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--seed", task.seed, "seed of placements, simulator noise and stochastic policies")

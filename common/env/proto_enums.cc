@@ -22,6 +22,7 @@ Result<Task> TaskFromProto(proto::Task task) {
 proto::Teacher TeacherFromName(std::string_view name) {
   if (name == "deterministic") return proto::TEACHER_DETERMINISTIC;
   if (name == "stochastic") return proto::TEACHER_STOCHASTIC;
+  if (name == "helios") return proto::TEACHER_HELIOS;
   return proto::TEACHER_UNSPECIFIED;
 }
 
@@ -31,6 +32,8 @@ std::string_view TeacherName(proto::Teacher teacher) {
       return "deterministic";
     case proto::TEACHER_STOCHASTIC:
       return "stochastic";
+    case proto::TEACHER_HELIOS:
+      return "helios";
     case proto::TEACHER_MIMIC:
       return "mimic";
     default:

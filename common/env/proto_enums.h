@@ -17,7 +17,8 @@ proto::Task ToProto(Task task);
 // kInvalidArgument for TASK_UNSPECIFIED and values this build does not know.
 Result<Task> TaskFromProto(proto::Task task);
 
-// "deterministic" | "stochastic" -> their wire value; TEACHER_UNSPECIFIED for any other name.
+// "deterministic" | "stochastic" | "helios" -> their wire value; TEACHER_UNSPECIFIED for any other
+// name.
 proto::Teacher TeacherFromName(std::string_view name);
 // The name of a wire value; "unspecified" for TEACHER_UNSPECIFIED and unknown values.
 std::string_view TeacherName(proto::Teacher teacher);

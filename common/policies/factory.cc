@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/policies/deterministic_teacher.h"
+#include "common/policies/helios_teacher.h"
 #include "common/policies/keeper.h"
 #include "common/policies/mimic_policy.h"
 #include "common/policies/stochastic_teacher.h"
@@ -12,8 +13,9 @@ namespace mimic::policies {
 Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t seed) {
   if (name == "deterministic") return std::unique_ptr<world::Policy>(new DeterministicTeacher());
   if (name == "stochastic") return std::unique_ptr<world::Policy>(new StochasticTeacher(seed));
+  if (name == "helios") return std::unique_ptr<world::Policy>(new HeliosTeacher(seed));
   return Status::InvalidArgument("unknown teacher '" + std::string(name) +
-                                 "' (deterministic or stochastic)");
+                                 "' (deterministic, stochastic or helios)");
 }
 
 Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed) {
@@ -23,9 +25,11 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
     if (path.empty()) return Status::InvalidArgument("mimic:PATH needs a snapshot file");
     return LoadMimicPolicy(std::string(path));
   }
-  if (name == "deterministic" || name == "stochastic") return MakeTeacher(name, seed);
+  if (name == "deterministic" || name == "stochastic" || name == "helios") {
+    return MakeTeacher(name, seed);
+  }
   return Status::InvalidArgument("unknown policy '" + std::string(name) +
-                                 "' (deterministic, stochastic or mimic:PATH)");
+                                 "' (deterministic, stochastic, helios or mimic:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

@@ -9,7 +9,7 @@
 
 namespace mimic::policies {
 
-// "deterministic" | "stochastic". `seed` seeds a stochastic policy's generator.
+// "deterministic" | "stochastic" | "helios". `seed` seeds a stochastic policy's generator.
 Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t seed);
 
 // A teacher (as MakeTeacher) or "mimic:PATH", the greedy mimic policy of the WeightSnapshot file

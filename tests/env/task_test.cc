@@ -130,10 +130,10 @@ TEST(ProtoEnums, RoundTrip) {
   EXPECT_EQ(*features::ProfileFromProto(proto::FEATURE_PROFILE_UNSPECIFIED),
             features::FeatureProfile::kPaper);
   EXPECT_FALSE(features::ProfileFromProto(7).ok());
-  for (std::string_view name : {"deterministic", "stochastic"}) {
+  for (std::string_view name : {"deterministic", "stochastic", "helios"}) {
     EXPECT_EQ(TeacherName(TeacherFromName(name)), name);
   }
-  EXPECT_EQ(TeacherFromName("helios"), proto::TEACHER_UNSPECIFIED);
+  EXPECT_EQ(TeacherFromName("agent2d"), proto::TEACHER_UNSPECIFIED);
   EXPECT_EQ(ToProto(world::TrialStatus::kCapturedByDefense), proto::TRIAL_CAPTURED_BY_DEFENSE);
   EXPECT_EQ(ToProto(world::TrialStatus::kOutOfTime), proto::TRIAL_OUT_OF_TIME);
 }

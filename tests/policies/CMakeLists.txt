@@ -1,5 +1,6 @@
 mimic_test(policies_test
-  SOURCES motion_test.cc deterministic_teacher_test.cc stochastic_teacher_test.cc keeper_test.cc
+  SOURCES motion_test.cc deterministic_teacher_test.cc stochastic_teacher_test.cc
+          helios_teacher_test.cc keeper_test.cc
           mimic_policy_test.cc
   LIBS mimic_policies mimic_env)
 # Counts heap allocations process-wide, so it gets a binary of its own.
