@@ -42,7 +42,7 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
     std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
     return 1;
   }
-  std::printf("%s\n", summary->ToLine().c_str());
+  std::printf("%s %s\n", summary->ToLine().c_str(), summary->ActionMixLine().c_str());
   return 0;
 }
 
@@ -78,7 +78,9 @@ int main(int argc, char** argv) {
   LogOptions log{"evaluator", "", ""};
   std::string curve_key, learner_key;
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
-  app.add_option("--policy", policy_name, "--once: deterministic | stochastic | mimic:PATH")->capture_default_str();
+  app.add_option("--policy", policy_name,
+                 "--once: deterministic | stochastic | helios | mimic:PATH")
+      ->capture_default_str();
   app.add_option("--task", task_name, "empty-goal | keeper")->capture_default_str();
   app.add_option("--trials", trials, "number of trials (per snapshot in the daemon)")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--seed", task.seed, "seed of placements, simulator noise and stochastic policies")
