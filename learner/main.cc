@@ -50,6 +50,11 @@ void AddFlags(CLI::App& app, Flags* f) {
   app.add_option("--hidden", f->hidden, "hidden layer sizes (per tower when separated)")
       ->capture_default_str();
   app.add_option("--epochs", o.epochs, "epochs to train; 0 trains on forever")->capture_default_str();
+  app.add_option("--lr-step-epochs", o.lr_step_epochs,
+                 "multiply the learning rate by --lr-gamma every this many epochs (0: fixed)")
+      ->capture_default_str();
+  app.add_option("--lr-gamma", o.lr_gamma, "factor of each learning-rate step")
+      ->capture_default_str();
   app.add_option("--batch", o.batch, "minibatch")->capture_default_str();
   app.add_option("--threads", o.threads, "training threads")->capture_default_str();
   app.add_option("--holdout", o.holdout, "held-out fraction")->capture_default_str();

@@ -46,6 +46,9 @@ Status LearnerOptions::Validate() const {
     }
   }
   if (epochs < 0) return Status::InvalidArgument("--epochs must be >= 0");
+  if (lr_step_epochs < 0) return Status::InvalidArgument("--lr-step-epochs must be >= 0");
+  if (!(lr_gamma > 0 && lr_gamma <= 1))
+    return Status::InvalidArgument("--lr-gamma must be in (0, 1]");
   if (batch < 1) return Status::InvalidArgument("--batch must be >= 1");
   if (threads < 1) return Status::InvalidArgument("--threads must be >= 1");
   if (!(holdout >= 0 && holdout < 1)) return Status::InvalidArgument("--holdout must be in [0, 1)");

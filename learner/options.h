@@ -46,6 +46,9 @@ struct LearnerOptions {
   int threads = 2;
   double holdout = 0.1;
   uint64_t seed = 1;
+  // Learning-rate steps in epochs (TrainerOptions::lr_step_epochs, lr_gamma); 0: a fixed rate.
+  int lr_step_epochs = 0;
+  double lr_gamma = 0.1;
   uint64_t min_samples = 10000;   // training starts when the dataset holds this many tuples
   int64_t snapshot_every = 2000;  // minibatches between snapshots (and one at each epoch's end)
   // Snapshots carry a moving average of the weights (common/net/weight_average.h) with this

@@ -36,6 +36,31 @@ nlohmann::json MetricsJson(const net::Metrics& m) {
           {"samples", m.samples}};
 }
 
+// The held-out pass is never split by a resume, so its per-slot Euclidean losses are exact (a
+// checkpoint does not carry the training epoch's).
+nlohmann::json HeldoutJson(const net::Metrics& m) {
+  nlohmann::json j = MetricsJson(m);
+  j["param_euclidean"] = m.param_euclidean;
+  return j;
+}
+
+nlohmann::json TensorsJson(const std::vector<net::TensorDiagnostics>& tensors) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const net::TensorDiagnostics& d : tensors) {
+    out.push_back({{"name", d.name},
+                   {"size", d.size},
+                   {"weight_norm", d.weight_norm},
+                   {"update_norm", d.update_norm},
+                   {"grad_rms", d.grad_rms},
+                   {"delta_rms", d.delta_rms},
+                   {"rate_mean", d.rate_mean},
+                   {"rate_max", d.rate_max},
+                   {"softmax_grad_norm", d.softmax_grad_norm},
+                   {"euclidean_grad_norm", d.euclidean_grad_norm}});
+  }
+  return out;
+}
+
 net::Metrics MetricsFromJson(const nlohmann::json& j) {
   net::Metrics m;
   m.softmax_loss = j.value("softmax_loss", 0.0);
@@ -45,6 +70,7 @@ net::Metrics MetricsFromJson(const nlohmann::json& j) {
   if (j.contains("action_accuracy")) m.action_accuracy = j["action_accuracy"];
   if (j.contains("action_count")) m.action_count = j["action_count"];
   if (j.contains("param_deviation")) m.param_deviation = j["param_deviation"];
+  if (j.contains("param_euclidean")) m.param_euclidean = j["param_euclidean"];
   return m;
 }
 
@@ -61,6 +87,8 @@ Result<std::unique_ptr<Training>> Training::Create(const LearnerOptions& options
   t.seed = options.seed;
   t.epochs = options.epochs;
   t.holdout_fraction = options.holdout;
+  t.lr_step_epochs = options.lr_step_epochs;
+  t.lr_gamma = static_cast<float>(options.lr_gamma);
   t.threads = options.threads;
   auto trainer = net::Trainer::Create(t, dataset);
   if (!trainer.ok()) return trainer.status();
@@ -123,7 +151,9 @@ Status Training::AppendEpochLine(const net::EpochReport& e) {
                       {"dataset_size", e.dataset_size},
                       {"unix_ms", UnixMs()},
                       {"train", MetricsJson(e.train)},
-                      {"heldout", MetricsJson(e.heldout)}};
+                      {"heldout", HeldoutJson(e.heldout)},
+                      {"learning_rate", e.learning_rate},
+                      {"tensors", TensorsJson(e.tensors)}};
   return folder_->AppendTrainLine(j);
 }
 

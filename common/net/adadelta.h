@@ -33,6 +33,9 @@ class AdaDelta {
   AdaDelta(const ParamLayout& layout, const AdaDeltaOptions& options);
 
   const AdaDeltaOptions& options() const { return options_; }
+  // The rate the next steps use (the trainer's schedule sets it; the accumulators do not depend
+  // on it, so a checkpoint needs no record of it).
+  void set_learning_rate(float rate) { options_.learning_rate = rate; }
   uint64_t steps() const { return steps_; }
 
   // Updates params[begin, end) from grads[begin, end). REQUIRES: end <= layout.total_floats().

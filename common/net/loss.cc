@@ -22,7 +22,10 @@ void MetricSums::Add(const MetricSums& o) {
     action_count[a] += o.action_count[a];
     action_correct[a] += o.action_correct[a];
   }
-  for (int j = 0; j < kNumParams; ++j) param_abs_error[j] += o.param_abs_error[j];
+  for (int j = 0; j < kNumParams; ++j) {
+    param_abs_error[j] += o.param_abs_error[j];
+    param_sq_error[j] += o.param_sq_error[j];
+  }
   samples += o.samples;
 }
 
@@ -47,6 +50,7 @@ Metrics Metrics::From(const MetricSums& s) {
     const uint64_t qualifying = s.action_correct[OwnerOfParam(j)];
     if (qualifying > 0)
       m.param_deviation[j] = s.param_abs_error[j] / static_cast<double>(qualifying);
+    m.param_euclidean[j] = s.param_sq_error[j] / n;
   }
   return m;
 }
@@ -95,6 +99,7 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
       if (OwnerOfParam(s) != a) continue;
       const double err = double{out[kNumActions + s]} - double{target[s]};
       squared += err * err;
+      if (sums != nullptr) sums->param_sq_error[s] += 0.5 * (err * err);
     }
     euclidean_sum += 0.5 * squared;
 

@@ -34,6 +34,10 @@ struct MetricSums {
   std::array<uint64_t, kNumActions> action_correct{};  // of those, predicted correctly
   // Per slot: sum of |p_hat - p| over samples whose teacher action owns the slot and was predicted.
   std::array<double, kNumParams> param_abs_error{};
+  // Per slot: sum over samples whose teacher action owns the slot of 1/2 error^2 (whether or not
+  // the action was predicted); the six add up to euclidean_loss. Not in a checkpoint's
+  // TrainMetricSums: after a mid-epoch resume the training epoch's count only what followed.
+  std::array<double, kNumParams> param_sq_error{};
   uint64_t samples = 0;
 
   void Add(const MetricSums& other);
@@ -47,6 +51,9 @@ struct Metrics {
   std::array<double, kNumActions> action_accuracy{};  // 0 for an action the teacher never took
   std::array<uint64_t, kNumActions> action_count{};
   std::array<double, kNumParams> param_deviation{};  // 0 when no sample qualifies
+  // Per slot: its share of euclidean_loss (1/2 error^2 summed over the samples whose teacher
+  // action owns it, divided by all samples), in raw units squared; the six add up to it.
+  std::array<double, kNumParams> param_euclidean{};
   uint64_t samples = 0;
 
   static Metrics From(const MetricSums& sums);

@@ -44,6 +44,13 @@ Status CheckOptions(const TrainerOptions& o) {
     return Status::InvalidArgument("holdout fraction must be in [0, 1)");
   }
   if (o.holdout_block < 1) return Status::InvalidArgument("holdout block must be >= 1");
+  if (o.lr_step_epochs < 0) return Status::InvalidArgument("lr step epochs must be >= 0");
+  if (!(o.lr_gamma > 0.0f && o.lr_gamma <= 1.0f)) {
+    return Status::InvalidArgument("lr gamma must be in (0, 1]");
+  }
+  if (o.probe_samples < 0 || o.probe_samples > o.eval_batch) {
+    return Status::InvalidArgument("probe samples must be in [0, eval batch]");
+  }
   if (o.threads < 1 || o.threads > 64) return Status::InvalidArgument("threads must be in [1, 64]");
   return Status::Ok();
 }
@@ -114,7 +121,16 @@ Trainer::Trainer(const TrainerOptions& options, const Dataset* dataset, Network 
       team_(options.threads),
       workspace_(network_, std::max(options.batch_size, options.eval_batch)),
       batch_actions_(static_cast<size_t>(workspace_.capacity())),
-      batch_params_(static_cast<size_t>(workspace_.capacity()) * kNumParams) {}
+      batch_params_(static_cast<size_t>(workspace_.capacity()) * kNumParams),
+      epoch_start_params_(network_.layout().total_floats()),
+      probe_grads_(network_.layout().total_floats()) {}
+
+float Trainer::LearningRate(uint32_t epoch) const {
+  const float base = options_.adadelta.learning_rate;
+  if (options_.lr_step_epochs <= 0) return base;
+  const uint32_t steps = epoch / static_cast<uint32_t>(options_.lr_step_epochs);
+  return static_cast<float>(base * std::pow(double{options_.lr_gamma}, double(steps)));
+}
 
 bool Trainer::IsHeldOut(size_t i) const {
   if (options_.holdout_fraction <= 0.0) return false;
@@ -141,6 +157,8 @@ Status Trainer::StartEpoch(uint64_t dataset_size) {
   num_batches_ = static_cast<int64_t>((order_.size() + options_.batch_size - 1) /
                                       static_cast<size_t>(options_.batch_size));
   epoch_sums_ = MetricSums{};
+  std::memcpy(epoch_start_params_.data(), network_.parameters(),
+              network_.layout().total_floats() * sizeof(float));
   return Status::Ok();
 }
 
@@ -200,6 +218,8 @@ EpochReport Trainer::FinishEpoch() {
     if (IsHeldOut(i)) scratch_.push_back(static_cast<uint32_t>(i));
   }
   report.heldout = EvaluateIndices(*dataset_, scratch_.data(), scratch_.size());
+  report.learning_rate = LearningRate(epoch_);
+  Diagnose(&report);
   ++epoch_;
   epoch_dataset_size_ = 0;
   position_ = 0;
@@ -207,6 +227,92 @@ EpochReport Trainer::FinishEpoch() {
   epoch_sums_ = MetricSums{};
   report.samples_seen = samples_seen_;
   return report;
+}
+
+void Trainer::Diagnose(EpochReport* report) {
+  const ParamLayout& layout = network_.layout();
+  const float* w = network_.parameters();
+  const float* w0 = epoch_start_params_.data();
+  const float* eg = optimizer_.mean_square_grad();
+  const float* ed = optimizer_.mean_square_delta();
+  const double eps = optimizer_.options().epsilon;
+
+  // The probe batch: per-head gradients of a fixed set of training samples.
+  int probe = 0;
+  if (options_.probe_samples > 0) {
+    const size_t in = static_cast<size_t>(dataset_->feature_size());
+    float* x = workspace_.input();
+    for (size_t i = 0; i < epoch_dataset_size_ && probe < options_.probe_samples; ++i) {
+      if (IsHeldOut(i)) continue;
+      std::memcpy(x + probe * in, dataset_->features(i), in * sizeof(float));
+      batch_actions_[probe] = static_cast<uint8_t>(dataset_->action(i));
+      std::memcpy(batch_params_.data() + probe * kNumParams, dataset_->params(i),
+                  kNumParams * sizeof(float));
+      ++probe;
+    }
+  }
+  std::vector<double> head_norms[2];
+  for (int head = 0; head < 2 && probe > 0; ++head) {
+    auto forward = [&](int member) {
+      Forward(network_, workspace_, probe, Worker{&team_, member, team_.size()});
+    };
+    team_.Run(forward);
+    // beta 1: the softmax loss's gradient alone; beta 0: the Euclidean loss's alone.
+    DualLossGradient(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), probe,
+                     probe, head == 0 ? 1.0f : 0.0f, workspace_.d_outputs());
+    auto backward = [&](int member) {
+      Backward(network_, workspace_, probe, probe_grads_.data(),
+               Worker{&team_, member, team_.size()});
+    };
+    team_.Run(backward);
+    const double weight = head == 0 ? options_.beta : 1.0 - options_.beta;
+    for (const TensorLayout& t : layout.tensors()) {
+      double sum = 0.0;
+      const int cols = t.is_bias ? 1 : t.cols;
+      for (int c = 0; c < cols; ++c) {
+        const float* g = probe_grads_.data() + layout.Offset(t, 0, c);
+        for (int r = 0; r < t.rows; ++r) sum += double{g[r]} * g[r];
+      }
+      head_norms[head].push_back(weight * std::sqrt(sum));
+    }
+  }
+
+  report->tensors.clear();
+  size_t k = 0;
+  for (const TensorLayout& t : layout.tensors()) {
+    TensorDiagnostics d;
+    d.name = t.name;
+    d.size = t.size();
+    double ww = 0.0, uu = 0.0, gg = 0.0, dd = 0.0, rate = 0.0, rate_max = 0.0;
+    const int cols = t.is_bias ? 1 : t.cols;
+    for (int c = 0; c < cols; ++c) {
+      const size_t off = layout.Offset(t, 0, c);
+      for (int r = 0; r < t.rows; ++r) {
+        const size_t i = off + static_cast<size_t>(r);
+        const double u = double{w[i]} - double{w0[i]};
+        ww += double{w[i]} * w[i];
+        uu += u * u;
+        gg += eg[i];
+        dd += ed[i];
+        const double f = std::sqrt((double{ed[i]} + eps) / (double{eg[i]} + eps));
+        rate += f;
+        rate_max = std::max(rate_max, f);
+      }
+    }
+    const double n = static_cast<double>(std::max<size_t>(d.size, 1));
+    d.weight_norm = std::sqrt(ww);
+    d.update_norm = std::sqrt(uu);
+    d.grad_rms = std::sqrt(gg / n);
+    d.delta_rms = std::sqrt(dd / n);
+    d.rate_mean = rate / n;
+    d.rate_max = rate_max;
+    if (probe > 0) {
+      d.softmax_grad_norm = head_norms[0][k];
+      d.euclidean_grad_norm = head_norms[1][k];
+    }
+    report->tensors.push_back(std::move(d));
+    ++k;
+  }
 }
 
 Result<StepReport> Trainer::TrainSteps(int64_t max_steps) {
@@ -217,6 +323,7 @@ Result<StepReport> Trainer::TrainSteps(int64_t max_steps) {
   }
   if (max_steps <= 0) return report;
   if (!in_epoch()) MIMIC_RETURN_IF_ERROR(StartEpoch(dataset_->size()));
+  optimizer_.set_learning_rate(LearningRate(epoch_));
   const int64_t batch = options_.batch_size;
   const int64_t size = static_cast<int64_t>(order_.size());
   while (report.steps < max_steps && position_ < num_batches_) {
@@ -340,6 +447,8 @@ Status Trainer::RestoreState(const TrainerState& in) {
   }
   position_ = static_cast<int64_t>(in.epoch_position);
   std::memcpy(network_.parameters(), net->parameters(),
+              network_.layout().total_floats() * sizeof(float));
+  std::memcpy(epoch_start_params_.data(), network_.parameters(),
               network_.layout().total_floats() * sizeof(float));
   optimizer_ = std::move(optimizer);
   epoch_sums_ = *sums;

@@ -37,6 +37,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "common/core/status.h"
@@ -74,6 +75,34 @@ struct TrainerOptions {
   int holdout_block = 100;        // >= 1 consecutive samples per split unit
   int threads = 1;                // 1 or more (2 on the paper-reproduction machine)
   int eval_batch = 256;           // minibatch of the held-out pass (forward only)
+  // Learning-rate steps, Caffe's "step" policy counted in epochs: epoch e (from 0) trains at
+  // adadelta.learning_rate * lr_gamma^floor(e / lr_step_epochs). 0: the paper's fixed rate.
+  int lr_step_epochs = 0;  // >= 0
+  float lr_gamma = 0.1f;   // in (0, 1]
+  // Training samples (the first ones outside the held-out split, the same every epoch) whose
+  // per-head gradients EpochReport::tensors measures; 0 skips those two norms.
+  int probe_samples = 256;  // in [0, eval_batch]
+};
+
+// One snapshot tensor's statistics at the end of an epoch, measured off the training loop (from
+// the weights, AdaDelta's accumulators and one probe batch), for diagnosing training.
+struct TensorDiagnostics {
+  std::string name;          // as in a WeightSnapshot: "trunk.0.weight", "param.bias", ...
+  size_t size = 0;           // values
+  double weight_norm = 0.0;  // ||w||, L2 over the tensor
+  // ||w - w at the epoch's start|| (after a mid-epoch resume: since the resume).
+  double update_norm = 0.0;
+  // sqrt(mean E[g^2]) and sqrt(mean E[dx^2]): AdaDelta's running RMS gradient and RMS step per
+  // value (over about the last 1 / (1 - decay) = 20 minibatches), the step before the rate.
+  double grad_rms = 0.0;
+  double delta_rms = 0.0;
+  // AdaDelta's per-value step factor sqrt((E[dx^2] + eps) / (E[g^2] + eps)): mean and maximum.
+  double rate_mean = 0.0;
+  double rate_max = 0.0;
+  // ||beta dL_A / dw|| and ||(1 - beta) dL_P / dw|| on the probe batch: what each head's loss
+  // asks of the tensor (0 when probe_samples is 0).
+  double softmax_grad_norm = 0.0;
+  double euclidean_grad_norm = 0.0;
 };
 
 struct EpochReport {
@@ -82,6 +111,8 @@ struct EpochReport {
   uint64_t dataset_size = 0;  // the prefix this epoch drew from
   Metrics train;              // accumulated during the epoch's minibatches (before each update)
   Metrics heldout;            // one forward pass after the epoch
+  float learning_rate = 0.0f;              // the rate the epoch trained at
+  std::vector<TensorDiagnostics> tensors;  // in snapshot order
 };
 
 struct StepReport {
@@ -147,6 +178,9 @@ class Trainer {
   // Metrics of the samples listed; uses the training workspace.
   Metrics EvaluateIndices(const Dataset& data, const uint32_t* indices, size_t count);
   EpochReport FinishEpoch();
+  // The schedule's rate for epoch e (from 0).
+  float LearningRate(uint32_t epoch) const;
+  void Diagnose(EpochReport* report);
 
   TrainerOptions options_;
   const Dataset* dataset_;
@@ -165,6 +199,8 @@ class Trainer {
   int64_t position_ = 0;
   int64_t num_batches_ = 0;
   MetricSums epoch_sums_;
+  FloatBuffer epoch_start_params_;  // the weights when the epoch (or the resume) started
+  FloatBuffer probe_grads_;         // Diagnose's gradients
 };
 
 }  // namespace mimic::net

@@ -50,6 +50,12 @@ TEST(DualLossTest, HandComputedSingleSample) {
   EXPECT_EQ(sums.action_correct[0], 1u);
   EXPECT_DOUBLE_EQ(sums.param_abs_error[0], 2.0);
   EXPECT_DOUBLE_EQ(sums.param_abs_error[1], 3.0);
+  // Per slot, the Euclidean loss's shares: 4 / 2 and 9 / 2, nothing elsewhere.
+  EXPECT_DOUBLE_EQ(sums.param_sq_error[0], 2.0);
+  EXPECT_DOUBLE_EQ(sums.param_sq_error[1], 4.5);
+  for (int s = 2; s < 6; ++s) EXPECT_EQ(sums.param_sq_error[s], 0.0);
+  const Metrics m = Metrics::From(sums);
+  EXPECT_DOUBLE_EQ(m.param_euclidean[0] + m.param_euclidean[1], m.euclidean_loss);
 }
 
 // Two samples, N = 2: gradients carry 1/N; losses are batch means.

@@ -257,6 +257,108 @@ TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
   EXPECT_EQ(OptimizerBytes(*resumed), OptimizerBytes(*straight));
 }
 
+TEST(TrainerTest, LearningRateStepsEveryNEpochsAndResumesBitExactly) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 250, 7);
+  TrainerOptions fixed = SmallOptions();
+  TrainerOptions stepped = fixed;
+  stepped.lr_step_epochs = 2;
+  stepped.lr_gamma = 0.25f;
+  auto a = MakeTrainer(fixed, &data);
+  auto b = MakeTrainer(stepped, &data);
+  std::vector<float> rates;
+  for (int e = 0; e < 2; ++e) {
+    Result<EpochReport> ra = a->TrainEpoch();
+    Result<EpochReport> rb = b->TrainEpoch();
+    ASSERT_OK(ra);
+    ASSERT_OK(rb);
+    EXPECT_EQ(ra->learning_rate, 1.0f);
+    rates.push_back(rb->learning_rate);
+  }
+  // The first step comes after two epochs: until then the same bits as the fixed rate.
+  EXPECT_EQ(WeightsBytes(*a), WeightsBytes(*b));
+  auto resumed = MakeTrainer(stepped, &data);
+  for (int e = 2; e < 5; ++e) {
+    if (e == 3) {
+      ASSERT_OK(b->TrainSteps(5));  // mid-epoch, after the step
+      TrainerState saved;
+      b->SaveState(&saved);
+      ASSERT_OK(resumed->RestoreState(saved));
+    }
+    Result<EpochReport> rb = b->TrainEpoch();
+    ASSERT_OK(rb);
+    rates.push_back(rb->learning_rate);
+    if (e >= 3) {
+      Result<EpochReport> rr = resumed->TrainEpoch();
+      ASSERT_OK(rr);
+      EXPECT_EQ(rr->learning_rate, rb->learning_rate);
+      ExpectSameMetrics(rr->train, rb->train);
+    }
+  }
+  EXPECT_EQ(rates, (std::vector<float>{1.0f, 1.0f, 0.25f, 0.25f, 0.0625f}));
+  ASSERT_OK(a->TrainEpoch());
+  EXPECT_NE(WeightsBytes(*a), WeightsBytes(*b));  // the steps changed training
+  EXPECT_EQ(WeightsBytes(*resumed), WeightsBytes(*b));
+  EXPECT_EQ(OptimizerBytes(*resumed), OptimizerBytes(*b));
+}
+
+TEST(TrainerTest, EpochDiagnosticsDescribeEveryTensor) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 250, 7);
+  TrainerOptions o = SmallOptions();
+  auto t = MakeTrainer(o, &data);
+  Result<EpochReport> r = t->TrainEpoch();
+  ASSERT_OK(r);
+  const std::vector<TensorLayout>& tensors = t->network().layout().tensors();
+  ASSERT_EQ(r->tensors.size(), tensors.size());
+  for (size_t k = 0; k < tensors.size(); ++k) {
+    const TensorDiagnostics& d = r->tensors[k];
+    SCOPED_TRACE(d.name);
+    EXPECT_EQ(d.name, tensors[k].name);
+    EXPECT_EQ(d.size, tensors[k].size());
+    EXPECT_GT(d.update_norm, 0.0);
+    EXPECT_GT(d.grad_rms, 0.0);
+    EXPECT_GT(d.delta_rms, 0.0);
+    EXPECT_GT(d.rate_mean, 0.0);
+    EXPECT_GE(d.rate_max, d.rate_mean);
+    // Each head's loss reaches its own head and the trunk, never the other head.
+    const bool action = d.name.rfind("action.", 0) == 0;
+    const bool param = d.name.rfind("param.", 0) == 0;
+    if (param) {
+      EXPECT_EQ(d.softmax_grad_norm, 0.0);
+    } else {
+      EXPECT_GT(d.softmax_grad_norm, 0.0);
+    }
+    if (action) {
+      EXPECT_EQ(d.euclidean_grad_norm, 0.0);
+    } else {
+      EXPECT_GT(d.euclidean_grad_norm, 0.0);
+    }
+  }
+  // The update norm of the first epoch is the distance from the initial weights.
+  auto fresh = MakeTrainer(o, &data);
+  proto::WeightSnapshot w0, w1;
+  fresh->ExportSnapshot(1, 0, &w0);
+  t->ExportSnapshot(1, 0, &w1);
+  double sum = 0.0;
+  for (int k = 0; k < w1.tensors(0).data_size(); ++k) {
+    const double u = double{w1.tensors(0).data(k)} - double{w0.tensors(0).data(k)};
+    sum += u * u;
+  }
+  EXPECT_NEAR(r->tensors[0].update_norm, std::sqrt(sum), 1e-9 * (1.0 + std::sqrt(sum)));
+
+  // The diagnostics change no bit of training.
+  TrainerOptions no_probe = o;
+  no_probe.probe_samples = 0;
+  auto plain = MakeTrainer(no_probe, &data);
+  Result<EpochReport> p = plain->TrainEpoch();
+  ASSERT_OK(p);
+  EXPECT_EQ(p->tensors[0].softmax_grad_norm, 0.0);
+  ASSERT_OK(t->TrainEpoch());
+  ASSERT_OK(plain->TrainEpoch());
+  EXPECT_EQ(WeightsBytes(*plain), WeightsBytes(*t));
+}
+
 TEST(TrainerTest, RefusedCheckpointsChangeNothing) {
   Dataset data(kFeatures, 1000);
   AddRandomSamples(data, 120, 8);
@@ -325,6 +427,15 @@ TEST(TrainerTest, RefusesBadOptionsAndEmptyData) {
   EXPECT_FALSE(Trainer::Create(bad, &data).ok());
   bad = o;
   bad.network.hidden_sizes = {0};
+  EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+  bad = o;
+  bad.lr_step_epochs = -1;
+  EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+  bad = o;
+  bad.lr_gamma = 0.0f;
+  EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+  bad = o;
+  bad.probe_samples = bad.eval_batch + 1;
   EXPECT_FALSE(Trainer::Create(bad, &data).ok());
 
   EXPECT_EQ(t->Evaluate(data, 0, 5).status().code(), Status::Code::kOutOfRange);
