@@ -12,7 +12,7 @@ cd "$mimic_root"
 
 task=empty-goal teacher=stochastic network=unified hidden=1000,512,200,64
 actors=2 trials=4000 epochs=8 eval_trials=100 final_trials=1000 seed=1
-threads=2 base_port=5555 run_dir="" build_dir="${BUILD_DIR:-build}" build=1 timeout_min=30
+threads=2 base_port=5555 lr_step_epochs=5 run_dir="" build_dir="${BUILD_DIR:-build}" build=1 timeout_min=30
 
 usage() {
   cat <<EOF
@@ -28,6 +28,7 @@ Usage: deploy/run-local.sh [options]
   --eval-trials N               trials per snapshot in the evaluator daemon (default $eval_trials)
   --final-trials N              trials of the final row, mimic and teacher (default $final_trials)
   --seed S                      base seed of everything (default $seed)
+  --lr-step-epochs N            learning rate x0.1 every N epochs; 0: the paper's fixed rate (default $lr_step_epochs)
   --threads N                   learner training threads (default $threads)
   --base-port P                 learner ports P (ingest), P+1 (snapshots), P+2 (reports) (default $base_port)
   --run-dir DIR                 run folder (default runs/<date>-<time>)
@@ -49,6 +50,7 @@ while [[ $# -gt 0 ]]; do
     --eval-trials) eval_trials="$2"; shift 2 ;;
     --final-trials) final_trials="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
+    --lr-step-epochs) lr_step_epochs="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --base-port) base_port="$2"; shift 2 ;;
     --run-dir) run_dir="$2"; shift 2 ;;
@@ -62,7 +64,7 @@ done
 case "$task" in empty-goal|keeper) ;; *) echo "run-local: --task must be empty-goal or keeper, not '$task'" >&2; exit 2 ;; esac
 case "$teacher" in stochastic|deterministic) ;; *) echo "run-local: --teacher must be stochastic or deterministic, not '$teacher'" >&2; exit 2 ;; esac
 case "$network" in unified|separated) ;; *) echo "run-local: --network must be unified or separated, not '$network'" >&2; exit 2 ;; esac
-for n in actors trials epochs eval_trials final_trials seed threads base_port timeout_min; do
+for n in actors trials epochs eval_trials final_trials seed threads base_port lr_step_epochs timeout_min; do
   [[ "${!n}" =~ ^[0-9]+$ ]] || { echo "run-local: --${n//_/-} must be a whole number, not '${!n}'" >&2; exit 2; }
 done
 (( actors >= 1 && trials >= 1 && epochs >= 1 )) || { echo "run-local: --actors, --trials and --epochs must be at least 1" >&2; exit 2; }
@@ -119,7 +121,8 @@ min_samples=$((actors * trials * 40))
 
 "$learner_bin" "${common[@]}" --dir "$run_dir/learner" --ingest "$ingest" --publish "$publish" \
   --reports "$reports" --network "$network" --hidden "$hidden" --epochs "$epochs" \
-  --threads "$threads" --seed "$seed" --min-samples "$min_samples" --exit-when-done \
+  --threads "$threads" --seed "$seed" --lr-step-epochs "$lr_step_epochs" \
+  --min-samples "$min_samples" --exit-when-done \
   --log-file "$run_dir/learner.log" >"$run_dir/learner.out" 2>&1 &
 learner_pid=$!
 pids+=("$learner_pid")

@@ -46,8 +46,10 @@ struct LearnerOptions {
   int threads = 2;
   double holdout = 0.1;
   uint64_t seed = 1;
-  // Learning-rate steps in epochs (TrainerOptions::lr_step_epochs, lr_gamma); 0: a fixed rate.
-  int lr_step_epochs = 0;
+  // Learning-rate steps in epochs (TrainerOptions::lr_step_epochs, lr_gamma); 0: the paper's
+  // fixed rate, under which the weights drift for as long as training lasts (docs/RESULTS.md,
+  // "The late-epoch collapse").
+  int lr_step_epochs = 5;
   double lr_gamma = 0.1;
   uint64_t min_samples = 10000;   // training starts when the dataset holds this many tuples
   int64_t snapshot_every = 2000;  // minibatches between snapshots (and one at each epoch's end)

@@ -153,7 +153,7 @@ Status Training::AppendEpochLine(const net::EpochReport& e) {
                       {"train", MetricsJson(e.train)},
                       {"heldout", HeldoutJson(e.heldout)},
                       {"learning_rate", e.learning_rate},
-                      {"tensors", TensorsJson(e.tensors)}};
+                      {"tensors", TensorsJson(trainer_->epoch_diagnostics())}};
   return folder_->AppendTrainLine(j);
 }
 

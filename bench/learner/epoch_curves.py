@@ -63,13 +63,17 @@ def table(label, rows):
 
 
 def svg(runs, path):
-    # Three panels side by side: goal %, held-out softmax loss, trunk.1 update norm per epoch.
+    # Panels side by side: goal %, softmax losses, trunk.1 weight norm and update per epoch.
     panels = [("goal % (100 trials)", lambda r: r.get("goal_pct"), False),
+              ("training softmax loss (epoch mean)",
+               lambda r: r["train"]["train"]["softmax_loss"], False),
               ("held-out softmax loss", lambda r: r["train"]["heldout"]["softmax_loss"], False),
-              ("trunk.1 weight update per epoch, L2",
+              ("trunk.1 weight norm ‖w‖", lambda r: tensor(r, "trunk.1.weight").get("weight_norm"),
+               False),
+              ("trunk.1 update per epoch ‖Δw‖ (log)",
                lambda r: tensor(r, "trunk.1.weight").get("update_norm"), True)]
     colors = ["#c0392b", "#2471a3", "#1e8449", "#7d3c98"]
-    w, h, pad = 300, 220, 45
+    w, h, pad = 230, 200, 45
     width = len(panels) * (w + pad) + pad
     height = h + 2 * pad + 20 * len(runs)
     s = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '

@@ -123,7 +123,16 @@ Trainer::Trainer(const TrainerOptions& options, const Dataset* dataset, Network 
       batch_actions_(static_cast<size_t>(workspace_.capacity())),
       batch_params_(static_cast<size_t>(workspace_.capacity()) * kNumParams),
       epoch_start_params_(network_.layout().total_floats()),
-      probe_grads_(network_.layout().total_floats()) {}
+      probe_grads_(network_.layout().total_floats()) {
+  for (const TensorLayout& t : network_.layout().tensors()) {
+    TensorDiagnostics d;
+    d.name = t.name;
+    d.size = t.size();
+    diagnostics_.push_back(std::move(d));
+  }
+  head_norms_[0].resize(diagnostics_.size());
+  head_norms_[1].resize(diagnostics_.size());
+}
 
 float Trainer::LearningRate(uint32_t epoch) const {
   const float base = options_.adadelta.learning_rate;
@@ -219,7 +228,7 @@ EpochReport Trainer::FinishEpoch() {
   }
   report.heldout = EvaluateIndices(*dataset_, scratch_.data(), scratch_.size());
   report.learning_rate = LearningRate(epoch_);
-  Diagnose(&report);
+  Diagnose();
   ++epoch_;
   epoch_dataset_size_ = 0;
   position_ = 0;
@@ -229,7 +238,7 @@ EpochReport Trainer::FinishEpoch() {
   return report;
 }
 
-void Trainer::Diagnose(EpochReport* report) {
+void Trainer::Diagnose() {
   const ParamLayout& layout = network_.layout();
   const float* w = network_.parameters();
   const float* w0 = epoch_start_params_.data();
@@ -251,7 +260,6 @@ void Trainer::Diagnose(EpochReport* report) {
       ++probe;
     }
   }
-  std::vector<double> head_norms[2];
   for (int head = 0; head < 2 && probe > 0; ++head) {
     auto forward = [&](int member) {
       Forward(network_, workspace_, probe, Worker{&team_, member, team_.size()});
@@ -266,6 +274,7 @@ void Trainer::Diagnose(EpochReport* report) {
     };
     team_.Run(backward);
     const double weight = head == 0 ? options_.beta : 1.0 - options_.beta;
+    size_t k = 0;
     for (const TensorLayout& t : layout.tensors()) {
       double sum = 0.0;
       const int cols = t.is_bias ? 1 : t.cols;
@@ -273,16 +282,13 @@ void Trainer::Diagnose(EpochReport* report) {
         const float* g = probe_grads_.data() + layout.Offset(t, 0, c);
         for (int r = 0; r < t.rows; ++r) sum += double{g[r]} * g[r];
       }
-      head_norms[head].push_back(weight * std::sqrt(sum));
+      head_norms_[head][k++] = weight * std::sqrt(sum);
     }
   }
 
-  report->tensors.clear();
   size_t k = 0;
   for (const TensorLayout& t : layout.tensors()) {
-    TensorDiagnostics d;
-    d.name = t.name;
-    d.size = t.size();
+    TensorDiagnostics& d = diagnostics_[k];
     double ww = 0.0, uu = 0.0, gg = 0.0, dd = 0.0, rate = 0.0, rate_max = 0.0;
     const int cols = t.is_bias ? 1 : t.cols;
     for (int c = 0; c < cols; ++c) {
@@ -306,11 +312,8 @@ void Trainer::Diagnose(EpochReport* report) {
     d.delta_rms = std::sqrt(dd / n);
     d.rate_mean = rate / n;
     d.rate_max = rate_max;
-    if (probe > 0) {
-      d.softmax_grad_norm = head_norms[0][k];
-      d.euclidean_grad_norm = head_norms[1][k];
-    }
-    report->tensors.push_back(std::move(d));
+    d.softmax_grad_norm = probe > 0 ? head_norms_[0][k] : 0.0;
+    d.euclidean_grad_norm = probe > 0 ? head_norms_[1][k] : 0.0;
     ++k;
   }
 }

@@ -111,8 +111,7 @@ struct EpochReport {
   uint64_t dataset_size = 0;  // the prefix this epoch drew from
   Metrics train;              // accumulated during the epoch's minibatches (before each update)
   Metrics heldout;            // one forward pass after the epoch
-  float learning_rate = 0.0f;              // the rate the epoch trained at
-  std::vector<TensorDiagnostics> tensors;  // in snapshot order
+  float learning_rate = 0.0f;  // the rate the epoch trained at
 };
 
 struct StepReport {
@@ -162,6 +161,9 @@ class Trainer {
   uint64_t samples_seen() const { return samples_seen_; }
   uint64_t steps() const { return optimizer_.steps(); }
   uint32_t epochs_done() const { return epoch_; }
+  // Per snapshot tensor (in order), the statistics of the last epoch finished (zeros before the
+  // first). Kept here rather than in EpochReport so that finishing an epoch allocates nothing.
+  const std::vector<TensorDiagnostics>& epoch_diagnostics() const { return diagnostics_; }
   bool in_epoch() const { return epoch_dataset_size_ > 0; }
   // Minibatches done and total in the current epoch (0, 0 between epochs).
   int64_t epoch_position() const { return position_; }
@@ -180,7 +182,7 @@ class Trainer {
   EpochReport FinishEpoch();
   // The schedule's rate for epoch e (from 0).
   float LearningRate(uint32_t epoch) const;
-  void Diagnose(EpochReport* report);
+  void Diagnose();
 
   TrainerOptions options_;
   const Dataset* dataset_;
@@ -201,6 +203,8 @@ class Trainer {
   MetricSums epoch_sums_;
   FloatBuffer epoch_start_params_;  // the weights when the epoch (or the resume) started
   FloatBuffer probe_grads_;         // Diagnose's gradients
+  std::vector<TensorDiagnostics> diagnostics_;
+  std::vector<double> head_norms_[2];  // Diagnose's per-tensor gradient norms of each head
 };
 
 }  // namespace mimic::net

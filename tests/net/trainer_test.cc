@@ -310,9 +310,10 @@ TEST(TrainerTest, EpochDiagnosticsDescribeEveryTensor) {
   Result<EpochReport> r = t->TrainEpoch();
   ASSERT_OK(r);
   const std::vector<TensorLayout>& tensors = t->network().layout().tensors();
-  ASSERT_EQ(r->tensors.size(), tensors.size());
+  const std::vector<TensorDiagnostics>& diagnostics = t->epoch_diagnostics();
+  ASSERT_EQ(diagnostics.size(), tensors.size());
   for (size_t k = 0; k < tensors.size(); ++k) {
-    const TensorDiagnostics& d = r->tensors[k];
+    const TensorDiagnostics& d = diagnostics[k];
     SCOPED_TRACE(d.name);
     EXPECT_EQ(d.name, tensors[k].name);
     EXPECT_EQ(d.size, tensors[k].size());
@@ -345,7 +346,7 @@ TEST(TrainerTest, EpochDiagnosticsDescribeEveryTensor) {
     const double u = double{w1.tensors(0).data(k)} - double{w0.tensors(0).data(k)};
     sum += u * u;
   }
-  EXPECT_NEAR(r->tensors[0].update_norm, std::sqrt(sum), 1e-9 * (1.0 + std::sqrt(sum)));
+  EXPECT_NEAR(diagnostics[0].update_norm, std::sqrt(sum), 1e-9 * (1.0 + std::sqrt(sum)));
 
   // The diagnostics change no bit of training.
   TrainerOptions no_probe = o;
@@ -353,7 +354,7 @@ TEST(TrainerTest, EpochDiagnosticsDescribeEveryTensor) {
   auto plain = MakeTrainer(no_probe, &data);
   Result<EpochReport> p = plain->TrainEpoch();
   ASSERT_OK(p);
-  EXPECT_EQ(p->tensors[0].softmax_grad_norm, 0.0);
+  EXPECT_EQ(plain->epoch_diagnostics()[0].softmax_grad_norm, 0.0);
   ASSERT_OK(t->TrainEpoch());
   ASSERT_OK(plain->TrainEpoch());
   EXPECT_EQ(WeightsBytes(*plain), WeightsBytes(*t));
