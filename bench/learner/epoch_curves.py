@@ -39,10 +39,10 @@ def tensor(row, name):
 
 def table(label, rows):
     out = [f"**{label}**", "",
-           "| epoch | lr | goal % | held-out softmax | held-out Euclidean | kick angle part | "
-           "train softmax | trunk.1 ‖Δw‖ | trunk.1 ‖w‖ | trunk.3 softmax / Euclidean grad | "
+           "| epoch | lr | goal % | held-out softmax | held-out Turn acc % | held-out Euclidean | "
+           "kick angle part | train softmax | trunk.1 ‖Δw‖ | trunk.1 ‖w‖ | trunk.3 softmax / Euclidean grad | "
            "param.weight RMS step |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         t = r["train"]
         h = t["heldout"]
@@ -55,6 +55,7 @@ def table(label, rows):
         out.append(
             f"| {r['epoch']} | {t.get('learning_rate', 1.0):g} | "
             f"{'' if goal is None else f'{goal:.0f}'} | {h['softmax_loss']:.4f} | "
+            f"{100 * h['action_accuracy'][1]:.1f} | "
             f"{h['euclidean_loss']:.1f} | {h.get('param_euclidean', [0] * 6)[5]:.1f} | "
             f"{t['train']['softmax_loss']:.4f} | {t1.get('update_norm', 0):.1f} | "
             f"{t1.get('weight_norm', 0):.1f} | {ratio:.4f} | "

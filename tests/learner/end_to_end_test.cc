@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "common/net/snapshot.h"
@@ -150,6 +151,17 @@ TEST(EndToEnd, ReplayedStreamIsTrainedOnAndSnapshotsArePublished) {
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_NE(lines[0].find("\"epoch\":1"), std::string::npos) << lines[0];
   EXPECT_NE(lines[1].find("\"epoch\":2"), std::string::npos) << lines[1];
+  // With the diagnostics of issue 11: the rate, the held-out loss per parameter and a line per
+  // snapshot tensor.
+  const nlohmann::json second = nlohmann::json::parse(lines[1]);
+  EXPECT_EQ(second.value("learning_rate", 0.0), 1.0);  // the first step comes after epoch 5
+  ASSERT_EQ(second["heldout"]["param_euclidean"].size(), 6u);
+  double euclidean = 0.0;
+  for (double v : second["heldout"]["param_euclidean"]) euclidean += v;
+  EXPECT_NEAR(euclidean, second["heldout"]["euclidean_loss"].get<double>(), 1e-9 * (1 + euclidean));
+  ASSERT_FALSE(second["tensors"].empty());
+  EXPECT_EQ(second["tensors"][0]["name"], "trunk.0.weight");
+  EXPECT_GT(second["tensors"][0]["update_norm"].get<double>(), 0.0);
   EXPECT_LT(last.heldout().softmax_loss(), 1.3);  // below log(4): better than a uniform guess
 
   ASSERT_OK((*learner)->Stop());
