@@ -87,4 +87,18 @@ inline double RelativeDeg(Vec2 v, double body_deg) {
   return NormalizeDeg(Rad2Deg(v.Angle()) - body_deg);
 }
 
+// A dribble kick's ball velocity: `speed` along `heading` (radians), turned away in steps of 20
+// degrees (alternating sides, the ball's side first) until the ball, one cycle on, is at least
+// `clearance` from where the player drifts to (`self_next`); the straight kick when none is.
+inline Vec2 DribbleClearOfBody(Vec2 ball, Vec2 self, Vec2 self_next, double heading, double speed,
+                               double clearance) {
+  const double side = Vec2::Polar(1.0, heading).Cross(ball - self) >= 0.0 ? 1.0 : -1.0;
+  for (int k = 0; k <= 8; ++k) {
+    const double turn = (k % 2 == 1 ? side : -side) * Deg2Rad(20.0 * ((k + 1) / 2));
+    const Vec2 v = Vec2::Polar(speed, heading + turn);
+    if ((ball + v).DistanceTo(self_next) >= clearance) return v;
+  }
+  return Vec2::Polar(speed, heading);
+}
+
 }  // namespace mimic::policies

@@ -145,19 +145,9 @@ world::Action StochasticTeacher::Dribble(const world::WorldState& s, Vec2 toward
       Deg2Rad(rng_.Uniform(-options_.dribble_jitter_deg, options_.dribble_jitter_deg));
   // Keep the ball off the body: where the player drifts this cycle, the ball must not be.
   const Vec2 self_next = s.self.pos + s.self.vel;
-  const Vec2 to_ball = s.ball.pos - s.self.pos;
-  const double side = Vec2::Polar(1.0, heading).Cross(to_ball) >= 0.0 ? 1.0 : -1.0;
   const double clearance = p.player_size + p.ball_size + 0.25;
-  Vec2 vel = Vec2::Polar(speed, heading);
-  for (int k = 0; k <= 8; ++k) {
-    const double turn = (k % 2 == 1 ? side : -side) * Deg2Rad(20.0 * ((k + 1) / 2));
-    const Vec2 v = Vec2::Polar(speed, heading + turn);
-    if ((s.ball.pos + v).DistanceTo(self_next) >= clearance) {
-      vel = v;
-      break;
-    }
-  }
-  return KickTo(s, vel);
+  return KickTo(s,
+                DribbleClearOfBody(s.ball.pos, s.self.pos, self_next, heading, speed, clearance));
 }
 
 double StochasticTeacher::ShotMargin(const world::WorldState& s, double rate,
