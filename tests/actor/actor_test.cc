@@ -459,6 +459,24 @@ TEST(Actor, TheLearnersErrorsCannotForgeItsLogLines) {
   EXPECT_FALSE(kv.contains("status")) << refusals[0];
 }
 
+// An actor that connects beyond loopback without CURVE says so once, at start; on loopback it
+// says nothing (its tuples never leave the host).
+TEST(Actor, ConnectingBeyondLoopbackWithoutCurveLogsAWarning) {
+  transport::Context context;
+  for (const auto& [endpoint, warned] : std::vector<std::pair<std::string, bool>>{
+           {"tcp://192.0.2.7:5555", true},  // TEST-NET-1: never reached, Create sends nothing
+           {"tcp://127.0.0.1:5555", false}}) {
+    test::LogCapture capture("actor");
+    DeliveryOptions o;
+    o.endpoint = endpoint;
+    auto delivery = Delivery::Create(context, o);
+    ASSERT_OK(delivery);
+    const std::string text = capture.Text();
+    EXPECT_EQ(text.find("event=insecure_connect") != std::string::npos, warned) << text;
+    if (warned) EXPECT_NE(text.find("endpoint=" + endpoint), std::string::npos) << text;
+  }
+}
+
 TEST(Actor, StopDeliversWhatIsQueuedWithinTheGrace) {
   transport::Context context;
   FakeLearner learner(context);
