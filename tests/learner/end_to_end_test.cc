@@ -185,24 +185,31 @@ TEST(EndToEnd, ReplayedStreamIsTrainedOnAndSnapshotsArePublished) {
   EXPECT_DOUBLE_EQ(republished.heldout().softmax_loss(), last.heldout().softmax_loss());
 }
 
-TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
-  TempDir dir;
-  LearnerOptions o = testing::FastOptions(dir.path(), 1000);
-  o.epochs = 1;
-  o.exit_when_done = true;
+// Runs an --exit-when-done learner on `samples` tuples of one actor until it exits by itself.
+// Returns whether training was done.
+bool RunUntilDone(const LearnerOptions& o, int samples) {
   auto learner = Learner::Open(o);
-  ASSERT_OK(learner);
+  EXPECT_OK(learner);
+  if (!learner.ok()) return false;
   Status run;
   std::thread runner([&] { run = (*learner)->Run(); });
   transport::Context context;
   FakeActor actor(context, (*learner)->ingest_endpoint());
   const bool delivered =
-      actor.SayHello(1).accepted() && actor.Deliver(testing::MakeBatch(1, 1, 1000)).accepted();
+      actor.SayHello(1).accepted() && actor.Deliver(testing::MakeBatch(1, 1, samples)).accepted();
   EXPECT_TRUE(delivered);
   if (!delivered) (*learner)->RequestStop();
   runner.join();  // returns on its own once the final snapshot is out
   EXPECT_OK(run);
-  EXPECT_TRUE((*learner)->training_done());
+  return (*learner)->training_done();
+}
+
+TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
+  TempDir dir;
+  LearnerOptions o = testing::FastOptions(dir.path(), 1000);
+  o.epochs = 1;
+  o.exit_when_done = true;
+  EXPECT_TRUE(RunUntilDone(o, 1000));
   EXPECT_TRUE(ReadSnapshotFile(dir.path() + "/snapshots/final.pb").final());
 }
 
@@ -263,21 +270,7 @@ TEST(EndToEnd, TheSeparatedNetworkTrainsCheckpointsAndResumes) {
   o.epochs = 1;
   o.average_decay = 0.99;
   o.exit_when_done = true;
-  {
-    auto learner = Learner::Open(o);
-    ASSERT_OK(learner);
-    Status run;
-    std::thread runner([&] { run = (*learner)->Run(); });
-    transport::Context context;
-    FakeActor actor(context, (*learner)->ingest_endpoint());
-    const bool delivered =
-        actor.SayHello(1).accepted() && actor.Deliver(testing::MakeBatch(1, 1, 320)).accepted();
-    EXPECT_TRUE(delivered);
-    if (!delivered) (*learner)->RequestStop();
-    runner.join();
-    ASSERT_OK(run);
-    ASSERT_TRUE((*learner)->training_done());
-  }
+  ASSERT_TRUE(RunUntilDone(o, 320));
   auto folder = StateFolder::Create(dir.path(), false, nullptr);
   ASSERT_OK(folder);
   auto checkpoint = folder->ReadCheckpoint();
