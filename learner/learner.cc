@@ -101,15 +101,18 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
 
   spdlog::info(
       "event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
-      "network={} epochs={} min_samples={} capacity={} capacity_from={} bytes_per_tuple={} "
+      "network={} epochs={} epoch_order={} holdout_split={} min_samples={} capacity={} "
+      "capacity_from={} bytes_per_tuple={} "
       "session_timeout_s={} sequence_window={} last_assigned_actor_id={} curve={}",
       LogValue(options.dir), l->ingest_endpoint_, l->publish_endpoint_,
       l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
       ingest.expect.feature_size,
       options.network == net::NetworkKind::kUnified ? "unified" : "separated", options.epochs,
-      options.min_samples, l->dataset_->capacity(), capacity_source,
-      BytesPerTuple(ingest.expect.feature_size), options.session_timeout_s, options.sequence_window,
-      *last_assigned, l->authenticator_ ? "on" : "off");
+      options.epoch_order == net::EpochOrder::kFile ? "file" : "shuffled",
+      options.holdout_split == net::HoldoutSplit::kTail ? "tail" : "blocks", options.min_samples,
+      l->dataset_->capacity(), capacity_source, BytesPerTuple(ingest.expect.feature_size),
+      options.session_timeout_s, options.sequence_window, *last_assigned,
+      l->authenticator_ ? "on" : "off");
   if (l->authenticator_) {
     spdlog::info("event=curve allowed_actors={} allowed_evaluators={}",
                  options.curve_actor_keys.size(), options.curve_evaluator_keys.size());
@@ -237,7 +240,7 @@ Status Learner::BindSockets(Sockets* out) {
   SocketOptions pub_options;
   pub_options.send_hwm = 16;      // snapshots are large; subscribers keep only the latest
   pub_options.linger_ms = 1000;  // so the final snapshot leaves before an --exit-when-done exit
-  auto publisher = BindSocket(*context_, SocketType::kPub, secure(pub_options, kPublishDomain),
+  auto publisher = BindSocket(*context_, SocketType::kXpub, secure(pub_options, kPublishDomain),
                               options_.publish_endpoint, &publish_endpoint_);
   if (!publisher.ok()) return publisher.status();
   out->publisher = std::move(*publisher);

@@ -21,7 +21,7 @@ namespace {
 struct Flags {
   learner::LearnerOptions options;
   std::string task = "empty-goal", profile = "paper", network = "unified",
-              hidden = "1000,512,200,64";
+              hidden = "1000,512,200,64", epoch_order = "shuffled", holdout_split = "blocks";
   std::string log_level = "info", log_file;
   bool no_fsync = false;
   // CURVE: the learner's secret key file and the allow-lists (key files or folders of *.pub).
@@ -58,6 +58,12 @@ void AddFlags(CLI::App& app, Flags* f) {
   app.add_option("--batch", o.batch, "minibatch")->capture_default_str();
   app.add_option("--threads", o.threads, "training threads")->capture_default_str();
   app.add_option("--holdout", o.holdout, "held-out fraction")->capture_default_str();
+  app.add_option("--holdout-split", f->holdout_split,
+                 "blocks (spread over the file) | tail (the file's end, the paper's)")
+      ->capture_default_str();
+  app.add_option("--epoch-order", f->epoch_order,
+                 "shuffled (per epoch, from --seed) | file (the paper's)")
+      ->capture_default_str();
   app.add_option("--seed", o.seed, "weights and epoch order")->capture_default_str();
   app.add_option("--min-samples", o.min_samples, "training starts at this many tuples")
       ->capture_default_str();
@@ -72,6 +78,10 @@ void AddFlags(CLI::App& app, Flags* f) {
       ->capture_default_str();
   app.add_flag("--exit-when-done", o.exit_when_done,
                "with --epochs: exit 0 after the final snapshot is published and written");
+  app.add_option(
+         "--final-wait", o.final_wait_s,
+         "with --exit-when-done: seconds to wait for a subscriber to get the final snapshot")
+      ->capture_default_str();
   app.add_option("--capacity", o.capacity,
                  "tuples the in-memory dataset can hold (0: what --memory-budget holds)")
       ->capture_default_str();
@@ -107,8 +117,10 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   auto profile = features::ParseFeatureProfile(f.profile);
   auto network = learner::ParseNetworkKind(f.network);
   auto hidden = learner::ParseHiddenSizes(f.hidden);
-  for (const Status* st :
-       {&task.status(), &profile.status(), &network.status(), &hidden.status()}) {
+  auto order = learner::ParseEpochOrder(f.epoch_order);
+  auto split = learner::ParseHoldoutSplit(f.holdout_split);
+  for (const Status* st : {&task.status(), &profile.status(), &network.status(), &hidden.status(),
+                           &order.status(), &split.status()}) {
     if (!st->ok()) return *st;
   }
   if (!f.curve_key.empty()) {
@@ -135,6 +147,8 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   o.profile = *profile;
   o.network = *network;
   o.hidden = *hidden;
+  o.epoch_order = *order;
+  o.holdout_split = *split;
   MIMIC_RETURN_IF_ERROR(o.Validate());
   return o;
 }
@@ -169,6 +183,6 @@ int main(int argc, char** argv) {
     spdlog::error("event=exit error={}", LogValue(st.ToString()));
     return 1;
   }
-  spdlog::info("event=exit signal={}", ShutdownSignal());
+  spdlog::info("event=exit signal={} dataset={}", ShutdownSignal(), (*learner)->dataset_size());
   return 0;
 }

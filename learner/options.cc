@@ -57,6 +57,9 @@ Status LearnerOptions::Validate() const {
     return Status::InvalidArgument("--average-decay must be in [0, 1)");
   }
   if (average_every < 1) return Status::InvalidArgument("--average-every must be >= 1");
+  if (!(final_wait_s >= 0 && final_wait_s <= 86400)) {
+    return Status::InvalidArgument("--final-wait must be in [0, 86400] seconds");
+  }
   if (!(checkpoint_every_s >= 0)) return Status::InvalidArgument("--checkpoint-every must be >= 0");
   if (capacity > std::numeric_limits<uint32_t>::max()) {
     return Status::InvalidArgument(
@@ -103,6 +106,19 @@ Result<net::NetworkKind> ParseNetworkKind(std::string_view name) {
   if (name == "unified") return net::NetworkKind::kUnified;
   if (name == "separated") return net::NetworkKind::kSeparated;
   return Status::InvalidArgument("network '" + std::string(name) + "' is not unified or separated");
+}
+
+Result<net::EpochOrder> ParseEpochOrder(std::string_view name) {
+  if (name == "shuffled") return net::EpochOrder::kShuffled;
+  if (name == "file") return net::EpochOrder::kFile;
+  return Status::InvalidArgument("epoch order '" + std::string(name) + "' is not shuffled or file");
+}
+
+Result<net::HoldoutSplit> ParseHoldoutSplit(std::string_view name) {
+  if (name == "blocks") return net::HoldoutSplit::kBlocks;
+  if (name == "tail") return net::HoldoutSplit::kTail;
+  return Status::InvalidArgument("held-out split '" + std::string(name) +
+                                 "' is not blocks or tail");
 }
 
 Result<std::vector<int>> ParseHiddenSizes(std::string_view text) {

@@ -14,6 +14,7 @@
 #include "common/env/task.h"
 #include "common/features/feature_extractor.h"
 #include "common/net/spec.h"
+#include "common/net/trainer.h"
 #include "common/storage/file_system.h"
 #include "proto/mimic.pb.h"
 
@@ -45,6 +46,10 @@ struct LearnerOptions {
   int batch = 32;
   int threads = 2;
   double holdout = 0.1;
+  // The paper's protocol (deploy/reproduce.sh): minibatches in file order, the file's last
+  // --holdout held out (common/net/trainer.h).
+  net::EpochOrder epoch_order = net::EpochOrder::kShuffled;
+  net::HoldoutSplit holdout_split = net::HoldoutSplit::kBlocks;
   uint64_t seed = 1;
   // Learning-rate steps in epochs (TrainerOptions::lr_step_epochs, lr_gamma); 0: the paper's
   // fixed rate, under which the weights drift for as long as training lasts (docs/RESULTS.md,
@@ -60,6 +65,9 @@ struct LearnerOptions {
   int64_t average_every = 200;
   double checkpoint_every_s = 30;
   bool exit_when_done = false;    // with epochs > 0: stop after the final snapshot
+  // With exit_when_done: how long to wait, after the final snapshot is out, for a subscriber to
+  // get it (learner/training.h).
+  double final_wait_s = 30;
 
   // Ingest.
   // Tuples the in-memory dataset can hold (at most 2^32 - 1); 0: as many as memory_budget holds
@@ -100,6 +108,9 @@ struct LearnerOptions {
 
 // "unified" or "separated".
 Result<net::NetworkKind> ParseNetworkKind(std::string_view name);
+// "shuffled" | "file", and "blocks" | "tail".
+Result<net::EpochOrder> ParseEpochOrder(std::string_view name);
+Result<net::HoldoutSplit> ParseHoldoutSplit(std::string_view name);
 // "1000,512,200,64" -> {1000, 512, 200, 64}; "" -> {} (linear heads).
 Result<std::vector<int>> ParseHiddenSizes(std::string_view text);
 

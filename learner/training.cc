@@ -19,6 +19,7 @@ using Clock = std::chrono::steady_clock;
 // Minibatches per TrainSteps call: short enough that a stop request is seen within a fraction of
 // a second even for the paper's network.
 constexpr int64_t kStepsPerCall = 20;
+constexpr auto kGreetInterval = std::chrono::milliseconds(500);
 
 uint64_t UnixMs() {
   return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -87,6 +88,8 @@ Result<std::unique_ptr<Training>> Training::Create(const LearnerOptions& options
   t.seed = options.seed;
   t.epochs = options.epochs;
   t.holdout_fraction = options.holdout;
+  t.holdout_split = options.holdout_split;
+  t.epoch_order = options.epoch_order;
   t.lr_step_epochs = options.lr_step_epochs;
   t.lr_gamma = static_cast<float>(options.lr_gamma);
   t.threads = options.threads;
@@ -184,10 +187,44 @@ Status Training::Publish(bool final) {
   // PUB never blocks: a slow subscriber misses versions and keeps only the latest anyway.
   auto sent = publisher_.Send({transport::kSnapshotTopic, scratch_}, transport::Wait::kDontWait);
   if (!sent.ok()) return sent.status();
+  last_published_.swap(scratch_);
   snapshot_version_.store(version);
-  if (final) final_published_ = true;
+  if (final) {
+    final_published_ = true;
+    final_seen_ = subscribed_;
+  }
   spdlog::info("event=snapshot version={} samples_seen={} epoch={} final={} bytes={}", version,
-               trainer_->samples_seen(), trainer_->epochs_done(), final, scratch_.size());
+               trainer_->samples_seen(), trainer_->epochs_done(), final, last_published_.size());
+  return Status::Ok();
+}
+
+Status Training::GreetSubscribers() {
+  for (;;) {
+    auto received = publisher_.Recv(transport::Wait::kDontWait);
+    if (!received.ok()) return received.status();
+    if (!received->has_value()) break;
+    const std::string_view frame = (*received)->frame(0);
+    if (frame.empty()) continue;
+    if (frame[0] == 0) {  // the last subscriber of a topic left
+      subscribed_ = false;
+      continue;
+    }
+    subscribed_ = true;
+    greet_pending_ = true;
+  }
+  // At most one greeting per kGreetInterval, however many subscribe: a snapshot is megabytes, and
+  // a flood of subscriptions must not turn into a flood of sends.
+  if (!greet_pending_ || last_published_.empty()) return Status::Ok();
+  const auto now = Clock::now();
+  if (last_greet_ && now - *last_greet_ < kGreetInterval) return Status::Ok();
+  auto sent =
+      publisher_.Send({transport::kSnapshotTopic, last_published_}, transport::Wait::kDontWait);
+  if (!sent.ok()) return sent.status();
+  greet_pending_ = false;
+  last_greet_ = now;
+  if (final_published_) final_seen_ = true;
+  spdlog::info("event=subscriber_greeted version={} final={}", snapshot_version_.load(),
+               final_published_);
   return Status::Ok();
 }
 
@@ -223,7 +260,9 @@ Status Training::Run(const std::atomic<bool>& stop) {
            std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
                options_.checkpoint_every_s;
   };
+  std::optional<Clock::time_point> final_at;
   while (!stop.load()) {
+    MIMIC_RETURN_IF_ERROR(GreetSubscribers());
     if (!started) {
       if (dataset_->size() < options_.min_samples) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -236,7 +275,12 @@ Status Training::Run(const std::atomic<bool>& stop) {
     if (finished) {
       // A resumed run that had finished: its final snapshot is published once more.
       if (!final_published_) MIMIC_RETURN_IF_ERROR(Publish(/*final=*/true));
-      if (options_.exit_when_done) {
+      if (!final_at) final_at = Clock::now();
+      const double waited = std::chrono::duration<double>(Clock::now() - *final_at).count();
+      if (options_.exit_when_done && (final_seen_ || waited >= options_.final_wait_s)) {
+        if (!final_seen_) {
+          spdlog::warn("event=final_unseen waited_s={:.1f} reason=no_subscriber", waited);
+        }
         done_.store(true);
         return Status::Ok();
       }

@@ -6,6 +6,11 @@
 // written to snapshots/final.pb), and checkpoints every --checkpoint-every seconds and at each
 // epoch's end (checkpoint.pb, atomic).
 //
+// Late subscribers: the publisher is an XPUB, and every new subscription is greeted with the
+// latest snapshot at once (a last-value cache), so an evaluator that starts or restarts mid-run
+// does not wait for the next one. With exit_when_done the run ends only once the final snapshot
+// went out while someone was subscribed, or --final-wait seconds after it was published.
+//
 // Thread safety: Run is called by one thread, which owns the trainer and the publisher; Checkpoint
 // is called only when Run is not running. snapshot_version() and done() from any thread.
 #pragma once
@@ -62,6 +67,8 @@ class Training {
            std::unique_ptr<net::Trainer> trainer, transport::Socket publisher,
            std::function<CommitPoint()> commit_point);
   Status Publish(bool final);
+  // Reads the publisher's (un)subscriptions and sends the latest snapshot to each new one.
+  Status GreetSubscribers();
   // Folds the trainer's current weights into the average (exported: raw_ holds them already).
   void FoldAverage(bool exported);
   Status AppendEpochLine(const net::EpochReport& epoch);
@@ -79,6 +86,11 @@ class Training {
   net::WeightAverage average_;                   // what snapshots publish (decay 0: the raw weights)
   proto::WeightSnapshot raw_;                    // scratch: the trainer's current weights
   bool final_published_ = false;
+  std::string last_published_;  // the latest snapshot as sent, for late subscribers
+  bool subscribed_ = false;     // someone is subscribed (as far as XPUB tells)
+  bool greet_pending_ = false;  // a subscription arrived that the latest snapshot has not answered
+  std::optional<std::chrono::steady_clock::time_point> last_greet_;
+  bool final_seen_ = false;  // the final snapshot went out while someone was subscribed
   std::atomic<uint64_t> snapshot_version_{0};
   std::atomic<bool> done_{false};
   std::string scratch_;

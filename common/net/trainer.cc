@@ -141,8 +141,12 @@ float Trainer::LearningRate(uint32_t epoch) const {
   return static_cast<float>(base * std::pow(double{options_.lr_gamma}, double(steps)));
 }
 
-bool Trainer::IsHeldOut(size_t i) const {
+bool Trainer::IsHeldOut(size_t i, uint64_t size) const {
   if (options_.holdout_fraction <= 0.0) return false;
+  if (options_.holdout_split == HoldoutSplit::kTail) {
+    const auto held = static_cast<uint64_t>(options_.holdout_fraction * static_cast<double>(size));
+    return i >= size - held;
+  }
   const uint64_t block = i / static_cast<size_t>(options_.holdout_block);
   const uint64_t weyl = (block + 1) * kGoldenFraction;
   // weyl / 2^64 < fraction, in double (exact enough: 53 bits of the threshold).
@@ -152,15 +156,17 @@ bool Trainer::IsHeldOut(size_t i) const {
 Status Trainer::StartEpoch(uint64_t dataset_size) {
   order_.clear();
   for (uint64_t i = 0; i < dataset_size; ++i) {
-    if (!IsHeldOut(i)) order_.push_back(static_cast<uint32_t>(i));
+    if (!IsHeldOut(i, dataset_size)) order_.push_back(static_cast<uint32_t>(i));
   }
   if (order_.empty()) {
     return Status::FailedPrecondition("no training samples: the dataset holds " +
                                       std::to_string(dataset_size) +
                                       " samples, none outside the held-out split");
   }
-  Rng rng(Rng::DeriveSeed(options_.seed, kFirstEpochStream + epoch_));
-  rng.Shuffle(order_.data(), static_cast<int>(order_.size()));
+  if (options_.epoch_order == EpochOrder::kShuffled) {
+    Rng rng(Rng::DeriveSeed(options_.seed, kFirstEpochStream + epoch_));
+    rng.Shuffle(order_.data(), static_cast<int>(order_.size()));
+  }
   epoch_dataset_size_ = dataset_size;
   position_ = 0;
   num_batches_ = static_cast<int64_t>((order_.size() + options_.batch_size - 1) /
@@ -224,7 +230,7 @@ EpochReport Trainer::FinishEpoch() {
   report.train = Metrics::From(epoch_sums_);
   scratch_.clear();
   for (uint64_t i = 0; i < epoch_dataset_size_; ++i) {
-    if (IsHeldOut(i)) scratch_.push_back(static_cast<uint32_t>(i));
+    if (IsHeldOut(i, epoch_dataset_size_)) scratch_.push_back(static_cast<uint32_t>(i));
   }
   report.heldout = EvaluateIndices(*dataset_, scratch_.data(), scratch_.size());
   report.learning_rate = LearningRate(epoch_);
@@ -252,7 +258,7 @@ void Trainer::Diagnose() {
     const size_t in = static_cast<size_t>(dataset_->feature_size());
     float* x = workspace_.input();
     for (size_t i = 0; i < epoch_dataset_size_ && probe < options_.probe_samples; ++i) {
-      if (IsHeldOut(i)) continue;
+      if (IsHeldOut(i, epoch_dataset_size_)) continue;
       std::memcpy(x + probe * in, dataset_->features(i), in * sizeof(float));
       batch_actions_[probe] = static_cast<uint8_t>(dataset_->action(i));
       std::memcpy(batch_params_.data() + probe * kNumParams, dataset_->params(i),

@@ -4,14 +4,18 @@
 //
 // Epochs: an epoch starts when TrainSteps finds none in progress. It trains on the non-held-out
 // samples among the first dataset.size() samples present at that moment, in an order shuffled
-// from (seed, epoch number) alone; samples added later join the next epoch. The last minibatch
-// of an epoch may be short. When the epoch's last minibatch is done the trainer evaluates the
-// held-out samples of the same prefix and returns an EpochReport.
+// from (seed, epoch number) alone (EpochOrder::kFile: in dataset order, as Caffe read the paper's
+// file); samples added later join the next epoch. The last minibatch of an epoch may be short.
+// When the epoch's last minibatch is done the trainer evaluates the held-out samples of the same
+// prefix and returns an EpochReport.
 //
-// Held-out split: samples are grouped in blocks of `holdout_block` consecutive samples (about an
-// episode, so neighbouring frames do not straddle the split); block b is held out when the Weyl
-// sequence frac((b + 1) / golden ratio) < holdout_fraction. The split never changes as the
-// dataset grows, and does not depend on the seed.
+// Held-out split (HoldoutSplit::kBlocks, the default): samples are grouped in blocks of
+// `holdout_block` consecutive samples (about an episode, so neighbouring frames do not straddle
+// the split); block b is held out when the Weyl sequence frac((b + 1) / golden ratio) <
+// holdout_fraction. The split never changes as the dataset grows, and does not depend on the
+// seed. HoldoutSplit::kTail, the paper's: the last floor(holdout_fraction * n) of the n samples
+// an epoch draws from. Meant for a dataset complete before training; if it grows, samples held
+// out earlier may join training later, but a sample once trained on is never held out.
 //
 // Determinism: with the same options, dataset and binary, results are bit-identical run to run,
 // and identical on any number of threads (see network.h). A checkpoint taken at any
@@ -63,6 +67,9 @@ struct TrainerState {
   uint64_t seed = 0;                        // an epoch's order is drawn from (seed, epoch)
 };
 
+enum class EpochOrder { kShuffled, kFile };
+enum class HoldoutSplit { kBlocks, kTail };
+
 struct TrainerOptions {
   NetworkSpec network;  // default: the paper's unified network on 58 inputs
   int batch_size = 32;  // >= 1
@@ -72,7 +79,9 @@ struct TrainerOptions {
   uint64_t seed = 1;              // initial weights and every epoch's order
   int epochs = 30;                // TrainSteps reports finished after this many; 0 = no limit
   double holdout_fraction = 0.1;  // in [0, 1)
-  int holdout_block = 100;        // >= 1 consecutive samples per split unit
+  int holdout_block = 100;        // >= 1 consecutive samples per split unit (kBlocks)
+  HoldoutSplit holdout_split = HoldoutSplit::kBlocks;
+  EpochOrder epoch_order = EpochOrder::kShuffled;
   int threads = 1;                // 1 or more (2 on the paper-reproduction machine)
   int eval_batch = 256;           // minibatch of the held-out pass (forward only)
   // Learning-rate steps, Caffe's "step" policy counted in epochs: epoch e (from 0) trains at
@@ -139,7 +148,8 @@ class Trainer {
   // Forward-only metrics of samples [begin, end) of any dataset with the right feature size.
   Result<Metrics> Evaluate(const Dataset& data, size_t begin, size_t end);
   // Whether sample i belongs to the held-out split.
-  bool IsHeldOut(size_t i) const;
+  // Whether sample i is held out of an epoch that draws from the first `size` samples.
+  bool IsHeldOut(size_t i, uint64_t size) const;
 
   // The current weights. created_unix_ms is the caller's clock.
   void ExportSnapshot(uint64_t version, uint64_t created_unix_ms, proto::WeightSnapshot* out) const;
@@ -168,6 +178,8 @@ class Trainer {
   // Minibatches done and total in the current epoch (0, 0 between epochs).
   int64_t epoch_position() const { return position_; }
   int64_t epoch_batches() const { return num_batches_; }
+  // The epoch in progress's training samples, in the order they are trained.
+  const std::vector<uint32_t>& epoch_samples() const { return order_; }
 
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;

@@ -51,6 +51,8 @@ zmq::socket_type ToZmq(SocketType type) {
       return zmq::socket_type::req;
     case SocketType::kRep:
       return zmq::socket_type::rep;
+    case SocketType::kXpub:
+      return zmq::socket_type::xpub;
   }
   return zmq::socket_type::pair;
 }
@@ -222,6 +224,8 @@ const char* SocketTypeName(SocketType type) {
       return "req";
     case SocketType::kRep:
       return "rep";
+    case SocketType::kXpub:
+      return "xpub";
   }
   return "unknown";
 }
@@ -295,6 +299,7 @@ Result<Socket> Socket::Create(Context& context, SocketType type, const SocketOpt
       s.set(zmq::sockopt::router_handover, o.router_handover);
     }
     if (!o.routing_id.empty()) s.set(zmq::sockopt::routing_id, o.routing_id);
+    if (type == SocketType::kXpub) s.set(zmq::sockopt::xpub_verbose, 1);
     MIMIC_RETURN_IF_ERROR(SetCurve(s, o.curve));
     return Socket(std::move(s), type, o);
   } catch (const zmq::error_t& e) {

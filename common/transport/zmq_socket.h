@@ -69,8 +69,10 @@ struct CurveOptions {
 
 // ---- Sockets ----
 
-// kReq and kRep exist for the ZAP handler (curve.h); mimic's streams do not use them.
-enum class SocketType { kDealer, kRouter, kPub, kSub, kPush, kPull, kPair, kReq, kRep };
+// kReq and kRep exist for the ZAP handler (curve.h); mimic's streams do not use them. kXpub is
+// a PUB that also receives its subscribers' (un)subscriptions as messages (a first byte 1 or 0,
+// then the topic), every one of them (ZMQ_XPUB_VERBOSE), so it can greet a late subscriber.
+enum class SocketType { kDealer, kRouter, kPub, kSub, kPush, kPull, kPair, kReq, kRep, kXpub };
 const char* SocketTypeName(SocketType type);
 
 // Whether a send or receive may block.

@@ -4,6 +4,7 @@
 // receives them and the final one is also on disk. A restart resumes from the checkpoint.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -127,7 +128,13 @@ TEST(EndToEnd, ReplayedStreamIsTrainedOnAndSnapshotsArePublished) {
   ASSERT_TRUE(last.final());
   EXPECT_EQ(last.epoch(), 2u);
   for (size_t i = 1; i < snapshots.size(); ++i) {
-    EXPECT_GT(snapshots[i].version(), snapshots[i - 1].version());
+    // Versions go up; the one repeat allowed is the latest snapshot sent again, byte for byte,
+    // when a subscriber joins (the XPUB's greeting may reach a subscriber that had it already).
+    if (snapshots[i].version() == snapshots[i - 1].version()) {
+      EXPECT_EQ(snapshots[i].checksum(), snapshots[i - 1].checksum());
+    } else {
+      EXPECT_GT(snapshots[i].version(), snapshots[i - 1].version());
+    }
     EXPECT_GE(snapshots[i].samples_seen(), snapshots[i - 1].samples_seen());
   }
   EXPECT_GT(snapshots.size(), 2u);  // mid-epoch snapshots as well as the epochs' ends
@@ -211,6 +218,44 @@ TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
   o.exit_when_done = true;
   EXPECT_TRUE(RunUntilDone(o, 1000));
   EXPECT_TRUE(ReadSnapshotFile(dir.path() + "/snapshots/final.pb").final());
+}
+
+// A subscriber that joins after the final snapshot was published (an evaluator started late, or
+// a learner that trained faster than the evaluator connected) still gets it, at once, and an
+// --exit-when-done learner waits for that before it exits.
+TEST(EndToEnd, ALateSubscriberGetsTheFinalSnapshotAndExitWhenDoneWaitsForIt) {
+  TempDir dir;
+  LearnerOptions o = testing::FastOptions(dir.path(), 1000);
+  o.epochs = 1;
+  o.exit_when_done = true;
+  o.final_wait_s = 60;
+  auto learner = Learner::Open(o);
+  ASSERT_OK(learner);
+  Status run;
+  std::thread runner([&] { run = (*learner)->Run(); });
+  transport::Context context;
+  FakeActor actor(context, (*learner)->ingest_endpoint());
+  ASSERT_TRUE(actor.SayHello(1).accepted());
+  ASSERT_TRUE(actor.Deliver(testing::MakeBatch(1, 1, 1000)).accepted());
+  const std::string final_path = dir.path() + "/snapshots/final.pb";
+  for (int i = 0; i < 500 && !std::filesystem::exists(final_path); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(std::filesystem::exists(final_path));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE((*learner)->training_done()) << "exited before anyone had the final snapshot";
+
+  auto sub = transport::Socket::Create(context, transport::SocketType::kSub);
+  ASSERT_OK(sub);
+  ASSERT_OK(sub->Connect((*learner)->publish_endpoint()));
+  ASSERT_OK(sub->Subscribe(transport::kSnapshotTopic));
+  std::vector<proto::WeightSnapshot> got = ReceiveUntilFinal(*sub, std::chrono::seconds(20));
+  runner.join();  // the greeting done, Run returns well before final_wait_s
+  EXPECT_OK(run);
+  EXPECT_TRUE((*learner)->training_done());
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_TRUE(got[0].final());
+  EXPECT_EQ(got[0].checksum(), ReadSnapshotFile(final_path).checksum());
 }
 
 // Trains one epoch with the given --average-decay and returns (final snapshot, checkpoint).

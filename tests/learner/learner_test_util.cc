@@ -25,6 +25,7 @@ LearnerOptions FastOptions(const std::string& dir, uint64_t min_samples) {
   o.min_samples = min_samples;
   o.capacity = 1'000'000;
   o.stats_every_s = 0;
+  o.final_wait_s = 0;  // --exit-when-done runs without a subscriber exit at once
   return o;
 }
 

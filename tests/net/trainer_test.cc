@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -103,7 +104,7 @@ TEST(TrainerTest, EpochsCoverTheTrainingSplitOnceAndStopAtTheirEnd) {
   TrainerOptions o = SmallOptions();
   auto t = MakeTrainer(o, &data);
   size_t train = 0, heldout = 0;
-  for (size_t i = 0; i < data.size(); ++i) (t->IsHeldOut(i) ? heldout : train)++;
+  for (size_t i = 0; i < data.size(); ++i) (t->IsHeldOut(i, data.size()) ? heldout : train)++;
   ASSERT_GT(heldout, 0u);
 
   Result<StepReport> r = t->TrainSteps(5);
@@ -155,18 +156,54 @@ TEST(TrainerTest, HeldOutSplitIsStableContiguousAndAboutTheFraction) {
   size_t held = 0;
   const size_t n = 1000000;
   for (size_t i = 0; i < n; ++i) {
-    const bool h = t->IsHeldOut(i);
+    const bool h = t->IsHeldOut(i, n);
     held += h;
-    if (i % 100 != 0 && h != t->IsHeldOut(i - 1)) ADD_FAILURE() << "block split at " << i;
+    if (i % 100 != 0 && h != t->IsHeldOut(i - 1, n)) ADD_FAILURE() << "block split at " << i;
   }
   EXPECT_NEAR(static_cast<double>(held) / n, 0.1, 0.002);
   // Another seed, same split.
   o.seed = 99;
   auto t2 = MakeTrainer(o, &data);
-  for (size_t i = 0; i < 5000; ++i) EXPECT_EQ(t->IsHeldOut(i), t2->IsHeldOut(i));
+  for (size_t i = 0; i < 5000; ++i) EXPECT_EQ(t->IsHeldOut(i, n), t2->IsHeldOut(i, 5000));
   o.holdout_fraction = 0.0;
   auto none = MakeTrainer(o, &data);
-  for (size_t i = 0; i < 5000; ++i) EXPECT_FALSE(none->IsHeldOut(i));
+  for (size_t i = 0; i < 5000; ++i) EXPECT_FALSE(none->IsHeldOut(i, n));
+}
+
+// The paper's protocol: minibatches in file order, the last 10% of the file held out.
+TEST(TrainerTest, FileOrderAndTailSplitTrainTheFileInOrderAndHoldOutItsEnd) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 205, 11);
+  TrainerOptions o = SmallOptions();
+  o.epoch_order = EpochOrder::kFile;
+  o.holdout_split = HoldoutSplit::kTail;
+  auto t = MakeTrainer(o, &data);
+  ASSERT_OK(t->TrainSteps(1));
+  // floor(0.1 * 205) = 20 held out: samples 185..204; the rest in file order.
+  ASSERT_EQ(t->epoch_samples().size(), 185u);
+  for (uint32_t i = 0; i < 185; ++i) ASSERT_EQ(t->epoch_samples()[i], i);
+  for (size_t i = 0; i < 205; ++i) EXPECT_EQ(t->IsHeldOut(i, 205), i >= 185) << i;
+  Result<EpochReport> e1 = t->TrainEpoch();
+  ASSERT_OK(e1);
+  EXPECT_EQ(e1->heldout.samples, 20u);
+  EXPECT_EQ(e1->train.samples, 185u);
+  // The file grows: the next epoch's tail moves on, and nothing trained on is ever held out.
+  AddRandomSamples(data, 95, 12);
+  ASSERT_OK(t->TrainSteps(1));
+  ASSERT_EQ(t->epoch_samples().size(), 270u);
+  for (uint32_t i = 0; i < 270; ++i) ASSERT_EQ(t->epoch_samples()[i], i);
+  for (size_t i = 0; i < 185; ++i) EXPECT_FALSE(t->IsHeldOut(i, 300)) << i;
+
+  // Shuffled (the default) draws another order each epoch, from the seed.
+  TrainerOptions shuffled = SmallOptions();
+  shuffled.holdout_split = HoldoutSplit::kTail;
+  auto s = MakeTrainer(shuffled, &data);
+  ASSERT_OK(s->TrainSteps(1));
+  std::vector<uint32_t> first = s->epoch_samples();
+  ASSERT_EQ(first.size(), 270u);
+  EXPECT_FALSE(std::is_sorted(first.begin(), first.end()));
+  std::sort(first.begin(), first.end());
+  for (uint32_t i = 0; i < 270; ++i) ASSERT_EQ(first[i], i);
 }
 
 TEST(TrainerTest, DeterministicRunToRunAndSeedMatters) {
