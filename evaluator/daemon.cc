@@ -189,25 +189,13 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
 
   const Clock::time_point started = Clock::now();
   EvalSummary summary;
-  std::vector<TrialPath> drawn;
-  TrialPath current;
-  const auto drawing = [&] { return static_cast<int>(drawn.size()) < options_.drawn_trials; };
-  const auto note = [&](const world::WorldState& s) {
-    current.agent.push_back(s.self.pos);
-    current.ball.push_back(s.ball.pos);
-    if (s.num_opponents > 0) current.keeper.push_back(s.opponents[0].pos);
-  };
+  PathRecorder drawn(options_.drawn_trials);
   const StepObserver on_step = [&](const world::WorldState& s, const world::Action&) {
-    if (drawing()) note(s);
+    drawn.OnStep(s);
   };
   const TrialObserver on_end = [&](const world::WorldState& s, const TrialRecord& r) {
     summary.Add(r);
-    if (!drawing()) return;
-    note(s);
-    current.status = r.status;
-    current.steps = r.steps;
-    drawn.push_back(std::move(current));
-    current = TrialPath();
+    drawn.OnEnd(s, r.status, r.steps);
   };
   for (int t = 0; t < options_.trials; ++t) {
     if (stop && stop()) return Status::Unavailable("stopped during an evaluation");
@@ -231,7 +219,7 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
   SendReport(record);
   KeepIfBest(snapshot, record);
   history_.push_back(record);
-  drawn_ = std::move(drawn);
+  drawn_ = std::move(drawn.paths());
   WritePictures(snapshot);
   return record;
 }

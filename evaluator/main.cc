@@ -12,15 +12,24 @@
 #include "common/core/signals.h"
 #include "common/env/task_environment.h"
 #include "common/policies/factory.h"
+#include "common/storage/atomic_file.h"
 #include "common/transport/curve.h"
 #include "evaluator/daemon.h"
 #include "evaluator/evaluation.h"
+#include "evaluator/svg.h"
 
 using namespace mimic;
 
 namespace {
 
-int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int trials) {
+// What --once draws: the first `trials` trials into `path` (nothing when path is empty).
+struct OnceDrawing {
+  std::string path, title;
+  int trials = 5;
+};
+
+int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int trials,
+            const OnceDrawing& drawing) {
   // One policy for every trial, seeded from the first trial's policy seed (env/task.h).
   const uint64_t policy_seed = env::SeedsFor(task.seed, task.stream, 0).policy;
   auto policy = policies::MakePolicy(policy_name, policy_seed);
@@ -37,10 +46,25 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
     std::fprintf(stderr, "mimic-evaluator: %s\n", environment.status().ToString().c_str());
     return 1;
   }
-  auto summary = evaluator::RunTrials(**environment, **policy, trials);
+  evaluator::PathRecorder drawn(drawing.path.empty() ? 0 : drawing.trials);
+  auto summary = evaluator::RunTrials(
+      **environment, **policy, trials,
+      [&](const world::WorldState& s, const world::Action&) { drawn.OnStep(s); },
+      [&](const world::WorldState& s, const evaluator::TrialRecord& r) {
+        drawn.OnEnd(s, r.status, r.steps);
+      });
   if (!summary.ok()) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
     return 1;
+  }
+  if (!drawing.path.empty()) {
+    const std::string title = drawing.title.empty() ? policy_name : drawing.title;
+    if (Status st = storage::ReplaceFileAtomically(drawing.path,
+                                                   evaluator::TrialsSvg(drawn.paths(), title));
+        !st.ok()) {
+      std::fprintf(stderr, "mimic-evaluator: --svg: %s\n", st.message().c_str());
+      return 1;
+    }
   }
   std::printf("%s %s\n", summary->ToLine().c_str(), summary->ActionMixLine().c_str());
   return 0;
@@ -76,11 +100,14 @@ int main(int argc, char** argv) {
   env::TaskOptions task;  // stream: the evaluations' (env/task.h)
   evaluator::DaemonOptions daemon;
   LogOptions log{"evaluator", "", ""};
+  OnceDrawing drawing;
   std::string curve_key, learner_key;
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
   app.add_option("--policy", policy_name,
                  "--once: deterministic | stochastic | helios | mimic:PATH")
       ->capture_default_str();
+  app.add_option("--svg", drawing.path, "--once: draw the first --draw-trials trials in this SVG");
+  app.add_option("--title", drawing.title, "--once: the SVG's title (default: the policy)");
   app.add_option("--task", task_name, "empty-goal | keeper")->capture_default_str();
   app.add_option("--trials", trials, "number of trials (per snapshot in the daemon)")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--seed", task.seed, "seed of placements, simulator noise and stochastic policies")
@@ -92,7 +119,10 @@ int main(int argc, char** argv) {
   app.add_option("--reports", daemon.reports, "daemon: PUSH endpoint for EvalReports (empty: off)")->capture_default_str();
   app.add_option("--out", daemon.out_dir, "daemon: folder of evaluations.jsonl, learning_curve.svg, trials.svg")->capture_default_str();
   app.add_flag("--exit-on-final", daemon.exit_on_final, "daemon: exit 0 after evaluating a snapshot marked final");
-  app.add_option("--draw-trials", daemon.drawn_trials, "daemon: trials of each snapshot drawn in trials.svg")->capture_default_str();
+  app.add_option("--draw-trials", daemon.drawn_trials,
+                 "trials drawn: of each snapshot in trials.svg (daemon), in --svg (--once)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--evaluator-id", daemon.evaluator_id, "daemon: id in EvalReports (default: host:pid)");
   app.add_option("--curve-key", curve_key,
                  "daemon, CURVE: this evaluator's secret key file (mimic-keygen)");
@@ -113,7 +143,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   task.task = *parsed_task;
-  if (once) return RunOnce(task, policy_name, trials);
+  drawing.trials = daemon.drawn_trials;
+  if (once) return RunOnce(task, policy_name, trials, drawing);
   auto curve = transport::CurveClientOptions(curve_key, learner_key);
   if (!curve.ok()) {
     std::fprintf(stderr, "mimic-evaluator: --curve-key/--learner-key: %s\n",

@@ -179,6 +179,22 @@ std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted) {
   return out;
 }
 
+void PathRecorder::OnStep(const world::WorldState& s) {
+  if (!recording()) return;
+  current_.agent.push_back(s.self.pos);
+  current_.ball.push_back(s.ball.pos);
+  if (s.num_opponents > 0) current_.keeper.push_back(s.opponents[0].pos);
+}
+
+void PathRecorder::OnEnd(const world::WorldState& s, world::TrialStatus status, int steps) {
+  if (!recording()) return;
+  OnStep(s);
+  current_.status = status;
+  current_.steps = steps;
+  paths_.push_back(std::move(current_));
+  current_ = TrialPath();
+}
+
 std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view title) {
   // The attacking half, x in [-2, 57.5], y in [-36, 36]; 10 px per metre, y down as on the
   // soccer monitor.

@@ -12,6 +12,7 @@
 
 #include "common/core/geometry.h"
 #include "common/world/action.h"
+#include "common/world/world_state.h"
 #include "evaluator/report.h"
 
 namespace mimic::evaluator {
@@ -23,6 +24,22 @@ struct TrialPath {
   std::vector<Vec2> keeper;  // empty without a keeper
   world::TrialStatus status = world::TrialStatus::kInGame;
   int steps = 0;
+};
+
+// Collects the paths of the first `count` trials it is shown: call OnStep with the state of
+// every step and OnEnd with the terminal state (RunTrials' two observers, evaluation.h).
+class PathRecorder {
+ public:
+  explicit PathRecorder(int count) : count_(count) {}
+  void OnStep(const world::WorldState& s);
+  void OnEnd(const world::WorldState& s, world::TrialStatus status, int steps);
+  std::vector<TrialPath>& paths() { return paths_; }
+
+ private:
+  bool recording() const { return static_cast<int>(paths_.size()) < count_; }
+  int count_;
+  std::vector<TrialPath> paths_;
+  TrialPath current_;
 };
 
 // REQUIRES nothing: no records give empty axes with a note.

@@ -3,3 +3,9 @@ add_test(NAME deploy.run_local
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_local_test.sh ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.run_local PROPERTIES TIMEOUT 300)
+
+# deploy/reproduce.sh --quick: every table's rows, both protocols, two seeds (a few minutes).
+add_test(NAME deploy.reproduce_quick
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.reproduce_quick PROPERTIES TIMEOUT 900 PROCESSORS 2)
