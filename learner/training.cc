@@ -230,15 +230,21 @@ Status Training::GreetSubscribers() {
 
 Status Training::Checkpoint() {
   const auto start = Clock::now();
+  const CommitPoint point = commit_point_();
+  // Nothing new since the last one (e.g. at shutdown right after the final epoch's): a
+  // checkpoint of the separated network is 78 MB, not worth writing twice.
+  const WrittenCheckpoint now{trainer_->steps(), snapshot_version_.load(), point.records,
+                              point.bytes, point.cursors};
+  if (last_checkpoint_ && *last_checkpoint_ == now) return Status::Ok();
   net::TrainerState state;
   trainer_->SaveState(&state);
-  const CommitPoint point = commit_point_();
   proto::WeightSnapshot average;
   const bool averaged = options_.average_decay > 0 && !average_.empty();
   if (averaged) average_.Save(&average);
   const proto::Checkpoint c = MakeCheckpoint(std::move(state), point, snapshot_version_.load(),
                                              averaged ? &average : nullptr);
   MIMIC_RETURN_IF_ERROR(folder_->WriteCheckpoint(c));
+  last_checkpoint_ = now;
   spdlog::info(
       "event=checkpoint epoch={} epoch_position={} samples_seen={} dataset_records={} "
       "bytes={} ms={:.1f}",

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -82,6 +83,13 @@ class Training {
   transport::Socket publisher_;
   std::function<CommitPoint()> commit_point_;
 
+  // What the last checkpoint written holds, so that an unchanged state is not written again.
+  struct WrittenCheckpoint {
+    uint64_t steps, snapshot_version, records, bytes;
+    std::map<uint64_t, uint64_t> cursors;
+    bool operator==(const WrittenCheckpoint&) const = default;
+  };
+  std::optional<WrittenCheckpoint> last_checkpoint_;
   std::optional<net::EpochReport> last_epoch_;  // metrics carried by every snapshot
   net::WeightAverage average_;                   // what snapshots publish (decay 0: the raw weights)
   proto::WeightSnapshot raw_;                    // scratch: the trainer's current weights

@@ -18,6 +18,7 @@
 #include "learner/state_folder.h"
 #include "proto/codec.h"
 #include "tests/learner/learner_test_util.h"
+#include "tests/testing/log_capture.h"
 #include "tests/testing/status.h"
 
 namespace mimic::learner {
@@ -216,8 +217,15 @@ TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
   LearnerOptions o = testing::FastOptions(dir.path(), 1000);
   o.epochs = 1;
   o.exit_when_done = true;
+  o.checkpoint_every_s = 0;  // only at the epoch's end (and at shutdown if anything changed)
+  test::LogCapture log("learner");
   EXPECT_TRUE(RunUntilDone(o, 1000));
   EXPECT_TRUE(ReadSnapshotFile(dir.path() + "/snapshots/final.pb").final());
+  // The epoch's end wrote the checkpoint; the shutdown right after found nothing new to write.
+  int checkpoints = 0;
+  for (const std::string& line : log.Lines())
+    checkpoints += line.find("event=checkpoint ") != std::string::npos;
+  EXPECT_EQ(checkpoints, 1) << log.Text();
 }
 
 // A subscriber that joins after the final snapshot was published (an evaluator started late, or
