@@ -245,5 +245,15 @@ for ((seed = 1; seed <= seeds; ++seed)); do
 done
 
 python3 deploy/reproduce_tables.py "$run_dir"
-say "tables in $run_dir/tables.md (and table1.csv, table2.csv, table3.csv, figure5-*.svg); wall time of this invocation $SECONDS s"
+# The epochs of the main network under both protocols (seed 1): held-out losses, the goal rate of
+# each epoch's last snapshot, the drift of the weights (bench/learner/epoch_curves.py).
+curves=()
+for protocol in paper mimic; do
+  d="$run_dir/rows/$(row_name "$protocol" UNI STO N 1000,512,200,64 1)"
+  [[ -f "$d/row.json" ]] && curves+=("$protocol=$d")
+done
+if (( ${#curves[@]} )); then
+  python3 bench/learner/epoch_curves.py --svg "$run_dir/curves.svg" "${curves[@]}" >"$run_dir/curves.md"
+fi
+say "tables in $run_dir/tables.md (and table1.csv, table2.csv, table3.csv, figure5-*.svg, curves.md, curves.svg); wall time of this invocation $SECONDS s"
 (( failures == 0 )) || { say "$failures job(s) failed; their rows are missing from the tables"; exit 1; }

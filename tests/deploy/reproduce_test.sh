@@ -41,7 +41,7 @@ done
 run=(deploy/reproduce.sh --quick --no-build --build-dir "$build" --base-port "$port" --run-dir "$work/run")
 "${run[@]}" >"$work/first.log" 2>&1 || fail "reproduce.sh --quick exited with $?"
 out="$work/run"
-for f in tables.md table1.csv table2.csv table3.csv figure5-paper.svg figure5-mimic.svg config.json; do
+for f in tables.md table1.csv table2.csv table3.csv figure5-paper.svg figure5-mimic.svg curves.md curves.svg config.json; do
   [[ -s "$out/$f" ]] || fail "the run left no $f"
 done
 # 2 protocols x 2 seeds x 10 networks/tasks/teachers.
