@@ -130,8 +130,8 @@ std::string Panel(const std::vector<EvalRecord>& records, double top, std::strin
   return out;
 }
 
-// Figure colours for up to eight trials (then they repeat).
-constexpr const char* kTrialColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+// Figure colours for up to eight trials (then they repeat); none of them green, the field is.
+constexpr const char* kTrialColours[] = {"#1f77b4", "#d62728", "#f5c400", "#9467bd",
                                          "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 std::string_view Outcome(world::TrialStatus s) {
