@@ -228,6 +228,19 @@ TEST(EndToEnd, ExitsWhenDoneAfterTheFinalSnapshot) {
   EXPECT_EQ(checkpoints, 1) << log.Text();
 }
 
+// Delivers `samples` tuples as actor 1 and waits (up to 10 s) for `path` to appear, e.g. the
+// final snapshot of a one-epoch run.
+bool DeliverAndAwaitFile(transport::Context& context, Learner& learner, int samples,
+                         const std::string& path) {
+  FakeActor actor(context, learner.ingest_endpoint());
+  if (!actor.SayHello(1).accepted()) return false;
+  if (!actor.Deliver(testing::MakeBatch(1, 1, samples)).accepted()) return false;
+  for (int i = 0; i < 500 && !std::filesystem::exists(path); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return std::filesystem::exists(path);
+}
+
 // A subscriber that joins after the final snapshot was published (an evaluator started late, or
 // a learner that trained faster than the evaluator connected) still gets it, at once, and an
 // --exit-when-done learner waits for that before it exits.
@@ -242,14 +255,8 @@ TEST(EndToEnd, ALateSubscriberGetsTheFinalSnapshotAndExitWhenDoneWaitsForIt) {
   Status run;
   std::thread runner([&] { run = (*learner)->Run(); });
   transport::Context context;
-  FakeActor actor(context, (*learner)->ingest_endpoint());
-  ASSERT_TRUE(actor.SayHello(1).accepted());
-  ASSERT_TRUE(actor.Deliver(testing::MakeBatch(1, 1, 1000)).accepted());
   const std::string final_path = dir.path() + "/snapshots/final.pb";
-  for (int i = 0; i < 500 && !std::filesystem::exists(final_path); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_TRUE(std::filesystem::exists(final_path));
+  ASSERT_TRUE(DeliverAndAwaitFile(context, **learner, 1000, final_path));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_FALSE((*learner)->training_done()) << "exited before anyone had the final snapshot";
 
@@ -264,6 +271,43 @@ TEST(EndToEnd, ALateSubscriberGetsTheFinalSnapshotAndExitWhenDoneWaitsForIt) {
   ASSERT_EQ(got.size(), 1u);
   EXPECT_TRUE(got[0].final());
   EXPECT_EQ(got[0].checksum(), ReadSnapshotFile(final_path).checksum());
+}
+
+// Ten subscribers within 400 ms get the latest snapshot from at most two greetings (one at once,
+// one for those that came within its 500 ms), not ten: subscribing must not multiply the sends.
+TEST(EndToEnd, TenSubscribersWithinHalfASecondAreGreetedByAtMostTwoSends) {
+  TempDir dir;
+  LearnerOptions o = testing::FastOptions(dir.path(), 1000);
+  o.epochs = 1;
+  test::LogCapture log("learner");
+  auto learner = Learner::Open(o);
+  ASSERT_OK(learner);
+  (*learner)->Start();
+  transport::Context context;
+  const std::string final_path = dir.path() + "/snapshots/final.pb";
+  ASSERT_TRUE(DeliverAndAwaitFile(context, **learner, 1000, final_path));
+  std::vector<transport::Socket> subs;
+  for (int i = 0; i < 10; ++i) {
+    auto sub = transport::Socket::Create(context, transport::SocketType::kSub);
+    ASSERT_OK(sub);
+    ASSERT_OK(sub->Connect((*learner)->publish_endpoint()));
+    ASSERT_OK(sub->Subscribe(transport::kSnapshotTopic));
+    subs.push_back(std::move(*sub));
+    // One a poll of the training thread (every 50 ms once finished), all within 500 ms.
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  }
+  for (transport::Socket& sub : subs) {
+    std::vector<proto::WeightSnapshot> got = ReceiveUntilFinal(sub, std::chrono::seconds(10));
+    ASSERT_FALSE(got.empty()) << "a subscriber was never greeted";
+    EXPECT_TRUE(got.back().final());
+  }
+  EXPECT_OK((*learner)->Stop());
+  int greetings = 0;
+  for (const std::string& line : log.Lines()) {
+    greetings += line.find("event=subscriber_greeted") != std::string::npos;
+  }
+  EXPECT_GE(greetings, 1);
+  EXPECT_LE(greetings, 2) << log.Text();
 }
 
 // Trains one epoch with the given --average-decay and returns (final snapshot, checkpoint).
