@@ -473,7 +473,9 @@ TEST(Actor, ConnectingBeyondLoopbackWithoutCurveLogsAWarning) {
     ASSERT_OK(delivery);
     const std::string text = capture.Text();
     EXPECT_EQ(text.find("event=insecure_connect") != std::string::npos, warned) << text;
-    if (warned) EXPECT_NE(text.find("endpoint=" + endpoint), std::string::npos) << text;
+    if (warned) {
+      EXPECT_NE(text.find("endpoint=" + endpoint), std::string::npos) << text;
+    }
   }
 }
 
