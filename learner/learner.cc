@@ -108,11 +108,10 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
       l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
       ingest.expect.feature_size,
       options.network == net::NetworkKind::kUnified ? "unified" : "separated", options.epochs,
-      options.epoch_order == net::EpochOrder::kFile ? "file" : "shuffled",
-      options.holdout_split == net::HoldoutSplit::kTail ? "tail" : "blocks", options.min_samples,
-      l->dataset_->capacity(), capacity_source, BytesPerTuple(ingest.expect.feature_size),
-      options.session_timeout_s, options.sequence_window, *last_assigned,
-      l->authenticator_ ? "on" : "off");
+      EpochOrderName(options.epoch_order), HoldoutSplitName(options.holdout_split),
+      options.min_samples, l->dataset_->capacity(), capacity_source,
+      BytesPerTuple(ingest.expect.feature_size), options.session_timeout_s, options.sequence_window,
+      *last_assigned, l->authenticator_ ? "on" : "off");
   if (l->authenticator_) {
     spdlog::info("event=curve allowed_actors={} allowed_evaluators={}",
                  options.curve_actor_keys.size(), options.curve_evaluator_keys.size());

@@ -108,15 +108,25 @@ Result<net::NetworkKind> ParseNetworkKind(std::string_view name) {
   return Status::InvalidArgument("network '" + std::string(name) + "' is not unified or separated");
 }
 
+const char* EpochOrderName(net::EpochOrder order) {
+  return order == net::EpochOrder::kFile ? "file" : "shuffled";
+}
+
+const char* HoldoutSplitName(net::HoldoutSplit split) {
+  return split == net::HoldoutSplit::kTail ? "tail" : "blocks";
+}
+
 Result<net::EpochOrder> ParseEpochOrder(std::string_view name) {
-  if (name == "shuffled") return net::EpochOrder::kShuffled;
-  if (name == "file") return net::EpochOrder::kFile;
+  for (net::EpochOrder order : {net::EpochOrder::kShuffled, net::EpochOrder::kFile}) {
+    if (name == EpochOrderName(order)) return order;
+  }
   return Status::InvalidArgument("epoch order '" + std::string(name) + "' is not shuffled or file");
 }
 
 Result<net::HoldoutSplit> ParseHoldoutSplit(std::string_view name) {
-  if (name == "blocks") return net::HoldoutSplit::kBlocks;
-  if (name == "tail") return net::HoldoutSplit::kTail;
+  for (net::HoldoutSplit split : {net::HoldoutSplit::kBlocks, net::HoldoutSplit::kTail}) {
+    if (name == HoldoutSplitName(split)) return split;
+  }
   return Status::InvalidArgument("held-out split '" + std::string(name) +
                                  "' is not blocks or tail");
 }

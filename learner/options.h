@@ -108,9 +108,11 @@ struct LearnerOptions {
 
 // "unified" or "separated".
 Result<net::NetworkKind> ParseNetworkKind(std::string_view name);
-// "shuffled" | "file", and "blocks" | "tail".
+// "shuffled" | "file", and "blocks" | "tail"; the Name functions give them back.
 Result<net::EpochOrder> ParseEpochOrder(std::string_view name);
 Result<net::HoldoutSplit> ParseHoldoutSplit(std::string_view name);
+const char* EpochOrderName(net::EpochOrder order);
+const char* HoldoutSplitName(net::HoldoutSplit split);
 // "1000,512,200,64" -> {1000, 512, 200, 64}; "" -> {} (linear heads).
 Result<std::vector<int>> ParseHiddenSizes(std::string_view text);
 

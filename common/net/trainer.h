@@ -147,7 +147,6 @@ class Trainer {
 
   // Forward-only metrics of samples [begin, end) of any dataset with the right feature size.
   Result<Metrics> Evaluate(const Dataset& data, size_t begin, size_t end);
-  // Whether sample i belongs to the held-out split.
   // Whether sample i is held out of an epoch that draws from the first `size` samples.
   bool IsHeldOut(size_t i, uint64_t size) const;
 
