@@ -1,4 +1,5 @@
-# Shared by tests/run.sh and deploy/run-local.sh: install missing Debian packages, configure, build.
+# Shared by tests/run.sh, deploy/run-local.sh and deploy/reproduce.sh: install missing Debian
+# packages, configure, build.
 # Sourced, not run.
 
 mimic_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -35,4 +36,12 @@ mimic_build() {
   local dir="$1"; shift
   cmake -S "$mimic_root" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
   cmake --build "$dir" -j "$(nproc)"
+}
+
+# mimic_build_daemons BUILD_DIR: mimic_build, but a folder configured for the first time leaves the
+# tests and benchmarks out (tests/run.sh turns them on in the same folder later).
+mimic_build_daemons() {
+  local dir="$1" extra=()
+  [[ -f "$dir/CMakeCache.txt" ]] || extra=(-DMIMIC_BUILD_TESTS=OFF -DMIMIC_BUILD_BENCHMARKS=OFF)
+  mimic_build "$dir" "${extra[@]}"
 }

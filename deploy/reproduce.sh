@@ -96,9 +96,7 @@ want_table() { [[ ",$tables," == *",$1,"* ]]; }
 mimic_install_packages deploy/debian-packages.txt
 if (( build )); then
   echo "reproduce: building (Release) in $build_dir ..."
-  extra=()
-  [[ -f "$build_dir/CMakeCache.txt" ]] || extra=(-DMIMIC_BUILD_TESTS=OFF -DMIMIC_BUILD_BENCHMARKS=OFF)
-  mimic_build "$build_dir" "${extra[@]}" >/dev/null
+  mimic_build_daemons "$build_dir" >/dev/null
 fi
 build_dir="$(cd "$build_dir" && pwd)"
 evaluator_bin="$build_dir/evaluator/mimic-evaluator"

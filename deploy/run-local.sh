@@ -112,10 +112,7 @@ mimic_install_packages deploy/debian-packages.txt
 if (( build )); then
   echo "run-local: building (Release) in $build_dir ..."
   build_s=$SECONDS
-  # A first build leaves the tests and benchmarks out (tests/run.sh turns them on in the same folder).
-  extra=()
-  [[ -f "$build_dir/CMakeCache.txt" ]] || extra=(-DMIMIC_BUILD_TESTS=OFF -DMIMIC_BUILD_BENCHMARKS=OFF)
-  mimic_build "$build_dir" "${extra[@]}" >/dev/null
+  mimic_build_daemons "$build_dir" >/dev/null
   echo "run-local: built in $((SECONDS - build_s)) s"
 fi
 bin="$build_dir"

@@ -6,6 +6,7 @@
 #
 # Usage: tests/deploy/reproduce_test.sh BUILD_DIR     (from the repository root)
 set -euo pipefail
+source "$(dirname "$0")/ports.sh"
 build="$1"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -26,16 +27,8 @@ for bad in "--protocols paper,best" "--tables 4" "--seeds two" "--sto-teacher he
 done
 [[ ! -e "$work/bad" ]] || fail "a refused invocation made its run folder"
 
-# Two jobs of three ports each, below the ephemeral range, that nobody listens on.
-port=""
-for _ in $(seq 1 50); do
-  p=$((20000 + RANDOM % 12000))
-  busy=0
-  for q in $(seq "$p" $((p + 5))); do
-    if (exec 3<>"/dev/tcp/127.0.0.1/$q") 2>/dev/null; then busy=1; fi
-  done
-  (( busy )) || { port=$p; break; }
-done
+# Two jobs of three free ports each.
+port=$(free_ports 6)
 [[ -n "$port" ]] || fail "no free ports"
 
 run=(deploy/reproduce.sh --quick --no-build --build-dir "$build" --base-port "$port" --run-dir "$work/run")

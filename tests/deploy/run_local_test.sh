@@ -6,22 +6,14 @@
 #
 # Usage: tests/deploy/run_local_test.sh BUILD_DIR     (from the repository root)
 set -euo pipefail
+source "$(dirname "$0")/ports.sh"
 build="$1"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -n 20 "$f" >&2; done; exit 1; }
 
-# Three consecutive ports nobody listens on, below the kernel's ephemeral range (32768 and up on
-# Linux), where the other tests' "port 0" binds land while this one runs.
-port=""
-for _ in $(seq 1 50); do
-  p=$((20000 + RANDOM % 12000))
-  busy=0
-  for q in "$p" $((p + 1)) $((p + 2)); do
-    if (exec 3<>"/dev/tcp/127.0.0.1/$q") 2>/dev/null; then busy=1; fi
-  done
-  (( busy )) || { port=$p; break; }
-done
+# Three consecutive free ports (learner ingest, snapshots, reports).
+port=$(free_ports 3)
 [[ -n "$port" ]] || fail "no free ports"
 
 run=(deploy/run-local.sh --no-build --build-dir "$build" --actors 1 --trials 40 --epochs 1
