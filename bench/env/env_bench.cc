@@ -11,6 +11,8 @@
 //   mimic             empty goal, mimic policy with the paper's network (58-1000-512-200-64-10),
 //                     random weights: the inference cost per step
 //   mimic-keeper      keeper task, mimic policy with the paper's network on 66 features
+//   mimic-bf16, mimic-bf16-keeper   the same with the weights in bfloat16 (net::Bf16InferenceNet),
+//                     what a DAgger actor acts with
 // With --server, the stochastic case is also played against that server over UDP (mimic-server or
 // rcssserver in synch mode), the peer an actor would otherwise use.
 //
@@ -47,12 +49,13 @@ using bench::LoadAverage;
 struct Case {
   std::string name;
   env::Task task;
-  std::string policy;  // "deterministic" | "stochastic" | "mimic"
+  std::string policy;  // "deterministic" | "stochastic" | "mimic" | "mimic-bf16"
   bool features = true;
 };
 
 // The paper's unified network (Gaussian weights, std 0.01) on the task's features.
-Result<std::unique_ptr<world::Policy>> PaperMimicPolicy(env::Task task, uint64_t seed) {
+Result<std::unique_ptr<world::Policy>> PaperMimicPolicy(env::Task task, uint64_t seed,
+                                                        policies::MimicPrecision precision) {
   const int opponents = task == env::Task::kKeeper ? 1 : 0;
   net::NetworkSpec spec = net::NetworkSpec::Unified(58 + 8 * opponents, {1000, 512, 200, 64});
   spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
@@ -63,7 +66,7 @@ Result<std::unique_ptr<world::Policy>> PaperMimicPolicy(env::Task task, uint64_t
   net->InitGaussian(0.01f, rng);
   proto::WeightSnapshot snapshot;
   net::WriteSnapshot(*net, {}, &snapshot);
-  auto policy = policies::MakeMimicPolicy(snapshot);
+  auto policy = policies::MakeMimicPolicy(snapshot, precision);
   if (!policy.ok()) return policy.status();
   return std::unique_ptr<world::Policy>(std::move(*policy));
 }
@@ -113,8 +116,11 @@ Result<Figure> RunCase(const Case& c, const std::string& server, uint64_t seed, 
                        int repeats) {
   std::unique_ptr<world::Policy> keeper;
   if (c.task == env::Task::kKeeper) keeper = policies::MakeKeeper(Rng::DeriveSeed(seed, 3));
-  auto policy = c.policy == "mimic" ? PaperMimicPolicy(c.task, Rng::DeriveSeed(seed, 4))
-                                    : policies::MakePolicy(c.policy, Rng::DeriveSeed(seed, 2));
+  const bool mimic = c.policy == "mimic" || c.policy == "mimic-bf16";
+  auto policy = mimic ? PaperMimicPolicy(c.task, Rng::DeriveSeed(seed, 4),
+                                         c.policy == "mimic" ? policies::MimicPrecision::kExact
+                                                             : policies::MimicPrecision::kBf16)
+                      : policies::MakePolicy(c.policy, Rng::DeriveSeed(seed, 2));
   if (!policy.ok()) return policy.status();
 
   env::TrialConfig trial;
@@ -168,7 +174,9 @@ int Main(int argc, char** argv) {
   double seconds = 3.0;
   int repeats = 3;
   uint64_t seed = 1;
-  std::string cases_arg = "stochastic,stochastic-bare,deterministic,keeper,mimic,mimic-keeper";
+  std::string cases_arg =
+      "stochastic,stochastic-bare,deterministic,keeper,mimic,mimic-keeper,mimic-bf16,"
+      "mimic-bf16-keeper";
   std::string server;
   app.add_option("--seconds", seconds, "timed seconds per repeat")->capture_default_str();
   app.add_option("--repeats", repeats, "repeats per case")->check(CLI::PositiveNumber)->capture_default_str();
@@ -184,6 +192,8 @@ int Main(int argc, char** argv) {
       {"keeper", env::Task::kKeeper, "stochastic"},
       {"mimic", env::Task::kEmptyGoal, "mimic"},
       {"mimic-keeper", env::Task::kKeeper, "mimic"},
+      {"mimic-bf16", env::Task::kEmptyGoal, "mimic-bf16"},
+      {"mimic-bf16-keeper", env::Task::kKeeper, "mimic-bf16"},
   };
   std::vector<std::pair<Case, std::string>> runs;  // case, server
   std::stringstream list(cases_arg);

@@ -18,14 +18,16 @@
 #endif
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include "bench/load_average.h"
 #include "CLI/CLI.hpp"
+#include "bench/load_average.h"
 #include "common/core/rng.h"
 #include "common/net/adadelta.h"
+#include "common/net/bf16_inference.h"
 #include "common/net/gemm.h"
 #include "common/net/inference.h"
 #include "common/net/loss.h"
@@ -131,7 +133,9 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
   return f;
 }
 
-// Single-state inference calls per second (InferenceNet::Act, one thread), and batch-64 samples/s.
+// Single-state inference, one thread: InferenceNet::Act (exact) and Bf16InferenceNet::Act (weights
+// in bfloat16) in calls per second and microseconds, batch-64 samples/s, and how often the two pick
+// a different action on Gaussian states (weights ~ N(0, 1/fan-in), so the logits are not all ~0).
 void BenchInference(NetworkKind kind) {
   const NetworkSpec spec = kind == NetworkKind::kUnified
                                ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
@@ -139,18 +143,21 @@ void BenchInference(NetworkKind kind) {
   Result<Network> net = Network::Create(spec);
   if (!net.ok()) std::abort();
   Rng rng(3);
-  net->InitGaussian(0.01f, rng);
+  net->InitGaussian(0.03f, rng);
+  Bf16InferenceNet fast(*net);
   InferenceNet inf = InferenceNet::FromNetwork(std::move(*net), {}, 64);
   std::vector<float> x(58 * 64);
   for (float& v : x) v = static_cast<float>(Gaussian(rng));
   std::vector<Decision> out(64);
-  auto rate = [&](int batch) {
+  auto rate = [&](int batch, bool bf16) {
     int calls = 0;
     const double start = Now();
     double now = start;
     while (now - start < 1.0) {
       for (int i = 0; i < 50; ++i) {
-        if (batch == 1) {
+        if (bf16) {
+          out[0] = fast.Act(x.data() + 58 * (i % 64));
+        } else if (batch == 1) {
           out[0] = inf.Act(x.data() + 58 * (i % 64));
         } else {
           inf.ActBatch(x.data(), batch, out.data());
@@ -161,8 +168,27 @@ void BenchInference(NetworkKind kind) {
     }
     return calls * batch / (now - start);
   };
-  std::printf("inference network=%s threads=1 act_per_s=%.0f batch64_samples_per_s=%.0f\n",
-              kind == NetworkKind::kUnified ? "unified" : "separated", rate(1), rate(64));
+  int differ = 0;
+  double max_param_diff = 0;
+  constexpr int kStates = 2000;
+  std::vector<float> s(58);
+  for (int i = 0; i < kStates; ++i) {
+    for (float& v : s) v = std::clamp(static_cast<float>(Gaussian(rng)) * 0.5f, -1.0f, 1.0f);
+    const Decision a = inf.Act(s.data()), b = fast.Act(s.data());
+    if (a.action != b.action) ++differ;
+    for (int j = 0; j < kNumParams; ++j) {
+      max_param_diff =
+          std::max(max_param_diff, static_cast<double>(std::fabs(a.params[j] - b.params[j])));
+    }
+  }
+  const double exact = rate(1, false), bf16 = rate(1, true), batch64 = rate(64, false);
+  std::printf(
+      "inference network=%s threads=1 act_per_s=%.0f act_us=%.2f bf16_act_per_s=%.0f "
+      "bf16_act_us=%.2f bf16_speedup=%.1f bf16_kernel=%s bf16_action_differs=%.4f "
+      "bf16_max_param_diff=%.3g batch64_samples_per_s=%.0f\n",
+      kind == NetworkKind::kUnified ? "unified" : "separated", exact, 1e6 / exact, bf16, 1e6 / bf16,
+      bf16 / exact, Bf16InferenceNet::Kernel(), static_cast<double>(differ) / kStates,
+      max_param_diff, batch64);
 }
 
 // CPU microseconds per call of each phase of a step, one thread (thread CPU time, so a busy

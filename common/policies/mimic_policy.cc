@@ -40,14 +40,27 @@ Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec) {
   return f;
 }
 
-MimicPolicy::MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet net)
+std::optional<MimicPrecision> MimicPrecisionFromName(std::string_view name) {
+  if (name == "exact") return MimicPrecision::kExact;
+  if (name == "bf16") return MimicPrecision::kBf16;
+  return std::nullopt;
+}
+
+std::string_view MimicPrecisionName(MimicPrecision precision) {
+  return precision == MimicPrecision::kBf16 ? "bf16" : "exact";
+}
+
+MimicPolicy::MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet net,
+                         MimicPrecision precision)
     : extractor_(spec),
       net_(std::move(net)),
-      features_(static_cast<size_t>(extractor_.size()), 0.0f) {}
+      features_(static_cast<size_t>(extractor_.size()), 0.0f) {
+  if (precision == MimicPrecision::kBf16) fast_.emplace(net_.network());
+}
 
 world::Action MimicPolicy::Act(const world::WorldState& state) {
   extractor_.Extract(state, features_.data());
-  const net::Decision d = net_.Act(features_.data());
+  const net::Decision d = fast_ ? fast_->Act(features_.data()) : net_.Act(features_.data());
   world::Action a;
   a.type = d.action;
   // Only the chosen action's slots are carried (world::Action's convention: the others are 0).
@@ -57,7 +70,8 @@ world::Action MimicPolicy::Act(const world::WorldState& state) {
   return a;
 }
 
-Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot& snapshot) {
+Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot& snapshot,
+                                                     MimicPrecision precision) {
   if (!snapshot.has_architecture()) return Status::InvalidArgument("snapshot: no architecture");
   // The architecture alone decides the features, before any tensor is read.
   Result<net::NetworkSpec> spec = net::SpecFromArchitecture(snapshot.architecture());
@@ -67,11 +81,12 @@ Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot
   Result<net::InferenceNet> inference =
       net::InferenceNet::FromSnapshot(snapshot, fspec->Size(), /*max_batch=*/1);
   if (!inference.ok()) return inference.status();
-  return std::make_unique<MimicPolicy>(*fspec, std::move(*inference));
+  return std::make_unique<MimicPolicy>(*fspec, std::move(*inference), precision);
 }
 
 Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path,
-                                                       storage::FileSystem* fs) {
+                                                       storage::FileSystem* fs,
+                                                       MimicPrecision precision) {
   Result<std::string> bytes = storage::ReadFileToString(fs, path);
   if (bytes.status().code() == Status::Code::kNotFound) {
     return Status::NotFound(path + ": no such snapshot file");
@@ -79,7 +94,7 @@ Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path,
   if (!bytes.ok()) return bytes.status();
   Result<proto::WeightSnapshot> snapshot = net::ParseSnapshot(*bytes);
   if (!snapshot.ok()) return WithPath(path, snapshot.status());
-  Result<std::unique_ptr<MimicPolicy>> policy = MakeMimicPolicy(*snapshot);
+  Result<std::unique_ptr<MimicPolicy>> policy = MakeMimicPolicy(*snapshot, precision);
   if (!policy.ok()) return WithPath(path, policy.status());
   return std::unique_ptr<world::Policy>(std::move(*policy));
 }

@@ -7,19 +7,27 @@
 //   MakeMimicPolicy(snapshot)  an in-memory proto::WeightSnapshot, e.g. one received over ZeroMQ
 //                              by the evaluator daemon or a DAgger actor
 //   LoadMimicPolicy(path)      a file holding one serialized WeightSnapshot, e.g. the learner's
-//                              snapshots/latest.pb (what `--policy mimic:PATH` loads)
+//                              snapshots/latest.pb (what `--policy mimic:PATH` loads, and
+//                              `mimic-bf16:PATH` with MimicPrecision::kBf16)
 // Both validate everything first: a missing, truncated or corrupt snapshot, or one whose network
 // does not take the number of features its architecture's profile gives, comes back as a Status.
+//
+// Precision: kExact plays InferenceNet (the trained float32 network, bit for bit what Forward
+// computes); kBf16 plays net::Bf16InferenceNet (weights rounded to bfloat16, about 8 times
+// faster on one state, for actors that act every cycle; see bf16_inference.h).
 //
 // Thread safety: one instance per thread (Act uses the instance's scratch).
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/core/status.h"
 #include "common/features/feature_extractor.h"
+#include "common/net/bf16_inference.h"
 #include "common/net/inference.h"
 #include "common/storage/file_system.h"
 #include "common/world/policy.h"
@@ -35,11 +43,18 @@ namespace mimic::policies {
 // counts out of range, or an input size that differs from the profile's feature count.
 Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec);
 
+enum class MimicPrecision { kExact, kBf16 };
+
+// "exact" or "bf16"; nullopt for anything else.
+std::optional<MimicPrecision> MimicPrecisionFromName(std::string_view name);
+std::string_view MimicPrecisionName(MimicPrecision precision);
+
 class MimicPolicy final : public world::Policy {
  public:
   // REQUIRES: net.input_size() == features::FeatureExtractor(spec).size() (MakeMimicPolicy
   // checks it for a snapshot from outside).
-  MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet net);
+  MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet net,
+              MimicPrecision precision = MimicPrecision::kExact);
 
   world::Action Act(const world::WorldState& state) override;
   std::string_view name() const override { return "mimic"; }
@@ -49,20 +64,26 @@ class MimicPolicy final : public world::Policy {
   const net::SnapshotInfo& info() const { return net_.info(); }
   // The features of the last Act (for logs and tests).
   const std::vector<float>& last_features() const { return features_; }
+  MimicPrecision precision() const {
+    return fast_ ? MimicPrecision::kBf16 : MimicPrecision::kExact;
+  }
 
  private:
   features::FeatureExtractor extractor_;
   net::InferenceNet net_;
+  std::optional<net::Bf16InferenceNet> fast_;  // with kBf16
   std::vector<float> features_;
 };
 
 // The mimic policy of an in-memory snapshot. Errors: InvalidArgument / Corruption from
 // net::ReadSnapshot, InvalidArgument when the architecture's feature profile does not fit.
-Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot& snapshot);
+Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(
+    const proto::WeightSnapshot& snapshot, MimicPrecision precision = MimicPrecision::kExact);
 
 // The mimic policy of a snapshot file. Errors name the path: NotFound / IoError when it cannot be
 // read, Corruption when the bytes are not a WeightSnapshot, then as MakeMimicPolicy.
 Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(
-    const std::string& path, storage::FileSystem* fs = storage::FileSystem::Default());
+    const std::string& path, storage::FileSystem* fs = storage::FileSystem::Default(),
+    MimicPrecision precision = MimicPrecision::kExact);
 
 }  // namespace mimic::policies

@@ -1,0 +1,77 @@
+// Fast single-state inference: the network with its weights rounded to bfloat16 and everything
+// else in float32, for actors that act with a mimic every cycle (DAgger) and evaluators.
+//
+// Why: at batch 1 a forward pass is a chain of matrix-vector products, bound by reading the
+// weights, not by arithmetic. The paper's unified network holds 2.7 MB of float32 weights, more
+// than a core's L2 on the machines this runs on (1-2 MB), so the exact path (InferenceNet) streams
+// them from L3 at every call (about 80 us). Rounded to bfloat16 they take 1.4 MB, stay in L2
+// between calls, and are widened to float32 by one shift or mask per 16 values.
+//
+// Arithmetic: each unit is one float32 fused multiply-add chain over its inputs in order, from +0,
+// then + bias, then leaky ReLU; the inputs and activations stay float32. The AVX-512, AVX2 and
+// scalar kernels give the same bits (std::fma is exact), so a policy acts the same on any CPU.
+// It is not InferenceNet's result: a weight moves by at most 2^-8 of itself (round to nearest
+// even), and docs/BENCHMARKS.md measures how often the chosen action differs.
+//
+// Layout: per layer, blocks of 32 units; in a block, input p's 32 weights sit in 16 32-bit words,
+// word k holding unit k in its low half and unit 16 + k in its high half. A shift left by 16
+// gives units 0-15 as float32 and a mask gives units 16-31 (AVX2: the same for 8 words at a time).
+//
+// Thread safety: Act uses the instance's scratch: one instance per thread.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/net/buffer.h"
+#include "common/net/inference.h"
+#include "common/net/network.h"
+
+namespace mimic::net {
+
+// Round to nearest even, NaN kept a NaN.
+uint16_t ToBf16(float value);
+float FromBf16(uint16_t value);
+
+class Bf16InferenceNet {
+ public:
+  explicit Bf16InferenceNet(const Network& network);
+
+  int input_size() const { return input_size_; }
+  // The kernel compiled in: "avx512", "avx2" or "scalar".
+  static const char* Kernel();
+
+  // features: input_size() floats.
+  Decision Act(const float* features);
+  // The raw outputs (4 logits, then 6 unclamped parameters) of one state: kNumOutputs floats.
+  void Outputs(const float* features, float* out);
+  // The same with the portable scalar kernel (tests compare the two bit for bit).
+  void OutputsScalar(const float* features, float* out);
+
+ private:
+  struct Layer {
+    int in = 0, out = 0, blocks = 0;
+    bool hidden = true;
+    size_t weights = 0;  // offset in weights_ (uint16 units) of block 0
+    size_t bias = 0;     // offset in bias_ (blocks * 32 floats, zero padded)
+  };
+  struct Tower {
+    std::vector<Layer> layers;
+    int output_offset = 0;
+    float slope = 0.01f;
+  };
+  template <bool kScalar>
+  void Run(const float* features, float* out);
+
+  int input_size_ = 0;
+  std::vector<Tower> towers_;
+  // The bfloat16 words live in a float buffer for its 64-byte alignment; they are only ever
+  // read and written as uint16_t.
+  uint16_t* weights() { return reinterpret_cast<uint16_t*>(weight_words_.data()); }
+  FloatBuffer weight_words_;
+  FloatBuffer bias_;     // blocks * 32 per layer, zero padded
+  FloatBuffer scratch_;  // two activation vectors
+  size_t scratch_stride_ = 0;
+};
+
+}  // namespace mimic::net
