@@ -11,6 +11,7 @@
 #include "common/env/proto_enums.h"
 #include "common/policies/mimic_policy.h"
 #include "common/storage/atomic_file.h"
+#include "common/transport/snapshot_feed.h"
 #include "proto/codec.h"
 
 namespace mimic::evaluator {
@@ -21,8 +22,6 @@ using Clock = std::chrono::steady_clock;
 
 // Snapshots are megabytes: hold only a few in the socket; the learner's PUB buffers the rest.
 constexpr int kSnapshotQueue = 16;
-// Messages taken per NextSnapshot at most, so a flood cannot keep the evaluator from playing.
-constexpr int kMaxDrain = 1000;
 
 bool WorthLogging(uint64_t count) { return count <= 10 || count % 1000 == 0; }
 
@@ -70,21 +69,9 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
     return Status::IoError("cannot create --out " + o.out_dir + ": " + made.message());
   }
 
-  auto endpoint = transport::ResolveEndpoint(o.snapshots);
-  if (!endpoint.ok()) return endpoint.status();
-  if (o.curve.role == transport::CurveOptions::Role::kNone &&
-      !transport::IsLoopbackOnly(*endpoint)) {
-    spdlog::warn("event=insecure_connect endpoint={} curve=off risk={}", *endpoint,
-                 LogValue("whoever answers there chooses the snapshots this evaluator plays"));
-  }
-  transport::SocketOptions sub;
-  sub.recv_hwm = kSnapshotQueue;
-  sub.curve = o.curve;
-  auto snapshots = transport::Socket::Create(context, transport::SocketType::kSub, sub);
-  if (!snapshots.ok()) return snapshots.status();
-  MIMIC_RETURN_IF_ERROR(snapshots->Subscribe(transport::kSnapshotTopic));
-  MIMIC_RETURN_IF_ERROR(snapshots->Connect(*endpoint));
-  d->snapshots_.emplace(std::move(*snapshots));
+  auto feed = transport::SnapshotFeed::Connect(context, o.snapshots, o.curve, kSnapshotQueue);
+  if (!feed.ok()) return feed.status();
+  d->snapshots_.emplace(std::move(*feed));
 
   if (!o.reports.empty()) {
     auto reports_endpoint = transport::ResolveEndpoint(o.reports);
@@ -114,9 +101,10 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
   spdlog::info(
       "event=start snapshots={} reports={} task={} trials={} seed={} server={} out={} "
       "history={} curve={}",
-      *endpoint, o.reports.empty() ? "off" : o.reports, env::TaskName(o.environment.task), o.trials,
-      o.environment.seed, o.environment.server.empty() ? "embedded" : o.environment.server,
-      o.out_dir, d->history_.size(), curve ? "on" : "off");
+      d->snapshots_->endpoint(), o.reports.empty() ? "off" : o.reports,
+      env::TaskName(o.environment.task), o.trials, o.environment.seed,
+      o.environment.server.empty() ? "embedded" : o.environment.server, o.out_dir,
+      d->history_.size(), curve ? "on" : "off");
   return d;
 }
 
@@ -129,36 +117,18 @@ void Daemon::CountGarbage(const std::string& reason) {
 
 Result<std::optional<proto::WeightSnapshot>> Daemon::NextSnapshot(milliseconds wait) {
   transport::Poller poller;
-  poller.Add(*snapshots_);
+  poller.Add(snapshots_->socket());
   if (options_.wake_on_shutdown && !ShutdownRequested()) poller.AddFd(ShutdownFd());
   auto ready = poller.Wait(wait);
   if (!ready.ok()) return ready.status();
 
-  std::optional<proto::WeightSnapshot> newest;
-  proto::WeightSnapshot candidate;
-  for (int i = 0; i < kMaxDrain; ++i) {
-    auto received = snapshots_->Recv(transport::Wait::kDontWait);
-    if (!received.ok()) {
-      if (received.status().code() != Status::Code::kInvalidArgument) return received.status();
-      CountGarbage(received.status().message());  // oversized or too many frames: dropped
-      continue;
-    }
-    if (!received->has_value()) break;
-    const transport::Message& m = **received;
-    if (m.size() != 2 || m.frame(0) != transport::kSnapshotTopic) {
-      CountGarbage("not a [snapshot, WeightSnapshot] message (" + std::to_string(m.size()) +
-                   " frames)");
-      continue;
-    }
-    if (Status st = proto::DecodeInto(m.frame(1), &candidate); !st.ok()) {
-      CountGarbage(st.message());
-      continue;
-    }
-    ++counters_.received;
-    if (newest) ++counters_.superseded;
-    newest = std::move(candidate);
-    candidate = proto::WeightSnapshot();
-  }
+  const uint64_t received_before = snapshots_->counters().received;
+  auto taken = snapshots_->TakeNewest([this](const std::string& reason) { CountGarbage(reason); });
+  if (!taken.ok()) return taken.status();
+  std::optional<proto::WeightSnapshot>& newest = *taken;
+  const uint64_t received = snapshots_->counters().received - received_before;
+  counters_.received += received;
+  if (received > 1) counters_.superseded += received - 1;
   if (newest && last_evaluated_ &&
       *last_evaluated_ == std::make_pair(newest->version(), newest->checksum())) {
     ++counters_.repeats;

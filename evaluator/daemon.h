@@ -25,6 +25,7 @@
 #include "common/core/status.h"
 #include "common/env/task_environment.h"
 #include "common/storage/file_system.h"
+#include "common/transport/snapshot_feed.h"
 #include "common/transport/zmq_socket.h"
 #include "common/world/policy.h"
 #include "evaluator/report.h"
@@ -109,7 +110,7 @@ class Daemon {
 
   DaemonOptions options_;
   storage::FileSystem* fs_;
-  std::optional<transport::Socket> snapshots_;
+  std::optional<transport::SnapshotFeed> snapshots_;
   std::optional<transport::Socket> reports_;
   // Made at the first evaluation and kept (with --server: one connection for all of them).
   std::unique_ptr<env::TaskEnvironment> environment_;
