@@ -639,6 +639,11 @@ void Ingest::SendReplies() {
     ack.set_dataset_size(log_->record_count());
     ack.set_session_id(r.session_id);
     ack.set_session_ended(r.session_ended);
+    if (options_.dagger.on() && options_.dagger_round) {
+      const uint32_t round = options_.dagger_round();
+      ack.set_dagger_round(round);
+      ack.set_round_collect_until(options_.dagger.CollectUntil(round));
+    }
     if (r.hello) {
       ack.set_session_timeout_ms(static_cast<uint32_t>(
           std::chrono::duration_cast<std::chrono::milliseconds>(sessions_.options().timeout)

@@ -26,6 +26,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -38,6 +39,7 @@
 #include "common/net/dataset.h"
 #include "common/storage/dataset_log.h"
 #include "common/transport/zmq_socket.h"
+#include "learner/dagger_schedule.h"
 #include "learner/sessions.h"
 #include "learner/state_folder.h"
 #include "learner/validation.h"
@@ -53,6 +55,10 @@ struct IngestOptions {
   int max_group_batches = 256;           // batches staged before a commit, at most
   uint64_t max_group_bytes = 8u << 20;   // staged bytes that end a drain early
   double stats_every_s = 5;              // event=ingest lines; 0: none
+  // DAgger: the schedule and the round being collected (the training thread's), told in every
+  // Ack so actors know when a round's collection ends. Off when dagger.on() is false.
+  DaggerSchedule dagger;
+  std::function<uint32_t()> dagger_round;
 };
 
 struct IngestCounters {

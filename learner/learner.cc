@@ -88,6 +88,9 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   ingest.max_message_bytes = options.max_message_bytes;
   ingest.max_group_batches = options.max_group_batches;
   ingest.stats_every_s = options.stats_every_s;
+  ingest.dagger = options.Dagger();
+  Learner* self = l.get();
+  ingest.dagger_round = [self] { return self->training_ ? self->training_->dagger_round() : 0; };
   l->ingest_ = std::make_unique<Ingest>(ingest, l->folder_.get(), l->log_.get(), l->dataset_.get(),
                                         std::move(state), std::move(*sockets.router),
                                         std::move(sockets.reports));

@@ -82,6 +82,14 @@ void AddFlags(CLI::App& app, Flags* f) {
          "--final-wait", o.final_wait_s,
          "with --exit-when-done: seconds to wait for a subscriber to get the final snapshot")
       ->capture_default_str();
+  app.add_option("--dagger-rounds", o.dagger_rounds,
+                 "DAgger rounds after behaviour cloning (--epochs); 0: imitation alone")
+      ->capture_default_str();
+  app.add_option("--round-tuples", o.round_tuples, "with --dagger-rounds: new tuples per round")
+      ->capture_default_str();
+  app.add_option("--round-epochs", o.round_epochs,
+                 "with --dagger-rounds: epochs over the aggregate per round")
+      ->capture_default_str();
   app.add_option("--capacity", o.capacity,
                  "tuples the in-memory dataset can hold (0: what --memory-budget holds)")
       ->capture_default_str();

@@ -29,6 +29,16 @@ net::NetworkSpec LearnerOptions::Network() const {
   return spec;
 }
 
+DaggerSchedule LearnerOptions::Dagger() const {
+  DaggerSchedule d;
+  d.rounds = dagger_rounds;
+  d.first_tuples = min_samples;
+  d.round_tuples = round_tuples;
+  d.bc_epochs = epochs;
+  d.round_epochs = round_epochs;
+  return d;
+}
+
 Status LearnerOptions::Validate() const {
   if (dir.empty()) return Status::InvalidArgument("--dir is required");
   if (ingest_endpoint.empty()) return Status::InvalidArgument("--ingest must not be empty");
@@ -57,6 +67,15 @@ Status LearnerOptions::Validate() const {
     return Status::InvalidArgument("--average-decay must be in [0, 1)");
   }
   if (average_every < 1) return Status::InvalidArgument("--average-every must be >= 1");
+  if (dagger_rounds < 0 || dagger_rounds > 1000) {
+    return Status::InvalidArgument("--dagger-rounds must be in [0, 1000]");
+  }
+  if (dagger_rounds > 0) {
+    if (epochs < 1) return Status::InvalidArgument("--dagger-rounds needs --epochs >= 1");
+    if (round_epochs < 1) return Status::InvalidArgument("--round-epochs must be >= 1");
+    if (round_tuples < 1) return Status::InvalidArgument("--round-tuples must be >= 1");
+    if (min_samples < 1) return Status::InvalidArgument("--dagger-rounds needs --min-samples >= 1");
+  }
   if (!(final_wait_s >= 0 && final_wait_s <= 86400)) {
     return Status::InvalidArgument("--final-wait must be in [0, 86400] seconds");
   }

@@ -16,6 +16,7 @@
 #include "common/net/spec.h"
 #include "common/net/trainer.h"
 #include "common/storage/file_system.h"
+#include "learner/dagger_schedule.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::learner {
@@ -68,6 +69,12 @@ struct LearnerOptions {
   // With exit_when_done: how long to wait, after the final snapshot is out, for a subscriber to
   // get it (learner/training.h).
   double final_wait_s = 30;
+  // DAgger (learner/dagger_schedule.h): rounds after behaviour cloning (0: off), new tuples per
+  // round, epochs per round (--epochs is then behaviour cloning's). Each round restarts the
+  // learning-rate steps.
+  int dagger_rounds = 0;
+  uint64_t round_tuples = 20000;
+  int round_epochs = 3;
 
   // Ingest.
   // Tuples the in-memory dataset can hold (at most 2^32 - 1); 0: as many as memory_budget holds
@@ -96,6 +103,7 @@ struct LearnerOptions {
 
   // The feature layout the inputs follow (teammates and opponents follow from the task).
   features::FeatureSpec Features() const;
+  DaggerSchedule Dagger() const;
   // The network the trainer builds, carrying the profile and player counts to snapshots.
   net::NetworkSpec Network() const;
   proto::FeatureProfile ProtoProfile() const;

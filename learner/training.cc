@@ -86,7 +86,13 @@ Result<std::unique_ptr<Training>> Training::Create(const LearnerOptions& options
   t.network = options.Network();
   t.batch_size = options.batch;
   t.seed = options.seed;
-  t.epochs = options.epochs;
+  const DaggerSchedule dagger = options.Dagger();
+  t.epochs = dagger.on() ? dagger.total_epochs() : options.epochs;
+  if (dagger.on()) {
+    // Each round trains its aggregate from the top of the learning-rate schedule.
+    t.lr_restart_first = dagger.bc_epochs;
+    t.lr_restart_every = dagger.round_epochs;
+  }
   t.holdout_fraction = options.holdout;
   t.holdout_split = options.holdout_split;
   t.epoch_order = options.epoch_order;
@@ -119,6 +125,8 @@ Status Training::Resume(const std::optional<proto::Checkpoint>& maybe_checkpoint
     MIMIC_RETURN_IF_ERROR(average_.Restore(checkpoint.average()));
   }
   snapshot_version_.store(checkpoint.snapshot_version());
+  if (options_.Dagger().on())
+    dagger_round_.store(options_.Dagger().RoundOf(trainer_->epochs_done()));
   MIMIC_RETURN_IF_ERROR(TrimTrainLog(trainer_->epochs_done()));
   spdlog::info("event=checkpoint_restored epoch={} epoch_position={} samples_seen={} "
                "snapshot_version={} dataset_records={}",
@@ -181,6 +189,12 @@ Status Training::Publish(bool final) {
     last_epoch_->heldout.ToProto(snapshot.mutable_heldout());
   }
   snapshot.set_final(final);
+  const DaggerSchedule dagger = options_.Dagger();
+  if (dagger.on()) {
+    const uint32_t round = dagger.RoundOf(trainer_->epochs_done());
+    snapshot.set_dagger_round(round);
+    snapshot.set_round_collect_until(dagger.CollectUntil(round));
+  }
   MIMIC_RETURN_IF_ERROR(proto::Encode(snapshot, &scratch_));
   // Files first: a subscriber told about version N can always read it from latest.pb.
   MIMIC_RETURN_IF_ERROR(folder_->WriteSnapshot(scratch_, final));
@@ -193,8 +207,10 @@ Status Training::Publish(bool final) {
     final_published_ = true;
     final_seen_ = subscribed_;
   }
-  spdlog::info("event=snapshot version={} samples_seen={} epoch={} final={} bytes={}", version,
-               trainer_->samples_seen(), trainer_->epochs_done(), final, last_published_.size());
+  spdlog::info(
+      "event=snapshot version={} samples_seen={} epoch={} final={} bytes={} dagger_round={}",
+      version, trainer_->samples_seen(), trainer_->epochs_done(), final, last_published_.size(),
+      snapshot.dagger_round());
   return Status::Ok();
 }
 
@@ -267,6 +283,8 @@ Status Training::Run(const std::atomic<bool>& stop) {
                options_.checkpoint_every_s;
   };
   std::optional<Clock::time_point> final_at;
+  const DaggerSchedule dagger = options_.Dagger();
+  int64_t logged_round_wait = -1;  // the round whose wait was logged
   while (!stop.load()) {
     MIMIC_RETURN_IF_ERROR(GreetSubscribers());
     if (!started) {
@@ -297,7 +315,33 @@ Status Training::Run(const std::atomic<bool>& stop) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;
     }
-    const int64_t steps = std::min(kStepsPerCall, options_.snapshot_every - since_snapshot);
+    if (dagger.on() && !trainer_->in_epoch()) {
+      // DAgger: a round's epochs start once its tuples are in (the actors collect meanwhile).
+      const uint32_t round = dagger.RoundOf(trainer_->epochs_done());
+      dagger_round_.store(round);
+      const uint64_t until = dagger.CollectUntil(round);
+      if (dataset_->size() < until) {
+        if (logged_round_wait != round) {
+          spdlog::info("event=round_wait round={} dataset={} until={}", round, dataset_->size(),
+                       until);
+          logged_round_wait = round;
+        }
+        if (checkpoint_due()) {
+          MIMIC_RETURN_IF_ERROR(Checkpoint());
+          last_checkpoint = Clock::now();
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      if (logged_round_wait == round) {
+        spdlog::info("event=round_start round={} dataset={} epochs_done={}", round,
+                     dataset_->size(), trainer_->epochs_done());
+        logged_round_wait = -1;
+      }
+    }
+    const int64_t steps = dagger.on()
+                              ? kStepsPerCall
+                              : std::min(kStepsPerCall, options_.snapshot_every - since_snapshot);
     Result<net::StepReport> r = trainer_->TrainSteps(std::max<int64_t>(steps, 1));
     if (!r.ok()) {
       if (r.status().code() != Status::Code::kFailedPrecondition) return r.status();
@@ -311,7 +355,12 @@ Status Training::Run(const std::atomic<bool>& stop) {
     }
     since_snapshot += r->steps;
     finished = r->finished;
-    const bool publish = r->epoch_done || since_snapshot >= options_.snapshot_every;
+    // DAgger: one snapshot per round, the policy the next round collects with.
+    const bool round_done =
+        dagger.on() && r->epoch_done &&
+        dagger.RoundOf(trainer_->epochs_done()) != dagger.RoundOf(trainer_->epochs_done() - 1);
+    const bool publish =
+        dagger.on() ? round_done : r->epoch_done || since_snapshot >= options_.snapshot_every;
     // Publish folds the weights it exports anyway; fold here only between snapshots.
     if (!publish && options_.average_decay > 0 &&
         trainer_->steps() >= average_.step() + static_cast<uint64_t>(options_.average_every)) {
@@ -327,6 +376,12 @@ Status Training::Run(const std::atomic<bool>& stop) {
           "heldout_accuracy={:.4f}",
           e.epoch, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
           e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy);
+    }
+    if (round_done) {
+      const uint32_t next = dagger.RoundOf(trainer_->epochs_done());
+      spdlog::info("event=round_done round={} dataset={} epochs_done={} samples_seen={}", next - 1,
+                   dataset_->size(), trainer_->epochs_done(), trainer_->samples_seen());
+      dagger_round_.store(next);
     }
     if (publish) {
       MIMIC_RETURN_IF_ERROR(Publish(/*final=*/fixed_epochs && finished && r->epoch_done));

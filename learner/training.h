@@ -6,6 +6,10 @@
 // written to snapshots/final.pb), and checkpoints every --checkpoint-every seconds and at each
 // epoch's end (checkpoint.pb, atomic).
 //
+// DAgger (--dagger-rounds, dagger_schedule.h): each round's epochs wait until the dataset holds
+// the round's tuples (event=round_wait), and one snapshot goes out per round, after its last
+// epoch (event=round_done), carrying the round it collects; --snapshot-every is not used.
+//
 // Late subscribers: the publisher is an XPUB, and every new subscription is greeted with the
 // latest snapshot at once (a last-value cache), so an evaluator that starts or restarts mid-run
 // does not wait for the next one. With exit_when_done the run ends only once the final snapshot
@@ -60,6 +64,8 @@ class Training {
   Status Checkpoint();
 
   uint64_t snapshot_version() const { return snapshot_version_.load(); }
+  // DAgger: the round being collected or trained (DaggerSchedule::RoundOf); 0 otherwise.
+  uint32_t dagger_round() const { return dagger_round_.load(); }
   bool done() const { return done_.load(); }
   const net::Trainer& trainer() const { return *trainer_; }
 
@@ -100,6 +106,7 @@ class Training {
   std::optional<std::chrono::steady_clock::time_point> last_greet_;
   bool final_seen_ = false;  // the final snapshot went out while someone was subscribed
   std::atomic<uint64_t> snapshot_version_{0};
+  std::atomic<uint32_t> dagger_round_{0};
   std::atomic<bool> done_{false};
   std::string scratch_;
 };

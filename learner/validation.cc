@@ -100,6 +100,15 @@ std::optional<Refusal> CheckBatch(const proto::TransitionBatch& batch, const Exp
                                           "]"};
       }
     }
+    // DAgger's fields: a known executor, and a mimic step names the snapshot that played it.
+    if (!proto::Executor_IsValid(t.executor())) {
+      return Refusal{"executor", at + ".executor is " + std::to_string(t.executor()) +
+                                     "; 0 (teacher) or 1 (mimic)"};
+    }
+    if (t.executor() == proto::EXECUTOR_MIMIC && t.acting_version() == 0) {
+      return Refusal{"acting_version",
+                     at + " was executed by the mimic but names no snapshot (acting_version 0)"};
+    }
     if (t.actor_id() != batch.actor_id()) {
       return Refusal{"actor_mismatch", at + ".actor_id is " + std::to_string(t.actor_id()) +
                                            "; the batch's is " + std::to_string(batch.actor_id())};

@@ -37,8 +37,8 @@ inline constexpr size_t kMaxHelloHostBytes = 255;
 std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations& expect);
 
 // Every transition: exactly feature_size finite features in [-1, 1], the profile (where set),
-// an action in [0, 4), exactly 6 finite parameters within world::kParamRanges, the batch's actor
-// id. The batch: sequence >= 1.
+// an action in [0, 4), exactly 6 finite parameters within world::kParamRanges, a known executor
+// (a mimic step with its acting_version), the batch's actor id. The batch: sequence >= 1.
 std::optional<Refusal> CheckBatch(const proto::TransitionBatch& batch, const Expectations& expect);
 
 }  // namespace mimic::learner

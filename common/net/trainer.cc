@@ -45,6 +45,9 @@ Status CheckOptions(const TrainerOptions& o) {
   }
   if (o.holdout_block < 1) return Status::InvalidArgument("holdout block must be >= 1");
   if (o.lr_step_epochs < 0) return Status::InvalidArgument("lr step epochs must be >= 0");
+  if (o.lr_restart_first < 0 || o.lr_restart_every < 0) {
+    return Status::InvalidArgument("lr restart epochs must be >= 0");
+  }
   if (!(o.lr_gamma > 0.0f && o.lr_gamma <= 1.0f)) {
     return Status::InvalidArgument("lr gamma must be in (0, 1]");
   }
@@ -137,6 +140,10 @@ Trainer::Trainer(const TrainerOptions& options, const Dataset* dataset, Network 
 float Trainer::LearningRate(uint32_t epoch) const {
   const float base = options_.adadelta.learning_rate;
   if (options_.lr_step_epochs <= 0) return base;
+  if (options_.lr_restart_every > 0 && epoch >= static_cast<uint32_t>(options_.lr_restart_first)) {
+    epoch = (epoch - static_cast<uint32_t>(options_.lr_restart_first)) %
+            static_cast<uint32_t>(options_.lr_restart_every);
+  }
   const uint32_t steps = epoch / static_cast<uint32_t>(options_.lr_step_epochs);
   return static_cast<float>(base * std::pow(double{options_.lr_gamma}, double(steps)));
 }

@@ -88,6 +88,11 @@ struct TrainerOptions {
   // adadelta.learning_rate * lr_gamma^floor(e / lr_step_epochs). 0: the paper's fixed rate.
   int lr_step_epochs = 0;  // >= 0
   float lr_gamma = 0.1f;   // in (0, 1]
+  // Warm restarts of that schedule (DAgger rounds, learner/dagger_schedule.h): from epoch
+  // lr_restart_first on, every lr_restart_every epochs the step count starts again from 0.
+  // 0: no restarts.
+  int lr_restart_first = 0;  // >= 0
+  int lr_restart_every = 0;  // >= 0
   // Training samples (the first ones outside the held-out split, the same every epoch) whose
   // per-head gradients EpochReport::tensors measures; 0 skips those two norms.
   int probe_samples = 256;  // in [0, eval_batch]

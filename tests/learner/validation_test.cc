@@ -65,6 +65,20 @@ TEST(CheckBatch, RefusesActionsOutsideTheLearnedFour) {
   EXPECT_EQ(ReasonOf(b), "action_range");
 }
 
+TEST(CheckBatch, RefusesAnUnknownExecutorAndAMimicStepWithoutItsSnapshot) {
+  auto b = MakeBatch(1, 1, 3);
+  b.mutable_transitions(1)->set_executor(proto::EXECUTOR_MIMIC);
+  b.mutable_transitions(1)->set_acting_version(4);
+  b.mutable_transitions(1)->set_dagger_round(2);
+  EXPECT_EQ(ReasonOf(b), "accepted");
+  b.mutable_transitions(1)->set_acting_version(0);
+  EXPECT_EQ(ReasonOf(b), "acting_version");
+  b.mutable_transitions(1)->set_acting_version(4);
+  b.mutable_transitions(2)->set_executor(static_cast<proto::Executor>(7));
+  EXPECT_EQ(ReasonOf(b), "executor");
+  EXPECT_NE(CheckBatch(b, kExpect)->detail.find("transitions[2].executor is 7"), std::string::npos);
+}
+
 TEST(CheckBatch, RefusesMissingOrExtraParams) {
   auto b = MakeBatch(1, 1, 3);
   b.mutable_transitions(0)->add_params(0);

@@ -294,6 +294,28 @@ TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
   EXPECT_EQ(OptimizerBytes(*resumed), OptimizerBytes(*straight));
 }
 
+TEST(TrainerTest, WarmRestartsStartTheStepsAgainEveryRound) {
+  Dataset data(kFeatures, 1000);
+  AddRandomSamples(data, 100, 3);
+  TrainerOptions o = SmallOptions();
+  o.epochs = 8;
+  o.lr_step_epochs = 1;
+  o.lr_gamma = 0.5f;
+  o.lr_restart_first = 3;  // DAgger: 3 epochs of behaviour cloning, then rounds of 2
+  o.lr_restart_every = 2;
+  auto t = MakeTrainer(o, &data);
+  std::vector<float> rates;
+  for (int e = 0; e < 8; ++e) {
+    Result<EpochReport> r = t->TrainEpoch();
+    ASSERT_OK(r);
+    rates.push_back(r->learning_rate);
+  }
+  EXPECT_EQ(rates, (std::vector<float>{1.0f, 0.5f, 0.25f, 1.0f, 0.5f, 1.0f, 0.5f, 1.0f}));
+  TrainerOptions bad = SmallOptions();
+  bad.lr_restart_every = -1;
+  EXPECT_EQ(Trainer::Create(bad, &data).status().code(), Status::Code::kInvalidArgument);
+}
+
 TEST(TrainerTest, LearningRateStepsEveryNEpochsAndResumesBitExactly) {
   Dataset data(kFeatures, 1000);
   AddRandomSamples(data, 250, 7);
