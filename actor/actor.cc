@@ -2,9 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <utility>
 
 #include "actor/hello.h"
+#include "common/core/logging.h"
+#include "common/env/task.h"
 
 namespace mimic::actor {
 
@@ -24,7 +27,20 @@ Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
     return Status::InvalidArgument(
         "a record-only actor needs --actor-id: without a learner nobody assigns one");
   }
+  const DaggerOptions& dagger = options.dagger;
+  if (!(dagger.beta_p >= 0 && dagger.beta_p <= 1)) {
+    return Status::InvalidArgument("--beta-p must be in [0, 1]");
+  }
+  if (!dagger.snapshots.empty() && options.learner.empty()) {
+    return Status::InvalidArgument(
+        "--mimic-from needs --learner (DAgger's rounds are the learner's)");
+  }
   std::unique_ptr<Actor> actor(new Actor(options));
+  if (!dagger.snapshots.empty()) {
+    auto feed = transport::SnapshotFeed::Connect(context, dagger.snapshots, options.delivery.curve);
+    if (!feed.ok()) return feed.status();
+    actor->feed_.emplace(std::move(*feed));
+  }
   if (!options.learner.empty()) {
     DeliveryOptions d = options.delivery;
     d.endpoint = options.learner;
@@ -79,8 +95,79 @@ bool Actor::TrialsPlayed() const {
          collector_->next_trial_id() >= options_.trials;
 }
 
+bool Actor::NoMoreTrials() const {
+  return TrialsPlayed() || (final_seen_ && !collector_->in_trial());
+}
+
 bool Actor::done() const {
-  return TrialsPlayed() && batcher_.empty() && (!delivery_ || delivery_->idle());
+  return NoMoreTrials() && batcher_.empty() && (!delivery_ || delivery_->idle());
+}
+
+Status Actor::TakeSnapshots() {
+  auto taken = feed_->TakeNewest([](const std::string& reason) {
+    spdlog::warn("event=snapshot_garbage reason={}", LogValue(reason));
+  });
+  if (!taken.ok()) return taken.status();
+  if (!*taken) return Status::Ok();
+  const proto::WeightSnapshot& snapshot = **taken;
+  if (snapshot.final()) final_seen_ = true;
+  // A DAgger learner (one that says where rounds end) numbers its rounds: a round-0 snapshot is
+  // behaviour cloning still training, and the teacher collects round 0 alone; each later round's
+  // first snapshot is that round's mimic. From a plain learner every newer snapshot plays, as
+  // round 1.
+  const bool rounds = snapshot.round_collect_until() > 0;
+  if (rounds && snapshot.dagger_round() == 0) return Status::Ok();
+  const uint32_t round = rounds ? snapshot.dagger_round() : 1;
+  if (snapshot.version() <= mimic_version_ ||
+      (rounds && mimic_version_ > 0 && round <= mimic_round_)) {
+    return Status::Ok();
+  }
+  auto policy = policies::MakeMimicPolicy(snapshot, options_.dagger.precision);
+  Status bad;
+  if (!policy.ok()) {
+    bad = policy.status();
+  } else if (!((*policy)->feature_spec() ==
+               env::FeatureSpecOf(options_.collect.task, options_.collect.profile))) {
+    bad = Status::InvalidArgument(
+        "snapshot takes " + std::to_string((*policy)->feature_spec().Size()) +
+        " features; this actor's task gives " + std::to_string(collector_->feature_size()));
+  }
+  if (!bad.ok()) {
+    ++bad_snapshots_;
+    spdlog::warn("event=bad_snapshot version={} bad_snapshots={} reason={}", snapshot.version(),
+                 bad_snapshots_, LogValue(bad.ToString()));
+    return Status::Ok();
+  }
+  MimicMix mix;
+  mix.policy = std::move(*policy);
+  mix.version = snapshot.version();
+  mix.round = round;
+  mix.beta = std::pow(options_.dagger.beta_p, static_cast<double>(round));
+  mix.per_trial = options_.dagger.per_trial;
+  mimic_version_ = mix.version;
+  mimic_round_ = round;
+  mimic_collect_until_ = snapshot.round_collect_until();
+  spdlog::info(
+      "event=mimic version={} round={} beta={:.4f} per_trial={} precision={} collect_until={} "
+      "final={}",
+      mix.version, round, mix.beta, mix.per_trial,
+      policies::MimicPrecisionName(options_.dagger.precision), mimic_collect_until_,
+      snapshot.final());
+  collector_->SetMimic(std::move(mix));
+  return Status::Ok();
+}
+
+bool Actor::RoundCollected() const {
+  if (!delivery_) return false;
+  const LearnerView& view = delivery_->learner_view();
+  if (view.round_collect_until == 0) return false;  // not a DAgger learner: no rounds to keep
+  // The round this actor collects: its mimic's, or behaviour cloning's (0) before any.
+  const uint32_t round = mimic_version_ > 0 ? mimic_round_ : 0;
+  if (view.dagger_round > round) return true;  // the learner is ahead: wait for its snapshot
+  const uint64_t until = mimic_version_ > 0 ? mimic_collect_until_ : view.round_collect_until;
+  const uint64_t projected =
+      view.dataset_size + delivery_->queued_transitions() + batcher_.transitions();
+  return projected >= until;
 }
 
 Status Actor::Hand(proto::TransitionBatch batch) {
@@ -92,6 +179,7 @@ Status Actor::Hand(proto::TransitionBatch batch) {
 
 Status Actor::Turn(int cycles, milliseconds wait) {
   bool paused = false;
+  if (feed_) MIMIC_RETURN_IF_ERROR(TakeSnapshots());
   for (int i = 0; i < cycles; ++i) {
     if (batcher_.full()) {
       if (!Room()) {
@@ -100,10 +188,25 @@ Status Actor::Turn(int cycles, milliseconds wait) {
       }
       MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
     }
-    if (TrialsPlayed()) break;
+    if (NoMoreTrials()) break;
+    if (feed_ && !collector_->in_trial()) {
+      const bool collected = RoundCollected() || final_seen_;
+      if (collected != waiting_for_round_) {
+        spdlog::info("event={} round={} dataset={} queued_tuples={}",
+                     collected ? "round_collected" : "round_open", mimic_round_,
+                     delivery_->learner_view().dataset_size, delivery_->queued_transitions());
+        waiting_for_round_ = collected;
+      }
+      if (collected) {
+        paused = true;
+        // The round's last tuples go now: the learner waits for them.
+        if (!batcher_.empty() && Room()) MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
+        break;
+      }
+    }
     MIMIC_RETURN_IF_ERROR(collector_->Step(batcher_));
   }
-  const bool over = TrialsPlayed();
+  const bool over = NoMoreTrials();
   if (over && !batcher_.empty() && Room()) MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
   if (delivery_) return delivery_->Pump(paused || over ? wait : milliseconds(0));
   return Status::Ok();
@@ -136,10 +239,11 @@ void Actor::LogStats(double seconds) {
   spdlog::info(
       "event=stats trials={} trials_per_s={:.2f} tuples={} tuples_per_s={:.1f} acked={} "
       "batches={} queued={} resent={} duplicates={} refused={} reconnects={} garbage={} "
-      "skipped={} clamped={} next_trial_id={}",
+      "skipped={} clamped={} next_trial_id={} mimic_version={} mimic_round={} mimic_steps={}",
       c.trials, trials_per_s, c.transitions, tuples_per_s, d.acked_transitions, batches_,
       delivery_ ? delivery_->queued() : 0, d.resent, d.duplicates, d.refused, d.reconnects,
-      d.garbage, c.skipped, c.clamped, collector_->next_trial_id());
+      d.garbage, c.skipped, c.clamped, collector_->next_trial_id(), mimic_version_, mimic_round_,
+      c.mimic_steps);
 }
 
 Status Actor::Run(const StopFn& stop) {

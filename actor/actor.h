@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "actor/batcher.h"
@@ -23,9 +24,22 @@
 #include "actor/delivery.h"
 #include "actor/recorded_stream.h"
 #include "common/core/status.h"
+#include "common/transport/snapshot_feed.h"
 #include "common/transport/zmq_socket.h"
 
 namespace mimic::actor {
+
+// DAgger (issue 12; docs/SERVICE.md "DAgger"): the actor subscribes to the learner's snapshots and
+// plays each trial with the newest round's mimic beside the teacher (collector.h MimicMix), with
+// beta_i = beta_p^i in round i. Under a learner run with --dagger-rounds it starts trials only
+// while the round's collection is open (Ack.round_collect_until), so each round's tuples come
+// from that round's snapshot, and it is done once the final snapshot is out.
+struct DaggerOptions {
+  std::string snapshots;   // the learner's snapshot (XPUB) endpoint; empty: the teacher alone
+  double beta_p = 0.5;     // in [0, 1]
+  bool per_trial = false;  // one teacher-or-mimic draw per trial instead of per step
+  policies::MimicPrecision precision = policies::MimicPrecision::kBf16;
+};
 
 struct ActorOptions {
   CollectorOptions collect;                      // collect.actor_id 0: assigned by the learner
@@ -41,6 +55,7 @@ struct ActorOptions {
   DeliveryOptions delivery;
   // The file system under the record file (null: POSIX).
   storage::FileSystem* file_system = nullptr;
+  DaggerOptions dagger;
 };
 
 class Actor {
@@ -78,6 +93,11 @@ class Actor {
   // The id it plays and delivers as (the learner's assignment after Start, when it asked).
   uint64_t actor_id() const { return options_.collect.actor_id; }
   uint64_t batches() const { return batches_; }
+  // DAgger: the snapshot playing beside the teacher (0: none yet) and its round.
+  uint64_t mimic_version() const { return mimic_version_; }
+  uint32_t mimic_round() const { return mimic_round_; }
+  // The round's collection is over and the actor waits for the next round's snapshot.
+  bool waiting_for_round() const { return waiting_for_round_; }
 
  private:
   explicit Actor(const ActorOptions& options)
@@ -86,6 +106,12 @@ class Actor {
         batcher_(options.collect.actor_id, options.batch_size, 1) {}
   bool Room() const { return !delivery_ || !delivery_->full(); }
   bool TrialsPlayed() const;
+  // No more trials: the trial limit is reached, or a DAgger run's final snapshot is out.
+  bool NoMoreTrials() const;
+  // DAgger: takes the newest snapshot; a later round's becomes the collector's mimic.
+  Status TakeSnapshots();
+  // DAgger: the current round's collection is full (or the learner is a round ahead).
+  bool RoundCollected() const;
   // Records and queues one batch. REQUIRES Room().
   Status Hand(proto::TransitionBatch batch);
   void LogStats(double seconds);
@@ -97,6 +123,13 @@ class Actor {
   std::unique_ptr<Collector> collector_;
   Batcher batcher_;
   uint64_t batches_ = 0;
+  std::optional<transport::SnapshotFeed> feed_;
+  uint64_t mimic_version_ = 0;
+  uint32_t mimic_round_ = 0;
+  uint64_t mimic_collect_until_ = 0;
+  bool final_seen_ = false;
+  bool waiting_for_round_ = false;
+  uint64_t bad_snapshots_ = 0;
   // Counts at the last stats line, for the rates.
   uint64_t last_trials_ = 0;
   uint64_t last_tuples_ = 0;

@@ -20,6 +20,7 @@ class Batcher {
   proto::TrialEnd* AddTrialEnd();
 
   bool full() const { return batch_.transitions_size() >= batch_size_; }
+  uint64_t transitions() const { return static_cast<uint64_t>(batch_.transitions_size()); }
   bool empty() const { return batch_.transitions_size() == 0 && batch_.trial_ends_size() == 0; }
   int size() const { return batch_.transitions_size(); }
 

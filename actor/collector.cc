@@ -12,6 +12,9 @@
 namespace mimic::actor {
 namespace {
 
+// The seed stream of the teacher/mimic draws (Rng::DeriveSeed of the trial's policy seed).
+constexpr uint64_t kMixStream = 0xDA66E2;
+
 bool IsLearned(world::ActionType a) { return static_cast<int>(a) < world::kNumLearnedActions; }
 
 bool ParamsFinite(const world::Action& a) {
@@ -32,7 +35,7 @@ env::TaskOptions TaskOptionsOf(const CollectorOptions& options) {
 Status CheckOptions(const CollectorOptions& options) {
   if (env::TeacherFromName(options.teacher) == proto::TEACHER_UNSPECIFIED) {
     return Status::InvalidArgument("unknown teacher '" + options.teacher +
-                                   "' (deterministic, stochastic or helios)");
+                                   "' (deterministic, stochastic, stochastic-decisive or helios)");
   }
   if (options.actor_id == env::kEvaluationStream) {
     return Status::InvalidArgument("--actor-id " + std::to_string(options.actor_id) +
@@ -75,8 +78,21 @@ void Collector::set_next_trial_id(uint64_t trial_id) {
   env_->set_next_trial_id(trial_id);
 }
 
+void Collector::SetMimic(MimicMix mix) {
+  next_mix_ = std::move(mix);
+  mix_pending_ = true;
+}
+
 Status Collector::BeginTrial() {
   MIMIC_RETURN_IF_ERROR(env_->Reset());
+  if (mix_pending_) {
+    mix_ = std::move(next_mix_);
+    next_mix_ = MimicMix{};
+    mix_pending_ = false;
+  }
+  // Its own stream, so the teacher's draws are the same whatever beta is.
+  mix_rng_.Seed(Rng::DeriveSeed(env_->seeds().policy, kMixStream));
+  teacher_plays_trial_ = !mix_.policy || mix_rng_.Uniform01() < mix_.beta;
   if (options_.server.empty()) {
     // A fresh teacher per trial, so trial k depends on k alone.
     auto teacher = policies::MakeTeacher(options_.teacher, env_->seeds().policy);
@@ -91,7 +107,16 @@ Status Collector::BeginTrial() {
 Status Collector::Step(Batcher& batch) {
   if (!in_trial_) MIMIC_RETURN_IF_ERROR(BeginTrial());
   const world::WorldState& state = env_->State();
-  const world::Action action = teacher_->Act(state);
+  const world::Action action = teacher_->Act(state);  // the label, executed or not
+  world::Action executed = action;
+  bool mimic_acts = false;
+  if (mix_.policy) {
+    mimic_acts = mix_.per_trial ? !teacher_plays_trial_ : !(mix_rng_.Uniform01() < mix_.beta);
+    if (mimic_acts) {
+      executed = mix_.policy->Act(state);
+      ++counters_.mimic_steps;
+    }
+  }
   const int step = env_->trial_steps();
   bool recorded = false;
   if (IsLearned(action.type) && ParamsFinite(action)) {
@@ -114,12 +139,17 @@ Status Collector::Step(Batcher& batch) {
       t->set_step(static_cast<uint32_t>(step));
       t->set_teacher(teacher_kind_);
       t->set_task(env::ToProto(options_.task));
+      if (mix_.policy) {
+        t->set_acting_version(mix_.version);
+        t->set_dagger_round(mix_.round);
+        if (mimic_acts) t->set_executor(proto::EXECUTOR_MIMIC);
+      }
       recorded = true;
       ++counters_.transitions;
     }
   }
   if (!recorded) ++counters_.skipped;
-  env_->Act(action);
+  env_->Act(executed);
   const world::TrialStatus status = env_->Step();
   ++counters_.cycles;
   if (status == world::TrialStatus::kServerDown) {

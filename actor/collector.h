@@ -15,9 +15,11 @@
 #include <vector>
 
 #include "actor/batcher.h"
+#include "common/core/rng.h"
 #include "common/core/status.h"
 #include "common/env/task_environment.h"
 #include "common/features/feature_extractor.h"
+#include "common/policies/mimic_policy.h"
 #include "common/world/policy.h"
 #include "proto/mimic.pb.h"
 
@@ -35,6 +37,18 @@ struct CollectorOptions {
 // The options' teacher name, actor id and server address are well formed (nothing is connected).
 Status CheckOptions(const CollectorOptions& options);
 
+// DAgger: a mimic that plays beside the teacher. Each step the teacher's action is executed with
+// probability beta (per step, or once per trial with per_trial), the mimic's otherwise; the label
+// recorded is the teacher's either way. The draws come from a generator seeded per trial from the
+// trial's policy seed, so a trial with a given snapshot and beta plays the same every time.
+struct MimicMix {
+  std::unique_ptr<policies::MimicPolicy> policy;
+  uint64_t version = 0;  // the snapshot's
+  uint32_t round = 0;    // the snapshot's DAgger round
+  double beta = 1.0;     // in [0, 1]
+  bool per_trial = false;
+};
+
 struct CollectorCounters {
   uint64_t trials = 0;       // finished trials
   uint64_t transitions = 0;  // tuples written
@@ -44,6 +58,7 @@ struct CollectorCounters {
   uint64_t skipped = 0;
   // Parameters pulled back into their legal range (world::kParamRanges) before recording.
   uint64_t clamped = 0;
+  uint64_t mimic_steps = 0;  // cycles whose executed action was the mimic's
 };
 
 // Thread safety: one thread at a time.
@@ -59,6 +74,11 @@ class Collector {
   // cycle's transition to `batch` and, when the trial ended with it, the trial's TrialEnd.
   // kUnavailable when the server is gone.
   Status Step(Batcher& batch);
+
+  // Plays with this mimic from the next trial on (DAgger); a mix without a policy plays the
+  // teacher alone again.
+  void SetMimic(MimicMix mix);
+  const MimicMix& mimic() const { return mix_; }
 
   // Renumbers the trials from here on. REQUIRES !in_trial().
   void set_next_trial_id(uint64_t trial_id);
@@ -79,6 +99,10 @@ class Collector {
   std::vector<float> features_;
   bool in_trial_ = false;
   CollectorCounters counters_;
+  MimicMix mix_, next_mix_;
+  bool mix_pending_ = false;
+  Rng mix_rng_;
+  bool teacher_plays_trial_ = true;  // per_trial's draw for the trial in progress
 };
 
 }  // namespace mimic::actor

@@ -261,7 +261,18 @@ Status Delivery::HandleHelloAck(const proto::Ack& ack) {
   return SendQueued();
 }
 
+uint64_t Delivery::queued_transitions() const {
+  uint64_t n = 0;
+  for (const Pending& p : queue_) n += static_cast<uint64_t>(p.transitions);
+  return n;
+}
+
 Status Delivery::HandleAck(const proto::Ack& ack) {
+  if (ack.accepted()) {
+    learner_view_.dataset_size = ack.dataset_size();
+    learner_view_.dagger_round = ack.dagger_round();
+    learner_view_.round_collect_until = ack.round_collect_until();
+  }
   if (state_ == State::kHandshaking) return HandleHelloAck(ack);
   if (ack.session_ended()) {
     session_ended_ = true;  // the reply to Close's Bye

@@ -79,6 +79,14 @@ struct HelloReply {
   uint32_t session_timeout_ms = 0;
 };
 
+// What the learner said of itself in its latest Ack: how many tuples it stores, and under DAgger
+// the round it collects and where that round's collection ends (proto Ack).
+struct LearnerView {
+  uint64_t dataset_size = 0;
+  uint32_t dagger_round = 0;
+  uint64_t round_collect_until = 0;  // 0: not a DAgger learner
+};
+
 struct DeliveryCounters {
   uint64_t sent = 0;            // batches sent the first time
   uint64_t resent = 0;          // sends after the first
@@ -128,6 +136,9 @@ class Delivery {
   bool full() const { return queue_.size() >= options_.max_queue; }
   bool idle() const { return queue_.empty(); }
   size_t queued() const { return queue_.size(); }
+  // Transitions in the queued batches (sent or not, not yet acknowledged).
+  uint64_t queued_transitions() const;
+  const LearnerView& learner_view() const { return learner_view_; }
   bool connected() const { return state_ == State::kReady; }
   const DeliveryCounters& counters() const { return counters_; }
   // The actor id batches must carry: the Hello's, or the learner's assignment once it came.
@@ -177,6 +188,7 @@ class Delivery {
   bool session_ended_ = false;  // the learner answered Close's Bye
   int ack_timeout_scale_ = 1;  // 1, 2, 4, 8: see DeliveryOptions::ack_timeout
   DeliveryCounters counters_;
+  LearnerView learner_view_;
 };
 
 }  // namespace mimic::actor

@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
                  "stable id; a restarted actor with the same id continues its numbering "
                  "(default: the learner assigns a free one; required without a learner)");
   app.add_option("--task", task, "empty-goal | keeper")->capture_default_str();
-  app.add_option("--teacher", o.collect.teacher, "deterministic | stochastic | helios")
+  app.add_option("--teacher", o.collect.teacher,
+                 "deterministic | stochastic | stochastic-decisive | helios")
       ->capture_default_str();
   app.add_option("--profile", profile, "paper | current")->capture_default_str();
   app.add_option("--seed", o.collect.seed, "trials are seeded from (seed, actor id, trial id)")
@@ -44,6 +45,17 @@ int main(int argc, char** argv) {
   app.add_option("--stats-every", o.stats_every_s, "seconds between event=stats lines")->capture_default_str();
   app.add_option("--ack-timeout", ack_timeout_s, "seconds an unacknowledged batch waits before a resend")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  std::string precision = "bf16";
+  app.add_option("--mimic-from", o.dagger.snapshots,
+                 "DAgger: the learner's snapshot endpoint; each trial mixes the newest round's "
+                 "mimic with the teacher (the label is always the teacher's)");
+  app.add_option("--beta-p", o.dagger.beta_p,
+                 "DAgger: the teacher's action is executed with probability beta_p^round")
+      ->capture_default_str();
+  app.add_flag("--beta-per-trial", o.dagger.per_trial,
+               "DAgger: draw teacher-or-mimic once per trial instead of per step");
+  app.add_option("--mimic-precision", precision, "DAgger: bf16 (fast) | exact")
+      ->capture_default_str();
   app.add_option("--curve-key", curve_key, "CURVE: this actor's secret key file (mimic-keygen)");
   app.add_option("--learner-key", learner_key, "CURVE: the learner's public key file");
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error")->capture_default_str();
@@ -69,6 +81,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.delivery.curve = *curve;
+  const auto parsed_precision = policies::MimicPrecisionFromName(precision);
+  if (!parsed_precision) {
+    spdlog::error("event=bad_flag reason={}",
+                  LogValue("--mimic-precision '" + precision + "': bf16 or exact"));
+    return 2;
+  }
+  o.dagger.precision = *parsed_precision;
   o.collect.task = *parsed_task;
   o.collect.profile = *parsed_profile;
   o.delivery.ack_timeout = std::chrono::milliseconds(static_cast<int64_t>(ack_timeout_s * 1000));
