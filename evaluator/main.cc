@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
   std::string curve_key, learner_key;
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
   app.add_option("--policy", policy_name,
-                 "--once: deterministic | stochastic | helios | mimic:PATH")
+                 "--once: deterministic | stochastic | stochastic-decisive | helios | mimic:PATH | "
+                 "mimic-bf16:PATH")
       ->capture_default_str();
   app.add_option("--svg", drawing.path, "--once: draw the first --draw-trials trials in this SVG");
   app.add_option("--title", drawing.title, "--once: the SVG's title (default: the policy)");

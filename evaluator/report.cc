@@ -39,6 +39,7 @@ EvalRecord RecordOf(const proto::WeightSnapshot& snapshot) {
   r.samples_seen = snapshot.samples_seen();
   r.epoch = snapshot.epoch();
   r.final = snapshot.final();
+  r.dagger_round = snapshot.dagger_round();
   r.train = LossesOf(snapshot, false);
   r.heldout = LossesOf(snapshot, true);
   return r;
@@ -49,9 +50,9 @@ std::string LogLine(const EvalRecord& r) {
   return fmt::format(
       "event=eval version={} samples_seen={} epoch={} goal_pct={:.2f} captured={} "
       "out_of_bounds={} out_of_time={} mean_steps={:.2f} mean_goal_steps={:.2f} eval_s={:.3f} "
-      "trials={} final={}",
-      r.version, r.samples_seen, r.epoch, s.goal_pct(), s.captured, s.out_of_bounds,
-      s.out_of_time, s.mean_steps, s.mean_goal_steps, r.eval_s, s.trials, r.final);
+      "trials={} final={} dagger_round={}",
+      r.version, r.samples_seen, r.epoch, s.goal_pct(), s.captured, s.out_of_bounds, s.out_of_time,
+      s.mean_steps, s.mean_goal_steps, r.eval_s, s.trials, r.final, r.dagger_round);
 }
 
 namespace {
@@ -62,6 +63,7 @@ json RecordJson(const EvalRecord& r) {
           {"samples_seen", r.samples_seen},
           {"epoch", r.epoch},
           {"final", r.final},
+          {"dagger_round", r.dagger_round},
           {"trials", s.trials},
           {"goals", s.goals},
           {"goal_pct", s.goal_pct()},
@@ -84,6 +86,7 @@ Result<EvalRecord> RecordFromJson(const json& j) {
     r.samples_seen = j.at("samples_seen").get<uint64_t>();
     r.epoch = j.at("epoch").get<uint32_t>();
     r.final = j.at("final").get<bool>();
+    r.dagger_round = j.value("dagger_round", 0u);  // absent in records of older versions
     r.summary.trials = j.at("trials").get<int>();
     r.summary.goals = j.at("goals").get<int>();
     r.summary.captured = j.at("captured").get<int>();
@@ -151,6 +154,7 @@ proto::EvalReport ToEvalReport(const EvalRecord& r, proto::Task task,
   report.set_evaluator_id(evaluator_id);
   report.set_task(task);
   report.set_epoch(r.epoch);
+  report.set_dagger_round(r.dagger_round);
   return report;
 }
 

@@ -29,6 +29,7 @@ struct EvalRecord {
   uint64_t samples_seen = 0;
   uint32_t epoch = 0;
   bool final = false;
+  uint32_t dagger_round = 0;  // the snapshot's DAgger round (0: not a DAgger run)
   EvalSummary summary;
   double eval_s = 0.0;  // wall time of the evaluation
   std::optional<EpochLosses> train;    // unset before the first epoch

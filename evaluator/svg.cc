@@ -77,7 +77,8 @@ struct Series {
 };
 
 std::string Panel(const std::vector<EvalRecord>& records, double top, std::string_view title,
-                  const std::vector<Series>& series, std::optional<double> y_max) {
+                  const std::vector<Series>& series, std::optional<double> y_max,
+                  bool label_rounds = false) {
   constexpr double kLeft = 70, kWidth = 600, kHeight = 160;
   double x_hi = 0, y_hi = y_max.value_or(0);
   for (const EvalRecord& r : records) {
@@ -105,6 +106,25 @@ std::string Panel(const std::vector<EvalRecord>& records, double top, std::strin
   }
   for (double t : Ticks(x_hi)) {
     out += Text(px(t), top + kHeight + 14, Number(t), "text-anchor=\"middle\"");
+  }
+  // DAgger: a dashed line at each round's snapshot, labelled in the top panel "R k" for the one
+  // trained through round k (R0: behaviour cloning), as deploy/dagger_table.py's rows.
+  uint32_t round = 0;
+  for (const EvalRecord& r : records) {
+    if (r.dagger_round <= round) continue;
+    round = r.dagger_round;
+    const double x = px(static_cast<double>(r.samples_seen));
+    out += fmt::format(
+        "<line class=\"round\" x1=\"{:.1f}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{}\" stroke=\"#999\" "
+        "stroke-dasharray=\"3,3\"/>\n",
+        x, top, x, top + kHeight);
+    if (label_rounds) {
+      // Left of the line at the right edge, so the label stays inside the panel.
+      const bool at_edge = x > kLeft + kWidth - 24;
+      out += Text(at_edge ? x - 2 : x + 2, top + kHeight - 4, fmt::format("R{}", round - 1),
+                  at_edge ? "font-size=\"10\" fill=\"#666\" text-anchor=\"end\""
+                          : "font-size=\"10\" fill=\"#666\"");
+    }
   }
   double legend_x = kLeft + kWidth - 10;
   for (auto it = series.rbegin(); it != series.rend(); ++it) {
@@ -162,10 +182,11 @@ std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted) {
   out += Text(70, 24, "mimic: learning curve against training samples",
               "font-size=\"15\" font-weight=\"bold\"");
   if (records.empty()) out += Text(70, 44, "no evaluations yet");
-  out += Panel(records, 60, "goal % (greedy mimic policy)",
-               {{"goal %", "#2ca02c", false,
-                 [](const EvalRecord& r) -> std::optional<double> { return r.summary.goal_pct(); }}},
-               100.0);
+  out +=
+      Panel(records, 60, "goal % (greedy mimic policy)",
+            {{"goal %", "#2ca02c", false,
+              [](const EvalRecord& r) -> std::optional<double> { return r.summary.goal_pct(); }}},
+            100.0, /*label_rounds=*/true);
   out += Panel(records, 260, "softmax loss (actions)",
                {{"held-out", "#1f77b4", false, loss(true, true)},
                 {"train", "#1f77b4", true, loss(false, true)}},

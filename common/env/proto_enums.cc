@@ -23,6 +23,7 @@ proto::Teacher TeacherFromName(std::string_view name) {
   if (name == "deterministic") return proto::TEACHER_DETERMINISTIC;
   if (name == "stochastic") return proto::TEACHER_STOCHASTIC;
   if (name == "helios") return proto::TEACHER_HELIOS;
+  if (name == "stochastic-decisive") return proto::TEACHER_STOCHASTIC_DECISIVE;
   return proto::TEACHER_UNSPECIFIED;
 }
 
@@ -34,6 +35,8 @@ std::string_view TeacherName(proto::Teacher teacher) {
       return "stochastic";
     case proto::TEACHER_HELIOS:
       return "helios";
+    case proto::TEACHER_STOCHASTIC_DECISIVE:
+      return "stochastic-decisive";
     case proto::TEACHER_MIMIC:
       return "mimic";
     default:

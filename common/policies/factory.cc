@@ -14,22 +14,39 @@ Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64
   if (name == "deterministic") return std::unique_ptr<world::Policy>(new DeterministicTeacher());
   if (name == "stochastic") return std::unique_ptr<world::Policy>(new StochasticTeacher(seed));
   if (name == "helios") return std::unique_ptr<world::Policy>(new HeliosTeacher(seed));
+  if (name == "stochastic-decisive") {
+    // Against the keeper the shot is taken when it is open by a fixed margin (the middle of the
+    // stochastic teacher's band), so whether to shoot or dribble is a function of the state;
+    // the rest of its noise is the same (issue 12: DAgger and multimodal labels).
+    StochasticTeacher::Options o;
+    o.open_margin_min = o.open_margin_max = 0.5 * (o.open_margin_min + o.open_margin_max);
+    return std::unique_ptr<world::Policy>(new StochasticTeacher(seed, o));
+  }
   return Status::InvalidArgument("unknown teacher '" + std::string(name) +
-                                 "' (deterministic, stochastic or helios)");
+                                 "' (deterministic, stochastic, stochastic-decisive or helios)");
 }
 
 Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed) {
   constexpr std::string_view kMimic = "mimic:";
+  constexpr std::string_view kMimicBf16 = "mimic-bf16:";
+  if (name.starts_with(kMimicBf16)) {
+    const std::string_view path = name.substr(kMimicBf16.size());
+    if (path.empty()) return Status::InvalidArgument("mimic-bf16:PATH needs a snapshot file");
+    return LoadMimicPolicy(std::string(path), storage::FileSystem::Default(),
+                           MimicPrecision::kBf16);
+  }
   if (name.starts_with(kMimic)) {
     const std::string_view path = name.substr(kMimic.size());
     if (path.empty()) return Status::InvalidArgument("mimic:PATH needs a snapshot file");
     return LoadMimicPolicy(std::string(path));
   }
-  if (name == "deterministic" || name == "stochastic" || name == "helios") {
+  if (name == "deterministic" || name == "stochastic" || name == "helios" ||
+      name == "stochastic-decisive") {
     return MakeTeacher(name, seed);
   }
-  return Status::InvalidArgument("unknown policy '" + std::string(name) +
-                                 "' (deterministic, stochastic, helios or mimic:PATH)");
+  return Status::InvalidArgument(
+      "unknown policy '" + std::string(name) +
+      "' (deterministic, stochastic, helios, mimic:PATH or mimic-bf16:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

@@ -13,8 +13,9 @@ namespace mimic::policies {
 Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t seed);
 
 // A teacher (as MakeTeacher) or "mimic:PATH", the greedy mimic policy of the WeightSnapshot file
-// PATH (LoadMimicPolicy; `seed` unused). Errors say which name or file was refused and why.
-// (A snapshot already in memory: MakeMimicPolicy in mimic_policy.h.)
+// PATH (LoadMimicPolicy; `seed` unused), or "mimic-bf16:PATH", the same with bfloat16 weights.
+// Errors say which name or file was refused and why. (A snapshot already in memory: MakeMimicPolicy
+// in mimic_policy.h.)
 Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed);
 
 // The keeper of the keeper task (SPEC.md section 13), seeded.
