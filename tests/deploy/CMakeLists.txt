@@ -9,3 +9,9 @@ add_test(NAME deploy.reproduce_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.reproduce_quick PROPERTIES TIMEOUT 900 PROCESSORS 2)
+
+# deploy/dagger.sh --quick (one seed, both arms), then a learner and an actor killed mid-round.
+add_test(NAME deploy.dagger
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dagger_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.dagger PROPERTIES TIMEOUT 600 PROCESSORS 2)
