@@ -20,6 +20,7 @@ cd "$mimic_root"
 
 rounds=4 seeds=3 task=keeper teacher=stochastic network=unified hidden=1000,512,200,64
 bc_tuples=75000 round_tuples=25000 bc_epochs=10 round_epochs=3 beta_p=0.5 eval_trials=1000
+lr_step_epochs=5
 threads=1 base_port=5800 run_dir="" build_dir="${BUILD_DIR:-build}" build=1 arms="dagger,bc"
 per_trial=0
 
@@ -38,6 +39,7 @@ Usage: deploy/dagger.sh [options]
   --round-tuples N      new tuples per round (default $round_tuples)
   --bc-epochs N         round 0's epochs (default $bc_epochs)
   --round-epochs N      epochs over the aggregate per round (default $round_epochs)
+  --lr-step-epochs N    the learner's learning-rate step, in epochs of a round (default $lr_step_epochs)
   --beta-p P            the dagger arm's beta_i = P^i (default $beta_p)
   --beta-per-trial      one teacher-or-mimic draw per trial instead of per step
   --arms LIST           dagger,bc or one of them (default $arms)
@@ -73,6 +75,7 @@ while [[ $# -gt 0 ]]; do
     --bc-epochs) need "$@"; bc_epochs="$2"; shift 2 ;;
     --round-epochs) need "$@"; round_epochs="$2"; shift 2 ;;
     --beta-p) need "$@"; beta_p="$2"; shift 2 ;;
+    --lr-step-epochs) need "$@"; lr_step_epochs="$2"; shift 2 ;;
     --beta-per-trial) per_trial=1; shift ;;
     --arms) need "$@"; arms="$2"; shift 2 ;;
     --eval-trials) need "$@"; eval_trials="$2"; shift 2 ;;
@@ -85,7 +88,8 @@ while [[ $# -gt 0 ]]; do
     *) usage >&2; die "unknown option '$1'" ;;
   esac
 done
-for n in rounds seeds bc_tuples round_tuples bc_epochs round_epochs eval_trials threads base_port; do
+for n in rounds seeds bc_tuples round_tuples bc_epochs round_epochs eval_trials threads base_port \
+  lr_step_epochs; do
   [[ "${!n}" =~ ^[0-9]+$ ]] || die "--${n//_/-} must be a whole number, not '${!n}'"
 done
 (( rounds >= 1 && seeds >= 1 && bc_tuples >= 1 && round_tuples >= 1 && bc_epochs >= 1 &&
@@ -109,12 +113,7 @@ evaluator_bin="$build_dir/evaluator/mimic-evaluator"
 for b in "$learner_bin" "$actor_bin" "$evaluator_bin"; do
   [[ -x "$b" ]] || { echo "dagger: $b is missing; build first (or drop --no-build)" >&2; exit 1; }
 done
-for p in "$base_port" $((base_port + 1)); do
-  if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
-    echo "dagger: port $p on 127.0.0.1 is in use; choose others with --base-port" >&2
-    exit 1
-  fi
-done
+mimic_require_free_ports dagger "$base_port" $((base_port + 1))
 ingest="tcp://127.0.0.1:$base_port"
 publish="tcp://127.0.0.1:$((base_port + 1))"
 
@@ -126,6 +125,7 @@ cat >"$run_dir/config.json" <<EOF
 {"rounds": $rounds, "seeds": $seeds, "task": "$task", "teacher": "$teacher",
  "network": "$network", "hidden": "$hidden", "bc_tuples": $bc_tuples,
  "round_tuples": $round_tuples, "bc_epochs": $bc_epochs, "round_epochs": $round_epochs,
+ "lr_step_epochs": $lr_step_epochs,
  "beta_p": $beta_p, "beta_per_trial": $per_trial, "eval_trials": $eval_trials,
  "cpu": "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"}
 EOF
@@ -157,6 +157,7 @@ run_arm() {
   "$learner_bin" "${common[@]}" --dir "$dir/learner" --ingest "$ingest" --publish "$publish" \
     --reports "" --network "$network" --hidden "$hidden" --threads "$threads" --seed "$seed" \
     --epochs "$bc_epochs" --min-samples "$bc_tuples" --dagger-rounds "$rounds" \
+    --lr-step-epochs "$lr_step_epochs" \
     --round-tuples "$round_tuples" --round-epochs "$round_epochs" --exit-when-done \
     --final-wait 60 --log-file "$dir/learner.log" >"$dir/learner.out" 2>&1 &
   local learner_pid=$!

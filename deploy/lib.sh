@@ -45,3 +45,16 @@ mimic_build_daemons() {
   [[ -f "$dir/CMakeCache.txt" ]] || extra=(-DMIMIC_BUILD_TESTS=OFF -DMIMIC_BUILD_BENCHMARKS=OFF)
   mimic_build "$dir" "${extra[@]}"
 }
+
+# mimic_require_free_ports NAME PORT...: exits 1 (the message names NAME, the port and the fix)
+# when anything listens on one of the ports on 127.0.0.1.
+mimic_require_free_ports() {
+  local name="$1" p
+  shift
+  for p in "$@"; do
+    if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
+      echo "$name: port $p on 127.0.0.1 is in use; choose others with --base-port" >&2
+      exit 1
+    fi
+  done
+}

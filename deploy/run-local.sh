@@ -123,12 +123,7 @@ for b in "$learner_bin" "$actor_bin" "$evaluator_bin"; do
   [[ -x "$b" ]] || { echo "run-local: $b is missing; build first (or drop --no-build)" >&2; exit 1; }
 done
 
-for p in "$base_port" $((base_port + 1)) $((base_port + 2)); do
-  if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
-    echo "run-local: port $p on 127.0.0.1 is in use; choose others with --base-port" >&2
-    exit 1
-  fi
-done
+mimic_require_free_ports run-local "$base_port" $((base_port + 1)) $((base_port + 2))
 ingest="tcp://127.0.0.1:$base_port"
 publish="tcp://127.0.0.1:$((base_port + 1))"
 reports="tcp://127.0.0.1:$((base_port + 2))"

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Issue 12's benchmark, in one run: single-state inference of the paper's networks, exact
+# (InferenceNet) and with bfloat16 weights (Bf16InferenceNet), beside PyTorch's (inference_peer.py,
+# one thread); then what an acting actor gets: embedded steps/s with the mimic policy of each
+# precision (mimic-env-bench). Builds nothing.
+#
+# Usage: bench/net/inference.sh [BUILD_DIR]        (default: build; the benchmarks must be built)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+build="${1:-$root/build}"
+net_bench="$build/bench/net/mimic-net-bench"
+env_bench="$build/bench/env/mimic-env-bench"
+for b in "$net_bench" "$env_bench"; do
+  [[ -x "$b" ]] || { echo "inference.sh: $b not found; build the benchmarks" >&2; exit 1; }
+done
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1 /proc/loadavg)"
+for network in unified separated; do
+  "$net_bench" --network "$network" --inference --seconds 0.3 --repeats 1 | grep '^inference'
+done
+if /usr/bin/python3 -c "import torch" 2>/dev/null; then
+  /usr/bin/python3 "$root/bench/net/inference_peer.py" 2
+else
+  echo "peer: python3-torch is not installed (apt-get install python3-torch)"
+fi
+"$env_bench" --cases mimic,mimic-bf16,mimic-keeper,mimic-bf16-keeper --seconds 2 --repeats 3
