@@ -13,8 +13,9 @@
 // does not take the number of features its architecture's profile gives, comes back as a Status.
 //
 // Precision: kExact plays InferenceNet (the trained float32 network, bit for bit what Forward
-// computes); kBf16 plays net::Bf16InferenceNet (weights rounded to bfloat16, about 8 times
-// faster on one state, for actors that act every cycle; see bf16_inference.h).
+// computes); kBf16 plays net::Bf16InferenceNet (weights rounded to bfloat16: half the bytes per
+// call, 2-2.5 times faster for the paper's unified network and 7-11 times for the separated one
+// on a core with 1 MB of L2, docs/BENCHMARKS.md; for actors that act every cycle).
 //
 // Thread safety: one instance per thread (Act uses the instance's scratch).
 #pragma once
