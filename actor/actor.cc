@@ -190,7 +190,7 @@ Status Actor::Turn(int cycles, milliseconds wait) {
     }
     if (NoMoreTrials()) break;
     if (feed_ && !collector_->in_trial()) {
-      const bool collected = RoundCollected() || final_seen_;
+      const bool collected = RoundCollected();
       if (collected != waiting_for_round_) {
         spdlog::info("event={} round={} dataset={} queued_tuples={}",
                      collected ? "round_collected" : "round_open", mimic_round_,

@@ -107,12 +107,7 @@ if (( build )); then
   echo "dagger: building (Release) in $build_dir ..."
   mimic_build_daemons "$build_dir" >/dev/null
 fi
-learner_bin="$build_dir/learner/mimic-learner"
-actor_bin="$build_dir/actor/mimic-actor"
-evaluator_bin="$build_dir/evaluator/mimic-evaluator"
-for b in "$learner_bin" "$actor_bin" "$evaluator_bin"; do
-  [[ -x "$b" ]] || { echo "dagger: $b is missing; build first (or drop --no-build)" >&2; exit 1; }
-done
+mimic_find_daemons dagger "$build_dir"
 mimic_require_free_ports dagger "$base_port" $((base_port + 1))
 ingest="tcp://127.0.0.1:$base_port"
 publish="tcp://127.0.0.1:$((base_port + 1))"

@@ -58,3 +58,15 @@ mimic_require_free_ports() {
     fi
   done
 }
+
+# mimic_find_daemons NAME BUILD_DIR: sets learner_bin, actor_bin and evaluator_bin to the daemons
+# in BUILD_DIR; exits 1 (the message names NAME and the missing binary) when one is not built.
+mimic_find_daemons() {
+  local name="$1" dir="$2" b
+  learner_bin="$dir/learner/mimic-learner"
+  actor_bin="$dir/actor/mimic-actor"
+  evaluator_bin="$dir/evaluator/mimic-evaluator"
+  for b in "$learner_bin" "$actor_bin" "$evaluator_bin"; do
+    [[ -x "$b" ]] || { echo "$name: $b is missing; build first (or drop --no-build)" >&2; exit 1; }
+  done
+}

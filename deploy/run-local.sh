@@ -115,13 +115,7 @@ if (( build )); then
   mimic_build_daemons "$build_dir" >/dev/null
   echo "run-local: built in $((SECONDS - build_s)) s"
 fi
-bin="$build_dir"
-learner_bin="$bin/learner/mimic-learner"
-actor_bin="$bin/actor/mimic-actor"
-evaluator_bin="$bin/evaluator/mimic-evaluator"
-for b in "$learner_bin" "$actor_bin" "$evaluator_bin"; do
-  [[ -x "$b" ]] || { echo "run-local: $b is missing; build first (or drop --no-build)" >&2; exit 1; }
-done
+mimic_find_daemons run-local "$build_dir"
 
 mimic_require_free_ports run-local "$base_port" $((base_port + 1)) $((base_port + 2))
 ingest="tcp://127.0.0.1:$base_port"

@@ -122,13 +122,12 @@ Result<std::optional<proto::WeightSnapshot>> Daemon::NextSnapshot(milliseconds w
   auto ready = poller.Wait(wait);
   if (!ready.ok()) return ready.status();
 
-  const uint64_t received_before = snapshots_->counters().received;
   auto taken = snapshots_->TakeNewest([this](const std::string& reason) { CountGarbage(reason); });
   if (!taken.ok()) return taken.status();
   std::optional<proto::WeightSnapshot>& newest = *taken;
-  const uint64_t received = snapshots_->counters().received - received_before;
-  counters_.received += received;
-  if (received > 1) counters_.superseded += received - 1;
+  // The feed is this daemon's alone: its counts are the daemon's.
+  counters_.received = snapshots_->counters().received;
+  counters_.superseded = snapshots_->counters().superseded;
   if (newest && last_evaluated_ &&
       *last_evaluated_ == std::make_pair(newest->version(), newest->checksum())) {
     ++counters_.repeats;

@@ -114,6 +114,7 @@ Training::Training(const LearnerOptions& options, const StateFolder* folder,
       trainer_(std::move(trainer)),
       publisher_(std::move(publisher)),
       commit_point_(std::move(commit_point)),
+      dagger_(options.Dagger()),
       average_(options.average_decay) {}
 
 Status Training::Resume(const std::optional<proto::Checkpoint>& maybe_checkpoint) {
@@ -125,8 +126,7 @@ Status Training::Resume(const std::optional<proto::Checkpoint>& maybe_checkpoint
     MIMIC_RETURN_IF_ERROR(average_.Restore(checkpoint.average()));
   }
   snapshot_version_.store(checkpoint.snapshot_version());
-  if (options_.Dagger().on())
-    dagger_round_.store(options_.Dagger().RoundOf(trainer_->epochs_done()));
+  if (dagger_.on()) dagger_round_.store(dagger_.RoundOf(trainer_->epochs_done()));
   MIMIC_RETURN_IF_ERROR(TrimTrainLog(trainer_->epochs_done()));
   spdlog::info("event=checkpoint_restored epoch={} epoch_position={} samples_seen={} "
                "snapshot_version={} dataset_records={}",
@@ -189,11 +189,10 @@ Status Training::Publish(bool final) {
     last_epoch_->heldout.ToProto(snapshot.mutable_heldout());
   }
   snapshot.set_final(final);
-  const DaggerSchedule dagger = options_.Dagger();
-  if (dagger.on()) {
-    const uint32_t round = dagger.RoundOf(trainer_->epochs_done());
+  if (dagger_.on()) {
+    const uint32_t round = dagger_.RoundOf(trainer_->epochs_done());
     snapshot.set_dagger_round(round);
-    snapshot.set_round_collect_until(dagger.CollectUntil(round));
+    snapshot.set_round_collect_until(dagger_.CollectUntil(round));
   }
   MIMIC_RETURN_IF_ERROR(proto::Encode(snapshot, &scratch_));
   // Files first: a subscriber told about version N can always read it from latest.pb.
@@ -282,8 +281,13 @@ Status Training::Run(const std::atomic<bool>& stop) {
            std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
                options_.checkpoint_every_s;
   };
+  const auto checkpoint_if_due = [&]() -> Status {
+    if (!checkpoint_due()) return Status::Ok();
+    MIMIC_RETURN_IF_ERROR(Checkpoint());
+    last_checkpoint = Clock::now();
+    return Status::Ok();
+  };
   std::optional<Clock::time_point> final_at;
-  const DaggerSchedule dagger = options_.Dagger();
   int64_t logged_round_wait = -1;  // the round whose wait was logged
   while (!stop.load()) {
     MIMIC_RETURN_IF_ERROR(GreetSubscribers());
@@ -308,28 +312,21 @@ Status Training::Run(const std::atomic<bool>& stop) {
         done_.store(true);
         return Status::Ok();
       }
-      if (checkpoint_due()) {
-        MIMIC_RETURN_IF_ERROR(Checkpoint());
-        last_checkpoint = Clock::now();
-      }
+      MIMIC_RETURN_IF_ERROR(checkpoint_if_due());
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       continue;
     }
-    if (dagger.on() && !trainer_->in_epoch()) {
+    if (dagger_.on() && !trainer_->in_epoch()) {
       // DAgger: a round's epochs start once its tuples are in (the actors collect meanwhile).
-      const uint32_t round = dagger.RoundOf(trainer_->epochs_done());
-      dagger_round_.store(round);
-      const uint64_t until = dagger.CollectUntil(round);
+      const uint32_t round = dagger_.RoundOf(trainer_->epochs_done());
+      const uint64_t until = dagger_.CollectUntil(round);
       if (dataset_->size() < until) {
         if (logged_round_wait != round) {
           spdlog::info("event=round_wait round={} dataset={} until={}", round, dataset_->size(),
                        until);
           logged_round_wait = round;
         }
-        if (checkpoint_due()) {
-          MIMIC_RETURN_IF_ERROR(Checkpoint());
-          last_checkpoint = Clock::now();
-        }
+        MIMIC_RETURN_IF_ERROR(checkpoint_if_due());
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         continue;
       }
@@ -339,7 +336,7 @@ Status Training::Run(const std::atomic<bool>& stop) {
         logged_round_wait = -1;
       }
     }
-    const int64_t steps = dagger.on()
+    const int64_t steps = dagger_.on()
                               ? kStepsPerCall
                               : std::min(kStepsPerCall, options_.snapshot_every - since_snapshot);
     Result<net::StepReport> r = trainer_->TrainSteps(std::max<int64_t>(steps, 1));
@@ -357,10 +354,10 @@ Status Training::Run(const std::atomic<bool>& stop) {
     finished = r->finished;
     // DAgger: one snapshot per round, the policy the next round collects with.
     const bool round_done =
-        dagger.on() && r->epoch_done &&
-        dagger.RoundOf(trainer_->epochs_done()) != dagger.RoundOf(trainer_->epochs_done() - 1);
+        dagger_.on() && r->epoch_done &&
+        dagger_.RoundOf(trainer_->epochs_done()) != dagger_.RoundOf(trainer_->epochs_done() - 1);
     const bool publish =
-        dagger.on() ? round_done : r->epoch_done || since_snapshot >= options_.snapshot_every;
+        dagger_.on() ? round_done : r->epoch_done || since_snapshot >= options_.snapshot_every;
     // Publish folds the weights it exports anyway; fold here only between snapshots.
     if (!publish && options_.average_decay > 0 &&
         trainer_->steps() >= average_.step() + static_cast<uint64_t>(options_.average_every)) {
@@ -378,7 +375,7 @@ Status Training::Run(const std::atomic<bool>& stop) {
           e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy);
     }
     if (round_done) {
-      const uint32_t next = dagger.RoundOf(trainer_->epochs_done());
+      const uint32_t next = dagger_.RoundOf(trainer_->epochs_done());
       spdlog::info("event=round_done round={} dataset={} epochs_done={} samples_seen={}", next - 1,
                    dataset_->size(), trainer_->epochs_done(), trainer_->samples_seen());
       dagger_round_.store(next);

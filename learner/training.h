@@ -88,6 +88,7 @@ class Training {
   std::unique_ptr<net::Trainer> trainer_;
   transport::Socket publisher_;
   std::function<CommitPoint()> commit_point_;
+  const DaggerSchedule dagger_;  // options_.Dagger(), off without --dagger-rounds
 
   // What the last checkpoint written holds, so that an unchanged state is not written again.
   struct WrittenCheckpoint {

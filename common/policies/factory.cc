@@ -27,26 +27,24 @@ Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64
 }
 
 Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed) {
-  constexpr std::string_view kMimic = "mimic:";
-  constexpr std::string_view kMimicBf16 = "mimic-bf16:";
-  if (name.starts_with(kMimicBf16)) {
-    const std::string_view path = name.substr(kMimicBf16.size());
-    if (path.empty()) return Status::InvalidArgument("mimic-bf16:PATH needs a snapshot file");
-    return LoadMimicPolicy(std::string(path), storage::FileSystem::Default(),
-                           MimicPrecision::kBf16);
+  struct MimicPrefix {
+    std::string_view prefix;
+    MimicPrecision precision;
+  };
+  for (const MimicPrefix& m : {MimicPrefix{"mimic:", MimicPrecision::kExact},
+                               MimicPrefix{"mimic-bf16:", MimicPrecision::kBf16}}) {
+    if (!name.starts_with(m.prefix)) continue;
+    const std::string_view path = name.substr(m.prefix.size());
+    if (path.empty()) {
+      return Status::InvalidArgument(std::string(m.prefix) + "PATH needs a snapshot file");
+    }
+    return LoadMimicPolicy(std::string(path), storage::FileSystem::Default(), m.precision);
   }
-  if (name.starts_with(kMimic)) {
-    const std::string_view path = name.substr(kMimic.size());
-    if (path.empty()) return Status::InvalidArgument("mimic:PATH needs a snapshot file");
-    return LoadMimicPolicy(std::string(path));
-  }
-  if (name == "deterministic" || name == "stochastic" || name == "helios" ||
-      name == "stochastic-decisive") {
-    return MakeTeacher(name, seed);
-  }
-  return Status::InvalidArgument(
-      "unknown policy '" + std::string(name) +
-      "' (deterministic, stochastic, helios, mimic:PATH or mimic-bf16:PATH)");
+  // Otherwise a teacher, by MakeTeacher's names.
+  if (auto teacher = MakeTeacher(name, seed); teacher.ok()) return teacher;
+  return Status::InvalidArgument("unknown policy '" + std::string(name) +
+                                 "' (deterministic, stochastic, stochastic-decisive, helios, "
+                                 "mimic:PATH or mimic-bf16:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

@@ -25,15 +25,8 @@ fail() {
 }
 
 # --- 1. bad flags, then the quick run.
-for bad in "--beta-p 1.5" "--arms dagger,rl" "--rounds x" "--task penalty" "--frobnicate"; do
-  # shellcheck disable=SC2086
-  if deploy/dagger.sh --no-build --build-dir "$build" $bad --run-dir "$work/bad" >"$work/bad.out" 2>&1; then
-    fail "dagger.sh $bad exited 0"
-  fi
-  flag=${bad%% *}
-  grep -q -- "$flag" "$work/bad.out" || fail "the error for $bad does not name $flag: $(cat "$work/bad.out")"
-done
-[[ ! -e "$work/bad" ]] || fail "a refused invocation made its run folder"
+refuses_bad_flags "$work" deploy/dagger.sh --no-build --build-dir "$build" -- \
+  "--beta-p 1.5" "--arms dagger,rl" "--rounds x" "--task penalty" "--frobnicate"
 
 port=$(free_ports 2)
 [[ -n "$port" ]] || fail "no free ports"

@@ -17,15 +17,8 @@ fail() {
 }
 
 # Bad flags: refused by name, nothing run.
-for bad in "--protocols paper,best" "--tables 4" "--seeds two" "--sto-teacher helio" "--frobnicate"; do
-  # shellcheck disable=SC2086
-  if deploy/reproduce.sh --no-build --build-dir "$build" $bad --run-dir "$work/bad" >"$work/bad.log" 2>&1; then
-    fail "reproduce.sh $bad exited 0"
-  fi
-  flag=${bad%% *}
-  grep -q -- "$flag" "$work/bad.log" || fail "the error for $bad does not name $flag: $(cat "$work/bad.log")"
-done
-[[ ! -e "$work/bad" ]] || fail "a refused invocation made its run folder"
+refuses_bad_flags "$work" deploy/reproduce.sh --no-build --build-dir "$build" -- \
+  "--protocols paper,best" "--tables 4" "--seeds two" "--sto-teacher helio" "--frobnicate"
 
 # Two jobs of three free ports each.
 port=$(free_ports 6)
