@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/net/bf16_layer.h"
+
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -17,7 +19,7 @@
 namespace mimic::net {
 namespace {
 
-constexpr int kBlock = 32;  // units per block
+using bf16::kBlock;
 
 // std::max(z, z * slope), as network.cc's Leaky.
 inline float Leaky(float z, float slope) {
@@ -46,6 +48,122 @@ float FromBf16(uint16_t value) {
   return f;
 }
 
+namespace bf16 {
+
+void Pack(const float* params, const LayerLayout& l, uint16_t* weights, float* bias) {
+  for (int u = 0; u < l.out; ++u) {
+    const int b = u / kBlock, k = u % kBlock;
+    const int word = k < 16 ? 2 * k : 2 * (k - 16) + 1;
+    for (int p = 0; p < l.in; ++p) {
+      // Network weights are column-major (out x in): W(u, p) at u + p * out.
+      const float w = params[l.weight_offset + static_cast<size_t>(p) * l.out + u];
+      weights[(static_cast<size_t>(b) * l.in + p) * kBlock + word] = ToBf16(w);
+    }
+    bias[u] = params[l.bias_offset + u];
+  }
+}
+
+template <bool kScalar>
+void Forward(const uint16_t* w, const float* bias, int in, int out, bool hidden, float slope_value,
+             const float* x, float* y) {
+  const int blocks = Blocks(out);
+  const size_t block_words = static_cast<size_t>(in) * kBlock;
+  int b = 0;
+  if constexpr (!kScalar) {
+#if defined(__AVX512F__)
+    // Four blocks (128 units, 8 accumulators) per pass over the inputs.
+    const __m512i high = _mm512_set1_epi32(static_cast<int>(0xFFFF0000u));
+    const __m512 slope = _mm512_set1_ps(slope_value);
+    for (; b < blocks; b += 4) {
+      const int nb = std::min(4, blocks - b);
+      __m512 acc[8];
+      for (__m512& a : acc) a = _mm512_setzero_ps();
+      const uint16_t* wb = w + static_cast<size_t>(b) * block_words;
+      if (nb == 4) {
+        for (int p = 0; p < in; ++p) {
+          const __m512 xp = _mm512_set1_ps(x[p]);
+          for (int j = 0; j < 4; ++j) {
+            const __m512i raw = _mm512_load_si512(wb + j * block_words + p * kBlock);
+            acc[2 * j] =
+                _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_slli_epi32(raw, 16)), xp, acc[2 * j]);
+            acc[2 * j + 1] = _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_and_si512(raw, high)), xp,
+                                             acc[2 * j + 1]);
+          }
+        }
+      } else {
+        for (int p = 0; p < in; ++p) {
+          const __m512 xp = _mm512_set1_ps(x[p]);
+          for (int j = 0; j < nb; ++j) {
+            const __m512i raw = _mm512_load_si512(wb + j * block_words + p * kBlock);
+            acc[2 * j] =
+                _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_slli_epi32(raw, 16)), xp, acc[2 * j]);
+            acc[2 * j + 1] = _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_and_si512(raw, high)), xp,
+                                             acc[2 * j + 1]);
+          }
+        }
+      }
+      for (int v = 0; v < 2 * nb; ++v) {
+        const int u0 = b * kBlock + 16 * v;
+        __m512 z = _mm512_add_ps(acc[v], _mm512_load_ps(bias + u0));
+        if (hidden) z = _mm512_max_ps(_mm512_mul_ps(z, slope), z);
+        _mm512_store_ps(y + u0, z);
+      }
+    }
+#elif defined(__AVX2__) && defined(__FMA__)
+    // Two blocks (64 units, 8 accumulators) per pass over the inputs.
+    const __m256i high = _mm256_set1_epi32(static_cast<int>(0xFFFF0000u));
+    const __m256 slope = _mm256_set1_ps(slope_value);
+    for (; b < blocks; b += 2) {
+      const int nb = std::min(2, blocks - b);
+      __m256 acc[8];  // per block: units 0-7, 16-23, 8-15, 24-31
+      for (__m256& a : acc) a = _mm256_setzero_ps();
+      const uint16_t* wb = w + static_cast<size_t>(b) * block_words;
+      for (int p = 0; p < in; ++p) {
+        const __m256 xp = _mm256_set1_ps(x[p]);
+        for (int j = 0; j < nb; ++j) {
+          const uint16_t* q = wb + j * block_words + p * kBlock;
+          const __m256i lo = _mm256_load_si256(reinterpret_cast<const __m256i*>(q));
+          const __m256i hi = _mm256_load_si256(reinterpret_cast<const __m256i*>(q + 16));
+          acc[4 * j] =
+              _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_slli_epi32(lo, 16)), xp, acc[4 * j]);
+          acc[4 * j + 1] =
+              _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_and_si256(lo, high)), xp, acc[4 * j + 1]);
+          acc[4 * j + 2] =
+              _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_slli_epi32(hi, 16)), xp, acc[4 * j + 2]);
+          acc[4 * j + 3] =
+              _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_and_si256(hi, high)), xp, acc[4 * j + 3]);
+        }
+      }
+      for (int j = 0; j < nb; ++j) {
+        static constexpr int kFirstUnit[4] = {0, 16, 8, 24};
+        for (int v = 0; v < 4; ++v) {
+          const int u0 = (b + j) * kBlock + kFirstUnit[v];
+          __m256 z = _mm256_add_ps(acc[4 * j + v], _mm256_load_ps(bias + u0));
+          if (hidden) z = _mm256_max_ps(_mm256_mul_ps(z, slope), z);
+          _mm256_store_ps(y + u0, z);
+        }
+      }
+    }
+#endif
+  }
+  for (; b < blocks; ++b) {  // the scalar kernel (and the portable build)
+    const uint16_t* wb = w + static_cast<size_t>(b) * block_words;
+    for (int k = 0; k < kBlock; ++k) {
+      float acc = 0.0f;
+      for (int p = 0; p < in; ++p) acc = std::fma(WeightOf(wb + p * kBlock, k), x[p], acc);
+      const float z = acc + bias[b * kBlock + k];
+      y[b * kBlock + k] = hidden ? Leaky(z, slope_value) : z;
+    }
+  }
+}
+
+template void Forward<false>(const uint16_t*, const float*, int, int, bool, float, const float*,
+                             float*);
+template void Forward<true>(const uint16_t*, const float*, int, int, bool, float, const float*,
+                            float*);
+
+}  // namespace bf16
+
 const char* Bf16InferenceNet::Kernel() {
 #if defined(__AVX512F__)
   return "avx512";
@@ -70,34 +188,22 @@ Bf16InferenceNet::Bf16InferenceNet(const Network& network)
       layer.in = l.in;
       layer.out = l.out;
       layer.hidden = l.hidden;
-      layer.blocks = (l.out + kBlock - 1) / kBlock;
       layer.weights = words;
       layer.bias = biases;
-      words += static_cast<size_t>(layer.blocks) * kBlock * static_cast<size_t>(l.in);
-      biases += static_cast<size_t>(layer.blocks) * kBlock;
-      widest = std::max(widest, layer.blocks * kBlock);
+      words += bf16::PackedWords(l);
+      biases += static_cast<size_t>(bf16::Blocks(l.out)) * kBlock;
+      widest = std::max(widest, bf16::Blocks(l.out) * kBlock);
       tower.layers.push_back(layer);
     }
     towers_.push_back(std::move(tower));
   }
   weight_words_ = FloatBuffer((words + 1) / 2);
   bias_ = FloatBuffer(biases);
-  uint16_t* packed = weights();
   size_t t_index = 0;
   for (const TowerLayout& t : network.layout().towers()) {
     for (size_t li = 0; li < t.layers.size(); ++li) {
-      const LayerLayout& l = t.layers[li];
       const Layer& layer = towers_[t_index].layers[li];
-      for (int u = 0; u < l.out; ++u) {
-        const int b = u / kBlock, k = u % kBlock;
-        const int word = k < 16 ? 2 * k : 2 * (k - 16) + 1;
-        for (int p = 0; p < l.in; ++p) {
-          // Network weights are column-major (out x in): W(u, p) at u + p * out.
-          const float w = params[l.weight_offset + static_cast<size_t>(p) * l.out + u];
-          packed[layer.weights + (static_cast<size_t>(b) * l.in + p) * kBlock + word] = ToBf16(w);
-        }
-        bias_[layer.bias + u] = params[l.bias_offset + u];
-      }
+      bf16::Pack(params, t.layers[li], weights() + layer.weights, bias_.data() + layer.bias);
     }
     ++t_index;
   }
@@ -113,97 +219,8 @@ void Bf16InferenceNet::Run(const float* features, float* out) {
     for (size_t li = 0; li < tower.layers.size(); ++li) {
       const Layer& layer = tower.layers[li];
       float* y = scratch_.data() + (li % 2) * scratch_stride_;
-      const uint16_t* w = weights() + layer.weights;
-      const float* bias = bias_.data() + layer.bias;
-      const size_t block_words = static_cast<size_t>(layer.in) * kBlock;
-      int b = 0;
-      if constexpr (!kScalar) {
-#if defined(__AVX512F__)
-        // Four blocks (128 units, 8 accumulators) per pass over the inputs.
-        const __m512i high = _mm512_set1_epi32(static_cast<int>(0xFFFF0000u));
-        const __m512 slope = _mm512_set1_ps(tower.slope);
-        for (; b < layer.blocks; b += 4) {
-          const int nb = std::min(4, layer.blocks - b);
-          __m512 acc[8];
-          for (__m512& a : acc) a = _mm512_setzero_ps();
-          const uint16_t* wb = w + static_cast<size_t>(b) * block_words;
-          if (nb == 4) {
-            for (int p = 0; p < layer.in; ++p) {
-              const __m512 xp = _mm512_set1_ps(x[p]);
-              for (int j = 0; j < 4; ++j) {
-                const __m512i raw = _mm512_load_si512(wb + j * block_words + p * kBlock);
-                acc[2 * j] = _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_slli_epi32(raw, 16)), xp,
-                                             acc[2 * j]);
-                acc[2 * j + 1] = _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_and_si512(raw, high)),
-                                                 xp, acc[2 * j + 1]);
-              }
-            }
-          } else {
-            for (int p = 0; p < layer.in; ++p) {
-              const __m512 xp = _mm512_set1_ps(x[p]);
-              for (int j = 0; j < nb; ++j) {
-                const __m512i raw = _mm512_load_si512(wb + j * block_words + p * kBlock);
-                acc[2 * j] = _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_slli_epi32(raw, 16)), xp,
-                                             acc[2 * j]);
-                acc[2 * j + 1] = _mm512_fmadd_ps(_mm512_castsi512_ps(_mm512_and_si512(raw, high)),
-                                                 xp, acc[2 * j + 1]);
-              }
-            }
-          }
-          for (int v = 0; v < 2 * nb; ++v) {
-            const int u0 = b * kBlock + 16 * v;
-            __m512 z = _mm512_add_ps(acc[v], _mm512_load_ps(bias + u0));
-            if (layer.hidden) z = _mm512_max_ps(_mm512_mul_ps(z, slope), z);
-            _mm512_store_ps(y + u0, z);
-          }
-        }
-#elif defined(__AVX2__) && defined(__FMA__)
-        // Two blocks (64 units, 8 accumulators) per pass over the inputs.
-        const __m256i high = _mm256_set1_epi32(static_cast<int>(0xFFFF0000u));
-        const __m256 slope = _mm256_set1_ps(tower.slope);
-        for (; b < layer.blocks; b += 2) {
-          const int nb = std::min(2, layer.blocks - b);
-          __m256 acc[8];  // per block: units 0-7, 16-23, 8-15, 24-31
-          for (__m256& a : acc) a = _mm256_setzero_ps();
-          const uint16_t* wb = w + static_cast<size_t>(b) * block_words;
-          for (int p = 0; p < layer.in; ++p) {
-            const __m256 xp = _mm256_set1_ps(x[p]);
-            for (int j = 0; j < nb; ++j) {
-              const uint16_t* q = wb + j * block_words + p * kBlock;
-              const __m256i lo = _mm256_load_si256(reinterpret_cast<const __m256i*>(q));
-              const __m256i hi = _mm256_load_si256(reinterpret_cast<const __m256i*>(q + 16));
-              acc[4 * j] =
-                  _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_slli_epi32(lo, 16)), xp, acc[4 * j]);
-              acc[4 * j + 1] = _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_and_si256(lo, high)), xp,
-                                               acc[4 * j + 1]);
-              acc[4 * j + 2] = _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_slli_epi32(hi, 16)), xp,
-                                               acc[4 * j + 2]);
-              acc[4 * j + 3] = _mm256_fmadd_ps(_mm256_castsi256_ps(_mm256_and_si256(hi, high)), xp,
-                                               acc[4 * j + 3]);
-            }
-          }
-          for (int j = 0; j < nb; ++j) {
-            static constexpr int kFirstUnit[4] = {0, 16, 8, 24};
-            for (int v = 0; v < 4; ++v) {
-              const int u0 = (b + j) * kBlock + kFirstUnit[v];
-              __m256 z = _mm256_add_ps(acc[4 * j + v], _mm256_load_ps(bias + u0));
-              if (layer.hidden) z = _mm256_max_ps(_mm256_mul_ps(z, slope), z);
-              _mm256_store_ps(y + u0, z);
-            }
-          }
-        }
-#endif
-      }
-      for (; b < layer.blocks; ++b) {  // the scalar kernel (and the portable build)
-        const uint16_t* wb = w + static_cast<size_t>(b) * block_words;
-        for (int k = 0; k < kBlock; ++k) {
-          float acc = 0.0f;
-          for (int p = 0; p < layer.in; ++p)
-            acc = std::fma(WeightOf(wb + p * kBlock, k), x[p], acc);
-          const float z = acc + bias[b * kBlock + k];
-          y[b * kBlock + k] = layer.hidden ? Leaky(z, tower.slope) : z;
-        }
-      }
+      bf16::Forward<kScalar>(weights() + layer.weights, bias_.data() + layer.bias, layer.in,
+                             layer.out, layer.hidden, tower.slope, x, y);
       if (!layer.hidden) std::memcpy(out + tower.output_offset, y, sizeof(float) * layer.out);
       x = y;
     }

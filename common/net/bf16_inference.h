@@ -50,7 +50,7 @@ class Bf16InferenceNet {
 
  private:
   struct Layer {
-    int in = 0, out = 0, blocks = 0;
+    int in = 0, out = 0;
     bool hidden = true;
     size_t weights = 0;  // offset in weights_ (uint16 units) of block 0
     size_t bias = 0;     // offset in bias_ (blocks * 32 floats, zero padded)

@@ -11,30 +11,14 @@
 #include <vector>
 
 #include "common/core/rng.h"
+#include "tests/net/fast_inference_testing.h"
 #include "tests/testing/status.h"
 
 namespace mimic::net {
 namespace {
 
-Network MakeNetwork(const NetworkSpec& spec, uint64_t seed, float stddev) {
-  Result<Network> net = Network::Create(spec);
-  EXPECT_OK(net);
-  Rng rng(seed);
-  net->InitGaussian(stddev, rng);
-  for (const TensorLayout& t : net->layout().tensors()) {
-    if (!t.is_bias) continue;
-    for (int r = 0; r < t.rows; ++r) {
-      net->parameters()[net->layout().Offset(t, r, 0)] = static_cast<float>(rng.Uniform(-1, 1));
-    }
-  }
-  return std::move(*net);
-}
-
-std::vector<float> RandomState(int n, Rng& rng) {
-  std::vector<float> x(static_cast<size_t>(n));
-  for (float& v : x) v = static_cast<float>(rng.Uniform(-1, 1));
-  return x;
-}
+using test_nets::MakeNetwork;
+using test_nets::RandomState;
 
 // The forward pass in double over the bfloat16-rounded weights (float biases).
 std::vector<double> Reference(const Network& net, const std::vector<float>& x) {

@@ -1,0 +1,33 @@
+// Shared by the single-state inference tests (bf16, int8): a network with Gaussian weights and
+// biases spread over [-1, 1] (so no layer is all zeros), and random states in [-1, 1].
+#pragma once
+
+#include <vector>
+
+#include "common/core/rng.h"
+#include "common/net/network.h"
+#include "tests/testing/status.h"
+
+namespace mimic::net::test_nets {
+
+inline Network MakeNetwork(const NetworkSpec& spec, uint64_t seed, float stddev) {
+  Result<Network> net = Network::Create(spec);
+  EXPECT_OK(net);
+  Rng rng(seed);
+  net->InitGaussian(stddev, rng);
+  for (const TensorLayout& t : net->layout().tensors()) {
+    if (!t.is_bias) continue;
+    for (int r = 0; r < t.rows; ++r) {
+      net->parameters()[net->layout().Offset(t, r, 0)] = static_cast<float>(rng.Uniform(-1, 1));
+    }
+  }
+  return std::move(*net);
+}
+
+inline std::vector<float> RandomState(int n, Rng& rng) {
+  std::vector<float> x(static_cast<size_t>(n));
+  for (float& v : x) v = static_cast<float>(rng.Uniform(-1, 1));
+  return x;
+}
+
+}  // namespace mimic::net::test_nets
