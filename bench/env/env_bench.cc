@@ -13,6 +13,7 @@
 //   mimic-keeper      keeper task, mimic policy with the paper's network on 66 features
 //   mimic-bf16, mimic-bf16-keeper   the same with the weights in bfloat16 (net::Bf16InferenceNet),
 //                     what a DAgger actor acts with
+//   mimic-int8, mimic-int8-keeper   hidden-to-hidden layers in 8-bit integers (Int8InferenceNet)
 // With --server, the stochastic case is also played against that server over UDP (mimic-server or
 // rcssserver in synch mode), the peer an actor would otherwise use.
 //
@@ -22,12 +23,13 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "bench/load_average.h"
 #include "CLI/CLI.hpp"
+#include "bench/load_average.h"
 #include "common/core/rng.h"
 #include "common/env/embedded_environment.h"
 #include "common/env/rcss_environment.h"
@@ -49,7 +51,7 @@ using bench::LoadAverage;
 struct Case {
   std::string name;
   env::Task task;
-  std::string policy;  // "deterministic" | "stochastic" | "mimic" | "mimic-bf16"
+  std::string policy;  // "deterministic" | "stochastic" | "mimic" | "mimic-bf16" | "mimic-int8"
   bool features = true;
 };
 
@@ -116,11 +118,13 @@ Result<Figure> RunCase(const Case& c, const std::string& server, uint64_t seed, 
                        int repeats) {
   std::unique_ptr<world::Policy> keeper;
   if (c.task == env::Task::kKeeper) keeper = policies::MakeKeeper(Rng::DeriveSeed(seed, 3));
-  const bool mimic = c.policy == "mimic" || c.policy == "mimic-bf16";
-  auto policy = mimic ? PaperMimicPolicy(c.task, Rng::DeriveSeed(seed, 4),
-                                         c.policy == "mimic" ? policies::MimicPrecision::kExact
-                                                             : policies::MimicPrecision::kBf16)
-                      : policies::MakePolicy(c.policy, Rng::DeriveSeed(seed, 2));
+  // "mimic" or "mimic-<precision>".
+  std::optional<policies::MimicPrecision> precision;
+  if (c.policy == "mimic") precision = policies::MimicPrecision::kExact;
+  if (c.policy.starts_with("mimic-"))
+    precision = policies::MimicPrecisionFromName(std::string_view(c.policy).substr(6));
+  auto policy = precision ? PaperMimicPolicy(c.task, Rng::DeriveSeed(seed, 4), *precision)
+                          : policies::MakePolicy(c.policy, Rng::DeriveSeed(seed, 2));
   if (!policy.ok()) return policy.status();
 
   env::TrialConfig trial;
@@ -176,7 +180,7 @@ int Main(int argc, char** argv) {
   uint64_t seed = 1;
   std::string cases_arg =
       "stochastic,stochastic-bare,deterministic,keeper,mimic,mimic-keeper,mimic-bf16,"
-      "mimic-bf16-keeper";
+      "mimic-bf16-keeper,mimic-int8,mimic-int8-keeper";
   std::string server;
   app.add_option("--seconds", seconds, "timed seconds per repeat")->capture_default_str();
   app.add_option("--repeats", repeats, "repeats per case")->check(CLI::PositiveNumber)->capture_default_str();
@@ -194,6 +198,8 @@ int Main(int argc, char** argv) {
       {"mimic-keeper", env::Task::kKeeper, "mimic"},
       {"mimic-bf16", env::Task::kEmptyGoal, "mimic-bf16"},
       {"mimic-bf16-keeper", env::Task::kKeeper, "mimic-bf16"},
+      {"mimic-int8", env::Task::kEmptyGoal, "mimic-int8"},
+      {"mimic-int8-keeper", env::Task::kKeeper, "mimic-int8"},
   };
   std::vector<std::pair<Case, std::string>> runs;  // case, server
   std::stringstream list(cases_arg);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Issue 12's benchmark, in one run: single-state inference of the paper's networks, exact
-# (InferenceNet) and with bfloat16 weights (Bf16InferenceNet), beside PyTorch's (inference_peer.py,
+# (InferenceNet), with bfloat16 weights (Bf16InferenceNet) and with int8 hidden layers
+# (Int8InferenceNet), beside PyTorch's (inference_peer.py,
 # one thread); then what an acting actor gets: embedded steps/s with the mimic policy of each
 # precision (mimic-env-bench). Builds nothing.
 #
@@ -22,4 +23,5 @@ if /usr/bin/python3 -c "import torch" 2>/dev/null; then
 else
   echo "peer: python3-torch is not installed (apt-get install python3-torch)"
 fi
-"$env_bench" --cases mimic,mimic-bf16,mimic-keeper,mimic-bf16-keeper --seconds 2 --repeats 3
+"$env_bench" --cases mimic,mimic-bf16,mimic-int8,mimic-keeper,mimic-bf16-keeper,mimic-int8-keeper \
+  --seconds 2 --repeats 3

@@ -30,6 +30,7 @@
 #include "common/net/bf16_inference.h"
 #include "common/net/gemm.h"
 #include "common/net/inference.h"
+#include "common/net/int8_inference.h"
 #include "common/net/loss.h"
 #include "common/net/team.h"
 #include "common/net/trainer.h"
@@ -133,9 +134,10 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
   return f;
 }
 
-// Single-state inference, one thread: InferenceNet::Act (exact) and Bf16InferenceNet::Act (weights
-// in bfloat16) in calls per second and microseconds, batch-64 samples/s, and how often the two pick
-// a different action on Gaussian states (weights ~ N(0, 1/fan-in), so the logits are not all ~0).
+// Single-state inference, one thread: InferenceNet::Act (exact), Bf16InferenceNet::Act (weights
+// in bfloat16) and Int8InferenceNet::Act (hidden-to-hidden layers in int8) in calls per second and
+// microseconds, batch-64 samples/s, and how often each fast path picks a different action than the
+// exact one on Gaussian states (weights ~ N(0, 1/fan-in), so the logits are not all ~0).
 void BenchInference(NetworkKind kind) {
   const NetworkSpec spec = kind == NetworkKind::kUnified
                                ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
@@ -145,18 +147,22 @@ void BenchInference(NetworkKind kind) {
   Rng rng(3);
   net->InitGaussian(0.03f, rng);
   Bf16InferenceNet fast(*net);
+  Int8InferenceNet int8(*net);
   InferenceNet inf = InferenceNet::FromNetwork(std::move(*net), {}, 64);
   std::vector<float> x(58 * 64);
   for (float& v : x) v = static_cast<float>(Gaussian(rng));
   std::vector<Decision> out(64);
-  auto rate = [&](int batch, bool bf16) {
+  enum class Path { kExact, kBf16, kInt8 };
+  auto rate = [&](int batch, Path path) {
     int calls = 0;
     const double start = Now();
     double now = start;
     while (now - start < 1.0) {
       for (int i = 0; i < 50; ++i) {
-        if (bf16) {
+        if (path == Path::kBf16) {
           out[0] = fast.Act(x.data() + 58 * (i % 64));
+        } else if (path == Path::kInt8) {
+          out[0] = int8.Act(x.data() + 58 * (i % 64));
         } else if (batch == 1) {
           out[0] = inf.Act(x.data() + 58 * (i % 64));
         } else {
@@ -168,27 +174,35 @@ void BenchInference(NetworkKind kind) {
     }
     return calls * batch / (now - start);
   };
-  int differ = 0;
-  double max_param_diff = 0;
+  int differ[2] = {0, 0};
+  double max_param_diff[2] = {0, 0};
   constexpr int kStates = 2000;
   std::vector<float> s(58);
   for (int i = 0; i < kStates; ++i) {
     for (float& v : s) v = std::clamp(static_cast<float>(Gaussian(rng)) * 0.5f, -1.0f, 1.0f);
-    const Decision a = inf.Act(s.data()), b = fast.Act(s.data());
-    if (a.action != b.action) ++differ;
-    for (int j = 0; j < kNumParams; ++j) {
-      max_param_diff =
-          std::max(max_param_diff, static_cast<double>(std::fabs(a.params[j] - b.params[j])));
+    const Decision a = inf.Act(s.data());
+    const Decision fast_paths[2] = {fast.Act(s.data()), int8.Act(s.data())};
+    for (int k = 0; k < 2; ++k) {
+      const Decision& b = fast_paths[k];
+      if (a.action != b.action) ++differ[k];
+      for (int j = 0; j < kNumParams; ++j) {
+        max_param_diff[k] =
+            std::max(max_param_diff[k], static_cast<double>(std::fabs(a.params[j] - b.params[j])));
+      }
     }
   }
-  const double exact = rate(1, false), bf16 = rate(1, true), batch64 = rate(64, false);
+  const double exact = rate(1, Path::kExact), bf16 = rate(1, Path::kBf16),
+               int8_rate = rate(1, Path::kInt8), batch64 = rate(64, Path::kExact);
   std::printf(
       "inference network=%s threads=1 act_per_s=%.0f act_us=%.2f bf16_act_per_s=%.0f "
       "bf16_act_us=%.2f bf16_speedup=%.1f bf16_kernel=%s bf16_action_differs=%.4f "
-      "bf16_max_param_diff=%.3g batch64_samples_per_s=%.0f\n",
+      "bf16_max_param_diff=%.3g int8_act_per_s=%.0f int8_act_us=%.2f int8_speedup=%.1f "
+      "int8_kernel=%s int8_weight_bytes=%zu int8_action_differs=%.4f int8_max_param_diff=%.3g "
+      "batch64_samples_per_s=%.0f\n",
       kind == NetworkKind::kUnified ? "unified" : "separated", exact, 1e6 / exact, bf16, 1e6 / bf16,
-      bf16 / exact, Bf16InferenceNet::Kernel(), static_cast<double>(differ) / kStates,
-      max_param_diff, batch64);
+      bf16 / exact, Bf16InferenceNet::Kernel(), static_cast<double>(differ[0]) / kStates,
+      max_param_diff[0], int8_rate, 1e6 / int8_rate, int8_rate / exact, Int8InferenceNet::Kernel(),
+      int8.weight_bytes(), static_cast<double>(differ[1]) / kStates, max_param_diff[1], batch64);
 }
 
 // CPU microseconds per call of each phase of a step, one thread (thread CPU time, so a busy
