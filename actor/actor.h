@@ -38,7 +38,7 @@ struct DaggerOptions {
   std::string snapshots;   // the learner's snapshot (XPUB) endpoint; empty: the teacher alone
   double beta_p = 0.5;     // in [0, 1]
   bool per_trial = false;  // one teacher-or-mimic draw per trial instead of per step
-  policies::MimicPrecision precision = policies::MimicPrecision::kBf16;
+  policies::MimicPrecision precision = policies::FastestMimicPrecision();
 };
 
 struct ActorOptions {

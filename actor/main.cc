@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   app.add_option("--stats-every", o.stats_every_s, "seconds between event=stats lines")->capture_default_str();
   app.add_option("--ack-timeout", ack_timeout_s, "seconds an unacknowledged batch waits before a resend")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  std::string precision = "bf16";
+  std::string precision = "auto";
   app.add_option("--mimic-from", o.dagger.snapshots,
                  "DAgger: the learner's snapshot endpoint; each trial mixes the newest round's "
                  "mimic with the teacher (the label is always the teacher's)");
@@ -54,7 +54,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--beta-per-trial", o.dagger.per_trial,
                "DAgger: draw teacher-or-mimic once per trial instead of per step");
-  app.add_option("--mimic-precision", precision, "DAgger: bf16 (fast) | exact")
+  app.add_option(
+         "--mimic-precision", precision,
+         "DAgger: auto (int8 where the CPU has AVX-512 VNNI, else bf16) | int8 | bf16 | exact")
       ->capture_default_str();
   app.add_option("--curve-key", curve_key, "CURVE: this actor's secret key file (mimic-keygen)");
   app.add_option("--learner-key", learner_key, "CURVE: the learner's public key file");
@@ -84,7 +86,7 @@ int main(int argc, char** argv) {
   const auto parsed_precision = policies::MimicPrecisionFromName(precision);
   if (!parsed_precision) {
     spdlog::error("event=bad_flag reason={}",
-                  LogValue("--mimic-precision '" + precision + "': bf16 or exact"));
+                  LogValue("--mimic-precision '" + precision + "': auto, int8, bf16 or exact"));
     return 2;
   }
   o.dagger.precision = *parsed_precision;

@@ -32,7 +32,8 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
     MimicPrecision precision;
   };
   for (const MimicPrefix& m : {MimicPrefix{"mimic:", MimicPrecision::kExact},
-                               MimicPrefix{"mimic-bf16:", MimicPrecision::kBf16}}) {
+                               MimicPrefix{"mimic-bf16:", MimicPrecision::kBf16},
+                               MimicPrefix{"mimic-int8:", MimicPrecision::kInt8}}) {
     if (!name.starts_with(m.prefix)) continue;
     const std::string_view path = name.substr(m.prefix.size());
     if (path.empty()) {
@@ -44,7 +45,7 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
   if (auto teacher = MakeTeacher(name, seed); teacher.ok()) return teacher;
   return Status::InvalidArgument("unknown policy '" + std::string(name) +
                                  "' (deterministic, stochastic, stochastic-decisive, helios, "
-                                 "mimic:PATH or mimic-bf16:PATH)");
+                                 "mimic:PATH, mimic-bf16:PATH or mimic-int8:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

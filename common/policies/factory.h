@@ -13,7 +13,8 @@ namespace mimic::policies {
 Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64_t seed);
 
 // A teacher (as MakeTeacher) or "mimic:PATH", the greedy mimic policy of the WeightSnapshot file
-// PATH (LoadMimicPolicy; `seed` unused), or "mimic-bf16:PATH", the same with bfloat16 weights.
+// PATH (LoadMimicPolicy; `seed` unused), or "mimic-bf16:PATH" / "mimic-int8:PATH", the same
+// with bfloat16 / 8-bit integer weights (MimicPrecision).
 // Errors say which name or file was refused and why. (A snapshot already in memory: MakeMimicPolicy
 // in mimic_policy.h.)
 Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed);

@@ -40,27 +40,44 @@ Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec) {
   return f;
 }
 
+MimicPrecision FastestMimicPrecision() {
+  return std::string_view(net::Int8InferenceNet::Kernel()) == "scalar" ? MimicPrecision::kBf16
+                                                                       : MimicPrecision::kInt8;
+}
+
 std::optional<MimicPrecision> MimicPrecisionFromName(std::string_view name) {
+  if (name == "auto") return FastestMimicPrecision();
   if (name == "exact") return MimicPrecision::kExact;
   if (name == "bf16") return MimicPrecision::kBf16;
+  if (name == "int8") return MimicPrecision::kInt8;
   return std::nullopt;
 }
 
 std::string_view MimicPrecisionName(MimicPrecision precision) {
-  return precision == MimicPrecision::kBf16 ? "bf16" : "exact";
+  switch (precision) {
+    case MimicPrecision::kBf16:
+      return "bf16";
+    case MimicPrecision::kInt8:
+      return "int8";
+    default:
+      return "exact";
+  }
 }
 
 MimicPolicy::MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet net,
                          MimicPrecision precision)
     : extractor_(spec),
       net_(std::move(net)),
+      precision_(precision),
       features_(static_cast<size_t>(extractor_.size()), 0.0f) {
-  if (precision == MimicPrecision::kBf16) fast_.emplace(net_.network());
+  if (precision == MimicPrecision::kBf16) bf16_.emplace(net_.network());
+  if (precision == MimicPrecision::kInt8) int8_.emplace(net_.network());
 }
 
 world::Action MimicPolicy::Act(const world::WorldState& state) {
   extractor_.Extract(state, features_.data());
-  const net::Decision d = fast_ ? fast_->Act(features_.data()) : net_.Act(features_.data());
+  const float* x = features_.data();
+  const net::Decision d = bf16_ ? bf16_->Act(x) : int8_ ? int8_->Act(x) : net_.Act(x);
   world::Action a;
   a.type = d.action;
   // Only the chosen action's slots are carried (world::Action's convention: the others are 0).

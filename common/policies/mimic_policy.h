@@ -8,14 +8,17 @@
 //                              by the evaluator daemon or a DAgger actor
 //   LoadMimicPolicy(path)      a file holding one serialized WeightSnapshot, e.g. the learner's
 //                              snapshots/latest.pb (what `--policy mimic:PATH` loads, and
-//                              `mimic-bf16:PATH` with MimicPrecision::kBf16)
+//                              `mimic-bf16:PATH` with MimicPrecision::kBf16, `mimic-int8:PATH`
+//                              with kInt8)
 // Both validate everything first: a missing, truncated or corrupt snapshot, or one whose network
 // does not take the number of features its architecture's profile gives, comes back as a Status.
 //
 // Precision: kExact plays InferenceNet (the trained float32 network, bit for bit what Forward
 // computes); kBf16 plays net::Bf16InferenceNet (weights rounded to bfloat16: half the bytes per
 // call, 2-2.5 times faster for the paper's unified network and 7-11 times for the separated one
-// on a core with 1 MB of L2, docs/BENCHMARKS.md; for actors that act every cycle).
+// on a core with 1 MB of L2, docs/BENCHMARKS.md; for actors that act every cycle); kInt8 plays
+// net::Int8InferenceNet (hidden-to-hidden layers in 8-bit integers, the rest bfloat16: a quarter
+// of the bytes; the fastest).
 //
 // Thread safety: one instance per thread (Act uses the instance's scratch).
 #pragma once
@@ -30,6 +33,7 @@
 #include "common/features/feature_extractor.h"
 #include "common/net/bf16_inference.h"
 #include "common/net/inference.h"
+#include "common/net/int8_inference.h"
 #include "common/storage/file_system.h"
 #include "common/world/policy.h"
 
@@ -44,9 +48,13 @@ namespace mimic::policies {
 // counts out of range, or an input size that differs from the profile's feature count.
 Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec);
 
-enum class MimicPrecision { kExact, kBf16 };
+enum class MimicPrecision { kExact, kBf16, kInt8 };
 
-// "exact" or "bf16"; nullopt for anything else.
+// The fastest precision on this CPU: kInt8 where its kernel is vectorised (AVX-512 VNNI), kBf16
+// elsewhere (the portable int8 kernel is slower than the exact path).
+MimicPrecision FastestMimicPrecision();
+
+// "exact", "bf16", "int8" or "auto" (FastestMimicPrecision); nullopt for anything else.
 std::optional<MimicPrecision> MimicPrecisionFromName(std::string_view name);
 std::string_view MimicPrecisionName(MimicPrecision precision);
 
@@ -65,14 +73,14 @@ class MimicPolicy final : public world::Policy {
   const net::SnapshotInfo& info() const { return net_.info(); }
   // The features of the last Act (for logs and tests).
   const std::vector<float>& last_features() const { return features_; }
-  MimicPrecision precision() const {
-    return fast_ ? MimicPrecision::kBf16 : MimicPrecision::kExact;
-  }
+  MimicPrecision precision() const { return precision_; }
 
  private:
   features::FeatureExtractor extractor_;
   net::InferenceNet net_;
-  std::optional<net::Bf16InferenceNet> fast_;  // with kBf16
+  MimicPrecision precision_;
+  std::optional<net::Bf16InferenceNet> bf16_;  // with kBf16
+  std::optional<net::Int8InferenceNet> int8_;  // with kInt8
   std::vector<float> features_;
 };
 

@@ -247,7 +247,27 @@ TEST(MimicPolicyTest, LoadsFilesAndRefusesMissingTruncatedOrGarbageOnes) {
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().code(), Status::Code::kCorruption);
 
-  EXPECT_FALSE(MakePolicy("mimic:", 1).ok());
+  // Each precision's prefix plays the same file with its own inference path.
+  for (const char* prefix : {"mimic:", "mimic-bf16:", "mimic-int8:"}) {
+    auto played = MakePolicy(prefix + good, 1);
+    ASSERT_OK(played);
+    auto* mimic = dynamic_cast<MimicPolicy*>(played->get());
+    ASSERT_NE(mimic, nullptr);
+    EXPECT_EQ("mimic-" + std::string(MimicPrecisionName(mimic->precision())) + ":",
+              std::string(prefix) == "mimic:" ? "mimic-exact:" : std::string(prefix));
+    EXPECT_EQ((*played)->Act(State({42.5, 10.0}, 0.0, {43.3, 10.0})).type, ActionType::kKick);
+    EXPECT_FALSE(MakePolicy(prefix, 1).ok()) << prefix << " needs a path";
+  }
+  for (const char* name : {"exact", "bf16", "int8"}) {
+    ASSERT_TRUE(MimicPrecisionFromName(name).has_value());
+    EXPECT_EQ(MimicPrecisionName(*MimicPrecisionFromName(name)), name);
+  }
+  EXPECT_EQ(MimicPrecisionFromName("auto"), FastestMimicPrecision());
+  EXPECT_EQ(FastestMimicPrecision(), std::string_view(net::Int8InferenceNet::Kernel()) == "scalar"
+                                         ? MimicPrecision::kBf16
+                                         : MimicPrecision::kInt8);
+  EXPECT_FALSE(MimicPrecisionFromName("int4").has_value());
+  EXPECT_FALSE(MakePolicy("mimic-int4:" + good, 1).ok());
   EXPECT_FALSE(MakePolicy("keeper", 1).ok());
   EXPECT_OK(MakePolicy("deterministic", 1));
   EXPECT_OK(MakePolicy("stochastic", 1));
@@ -289,14 +309,19 @@ TEST(MimicPolicyTest, SmallNetworkTrainedOnTheTeacherScores) {
   EXPECT_GT(last.heldout.accuracy, 0.95);
   proto::WeightSnapshot s;
   (*trainer)->ExportSnapshot(1, 0, &s);
-  auto policy = MakeMimicPolicy(s);
-  ASSERT_OK(policy);
-  // Other placements than the demonstrations'.
-  const testing::TrialCounts played =
-      testing::Play(env::Task::kEmptyGoal, 12, **policy, nullptr, 30);
-  RecordProperty("goals_of_30", played.goals);
-  // 28 of 30 on the development machine; an untrained or miswired policy scores none.
-  EXPECT_GE(played.goals, 20) << "heldout accuracy " << last.heldout.accuracy;
+  // Every precision plays it, on other placements than the demonstrations'.
+  for (MimicPrecision precision :
+       {MimicPrecision::kExact, MimicPrecision::kBf16, MimicPrecision::kInt8}) {
+    auto policy = MakeMimicPolicy(s, precision);
+    ASSERT_OK(policy);
+    EXPECT_EQ((*policy)->precision(), precision);
+    const testing::TrialCounts played =
+        testing::Play(env::Task::kEmptyGoal, 12, **policy, nullptr, 30);
+    RecordProperty("goals_of_30_" + std::string(MimicPrecisionName(precision)), played.goals);
+    // 28 of 30 on the development machine; an untrained or miswired policy scores none.
+    EXPECT_GE(played.goals, 20) << MimicPrecisionName(precision) << ", heldout accuracy "
+                                << last.heldout.accuracy;
+  }
 }
 
 }  // namespace
