@@ -19,6 +19,12 @@ threads="${THREADS:-2}"
 torch_steps="${TORCH_STEPS:-2000}"
 [[ -x "$bench" ]] || { echo "compare.sh: $bench not found; build target mimic-net-bench" >&2; exit 1; }
 [[ -f "$peer" ]] || { echo "compare.sh: peer $peer not found" >&2; exit 1; }
+# Debian's reference BLAS makes PyTorch several times slower: not the peer's best configuration.
+blas="$(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3 2>/dev/null || true)"
+[[ "$blas" == *openblas* ]] || {
+  echo "compare.sh: libblas.so.3 is '${blas:-missing}', not OpenBLAS; the peer would not run at its best (apt-get install libopenblas0-pthread)" >&2
+  exit 1
+}
 
 field() { sed -n "s/.*[ ]$1=\([^ ]*\).*/\1/p" <<<"$2"; }
 torch_best() {  # BATCH STEPS -> the faster of 1 and 2 threads, samples/s

@@ -18,10 +18,14 @@ echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -
 for network in unified separated; do
   "$net_bench" --network "$network" --inference --seconds 0.3 --repeats 1 | grep '^inference'
 done
-if /usr/bin/python3 -c "import torch" 2>/dev/null; then
-  /usr/bin/python3 "$root/bench/net/inference_peer.py" 2
+blas="$(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3 2>/dev/null || true)"
+if ! /usr/bin/python3 -c "import torch" 2>/dev/null; then
+  echo "peer: python3-torch is not installed (apt-get install python3-torch libopenblas0-pthread)"
+elif [[ "$blas" != *openblas* ]]; then
+  # Debian's reference BLAS makes PyTorch several times slower: not the peer's best.
+  echo "peer: skipped: libblas.so.3 is '${blas:-missing}', not OpenBLAS (apt-get install libopenblas0-pthread)"
 else
-  echo "peer: python3-torch is not installed (apt-get install python3-torch)"
+  /usr/bin/python3 "$root/bench/net/inference_peer.py" 2
 fi
 "$env_bench" --cases mimic,mimic-bf16,mimic-int8,mimic-keeper,mimic-bf16-keeper,mimic-int8-keeper \
   --seconds 2 --repeats 3
