@@ -105,7 +105,8 @@ int main(int argc, char** argv) {
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
   app.add_option("--policy", policy_name,
                  "--once: deterministic | stochastic | stochastic-decisive | helios | mimic:PATH | "
-                 "mimic-bf16:PATH | mimic-int8:PATH")
+                 "mimic-bf16:PATH | mimic-int8:PATH | kick-oracle:PATH (the mimic with the "
+                 "stochastic teacher's kick parameters, a diagnostic)")
       ->capture_default_str();
   app.add_option("--svg", drawing.path, "--once: draw the first --draw-trials trials in this SVG");
   app.add_option("--title", drawing.title, "--once: the SVG's title (default: the policy)");

@@ -5,6 +5,7 @@
 #include "common/policies/deterministic_teacher.h"
 #include "common/policies/helios_teacher.h"
 #include "common/policies/keeper.h"
+#include "common/policies/kick_oracle.h"
 #include "common/policies/mimic_policy.h"
 #include "common/policies/stochastic_teacher.h"
 
@@ -41,11 +42,21 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
     }
     return LoadMimicPolicy(std::string(path), storage::FileSystem::Default(), m.precision);
   }
+  // The diagnostic: the exact mimic with the stochastic teacher's kick parameters.
+  if (constexpr std::string_view kOracle = "kick-oracle:"; name.starts_with(kOracle)) {
+    const std::string path(name.substr(kOracle.size()));
+    if (path.empty()) return Status::InvalidArgument("kick-oracle:PATH needs a snapshot file");
+    Result<std::unique_ptr<world::Policy>> mimic = LoadMimicPolicy(path);
+    if (!mimic.ok()) return mimic.status();
+    return std::unique_ptr<world::Policy>(
+        new KickOracle(std::move(*mimic), std::make_unique<StochasticTeacher>(seed)));
+  }
   // Otherwise a teacher, by MakeTeacher's names.
   if (auto teacher = MakeTeacher(name, seed); teacher.ok()) return teacher;
-  return Status::InvalidArgument("unknown policy '" + std::string(name) +
-                                 "' (deterministic, stochastic, stochastic-decisive, helios, "
-                                 "mimic:PATH, mimic-bf16:PATH or mimic-int8:PATH)");
+  return Status::InvalidArgument(
+      "unknown policy '" + std::string(name) +
+      "' (deterministic, stochastic, stochastic-decisive, helios, "
+      "mimic:PATH, mimic-bf16:PATH, mimic-int8:PATH or kick-oracle:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

@@ -14,7 +14,8 @@ Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64
 
 // A teacher (as MakeTeacher) or "mimic:PATH", the greedy mimic policy of the WeightSnapshot file
 // PATH (LoadMimicPolicy; `seed` unused), or "mimic-bf16:PATH" / "mimic-int8:PATH", the same
-// with bfloat16 / 8-bit integer weights (MimicPrecision).
+// with bfloat16 / 8-bit integer weights (MimicPrecision), or "kick-oracle:PATH", that mimic with
+// the stochastic teacher's kick parameters (KickOracle, a diagnostic; `seed` seeds the teacher).
 // Errors say which name or file was refused and why. (A snapshot already in memory: MakeMimicPolicy
 // in mimic_policy.h.)
 Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed);

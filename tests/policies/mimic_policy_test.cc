@@ -20,6 +20,8 @@
 #include "common/net/trainer.h"
 #include "common/policies/deterministic_teacher.h"
 #include "common/policies/factory.h"
+#include "common/policies/kick_oracle.h"
+#include "common/policies/stochastic_teacher.h"
 #include "proto/mimic.pb.h"
 #include "tests/policies/trials.h"
 #include "tests/testing/status.h"
@@ -273,6 +275,52 @@ TEST(MimicPolicyTest, LoadsFilesAndRefusesMissingTruncatedOrGarbageOnes) {
   EXPECT_OK(MakePolicy("stochastic", 1));
   std::remove(good.c_str());
   std::remove(garbage.c_str());
+}
+
+TEST(KickOracleTest, PlaysTheTeachersKickParametersOnlyWhenBothKick) {
+  auto mimic = MakeMimicPolicy(HandSetSnapshot());
+  ASSERT_OK(mimic);
+  auto reference_mimic = MakeMimicPolicy(HandSetSnapshot());
+  ASSERT_OK(reference_mimic);
+  KickOracle oracle(std::move(*mimic), std::make_unique<StochasticTeacher>(9));
+  StochasticTeacher teacher(9);  // the same seed: the oracle's teacher draws the same sequence
+  oracle.BeginTrial();
+  teacher.BeginTrial();
+  Rng rng(3);
+  int corrected = 0, kept = 0;
+  for (int i = 0; i < 200; ++i) {
+    // Half the states with the ball kickable (the hand-set mimic kicks), half with it far.
+    const Vec2 self{rng.Uniform(20, 45), rng.Uniform(-15, 15)};
+    const bool near = i % 2 == 0;
+    const Vec2 ball = near ? self + Vec2{0.7, 0.0} : self + Vec2{-12.0, 0.0};
+    const world::WorldState s = State(self, rng.Uniform(-30, 30), ball);
+    const world::Action want_teacher = teacher.Act(s);
+    const world::Action want_mimic = (*reference_mimic)->Act(s);
+    const world::Action got = oracle.Act(s);
+    ASSERT_EQ(got.type, want_mimic.type) << "the mimic chooses the action, state " << i;
+    if (want_mimic.type == ActionType::kKick && want_teacher.type == ActionType::kKick) {
+      ++corrected;
+      EXPECT_EQ(got.params[world::kKickPower], want_teacher.params[world::kKickPower]) << i;
+      EXPECT_EQ(got.params[world::kKickDirection], want_teacher.params[world::kKickDirection]);
+    } else {
+      ++kept;
+      for (int slot = 0; slot < world::kNumParams; ++slot) {
+        EXPECT_EQ(got.params[slot], want_mimic.params[slot]) << "state " << i << " slot " << slot;
+      }
+    }
+  }
+  EXPECT_GT(corrected, 50);
+  EXPECT_GT(kept, 50);
+  EXPECT_EQ(oracle.corrected_kicks(), static_cast<uint64_t>(corrected));
+
+  // Through the factory, as `--policy kick-oracle:PATH`.
+  const std::string path = WriteFile("oracle.pb", HandSetSnapshot().SerializeAsString());
+  auto made = MakePolicy("kick-oracle:" + path, 9);
+  ASSERT_OK(made);
+  EXPECT_EQ((*made)->name(), "kick-oracle");
+  EXPECT_FALSE(MakePolicy("kick-oracle:", 9).ok());
+  EXPECT_FALSE(MakePolicy("kick-oracle:" + TempPath("none.pb"), 9).ok());
+  std::remove(path.c_str());
 }
 
 // Imitation end to end: a small network trained on the deterministic teacher's empty-goal trials

@@ -1,0 +1,38 @@
+// A diagnostic policy: the mimic chooses every action, but whenever it kicks on a cycle where the
+// teacher would kick too, the teacher's kick power and direction are played. It answers "how much
+// of the mimic's gap to its teacher is its kick parameters?" (docs/RESULTS.md, issue 12: against
+// the keeper this policy scores as the teacher does, where the mimic alone scores a third of it).
+// `--policy kick-oracle:PATH` in the evaluator, with the stochastic teacher.
+//
+// The teacher is asked on every cycle, whatever is played, so its random draws follow the same
+// sequence as when it plays alone. Not for training: its labels are the teacher's anyway.
+#pragma once
+
+#include <memory>
+
+#include "common/policies/mimic_policy.h"
+#include "common/world/policy.h"
+
+namespace mimic::policies {
+
+class KickOracle final : public world::Policy {
+ public:
+  KickOracle(std::unique_ptr<world::Policy> mimic, std::unique_ptr<world::Policy> teacher)
+      : mimic_(std::move(mimic)), teacher_(std::move(teacher)) {}
+
+  void BeginTrial() override;
+  world::Action Act(const world::WorldState& state) override;
+  std::string_view name() const override { return "kick-oracle"; }
+
+  // Cycles on which the mimic kicked, and of those, the ones given the teacher's parameters.
+  uint64_t mimic_kicks() const { return mimic_kicks_; }
+  uint64_t corrected_kicks() const { return corrected_kicks_; }
+
+ private:
+  std::unique_ptr<world::Policy> mimic_;
+  std::unique_ptr<world::Policy> teacher_;
+  uint64_t mimic_kicks_ = 0;
+  uint64_t corrected_kicks_ = 0;
+};
+
+}  // namespace mimic::policies
