@@ -228,7 +228,9 @@ void Int8InferenceNet::ForwardInt8(const Layer& layer, float slope, const float*
 #endif
   }
   for (int p = p0; p < layer.in; ++p) {
-    const float c = std::clamp(std::nearbyint((x[p] - lo) * inverse), 0.0f, 65535.0f);
+    // max(0, v) then min, as the vector path: a NaN becomes 0, never an undefined conversion.
+    const float v = (x[p] - lo) * inverse;
+    const float c = std::nearbyint(std::min(std::max(0.0f, v), 65535.0f));
     const int code = static_cast<int>(c);
     high_codes[p] = static_cast<uint8_t>(code >> 8);
     low_codes[p] = static_cast<uint8_t>(code & 255);

@@ -55,7 +55,7 @@ class Int8InferenceNet {
   // Bytes of weights, scales and biases one call reads.
   size_t weight_bytes() const { return weight_bytes_; }
 
-  // features: input_size() floats.
+  // features: input_size() finite floats (the feature extractor's always are).
   Decision Act(const float* features);
   // The raw outputs (4 logits, then 6 unclamped parameters) of one state: kNumOutputs floats.
   void Outputs(const float* features, float* out);
