@@ -23,15 +23,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/net/bf16_layer.h"
 #include "common/net/buffer.h"
 #include "common/net/inference.h"
 #include "common/net/network.h"
 
 namespace mimic::net {
-
-// Round to nearest even, NaN kept a NaN.
-uint16_t ToBf16(float value);
-float FromBf16(uint16_t value);
 
 class Bf16InferenceNet {
  public:

@@ -1,6 +1,6 @@
-// One layer of the single-state kernels with its weights in bfloat16: the packing and the forward
-// pass that Bf16InferenceNet runs for every layer and Int8InferenceNet for the layers next to the
-// network's input and output. See bf16_inference.h for the layout and the arithmetic.
+// One layer of the single-state kernels with its weights in bfloat16: the rounding, the packing and
+// the forward pass that Bf16InferenceNet runs for every layer and Int8InferenceNet for the output
+// layer. See bf16_inference.h for the layout and the arithmetic.
 #pragma once
 
 #include <cstddef>
@@ -8,7 +8,13 @@
 
 #include "common/net/network.h"
 
-namespace mimic::net::bf16 {
+namespace mimic::net {
+
+// Round to nearest even, NaN kept a NaN.
+uint16_t ToBf16(float value);
+float FromBf16(uint16_t value);
+
+namespace bf16 {
 
 constexpr int kBlock = 32;  // units per block
 
@@ -30,4 +36,5 @@ template <bool kScalar>
 void Forward(const uint16_t* weights, const float* bias, int in, int out, bool hidden, float slope,
              const float* x, float* y);
 
-}  // namespace mimic::net::bf16
+}  // namespace bf16
+}  // namespace mimic::net

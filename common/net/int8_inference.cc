@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 
-#include "common/net/bf16_inference.h"
 #include "common/net/bf16_layer.h"
 
 #if defined(__AVX512VNNI__) && defined(__AVX512F__)
