@@ -193,7 +193,17 @@ for ((seed = 1; seed <= seeds; ++seed)); do
       --seed "$(eval_seed "$seed")" >"$run_dir/s$seed/teacher.txt"
     echo "dagger: seed $seed teacher: $(cut -d' ' -f1-6 "$run_dir/s$seed/teacher.txt")"
   fi
-  for arm in "${arm_list[@]}"; do run_arm "$seed" "$arm"; done
+  for arm in "${arm_list[@]}"; do
+    run_arm "$seed" "$arm"
+    # The diagnostic of docs/RESULTS.md: the final mimic's actions with the teacher's kick
+    # parameters, on the same trials (kick-oracle plays the stochastic teacher's).
+    oracle="$run_dir/s$seed/$arm/kick_oracle.txt"
+    if [[ "$teacher" == stochastic && ! -s "$oracle" ]]; then
+      "$evaluator_bin" --once --policy "kick-oracle:$run_dir/s$seed/$arm/learner/snapshots/final.pb" \
+        --task "$task" --trials "$eval_trials" --seed "$(eval_seed "$seed")" >"$oracle"
+      echo "dagger: seed $seed $arm with the teacher's kick parameters: $(cut -d' ' -f1-6 "$oracle")"
+    fi
+  done
 done
 
 python3 deploy/dagger_table.py "$run_dir"

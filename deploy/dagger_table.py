@@ -143,6 +143,24 @@ def main():
                 r = data[arm][s].get(k)
                 if r:
                     rows_csv.append({"arm": arm, "seed": s, "round": k, **r})
+    # The final snapshots with the teacher's kick parameters (dagger.sh writes them for the
+    # stochastic teacher).
+    oracle = {}
+    for arm in arms:
+        for s in seeds:
+            p = os.path.join(run, f"s{s}", arm, "kick_oracle.txt")
+            if os.path.exists(p):
+                with open(p) as f:
+                    v = pairs(f.read()).get("goal_pct")
+                if v is not None:
+                    oracle.setdefault(arm, []).append(float(v))
+    if oracle:
+        out.append("")
+        out.append("Final snapshot with the teacher's kick parameters (`kick-oracle:PATH`: the "
+                   "mimic chooses every action, the teacher's kick power and direction are played "
+                   "when both kick; docs/RESULTS.md): "
+                   + ", ".join(f"{a} {cell(v)}%" for a, v in oracle.items())
+                   + (f"; teacher {cell(tg)}%." if tg else "."))
     out.append("")
     with open(os.path.join(run, "table.md"), "w") as f:
         f.write("\n".join(out) + "\n")

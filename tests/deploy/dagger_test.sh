@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # DAgger through the real daemons with the binaries of this build:
 #   1. deploy/dagger.sh --quick, one seed, both arms: every round's snapshot scored, the table
-#      written with a row per round; bad flags refused by name;
+#      written with a row per round and the final snapshots' kick-oracle scores; bad flags
+#      refused by name;
 #   2. a learner and an actor killed (SIGKILL) mid-round and started again on the same folder and
 #      actor id: the run goes on to its final snapshot, and every tuple the learner had
 #      acknowledged before the kill is in its dataset after it.
@@ -48,6 +49,11 @@ for r in 1 2 3; do
   grep -q "\"dagger_round\":$r" "$work/run/s1/dagger/evaluator/evaluations.jsonl" ||
     fail "no evaluation of round $r's snapshot"
 done
+# Each arm's final snapshot also played with the teacher's kick parameters, in the table.
+for arm in dagger bc; do
+  grep -q "goal_pct=" "$work/run/s1/$arm/kick_oracle.txt" || fail "no kick-oracle score for $arm"
+done
+grep -q "with the teacher's kick parameters" "$work/run/table.md" || fail "table.md has no kick-oracle line"
 grep -q 'class="round"' "$work/run/s1/dagger/evaluator/learning_curve.svg" ||
   fail "the learning curve does not mark the rounds"
 # A rerun over the same folder runs nothing again.
