@@ -13,7 +13,7 @@
 //   mimic-keeper      keeper task, mimic policy with the paper's network on 66 features
 //   mimic-bf16, mimic-bf16-keeper   the same with the weights in bfloat16 (net::Bf16InferenceNet),
 //                     what a DAgger actor acts with
-//   mimic-int8, mimic-int8-keeper   hidden-to-hidden layers in 8-bit integers (Int8InferenceNet)
+//   mimic-int8, mimic-int8-keeper   hidden layers in 8-bit integers (Int8InferenceNet)
 // With --server, the stochastic case is also played against that server over UDP (mimic-server or
 // rcssserver in synch mode), the peer an actor would otherwise use.
 //

@@ -135,7 +135,7 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
 }
 
 // Single-state inference, one thread: InferenceNet::Act (exact), Bf16InferenceNet::Act (weights
-// in bfloat16) and Int8InferenceNet::Act (hidden-to-hidden layers in int8) in calls per second and
+// in bfloat16) and Int8InferenceNet::Act (hidden layers in int8) in calls per second and
 // microseconds, batch-64 samples/s, and how often each fast path picks a different action than the
 // exact one on Gaussian states (weights ~ N(0, 1/fan-in), so the logits are not all ~0).
 void BenchInference(NetworkKind kind) {

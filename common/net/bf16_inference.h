@@ -20,55 +20,16 @@
 // Thread safety: Act uses the instance's scratch: one instance per thread.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
-#include "common/net/bf16_layer.h"
-#include "common/net/buffer.h"
-#include "common/net/inference.h"
-#include "common/net/network.h"
+#include "common/net/bf16_layer.h"  // ToBf16, FromBf16
+#include "common/net/single_state.h"
 
 namespace mimic::net {
 
-class Bf16InferenceNet {
+class Bf16InferenceNet : public SingleStateNet {
  public:
-  explicit Bf16InferenceNet(const Network& network);
-
-  int input_size() const { return input_size_; }
+  explicit Bf16InferenceNet(const Network& network) : SingleStateNet(network, false) {}
   // The kernel compiled in: "avx512", "avx2" or "scalar".
-  static const char* Kernel();
-
-  // features: input_size() floats.
-  Decision Act(const float* features);
-  // The raw outputs (4 logits, then 6 unclamped parameters) of one state: kNumOutputs floats.
-  void Outputs(const float* features, float* out);
-  // The same with the portable scalar kernel (tests compare the two bit for bit).
-  void OutputsScalar(const float* features, float* out);
-
- private:
-  struct Layer {
-    int in = 0, out = 0;
-    bool hidden = true;
-    size_t weights = 0;  // offset in weights_ (uint16 units) of block 0
-    size_t bias = 0;     // offset in bias_ (blocks * 32 floats, zero padded)
-  };
-  struct Tower {
-    std::vector<Layer> layers;
-    int output_offset = 0;
-    float slope = 0.01f;
-  };
-  template <bool kScalar>
-  void Run(const float* features, float* out);
-
-  int input_size_ = 0;
-  std::vector<Tower> towers_;
-  // The bfloat16 words live in a float buffer for its 64-byte alignment; they are only ever
-  // read and written as uint16_t.
-  uint16_t* weights() { return reinterpret_cast<uint16_t*>(weight_words_.data()); }
-  FloatBuffer weight_words_;
-  FloatBuffer bias_;     // blocks * 32 per layer, zero padded
-  FloatBuffer scratch_;  // two activation vectors
-  size_t scratch_stride_ = 0;
+  static const char* Kernel() { return Bf16Kernel(); }
 };
 
 }  // namespace mimic::net

@@ -1,6 +1,7 @@
 #include "common/policies/mimic_policy.h"
 
 #include "common/features/profile_proto.h"
+#include "common/net/int8_inference.h"
 #include "common/net/snapshot.h"
 #include "common/net/spec.h"
 #include "proto/mimic.pb.h"
@@ -70,14 +71,14 @@ MimicPolicy::MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet ne
       net_(std::move(net)),
       precision_(precision),
       features_(static_cast<size_t>(extractor_.size()), 0.0f) {
-  if (precision == MimicPrecision::kBf16) bf16_.emplace(net_.network());
-  if (precision == MimicPrecision::kInt8) int8_.emplace(net_.network());
+  if (precision != MimicPrecision::kExact) {
+    fast_.emplace(net_.network(), /*int8_hidden=*/precision == MimicPrecision::kInt8);
+  }
 }
 
 world::Action MimicPolicy::Act(const world::WorldState& state) {
   extractor_.Extract(state, features_.data());
-  const float* x = features_.data();
-  const net::Decision d = bf16_ ? bf16_->Act(x) : int8_ ? int8_->Act(x) : net_.Act(x);
+  const net::Decision d = fast_ ? fast_->Act(features_.data()) : net_.Act(features_.data());
   world::Action a;
   a.type = d.action;
   // Only the chosen action's slots are carried (world::Action's convention: the others are 0).

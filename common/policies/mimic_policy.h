@@ -17,8 +17,8 @@
 // computes); kBf16 plays net::Bf16InferenceNet (weights rounded to bfloat16: half the bytes per
 // call, 2-2.5 times faster for the paper's unified network and 7-11 times for the separated one
 // on a core with 1 MB of L2, docs/BENCHMARKS.md; for actors that act every cycle); kInt8 plays
-// net::Int8InferenceNet (hidden-to-hidden layers in 8-bit integers, the rest bfloat16: a quarter
-// of the bytes; the fastest).
+// net::Int8InferenceNet (hidden layers with 8-bit weights, the output layer bfloat16: a quarter
+// of the bytes; the fastest with AVX-512 VNNI). Both fast paths are a net::SingleStateNet.
 //
 // Thread safety: one instance per thread (Act uses the instance's scratch).
 #pragma once
@@ -31,9 +31,8 @@
 
 #include "common/core/status.h"
 #include "common/features/feature_extractor.h"
-#include "common/net/bf16_inference.h"
 #include "common/net/inference.h"
-#include "common/net/int8_inference.h"
+#include "common/net/single_state.h"
 #include "common/storage/file_system.h"
 #include "common/world/policy.h"
 
@@ -79,8 +78,7 @@ class MimicPolicy final : public world::Policy {
   features::FeatureExtractor extractor_;
   net::InferenceNet net_;
   MimicPrecision precision_;
-  std::optional<net::Bf16InferenceNet> bf16_;  // with kBf16
-  std::optional<net::Int8InferenceNet> int8_;  // with kInt8
+  std::optional<net::SingleStateNet> fast_;  // with kBf16 or kInt8
   std::vector<float> features_;
 };
 

@@ -16,6 +16,7 @@
 
 #include "common/core/geometry.h"
 #include "common/features/feature_index.h"
+#include "common/net/int8_inference.h"
 #include "common/net/snapshot.h"
 #include "common/net/trainer.h"
 #include "common/policies/deterministic_teacher.h"

@@ -1,4 +1,4 @@
-#include "common/net/int8_inference.h"
+#include "common/net/single_state.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,11 +32,6 @@ int Blocks16(int out) {
 }
 size_t Int8Bytes(int in, int out) {
   return static_cast<size_t>(Blocks16(out)) * kUnits * 4 * static_cast<size_t>(Groups(in));
-}
-
-// Every hidden layer runs in int8; the output layer stays bfloat16 (it gives the parameters).
-bool RunsInInt8(const LayerLayout& l) {
-  return l.hidden;
 }
 
 #if defined(MIMIC_INT8_VNNI)
@@ -75,7 +70,17 @@ constexpr VnniRunFn kVnniRuns[kRun + 1] = {nullptr,    VnniRun<1>, VnniRun<2>,
 
 }  // namespace
 
-const char* Int8InferenceNet::Kernel() {
+const char* SingleStateNet::Bf16Kernel() {
+#if defined(__AVX512F__)
+  return "avx512";
+#elif defined(__AVX2__) && defined(__FMA__)
+  return "avx2";
+#else
+  return "scalar";
+#endif
+}
+
+const char* SingleStateNet::Int8Kernel() {
 #if defined(MIMIC_INT8_VNNI)
   return "avx512-vnni";
 #else
@@ -83,7 +88,7 @@ const char* Int8InferenceNet::Kernel() {
 #endif
 }
 
-size_t Int8InferenceNet::ByteOffset(const Layer& layer, int u, int p) const {
+size_t SingleStateNet::ByteOffset(const Layer& layer, int u, int p) const {
   const int b = u / kUnits, k = u % kUnits, q = p / 4, i = p % 4;
   const int run = b / kRun, j = b % kRun;
   const int run_blocks = std::min(kRun, Blocks16(layer.out) - run * kRun);
@@ -92,7 +97,7 @@ size_t Int8InferenceNet::ByteOffset(const Layer& layer, int u, int p) const {
          (static_cast<size_t>(q) * run_blocks + j) * 64 + static_cast<size_t>(k) * 4 + i;
 }
 
-Int8InferenceNet::Int8InferenceNet(const Network& network)
+SingleStateNet::SingleStateNet(const Network& network, bool int8_hidden)
     : input_size_(network.spec().input_size) {
   const float* params = network.parameters();
   size_t words = 0, bytes = 0, biases = 0, units = 0;
@@ -107,7 +112,8 @@ Int8InferenceNet::Int8InferenceNet(const Network& network)
       layer.in = l.in;
       layer.out = l.out;
       layer.hidden = l.hidden;
-      layer.int8 = RunsInInt8(l);
+      // The output layer stays bfloat16 in both: it gives the action's parameters.
+      layer.int8 = int8_hidden && l.hidden;
       layer.bias = biases;
       if (layer.int8) {
         layer.weights = bytes;
@@ -170,22 +176,22 @@ Int8InferenceNet::Int8InferenceNet(const Network& network)
   sums_.assign(2 * sums_stride_, 0);
 }
 
-bool Int8InferenceNet::IsInt8(int tower, int layer) const {
+bool SingleStateNet::IsInt8(int tower, int layer) const {
   return towers_[static_cast<size_t>(tower)].layers[static_cast<size_t>(layer)].int8;
 }
 
-int8_t Int8InferenceNet::QuantizedWeight(int tower, int layer, int u, int p) const {
+int8_t SingleStateNet::QuantizedWeight(int tower, int layer, int u, int p) const {
   const Layer& l = towers_[static_cast<size_t>(tower)].layers[static_cast<size_t>(layer)];
   return int8()[ByteOffset(l, u, p)];
 }
 
-float Int8InferenceNet::UnitScale(int tower, int layer, int u) const {
+float SingleStateNet::UnitScale(int tower, int layer, int u) const {
   const Layer& l = towers_[static_cast<size_t>(tower)].layers[static_cast<size_t>(layer)];
   return scale_[l.unit + static_cast<size_t>(u)];
 }
 
 template <bool kScalar>
-void Int8InferenceNet::ForwardInt8(const Layer& layer, float slope, const float* x, float* y) {
+void SingleStateNet::ForwardInt8(const Layer& layer, float slope, const float* x, float* y) {
   // The input's codes: the same bits from both kernels (min and max are exact in any order, and
   // the vector conversion rounds to nearest even as std::nearbyint does).
   float lo = x[0], hi = x[0];
@@ -290,7 +296,7 @@ void Int8InferenceNet::ForwardInt8(const Layer& layer, float slope, const float*
 }
 
 template <bool kScalar>
-void Int8InferenceNet::Run(const float* features, float* out) {
+void SingleStateNet::Run(const float* features, float* out) {
   for (const Tower& tower : towers_) {
     const float* x = features;
     for (size_t li = 0; li < tower.layers.size(); ++li) {
@@ -308,15 +314,15 @@ void Int8InferenceNet::Run(const float* features, float* out) {
   }
 }
 
-void Int8InferenceNet::Outputs(const float* features, float* out) {
+void SingleStateNet::Outputs(const float* features, float* out) {
   Run<false>(features, out);
 }
 
-void Int8InferenceNet::OutputsScalar(const float* features, float* out) {
+void SingleStateNet::OutputsScalar(const float* features, float* out) {
   Run<true>(features, out);
 }
 
-Decision Int8InferenceNet::Act(const float* features) {
+Decision SingleStateNet::Act(const float* features) {
   alignas(64) float outputs[kNumOutputs];
   Run<false>(features, outputs);
   return InferenceNet::Decide(outputs);
