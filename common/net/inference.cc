@@ -41,7 +41,14 @@ Decision InferenceNet::Decide(const float* outputs) {
     const float lo = static_cast<float>(world::kParamRanges[j].lo);
     const float hi = static_cast<float>(world::kParamRanges[j].hi);
     const float v = outputs[kNumActions + j];
-    d.params[j] = std::isnan(v) ? std::clamp(0.0f, lo, hi) : std::clamp(v, lo, hi);
+    if (!std::isfinite(v)) {
+      d.params[j] =
+          std::isnan(v) || IsDirectionSlot(j) ? std::clamp(0.0f, lo, hi) : std::clamp(v, lo, hi);
+    } else if (IsDirectionSlot(j)) {
+      d.params[j] = static_cast<float>(WrapDegrees(v));
+    } else {
+      d.params[j] = std::clamp(v, lo, hi);
+    }
   }
   return d;
 }

@@ -1,5 +1,6 @@
-// Playing a trained mimic network: the action with the largest logit (lowest index on ties) and
-// all six parameters clamped to their legal ranges (world::kParamRanges), for one state or a
+// Playing a trained mimic network: the action with the largest logit (lowest index on ties), the
+// two powers clamped to their legal ranges (world::kParamRanges) and the four directions wrapped
+// onto [-180, 180] (an output of 190 degrees is the direction -170, not 180), for one state or a
 // batch. No allocation per call.
 //
 // Usage:
@@ -27,7 +28,7 @@ namespace mimic::net {
 
 struct Decision {
   world::ActionType action = world::ActionType::kDash;
-  std::array<float, kNumParams> params{};  // every slot clamped; only the action's slots matter
+  std::array<float, kNumParams> params{};  // every slot in range; only the action's slots matter
 };
 
 class InferenceNet {
@@ -52,8 +53,8 @@ class InferenceNet {
   // The raw outputs (4 logits, then 6 unclamped parameters per sample): n x kNumOutputs floats.
   void Outputs(const float* features, int n, float* out);
 
-  // The decision of one sample's raw outputs (argmax, clamp; a NaN parameter becomes the range's
-  // value nearest 0).
+  // The decision of one sample's raw outputs (argmax; powers clamped, directions wrapped; a NaN or
+  // infinite parameter becomes the range's value nearest 0).
   static Decision Decide(const float* outputs);
 
  private:

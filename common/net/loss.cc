@@ -66,17 +66,33 @@ void Metrics::ToProto(proto::TrainMetrics* out) const {
   out->set_accuracy(accuracy);
 }
 
+double WrapDegrees(double deg) {
+  // fmod is exact, so even a huge angle lands in range.
+  double r = std::fmod(deg, 360.0);
+  if (r >= 180.0) r -= 360.0;
+  if (r < -180.0) r += 360.0;
+  return r;
+}
+
+double ParamError(double predicted, double target, int slot, const LossOptions& options) {
+  const double err = predicted - target;
+  // A NaN stays NaN, so a diverged network still shows in the loss.
+  return options.circular_directions && IsDirectionSlot(slot) ? WrapDegrees(err) : err;
+}
+
 namespace {
 
 // DualLoss over n samples with the gradient scaled for a batch of batch_n.
 BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params, int n,
-               int batch_n, float beta, float* d_outputs, MetricSums* sums) {
+               int batch_n, const LossOptions& options, float* d_outputs, MetricSums* sums) {
   assert(n >= 1 && batch_n >= n);
+  const double beta = options.beta;
   const double inv_n = 1.0 / batch_n;
   const double action_scale = beta * inv_n;
   const double param_scale = (1.0 - beta) * inv_n;
   double softmax_sum = 0.0;
   double euclidean_sum = 0.0;
+  double weighted_sum = 0.0;
   for (int j = 0; j < n; ++j) {
     const float* out = outputs + static_cast<size_t>(j) * kNumOutputs;
     const float* target = params + static_cast<size_t>(j) * kNumParams;
@@ -94,14 +110,18 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
     }
     softmax_sum += -(double{out[a]} - max_logit - std::log(exp_sum));
 
+    double err[kNumParams] = {};
     double squared = 0.0;
+    double weighted = 0.0;
     for (int s = 0; s < kNumParams; ++s) {
       if (OwnerOfParam(s) != a) continue;
-      const double err = double{out[kNumActions + s]} - double{target[s]};
-      squared += err * err;
-      if (sums != nullptr) sums->param_sq_error[s] += 0.5 * (err * err);
+      err[s] = ParamError(out[kNumActions + s], target[s], s, options);
+      squared += err[s] * err[s];
+      weighted += options.param_weight[s] * (err[s] * err[s]);
+      if (sums != nullptr) sums->param_sq_error[s] += 0.5 * (err[s] * err[s]);
     }
     euclidean_sum += 0.5 * squared;
+    weighted_sum += 0.5 * weighted;
 
     if (d_outputs != nullptr) {
       float* d = d_outputs + static_cast<size_t>(j) * kNumOutputs;
@@ -110,10 +130,10 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
         d[k] = static_cast<float>(action_scale * (p - (k == a ? 1.0 : 0.0)));
       }
       for (int s = 0; s < kNumParams; ++s) {
-        d[kNumActions + s] = OwnerOfParam(s) == a
-                                 ? static_cast<float>(param_scale * (double{out[kNumActions + s]} -
-                                                                     double{target[s]}))
-                                 : 0.0f;
+        d[kNumActions + s] =
+            OwnerOfParam(s) == a
+                ? static_cast<float>(param_scale * options.param_weight[s] * err[s])
+                : 0.0f;
       }
     }
     if (sums != nullptr) {
@@ -122,7 +142,7 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
         ++sums->action_correct[a];
         for (int s = 0; s < kNumParams; ++s) {
           if (OwnerOfParam(s) == a) {
-            sums->param_abs_error[s] += std::fabs(double{out[kNumActions + s]} - double{target[s]});
+            sums->param_abs_error[s] += std::fabs(err[s]);
           }
         }
       }
@@ -136,20 +156,20 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
   BatchLoss loss;
   loss.softmax = softmax_sum * inv_n;
   loss.euclidean = euclidean_sum * inv_n;
-  loss.total = beta * loss.softmax + (1.0 - beta) * loss.euclidean;
+  loss.total = beta * loss.softmax + (1.0 - beta) * (weighted_sum * inv_n);
   return loss;
 }
 
 }  // namespace
 
 BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
-                   float beta, float* d_outputs, MetricSums* sums) {
-  return Loss(outputs, actions, params, n, n, beta, d_outputs, sums);
+                   const LossOptions& options, float* d_outputs, MetricSums* sums) {
+  return Loss(outputs, actions, params, n, n, options, d_outputs, sums);
 }
 
 void DualLossGradient(const float* outputs, const uint8_t* actions, const float* params, int n,
-                      int batch_n, float beta, float* d_outputs) {
-  Loss(outputs, actions, params, n, batch_n, beta, d_outputs, nullptr);
+                      int batch_n, const LossOptions& options, float* d_outputs) {
+  Loss(outputs, actions, params, n, batch_n, options, d_outputs, nullptr);
 }
 
 }  // namespace mimic::net

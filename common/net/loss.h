@@ -1,10 +1,12 @@
 // The paper's dual loss (Eqs. 1-3) and the Table 1 metrics.
 //
 //   L_A = -1/N sum_n log softmax(logits_n)[a_n]
-//   L_P = 1/(2N) sum_n sum_{j in slots(a_n)} (p_hat_nj - p_nj)^2     (raw units)
+//   L_P = 1/(2N) sum_n sum_{j in slots(a_n)} w_j e(p_hat_nj, p_nj)^2     (raw units)
 //   L   = beta L_A + (1 - beta) L_P
 //
 // Only the slots of the teacher's action enter L_P; the other four parameters get zero gradient.
+// The paper's loss has every w_j = 1 and e = p_hat - p; LossOptions can weigh the slots and take
+// the directions' error on the circle (see there).
 #pragma once
 
 #include <array>
@@ -22,6 +24,32 @@ namespace mimic::net {
 constexpr int OwnerOfParam(int slot) {
   return slot < 2 ? 0 : slot == 2 ? 1 : slot == 3 ? 2 : 3;
 }
+
+// The four direction slots (dash, turn, tackle and kick direction, degrees); the other two are
+// powers.
+constexpr bool IsDirectionSlot(int slot) {
+  return slot == 1 || slot == 2 || slot == 3 || slot == 5;
+}
+
+// How the dual loss weighs and measures the parameters' error. The defaults are the paper's.
+struct LossOptions {
+  float beta = 0.5f;  // weight of the softmax loss, in [0, 1]
+  // Per slot, a factor on its squared error in the gradient and in BatchLoss::total. The
+  // reported Euclidean loss and the metrics stay unweighted, so runs with other weights compare.
+  std::array<float, kNumParams> param_weight{1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+  // A direction's error taken on the circle, (p_hat - p) wrapped into [-180, 180): a prediction
+  // of 179 for a label of -179 is 2 degrees off, not 358. A tenth of the stochastic teacher's
+  // keeper kicks point backwards (|direction| > 150: slowing a rolling ball), where the raw
+  // difference pulls the mimic to the mean of -179 and 179, a kick forwards. The metrics measure
+  // the error as the loss does.
+  bool circular_directions = false;
+};
+
+// An angle in degrees onto [-180, 180), exactly (fmod), for any finite input; NaN stays NaN.
+double WrapDegrees(double deg);
+
+// The error of a prediction for slot s as `options` measures it (raw, or wrapped for a direction).
+double ParamError(double predicted, double target, int slot, const LossOptions& options);
 
 // The action with the largest logit; the lowest index on ties (and when logits are NaN).
 int ArgmaxAction(const float* logits);
@@ -63,7 +91,7 @@ struct Metrics {
 struct BatchLoss {
   double softmax = 0.0;    // L_A of the batch
   double euclidean = 0.0;  // L_P of the batch
-  double total = 0.0;      // beta L_A + (1 - beta) L_P
+  double total = 0.0;      // beta L_A + (1 - beta) L_P, L_P with the slot weights
 };
 
 // Loss of n samples. outputs: kNumOutputs x n column-major (4 logits, 6 parameters per sample);
@@ -71,11 +99,11 @@ struct BatchLoss {
 // Writes dL/d(outputs) to d_outputs (same shape) unless null, adds to *sums unless null.
 // REQUIRES: n >= 1; actions in range.
 BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
-                   float beta, float* d_outputs, MetricSums* sums);
+                   const LossOptions& options, float* d_outputs, MetricSums* sums);
 
 // DualLoss's d_outputs for n samples of a batch of batch_n (the gradient's 1 / N), bit for bit, so
 // members of a team can each take their own samples. REQUIRES: 1 <= n <= batch_n.
 void DualLossGradient(const float* outputs, const uint8_t* actions, const float* params, int n,
-                      int batch_n, float beta, float* d_outputs);
+                      int batch_n, const LossOptions& options, float* d_outputs);
 
 }  // namespace mimic::net

@@ -506,8 +506,8 @@ void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimiz
   });
 }
 
-void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
-               const float* params, float beta, AdaDelta& optimizer, const Worker& worker) {
+void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions, const float* params,
+               const LossOptions& loss, AdaDelta& optimizer, const Worker& worker) {
   assert(n >= 1 && n <= ws.capacity());
   ForwardLevels(network, ws, n, worker);
   // The loss gradient of the samples whose outputs this member finished.
@@ -515,7 +515,7 @@ void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
   if (s.begin < s.end) {
     const size_t j = static_cast<size_t>(s.begin);
     DualLossGradient(ws.outputs() + j * kNumOutputs, actions + j, params + j * kNumParams,
-                     s.end - s.begin, n, beta, ws.d_outputs() + j * kNumOutputs);
+                     s.end - s.begin, n, loss, ws.d_outputs() + j * kNumOutputs);
   }
   // Each member's loss gradient is for the samples it transposes next, so the barrier after
   // that is the only one between the loss and the backward pass.

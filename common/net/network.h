@@ -30,6 +30,7 @@
 #include "common/core/rng.h"
 #include "common/core/status.h"
 #include "common/net/buffer.h"
+#include "common/net/loss.h"
 #include "common/net/spec.h"
 #include "common/net/team.h"
 
@@ -166,8 +167,8 @@ void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimiz
 // A whole training step: Forward, the loss gradient (DualLoss's, each member for the samples
 // whose outputs it finished), BackwardAndUpdate, one barrier fewer than the three calls and the
 // same bits. Adds no metrics (call DualLoss on ws.outputs() afterwards for them). actions, params: as DualLoss takes them.
-void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions,
-               const float* params, float beta, AdaDelta& optimizer, const Worker& worker);
+void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions, const float* params,
+               const LossOptions& loss, AdaDelta& optimizer, const Worker& worker);
 
 // Forward pass for inference alone (one thread): the same outputs, bit for bit, as Forward, with a
 // product shaped for small batches; leaves the activations unspecified.

@@ -26,7 +26,14 @@ Status CheckOptions(const TrainerOptions& o) {
   if (o.eval_batch < 1 || o.eval_batch > 65536) {
     return Status::InvalidArgument("eval batch must be in [1, 65536]");
   }
-  if (!(o.beta >= 0.0f && o.beta <= 1.0f)) return Status::InvalidArgument("beta must be in [0, 1]");
+  if (!(o.loss.beta >= 0.0f && o.loss.beta <= 1.0f)) {
+    return Status::InvalidArgument("beta must be in [0, 1]");
+  }
+  for (float w : o.loss.param_weight) {
+    if (!(w >= 0.0f && w <= 1e6f)) {
+      return Status::InvalidArgument("parameter loss weights must be in [0, 1e6]");
+    }
+  }
   if (!(o.adadelta.decay >= 0.0f && o.adadelta.decay < 1.0f)) {
     return Status::InvalidArgument("adadelta decay must be in [0, 1)");
   }
@@ -195,12 +202,12 @@ void Trainer::Step(const uint32_t* indices, int n) {
     std::memcpy(batch_params_.data() + j * kNumParams, data.params(i), kNumParams * sizeof(float));
   }
   auto step = [&](int member) {
-    TrainStep(network_, workspace_, n, batch_actions_.data(), batch_params_.data(), options_.beta,
+    TrainStep(network_, workspace_, n, batch_actions_.data(), batch_params_.data(), options_.loss,
               optimizer_, Worker{&team_, member, team_.size()});
   };
   team_.Run(step);
   // The metrics of the outputs the step learned from (the same bits as a DualLoss before it).
-  DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.beta,
+  DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.loss,
            nullptr, &epoch_sums_);
   optimizer_.FinishStep();
   samples_seen_ += static_cast<uint64_t>(n);
@@ -224,7 +231,7 @@ Metrics Trainer::EvaluateIndices(const Dataset& data, const uint32_t* indices, s
       Forward(network_, workspace_, n, Worker{&team_, member, team_.size()});
     };
     team_.Run(forward);
-    DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.beta,
+    DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.loss,
              nullptr, &sums);
   }
   return Metrics::From(sums);
@@ -279,14 +286,16 @@ void Trainer::Diagnose() {
     };
     team_.Run(forward);
     // beta 1: the softmax loss's gradient alone; beta 0: the Euclidean loss's alone.
+    LossOptions one_head = options_.loss;
+    one_head.beta = head == 0 ? 1.0f : 0.0f;
     DualLossGradient(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), probe,
-                     probe, head == 0 ? 1.0f : 0.0f, workspace_.d_outputs());
+                     probe, one_head, workspace_.d_outputs());
     auto backward = [&](int member) {
       Backward(network_, workspace_, probe, probe_grads_.data(),
                Worker{&team_, member, team_.size()});
     };
     team_.Run(backward);
-    const double weight = head == 0 ? options_.beta : 1.0 - options_.beta;
+    const double weight = head == 0 ? options_.loss.beta : 1.0 - options_.loss.beta;
     size_t k = 0;
     for (const TensorLayout& t : layout.tensors()) {
       double sum = 0.0;

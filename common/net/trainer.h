@@ -73,7 +73,7 @@ enum class HoldoutSplit { kBlocks, kTail };
 struct TrainerOptions {
   NetworkSpec network;  // default: the paper's unified network on 58 inputs
   int batch_size = 32;  // >= 1
-  float beta = 0.5f;    // weight of the softmax loss, in [0, 1]
+  LossOptions loss;     // beta (the softmax loss's weight), slot weights, circular directions
   AdaDeltaOptions adadelta;
   float init_stddev = 0.01f;      // Gaussian weight initialisation (biases start at 0)
   uint64_t seed = 1;              // initial weights and every epoch's order

@@ -154,12 +154,12 @@ StepResult RunTrainSteps(const Network& start, int n, int threads, bool fused) {
     auto run = [&](int member) {
       const Worker w{&team, member, threads};
       if (fused) {
-        TrainStep(net, ws, n, b.actions.data(), b.params.data(), 0.5f, opt, w);
+        TrainStep(net, ws, n, b.actions.data(), b.params.data(), LossOptions{}, opt, w);
       } else {
         Forward(net, ws, n, w);
         if (member == 0) {
-          DualLoss(ws.outputs(), b.actions.data(), b.params.data(), n, 0.5f, ws.d_outputs(),
-                   nullptr);
+          DualLoss(ws.outputs(), b.actions.data(), b.params.data(), n, LossOptions{},
+                   ws.d_outputs(), nullptr);
         }
         w.Sync();
         BackwardAndUpdate(net, ws, n, opt, w);

@@ -38,12 +38,12 @@ Network MakeNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed) {
 }
 
 // Engine gradient of beta L_A + (1 - beta) L_P over the batch.
-std::vector<float> EngineGradient(const Network& net, const RefBatch& b, float beta,
+std::vector<float> EngineGradient(const Network& net, const RefBatch& b, const LossOptions& loss,
                                   Workspace* ws_out = nullptr) {
   Workspace ws(net, b.n);
   std::copy(b.features.begin(), b.features.end(), ws.input());
   Forward(net, ws, b.n, Worker{});
-  DualLoss(ws.outputs(), b.actions.data(), b.params.data(), b.n, beta, ws.d_outputs(), nullptr);
+  DualLoss(ws.outputs(), b.actions.data(), b.params.data(), b.n, loss, ws.d_outputs(), nullptr);
   FloatBuffer grads(net.layout().total_floats());
   Backward(net, ws, b.n, grads.data(), Worker{});
   if (ws_out != nullptr) *ws_out = ws;
@@ -53,9 +53,35 @@ std::vector<float> EngineGradient(const Network& net, const RefBatch& b, float b
 struct Case {
   NetworkKind kind;
   std::vector<int> hidden;
-  float beta;
+  LossOptions loss;
   std::string name;
 };
+
+LossOptions Beta(float beta) {
+  return LossOptions{.beta = beta};
+}
+
+// Slot weights and circular directions. The direction labels of this case's batches are moved by
+// 200-300 degrees, so most of their errors wrap.
+LossOptions WeightedCircular() {
+  return LossOptions{.beta = 0.5f,
+                     .param_weight = {0.5f, 2.0f, 1.0f, 3.0f, 0.25f, 4.0f},
+                     .circular_directions = true};
+}
+
+RefBatch BatchFor(const Case& c, int n, uint64_t seed) {
+  RefBatch b = RandomBatch(5, n, seed, 2.0);
+  if (c.loss.circular_directions) {
+    Rng rng(seed + 1);
+    for (int j = 0; j < n; ++j) {
+      for (int s : {1, 2, 3, 5}) {
+        b.params[j * 6 + s] +=
+            static_cast<float>((rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(200.0, 300.0));
+      }
+    }
+  }
+  return b;
+}
 
 class GradientTest : public ::testing::TestWithParam<Case> {};
 
@@ -79,8 +105,8 @@ TEST_P(GradientTest, ForwardMatchesReference) {
 TEST_P(GradientTest, MatchesFiniteDifferences) {
   const Case& c = GetParam();
   const Network net = MakeNetwork(c.kind, c.hidden, 21);
-  const RefBatch b = RandomBatch(5, 7, 22, 2.0);
-  const std::vector<float> g = EngineGradient(net, b, c.beta);
+  const RefBatch b = BatchFor(c, 7, 22);
+  const std::vector<float> g = EngineGradient(net, b, c.loss);
   std::vector<double> p = testing::ParamsOf(net);
 
   const double h = 1e-5;
@@ -92,9 +118,9 @@ TEST_P(GradientTest, MatchesFiniteDifferences) {
         const size_t i = net.layout().Offset(t, r, col);
         const double saved = p[i];
         p[i] = saved + h;
-        const double up = testing::RefLoss(net, p, b, c.beta);
+        const double up = testing::RefLoss(net, p, b, c.loss);
         p[i] = saved - h;
-        const double down = testing::RefLoss(net, p, b, c.beta);
+        const double down = testing::RefLoss(net, p, b, c.loss);
         p[i] = saved;
         fd[i] = (up - down) / (2 * h);
         scale = std::max(scale, std::fabs(fd[i]));
@@ -118,14 +144,17 @@ TEST_P(GradientTest, MatchesFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(
     Networks, GradientTest,
-    ::testing::Values(Case{NetworkKind::kUnified, {7, 6}, 0.5f, "UnifiedDual"},
-                      Case{NetworkKind::kUnified, {7, 6}, 1.0f, "UnifiedSoftmaxOnly"},
-                      Case{NetworkKind::kUnified, {7, 6}, 0.0f, "UnifiedEuclideanOnly"},
-                      Case{NetworkKind::kUnified, {}, 0.5f, "UnifiedLinear"},
-                      Case{NetworkKind::kUnified, {33, 18, 6}, 0.5f, "UnifiedWideEnoughToSplit"},
-                      Case{NetworkKind::kSeparated, {6, 5}, 0.5f, "SeparatedDual"},
-                      Case{NetworkKind::kSeparated, {6, 5}, 1.0f, "SeparatedSoftmaxOnly"},
-                      Case{NetworkKind::kSeparated, {6, 5}, 0.0f, "SeparatedEuclideanOnly"}),
+    ::testing::Values(
+        Case{NetworkKind::kUnified, {7, 6}, Beta(0.5f), "UnifiedDual"},
+        Case{NetworkKind::kUnified, {7, 6}, Beta(1.0f), "UnifiedSoftmaxOnly"},
+        Case{NetworkKind::kUnified, {7, 6}, Beta(0.0f), "UnifiedEuclideanOnly"},
+        Case{NetworkKind::kUnified, {}, Beta(0.5f), "UnifiedLinear"},
+        Case{NetworkKind::kUnified, {33, 18, 6}, Beta(0.5f), "UnifiedWideEnoughToSplit"},
+        Case{NetworkKind::kUnified, {7, 6}, WeightedCircular(), "UnifiedWeightedCircular"},
+        Case{NetworkKind::kSeparated, {6, 5}, Beta(0.5f), "SeparatedDual"},
+        Case{NetworkKind::kSeparated, {6, 5}, Beta(1.0f), "SeparatedSoftmaxOnly"},
+        Case{NetworkKind::kSeparated, {6, 5}, Beta(0.0f), "SeparatedEuclideanOnly"},
+        Case{NetworkKind::kSeparated, {6, 5}, WeightedCircular(), "SeparatedWeightedCircular"}),
     [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 // The trainer's fused pass applies exactly the gradient checked above: same bits as Backward
@@ -154,10 +183,10 @@ TEST(FusedUpdateTest, EqualsBackwardThenOptimizerStep) {
           Forward(a, ws_a, batch.n, w);
           Forward(b, ws_b, batch.n, w);
           if (member == 0) {
-            DualLoss(ws_a.outputs(), batch.actions.data(), batch.params.data(), batch.n, 0.5f,
-                     ws_a.d_outputs(), nullptr);
-            DualLoss(ws_b.outputs(), batch.actions.data(), batch.params.data(), batch.n, 0.5f,
-                     ws_b.d_outputs(), nullptr);
+            DualLoss(ws_a.outputs(), batch.actions.data(), batch.params.data(), batch.n,
+                     LossOptions{}, ws_a.d_outputs(), nullptr);
+            DualLoss(ws_b.outputs(), batch.actions.data(), batch.params.data(), batch.n,
+                     LossOptions{}, ws_b.d_outputs(), nullptr);
           }
           w.Sync();
           Backward(a, ws_a, batch.n, grads.data(), w);
@@ -184,7 +213,7 @@ TEST(MaskTest, OtherActionsParametersGetNoGradient) {
     RefBatch b = RandomBatch(5, 8, 32, 3.0);
     std::fill(b.actions.begin(), b.actions.end(), uint8_t{3});  // all Kick: slots 4 and 5 only
     Workspace ws(net, b.n);
-    const std::vector<float> g = EngineGradient(net, b, 0.5f, &ws);
+    const std::vector<float> g = EngineGradient(net, b, LossOptions{}, &ws);
     for (int j = 0; j < b.n; ++j) {
       for (int s = 0; s < 4; ++s) EXPECT_EQ(ws.d_outputs()[j * kNumOutputs + 4 + s], 0.0f);
       EXPECT_NE(ws.d_outputs()[j * kNumOutputs + 4 + 4], 0.0f);
@@ -194,7 +223,7 @@ TEST(MaskTest, OtherActionsParametersGetNoGradient) {
     for (int j = 0; j < b.n; ++j) {
       for (int s = 0; s < 4; ++s) wild.params[j * 6 + s] = 1e6f;
     }
-    EXPECT_EQ(EngineGradient(net, wild, 0.5f), g);
+    EXPECT_EQ(EngineGradient(net, wild, LossOptions{}), g);
 
     for (const TensorLayout& t : net.layout().tensors()) {
       // The parameter-head rows (unified) or towers (separated) of slots 0-3.
@@ -219,13 +248,13 @@ TEST(MaskTest, KickSlotsLearnOnlyFromKickSamples) {
   // Perturbing the kick targets of a dash sample changes nothing; of a kick sample, something.
   b.actions[0] = 0;
   b.actions[1] = 3;
-  const std::vector<float> g = EngineGradient(net, b, 0.5f);
+  const std::vector<float> g = EngineGradient(net, b, LossOptions{});
   RefBatch dash_changed = b;
   dash_changed.params[0 * 6 + 4] += 50.0f;
-  EXPECT_EQ(EngineGradient(net, dash_changed, 0.5f), g);
+  EXPECT_EQ(EngineGradient(net, dash_changed, LossOptions{}), g);
   RefBatch kick_changed = b;
   kick_changed.params[1 * 6 + 4] += 50.0f;
-  EXPECT_NE(EngineGradient(net, kick_changed, 0.5f), g);
+  EXPECT_NE(EngineGradient(net, kick_changed, LossOptions{}), g);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// Inference: argmax and clamping, single state against batch, raw outputs against the reference.
+// Inference: argmax, clamped powers and wrapped directions, single state against batch, raw outputs
+// against the reference.
 #include "common/net/inference.h"
 
 #include <gtest/gtest.h>
@@ -36,16 +37,30 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64) {
   return std::move(*inf);
 }
 
-TEST(DecideTest, ArgmaxAndClampToLegalRanges) {
+TEST(DecideTest, ArgmaxClampsPowersAndWrapsDirections) {
   const float out[10] = {0.1f, 2.0f, -1.0f, 1.9f, 150.0f, -200.0f, 181.0f, -179.0f, -5.0f, NAN};
   const Decision d = InferenceNet::Decide(out);
   EXPECT_EQ(d.action, ActionType::kTurn);
   EXPECT_EQ(d.params[world::kDashPower], 100.0f);
-  EXPECT_EQ(d.params[world::kDashDirection], -180.0f);
-  EXPECT_EQ(d.params[world::kTurnDirection], 180.0f);
+  // -200 degrees is the direction 160, 181 is -179: the same angle, not the range's nearest end.
+  EXPECT_EQ(d.params[world::kDashDirection], 160.0f);
+  EXPECT_EQ(d.params[world::kTurnDirection], -179.0f);
   EXPECT_EQ(d.params[world::kTackleDirection], -179.0f);
   EXPECT_EQ(d.params[world::kKickPower], 0.0f);
   EXPECT_EQ(d.params[world::kKickDirection], 0.0f);  // NaN
+}
+
+TEST(DecideTest, NonFiniteAndFarOutputsStayInRange) {
+  const float inf = INFINITY;
+  const float out[10] = {0, 0, 0, 1, -inf, inf, -inf, 1e30f, inf, 720.0f + 45.0f};
+  const Decision d = InferenceNet::Decide(out);
+  EXPECT_EQ(d.params[world::kDashPower], 0.0f);
+  EXPECT_EQ(d.params[world::kDashDirection], 0.0f);
+  EXPECT_EQ(d.params[world::kTurnDirection], 0.0f);
+  EXPECT_GE(d.params[world::kTackleDirection], -180.0f);
+  EXPECT_LE(d.params[world::kTackleDirection], 180.0f);
+  EXPECT_EQ(d.params[world::kKickPower], 100.0f);
+  EXPECT_EQ(d.params[world::kKickDirection], 45.0f);
 }
 
 TEST(InferenceTest, MatchesTheReferenceForwardPass) {
@@ -69,12 +84,14 @@ TEST(InferenceTest, MatchesTheReferenceForwardPass) {
       EXPECT_EQ(static_cast<int>(d.action), best);
       for (int s = 0; s < kNumParams; ++s) {
         const double lo = world::kParamRanges[s].lo, hi = world::kParamRanges[s].hi;
-        const double want = std::min(hi, std::max(lo, ref[4 + s]));
+        const double want = IsDirectionSlot(s)
+                                ? ref[4 + s] - 360.0 * std::floor((ref[4 + s] + 180.0) / 360.0)
+                                : std::min(hi, std::max(lo, ref[4 + s]));
         clamped += want != ref[4 + s];
         EXPECT_NEAR(d.params[s], want, 1e-4 * (1 + std::fabs(want)));
       }
     }
-    EXPECT_GT(clamped, 0) << "the test should exercise clamping";
+    EXPECT_GT(clamped, 0) << "the test should exercise clamping and wrapping";
   }
 }
 

@@ -35,7 +35,7 @@ TEST(DualLossTest, HandComputedSingleSample) {
   const float target[6] = {50.0f, 10.0f, 0.0f, 0.0f, 0.0f, 0.0f};
   float d[10];
   MetricSums sums;
-  const BatchLoss loss = DualLoss(out, action, target, 1, 0.5f, d, &sums);
+  const BatchLoss loss = DualLoss(out, action, target, 1, LossOptions{}, d, &sums);
   EXPECT_NEAR(loss.softmax, 1.3862943611198906, 1e-12);
   EXPECT_NEAR(loss.euclidean, 6.5, 1e-12);
   EXPECT_NEAR(loss.total, 0.5 * 1.3862943611198906 + 0.5 * 6.5, 1e-12);
@@ -56,6 +56,40 @@ TEST(DualLossTest, HandComputedSingleSample) {
   for (int s = 2; s < 6; ++s) EXPECT_EQ(sums.param_sq_error[s], 0.0);
   const Metrics m = Metrics::From(sums);
   EXPECT_DOUBLE_EQ(m.param_euclidean[0] + m.param_euclidean[1], m.euclidean_loss);
+}
+
+// One Kick whose label points backwards: the raw error of 179 against -179 is 358 degrees; on the
+// circle it is -2. Slot weights scale the gradient and the total, not the reported loss.
+TEST(DualLossTest, CircularDirectionsAndSlotWeights) {
+  const float out[10] = {0, 0, 0, 1.0f, 0, 0, 0, 0, 60.0f, 179.0f};  // Kick predicted
+  const uint8_t action[1] = {3};
+  const float target[6] = {0, 0, 0, 0, 50.0f, -179.0f};
+  float d[10];
+  MetricSums raw_sums;
+  const BatchLoss raw = DualLoss(out, action, target, 1, LossOptions{}, d, &raw_sums);
+  EXPECT_NEAR(raw.euclidean, (100.0 + 358.0 * 358.0) / 2, 1e-9);
+  EXPECT_FLOAT_EQ(d[9], 0.5f * 358.0f);
+  EXPECT_DOUBLE_EQ(raw_sums.param_abs_error[5], 358.0);
+
+  const LossOptions circular{.param_weight = {1, 1, 1, 1, 3.0f, 10.0f},
+                             .circular_directions = true};
+  MetricSums sums;
+  const BatchLoss loss = DualLoss(out, action, target, 1, circular, d, &sums);
+  EXPECT_NEAR(loss.euclidean, (100.0 + 4.0) / 2, 1e-9);  // unweighted
+  EXPECT_NEAR(loss.total, 0.5 * loss.softmax + 0.5 * (3.0 * 100.0 + 10.0 * 4.0) / 2, 1e-9);
+  EXPECT_FLOAT_EQ(d[8], 0.5f * 3.0f * 10.0f);
+  EXPECT_FLOAT_EQ(d[9], 0.5f * 10.0f * -2.0f);
+  EXPECT_DOUBLE_EQ(sums.param_abs_error[5], 2.0);
+  EXPECT_DOUBLE_EQ(sums.param_sq_error[5], 2.0);
+  // Powers never wrap: an error of 300 in kick power stays 300.
+  EXPECT_DOUBLE_EQ(ParamError(350.0, 50.0, 4, circular), 300.0);
+  EXPECT_DOUBLE_EQ(ParamError(350.0, 50.0, 5, circular), -60.0);
+  EXPECT_DOUBLE_EQ(ParamError(-170.0, 10.0, 1, circular), -180.0);
+  EXPECT_DOUBLE_EQ(ParamError(190.0, 10.0, 1, circular), -180.0);
+  const double huge = ParamError(1e30, 0.0, 2, circular);
+  EXPECT_GE(huge, -180.0);
+  EXPECT_LT(huge, 180.0);
+  EXPECT_TRUE(std::isnan(ParamError(NAN, 0.0, 3, circular)));
 }
 
 // Two samples, N = 2: gradients carry 1/N; losses are batch means.
@@ -84,7 +118,7 @@ TEST(DualLossTest, NormalisesByBatchSize) {
   const float target[12] = {0, 0, 1.0f, 0, 0, 0, 0, 0, 0, 0, 20.0f, -10.0f};
   float d[20];
   MetricSums sums;
-  const BatchLoss loss = DualLoss(out, actions, target, 2, 0.25f, d, &sums);
+  const BatchLoss loss = DualLoss(out, actions, target, 2, LossOptions{.beta = 0.25f}, d, &sums);
   // Sample 0: p = (3, 1, 1, 1) / 6, teacher Turn: -log(1/6). Sample 1: uniform: log 4.
   EXPECT_NEAR(loss.softmax, (std::log(6.0) + std::log(4.0)) / 2, 1e-6);
   // Sample 0: turn error 4 -> 8; sample 1: kick errors (10, -10) -> 100. Sum / 2.

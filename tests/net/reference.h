@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/core/rng.h"
+#include "common/net/loss.h"
 #include "common/net/network.h"
 
 namespace mimic::net::testing {
@@ -67,9 +68,11 @@ inline int RefOwner(int slot) {
   return slot < 2 ? 0 : slot == 2 ? 1 : slot == 3 ? 2 : 3;
 }
 
-// beta L_A + (1 - beta) L_P over the batch, straight from the paper's equations.
+// beta L_A + (1 - beta) L_P over the batch, straight from the paper's equations, with the slot
+// weights and circular directions of LossOptions (the circle through atan2, not fmod).
 inline double RefLoss(const Network& net, const std::vector<double>& p, const RefBatch& b,
-                      double beta) {
+                      const LossOptions& options) {
+  const double beta = options.beta;
   double la = 0.0, lp = 0.0;
   for (int j = 0; j < b.n; ++j) {
     const std::vector<double> o = RefOutputs(net, p, b, j);
@@ -78,8 +81,13 @@ inline double RefLoss(const Network& net, const std::vector<double>& p, const Re
     la -= std::log(std::exp(o[b.actions[j]]) / z);
     for (int s = 0; s < 6; ++s) {
       if (RefOwner(s) != b.actions[j]) continue;
-      const double e = o[4 + s] - b.params[j * 6 + s];
-      lp += e * e;
+      double e = o[4 + s] - b.params[j * 6 + s];
+      const bool direction = s == 1 || s == 2 || s == 3 || s == 5;
+      if (options.circular_directions && direction) {
+        const double rad = e * M_PI / 180.0;
+        e = std::atan2(std::sin(rad), std::cos(rad)) * 180.0 / M_PI;
+      }
+      lp += options.param_weight[s] * e * e;
     }
   }
   la /= b.n;

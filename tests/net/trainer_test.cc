@@ -480,8 +480,13 @@ TEST(TrainerTest, RefusesBadOptionsAndEmptyData) {
   bad.batch_size = 0;
   EXPECT_FALSE(Trainer::Create(bad, &data).ok());
   bad = o;
-  bad.beta = 1.5f;
+  bad.loss.beta = 1.5f;
   EXPECT_FALSE(Trainer::Create(bad, &data).ok());
+  for (float w : {-1.0f, NAN, INFINITY}) {
+    bad = o;
+    bad.loss.param_weight[5] = w;
+    EXPECT_FALSE(Trainer::Create(bad, &data).ok()) << w;
+  }
   bad = o;
   bad.holdout_fraction = 1.0;
   EXPECT_FALSE(Trainer::Create(bad, &data).ok());

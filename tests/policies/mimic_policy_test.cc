@@ -45,7 +45,7 @@ void Set(net::Network& net, const std::string& name, int row, int col, float v) 
 
 // Linear heads on the paper's 58 features:
 //   logits: dash 1, turn 0, tackle -1, kick 4 * kickable (kickable is +1 or -1)
-//   dash power 60, dash direction 300 * goal_center_sin (clamps), kick power 150 (clamps),
+//   dash power 60, dash direction 300 * goal_center_sin (wraps), kick power 150 (clamps),
 //   kick direction 90 * goal_center_sin, turn and tackle direction 10.
 proto::WeightSnapshot HandSetSnapshot() {
   net::NetworkSpec spec = net::NetworkSpec::Unified(58, {});
@@ -102,11 +102,12 @@ TEST(MimicPolicyTest, HandSetNetworkKicksWhenKickableAndDashesOtherwise) {
   EXPECT_EQ(kick.params[world::kDashPower], 0.0);
   EXPECT_EQ(kick.params[world::kTurnDirection], 0.0);
 
-  // Ball 12.5 m behind: not kickable, so dash; 300 * -0.707 clamps to -180.
+  // Ball 12.5 m behind: not kickable, so dash; 300 * -0.707 = -212.1 degrees is the direction
+  // 147.9 (wrapped, not clamped to -180).
   const world::Action dash = (*policy)->Act(State({42.5, 10.0}, 0.0, {30.0, 10.0}));
   ASSERT_EQ(dash.type, ActionType::kDash);
   EXPECT_NEAR(dash.params[world::kDashPower], 60.0, 1e-4);
-  EXPECT_EQ(dash.params[world::kDashDirection], -180.0);
+  EXPECT_NEAR(dash.params[world::kDashDirection], 300.0 * goal_sin + 360.0, 1e-3);
   EXPECT_EQ(dash.params[world::kKickPower], 0.0);
 
   // Facing away from the goal (180): the goal is straight behind, sin ~ 0, and the ball kickable.
