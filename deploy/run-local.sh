@@ -92,7 +92,7 @@ case "$protocol" in
          learner_protocol=() ;;
   # One snapshot per epoch: the learner publishes one at every epoch's end whatever the count.
   paper) : "${lr_step_epochs:=0}" "${snapshot_every:=1000000000}" "${score:=final}"
-         learner_protocol=(--average-decay 0 --epoch-order file --holdout-split tail) ;;
+         learner_protocol=(--average-decay 0 --epoch-order file --holdout-split tail --directions raw) ;;
   *) echo "run-local: --protocol must be mimic or paper, not '$protocol'" >&2; exit 2 ;;
 esac
 case "$score" in best|final) ;; *) echo "run-local: --score must be best or final, not '$score'" >&2; exit 2 ;; esac

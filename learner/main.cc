@@ -21,7 +21,8 @@ namespace {
 struct Flags {
   learner::LearnerOptions options;
   std::string task = "empty-goal", profile = "paper", network = "unified",
-              hidden = "1000,512,200,64", epoch_order = "shuffled", holdout_split = "blocks";
+              hidden = "1000,512,200,64", epoch_order = "shuffled", holdout_split = "blocks",
+              param_loss_weights = "1,1,1,1,1,1", directions = "circular";
   std::string log_level = "info", log_file;
   bool no_fsync = false;
   // CURVE: the learner's secret key file and the allow-lists (key files or folders of *.pub).
@@ -54,6 +55,13 @@ void AddFlags(CLI::App& app, Flags* f) {
                  "multiply the learning rate by --lr-gamma every this many epochs (0: fixed)")
       ->capture_default_str();
   app.add_option("--lr-gamma", o.lr_gamma, "factor of each learning-rate step")
+      ->capture_default_str();
+  app.add_option("--param-loss-weights", f->param_loss_weights,
+                 "weights of the six parameters' squared error: dash power, dash direction, "
+                 "turn, tackle, kick power, kick direction")
+      ->capture_default_str();
+  app.add_option("--directions", f->directions,
+                 "circular (errors wrapped into [-180, 180)) | raw (the paper's difference)")
       ->capture_default_str();
   app.add_option("--batch", o.batch, "minibatch")->capture_default_str();
   app.add_option("--threads", o.threads, "training threads")->capture_default_str();
@@ -127,8 +135,11 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   auto hidden = learner::ParseHiddenSizes(f.hidden);
   auto order = learner::ParseEpochOrder(f.epoch_order);
   auto split = learner::ParseHoldoutSplit(f.holdout_split);
-  for (const Status* st : {&task.status(), &profile.status(), &network.status(), &hidden.status(),
-                           &order.status(), &split.status()}) {
+  auto weights = learner::ParseParamLossWeights(f.param_loss_weights);
+  auto directions = learner::ParseDirections(f.directions);
+  for (const Status* st :
+       {&task.status(), &profile.status(), &network.status(), &hidden.status(), &order.status(),
+        &split.status(), &weights.status(), &directions.status()}) {
     if (!st->ok()) return *st;
   }
   if (!f.curve_key.empty()) {
@@ -157,6 +168,8 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   o.hidden = *hidden;
   o.epoch_order = *order;
   o.holdout_split = *split;
+  o.param_loss_weights = *weights;
+  o.circular_directions = *directions;
   MIMIC_RETURN_IF_ERROR(o.Validate());
   return o;
 }

@@ -168,4 +168,31 @@ Result<std::vector<int>> ParseHiddenSizes(std::string_view text) {
   return sizes;
 }
 
+Result<std::array<float, net::kNumParams>> ParseParamLossWeights(std::string_view text) {
+  std::array<float, net::kNumParams> weights{};
+  const std::string all(text);
+  for (int slot = 0; slot < net::kNumParams; ++slot) {
+    const size_t comma = text.find(',');
+    if ((comma == std::string_view::npos) != (slot == net::kNumParams - 1)) {
+      return Status::InvalidArgument("--param-loss-weights: '" + all + "' is not 6 weights");
+    }
+    const std::string_view item = text.substr(0, comma);
+    float value = 0.0f;
+    auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (ec != std::errc() || end != item.data() + item.size() || !(value >= 0.0f) || value > 1e6f) {
+      return Status::InvalidArgument("--param-loss-weights: '" + std::string(item) +
+                                     "' is not a weight in [0, 1e6]");
+    }
+    weights[slot] = value;
+    if (comma != std::string_view::npos) text.remove_prefix(comma + 1);
+  }
+  return weights;
+}
+
+Result<bool> ParseDirections(std::string_view name) {
+  if (name == "circular") return true;
+  if (name == "raw") return false;
+  return Status::InvalidArgument("--directions '" + std::string(name) + "' is not circular or raw");
+}
+
 }  // namespace mimic::learner

@@ -3,6 +3,7 @@
 // with the same defaults, plus a few knobs that only tests and benchmarks turn.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -57,6 +58,11 @@ struct LearnerOptions {
   // "The late-epoch collapse").
   int lr_step_epochs = 5;
   double lr_gamma = 0.1;
+  // The dual loss's parameter term (net::LossOptions): a weight per slot on its squared error
+  // (dash power, dash direction, turn, tackle, kick power, kick direction) and whether
+  // directions are measured on the circle. All ones and raw are the paper's.
+  std::array<float, net::kNumParams> param_loss_weights = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+  bool circular_directions = true;
   uint64_t min_samples = 10000;   // training starts when the dataset holds this many tuples
   int64_t snapshot_every = 2000;  // minibatches between snapshots (and one at each epoch's end)
   // Snapshots carry a moving average of the weights (common/net/weight_average.h) with this
@@ -123,5 +129,9 @@ const char* EpochOrderName(net::EpochOrder order);
 const char* HoldoutSplitName(net::HoldoutSplit split);
 // "1000,512,200,64" -> {1000, 512, 200, 64}; "" -> {} (linear heads).
 Result<std::vector<int>> ParseHiddenSizes(std::string_view text);
+// Six comma-separated weights in [0, 1e6], "1,1,1,1,10,10".
+Result<std::array<float, net::kNumParams>> ParseParamLossWeights(std::string_view text);
+// "circular" -> true, "raw" -> false.
+Result<bool> ParseDirections(std::string_view name);
 
 }  // namespace mimic::learner

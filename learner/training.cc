@@ -98,6 +98,8 @@ Result<std::unique_ptr<Training>> Training::Create(const LearnerOptions& options
   t.epoch_order = options.epoch_order;
   t.lr_step_epochs = options.lr_step_epochs;
   t.lr_gamma = static_cast<float>(options.lr_gamma);
+  t.loss.param_weight = options.param_loss_weights;
+  t.loss.circular_directions = options.circular_directions;
   t.threads = options.threads;
   auto trainer = net::Trainer::Create(t, dataset);
   if (!trainer.ok()) return trainer.status();

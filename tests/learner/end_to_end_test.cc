@@ -4,6 +4,7 @@
 // receives them and the final one is also on disk. A restart resumes from the checkpoint.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -310,12 +311,15 @@ TEST(EndToEnd, TenSubscribersWithinHalfASecondAreGreetedByAtMostTwoSends) {
   EXPECT_LE(greetings, 2) << log.Text();
 }
 
-// Trains one epoch with the given --average-decay and returns (final snapshot, checkpoint).
-std::pair<proto::WeightSnapshot, proto::Checkpoint> TrainOneEpoch(const std::string& dir,
-                                                                   double average_decay) {
+// Trains one epoch with the given --average-decay (and loss flags) and returns (final snapshot,
+// checkpoint).
+std::pair<proto::WeightSnapshot, proto::Checkpoint> TrainOneEpoch(
+    const std::string& dir, double average_decay,
+    std::array<float, net::kNumParams> weights = {1, 1, 1, 1, 1, 1}) {
   LearnerOptions o = testing::FastOptions(dir, 3000);
   o.epochs = 1;
   o.average_decay = average_decay;
+  o.param_loss_weights = weights;
   o.average_every = 10;
   auto learner = Learner::Open(o);
   EXPECT_OK(learner);
@@ -353,6 +357,18 @@ TEST(EndToEnd, SnapshotsPublishTheWeightAverageAndCheckpointsKeepBoth) {
   EXPECT_EQ(net::SnapshotChecksum(checkpoint.weights()), raw.checksum());
   ASSERT_TRUE(checkpoint.has_average());
   EXPECT_EQ(checkpoint.average().tensors_size(), averaged.tensors_size());
+}
+
+// --param-loss-weights reaches the training: the same data and seed train the same weights
+// again, and other weights train others.
+TEST(EndToEnd, ParamLossWeightsChangeWhatIsLearnedAndRepeatBitForBit) {
+  TempDir a_dir, b_dir, c_dir;
+  auto [a, a_checkpoint] = TrainOneEpoch(a_dir.path(), 0.0);
+  auto [b, b_checkpoint] = TrainOneEpoch(b_dir.path(), 0.0);
+  auto [c, c_checkpoint] = TrainOneEpoch(c_dir.path(), 0.0, {1, 1, 1, 1, 10, 10});
+  ASSERT_GT(a.tensors_size(), 0);
+  EXPECT_EQ(a.checksum(), b.checksum());
+  EXPECT_NE(a.checksum(), c.checksum());
 }
 
 // The paper's separated network (seven 1000-512-200-64 towers, 4.9 million parameters) through
