@@ -27,7 +27,8 @@ fail() {
 
 # --- 1. bad flags, then the quick run.
 refuses_bad_flags "$work" deploy/dagger.sh --no-build --build-dir "$build" -- \
-  "--beta-p 1.5" "--arms dagger,rl" "--rounds x" "--task penalty" "--frobnicate"
+  "--beta-p 1.5" "--arms dagger,rl" "--rounds x" "--task penalty" "--frobnicate" \
+  "--param-loss-weights 1,1,1" "--directions wrapped"
 
 port=$(free_ports 2)
 [[ -n "$port" ]] || fail "no free ports"
@@ -44,6 +45,8 @@ done
 grep -q "event=mimic version=[0-9]* round=2 beta=0.2500" "$work/run/s1/dagger/actor.log" ||
   fail "the dagger actor did not take round 2's snapshot at beta 0.25"
 grep -q "event=mimic .* round=1 beta=1.0000" "$work/run/s1/bc/actor.log" || fail "the bc actor did not play at beta 1"
+grep -q "event=loss param_loss_weights=1,1,1,1,1,1 directions=circular" "$work/run/s1/dagger/learner.log" ||
+  fail "the learner did not log its loss (circular directions by default)"
 # The evaluator scored one snapshot per round, marked with its round.
 for r in 1 2 3; do
   grep -q "\"dagger_round\":$r" "$work/run/s1/dagger/evaluator/evaluations.jsonl" ||

@@ -58,6 +58,10 @@ grep -q 'epoch_order=file holdout_split=tail' "$out/rows/paper-UNI-STO-N-256-s1/
   fail "the paper protocol's learner did not train in file order with the tail held out"
 grep -q 'epoch_order=shuffled holdout_split=blocks' "$out/rows/mimic-UNI-STO-N-256-s1/learner.log" ||
   fail "the mimic protocol's learner did not shuffle"
+grep -q 'event=loss .* directions=raw' "$out/rows/paper-UNI-STO-N-256-s1/learner.log" ||
+  fail "the paper protocol's learner did not take the paper's raw direction errors"
+grep -q 'event=loss .* directions=circular' "$out/rows/mimic-UNI-STO-N-256-s1/learner.log" ||
+  fail "the mimic protocol's learner did not measure directions on the circle"
 # Figure 5: well-formed SVG with all eight panels drawn (nothing "not run").
 python3 - "$out" <<'EOF' || fail "figure5 SVGs are not well-formed or miss panels"
 import sys, xml.etree.ElementTree as ET
