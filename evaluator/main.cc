@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
   app.add_option("--policy", policy_name,
                  "--once: deterministic | stochastic | stochastic-decisive | helios | mimic:PATH | "
                  "mimic-bf16:PATH | mimic-int8:PATH | kick-oracle:PATH (the mimic with the "
-                 "stochastic teacher's kick parameters, a diagnostic)")
+                 "stochastic teacher's kick parameters, a diagnostic; kick-oracle-shots:PATH and "
+                 "kick-oracle-touches:PATH only on its full-power or its softer kicks)")
       ->capture_default_str();
   app.add_option("--svg", drawing.path, "--once: draw the first --draw-trials trials in this SVG");
   app.add_option("--title", drawing.title, "--once: the SVG's title (default: the policy)");

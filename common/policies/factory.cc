@@ -1,5 +1,6 @@
 #include "common/policies/factory.h"
 
+#include <optional>
 #include <string>
 
 #include "common/policies/deterministic_teacher.h"
@@ -28,35 +29,39 @@ Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64
 }
 
 Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed) {
-  struct MimicPrefix {
+  // Policies that play a snapshot: the mimic at a precision, or the diagnostics, the exact mimic
+  // with the stochastic teacher's kick parameters (all, or on its shots or its touches alone).
+  struct SnapshotPolicy {
     std::string_view prefix;
     MimicPrecision precision;
+    std::optional<KickOracleScope> oracle;
   };
-  for (const MimicPrefix& m : {MimicPrefix{"mimic:", MimicPrecision::kExact},
-                               MimicPrefix{"mimic-bf16:", MimicPrecision::kBf16},
-                               MimicPrefix{"mimic-int8:", MimicPrecision::kInt8}}) {
+  for (const SnapshotPolicy& m :
+       {SnapshotPolicy{"mimic:", MimicPrecision::kExact, std::nullopt},
+        SnapshotPolicy{"mimic-bf16:", MimicPrecision::kBf16, std::nullopt},
+        SnapshotPolicy{"mimic-int8:", MimicPrecision::kInt8, std::nullopt},
+        SnapshotPolicy{"kick-oracle:", MimicPrecision::kExact, KickOracleScope::kAll},
+        SnapshotPolicy{"kick-oracle-shots:", MimicPrecision::kExact, KickOracleScope::kShots},
+        SnapshotPolicy{"kick-oracle-touches:", MimicPrecision::kExact,
+                       KickOracleScope::kTouches}}) {
     if (!name.starts_with(m.prefix)) continue;
     const std::string_view path = name.substr(m.prefix.size());
     if (path.empty()) {
       return Status::InvalidArgument(std::string(m.prefix) + "PATH needs a snapshot file");
     }
-    return LoadMimicPolicy(std::string(path), storage::FileSystem::Default(), m.precision);
-  }
-  // The diagnostic: the exact mimic with the stochastic teacher's kick parameters.
-  if (constexpr std::string_view kOracle = "kick-oracle:"; name.starts_with(kOracle)) {
-    const std::string path(name.substr(kOracle.size()));
-    if (path.empty()) return Status::InvalidArgument("kick-oracle:PATH needs a snapshot file");
-    Result<std::unique_ptr<world::Policy>> mimic = LoadMimicPolicy(path);
-    if (!mimic.ok()) return mimic.status();
+    Result<std::unique_ptr<world::Policy>> mimic =
+        LoadMimicPolicy(std::string(path), storage::FileSystem::Default(), m.precision);
+    if (!mimic.ok() || !m.oracle) return mimic;
     return std::unique_ptr<world::Policy>(
-        new KickOracle(std::move(*mimic), std::make_unique<StochasticTeacher>(seed)));
+        new KickOracle(std::move(*mimic), std::make_unique<StochasticTeacher>(seed), *m.oracle));
   }
   // Otherwise a teacher, by MakeTeacher's names.
   if (auto teacher = MakeTeacher(name, seed); teacher.ok()) return teacher;
   return Status::InvalidArgument(
       "unknown policy '" + std::string(name) +
       "' (deterministic, stochastic, stochastic-decisive, helios, "
-      "mimic:PATH, mimic-bf16:PATH, mimic-int8:PATH or kick-oracle:PATH)");
+      "mimic:PATH, mimic-bf16:PATH, mimic-int8:PATH, kick-oracle:PATH, kick-oracle-shots:PATH "
+      "or kick-oracle-touches:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

@@ -4,6 +4,11 @@
 // the keeper this policy scores as the teacher does, where the mimic alone scores a third of it).
 // `--policy kick-oracle:PATH` in the evaluator, with the stochastic teacher.
 //
+// Two narrower scopes split the answer by the teacher's kind of kick: `kick-oracle-shots:PATH`
+// corrects only the kicks the teacher plays at full power (99 or more: its shots, which it
+// accelerates as much as it can), `kick-oracle-touches:PATH` only the softer ones (dribble
+// touches, below about 60).
+//
 // The teacher is asked on every cycle, whatever is played, so its random draws follow the same
 // sequence as when it plays alone. Not for training: its labels are the teacher's anyway.
 #pragma once
@@ -15,14 +20,17 @@
 
 namespace mimic::policies {
 
+enum class KickOracleScope { kAll, kShots, kTouches };
+
 class KickOracle final : public world::Policy {
  public:
-  KickOracle(std::unique_ptr<world::Policy> mimic, std::unique_ptr<world::Policy> teacher)
-      : mimic_(std::move(mimic)), teacher_(std::move(teacher)) {}
+  KickOracle(std::unique_ptr<world::Policy> mimic, std::unique_ptr<world::Policy> teacher,
+             KickOracleScope scope = KickOracleScope::kAll)
+      : mimic_(std::move(mimic)), teacher_(std::move(teacher)), scope_(scope) {}
 
   void BeginTrial() override;
   world::Action Act(const world::WorldState& state) override;
-  std::string_view name() const override { return "kick-oracle"; }
+  std::string_view name() const override;
 
   // Cycles on which the mimic kicked, and of those, the ones given the teacher's parameters.
   uint64_t mimic_kicks() const { return mimic_kicks_; }
@@ -31,6 +39,7 @@ class KickOracle final : public world::Policy {
  private:
   std::unique_ptr<world::Policy> mimic_;
   std::unique_ptr<world::Policy> teacher_;
+  KickOracleScope scope_;
   uint64_t mimic_kicks_ = 0;
   uint64_t corrected_kicks_ = 0;
 };

@@ -322,7 +322,50 @@ TEST(KickOracleTest, PlaysTheTeachersKickParametersOnlyWhenBothKick) {
   EXPECT_EQ((*made)->name(), "kick-oracle");
   EXPECT_FALSE(MakePolicy("kick-oracle:", 9).ok());
   EXPECT_FALSE(MakePolicy("kick-oracle:" + TempPath("none.pb"), 9).ok());
+  for (const char* scoped : {"kick-oracle-shots:", "kick-oracle-touches:"}) {
+    auto p = MakePolicy(scoped + path, 9);
+    ASSERT_OK(p);
+    EXPECT_EQ(std::string((*p)->name()) + ":", scoped);
+    EXPECT_FALSE(MakePolicy(scoped, 9).ok());
+  }
   std::remove(path.c_str());
+}
+
+// The shots scope corrects exactly the kicks the teacher plays at full power (99 and more), the
+// touches scope exactly the others: together the corrections of the whole oracle, each of them
+// non-empty.
+TEST(KickOracleTest, ShotsAndTouchesSplitTheCorrections) {
+  auto make = [](KickOracleScope scope) {
+    auto mimic = MakeMimicPolicy(HandSetSnapshot());
+    EXPECT_OK(mimic);
+    return KickOracle(std::move(*mimic), std::make_unique<StochasticTeacher>(4), scope);
+  };
+  KickOracle all = make(KickOracleScope::kAll), shots = make(KickOracleScope::kShots),
+             touches = make(KickOracleScope::kTouches);
+  auto reference_mimic = MakeMimicPolicy(HandSetSnapshot());
+  ASSERT_OK(reference_mimic);
+  StochasticTeacher teacher(4);
+  Rng rng(8);
+  int full_power = 0;
+  for (int i = 0; i < 400; ++i) {
+    // Kickable everywhere from 2 to 40 m before the goal: shots near it, touches farther out.
+    const Vec2 self{rng.Uniform(12.5, 50.5), rng.Uniform(-10, 10)};
+    const world::WorldState s = State(self, rng.Uniform(-30, 30), self + Vec2{0.7, 0.0});
+    const world::Action t = teacher.Act(s);
+    const world::Action m = (*reference_mimic)->Act(s);
+    const world::Action a = all.Act(s), sh = shots.Act(s), to = touches.Act(s);
+    ASSERT_EQ(m.type, ActionType::kKick);
+    ASSERT_EQ(t.type, ActionType::kKick);
+    const bool shot = t.params[world::kKickPower] >= 99.0;
+    full_power += shot;
+    EXPECT_EQ(a.params[world::kKickDirection], t.params[world::kKickDirection]);
+    EXPECT_EQ(sh.params[world::kKickDirection], (shot ? t : m).params[world::kKickDirection]) << i;
+    EXPECT_EQ(to.params[world::kKickPower], (shot ? m : t).params[world::kKickPower]) << i;
+  }
+  EXPECT_GT(full_power, 20);
+  EXPECT_LT(full_power, 380);
+  EXPECT_EQ(shots.corrected_kicks(), static_cast<uint64_t>(full_power));
+  EXPECT_EQ(shots.corrected_kicks() + touches.corrected_kicks(), all.corrected_kicks());
 }
 
 // Imitation end to end: a small network trained on the deterministic teacher's empty-goal trials
