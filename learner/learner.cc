@@ -117,7 +117,7 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
       *last_assigned, l->authenticator_ ? "on" : "off");
   const auto& w = options.param_loss_weights;
   spdlog::info("event=loss param_loss_weights={},{},{},{},{},{} directions={}", w[0], w[1], w[2],
-               w[3], w[4], w[5], options.circular_directions ? "circular" : "raw");
+               w[3], w[4], w[5], DirectionsName(options.circular_directions));
   if (l->authenticator_) {
     spdlog::info("event=curve allowed_actors={} allowed_evaluators={}",
                  options.curve_actor_keys.size(), options.curve_evaluator_keys.size());

@@ -179,7 +179,8 @@ Result<std::array<float, net::kNumParams>> ParseParamLossWeights(std::string_vie
     const std::string_view item = text.substr(0, comma);
     float value = 0.0f;
     auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-    if (ec != std::errc() || end != item.data() + item.size() || !(value >= 0.0f) || value > 1e6f) {
+    if (ec != std::errc() || end != item.data() + item.size() || !(value >= 0.0f) ||
+        value > net::kMaxParamLossWeight) {
       return Status::InvalidArgument("--param-loss-weights: '" + std::string(item) +
                                      "' is not a weight in [0, 1e6]");
     }
@@ -189,9 +190,14 @@ Result<std::array<float, net::kNumParams>> ParseParamLossWeights(std::string_vie
   return weights;
 }
 
+const char* DirectionsName(bool circular) {
+  return circular ? "circular" : "raw";
+}
+
 Result<bool> ParseDirections(std::string_view name) {
-  if (name == "circular") return true;
-  if (name == "raw") return false;
+  for (bool circular : {true, false}) {
+    if (name == DirectionsName(circular)) return circular;
+  }
   return Status::InvalidArgument("--directions '" + std::string(name) + "' is not circular or raw");
 }
 

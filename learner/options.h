@@ -131,7 +131,8 @@ const char* HoldoutSplitName(net::HoldoutSplit split);
 Result<std::vector<int>> ParseHiddenSizes(std::string_view text);
 // Six comma-separated weights in [0, 1e6], "1,1,1,1,10,10".
 Result<std::array<float, net::kNumParams>> ParseParamLossWeights(std::string_view text);
-// "circular" -> true, "raw" -> false.
+// "circular" -> true, "raw" -> false; DirectionsName gives them back.
 Result<bool> ParseDirections(std::string_view name);
+const char* DirectionsName(bool circular);
 
 }  // namespace mimic::learner

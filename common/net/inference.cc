@@ -41,13 +41,11 @@ Decision InferenceNet::Decide(const float* outputs) {
     const float lo = static_cast<float>(world::kParamRanges[j].lo);
     const float hi = static_cast<float>(world::kParamRanges[j].hi);
     const float v = outputs[kNumActions + j];
-    if (!std::isfinite(v)) {
-      d.params[j] =
-          std::isnan(v) || IsDirectionSlot(j) ? std::clamp(0.0f, lo, hi) : std::clamp(v, lo, hi);
-    } else if (IsDirectionSlot(j)) {
-      d.params[j] = static_cast<float>(WrapDegrees(v));
+    if (IsDirectionSlot(j)) {
+      // An infinite direction has no angle: 0, as a NaN.
+      d.params[j] = std::isfinite(v) ? static_cast<float>(WrapDegrees(v)) : 0.0f;
     } else {
-      d.params[j] = std::clamp(v, lo, hi);
+      d.params[j] = std::isnan(v) ? std::clamp(0.0f, lo, hi) : std::clamp(v, lo, hi);
     }
   }
   return d;

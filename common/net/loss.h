@@ -28,8 +28,12 @@ constexpr int OwnerOfParam(int slot) {
 // The four direction slots (dash, turn, tackle and kick direction, degrees); the other two are
 // powers.
 constexpr bool IsDirectionSlot(int slot) {
-  return slot == 1 || slot == 2 || slot == 3 || slot == 5;
+  return slot == world::kDashDirection || slot == world::kTurnDirection ||
+         slot == world::kTackleDirection || slot == world::kKickDirection;
 }
+
+// The largest weight a parameter slot may have in LossOptions (trainer and learner flag alike).
+inline constexpr float kMaxParamLossWeight = 1e6f;
 
 // How the dual loss weighs and measures the parameters' error. The defaults are the paper's.
 struct LossOptions {
@@ -38,10 +42,10 @@ struct LossOptions {
   // reported Euclidean loss and the metrics stay unweighted, so runs with other weights compare.
   std::array<float, kNumParams> param_weight{1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
   // A direction's error taken on the circle, (p_hat - p) wrapped into [-180, 180): a prediction
-  // of 179 for a label of -179 is 2 degrees off, not 358. A tenth of the stochastic teacher's
-  // keeper kicks point backwards (|direction| > 150: slowing a rolling ball), where the raw
-  // difference pulls the mimic to the mean of -179 and 179, a kick forwards. The metrics measure
-  // the error as the loss does.
+  // of 179 for a label of -179 is 2 degrees off, not 358. One in six of the stochastic teacher's
+  // empty-goal turns and one in twenty of its keeper kicks have |direction| > 150, where the raw
+  // difference pulls the mimic to the mean of -179 and 179, the opposite way. The metrics
+  // measure the error as the loss does.
   bool circular_directions = false;
 };
 

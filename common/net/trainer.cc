@@ -30,7 +30,7 @@ Status CheckOptions(const TrainerOptions& o) {
     return Status::InvalidArgument("beta must be in [0, 1]");
   }
   for (float w : o.loss.param_weight) {
-    if (!(w >= 0.0f && w <= 1e6f)) {
+    if (!(w >= 0.0f && w <= kMaxParamLossWeight)) {
       return Status::InvalidArgument("parameter loss weights must be in [0, 1e6]");
     }
   }
