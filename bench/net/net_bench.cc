@@ -244,8 +244,8 @@ void BenchPhases(NetworkKind kind, int batch) {
   std::printf("phases network=%s batch=%d threads=1 (best of 5, thread CPU time)\n",
               kind == NetworkKind::kUnified ? "unified" : "separated", batch);
   time("forward", [&] { Forward(net, ws, batch, Worker{}); });
-  DualLoss(ws.outputs(), actions.data(), params.data(), batch, LossOptions{}, ws.d_outputs(),
-           nullptr);
+  DualLoss(ws.outputs(), ws.output_layout(), actions.data(), params.data(), batch, LossOptions{},
+           ws.d_outputs(), nullptr);
   time("backward (grads)", [&] { Backward(net, ws, batch, grads.data(), Worker{}); });
   time("adadelta (whole)", [&] { opt.UpdateRange(net.parameters(), grads.data(), 0, grads.size()); });
   const double step = time("train step (fused)", [&] {

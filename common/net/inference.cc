@@ -34,7 +34,7 @@ const float* InferenceNet::Run(const float* features, int n) {
   return workspace_.outputs();
 }
 
-Decision InferenceNet::Decide(const float* outputs) {
+Decision InferenceNet::Decide(const float* outputs, const OutputLayout& layout) {
   Decision d;
   d.action = static_cast<world::ActionType>(ArgmaxAction(outputs));
   for (int j = 0; j < kNumParams; ++j) {
@@ -48,11 +48,14 @@ Decision InferenceNet::Decide(const float* outputs) {
       d.params[j] = std::isnan(v) ? std::clamp(0.0f, lo, hi) : std::clamp(v, lo, hi);
     }
   }
+  if (layout.kick_direction_bins > 0) {
+    d.params[world::kKickDirection] = static_cast<float>(DecodeKickDirection(outputs, layout));
+  }
   return d;
 }
 
 Decision InferenceNet::Act(const float* features) {
-  return Decide(Run(features, 1));
+  return Decide(Run(features, 1), spec().outputs());
 }
 
 void InferenceNet::ActBatch(const float* features, int n, Decision* out) {
@@ -60,7 +63,8 @@ void InferenceNet::ActBatch(const float* features, int n, Decision* out) {
   for (int start = 0; start < n; start += cap) {
     const int m = std::min(cap, n - start);
     const float* o = Run(features + static_cast<size_t>(start) * input_size(), m);
-    for (int j = 0; j < m; ++j) out[start + j] = Decide(o + static_cast<size_t>(j) * kNumOutputs);
+    const size_t stride = static_cast<size_t>(workspace_.output_size());
+    for (int j = 0; j < m; ++j) out[start + j] = Decide(o + j * stride, spec().outputs());
   }
 }
 
@@ -69,8 +73,9 @@ void InferenceNet::Outputs(const float* features, int n, float* out) {
   for (int start = 0; start < n; start += cap) {
     const int m = std::min(cap, n - start);
     const float* o = Run(features + static_cast<size_t>(start) * input_size(), m);
-    std::memcpy(out + static_cast<size_t>(start) * kNumOutputs, o,
-                static_cast<size_t>(m) * kNumOutputs * sizeof(float));
+    const size_t stride = static_cast<size_t>(workspace_.output_size());
+    std::memcpy(out + static_cast<size_t>(start) * stride, o,
+                static_cast<size_t>(m) * stride * sizeof(float));
   }
 }
 

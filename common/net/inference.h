@@ -50,12 +50,14 @@ class InferenceNet {
   Decision Act(const float* features);
   // features: n x input_size() floats, one sample after another; out: n decisions. n >= 0.
   void ActBatch(const float* features, int n, Decision* out);
-  // The raw outputs (4 logits, then 6 unclamped parameters per sample): n x kNumOutputs floats.
+  // The raw outputs (4 logits, 6 unclamped parameters, then any kick-direction bins, per sample):
+  // n x spec().outputs().size() floats.
   void Outputs(const float* features, int n, float* out);
 
   // The decision of one sample's raw outputs (argmax; powers clamped, directions wrapped; a NaN or
-  // infinite parameter becomes the range's value nearest 0).
-  static Decision Decide(const float* outputs);
+  // infinite parameter becomes the range's value nearest 0). With binned kick directions the kick
+  // direction is DecodeKickDirection's, not output 9.
+  static Decision Decide(const float* outputs, const OutputLayout& layout);
 
  private:
   InferenceNet(Network network, SnapshotInfo info, int max_batch)

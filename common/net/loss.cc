@@ -1,5 +1,6 @@
 #include "common/net/loss.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -80,42 +81,91 @@ double ParamError(double predicted, double target, int slot, const LossOptions& 
   return options.circular_directions && IsDirectionSlot(slot) ? WrapDegrees(err) : err;
 }
 
+int KickDirectionBin(double direction, const OutputLayout& layout, double* residual) {
+  const int bins = layout.kick_direction_bins;
+  const double place = (WrapDegrees(direction) + 180.0) / layout.bin_width();  // in [0, bins]
+  const int b = std::clamp(static_cast<int>(std::floor(place)), 0, bins - 1);
+  // place can round to `bins` itself for a direction just below 180: the last bin's edge.
+  *residual = std::clamp(place - (b + 0.5), -0.5, std::nextafter(0.5, 0.0));
+  return b;
+}
+
+double DecodeKickDirection(const float* outputs, const OutputLayout& layout) {
+  const int bins = layout.kick_direction_bins;
+  const float* logits = outputs + layout.bin_logits();
+  int best = 0;
+  for (int b = 1; b < bins; ++b) {
+    if (logits[b] > logits[best]) best = b;
+  }
+  const float r = outputs[layout.bin_residuals() + best];
+  const double residual = std::isnan(r) ? 0.0 : std::clamp(double{r}, -0.5, 0.5);
+  return WrapDegrees(-180.0 + (best + 0.5 + residual) * layout.bin_width());
+}
+
 namespace {
 
+// Adds the log-softmax of logits[0, k) at `target` to *loss (negated) and, when d is not null,
+// writes scale * (softmax - onehot) to d[0, k). In double, the max subtracted.
+void SoftmaxCrossEntropy(const float* logits, int k, int target, double scale, double* loss,
+                         float* d) {
+  double max_logit = logits[0];
+  for (int i = 1; i < k; ++i) max_logit = std::fmax(max_logit, double{logits[i]});
+  double exp_sum = 0.0;
+  for (int i = 0; i < k; ++i) exp_sum += std::exp(double{logits[i]} - max_logit);
+  *loss += -(double{logits[target]} - max_logit - std::log(exp_sum));
+  if (d == nullptr) return;
+  for (int i = 0; i < k; ++i) {
+    const double p = std::exp(double{logits[i]} - max_logit) / exp_sum;
+    d[i] = static_cast<float>(scale * (p - (i == target ? 1.0 : 0.0)));
+  }
+}
+
 // DualLoss over n samples with the gradient scaled for a batch of batch_n.
-BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params, int n,
-               int batch_n, const LossOptions& options, float* d_outputs, MetricSums* sums) {
+BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* actions,
+               const float* params, int n, int batch_n, const LossOptions& options,
+               float* d_outputs, MetricSums* sums) {
   assert(n >= 1 && batch_n >= n);
   const double beta = options.beta;
   const double inv_n = 1.0 / batch_n;
   const double action_scale = beta * inv_n;
   const double param_scale = (1.0 - beta) * inv_n;
   double softmax_sum = 0.0;
+  double bins_sum = 0.0;
   double euclidean_sum = 0.0;
   double weighted_sum = 0.0;
+  const int bins = layout.kick_direction_bins;
+  const size_t stride = static_cast<size_t>(layout.size());
   for (int j = 0; j < n; ++j) {
-    const float* out = outputs + static_cast<size_t>(j) * kNumOutputs;
+    const float* out = outputs + static_cast<size_t>(j) * stride;
     const float* target = params + static_cast<size_t>(j) * kNumParams;
+    float* d = d_outputs != nullptr ? d_outputs + static_cast<size_t>(j) * stride : nullptr;
     const int a = actions[j];
     assert(a >= 0 && a < kNumActions);
 
-    // Log-softmax with the max subtracted, in double.
-    double max_logit = out[0];
-    for (int k = 1; k < kNumActions; ++k) max_logit = std::fmax(max_logit, double{out[k]});
-    double exp_sum = 0.0;
-    double e[kNumActions];
-    for (int k = 0; k < kNumActions; ++k) {
-      e[k] = std::exp(double{out[k]} - max_logit);
-      exp_sum += e[k];
+    SoftmaxCrossEntropy(out, kNumActions, a, action_scale, &softmax_sum, d);
+    if (d != nullptr && bins > 0) {
+      std::fill(d + layout.bin_logits(), d + layout.size(), 0.0f);
     }
-    softmax_sum += -(double{out[a]} - max_logit - std::log(exp_sum));
 
     double err[kNumParams] = {};
     double squared = 0.0;
     double weighted = 0.0;
+    // With bins, the kick direction's error is that of its label's bin (see loss.h).
+    const bool binned_kick = bins > 0 && a == OwnerOfParam(world::kKickDirection);
+    int label_bin = 0;
+    if (binned_kick) {
+      double residual = 0.0;
+      label_bin = KickDirectionBin(target[world::kKickDirection], layout, &residual);
+      const double r_hat = out[layout.bin_residuals() + label_bin];
+      err[world::kKickDirection] = layout.bin_width() * (r_hat - residual);
+      SoftmaxCrossEntropy(out + layout.bin_logits(), bins, label_bin, action_scale, &bins_sum,
+                          d != nullptr ? d + layout.bin_logits() : nullptr);
+    }
     for (int s = 0; s < kNumParams; ++s) {
       if (OwnerOfParam(s) != a) continue;
-      err[s] = ParamError(out[kNumActions + s], target[s], s, options);
+      if (!(binned_kick && s == world::kKickDirection)) {
+        err[s] = ParamError(out[kNumActions + s], target[s], s, options);
+      }
       squared += err[s] * err[s];
       weighted += options.param_weight[s] * (err[s] * err[s]);
       if (sums != nullptr) sums->param_sq_error[s] += 0.5 * (err[s] * err[s]);
@@ -123,17 +173,19 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
     euclidean_sum += 0.5 * squared;
     weighted_sum += 0.5 * weighted;
 
-    if (d_outputs != nullptr) {
-      float* d = d_outputs + static_cast<size_t>(j) * kNumOutputs;
-      for (int k = 0; k < kNumActions; ++k) {
-        const double p = e[k] / exp_sum;
-        d[k] = static_cast<float>(action_scale * (p - (k == a ? 1.0 : 0.0)));
-      }
+    if (d != nullptr) {
       for (int s = 0; s < kNumParams; ++s) {
         d[kNumActions + s] =
             OwnerOfParam(s) == a
                 ? static_cast<float>(param_scale * options.param_weight[s] * err[s])
                 : 0.0f;
+      }
+      if (binned_kick) {
+        // The error lives on the label bin's residual (in bin widths), not on output 9.
+        d[kNumActions + world::kKickDirection] = 0.0f;
+        d[layout.bin_residuals() + label_bin] =
+            static_cast<float>(param_scale * options.param_weight[world::kKickDirection] *
+                               err[world::kKickDirection] * layout.bin_width());
       }
     }
     if (sums != nullptr) {
@@ -141,9 +193,11 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
       if (ArgmaxAction(out) == a) {
         ++sums->action_correct[a];
         for (int s = 0; s < kNumParams; ++s) {
-          if (OwnerOfParam(s) == a) {
-            sums->param_abs_error[s] += std::fabs(err[s]);
-          }
+          if (OwnerOfParam(s) != a) continue;
+          const double deviation = binned_kick && s == world::kKickDirection
+                                       ? WrapDegrees(DecodeKickDirection(out, layout) - target[s])
+                                       : err[s];
+          sums->param_abs_error[s] += std::fabs(deviation);
         }
       }
     }
@@ -156,20 +210,23 @@ BatchLoss Loss(const float* outputs, const uint8_t* actions, const float* params
   BatchLoss loss;
   loss.softmax = softmax_sum * inv_n;
   loss.euclidean = euclidean_sum * inv_n;
-  loss.total = beta * loss.softmax + (1.0 - beta) * (weighted_sum * inv_n);
+  loss.kick_bins = bins_sum * inv_n;
+  loss.total = beta * (loss.softmax + loss.kick_bins) + (1.0 - beta) * (weighted_sum * inv_n);
   return loss;
 }
 
 }  // namespace
 
-BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
-                   const LossOptions& options, float* d_outputs, MetricSums* sums) {
-  return Loss(outputs, actions, params, n, n, options, d_outputs, sums);
+BatchLoss DualLoss(const float* outputs, const OutputLayout& layout, const uint8_t* actions,
+                   const float* params, int n, const LossOptions& options, float* d_outputs,
+                   MetricSums* sums) {
+  return Loss(outputs, layout, actions, params, n, n, options, d_outputs, sums);
 }
 
-void DualLossGradient(const float* outputs, const uint8_t* actions, const float* params, int n,
-                      int batch_n, const LossOptions& options, float* d_outputs) {
-  Loss(outputs, actions, params, n, batch_n, options, d_outputs, nullptr);
+void DualLossGradient(const float* outputs, const OutputLayout& layout, const uint8_t* actions,
+                      const float* params, int n, int batch_n, const LossOptions& options,
+                      float* d_outputs) {
+  Loss(outputs, layout, actions, params, n, batch_n, options, d_outputs, nullptr);
 }
 
 }  // namespace mimic::net

@@ -7,6 +7,15 @@
 // Only the slots of the teacher's action enter L_P; the other four parameters get zero gradient.
 // The paper's loss has every w_j = 1 and e = p_hat - p; LossOptions can weigh the slots and take
 // the directions' error on the circle (see there).
+//
+// A network with binned kick directions (OutputLayout, B bins of W degrees) learns a kick's
+// direction p_5 as the bin b* that holds it (wrapped into [-180, 180)) and its place in the bin,
+// r* = (p_5 + 180) / W - (b* + 0.5):
+//   L_B = -1/N sum_{kicks n} log softmax(bin logits_n)[b*_n], a classification beside L_A
+//   e_5 = W (r_hat_{n,b*} - r*_n)  (degrees: the error of the label's bin), in L_P as slot 5
+//   L   = beta (L_A + L_B) + (1 - beta) L_P
+// Output 9 (the regressed kick direction) then gets zero gradient; the metrics' kick-direction
+// deviation is that of the decoded direction (InferenceNet::Decide), on the circle.
 #pragma once
 
 #include <array>
@@ -95,19 +104,29 @@ struct Metrics {
 struct BatchLoss {
   double softmax = 0.0;    // L_A of the batch
   double euclidean = 0.0;  // L_P of the batch
-  double total = 0.0;      // beta L_A + (1 - beta) L_P, L_P with the slot weights
+  double kick_bins = 0.0;  // L_B of the batch (0 without bins)
+  double total = 0.0;      // beta (L_A + L_B) + (1 - beta) L_P, L_P with the slot weights
 };
 
-// Loss of n samples. outputs: kNumOutputs x n column-major (4 logits, 6 parameters per sample);
-// actions: n ids in [0, 4); params: kNumParams x n column-major teacher parameters.
-// Writes dL/d(outputs) to d_outputs (same shape) unless null, adds to *sums unless null.
-// REQUIRES: n >= 1; actions in range.
-BatchLoss DualLoss(const float* outputs, const uint8_t* actions, const float* params, int n,
-                   const LossOptions& options, float* d_outputs, MetricSums* sums);
+// The bin a direction (degrees, any finite value) falls in, and its place in the bin in bin
+// widths, in [-0.5, 0.5). REQUIRES: layout.kick_direction_bins > 0.
+int KickDirectionBin(double direction, const OutputLayout& layout, double* residual);
+// The kick direction binned outputs decode to (degrees in [-180, 180)): the bin with the largest
+// logit (the lowest on ties and NaN) and its residual, clamped to the bin (NaN: its centre).
+double DecodeKickDirection(const float* outputs, const OutputLayout& layout);
+
+// Loss of n samples. outputs: layout.size() x n column-major (4 logits, 6 parameters, then any
+// bins, per sample); actions: n ids in [0, 4); params: kNumParams x n column-major teacher
+// parameters. Writes dL/d(outputs) to d_outputs (same shape) unless null, adds to *sums unless
+// null. REQUIRES: n >= 1; actions in range.
+BatchLoss DualLoss(const float* outputs, const OutputLayout& layout, const uint8_t* actions,
+                   const float* params, int n, const LossOptions& options, float* d_outputs,
+                   MetricSums* sums);
 
 // DualLoss's d_outputs for n samples of a batch of batch_n (the gradient's 1 / N), bit for bit, so
 // members of a team can each take their own samples. REQUIRES: 1 <= n <= batch_n.
-void DualLossGradient(const float* outputs, const uint8_t* actions, const float* params, int n,
-                      int batch_n, const LossOptions& options, float* d_outputs);
+void DualLossGradient(const float* outputs, const OutputLayout& layout, const uint8_t* actions,
+                      const float* params, int n, int batch_n, const LossOptions& options,
+                      float* d_outputs);
 
 }  // namespace mimic::net

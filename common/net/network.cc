@@ -178,7 +178,7 @@ void FinishHeads(const Network& network, Workspace& ws, int n, int t, RowRange s
   for (int r = 0; r < head.out; ++r) {
     const ptrdiff_t row = r * ld;
     for (int j = s.begin; j < s.end; ++j) {
-      o[static_cast<size_t>(j) * kNumOutputs + r] =
+      o[static_cast<size_t>(j) * ws.output_size() + r] =
           SumOfHalves(halves, p0[row + j], p1[row + j], bias[r]);
     }
   }
@@ -226,7 +226,7 @@ void TransposeHeadGradients(const Network& network, Workspace& ws, int n, RowRan
   for (int t = 0; t < static_cast<int>(towers.size()); ++t) {
     const TowerLayout& tower = towers[t];
     const LayerLayout& head = tower.layers[Depth(tower) - 1];
-    ToFeatureMajor(ws.d_outputs() + tower.spec.output_offset, kNumOutputs, {0, head.out}, s,
+    ToFeatureMajor(ws.d_outputs() + tower.spec.output_offset, ws.output_size(), {0, head.out}, s,
                    ws.gradient_by_feature(t, Depth(tower) - 1), ld);
   }
 }
@@ -287,7 +287,7 @@ void BackColumns(const Network& network, Workspace& ws, int n, int t, int l, Row
 const float* LayerGradient(Workspace& ws, const TowerLayout& tower, int t, int l,
                            ptrdiff_t* ld) {
   const bool head = l == Depth(tower) - 1;
-  *ld = head ? kNumOutputs : tower.layers[l].out;
+  *ld = head ? ws.output_size() : tower.layers[l].out;
   return head ? ws.d_outputs() + tower.spec.output_offset : ws.gradient(t, l);
 }
 
@@ -449,15 +449,17 @@ void Network::InitGaussian(float stddev, Rng& rng) {
 }
 
 Workspace::Workspace(const Network& network, int capacity)
-    : capacity_(capacity), input_size_(network.spec().input_size) {
+    : capacity_(capacity),
+      input_size_(network.spec().input_size),
+      output_layout_(network.spec().outputs()) {
   assert(capacity >= 1);
   const size_t cap = static_cast<size_t>(capacity);
   const size_t stride = static_cast<size_t>(sample_stride(capacity));
   size_t offset = AlignUp(static_cast<size_t>(input_size_) * cap);
   outputs_offset_ = offset;
-  offset += AlignUp(kNumOutputs * cap);
+  offset += AlignUp(static_cast<size_t>(output_size()) * cap);
   d_outputs_offset_ = offset;
-  offset += AlignUp(kNumOutputs * cap);
+  offset += AlignUp(static_cast<size_t>(output_size()) * cap);
   input_t_offset_ = offset;
   offset += static_cast<size_t>(input_size_) * stride;
   for (const TowerLayout& tower : network.layout().towers()) {
@@ -514,8 +516,10 @@ void TrainStep(Network& network, Workspace& ws, int n, const uint8_t* actions, c
   const RowRange s = Share(n, worker.index, worker.count, 16);
   if (s.begin < s.end) {
     const size_t j = static_cast<size_t>(s.begin);
-    DualLossGradient(ws.outputs() + j * kNumOutputs, actions + j, params + j * kNumParams,
-                     s.end - s.begin, n, loss, ws.d_outputs() + j * kNumOutputs);
+    const size_t stride = static_cast<size_t>(ws.output_size());
+    DualLossGradient(ws.outputs() + j * stride, ws.output_layout(), actions + j,
+                     params + j * kNumParams, s.end - s.begin, n, loss,
+                     ws.d_outputs() + j * stride);
   }
   // Each member's loss gradient is for the samples it transposes next, so the barrier after
   // that is the only one between the loss and the backward pass.
@@ -560,7 +564,7 @@ void ForwardOutputs(const Network& network, Workspace& ws, int n) {
         ldo = layer.out;
       } else {
         out = ws.outputs() + tower.spec.output_offset;
-        ldo = kNumOutputs;
+        ldo = ws.output_size();
       }
       const Halves halves = HalvesOf(layer);
       for (int j = 0; j < n; ++j) {

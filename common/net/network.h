@@ -84,7 +84,11 @@ class Workspace {
   // input_size() x capacity(), column-major: sample j's features at input() + j * input_size().
   float* input() { return buffer_.data(); }
   const float* input() const { return buffer_.data(); }
-  // kNumOutputs x capacity(): sample j's 4 logits then 6 parameters at outputs() + j * 10.
+  // Where a sample's outputs sit (the network's OutputLayout) and how many floats they take.
+  const OutputLayout& output_layout() const { return output_layout_; }
+  int output_size() const { return output_layout_.size(); }
+  // output_size() x capacity(): sample j's 4 logits, 6 parameters and any kick-direction bins at
+  // outputs() + j * output_size().
   const float* outputs() const { return buffer_.data() + outputs_offset_; }
   float* outputs() { return buffer_.data() + outputs_offset_; }
   // Same shape: the loss gradient with respect to the outputs, read by Backward.
@@ -124,6 +128,7 @@ class Workspace {
   }
   int capacity_ = 0;
   int input_size_ = 0;
+  OutputLayout output_layout_;
   size_t outputs_offset_ = 0;
   size_t d_outputs_offset_ = 0;
   size_t input_t_offset_ = 0;

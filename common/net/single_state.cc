@@ -98,7 +98,7 @@ size_t SingleStateNet::ByteOffset(const Layer& layer, int u, int p) const {
 }
 
 SingleStateNet::SingleStateNet(const Network& network, bool int8_hidden)
-    : input_size_(network.spec().input_size) {
+    : input_size_(network.spec().input_size), output_layout_(network.spec().outputs()) {
   const float* params = network.parameters();
   size_t words = 0, bytes = 0, biases = 0, units = 0;
   int widest = input_size_;
@@ -323,9 +323,9 @@ void SingleStateNet::OutputsScalar(const float* features, float* out) {
 }
 
 Decision SingleStateNet::Act(const float* features) {
-  alignas(64) float outputs[kNumOutputs];
+  alignas(64) float outputs[kMaxOutputs];
   Run<false>(features, outputs);
-  return InferenceNet::Decide(outputs);
+  return InferenceNet::Decide(outputs, output_layout_);
 }
 
 }  // namespace mimic::net

@@ -31,7 +31,8 @@ class SingleStateNet {
 
   // features: input_size() finite floats (the feature extractor's always are).
   Decision Act(const float* features);
-  // The raw outputs (4 logits, then 6 unclamped parameters) of one state: kNumOutputs floats.
+  // The raw outputs of one state (4 logits, 6 unclamped parameters, then any kick-direction
+  // bins): the network's OutputLayout::size() floats.
   void Outputs(const float* features, float* out);
   // The same with the portable scalar kernels (tests compare the two bit for bit).
   void OutputsScalar(const float* features, float* out);
@@ -63,6 +64,7 @@ class SingleStateNet {
   size_t ByteOffset(const Layer& layer, int u, int p) const;
 
   int input_size_ = 0;
+  OutputLayout output_layout_;
   size_t weight_bytes_ = 0;
   std::vector<Tower> towers_;
   // bfloat16 words and int8 bytes live in float buffers for their 64-byte alignment.

@@ -41,9 +41,30 @@ NetworkSpec NetworkSpec::Separated(int input_size, std::vector<int> hidden_sizes
   return s;
 }
 
+const char* NetworkKindName(NetworkKind kind) {
+  switch (kind) {
+    case NetworkKind::kUnified:
+      return "unified";
+    case NetworkKind::kSeparated:
+      return "separated";
+    case NetworkKind::kKickTower:
+      return "kick-tower";
+  }
+  return "unknown";
+}
+
+Result<NetworkKind> ParseNetworkKind(std::string_view name) {
+  for (NetworkKind k : {NetworkKind::kUnified, NetworkKind::kSeparated, NetworkKind::kKickTower}) {
+    if (name == NetworkKindName(k)) return k;
+  }
+  return Status::InvalidArgument("network '" + std::string(name) +
+                                 "' is not unified, separated or kick-tower");
+}
+
 Status ValidateSpec(const NetworkSpec& spec) {
-  if (spec.kind != NetworkKind::kUnified && spec.kind != NetworkKind::kSeparated) {
-    return Status::InvalidArgument("network kind must be unified or separated");
+  if (spec.kind != NetworkKind::kUnified && spec.kind != NetworkKind::kSeparated &&
+      spec.kind != NetworkKind::kKickTower) {
+    return Status::InvalidArgument("network kind must be unified, separated or kick-tower");
   }
   if (spec.input_size < 1 || spec.input_size > kMaxInputSize) {
     return Status::InvalidArgument("input size " + std::to_string(spec.input_size) +
@@ -58,6 +79,12 @@ Status ValidateSpec(const NetworkSpec& spec) {
       return Status::InvalidArgument("hidden layer width " + std::to_string(h) + " outside [1, " +
                                      std::to_string(kMaxLayerWidth) + "]");
     }
+  }
+  if (spec.kick_direction_bins != 0 &&
+      (spec.kick_direction_bins < 2 || spec.kick_direction_bins > kMaxKickDirectionBins)) {
+    return Status::InvalidArgument(
+        "kick direction bins " + std::to_string(spec.kick_direction_bins) +
+        " must be 0 (regressed) or in [2, " + std::to_string(kMaxKickDirectionBins) + "]");
   }
   if (!std::isfinite(spec.leaky_slope) || spec.leaky_slope < 0.0f || spec.leaky_slope > 1.0f) {
     return Status::InvalidArgument("leaky slope must be in [0, 1]");
@@ -84,6 +111,9 @@ Result<NetworkSpec> SpecFromArchitecture(const proto::Architecture& arch) {
     case proto::NETWORK_SEPARATED:
       spec.kind = NetworkKind::kSeparated;
       break;
+    case proto::NETWORK_KICK_TOWER:
+      spec.kind = NetworkKind::kKickTower;
+      break;
     default:
       return Status::InvalidArgument("architecture: unknown network kind " +
                                      std::to_string(static_cast<int>(arch.kind())));
@@ -108,6 +138,12 @@ Result<NetworkSpec> SpecFromArchitecture(const proto::Architecture& arch) {
   spec.feature_profile = static_cast<int>(arch.profile());
   spec.num_teammates = static_cast<int>(arch.num_teammates());
   spec.num_opponents = static_cast<int>(arch.num_opponents());
+  if (arch.kick_direction_bins() > static_cast<uint32_t>(kMaxKickDirectionBins)) {
+    return Status::InvalidArgument("architecture: " + std::to_string(arch.kick_direction_bins()) +
+                                   " kick direction bins, at most " +
+                                   std::to_string(kMaxKickDirectionBins));
+  }
+  spec.kick_direction_bins = static_cast<int>(arch.kick_direction_bins());
   Status st = ValidateSpec(spec);
   if (!st.ok()) return Status::InvalidArgument("architecture: " + st.message());
   return spec;
@@ -115,28 +151,47 @@ Result<NetworkSpec> SpecFromArchitecture(const proto::Architecture& arch) {
 
 void SpecToArchitecture(const NetworkSpec& spec, proto::Architecture* arch) {
   arch->Clear();
-  arch->set_kind(spec.kind == NetworkKind::kUnified ? proto::NETWORK_UNIFIED
-                                                    : proto::NETWORK_SEPARATED);
+  arch->set_kind(static_cast<proto::NetworkKind>(spec.kind));  // numbered alike
   arch->set_input_size(static_cast<uint32_t>(spec.input_size));
   for (int h : spec.hidden_sizes) arch->add_hidden_sizes(static_cast<uint32_t>(h));
   arch->set_leaky_slope(spec.leaky_slope);
   arch->set_profile(static_cast<proto::FeatureProfile>(spec.feature_profile));
   arch->set_num_teammates(static_cast<uint32_t>(spec.num_teammates));
   arch->set_num_opponents(static_cast<uint32_t>(spec.num_opponents));
+  arch->set_kick_direction_bins(static_cast<uint32_t>(spec.kick_direction_bins));
 }
 
 std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
   std::vector<MlpSpec> towers;
-  if (spec.kind == NetworkKind::kUnified) {
+  if (spec.kind == NetworkKind::kUnified || spec.kind == NetworkKind::kKickTower) {
+    const bool unified = spec.kind == NetworkKind::kUnified;
     MlpSpec t;
     t.name = "trunk";
     t.input_size = spec.input_size;
     t.hidden_sizes = spec.hidden_sizes;
-    t.head_sizes = {kNumActions, kNumParams};
+    t.head_sizes = {kNumActions, unified ? kNumParams : kNumParams - 1};
     t.head_names = {"action", "param"};
+    if (unified && spec.kick_direction_bins > 0) {
+      t.head_sizes.push_back(2 * spec.kick_direction_bins);
+      t.head_names.push_back("kick_bins");
+    }
     t.output_offset = 0;
     t.leaky_slope = spec.leaky_slope;
     towers.push_back(std::move(t));
+    if (unified) return towers;
+    MlpSpec kick;
+    kick.name = "kick_tower";
+    kick.input_size = spec.input_size;
+    kick.hidden_sizes = spec.hidden_sizes;
+    kick.head_sizes = {1};
+    kick.head_names = {"kick_tower." + std::to_string(spec.hidden_sizes.size())};
+    if (spec.kick_direction_bins > 0) {
+      kick.head_sizes.push_back(2 * spec.kick_direction_bins);
+      kick.head_names.push_back("kick_tower.bins");
+    }
+    kick.output_offset = kNumActions + world::kKickDirection;
+    kick.leaky_slope = spec.leaky_slope;
+    towers.push_back(std::move(kick));
     return towers;
   }
   for (int i = 0; i <= kNumParams; ++i) {
@@ -147,6 +202,11 @@ std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
     t.head_sizes = {i == 0 ? kNumActions : 1};
     t.head_names = {t.name + "." + std::to_string(spec.hidden_sizes.size())};
     t.output_offset = i == 0 ? 0 : kNumActions + i - 1;
+    if (i == kNumParams && spec.kick_direction_bins > 0) {
+      // The bins land right after output 9, this tower's regressed direction.
+      t.head_sizes.push_back(2 * spec.kick_direction_bins);
+      t.head_names.push_back(t.name + ".bins");
+    }
     t.leaky_slope = spec.leaky_slope;
     towers.push_back(std::move(t));
   }

@@ -2,14 +2,17 @@
 // slope, and the parameter layout that follows from it (which tensors exist, where they live in
 // the network's one flat parameter buffer, and their names in a WeightSnapshot).
 //
-// Every network has 10 outputs: 4 action logits (Dash, Turn, Tackle, Kick) then 6 parameters in
-// the paper's order (dash power, dash direction, turn direction, tackle direction, kick power,
-// kick direction), in raw units (power, degrees).
+// Every network has the paper's 10 outputs: 4 action logits (Dash, Turn, Tackle, Kick) then 6
+// parameters in the paper's order (dash power, dash direction, turn direction, tackle direction,
+// kick power, kick direction), in raw units (power, degrees). A network may also bin its kick
+// direction (OutputLayout): then B bin logits and B residuals follow, and they, not output 9,
+// give the kick's direction.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/core/status.h"
@@ -25,6 +28,25 @@ inline constexpr int kNumActions = world::kNumLearnedActions;  // 4
 inline constexpr int kNumParams = world::kNumParams;           // 6
 inline constexpr int kNumOutputs = kNumActions + kNumParams;   // logits, then parameters
 
+// At most this many kick-direction bins (one a degree).
+inline constexpr int kMaxKickDirectionBins = 360;
+
+// Where a sample's outputs sit. With kick_direction_bins = B > 0 the kick direction is a choice
+// among B bins of 360/B degrees, bin b covering [-180 + b W, -180 + (b + 1) W), plus a residual in
+// bin widths: direction = -180 + (b + 0.5 + r_b) W, r_b clamped to [-0.5, 0.5]. Why: against the
+// keeper the teacher shoots at the one point of the goal the keeper can least reach, a choice that
+// jumps from post to post as the keeper moves; a regression learns the average of the two, which
+// is the keeper. A classification picks one (docs/RESULTS.md measures both).
+struct OutputLayout {
+  int kick_direction_bins = 0;  // 0: the paper's network
+
+  int size() const { return kNumOutputs + 2 * kick_direction_bins; }  // floats per sample
+  int bin_logits() const { return kNumOutputs; }                      // offset of the B logits
+  int bin_residuals() const { return kNumOutputs + kick_direction_bins; }
+  double bin_width() const { return 360.0 / kick_direction_bins; }
+};
+inline constexpr int kMaxOutputs = kNumOutputs + 2 * kMaxKickDirectionBins;
+
 // Limits a spec (and so a snapshot from the outside) must respect before anything is allocated.
 inline constexpr int kMaxInputSize = 4096;
 inline constexpr int kMaxHiddenLayers = 16;
@@ -39,7 +61,16 @@ inline constexpr size_t kMaxParameters = size_t{1} << 23;
 enum class NetworkKind : uint8_t {
   kUnified = 1,    // one trunk, a 4-way action head and a 6-way parameter head
   kSeparated = 2,  // one tower for the actions and one per parameter: 7 towers
+  // The unified trunk for the actions and the first five parameters, and a tower of its own
+  // for the kick direction (beyond the paper). Why: on the shared trunk the Euclidean loss of
+  // the powers shapes the features, and the kick direction, one sample in thirteen, gets few of
+  // them; the separated network gives it a tower but pays for seven (docs/RESULTS.md).
+  kKickTower = 3,
 };
+
+// "unified", "separated", "kick-tower"; and back (InvalidArgument naming the three).
+const char* NetworkKindName(NetworkKind kind);
+Result<NetworkKind> ParseNetworkKind(std::string_view name);
 
 struct NetworkSpec {
   NetworkKind kind = NetworkKind::kUnified;
@@ -52,6 +83,10 @@ struct NetworkSpec {
   int feature_profile = 0;
   int num_teammates = 0;
   int num_opponents = 0;
+  // 0 (the paper) or in [2, kMaxKickDirectionBins]: see OutputLayout.
+  int kick_direction_bins = 0;
+
+  OutputLayout outputs() const { return OutputLayout{kick_direction_bins}; }
 
   static NetworkSpec Unified(int input_size, std::vector<int> hidden_sizes);
   static NetworkSpec Separated(int input_size, std::vector<int> hidden_sizes);
@@ -76,7 +111,10 @@ struct MlpSpec {
 };
 
 // The towers a spec is made of: unified = {trunk with heads action(4), param(6)}; separated =
-// {tower.0 -> 4 logits, tower.1 .. tower.6 -> one parameter each, in slot order}.
+// {tower.0 -> 4 logits, tower.1 .. tower.6 -> one parameter each, in slot order}; kick tower =
+// {trunk with heads action(4), param(5), kick_tower -> the kick direction}. With binned kick
+// directions the kick direction's head is followed by a head of 2B outputs (unified:
+// "kick_bins"; separated: tower.6's "tower.6.bins"; kick tower: "kick_tower.bins").
 std::vector<MlpSpec> TowersOf(const NetworkSpec& spec);
 
 // One fully connected layer of a tower. Its weights are stored column-major (out x in), its bias

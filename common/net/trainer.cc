@@ -67,7 +67,7 @@ Status CheckOptions(const TrainerOptions& o) {
 
 bool SameNetwork(const NetworkSpec& a, const NetworkSpec& b) {
   return a.kind == b.kind && a.input_size == b.input_size && a.hidden_sizes == b.hidden_sizes &&
-         a.leaky_slope == b.leaky_slope;
+         a.leaky_slope == b.leaky_slope && a.kick_direction_bins == b.kick_direction_bins;
 }
 
 void SumsToProto(const MetricSums& s, proto::TrainMetricSums* out) {
@@ -207,8 +207,8 @@ void Trainer::Step(const uint32_t* indices, int n) {
   };
   team_.Run(step);
   // The metrics of the outputs the step learned from (the same bits as a DualLoss before it).
-  DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.loss,
-           nullptr, &epoch_sums_);
+  DualLoss(workspace_.outputs(), workspace_.output_layout(), batch_actions_.data(),
+           batch_params_.data(), n, options_.loss, nullptr, &epoch_sums_);
   optimizer_.FinishStep();
   samples_seen_ += static_cast<uint64_t>(n);
 }
@@ -231,8 +231,8 @@ Metrics Trainer::EvaluateIndices(const Dataset& data, const uint32_t* indices, s
       Forward(network_, workspace_, n, Worker{&team_, member, team_.size()});
     };
     team_.Run(forward);
-    DualLoss(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), n, options_.loss,
-             nullptr, &sums);
+    DualLoss(workspace_.outputs(), workspace_.output_layout(), batch_actions_.data(),
+             batch_params_.data(), n, options_.loss, nullptr, &sums);
   }
   return Metrics::From(sums);
 }
@@ -288,8 +288,8 @@ void Trainer::Diagnose() {
     // beta 1: the softmax loss's gradient alone; beta 0: the Euclidean loss's alone.
     LossOptions one_head = options_.loss;
     one_head.beta = head == 0 ? 1.0f : 0.0f;
-    DualLossGradient(workspace_.outputs(), batch_actions_.data(), batch_params_.data(), probe,
-                     probe, one_head, workspace_.d_outputs());
+    DualLossGradient(workspace_.outputs(), workspace_.output_layout(), batch_actions_.data(),
+                     batch_params_.data(), probe, probe, one_head, workspace_.d_outputs());
     auto backward = [&](int member) {
       Backward(network_, workspace_, probe, probe_grads_.data(),
                Worker{&team_, member, team_.size()});

@@ -17,12 +17,14 @@
 namespace mimic::net {
 namespace {
 
+using test_nets::Binned;
+using test_nets::KickTower;
 using test_nets::MakeNetwork;
 using test_nets::RandomState;
 
 // The forward pass in double over the bfloat16-rounded weights (float biases).
 std::vector<double> Reference(const Network& net, const std::vector<float>& x) {
-  std::vector<double> out(kNumOutputs, 0.0);
+  std::vector<double> out(static_cast<size_t>(net.spec().outputs().size()), 0.0);
   const float* params = net.parameters();
   for (const TowerLayout& t : net.layout().towers()) {
     std::vector<double> a(x.begin(), x.end());
@@ -65,11 +67,17 @@ TEST(Bf16Test, RoundsToNearestEven) {
 }
 
 // Sizes that leave partial blocks of 32 units, whole blocks, one block and fewer than 16 units,
-// an input wider than every layer (66 features, the keeper task's), for both kinds.
+// an input wider than every layer (66 features, the keeper task's), for all three kinds, with and
+// without kick-direction bins.
 std::vector<NetworkSpec> Specs() {
-  return {NetworkSpec::Unified(58, {1000, 512, 200, 64}), NetworkSpec::Unified(7, {33, 5}),
-          NetworkSpec::Unified(66, {128, 96, 32}), NetworkSpec::Unified(66, {64, 32}),
-          NetworkSpec::Separated(12, {40, 17})};
+  return {NetworkSpec::Unified(58, {1000, 512, 200, 64}),
+          NetworkSpec::Unified(7, {33, 5}),
+          NetworkSpec::Unified(66, {128, 96, 32}),
+          NetworkSpec::Unified(66, {64, 32}),
+          NetworkSpec::Separated(12, {40, 17}),
+          Binned(NetworkSpec::Unified(66, {64, 32}), 72),
+          KickTower(Binned(NetworkSpec::Unified(20, {48, 16}), 36)),
+          Binned(NetworkSpec::Separated(12, {40, 17}), 6)};
 }
 
 TEST(Bf16InferenceTest, VectorKernelGivesTheScalarKernelsBits) {
@@ -79,7 +87,7 @@ TEST(Bf16InferenceTest, VectorKernelGivesTheScalarKernelsBits) {
     Rng rng(2);
     for (int i = 0; i < 20; ++i) {
       const std::vector<float> x = RandomState(spec.input_size, rng);
-      float a[kNumOutputs], b[kNumOutputs];
+      float a[kMaxOutputs] = {}, b[kMaxOutputs] = {};
       fast.Outputs(x.data(), a);
       fast.OutputsScalar(x.data(), b);
       EXPECT_EQ(std::memcmp(a, b, sizeof a), 0)
@@ -96,10 +104,10 @@ TEST(Bf16InferenceTest, OutputsAreTheRoundedWeightsForwardPass) {
     Rng rng(9);
     for (int i = 0; i < 10; ++i) {
       const std::vector<float> x = RandomState(spec.input_size, rng);
-      float out[kNumOutputs];
+      float out[kMaxOutputs];
       fast.Outputs(x.data(), out);
       const std::vector<double> ref = Reference(net, x);
-      for (int j = 0; j < kNumOutputs; ++j) {
+      for (int j = 0; j < spec.outputs().size(); ++j) {
         EXPECT_NEAR(out[j], ref[static_cast<size_t>(j)], 1e-4 * (1 + std::fabs(ref[j])))
             << "output " << j << " input " << spec.input_size;
       }

@@ -1,5 +1,6 @@
 // Shared by the single-state inference tests (bf16, int8): a network with Gaussian weights and
-// biases spread over [-1, 1] (so no layer is all zeros), and random states in [-1, 1].
+// biases spread over [-1, 1] (so no layer is all zeros), random states in [-1, 1], and the specs
+// beyond the paper's.
 #pragma once
 
 #include <vector>
@@ -22,6 +23,18 @@ inline Network MakeNetwork(const NetworkSpec& spec, uint64_t seed, float stddev)
     }
   }
   return std::move(*net);
+}
+
+// A spec whose kick direction is chosen among `bins` bins (2 x bins outputs after the paper's 10).
+inline NetworkSpec Binned(NetworkSpec spec, int bins) {
+  spec.kick_direction_bins = bins;
+  return spec;
+}
+
+// The same trunk with the kick direction on a tower of its own.
+inline NetworkSpec KickTower(NetworkSpec spec) {
+  spec.kind = NetworkKind::kKickTower;
+  return spec;
 }
 
 inline std::vector<float> RandomState(int n, Rng& rng) {

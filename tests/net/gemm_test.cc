@@ -158,8 +158,8 @@ StepResult RunTrainSteps(const Network& start, int n, int threads, bool fused) {
       } else {
         Forward(net, ws, n, w);
         if (member == 0) {
-          DualLoss(ws.outputs(), b.actions.data(), b.params.data(), n, LossOptions{},
-                   ws.d_outputs(), nullptr);
+          DualLoss(ws.outputs(), OutputLayout{}, b.actions.data(), b.params.data(), n,
+                   LossOptions{}, ws.d_outputs(), nullptr);
         }
         w.Sync();
         BackwardAndUpdate(net, ws, n, opt, w);

@@ -20,9 +20,10 @@ namespace {
 using testing::RandomBatch;
 using testing::RefBatch;
 
-Network MakeNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed) {
-  NetworkSpec spec = kind == NetworkKind::kUnified ? NetworkSpec::Unified(5, std::move(hidden))
-                                                   : NetworkSpec::Separated(5, std::move(hidden));
+Network MakeNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed, int bins = 0) {
+  NetworkSpec spec = NetworkSpec::Unified(5, std::move(hidden));
+  spec.kind = kind;
+  spec.kick_direction_bins = bins;
   spec.leaky_slope = 0.1f;  // larger than the paper's so the negative side is exercised visibly
   Result<Network> net = Network::Create(spec);
   EXPECT_OK(net);
@@ -43,7 +44,8 @@ std::vector<float> EngineGradient(const Network& net, const RefBatch& b, const L
   Workspace ws(net, b.n);
   std::copy(b.features.begin(), b.features.end(), ws.input());
   Forward(net, ws, b.n, Worker{});
-  DualLoss(ws.outputs(), b.actions.data(), b.params.data(), b.n, loss, ws.d_outputs(), nullptr);
+  DualLoss(ws.outputs(), ws.output_layout(), b.actions.data(), b.params.data(), b.n, loss,
+           ws.d_outputs(), nullptr);
   FloatBuffer grads(net.layout().total_floats());
   Backward(net, ws, b.n, grads.data(), Worker{});
   if (ws_out != nullptr) *ws_out = ws;
@@ -55,6 +57,7 @@ struct Case {
   std::vector<int> hidden;
   LossOptions loss;
   std::string name;
+  int bins = 0;  // kick-direction bins
 };
 
 LossOptions Beta(float beta) {
@@ -71,6 +74,14 @@ LossOptions WeightedCircular() {
 
 RefBatch BatchFor(const Case& c, int n, uint64_t seed) {
   RefBatch b = RandomBatch(5, n, seed, 2.0);
+  if (c.bins > 0) {
+    // Kick directions all round the circle, so the labels fall in many bins; half of them Kick.
+    Rng rng(seed + 2);
+    for (int j = 0; j < n; ++j) {
+      if (j % 2 == 0) b.actions[j] = 3;
+      b.params[j * 6 + 5] = static_cast<float>(rng.Uniform(-179.0, 179.0));
+    }
+  }
   if (c.loss.circular_directions) {
     Rng rng(seed + 1);
     for (int j = 0; j < n; ++j) {
@@ -87,16 +98,18 @@ class GradientTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GradientTest, ForwardMatchesReference) {
   const Case& c = GetParam();
-  const Network net = MakeNetwork(c.kind, c.hidden, 11);
+  const Network net = MakeNetwork(c.kind, c.hidden, 11, c.bins);
   const RefBatch b = RandomBatch(5, 9, 12, 2.0);
+  const int outputs = net.spec().outputs().size();
   Workspace ws(net, b.n);
   std::copy(b.features.begin(), b.features.end(), ws.input());
   Forward(net, ws, b.n, Worker{});
   const std::vector<double> p = testing::ParamsOf(net);
   for (int j = 0; j < b.n; ++j) {
     const std::vector<double> ref = testing::RefOutputs(net, p, b, j);
-    for (int k = 0; k < kNumOutputs; ++k) {
-      EXPECT_NEAR(ws.outputs()[j * kNumOutputs + k], ref[k], 1e-5 * (1.0 + std::fabs(ref[k])))
+    ASSERT_EQ(ref.size(), static_cast<size_t>(outputs));
+    for (int k = 0; k < outputs; ++k) {
+      EXPECT_NEAR(ws.outputs()[j * outputs + k], ref[k], 1e-5 * (1.0 + std::fabs(ref[k])))
           << "sample " << j << " output " << k;
     }
   }
@@ -104,7 +117,7 @@ TEST_P(GradientTest, ForwardMatchesReference) {
 
 TEST_P(GradientTest, MatchesFiniteDifferences) {
   const Case& c = GetParam();
-  const Network net = MakeNetwork(c.kind, c.hidden, 21);
+  const Network net = MakeNetwork(c.kind, c.hidden, 21, c.bins);
   const RefBatch b = BatchFor(c, 7, 22);
   const std::vector<float> g = EngineGradient(net, b, c.loss);
   std::vector<double> p = testing::ParamsOf(net);
@@ -154,7 +167,14 @@ INSTANTIATE_TEST_SUITE_P(
         Case{NetworkKind::kSeparated, {6, 5}, Beta(0.5f), "SeparatedDual"},
         Case{NetworkKind::kSeparated, {6, 5}, Beta(1.0f), "SeparatedSoftmaxOnly"},
         Case{NetworkKind::kSeparated, {6, 5}, Beta(0.0f), "SeparatedEuclideanOnly"},
-        Case{NetworkKind::kSeparated, {6, 5}, WeightedCircular(), "SeparatedWeightedCircular"}),
+        Case{NetworkKind::kSeparated, {6, 5}, WeightedCircular(), "SeparatedWeightedCircular"},
+        Case{NetworkKind::kUnified, {7, 6}, Beta(0.5f), "UnifiedKickBins", 6},
+        Case{NetworkKind::kUnified, {7, 6}, Beta(1.0f), "UnifiedKickBinsSoftmaxOnly", 6},
+        Case{NetworkKind::kUnified, {7, 6}, WeightedCircular(), "UnifiedKickBinsWeighted", 12},
+        Case{NetworkKind::kSeparated, {6, 5}, Beta(0.5f), "SeparatedKickBins", 6},
+        Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerDual"},
+        Case{NetworkKind::kKickTower, {7, 6}, WeightedCircular(), "KickTowerWeightedCircular"},
+        Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerBins", 6}),
     [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 // The trainer's fused pass applies exactly the gradient checked above: same bits as Backward
@@ -183,10 +203,10 @@ TEST(FusedUpdateTest, EqualsBackwardThenOptimizerStep) {
           Forward(a, ws_a, batch.n, w);
           Forward(b, ws_b, batch.n, w);
           if (member == 0) {
-            DualLoss(ws_a.outputs(), batch.actions.data(), batch.params.data(), batch.n,
-                     LossOptions{}, ws_a.d_outputs(), nullptr);
-            DualLoss(ws_b.outputs(), batch.actions.data(), batch.params.data(), batch.n,
-                     LossOptions{}, ws_b.d_outputs(), nullptr);
+            DualLoss(ws_a.outputs(), OutputLayout{}, batch.actions.data(), batch.params.data(),
+                     batch.n, LossOptions{}, ws_a.d_outputs(), nullptr);
+            DualLoss(ws_b.outputs(), OutputLayout{}, batch.actions.data(), batch.params.data(),
+                     batch.n, LossOptions{}, ws_b.d_outputs(), nullptr);
           }
           w.Sync();
           Backward(a, ws_a, batch.n, grads.data(), w);

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "common/net/bf16_inference.h"
+#include "common/net/int8_inference.h"
 #include "proto/mimic.pb.h"
 #include "tests/net/reference.h"
 #include "tests/testing/status.h"
@@ -16,9 +19,11 @@ namespace {
 
 using world::ActionType;
 
-InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64) {
-  NetworkSpec spec = kind == NetworkKind::kUnified ? NetworkSpec::Unified(8, {24, 12})
-                                                   : NetworkSpec::Separated(8, {10});
+InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64, int bins = 0) {
+  NetworkSpec spec = kind == NetworkKind::kSeparated ? NetworkSpec::Separated(8, {10})
+                                                     : NetworkSpec::Unified(8, {24, 12});
+  spec.kind = kind;
+  spec.kick_direction_bins = bins;
   Result<Network> net = Network::Create(spec);
   EXPECT_OK(net);
   Rng rng(seed);
@@ -26,8 +31,15 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64) {
   // Scale the parameter heads' biases into raw units so clamping matters.
   for (const TensorLayout& t : net->layout().tensors()) {
     if (!t.is_bias) continue;
+    // With bins, the hidden layers and bin logits keep small biases, so the states, not one bias,
+    // choose the bin.
+    const bool hidden = net->layout().towers()[t.tower].layers[t.layer].hidden;
+    const bool bins = t.name.size() > 9 && t.name.compare(t.name.size() - 9, 9, "bins.bias") == 0;
     for (int r = 0; r < t.rows; ++r) {
-      net->parameters()[net->layout().Offset(t, r, 0)] = static_cast<float>(rng.Uniform(-150, 150));
+      const bool small = bins ? r < spec.kick_direction_bins : hidden && spec.kick_direction_bins;
+      const double spread = small ? 0.1 : 150;
+      net->parameters()[net->layout().Offset(t, r, 0)] =
+          static_cast<float>(rng.Uniform(-spread, spread));
     }
   }
   proto::WeightSnapshot s;
@@ -39,7 +51,7 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64) {
 
 TEST(DecideTest, ArgmaxClampsPowersAndWrapsDirections) {
   const float out[10] = {0.1f, 2.0f, -1.0f, 1.9f, 150.0f, -200.0f, 181.0f, -179.0f, -5.0f, NAN};
-  const Decision d = InferenceNet::Decide(out);
+  const Decision d = InferenceNet::Decide(out, OutputLayout{});
   EXPECT_EQ(d.action, ActionType::kTurn);
   EXPECT_EQ(d.params[world::kDashPower], 100.0f);
   // -200 degrees is the direction 160, 181 is -179: the same angle, not the range's nearest end.
@@ -53,7 +65,7 @@ TEST(DecideTest, ArgmaxClampsPowersAndWrapsDirections) {
 TEST(DecideTest, NonFiniteAndFarOutputsStayInRange) {
   const float inf = INFINITY;
   const float out[10] = {0, 0, 0, 1, -inf, inf, -inf, 1e30f, inf, 720.0f + 45.0f};
-  const Decision d = InferenceNet::Decide(out);
+  const Decision d = InferenceNet::Decide(out, OutputLayout{});
   EXPECT_EQ(d.params[world::kDashPower], 0.0f);
   EXPECT_EQ(d.params[world::kDashDirection], 0.0f);
   EXPECT_EQ(d.params[world::kTurnDirection], 0.0f);
@@ -64,7 +76,8 @@ TEST(DecideTest, NonFiniteAndFarOutputsStayInRange) {
 }
 
 TEST(InferenceTest, MatchesTheReferenceForwardPass) {
-  for (NetworkKind kind : {NetworkKind::kUnified, NetworkKind::kSeparated}) {
+  for (NetworkKind kind :
+       {NetworkKind::kUnified, NetworkKind::kSeparated, NetworkKind::kKickTower}) {
     InferenceNet net = MakeNet(kind, 3);
     EXPECT_EQ(net.info().version, 4u);
     EXPECT_EQ(net.info().samples_seen, 1000u);
@@ -92,6 +105,49 @@ TEST(InferenceTest, MatchesTheReferenceForwardPass) {
       }
     }
     EXPECT_GT(clamped, 0) << "the test should exercise clamping and wrapping";
+  }
+}
+
+// With bins, the kick direction is the decoded bin, through the snapshot and for every precision;
+// the other parameters are as without.
+TEST(InferenceTest, BinnedKickDirectionsDecodeTheBins) {
+  for (NetworkKind kind :
+       {NetworkKind::kUnified, NetworkKind::kSeparated, NetworkKind::kKickTower}) {
+    InferenceNet net = MakeNet(kind, 13, 64, /*bins=*/24);
+    const OutputLayout layout = net.spec().outputs();
+    ASSERT_EQ(layout.size(), 10 + 48);
+    Bf16InferenceNet bf16(net.network());
+    Int8InferenceNet int8(net.network());
+    const testing::RefBatch b = testing::RandomBatch(8, 30, 15);
+    const std::vector<double> p = testing::ParamsOf(net.network());
+    std::vector<float> raw(30 * layout.size());
+    net.Outputs(b.features.data(), 30, raw.data());
+    std::vector<int> bins_seen;
+    for (int j = 0; j < 30; ++j) {
+      const std::vector<double> ref = testing::RefOutputs(net.network(), p, b, j);
+      for (int k = 0; k < layout.size(); ++k) {
+        EXPECT_NEAR(raw[j * layout.size() + k], ref[k], 1e-4 * (1 + std::fabs(ref[k])));
+      }
+      const float* o = raw.data() + j * layout.size();
+      const Decision d = net.Act(&b.features[j * 8]);
+      EXPECT_FLOAT_EQ(d.params[world::kKickDirection],
+                      static_cast<float>(DecodeKickDirection(o, layout)));
+      EXPECT_NE(d.params[world::kKickDirection], InferenceNet::Decide(o, OutputLayout{}).params[5]);
+      int best = 0;
+      for (int k = 1; k < 24; ++k) best = o[10 + k] > o[10 + best] ? k : best;
+      bins_seen.push_back(best);
+      // bfloat16 and int8 decode their own outputs the same way.
+      for (SingleStateNet* fast :
+           {static_cast<SingleStateNet*>(&bf16), static_cast<SingleStateNet*>(&int8)}) {
+        float fo[kMaxOutputs];
+        fast->Outputs(&b.features[j * 8], fo);
+        EXPECT_FLOAT_EQ(fast->Act(&b.features[j * 8]).params[world::kKickDirection],
+                        static_cast<float>(DecodeKickDirection(fo, layout)));
+      }
+    }
+    std::sort(bins_seen.begin(), bins_seen.end());
+    EXPECT_GT(std::unique(bins_seen.begin(), bins_seen.end()) - bins_seen.begin(), 2)
+        << "the test should see several bins win";
   }
 }
 

@@ -18,6 +18,8 @@
 namespace mimic::net {
 namespace {
 
+using test_nets::Binned;
+using test_nets::KickTower;
 using test_nets::MakeNetwork;
 using test_nets::RandomState;
 
@@ -30,7 +32,7 @@ float Weight(const Network& net, const LayerLayout& l, int u, int p) {
 // codes computed by the documented formula.
 std::vector<double> Reference(const Network& net, const Int8InferenceNet& fast,
                               const std::vector<float>& x) {
-  std::vector<double> out(kNumOutputs, 0.0);
+  std::vector<double> out(static_cast<size_t>(net.spec().outputs().size()), 0.0);
   const auto& towers = net.layout().towers();
   for (size_t ti = 0; ti < towers.size(); ++ti) {
     const TowerLayout& t = towers[ti];
@@ -86,11 +88,16 @@ std::vector<double> Reference(const Network& net, const Int8InferenceNet& fast,
 }
 
 // Partial runs of 8 blocks and partial blocks of 16 units, inputs not a multiple of 4, a layer of
-// fewer than 16 units, one hidden layer, and both kinds.
+// fewer than 16 units, one hidden layer, all three kinds, with and without kick-direction bins.
 std::vector<NetworkSpec> Specs() {
-  return {NetworkSpec::Unified(58, {1000, 512, 200, 64}), NetworkSpec::Unified(7, {33, 5}),
-          NetworkSpec::Unified(66, {130, 97, 31}), NetworkSpec::Unified(66, {64}),
-          NetworkSpec::Separated(12, {40, 17, 9})};
+  return {NetworkSpec::Unified(58, {1000, 512, 200, 64}),
+          NetworkSpec::Unified(7, {33, 5}),
+          NetworkSpec::Unified(66, {130, 97, 31}),
+          NetworkSpec::Unified(66, {64}),
+          NetworkSpec::Separated(12, {40, 17, 9}),
+          Binned(NetworkSpec::Unified(66, {64}), 72),
+          KickTower(Binned(NetworkSpec::Unified(20, {48, 16}), 36)),
+          Binned(NetworkSpec::Separated(12, {40, 17, 9}), 6)};
 }
 
 TEST(Int8InferenceTest, HiddenLayersAreInt8AndTheOutputLayerBf16) {
@@ -133,7 +140,7 @@ TEST(Int8InferenceTest, VectorKernelGivesThePortableKernelsBits) {
     Rng rng(2);
     for (int i = 0; i < 20; ++i) {
       const std::vector<float> x = RandomState(spec.input_size, rng);
-      float a[kNumOutputs], b[kNumOutputs];
+      float a[kMaxOutputs] = {}, b[kMaxOutputs] = {};
       fast.Outputs(x.data(), a);
       fast.OutputsScalar(x.data(), b);
       EXPECT_EQ(std::memcmp(a, b, sizeof a), 0)
@@ -150,10 +157,10 @@ TEST(Int8InferenceTest, OutputsAreTheDocumentedArithmetic) {
     Rng rng(9);
     for (int i = 0; i < 10; ++i) {
       const std::vector<float> x = RandomState(spec.input_size, rng);
-      float out[kNumOutputs];
+      float out[kMaxOutputs];
       fast.Outputs(x.data(), out);
       const std::vector<double> ref = Reference(net, fast, x);
-      for (int j = 0; j < kNumOutputs; ++j) {
+      for (int j = 0; j < spec.outputs().size(); ++j) {
         EXPECT_NEAR(out[j], ref[static_cast<size_t>(j)], 1e-4 * (1 + std::fabs(ref[j])))
             << "output " << j << " input " << spec.input_size;
       }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -35,7 +36,7 @@ TEST(DualLossTest, HandComputedSingleSample) {
   const float target[6] = {50.0f, 10.0f, 0.0f, 0.0f, 0.0f, 0.0f};
   float d[10];
   MetricSums sums;
-  const BatchLoss loss = DualLoss(out, action, target, 1, LossOptions{}, d, &sums);
+  const BatchLoss loss = DualLoss(out, OutputLayout{}, action, target, 1, LossOptions{}, d, &sums);
   EXPECT_NEAR(loss.softmax, 1.3862943611198906, 1e-12);
   EXPECT_NEAR(loss.euclidean, 6.5, 1e-12);
   EXPECT_NEAR(loss.total, 0.5 * 1.3862943611198906 + 0.5 * 6.5, 1e-12);
@@ -66,7 +67,8 @@ TEST(DualLossTest, CircularDirectionsAndSlotWeights) {
   const float target[6] = {0, 0, 0, 0, 50.0f, -179.0f};
   float d[10];
   MetricSums raw_sums;
-  const BatchLoss raw = DualLoss(out, action, target, 1, LossOptions{}, d, &raw_sums);
+  const BatchLoss raw =
+      DualLoss(out, OutputLayout{}, action, target, 1, LossOptions{}, d, &raw_sums);
   EXPECT_NEAR(raw.euclidean, (100.0 + 358.0 * 358.0) / 2, 1e-9);
   EXPECT_FLOAT_EQ(d[9], 0.5f * 358.0f);
   EXPECT_DOUBLE_EQ(raw_sums.param_abs_error[5], 358.0);
@@ -74,7 +76,7 @@ TEST(DualLossTest, CircularDirectionsAndSlotWeights) {
   const LossOptions circular{.param_weight = {1, 1, 1, 1, 3.0f, 10.0f},
                              .circular_directions = true};
   MetricSums sums;
-  const BatchLoss loss = DualLoss(out, action, target, 1, circular, d, &sums);
+  const BatchLoss loss = DualLoss(out, OutputLayout{}, action, target, 1, circular, d, &sums);
   EXPECT_NEAR(loss.euclidean, (100.0 + 4.0) / 2, 1e-9);  // unweighted
   EXPECT_NEAR(loss.total, 0.5 * loss.softmax + 0.5 * (3.0 * 100.0 + 10.0 * 4.0) / 2, 1e-9);
   EXPECT_FLOAT_EQ(d[8], 0.5f * 3.0f * 10.0f);
@@ -118,7 +120,8 @@ TEST(DualLossTest, NormalisesByBatchSize) {
   const float target[12] = {0, 0, 1.0f, 0, 0, 0, 0, 0, 0, 0, 20.0f, -10.0f};
   float d[20];
   MetricSums sums;
-  const BatchLoss loss = DualLoss(out, actions, target, 2, LossOptions{.beta = 0.25f}, d, &sums);
+  const BatchLoss loss =
+      DualLoss(out, OutputLayout{}, actions, target, 2, LossOptions{.beta = 0.25f}, d, &sums);
   // Sample 0: p = (3, 1, 1, 1) / 6, teacher Turn: -log(1/6). Sample 1: uniform: log 4.
   EXPECT_NEAR(loss.softmax, (std::log(6.0) + std::log(4.0)) / 2, 1e-6);
   // Sample 0: turn error 4 -> 8; sample 1: kick errors (10, -10) -> 100. Sum / 2.
@@ -133,6 +136,106 @@ TEST(DualLossTest, NormalisesByBatchSize) {
   // Sample 1's equal logits predict Dash (lowest index), so the Kick is missed too.
   EXPECT_EQ(sums.action_correct[3], 0u);
   EXPECT_EQ(sums.action_count[3], 1u);
+}
+
+// Four bins of 90 degrees: [-180, -90), [-90, 0), [0, 90), [90, 180).
+TEST(KickBinsTest, BinAndResidualOfADirection) {
+  const OutputLayout four{4};
+  double r = 0.0;
+  EXPECT_EQ(KickDirectionBin(-180.0, four, &r), 0);
+  EXPECT_DOUBLE_EQ(r, -0.5);
+  EXPECT_EQ(KickDirectionBin(-45.0, four, &r), 1);
+  EXPECT_DOUBLE_EQ(r, 0.0);
+  EXPECT_EQ(KickDirectionBin(0.0, four, &r), 2);
+  EXPECT_DOUBLE_EQ(r, -0.5);
+  EXPECT_EQ(KickDirectionBin(135.0 + 22.5, four, &r), 3);
+  EXPECT_DOUBLE_EQ(r, 0.25);
+  // Just below 180 stays in the last bin, below its upper edge; 180 itself is -180.
+  EXPECT_EQ(KickDirectionBin(std::nextafter(180.0, 0.0), four, &r), 3);
+  EXPECT_LT(r, 0.5);
+  EXPECT_EQ(KickDirectionBin(180.0, four, &r), 0);
+  EXPECT_DOUBLE_EQ(r, -0.5);
+  // Off the circle: 405 is 45, -225 is 135.
+  EXPECT_EQ(KickDirectionBin(405.0, four, &r), 2);
+  EXPECT_DOUBLE_EQ(r, 0.0);
+  EXPECT_EQ(KickDirectionBin(-225.0, four, &r), 3);
+  EXPECT_DOUBLE_EQ(r, 0.0);
+}
+
+TEST(KickBinsTest, DecodeTakesTheLikeliestBinAndItsResidual) {
+  const OutputLayout four{4};
+  float out[18] = {};
+  // Regressed output 9 says 170: ignored. Bin 1's logit wins; its residual is 0.25.
+  out[9] = 170.0f;
+  const float logits[4] = {0.0f, 2.0f, 1.0f, -1.0f};
+  const float residuals[4] = {0.4f, 0.25f, -0.3f, 0.0f};
+  for (int b = 0; b < 4; ++b) {
+    out[four.bin_logits() + b] = logits[b];
+    out[four.bin_residuals() + b] = residuals[b];
+  }
+  EXPECT_DOUBLE_EQ(DecodeKickDirection(out, four), -90.0 + 0.75 * 90.0);
+  // A residual beyond the bin is clamped to its edge; NaN is the bin's centre.
+  out[four.bin_residuals() + 1] = 7.0f;
+  EXPECT_DOUBLE_EQ(DecodeKickDirection(out, four), 0.0);
+  out[four.bin_residuals() + 1] = NAN;
+  EXPECT_DOUBLE_EQ(DecodeKickDirection(out, four), -45.0);
+  // The last bin's top edge wraps to -180; ties go to the lowest bin.
+  out[four.bin_logits() + 3] = 2.0f;
+  EXPECT_DOUBLE_EQ(DecodeKickDirection(out, four), -45.0);
+  out[four.bin_logits() + 1] = -5.0f;
+  out[four.bin_residuals() + 3] = 0.5f;
+  EXPECT_DOUBLE_EQ(DecodeKickDirection(out, four), -180.0);
+}
+
+// One Kick with 4 bins and the label 100 (bin 3, residual 280 / 90 - 3.5 = -0.389): the bin
+// logits' cross-entropy joins the softmax side, the residual's error in degrees the Euclidean
+// side, output 9 gets nothing.
+TEST(KickBinsTest, DualLossWithBins) {
+  const OutputLayout four{4};
+  float out[18] = {};
+  out[3] = 1.0f;                                // Kick predicted
+  out[8] = 90.0f;                               // kick power, label 100: error -10
+  out[9] = -120.0f;                             // the regressed direction: no gradient, no error
+  out[four.bin_logits() + 3] = std::log(3.0f);  // bin 3: p = 3 / 6
+  out[four.bin_residuals() + 3] = 0.0f;         // plays 135
+  out[four.bin_residuals() + 0] = 5.0f;         // another bin's residual: no gradient
+  const uint8_t action[1] = {3};
+  const float target[6] = {0, 0, 0, 0, 100.0f, 100.0f};
+  float d[18];
+  std::fill(d, d + 18, 99.0f);
+  MetricSums sums;
+  const BatchLoss loss = DualLoss(out, four, action, target, 1, LossOptions{}, d, &sums);
+  const double r_star = (100.0 + 180.0) / 90.0 - 3.5;
+  const double e5 = 90.0 * (0.0 - r_star);
+  EXPECT_NEAR(loss.kick_bins, -std::log(0.5), 1e-6);
+  EXPECT_NEAR(loss.euclidean, 0.5 * (100.0 + e5 * e5), 1e-4);
+  EXPECT_NEAR(loss.total, 0.5 * (loss.softmax + loss.kick_bins) + 0.5 * loss.euclidean, 1e-9);
+  EXPECT_FLOAT_EQ(d[8], 0.5f * -10.0f);
+  EXPECT_EQ(d[9], 0.0f);
+  for (int b = 0; b < 3; ++b) EXPECT_FLOAT_EQ(d[four.bin_logits() + b], 0.5f * (1.0f / 6.0f));
+  EXPECT_FLOAT_EQ(d[four.bin_logits() + 3], 0.5f * (0.5f - 1.0f));
+  // d/dr_3 = (1 - beta) e5 * width; every other residual 0.
+  EXPECT_NEAR(d[four.bin_residuals() + 3], 0.5 * e5 * 90.0, 1e-2);
+  for (int b = 0; b < 3; ++b) EXPECT_EQ(d[four.bin_residuals() + b], 0.0f);
+  // The deviation is the decoded direction's: 135 against 100.
+  EXPECT_EQ(sums.action_correct[3], 1u);
+  EXPECT_NEAR(sums.param_abs_error[5], 35.0, 1e-9);
+  EXPECT_NEAR(sums.param_sq_error[5], 0.5 * e5 * e5, 1e-4);
+}
+
+// A sample that is not a Kick leaves every bin output without gradient, and the bins' loss 0.
+TEST(KickBinsTest, OtherActionsTouchNoBin) {
+  const OutputLayout four{4};
+  float out[18] = {};
+  for (int k = 10; k < 18; ++k) out[k] = static_cast<float>(k);
+  const uint8_t action[1] = {1};
+  const float target[6] = {0, 0, 30.0f, 0, 0, 0};
+  float d[18];
+  std::fill(d, d + 18, 99.0f);
+  const BatchLoss loss = DualLoss(out, four, action, target, 1, LossOptions{}, d, nullptr);
+  EXPECT_EQ(loss.kick_bins, 0.0);
+  for (int k = 10; k < 18; ++k) EXPECT_EQ(d[k], 0.0f) << k;
+  EXPECT_FLOAT_EQ(d[6], 0.5f * -30.0f);
 }
 
 TEST(MetricsTest, MeansFromSums) {

@@ -39,11 +39,11 @@ inline std::vector<double> ParamsOf(const Network& net) {
   return std::vector<double>(net.parameters(), net.parameters() + n);
 }
 
-// Outputs (4 logits then 6 parameters) of sample j.
+// Outputs (4 logits, 6 parameters, then any kick-direction bins) of sample j.
 inline std::vector<double> RefOutputs(const Network& net, const std::vector<double>& p,
                                       const RefBatch& b, int j) {
   const int in0 = net.spec().input_size;
-  std::vector<double> out(10, 0.0);
+  std::vector<double> out(static_cast<size_t>(10 + 2 * net.spec().kick_direction_bins), 0.0);
   for (const TowerLayout& tower : net.layout().towers()) {
     std::vector<double> h(b.features.begin() + static_cast<long>(j) * in0,
                           b.features.begin() + static_cast<long>(j + 1) * in0);
@@ -68,11 +68,20 @@ inline int RefOwner(int slot) {
   return slot < 2 ? 0 : slot == 2 ? 1 : slot == 3 ? 2 : 3;
 }
 
-// beta L_A + (1 - beta) L_P over the batch, straight from the paper's equations, with the slot
-// weights and circular directions of LossOptions (the circle through atan2, not fmod).
+// An angle onto [-180, 180) through atan2 (apart from the engine's fmod).
+inline double RefWrap(double deg) {
+  const double rad = deg * M_PI / 180.0;
+  const double w = std::atan2(std::sin(rad), std::cos(rad)) * 180.0 / M_PI;
+  return w >= 180.0 ? w - 360.0 : w;
+}
+
+// beta (L_A + L_B) + (1 - beta) L_P over the batch, straight from the paper's equations, with the
+// slot weights and circular directions of LossOptions (the circle through atan2, not fmod) and,
+// for a network with kick-direction bins, the bin's cross-entropy and residual (loss.h).
 inline double RefLoss(const Network& net, const std::vector<double>& p, const RefBatch& b,
                       const LossOptions& options) {
   const double beta = options.beta;
+  const int bins = net.spec().kick_direction_bins;
   double la = 0.0, lp = 0.0;
   for (int j = 0; j < b.n; ++j) {
     const std::vector<double> o = RefOutputs(net, p, b, j);
@@ -81,6 +90,17 @@ inline double RefLoss(const Network& net, const std::vector<double>& p, const Re
     la -= std::log(std::exp(o[b.actions[j]]) / z);
     for (int s = 0; s < 6; ++s) {
       if (RefOwner(s) != b.actions[j]) continue;
+      if (s == 5 && bins > 0) {
+        const double width = 360.0 / bins;
+        const double place = (RefWrap(b.params[j * 6 + 5]) + 180.0) / width;
+        const int bin = static_cast<int>(std::floor(place));
+        double zb = 0.0;
+        for (int k = 0; k < bins; ++k) zb += std::exp(o[10 + k]);
+        la -= std::log(std::exp(o[10 + bin]) / zb);
+        const double e = width * (o[10 + bins + bin] - (place - bin - 0.5));
+        lp += options.param_weight[s] * e * e;
+        continue;
+      }
       double e = o[4 + s] - b.params[j * 6 + s];
       const bool direction = s == 1 || s == 2 || s == 3 || s == 5;
       if (options.circular_directions && direction) {

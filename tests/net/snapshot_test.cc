@@ -47,10 +47,22 @@ bool SameBits(const Network& a, const Network& b) {
              0;
 }
 
+NetworkSpec WithKickBins(NetworkSpec spec, int bins) {
+  spec.kick_direction_bins = bins;
+  return spec;
+}
+
+NetworkSpec KickTower(int input, std::vector<int> hidden, int bins) {
+  NetworkSpec spec = WithKickBins(NetworkSpec::Unified(input, std::move(hidden)), bins);
+  spec.kind = NetworkKind::kKickTower;
+  return spec;
+}
+
 TEST(SnapshotTest, RoundTripIsBitExact) {
   for (const NetworkSpec& spec :
        {NetworkSpec::Unified(11, {20, 9}), NetworkSpec::Separated(11, {8, 5}),
-        NetworkSpec::Unified(4, {})}) {
+        NetworkSpec::Unified(4, {}), WithKickBins(NetworkSpec::Unified(11, {20, 9}), 36),
+        WithKickBins(NetworkSpec::Separated(11, {8, 5}), 8), KickTower(11, {9, 4}, 12)}) {
     const Network net = RandomNetwork(spec, 5);
     const proto::WeightSnapshot s = SnapshotOf(net);
     std::string bytes;
@@ -62,6 +74,7 @@ TEST(SnapshotTest, RoundTripIsBitExact) {
     EXPECT_TRUE(SameBits(net, *back));
     EXPECT_EQ(back->spec().hidden_sizes, spec.hidden_sizes);
     EXPECT_EQ(back->spec().kind, spec.kind);
+    EXPECT_EQ(back->spec().kick_direction_bins, spec.kick_direction_bins);
     const SnapshotInfo info = InfoOf(*parsed);
     EXPECT_EQ(info.version, 7u);
     EXPECT_EQ(info.samples_seen, 123456u);

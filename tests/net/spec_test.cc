@@ -94,6 +94,81 @@ TEST(SpecTest, ArchitectureRoundTrip) {
   EXPECT_FALSE(SpecFromArchitecture(arch).ok());
 }
 
+TEST(SpecTest, KickDirectionBins) {
+  NetworkSpec spec = NetworkSpec::Unified(58, {16});
+  for (int bad : {-1, 1, 361}) {
+    spec.kick_direction_bins = bad;
+    EXPECT_FALSE(ValidateSpec(spec).ok()) << bad;
+  }
+  spec.kick_direction_bins = 72;
+  EXPECT_OK(ValidateSpec(spec));
+  // Unified: a third head of 144 outputs after the paper's 10.
+  const std::vector<MlpSpec> unified = TowersOf(spec);
+  ASSERT_EQ(unified.size(), 1u);
+  EXPECT_EQ(unified[0].head_sizes, (std::vector<int>{4, 6, 144}));
+  EXPECT_EQ(unified[0].head_names.back(), "kick_bins");
+  EXPECT_EQ(spec.outputs().size(), 154);
+  const ParamLayout layout(spec);
+  EXPECT_EQ(layout.num_parameters(),
+            ParamLayout(NetworkSpec::Unified(58, {16})).num_parameters() + (16u + 1u) * 144u);
+  // Separated: the kick direction's tower (6) carries them, landing right after output 9.
+  spec.kind = NetworkKind::kSeparated;
+  const std::vector<MlpSpec> separated = TowersOf(spec);
+  ASSERT_EQ(separated.size(), 7u);
+  EXPECT_EQ(separated[6].output_offset, 9);
+  EXPECT_EQ(separated[6].head_sizes, (std::vector<int>{1, 144}));
+  for (int t = 0; t < 6; ++t) EXPECT_EQ(separated[t].head_sizes.size(), 1u);
+  // Through an Architecture and back; more than 360 bins are refused.
+  proto::Architecture arch;
+  SpecToArchitecture(spec, &arch);
+  EXPECT_EQ(arch.kick_direction_bins(), 72u);
+  Result<NetworkSpec> back = SpecFromArchitecture(arch);
+  ASSERT_OK(back);
+  EXPECT_EQ(back->kick_direction_bins, 72);
+  arch.set_kick_direction_bins(4'000'000'000u);
+  EXPECT_FALSE(SpecFromArchitecture(arch).ok());
+  arch.set_kick_direction_bins(1);
+  EXPECT_FALSE(SpecFromArchitecture(arch).ok());
+}
+
+// The kick tower: the unified trunk gives outputs 0-8, a tower of its own output 9 (and the bins).
+TEST(SpecTest, KickTowerNetwork) {
+  NetworkSpec spec = NetworkSpec::Unified(58, {16, 8});
+  spec.kind = NetworkKind::kKickTower;
+  ASSERT_OK(ValidateSpec(spec));
+  std::vector<MlpSpec> towers = TowersOf(spec);
+  ASSERT_EQ(towers.size(), 2u);
+  EXPECT_EQ(towers[0].head_sizes, (std::vector<int>{4, 5}));
+  EXPECT_EQ(towers[0].output_offset, 0);
+  EXPECT_EQ(towers[1].name, "kick_tower");
+  EXPECT_EQ(towers[1].head_sizes, (std::vector<int>{1}));
+  EXPECT_EQ(towers[1].output_offset, 9);
+  spec.kick_direction_bins = 10;
+  towers = TowersOf(spec);
+  EXPECT_EQ(towers[0].head_sizes, (std::vector<int>{4, 5}));
+  EXPECT_EQ(towers[1].head_sizes, (std::vector<int>{1, 20}));
+  EXPECT_EQ(towers[1].head_names.back(), "kick_tower.bins");
+  // Twice the unified trunk's hidden weights, less one head row, plus the bins.
+  const ParamLayout layout(spec);
+  const size_t hidden = 58 * 16 + 16 + 16 * 8 + 8;
+  EXPECT_EQ(layout.num_parameters(), 2 * hidden + (8 + 1) * (9 + 1 + 20));
+  proto::Architecture arch;
+  SpecToArchitecture(spec, &arch);
+  EXPECT_EQ(arch.kind(), proto::NETWORK_KICK_TOWER);
+  Result<NetworkSpec> back = SpecFromArchitecture(arch);
+  ASSERT_OK(back);
+  EXPECT_EQ(back->kind, NetworkKind::kKickTower);
+  // Names both ways; a wrong one is refused naming the three.
+  for (NetworkKind k : {NetworkKind::kUnified, NetworkKind::kSeparated, NetworkKind::kKickTower}) {
+    Result<NetworkKind> parsed = ParseNetworkKind(NetworkKindName(k));
+    ASSERT_OK(parsed);
+    EXPECT_EQ(*parsed, k);
+  }
+  Result<NetworkKind> bad = ParseNetworkKind("sep");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("kick-tower"), std::string::npos);
+}
+
 TEST(PartRowsTest, PartsTileTheRowsOnMultiplesOfSixteen) {
   for (int rows : {1, 4, 10, 16, 33, 58, 64, 200, 512, 1000, 1001}) {
     int next = 0;

@@ -251,6 +251,45 @@ TEST(TrainerTest, OneAndTwoThreadsGiveTheSameBits) {
   }
 }
 
+// A network with binned kick directions memorises kicks all round the circle (labels in
+// [-180, 180)), its deviation measured from the decoded bins; a checkpoint of it restores only into
+// a trainer with the same bins.
+TEST(TrainerTest, BinnedKickDirectionsLearnAndKeepTheirBins) {
+  Dataset data(kFeatures, 64);
+  Rng rng(3);
+  for (int i = 0; i < 64; ++i) {
+    float f[kFeatures], p[kNumParams] = {};
+    for (float& v : f) v = static_cast<float>(rng.Uniform(-1, 1));
+    p[world::kKickPower] = static_cast<float>(rng.Uniform(0, 100));
+    p[world::kKickDirection] = static_cast<float>(rng.Uniform(-180, 180));
+    ASSERT_OK(data.Add(f, 3, p));
+  }
+  TrainerOptions o = SmallOptions();
+  o.network = NetworkSpec::Unified(kFeatures, {64, 32});
+  o.network.kick_direction_bins = 36;
+  o.holdout_fraction = 0.0;
+  o.epochs = 400;
+  auto t = MakeTrainer(o, &data);
+  Result<Metrics> before = t->Evaluate(data, 0, data.size());
+  ASSERT_OK(before);
+  for (int e = 0; e < o.epochs; ++e) ASSERT_OK(t->TrainEpoch());
+  Result<Metrics> m = t->Evaluate(data, 0, data.size());
+  ASSERT_OK(m);
+  EXPECT_GT(before->param_deviation[world::kKickDirection], 45.0);
+  EXPECT_LT(m->param_deviation[world::kKickDirection], 8.0);  // 10-degree bins
+
+  TrainerState state;
+  t->SaveState(&state);
+  EXPECT_EQ(state.weights.architecture().kick_direction_bins(), 36u);
+  TrainerOptions regressed = o;
+  regressed.network.kick_direction_bins = 0;
+  auto other = MakeTrainer(regressed, &data);
+  EXPECT_EQ(other->RestoreState(state).code(), Status::Code::kFailedPrecondition);
+  auto same = MakeTrainer(o, &data);
+  ASSERT_OK(same->RestoreState(state));
+  EXPECT_EQ(WeightsBytes(*same), WeightsBytes(*t));
+}
+
 TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
   Dataset data(kFeatures, 1000);
   AddRandomSamples(data, 250, 7);
