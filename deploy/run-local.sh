@@ -27,7 +27,7 @@ Usage: deploy/run-local.sh [options]
   --task empty-goal|keeper      HFO task (default $task)
   --teacher stochastic|deterministic|helios
                                 the policy the actors play (default $teacher)
-  --network unified|separated   mimic network (default $network)
+  --network unified|separated|kick-tower   mimic network (default $network)
   --hidden LIST                 hidden sizes, per tower for separated (default $hidden)
   --actors N                    actor daemons (default $actors)
   --trials N                    trials each actor plays (default $trials)
@@ -86,7 +86,7 @@ while [[ $# -gt 0 ]]; do
 done
 case "$task" in empty-goal|keeper) ;; *) echo "run-local: --task must be empty-goal or keeper, not '$task'" >&2; exit 2 ;; esac
 case "$teacher" in stochastic|deterministic|helios) ;; *) echo "run-local: --teacher must be stochastic, deterministic or helios, not '$teacher'" >&2; exit 2 ;; esac
-case "$network" in unified|separated) ;; *) echo "run-local: --network must be unified or separated, not '$network'" >&2; exit 2 ;; esac
+case "$network" in unified|separated|kick-tower) ;; *) echo "run-local: --network must be unified, separated or kick-tower, not '$network'" >&2; exit 2 ;; esac
 case "$protocol" in
   mimic) : "${lr_step_epochs:=5}" "${snapshot_every:=2000}" "${score:=best}"
          learner_protocol=() ;;

@@ -109,15 +109,16 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
       "session_timeout_s={} sequence_window={} last_assigned_actor_id={} curve={}",
       LogValue(options.dir), l->ingest_endpoint_, l->publish_endpoint_,
       l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
-      ingest.expect.feature_size,
-      options.network == net::NetworkKind::kUnified ? "unified" : "separated", options.epochs,
+      ingest.expect.feature_size, net::NetworkKindName(options.network), options.epochs,
       EpochOrderName(options.epoch_order), HoldoutSplitName(options.holdout_split),
       options.min_samples, l->dataset_->capacity(), capacity_source,
       BytesPerTuple(ingest.expect.feature_size), options.session_timeout_s, options.sequence_window,
       *last_assigned, l->authenticator_ ? "on" : "off");
   const auto& w = options.param_loss_weights;
-  spdlog::info("event=loss param_loss_weights={},{},{},{},{},{} directions={}", w[0], w[1], w[2],
-               w[3], w[4], w[5], DirectionsName(options.circular_directions));
+  spdlog::info(
+      "event=loss param_loss_weights={},{},{},{},{},{} directions={} kick_direction_bins={}", w[0],
+      w[1], w[2], w[3], w[4], w[5], DirectionsName(options.circular_directions),
+      options.kick_direction_bins);
   if (l->authenticator_) {
     spdlog::info("event=curve allowed_actors={} allowed_evaluators={}",
                  options.curve_actor_keys.size(), options.curve_evaluator_keys.size());

@@ -47,7 +47,10 @@ void AddFlags(CLI::App& app, Flags* f) {
                  "with --curve-key: evaluators' public keys, admitted on --publish and --reports");
   app.add_option("--task", f->task, "empty-goal | keeper")->capture_default_str();
   app.add_option("--profile", f->profile, "paper | current feature profile")->capture_default_str();
-  app.add_option("--network", f->network, "unified | separated")->capture_default_str();
+  app.add_option("--network", f->network,
+                 "unified | separated | kick-tower (unified, the kick direction on a tower of "
+                 "its own)")
+      ->capture_default_str();
   app.add_option("--hidden", f->hidden, "hidden layer sizes (per tower when separated)")
       ->capture_default_str();
   app.add_option("--epochs", o.epochs, "epochs to train; 0 trains on forever")->capture_default_str();
@@ -62,6 +65,10 @@ void AddFlags(CLI::App& app, Flags* f) {
       ->capture_default_str();
   app.add_option("--directions", f->directions,
                  "circular (errors wrapped into [-180, 180)) | raw (the paper's difference)")
+      ->capture_default_str();
+  app.add_option("--kick-direction-bins", o.kick_direction_bins,
+                 "choose the kick direction among this many bins, plus a residual (0: regress "
+                 "it, the paper's)")
       ->capture_default_str();
   app.add_option("--batch", o.batch, "minibatch")->capture_default_str();
   app.add_option("--threads", o.threads, "training threads")->capture_default_str();
@@ -131,7 +138,7 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   o.fsync = !f.no_fsync;
   auto task = env::ParseTask(f.task);
   auto profile = features::ParseFeatureProfile(f.profile);
-  auto network = learner::ParseNetworkKind(f.network);
+  auto network = net::ParseNetworkKind(f.network);
   auto hidden = learner::ParseHiddenSizes(f.hidden);
   auto order = learner::ParseEpochOrder(f.epoch_order);
   auto split = learner::ParseHoldoutSplit(f.holdout_split);

@@ -20,12 +20,12 @@ proto::FeatureProfile LearnerOptions::ProtoProfile() const {
 
 net::NetworkSpec LearnerOptions::Network() const {
   const features::FeatureSpec f = Features();
-  net::NetworkSpec spec = network == net::NetworkKind::kUnified
-                              ? net::NetworkSpec::Unified(f.Size(), hidden)
-                              : net::NetworkSpec::Separated(f.Size(), hidden);
+  net::NetworkSpec spec = net::NetworkSpec::Unified(f.Size(), hidden);
+  spec.kind = network;
   spec.feature_profile = ProtoProfile();
   spec.num_teammates = f.num_teammates;
   spec.num_opponents = f.num_opponents;
+  spec.kick_direction_bins = kick_direction_bins;
   return spec;
 }
 
@@ -91,6 +91,11 @@ Status LearnerOptions::Validate() const {
   if (max_sessions < 1) return Status::InvalidArgument("--max-sessions must be >= 1");
   if (sequence_window < 1) return Status::InvalidArgument("--sequence-window must be >= 1");
   if (max_group_batches < 1) return Status::InvalidArgument("max_group_batches must be >= 1");
+  if (kick_direction_bins != 0 &&
+      (kick_direction_bins < 2 || kick_direction_bins > net::kMaxKickDirectionBins)) {
+    return Status::InvalidArgument("--kick-direction-bins must be 0 (regressed) or in [2, " +
+                                   std::to_string(net::kMaxKickDirectionBins) + "]");
+  }
   if (Status st = Features().Validate(); !st.ok()) return st;
   if (Status st = net::ValidateSpec(Network()); !st.ok()) {
     return Status::InvalidArgument("network: " + st.message());
@@ -119,12 +124,6 @@ Result<size_t> LearnerOptions::DatasetCapacity(std::string* source) const {
   }
   if (source != nullptr) *source = from;
   return static_cast<size_t>(tuples);
-}
-
-Result<net::NetworkKind> ParseNetworkKind(std::string_view name) {
-  if (name == "unified") return net::NetworkKind::kUnified;
-  if (name == "separated") return net::NetworkKind::kSeparated;
-  return Status::InvalidArgument("network '" + std::string(name) + "' is not unified or separated");
 }
 
 const char* EpochOrderName(net::EpochOrder order) {

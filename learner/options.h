@@ -63,6 +63,9 @@ struct LearnerOptions {
   // directions are measured on the circle. All ones and raw are the paper's.
   std::array<float, net::kNumParams> param_loss_weights = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
   bool circular_directions = true;
+  // The kick direction as one of this many bins plus a residual (net::OutputLayout); 0
+  // regresses it, as the paper.
+  int kick_direction_bins = 0;
   uint64_t min_samples = 10000;   // training starts when the dataset holds this many tuples
   int64_t snapshot_every = 2000;  // minibatches between snapshots (and one at each epoch's end)
   // Snapshots carry a moving average of the weights (common/net/weight_average.h) with this
@@ -120,8 +123,6 @@ struct LearnerOptions {
   Result<size_t> DatasetCapacity(std::string* source = nullptr) const;
 };
 
-// "unified" or "separated".
-Result<net::NetworkKind> ParseNetworkKind(std::string_view name);
 // "shuffled" | "file", and "blocks" | "tail"; the Name functions give them back.
 Result<net::EpochOrder> ParseEpochOrder(std::string_view name);
 Result<net::HoldoutSplit> ParseHoldoutSplit(std::string_view name);

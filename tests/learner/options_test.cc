@@ -1,4 +1,5 @@
-// The learner's loss flags: --param-loss-weights and --directions parse or say what is wrong.
+// The learner's loss flags: --param-loss-weights, --directions and --kick-direction-bins parse or
+// say what is wrong.
 #include "learner/options.h"
 
 #include <gtest/gtest.h>
@@ -42,6 +43,22 @@ TEST(LossFlagsTest, DirectionsAreCircularOrRaw) {
   EXPECT_NE(bad.status().message().find("'wrapped'"), std::string::npos);
   // The learner's default is circular; the paper's protocol asks for raw.
   EXPECT_TRUE(LearnerOptions{}.circular_directions);
+}
+
+TEST(LossFlagsTest, KickDirectionBinsReachTheNetworkOrAreRefusedByName) {
+  LearnerOptions o;
+  o.dir = "/tmp/unused";
+  EXPECT_EQ(o.Network().kick_direction_bins, 0);  // the paper's regression by default
+  o.kick_direction_bins = 72;
+  ASSERT_OK(o.Validate());
+  EXPECT_EQ(o.Network().kick_direction_bins, 72);
+  EXPECT_EQ(o.Network().outputs().size(), 10 + 144);
+  for (int bad : {-3, 1, 361, 100000}) {
+    o.kick_direction_bins = bad;
+    const Status st = o.Validate();
+    ASSERT_FALSE(st.ok()) << bad;
+    EXPECT_NE(st.message().find("--kick-direction-bins"), std::string::npos) << st.message();
+  }
 }
 
 }  // namespace
