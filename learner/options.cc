@@ -91,8 +91,7 @@ Status LearnerOptions::Validate() const {
   if (max_sessions < 1) return Status::InvalidArgument("--max-sessions must be >= 1");
   if (sequence_window < 1) return Status::InvalidArgument("--sequence-window must be >= 1");
   if (max_group_batches < 1) return Status::InvalidArgument("max_group_batches must be >= 1");
-  if (kick_direction_bins != 0 &&
-      (kick_direction_bins < 2 || kick_direction_bins > net::kMaxKickDirectionBins)) {
+  if (!net::ValidKickDirectionBins(kick_direction_bins)) {
     return Status::InvalidArgument("--kick-direction-bins must be 0 (regressed) or in [2, " +
                                    std::to_string(net::kMaxKickDirectionBins) + "]");
   }

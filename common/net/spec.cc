@@ -1,6 +1,8 @@
 #include "common/net/spec.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
 
 #include "proto/mimic.pb.h"
@@ -54,7 +56,7 @@ const char* NetworkKindName(NetworkKind kind) {
 }
 
 Result<NetworkKind> ParseNetworkKind(std::string_view name) {
-  for (NetworkKind k : {NetworkKind::kUnified, NetworkKind::kSeparated, NetworkKind::kKickTower}) {
+  for (NetworkKind k : kNetworkKinds) {
     if (name == NetworkKindName(k)) return k;
   }
   return Status::InvalidArgument("network '" + std::string(name) +
@@ -62,8 +64,8 @@ Result<NetworkKind> ParseNetworkKind(std::string_view name) {
 }
 
 Status ValidateSpec(const NetworkSpec& spec) {
-  if (spec.kind != NetworkKind::kUnified && spec.kind != NetworkKind::kSeparated &&
-      spec.kind != NetworkKind::kKickTower) {
+  if (std::find(std::begin(kNetworkKinds), std::end(kNetworkKinds), spec.kind) ==
+      std::end(kNetworkKinds)) {
     return Status::InvalidArgument("network kind must be unified, separated or kick-tower");
   }
   if (spec.input_size < 1 || spec.input_size > kMaxInputSize) {
@@ -80,8 +82,7 @@ Status ValidateSpec(const NetworkSpec& spec) {
                                      std::to_string(kMaxLayerWidth) + "]");
     }
   }
-  if (spec.kick_direction_bins != 0 &&
-      (spec.kick_direction_bins < 2 || spec.kick_direction_bins > kMaxKickDirectionBins)) {
+  if (!ValidKickDirectionBins(spec.kick_direction_bins)) {
     return Status::InvalidArgument(
         "kick direction bins " + std::to_string(spec.kick_direction_bins) +
         " must be 0 (regressed) or in [2, " + std::to_string(kMaxKickDirectionBins) + "]");
@@ -161,54 +162,63 @@ void SpecToArchitecture(const NetworkSpec& spec, proto::Architecture* arch) {
   arch->set_kick_direction_bins(static_cast<uint32_t>(spec.kick_direction_bins));
 }
 
+namespace {
+
+// A tower over the network input with the spec's hidden sizes and slope; the heads are the
+// caller's.
+MlpSpec TowerOf(const NetworkSpec& spec, std::string name, int output_offset) {
+  MlpSpec t;
+  t.name = std::move(name);
+  t.input_size = spec.input_size;
+  t.hidden_sizes = spec.hidden_sizes;
+  t.output_offset = output_offset;
+  t.leaky_slope = spec.leaky_slope;
+  return t;
+}
+
+// The kick direction's tower (or trunk) also carries the bins, when there are any, as its last
+// head: they land right after output 9 (OutputLayout).
+void AddKickBins(const NetworkSpec& spec, std::string head_name, MlpSpec* t) {
+  if (spec.kick_direction_bins == 0) return;
+  t->head_sizes.push_back(2 * spec.kick_direction_bins);
+  t->head_names.push_back(std::move(head_name));
+}
+
+}  // namespace
+
 std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
   std::vector<MlpSpec> towers;
-  if (spec.kind == NetworkKind::kUnified || spec.kind == NetworkKind::kKickTower) {
-    const bool unified = spec.kind == NetworkKind::kUnified;
-    MlpSpec t;
-    t.name = "trunk";
-    t.input_size = spec.input_size;
-    t.hidden_sizes = spec.hidden_sizes;
-    t.head_sizes = {kNumActions, unified ? kNumParams : kNumParams - 1};
-    t.head_names = {"action", "param"};
-    if (unified && spec.kick_direction_bins > 0) {
-      t.head_sizes.push_back(2 * spec.kick_direction_bins);
-      t.head_names.push_back("kick_bins");
+  const std::string depth = std::to_string(spec.hidden_sizes.size());
+  switch (spec.kind) {
+    case NetworkKind::kUnified: {
+      MlpSpec trunk = TowerOf(spec, "trunk", 0);
+      trunk.head_sizes = {kNumActions, kNumParams};
+      trunk.head_names = {"action", "param"};
+      AddKickBins(spec, "kick_bins", &trunk);
+      towers.push_back(std::move(trunk));
+      break;
     }
-    t.output_offset = 0;
-    t.leaky_slope = spec.leaky_slope;
-    towers.push_back(std::move(t));
-    if (unified) return towers;
-    MlpSpec kick;
-    kick.name = "kick_tower";
-    kick.input_size = spec.input_size;
-    kick.hidden_sizes = spec.hidden_sizes;
-    kick.head_sizes = {1};
-    kick.head_names = {"kick_tower." + std::to_string(spec.hidden_sizes.size())};
-    if (spec.kick_direction_bins > 0) {
-      kick.head_sizes.push_back(2 * spec.kick_direction_bins);
-      kick.head_names.push_back("kick_tower.bins");
+    case NetworkKind::kKickTower: {
+      MlpSpec trunk = TowerOf(spec, "trunk", 0);
+      trunk.head_sizes = {kNumActions, kNumParams - 1};  // all but the kick direction
+      trunk.head_names = {"action", "param"};
+      towers.push_back(std::move(trunk));
+      MlpSpec kick = TowerOf(spec, "kick_tower", kNumActions + world::kKickDirection);
+      kick.head_sizes = {1};
+      kick.head_names = {"kick_tower." + depth};
+      AddKickBins(spec, "kick_tower.bins", &kick);
+      towers.push_back(std::move(kick));
+      break;
     }
-    kick.output_offset = kNumActions + world::kKickDirection;
-    kick.leaky_slope = spec.leaky_slope;
-    towers.push_back(std::move(kick));
-    return towers;
-  }
-  for (int i = 0; i <= kNumParams; ++i) {
-    MlpSpec t;
-    t.name = "tower." + std::to_string(i);
-    t.input_size = spec.input_size;
-    t.hidden_sizes = spec.hidden_sizes;
-    t.head_sizes = {i == 0 ? kNumActions : 1};
-    t.head_names = {t.name + "." + std::to_string(spec.hidden_sizes.size())};
-    t.output_offset = i == 0 ? 0 : kNumActions + i - 1;
-    if (i == kNumParams && spec.kick_direction_bins > 0) {
-      // The bins land right after output 9, this tower's regressed direction.
-      t.head_sizes.push_back(2 * spec.kick_direction_bins);
-      t.head_names.push_back(t.name + ".bins");
-    }
-    t.leaky_slope = spec.leaky_slope;
-    towers.push_back(std::move(t));
+    case NetworkKind::kSeparated:
+      for (int i = 0; i <= kNumParams; ++i) {
+        MlpSpec t = TowerOf(spec, "tower." + std::to_string(i), i == 0 ? 0 : kNumActions + i - 1);
+        t.head_sizes = {i == 0 ? kNumActions : 1};
+        t.head_names = {t.name + "." + depth};
+        if (i == kNumParams) AddKickBins(spec, t.name + ".bins", &t);
+        towers.push_back(std::move(t));
+      }
+      break;
   }
   return towers;
 }

@@ -30,6 +30,10 @@ inline constexpr int kNumOutputs = kNumActions + kNumParams;   // logits, then p
 
 // At most this many kick-direction bins (one a degree).
 inline constexpr int kMaxKickDirectionBins = 360;
+// 0 (the kick direction regressed, the paper) or 2 to kMaxKickDirectionBins.
+constexpr bool ValidKickDirectionBins(int bins) {
+  return bins == 0 || (bins >= 2 && bins <= kMaxKickDirectionBins);
+}
 
 // Where a sample's outputs sit. With kick_direction_bins = B > 0 the kick direction is a choice
 // among B bins of 360/B degrees, bin b covering [-180 + b W, -180 + (b + 1) W), plus a residual in
@@ -67,6 +71,9 @@ enum class NetworkKind : uint8_t {
   // them; the separated network gives it a tower but pays for seven (docs/RESULTS.md).
   kKickTower = 3,
 };
+
+inline constexpr NetworkKind kNetworkKinds[] = {NetworkKind::kUnified, NetworkKind::kSeparated,
+                                                NetworkKind::kKickTower};
 
 // "unified", "separated", "kick-tower"; and back (InvalidArgument naming the three).
 const char* NetworkKindName(NetworkKind kind);

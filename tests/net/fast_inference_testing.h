@@ -1,6 +1,6 @@
-// Shared by the single-state inference tests (bf16, int8): a network with Gaussian weights and
-// biases spread over [-1, 1] (so no layer is all zeros), random states in [-1, 1], and the specs
-// beyond the paper's.
+// Shared by the single-state inference tests (bf16, int8) and the snapshot test: a network with
+// Gaussian weights and biases spread over [-1, 1] (so no layer is all zeros), random states in
+// [-1, 1], and the specs beyond the paper's.
 #pragma once
 
 #include <vector>

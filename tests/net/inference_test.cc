@@ -34,9 +34,9 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64, int bi
     // With bins, the hidden layers and bin logits keep small biases, so the states, not one bias,
     // choose the bin.
     const bool hidden = net->layout().towers()[t.tower].layers[t.layer].hidden;
-    const bool bins = t.name.size() > 9 && t.name.compare(t.name.size() - 9, 9, "bins.bias") == 0;
+    const bool bin_head = t.name.ends_with("bins.bias");
     for (int r = 0; r < t.rows; ++r) {
-      const bool small = bins ? r < spec.kick_direction_bins : hidden && spec.kick_direction_bins;
+      const bool small = bin_head ? r < bins : hidden && bins > 0;
       const double spread = small ? 0.1 : 150;
       net->parameters()[net->layout().Offset(t, r, 0)] =
           static_cast<float>(rng.Uniform(-spread, spread));

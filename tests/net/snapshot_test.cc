@@ -11,6 +11,7 @@
 
 #include "common/net/inference.h"
 #include "proto/mimic.pb.h"
+#include "tests/net/fast_inference_testing.h"
 #include "tests/testing/status.h"
 
 namespace mimic::net {
@@ -47,22 +48,15 @@ bool SameBits(const Network& a, const Network& b) {
              0;
 }
 
-NetworkSpec WithKickBins(NetworkSpec spec, int bins) {
-  spec.kick_direction_bins = bins;
-  return spec;
-}
-
-NetworkSpec KickTower(int input, std::vector<int> hidden, int bins) {
-  NetworkSpec spec = WithKickBins(NetworkSpec::Unified(input, std::move(hidden)), bins);
-  spec.kind = NetworkKind::kKickTower;
-  return spec;
-}
+using test_nets::Binned;
+using test_nets::KickTower;
 
 TEST(SnapshotTest, RoundTripIsBitExact) {
   for (const NetworkSpec& spec :
        {NetworkSpec::Unified(11, {20, 9}), NetworkSpec::Separated(11, {8, 5}),
-        NetworkSpec::Unified(4, {}), WithKickBins(NetworkSpec::Unified(11, {20, 9}), 36),
-        WithKickBins(NetworkSpec::Separated(11, {8, 5}), 8), KickTower(11, {9, 4}, 12)}) {
+        NetworkSpec::Unified(4, {}), Binned(NetworkSpec::Unified(11, {20, 9}), 36),
+        Binned(NetworkSpec::Separated(11, {8, 5}), 8),
+        KickTower(Binned(NetworkSpec::Unified(11, {9, 4}), 12))}) {
     const Network net = RandomNetwork(spec, 5);
     const proto::WeightSnapshot s = SnapshotOf(net);
     std::string bytes;
