@@ -107,7 +107,9 @@ int main(int argc, char** argv) {
                  "--once: deterministic | stochastic | stochastic-decisive | helios | mimic:PATH | "
                  "mimic-bf16:PATH | mimic-int8:PATH | kick-oracle:PATH (the mimic with the "
                  "stochastic teacher's kick parameters, a diagnostic; kick-oracle-shots:PATH and "
-                 "kick-oracle-touches:PATH only on its full-power or its softer kicks)")
+                 "kick-oracle-touches:PATH only on its full-power or its softer kicks, "
+                 "kick-oracle-shot-power:PATH and kick-oracle-shot-direction:PATH one parameter of "
+                 "its shots)")
       ->capture_default_str();
   app.add_option("--svg", drawing.path, "--once: draw the first --draw-trials trials in this SVG");
   app.add_option("--title", drawing.title, "--once: the SVG's title (default: the policy)");

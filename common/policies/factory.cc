@@ -35,6 +35,7 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
     std::string_view prefix;
     MimicPrecision precision;
     std::optional<KickOracleScope> oracle;
+    KickOracleParams params = KickOracleParams::kBoth;
   };
   for (const SnapshotPolicy& m :
        {SnapshotPolicy{"mimic:", MimicPrecision::kExact, std::nullopt},
@@ -42,8 +43,11 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
         SnapshotPolicy{"mimic-int8:", MimicPrecision::kInt8, std::nullopt},
         SnapshotPolicy{"kick-oracle:", MimicPrecision::kExact, KickOracleScope::kAll},
         SnapshotPolicy{"kick-oracle-shots:", MimicPrecision::kExact, KickOracleScope::kShots},
-        SnapshotPolicy{"kick-oracle-touches:", MimicPrecision::kExact,
-                       KickOracleScope::kTouches}}) {
+        SnapshotPolicy{"kick-oracle-touches:", MimicPrecision::kExact, KickOracleScope::kTouches},
+        SnapshotPolicy{"kick-oracle-shot-power:", MimicPrecision::kExact, KickOracleScope::kShots,
+                       KickOracleParams::kPower},
+        SnapshotPolicy{"kick-oracle-shot-direction:", MimicPrecision::kExact,
+                       KickOracleScope::kShots, KickOracleParams::kDirection}}) {
     if (!name.starts_with(m.prefix)) continue;
     const std::string_view path = name.substr(m.prefix.size());
     if (path.empty()) {
@@ -52,16 +56,16 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
     Result<std::unique_ptr<world::Policy>> mimic =
         LoadMimicPolicy(std::string(path), storage::FileSystem::Default(), m.precision);
     if (!mimic.ok() || !m.oracle) return mimic;
-    return std::unique_ptr<world::Policy>(
-        new KickOracle(std::move(*mimic), std::make_unique<StochasticTeacher>(seed), *m.oracle));
+    return std::unique_ptr<world::Policy>(new KickOracle(
+        std::move(*mimic), std::make_unique<StochasticTeacher>(seed), *m.oracle, m.params));
   }
   // Otherwise a teacher, by MakeTeacher's names.
   if (auto teacher = MakeTeacher(name, seed); teacher.ok()) return teacher;
   return Status::InvalidArgument(
       "unknown policy '" + std::string(name) +
       "' (deterministic, stochastic, stochastic-decisive, helios, "
-      "mimic:PATH, mimic-bf16:PATH, mimic-int8:PATH, kick-oracle:PATH, kick-oracle-shots:PATH "
-      "or kick-oracle-touches:PATH)");
+      "mimic:PATH, mimic-bf16:PATH, mimic-int8:PATH, kick-oracle:PATH, kick-oracle-shots:PATH, "
+      "kick-oracle-touches:PATH, kick-oracle-shot-power:PATH or kick-oracle-shot-direction:PATH)");
 }
 
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed) {

@@ -10,6 +10,8 @@ void KickOracle::BeginTrial() {
 std::string_view KickOracle::name() const {
   switch (scope_) {
     case KickOracleScope::kShots:
+      if (params_ == KickOracleParams::kPower) return "kick-oracle-shot-power";
+      if (params_ == KickOracleParams::kDirection) return "kick-oracle-shot-direction";
       return "kick-oracle-shots";
     case KickOracleScope::kTouches:
       return "kick-oracle-touches";
@@ -34,8 +36,12 @@ world::Action KickOracle::Act(const world::WorldState& state) {
     return mimic;
   }
   ++corrected_kicks_;
-  mimic.params[world::kKickPower] = teacher.params[world::kKickPower];
-  mimic.params[world::kKickDirection] = teacher.params[world::kKickDirection];
+  if (params_ != KickOracleParams::kDirection) {
+    mimic.params[world::kKickPower] = teacher.params[world::kKickPower];
+  }
+  if (params_ != KickOracleParams::kPower) {
+    mimic.params[world::kKickDirection] = teacher.params[world::kKickDirection];
+  }
   return mimic;
 }
 

@@ -7,7 +7,8 @@
 // Two narrower scopes split the answer by the teacher's kind of kick: `kick-oracle-shots:PATH`
 // corrects only the kicks the teacher plays at full power (99 or more: its shots, which it
 // accelerates as much as it can), `kick-oracle-touches:PATH` only the softer ones (dribble
-// touches, below about 60).
+// touches, below about 60). `kick-oracle-shot-power:PATH` and `kick-oracle-shot-direction:PATH`
+// split the shots further: only the teacher's power, or only its direction, is played there.
 //
 // The teacher is asked on every cycle, whatever is played, so its random draws follow the same
 // sequence as when it plays alone. Not for training: its labels are the teacher's anyway.
@@ -21,12 +22,15 @@
 namespace mimic::policies {
 
 enum class KickOracleScope { kAll, kShots, kTouches };
+// Which of the teacher's kick parameters a corrected kick takes.
+enum class KickOracleParams { kBoth, kPower, kDirection };
 
 class KickOracle final : public world::Policy {
  public:
   KickOracle(std::unique_ptr<world::Policy> mimic, std::unique_ptr<world::Policy> teacher,
-             KickOracleScope scope = KickOracleScope::kAll)
-      : mimic_(std::move(mimic)), teacher_(std::move(teacher)), scope_(scope) {}
+             KickOracleScope scope = KickOracleScope::kAll,
+             KickOracleParams params = KickOracleParams::kBoth)
+      : mimic_(std::move(mimic)), teacher_(std::move(teacher)), scope_(scope), params_(params) {}
 
   void BeginTrial() override;
   world::Action Act(const world::WorldState& state) override;
@@ -40,6 +44,7 @@ class KickOracle final : public world::Policy {
   std::unique_ptr<world::Policy> mimic_;
   std::unique_ptr<world::Policy> teacher_;
   KickOracleScope scope_;
+  KickOracleParams params_;
   uint64_t mimic_kicks_ = 0;
   uint64_t corrected_kicks_ = 0;
 };

@@ -322,7 +322,8 @@ TEST(KickOracleTest, PlaysTheTeachersKickParametersOnlyWhenBothKick) {
   EXPECT_EQ((*made)->name(), "kick-oracle");
   EXPECT_FALSE(MakePolicy("kick-oracle:", 9).ok());
   EXPECT_FALSE(MakePolicy("kick-oracle:" + TempPath("none.pb"), 9).ok());
-  for (const char* scoped : {"kick-oracle-shots:", "kick-oracle-touches:"}) {
+  for (const char* scoped : {"kick-oracle-shots:", "kick-oracle-touches:",
+                             "kick-oracle-shot-power:", "kick-oracle-shot-direction:"}) {
     auto p = MakePolicy(scoped + path, 9);
     ASSERT_OK(p);
     EXPECT_EQ(std::string((*p)->name()) + ":", scoped);
@@ -333,15 +334,18 @@ TEST(KickOracleTest, PlaysTheTeachersKickParametersOnlyWhenBothKick) {
 
 // The shots scope corrects exactly the kicks the teacher plays at full power (99 and more), the
 // touches scope exactly the others: together the corrections of the whole oracle, each of them
-// non-empty.
+// non-empty. The shot-power and shot-direction oracles take one of the teacher's two parameters on
+// those same kicks and keep the mimic's other.
 TEST(KickOracleTest, ShotsAndTouchesSplitTheCorrections) {
-  auto make = [](KickOracleScope scope) {
+  auto make = [](KickOracleScope scope, KickOracleParams params = KickOracleParams::kBoth) {
     auto mimic = MakeMimicPolicy(HandSetSnapshot());
     EXPECT_OK(mimic);
-    return KickOracle(std::move(*mimic), std::make_unique<StochasticTeacher>(4), scope);
+    return KickOracle(std::move(*mimic), std::make_unique<StochasticTeacher>(4), scope, params);
   };
   KickOracle all = make(KickOracleScope::kAll), shots = make(KickOracleScope::kShots),
-             touches = make(KickOracleScope::kTouches);
+             touches = make(KickOracleScope::kTouches),
+             shot_power = make(KickOracleScope::kShots, KickOracleParams::kPower),
+             shot_direction = make(KickOracleScope::kShots, KickOracleParams::kDirection);
   auto reference_mimic = MakeMimicPolicy(HandSetSnapshot());
   ASSERT_OK(reference_mimic);
   StochasticTeacher teacher(4);
@@ -361,11 +365,18 @@ TEST(KickOracleTest, ShotsAndTouchesSplitTheCorrections) {
     EXPECT_EQ(a.params[world::kKickDirection], t.params[world::kKickDirection]);
     EXPECT_EQ(sh.params[world::kKickDirection], (shot ? t : m).params[world::kKickDirection]) << i;
     EXPECT_EQ(to.params[world::kKickPower], (shot ? m : t).params[world::kKickPower]) << i;
+    const world::Action sp = shot_power.Act(s), sd = shot_direction.Act(s);
+    EXPECT_EQ(sp.params[world::kKickPower], (shot ? t : m).params[world::kKickPower]) << i;
+    EXPECT_EQ(sp.params[world::kKickDirection], m.params[world::kKickDirection]) << i;
+    EXPECT_EQ(sd.params[world::kKickPower], m.params[world::kKickPower]) << i;
+    EXPECT_EQ(sd.params[world::kKickDirection], (shot ? t : m).params[world::kKickDirection]) << i;
   }
   EXPECT_GT(full_power, 20);
   EXPECT_LT(full_power, 380);
   EXPECT_EQ(shots.corrected_kicks(), static_cast<uint64_t>(full_power));
   EXPECT_EQ(shots.corrected_kicks() + touches.corrected_kicks(), all.corrected_kicks());
+  EXPECT_EQ(shot_power.corrected_kicks(), shots.corrected_kicks());
+  EXPECT_EQ(shot_direction.corrected_kicks(), shots.corrected_kicks());
 }
 
 // Imitation end to end: a small network trained on the deterministic teacher's empty-goal trials
