@@ -6,8 +6,10 @@
 #include <utility>
 
 #include "actor/hello.h"
+#include "common/core/cpu.h"
 #include "common/core/logging.h"
 #include "common/env/task.h"
+#include "common/net/kernels.h"
 
 namespace mimic::actor {
 
@@ -87,6 +89,7 @@ Status Actor::Start(const StopFn& stop) {
       options_.collect.actor_id, assigned, next_sequence, next_trial_id,
       env::TaskName(options_.collect.task), options_.collect.teacher,
       options_.delivery.curve.role == transport::CurveOptions::Role::kNone ? "off" : "on");
+  spdlog::info("event=cpu {} {}", DescribeCpu(ThisCpu()), net::DescribeKernels());
   return Status::Ok();
 }
 

@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <utility>
 
+#include "common/core/cpu.h"
 #include "common/core/logging.h"
 #include "common/core/signals.h"
 #include "common/env/proto_enums.h"
+#include "common/net/kernels.h"
 #include "common/policies/mimic_policy.h"
 #include "common/storage/atomic_file.h"
 #include "common/transport/snapshot_feed.h"
@@ -105,6 +107,7 @@ Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, Daem
       env::TaskName(o.environment.task), o.trials, o.environment.seed,
       o.environment.server.empty() ? "embedded" : o.environment.server, o.out_dir,
       d->history_.size(), curve ? "on" : "off");
+  spdlog::info("event=cpu {} {}", DescribeCpu(ThisCpu()), net::DescribeKernels());
   return d;
 }
 

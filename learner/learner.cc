@@ -8,8 +8,10 @@
 #include <unordered_map>
 #include <utility>
 
+#include "common/core/cpu.h"
 #include "common/core/logging.h"
 #include "common/env/proto_enums.h"
+#include "common/net/kernels.h"
 #include "learner/capacity.h"
 
 namespace mimic::learner {
@@ -114,6 +116,7 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
       options.min_samples, l->dataset_->capacity(), capacity_source,
       BytesPerTuple(ingest.expect.feature_size), options.session_timeout_s, options.sequence_window,
       *last_assigned, l->authenticator_ ? "on" : "off");
+  spdlog::info("event=cpu {} {}", DescribeCpu(ThisCpu()), net::DescribeKernels());
   const auto& w = options.param_loss_weights;
   spdlog::info(
       "event=loss param_loss_weights={},{},{},{},{},{} directions={} kick_direction_bins={}", w[0],

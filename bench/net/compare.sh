@@ -5,7 +5,8 @@
 # Eigen, the faster taken) and FMA ceiling. Builds nothing.
 #
 # Usage: bench/net/compare.sh [BUILD_DIR]        (default: build; the binary must be built)
-# Environment: THREADS (ours, default 2), TORCH_STEPS (default 2000 at batch 32, /8 at 256).
+# Environment: THREADS (ours, default 2), TORCH_STEPS (default 2000 at batch 32, /8 at 256),
+# MIMIC_GEMM (avx512 | avx2 | scalar: another GEMM path than the CPU's best, common/net/gemm.h).
 #
 # The peer gets its best configuration, as its docstring asks: OpenBLAS (pthread) with
 # OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset for its command alone, 1 and 2 threads, the faster

@@ -25,12 +25,14 @@
 
 #include "CLI/CLI.hpp"
 #include "bench/load_average.h"
+#include "common/core/cpu.h"
 #include "common/core/rng.h"
 #include "common/net/adadelta.h"
 #include "common/net/bf16_inference.h"
 #include "common/net/gemm.h"
 #include "common/net/inference.h"
 #include "common/net/int8_inference.h"
+#include "common/net/kernels.h"
 #include "common/net/loss.h"
 #include "common/net/team.h"
 #include "common/net/trainer.h"
@@ -369,6 +371,9 @@ int main(int argc, char** argv) {
   const NetworkSpec spec = kind == NetworkKind::kUnified
                                ? NetworkSpec::Unified(58, {1000, 512, 200, 64})
                                : NetworkSpec::Separated(58, {1000, 512, 200, 64});
+  // The CPU and the kernels measured (MIMIC_GEMM=avx2 measures the AVX2 GEMM on an AVX-512 CPU).
+  std::printf("kernels %s %s\n", mimic::DescribeCpu(mimic::ThisCpu()).c_str(),
+              DescribeKernels().c_str());
   const std::string load = LoadAverage();
   const TrainFigure f = BenchTraining(kind, batch, threads, seconds, repeats);
   std::printf(

@@ -1,13 +1,12 @@
 #include "common/net/gemm.h"
 
-#include <array>
+#include <atomic>
 #include <cassert>
 #include <cmath>
-#include <utility>
+#include <cstdlib>
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
+#include "common/core/cpu.h"
+#include "common/net/gemm_kernels.h"
 
 namespace mimic::net::gemm {
 
@@ -26,94 +25,137 @@ void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, floa
   }
 }
 
-#if defined(__AVX512F__)
 namespace {
 
-// RV vectors of A x NR broadcast columns of B, all 24 (or fewer) accumulators in registers. kCols:
-// B's columns are contiguous (one pointer per column, advancing by one float); otherwise its rows
-// are (one pointer, constant offsets within the row).
-template <int RV, int NR, bool kCols>
-void Kernel(const Operands& ops, int i0, int mi, int j0, float* dst, ptrdiff_t ldd) {
-  __m512 acc[RV][NR];
-#pragma GCC unroll 32
-  for (int v = 0; v < RV; ++v) {
-#pragma GCC unroll 32
-    for (int j = 0; j < NR; ++j) acc[v][j] = _mm512_setzero_ps();
-  }
-  __mmask16 mask[RV];
-#pragma GCC unroll 4
-  for (int v = 0; v < RV; ++v) {
-    const int lanes = mi - 16 * v;
-    mask[v] = lanes >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << lanes) - 1u);
-  }
-  const float* a = ops.a + i0;
-  const ptrdiff_t lda = ops.lda;
-  const int k = ops.k;
-  // kCols: one pointer per column, indexed by p; otherwise one pointer to row p.
-  const float* bcol[kCols ? NR : 1];
-  if constexpr (kCols) {
-#pragma GCC unroll 32
-    for (int j = 0; j < NR; ++j) bcol[j] = ops.b + static_cast<ptrdiff_t>(j0 + j) * ops.b_j;
-  }
-  const float* brow = ops.b + j0;
-  const ptrdiff_t b_p = ops.b_p;
-  for (int p = 0; p < k; ++p) {
-    __m512 av[RV];
-#pragma GCC unroll 4
-    for (int v = 0; v < RV; ++v) av[v] = _mm512_maskz_loadu_ps(mask[v], a + 16 * v);
-#pragma GCC unroll 32
-    for (int j = 0; j < NR; ++j) {
-      const __m512 bb = _mm512_set1_ps(kCols ? bcol[j][p] : brow[j]);
-#pragma GCC unroll 4
-      for (int v = 0; v < RV; ++v) acc[v][j] = _mm512_fmadd_ps(av[v], bb, acc[v][j]);
-    }
-    a += lda;
-    if constexpr (!kCols) brow += b_p;
-  }
-#pragma GCC unroll 32
-  for (int j = 0; j < NR; ++j) {
-#pragma GCC unroll 4
-    for (int v = 0; v < RV; ++v) _mm512_mask_storeu_ps(dst + j * ldd + 16 * v, mask[v], acc[v][j]);
+using TileFn = void (*)(const Operands&, int, int, int, int, float*, ptrdiff_t);
+
+TileFn FnOf(Path path) {
+  switch (path) {
+#if defined(MIMIC_GEMM_X86)
+    case Path::kAvx512:
+      return &internal::ComputeTileAvx512;
+    case Path::kAvx2:
+      return &internal::ComputeTileAvx2;
+#endif
+    default:
+      return &ComputeTileScalar;
   }
 }
 
-using KernelFn = void (*)(const Operands&, int, int, int, float*, ptrdiff_t);
-
-template <int RV, bool kCols, size_t... J>
-constexpr std::array<KernelFn, sizeof...(J)> Row(std::index_sequence<J...>) {
-  return {&Kernel<RV, static_cast<int>(J) + 1, kCols>...};
+// What MIMIC_GEMM asked for, when it was not followed.
+std::string& EnvNote() {
+  static std::string note;
+  return note;
 }
 
-// kTable[cols][rv - 1][nj - 1], nj <= 24 / rv.
-template <bool kCols>
-struct Table {
-  static constexpr auto r1 = Row<1, kCols>(std::make_index_sequence<24>());
-  static constexpr auto r2 = Row<2, kCols>(std::make_index_sequence<12>());
-  static constexpr auto r3 = Row<3, kCols>(std::make_index_sequence<8>());
-  static KernelFn Get(int rv, int nj) {
-    return rv == 1 ? r1[nj - 1] : rv == 2 ? r2[nj - 1] : r3[nj - 1];
+Path ChooseAtStart() {
+  const Path best = BestPath();
+  const char* env = std::getenv("MIMIC_GEMM");
+  if (env == nullptr || *env == '\0') return best;
+  const std::optional<Path> asked = ParsePath(env);
+  if (!asked) {
+    EnvNote() = "MIMIC_GEMM=" + std::string(env) + " is not avx512, avx2 or scalar";
+    return best;
   }
-};
+  if (!PathSupported(*asked)) {
+    EnvNote() = "MIMIC_GEMM=" + std::string(env) + " is not supported by this CPU or build";
+    return best;
+  }
+  return *asked;
+}
+
+void Resolve(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd);
+
+// Starts as Resolve, which chooses on the first call (constant-initialised: no order-of-
+// initialisation question), then the chosen kernel.
+std::atomic<TileFn> g_tile{&Resolve};
+std::atomic<int> g_path{-1};
+
+void Install(Path path) {
+  g_path.store(static_cast<int>(path), std::memory_order_relaxed);
+  g_tile.store(FnOf(path), std::memory_order_release);
+}
+
+void Resolve(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd) {
+  ActivePath();
+  g_tile.load(std::memory_order_acquire)(ops, i0, mi, j0, nj, dst, ldd);
+}
 
 }  // namespace
 
-void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd) {
-  const int rv = (mi + 15) / 16;
-  assert(rv >= 1 && rv <= 3 && nj >= 1 && nj <= 24 / rv);
-  if (ops.b_p == 1) {
-    Table<true>::Get(rv, nj)(ops, i0, mi, j0, dst, ldd);
-  } else {
-    assert(ops.b_j == 1);
-    Table<false>::Get(rv, nj)(ops, i0, mi, j0, dst, ldd);
+std::string_view PathName(Path path) {
+  switch (path) {
+    case Path::kAvx512:
+      return "avx512";
+    case Path::kAvx2:
+      return "avx2";
+    case Path::kScalar:
+      break;
+  }
+  return "scalar";
+}
+
+std::optional<Path> ParsePath(std::string_view name) {
+  for (Path p : kPaths) {
+    if (name == PathName(p)) return p;
+  }
+  return std::nullopt;
+}
+
+bool PathSupported(Path path) {
+  switch (path) {
+    case Path::kScalar:
+      return true;
+#if defined(MIMIC_GEMM_X86)
+    case Path::kAvx2:
+      return ThisCpu().has_avx2_fma();
+    case Path::kAvx512:
+      return ThisCpu().has_avx512();
+#endif
+    default:
+      return false;
   }
 }
 
-#else  // no AVX-512: the scalar kernel (same bits, slower)
-
-void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd) {
-  ComputeTileScalar(ops, i0, mi, j0, nj, dst, ldd);
+Path BestPath() {
+  if (PathSupported(Path::kAvx512)) return Path::kAvx512;
+  if (PathSupported(Path::kAvx2)) return Path::kAvx2;
+  return Path::kScalar;
 }
 
-#endif
+Path ActivePath() {
+  // Two threads may both choose on their first call; they choose the same.
+  int p = g_path.load(std::memory_order_acquire);
+  if (p < 0) {
+    static const Path chosen = ChooseAtStart();
+    Install(chosen);
+    p = static_cast<int>(chosen);
+  }
+  return static_cast<Path>(p);
+}
+
+void SetPath(Path path) {
+  assert(PathSupported(path));
+  ActivePath();  // the environment's note is made once, whatever is set later
+  Install(PathSupported(path) ? path : BestPath());
+}
+
+std::string DescribePath() {
+  const Path active = ActivePath();
+  std::string s = "gemm=" + std::string(PathName(active));
+  if (!EnvNote().empty()) s += " gemm_note=\"" + EnvNote() + ", using the best\"";
+  return s;
+}
+
+void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd) {
+  assert(mi >= 1 && mi <= kMaxTileRows && nj >= 1 && nj <= kMaxTileCols / ((mi + 15) / 16));
+  g_tile.load(std::memory_order_relaxed)(ops, i0, mi, j0, nj, dst, ldd);
+}
+
+void ComputeTileOn(Path path, const Operands& ops, int i0, int mi, int j0, int nj, float* dst,
+                   ptrdiff_t ldd) {
+  assert(PathSupported(path));
+  FnOf(PathSupported(path) ? path : Path::kScalar)(ops, i0, mi, j0, nj, dst, ldd);
+}
 
 }  // namespace mimic::net::gemm

@@ -9,9 +9,14 @@
 // as a row of W^T, a packed panel). The caller picks which matrix plays A so that no pass needs a
 // transposed copy of the weights.
 //
+// The tile kernel is chosen when the process first multiplies, for the CPU it runs on: AVX-512
+// where the CPU has it, else AVX2 with FMA, else scalar std::fma; MIMIC_GEMM=avx512|avx2|scalar in
+// the environment picks another that the CPU supports. So a binary built for a generic x86-64
+// baseline (-DMIMIC_PORTABLE=ON) still multiplies with AVX-512 where it finds it.
+//
 // Determinism: every C(i, j) is one fused multiply-add chain over p = 0, 1, ..., k-1 starting from
-// +0, whatever the blocking, the tile it falls in, the thread that computes it or the instruction
-// set; the portable build gives the same bits as the AVX-512 one (std::fma is exact).
+// +0, whatever the blocking, the tile it falls in, the thread that computes it or the kernel; every
+// path gives the same bits (std::fma is exact).
 //
 // Results arrive tile by tile: epi(i0, mi, j0, nj, tile, ld) receives C(i0 + i, j0 + j) at
 // tile[j * ld + i] for i < mi, j < nj, so the caller adds bias or activation while the tile is in
@@ -19,8 +24,27 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
 
 namespace mimic::net::gemm {
+
+// The tile kernels, by instruction set.
+enum class Path { kScalar, kAvx2, kAvx512 };
+inline constexpr Path kPaths[] = {Path::kScalar, Path::kAvx2, Path::kAvx512};
+std::string_view PathName(Path path);  // "scalar", "avx2", "avx512"
+std::optional<Path> ParsePath(std::string_view name);
+// Compiled into this binary and usable on the running CPU.
+bool PathSupported(Path path);
+// The best supported path (what runs unless MIMIC_GEMM or SetPath says otherwise).
+Path BestPath();
+// The path ComputeTile uses now (chosen at the first call if nothing chose it before).
+Path ActivePath();
+// For tests and benchmarks. REQUIRES: PathSupported(path); no multiplication running meanwhile.
+void SetPath(Path path);
+// For logs: gemm=avx512, and why MIMIC_GEMM was not followed if it was set and not followed.
+std::string DescribePath();
 
 struct Operands {
   int m = 0;  // rows of C (vectorised)
@@ -38,9 +62,12 @@ inline constexpr int kMaxTileRows = 48;
 inline constexpr int kMaxTileCols = 24;
 
 // The tile kernel: C(i0 + i, j0 + j) of `ops` to dst[j * ldd + i] for i < mi, j < nj (nothing
-// else written). REQUIRES: 1 <= mi <= 48, 1 <= nj <= 24 / ceil(mi / 16).
+// else written), on the active path. REQUIRES: 1 <= mi <= 48, 1 <= nj <= 24 / ceil(mi / 16).
 void ComputeTile(const Operands& ops, int i0, int mi, int j0, int nj, float* dst, ptrdiff_t ldd);
-// The same with scalar std::fma, for the portable build and for tests.
+// The same on a given path. REQUIRES: PathSupported(path).
+void ComputeTileOn(Path path, const Operands& ops, int i0, int mi, int j0, int nj, float* dst,
+                   ptrdiff_t ldd);
+// The same with scalar std::fma: the path of CPUs without AVX2, and the tests' reference.
 void ComputeTileScalar(const Operands& ops, int i0, int mi, int j0, int nj, float* dst,
                        ptrdiff_t ldd);
 
