@@ -341,7 +341,13 @@ Status Training::Run(const std::atomic<bool>& stop) {
     const int64_t steps = dagger_.on()
                               ? kStepsPerCall
                               : std::min(kStepsPerCall, options_.snapshot_every - since_snapshot);
+    if (rate_since_ == std::chrono::steady_clock::time_point{}) {
+      rate_since_ = std::chrono::steady_clock::now();
+      rate_samples_from_ = trainer_->samples_seen();
+    }
+    const auto step_start = std::chrono::steady_clock::now();
     Result<net::StepReport> r = trainer_->TrainSteps(std::max<int64_t>(steps, 1));
+    rate_train_time_ += std::chrono::steady_clock::now() - step_start;
     if (!r.ok()) {
       if (r.status().code() != Status::Code::kFailedPrecondition) return r.status();
       // No training samples yet (everything so far is held out): wait for more.
@@ -369,12 +375,23 @@ Status Training::Run(const std::atomic<bool>& stop) {
       const net::EpochReport& e = r->epoch;
       last_epoch_ = e;
       MIMIC_RETURN_IF_ERROR(AppendEpochLine(e));
+      // The rate the trainer reached here, to hold against mimic-net-bench's on as many threads
+      // (docs/BENCHMARKS.md); train_share is how much of the wall time went to training.
+      const auto now = std::chrono::steady_clock::now();
+      const double train_s = std::chrono::duration<double>(rate_train_time_).count();
+      const double wall_s = std::chrono::duration<double>(now - rate_since_).count();
+      const double rate =
+          train_s > 0 ? static_cast<double>(e.samples_seen - rate_samples_from_) / train_s : 0.0;
       spdlog::info(
           "event=epoch epoch={} samples_seen={} dataset={} train_softmax={:.5f} "
           "train_euclidean={:.5f} heldout_softmax={:.5f} heldout_euclidean={:.5f} "
-          "heldout_accuracy={:.4f}",
+          "heldout_accuracy={:.4f} train_samples_per_s={:.0f} threads={} train_share={:.2f}",
           e.epoch, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
-          e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy);
+          e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy, rate,
+          options_.threads, wall_s > 0 ? train_s / wall_s : 0.0);
+      rate_train_time_ = {};
+      rate_since_ = now;
+      rate_samples_from_ = e.samples_seen;
     }
     if (round_done) {
       const uint32_t next = dagger_.RoundOf(trainer_->epochs_done());
