@@ -13,7 +13,7 @@
 #include <time.h>
 
 #include <Eigen/Core>
-#if defined(__AVX512F__)
+#if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 #include <algorithm>
@@ -278,10 +278,51 @@ double TeamRate(Team& team, double flops_per_member, double seconds, Fn&& fn) {
 }
 
 // The machine's peak rates on `threads` threads, measured in the same run as the training figure.
+#if defined(__x86_64__)
+// 12 independent FMA chains on registers, `iters` times: the FMA ceiling of one core at a vector
+// width. Each is compiled for its own extensions, so a portable build measures both.
+__attribute__((target("avx512f"))) float FmaChains512(int iters) {
+  __m512 acc[12];
+  for (int i = 0; i < 12; ++i) acc[i] = _mm512_set1_ps(1.0f + 1e-7f * i);
+  const __m512 x = _mm512_set1_ps(0.9999999f), y = _mm512_set1_ps(1e-7f);
+  for (int it = 0; it < iters; ++it) {
+#pragma GCC unroll 12
+    for (int i = 0; i < 12; ++i) acc[i] = _mm512_fmadd_ps(acc[i], x, y);
+  }
+  // Keep the chains live (GCC 12 warns falsely on _mm512_reduce_add_ps).
+  alignas(64) float lanes[16];
+  float s = 0.0f;
+  for (int i = 0; i < 12; ++i) {
+    _mm512_store_ps(lanes, acc[i]);
+    s += lanes[i];
+  }
+  return s;
+}
+
+__attribute__((target("avx2,fma"))) float FmaChains256(int iters) {
+  __m256 acc[12];
+  for (int i = 0; i < 12; ++i) acc[i] = _mm256_set1_ps(1.0f + 1e-7f * i);
+  const __m256 x = _mm256_set1_ps(0.9999999f), y = _mm256_set1_ps(1e-7f);
+  for (int it = 0; it < iters; ++it) {
+#pragma GCC unroll 12
+    for (int i = 0; i < 12; ++i) acc[i] = _mm256_fmadd_ps(acc[i], x, y);
+  }
+  alignas(32) float lanes[8];
+  float s = 0.0f;
+  for (int i = 0; i < 12; ++i) {
+    _mm256_store_ps(lanes, acc[i]);
+    s += lanes[i % 8];
+  }
+  return s;
+}
+#endif
+
 struct PeakRates {
   double kernel = 0.0;       // mimic's GEMM tiles (gemm.h), each thread its own L2-sized product
   double eigen = 0.0;        // Eigen's 2048 x 2048 GEMM, B's columns split among the threads
-  double fma_ceiling = 0.0;  // independent 16-lane FMAs on registers (0: not an AVX-512 build)
+  // Independent FMAs on registers at the active GEMM path's width: 16 lanes for avx512, 8 for
+  // avx2 (0: scalar, or not x86-64).
+  double fma_ceiling = 0.0;
   double gemm() const { return std::max(kernel, eigen); }
 };
 
@@ -318,28 +359,16 @@ PeakRates MeasurePeaks(int threads, double seconds) {
     };
     p.eigen = TeamRate(team, 2.0 * n * n * n / threads, seconds, gemm);
   }
-#if defined(__AVX512F__)
-  {
+#if defined(__x86_64__)
+  const gemm::Path path = gemm::ActivePath();
+  if (path != gemm::Path::kScalar) {
     constexpr int kIters = 1 << 20;
     std::vector<float> sink(static_cast<size_t>(threads));
     auto fma = [&](int member) {
-      __m512 acc[12];
-      for (int i = 0; i < 12; ++i) acc[i] = _mm512_set1_ps(1.0f + 1e-7f * i);
-      const __m512 x = _mm512_set1_ps(0.9999999f), y = _mm512_set1_ps(1e-7f);
-      for (int it = 0; it < kIters; ++it) {
-#pragma GCC unroll 12
-        for (int i = 0; i < 12; ++i) acc[i] = _mm512_fmadd_ps(acc[i], x, y);
-      }
-      // Keep the chains live (GCC 12 warns falsely on _mm512_reduce_add_ps).
-      alignas(64) float lanes[16];
-      float s = 0.0f;
-      for (int i = 0; i < 12; ++i) {
-        _mm512_store_ps(lanes, acc[i]);
-        s += lanes[i];
-      }
-      sink[member] = s;
+      sink[member] = path == gemm::Path::kAvx512 ? FmaChains512(kIters) : FmaChains256(kIters);
     };
-    p.fma_ceiling = TeamRate(team, 2.0 * 16 * 12 * kIters, seconds, fma);
+    const int lanes = path == gemm::Path::kAvx512 ? 16 : 8;
+    p.fma_ceiling = TeamRate(team, 2.0 * lanes * 12 * kIters, seconds, fma);
   }
 #endif
   return p;

@@ -21,8 +21,35 @@ AdaDelta::AdaDelta(const ParamLayout& layout, const AdaDeltaOptions& options)
       mean_square_grad_(layout.total_floats()),
       mean_square_delta_(layout.total_floats()) {}
 
+namespace {
+
+// The update, element by element: one division and one square root per parameter, no fused
+// multiply-add (-ffp-contract=off), so any vector width gives the same bits. Cloned for AVX-512
+// (chosen at load time, like the GEMM's kernels at first use) so a portable build, compiled for
+// AVX2, still updates 16 parameters an instruction where the CPU can. The network's fused
+// backward pass calls it on each gradient tile while the tile is in L1.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX512F__)
+__attribute__((target_clones("avx512f", "default")))
+#endif
+void UpdateElements(float decay, float eps, float lr, float* __restrict sg, float* __restrict sd,
+                    float* __restrict w, const float* __restrict g, size_t count) {
+  const float keep = 1.0f - decay;
+  for (size_t i = 0; i < count; ++i) {
+    const float gi = g[i];
+    const float eg = decay * sg[i] + keep * (gi * gi);
+    const float delta = std::sqrt((sd[i] + eps) / (eg + eps)) * gi;
+    sg[i] = eg;
+    sd[i] = decay * sd[i] + keep * (delta * delta);
+    w[i] -= lr * delta;
+  }
+}
+
+}  // namespace
+
 void AdaDelta::UpdateSpan(float* params, size_t offset, const float* grads, size_t count) {
-  UpdateSpanInline(params, offset, grads, count);
+  UpdateElements(options_.decay, options_.epsilon, options_.learning_rate,
+                 mean_square_grad_.data() + offset, mean_square_delta_.data() + offset,
+                 params + offset, grads, count);
 }
 
 void AdaDelta::Save(proto::OptimizerState* out) const {

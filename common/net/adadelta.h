@@ -46,26 +46,6 @@ class AdaDelta {
   // Updates params[offset, offset + count) from grads[0, count) (a gradient held elsewhere, e.g.
   // a chunk still in cache). Same thread-safety rule.
   void UpdateSpan(float* params, size_t offset, const float* grads, size_t count);
-  // The same, inline, for the network's fused backward pass (a gradient tile still in L1). Build
-  // with -fno-math-errno, or the sqrt will not vectorise.
-  void UpdateSpanInline(float* params, size_t offset, const float* grads, size_t count) {
-    const float decay = options_.decay;
-    const float keep = 1.0f - options_.decay;
-    const float eps = options_.epsilon;
-    const float lr = options_.learning_rate;
-    float* __restrict sg = mean_square_grad_.data() + offset;
-    float* __restrict sd = mean_square_delta_.data() + offset;
-    float* __restrict w = params + offset;
-    const float* __restrict g = grads;
-    for (size_t i = 0; i < count; ++i) {
-      const float gi = g[i];
-      const float eg = decay * sg[i] + keep * (gi * gi);
-      const float delta = std::sqrt((sd[i] + eps) / (eg + eps)) * gi;
-      sg[i] = eg;
-      sd[i] = decay * sd[i] + keep * (delta * delta);
-      w[i] -= lr * delta;
-    }
-  }
   void FinishStep() { ++steps_; }
 
   const float* mean_square_grad() const { return mean_square_grad_.data(); }

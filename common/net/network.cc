@@ -504,7 +504,7 @@ void BackwardAndUpdate(Network& network, Workspace& ws, int n, AdaDelta& optimiz
   assert(n >= 1 && n <= ws.capacity());
   float* params = network.parameters();
   BackwardFromOutputs(network, ws, n, worker, [&](size_t offset, const float* g, size_t count) {
-    optimizer.UpdateSpanInline(params, offset, g, count);
+    optimizer.UpdateSpan(params, offset, g, count);
   });
 }
 

@@ -2,7 +2,8 @@
 # The portable build (-DMIMIC_PORTABLE=ON: -march=x86-64-v3, AVX2 + FMA) of the network library
 # and its tests, beside the native one: the tests pass, the GEMM picks the running CPU's best path
 # at run time, and no AVX-512 instruction appears outside the AVX-512 tile kernels
-# (common/net/gemm_avx512.cc), so the binary also runs on a CPU without AVX-512.
+# (common/net/gemm_avx512.cc) and the AVX-512 clones of target_clones functions (AdaDelta's
+# update: the loader picks a clone for the CPU), so the binary also runs on a CPU without AVX-512.
 # Usage: tests/portable/check.sh BUILD_DIR   (configured and built here; x86-64 only)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -18,14 +19,15 @@ bin="$dir/tests/net/net_test"
 evex='zmm|%k[0-7]|[xy]mm(1[6-9]|2[0-9]|3[01])|\{1to[0-9]+\}|vpternlog|vperm[it]2|kmov'
 leaks=$(objdump -d --no-show-raw-insn "$bin" |
   awk -v re="$evex" '/^[0-9a-f]+ <.*>:$/ { fn = $2 } $0 ~ re { print fn }' | sort -u | c++filt |
-  grep -v 'mimic::net::gemm::internal::(anonymous namespace)::Kernel<' || true)
+  grep -v -e 'mimic::net::gemm::internal::(anonymous namespace)::Kernel<' \
+    -e '\[clone \.avx512f\]>:$' || true)
 kernels=$(objdump -d --no-show-raw-insn "$bin" |
   awk -v re="$evex" '/^[0-9a-f]+ <.*>:$/ { fn = $2 } $0 ~ re { print fn }' | sort -u | wc -l)
 if [[ -n "$leaks" ]]; then
-  echo "portable: AVX-512 instructions outside the AVX-512 GEMM kernels:" >&2
+  echo "portable: AVX-512 instructions outside the AVX-512 GEMM kernels and clones:" >&2
   echo "$leaks" >&2
   exit 1
 fi
 # The check would pass vacuously if the AVX-512 kernels were not in the binary at all.
-(( kernels >= 80 )) || { echo "portable: only $kernels AVX-512 kernels found, expected 88" >&2; exit 1; }
-echo "portable: net_test passed; $kernels AVX-512 kernel functions, none elsewhere"
+(( kernels >= 80 )) || { echo "portable: only $kernels functions with AVX-512 found, expected 89" >&2; exit 1; }
+echo "portable: net_test passed; $kernels functions with AVX-512 (GEMM kernels and clones), none elsewhere"
