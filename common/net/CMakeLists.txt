@@ -5,9 +5,11 @@ add_library(mimic_net
   single_state.cc snapshot.cc spec.cc team.cc tensor_io.cc trainer.cc)
 target_link_libraries(mimic_net PUBLIC mimic_core mimic_world mimic_proto mimic_storage
                       Threads::Threads)
-# -fno-math-errno lets the optimizer's sqrt vectorise; it changes no result. -O3 fully unrolls the
-# GEMM tile kernels and the single-state kernels so their accumulators stay in registers.
-target_compile_options(mimic_net PRIVATE -fno-math-errno)
+# -fno-math-errno lets the optimizer's sqrt vectorise, -fno-trapping-math its selects (the leaky
+# gradient's, without AVX-512's masks: on x86-64-v3 they became branches); neither changes a
+# result. -O3 fully unrolls the GEMM tile kernels and the single-state kernels so their
+# accumulators stay in registers.
+target_compile_options(mimic_net PRIVATE -fno-math-errno -fno-trapping-math)
 set_source_files_properties(gemm.cc bf16_layer.cc single_state.cc PROPERTIES COMPILE_OPTIONS -O3)
 # On x86-64 the GEMM's AVX2 and AVX-512 kernels are built whatever -march says, each file for its
 # own extensions only, and gemm.cc picks one for the CPU it runs on (gemm.h).
