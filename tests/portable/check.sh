@@ -15,8 +15,8 @@ cmake --build "$dir" -j "$(nproc)" --target net_test >/dev/null
 bin="$dir/tests/net/net_test"
 "$bin" --gtest_brief=1
 # Functions with an AVX-512 instruction: zmm or mask registers, the upper 16 xmm/ymm registers,
-# embedded broadcasts, or EVEX-only mnemonics.
-evex='zmm|%k[0-7]|[xy]mm(1[6-9]|2[0-9]|3[01])|\{1to[0-9]+\}|vpternlog|vperm[it]2|kmov'
+# embedded broadcasts, or EVEX-only mnemonics (kmov as a whole word: vmaskmovpd is AVX).
+evex='zmm|%k[0-7]|[xy]mm(1[6-9]|2[0-9]|3[01])|\{1to[0-9]+\}|vpternlog|vperm[it]2|[[:space:]]kmov[bwdq]'
 leaks=$(objdump -d --no-show-raw-insn "$bin" |
   awk -v re="$evex" '/^[0-9a-f]+ <.*>:$/ { fn = $2 } $0 ~ re { print fn }' | sort -u | c++filt |
   grep -v -e 'mimic::net::gemm::internal::(anonymous namespace)::Kernel<' \
