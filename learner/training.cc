@@ -291,6 +291,12 @@ Status Training::Run(const std::atomic<bool>& stop) {
   };
   std::optional<Clock::time_point> final_at;
   int64_t logged_round_wait = -1;  // the round whose wait was logged
+  // The training rate since the last epoch line: time inside the trainer's steps (its held-out
+  // evaluation included), against all the time since the first step or that line, and the
+  // samples trained meanwhile.
+  Clock::duration rate_train_time{};
+  std::optional<Clock::time_point> rate_since;
+  uint64_t rate_samples_from = 0;
   while (!stop.load()) {
     MIMIC_RETURN_IF_ERROR(GreetSubscribers());
     if (!started) {
@@ -341,13 +347,13 @@ Status Training::Run(const std::atomic<bool>& stop) {
     const int64_t steps = dagger_.on()
                               ? kStepsPerCall
                               : std::min(kStepsPerCall, options_.snapshot_every - since_snapshot);
-    if (rate_since_ == std::chrono::steady_clock::time_point{}) {
-      rate_since_ = std::chrono::steady_clock::now();
-      rate_samples_from_ = trainer_->samples_seen();
+    const auto step_start = Clock::now();
+    if (!rate_since) {
+      rate_since = step_start;
+      rate_samples_from = trainer_->samples_seen();
     }
-    const auto step_start = std::chrono::steady_clock::now();
     Result<net::StepReport> r = trainer_->TrainSteps(std::max<int64_t>(steps, 1));
-    rate_train_time_ += std::chrono::steady_clock::now() - step_start;
+    rate_train_time += Clock::now() - step_start;
     if (!r.ok()) {
       if (r.status().code() != Status::Code::kFailedPrecondition) return r.status();
       // No training samples yet (everything so far is held out): wait for more.
@@ -377,11 +383,11 @@ Status Training::Run(const std::atomic<bool>& stop) {
       MIMIC_RETURN_IF_ERROR(AppendEpochLine(e));
       // The rate the trainer reached here, to hold against mimic-net-bench's on as many threads
       // (docs/BENCHMARKS.md); train_share is how much of the wall time went to training.
-      const auto now = std::chrono::steady_clock::now();
-      const double train_s = std::chrono::duration<double>(rate_train_time_).count();
-      const double wall_s = std::chrono::duration<double>(now - rate_since_).count();
+      const auto now = Clock::now();
+      const double train_s = std::chrono::duration<double>(rate_train_time).count();
+      const double wall_s = std::chrono::duration<double>(now - *rate_since).count();
       const double rate =
-          train_s > 0 ? static_cast<double>(e.samples_seen - rate_samples_from_) / train_s : 0.0;
+          train_s > 0 ? static_cast<double>(e.samples_seen - rate_samples_from) / train_s : 0.0;
       spdlog::info(
           "event=epoch epoch={} samples_seen={} dataset={} train_softmax={:.5f} "
           "train_euclidean={:.5f} heldout_softmax={:.5f} heldout_euclidean={:.5f} "
@@ -389,9 +395,9 @@ Status Training::Run(const std::atomic<bool>& stop) {
           e.epoch, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
           e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy, rate,
           options_.threads, wall_s > 0 ? train_s / wall_s : 0.0);
-      rate_train_time_ = {};
-      rate_since_ = now;
-      rate_samples_from_ = e.samples_seen;
+      rate_train_time = {};
+      rate_since = now;
+      rate_samples_from = e.samples_seen;
     }
     if (round_done) {
       const uint32_t next = dagger_.RoundOf(trainer_->epochs_done());

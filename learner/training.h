@@ -110,11 +110,6 @@ class Training {
   std::atomic<uint32_t> dagger_round_{0};
   std::atomic<bool> done_{false};
   std::string scratch_;
-  // The training rate since the last epoch line: time inside the trainer's steps (its held-out
-  // evaluation included), against all the time since, and the samples trained meanwhile.
-  std::chrono::steady_clock::duration rate_train_time_{};
-  std::chrono::steady_clock::time_point rate_since_{};
-  uint64_t rate_samples_from_ = 0;
 };
 
 }  // namespace mimic::learner

@@ -277,10 +277,9 @@ double TeamRate(Team& team, double flops_per_member, double seconds, Fn&& fn) {
   return best;
 }
 
-// The machine's peak rates on `threads` threads, measured in the same run as the training figure.
 #if defined(__x86_64__)
 // 12 independent FMA chains on registers, `iters` times: the FMA ceiling of one core at a vector
-// width. Each is compiled for its own extensions, so a portable build measures both.
+// width. Each is compiled for its own extensions, so a portable build can run either.
 __attribute__((target("avx512f"))) float FmaChains512(int iters) {
   __m512 acc[12];
   for (int i = 0; i < 12; ++i) acc[i] = _mm512_set1_ps(1.0f + 1e-7f * i);
@@ -317,6 +316,7 @@ __attribute__((target("avx2,fma"))) float FmaChains256(int iters) {
 }
 #endif
 
+// The machine's peak rates on `threads` threads, measured in the same run as the training figure.
 struct PeakRates {
   double kernel = 0.0;       // mimic's GEMM tiles (gemm.h), each thread its own L2-sized product
   double eigen = 0.0;        // Eigen's 2048 x 2048 GEMM, B's columns split among the threads

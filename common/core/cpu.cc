@@ -11,6 +11,8 @@
 #include <cpuid.h>
 #endif
 
+#include "common/core/logging.h"
+
 namespace mimic {
 namespace {
 
@@ -126,8 +128,10 @@ const CpuInfo& ThisCpu() {
 }
 
 std::string DescribeCpu(const CpuInfo& cpu) {
-  return "cpu=\"" + cpu.model + "\" cpu_brand=\"" + cpu.brand + "\" cpu_flags=\"" + cpu.Flags() +
-         "\" logical_cpus=" + std::to_string(cpu.logical_cpus) +
+  // The names come from /proc and CPUID, so they go through LogValue like any read string.
+  return "cpu=" + LogValue(cpu.model) + " cpu_brand=" + LogValue(cpu.brand) +
+         " cpu_flags=" + LogValue(cpu.Flags()) +
+         " logical_cpus=" + std::to_string(cpu.logical_cpus) +
          " l1d_kb=" + std::to_string(cpu.l1d_bytes / 1024) +
          " l2_kb=" + std::to_string(cpu.l2_bytes / 1024) +
          " l3_kb=" + std::to_string(cpu.l3_bytes / 1024);

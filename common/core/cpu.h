@@ -37,8 +37,9 @@ struct CpuInfo {
 
 const CpuInfo& ThisCpu();
 
-// The same facts as one log-ready string of key=value pairs:
-// cpu="AMD EPYC 9B45" cpu_flags="avx2 fma ..." logical_cpus=2 l1d_kb=48 l2_kb=1024 l3_kb=32768
+// The same facts as one log-ready string of key=value pairs, each value through LogValue:
+// cpu="AMD EPYC 9B45" cpu_brand=".." cpu_flags="avx2 fma ..." logical_cpus=2 l1d_kb=48 l2_kb=1024
+// l3_kb=32768
 std::string DescribeCpu(const CpuInfo& cpu);
 
 }  // namespace mimic

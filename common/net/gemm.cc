@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "common/core/cpu.h"
+#include "common/core/logging.h"
 #include "common/net/gemm_kernels.h"
 
 namespace mimic::net::gemm {
@@ -143,7 +144,8 @@ void SetPath(Path path) {
 std::string DescribePath() {
   const Path active = ActivePath();
   std::string s = "gemm=" + std::string(PathName(active));
-  if (!EnvNote().empty()) s += " gemm_note=\"" + EnvNote() + ", using the best\"";
+  // The note quotes the environment's value, so it goes through LogValue.
+  if (!EnvNote().empty()) s += " gemm_note=" + LogValue(EnvNote() + ", using the best");
   return s;
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <thread>
 
+#include "common/core/logging.h"
+
 namespace mimic {
 namespace {
 
@@ -68,11 +70,17 @@ TEST(CpuTest, CoresCachesAndTheLogLine) {
   EXPECT_EQ(cpu.logical_cpus, static_cast<int>(std::thread::hardware_concurrency()));
   EXPECT_GE(cpu.l2_bytes, 0);
   const std::string line = DescribeCpu(cpu);
-  EXPECT_EQ(line.rfind("cpu=\"" + cpu.model + "\" cpu_brand=\"" + cpu.brand + "\" cpu_flags=\"" +
-                           cpu.Flags() + "\"",
+  EXPECT_EQ(line.rfind("cpu=" + LogValue(cpu.model) + " cpu_brand=" + LogValue(cpu.brand) +
+                           " cpu_flags=" + LogValue(cpu.Flags()) + " ",
                        0),
             0)
       << line;
+  // A name with a quote or a newline stays one token of one line.
+  CpuInfo odd;
+  odd.model = "Evil\" cpu_flags=\"avx512f\nlevel=error";
+  const std::string odd_line = DescribeCpu(odd);
+  EXPECT_EQ(odd_line.find('\n'), std::string::npos) << odd_line;
+  EXPECT_EQ(odd_line.rfind("cpu=" + LogValue(odd.model) + " ", 0), 0) << odd_line;
   EXPECT_NE(line.find(" l2_kb=" + std::to_string(cpu.l2_bytes / 1024)), std::string::npos);
   CpuInfo none;
   EXPECT_EQ(none.Flags(), "none");

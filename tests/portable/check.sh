@@ -17,12 +17,12 @@ bin="$dir/tests/net/net_test"
 # Functions with an AVX-512 instruction: zmm or mask registers, the upper 16 xmm/ymm registers,
 # embedded broadcasts, or EVEX-only mnemonics (kmov as a whole word: vmaskmovpd is AVX).
 evex='zmm|%k[0-7]|[xy]mm(1[6-9]|2[0-9]|3[01])|\{1to[0-9]+\}|vpternlog|vperm[it]2|[[:space:]]kmov[bwdq]'
-leaks=$(objdump -d --no-show-raw-insn "$bin" |
-  awk -v re="$evex" '/^[0-9a-f]+ <.*>:$/ { fn = $2 } $0 ~ re { print fn }' | sort -u | c++filt |
-  grep -v -e 'mimic::net::gemm::internal::(anonymous namespace)::Kernel<' \
-    -e '\[clone \.avx512f\]>:$' || true)
-kernels=$(objdump -d --no-show-raw-insn "$bin" |
-  awk -v re="$evex" '/^[0-9a-f]+ <.*>:$/ { fn = $2 } $0 ~ re { print fn }' | sort -u | wc -l)
+# One disassembly: the demangled names of the functions holding such an instruction.
+with_avx512=$(objdump -d --no-show-raw-insn "$bin" |
+  awk -v re="$evex" '/^[0-9a-f]+ <.*>:$/ { fn = $2 } $0 ~ re { print fn }' | sort -u | c++filt)
+leaks=$(grep -v -e 'mimic::net::gemm::internal::(anonymous namespace)::Kernel<' \
+  -e '\[clone \.avx512f\]>:$' <<<"$with_avx512" || true)
+kernels=$(grep -c . <<<"$with_avx512" || true)
 if [[ -n "$leaks" ]]; then
   echo "portable: AVX-512 instructions outside the AVX-512 GEMM kernels and clones:" >&2
   echo "$leaks" >&2
