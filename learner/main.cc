@@ -70,6 +70,10 @@ void AddFlags(CLI::App& app, Flags* f) {
                  "choose the kick direction among this many bins, plus a residual (0: regress "
                  "it, the paper's)")
       ->capture_default_str();
+  app.add_option("--kick-power-bins", o.kick_power_bins,
+                 "choose the kick power among this many bins of [0, 100], plus a residual (0: "
+                 "regress it, the paper's; unified or kick-tower network)")
+      ->capture_default_str();
   app.add_option("--batch", o.batch, "minibatch")->capture_default_str();
   app.add_option("--threads", o.threads, "training threads")->capture_default_str();
   app.add_option("--holdout", o.holdout, "held-out fraction")->capture_default_str();

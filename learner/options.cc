@@ -26,6 +26,7 @@ net::NetworkSpec LearnerOptions::Network() const {
   spec.num_teammates = f.num_teammates;
   spec.num_opponents = f.num_opponents;
   spec.kick_direction_bins = kick_direction_bins;
+  spec.kick_power_bins = kick_power_bins;
   return spec;
 }
 
@@ -94,6 +95,14 @@ Status LearnerOptions::Validate() const {
   if (!net::ValidKickDirectionBins(kick_direction_bins)) {
     return Status::InvalidArgument("--kick-direction-bins must be 0 (regressed) or in [2, " +
                                    std::to_string(net::kMaxKickDirectionBins) + "]");
+  }
+  if (!net::ValidKickPowerBins(kick_power_bins)) {
+    return Status::InvalidArgument("--kick-power-bins must be 0 (regressed) or in [2, " +
+                                   std::to_string(net::kMaxKickPowerBins) + "]");
+  }
+  if (kick_power_bins > 0 && network == net::NetworkKind::kSeparated) {
+    return Status::InvalidArgument(
+        "--kick-power-bins needs --network unified or kick-tower, not separated");
   }
   if (Status st = Features().Validate(); !st.ok()) return st;
   if (Status st = net::ValidateSpec(Network()); !st.ok()) {

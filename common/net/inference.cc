@@ -51,6 +51,9 @@ Decision InferenceNet::Decide(const float* outputs, const OutputLayout& layout) 
   if (layout.kick_direction_bins > 0) {
     d.params[world::kKickDirection] = static_cast<float>(DecodeKickDirection(outputs, layout));
   }
+  if (layout.kick_power_bins > 0) {
+    d.params[world::kKickPower] = static_cast<float>(DecodeKickPower(outputs, layout));
+  }
   return d;
 }
 

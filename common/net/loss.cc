@@ -90,16 +90,43 @@ int KickDirectionBin(double direction, const OutputLayout& layout, double* resid
   return b;
 }
 
-double DecodeKickDirection(const float* outputs, const OutputLayout& layout) {
-  const int bins = layout.kick_direction_bins;
-  const float* logits = outputs + layout.bin_logits();
+namespace {
+
+// Where binned outputs point, in bin widths from the range's start: the bin with the largest logit
+// (the lowest on ties and NaN) plus 0.5 plus its residual, clamped to the bin (NaN: its centre).
+double BinPlace(const float* logits, const float* residuals, int bins) {
   int best = 0;
   for (int b = 1; b < bins; ++b) {
     if (logits[b] > logits[best]) best = b;
   }
-  const float r = outputs[layout.bin_residuals() + best];
+  const float r = residuals[best];
   const double residual = std::isnan(r) ? 0.0 : std::clamp(double{r}, -0.5, 0.5);
-  return WrapDegrees(-180.0 + (best + 0.5 + residual) * layout.bin_width());
+  return best + 0.5 + residual;
+}
+
+}  // namespace
+
+int KickPowerBin(double power, const OutputLayout& layout, double* residual) {
+  const int bins = layout.kick_power_bins;
+  // NaN would make floor undefined behaviour in the cast: it goes to bin 0.
+  const double clamped = std::isnan(power) ? 0.0 : std::clamp(power, 0.0, kKickPowerRange);
+  const double place = clamped / layout.power_bin_width();  // in [0, bins]
+  const int b = std::clamp(static_cast<int>(std::floor(place)), 0, bins - 1);
+  *residual = std::clamp(place - (b + 0.5), -0.5, 0.5);  // full power: the last bin's top, 0.5
+  return b;
+}
+
+double DecodeKickPower(const float* outputs, const OutputLayout& layout) {
+  return BinPlace(outputs + layout.power_bin_logits(), outputs + layout.power_bin_residuals(),
+                  layout.kick_power_bins) *
+         layout.power_bin_width();
+}
+
+double DecodeKickDirection(const float* outputs, const OutputLayout& layout) {
+  return WrapDegrees(-180.0 + BinPlace(outputs + layout.bin_logits(),
+                                       outputs + layout.bin_residuals(),
+                                       layout.kick_direction_bins) *
+                                  layout.bin_width());
 }
 
 namespace {
@@ -131,9 +158,11 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
   const double param_scale = (1.0 - beta) * inv_n;
   double softmax_sum = 0.0;
   double bins_sum = 0.0;
+  double power_bins_sum = 0.0;
   double euclidean_sum = 0.0;
   double weighted_sum = 0.0;
   const int bins = layout.kick_direction_bins;
+  const int power_bins = layout.kick_power_bins;
   const size_t stride = static_cast<size_t>(layout.size());
   for (int j = 0; j < n; ++j) {
     const float* out = outputs + static_cast<size_t>(j) * stride;
@@ -143,16 +172,19 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
     assert(a >= 0 && a < kNumActions);
 
     SoftmaxCrossEntropy(out, kNumActions, a, action_scale, &softmax_sum, d);
-    if (d != nullptr && bins > 0) {
+    if (d != nullptr && layout.binned()) {
       std::fill(d + layout.bin_logits(), d + layout.size(), 0.0f);
     }
 
     double err[kNumParams] = {};
     double squared = 0.0;
     double weighted = 0.0;
-    // With bins, the kick direction's error is that of its label's bin (see loss.h).
-    const bool binned_kick = bins > 0 && a == OwnerOfParam(world::kKickDirection);
+    // With bins, the kick direction's (and power's) error is that of its label's bin (loss.h).
+    const bool is_kick = a == OwnerOfParam(world::kKickDirection);
+    const bool binned_kick = bins > 0 && is_kick;
+    const bool binned_power = power_bins > 0 && is_kick;
     int label_bin = 0;
+    int power_label_bin = 0;
     if (binned_kick) {
       double residual = 0.0;
       label_bin = KickDirectionBin(target[world::kKickDirection], layout, &residual);
@@ -161,9 +193,19 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
       SoftmaxCrossEntropy(out + layout.bin_logits(), bins, label_bin, action_scale, &bins_sum,
                           d != nullptr ? d + layout.bin_logits() : nullptr);
     }
+    if (binned_power) {
+      double residual = 0.0;
+      power_label_bin = KickPowerBin(target[world::kKickPower], layout, &residual);
+      const double r_hat = out[layout.power_bin_residuals() + power_label_bin];
+      err[world::kKickPower] = layout.power_bin_width() * (r_hat - residual);
+      SoftmaxCrossEntropy(out + layout.power_bin_logits(), power_bins, power_label_bin,
+                          action_scale, &power_bins_sum,
+                          d != nullptr ? d + layout.power_bin_logits() : nullptr);
+    }
     for (int s = 0; s < kNumParams; ++s) {
       if (OwnerOfParam(s) != a) continue;
-      if (!(binned_kick && s == world::kKickDirection)) {
+      if (!(binned_kick && s == world::kKickDirection) &&
+          !(binned_power && s == world::kKickPower)) {
         err[s] = ParamError(out[kNumActions + s], target[s], s, options);
       }
       squared += err[s] * err[s];
@@ -187,6 +229,12 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
             static_cast<float>(param_scale * options.param_weight[world::kKickDirection] *
                                err[world::kKickDirection] * layout.bin_width());
       }
+      if (binned_power) {
+        d[kNumActions + world::kKickPower] = 0.0f;
+        d[layout.power_bin_residuals() + power_label_bin] =
+            static_cast<float>(param_scale * options.param_weight[world::kKickPower] *
+                               err[world::kKickPower] * layout.power_bin_width());
+      }
     }
     if (sums != nullptr) {
       ++sums->action_count[a];
@@ -194,9 +242,12 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
         ++sums->action_correct[a];
         for (int s = 0; s < kNumParams; ++s) {
           if (OwnerOfParam(s) != a) continue;
-          const double deviation = binned_kick && s == world::kKickDirection
-                                       ? WrapDegrees(DecodeKickDirection(out, layout) - target[s])
-                                       : err[s];
+          double deviation = err[s];
+          if (binned_kick && s == world::kKickDirection) {
+            deviation = WrapDegrees(DecodeKickDirection(out, layout) - target[s]);
+          } else if (binned_power && s == world::kKickPower) {
+            deviation = DecodeKickPower(out, layout) - target[s];
+          }
           sums->param_abs_error[s] += std::fabs(deviation);
         }
       }
@@ -211,7 +262,9 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
   loss.softmax = softmax_sum * inv_n;
   loss.euclidean = euclidean_sum * inv_n;
   loss.kick_bins = bins_sum * inv_n;
-  loss.total = beta * (loss.softmax + loss.kick_bins) + (1.0 - beta) * (weighted_sum * inv_n);
+  loss.kick_power_bins = power_bins_sum * inv_n;
+  loss.total = beta * (loss.softmax + loss.kick_bins + loss.kick_power_bins) +
+               (1.0 - beta) * (weighted_sum * inv_n);
   return loss;
 }
 

@@ -16,6 +16,11 @@
 //   L   = beta (L_A + L_B) + (1 - beta) L_P
 // Output 9 (the regressed kick direction) then gets zero gradient; the metrics' kick-direction
 // deviation is that of the decoded direction (InferenceNet::Decide), on the circle.
+//
+// Binned kick powers (P bins of V = 100/P) work alike: the label p_4, clamped to [0, 100], falls
+// in bin c* (100 in the last), r* = p_4 / V - (c* + 0.5); L_C is the bins' cross-entropy over the
+// kicks, e_4 = V (r_hat_{n,c*} - r*_n) enters L_P as slot 4, output 8 gets zero gradient, and
+//   L   = beta (L_A + L_B + L_C) + (1 - beta) L_P
 #pragma once
 
 #include <array>
@@ -104,13 +109,20 @@ struct Metrics {
 struct BatchLoss {
   double softmax = 0.0;    // L_A of the batch
   double euclidean = 0.0;  // L_P of the batch
-  double kick_bins = 0.0;  // L_B of the batch (0 without bins)
-  double total = 0.0;      // beta (L_A + L_B) + (1 - beta) L_P, L_P with the slot weights
+  double kick_bins = 0.0;  // L_B of the batch (0 without direction bins)
+  double kick_power_bins = 0.0;  // L_C of the batch (0 without power bins)
+  double total = 0.0;  // beta (L_A + L_B + L_C) + (1 - beta) L_P, L_P with the slot weights
 };
 
 // The bin a direction (degrees, any finite value) falls in, and its place in the bin in bin
 // widths, in [-0.5, 0.5). REQUIRES: layout.kick_direction_bins > 0.
 int KickDirectionBin(double direction, const OutputLayout& layout, double* residual);
+// The power bin a kick power falls in (clamped to [0, 100], NaN as 0; 100 in the last bin) and
+// its place in the bin, in [-0.5, 0.5]. REQUIRES: layout.kick_power_bins > 0.
+int KickPowerBin(double power, const OutputLayout& layout, double* residual);
+// The kick power binned outputs decode to (in [0, 100]): the bin with the largest logit (the
+// lowest on ties and NaN) and its residual, clamped to the bin (NaN: its centre).
+double DecodeKickPower(const float* outputs, const OutputLayout& layout);
 // The kick direction binned outputs decode to (degrees in [-180, 180)): the bin with the largest
 // logit (the lowest on ties and NaN) and its residual, clamped to the bin (NaN: its centre).
 double DecodeKickDirection(const float* outputs, const OutputLayout& layout);

@@ -87,6 +87,17 @@ Status ValidateSpec(const NetworkSpec& spec) {
         "kick direction bins " + std::to_string(spec.kick_direction_bins) +
         " must be 0 (regressed) or in [2, " + std::to_string(kMaxKickDirectionBins) + "]");
   }
+  if (!ValidKickPowerBins(spec.kick_power_bins)) {
+    return Status::InvalidArgument("kick power bins " + std::to_string(spec.kick_power_bins) +
+                                   " must be 0 (regressed) or in [2, " +
+                                   std::to_string(kMaxKickPowerBins) + "]");
+  }
+  // The separated network's kick power tower lands at output 8, so bins after output 9 would not
+  // be its stacked heads' neighbours.
+  if (spec.kick_power_bins > 0 && spec.kind == NetworkKind::kSeparated) {
+    return Status::InvalidArgument(
+        "kick power bins need the unified or kick-tower network, not separated");
+  }
   if (!std::isfinite(spec.leaky_slope) || spec.leaky_slope < 0.0f || spec.leaky_slope > 1.0f) {
     return Status::InvalidArgument("leaky slope must be in [0, 1]");
   }
@@ -145,6 +156,12 @@ Result<NetworkSpec> SpecFromArchitecture(const proto::Architecture& arch) {
                                    std::to_string(kMaxKickDirectionBins));
   }
   spec.kick_direction_bins = static_cast<int>(arch.kick_direction_bins());
+  if (arch.kick_power_bins() > static_cast<uint32_t>(kMaxKickPowerBins)) {
+    return Status::InvalidArgument("architecture: " + std::to_string(arch.kick_power_bins()) +
+                                   " kick power bins, at most " +
+                                   std::to_string(kMaxKickPowerBins));
+  }
+  spec.kick_power_bins = static_cast<int>(arch.kick_power_bins());
   Status st = ValidateSpec(spec);
   if (!st.ok()) return Status::InvalidArgument("architecture: " + st.message());
   return spec;
@@ -160,6 +177,7 @@ void SpecToArchitecture(const NetworkSpec& spec, proto::Architecture* arch) {
   arch->set_num_teammates(static_cast<uint32_t>(spec.num_teammates));
   arch->set_num_opponents(static_cast<uint32_t>(spec.num_opponents));
   arch->set_kick_direction_bins(static_cast<uint32_t>(spec.kick_direction_bins));
+  arch->set_kick_power_bins(static_cast<uint32_t>(spec.kick_power_bins));
 }
 
 namespace {
@@ -184,6 +202,13 @@ void AddKickBins(const NetworkSpec& spec, std::string head_name, MlpSpec* t) {
   t->head_names.push_back(std::move(head_name));
 }
 
+// The power bins follow the direction bins on the same tower (or trunk).
+void AddKickPowerBins(const NetworkSpec& spec, std::string head_name, MlpSpec* t) {
+  if (spec.kick_power_bins == 0) return;
+  t->head_sizes.push_back(2 * spec.kick_power_bins);
+  t->head_names.push_back(std::move(head_name));
+}
+
 }  // namespace
 
 std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
@@ -195,6 +220,7 @@ std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
       trunk.head_sizes = {kNumActions, kNumParams};
       trunk.head_names = {"action", "param"};
       AddKickBins(spec, "kick_bins", &trunk);
+      AddKickPowerBins(spec, "kick_power_bins", &trunk);
       towers.push_back(std::move(trunk));
       break;
     }
@@ -207,6 +233,7 @@ std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
       kick.head_sizes = {1};
       kick.head_names = {"kick_tower." + depth};
       AddKickBins(spec, "kick_tower.bins", &kick);
+      AddKickPowerBins(spec, "kick_tower.power_bins", &kick);
       towers.push_back(std::move(kick));
       break;
     }

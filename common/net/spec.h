@@ -5,8 +5,9 @@
 // Every network has the paper's 10 outputs: 4 action logits (Dash, Turn, Tackle, Kick) then 6
 // parameters in the paper's order (dash power, dash direction, turn direction, tackle direction,
 // kick power, kick direction), in raw units (power, degrees). A network may also bin its kick
-// direction (OutputLayout): then B bin logits and B residuals follow, and they, not output 9,
-// give the kick's direction.
+// direction and its kick power (OutputLayout): then B bin logits and B residuals follow for the
+// direction, then P logits and P residuals for the power, and they, not outputs 9 and 8, give
+// the kick's direction and power.
 #pragma once
 
 #include <cstddef>
@@ -35,21 +36,42 @@ constexpr bool ValidKickDirectionBins(int bins) {
   return bins == 0 || (bins >= 2 && bins <= kMaxKickDirectionBins);
 }
 
+// At most this many kick-power bins (one a unit of power).
+inline constexpr int kMaxKickPowerBins = 100;
+// 0 (the kick power regressed, the paper) or 2 to kMaxKickPowerBins.
+constexpr bool ValidKickPowerBins(int bins) {
+  return bins == 0 || (bins >= 2 && bins <= kMaxKickPowerBins);
+}
+// The kick power's range, which the power bins divide (world::kParamRange's kick power).
+inline constexpr double kKickPowerRange = 100.0;
+
 // Where a sample's outputs sit. With kick_direction_bins = B > 0 the kick direction is a choice
 // among B bins of 360/B degrees, bin b covering [-180 + b W, -180 + (b + 1) W), plus a residual in
 // bin widths: direction = -180 + (b + 0.5 + r_b) W, r_b clamped to [-0.5, 0.5]. Why: against the
 // keeper the teacher shoots at the one point of the goal the keeper can least reach, a choice that
 // jumps from post to post as the keeper moves; a regression learns the average of the two, which
 // is the keeper. A classification picks one (docs/RESULTS.md measures both).
+//
+// With kick_power_bins = P > 0 the kick power is binned the same way over [0, 100]: bin b covers
+// [b V, (b + 1) V) with V = 100/P (100 itself in the last bin), power = (b + 0.5 + r_b) V. Why:
+// the teacher shoots at full power and touches the ball ahead softly; a regression on a trunk
+// that cannot tell the two apart shoots at the mean, 23 short (docs/RESULTS.md).
 struct OutputLayout {
   int kick_direction_bins = 0;  // 0: the paper's network
+  int kick_power_bins = 0;      // 0: the paper's network
 
-  int size() const { return kNumOutputs + 2 * kick_direction_bins; }  // floats per sample
-  int bin_logits() const { return kNumOutputs; }                      // offset of the B logits
+  int size() const {  // floats per sample
+    return kNumOutputs + 2 * kick_direction_bins + 2 * kick_power_bins;
+  }
+  int bin_logits() const { return kNumOutputs; }  // offset of the B direction logits
   int bin_residuals() const { return kNumOutputs + kick_direction_bins; }
   double bin_width() const { return 360.0 / kick_direction_bins; }
+  int power_bin_logits() const { return kNumOutputs + 2 * kick_direction_bins; }
+  int power_bin_residuals() const { return power_bin_logits() + kick_power_bins; }
+  double power_bin_width() const { return kKickPowerRange / kick_power_bins; }
+  bool binned() const { return kick_direction_bins > 0 || kick_power_bins > 0; }
 };
-inline constexpr int kMaxOutputs = kNumOutputs + 2 * kMaxKickDirectionBins;
+inline constexpr int kMaxOutputs = kNumOutputs + 2 * kMaxKickDirectionBins + 2 * kMaxKickPowerBins;
 
 // Limits a spec (and so a snapshot from the outside) must respect before anything is allocated.
 inline constexpr int kMaxInputSize = 4096;
@@ -92,8 +114,10 @@ struct NetworkSpec {
   int num_opponents = 0;
   // 0 (the paper) or in [2, kMaxKickDirectionBins]: see OutputLayout.
   int kick_direction_bins = 0;
+  // 0 (the paper) or in [2, kMaxKickPowerBins]: see OutputLayout. Unified or kick-tower only.
+  int kick_power_bins = 0;
 
-  OutputLayout outputs() const { return OutputLayout{kick_direction_bins}; }
+  OutputLayout outputs() const { return OutputLayout{kick_direction_bins, kick_power_bins}; }
 
   static NetworkSpec Unified(int input_size, std::vector<int> hidden_sizes);
   static NetworkSpec Separated(int input_size, std::vector<int> hidden_sizes);
@@ -121,7 +145,9 @@ struct MlpSpec {
 // {tower.0 -> 4 logits, tower.1 .. tower.6 -> one parameter each, in slot order}; kick tower =
 // {trunk with heads action(4), param(5), kick_tower -> the kick direction}. With binned kick
 // directions the kick direction's head is followed by a head of 2B outputs (unified:
-// "kick_bins"; separated: tower.6's "tower.6.bins"; kick tower: "kick_tower.bins").
+// "kick_bins"; separated: tower.6's "tower.6.bins"; kick tower: "kick_tower.bins"), and with
+// binned kick powers by a head of 2P ("kick_power_bins"; kick tower: "kick_tower.power_bins",
+// so the tower that tells a shot from a touch chooses the power too).
 std::vector<MlpSpec> TowersOf(const NetworkSpec& spec);
 
 // One fully connected layer of a tower. Its weights are stored column-major (out x in), its bias

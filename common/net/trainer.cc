@@ -67,7 +67,8 @@ Status CheckOptions(const TrainerOptions& o) {
 
 bool SameNetwork(const NetworkSpec& a, const NetworkSpec& b) {
   return a.kind == b.kind && a.input_size == b.input_size && a.hidden_sizes == b.hidden_sizes &&
-         a.leaky_slope == b.leaky_slope && a.kick_direction_bins == b.kick_direction_bins;
+         a.leaky_slope == b.leaky_slope && a.kick_direction_bins == b.kick_direction_bins &&
+         a.kick_power_bins == b.kick_power_bins;
 }
 
 void SumsToProto(const MetricSums& s, proto::TrainMetricSums* out) {

@@ -61,5 +61,30 @@ TEST(LossFlagsTest, KickDirectionBinsReachTheNetworkOrAreRefusedByName) {
   }
 }
 
+TEST(LossFlagsTest, KickPowerBinsReachTheNetworkOrAreRefusedByName) {
+  LearnerOptions o;
+  o.dir = "/tmp/unused";
+  EXPECT_EQ(o.Network().kick_power_bins, 0);
+  o.network = net::NetworkKind::kKickTower;
+  o.kick_direction_bins = 72;
+  o.kick_power_bins = 20;
+  ASSERT_OK(o.Validate());
+  EXPECT_EQ(o.Network().kick_power_bins, 20);
+  EXPECT_EQ(o.Network().outputs().size(), 10 + 144 + 40);
+  for (int bad : {-1, 1, 101}) {
+    o.kick_power_bins = bad;
+    const Status st = o.Validate();
+    ASSERT_FALSE(st.ok()) << bad;
+    EXPECT_NE(st.message().find("--kick-power-bins"), std::string::npos) << st.message();
+  }
+  o.kick_power_bins = 20;
+  o.network = net::NetworkKind::kSeparated;
+  const Status sep = o.Validate();
+  ASSERT_FALSE(sep.ok());
+  EXPECT_NE(sep.message().find("--kick-power-bins needs --network unified or kick-tower"),
+            std::string::npos)
+      << sep.message();
+}
+
 }  // namespace
 }  // namespace mimic::learner

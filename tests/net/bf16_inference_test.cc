@@ -20,6 +20,7 @@ namespace {
 using test_nets::Binned;
 using test_nets::KickTower;
 using test_nets::MakeNetwork;
+using test_nets::PowerBinned;
 using test_nets::RandomState;
 
 // The forward pass in double over the bfloat16-rounded weights (float biases).
@@ -68,7 +69,7 @@ TEST(Bf16Test, RoundsToNearestEven) {
 
 // Sizes that leave partial blocks of 32 units, whole blocks, one block and fewer than 16 units,
 // an input wider than every layer (66 features, the keeper task's), for all three kinds, with and
-// without kick-direction bins.
+// without kick-direction (and kick-power) bins.
 std::vector<NetworkSpec> Specs() {
   return {NetworkSpec::Unified(58, {1000, 512, 200, 64}),
           NetworkSpec::Unified(7, {33, 5}),
@@ -77,6 +78,8 @@ std::vector<NetworkSpec> Specs() {
           NetworkSpec::Separated(12, {40, 17}),
           Binned(NetworkSpec::Unified(66, {64, 32}), 72),
           KickTower(Binned(NetworkSpec::Unified(20, {48, 16}), 36)),
+          KickTower(PowerBinned(Binned(NetworkSpec::Unified(20, {48, 16}), 36), 20)),
+          PowerBinned(NetworkSpec::Unified(66, {64, 32}), 10),
           Binned(NetworkSpec::Separated(12, {40, 17}), 6)};
 }
 

@@ -31,6 +31,12 @@ inline NetworkSpec Binned(NetworkSpec spec, int bins) {
   return spec;
 }
 
+// A spec whose kick power is chosen among `bins` bins (2 x bins outputs after any direction bins).
+inline NetworkSpec PowerBinned(NetworkSpec spec, int bins) {
+  spec.kick_power_bins = bins;
+  return spec;
+}
+
 // The same trunk with the kick direction on a tower of its own.
 inline NetworkSpec KickTower(NetworkSpec spec) {
   spec.kind = NetworkKind::kKickTower;

@@ -20,10 +20,12 @@ namespace {
 using testing::RandomBatch;
 using testing::RefBatch;
 
-Network MakeNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed, int bins = 0) {
+Network MakeNetwork(NetworkKind kind, std::vector<int> hidden, uint64_t seed, int bins = 0,
+                    int power_bins = 0) {
   NetworkSpec spec = NetworkSpec::Unified(5, std::move(hidden));
   spec.kind = kind;
   spec.kick_direction_bins = bins;
+  spec.kick_power_bins = power_bins;
   spec.leaky_slope = 0.1f;  // larger than the paper's so the negative side is exercised visibly
   Result<Network> net = Network::Create(spec);
   EXPECT_OK(net);
@@ -57,7 +59,8 @@ struct Case {
   std::vector<int> hidden;
   LossOptions loss;
   std::string name;
-  int bins = 0;  // kick-direction bins
+  int bins = 0;        // kick-direction bins
+  int power_bins = 0;  // kick-power bins
 };
 
 LossOptions Beta(float beta) {
@@ -82,6 +85,14 @@ RefBatch BatchFor(const Case& c, int n, uint64_t seed) {
       b.params[j * 6 + 5] = static_cast<float>(rng.Uniform(-179.0, 179.0));
     }
   }
+  if (c.power_bins > 0) {
+    // Kick powers over the whole range, the teacher's full power among them; more of them Kick.
+    Rng rng(seed + 3);
+    for (int j = 0; j < n; ++j) {
+      if (j % 4 == 1) b.actions[j] = 3;
+      b.params[j * 6 + 4] = j % 3 == 0 ? 100.0f : static_cast<float>(rng.Uniform(0.5, 99.5));
+    }
+  }
   if (c.loss.circular_directions) {
     Rng rng(seed + 1);
     for (int j = 0; j < n; ++j) {
@@ -98,7 +109,7 @@ class GradientTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GradientTest, ForwardMatchesReference) {
   const Case& c = GetParam();
-  const Network net = MakeNetwork(c.kind, c.hidden, 11, c.bins);
+  const Network net = MakeNetwork(c.kind, c.hidden, 11, c.bins, c.power_bins);
   const RefBatch b = RandomBatch(5, 9, 12, 2.0);
   const int outputs = net.spec().outputs().size();
   Workspace ws(net, b.n);
@@ -117,7 +128,7 @@ TEST_P(GradientTest, ForwardMatchesReference) {
 
 TEST_P(GradientTest, MatchesFiniteDifferences) {
   const Case& c = GetParam();
-  const Network net = MakeNetwork(c.kind, c.hidden, 21, c.bins);
+  const Network net = MakeNetwork(c.kind, c.hidden, 21, c.bins, c.power_bins);
   const RefBatch b = BatchFor(c, 7, 22);
   const std::vector<float> g = EngineGradient(net, b, c.loss);
   std::vector<double> p = testing::ParamsOf(net);
@@ -174,7 +185,10 @@ INSTANTIATE_TEST_SUITE_P(
         Case{NetworkKind::kSeparated, {6, 5}, Beta(0.5f), "SeparatedKickBins", 6},
         Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerDual"},
         Case{NetworkKind::kKickTower, {7, 6}, WeightedCircular(), "KickTowerWeightedCircular"},
-        Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerBins", 6}),
+        Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerBins", 6},
+        Case{NetworkKind::kUnified, {7, 6}, Beta(0.5f), "UnifiedKickPowerBins", 0, 5},
+        Case{NetworkKind::kUnified, {7, 6}, WeightedCircular(), "UnifiedBothBinsWeighted", 6, 4},
+        Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerBothBins", 6, 5}),
     [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 // The trainer's fused pass applies exactly the gradient checked above: same bits as Backward

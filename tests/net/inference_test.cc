@@ -19,11 +19,13 @@ namespace {
 
 using world::ActionType;
 
-InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64, int bins = 0) {
+InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64, int bins = 0,
+                     int power_bins = 0) {
   NetworkSpec spec = kind == NetworkKind::kSeparated ? NetworkSpec::Separated(8, {10})
                                                      : NetworkSpec::Unified(8, {24, 12});
   spec.kind = kind;
   spec.kick_direction_bins = bins;
+  spec.kick_power_bins = power_bins;
   Result<Network> net = Network::Create(spec);
   EXPECT_OK(net);
   Rng rng(seed);
@@ -34,9 +36,12 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64, int bi
     // With bins, the hidden layers and bin logits keep small biases, so the states, not one bias,
     // choose the bin.
     const bool hidden = net->layout().towers()[t.tower].layers[t.layer].hidden;
-    const bool bin_head = t.name.ends_with("bins.bias");
+    const bool power_head = t.name.ends_with("power_bins.bias");
+    const bool bin_head = !power_head && t.name.ends_with("bins.bias");
     for (int r = 0; r < t.rows; ++r) {
-      const bool small = bin_head ? r < bins : hidden && bins > 0;
+      const bool small = power_head ? r < power_bins
+                         : bin_head ? r < bins
+                                    : hidden && (bins > 0 || power_bins > 0);
       const double spread = small ? 0.1 : 150;
       net->parameters()[net->layout().Offset(t, r, 0)] =
           static_cast<float>(rng.Uniform(-spread, spread));
@@ -148,6 +153,48 @@ TEST(InferenceTest, BinnedKickDirectionsDecodeTheBins) {
     std::sort(bins_seen.begin(), bins_seen.end());
     EXPECT_GT(std::unique(bins_seen.begin(), bins_seen.end()) - bins_seen.begin(), 2)
         << "the test should see several bins win";
+  }
+}
+
+// With power bins (after the direction bins), the kick power is the decoded power bin, in
+// [0, 100], for every precision; the direction is still its bins'.
+TEST(InferenceTest, BinnedKickPowersDecodeTheBins) {
+  for (NetworkKind kind : {NetworkKind::kUnified, NetworkKind::kKickTower}) {
+    InferenceNet net = MakeNet(kind, 17, 64, /*bins=*/12, /*power_bins=*/10);
+    const OutputLayout layout = net.spec().outputs();
+    ASSERT_EQ(layout.size(), 10 + 24 + 20);
+    ASSERT_EQ(layout.power_bin_logits(), 34);
+    Bf16InferenceNet bf16(net.network());
+    Int8InferenceNet int8(net.network());
+    const testing::RefBatch b = testing::RandomBatch(8, 30, 19);
+    std::vector<float> raw(30 * layout.size());
+    net.Outputs(b.features.data(), 30, raw.data());
+    std::vector<int> bins_seen;
+    for (int j = 0; j < 30; ++j) {
+      const float* o = raw.data() + j * layout.size();
+      const Decision d = net.Act(&b.features[j * 8]);
+      const float power = static_cast<float>(DecodeKickPower(o, layout));
+      EXPECT_FLOAT_EQ(d.params[world::kKickPower], power);
+      EXPECT_GE(power, 0.0f);
+      EXPECT_LE(power, 100.0f);
+      EXPECT_FLOAT_EQ(d.params[world::kKickDirection],
+                      static_cast<float>(DecodeKickDirection(o, layout)));
+      int best = 0;
+      for (int k = 1; k < 10; ++k) best = o[34 + k] > o[34 + best] ? k : best;
+      bins_seen.push_back(best);
+      EXPECT_GE(power, 10.0f * best);
+      EXPECT_LE(power, 10.0f * (best + 1));
+      for (SingleStateNet* fast :
+           {static_cast<SingleStateNet*>(&bf16), static_cast<SingleStateNet*>(&int8)}) {
+        float fo[kMaxOutputs];
+        fast->Outputs(&b.features[j * 8], fo);
+        EXPECT_FLOAT_EQ(fast->Act(&b.features[j * 8]).params[world::kKickPower],
+                        static_cast<float>(DecodeKickPower(fo, layout)));
+      }
+    }
+    std::sort(bins_seen.begin(), bins_seen.end());
+    EXPECT_GT(std::unique(bins_seen.begin(), bins_seen.end()) - bins_seen.begin(), 2)
+        << "the test should see several power bins win";
   }
 }
 

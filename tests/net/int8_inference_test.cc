@@ -21,6 +21,7 @@ namespace {
 using test_nets::Binned;
 using test_nets::KickTower;
 using test_nets::MakeNetwork;
+using test_nets::PowerBinned;
 using test_nets::RandomState;
 
 float Weight(const Network& net, const LayerLayout& l, int u, int p) {
@@ -88,7 +89,8 @@ std::vector<double> Reference(const Network& net, const Int8InferenceNet& fast,
 }
 
 // Partial runs of 8 blocks and partial blocks of 16 units, inputs not a multiple of 4, a layer of
-// fewer than 16 units, one hidden layer, all three kinds, with and without kick-direction bins.
+// fewer than 16 units, one hidden layer, all three kinds, with and without kick-direction (and
+// kick-power) bins.
 std::vector<NetworkSpec> Specs() {
   return {NetworkSpec::Unified(58, {1000, 512, 200, 64}),
           NetworkSpec::Unified(7, {33, 5}),
@@ -97,6 +99,8 @@ std::vector<NetworkSpec> Specs() {
           NetworkSpec::Separated(12, {40, 17, 9}),
           Binned(NetworkSpec::Unified(66, {64}), 72),
           KickTower(Binned(NetworkSpec::Unified(20, {48, 16}), 36)),
+          KickTower(PowerBinned(Binned(NetworkSpec::Unified(20, {48, 16}), 36), 20)),
+          PowerBinned(NetworkSpec::Unified(66, {64}), 10),
           Binned(NetworkSpec::Separated(12, {40, 17, 9}), 6)};
 }
 

@@ -223,6 +223,93 @@ TEST(KickBinsTest, DualLossWithBins) {
   EXPECT_NEAR(sums.param_sq_error[5], 0.5 * e5 * e5, 1e-4);
 }
 
+// Five power bins of 20: [0, 20), ..., [80, 100]; full power is the last bin's top.
+TEST(KickPowerBinsTest, BinAndResidualOfAPower) {
+  const OutputLayout five{0, 5};
+  double r = 0.0;
+  EXPECT_EQ(KickPowerBin(0.0, five, &r), 0);
+  EXPECT_DOUBLE_EQ(r, -0.5);
+  EXPECT_EQ(KickPowerBin(30.0, five, &r), 1);
+  EXPECT_DOUBLE_EQ(r, 0.0);
+  EXPECT_EQ(KickPowerBin(100.0, five, &r), 4);
+  EXPECT_DOUBLE_EQ(r, 0.5);
+  EXPECT_EQ(KickPowerBin(85.0, five, &r), 4);
+  EXPECT_DOUBLE_EQ(r, -0.25);
+  // Outside the range: clamped to its ends; NaN is power 0.
+  EXPECT_EQ(KickPowerBin(-7.0, five, &r), 0);
+  EXPECT_DOUBLE_EQ(r, -0.5);
+  EXPECT_EQ(KickPowerBin(250.0, five, &r), 4);
+  EXPECT_DOUBLE_EQ(r, 0.5);
+  EXPECT_EQ(KickPowerBin(NAN, five, &r), 0);
+  EXPECT_DOUBLE_EQ(r, -0.5);
+}
+
+TEST(KickPowerBinsTest, DecodeTakesTheLikeliestBinAndItsResidual) {
+  const OutputLayout both{4, 5};  // direction bins first, then power bins
+  float out[28] = {};
+  ASSERT_EQ(both.size(), 28);
+  out[8] = 12.0f;  // the regressed power: ignored
+  const float logits[5] = {0.0f, 1.0f, -2.0f, 0.5f, 3.0f};
+  for (int b = 0; b < 5; ++b) out[both.power_bin_logits() + b] = logits[b];
+  out[both.power_bin_residuals() + 4] = 0.5f;
+  EXPECT_DOUBLE_EQ(DecodeKickPower(out, both), 100.0);
+  out[both.power_bin_residuals() + 4] = 9.0f;  // clamped to the bin
+  EXPECT_DOUBLE_EQ(DecodeKickPower(out, both), 100.0);
+  out[both.power_bin_residuals() + 4] = NAN;  // the bin's centre
+  EXPECT_DOUBLE_EQ(DecodeKickPower(out, both), 90.0);
+  out[both.power_bin_logits() + 1] = 3.0f;  // a tie goes to the lower bin
+  out[both.power_bin_residuals() + 1] = -0.25f;
+  EXPECT_DOUBLE_EQ(DecodeKickPower(out, both), 25.0);
+  // The direction bins are read where they were.
+  out[both.bin_logits() + 2] = 1.0f;
+  EXPECT_DOUBLE_EQ(DecodeKickDirection(out, both), 45.0);
+}
+
+// One Kick with 4 direction bins and 5 power bins, power label 100 (bin 4, residual 0.5): the
+// power bins' cross-entropy joins the softmax side as L_C, the residual's error in power units
+// the Euclidean side as slot 4, output 8 gets nothing.
+TEST(KickPowerBinsTest, DualLossWithPowerBins) {
+  const OutputLayout both{4, 5};
+  float out[28] = {};
+  out[3] = 1.0f;                                      // Kick predicted
+  out[8] = 90.0f;                                     // the regressed power: no gradient
+  out[both.bin_logits() + 3] = std::log(3.0f);        // direction bin 3: p = 3 / 6
+  out[both.power_bin_logits() + 4] = std::log(4.0f);  // power bin 4: p = 4 / 8
+  out[both.power_bin_residuals() + 4] = 0.25f;        // plays 95
+  out[both.power_bin_residuals() + 1] = 3.0f;         // another bin's residual: no gradient
+  const uint8_t action[1] = {3};
+  const float target[6] = {0, 0, 0, 0, 100.0f, 135.0f};  // direction: bin 3, residual 0
+  float d[28];
+  std::fill(d, d + 28, 99.0f);
+  MetricSums sums;
+  const BatchLoss loss = DualLoss(out, both, action, target, 1, LossOptions{}, d, &sums);
+  const double e4 = 20.0 * (0.25 - 0.5);  // -5 power units
+  EXPECT_NEAR(loss.kick_bins, -std::log(0.5), 1e-6);
+  EXPECT_NEAR(loss.kick_power_bins, -std::log(0.5), 1e-6);
+  EXPECT_NEAR(loss.euclidean, 0.5 * (e4 * e4), 1e-4);
+  EXPECT_NEAR(loss.total,
+              0.5 * (loss.softmax + loss.kick_bins + loss.kick_power_bins) + 0.5 * loss.euclidean,
+              1e-9);
+  EXPECT_EQ(d[8], 0.0f);
+  EXPECT_EQ(d[9], 0.0f);
+  for (int b = 0; b < 4; ++b) {
+    EXPECT_FLOAT_EQ(d[both.power_bin_logits() + b], 0.5f * (1.0f / 8.0f)) << b;
+  }
+  EXPECT_FLOAT_EQ(d[both.power_bin_logits() + 4], 0.5f * (0.5f - 1.0f));
+  EXPECT_NEAR(d[both.power_bin_residuals() + 4], 0.5 * e4 * 20.0, 1e-5);
+  for (int b = 0; b < 4; ++b) EXPECT_EQ(d[both.power_bin_residuals() + b], 0.0f) << b;
+  // The deviation is the decoded power's: 95 against 100.
+  EXPECT_EQ(sums.action_correct[3], 1u);
+  EXPECT_NEAR(sums.param_abs_error[4], 5.0, 1e-5);
+  EXPECT_NEAR(sums.param_sq_error[4], 0.5 * e4 * e4, 1e-4);
+  // A Dash touches no power bin.
+  const uint8_t dash[1] = {0};
+  std::fill(d, d + 28, 99.0f);
+  const BatchLoss other = DualLoss(out, both, dash, target, 1, LossOptions{}, d, nullptr);
+  EXPECT_EQ(other.kick_power_bins, 0.0);
+  for (int k = 10; k < 28; ++k) EXPECT_EQ(d[k], 0.0f) << k;
+}
+
 // A sample that is not a Kick leaves every bin output without gradient, and the bins' loss 0.
 TEST(KickBinsTest, OtherActionsTouchNoBin) {
   const OutputLayout four{4};

@@ -39,11 +39,14 @@ inline std::vector<double> ParamsOf(const Network& net) {
   return std::vector<double>(net.parameters(), net.parameters() + n);
 }
 
-// Outputs (4 logits, 6 parameters, then any kick-direction bins) of sample j.
+// Outputs (4 logits, 6 parameters, then any kick-direction bins, then any kick-power bins) of
+// sample j.
 inline std::vector<double> RefOutputs(const Network& net, const std::vector<double>& p,
                                       const RefBatch& b, int j) {
   const int in0 = net.spec().input_size;
-  std::vector<double> out(static_cast<size_t>(10 + 2 * net.spec().kick_direction_bins), 0.0);
+  std::vector<double> out(
+      static_cast<size_t>(10 + 2 * net.spec().kick_direction_bins + 2 * net.spec().kick_power_bins),
+      0.0);
   for (const TowerLayout& tower : net.layout().towers()) {
     std::vector<double> h(b.features.begin() + static_cast<long>(j) * in0,
                           b.features.begin() + static_cast<long>(j + 1) * in0);
@@ -77,11 +80,14 @@ inline double RefWrap(double deg) {
 
 // beta (L_A + L_B) + (1 - beta) L_P over the batch, straight from the paper's equations, with the
 // slot weights and circular directions of LossOptions (the circle through atan2, not fmod) and,
-// for a network with kick-direction bins, the bin's cross-entropy and residual (loss.h).
+// for a network with kick-direction (or kick-power) bins, the bin's cross-entropy and residual
+// (loss.h).
 inline double RefLoss(const Network& net, const std::vector<double>& p, const RefBatch& b,
                       const LossOptions& options) {
   const double beta = options.beta;
   const int bins = net.spec().kick_direction_bins;
+  const int power_bins = net.spec().kick_power_bins;
+  const int power_at = 10 + 2 * bins;  // the power bins' logits, then their residuals
   double la = 0.0, lp = 0.0;
   for (int j = 0; j < b.n; ++j) {
     const std::vector<double> o = RefOutputs(net, p, b, j);
@@ -98,6 +104,18 @@ inline double RefLoss(const Network& net, const std::vector<double>& p, const Re
         for (int k = 0; k < bins; ++k) zb += std::exp(o[10 + k]);
         la -= std::log(std::exp(o[10 + bin]) / zb);
         const double e = width * (o[10 + bins + bin] - (place - bin - 0.5));
+        lp += options.param_weight[s] * e * e;
+        continue;
+      }
+      if (s == 4 && power_bins > 0) {
+        const double width = 100.0 / power_bins;
+        const double place = std::min(std::max(double{b.params[j * 6 + 4]}, 0.0), 100.0) / width;
+        const int bin = std::min(static_cast<int>(std::floor(place)), power_bins - 1);
+        double zb = 0.0;
+        for (int k = 0; k < power_bins; ++k) zb += std::exp(o[power_at + k]);
+        la -= std::log(std::exp(o[power_at + bin]) / zb);
+        const double target = std::min(std::max(place - bin - 0.5, -0.5), 0.5);
+        const double e = width * (o[power_at + power_bins + bin] - target);
         lp += options.param_weight[s] * e * e;
         continue;
       }

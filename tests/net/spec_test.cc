@@ -131,6 +131,52 @@ TEST(SpecTest, KickDirectionBins) {
   EXPECT_FALSE(SpecFromArchitecture(arch).ok());
 }
 
+// Power bins follow the direction bins on the same trunk or tower; the separated network, whose
+// kick power tower lands at output 8, refuses them.
+TEST(SpecTest, KickPowerBins) {
+  NetworkSpec spec = NetworkSpec::Unified(58, {16});
+  for (int bad : {-1, 1, 101}) {
+    spec.kick_power_bins = bad;
+    EXPECT_FALSE(ValidateSpec(spec).ok()) << bad;
+  }
+  spec.kick_power_bins = 20;
+  ASSERT_OK(ValidateSpec(spec));
+  EXPECT_EQ(TowersOf(spec)[0].head_sizes, (std::vector<int>{4, 6, 40}));
+  EXPECT_EQ(TowersOf(spec)[0].head_names.back(), "kick_power_bins");
+  EXPECT_EQ(spec.outputs().size(), 50);
+  EXPECT_EQ(spec.outputs().power_bin_logits(), 10);
+  EXPECT_EQ(spec.outputs().power_bin_residuals(), 30);
+  EXPECT_DOUBLE_EQ(spec.outputs().power_bin_width(), 5.0);
+  spec.kick_direction_bins = 72;
+  EXPECT_EQ(TowersOf(spec)[0].head_sizes, (std::vector<int>{4, 6, 144, 40}));
+  EXPECT_EQ(spec.outputs().size(), 194);
+  EXPECT_EQ(spec.outputs().power_bin_logits(), 154);
+  spec.kind = NetworkKind::kKickTower;
+  const std::vector<MlpSpec> towers = TowersOf(spec);
+  EXPECT_EQ(towers[0].head_sizes, (std::vector<int>{4, 5}));
+  EXPECT_EQ(towers[1].head_sizes, (std::vector<int>{1, 144, 40}));
+  EXPECT_EQ(towers[1].head_names.back(), "kick_tower.power_bins");
+  spec.kind = NetworkKind::kSeparated;
+  const Status sep = ValidateSpec(spec);
+  EXPECT_FALSE(sep.ok());
+  EXPECT_NE(sep.message().find("not separated"), std::string::npos) << sep.message();
+  // Through an Architecture and back; more than 100 are refused.
+  spec.kind = NetworkKind::kKickTower;
+  proto::Architecture arch;
+  SpecToArchitecture(spec, &arch);
+  EXPECT_EQ(arch.kick_power_bins(), 20u);
+  Result<NetworkSpec> back = SpecFromArchitecture(arch);
+  ASSERT_OK(back);
+  EXPECT_EQ(back->kick_power_bins, 20);
+  arch.set_kick_power_bins(4'000'000'000u);
+  EXPECT_FALSE(SpecFromArchitecture(arch).ok());
+  arch.set_kick_power_bins(1);
+  EXPECT_FALSE(SpecFromArchitecture(arch).ok());
+  arch.set_kick_power_bins(20);
+  arch.set_kind(proto::NETWORK_SEPARATED);
+  EXPECT_FALSE(SpecFromArchitecture(arch).ok());
+}
+
 // The kick tower: the unified trunk gives outputs 0-8, a tower of its own output 9 (and the bins).
 TEST(SpecTest, KickTowerNetwork) {
   NetworkSpec spec = NetworkSpec::Unified(58, {16, 8});

@@ -290,6 +290,41 @@ TEST(TrainerTest, BinnedKickDirectionsLearnAndKeepTheirBins) {
   EXPECT_EQ(WeightsBytes(*same), WeightsBytes(*t));
 }
 
+// Power bins learn the teacher's two kinds of kick, full-power shots and soft touches, which a
+// regression averages; a checkpoint of them restores only into a trainer with the same bins.
+TEST(TrainerTest, BinnedKickPowersLearnShotsAndTouchesAndKeepTheirBins) {
+  Dataset data(kFeatures, 64);
+  Rng rng(4);
+  for (int i = 0; i < 64; ++i) {
+    float f[kFeatures], p[kNumParams] = {};
+    for (float& v : f) v = static_cast<float>(rng.Uniform(-1, 1));
+    p[world::kKickPower] = i % 2 == 0 ? 100.0f : static_cast<float>(rng.Uniform(10, 30));
+    ASSERT_OK(data.Add(f, 3, p));
+  }
+  TrainerOptions o = SmallOptions();
+  o.network = NetworkSpec::Unified(kFeatures, {64, 32});
+  o.network.kind = NetworkKind::kKickTower;
+  o.network.kick_power_bins = 20;
+  o.holdout_fraction = 0.0;
+  o.epochs = 400;
+  auto t = MakeTrainer(o, &data);
+  Result<Metrics> before = t->Evaluate(data, 0, data.size());
+  ASSERT_OK(before);
+  for (int e = 0; e < o.epochs; ++e) ASSERT_OK(t->TrainEpoch());
+  Result<Metrics> m = t->Evaluate(data, 0, data.size());
+  ASSERT_OK(m);
+  EXPECT_GT(before->param_deviation[world::kKickPower], 20.0);
+  EXPECT_LT(m->param_deviation[world::kKickPower], 3.0);  // 5-unit bins
+
+  TrainerState state;
+  t->SaveState(&state);
+  EXPECT_EQ(state.weights.architecture().kick_power_bins(), 20u);
+  TrainerOptions regressed = o;
+  regressed.network.kick_power_bins = 0;
+  auto other = MakeTrainer(regressed, &data);
+  EXPECT_EQ(other->RestoreState(state).code(), Status::Code::kFailedPrecondition);
+}
+
 TEST(TrainerTest, ResumesBitExactlyFromACheckpoint) {
   Dataset data(kFeatures, 1000);
   AddRandomSamples(data, 250, 7);
