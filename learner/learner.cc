@@ -12,6 +12,7 @@
 #include "common/core/logging.h"
 #include "common/env/proto_enums.h"
 #include "common/net/kernels.h"
+#include "common/net/team.h"
 #include "learner/capacity.h"
 
 namespace mimic::learner {
@@ -116,7 +117,8 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
       options.min_samples, l->dataset_->capacity(), capacity_source,
       BytesPerTuple(ingest.expect.feature_size), options.session_timeout_s, options.sequence_window,
       *last_assigned, l->authenticator_ ? "on" : "off");
-  spdlog::info("event=cpu {} {}", DescribeCpu(ThisCpu()), net::DescribeKernels());
+  spdlog::info("event=cpu {} {} team_spin_us={}", DescribeCpu(ThisCpu()), net::DescribeKernels(),
+               net::Team::DefaultSpinNs(options.threads) / 1000);
   const auto& w = options.param_loss_weights;
   spdlog::info(
       "event=loss param_loss_weights={},{},{},{},{},{} directions={} kick_direction_bins={} "

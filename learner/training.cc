@@ -296,6 +296,8 @@ Status Training::Run(const std::atomic<bool>& stop) {
   // samples trained meanwhile.
   Clock::duration rate_train_time{};
   std::optional<Clock::time_point> rate_since;
+  net::TeamWaits rate_waits_from;
+  uint64_t rate_steps_from = 0;
   uint64_t rate_samples_from = 0;
   while (!stop.load()) {
     MIMIC_RETURN_IF_ERROR(GreetSubscribers());
@@ -351,6 +353,8 @@ Status Training::Run(const std::atomic<bool>& stop) {
     if (!rate_since) {
       rate_since = step_start;
       rate_samples_from = trainer_->samples_seen();
+      rate_waits_from = trainer_->team_waits();
+      rate_steps_from = trainer_->steps();
     }
     Result<net::StepReport> r = trainer_->TrainSteps(std::max<int64_t>(steps, 1));
     rate_train_time += Clock::now() - step_start;
@@ -388,16 +392,30 @@ Status Training::Run(const std::atomic<bool>& stop) {
       const double wall_s = std::chrono::duration<double>(now - *rate_since).count();
       const double rate =
           train_s > 0 ? static_cast<double>(e.samples_seen - rate_samples_from) / train_s : 0.0;
+      // The threads' waits for each other: their share of the threads' training time, and how
+      // often one outlasted the spin and slept (docs/SERVICE.md).
+      const net::TeamWaits waits = trainer_->team_waits();
+      const uint64_t steps_now = trainer_->steps();
+      const double wait_share =
+          train_s > 0 ? (waits.seconds - rate_waits_from.seconds) / (train_s * options_.threads)
+                      : 0.0;
+      const double sleeps_per_step =
+          steps_now > rate_steps_from ? static_cast<double>(waits.sleeps - rate_waits_from.sleeps) /
+                                            static_cast<double>(steps_now - rate_steps_from)
+                                      : 0.0;
       spdlog::info(
           "event=epoch epoch={} samples_seen={} dataset={} train_softmax={:.5f} "
           "train_euclidean={:.5f} heldout_softmax={:.5f} heldout_euclidean={:.5f} "
-          "heldout_accuracy={:.4f} train_samples_per_s={:.0f} threads={} train_share={:.2f}",
+          "heldout_accuracy={:.4f} train_samples_per_s={:.0f} threads={} train_share={:.2f} "
+          "team_wait_share={:.3f} team_sleeps_per_step={:.3f}",
           e.epoch, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
           e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy, rate,
-          options_.threads, wall_s > 0 ? train_s / wall_s : 0.0);
+          options_.threads, wall_s > 0 ? train_s / wall_s : 0.0, wait_share, sleeps_per_step);
       rate_train_time = {};
       rate_since = now;
       rate_samples_from = e.samples_seen;
+      rate_waits_from = waits;
+      rate_steps_from = steps_now;
     }
     if (round_done) {
       const uint32_t next = dagger_.RoundOf(trainer_->epochs_done());

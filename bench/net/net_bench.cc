@@ -86,6 +86,11 @@ struct TrainFigure {
   // CPU time the process got over wall time x threads: near 1 on a quiet machine, lower when
   // other processes took the cores (then the figure understates the code).
   double cpu_share = 0.0;
+  // The training threads' waits for each other, over their training time, and the waits that
+  // outlasted the spin and slept, per step (common/net/team.h).
+  double wait_share = 0.0;
+  double sleeps_per_step = 0.0;
+  int64_t spin_ns = 0;
 };
 
 TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double seconds, int repeats) {
@@ -112,6 +117,8 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
 
   std::vector<double> rates, shares;
   uint64_t allocs = 0, steps = 0;
+  const TeamWaits waits_before = t.team_waits();
+  double timed_s = 0.0;
   for (int r = 0; r < repeats; ++r) {
     const uint64_t samples0 = t.samples_seen();
     const uint64_t steps0 = t.steps();
@@ -126,6 +133,7 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
     allocs += testing::StopCountingAllocations();
     shares.push_back((CpuSeconds() - cpu_start) / ((now - start) * threads));
     steps += t.steps() - steps0;
+    timed_s += now - start;
     rates.push_back(static_cast<double>(t.samples_seen() - samples0) / (now - start));
   }
   TrainFigure f;
@@ -133,6 +141,11 @@ TrainFigure BenchTraining(NetworkKind kind, int batch, int threads, double secon
   f.gflops = f.samples_per_s * TrainFlopsPerSample(spec) * 1e-9;
   f.allocs_per_step = static_cast<double>(allocs) / static_cast<double>(steps);
   f.cpu_share = Median(shares);
+  const TeamWaits waits = t.team_waits();
+  f.wait_share = (waits.seconds - waits_before.seconds) / (timed_s * threads);
+  f.sleeps_per_step =
+      static_cast<double>(waits.sleeps - waits_before.sleeps) / static_cast<double>(steps);
+  f.spin_ns = t.team_spin_ns();
   return f;
 }
 
@@ -408,9 +421,10 @@ int main(int argc, char** argv) {
   std::printf(
       "mimic network=%s inputs=58 hidden=1000-512-200-64 batch=%d threads=%d "
       "samples_per_s=%.0f train_gflops=%.1f flops_per_sample=%.0f allocs_per_step=%.3f "
-      "cpu_share=%.2f load=%s\n",
+      "cpu_share=%.2f team_wait_share=%.3f team_sleeps_per_step=%.3f team_spin_us=%lld load=%s\n",
       network.c_str(), batch, threads, f.samples_per_s, f.gflops, TrainFlopsPerSample(spec),
-      f.allocs_per_step, f.cpu_share, load.c_str());
+      f.allocs_per_step, f.cpu_share, f.wait_share, f.sleeps_per_step,
+      static_cast<long long>(f.spin_ns / 1000), load.c_str());
   if (peak) {
     const PeakRates p = MeasurePeaks(threads, 1.0);
     std::printf(

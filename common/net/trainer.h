@@ -174,6 +174,9 @@ class Trainer {
   const TrainerOptions& options() const { return options_; }
   uint64_t samples_seen() const { return samples_seen_; }
   uint64_t steps() const { return optimizer_.steps(); }
+  // What the training threads spent waiting for each other (between calls, not during one).
+  TeamWaits team_waits() const { return team_.waits(); }
+  int64_t team_spin_ns() const { return team_.spin_ns(); }
   uint32_t epochs_done() const { return epoch_; }
   // Per snapshot tensor (in order), the statistics of the last epoch finished (zeros before the
   // first). Kept here rather than in EpochReport so that finishing an epoch allocates nothing.

@@ -52,6 +52,9 @@ grep -q "event=loss param_loss_weights=1,1,1,1,1,1 directions=circular kick_dire
 grep -q '"kick_direction_bins": 8' "$work/run/config.json" || fail "config.json does not record the kick bins"
 grep -q '"kick_power_bins": 5' "$work/run/config.json" || fail "config.json does not record the kick power bins"
 grep -q "event=start .* network=kick-tower" "$work/run/s1/dagger/learner.log" || fail "the learner did not train the kick-tower network"
+grep -qE "event=epoch .* train_samples_per_s=[0-9]+ threads=[0-9]+ train_share=[0-9.]+ team_wait_share=[0-9.]+ team_sleeps_per_step=[0-9.]+" \
+  "$work/run/s1/dagger/learner.log" || fail "the learner's epoch lines lack the training rate and the threads' waits"
+grep -qE "event=cpu .* team_spin_us=[0-9]+" "$work/run/s1/dagger/learner.log" || fail "the learner did not log its barrier spin"
 # The evaluator scored one snapshot per round, marked with its round.
 for r in 1 2 3; do
   grep -q "\"dagger_round\":$r" "$work/run/s1/dagger/evaluator/evaluations.jsonl" ||
