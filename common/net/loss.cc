@@ -159,6 +159,7 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
   double softmax_sum = 0.0;
   double bins_sum = 0.0;
   double power_bins_sum = 0.0;
+  double anchor_sum = 0.0;
   double euclidean_sum = 0.0;
   double weighted_sum = 0.0;
   const int bins = layout.kick_direction_bins;
@@ -177,6 +178,7 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
     }
 
     double err[kNumParams] = {};
+    double anchor[kNumParams] = {};  // d(anchor)/d(output) per slot
     double squared = 0.0;
     double weighted = 0.0;
     // With bins, the kick direction's (and power's) error is that of its label's bin (loss.h).
@@ -207,6 +209,12 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
       if (!(binned_kick && s == world::kKickDirection) &&
           !(binned_power && s == world::kKickPower)) {
         err[s] = ParamError(out[kNumActions + s], target[s], s, options);
+        const double o = out[kNumActions + s];
+        const double excess = std::fabs(o) - 180.0;
+        if (options.circular_directions && IsDirectionSlot(s) && excess > 0.0) {
+          anchor_sum += 0.5 * kCircleAnchor * excess * excess;
+          anchor[s] = kCircleAnchor * std::copysign(excess, o);
+        }
       }
       squared += err[s] * err[s];
       weighted += options.param_weight[s] * (err[s] * err[s]);
@@ -219,7 +227,10 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
       for (int s = 0; s < kNumParams; ++s) {
         d[kNumActions + s] =
             OwnerOfParam(s) == a
-                ? static_cast<float>(param_scale * options.param_weight[s] * err[s])
+                ? static_cast<float>(anchor[s] != 0.0
+                                         ? param_scale *
+                                               (options.param_weight[s] * err[s] + anchor[s])
+                                         : param_scale * options.param_weight[s] * err[s])
                 : 0.0f;
       }
       if (binned_kick) {
@@ -263,8 +274,9 @@ BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* 
   loss.euclidean = euclidean_sum * inv_n;
   loss.kick_bins = bins_sum * inv_n;
   loss.kick_power_bins = power_bins_sum * inv_n;
+  loss.circle_anchor = anchor_sum * inv_n;
   loss.total = beta * (loss.softmax + loss.kick_bins + loss.kick_power_bins) +
-               (1.0 - beta) * (weighted_sum * inv_n);
+               (1.0 - beta) * (weighted_sum * inv_n + loss.circle_anchor);
   return loss;
 }
 

@@ -60,8 +60,19 @@ struct LossOptions {
   // empty-goal turns and one in twenty of its keeper kicks have |direction| > 150, where the raw
   // difference pulls the mimic to the mean of -179 and 179, the opposite way. The metrics
   // measure the error as the loss does.
+  //
+  // A wrapped error does not grow with the raw output, so on its own nothing holds that output
+  // near the circle: the separated network's turn tower random-walked to 1e10 degrees, where
+  // float32 no longer resolves a degree and the wrapped error is noise (docs/RESULTS.md). So with
+  // circular directions the loss also has an anchor, 1/2 kCircleAnchor (|p_hat| - 180)^2 for a
+  // raw output beyond [-180, 180] (in L_P, unweighted, not in the reported Euclidean loss): it
+  // pulls a drifting output back (past 180 + 180 / kCircleAnchor, 18,180 degrees, whatever the
+  // wrapped error says; there float32 still resolves 0.002 degree) and moves an output for a label
+  // near the seam by about kCircleAnchor of its excess, 0.1 degree at 10 past 180.
   bool circular_directions = false;
 };
+
+inline constexpr double kCircleAnchor = 0.01;
 
 // An angle in degrees onto [-180, 180), exactly (fmod), for any finite input; NaN stays NaN.
 double WrapDegrees(double deg);
@@ -111,6 +122,7 @@ struct BatchLoss {
   double euclidean = 0.0;  // L_P of the batch
   double kick_bins = 0.0;  // L_B of the batch (0 without direction bins)
   double kick_power_bins = 0.0;  // L_C of the batch (0 without power bins)
+  double circle_anchor = 0.0;    // the circular directions' anchor of the batch (in total's L_P)
   double total = 0.0;  // beta (L_A + L_B + L_C) + (1 - beta) L_P, L_P with the slot weights
 };
 

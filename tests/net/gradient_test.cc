@@ -61,7 +61,24 @@ struct Case {
   std::string name;
   int bins = 0;        // kick-direction bins
   int power_bins = 0;  // kick-power bins
+  // When not 0, the direction outputs' biases are +-this, so circular directions' anchor acts.
+  float direction_bias = 0.0f;
 };
+
+// Sets the bias of every direction output (5, 6, 7, 9) to +-bias, alternating.
+void MoveDirectionOutputs(Network& net, float bias) {
+  int sign = 1;
+  for (const TowerLayout& tower : net.layout().towers()) {
+    const LayerLayout& head = tower.layers.back();
+    for (int r = 0; r < head.out; ++r) {
+      const int k = tower.spec.output_offset + r;
+      if (k == 5 || k == 6 || k == 7 || k == 9) {
+        net.parameters()[head.bias_offset + r] = sign * bias;
+        sign = -sign;
+      }
+    }
+  }
+}
 
 LossOptions Beta(float beta) {
   return LossOptions{.beta = beta};
@@ -128,7 +145,8 @@ TEST_P(GradientTest, ForwardMatchesReference) {
 
 TEST_P(GradientTest, MatchesFiniteDifferences) {
   const Case& c = GetParam();
-  const Network net = MakeNetwork(c.kind, c.hidden, 21, c.bins, c.power_bins);
+  Network net = MakeNetwork(c.kind, c.hidden, 21, c.bins, c.power_bins);
+  if (c.direction_bias != 0.0f) MoveDirectionOutputs(net, c.direction_bias);
   const RefBatch b = BatchFor(c, 7, 22);
   const std::vector<float> g = EngineGradient(net, b, c.loss);
   std::vector<double> p = testing::ParamsOf(net);
@@ -188,7 +206,15 @@ INSTANTIATE_TEST_SUITE_P(
         Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerBins", 6},
         Case{NetworkKind::kUnified, {7, 6}, Beta(0.5f), "UnifiedKickPowerBins", 0, 5},
         Case{NetworkKind::kUnified, {7, 6}, WeightedCircular(), "UnifiedBothBinsWeighted", 6, 4},
-        Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerBothBins", 6, 5}),
+        Case{NetworkKind::kKickTower, {7, 6}, Beta(0.5f), "KickTowerBothBins", 6, 5},
+        Case{NetworkKind::kUnified, {7, 6}, WeightedCircular(), "UnifiedCircleAnchor", 0, 0, 400},
+        Case{NetworkKind::kSeparated,
+             {6, 5},
+             WeightedCircular(),
+             "SeparatedCircleAnchor",
+             0,
+             0,
+             -500}),
     [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 // The trainer's fused pass applies exactly the gradient checked above: same bits as Backward

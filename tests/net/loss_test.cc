@@ -223,6 +223,42 @@ TEST(KickBinsTest, DualLossWithBins) {
   EXPECT_NEAR(sums.param_sq_error[5], 0.5 * e5 * e5, 1e-4);
 }
 
+// With circular directions a raw output beyond [-180, 180] is pulled back by the anchor, and far
+// out (past 180 + 180 / kCircleAnchor) whatever the wrapped error says: 50,000 degrees for a turn
+// label of 20 (49,980 is 300 on the circle, wrapped -60) gets a gradient of (1 - beta) / N
+// (-60 + 0.01 (50,000 - 180)); inside the circle nothing changes.
+TEST(DualLossTest, CircularDirectionsAnchorARawOutputThatDrifted) {
+  LossOptions circular{.circular_directions = true};
+  float out[10] = {};
+  out[1] = 1.0f;  // Turn
+  out[6] = 50000.0f;
+  const uint8_t action[1] = {1};
+  const float target[6] = {0, 0, 20.0f, 0, 0, 0};
+  float d[10];
+  const BatchLoss far = DualLoss(out, OutputLayout{}, action, target, 1, circular, d, nullptr);
+  const double wrapped = WrapDegrees(50000.0 - 20.0);
+  EXPECT_NEAR(wrapped, -60.0, 1e-9);
+  EXPECT_NEAR(far.euclidean, 0.5 * wrapped * wrapped, 1e-6);  // the reported loss: the circle's
+  EXPECT_NEAR(far.circle_anchor, 0.5 * kCircleAnchor * 49820.0 * 49820.0, 1e-3);
+  EXPECT_NEAR(far.total, 0.5 * far.softmax + 0.5 * (far.euclidean + far.circle_anchor), 1e-6);
+  EXPECT_NEAR(d[6], 0.5 * (wrapped + kCircleAnchor * 49820.0), 1e-3);
+  EXPECT_GT(d[6], 0.0f);  // downhill is back toward the circle
+  // The same on the negative side, and the raw loss (the paper's) has no anchor.
+  out[6] = -50000.0f;
+  const BatchLoss neg = DualLoss(out, OutputLayout{}, action, target, 1, circular, d, nullptr);
+  EXPECT_NEAR(neg.circle_anchor, far.circle_anchor, 1e-3);
+  EXPECT_LT(d[6], 0.0f);
+  const BatchLoss raw = DualLoss(out, OutputLayout{}, action, target, 1, LossOptions{}, d, nullptr);
+  EXPECT_EQ(raw.circle_anchor, 0.0);
+  EXPECT_FLOAT_EQ(d[6], 0.5f * (-50000.0f - 20.0f));
+  // Inside the circle: no anchor, the wrapped error alone.
+  out[6] = 170.0f;
+  const float seam[6] = {0, 0, -170.0f, 0, 0, 0};
+  const BatchLoss in = DualLoss(out, OutputLayout{}, action, seam, 1, circular, d, nullptr);
+  EXPECT_EQ(in.circle_anchor, 0.0);
+  EXPECT_NEAR(d[6], 0.5 * -20.0, 1e-5);
+}
+
 // Five power bins of 20: [0, 20), ..., [80, 100]; full power is the last bin's top.
 TEST(KickPowerBinsTest, BinAndResidualOfAPower) {
   const OutputLayout five{0, 5};

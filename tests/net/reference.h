@@ -124,6 +124,8 @@ inline double RefLoss(const Network& net, const std::vector<double>& p, const Re
       if (options.circular_directions && direction) {
         const double rad = e * M_PI / 180.0;
         e = std::atan2(std::sin(rad), std::cos(rad)) * 180.0 / M_PI;
+        const double excess = std::fabs(o[4 + s]) - 180.0;
+        if (excess > 0) lp += kCircleAnchor * excess * excess;  // halved with lp below
       }
       lp += options.param_weight[s] * e * e;
     }
