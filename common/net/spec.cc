@@ -194,18 +194,12 @@ MlpSpec TowerOf(const NetworkSpec& spec, std::string name, int output_offset) {
   return t;
 }
 
-// The kick direction's tower (or trunk) also carries the bins, when there are any, as its last
-// head: they land right after output 9 (OutputLayout).
-void AddKickBins(const NetworkSpec& spec, std::string head_name, MlpSpec* t) {
-  if (spec.kick_direction_bins == 0) return;
-  t->head_sizes.push_back(2 * spec.kick_direction_bins);
-  t->head_names.push_back(std::move(head_name));
-}
-
-// The power bins follow the direction bins on the same tower (or trunk).
-void AddKickPowerBins(const NetworkSpec& spec, std::string head_name, MlpSpec* t) {
-  if (spec.kick_power_bins == 0) return;
-  t->head_sizes.push_back(2 * spec.kick_power_bins);
+// A head of `bins` logits and `bins` residuals after the tower's others, when bins > 0. The kick
+// direction's tower (or trunk) carries the direction bins, landing right after output 9, and then
+// the power bins (OutputLayout).
+void AddBins(int bins, std::string head_name, MlpSpec* t) {
+  if (bins == 0) return;
+  t->head_sizes.push_back(2 * bins);
   t->head_names.push_back(std::move(head_name));
 }
 
@@ -219,8 +213,8 @@ std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
       MlpSpec trunk = TowerOf(spec, "trunk", 0);
       trunk.head_sizes = {kNumActions, kNumParams};
       trunk.head_names = {"action", "param"};
-      AddKickBins(spec, "kick_bins", &trunk);
-      AddKickPowerBins(spec, "kick_power_bins", &trunk);
+      AddBins(spec.kick_direction_bins, "kick_bins", &trunk);
+      AddBins(spec.kick_power_bins, "kick_power_bins", &trunk);
       towers.push_back(std::move(trunk));
       break;
     }
@@ -232,8 +226,8 @@ std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
       MlpSpec kick = TowerOf(spec, "kick_tower", kNumActions + world::kKickDirection);
       kick.head_sizes = {1};
       kick.head_names = {"kick_tower." + depth};
-      AddKickBins(spec, "kick_tower.bins", &kick);
-      AddKickPowerBins(spec, "kick_tower.power_bins", &kick);
+      AddBins(spec.kick_direction_bins, "kick_tower.bins", &kick);
+      AddBins(spec.kick_power_bins, "kick_tower.power_bins", &kick);
       towers.push_back(std::move(kick));
       break;
     }
@@ -242,7 +236,7 @@ std::vector<MlpSpec> TowersOf(const NetworkSpec& spec) {
         MlpSpec t = TowerOf(spec, "tower." + std::to_string(i), i == 0 ? 0 : kNumActions + i - 1);
         t.head_sizes = {i == 0 ? kNumActions : 1};
         t.head_names = {t.name + "." + depth};
-        if (i == kNumParams) AddKickBins(spec, t.name + ".bins", &t);
+        if (i == kNumParams) AddBins(spec.kick_direction_bins, t.name + ".bins", &t);
         towers.push_back(std::move(t));
       }
       break;
