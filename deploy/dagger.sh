@@ -21,6 +21,7 @@ cd "$mimic_root"
 rounds=4 seeds=3 task=keeper teacher=stochastic network=unified hidden=1000,512,200,64
 bc_tuples=75000 round_tuples=25000 bc_epochs=10 round_epochs=3 beta_p=0.5 eval_trials=1000
 lr_step_epochs=5 param_loss_weights=1,1,1,1,1,1 directions=circular kick_direction_bins=0 kick_power_bins=0
+kick_direction_frame=body
 threads=1 base_port=5800 run_dir="" build_dir="${BUILD_DIR:-build}" build=1 arms="dagger,bc"
 per_trial=0
 
@@ -44,6 +45,7 @@ Usage: deploy/dagger.sh [options]
   --directions D        circular | raw: how the learner measures direction errors (default $directions)
   --kick-direction-bins B  the learner chooses the kick direction among B bins (0: regresses it; default $kick_direction_bins)
   --kick-power-bins P      the learner chooses the kick power among P bins of [0, 100] (0: regresses it; default $kick_power_bins)
+  --kick-direction-frame F body | goal: the learner learns the kick direction from the body's heading or the goal centre's (default $kick_direction_frame)
   --beta-p P            the dagger arm's beta_i = P^i (default $beta_p)
   --beta-per-trial      one teacher-or-mimic draw per trial instead of per step
   --arms LIST           dagger,bc or one of them (default $arms)
@@ -84,6 +86,7 @@ while [[ $# -gt 0 ]]; do
     --directions) need "$@"; directions="$2"; shift 2 ;;
     --kick-direction-bins) need "$@"; kick_direction_bins="$2"; shift 2 ;;
     --kick-power-bins) need "$@"; kick_power_bins="$2"; shift 2 ;;
+    --kick-direction-frame) need "$@"; kick_direction_frame="$2"; shift 2 ;;
     --beta-per-trial) per_trial=1; shift ;;
     --arms) need "$@"; arms="$2"; shift 2 ;;
     --eval-trials) need "$@"; eval_trials="$2"; shift 2 ;;
@@ -111,6 +114,7 @@ done
 [[ "$directions" == circular || "$directions" == raw ]] || die "--directions must be circular or raw"
 [[ "$kick_direction_bins" =~ ^[0-9]+$ ]] || die "--kick-direction-bins must be a whole number, not '$kick_direction_bins'"
 [[ "$kick_power_bins" =~ ^[0-9]+$ ]] || die "--kick-power-bins must be a whole number, not '$kick_power_bins'"
+[[ "$kick_direction_frame" == body || "$kick_direction_frame" == goal ]] || die "--kick-direction-frame must be body or goal, not '$kick_direction_frame'"
 IFS=, read -r -a arm_list <<<"$arms"
 for a in "${arm_list[@]}"; do [[ "$a" == dagger || "$a" == bc ]] || die "--arms: unknown arm '$a'"; done
 
@@ -134,7 +138,7 @@ cat >"$run_dir/config.json" <<EOF
  "round_tuples": $round_tuples, "bc_epochs": $bc_epochs, "round_epochs": $round_epochs,
  "lr_step_epochs": $lr_step_epochs, "param_loss_weights": "$param_loss_weights",
  "directions": "$directions", "kick_direction_bins": $kick_direction_bins,
- "kick_power_bins": $kick_power_bins,
+ "kick_power_bins": $kick_power_bins, "kick_direction_frame": "$kick_direction_frame",
  "beta_p": $beta_p, "beta_per_trial": $per_trial, "eval_trials": $eval_trials,
  "cpu": "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"}
 EOF
@@ -168,7 +172,7 @@ run_arm() {
     --epochs "$bc_epochs" --min-samples "$bc_tuples" --dagger-rounds "$rounds" \
     --lr-step-epochs "$lr_step_epochs" --param-loss-weights "$param_loss_weights" \
     --directions "$directions" --kick-direction-bins "$kick_direction_bins" \
-    --kick-power-bins "$kick_power_bins" \
+    --kick-power-bins "$kick_power_bins" --kick-direction-frame "$kick_direction_frame" \
     --round-tuples "$round_tuples" --round-epochs "$round_epochs" --exit-when-done \
     --final-wait 60 --log-file "$dir/learner.log" >"$dir/learner.out" 2>&1 &
   local learner_pid=$!

@@ -122,9 +122,10 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   const auto& w = options.param_loss_weights;
   spdlog::info(
       "event=loss param_loss_weights={},{},{},{},{},{} directions={} kick_direction_bins={} "
-      "kick_power_bins={}",
+      "kick_power_bins={} kick_direction_frame={}",
       w[0], w[1], w[2], w[3], w[4], w[5], DirectionsName(options.circular_directions),
-      options.kick_direction_bins, options.kick_power_bins);
+      options.kick_direction_bins, options.kick_power_bins,
+      net::KickDirectionFrameName(options.kick_direction_frame));
   if (l->authenticator_) {
     spdlog::info("event=curve allowed_actors={} allowed_evaluators={}",
                  options.curve_actor_keys.size(), options.curve_evaluator_keys.size());

@@ -22,7 +22,8 @@ struct Flags {
   learner::LearnerOptions options;
   std::string task = "empty-goal", profile = "paper", network = "unified",
               hidden = "1000,512,200,64", epoch_order = "shuffled", holdout_split = "blocks",
-              param_loss_weights = "1,1,1,1,1,1", directions = "circular";
+              param_loss_weights = "1,1,1,1,1,1", directions = "circular",
+              kick_direction_frame = "body";
   std::string log_level = "info", log_file;
   bool no_fsync = false;
   // CURVE: the learner's secret key file and the allow-lists (key files or folders of *.pub).
@@ -73,6 +74,10 @@ void AddFlags(CLI::App& app, Flags* f) {
   app.add_option("--kick-power-bins", o.kick_power_bins,
                  "choose the kick power among this many bins of [0, 100], plus a residual (0: "
                  "regress it, the paper's; unified or kick-tower network)")
+      ->capture_default_str();
+  app.add_option("--kick-direction-frame", f->kick_direction_frame,
+                 "body (degrees from the body's heading, the paper's) | goal (learned as degrees "
+                 "from the goal centre's direction)")
       ->capture_default_str();
   app.add_option("--batch", o.batch, "minibatch")->capture_default_str();
   app.add_option("--threads", o.threads, "training threads")->capture_default_str();
@@ -148,9 +153,10 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   auto split = learner::ParseHoldoutSplit(f.holdout_split);
   auto weights = learner::ParseParamLossWeights(f.param_loss_weights);
   auto directions = learner::ParseDirections(f.directions);
+  auto frame = net::ParseKickDirectionFrame(f.kick_direction_frame);
   for (const Status* st :
        {&task.status(), &profile.status(), &network.status(), &hidden.status(), &order.status(),
-        &split.status(), &weights.status(), &directions.status()}) {
+        &split.status(), &weights.status(), &directions.status(), &frame.status()}) {
     if (!st->ok()) return *st;
   }
   if (!f.curve_key.empty()) {
@@ -181,6 +187,7 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   o.holdout_split = *split;
   o.param_loss_weights = *weights;
   o.circular_directions = *directions;
+  o.kick_direction_frame = *frame;
   MIMIC_RETURN_IF_ERROR(o.Validate());
   return o;
 }

@@ -27,6 +27,7 @@ net::NetworkSpec LearnerOptions::Network() const {
   spec.num_opponents = f.num_opponents;
   spec.kick_direction_bins = kick_direction_bins;
   spec.kick_power_bins = kick_power_bins;
+  spec.kick_direction_frame = kick_direction_frame;
   return spec;
 }
 

@@ -68,6 +68,8 @@ struct LearnerOptions {
   int kick_direction_bins = 0;
   // The kick power as one of this many bins of [0, 100] plus a residual; 0 regresses it.
   int kick_power_bins = 0;
+  // The frame the kick direction is learned in (net::KickDirectionFrame); body is the paper's.
+  net::KickDirectionFrame kick_direction_frame = net::KickDirectionFrame::kBody;
   uint64_t min_samples = 10000;   // training starts when the dataset holds this many tuples
   int64_t snapshot_every = 2000;  // minibatches between snapshots (and one at each epoch's end)
   // Snapshots carry a moving average of the weights (common/net/weight_average.h) with this

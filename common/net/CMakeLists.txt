@@ -1,9 +1,10 @@
 # net: the mimic network (unified, separated), dual loss, AdaDelta, trainer, inference, snapshots
-# (checksummed with storage's CRC32).
+# (checksummed with storage's CRC32). It reads one feature, the goal centre's angle, for the kick
+# direction's goal frame (features' index header).
 add_library(mimic_net
   adadelta.cc bf16_layer.cc dataset.cc gemm.cc inference.cc kernels.cc loss.cc network.cc
   single_state.cc snapshot.cc spec.cc team.cc tensor_io.cc trainer.cc)
-target_link_libraries(mimic_net PUBLIC mimic_core mimic_world mimic_proto mimic_storage
+target_link_libraries(mimic_net PUBLIC mimic_core mimic_world mimic_features mimic_proto mimic_storage
                       Threads::Threads)
 # -fno-math-errno lets the optimizer's sqrt vectorise, -fno-trapping-math its selects (the leaky
 # gradient's, without AVX-512's masks: on x86-64-v3 they became branches); neither changes a

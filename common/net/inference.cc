@@ -34,7 +34,8 @@ const float* InferenceNet::Run(const float* features, int n) {
   return workspace_.outputs();
 }
 
-Decision InferenceNet::Decide(const float* outputs, const OutputLayout& layout) {
+Decision InferenceNet::Decide(const float* outputs, const OutputLayout& layout,
+                              const float* features) {
   Decision d;
   d.action = static_cast<world::ActionType>(ArgmaxAction(outputs));
   for (int j = 0; j < kNumParams; ++j) {
@@ -54,11 +55,15 @@ Decision InferenceNet::Decide(const float* outputs, const OutputLayout& layout) 
   if (layout.kick_power_bins > 0) {
     d.params[world::kKickPower] = static_cast<float>(DecodeKickPower(outputs, layout));
   }
+  if (layout.kick_direction_frame != KickDirectionFrame::kBody) {
+    float& direction = d.params[world::kKickDirection];
+    direction = static_cast<float>(WrapDegrees(direction + KickFrameDirection(features, layout)));
+  }
   return d;
 }
 
 Decision InferenceNet::Act(const float* features) {
-  return Decide(Run(features, 1), spec().outputs());
+  return Decide(Run(features, 1), spec().outputs(), features);
 }
 
 void InferenceNet::ActBatch(const float* features, int n, Decision* out) {
@@ -67,7 +72,10 @@ void InferenceNet::ActBatch(const float* features, int n, Decision* out) {
     const int m = std::min(cap, n - start);
     const float* o = Run(features + static_cast<size_t>(start) * input_size(), m);
     const size_t stride = static_cast<size_t>(workspace_.output_size());
-    for (int j = 0; j < m; ++j) out[start + j] = Decide(o + j * stride, spec().outputs());
+    for (int j = 0; j < m; ++j) {
+      const float* x = features + static_cast<size_t>(start + j) * input_size();
+      out[start + j] = Decide(o + j * stride, spec().outputs(), x);
+    }
   }
 }
 

@@ -56,8 +56,10 @@ class InferenceNet {
 
   // The decision of one sample's raw outputs (argmax; powers clamped, directions wrapped; a NaN or
   // infinite parameter becomes the range's value nearest 0). With binned kick directions the kick
-  // direction is DecodeKickDirection's, not output 9.
-  static Decision Decide(const float* outputs, const OutputLayout& layout);
+  // direction is DecodeKickDirection's, not output 9; in the goal frame it is turned back into
+  // the body's with the sample's features (KickFrameDirection), the network's input (unread, and
+  // may be null, in the body frame).
+  static Decision Decide(const float* outputs, const OutputLayout& layout, const float* features);
 
  private:
   InferenceNet(Network network, SnapshotInfo info, int max_batch)

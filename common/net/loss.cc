@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 
+#include "common/features/feature_index.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::net {
@@ -127,6 +129,21 @@ double DecodeKickDirection(const float* outputs, const OutputLayout& layout) {
                                        outputs + layout.bin_residuals(),
                                        layout.kick_direction_bins) *
                                   layout.bin_width());
+}
+
+double KickFrameDirection(const float* features, const OutputLayout& layout) {
+  if (layout.kick_direction_frame == KickDirectionFrame::kBody) return 0.0;
+  // A landmark's angle in the features is body-relative with the kick command's sign (features
+  // test FacingBottomPutsGoalToTheLeft), so a kick of this direction goes at the goal centre.
+  const double sin = features[features::kGoalCenterSin];
+  const double cos = features[features::kGoalCenterCos];
+  if (!std::isfinite(sin) || !std::isfinite(cos) || (sin == 0.0 && cos == 0.0)) return 0.0;
+  return std::atan2(sin, cos) * (180.0 / std::numbers::pi);
+}
+
+float KickDirectionLabel(float direction, const float* features, const OutputLayout& layout) {
+  if (layout.kick_direction_frame == KickDirectionFrame::kBody) return direction;
+  return static_cast<float>(WrapDegrees(direction - KickFrameDirection(features, layout)));
 }
 
 namespace {

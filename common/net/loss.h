@@ -139,10 +139,20 @@ double DecodeKickPower(const float* outputs, const OutputLayout& layout);
 // logit (the lowest on ties and NaN) and its residual, clamped to the bin (NaN: its centre).
 double DecodeKickDirection(const float* outputs, const OutputLayout& layout);
 
+// The direction (degrees from the body's heading) that the layout's kick-direction frame measures
+// from: 0 in the body frame; in the goal frame the goal centre's, atan2 of the features' sine and
+// cosine (features::kGoalCenterSin/Cos), or 0 when they give no angle (both 0, or not finite).
+// features: the sample's network input.
+double KickFrameDirection(const float* features, const OutputLayout& layout);
+// A kick direction label (degrees) in the layout's frame: wrap(direction - frame) in the goal
+// frame; in the body frame the label itself, to the bit.
+float KickDirectionLabel(float direction, const float* features, const OutputLayout& layout);
+
 // Loss of n samples. outputs: layout.size() x n column-major (4 logits, 6 parameters, then any
 // bins, per sample); actions: n ids in [0, 4); params: kNumParams x n column-major teacher
-// parameters. Writes dL/d(outputs) to d_outputs (same shape) unless null, adds to *sums unless
-// null. REQUIRES: n >= 1; actions in range.
+// parameters, the kick direction in the layout's frame (KickDirectionLabel). Writes dL/d(outputs)
+// to d_outputs (same shape) unless null, adds to *sums unless null. REQUIRES: n >= 1; actions in
+// range.
 BatchLoss DualLoss(const float* outputs, const OutputLayout& layout, const uint8_t* actions,
                    const float* params, int n, const LossOptions& options, float* d_outputs,
                    MetricSums* sums);

@@ -325,7 +325,7 @@ void SingleStateNet::OutputsScalar(const float* features, float* out) {
 Decision SingleStateNet::Act(const float* features) {
   alignas(64) float outputs[kMaxOutputs];
   Run<false>(features, outputs);
-  return InferenceNet::Decide(outputs, output_layout_);
+  return InferenceNet::Decide(outputs, output_layout_, features);
 }
 
 }  // namespace mimic::net

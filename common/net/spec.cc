@@ -5,6 +5,7 @@
 #include <iterator>
 #include <string>
 
+#include "common/features/feature_index.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::net {
@@ -63,6 +64,24 @@ Result<NetworkKind> ParseNetworkKind(std::string_view name) {
                                  "' is not unified, separated or kick-tower");
 }
 
+const char* KickDirectionFrameName(KickDirectionFrame frame) {
+  switch (frame) {
+    case KickDirectionFrame::kBody:
+      return "body";
+    case KickDirectionFrame::kGoal:
+      return "goal";
+  }
+  return "unknown";
+}
+
+Result<KickDirectionFrame> ParseKickDirectionFrame(std::string_view name) {
+  for (KickDirectionFrame f : {KickDirectionFrame::kBody, KickDirectionFrame::kGoal}) {
+    if (name == KickDirectionFrameName(f)) return f;
+  }
+  return Status::InvalidArgument("kick direction frame '" + std::string(name) +
+                                 "' is not body or goal");
+}
+
 Status ValidateSpec(const NetworkSpec& spec) {
   if (std::find(std::begin(kNetworkKinds), std::end(kNetworkKinds), spec.kind) ==
       std::end(kNetworkKinds)) {
@@ -97,6 +116,17 @@ Status ValidateSpec(const NetworkSpec& spec) {
   if (spec.kick_power_bins > 0 && spec.kind == NetworkKind::kSeparated) {
     return Status::InvalidArgument(
         "kick power bins need the unified or kick-tower network, not separated");
+  }
+  if (spec.kick_direction_frame != KickDirectionFrame::kBody &&
+      spec.kick_direction_frame != KickDirectionFrame::kGoal) {
+    return Status::InvalidArgument("kick direction frame must be body or goal");
+  }
+  // The goal frame reads the goal centre's sine and cosine from the input.
+  if (spec.kick_direction_frame == KickDirectionFrame::kGoal &&
+      spec.input_size <= features::kGoalCenterCos) {
+    return Status::InvalidArgument("the goal frame reads feature " +
+                                   std::to_string(features::kGoalCenterCos) + ", past input size " +
+                                   std::to_string(spec.input_size));
   }
   if (!std::isfinite(spec.leaky_slope) || spec.leaky_slope < 0.0f || spec.leaky_slope > 1.0f) {
     return Status::InvalidArgument("leaky slope must be in [0, 1]");
@@ -162,6 +192,17 @@ Result<NetworkSpec> SpecFromArchitecture(const proto::Architecture& arch) {
                                    std::to_string(kMaxKickPowerBins));
   }
   spec.kick_power_bins = static_cast<int>(arch.kick_power_bins());
+  switch (arch.kick_direction_frame()) {
+    case proto::KICK_FRAME_BODY:
+      spec.kick_direction_frame = KickDirectionFrame::kBody;
+      break;
+    case proto::KICK_FRAME_GOAL:
+      spec.kick_direction_frame = KickDirectionFrame::kGoal;
+      break;
+    default:
+      return Status::InvalidArgument("architecture: unknown kick direction frame " +
+                                     std::to_string(static_cast<int>(arch.kick_direction_frame())));
+  }
   Status st = ValidateSpec(spec);
   if (!st.ok()) return Status::InvalidArgument("architecture: " + st.message());
   return spec;
@@ -178,6 +219,8 @@ void SpecToArchitecture(const NetworkSpec& spec, proto::Architecture* arch) {
   arch->set_num_opponents(static_cast<uint32_t>(spec.num_opponents));
   arch->set_kick_direction_bins(static_cast<uint32_t>(spec.kick_direction_bins));
   arch->set_kick_power_bins(static_cast<uint32_t>(spec.kick_power_bins));
+  arch->set_kick_direction_frame(
+      static_cast<proto::KickDirectionFrame>(spec.kick_direction_frame));  // numbered alike
 }
 
 namespace {

@@ -45,6 +45,20 @@ constexpr bool ValidKickPowerBins(int bins) {
 // The kick power's range, which the power bins divide (world::kParamRange's kick power).
 inline constexpr double kKickPowerRange = 100.0;
 
+// The frame a network learns and outputs the kick direction in (beyond the paper); numbered as
+// proto::KickDirectionFrame. kBody: degrees from the body's heading, the paper's and the kick
+// command's. kGoal: degrees from the goal centre's direction, which the features give as the
+// sine and cosine of its body-relative angle (features::kGoalCenterSin/Cos): the trainer turns a
+// kick's label into that frame, and Decide turns the output back. Why: the teacher shoots near a
+// post, about 23 degrees either side of the goal centre, so in the goal's frame its shots sit at
+// two narrow modes, where in the body's frame they follow the body's heading too; an MLP fitted
+// to the same kicks erred by a median 1.3 degrees in the goal's frame and 1.9 in the body's
+// (docs/RESULTS.md).
+enum class KickDirectionFrame : uint8_t { kBody = 0, kGoal = 1 };
+// "body", "goal"; and back (InvalidArgument naming the two).
+const char* KickDirectionFrameName(KickDirectionFrame frame);
+Result<KickDirectionFrame> ParseKickDirectionFrame(std::string_view name);
+
 // Where a sample's outputs sit. With kick_direction_bins = B > 0 the kick direction is a choice
 // among B bins of 360/B degrees, bin b covering [-180 + b W, -180 + (b + 1) W), plus a residual in
 // bin widths: direction = -180 + (b + 0.5 + r_b) W, r_b clamped to [-0.5, 0.5]. Why: against the
@@ -59,6 +73,7 @@ inline constexpr double kKickPowerRange = 100.0;
 struct OutputLayout {
   int kick_direction_bins = 0;  // 0: the paper's network
   int kick_power_bins = 0;      // 0: the paper's network
+  KickDirectionFrame kick_direction_frame = KickDirectionFrame::kBody;  // kBody: the paper's
 
   int size() const {  // floats per sample
     return kNumOutputs + 2 * kick_direction_bins + 2 * kick_power_bins;
@@ -116,8 +131,11 @@ struct NetworkSpec {
   int kick_direction_bins = 0;
   // 0 (the paper) or in [2, kMaxKickPowerBins]: see OutputLayout. Unified or kick-tower only.
   int kick_power_bins = 0;
+  KickDirectionFrame kick_direction_frame = KickDirectionFrame::kBody;
 
-  OutputLayout outputs() const { return OutputLayout{kick_direction_bins, kick_power_bins}; }
+  OutputLayout outputs() const {
+    return OutputLayout{kick_direction_bins, kick_power_bins, kick_direction_frame};
+  }
 
   static NetworkSpec Unified(int input_size, std::vector<int> hidden_sizes);
   static NetworkSpec Separated(int input_size, std::vector<int> hidden_sizes);

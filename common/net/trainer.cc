@@ -68,7 +68,7 @@ Status CheckOptions(const TrainerOptions& o) {
 bool SameNetwork(const NetworkSpec& a, const NetworkSpec& b) {
   return a.kind == b.kind && a.input_size == b.input_size && a.hidden_sizes == b.hidden_sizes &&
          a.leaky_slope == b.leaky_slope && a.kick_direction_bins == b.kick_direction_bins &&
-         a.kick_power_bins == b.kick_power_bins;
+         a.kick_power_bins == b.kick_power_bins && a.kick_direction_frame == b.kick_direction_frame;
 }
 
 void SumsToProto(const MetricSums& s, proto::TrainMetricSums* out) {
@@ -192,16 +192,19 @@ Status Trainer::StartEpoch(uint64_t dataset_size) {
   return Status::Ok();
 }
 
-void Trainer::Step(const uint32_t* indices, int n) {
-  const Dataset& data = *dataset_;
+void Trainer::Gather(const Dataset& data, size_t i, int j) {
   const size_t in = static_cast<size_t>(data.feature_size());
-  float* x = workspace_.input();
-  for (int j = 0; j < n; ++j) {
-    const size_t i = indices[j];
-    std::memcpy(x + j * in, data.features(i), in * sizeof(float));
-    batch_actions_[j] = static_cast<uint8_t>(data.action(i));
-    std::memcpy(batch_params_.data() + j * kNumParams, data.params(i), kNumParams * sizeof(float));
-  }
+  float* x = workspace_.input() + static_cast<size_t>(j) * in;
+  std::memcpy(x, data.features(i), in * sizeof(float));
+  batch_actions_[j] = static_cast<uint8_t>(data.action(i));
+  float* label = batch_params_.data() + static_cast<size_t>(j) * kNumParams;
+  std::memcpy(label, data.params(i), kNumParams * sizeof(float));
+  label[world::kKickDirection] =
+      KickDirectionLabel(label[world::kKickDirection], x, workspace_.output_layout());
+}
+
+void Trainer::Step(const uint32_t* indices, int n) {
+  for (int j = 0; j < n; ++j) Gather(*dataset_, indices[j], j);
   auto step = [&](int member) {
     TrainStep(network_, workspace_, n, batch_actions_.data(), batch_params_.data(), options_.loss,
               optimizer_, Worker{&team_, member, team_.size()});
@@ -216,18 +219,10 @@ void Trainer::Step(const uint32_t* indices, int n) {
 
 Metrics Trainer::EvaluateIndices(const Dataset& data, const uint32_t* indices, size_t count) {
   MetricSums sums;
-  const size_t in = static_cast<size_t>(data.feature_size());
   const size_t cap = static_cast<size_t>(workspace_.capacity());
   for (size_t start = 0; start < count; start += cap) {
     const int n = static_cast<int>(std::min(cap, count - start));
-    float* x = workspace_.input();
-    for (int j = 0; j < n; ++j) {
-      const size_t i = indices[start + j];
-      std::memcpy(x + j * in, data.features(i), in * sizeof(float));
-      batch_actions_[j] = static_cast<uint8_t>(data.action(i));
-      std::memcpy(batch_params_.data() + j * kNumParams, data.params(i),
-                  kNumParams * sizeof(float));
-    }
+    for (int j = 0; j < n; ++j) Gather(data, indices[start + j], j);
     auto forward = [&](int member) {
       Forward(network_, workspace_, n, Worker{&team_, member, team_.size()});
     };
@@ -270,15 +265,9 @@ void Trainer::Diagnose() {
   // The probe batch: per-head gradients of a fixed set of training samples.
   int probe = 0;
   if (options_.probe_samples > 0) {
-    const size_t in = static_cast<size_t>(dataset_->feature_size());
-    float* x = workspace_.input();
     for (size_t i = 0; i < epoch_dataset_size_ && probe < options_.probe_samples; ++i) {
       if (IsHeldOut(i, epoch_dataset_size_)) continue;
-      std::memcpy(x + probe * in, dataset_->features(i), in * sizeof(float));
-      batch_actions_[probe] = static_cast<uint8_t>(dataset_->action(i));
-      std::memcpy(batch_params_.data() + probe * kNumParams, dataset_->params(i),
-                  kNumParams * sizeof(float));
-      ++probe;
+      Gather(*dataset_, i, probe++);
     }
   }
   for (int head = 0; head < 2 && probe > 0; ++head) {

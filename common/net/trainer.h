@@ -195,6 +195,9 @@ class Trainer {
   Trainer(const TrainerOptions& options, const Dataset* dataset, Network network);
   // Builds the epoch's order over the first dataset_size samples. FailedPrecondition when empty.
   Status StartEpoch(uint64_t dataset_size);
+  // Sample i of `data` into the batch's slot j: its features, action and label, the kick
+  // direction in the network's frame (KickDirectionLabel).
+  void Gather(const Dataset& data, size_t i, int j);
   void Step(const uint32_t* indices, int n);
   // Metrics of the samples listed; uses the training workspace.
   Metrics EvaluateIndices(const Dataset& data, const uint32_t* indices, size_t count);

@@ -29,12 +29,12 @@ fail() {
 # goes through every daemon: trained, published, acted with by the actor's int8 path, scored).
 refuses_bad_flags "$work" deploy/dagger.sh --no-build --build-dir "$build" -- \
   "--beta-p 1.5" "--arms dagger,rl" "--rounds x" "--task penalty" "--frobnicate" \
-  "--param-loss-weights 1,1,1" "--directions wrapped" "--kick-direction-bins x" "--kick-power-bins 1.5" "--network towers"
+  "--param-loss-weights 1,1,1" "--directions wrapped" "--kick-direction-bins x" "--kick-power-bins 1.5" "--network towers" "--kick-direction-frame head"
 
 port=$(free_ports 2)
 [[ -n "$port" ]] || fail "no free ports"
 deploy/dagger.sh --quick --seeds 1 --no-build --build-dir "$build" --base-port "$port" \
-  --network kick-tower --kick-direction-bins 8 --kick-power-bins 5 --run-dir "$work/run" >"$work/quick.out" 2>&1 ||
+  --network kick-tower --kick-direction-bins 8 --kick-power-bins 5 --kick-direction-frame goal --run-dir "$work/run" >"$work/quick.out" 2>&1 ||
   fail "dagger.sh --quick exited with $?"
 for f in table.md table.csv config.json s1/teacher.txt s1/dagger/done s1/bc/done; do
   [[ -s "$work/run/$f" || -f "$work/run/$f" ]] || fail "the run left no $f"
@@ -47,10 +47,11 @@ done
 grep -q "event=mimic version=[0-9]* round=2 beta=0.2500" "$work/run/s1/dagger/actor.log" ||
   fail "the dagger actor did not take round 2's snapshot at beta 0.25"
 grep -q "event=mimic .* round=1 beta=1.0000" "$work/run/s1/bc/actor.log" || fail "the bc actor did not play at beta 1"
-grep -q "event=loss param_loss_weights=1,1,1,1,1,1 directions=circular kick_direction_bins=8 kick_power_bins=5" "$work/run/s1/dagger/learner.log" ||
-  fail "the learner did not log its loss (circular directions by default, the 8 direction and 5 power bins asked for)"
+grep -q "event=loss param_loss_weights=1,1,1,1,1,1 directions=circular kick_direction_bins=8 kick_power_bins=5 kick_direction_frame=goal" "$work/run/s1/dagger/learner.log" ||
+  fail "the learner did not log its loss (circular directions by default, the 8 direction and 5 power bins and the goal frame asked for)"
 grep -q '"kick_direction_bins": 8' "$work/run/config.json" || fail "config.json does not record the kick bins"
 grep -q '"kick_power_bins": 5' "$work/run/config.json" || fail "config.json does not record the kick power bins"
+grep -q '"kick_direction_frame": "goal"' "$work/run/config.json" || fail "config.json does not record the kick direction's frame"
 grep -q "event=start .* network=kick-tower" "$work/run/s1/dagger/learner.log" || fail "the learner did not train the kick-tower network"
 grep -qE "event=epoch .* train_samples_per_s=[0-9]+ threads=[0-9]+ train_share=[0-9.]+ team_wait_share=[0-9.]+ team_sleeps_per_step=[0-9.]+" \
   "$work/run/s1/dagger/learner.log" || fail "the learner's epoch lines lack the training rate and the threads' waits"
@@ -69,7 +70,7 @@ grep -q 'class="round"' "$work/run/s1/dagger/evaluator/learning_curve.svg" ||
   fail "the learning curve does not mark the rounds"
 # A rerun over the same folder runs nothing again.
 deploy/dagger.sh --quick --seeds 1 --no-build --build-dir "$build" --base-port "$port" \
-  --network kick-tower --kick-direction-bins 8 --kick-power-bins 5 --run-dir "$work/run" >"$work/again.out" 2>&1 ||
+  --network kick-tower --kick-direction-bins 8 --kick-power-bins 5 --kick-direction-frame goal --run-dir "$work/run" >"$work/again.out" 2>&1 ||
   fail "the rerun exited with $?"
 [[ $(grep -c "done already" "$work/again.out") -eq 2 ]] || fail "the rerun trained again: $(cat "$work/again.out")"
 

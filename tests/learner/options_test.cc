@@ -86,5 +86,16 @@ TEST(LossFlagsTest, KickPowerBinsReachTheNetworkOrAreRefusedByName) {
       << sep.message();
 }
 
+TEST(LossFlagsTest, TheKickDirectionFrameReachesTheNetwork) {
+  LearnerOptions o;
+  o.dir = "/tmp/unused";
+  EXPECT_EQ(o.Network().kick_direction_frame, net::KickDirectionFrame::kBody);
+  o.network = net::NetworkKind::kKickTower;
+  o.kick_direction_frame = net::KickDirectionFrame::kGoal;
+  ASSERT_OK(o.Validate());
+  EXPECT_EQ(o.Network().kick_direction_frame, net::KickDirectionFrame::kGoal);
+  EXPECT_EQ(o.Network().outputs().kick_direction_frame, net::KickDirectionFrame::kGoal);
+}
+
 }  // namespace
 }  // namespace mimic::learner

@@ -37,6 +37,12 @@ inline NetworkSpec PowerBinned(NetworkSpec spec, int bins) {
   return spec;
 }
 
+// A spec that learns the kick direction from the goal centre's (KickDirectionFrame::kGoal).
+inline NetworkSpec GoalFrame(NetworkSpec spec) {
+  spec.kick_direction_frame = KickDirectionFrame::kGoal;
+  return spec;
+}
+
 // The same trunk with the kick direction on a tower of its own.
 inline NetworkSpec KickTower(NetworkSpec spec) {
   spec.kind = NetworkKind::kKickTower;

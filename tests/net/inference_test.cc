@@ -56,7 +56,7 @@ InferenceNet MakeNet(NetworkKind kind, uint64_t seed, int max_batch = 64, int bi
 
 TEST(DecideTest, ArgmaxClampsPowersAndWrapsDirections) {
   const float out[10] = {0.1f, 2.0f, -1.0f, 1.9f, 150.0f, -200.0f, 181.0f, -179.0f, -5.0f, NAN};
-  const Decision d = InferenceNet::Decide(out, OutputLayout{});
+  const Decision d = InferenceNet::Decide(out, OutputLayout{}, nullptr);
   EXPECT_EQ(d.action, ActionType::kTurn);
   EXPECT_EQ(d.params[world::kDashPower], 100.0f);
   // -200 degrees is the direction 160, 181 is -179: the same angle, not the range's nearest end.
@@ -70,7 +70,7 @@ TEST(DecideTest, ArgmaxClampsPowersAndWrapsDirections) {
 TEST(DecideTest, NonFiniteAndFarOutputsStayInRange) {
   const float inf = INFINITY;
   const float out[10] = {0, 0, 0, 1, -inf, inf, -inf, 1e30f, inf, 720.0f + 45.0f};
-  const Decision d = InferenceNet::Decide(out, OutputLayout{});
+  const Decision d = InferenceNet::Decide(out, OutputLayout{}, nullptr);
   EXPECT_EQ(d.params[world::kDashPower], 0.0f);
   EXPECT_EQ(d.params[world::kDashDirection], 0.0f);
   EXPECT_EQ(d.params[world::kTurnDirection], 0.0f);
@@ -137,7 +137,8 @@ TEST(InferenceTest, BinnedKickDirectionsDecodeTheBins) {
       const Decision d = net.Act(&b.features[j * 8]);
       EXPECT_FLOAT_EQ(d.params[world::kKickDirection],
                       static_cast<float>(DecodeKickDirection(o, layout)));
-      EXPECT_NE(d.params[world::kKickDirection], InferenceNet::Decide(o, OutputLayout{}).params[5]);
+      EXPECT_NE(d.params[world::kKickDirection],
+                InferenceNet::Decide(o, OutputLayout{}, nullptr).params[5]);
       int best = 0;
       for (int k = 1; k < 24; ++k) best = o[10 + k] > o[10 + best] ? k : best;
       bins_seen.push_back(best);
@@ -153,6 +154,54 @@ TEST(InferenceTest, BinnedKickDirectionsDecodeTheBins) {
     std::sort(bins_seen.begin(), bins_seen.end());
     EXPECT_GT(std::unique(bins_seen.begin(), bins_seen.end()) - bins_seen.begin(), 2)
         << "the test should see several bins win";
+  }
+}
+
+// In the goal frame every precision turns the decoded kick direction back by the goal centre's
+// angle (features 13 and 14); the other parameters and the action are the body frame's.
+TEST(InferenceTest, TheGoalFrameAddsTheGoalCentresAngle) {
+  for (int bins : {0, 24}) {
+    NetworkSpec spec = NetworkSpec::Unified(16, {24, 12});
+    spec.kind = NetworkKind::kKickTower;
+    spec.kick_direction_bins = bins;
+    spec.kick_direction_frame = KickDirectionFrame::kGoal;
+    Result<Network> built = Network::Create(spec);
+    ASSERT_OK(built);
+    Rng rng(21);
+    built->InitGaussian(0.7f, rng);
+    proto::WeightSnapshot s;
+    WriteSnapshot(*built, SnapshotInfo{1, 0, 0, 0}, &s);
+    Result<InferenceNet> net = InferenceNet::FromSnapshot(s, 16, 64);
+    ASSERT_OK(net);
+    Bf16InferenceNet bf16(net->network());
+    Int8InferenceNet int8(net->network());
+    OutputLayout body = spec.outputs();
+    body.kick_direction_frame = KickDirectionFrame::kBody;
+    const testing::RefBatch b = testing::RandomBatch(16, 30, 23);
+    std::vector<Decision> batch(30);
+    net->ActBatch(b.features.data(), 30, batch.data());
+    for (int j = 0; j < 30; ++j) {
+      const float* x = &b.features[j * 16];
+      const double goal = std::atan2(double{x[13]}, double{x[14]}) * 180.0 / M_PI;
+      float o[kMaxOutputs];
+      net->Outputs(x, 1, o);
+      const Decision in_body = InferenceNet::Decide(o, body, nullptr);
+      const Decision d = net->Act(x);
+      EXPECT_NEAR(WrapDegrees(d.params[world::kKickDirection] -
+                              (in_body.params[world::kKickDirection] + goal)),
+                  0.0, 1e-3);
+      EXPECT_EQ(d.action, in_body.action);
+      for (int p = 0; p < world::kKickDirection; ++p) EXPECT_EQ(d.params[p], in_body.params[p]);
+      EXPECT_EQ(batch[j].params[world::kKickDirection], d.params[world::kKickDirection]);
+      for (SingleStateNet* fast :
+           {static_cast<SingleStateNet*>(&bf16), static_cast<SingleStateNet*>(&int8)}) {
+        float fo[kMaxOutputs];
+        fast->Outputs(x, fo);
+        const double want = InferenceNet::Decide(fo, body, nullptr).params[world::kKickDirection];
+        EXPECT_NEAR(WrapDegrees(fast->Act(x).params[world::kKickDirection] - (want + goal)), 0.0,
+                    1e-3);
+      }
+    }
   }
 }
 

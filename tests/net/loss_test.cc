@@ -259,6 +259,34 @@ TEST(DualLossTest, CircularDirectionsAnchorARawOutputThatDrifted) {
   EXPECT_NEAR(d[6], 0.5 * -20.0, 1e-5);
 }
 
+// The goal frame measures a kick's direction from the goal centre's angle, atan2 of features 13
+// and 14; features that give no angle measure from the body, and the body frame keeps the label's
+// bits.
+TEST(KickFrameTest, TheGoalCentresAngleFromTheFeatures) {
+  OutputLayout goal;
+  goal.kick_direction_frame = KickDirectionFrame::kGoal;
+  float f[16] = {};
+  f[13] = 0.5f;                    // sin 30
+  f[14] = std::sqrt(3.0f) / 2.0f;  // cos 30
+  EXPECT_NEAR(KickFrameDirection(f, goal), 30.0, 1e-5);
+  EXPECT_EQ(KickFrameDirection(f, OutputLayout{}), 0.0);
+  // A label of -170 is 160 from a goal at 30 (wrapped), and 35 is 5.
+  EXPECT_NEAR(KickDirectionLabel(-170.0f, f, goal), 160.0f, 1e-4);
+  EXPECT_NEAR(KickDirectionLabel(35.0f, f, goal), 5.0f, 1e-4);
+  EXPECT_EQ(KickDirectionLabel(179.37f, f, OutputLayout{}), 179.37f);
+  f[13] = -1.0f;  // the goal straight to the left: -90
+  f[14] = 0.0f;
+  EXPECT_NEAR(KickFrameDirection(f, goal), -90.0, 1e-9);
+  f[13] = 0.0f;  // no angle at all
+  EXPECT_EQ(KickFrameDirection(f, goal), 0.0);
+  EXPECT_EQ(KickDirectionLabel(35.0f, f, goal), 35.0f);
+  f[13] = NAN;
+  EXPECT_EQ(KickFrameDirection(f, goal), 0.0);
+  f[13] = 0.5f;
+  f[14] = INFINITY;
+  EXPECT_EQ(KickFrameDirection(f, goal), 0.0);
+}
+
 // Five power bins of 20: [0, 20), ..., [80, 100]; full power is the last bin's top.
 TEST(KickPowerBinsTest, BinAndResidualOfAPower) {
   const OutputLayout five{0, 5};

@@ -49,6 +49,7 @@ bool SameBits(const Network& a, const Network& b) {
 }
 
 using test_nets::Binned;
+using test_nets::GoalFrame;
 using test_nets::KickTower;
 using test_nets::PowerBinned;
 
@@ -58,7 +59,8 @@ TEST(SnapshotTest, RoundTripIsBitExact) {
         NetworkSpec::Unified(4, {}), Binned(NetworkSpec::Unified(11, {20, 9}), 36),
         Binned(NetworkSpec::Separated(11, {8, 5}), 8),
         KickTower(Binned(NetworkSpec::Unified(11, {9, 4}), 12)),
-        KickTower(PowerBinned(Binned(NetworkSpec::Unified(11, {9, 4}), 12), 5))}) {
+        KickTower(PowerBinned(Binned(NetworkSpec::Unified(11, {9, 4}), 12), 5)),
+        GoalFrame(KickTower(Binned(NetworkSpec::Unified(16, {9, 4}), 12)))}) {
     const Network net = RandomNetwork(spec, 5);
     const proto::WeightSnapshot s = SnapshotOf(net);
     std::string bytes;
@@ -72,6 +74,7 @@ TEST(SnapshotTest, RoundTripIsBitExact) {
     EXPECT_EQ(back->spec().kind, spec.kind);
     EXPECT_EQ(back->spec().kick_direction_bins, spec.kick_direction_bins);
     EXPECT_EQ(back->spec().kick_power_bins, spec.kick_power_bins);
+    EXPECT_EQ(back->spec().kick_direction_frame, spec.kick_direction_frame);
     const SnapshotInfo info = InfoOf(*parsed);
     EXPECT_EQ(info.version, 7u);
     EXPECT_EQ(info.samples_seen, 123456u);

@@ -177,6 +177,50 @@ TEST(SpecTest, KickPowerBins) {
   EXPECT_FALSE(SpecFromArchitecture(arch).ok());
 }
 
+// The kick direction's frame: named, validated (the goal frame needs the goal centre's features),
+// through an Architecture and back; an unknown frame is refused. The towers do not change.
+TEST(SpecTest, KickDirectionFrame) {
+  EXPECT_STREQ(KickDirectionFrameName(KickDirectionFrame::kBody), "body");
+  EXPECT_STREQ(KickDirectionFrameName(KickDirectionFrame::kGoal), "goal");
+  Result<KickDirectionFrame> goal = ParseKickDirectionFrame("goal");
+  ASSERT_OK(goal);
+  EXPECT_EQ(*goal, KickDirectionFrame::kGoal);
+  const Result<KickDirectionFrame> bad = ParseKickDirectionFrame("head");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("'head' is not body or goal"), std::string::npos)
+      << bad.status().message();
+
+  NetworkSpec spec = NetworkSpec::Unified(58, {16});
+  spec.kind = NetworkKind::kKickTower;
+  spec.kick_direction_bins = 72;
+  const std::vector<MlpSpec> body_towers = TowersOf(spec);
+  spec.kick_direction_frame = KickDirectionFrame::kGoal;
+  ASSERT_OK(ValidateSpec(spec));
+  EXPECT_EQ(spec.outputs().kick_direction_frame, KickDirectionFrame::kGoal);
+  ASSERT_EQ(TowersOf(spec).size(), body_towers.size());
+  EXPECT_EQ(TowersOf(spec)[1].head_sizes, body_towers[1].head_sizes);
+  proto::Architecture arch;
+  SpecToArchitecture(spec, &arch);
+  EXPECT_EQ(arch.kick_direction_frame(), proto::KICK_FRAME_GOAL);
+  Result<NetworkSpec> back = SpecFromArchitecture(arch);
+  ASSERT_OK(back);
+  EXPECT_EQ(back->kick_direction_frame, KickDirectionFrame::kGoal);
+  arch.set_kick_direction_frame(static_cast<proto::KickDirectionFrame>(7));
+  const Result<NetworkSpec> unknown = SpecFromArchitecture(arch);
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.status().message().find("unknown kick direction frame 7"), std::string::npos)
+      << unknown.status().message();
+  // An input too short to hold the goal centre's cosine (feature 14).
+  spec.input_size = 14;
+  const Status narrow = ValidateSpec(spec);
+  EXPECT_FALSE(narrow.ok());
+  EXPECT_NE(narrow.message().find("feature 14"), std::string::npos) << narrow.message();
+  spec.input_size = 15;
+  EXPECT_OK(ValidateSpec(spec));
+  spec.kick_direction_frame = static_cast<KickDirectionFrame>(2);
+  EXPECT_FALSE(ValidateSpec(spec).ok());
+}
+
 // The kick tower: the unified trunk gives outputs 0-8, a tower of its own output 9 (and the bins).
 TEST(SpecTest, KickTowerNetwork) {
   NetworkSpec spec = NetworkSpec::Unified(58, {16, 8});

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/core/rng.h"
+#include "common/net/inference.h"
 #include "proto/mimic.pb.h"
 #include "tests/testing/status.h"
 
@@ -322,6 +323,66 @@ TEST(TrainerTest, BinnedKickPowersLearnShotsAndTouchesAndKeepTheirBins) {
   TrainerOptions regressed = o;
   regressed.network.kick_power_bins = 0;
   auto other = MakeTrainer(regressed, &data);
+  EXPECT_EQ(other->RestoreState(state).code(), Status::Code::kFailedPrecondition);
+}
+
+// In the goal frame the trainer learns a kick's direction from the goal centre's (features 13 and
+// 14, its angle's sine and cosine): a teacher that always shoots 20 degrees right of the goal
+// centre, wherever the goal lies, is a constant to learn. The network's decisions turn it back into
+// the body's frame; a checkpoint restores only into a trainer with the same frame.
+TEST(TrainerTest, TheGoalFrameLearnsKicksRelativeToTheGoalCentre) {
+  constexpr int kWide = 16;  // past the goal centre's features
+  Dataset data(kWide, 64);
+  Rng rng(5);
+  for (int i = 0; i < 64; ++i) {
+    float f[kWide], p[kNumParams] = {};
+    for (float& v : f) v = static_cast<float>(rng.Uniform(-1, 1));
+    const double goal = rng.Uniform(-180, 180);
+    f[13] = static_cast<float>(std::sin(goal * M_PI / 180));
+    f[14] = static_cast<float>(std::cos(goal * M_PI / 180));
+    p[world::kKickPower] = 50.0f;
+    p[world::kKickDirection] = static_cast<float>(WrapDegrees(goal + 20.0));
+    ASSERT_OK(data.Add(f, 3, p));
+  }
+  TrainerOptions o = SmallOptions();
+  o.network = NetworkSpec::Unified(kWide, {32, 16});
+  o.network.kick_direction_frame = KickDirectionFrame::kGoal;
+  o.loss.circular_directions = true;
+  o.holdout_fraction = 0.0;
+  o.epochs = 60;
+  TrainerOptions body = o;
+  body.network.kick_direction_frame = KickDirectionFrame::kBody;
+  auto t = MakeTrainer(o, &data);
+  auto b = MakeTrainer(body, &data);
+  for (int e = 0; e < o.epochs; ++e) {
+    ASSERT_OK(t->TrainEpoch());
+    ASSERT_OK(b->TrainEpoch());
+  }
+  Result<Metrics> m = t->Evaluate(data, 0, data.size());
+  Result<Metrics> mb = b->Evaluate(data, 0, data.size());
+  ASSERT_OK(m);
+  ASSERT_OK(mb);
+  EXPECT_LT(m->param_deviation[world::kKickDirection], 1.0);  // 0.13 when written
+  EXPECT_GT(mb->param_deviation[world::kKickDirection], 3.0)  // 5.5
+      << "the body frame should have to learn the goal's angle";
+
+  // The snapshot's decisions are in the body's frame, the label's.
+  proto::WeightSnapshot s;
+  t->ExportSnapshot(1, 0, &s);
+  EXPECT_EQ(s.architecture().kick_direction_frame(), proto::KICK_FRAME_GOAL);
+  Result<InferenceNet> net = InferenceNet::FromSnapshot(s, kWide, 1);
+  ASSERT_OK(net);
+  double worst = 0.0;
+  for (size_t i = 0; i < data.size(); ++i) {
+    const Decision d = net->Act(data.features(i));
+    worst = std::max(worst, std::fabs(WrapDegrees(d.params[world::kKickDirection] -
+                                                  data.params(i)[world::kKickDirection])));
+  }
+  EXPECT_LT(worst, 2.0);  // 0.35
+
+  TrainerState state;
+  t->SaveState(&state);
+  auto other = MakeTrainer(body, &data);
   EXPECT_EQ(other->RestoreState(state).code(), Status::Code::kFailedPrecondition);
 }
 
