@@ -50,6 +50,11 @@ endif()
 # Libraries include each other as "common/core/geometry.h", "sim/world.h", ...
 include_directories(${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 
+# The version a binary's --version prints (common/core/command_line.h; mimic-server's own parser).
+function(mimic_executable_version target)
+  target_compile_definitions(${target} PRIVATE MIMIC_VERSION="${PROJECT_VERSION}")
+endfunction()
+
 # Libraries first (dependency order), then executables. MIMIC_SKIP_DIRS (a ;-list) leaves folders
 # out, e.g. one that is being rewritten.
 set(MIMIC_SKIP_DIRS "" CACHE STRING "Folders not to build")

@@ -6,5 +6,7 @@ target_link_libraries(mimic_actor PUBLIC mimic_env mimic_policies mimic_features
                       mimic_transport mimic_proto mimic_core spdlog::spdlog fmt::fmt)
 add_executable(mimic-actor main.cc)
 target_link_libraries(mimic-actor PRIVATE mimic_actor CLI11::CLI11)
+mimic_executable_version(mimic-actor)
 add_executable(mimic-replay replay_main.cc)
 target_link_libraries(mimic-replay PRIVATE mimic_actor CLI11::CLI11)
+mimic_executable_version(mimic-replay)

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "actor/replay.h"
+#include "common/core/command_line.h"
 #include "common/core/logging.h"
 #include "common/core/signals.h"
 #include "common/transport/curve.h"
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
-  CLI11_PARSE(app, argc, argv);
+  if (std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
 
   if (Status st = SetupLogging(log); !st.ok()) {
     std::fprintf(stderr, "mimic-replay: %s\n", st.ToString().c_str());

@@ -6,3 +6,4 @@ target_link_libraries(mimic_evaluator PUBLIC mimic_env mimic_world mimic_policie
                       PRIVATE nlohmann_json::nlohmann_json)
 add_executable(mimic-evaluator main.cc)
 target_link_libraries(mimic-evaluator PRIVATE mimic_evaluator CLI11::CLI11 spdlog::spdlog)
+mimic_executable_version(mimic-evaluator)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "common/core/command_line.h"
 #include "common/core/logging.h"
 #include "common/core/signals.h"
 #include "common/env/task_environment.h"
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error (default: warn with --once, else info)");
   app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
-  CLI11_PARSE(app, argc, argv);
+  if (std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
 
   if (log.level.empty()) log.level = once ? "warn" : "info";
   if (Status st = SetupLogging(log); !st.ok()) {

@@ -9,3 +9,4 @@ target_link_libraries(mimic_learner PUBLIC mimic_env mimic_storage mimic_transpo
                       PRIVATE spdlog::spdlog)
 add_executable(mimic-learner main.cc)
 target_link_libraries(mimic-learner PRIVATE mimic_learner CLI11::CLI11 spdlog::spdlog)
+mimic_executable_version(mimic-learner)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/core/command_line.h"
 #include "common/core/logging.h"
 #include "common/core/signals.h"
 #include "common/transport/curve.h"
@@ -199,7 +200,7 @@ int main(int argc, char** argv) {
   CLI::App app{"mimic-learner: dataset ingest, training and snapshot publishing"};
   Flags flags;
   AddFlags(app, &flags);
-  CLI11_PARSE(app, argc, argv);
+  if (std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
 
   if (Status st = SetupLogging({"learner", flags.log_level, flags.log_file}); !st.ok()) {
     std::fprintf(stderr, "mimic-learner: %s\n", st.ToString().c_str());

@@ -37,6 +37,7 @@ Options:
                          (default 200; 0 always blocks, kinder to a busy machine)
   --log-level LEVEL      trace|debug|info|warn|error (default info)
   --log-file FILE        also append the log to FILE
+  --version              print the version and exit
   -h, --help             this text
 )";
 
@@ -102,6 +103,9 @@ Result<Settings> ParseArgs(int argc, char** argv) {
     };
     if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (a == "--version") {
+      std::printf("mimic %s\n", MIMIC_VERSION);
       std::exit(0);
     } else if (a == "--bind" || a == "--config" || a == "--log-level" || a == "--log-file" ||
                a == "--max-datagram" || a == "--spin-us") {

@@ -15,3 +15,10 @@ add_test(NAME deploy.dagger
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dagger_test.sh ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.dagger PROPERTIES TIMEOUT 600 PROCESSORS 2)
+
+# Every binary's --version, --help, and exit 2 for a misspelt flag, a missing or misspelt config.
+add_test(NAME deploy.command_line
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/command_line_test.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_VERSION}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.command_line PROPERTIES TIMEOUT 120)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/core/command_line.h"
 #include "common/storage/file_system.h"
 #include "common/transport/curve.h"
 
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   app.add_flag("--force", force,
                "replace key files that exist (peers holding the old key lose access)");
   app.add_option("names", names, "one key pair per NAME, e.g. learner actors/actor-1")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
 
   if (!transport::CurveAvailable()) {
     std::fprintf(stderr, "mimic-keygen: this libzmq was built without CURVE\n");
