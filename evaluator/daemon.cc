@@ -10,6 +10,7 @@
 #include "common/core/logging.h"
 #include "common/core/signals.h"
 #include "common/env/proto_enums.h"
+#include "common/env/task.h"
 #include "common/net/kernels.h"
 #include "common/policies/mimic_policy.h"
 #include "common/storage/atomic_file.h"
@@ -39,10 +40,16 @@ uint64_t UnixMs() {
                                    .count());
 }
 
-Result<std::unique_ptr<world::Policy>> GreedyMimic(const proto::WeightSnapshot& snapshot) {
-  auto policy = policies::MakeMimicPolicy(snapshot);
-  if (!policy.ok()) return policy.status();
-  return std::unique_ptr<world::Policy>(std::move(*policy));
+// The greedy mimic of a snapshot trained for this task's field; one of another task is a bad
+// snapshot (the empty goal's mimic would play the keeper blind).
+PolicyLoader GreedyMimic(env::Task task) {
+  const policies::Field field =
+      policies::FieldOf(env::FeatureSpecOf(task, features::FeatureProfile::kPaper));
+  return [field](const proto::WeightSnapshot& snapshot) -> Result<std::unique_ptr<world::Policy>> {
+    auto policy = policies::MakeMimicPolicy(snapshot, policies::MimicPrecision::kExact, field);
+    if (!policy.ok()) return policy.status();
+    return std::unique_ptr<world::Policy>(std::move(*policy));
+  };
 }
 
 }  // namespace
@@ -51,7 +58,7 @@ Daemon::Daemon(transport::Context&, DaemonOptions options)
     : options_(std::move(options)),
       fs_(options_.file_system ? options_.file_system : storage::FileSystem::Default()) {
   if (options_.evaluator_id.empty()) options_.evaluator_id = DefaultEvaluatorId();
-  if (!options_.policy_loader) options_.policy_loader = GreedyMimic;
+  if (!options_.policy_loader) options_.policy_loader = GreedyMimic(options_.environment.task);
 }
 
 Daemon::~Daemon() = default;

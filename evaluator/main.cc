@@ -11,6 +11,7 @@
 #include "common/core/command_line.h"
 #include "common/core/logging.h"
 #include "common/core/signals.h"
+#include "common/env/task.h"
 #include "common/env/task_environment.h"
 #include "common/policies/factory.h"
 #include "common/storage/atomic_file.h"
@@ -33,9 +34,12 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
             const OnceDrawing& drawing) {
   // One policy for every trial, seeded from the first trial's policy seed (env/task.h).
   const uint64_t policy_seed = env::SeedsFor(task.seed, task.stream, 0).policy;
-  auto policy = policies::MakePolicy(policy_name, policy_seed);
+  const policies::Field field =
+      policies::FieldOf(env::FeatureSpecOf(task.task, features::FeatureProfile::kPaper));
+  auto policy = policies::MakePolicy(policy_name, policy_seed, field);
   if (!policy.ok()) {
-    std::fprintf(stderr, "mimic-evaluator: --policy: %s\n", policy.status().message().c_str());
+    std::fprintf(stderr, "mimic-evaluator: --policy (--task %s): %s\n",
+                 std::string(env::TaskName(task.task)).c_str(), policy.status().message().c_str());
     return 2;
   }
   if (Status st = env::CheckTaskOptions(task); !st.ok()) {

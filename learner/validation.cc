@@ -19,6 +19,12 @@ std::string Num(double v) { return std::to_string(v); }
 }  // namespace
 
 std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations& expect) {
+  // The task first: an actor of another task also differs in feature size, and the task is what
+  // its operator has to change.
+  if (hello.task() != proto::TASK_UNSPECIFIED && hello.task() != expect.task) {
+    return Refusal{"task", "hello.task is " + proto::Task_Name(hello.task()) +
+                               "; this learner learns " + proto::Task_Name(expect.task)};
+  }
   if (hello.feature_size() != 0 && static_cast<int>(hello.feature_size()) != expect.feature_size) {
     return Refusal{"feature_size", "hello.feature_size is " + std::to_string(hello.feature_size()) +
                                        "; this learner takes " +
@@ -28,10 +34,6 @@ std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations&
     return Refusal{"profile", "hello.profile is " + proto::FeatureProfile_Name(hello.profile()) +
                                   "; this learner takes " +
                                   proto::FeatureProfile_Name(expect.profile)};
-  }
-  if (hello.task() != proto::TASK_UNSPECIFIED && hello.task() != expect.task) {
-    return Refusal{"task", "hello.task is " + proto::Task_Name(hello.task()) +
-                               "; this learner learns " + proto::Task_Name(expect.task)};
   }
   if (hello.role().size() > kMaxHelloRoleBytes || hello.host().size() > kMaxHelloHostBytes) {
     return Refusal{"hello_field", "hello.role has " + std::to_string(hello.role().size()) +

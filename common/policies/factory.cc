@@ -28,7 +28,8 @@ Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64
                                  "' (deterministic, stochastic, stochastic-decisive or helios)");
 }
 
-Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed) {
+Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed,
+                                                  std::optional<Field> field) {
   // Policies that play a snapshot: the mimic at a precision, or the diagnostics, the exact mimic
   // with the stochastic teacher's kick parameters (all, or on its shots or its touches alone).
   struct SnapshotPolicy {
@@ -54,7 +55,7 @@ Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_
       return Status::InvalidArgument(std::string(m.prefix) + "PATH needs a snapshot file");
     }
     Result<std::unique_ptr<world::Policy>> mimic =
-        LoadMimicPolicy(std::string(path), storage::FileSystem::Default(), m.precision);
+        LoadMimicPolicy(std::string(path), storage::FileSystem::Default(), m.precision, field);
     if (!mimic.ok() || !m.oracle) return mimic;
     return std::unique_ptr<world::Policy>(new KickOracle(
         std::move(*mimic), std::make_unique<StochasticTeacher>(seed), *m.oracle, m.params));

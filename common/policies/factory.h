@@ -2,9 +2,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string_view>
 
 #include "common/core/status.h"
+#include "common/policies/mimic_policy.h"
 #include "common/world/policy.h"
 
 namespace mimic::policies {
@@ -18,7 +20,9 @@ Result<std::unique_ptr<world::Policy>> MakeTeacher(std::string_view name, uint64
 // the stochastic teacher's kick parameters (KickOracle, a diagnostic; `seed` seeds the teacher).
 // Errors say which name or file was refused and why. (A snapshot already in memory: MakeMimicPolicy
 // in mimic_policy.h.)
-Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed);
+// With `field`, a snapshot trained for another field is refused (MakeMimicPolicy).
+Result<std::unique_ptr<world::Policy>> MakePolicy(std::string_view name, uint64_t seed,
+                                                  std::optional<Field> field = std::nullopt);
 
 // The keeper of the keeper task (SPEC.md section 13), seeded.
 std::unique_ptr<world::Policy> MakeKeeper(uint64_t seed);

@@ -19,6 +19,12 @@ Status WithPath(const std::string& path, const Status& st) {
   }
 }
 
+// "0 teammates and 1 opponent".
+std::string Players(int teammates, int opponents) {
+  return std::to_string(teammates) + (teammates == 1 ? " teammate and " : " teammates and ") +
+         std::to_string(opponents) + (opponents == 1 ? " opponent" : " opponents");
+}
+
 }  // namespace
 
 Result<features::FeatureSpec> FeatureSpecOf(const net::NetworkSpec& spec) {
@@ -89,13 +95,21 @@ world::Action MimicPolicy::Act(const world::WorldState& state) {
 }
 
 Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot& snapshot,
-                                                     MimicPrecision precision) {
+                                                     MimicPrecision precision,
+                                                     std::optional<Field> field) {
   if (!snapshot.has_architecture()) return Status::InvalidArgument("snapshot: no architecture");
   // The architecture alone decides the features, before any tensor is read.
   Result<net::NetworkSpec> spec = net::SpecFromArchitecture(snapshot.architecture());
   if (!spec.ok()) return Status::InvalidArgument("snapshot: " + spec.status().message());
   Result<features::FeatureSpec> fspec = FeatureSpecOf(*spec);
   if (!fspec.ok()) return fspec.status();
+  if (field &&
+      (fspec->num_teammates != field->teammates || fspec->num_opponents != field->opponents)) {
+    return Status::InvalidArgument("snapshot: trained for " +
+                                   Players(fspec->num_teammates, fspec->num_opponents) + " (" +
+                                   std::to_string(fspec->Size()) + " features); this task has " +
+                                   Players(field->teammates, field->opponents));
+  }
   Result<net::InferenceNet> inference =
       net::InferenceNet::FromSnapshot(snapshot, fspec->Size(), /*max_batch=*/1);
   if (!inference.ok()) return inference.status();
@@ -104,7 +118,8 @@ Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(const proto::WeightSnapshot
 
 Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path,
                                                        storage::FileSystem* fs,
-                                                       MimicPrecision precision) {
+                                                       MimicPrecision precision,
+                                                       std::optional<Field> field) {
   Result<std::string> bytes = storage::ReadFileToString(fs, path);
   if (bytes.status().code() == Status::Code::kNotFound) {
     return Status::NotFound(path + ": no such snapshot file");
@@ -112,7 +127,7 @@ Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(const std::string& path,
   if (!bytes.ok()) return bytes.status();
   Result<proto::WeightSnapshot> snapshot = net::ParseSnapshot(*bytes);
   if (!snapshot.ok()) return WithPath(path, snapshot.status());
-  Result<std::unique_ptr<MimicPolicy>> policy = MakeMimicPolicy(*snapshot, precision);
+  Result<std::unique_ptr<MimicPolicy>> policy = MakeMimicPolicy(*snapshot, precision, field);
   if (!policy.ok()) return WithPath(path, policy.status());
   return std::unique_ptr<world::Policy>(std::move(*policy));
 }

@@ -82,15 +82,28 @@ class MimicPolicy final : public world::Policy {
   std::vector<float> features_;
 };
 
+// The players a task puts on the field beside the agent, which decide its features: a snapshot
+// trained on one field plays another blind (the empty goal's mimic against the keeper sees no
+// keeper), so a caller that knows its task asks for its field.
+struct Field {
+  int teammates = 0;
+  int opponents = 0;
+};
+inline Field FieldOf(const features::FeatureSpec& spec) {
+  return Field{spec.num_teammates, spec.num_opponents};
+}
+
 // The mimic policy of an in-memory snapshot. Errors: InvalidArgument / Corruption from
-// net::ReadSnapshot, InvalidArgument when the architecture's feature profile does not fit.
+// net::ReadSnapshot, InvalidArgument when the architecture's feature profile does not fit, or
+// when `field` is given and the snapshot was trained for another one (naming both).
 Result<std::unique_ptr<MimicPolicy>> MakeMimicPolicy(
-    const proto::WeightSnapshot& snapshot, MimicPrecision precision = MimicPrecision::kExact);
+    const proto::WeightSnapshot& snapshot, MimicPrecision precision = MimicPrecision::kExact,
+    std::optional<Field> field = std::nullopt);
 
 // The mimic policy of a snapshot file. Errors name the path: NotFound / IoError when it cannot be
 // read, Corruption when the bytes are not a WeightSnapshot, then as MakeMimicPolicy.
 Result<std::unique_ptr<world::Policy>> LoadMimicPolicy(
     const std::string& path, storage::FileSystem* fs = storage::FileSystem::Default(),
-    MimicPrecision precision = MimicPrecision::kExact);
+    MimicPrecision precision = MimicPrecision::kExact, std::optional<Field> field = std::nullopt);
 
 }  // namespace mimic::policies

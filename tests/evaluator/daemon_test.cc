@@ -198,6 +198,19 @@ TEST_F(DaemonTest, SurvivesGarbageOnItsSocket) {
   EXPECT_FALSE(d->Evaluate(**got, {}).ok());
   EXPECT_EQ(d->counters().bad_snapshots, 1u);
 
+  // A keeper snapshot (one opponent, 66 features) sent to this empty-goal evaluator: refused by
+  // the task's field, not played blind.
+  Publish(Encoded(test::TinySnapshot(5, /*opponents=*/1)));
+  Settle();
+  got = d->NextSnapshot(milliseconds(0));
+  ASSERT_TRUE(got.ok() && got->has_value());
+  const Result<EvalRecord> other_task = d->Evaluate(**got, {});
+  ASSERT_FALSE(other_task.ok());
+  EXPECT_NE(other_task.status().message().find("trained for 0 teammates and 1 opponent"),
+            std::string::npos)
+      << other_task.status().message();
+  EXPECT_EQ(d->counters().bad_snapshots, 2u);
+
   // And a good one after all that is played as usual.
   Publish(Encoded(TinySnapshot(6)));
   Settle();

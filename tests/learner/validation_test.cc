@@ -121,6 +121,16 @@ TEST(CheckHello, ChecksFeatureSizeProfileAndTaskWhereSet) {
   EXPECT_FALSE(CheckHello(hello, kExpect).has_value());
   hello.set_task(proto::TASK_KEEPER);
   EXPECT_EQ(CheckHello(hello, kExpect)->reason, "task");
+  // A keeper actor also sends 66 features: the refusal names the task, what its operator must
+  // change, not the size.
+  hello.set_feature_size(66);
+  const auto both = CheckHello(hello, kExpect);
+  ASSERT_TRUE(both.has_value());
+  EXPECT_EQ(both->reason, "task");
+  EXPECT_NE(both->detail.find("hello.task is TASK_KEEPER; this learner learns TASK_EMPTY_GOAL"),
+            std::string::npos)
+      << both->detail;
+  hello.set_feature_size(0);
   hello.set_task(proto::TASK_EMPTY_GOAL);
   hello.set_profile(proto::FEATURE_PROFILE_CURRENT);
   EXPECT_EQ(CheckHello(hello, kExpect)->reason, "profile");

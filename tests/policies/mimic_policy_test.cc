@@ -197,6 +197,30 @@ TEST(MimicPolicyTest, RefusesAnArchitectureThatDoesNotFitItsProfile) {
   EXPECT_OK(MakeMimicPolicy(s));
 }
 
+// A caller that knows its task's field refuses a snapshot trained for another, by its players;
+// without a field, or with the right one, the snapshot plays.
+TEST(MimicPolicyTest, RefusesASnapshotOfAnotherField) {
+  const proto::WeightSnapshot s = HandSetSnapshot();  // the empty goal: no opponent
+  EXPECT_OK(MakeMimicPolicy(s));
+  EXPECT_OK(MakeMimicPolicy(s, MimicPrecision::kExact, Field{0, 0}));
+  auto keeper = MakeMimicPolicy(s, MimicPrecision::kInt8, Field{0, 1});
+  ASSERT_FALSE(keeper.ok());
+  EXPECT_EQ(keeper.status().code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(keeper.status().message().find(
+                "trained for 0 teammates and 0 opponents (58 features); this task has 0 "
+                "teammates and 1 opponent"),
+            std::string::npos)
+      << keeper.status().message();
+  // Through a file and the factory, as `mimic-evaluator --task keeper --policy mimic:PATH`.
+  std::string bytes;
+  ASSERT_TRUE(s.SerializeToString(&bytes));
+  const std::string path = WriteFile("empty-goal.pb", bytes);
+  auto made = MakePolicy("kick-oracle:" + path, 1, Field{0, 1});
+  ASSERT_FALSE(made.ok());
+  EXPECT_NE(made.status().message().find(path), std::string::npos) << made.status().message();
+  EXPECT_OK(MakePolicy("mimic:" + path, 1, Field{0, 0}));
+}
+
 TEST(MimicPolicyTest, RefusesCorruptSnapshots) {
   proto::WeightSnapshot s = HandSetSnapshot();
   s.mutable_tensors(1)->set_data(0, 2.0f);  // action.bias changed, checksum not
