@@ -121,8 +121,19 @@ done
 stored=$(grep "daemon=learner event=start " "$work/learner.log" | tail -n 1 | grep -o " dataset=[0-9]*" | cut -d= -f2)
 (( stored >= acked )) || fail "the restarted learner holds $stored tuples; $acked were acknowledged"
 actor
-wait "$learner_pid" || fail "the restarted learner exited with $?"
-wait "$actor_pid" || fail "the restarted actor exited with $?"
+# Bounded: a daemon that never exits fails here with its log, not at ctest's timeout.
+wait_exit() {  # wait_exit PID NAME SECONDS
+  for _ in $(seq 1 $(($3 * 20))); do
+    kill -0 "$1" 2>/dev/null || break
+    sleep 0.05
+  done
+  if kill -0 "$1" 2>/dev/null; then
+    fail "the restarted $2 did not exit within $3 s: $(tail -n 5 "$work/$2.log")"
+  fi
+  wait "$1" || fail "the restarted $2 exited with $?"
+}
+wait_exit "$learner_pid" learner 240
+wait_exit "$actor_pid" actor 60
 pids=()
 for k in 0 1 2 3; do
   grep -q "event=round_done round=$k " "$work/learner.log" || fail "round $k never finished after the restarts"
