@@ -90,6 +90,10 @@ Status Delivery::SendHello() {
   MIMIC_RETURN_IF_ERROR(SendEncoded(bytes, &sent));
   // Sent or not, the Hello's timer runs: an unsendable Hello is retried on a fresh socket.
   hello_sent_at_ = clock_->Now();
+  if (!unanswered_since_) {
+    unanswered_since_ = hello_sent_at_;
+    next_no_learner_warning_ = hello_sent_at_ + kNoLearnerWarnAfter;
+  }
   spdlog::debug("event=hello endpoint={} actor_id={} sent={}", options_.endpoint,
                 options_.hello.actor_id(), sent);
   return Status::Ok();
@@ -218,6 +222,7 @@ Status Delivery::Receive() {
 
 Status Delivery::HandleHelloAck(const proto::Ack& ack) {
   // Nothing but the Hello went out on this socket, so this is its reply.
+  unanswered_since_.reset();
   if (!ack.accepted()) {
     if (HasReason(ack, "session_conflict") && ack.session_timeout_ms() > 0) {
       // The other process may be gone without a Bye (killed): its session lapses within the
@@ -346,6 +351,16 @@ bool Delivery::Close(milliseconds timeout) {
 Status Delivery::HandleTimers() {
   const Clock::TimePoint now = clock_->Now();
   if (state_ == State::kHandshaking) {
+    // Said at the default log level: without it an actor whose learner is down (or whose
+    // --learner names no learner) waits in silence.
+    if (unanswered_since_ && now >= next_no_learner_warning_) {
+      ++counters_.no_learner_warnings;
+      spdlog::warn("event=no_learner endpoint={} waited_s={} queued_batches={} reason={}",
+                   options_.endpoint,
+                   duration_cast<std::chrono::seconds>(now - *unanswered_since_).count(),
+                   queue_.size(), LogValue("no reply to the Hello; is the learner running there?"));
+      next_no_learner_warning_ = now + kNoLearnerWarnEvery;
+    }
     if (now - hello_sent_at_ >= options_.hello_timeout) return Renew();
     return Status::Ok();
   }

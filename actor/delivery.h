@@ -100,7 +100,13 @@ struct DeliveryCounters {
   uint64_t heartbeats = 0;
   uint64_t sessions_lost = 0;    // unknown_actor replies: the connection was renewed
   uint64_t hello_conflicts = 0;  // Hellos refused as session_conflict and tried again
+  // event=no_learner warnings: Hellos unanswered for kNoLearnerWarnAfter, then every
+  // kNoLearnerWarnEvery (a learner that is down, or an endpoint that names none).
+  uint64_t no_learner_warnings = 0;
 };
+
+inline constexpr std::chrono::seconds kNoLearnerWarnAfter{5};
+inline constexpr std::chrono::seconds kNoLearnerWarnEvery{30};
 
 // Asked between waits whether to give up; the daemons pass mimic::ShutdownRequested.
 using StopFn = std::function<bool()>;
@@ -183,6 +189,9 @@ class Delivery {
   // reconnection off): renewed after ack_timeout like a missing Ack.
   std::optional<Clock::TimePoint> stalled_since_;
   std::optional<HelloReply> hello_reply_;
+  // Since when Hellos go unanswered (reset by any reply), and when to warn of it next.
+  std::optional<Clock::TimePoint> unanswered_since_;
+  Clock::TimePoint next_no_learner_warning_;
   // Since when Hellos are refused as session_conflict (reset by an accepted one).
   std::optional<Clock::TimePoint> conflict_since_;
   bool session_ended_ = false;  // the learner answered Close's Bye

@@ -46,6 +46,13 @@ class HandLearner {
     EXPECT_OK(decoded);
     return {std::string((**m).frame(0)), decoded.ok() ? *decoded : proto::ActorToLearner()};
   }
+  // Takes whatever has arrived.
+  void Drain() {
+    for (;;) {
+      auto m = socket_->Recv(milliseconds(50));
+      if (!m.ok() || !m->has_value()) return;
+    }
+  }
   // Nothing more has arrived.
   bool Quiet() {
     auto m = socket_->Recv(milliseconds(50));
@@ -139,6 +146,35 @@ TEST_F(DeliveryTimers, AHelloWithoutReplyIsSentAgainAfterTheHelloTimeout) {
   EXPECT_EQ(delivery_->counters().reconnects, 1u);
   EXPECT_TRUE(learner_.Next().second.has_hello());  // on the fresh socket
   EXPECT_FALSE(delivery_->connected());
+}
+
+// Hellos that nobody answers are warned of (event=no_learner) after 5 s and then every 30 s, not
+// at each retry; once the learner answers, no more.
+TEST_F(DeliveryTimers, UnansweredHellosAreWarnedOfAfterFiveSecondsThenEveryThirty) {
+  ASSERT_OK(delivery_->Pump(milliseconds(0)));
+  ASSERT_TRUE(learner_.Next().second.has_hello());
+  for (int s = 0; s < 4; ++s) Advance(kHelloTimeout);  // 4 s: retried, not yet warned of
+  EXPECT_EQ(delivery_->counters().no_learner_warnings, 0u);
+  Advance(kHelloTimeout);  // 5 s
+  EXPECT_EQ(delivery_->counters().no_learner_warnings, 1u);
+  for (int s = 0; s < 29; ++s) Advance(kHelloTimeout);  // 34 s
+  EXPECT_EQ(delivery_->counters().no_learner_warnings, 1u);
+  Advance(kHelloTimeout);  // 35 s
+  EXPECT_EQ(delivery_->counters().no_learner_warnings, 2u);
+  EXPECT_GE(delivery_->counters().reconnects, 30u);  // it kept saying Hello meanwhile
+
+  // The learner answers the next Hello (the earlier ones came from sockets since closed).
+  learner_.Drain();
+  Advance(kHelloTimeout);  // 36 s: a fresh socket says Hello
+  const auto [peer, hello] = learner_.Next();
+  ASSERT_TRUE(hello.has_hello());
+  learner_.Ack(peer, 0);
+  for (int i = 0; i < 100 && !delivery_->connected(); ++i) {
+    ASSERT_OK(delivery_->Pump(milliseconds(20)));
+  }
+  ASSERT_TRUE(delivery_->connected());
+  for (int s = 0; s < 40; ++s) Advance(kHelloTimeout);
+  EXPECT_EQ(delivery_->counters().no_learner_warnings, 2u);
 }
 
 TEST_F(DeliveryTimers, AMissingAckRenewsTheConnectionAndDoublesTheNextWait) {
