@@ -258,9 +258,22 @@ void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
 }
 
 Status Daemon::Run(const StopFn& stop) {
+  const auto started = std::chrono::steady_clock::now();
+  auto next_waiting_log = started + options_.waiting_log_every;
   while (!(stop && stop())) {
     auto next = NextSnapshot(milliseconds(200));
     if (!next.ok()) return next.status();
+    if (counters_.received == 0 && std::chrono::steady_clock::now() >= next_waiting_log) {
+      ++counters_.waiting_logs;
+      spdlog::info(
+          "event=waiting_for_snapshot snapshots={} waited_s={} reason={}", snapshots_->endpoint(),
+          std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() -
+                                                           started)
+              .count(),
+          LogValue("no snapshot yet: the learner publishes once it trains (--min-samples); is "
+                   "one running there?"));
+      next_waiting_log += options_.waiting_log_every;
+    }
     if (!next->has_value()) continue;
     const bool final = (*next)->final();
     auto record = Evaluate(**next, stop);

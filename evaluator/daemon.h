@@ -56,6 +56,10 @@ struct DaemonOptions {
   // holds the secret key of server_public_key reaches this evaluator, and only if it admits
   // this evaluator's key.
   transport::CurveOptions curve;
+  // Until the first snapshot arrives, Run logs event=waiting_for_snapshot this often (a learner
+  // greets each new subscriber with its latest snapshot at once, so a long wait means none is
+  // publishing there yet: not trained up to --min-samples, or not running).
+  std::chrono::milliseconds waiting_log_every{30'000};
 };
 
 struct DaemonCounters {
@@ -67,6 +71,7 @@ struct DaemonCounters {
   uint64_t evaluated = 0;
   uint64_t reports_sent = 0;
   uint64_t reports_dropped = 0;  // the learner was not taking them
+  uint64_t waiting_logs = 0;     // event=waiting_for_snapshot lines (none after the first snapshot)
 };
 
 class Daemon {

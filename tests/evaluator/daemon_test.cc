@@ -381,6 +381,30 @@ TEST_F(DaemonTest, RestartedDaemonKeepsItsCurveAndSkipsATornLine) {
   EXPECT_EQ(d->history()[1].version, 2u);
 }
 
+// With no learner publishing, Run says it is waiting, every waiting_log_every, and stops saying
+// it once a snapshot came.
+TEST_F(DaemonTest, RunSaysItIsWaitingUntilTheFirstSnapshot) {
+  DaemonOptions o = Options();
+  o.waiting_log_every = milliseconds(300);
+  auto d = Make(o);
+  auto until = [](milliseconds t) {
+    const auto end = std::chrono::steady_clock::now() + t;
+    return [end] { return std::chrono::steady_clock::now() > end; };
+  };
+  ASSERT_OK(d->Run(until(milliseconds(1000))));
+  EXPECT_GE(d->counters().waiting_logs, 2u);
+  EXPECT_LE(d->counters().waiting_logs, 4u);
+  const uint64_t before = d->counters().waiting_logs;
+  // A snapshot arrives (published until the subscription takes it); no more waiting lines.
+  for (int i = 0; i < 200 && d->counters().received == 0; ++i) {
+    Publish(Encoded(TinySnapshot(1)));
+    ASSERT_OK(d->Run(until(milliseconds(20))));
+  }
+  ASSERT_GT(d->counters().received, 0u);
+  ASSERT_OK(d->Run(until(milliseconds(1000))));
+  EXPECT_EQ(d->counters().waiting_logs, before);
+}
+
 TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
   DaemonOptions o = Options();
   o.exit_on_final = true;
