@@ -43,8 +43,7 @@ uint64_t UnixMs() {
 // The greedy mimic of a snapshot trained for this task's field; one of another task is a bad
 // snapshot (the empty goal's mimic would play the keeper blind).
 PolicyLoader GreedyMimic(env::Task task) {
-  const policies::Field field =
-      policies::FieldOf(env::FeatureSpecOf(task, features::FeatureProfile::kPaper));
+  const policies::Field field = env::FieldOf(task);
   return [field](const proto::WeightSnapshot& snapshot) -> Result<std::unique_ptr<world::Policy>> {
     auto policy = policies::MakeMimicPolicy(snapshot, policies::MimicPrecision::kExact, field);
     if (!policy.ok()) return policy.status();
@@ -263,13 +262,12 @@ Status Daemon::Run(const StopFn& stop) {
   while (!(stop && stop())) {
     auto next = NextSnapshot(milliseconds(200));
     if (!next.ok()) return next.status();
-    if (counters_.received == 0 && std::chrono::steady_clock::now() >= next_waiting_log) {
+    const auto now = std::chrono::steady_clock::now();
+    if (counters_.received == 0 && now >= next_waiting_log) {
       ++counters_.waiting_logs;
       spdlog::info(
           "event=waiting_for_snapshot snapshots={} waited_s={} reason={}", snapshots_->endpoint(),
-          std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() -
-                                                           started)
-              .count(),
+          std::chrono::duration_cast<std::chrono::seconds>(now - started).count(),
           LogValue("no snapshot yet: the learner publishes once it trains (--min-samples); is "
                    "one running there?"));
       next_waiting_log += options_.waiting_log_every;

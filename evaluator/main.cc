@@ -34,9 +34,7 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
             const OnceDrawing& drawing) {
   // One policy for every trial, seeded from the first trial's policy seed (env/task.h).
   const uint64_t policy_seed = env::SeedsFor(task.seed, task.stream, 0).policy;
-  const policies::Field field =
-      policies::FieldOf(env::FeatureSpecOf(task.task, features::FeatureProfile::kPaper));
-  auto policy = policies::MakePolicy(policy_name, policy_seed, field);
+  auto policy = policies::MakePolicy(policy_name, policy_seed, env::FieldOf(task.task));
   if (!policy.ok()) {
     std::fprintf(stderr, "mimic-evaluator: --policy (--task %s): %s\n",
                  std::string(env::TaskName(task.task)).c_str(), policy.status().message().c_str());

@@ -30,6 +30,10 @@ features::FeatureSpec FeatureSpecOf(Task task, features::FeatureProfile profile)
   return spec;
 }
 
+policies::Field FieldOf(Task task) {
+  return policies::FieldOf(FeatureSpecOf(task, features::FeatureProfile::kPaper));
+}
+
 TrialSeeds SeedsFor(uint64_t seed, uint64_t stream, uint64_t trial_id) {
   const uint64_t trial = Rng::DeriveSeed(Rng::DeriveSeed(seed, stream), trial_id);
   return {Rng::DeriveSeed(trial, kPlacement), Rng::DeriveSeed(trial, kSimulator),

@@ -8,6 +8,7 @@
 
 #include "common/core/status.h"
 #include "common/features/feature_extractor.h"
+#include "common/policies/mimic_policy.h"
 
 namespace mimic::env {
 
@@ -24,6 +25,9 @@ Result<Task> ParseTask(std::string_view name);
 // The features the offense agent of a task sees: no teammates, and the keeper as the one
 // opponent of the keeper task (the paper's T = 0, O = 0 or 1).
 features::FeatureSpec FeatureSpecOf(Task task, features::FeatureProfile profile);
+// The players beside the agent in a task, whatever the profile: what a snapshot played in it must
+// have been trained for (policies::MakeMimicPolicy).
+policies::Field FieldOf(Task task);
 
 // The seeding scheme, the same for actors and evaluators. Every random choice of trial k of a
 // stream draws from its own seed, derived from (seed, stream, k) alone, so trial k plays the

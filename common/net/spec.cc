@@ -75,7 +75,7 @@ const char* KickDirectionFrameName(KickDirectionFrame frame) {
 }
 
 Result<KickDirectionFrame> ParseKickDirectionFrame(std::string_view name) {
-  for (KickDirectionFrame f : {KickDirectionFrame::kBody, KickDirectionFrame::kGoal}) {
+  for (KickDirectionFrame f : kKickDirectionFrames) {
     if (name == KickDirectionFrameName(f)) return f;
   }
   return Status::InvalidArgument("kick direction frame '" + std::string(name) +
@@ -117,8 +117,8 @@ Status ValidateSpec(const NetworkSpec& spec) {
     return Status::InvalidArgument(
         "kick power bins need the unified or kick-tower network, not separated");
   }
-  if (spec.kick_direction_frame != KickDirectionFrame::kBody &&
-      spec.kick_direction_frame != KickDirectionFrame::kGoal) {
+  if (std::find(std::begin(kKickDirectionFrames), std::end(kKickDirectionFrames),
+                spec.kick_direction_frame) == std::end(kKickDirectionFrames)) {
     return Status::InvalidArgument("kick direction frame must be body or goal");
   }
   // The goal frame reads the goal centre's sine and cosine from the input.

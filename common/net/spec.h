@@ -55,6 +55,8 @@ inline constexpr double kKickPowerRange = 100.0;
 // to the same kicks erred by a median 1.3 degrees in the goal's frame and 1.9 in the body's
 // (docs/RESULTS.md).
 enum class KickDirectionFrame : uint8_t { kBody = 0, kGoal = 1 };
+inline constexpr KickDirectionFrame kKickDirectionFrames[] = {KickDirectionFrame::kBody,
+                                                              KickDirectionFrame::kGoal};
 // "body", "goal"; and back (InvalidArgument naming the two).
 const char* KickDirectionFrameName(KickDirectionFrame frame);
 Result<KickDirectionFrame> ParseKickDirectionFrame(std::string_view name);

@@ -34,6 +34,10 @@ TEST(Task, FeaturesAreThePapers58And66) {
   EXPECT_EQ(FeatureSpecOf(Task::kKeeper, features::FeatureProfile::kPaper).Size(), 66);
   EXPECT_EQ(FeatureSpecOf(Task::kKeeper, features::FeatureProfile::kPaper).num_opponents, 1);
   EXPECT_EQ(FeatureSpecOf(Task::kEmptyGoal, features::FeatureProfile::kCurrent).num_teammates, 0);
+  // The field a snapshot must have been trained for: the keeper as the one opponent.
+  EXPECT_EQ(FieldOf(Task::kKeeper).opponents, 1);
+  EXPECT_EQ(FieldOf(Task::kKeeper).teammates, 0);
+  EXPECT_EQ(FieldOf(Task::kEmptyGoal).opponents, 0);
 }
 
 TEST(Task, SeedsFollowTheDocumentedScheme) {
