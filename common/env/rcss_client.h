@@ -70,6 +70,8 @@ class RcssPlayer {
   bool has_fullstate() const { return has_fullstate_; }
   // Sends `commands` (possibly empty) and (done) in one datagram.
   Status SendAndDone(std::string_view commands);
+  // Leaves the game: the server takes the player off the field.
+  Status Bye() { return link_.Send("(bye)"); }
   // Error or warning replies seen since the last call (for logs and tests).
   std::vector<std::string> TakeErrors();
 
@@ -100,6 +102,9 @@ class RcssTrainer {
   // with the cycle's messages and any error is kept for TakeErrors().
   Status Command(std::string_view command);
   Status Done() { return link_.Send("(done)"); }
+  // Lets the trainer port go, so the server takes the next run's trainer (mimic-server; a real
+  // rcssserver answers (error unknown_command) and keeps the port taken).
+  Status Bye() { return link_.Send("(bye)"); }
   // Reads until (think); the cycle's see_global is then available. quiet_ms: see RcssPlayer.
   Status AwaitThink(int timeout_ms, int quiet_ms = 0);
   Result<bool> TakeQueued();  // see RcssPlayer

@@ -25,6 +25,13 @@ Status ParseServerAddress(std::string_view text, RcssOptions* options) {
 RcssEnvironment::RcssEnvironment(const RcssOptions& options, world::Policy* keeper)
     : options_(options), keeper_(options.task == Task::kKeeper ? keeper : nullptr), referee_(options.trial) {}
 
+RcssEnvironment::~RcssEnvironment() {
+  // Best effort: a server that is gone already needs no goodbye.
+  if (offense_) (void)offense_->Bye();
+  if (goalie_) (void)goalie_->Bye();
+  if (trainer_) (void)trainer_->Bye();
+}
+
 Result<std::unique_ptr<RcssEnvironment>> RcssEnvironment::Create(const RcssOptions& options,
                                                                  world::Policy* keeper) {
   if (options.task == Task::kKeeper && !keeper) {

@@ -40,6 +40,8 @@ class RcssEnvironment final : public Environment {
  public:
   // `keeper` is required for Task::kKeeper; not owned, must outlive this.
   static Result<std::unique_ptr<RcssEnvironment>> Create(const RcssOptions& options, world::Policy* keeper);
+  // Says (bye) on every connection, so the server is free for the next run.
+  ~RcssEnvironment() override;
 
   Status Reset() override;
   const world::WorldState& State() const override { return state_; }

@@ -174,6 +174,11 @@ void Match::DisconnectPlayer(sim::PlayerId id) {
   clients_[id].connected = false;
 }
 
+void Match::RemovePlayer(sim::PlayerId id) {
+  clients_[id] = Client{};
+  world_.RemovePlayer(id);
+}
+
 void Match::HandlePlayer(sim::PlayerId id, std::string_view datagram, std::vector<Outgoing>* out,
                          bool* done, bool* bye) {
   ++counters_.player_datagrams;
@@ -270,7 +275,7 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
                                                  world_.score(me.side), world_.score(opp)})});
         } else if constexpr (std::is_same_v<T, pc::Bye>) {
           *bye = true;
-          DisconnectPlayer(id);
+          RemovePlayer(id);
         } else if constexpr (std::is_same_v<T, pc::Done>) {
           *done = true;
         } else if constexpr (std::is_same_v<T, pc::PointTo>) {

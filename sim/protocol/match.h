@@ -48,6 +48,11 @@ class Match {
   // (its init burst is appended to `out`) and its id returned; otherwise `out` gets the error.
   std::optional<sim::PlayerId> ConnectPlayer(std::string_view datagram, std::vector<Outgoing>* out);
   void DisconnectPlayer(sim::PlayerId id);
+  // A player that left ((bye), or a client the transport gave up on): off the field, so it is no
+  // longer in fullstate (as rcssserver), and its uniform number is free for the next (init) (a
+  // mimic extension: rcssserver hands out the next number, so a server can be reused by the next
+  // run's clients).
+  void RemovePlayer(sim::PlayerId id);
   bool connected(sim::PlayerId id) const { return clients_[id].connected; }
   double version(sim::PlayerId id) const { return clients_[id].version; }
   // A datagram from a connected player: its commands run in order until the first one that does
@@ -64,7 +69,8 @@ class Match {
   bool trainer_connected() const { return trainer_.connected; }
   bool trainer_eye() const { return trainer_.eye; }
   // A datagram from the connected trainer: only its first command runs (rcssserver's trainer
-  // parser reads one command per datagram). Sets `*done` on (done).
+  // parser reads one command per datagram). Sets `*done` on (done). The transport handles (bye)
+  // itself (a mimic extension; rcssserver's trainer answers it unknown_command).
   void HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out, bool* done);
 
   // ---- the cycle -------------------------------------------------------------------------

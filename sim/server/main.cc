@@ -35,6 +35,9 @@ Options:
   --max-datagram BYTES   largest datagram accepted (default 8192, as rcssserver's buffer)
   --spin-us N            synch mode: poll without sleeping for up to N us before blocking
                          (default 200; 0 always blocks, kinder to a busy machine)
+  --client-timeout S     let a player or the trainer go after S seconds without a datagram:
+                         a player leaves the field and frees its number (default 30; 0 never,
+                         as rcssserver). A player's or the trainer's (bye) frees it at once
   --log-level LEVEL      trace|debug|info|warn|error (default info)
   --log-file FILE        also append the log to FILE
   --version              print the version and exit
@@ -108,7 +111,7 @@ Result<Settings> ParseArgs(int argc, char** argv) {
       std::printf("mimic %s\n", MIMIC_VERSION);
       std::exit(0);
     } else if (a == "--bind" || a == "--config" || a == "--log-level" || a == "--log-file" ||
-               a == "--max-datagram" || a == "--spin-us") {
+               a == "--max-datagram" || a == "--spin-us" || a == "--client-timeout") {
       auto v = next(a.c_str());
       if (!v.ok()) return v.status();
       if (a == "--bind") s.options.bind_address = *v;
@@ -124,6 +127,15 @@ Result<Settings> ParseArgs(int argc, char** argv) {
           return Status::InvalidArgument("--spin-us: '" + *v + "' is not a number of microseconds in 0..1000000");
         }
         s.options.spin_us = static_cast<int>(n);
+      }
+      if (a == "--client-timeout") {
+        char* end = nullptr;
+        const double t = std::strtod(v->c_str(), &end);
+        if (v->empty() || *end != '\0' || !(t >= 0 && t <= 86400)) {
+          return Status::InvalidArgument("--client-timeout: '" + *v +
+                                         "' is not a number of seconds in 0..86400");
+        }
+        s.options.client_timeout_s = t;
       }
       if (a == "--max-datagram") {
         char* end = nullptr;
@@ -173,16 +185,20 @@ int main(int argc, char** argv) {
   }
   const soccer::ServerParams& p = options.params;
   spdlog::info(
-      "event=start bind={} port={} coach_port={} synch_mode={} fullstate_l={} fullstate_r={} coach={} "
-      "coach_w_referee={} player_rand={} ball_rand={} kick_rand={} seed={}",
-      options.bind_address, (*srv)->player_port(), (*srv)->coach_port(), p.synch_mode, p.fullstate_l,
-      p.fullstate_r, p.coach, p.coach_w_referee, p.player_rand, p.ball_rand, p.kick_rand, options.seed);
+      "event=start bind={} port={} coach_port={} synch_mode={} fullstate_l={} fullstate_r={} "
+      "coach={} "
+      "coach_w_referee={} player_rand={} ball_rand={} kick_rand={} seed={} client_timeout_s={}",
+      options.bind_address, (*srv)->player_port(), (*srv)->coach_port(), p.synch_mode,
+      p.fullstate_l, p.fullstate_r, p.coach, p.coach_w_referee, p.player_rand, p.ball_rand,
+      p.kick_rand, options.seed, options.client_timeout_s);
   const Status st = (*srv)->Run();
   const auto& s = (*srv)->stats();
-  spdlog::info("event=stop signal={} cycles={} datagrams_in={} datagrams_out={} rejected={} oversized_dropped={} "
-               "foreign_dropped={} missed_cycles={}",
-               ShutdownSignal(), s.cycles, s.datagrams_in, s.datagrams_out,
-               (*srv)->match().counters().rejected_datagrams, s.oversized_dropped, s.foreign_dropped,
-               s.missed_cycles);
+  spdlog::info(
+      "event=stop signal={} cycles={} datagrams_in={} datagrams_out={} rejected={} "
+      "oversized_dropped={} "
+      "foreign_dropped={} missed_cycles={} clients_left={} clients_silent={}",
+      ShutdownSignal(), s.cycles, s.datagrams_in, s.datagrams_out,
+      (*srv)->match().counters().rejected_datagrams, s.oversized_dropped, s.foreign_dropped,
+      s.missed_cycles, s.clients_left, s.clients_silent);
   return st.ok() ? 0 : 1;
 }

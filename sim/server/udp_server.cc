@@ -22,6 +22,16 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// "(bye)", allowing the NUL terminator and surrounding whitespace.
+bool IsBye(std::string_view data) {
+  const auto junk = [](char c) {
+    return c == '\0' || c == ' ' || c == '\n' || c == '\r' || c == '\t';
+  };
+  while (!data.empty() && junk(data.front())) data.remove_prefix(1);
+  while (!data.empty() && junk(data.back())) data.remove_suffix(1);
+  return data == "(bye)";
+}
+
 bool SameAddress(const sockaddr_in& a, const sockaddr_in& b) {
   return a.sin_addr.s_addr == b.sin_addr.s_addr && a.sin_port == b.sin_port;
 }
@@ -159,7 +169,7 @@ void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_
       return;
     }
     if (players_[*id].fd >= 0) close(players_[*id].fd);  // a reconnect
-    players_[*id] = {*fd, from, true};
+    players_[*id] = {*fd, from, true, Now()};
     const sim::Player& p = match_.world().player(*id);
     spdlog::info("event=player_connected side={} unum={} goalie={} version={} from={}",
                  p.side == soccer::Side::kLeft ? "l" : "r", p.unum, p.goalie, match_.version(*id),
@@ -185,7 +195,7 @@ void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_
       Send(out_, &from, coach_fd_);
       return;
     }
-    trainer_ = {*fd, from, true};
+    trainer_ = {*fd, from, true, Now()};
     spdlog::info("event=trainer_connected from={}", AddressText(from));
     Send(out_, &from, trainer_.fd);
     return;
@@ -194,6 +204,12 @@ void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_
     if (!SameAddress(trainer_.addr, from)) {
       ++stats_.foreign_dropped;
       LogDrop("foreign_to_trainer_port", from);
+      return;
+    }
+    trainer_.last_heard = Now();
+    if (IsBye(data)) {
+      ++stats_.clients_left;
+      Release(kTrainerSlot, "bye");
       return;
     }
     bool done = false;
@@ -208,14 +224,53 @@ void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_
     LogDrop("foreign_to_player_port", from);
     return;
   }
+  peer.last_heard = Now();
   bool done = false, bye = false;
   match_.HandlePlayer(source, data, &out_, &done, &bye);
   done_[source] = done_[source] || done;
   Send(out_, nullptr, -1);
   if (bye) {
-    spdlog::info("event=player_left id={}", source);
-    close(peer.fd);
-    peer = Peer{};
+    ++stats_.clients_left;
+    Release(source, "bye");  // the match has taken it off the field already
+  }
+}
+
+void UdpServer::Release(int slot, const char* reason) {
+  Peer& peer = slot == kTrainerSlot ? trainer_ : players_[slot];
+  if (!peer.connected) return;
+  const double silent_s = Now() - peer.last_heard;
+  if (slot == kTrainerSlot) {
+    match_.DisconnectTrainer();
+    trainer_done_ = false;
+    spdlog::info("event=trainer_left reason={} silent_s={:.1f} from={}", reason, silent_s,
+                 AddressText(peer.addr));
+  } else {
+    if (match_.world().player(slot).enabled) match_.RemovePlayer(slot);
+    done_[slot] = false;
+    spdlog::info("event=player_left id={} reason={} silent_s={:.1f} from={}", slot, reason,
+                 silent_s, AddressText(peer.addr));
+  }
+  if (peer.fd >= 0) close(peer.fd);
+  peer = Peer{};
+}
+
+void UdpServer::ReleaseSilentClients() {
+  if (options_.client_timeout_s <= 0) return;
+  const double now = Now();
+  const auto silent = [&](const Peer& p) {
+    return p.connected && now - p.last_heard >= options_.client_timeout_s;
+  };
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (!silent(players_[i])) continue;
+    ++stats_.clients_silent;
+    spdlog::warn("event=client_silent kind=player id={} timeout_s={}", i,
+                 options_.client_timeout_s);
+    Release(i, "silent");
+  }
+  if (silent(trainer_)) {
+    ++stats_.clients_silent;
+    spdlog::warn("event=client_silent kind=trainer timeout_s={}", options_.client_timeout_s);
+    Release(kTrainerSlot, "silent");
   }
 }
 
@@ -333,10 +388,12 @@ void UdpServer::MaybeLogStats() {
   last_stats_time_ = now;
   spdlog::info(
       "event=stats time={} play_mode={} cycles={} datagrams_in={} datagrams_out={} rejected={} "
-      "oversized_dropped={} foreign_dropped={} send_errors={} missed_cycles={}",
+      "oversized_dropped={} foreign_dropped={} send_errors={} missed_cycles={} clients_left={} "
+      "clients_silent={}",
       match_.world().time(), rcss::ToString(match_.world().play_mode()), stats_.cycles,
       stats_.datagrams_in, stats_.datagrams_out, match_.counters().rejected_datagrams,
-      stats_.oversized_dropped, stats_.foreign_dropped, stats_.send_errors, stats_.missed_cycles);
+      stats_.oversized_dropped, stats_.foreign_dropped, stats_.send_errors, stats_.missed_cycles,
+      stats_.clients_left, stats_.clients_silent);
 }
 
 Status UdpServer::Loop(uint64_t max_cycles) {
@@ -363,6 +420,7 @@ Status UdpServer::Loop(uint64_t max_cycles) {
       match_.CycleMessages(&out_);
       Send(out_, nullptr, -1);
     }
+    ReleaseSilentClients();
     MaybeLogStats();
   }
   return Status::Ok();

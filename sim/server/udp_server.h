@@ -33,6 +33,11 @@ struct UdpServerOptions {
   // sleep/wake pair costs tens of microseconds in a VM; spinning briefly keeps the (think) ->
   // (done) round trip short. 0 disables.
   int spin_us = 200;
+  // A client (player or trainer) that has sent nothing for this long is let go: a player leaves
+  // the field and frees its number, the trainer its port (event=client_silent). rcssserver
+  // keeps silent clients forever; then a crashed client stalls a synch-mode server for good.
+  // 0: never.
+  double client_timeout_s = 30.0;
 };
 
 struct UdpServerStats {
@@ -43,6 +48,8 @@ struct UdpServerStats {
   uint64_t foreign_dropped = 0;   // to a dedicated port from another address
   uint64_t send_errors = 0;
   uint64_t missed_cycles = 0;     // synch timeouts
+  uint64_t clients_left = 0;      // (bye) from a player or the trainer
+  uint64_t clients_silent = 0;    // let go after client_timeout_s without a datagram
 };
 
 class UdpServer {
@@ -71,6 +78,7 @@ class UdpServer {
     int fd = -1;          // the dedicated socket replies come from
     sockaddr_in addr{};   // where the client is
     bool connected = false;
+    double last_heard = 0.0;  // Now() of its last datagram
   };
 
   explicit UdpServer(const UdpServerOptions& options);
@@ -89,6 +97,11 @@ class UdpServer {
   void MaybeLogStats();
   void SynchCycle();
   void LogDrop(const char* what, const sockaddr_in& from);
+  // Lets the player (or, for kTrainerSlot, the trainer) go: closes its socket, frees its slot.
+  void Release(int slot, const char* reason);
+  // Releases every client silent for client_timeout_s.
+  void ReleaseSilentClients();
+  static constexpr int kTrainerSlot = -1;
 
   UdpServerOptions options_;
   protocol::Match match_;

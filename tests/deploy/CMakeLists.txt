@@ -22,3 +22,9 @@ add_test(NAME deploy.command_line
                  ${PROJECT_VERSION}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.command_line PROPERTIES TIMEOUT 120)
+
+# One mimic-server reused by two evaluator runs: the first run's (bye)s free its slots.
+add_test(NAME deploy.server_reuse
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_reuse_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.server_reuse PROPERTIES TIMEOUT 300)

@@ -1,5 +1,6 @@
 // mimic-server over real UDP sockets on loopback: a trainer and two players go through init,
-// start, placement, synch cycles and a goal; hostile datagrams are refused without a stall.
+// start, placement, synch cycles and a goal; hostile datagrams are refused without a stall; a
+// server is reused by the next run's clients once the last ones said (bye) or went silent.
 #include "sim/server/udp_server.h"
 
 #include <arpa/inet.h>
@@ -67,10 +68,11 @@ class Client {
 
 class UdpServerTest : public ::testing::Test {
  protected:
-  void Start(soccer::ServerParams params) {
+  void Start(soccer::ServerParams params, double client_timeout_s = 30.0) {
     params.port = 0;
     params.coach_port = 0;
     UdpServerOptions o;
+    o.client_timeout_s = client_timeout_s;
     o.params = params;
     o.idle_before_kick_off = false;
     o.stats_interval_s = 0;
@@ -176,6 +178,74 @@ TEST_F(UdpServerTest, HostileDatagramsAreRefusedAndCounted) {
   thread_.join();
   EXPECT_GE(server_->stats().oversized_dropped, 1u);
   EXPECT_GE(server_->stats().foreign_dropped, 1u);
+}
+
+// One run's clients: a player of team A (goalie or not) and the trainer, connected.
+struct RunClients {
+  explicit RunClients(const UdpServer& server)
+      : player(server.player_port()), goalie(server.player_port()), trainer(server.coach_port()) {}
+  Client player, goalie, trainer;
+};
+
+// After a run's clients say (bye), the next run gets the same numbers, the goalie slot and the
+// trainer port (rcssserver would answer already_have_offline_coach and hand out number 2), and
+// the players that left are gone from fullstate.
+TEST_F(UdpServerTest, ClientsThatSayByeFreeTheirSlotsForTheNextRun) {
+  soccer::ServerParams p;
+  p.synch_mode = false;  // real time: no (done) bookkeeping needed for this test
+  p.coach = true;
+  p.fullstate_l = true;
+  Start(p);
+  for (int run = 0; run < 2; ++run) {
+    RunClients r(*server_);
+    r.player.Send("(init A (version 15))");
+    EXPECT_EQ(r.player.Receive(), "(init l 1 before_kick_off)") << "run " << run;
+    r.goalie.Send("(init B (version 15) (goalie))");
+    EXPECT_EQ(r.goalie.Receive(), "(init r 1 before_kick_off)") << "run " << run;
+    r.trainer.Send("(init (version 15))");
+    EXPECT_EQ(r.trainer.Receive(), "(init ok)") << "run " << run;
+    r.goalie.Send("(bye)");
+    // A's fullstate no longer lists B's goalie once it left.
+    bool gone = false;
+    for (int i = 0; i < 50 && !gone; ++i) {
+      const std::string fs = r.player.ReceiveUntil("(fullstate");
+      ASSERT_FALSE(fs.empty());
+      gone = fs.find("(p r 1") == std::string::npos;
+    }
+    EXPECT_TRUE(gone) << "run " << run;
+    r.player.Send("(bye)");
+    r.trainer.Send("(bye)");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the server takes them in
+  }
+  server_->Stop();
+  thread_.join();
+  EXPECT_EQ(server_->stats().clients_left, 6u);
+  EXPECT_EQ(server_->stats().clients_silent, 0u);
+}
+
+// A player and a trainer that fall silent are let go after the client timeout, so a synch-mode
+// server stops waiting for them and takes new clients in their slots.
+TEST_F(UdpServerTest, SilentClientsAreLetGoAfterTheClientTimeout) {
+  soccer::ServerParams p;
+  p.synch_mode = true;
+  p.coach = true;
+  Start(p, /*client_timeout_s=*/0.5);
+  {
+    RunClients r(*server_);
+    r.player.Send("(init A (version 15))");
+    EXPECT_EQ(r.player.Receive(), "(init l 1 before_kick_off)");
+    r.trainer.Send("(init (version 15))");
+    EXPECT_EQ(r.trainer.Receive(), "(init ok)");
+  }  // both sockets closed without a word
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // two synch timeouts at most
+  RunClients next(*server_);
+  next.player.Send("(init A (version 15))");
+  EXPECT_EQ(next.player.Receive(), "(init l 1 before_kick_off)");
+  next.trainer.Send("(init (version 15))");
+  EXPECT_EQ(next.trainer.Receive(), "(init ok)");
+  server_->Stop();
+  thread_.join();
+  EXPECT_EQ(server_->stats().clients_silent, 2u);
 }
 
 }  // namespace
