@@ -99,7 +99,23 @@ bool Actor::TrialsPlayed() const {
 }
 
 bool Actor::NoMoreTrials() const {
-  return TrialsPlayed() || (final_seen_ && !collector_->in_trial());
+  if (CollectionOver()) return true;  // anything more would be refused: stop mid-trial
+  const bool between_trials = !collector_->in_trial();
+  return TrialsPlayed() || (final_seen_ && between_trials) || (between_trials && CollectionFull());
+}
+
+bool Actor::CollectionOver() const {
+  if (!delivery_) return false;
+  const LearnerView& view = delivery_->learner_view();
+  return view.collect_until > 0 && view.dataset_size >= view.collect_until;
+}
+
+bool Actor::CollectionFull() const {
+  if (!delivery_) return false;
+  const LearnerView& view = delivery_->learner_view();
+  return view.collect_until > 0 &&
+         view.dataset_size + delivery_->queued_transitions() + batcher_.transitions() >=
+             view.collect_until;
 }
 
 bool Actor::done() const {
@@ -249,12 +265,58 @@ void Actor::LogStats(double seconds) {
       c.mimic_steps);
 }
 
+void Actor::ExportMetrics() {
+  metrics::Board* board = options_.metrics.get();
+  if (board == nullptr) return;
+  using metrics::Kind;
+  board->Define("mimic_actor_trials_total", Kind::kCounter, "Trials played to their end");
+  board->Define("mimic_actor_tuples_played_total", Kind::kCounter, "Tuples recorded");
+  board->Define("mimic_actor_tuples_acknowledged_total", Kind::kCounter,
+                "Tuples the learner acknowledged (stored, or stored before)");
+  board->Define("mimic_actor_batches_total", Kind::kCounter,
+                "Batches, by event: sent, resent, acknowledged, duplicate, refused, "
+                "collection_done");
+  board->Define("mimic_actor_reconnects_total", Kind::kCounter,
+                "Fresh connections to the learner after the first");
+  board->Define("mimic_actor_queue_batches", Kind::kGauge,
+                "Batches waiting for the learner's Ack (play pauses at --queue)");
+  board->Define("mimic_actor_connected", Kind::kGauge, "1 while the learner answers");
+  board->Define("mimic_actor_mimic_version", Kind::kGauge,
+                "DAgger: the snapshot playing beside the teacher (0: none)");
+  const metrics::Labels id = {{"actor_id", std::to_string(options_.collect.actor_id)}};
+  const CollectorCounters c = collector_ ? collector_->counters() : CollectorCounters{};
+  board->Set("mimic_actor_trials_total", id, static_cast<double>(c.trials));
+  board->Set("mimic_actor_tuples_played_total", id, static_cast<double>(c.transitions));
+  board->Set("mimic_actor_mimic_version", id, static_cast<double>(mimic_version_));
+  if (!delivery_) return;
+  const DeliveryCounters& d = delivery_->counters();
+  board->Set("mimic_actor_tuples_acknowledged_total", id, static_cast<double>(d.acked_transitions));
+  const std::pair<const char*, uint64_t> batches[] = {
+      {"sent", d.sent},          {"resent", d.resent},
+      {"acknowledged", d.acked}, {"duplicate", d.duplicates},
+      {"refused", d.refused},    {"collection_done", d.collection_done}};
+  for (const auto& [event, n] : batches) {
+    metrics::Labels labels = id;
+    labels.emplace_back("event", event);
+    board->Set("mimic_actor_batches_total", labels, static_cast<double>(n));
+  }
+  board->Set("mimic_actor_reconnects_total", id, static_cast<double>(d.reconnects));
+  board->Set("mimic_actor_queue_batches", id, static_cast<double>(delivery_->queued()));
+  board->Set("mimic_actor_connected", id, delivery_->connected() ? 1.0 : 0.0);
+}
+
 Status Actor::Run(const StopFn& stop) {
   MIMIC_RETURN_IF_ERROR(Start(stop));
   Clock::TimePoint last_stats = clock_->Now();
+  Clock::TimePoint last_export = clock_->Now();
+  ExportMetrics();
   Status st;
   while (st.ok() && !done() && !(stop && stop())) {
     st = Turn(64, milliseconds(100));
+    if (clock_->Now() - last_export >= std::chrono::seconds(1)) {
+      ExportMetrics();
+      last_export = clock_->Now();
+    }
     const double since = std::chrono::duration<double>(clock_->Now() - last_stats).count();
     if (options_.stats_every_s > 0 && since >= options_.stats_every_s) {
       LogStats(since);
@@ -269,6 +331,7 @@ Status Actor::Run(const StopFn& stop) {
     MIMIC_RETURN_IF_ERROR(recorder_->Sync());
   }
   LogStats(std::chrono::duration<double>(clock_->Now() - last_stats).count());
+  ExportMetrics();
   // The id is free for the next process at once (a restart need not wait for a timeout).
   if (delivery_) delivery_->Close(milliseconds(200));
   return st;

@@ -24,6 +24,7 @@
 #include "actor/delivery.h"
 #include "actor/recorded_stream.h"
 #include "common/core/status.h"
+#include "common/metrics/metrics.h"
 #include "common/transport/snapshot_feed.h"
 #include "common/transport/zmq_socket.h"
 
@@ -56,6 +57,8 @@ struct ActorOptions {
   // The file system under the record file (null: POSIX).
   storage::FileSystem* file_system = nullptr;
   DaggerOptions dagger;
+  // --metrics: the board the counters are copied to, every second and at the end (null: none).
+  std::shared_ptr<metrics::Board> metrics;
 };
 
 class Actor {
@@ -74,8 +77,10 @@ class Actor {
   // batches on, then lets the delivery work, waiting up to `wait` when play is paused or over.
   Status Turn(int cycles, std::chrono::milliseconds wait);
 
-  // The trial limit is reached and every batch is answered.
+  // The trial limit (or the learner's collection limit) is reached and every batch is answered.
   bool done() const;
+  // The learner said its dataset holds its --stop-after-tuples: it takes no more.
+  bool CollectionOver() const;
 
   // Hands the partial batch on (when there is room) and delivers for up to `grace`; syncs the
   // record file.
@@ -106,8 +111,11 @@ class Actor {
         batcher_(options.collect.actor_id, options.batch_size, 1) {}
   bool Room() const { return !delivery_ || !delivery_->full(); }
   bool TrialsPlayed() const;
-  // No more trials: the trial limit is reached, or a DAgger run's final snapshot is out.
+  // No more trials: the trial limit is reached, a DAgger run's final snapshot is out, or the
+  // learner's --stop-after-tuples is reached (or will be, with what this actor holds).
   bool NoMoreTrials() const;
+  // What this actor holds would fill the learner's collection: no new trial starts.
+  bool CollectionFull() const;
   // DAgger: takes the newest snapshot; a later round's becomes the collector's mimic.
   Status TakeSnapshots();
   // DAgger: the current round's collection is full (or the learner is a round ahead).
@@ -115,6 +123,7 @@ class Actor {
   // Records and queues one batch. REQUIRES Room().
   Status Hand(proto::TransitionBatch batch);
   void LogStats(double seconds);
+  void ExportMetrics();
 
   ActorOptions options_;
   Clock* const clock_;  // the delivery's: options_.delivery.clock, or the steady clock

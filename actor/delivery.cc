@@ -155,7 +155,9 @@ Result<HelloReply> Delivery::Connect(std::chrono::milliseconds timeout) {
 Result<HelloReply> Delivery::ConnectUntil(const StopFn& stop) {
   while (true) {
     auto reply = Connect(milliseconds(200));
-    if (reply.ok() || reply.status().code() != Status::Code::kUnavailable) return reply;
+    if (reply.ok() || reply.status().code() != Status::Code::kUnavailable || gave_up_) {
+      return reply;
+    }
     if (stop && stop()) return reply.status();
   }
 }
@@ -273,10 +275,11 @@ uint64_t Delivery::queued_transitions() const {
 }
 
 Status Delivery::HandleAck(const proto::Ack& ack) {
-  if (ack.accepted()) {
+  if (ack.accepted() || HasReason(ack, "collection_done")) {
     learner_view_.dataset_size = ack.dataset_size();
     learner_view_.dagger_round = ack.dagger_round();
     learner_view_.round_collect_until = ack.round_collect_until();
+    learner_view_.collect_until = ack.collect_until();
   }
   if (state_ == State::kHandshaking) return HandleHelloAck(ack);
   if (ack.session_ended()) {
@@ -308,7 +311,13 @@ Status Delivery::HandleAck(const proto::Ack& ack) {
         "; this actor's numbering ran ahead of what the learner stores (many refused batches, "
         "then a learner restart): restart the actor to go on from the learner's cursor");
   }
-  if (!ack.accepted()) {
+  if (!ack.accepted() && HasReason(ack, "collection_done")) {
+    // The learner has all the tuples it wants: not stored, and nothing to resend.
+    if (counters_.collection_done++ == 0) {
+      spdlog::info("event=collection_done sequence={} dataset={} collect_until={}", it->sequence,
+                   ack.dataset_size(), ack.collect_until());
+    }
+  } else if (!ack.accepted()) {
     ++counters_.refused;
     spdlog::warn("event=refused sequence={} transitions={} reason={}", it->sequence,
                  it->transitions, LogValue(ack.error().empty() ? "unknown" : ack.error()));
@@ -360,6 +369,16 @@ Status Delivery::HandleTimers() {
                    duration_cast<std::chrono::seconds>(now - *unanswered_since_).count(),
                    queue_.size(), LogValue("no reply to the Hello; is the learner running there?"));
       next_no_learner_warning_ = now + kNoLearnerWarnEvery;
+    }
+    if (unanswered_since_ && options_.connect_timeout.count() > 0 &&
+        now - *unanswered_since_ >= options_.connect_timeout) {
+      gave_up_ = true;
+      return Status::Unavailable(
+          "no reply from the learner at " + options_.endpoint + " for " +
+          std::to_string(duration_cast<std::chrono::seconds>(now - *unanswered_since_).count()) +
+          " s (--connect-timeout); " + std::to_string(queue_.size()) +
+          " batches unacknowledged. Is the learner running, and is the endpoint (and CURVE "
+          "key) right?");
     }
     if (now - hello_sent_at_ >= options_.hello_timeout) return Renew();
     return Status::Ok();

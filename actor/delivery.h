@@ -10,6 +10,8 @@
 //   accepted = false   refused: dropped and never resent (counted, logged with the reason), but
 //     unknown_actor            the learner has no session for this connection (it restarted, or
 //                              the session lapsed): a fresh socket says Hello and resends
+//     collection_done          the learner's --stop-after-tuples is reached: dropped, counted
+//                              apart from refusals (the actor stops playing; not an error)
 //     sequence_out_of_window   the actor's numbering ran ahead of the learner's cursor (many
 //                              refusals, then a learner restart): Pump fails, so the actor exits
 //                              and a restart goes on from the learner's cursor
@@ -62,6 +64,9 @@ struct DeliveryOptions {
   std::chrono::milliseconds hello_timeout{1000};
   // A Heartbeat goes out when nothing else was sent for this long.
   std::chrono::milliseconds heartbeat_interval{2000};
+  // Pump fails (kUnavailable, naming the endpoint) once Hellos have gone unanswered this long,
+  // at the start or after a lost connection; 0: wait for the learner forever.
+  std::chrono::milliseconds connect_timeout{0};
   // Pump() also wakes on SIGINT/SIGTERM (mimic::ShutdownFd) until a shutdown is requested.
   bool wake_on_shutdown = false;
   // Every timer above runs on this clock (null: Clock::Steady()); tests move a ManualClock.
@@ -85,6 +90,7 @@ struct LearnerView {
   uint64_t dataset_size = 0;
   uint32_t dagger_round = 0;
   uint64_t round_collect_until = 0;  // 0: not a DAgger learner
+  uint64_t collect_until = 0;        // the learner's --stop-after-tuples (0: none)
 };
 
 struct DeliveryCounters {
@@ -100,6 +106,7 @@ struct DeliveryCounters {
   uint64_t heartbeats = 0;
   uint64_t sessions_lost = 0;    // unknown_actor replies: the connection was renewed
   uint64_t hello_conflicts = 0;  // Hellos refused as session_conflict and tried again
+  uint64_t collection_done = 0;  // batches refused as collection_done (not in refused)
   // event=no_learner warnings: Hellos unanswered for kNoLearnerWarnAfter, then every
   // kNoLearnerWarnEvery (a learner that is down, or an endpoint that names none).
   uint64_t no_learner_warnings = 0;
@@ -123,7 +130,8 @@ class Delivery {
   // outlasted the other session's timeout).
   Result<HelloReply> Connect(std::chrono::milliseconds timeout);
 
-  // Connect, retried until the learner replies or stop() says give up (kUnavailable).
+  // Connect, retried until the learner replies, stop() says give up or connect_timeout passes
+  // (kUnavailable).
   Result<HelloReply> ConnectUntil(const StopFn& stop);
 
   // Queues a batch and sends it when connected. REQUIRES !full(), and a sequence above every
@@ -152,6 +160,8 @@ class Delivery {
   Clock* clock() const { return clock_; }
   // The reply to the latest Hello, if any came.
   const std::optional<HelloReply>& hello_reply() const { return hello_reply_; }
+  // connect_timeout passed without a reply from the learner (Pump failed for it).
+  bool gave_up() const { return gave_up_; }
 
  private:
   enum class State { kHandshaking, kReady };
@@ -195,6 +205,7 @@ class Delivery {
   // Since when Hellos are refused as session_conflict (reset by an accepted one).
   std::optional<Clock::TimePoint> conflict_since_;
   bool session_ended_ = false;  // the learner answered Close's Bye
+  bool gave_up_ = false;        // connect_timeout passed without a reply
   int ack_timeout_scale_ = 1;  // 1, 2, 4, 8: see DeliveryOptions::ack_timeout
   DeliveryCounters counters_;
   LearnerView learner_view_;

@@ -20,8 +20,10 @@ int main(int argc, char** argv) {
   std::string task = "empty-goal";
   std::string profile = "paper";
   double ack_timeout_s = 5.0;
+  double connect_timeout_s = 600.0;
   LogOptions log{"actor", "info", ""};
   std::string curve_key, learner_key;
+  std::string metrics_address;
   app.add_option("--learner", o.learner, "learner ROUTER endpoint (empty: no learner, --record only)")
       ->capture_default_str();
   o.collect.actor_id = 0;  // not given: the learner assigns one
@@ -46,6 +48,11 @@ int main(int argc, char** argv) {
   app.add_option("--stats-every", o.stats_every_s, "seconds between event=stats lines")->capture_default_str();
   app.add_option("--ack-timeout", ack_timeout_s, "seconds an unacknowledged batch waits before a resend")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--connect-timeout", connect_timeout_s,
+                 "seconds without a reply from the learner (at the start, or after losing it) "
+                 "before the actor gives up and exits 3 (0: wait forever)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   std::string precision = "auto";
   app.add_option("--mimic-from", o.dagger.snapshots,
                  "DAgger: the learner's snapshot endpoint; each trial mixes the newest round's "
@@ -61,6 +68,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--curve-key", curve_key, "CURVE: this actor's secret key file (mimic-keygen)");
   app.add_option("--learner-key", learner_key, "CURVE: the learner's public key file");
+  app.add_option("--metrics", metrics_address,
+                 "serve Prometheus metrics on HOST:PORT at /metrics (e.g. 127.0.0.1:9102; "
+                 "default: off)");
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
@@ -94,7 +104,18 @@ int main(int argc, char** argv) {
   o.collect.task = *parsed_task;
   o.collect.profile = *parsed_profile;
   o.delivery.ack_timeout = std::chrono::milliseconds(static_cast<int64_t>(ack_timeout_s * 1000));
+  o.delivery.connect_timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(connect_timeout_s * 1000));
   o.delivery.wake_on_shutdown = true;
+  if (Status st = metrics::ValidateAddress(metrics_address); !st.ok()) {
+    spdlog::error("event=bad_flag reason={}", LogValue(st.message()));
+    return 2;
+  }
+  std::unique_ptr<metrics::Server> metrics_server;
+  if (Status st = metrics::ServeIfAsked(metrics_address, &o.metrics, &metrics_server); !st.ok()) {
+    spdlog::error("event=metrics_failed error={}", LogValue(st.message()));
+    return 1;
+  }
   InstallShutdownHandlers();
 
   transport::Context context;
@@ -104,7 +125,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Status st = (*a)->Run(ShutdownRequested);
-  const uint64_t refused = (*a)->delivery() ? (*a)->delivery()->counters().refused : 0;
+  const actor::Delivery* delivery = (*a)->delivery();
+  const uint64_t refused = delivery ? delivery->counters().refused : 0;
+  if (delivery && delivery->gave_up()) {
+    spdlog::error("event=exit status=no_learner endpoint={} reason={}", o.learner,
+                  LogValue(st.message()));
+    return 3;
+  }
   if (!st.ok() && !ShutdownRequested()) {
     spdlog::error("event=exit status=failed reason={}", LogValue(st.ToString()));
     return 1;
@@ -114,7 +141,15 @@ int main(int argc, char** argv) {
     spdlog::error("event=exit status=refused refused={}", refused);
     return 1;
   }
-  spdlog::info("event=exit status=ok signal={} queued={}", ShutdownSignal(),
-               (*a)->delivery() ? (*a)->delivery()->queued() : 0);
+  if (delivery && !delivery->hello_reply()) {
+    // Stopped by a signal before any learner answered: nothing was delivered.
+    spdlog::warn("event=exit status=stopped_unconnected signal={} endpoint={}", ShutdownSignal(),
+                 o.learner);
+    return 0;
+  }
+  const char* status = (*a)->CollectionOver() ? "collection_done" : "ok";
+  spdlog::info("event=exit status={} signal={} queued={} collection_done_batches={}", status,
+               ShutdownSignal(), delivery ? delivery->queued() : 0,
+               delivery ? delivery->counters().collection_done : 0);
   return 0;
 }

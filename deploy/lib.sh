@@ -5,8 +5,9 @@
 mimic_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 # mimic_install_packages FILE...: apt-get installs every listed package that is not installed.
+# A line "a|b" is satisfied by either package; when neither is installed, a is.
 mimic_install_packages() {
-  local wanted=() missing=() p
+  local wanted=() missing=() p alt found alts
   for f in "$@"; do
     while read -r p; do
       [[ -z "$p" || "$p" == \#* ]] && continue
@@ -14,9 +15,15 @@ mimic_install_packages() {
     done <"$f"
   done
   for p in "${wanted[@]}"; do
-    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-      missing+=("$p")
-    fi
+    IFS='|' read -ra alts <<<"$p"
+    found=0
+    for alt in "${alts[@]}"; do
+      if dpkg-query -W -f='${Status}' "$alt" 2>/dev/null | grep -q "install ok installed"; then
+        found=1
+        break
+      fi
+    done
+    (( found )) || missing+=("${alts[0]}")
   done
   [[ ${#missing[@]} -eq 0 ]] && return 0
   echo "mimic: installing missing Debian packages: ${missing[*]}"

@@ -199,7 +199,65 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
   history_.push_back(record);
   drawn_ = std::move(drawn.paths());
   WritePictures(snapshot);
+  played_.trials += summary.trials;
+  played_.goals += summary.goals;
+  played_.captured += summary.captured;
+  played_.out_of_bounds += summary.out_of_bounds;
+  played_.out_of_time += summary.out_of_time;
+  played_.server_down += summary.server_down;
+  ExportMetrics();
   return record;
+}
+
+void Daemon::ExportMetrics() {
+  metrics::Board* board = options_.metrics.get();
+  if (board == nullptr) return;
+  using metrics::Kind;
+  board->Define("mimic_evaluator_snapshots_received_total", Kind::kCounter,
+                "Valid snapshots received (played or superseded)");
+  board->Define("mimic_evaluator_evaluations_total", Kind::kCounter, "Snapshots evaluated");
+  board->Define("mimic_evaluator_bad_messages_total", Kind::kCounter,
+                "Messages on the snapshot socket skipped, by kind: garbage (not a snapshot), "
+                "bad_snapshot (a network the policy refuses)");
+  board->Define("mimic_evaluator_reports_total", Kind::kCounter,
+                "EvalReports, by outcome: sent, dropped (the learner was not taking them)");
+  board->Define("mimic_evaluator_trials_total", Kind::kCounter,
+                "Trials played, by outcome: goal, captured, out_of_bounds, out_of_time, "
+                "server_down");
+  board->Define("mimic_evaluator_last_snapshot_version", Kind::kGauge,
+                "Version of the snapshot evaluated last");
+  board->Define("mimic_evaluator_last_goal_ratio", Kind::kGauge,
+                "Goals per trial of the snapshot evaluated last (0..1)");
+  board->Define("mimic_evaluator_last_trials", Kind::kGauge,
+                "Trials per outcome of the snapshot evaluated last");
+  const DaemonCounters& c = counters_;
+  board->Set("mimic_evaluator_snapshots_received_total", static_cast<double>(c.received));
+  board->Set("mimic_evaluator_evaluations_total", static_cast<double>(c.evaluated));
+  board->Set("mimic_evaluator_bad_messages_total", {{"kind", "garbage"}},
+             static_cast<double>(c.garbage));
+  board->Set("mimic_evaluator_bad_messages_total", {{"kind", "bad_snapshot"}},
+             static_cast<double>(c.bad_snapshots));
+  board->Set("mimic_evaluator_reports_total", {{"outcome", "sent"}},
+             static_cast<double>(c.reports_sent));
+  board->Set("mimic_evaluator_reports_total", {{"outcome", "dropped"}},
+             static_cast<double>(c.reports_dropped));
+  const auto outcomes = [](const EvalSummary& s) {
+    return std::vector<std::pair<const char*, int>>{{"goal", s.goals},
+                                                    {"captured", s.captured},
+                                                    {"out_of_bounds", s.out_of_bounds},
+                                                    {"out_of_time", s.out_of_time},
+                                                    {"server_down", s.server_down}};
+  };
+  for (const auto& [outcome, n] : outcomes(played_)) {
+    board->Set("mimic_evaluator_trials_total", {{"outcome", outcome}}, n);
+  }
+  if (history_.empty()) return;
+  const EvalRecord& last = history_.back();
+  board->Set("mimic_evaluator_last_snapshot_version", static_cast<double>(last.version));
+  board->Set("mimic_evaluator_last_goal_ratio", last.summary.goal_pct() / 100.0);
+  for (const auto& [outcome, n] : outcomes(last.summary)) {
+    board->Set("mimic_evaluator_last_trials", {{"outcome", outcome}}, n);
+  }
 }
 
 void Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record) {
@@ -259,6 +317,7 @@ void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
 Status Daemon::Run(const StopFn& stop) {
   const auto started = std::chrono::steady_clock::now();
   auto next_waiting_log = started + options_.waiting_log_every;
+  ExportMetrics();
   while (!(stop && stop())) {
     auto next = NextSnapshot(milliseconds(200));
     if (!next.ok()) return next.status();

@@ -24,6 +24,7 @@
 
 #include "common/core/status.h"
 #include "common/env/task_environment.h"
+#include "common/metrics/metrics.h"
 #include "common/storage/file_system.h"
 #include "common/transport/snapshot_feed.h"
 #include "common/transport/zmq_socket.h"
@@ -60,6 +61,8 @@ struct DaemonOptions {
   // greets each new subscriber with its latest snapshot at once, so a long wait means none is
   // publishing there yet: not trained up to --min-samples, or not running).
   std::chrono::milliseconds waiting_log_every{30'000};
+  // --metrics: the board the counters and the latest evaluation are copied to (null: none).
+  std::shared_ptr<metrics::Board> metrics;
 };
 
 struct DaemonCounters {
@@ -109,6 +112,8 @@ class Daemon {
  private:
   Daemon(transport::Context& context, DaemonOptions options);
   void CountGarbage(const std::string& reason);
+  // Copies the counters, the outcome totals and the latest evaluation to options_.metrics.
+  void ExportMetrics();
   void SendReport(const EvalRecord& record);
   void WritePictures(const proto::WeightSnapshot& snapshot);
   void KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record);
@@ -124,6 +129,8 @@ class Daemon {
   std::optional<std::pair<uint64_t, uint32_t>> last_evaluated_;  // version, checksum
   DaemonCounters counters_;
   double best_goal_pct_ = -1.0;  // of best_snapshot_path(); -1 before the first
+  // Outcomes of every trial this process played, for the metrics' counters.
+  EvalSummary played_;
 };
 
 }  // namespace mimic::evaluator

@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   LogOptions log{"evaluator", "", ""};
   OnceDrawing drawing;
   std::string curve_key, learner_key;
+  std::string metrics_address;
   app.add_flag("--once", once, "play --trials trials, print one summary line and exit");
   app.add_option("--policy", policy_name,
                  "--once: deterministic | stochastic | stochastic-decisive | helios | mimic:PATH | "
@@ -135,6 +136,9 @@ int main(int argc, char** argv) {
   app.add_option("--curve-key", curve_key,
                  "daemon, CURVE: this evaluator's secret key file (mimic-keygen)");
   app.add_option("--learner-key", learner_key, "daemon, CURVE: the learner's public key file");
+  app.add_option("--metrics", metrics_address,
+                 "daemon: serve Prometheus metrics on HOST:PORT at /metrics (e.g. "
+                 "127.0.0.1:9103; default: off)");
   app.add_option("--log-level", log.level, "trace|debug|info|warn|error (default: warn with --once, else info)");
   app.add_option("--log-file", log.file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
@@ -162,5 +166,15 @@ int main(int argc, char** argv) {
   daemon.curve = *curve;
   daemon.environment = task;
   daemon.trials = trials;
+  if (Status st = metrics::ValidateAddress(metrics_address); !st.ok()) {
+    std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
+    return 2;
+  }
+  std::unique_ptr<metrics::Server> metrics_server;
+  if (Status st = metrics::ServeIfAsked(metrics_address, &daemon.metrics, &metrics_server);
+      !st.ok()) {
+    spdlog::error("event=metrics_failed error={}", LogValue(st.message()));
+    return 1;
+  }
   return RunDaemon(std::move(daemon));
 }

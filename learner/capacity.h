@@ -3,10 +3,12 @@
 // tuple costs. The capacity is a hard bound: batches beyond it are refused as dataset_full, so the
 // learner never grows past its budget however long actors stream.
 //
-// Thread safety: pure functions (MachineMemoryBytes reads /proc/meminfo).
+// Thread safety: pure functions (MachineMemoryBytes reads /proc/meminfo, UsableMemoryBytes also
+// the process's cgroup limit).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "common/core/status.h"
@@ -23,6 +25,13 @@ uint64_t BytesPerTuple(int feature_size);
 Result<uint64_t> ParseMemTotal(const std::string& meminfo);
 // This machine's MemTotal (/proc/meminfo), in bytes.
 Result<uint64_t> MachineMemoryBytes();
+
+// A cgroup memory limit file's value (cgroup v2 memory.max, v1 memory.limit_in_bytes), in bytes;
+// nullopt for "max", v1's "no limit" (2^60 and up) or anything unreadable.
+std::optional<uint64_t> ParseCgroupLimit(const std::string& text);
+// The memory this process may use: MemTotal, or its cgroup's limit when lower (a container's
+// memory limit, systemd's MemoryMax=). *source says which ("MemTotal" or "cgroup").
+Result<uint64_t> UsableMemoryBytes(std::string* source);
 
 // The share of the machine's memory the dataset may take by default.
 inline constexpr double kDefaultMemoryShare = 0.5;

@@ -331,6 +331,10 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
                                   " is not the session's " + std::to_string(session->actor_id)});
     return;
   }
+  {
+    std::lock_guard lock(mu_);
+    counters_.tuples_received += static_cast<uint64_t>(batch.transitions_size());
+  }
   const uint64_t actor = batch.actor_id(), sequence = batch.sequence();
   if (sequence == 0) {
     Refuse(&routing_id, actor, 0, false, {"sequence", "batch.sequence is 0; sequences start at 1"});
@@ -386,6 +390,14 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
                                 std::to_string(dataset_->capacity()) +
                                 " tuples; a learner with a larger --capacity or --memory-budget "
                                 "takes more"});
+    return;
+  }
+  const uint64_t before = after - static_cast<uint64_t>(batch.transitions_size());
+  if (options_.collect_until > 0 && before >= options_.collect_until) {
+    Refuse(
+        &routing_id, batch.actor_id(), batch.sequence(), false,
+        {"collection_done", "the learner collected its " + std::to_string(options_.collect_until) +
+                                " tuples (--stop-after-tuples) and takes no more"});
     return;
   }
   const bool stores = batch.transitions_size() > 0;  // an empty batch leaves no record
@@ -516,7 +528,11 @@ void Ingest::Refuse(const std::string* routing_id, uint64_t actor_id, uint64_t s
   }
   const auto now = std::chrono::steady_clock::now();
   RollRefusalWindow(now);
-  if (++refusal_lines_ <= kRefusalLinesPerSecond) {
+  // The batches in flight when a collection ends are expected, not a fault (counted all the same).
+  if (refusal.reason == "collection_done") {
+    spdlog::debug("event=refused reason={} actor={} sequence={}", refusal.reason, actor_id,
+                  sequence);
+  } else if (++refusal_lines_ <= kRefusalLinesPerSecond) {
     spdlog::warn("event=refused reason={} actor={} sequence={} detail={}", refusal.reason,
                  actor_id, sequence, LogValue(refusal.detail));
   }
@@ -569,6 +585,12 @@ void Ingest::CommitGroup() {
     counters_.tuples += tuples;
     counters_.batches += staged_;
     if (staged_ > 0) ++counters_.commits;
+    if (options_.collect_until > 0 && !counters_.collection_done &&
+        committed_.records >= options_.collect_until) {
+      counters_.collection_done = true;
+      spdlog::info("event=collection_done dataset={} stop_after_tuples={}", committed_.records,
+                   options_.collect_until);
+    }
   }
   for (size_t i = 0; i < staged_; ++i) {
     const proto::TransitionBatch& batch = group_[i].batch();
@@ -639,6 +661,7 @@ void Ingest::SendReplies() {
     ack.set_dataset_size(log_->record_count());
     ack.set_session_id(r.session_id);
     ack.set_session_ended(r.session_ended);
+    ack.set_collect_until(options_.collect_until);
     if (options_.dagger.on() && options_.dagger_round) {
       const uint32_t round = options_.dagger_round();
       ack.set_dagger_round(round);

@@ -59,9 +59,13 @@ struct IngestOptions {
   // Ack so actors know when a round's collection ends. Off when dagger.on() is false.
   DaggerSchedule dagger;
   std::function<uint32_t()> dagger_round;
+  // --stop-after-tuples: batches arriving once the dataset holds this many tuples are refused as
+  // collection_done (the one that crosses it is stored whole); told in every Ack. 0: no limit.
+  uint64_t collect_until = 0;
 };
 
 struct IngestCounters {
+  uint64_t tuples_received = 0;  // in the batches received, stored or not
   uint64_t tuples = 0;      // stored by this run
   uint64_t batches = 0;     // stored by this run
   uint64_t duplicates = 0;  // batches already stored (acknowledged again, not stored)
@@ -73,6 +77,7 @@ struct IngestCounters {
   uint64_t session_routes = 0;   // routing ids with a session now (the same number, another map)
   uint64_t sessions_lapsed = 0;  // sessions released after the timeout
   uint64_t actor_ids_assigned = 0;
+  bool collection_done = false;  // --stop-after-tuples reached
 };
 
 // What the Learner read from its state folder for ingest.

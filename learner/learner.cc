@@ -92,6 +92,7 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   ingest.max_group_batches = options.max_group_batches;
   ingest.stats_every_s = options.stats_every_s;
   ingest.dagger = options.Dagger();
+  ingest.collect_until = options.stop_after_tuples;
   Learner* self = l.get();
   ingest.dagger_round = [self] { return self->training_ ? self->training_->dagger_round() : 0; };
   l->ingest_ = std::make_unique<Ingest>(ingest, l->folder_.get(), l->log_.get(), l->dataset_.get(),
@@ -108,15 +109,16 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   spdlog::info(
       "event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
       "network={} epochs={} epoch_order={} holdout_split={} min_samples={} capacity={} "
-      "capacity_from={} bytes_per_tuple={} "
+      "capacity_from={} bytes_per_tuple={} stop_after_tuples={} exit_when_done={} "
       "session_timeout_s={} sequence_window={} last_assigned_actor_id={} curve={}",
       LogValue(options.dir), l->ingest_endpoint_, l->publish_endpoint_,
       l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
       ingest.expect.feature_size, net::NetworkKindName(options.network), options.epochs,
       EpochOrderName(options.epoch_order), HoldoutSplitName(options.holdout_split),
       options.min_samples, l->dataset_->capacity(), capacity_source,
-      BytesPerTuple(ingest.expect.feature_size), options.session_timeout_s, options.sequence_window,
-      *last_assigned, l->authenticator_ ? "on" : "off");
+      BytesPerTuple(ingest.expect.feature_size), options.stop_after_tuples, options.exit_when_done,
+      options.session_timeout_s, options.sequence_window, *last_assigned,
+      l->authenticator_ ? "on" : "off");
   spdlog::info("event=cpu {} {} team_spin_us={}", DescribeCpu(ThisCpu()), net::DescribeKernels(),
                net::Team::DefaultSpinNs(options.threads) / 1000);
   const auto& w = options.param_loss_weights;
@@ -291,9 +293,80 @@ void Learner::Start() {
 
 void Learner::RequestStop() { stop_requested_.store(true); }
 
+void Learner::ExportMetrics() {
+  metrics::Board* board = options_.metrics.get();
+  if (board == nullptr) return;
+  using metrics::Kind;
+  if (exported_at_ == std::chrono::steady_clock::time_point{}) {
+    // The families, once (help text is what a Prometheus user reads; docs/DEPLOY.md too).
+    board->Define("mimic_learner_tuples_received_total", Kind::kCounter,
+                  "Tuples in batches received on actor sessions, stored or not");
+    board->Define("mimic_learner_tuples_stored_total", Kind::kCounter,
+                  "Tuples appended to the dataset log, fsynced and acknowledged, by this process");
+    board->Define("mimic_learner_batches_total", Kind::kCounter,
+                  "Batches answered, by outcome: stored, duplicate (stored before, acknowledged "
+                  "again), refused");
+    board->Define("mimic_learner_refused_total", Kind::kCounter,
+                  "Messages refused, by reason (docs/SERVICE.md)");
+    board->Define("mimic_learner_acks_lost_total", Kind::kCounter,
+                  "Acks that could not be sent (the actor resends)");
+    board->Define("mimic_learner_eval_reports_total", Kind::kCounter, "EvalReports received");
+    board->Define("mimic_learner_dataset_tuples", Kind::kGauge,
+                  "Tuples the dataset holds (all runs of this state folder)");
+    board->Define("mimic_learner_sessions", Kind::kGauge, "Actor sessions live now");
+    board->Define("mimic_learner_collection_done", Kind::kGauge,
+                  "1 once --stop-after-tuples is reached");
+    board->Define("mimic_learner_training_samples_total", Kind::kCounter,
+                  "Samples trained on (minibatch rows), resumed runs included");
+    board->Define("mimic_learner_training_samples_per_second", Kind::kGauge,
+                  "Training rate over the last export interval (about a second)");
+    board->Define("mimic_learner_epochs", Kind::kGauge, "Epochs trained");
+    board->Define("mimic_learner_snapshot_version", Kind::kGauge, "Latest snapshot published");
+  }
+  const auto now = std::chrono::steady_clock::now();
+  const IngestCounters c = ingest_->counters();
+  board->Set("mimic_learner_tuples_received_total", static_cast<double>(c.tuples_received));
+  board->Set("mimic_learner_tuples_stored_total", static_cast<double>(c.tuples));
+  board->Set("mimic_learner_batches_total", {{"outcome", "stored"}},
+             static_cast<double>(c.batches));
+  board->Set("mimic_learner_batches_total", {{"outcome", "duplicate"}},
+             static_cast<double>(c.duplicates));
+  uint64_t refused_batches = 0;
+  for (const auto& [reason, n] : ingest_->refusals()) {
+    board->Set("mimic_learner_refused_total", {{"reason", reason}}, static_cast<double>(n));
+    refused_batches += n;
+  }
+  board->Set("mimic_learner_batches_total", {{"outcome", "refused"}},
+             static_cast<double>(refused_batches));
+  board->Set("mimic_learner_acks_lost_total", static_cast<double>(c.acks_lost));
+  board->Set("mimic_learner_eval_reports_total", static_cast<double>(c.reports));
+  board->Set("mimic_learner_dataset_tuples", static_cast<double>(dataset_->size()));
+  board->Set("mimic_learner_sessions", static_cast<double>(c.sessions));
+  board->Set("mimic_learner_collection_done", c.collection_done ? 1.0 : 0.0);
+  const uint64_t samples = training_->samples_trained();
+  board->Set("mimic_learner_training_samples_total", static_cast<double>(samples));
+  if (exported_at_ != std::chrono::steady_clock::time_point{}) {
+    const double dt = std::chrono::duration<double>(now - exported_at_).count();
+    if (dt > 0) {
+      board->Set("mimic_learner_training_samples_per_second",
+                 static_cast<double>(samples - std::min(samples, exported_samples_)) / dt);
+    }
+  }
+  board->Set("mimic_learner_epochs", static_cast<double>(training_->epochs_trained()));
+  board->Set("mimic_learner_snapshot_version", static_cast<double>(training_->snapshot_version()));
+  exported_at_ = now;
+  exported_samples_ = samples;
+}
+
 Status Learner::Run(int wake_fd) {
   Start();
+  ExportMetrics();
+  auto next_export = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   while (!stop_requested_.load() && !thread_failed_.load() && !training_->done()) {
+    if (std::chrono::steady_clock::now() >= next_export) {
+      ExportMetrics();
+      next_export += std::chrono::seconds(1);
+    }
     if (wake_fd >= 0) {
       pollfd p{wake_fd, POLLIN, 0};
       if (poll(&p, 1, 100) > 0) break;
@@ -313,6 +386,7 @@ Status Learner::Stop() {
   if (ingest_thread_.joinable()) ingest_thread_.join();
   stop_training_.store(true);
   if (training_thread_.joinable()) training_thread_.join();
+  ExportMetrics();  // the final counts, for a scrape before the process exits
   Status checkpoint = Status::Ok();
   // A failed commit stops the learner without a new checkpoint: the last one stays valid.
   if (ingest_status_.ok()) checkpoint = training_->Checkpoint();

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -90,6 +91,8 @@ class Learner {
   Status OpenDataset(size_t capacity, std::optional<proto::Checkpoint>* checkpoint,
                      IngestState* state);
   Status BindSockets(Sockets* out);
+  // Copies the counters to options_.metrics (when set): every second from Run, and at Stop.
+  void ExportMetrics();
 
   LearnerOptions options_;
   std::unique_ptr<StateFolder> folder_;
@@ -107,6 +110,9 @@ class Learner {
   std::atomic<bool> thread_failed_{false};
   Status ingest_status_, training_status_;
   bool started_ = false, stopped_ = false;
+  // The training rate between two exports.
+  std::chrono::steady_clock::time_point exported_at_{};
+  uint64_t exported_samples_ = 0;
 };
 
 }  // namespace mimic::learner

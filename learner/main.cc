@@ -30,6 +30,9 @@ struct Flags {
   // CURVE: the learner's secret key file and the allow-lists (key files or folders of *.pub).
   std::string curve_key;
   std::vector<std::string> curve_actors, curve_evaluators;
+  // Set by a flag or a config key (ApplyStopConditions needs to know).
+  bool epochs_given = false, min_samples_given = false;
+  std::string metrics;  // --metrics HOST:PORT
 };
 
 void AddFlags(CLI::App& app, Flags* f) {
@@ -103,6 +106,15 @@ void AddFlags(CLI::App& app, Flags* f) {
       ->capture_default_str();
   app.add_flag("--exit-when-done", o.exit_when_done,
                "with --epochs: exit 0 after the final snapshot is published and written");
+  app.add_option("--stop-after-tuples", o.stop_after_tuples,
+                 "stop collecting at this many tuples (later batches are refused as "
+                 "collection_done and the actors exit), train --epochs on them, then exit; "
+                 "training starts there unless --min-samples is given (0: no limit)")
+      ->capture_default_str();
+  app.add_option("--stop-after-epochs", o.stop_after_epochs,
+                 "train this many epochs, taking tuples all along, then exit (--epochs N "
+                 "--exit-when-done); 0: no limit")
+      ->capture_default_str();
   app.add_option(
          "--final-wait", o.final_wait_s,
          "with --exit-when-done: seconds to wait for a subscriber to get the final snapshot")
@@ -137,6 +149,9 @@ void AddFlags(CLI::App& app, Flags* f) {
                "refuse to start on a damaged dataset log (file untouched) instead of recovering");
   app.add_flag("--no-fsync", f->no_fsync,
                "do not fsync (benchmarks of everything but the disk only)");
+  app.add_option("--metrics", f->metrics,
+                 "serve Prometheus metrics on HOST:PORT at /metrics (e.g. 127.0.0.1:9101; "
+                 "default: off)");
   app.add_option("--log-level", f->log_level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--log-file", f->log_file, "also append the log to this file");
   app.set_config("--config", "", "TOML/INI file with the same options");
@@ -189,6 +204,7 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   o.param_loss_weights = *weights;
   o.circular_directions = *directions;
   o.kick_direction_frame = *frame;
+  MIMIC_RETURN_IF_ERROR(o.ApplyStopConditions(f.epochs_given, f.min_samples_given));
   MIMIC_RETURN_IF_ERROR(o.Validate());
   return o;
 }
@@ -201,6 +217,8 @@ int main(int argc, char** argv) {
   Flags flags;
   AddFlags(app, &flags);
   if (std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
+  flags.epochs_given = app.count("--epochs") > 0;
+  flags.min_samples_given = app.count("--min-samples") > 0;
 
   if (Status st = SetupLogging({"learner", flags.log_level, flags.log_file}); !st.ok()) {
     std::fprintf(stderr, "mimic-learner: %s\n", st.ToString().c_str());
@@ -212,6 +230,16 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (Status st = metrics::ValidateAddress(flags.metrics); !st.ok()) {
+    std::fprintf(stderr, "mimic-learner: %s\n", st.message().c_str());
+    return 2;
+  }
+  std::unique_ptr<metrics::Server> metrics_server;
+  if (Status st = metrics::ServeIfAsked(flags.metrics, &options->metrics, &metrics_server);
+      !st.ok()) {
+    spdlog::error("event=metrics_failed error={}", LogValue(st.message()));
+    return 1;
+  }
   InstallShutdownHandlers();
   auto learner = learner::Learner::Open(*options);
   if (!learner.ok()) {

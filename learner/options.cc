@@ -41,6 +41,35 @@ DaggerSchedule LearnerOptions::Dagger() const {
   return d;
 }
 
+Status LearnerOptions::ApplyStopConditions(bool epochs_given, bool min_samples_given) {
+  if (stop_after_epochs < 0) return Status::InvalidArgument("--stop-after-epochs must be >= 0");
+  if ((stop_after_epochs > 0 || stop_after_tuples > 0) && dagger_rounds > 0) {
+    return Status::InvalidArgument(
+        "--stop-after-epochs and --stop-after-tuples do not combine with --dagger-rounds (a "
+        "DAgger run collects and stops by its rounds: --round-tuples, --exit-when-done)");
+  }
+  if (stop_after_epochs > 0) {
+    if (epochs_given && epochs != stop_after_epochs) {
+      return Status::InvalidArgument("--stop-after-epochs " + std::to_string(stop_after_epochs) +
+                                     " and --epochs " + std::to_string(epochs) +
+                                     " disagree; give one of them");
+    }
+    epochs = stop_after_epochs;
+    exit_when_done = true;
+  }
+  if (stop_after_tuples > 0) {
+    if (!min_samples_given) min_samples = stop_after_tuples;
+    if (min_samples > stop_after_tuples) {
+      return Status::InvalidArgument(
+          "--min-samples " + std::to_string(min_samples) + " is above --stop-after-tuples " +
+          std::to_string(stop_after_tuples) + ": training would never start");
+    }
+    // Without a last epoch there is nothing to exit after: the learner trains on until stopped.
+    if (epochs > 0) exit_when_done = true;
+  }
+  return Status::Ok();
+}
+
 Status LearnerOptions::Validate() const {
   if (dir.empty()) return Status::InvalidArgument("--dir is required");
   if (ingest_endpoint.empty()) return Status::InvalidArgument("--ingest must not be empty");
@@ -119,7 +148,8 @@ Result<size_t> LearnerOptions::DatasetCapacity(std::string* source) const {
     uint64_t budget = memory_budget;
     from = "--memory-budget";
     if (budget == 0) {
-      auto memory = MachineMemoryBytes();
+      std::string which;
+      auto memory = UsableMemoryBytes(&which);
       if (!memory.ok()) {
         return Status::FailedPrecondition("cannot size the dataset from the machine's memory (" +
                                           memory.status().message() +
@@ -127,7 +157,7 @@ Result<size_t> LearnerOptions::DatasetCapacity(std::string* source) const {
       }
       budget =
           static_cast<uint64_t>(std::floor(static_cast<double>(*memory) * kDefaultMemoryShare));
-      from = "MemTotal/2";
+      from = which + "/2";
     }
     tuples = CapacityFor(budget, Features().Size());
   }

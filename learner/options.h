@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "common/core/status.h"
 #include "common/env/task.h"
 #include "common/features/feature_extractor.h"
+#include "common/metrics/metrics.h"
 #include "common/net/spec.h"
 #include "common/net/trainer.h"
 #include "common/storage/file_system.h"
@@ -79,6 +81,11 @@ struct LearnerOptions {
   int64_t average_every = 200;
   double checkpoint_every_s = 30;
   bool exit_when_done = false;    // with epochs > 0: stop after the final snapshot
+  // Stop conditions (ApplyStopConditions): collect this many tuples, then refuse further batches
+  // as collection_done, train --epochs on them and exit; or exit after this many epochs while
+  // taking tuples all along. 0: none (the learner serves until it is signalled).
+  uint64_t stop_after_tuples = 0;
+  int stop_after_epochs = 0;
   // With exit_when_done: how long to wait, after the final snapshot is out, for a subscriber to
   // get it (learner/training.h).
   double final_wait_s = 30;
@@ -113,6 +120,8 @@ struct LearnerOptions {
   storage::FileSystem* file_system = nullptr;
   // The clock sessions lapse by (null: Clock::Steady()). Tests move a ManualClock.
   Clock* clock = nullptr;
+  // --metrics: the board the learner copies its counters to (null: no metrics).
+  std::shared_ptr<metrics::Board> metrics;
 
   // The feature layout the inputs follow (teammates and opponents follow from the task).
   features::FeatureSpec Features() const;
@@ -122,8 +131,14 @@ struct LearnerOptions {
   proto::FeatureProfile ProtoProfile() const;
   // kInvalidArgument naming the first bad field.
   Status Validate() const;
+  // Turns the stop conditions into the options that carry them out, before Validate:
+  // stop_after_epochs N trains N epochs and exits (epochs = N, exit_when_done); stop_after_tuples
+  // N starts training at N tuples unless min_samples was given, and exits after --epochs. Given:
+  // whether --epochs and --min-samples were set by a flag or config key. kInvalidArgument for a
+  // combination that cannot stop as asked.
+  Status ApplyStopConditions(bool epochs_given, bool min_samples_given);
   // capacity, or (when 0) what memory_budget holds, or half of MemTotal; where it came from in
-  // *source ("--capacity", "--memory-budget", "MemTotal/2") when not null.
+  // *source ("--capacity", "--memory-budget", "MemTotal/2", "cgroup/2") when not null.
   Result<size_t> DatasetCapacity(std::string* source = nullptr) const;
 };
 

@@ -274,6 +274,8 @@ Status Training::Run(const std::atomic<bool>& stop) {
   const bool fixed_epochs = options_.epochs > 0;
   // A resumed run has started already, whatever the dataset holds.
   bool started = trainer_->samples_seen() > 0 || trainer_->epochs_done() > 0;
+  samples_trained_.store(trainer_->samples_seen());
+  epochs_trained_.store(trainer_->epochs_done());
   bool finished = false;
   bool logged_no_samples = false;
   int64_t since_snapshot = 0;
@@ -315,7 +317,12 @@ Status Training::Run(const std::atomic<bool>& stop) {
       if (!final_published_) MIMIC_RETURN_IF_ERROR(Publish(/*final=*/true));
       if (!final_at) final_at = Clock::now();
       const double waited = std::chrono::duration<double>(Clock::now() - *final_at).count();
-      if (options_.exit_when_done && (final_seen_ || waited >= options_.final_wait_s)) {
+      // A collection limit ends the run only once it is reached (training may start earlier,
+      // with --min-samples below it), so no actor is left without a learner mid-collection.
+      const bool collected =
+          options_.stop_after_tuples == 0 || dataset_->size() >= options_.stop_after_tuples;
+      if (options_.exit_when_done && collected &&
+          (final_seen_ || waited >= options_.final_wait_s)) {
         if (!final_seen_) {
           spdlog::warn("event=final_unseen waited_s={:.1f} reason=no_subscriber", waited);
         }
@@ -370,6 +377,8 @@ Status Training::Run(const std::atomic<bool>& stop) {
     }
     since_snapshot += r->steps;
     finished = r->finished;
+    samples_trained_.store(trainer_->samples_seen());
+    epochs_trained_.store(trainer_->epochs_done());
     // DAgger: one snapshot per round, the policy the next round collects with.
     const bool round_done =
         dagger_.on() && r->epoch_done &&

@@ -64,6 +64,9 @@ class Training {
   Status Checkpoint();
 
   uint64_t snapshot_version() const { return snapshot_version_.load(); }
+  // Progress for the metrics, from any thread: samples trained and epochs done so far.
+  uint64_t samples_trained() const { return samples_trained_.load(); }
+  uint64_t epochs_trained() const { return epochs_trained_.load(); }
   // DAgger: the round being collected or trained (DaggerSchedule::RoundOf); 0 otherwise.
   uint32_t dagger_round() const { return dagger_round_.load(); }
   bool done() const { return done_.load(); }
@@ -107,6 +110,8 @@ class Training {
   std::optional<std::chrono::steady_clock::time_point> last_greet_;
   bool final_seen_ = false;  // the final snapshot went out while someone was subscribed
   std::atomic<uint64_t> snapshot_version_{0};
+  std::atomic<uint64_t> samples_trained_{0};
+  std::atomic<uint64_t> epochs_trained_{0};
   std::atomic<uint32_t> dagger_round_{0};
   std::atomic<bool> done_{false};
   std::string scratch_;

@@ -3,13 +3,15 @@
 // from the learner and play their own trials; an actor that reuses a live actor's id from another
 // process is refused with both processes named, and the live one is not disturbed; an actor
 // restarted after a kill -9 waits for its predecessor's session to lapse and goes on where it
-// stopped.
+// stopped; a learner with --stop-after-tuples ends every actor, a late one too, and then itself,
+// and an actor with no learner gives up after --connect-timeout.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <string>
@@ -167,6 +169,56 @@ TEST(ActorsAndLearner, AnActorRestartedAfterAKillWaitsForItsOldSessionAndGoesOn)
     records = ReadDatasetRecords(dir.File("dataset.log"));
   }
   ExpectOneStream(records, 5);
+}
+
+// --stop-after-tuples 1500: two actors that would play forever stop by themselves once the
+// learner has its tuples (exit 0, status=collection_done), an actor that comes after that is told
+// so at its Hello and plays nothing, the learner trains its epochs and exits 0 on its own, and an
+// actor started after it gives up after --connect-timeout (exit 3, the endpoint named). The
+// dataset holds the limit plus at most the one batch that crossed it, each actor's stream once.
+TEST(ActorsAndLearner, ACollectionLimitEndsTheActorsALateOneTooAndThenTheLearner) {
+  test::TempDir dir;
+  constexpr uint64_t kLimit = 1500, kBatch = 48;
+  std::vector<proto::DatasetRecord> records;
+  std::string late_said;
+  {
+    LearnerProcess learner(MIMIC_LEARNER_BIN, dir.path(),
+                           {"--stop-after-tuples", std::to_string(kLimit), "--final-wait", "4"});
+    const pid_t a =
+        Spawn(MIMIC_ACTOR_BIN, ActorArgs(learner.ingest(), "1", "0", dir.File("a.log")));
+    const pid_t b =
+        Spawn(MIMIC_ACTOR_BIN, ActorArgs(learner.ingest(), "2", "0", dir.File("b.log")));
+    EXPECT_EQ(WaitFor(a, kDaemonLimit), 0);
+    EXPECT_EQ(WaitFor(b, kDaemonLimit), 0);
+    for (const char* log : {"a.log", "b.log"}) {
+      const std::string said = FileText(dir.File(log));
+      EXPECT_NE(said.find("event=exit status=collection_done"), std::string::npos) << said;
+    }
+    // The learner is still there (it waits --final-wait for a subscriber to its final snapshot).
+    const pid_t late =
+        Spawn(MIMIC_ACTOR_BIN, ActorArgs(learner.ingest(), "3", "0", dir.File("late.log")));
+    EXPECT_EQ(WaitFor(late, kDaemonLimit), 0);
+    late_said = FileText(dir.File("late.log"));
+    EXPECT_EQ(learner.Wait(kDaemonLimit), 0) << "the learner should stop on its own";
+    std::vector<std::string> after = ActorArgs(learner.ingest(), "4", "0", dir.File("after.log"));
+    after.insert(after.end(), {"--connect-timeout", "1"});
+    EXPECT_EQ(WaitFor(Spawn(MIMIC_ACTOR_BIN, after), kDaemonLimit), 3);
+    const std::string after_said = FileText(dir.File("after.log"));
+    EXPECT_NE(after_said.find("event=exit status=no_learner endpoint=" + learner.ingest()),
+              std::string::npos)
+        << after_said;
+    EXPECT_NE(after_said.find("--connect-timeout"), std::string::npos) << after_said;
+    records = ReadDatasetRecords(dir.File("dataset.log"));
+  }
+  EXPECT_NE(late_said.find("event=exit status=collection_done"), std::string::npos) << late_said;
+  EXPECT_NE(late_said.find(" trials=0 "), std::string::npos) << late_said;  // it played nothing
+  EXPECT_GE(records.size(), kLimit);
+  EXPECT_LT(records.size(), kLimit + kBatch);
+  std::map<uint64_t, std::vector<proto::DatasetRecord>> by_actor;
+  for (const proto::DatasetRecord& r : records) by_actor[r.transition().actor_id()].push_back(r);
+  EXPECT_EQ(by_actor.size(), 2u) << "only the first two actors stored anything";
+  for (const auto& [actor, mine] : by_actor) ExpectOneStream(mine, actor);
+  EXPECT_TRUE(std::filesystem::exists(dir.File("snapshots/final.pb")));
 }
 
 }  // namespace

@@ -59,12 +59,18 @@ class HandLearner {
     return m.ok() && !m->has_value();
   }
   void Ack(const std::string& peer, uint64_t sequence) {
+    proto::Ack ack;
+    ack.set_accepted(true);
+    Reply(peer, sequence, ack);
+  }
+  // Sends `ack` (accepted or not, with what the test set) for `sequence`.
+  void Reply(const std::string& peer, uint64_t sequence, proto::Ack fields) {
     proto::LearnerToActor reply;
     proto::Ack* ack = reply.mutable_ack();
+    *ack = std::move(fields);
     ack->set_schema_version(proto::kSchemaVersion);
     ack->set_actor_id(kActor);
     ack->set_sequence(sequence);
-    ack->set_accepted(true);
     std::string bytes;
     ASSERT_OK(proto::Encode(reply, &bytes));
     ASSERT_OK(socket_->Send({peer, bytes}));
@@ -88,8 +94,9 @@ class DeliveryTimers : public ::testing::Test {
  protected:
   void SetUp() override { Create(kNoHeartbeat); }
 
-  void Create(milliseconds heartbeat) {
+  void Create(milliseconds heartbeat, milliseconds connect_timeout = milliseconds(0)) {
     DeliveryOptions o;
+    o.connect_timeout = connect_timeout;
     o.endpoint = HandLearner::kEndpoint;
     o.hello = MakeHello(kActor, "test", {});
     o.ack_timeout = kAckTimeout;
@@ -235,6 +242,63 @@ TEST_F(DeliveryTimers, AnIdleConnectionSendsAHeartbeatEveryInterval) {
   Advance(kHeartbeat);
   EXPECT_EQ(delivery_->counters().heartbeats, 2u);
   EXPECT_EQ(delivery_->counters().reconnects, 0u);  // heartbeats need no answer
+}
+
+// --connect-timeout: Hellos unanswered for that long make Pump fail, naming the endpoint, and
+// the Delivery says it gave up; a second less is still waiting.
+TEST_F(DeliveryTimers, UnansweredHellosGiveUpAfterTheConnectTimeout) {
+  Create(kNoHeartbeat, milliseconds(10'000));
+  ASSERT_OK(delivery_->Pump(milliseconds(0)));
+  for (int s = 0; s < 9; ++s) Advance(kHelloTimeout);  // 9 s: still trying
+  EXPECT_FALSE(delivery_->gave_up());
+  clock_.Advance(kHelloTimeout);  // 10 s
+  const Status st = delivery_->Pump(milliseconds(0));
+  EXPECT_EQ(st.code(), Status::Code::kUnavailable);
+  EXPECT_NE(st.message().find(HandLearner::kEndpoint), std::string::npos) << st.ToString();
+  EXPECT_NE(st.message().find("--connect-timeout"), std::string::npos) << st.ToString();
+  EXPECT_TRUE(delivery_->gave_up());
+  // ConnectUntil does not try on after giving up.
+  auto reply = delivery_->ConnectUntil([] { return false; });
+  EXPECT_FALSE(reply.ok());
+}
+
+// The timeout counts from the first unanswered Hello after the learner was lost, not from the
+// start: a long connected stretch does not use it up.
+TEST_F(DeliveryTimers, TheConnectTimeoutCountsFromTheLostConnection) {
+  Create(kNoHeartbeat, milliseconds(10'000));
+  Handshake();
+  for (int s = 0; s < 30; ++s) Advance(kHelloTimeout);  // 30 s connected and idle
+  ASSERT_OK(delivery_->Enqueue(Batch(1)));
+  ASSERT_EQ(learner_.Next().second.batch().sequence(), 1u);  // never acked: the learner is gone
+  Advance(kAckTimeout);  // renewed: Hellos from now on go unanswered
+  ASSERT_EQ(delivery_->counters().reconnects, 1u);
+  for (int s = 0; s < 9; ++s) Advance(kHelloTimeout);
+  EXPECT_FALSE(delivery_->gave_up());
+  clock_.Advance(kHelloTimeout);
+  EXPECT_EQ(delivery_->Pump(milliseconds(0)).code(), Status::Code::kUnavailable);
+  EXPECT_TRUE(delivery_->gave_up());
+}
+
+// A batch refused as collection_done (the learner's --stop-after-tuples is reached) leaves the
+// queue without being resent, is not counted as a refusal, and tells the learner's view.
+TEST_F(DeliveryTimers, ACollectionDoneRefusalIsDroppedAndNotCountedAsRefused) {
+  Handshake();
+  ASSERT_OK(delivery_->Enqueue(Batch(1)));
+  ASSERT_EQ(learner_.Next().second.batch().sequence(), 1u);
+  proto::Ack done;
+  done.set_accepted(false);
+  done.set_error("collection_done: the learner collected its 3000 tuples");
+  done.set_dataset_size(3072);
+  done.set_collect_until(3000);
+  learner_.Reply(peer_, 1, done);
+  for (int i = 0; i < 100 && !delivery_->idle(); ++i) ASSERT_OK(delivery_->Pump(milliseconds(20)));
+  EXPECT_TRUE(delivery_->idle());
+  EXPECT_EQ(delivery_->counters().refused, 0u);
+  EXPECT_EQ(delivery_->counters().collection_done, 1u);
+  EXPECT_EQ(delivery_->learner_view().collect_until, 3000u);
+  EXPECT_EQ(delivery_->learner_view().dataset_size, 3072u);
+  Advance(kAckTimeout);
+  EXPECT_EQ(delivery_->counters().resent, 0u);
 }
 
 }  // namespace

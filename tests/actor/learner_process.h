@@ -71,6 +71,12 @@ class LearnerProcess {
   LearnerProcess& operator=(const LearnerProcess&) = delete;
 
   const std::string& ingest() const { return ingest_; }
+  // Its exit code once it exits by itself (a stop condition), within limit (-1: it did not).
+  int Wait(std::chrono::milliseconds limit) {
+    const int code = WaitFor(pid_, limit);
+    pid_ = -1;
+    return code;
+  }
   // SIGTERM: commits and acknowledges what it drained, checkpoints, exits 0.
   int Stop() {
     kill(pid_, SIGTERM);

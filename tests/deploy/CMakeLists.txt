@@ -28,3 +28,10 @@ add_test(NAME deploy.server_reuse
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_reuse_test.sh ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.server_reuse PROPERTIES TIMEOUT 300)
+
+# Debian's prometheus scrapes a short run of learner, actors and evaluator (--metrics) with
+# deploy/prometheus/prometheus.yml; its HTTP API agrees with the learner's own tuple count.
+add_test(NAME deploy.prometheus
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/prometheus_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.prometheus PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)

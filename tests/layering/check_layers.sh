@@ -12,6 +12,7 @@ cd "${1:-$(dirname "$0")/../..}"
 # folder -> the folders it may include (besides itself); one line per library, lowest first.
 declare -A allowed=(
   [common/core]=""
+  [common/metrics]="common/core"
   [proto]="common/core"
   [common/soccer]="common/core"
   [common/rcss]="common/core common/soccer"
@@ -27,7 +28,7 @@ declare -A allowed=(
   [sim/server]="common/core common/soccer common/rcss sim sim/protocol"
   [common/env]="common/core common/soccer common/rcss common/world common/features common/net common/policies common/storage proto sim sim/protocol"
 )
-common_all="common/core common/soccer common/rcss common/world common/features common/net common/policies common/env common/storage common/transport proto"
+common_all="common/core common/metrics common/soccer common/rcss common/world common/features common/net common/policies common/env common/storage common/transport proto"
 allowed[actor]="$common_all"
 allowed[learner]="$common_all"
 allowed[evaluator]="$common_all"

@@ -103,6 +103,44 @@ TEST_F(IngestTest, StoresAcknowledgedBatchesInOrder) {
   }
 }
 
+// --stop-after-tuples: the batch that reaches the limit is stored whole; every later one is
+// refused as collection_done, stored nowhere, and every Ack (a late actor's Hello too) tells the
+// limit and the dataset size, so actors know to stop.
+TEST_F(IngestTest, ACollectionLimitStoresTheCrossingBatchWholeAndRefusesTheRest) {
+  LearnerOptions options = testing::FastOptions(dir_.path());
+  options.stop_after_tuples = 25;
+  Open(options);
+  FakeActor& first = Connect(1);
+  proto::Ack ack = first.Deliver(MakeBatch(1, 1, 20));
+  EXPECT_TRUE(ack.accepted());
+  EXPECT_EQ(ack.collect_until(), 25u);
+  EXPECT_TRUE(first.Deliver(MakeBatch(1, 2, 20, 100)).accepted());  // 20 -> 40: crosses 25
+  ack = first.Deliver(MakeBatch(1, 3, 20, 200));
+  EXPECT_FALSE(ack.accepted());
+  EXPECT_EQ(ack.error().rfind("collection_done:", 0), 0u) << ack.error();
+  EXPECT_EQ(ack.dataset_size(), 40u);
+  EXPECT_EQ(ack.collect_until(), 25u);
+  FakeActor& late = Connect(2);
+  ack = late.Deliver(MakeBatch(2, 1, 5));
+  EXPECT_FALSE(ack.accepted());
+  EXPECT_EQ(Refused("collection_done"), 2u);
+  EXPECT_TRUE(learner_->counters().collection_done);
+  Close();
+  auto records = ReadLog(LogPath());
+  ASSERT_EQ(records.size(), 40u);
+  for (const auto& r : records) EXPECT_EQ(r.transition().actor_id(), 1u);
+}
+
+// Without a limit the Acks say 0 and nothing is refused for it.
+TEST_F(IngestTest, WithoutACollectionLimitAcksSayZero) {
+  Open();
+  FakeActor& actor = Connect(1);
+  const proto::Ack ack = actor.Deliver(MakeBatch(1, 1, 20));
+  EXPECT_TRUE(ack.accepted());
+  EXPECT_EQ(ack.collect_until(), 0u);
+  EXPECT_FALSE(learner_->counters().collection_done);
+}
+
 TEST_F(IngestTest, RefusesGarbageFrames) {
   Open();
   FakeActor& actor = Connect(1);

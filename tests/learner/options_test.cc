@@ -1,5 +1,5 @@
 // The learner's loss flags: --param-loss-weights, --directions and --kick-direction-bins parse or
-// say what is wrong.
+// say what is wrong; the stop conditions turn into the options that carry them out.
 #include "learner/options.h"
 
 #include <gtest/gtest.h>
@@ -95,6 +95,69 @@ TEST(LossFlagsTest, TheKickDirectionFrameReachesTheNetwork) {
   ASSERT_OK(o.Validate());
   EXPECT_EQ(o.Network().kick_direction_frame, net::KickDirectionFrame::kGoal);
   EXPECT_EQ(o.Network().outputs().kick_direction_frame, net::KickDirectionFrame::kGoal);
+}
+
+TEST(StopConditionsTest, StopAfterEpochsTrainsThatManyAndExits) {
+  LearnerOptions o;
+  ASSERT_OK(o.ApplyStopConditions(/*epochs_given=*/false, /*min_samples_given=*/false));
+  EXPECT_FALSE(o.exit_when_done);  // none: serve until signalled
+  o.stop_after_epochs = 4;
+  ASSERT_OK(o.ApplyStopConditions(false, false));
+  EXPECT_EQ(o.epochs, 4);
+  EXPECT_TRUE(o.exit_when_done);
+  EXPECT_EQ(o.min_samples, LearnerOptions().min_samples);
+}
+
+TEST(StopConditionsTest, StopAfterEpochsAndADifferentEpochsAreRefused) {
+  LearnerOptions o;
+  o.stop_after_epochs = 4;
+  o.epochs = 7;
+  const Status st = o.ApplyStopConditions(/*epochs_given=*/true, false);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("--stop-after-epochs 4 and --epochs 7"), std::string::npos)
+      << st.ToString();
+  o.epochs = 4;
+  EXPECT_OK(o.ApplyStopConditions(true, false));  // the same number is fine
+}
+
+TEST(StopConditionsTest, StopAfterTuplesStartsTrainingThereUnlessToldOtherwise) {
+  LearnerOptions o;
+  o.stop_after_tuples = 50000;
+  o.epochs = 3;
+  ASSERT_OK(o.ApplyStopConditions(false, /*min_samples_given=*/false));
+  EXPECT_EQ(o.min_samples, 50000u);
+  EXPECT_TRUE(o.exit_when_done);
+
+  LearnerOptions early;
+  early.stop_after_tuples = 50000;
+  early.min_samples = 1000;
+  ASSERT_OK(early.ApplyStopConditions(false, /*min_samples_given=*/true));
+  EXPECT_EQ(early.min_samples, 1000u);
+
+  LearnerOptions never;
+  never.stop_after_tuples = 50000;
+  never.min_samples = 60000;
+  const Status st = never.ApplyStopConditions(false, true);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("training would never start"), std::string::npos) << st.ToString();
+
+  LearnerOptions forever;  // epochs 0 trains on: nothing to exit after
+  forever.stop_after_tuples = 100;
+  forever.epochs = 0;
+  ASSERT_OK(forever.ApplyStopConditions(false, false));
+  EXPECT_FALSE(forever.exit_when_done);
+}
+
+TEST(StopConditionsTest, StopConditionsDoNotCombineWithDagger) {
+  for (int which = 0; which < 2; ++which) {
+    LearnerOptions o;
+    o.dagger_rounds = 2;
+    if (which == 0) o.stop_after_epochs = 3;
+    if (which == 1) o.stop_after_tuples = 3000;
+    const Status st = o.ApplyStopConditions(false, false);
+    EXPECT_EQ(st.code(), Status::Code::kInvalidArgument) << which;
+    EXPECT_NE(st.message().find("--dagger-rounds"), std::string::npos) << st.ToString();
+  }
 }
 
 }  // namespace

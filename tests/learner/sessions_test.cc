@@ -140,14 +140,25 @@ TEST(Capacity, ADefaultCapacityFitsHalfTheMachinesMemory) {
   EXPECT_EQ(*parsed, 24576000ull * 1024);
   EXPECT_EQ(ParseMemTotal("MemFree: 1 kB\n").status().code(), Status::Code::kNotFound);
 
-  auto memory = MachineMemoryBytes();
+  // A cgroup limit (a container's, systemd's MemoryMax=) counts when it is below MemTotal.
+  EXPECT_EQ(ParseCgroupLimit("max\n"), std::nullopt);
+  EXPECT_EQ(ParseCgroupLimit("4294967296\n"), std::optional<uint64_t>(4294967296ull));
+  EXPECT_EQ(ParseCgroupLimit("9223372036854771712\n"), std::nullopt);  // v1's "unlimited"
+  EXPECT_EQ(ParseCgroupLimit("12x\n"), std::nullopt);
+  EXPECT_EQ(ParseCgroupLimit(""), std::nullopt);
+  std::string which;
+  auto memory = UsableMemoryBytes(&which);
   ASSERT_OK(memory);
+  auto total = MachineMemoryBytes();
+  ASSERT_OK(total);
+  EXPECT_LE(*memory, *total);
+  EXPECT_EQ(which == "MemTotal", *memory == *total) << which;
   LearnerOptions o;
   o.dir = "unused";
   std::string source;
   auto capacity = o.DatasetCapacity(&source);
   ASSERT_OK(capacity);
-  EXPECT_EQ(source, "MemTotal/2");
+  EXPECT_EQ(source, which + "/2");
   EXPECT_EQ(*capacity, CapacityFor(*memory / 2, 58));
   // What that takes is within the share, not the 38 GB the old default of 10^8 tuples meant.
   EXPECT_LE(*capacity * BytesPerTuple(58), *memory / 2);
