@@ -18,6 +18,10 @@ option(MIMIC_PORTABLE "Compile for any x86-64 with AVX2 and FMA (-march=x86-64-v
 set(MIMIC_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# Position-independent code everywhere, so the libraries also link into the Python module
+# (python/); -fno-semantic-interposition keeps GCC inlining within a file as without -fPIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 if(MIMIC_PORTABLE)
   add_compile_options(-march=x86-64-v3 -mtune=generic)
 elseif(MIMIC_NATIVE)
@@ -60,7 +64,7 @@ endfunction()
 set(MIMIC_SKIP_DIRS "" CACHE STRING "Folders not to build")
 foreach(dir common/core common/metrics proto common/soccer common/rcss common/storage common/transport
             common/world sim sim/protocol common/features common/net common/policies common/env
-            sim/server actor learner evaluator common/transport/keygen)
+            sim/server actor learner evaluator common/transport/keygen python)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST MIMIC_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()

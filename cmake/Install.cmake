@@ -5,6 +5,7 @@
 #   cd build && cpack -G DEB                          # mimic_VERSION_ARCH.deb
 #
 # What goes where (paths relative to the prefix, /usr in the package): the six binaries in bin/,
+# the mimic_hfo Python module in lib/python3/dist-packages/,
 # the systemd units in lib/systemd/system/, the docs in share/doc/mimic/, and the example configs
 # in /etc/mimic/ (absolute: systemd units and the daemons' --config name that folder; the package
 # marks them as conffiles, so dpkg keeps an edited one on upgrade). Folders left out with
@@ -19,6 +20,11 @@ foreach(binary mimic-learner mimic-actor mimic-replay mimic-evaluator mimic-serv
     install(TARGETS ${binary} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()
+
+# The Python module, where Debian's python3 finds it (/usr/lib/python3/dist-packages).
+if(TARGET mimic_hfo)
+  install(TARGETS mimic_hfo LIBRARY DESTINATION lib/python3/dist-packages)
+endif()
 
 install(FILES
           ${PROJECT_SOURCE_DIR}/deploy/systemd/mimic-learner.service
@@ -55,6 +61,8 @@ its tuples to mimic-learner, which trains the mimic network and publishes weight
 snapshots that mimic-evaluator daemons play and score. Also mimic-server (an
 rcssserver-compatible simulator), mimic-keygen (CURVE keys) and mimic-replay.
 systemd units: mimic-learner, mimic-actor@ID, mimic-evaluator; configs in /etc/mimic.")
+# The Python module needs Debian's python3 and numpy at run time; the daemons do not.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-numpy")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)

@@ -104,6 +104,17 @@ for b in "${binaries[@]}"; do
   [[ "$out" == "mimic $version" ]] || fail "the packaged $b --version says '$out'"
 done
 
+# The Python module, where Debian's python3 looks, imports from the package's tree and plays.
+module=$(awk '{print $2}' "$work/contents" | grep -E '^\./usr/lib/python3/dist-packages/mimic_hfo\..*\.so$' || true)
+if [[ -f "$build/python/CMakeFiles/mimic_hfo.dir/flags.make" || -n "$module" ]]; then
+  [[ -n "$module" ]] || fail "the package has no mimic_hfo module in /usr/lib/python3/dist-packages"
+  said=$(PYTHONPATH="$work/root/usr/lib/python3/dist-packages" /usr/bin/python3 -c '
+import mimic_hfo as h
+e = h.HFOEnvironment(); e.connectToServer(); e.act(h.DASH, 50.0, 0.0)
+print(h.statusToString(e.step()), e.getStateSize())' 2>&1) || fail "the packaged mimic_hfo does not import and play: $said"
+  [[ "$said" == "InGame 58" ]] || fail "the packaged mimic_hfo said '$said'"
+fi
+
 # The postinst, twice, against stand-ins that keep the users and groups in $work/db and log
 # every call: the first run makes the group and the user, the second nothing.
 mkdir -p "$work/shim"

@@ -1,0 +1,18 @@
+# python: the mimic_hfo module, LARG/HFO's Python API over mimic's environments (pybind11).
+# Built when pybind11 and the Python 3 headers are there (Debian: pybind11-dev, python3-dev).
+set(PYBIND11_FINDPYTHON ON)
+if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+  # Debian's interpreter, the one python3-numpy belongs to (a pyenv python3 may come first).
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(pybind11 CONFIG)
+if(NOT pybind11_FOUND)
+  message(WARNING "pybind11 not found: the mimic_hfo Python module is not built")
+  return()
+endif()
+add_library(mimic_hfo_agent STATIC hfo_agent.cc)
+target_link_libraries(mimic_hfo_agent PUBLIC mimic_env mimic_features)
+pybind11_add_module(mimic_hfo mimic_hfo.cc)
+target_link_libraries(mimic_hfo PRIVATE mimic_hfo_agent)
+# Importable from the build tree: PYTHONPATH=build/python.
+set_target_properties(mimic_hfo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
