@@ -167,6 +167,16 @@ run_arm() {
   start_ms=$(date +%s%3N)
   echo "$start_ms" >"$dir/start_ms"
   local common=(--task "$task" --log-level info)
+  "$evaluator_bin" "${common[@]}" --snapshots "$publish" --reports "" --trials "$eval_trials" \
+    --seed "$(eval_seed "$seed")" --out "$dir/evaluator" --exit-on-final --draw-trials 3 \
+    --log-file "$dir/evaluator.log" >"$dir/evaluator.out" 2>&1 &
+  local evaluator_pid=$!
+  pids+=("$evaluator_pid")
+  # Subscribed before the learner publishes anything, so no round's snapshot goes by unseen.
+  for _ in $(seq 1 100); do
+    grep -q "event=start" "$dir/evaluator.log" 2>/dev/null && break
+    sleep 0.05
+  done
   "$learner_bin" "${common[@]}" --dir "$dir/learner" --ingest "$ingest" --publish "$publish" \
     --reports "" --network "$network" --hidden "$hidden" --threads "$threads" --seed "$seed" \
     --epochs "$bc_epochs" --min-samples "$bc_tuples" --dagger-rounds "$rounds" \
@@ -177,11 +187,6 @@ run_arm() {
     --final-wait 60 --log-file "$dir/learner.log" >"$dir/learner.out" 2>&1 &
   local learner_pid=$!
   pids+=("$learner_pid")
-  "$evaluator_bin" "${common[@]}" --snapshots "$publish" --reports "" --trials "$eval_trials" \
-    --seed "$(eval_seed "$seed")" --out "$dir/evaluator" --exit-on-final --draw-trials 3 \
-    --log-file "$dir/evaluator.log" >"$dir/evaluator.out" 2>&1 &
-  local evaluator_pid=$!
-  pids+=("$evaluator_pid")
   local trial_flag=()
   (( per_trial )) && trial_flag=(--beta-per-trial)
   "$actor_bin" "${common[@]}" --learner "$ingest" --mimic-from "$publish" --actor-id 1 \

@@ -128,21 +128,35 @@ Result<std::optional<proto::WeightSnapshot>> Daemon::NextSnapshot(milliseconds w
   transport::Poller poller;
   poller.Add(snapshots_->socket());
   if (options_.wake_on_shutdown && !ShutdownRequested()) poller.AddFd(ShutdownFd());
-  auto ready = poller.Wait(wait);
+  auto ready = poller.Wait(pending_.empty() ? wait : milliseconds(0));
   if (!ready.ok()) return ready.status();
 
-  auto taken = snapshots_->TakeNewest([this](const std::string& reason) { CountGarbage(reason); });
+  auto taken = snapshots_->TakeAll([this](const std::string& reason) { CountGarbage(reason); });
   if (!taken.ok()) return taken.status();
-  std::optional<proto::WeightSnapshot>& newest = *taken;
-  // The feed is this daemon's alone: its counts are the daemon's.
+  // The feed is this daemon's alone: its received count is the daemon's.
   counters_.received = snapshots_->counters().received;
-  counters_.superseded = snapshots_->counters().superseded;
-  if (newest && last_evaluated_ &&
-      *last_evaluated_ == std::make_pair(newest->version(), newest->checksum())) {
+  // A newer snapshot supersedes the one waiting before it, except that DAgger's one snapshot
+  // per round is never dropped for the next round's: each round's mimic gets its score even
+  // when the rounds come faster than the evaluations.
+  const auto dagger = [](const proto::WeightSnapshot& s) { return s.round_collect_until() > 0; };
+  for (proto::WeightSnapshot& s : *taken) {
+    if (!pending_.empty()) {
+      const proto::WeightSnapshot& last = pending_.back();
+      if (!(dagger(last) && dagger(s) && last.dagger_round() != s.dagger_round())) {
+        pending_.pop_back();
+        ++counters_.superseded;
+      }
+    }
+    pending_.push_back(std::move(s));
+  }
+  if (pending_.empty()) return std::optional<proto::WeightSnapshot>();
+  std::optional<proto::WeightSnapshot> next(std::move(pending_.front()));
+  pending_.pop_front();
+  if (last_evaluated_ && *last_evaluated_ == std::make_pair(next->version(), next->checksum())) {
     ++counters_.repeats;
     return std::optional<proto::WeightSnapshot>();
   }
-  return newest;
+  return next;
 }
 
 Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const StopFn& stop) {

@@ -1,5 +1,6 @@
 // mimic-evaluator's daemon mode: a SUB socket on the learner's snapshots (topic "snapshot");
-// whenever snapshots are waiting, all of them are taken and only the newest is kept; it is played
+// whenever snapshots are waiting, all of them are taken and only the newest is kept (under DAgger
+// the newest of each round, so every round's mimic is scored, in order); it is played
 // greedily (the mimic policy) on K trials, and the evaluation is written out four ways: one
 // event=eval log line, one evaluations.jsonl record, an EvalReport pushed to the learner (when a
 // reports endpoint is given), and the two pictures (learning_curve.svg over every evaluation so
@@ -16,6 +17,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -127,6 +129,8 @@ class Daemon {
   std::vector<EvalRecord> history_;
   std::vector<TrialPath> drawn_;
   std::optional<std::pair<uint64_t, uint32_t>> last_evaluated_;  // version, checksum
+  // Snapshots taken but not played yet: the newest, or under DAgger the newest of each round.
+  std::deque<proto::WeightSnapshot> pending_;
   DaemonCounters counters_;
   double best_goal_pct_ = -1.0;  // of best_snapshot_path(); -1 before the first
   // Outcomes of every trial this process played, for the metrics' counters.

@@ -33,11 +33,20 @@ Result<SnapshotFeed> SnapshotFeed::Connect(Context& context, const std::string& 
 
 Result<std::optional<proto::WeightSnapshot>> SnapshotFeed::TakeNewest(
     const std::function<void(const std::string&)>& on_garbage) {
+  auto all = TakeAll(on_garbage);
+  if (!all.ok()) return all.status();
+  if (all->empty()) return std::optional<proto::WeightSnapshot>();
+  counters_.superseded += all->size() - 1;
+  return std::optional<proto::WeightSnapshot>(std::move(all->back()));
+}
+
+Result<std::vector<proto::WeightSnapshot>> SnapshotFeed::TakeAll(
+    const std::function<void(const std::string&)>& on_garbage) {
   const auto garbage = [&](const std::string& reason) {
     ++counters_.garbage;
     if (on_garbage) on_garbage(reason);
   };
-  std::optional<proto::WeightSnapshot> newest;
+  std::vector<proto::WeightSnapshot> taken;
   proto::WeightSnapshot candidate;
   for (int i = 0; i < kMaxDrain; ++i) {
     auto received = socket_.Recv(Wait::kDontWait);
@@ -57,11 +66,10 @@ Result<std::optional<proto::WeightSnapshot>> SnapshotFeed::TakeNewest(
       continue;
     }
     ++counters_.received;
-    if (newest) ++counters_.superseded;
-    newest = std::move(candidate);
+    taken.push_back(std::move(candidate));
     candidate = proto::WeightSnapshot();
   }
-  return newest;
+  return taken;
 }
 
 }  // namespace mimic::transport

@@ -13,6 +13,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/core/status.h"
 #include "common/transport/zmq_socket.h"
@@ -22,7 +23,7 @@ namespace mimic::transport {
 
 struct SnapshotFeedCounters {
   uint64_t received = 0;    // valid snapshots taken
-  uint64_t superseded = 0;  // of those, dropped because a newer one came in the same drain
+  uint64_t superseded = 0;  // of those, dropped by TakeNewest because a newer one came with it
   uint64_t garbage = 0;     // messages that were not a valid snapshot
 };
 
@@ -37,6 +38,10 @@ class SnapshotFeed {
   // Takes every message waiting, without waiting; the newest valid snapshot, or nullopt.
   // Errors: the socket's (kUnavailable after Context::Shutdown).
   Result<std::optional<proto::WeightSnapshot>> TakeNewest(
+      const std::function<void(const std::string& reason)>& on_garbage = {});
+  // Takes every message waiting, without waiting; every valid snapshot, oldest first (none is
+  // counted superseded: the caller decides which to keep).
+  Result<std::vector<proto::WeightSnapshot>> TakeAll(
       const std::function<void(const std::string& reason)>& on_garbage = {});
 
   Socket& socket() { return socket_; }  // for a Poller

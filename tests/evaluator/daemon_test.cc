@@ -171,6 +171,31 @@ TEST_F(DaemonTest, KeepsOnlyTheNewestSnapshotWaiting) {
   EXPECT_FALSE(none->has_value());
 }
 
+// DAgger's one snapshot per round is never dropped for the next round's, even when three
+// rounds' snapshots wait together; within a round (and outside DAgger) the newest wins.
+TEST_F(DaemonTest, EveryDaggerRoundsSnapshotIsPlayedInOrder) {
+  auto d = Make(Options());
+  Subscribed(*d);
+  const auto round = [](uint64_t version, uint32_t r) {
+    proto::WeightSnapshot s = TinySnapshot(version);
+    s.set_dagger_round(r);
+    s.set_round_collect_until(1000 * (r + 1));
+    return s;
+  };
+  for (const auto& [v, r] :
+       std::vector<std::pair<uint64_t, uint32_t>>{{10, 1}, {11, 2}, {12, 2}, {13, 3}}) {
+    Publish(Encoded(round(v, r)));
+  }
+  Settle();
+  std::vector<uint64_t> played;
+  for (int i = 0; i < 6; ++i) {
+    auto got = d->NextSnapshot(milliseconds(0));
+    ASSERT_OK(got);
+    if (got->has_value()) played.push_back((*got)->version());
+  }
+  EXPECT_EQ(played, (std::vector<uint64_t>{10, 12, 13}));  // 11 gave way to 12 of its round
+}
+
 TEST_F(DaemonTest, SurvivesGarbageOnItsSocket) {
   auto d = Make(Options());
   Subscribed(*d);
