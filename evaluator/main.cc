@@ -3,8 +3,10 @@
 //   otherwise a daemon: evaluate every snapshot the learner publishes (evaluator/daemon.h,
 //   docs/SERVICE.md).
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 
@@ -50,12 +52,29 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
     return 1;
   }
   evaluator::PathRecorder drawn(drawing.path.empty() ? 0 : drawing.trials);
+  // On a terminal, a progress line on stderr, rewritten in place about five times a second; in
+  // a log or a pipe, nothing (the summary line on stdout is what scripts read).
+  const bool progress = isatty(STDERR_FILENO) == 1;
+  auto next_progress = std::chrono::steady_clock::now();
+  int done = 0, goals = 0;
+  const auto show = [&](bool last) {
+    std::fprintf(stderr, "\r%d/%d trials  goals %.1f%%%s", done, trials,
+                 done > 0 ? 100.0 * goals / done : 0.0, last ? "\n" : "");
+    std::fflush(stderr);
+  };
   auto summary = evaluator::RunTrials(
       **environment, **policy, trials,
       [&](const world::WorldState& s, const world::Action&) { drawn.OnStep(s); },
       [&](const world::WorldState& s, const evaluator::TrialRecord& r) {
         drawn.OnEnd(s, r.status, r.steps);
+        ++done;
+        if (r.status == world::TrialStatus::kGoal) ++goals;
+        if (progress && std::chrono::steady_clock::now() >= next_progress) {
+          show(false);
+          next_progress = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+        }
       });
+  if (progress) show(true);
   if (!summary.ok()) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
     return 1;

@@ -412,12 +412,20 @@ Status Training::Run(const std::atomic<bool>& stop) {
           steps_now > rate_steps_from ? static_cast<double>(waits.sleeps - rate_waits_from.sleeps) /
                                             static_cast<double>(steps_now - rate_steps_from)
                                       : 0.0;
+      // epoch=k/N and the time left at this epoch's pace, for a person watching; a run without
+      // a last epoch says epoch=k.
+      const int total_epochs = dagger_.on() ? dagger_.total_epochs() : options_.epochs;
+      const std::string epoch_text =
+          total_epochs > 0
+              ? fmt::format("{}/{} eta_s={:.0f}", e.epoch, total_epochs,
+                            std::max(0, total_epochs - static_cast<int>(e.epoch)) * wall_s)
+              : std::to_string(e.epoch);
       spdlog::info(
           "event=epoch epoch={} samples_seen={} dataset={} train_softmax={:.5f} "
           "train_euclidean={:.5f} heldout_softmax={:.5f} heldout_euclidean={:.5f} "
           "heldout_accuracy={:.4f} train_samples_per_s={:.0f} threads={} train_share={:.2f} "
           "team_wait_share={:.3f} team_sleeps_per_step={:.3f}",
-          e.epoch, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
+          epoch_text, e.samples_seen, e.dataset_size, e.train.softmax_loss, e.train.euclidean_loss,
           e.heldout.softmax_loss, e.heldout.euclidean_loss, e.heldout.accuracy, rate,
           options_.threads, wall_s > 0 ? train_s / wall_s : 0.0, wait_share, sleeps_per_step);
       rate_train_time = {};

@@ -183,7 +183,8 @@ TEST(ActorsAndLearner, ACollectionLimitEndsTheActorsALateOneTooAndThenTheLearner
   std::string late_said;
   {
     LearnerProcess learner(MIMIC_LEARNER_BIN, dir.path(),
-                           {"--stop-after-tuples", std::to_string(kLimit), "--final-wait", "4"});
+                           {"--stop-after-tuples", std::to_string(kLimit), "--final-wait", "4",
+                            "--log-level", "info", "--log-file", dir.File("learner.log")});
     const pid_t a =
         Spawn(MIMIC_ACTOR_BIN, ActorArgs(learner.ingest(), "1", "0", dir.File("a.log")));
     const pid_t b =
@@ -219,6 +220,11 @@ TEST(ActorsAndLearner, ACollectionLimitEndsTheActorsALateOneTooAndThenTheLearner
   EXPECT_EQ(by_actor.size(), 2u) << "only the first two actors stored anything";
   for (const auto& [actor, mine] : by_actor) ExpectOneStream(mine, actor);
   EXPECT_TRUE(std::filesystem::exists(dir.File("snapshots/final.pb")));
+  // The epoch lines say how far along the run is (LearnerProcess trains 2 epochs).
+  const std::string learner_said = FileText(dir.File("learner.log"));
+  EXPECT_NE(learner_said.find("event=epoch epoch=1/2 eta_s="), std::string::npos) << learner_said;
+  EXPECT_NE(learner_said.find("event=epoch epoch=2/2 eta_s=0 "), std::string::npos) << learner_said;
+  EXPECT_NE(learner_said.find("event=collection_done dataset="), std::string::npos);
 }
 
 }  // namespace

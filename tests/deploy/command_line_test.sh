@@ -42,4 +42,15 @@ expect 2 "server::frobnicate" "$build/sim/server/mimic-server" server::frobnicat
 # A config file that is right is read: the evaluator plays the 3 trials it says, from seed 9.
 printf 'once = true\npolicy = "stochastic"\ntask = "empty-goal"\ntrials = 3\nseed = 9\n' >"$work/ok.toml"
 expect 0 "trials=3 " "$build/evaluator/mimic-evaluator" --config "$work/ok.toml"
+# mimic-evaluator --once shows its progress on a terminal (script(1) gives it one), and stays
+# quiet on stderr in a pipe or a log.
+if command -v script >/dev/null; then
+  script -qec "$build/evaluator/mimic-evaluator --once --policy stochastic --trials 40 --seed 2" \
+    /dev/null >"$work/tty.out" 2>&1 || fail "evaluator under script(1) failed: $(cat "$work/tty.out")"
+  grep -q "40/40 trials  goals" "$work/tty.out" || fail "no progress line on a terminal: $(cat "$work/tty.out")"
+  "$build/evaluator/mimic-evaluator" --once --policy stochastic --trials 40 --seed 2 \
+    >"$work/pipe.out" 2>"$work/pipe.err"
+  [[ ! -s "$work/pipe.err" ]] || fail "progress written to a pipe: $(cat "$work/pipe.err")"
+  grep -q "trials=40 " "$work/pipe.out" || fail "no summary line in a pipe"
+fi
 echo "command lines ok"
