@@ -10,9 +10,10 @@ if(NOT pybind11_FOUND)
   message(WARNING "pybind11 not found: the mimic_hfo Python module is not built")
   return()
 endif()
-add_library(mimic_hfo_agent STATIC hfo_agent.cc)
-target_link_libraries(mimic_hfo_agent PUBLIC mimic_env mimic_features)
+# The module's C++ side: HFO's agent API (hfo_agent.h) and the dataset reader (dataset_arrays.h).
+add_library(mimic_python STATIC hfo_agent.cc dataset_arrays.cc)
+target_link_libraries(mimic_python PUBLIC mimic_env mimic_features mimic_storage mimic_proto)
 pybind11_add_module(mimic_hfo mimic_hfo.cc)
-target_link_libraries(mimic_hfo PRIVATE mimic_hfo_agent)
+target_link_libraries(mimic_hfo PRIVATE mimic_python)
 # Importable from the build tree: PYTHONPATH=build/python.
 set_target_properties(mimic_hfo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

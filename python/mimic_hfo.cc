@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/env/task.h"
+#include "python/dataset_arrays.h"
 #include "python/hfo_agent.h"
 
 namespace py = pybind11;
@@ -193,6 +194,41 @@ class BatchEnvironment {
   int state_size_ = 0;
 };
 
+// A column as a numpy array that owns a copy.
+template <typename T>
+py::array_t<T> Column(const std::vector<T>& v, py::ssize_t rows, py::ssize_t cols = 0) {
+  py::array_t<T> a = cols > 0 ? py::array_t<T>({rows, cols}) : py::array_t<T>(rows);
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::dict LoadDataset(const std::string& path) {
+  auto read = [&] {
+    py::gil_scoped_release unlocked;
+    return mimic::python::ReadDatasetArrays(path);
+  }();
+  if (!read.ok()) {
+    if (read.status().code() == Status::Code::kNotFound) {
+      PyErr_SetString(PyExc_FileNotFoundError, read.status().message().c_str());
+      throw py::error_already_set();
+    }
+    Raise(read.status());
+  }
+  const auto n = static_cast<py::ssize_t>(read->records);
+  py::dict d;
+  d["states"] = Column(read->features, n, read->feature_size);
+  d["actions"] = Column(read->actions, n);
+  d["params"] = Column(read->params, n, 6);
+  d["actor_ids"] = Column(read->actor_ids, n);
+  d["trial_ids"] = Column(read->trial_ids, n);
+  d["steps"] = Column(read->steps, n);
+  d["acting_versions"] = Column(read->acting_versions, n);
+  d["executors"] = Column(read->executors, n);
+  d["batch_sequences"] = Column(read->batch_sequences, n);
+  d["dropped_bytes"] = read->dropped_bytes;
+  return d;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(mimic_hfo, m) {
@@ -252,6 +288,11 @@ PYBIND11_MODULE(mimic_hfo, m) {
       .def(
           "trialsDone", [](HfoEnvironment& e) { return e.agent().trials_done(); },
           "mimic: trials finished so far");
+  m.def("load_dataset", &LoadDataset, py::arg("path"),
+        "a learner's dataset.log as numpy arrays: states (N, F) float32, actions (N,) uint8 "
+        "(0 Dash, 1 Turn, 2 Tackle, 3 Kick), params (N, 6) float32 (dash power, dash direction, "
+        "turn, tackle, kick power, kick direction), actor_ids, trial_ids, steps, "
+        "acting_versions, executors, batch_sequences; dropped_bytes of a torn tail cut");
   m.def("numParams", &h::NumParams);
   m.def("actionToString", &h::ActionToString);
   m.def("statusToString", &h::StatusToString);

@@ -1,6 +1,6 @@
 """mimic_hfo, tried as an HFO user would: HFO's constants and errors, the agent loop of HFO's
 examples on the embedded back end and on a real mimic-server, determinism by seed, and the batch
-environment playing the same trials as one environment.
+environment playing the same trials as one environment, a learner's dataset read into numpy.
 
 Run by ctest (tests/python/CMakeLists.txt) with PYTHONPATH at the built module and MIMIC_SERVER_BIN
 at mimic-server."""
@@ -219,6 +219,58 @@ class Server(unittest.TestCase):
         env = HFOEnvironment()
         with self.assertRaises(RuntimeError):
             env.connectToServer(server_port=free_udp_port(), server_addr="127.0.0.1")
+
+
+def free_tcp_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@unittest.skipUnless(os.environ.get("MIMIC_LEARNER_BIN") and os.environ.get("MIMIC_ACTOR_BIN"),
+                     "MIMIC_LEARNER_BIN or MIMIC_ACTOR_BIN not set")
+class Dataset(unittest.TestCase):
+    def test_a_learners_dataset_as_numpy_arrays(self):
+        with tempfile.TemporaryDirectory() as work:
+            ingest, publish = free_tcp_port(), free_tcp_port()
+            learner = subprocess.run(
+                ["bash", "-c",
+                 f"'{os.environ['MIMIC_LEARNER_BIN']}' --dir {work}/learner --ingest tcp://127.0.0.1:{ingest} "
+                 f"--publish tcp://127.0.0.1:{publish} --reports '' --hidden 16 --threads 1 "
+                 f"--stop-after-tuples 3000 --epochs 1 --final-wait 0 --no-fsync > {work}/learner.log 2>&1 & "
+                 f"'{os.environ['MIMIC_ACTOR_BIN']}' --learner tcp://127.0.0.1:{ingest} --batch-size 100 "
+                 f"--log-level warn --connect-timeout 60 && wait"],
+                timeout=240)
+            self.assertEqual(learner.returncode, 0)
+            with open(f"{work}/learner.log") as f:
+                said = f.read()
+            stored = int(said.split("event=stopped dataset=")[1].split()[0])
+            d = hfo.load_dataset(f"{work}/learner/dataset.log")
+            n = len(d["actions"])
+            self.assertEqual(n, stored)
+            self.assertGreaterEqual(n, 3000)
+            self.assertEqual(d["states"].shape, (n, 58))
+            self.assertEqual(d["states"].dtype, np.float32)
+            self.assertEqual(d["params"].shape, (n, 6))
+            self.assertTrue(np.all(np.abs(d["states"]) <= 1.0))
+            self.assertTrue(set(np.unique(d["actions"])) <= {0, 1, 2, 3})
+            dash = d["actions"] == DASH
+            self.assertTrue(np.all((d["params"][dash, 0] >= 0) & (d["params"][dash, 0] <= 100)))
+            self.assertEqual(d["dropped_bytes"], 0)
+            # One actor's trials in order, each from step 0, one step at a time.
+            self.assertEqual(len(np.unique(d["actor_ids"])), 1)
+            for t in np.unique(d["trial_ids"]):
+                steps = d["steps"][d["trial_ids"] == t]
+                np.testing.assert_array_equal(steps, np.arange(len(steps)))
+            # A torn tail, as a crash leaves it, is cut and reported; the records stay.
+            torn = f"{work}/torn.log"
+            with open(f"{work}/learner/dataset.log", "rb") as src, open(torn, "wb") as dst:
+                dst.write(src.read() + b"\x4d\x49\x4d\x43\x01\x02")
+            t = hfo.load_dataset(torn)
+            self.assertGreater(t["dropped_bytes"], 0)
+            np.testing.assert_array_equal(t["states"], d["states"])
+        with self.assertRaises(FileNotFoundError):
+            hfo.load_dataset("/nonexistent/dataset.log")
 
 
 if __name__ == "__main__":
