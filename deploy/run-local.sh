@@ -163,7 +163,7 @@ evaluator_pid=""
 if (( ! collect_only )); then
   "$evaluator_bin" "${common[@]}" --snapshots "$publish" --reports "$reports" \
     --trials "$eval_trials" --seed "$((seed + 1000))" --out "$run_dir/evaluator" --exit-on-final \
-    --log-file "$run_dir/evaluator.log" >"$run_dir/evaluator.out" 2>&1 &
+    --teacher "$teacher" --log-file "$run_dir/evaluator.log" >"$run_dir/evaluator.out" 2>&1 &
   evaluator_pid=$!
   pids+=("$evaluator_pid")
 fi

@@ -12,6 +12,7 @@
 #include "common/env/proto_enums.h"
 #include "common/env/task.h"
 #include "common/net/kernels.h"
+#include "common/policies/factory.h"
 #include "common/policies/mimic_policy.h"
 #include "common/storage/atomic_file.h"
 #include "common/transport/snapshot_feed.h"
@@ -65,6 +66,9 @@ Daemon::~Daemon() = default;
 std::string Daemon::jsonl_path() const { return options_.out_dir + "/evaluations.jsonl"; }
 std::string Daemon::learning_curve_path() const { return options_.out_dir + "/learning_curve.svg"; }
 std::string Daemon::trials_path() const { return options_.out_dir + "/trials.svg"; }
+std::string Daemon::best_trials_path() const {
+  return options_.out_dir + "/best-trials.svg";
+}
 std::string Daemon::best_snapshot_path() const { return options_.out_dir + "/best-snapshot.pb"; }
 
 Result<std::unique_ptr<Daemon>> Daemon::Create(transport::Context& context, DaemonOptions options) {
@@ -209,10 +213,10 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
     spdlog::error("event=write_failed path={} reason={}", jsonl_path(), LogValue(st.message()));
   }
   SendReport(record);
-  KeepIfBest(snapshot, record);
+  const bool best = KeepIfBest(snapshot, record);
   history_.push_back(record);
   drawn_ = std::move(drawn.paths());
-  WritePictures(snapshot);
+  WritePictures(snapshot, best);
   played_.trials += summary.trials;
   played_.goals += summary.goals;
   played_.captured += summary.captured;
@@ -274,19 +278,40 @@ void Daemon::ExportMetrics() {
   }
 }
 
-void Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record) {
+bool Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record) {
   const double goal_pct = record.summary.goal_pct();
-  if (goal_pct < best_goal_pct_) return;
+  if (goal_pct < best_goal_pct_) return false;
   std::string bytes;
   Status st = proto::Encode(snapshot, &bytes);
   if (st.ok()) st = storage::ReplaceFileAtomically(best_snapshot_path(), bytes, {}, fs_);
   if (!st.ok()) {
     spdlog::error("event=write_failed path={} reason={}", best_snapshot_path(), LogValue(st.message()));
-    return;
+    return false;
   }
   best_goal_pct_ = goal_pct;
   spdlog::info("event=best version={} goal_pct={:.2f} path={}", record.version, goal_pct,
                best_snapshot_path());
+  return true;
+}
+
+Status Daemon::PlayTeacher() {
+  if (options_.teacher.empty() || teacher_summary_) return Status::Ok();
+  // Seeded as mimic-evaluator --once seeds it, so the figure is the --once figure of the seed.
+  const env::TaskOptions& task = options_.environment;
+  auto policy = policies::MakePolicy(
+      options_.teacher, env::SeedsFor(task.seed, task.stream, 0).policy, env::FieldOf(task.task));
+  if (!policy.ok()) return policy.status();
+  if (!environment_) {
+    auto made = env::TaskEnvironment::Create(task);
+    if (!made.ok()) return made.status();
+    environment_ = std::move(*made);
+  }
+  environment_->set_next_trial_id(0);
+  auto summary = RunTrials(*environment_, **policy, options_.trials);
+  if (!summary.ok()) return summary.status();
+  teacher_summary_ = *summary;
+  spdlog::info("event=teacher policy={} {}", options_.teacher, summary->ToLine());
+  return Status::Ok();
 }
 
 void Daemon::SendReport(const EvalRecord& record) {
@@ -312,16 +337,24 @@ void Daemon::SendReport(const EvalRecord& record) {
   }
 }
 
-void Daemon::WritePictures(const proto::WeightSnapshot& snapshot) {
+void Daemon::WritePictures(const proto::WeightSnapshot& snapshot, bool best) {
   storage::AtomicFileOptions no_sync;
   no_sync.sync = false;  // pictures are redrawn at the next snapshot anyway
   const std::string title = "snapshot " + std::to_string(snapshot.version()) + " (epoch " +
                             std::to_string(snapshot.epoch()) + ", " +
                             std::to_string(snapshot.samples_seen()) +
                             " samples): " + std::string(env::TaskName(options_.environment.task));
-  for (const auto& [path, svg] :
-       {std::pair{learning_curve_path(), LearningCurveSvg(history_)},
-        std::pair{trials_path(), TrialsSvg(drawn_, title)}}) {
+  CurveReferences references;
+  if (teacher_summary_) {
+    references.teacher_goal_pct = teacher_summary_->goal_pct();
+    references.teacher_label = options_.teacher;
+  }
+  references.paper_goal_pct = options_.paper_goal_pct;
+  std::vector<std::pair<std::string, std::string>> pictures = {
+      {learning_curve_path(), LearningCurveSvg(history_, references)},
+      {trials_path(), TrialsSvg(drawn_, title)}};
+  if (best) pictures.push_back({best_trials_path(), TrialsSvg(drawn_, "best so far: " + title)});
+  for (const auto& [path, svg] : pictures) {
     if (Status st = storage::ReplaceFileAtomically(path, svg, no_sync, fs_); !st.ok()) {
       spdlog::error("event=write_failed path={} reason={}", path, LogValue(st.message()));
     }
@@ -332,6 +365,10 @@ Status Daemon::Run(const StopFn& stop) {
   const auto started = std::chrono::steady_clock::now();
   auto next_waiting_log = started + options_.waiting_log_every;
   ExportMetrics();
+  if (Status st = PlayTeacher(); !st.ok()) {
+    spdlog::warn("event=teacher_failed policy={} reason={}", options_.teacher,
+                 LogValue(st.ToString()));
+  }
   while (!(stop && stop())) {
     auto next = NextSnapshot(milliseconds(200));
     if (!next.ok()) return next.status();

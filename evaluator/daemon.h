@@ -65,6 +65,10 @@ struct DaemonOptions {
   std::chrono::milliseconds waiting_log_every{30'000};
   // --metrics: the board the counters and the latest evaluation are copied to (null: none).
   std::shared_ptr<metrics::Board> metrics;
+  // The learning curve's references: a teacher (a --policy name) Run plays once on the same
+  // trials before the first snapshot, and the paper's figure (percent).
+  std::string teacher;
+  std::optional<double> paper_goal_pct;
 };
 
 struct DaemonCounters {
@@ -107,6 +111,10 @@ class Daemon {
   std::string jsonl_path() const;
   std::string learning_curve_path() const;
   std::string trials_path() const;
+  // trials.svg of the best snapshot so far (best_snapshot_path()'s).
+  std::string best_trials_path() const;
+  // The teacher's summary on the evaluation trials, once Run has played it.
+  const std::optional<EvalSummary>& teacher_summary() const { return teacher_summary_; }
   // The snapshot that has scored best so far (the later one on a tie): what a run keeps when
   // the goal rate moves from snapshot to snapshot while training goes on.
   std::string best_snapshot_path() const;
@@ -117,8 +125,11 @@ class Daemon {
   // Copies the counters, the outcome totals and the latest evaluation to options_.metrics.
   void ExportMetrics();
   void SendReport(const EvalRecord& record);
-  void WritePictures(const proto::WeightSnapshot& snapshot);
-  void KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record);
+  void WritePictures(const proto::WeightSnapshot& snapshot, bool best);
+  // True when this snapshot is the best so far (and was kept).
+  bool KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record);
+  // Plays options_.teacher on the evaluation trials (Run, before the first snapshot).
+  Status PlayTeacher();
 
   DaemonOptions options_;
   storage::FileSystem* fs_;
@@ -135,6 +146,7 @@ class Daemon {
   double best_goal_pct_ = -1.0;  // of best_snapshot_path(); -1 before the first
   // Outcomes of every trial this process played, for the metrics' counters.
   EvalSummary played_;
+  std::optional<EvalSummary> teacher_summary_;
 };
 
 }  // namespace mimic::evaluator

@@ -152,6 +152,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--evaluator-id", daemon.evaluator_id, "daemon: id in EvalReports (default: host:pid)");
+  app.add_option("--teacher", daemon.teacher,
+                 "daemon: play this policy (a --policy name) once on the same trials and draw its "
+                 "goal rate on the learning curve");
+  double paper_goal_pct = -1;
+  app.add_option("--paper-goal-pct", paper_goal_pct,
+                 "daemon: the paper's goal % for this setting, marked on the learning curve")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_option("--curve-key", curve_key,
                  "daemon, CURVE: this evaluator's secret key file (mimic-keygen)");
   app.add_option("--learner-key", learner_key, "daemon, CURVE: the learner's public key file");
@@ -185,6 +192,15 @@ int main(int argc, char** argv) {
   daemon.curve = *curve;
   daemon.environment = task;
   daemon.trials = trials;
+  if (paper_goal_pct >= 0) daemon.paper_goal_pct = paper_goal_pct;
+  if (!daemon.teacher.empty()) {
+    // A name that is no policy is a bad flag: say so now, not after the first snapshot.
+    auto probe = policies::MakePolicy(daemon.teacher, 1, env::FieldOf(task.task));
+    if (!probe.ok()) {
+      std::fprintf(stderr, "mimic-evaluator: --teacher: %s\n", probe.status().message().c_str());
+      return 2;
+    }
+  }
   if (Status st = metrics::ValidateAddress(metrics_address); !st.ok()) {
     std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
     return 2;

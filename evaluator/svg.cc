@@ -38,9 +38,25 @@ std::vector<double> Ticks(double hi) {
   return ticks;
 }
 
+// Tick labels a person reads at a glance: 480k and 1.2M rather than 4.8e+05 and 1.2e+06.
 std::string Number(double v) {
-  if (v != 0 && (std::fabs(v) >= 1e5 || std::fabs(v) < 1e-2)) return fmt::format("{:.3g}", v);
+  const double a = std::fabs(v);
+  const auto trimmed = [](double x) { return fmt::format("{:g}", std::round(x * 100) / 100); };
+  if (a >= 1e9) return trimmed(v / 1e9) + "G";
+  if (a >= 1e6) return trimmed(v / 1e6) + "M";
+  if (a >= 1e4) return trimmed(v / 1e3) + "k";
+  if (v != 0 && a < 1e-2) return fmt::format("{:.2g}", v);
   return fmt::format("{:g}", std::round(v * 1000) / 1000);
+}
+
+// The 95% Wilson interval of a rate of k successes in n, in percent.
+std::pair<double, double> WilsonPct(int k, int n) {
+  if (n <= 0) return {0.0, 0.0};
+  constexpr double z = 1.959963984540054;
+  const double p = static_cast<double>(k) / n, nn = static_cast<double>(n);
+  const double centre = (p + z * z / (2 * nn)) / (1 + z * z / nn);
+  const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / (1 + z * z / nn);
+  return {100.0 * std::max(0.0, centre - half), 100.0 * std::min(1.0, centre + half)};
 }
 
 std::string Header(double width, double height) {
@@ -76,9 +92,19 @@ struct Series {
   }
 };
 
-std::string Panel(const std::vector<EvalRecord>& records, double top, std::string_view title,
-                  const std::vector<Series>& series, std::optional<double> y_max,
-                  bool label_rounds = false) {
+// A horizontal reference line across a panel (the teacher's rate, the paper's figure).
+struct Reference {
+  double value = 0;
+  std::string label;
+  std::string colour;
+  std::string dash;
+};
+
+std::string Panel(
+    const std::vector<EvalRecord>& records, double top, std::string_view title,
+    const std::vector<Series>& series, std::optional<double> y_max, bool label_rounds = false,
+    const std::function<std::optional<std::pair<double, double>>(const EvalRecord&)>& band = {},
+    const std::vector<Reference>& references = {}) {
   constexpr double kLeft = 70, kWidth = 600, kHeight = 160;
   double x_hi = 0, y_hi = y_max.value_or(0);
   for (const EvalRecord& r : records) {
@@ -107,6 +133,44 @@ std::string Panel(const std::vector<EvalRecord>& records, double top, std::strin
   for (double t : Ticks(x_hi)) {
     out += Text(px(t), top + kHeight + 14, Number(t), "text-anchor=\"middle\"");
   }
+  // The 95% interval of each point, as a shaded band under the line.
+  if (band) {
+    std::vector<std::pair<double, double>> upper, lower;
+    for (const EvalRecord& r : records) {
+      if (auto b = band(r)) {
+        const double x = px(static_cast<double>(r.samples_seen));
+        upper.push_back({x, py(b->second)});
+        lower.push_back({x, py(b->first)});
+      }
+    }
+    if (upper.size() == 1) {  // one point: an error bar
+      out += fmt::format(
+          "<line class=\"interval\" x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" "
+          "stroke=\"{3}\" stroke-opacity=\"0.5\" stroke-width=\"6\"/>\n",
+          upper[0].first, upper[0].second, lower[0].second, series.front().colour);
+    } else if (!upper.empty()) {
+      std::string d;
+      for (const auto& [x, y] : upper) d += fmt::format("{:.1f},{:.1f} ", x, y);
+      for (auto it = lower.rbegin(); it != lower.rend(); ++it) {
+        d += fmt::format("{:.1f},{:.1f} ", it->first, it->second);
+      }
+      d.pop_back();
+      out += fmt::format(
+          "<polygon class=\"interval\" points=\"{}\" fill=\"{}\" "
+          "fill-opacity=\"0.18\" stroke=\"none\"/>\n",
+          d, series.front().colour);
+    }
+  }
+  for (const Reference& ref : references) {
+    const double y = py(std::clamp(ref.value, 0.0, y_hi));
+    out += fmt::format(
+        "<line class=\"reference\" x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" "
+        "stroke=\"{}\" stroke-width=\"1.5\" stroke-dasharray=\"{}\"/>\n",
+        kLeft, y, kLeft + kWidth, y, ref.colour, ref.dash);
+    // Labelled outside the frame, right of it, so it never sits on the data.
+    out += Text(kLeft + kWidth + 4, y + 4, ref.label,
+                fmt::format("font-size=\"10\" fill=\"{}\"", ref.colour));
+  }
   // DAgger: a dashed line at each round's snapshot, labelled in the top panel "R k" for the one
   // trained through round k (R0: behaviour cloning), as deploy/dagger_table.py's rows.
   uint32_t round = 0;
@@ -126,7 +190,8 @@ std::string Panel(const std::vector<EvalRecord>& records, double top, std::strin
                           : "font-size=\"10\" fill=\"#666\"");
     }
   }
-  double legend_x = kLeft + kWidth - 10;
+  // The legend sits above the frame, right-aligned on the title's line: clear of the data.
+  double legend_x = kLeft + kWidth;
   for (auto it = series.rbegin(); it != series.rend(); ++it) {
     std::vector<std::pair<double, double>> points;
     for (const EvalRecord& r : records) {
@@ -140,19 +205,31 @@ std::string Panel(const std::vector<EvalRecord>& records, double top, std::strin
     } else if (!points.empty()) {
       out += Polyline(points, it->Stroke());
     }
-    out += Text(legend_x, top + 16, it->label, "text-anchor=\"end\"");
-    const double line_end = legend_x - 8.0 * static_cast<double>(it->label.size()) - 6;
+    out += Text(legend_x, top - 8, it->label, "text-anchor=\"end\"");
+    const double line_end = legend_x - 7.0 * static_cast<double>(it->label.size()) - 6;
     out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" {}/>\n",
-                       line_end - 24, top + 12, line_end, top + 12, it->Stroke());
+                       line_end - 24, top - 12, line_end, top - 12, it->Stroke());
     legend_x = line_end - 40;
   }
   out += "</g>\n";
   return out;
 }
 
-// Figure colours for up to eight trials (then they repeat); none of them green, the field is.
-constexpr const char* kTrialColours[] = {"#1f77b4", "#d62728", "#f5c400", "#9467bd",
-                                         "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+// A colour per outcome; none of them green, the field is.
+const char* OutcomeColour(world::TrialStatus s) {
+  switch (s) {
+    case world::TrialStatus::kGoal:
+      return "#1f77b4";
+    case world::TrialStatus::kCapturedByDefense:
+      return "#d62728";
+    case world::TrialStatus::kOutOfBounds:
+      return "#f5c400";
+    case world::TrialStatus::kOutOfTime:
+      return "#9467bd";
+    default:
+      return "#ffffff";
+  }
+}
 
 std::string_view Outcome(world::TrialStatus s) {
   switch (s) {
@@ -166,7 +243,8 @@ std::string_view Outcome(world::TrialStatus s) {
 
 }  // namespace
 
-std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted) {
+std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted,
+                             const CurveReferences& references) {
   std::vector<EvalRecord> records = unsorted;
   std::stable_sort(records.begin(), records.end(), [](const EvalRecord& a, const EvalRecord& b) {
     return a.samples_seen < b.samples_seen;
@@ -178,15 +256,32 @@ std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted) {
       return softmax ? l->softmax_loss : l->euclidean_loss;
     };
   };
-  std::string out = Header(700, 660);
+  std::string out = Header(790, 660);
   out += Text(70, 24, "mimic: learning curve against training samples",
               "font-size=\"15\" font-weight=\"bold\"");
   if (records.empty()) out += Text(70, 44, "no evaluations yet");
-  out +=
-      Panel(records, 60, "goal % (greedy mimic policy)",
-            {{"goal %", "#2ca02c", false,
-              [](const EvalRecord& r) -> std::optional<double> { return r.summary.goal_pct(); }}},
-            100.0, /*label_rounds=*/true);
+  std::vector<Reference> lines;
+  if (references.teacher_goal_pct) {
+    lines.push_back(
+        {*references.teacher_goal_pct,
+         fmt::format("{} {:.1f}%", references.teacher_label, *references.teacher_goal_pct), "#555",
+         "8,3"});
+  }
+  if (references.paper_goal_pct) {
+    lines.push_back({*references.paper_goal_pct,
+                     fmt::format("{} {:.1f}%", references.paper_label, *references.paper_goal_pct),
+                     "#9467bd", "2,3"});
+  }
+  out += Panel(
+      records, 60, "goal % (greedy mimic policy; band: 95% interval of each evaluation's trials)",
+      {{"goal %", "#2ca02c", false,
+        [](const EvalRecord& r) -> std::optional<double> { return r.summary.goal_pct(); }}},
+      100.0, /*label_rounds=*/true,
+      [](const EvalRecord& r) -> std::optional<std::pair<double, double>> {
+        if (r.summary.trials <= 0) return std::nullopt;
+        return WilsonPct(r.summary.goals, r.summary.trials);
+      },
+      lines);
   out += Panel(records, 260, "softmax loss (actions)",
                {{"held-out", "#1f77b4", false, loss(true, true)},
                 {"train", "#1f77b4", true, loss(false, true)}},
@@ -201,19 +296,45 @@ std::string LearningCurveSvg(const std::vector<EvalRecord>& unsorted) {
 }
 
 void PathRecorder::OnStep(const world::WorldState& s) {
-  if (!recording()) return;
+  if (count_ <= 0) return;
   current_.agent.push_back(s.self.pos);
   current_.ball.push_back(s.ball.pos);
   if (s.num_opponents > 0) current_.keeper.push_back(s.opponents[0].pos);
 }
 
 void PathRecorder::OnEnd(const world::WorldState& s, world::TrialStatus status, int steps) {
-  if (!recording()) return;
+  const int trial = trials_++;
+  if (count_ <= 0) return;
   OnStep(s);
   current_.status = status;
   current_.steps = steps;
-  paths_.push_back(std::move(current_));
+  current_.trial = trial;
+  auto& kept = by_outcome_[std::min<size_t>(static_cast<size_t>(status), by_outcome_.size() - 1)];
+  if (static_cast<int>(kept.size()) < count_) kept.push_back(std::move(current_));
   current_ = TrialPath();
+}
+
+std::vector<TrialPath>& PathRecorder::paths() {
+  // The first of each outcome, then the earliest of the rest, until count_; in the order played.
+  std::vector<const TrialPath*> chosen;
+  for (const auto& kept : by_outcome_) {
+    if (!kept.empty() && static_cast<int>(chosen.size()) < count_) chosen.push_back(&kept.front());
+  }
+  std::vector<const TrialPath*> rest;
+  for (const auto& kept : by_outcome_) {
+    for (size_t i = 1; i < kept.size(); ++i) rest.push_back(&kept[i]);
+  }
+  std::sort(rest.begin(), rest.end(),
+            [](const TrialPath* a, const TrialPath* b) { return a->trial < b->trial; });
+  for (const TrialPath* t : rest) {
+    if (static_cast<int>(chosen.size()) >= count_) break;
+    chosen.push_back(t);
+  }
+  std::sort(chosen.begin(), chosen.end(),
+            [](const TrialPath* a, const TrialPath* b) { return a->trial < b->trial; });
+  sample_.clear();
+  for (const TrialPath* t : chosen) sample_.push_back(*t);
+  return sample_;
 }
 
 std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view title) {
@@ -252,7 +373,7 @@ std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view tit
   out += "<g clip-path=\"url(#field)\">\n";
   for (size_t i = 0; i < trials.size(); ++i) {
     const TrialPath& t = trials[i];
-    const std::string colour = kTrialColours[i % std::size(kTrialColours)];
+    const std::string colour = OutcomeColour(t.status);
     out += fmt::format("<g class=\"trial\" data-outcome=\"{}\">\n", Outcome(t.status));
     if (!t.keeper.empty()) {
       out += Polyline(points(t.keeper),
@@ -276,17 +397,28 @@ std::string TrialsSvg(const std::vector<TrialPath>& trials, std::string_view tit
   const double legend_x = px(57.5) + 16;
   out += Text(legend_x, 60, "agent: solid, ball: dashed,");
   out += Text(legend_x, 76, "keeper: dotted; o start, x ball's end");
-  for (size_t i = 0; i < trials.size(); ++i) {
-    const TrialPath& t = trials[i];
-    const double ly = 110 + 20 * static_cast<double>(i);
-    out += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
-                       "stroke-width=\"3\"/>\n",
-                       legend_x, ly - 4, legend_x + 20, ly - 4,
-                       kTrialColours[i % std::size(kTrialColours)]);
-    out += Text(legend_x + 26, ly,
-                fmt::format("trial {}: {} ({} steps)", i + 1, Outcome(t.status), t.steps));
+  // The outcomes, each in its colour: the sample shows every one that happened.
+  double ly = 104;
+  for (world::TrialStatus s : {world::TrialStatus::kGoal, world::TrialStatus::kCapturedByDefense,
+                               world::TrialStatus::kOutOfBounds, world::TrialStatus::kOutOfTime}) {
+    out += fmt::format(
+        "<rect class=\"outcome\" x=\"{:.1f}\" y=\"{:.1f}\" width=\"20\" height=\"8\" "
+        "fill=\"{}\"/>\n",
+        legend_x, ly - 8, OutcomeColour(s));
+    out += Text(legend_x + 26, ly, Outcome(s));
+    ly += 18;
   }
-  if (trials.empty()) out += Text(legend_x, 110, "no trials recorded");
+  ly += 10;
+  for (const TrialPath& t : trials) {
+    out += fmt::format(
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
+        "stroke-width=\"3\"/>\n",
+        legend_x, ly - 4, legend_x + 20, ly - 4, OutcomeColour(t.status));
+    out += Text(legend_x + 26, ly,
+                fmt::format("trial {}: {} ({} steps)", t.trial + 1, Outcome(t.status), t.steps));
+    ly += 20;
+  }
+  if (trials.empty()) out += Text(legend_x, ly, "no trials recorded");
   out += "</svg>\n";
   return out;
 }

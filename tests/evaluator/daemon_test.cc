@@ -3,6 +3,7 @@
 // SVGs, it scores a snapshot as --once does, and it exits after a final snapshot when told to.
 #include "evaluator/daemon.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include <thread>
 
 #include "common/env/task_environment.h"
+#include "common/policies/factory.h"
 #include "common/policies/mimic_policy.h"
 #include "evaluator/evaluation.h"
 #include "evaluator/report.h"
@@ -454,6 +456,50 @@ TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
   EXPECT_EQ(d->history().back().version, 2u);
 }
 
+// With --teacher, Run plays the teacher on the same trials before the first snapshot (the
+// figure --once gives for that seed) and the learning curve draws it; the best snapshot's
+// trials are kept in best-trials.svg.
+TEST_F(DaemonTest, RunPlaysTheTeacherOnceAndTheCurveDrawsIt) {
+  DaemonOptions o = Options();
+  o.exit_on_final = true;
+  o.teacher = "stochastic";
+  o.paper_goal_pct = 92.4;
+  auto d = Make(o);
+  std::atomic<bool> done{false};
+  Status result;
+  std::thread runner([&] {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    result = d->Run([&] { return std::chrono::steady_clock::now() > give_up; });
+    done = true;
+  });
+  for (int i = 0; i < 400 && !done; ++i) {
+    Publish(Encoded(TinySnapshot(2, /*final=*/true)));
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  runner.join();
+  EXPECT_OK(result);
+  ASSERT_TRUE(d->teacher_summary().has_value());
+  EXPECT_EQ(d->teacher_summary()->trials, o.trials);
+  // The same trials as --once: the stochastic teacher seeded as --once seeds it.
+  auto env = env::TaskEnvironment::Create(o.environment);
+  ASSERT_OK(env);
+  auto teacher = policies::MakePolicy(
+      "stochastic", env::SeedsFor(o.environment.seed, o.environment.stream, 0).policy,
+      env::FieldOf(o.environment.task));
+  ASSERT_OK(teacher);
+  auto once = RunTrials(**env, **teacher, o.trials);
+  ASSERT_OK(once);
+  EXPECT_EQ(once->goals, d->teacher_summary()->goals);
+  const std::string curve = Slurp(d->learning_curve_path());
+  EXPECT_TRUE(WellFormedSvg(curve));
+  EXPECT_EQ(Count(curve, "class=\"reference\""), 2u);
+  EXPECT_NE(curve.find(fmt::format("stochastic {:.1f}%", d->teacher_summary()->goal_pct())),
+            std::string::npos);
+  EXPECT_NE(curve.find("paper 92.4%"), std::string::npos);
+  EXPECT_EQ(Count(curve, "class=\"interval\""), 1u);  // one evaluation: its error bar
+  EXPECT_TRUE(WellFormedSvg(Slurp(d->best_trials_path())));
+}
+
 TEST_F(DaemonTest, PlaysThroughAServerWithOneConnection) {
   server::UdpServerOptions so;
   so.params.synch_mode = true;
@@ -512,6 +558,49 @@ TEST(Report, JsonLineRoundTripsAndGarbageIsRefused) {
   }
   EXPECT_NE(LogLine(r).find("event=eval version=9 samples_seen=123456 epoch=3 goal_pct=50.00"),
             std::string::npos);
+}
+
+// The drawn sample shows every outcome that happened, not just the first trials (usually all
+// goals): the first of each outcome, then the earliest of the rest, in the order played.
+TEST(Svg, TheTrialSampleShowsEveryOutcomeThatHappened) {
+  using S = world::TrialStatus;
+  PathRecorder r(5);
+  const std::vector<S> outcomes = {S::kGoal,      S::kGoal, S::kGoal,
+                                   S::kGoal,      S::kGoal, S::kGoal,
+                                   S::kOutOfTime, S::kGoal, S::kCapturedByDefense};
+  world::WorldState ws;
+  for (size_t i = 0; i < outcomes.size(); ++i) {
+    r.OnStep(ws);
+    r.OnEnd(ws, outcomes[i], 1 + static_cast<int>(i));
+  }
+  std::vector<int> drawn;
+  for (const TrialPath& t : r.paths()) drawn.push_back(t.trial);
+  EXPECT_EQ(drawn, (std::vector<int>{0, 1, 2, 6, 8}));
+  const std::string svg = TrialsSvg(r.paths(), "sample");
+  EXPECT_TRUE(WellFormedSvg(svg));
+  EXPECT_EQ(Count(svg, "data-outcome=\"goal\""), 3u);
+  EXPECT_EQ(Count(svg, "data-outcome=\"out of time\""), 1u);
+  EXPECT_EQ(Count(svg, "data-outcome=\"captured\""), 1u);
+  EXPECT_EQ(Count(svg, "class=\"outcome\""), 4u);  // the legend names every outcome
+  EXPECT_NE(svg.find("trial 9: captured (9 steps)"), std::string::npos);
+}
+
+// Tick labels a person reads: 500k and 1M, not 5e+05 and 1e+06.
+TEST(Svg, TickLabelsAreReadable) {
+  std::vector<EvalRecord> records(2);
+  records[0].samples_seen = 0;
+  records[1].samples_seen = 1'200'000;
+  for (EvalRecord& r : records) {
+    r.summary.Add({world::TrialStatus::kGoal, 10});
+    r.summary.Add({world::TrialStatus::kOutOfTime, 100});
+  }
+  const std::string curve = LearningCurveSvg(records);
+  EXPECT_TRUE(WellFormedSvg(curve));
+  EXPECT_EQ(curve.find("e+0"), std::string::npos);
+  EXPECT_NE(curve.find(">500k<"), std::string::npos);
+  EXPECT_NE(curve.find(">1M<"), std::string::npos);
+  EXPECT_EQ(Count(curve, "class=\"interval\""), 1u);  // the band, one polygon
+  EXPECT_EQ(Count(curve, "class=\"reference\""), 0u);
 }
 
 TEST(Svg, EmptyInputsStillDrawWellFormedPictures) {
