@@ -147,6 +147,23 @@ class DaemonTest : public ::testing::Test {
     }
     FAIL() << "the subscription never came through";
   }
+  // Runs d (with exit_on_final) on a thread while publishing `snapshots` over and over (the
+  // first ones may beat the subscription), until Run returns after the final one.
+  Status RunUntilFinal(Daemon& d, const std::vector<proto::WeightSnapshot>& snapshots) {
+    std::atomic<bool> done{false};
+    Status result;
+    std::thread runner([&] {
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+      result = d.Run([&] { return std::chrono::steady_clock::now() > give_up; });
+      done = true;
+    });
+    for (int i = 0; i < 400 && !done; ++i) {
+      for (const proto::WeightSnapshot& s : snapshots) Publish(Encoded(s));
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    runner.join();
+    return result;
+  }
   // Everything published so far has arrived (tcp over loopback).
   static void Settle() { std::this_thread::sleep_for(milliseconds(100)); }
 
@@ -436,21 +453,7 @@ TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
   DaemonOptions o = Options();
   o.exit_on_final = true;
   auto d = Make(o);
-  std::atomic<bool> done{false};
-  Status result;
-  std::thread runner([&] {
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    result = d->Run([&] { return std::chrono::steady_clock::now() > give_up; });
-    done = true;
-  });
-  // Publish until the final one has been played (the first ones may beat the subscription).
-  for (int i = 0; i < 400 && !done; ++i) {
-    Publish(Encoded(TinySnapshot(1)));
-    Publish(Encoded(TinySnapshot(2, /*final=*/true)));
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  runner.join();
-  EXPECT_OK(result);
+  EXPECT_OK(RunUntilFinal(*d, {TinySnapshot(1), TinySnapshot(2, /*final=*/true)}));
   ASSERT_FALSE(d->history().empty());
   EXPECT_TRUE(d->history().back().final);
   EXPECT_EQ(d->history().back().version, 2u);
@@ -465,19 +468,7 @@ TEST_F(DaemonTest, RunPlaysTheTeacherOnceAndTheCurveDrawsIt) {
   o.teacher = "stochastic";
   o.paper_goal_pct = 92.4;
   auto d = Make(o);
-  std::atomic<bool> done{false};
-  Status result;
-  std::thread runner([&] {
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    result = d->Run([&] { return std::chrono::steady_clock::now() > give_up; });
-    done = true;
-  });
-  for (int i = 0; i < 400 && !done; ++i) {
-    Publish(Encoded(TinySnapshot(2, /*final=*/true)));
-    std::this_thread::sleep_for(milliseconds(20));
-  }
-  runner.join();
-  EXPECT_OK(result);
+  EXPECT_OK(RunUntilFinal(*d, {TinySnapshot(2, /*final=*/true)}));
   ASSERT_TRUE(d->teacher_summary().has_value());
   EXPECT_EQ(d->teacher_summary()->trials, o.trials);
   // The same trials as --once: the stochastic teacher seeded as --once seeds it.
