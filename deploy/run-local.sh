@@ -178,23 +178,26 @@ for ((i = 1; i <= actors; ++i)); do
 done
 echo "run-local: learner (pid $learner_pid), evaluator (pid ${evaluator_pid:-none}), $actors actors started"
 
-# Progress: the interesting lines of every daemon's log as they come (polled, so nothing is left
-# running in the background).
+# Progress: the interesting lines of every daemon's log as they come, the new lines of all of
+# them merged in time order (each starts with its time; polled, so nothing is left running in
+# the background).
 logs=("$run_dir/learner.log" "$run_dir/evaluator.log")
 for ((i = 1; i <= actors; ++i)); do logs+=("$run_dir/actor-$i.log"); done
 declare -A shown=()
 show_progress() {
-  local log n
+  local log n fresh=""
   for log in "${logs[@]}"; do
     [[ -f "$log" ]] || continue
     n=$(wc -l <"$log")
     if (( n > ${shown[$log]:-0} )); then
-      sed -n "$(( ${shown[$log]:-0} + 1 )),${n}p" "$log" |
-        grep -E "event=(stats|training_start|epoch|eval|best|refused|exit)|level=(error|critical)" |
-        sed -E 's/^[0-9T:.-]+ level=[a-z]+ //' || true
+      fresh+=$(sed -n "$(( ${shown[$log]:-0} + 1 )),${n}p" "$log" |
+        grep -E "event=(stats|training_start|collection_done|epoch|eval|teacher|best|refused|exit)|level=(error|critical)" || true)
+      fresh+=$'\n'
       shown[$log]=$n
     fi
   done
+  [[ -n "${fresh//$'\n'/}" ]] || return 0
+  printf '%s' "$fresh" | grep -v '^$' | sort -s -k1,1 | sed -E 's/^([0-9-]+T)?([0-9:.]+) level=[a-z]+ /\2 /' || true
 }
 
 deadline=$((SECONDS + timeout_min * 60))
