@@ -172,7 +172,7 @@ TEST(ActorsAndLearner, AnActorRestartedAfterAKillWaitsForItsOldSessionAndGoesOn)
 }
 
 // --stop-after-tuples 1500: two actors that would play forever stop by themselves once the
-// learner has its tuples (exit 0, status=collection_done), an actor that comes after that is told
+// learner has its tuples (however it was shared between them) (exit 0, status=collection_done), an actor that comes after that is told
 // so at its Hello and plays nothing, the learner trains its epochs and exits 0 on its own, and an
 // actor started after it gives up after --connect-timeout (exit 3, the endpoint named). The
 // dataset holds the limit plus at most the one batch that crossed it, each actor's stream once.
@@ -217,7 +217,10 @@ TEST(ActorsAndLearner, ACollectionLimitEndsTheActorsALateOneTooAndThenTheLearner
   EXPECT_LT(records.size(), kLimit + kBatch);
   std::map<uint64_t, std::vector<proto::DatasetRecord>> by_actor;
   for (const proto::DatasetRecord& r : records) by_actor[r.transition().actor_id()].push_back(r);
-  EXPECT_EQ(by_actor.size(), 2u) << "only the first two actors stored anything";
+  // One actor may fill the limit before the other's first Hello is answered (the embedded
+  // simulator plays fast); the late one never stores anything.
+  EXPECT_GE(by_actor.size(), 1u);
+  EXPECT_FALSE(by_actor.contains(3)) << "the late actor stored tuples";
   for (const auto& [actor, mine] : by_actor) ExpectOneStream(mine, actor);
   EXPECT_TRUE(std::filesystem::exists(dir.File("snapshots/final.pb")));
   // The epoch lines say how far along the run is (LearnerProcess trains 2 epochs).
