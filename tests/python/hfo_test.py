@@ -196,7 +196,12 @@ class Server(unittest.TestCase):
                  "server::synch_mode=true", "server::coach=true", "server::fullstate_l=true",
                  "server::fullstate_r=true", "--spin-us", "0"], stdout=log, stderr=subprocess.STDOUT)
             try:
-                time.sleep(0.3)
+                # Connect once it listens (a datagram sent before the bind would be lost).
+                for _ in range(200):
+                    with open(os.path.join(work, "server.log")) as f:
+                        if "event=start " in f.read():
+                            break
+                    time.sleep(0.05)
                 env = HFOEnvironment(task="keeper", seed=3)
                 env.connectToServer(LOW_LEVEL_FEATURE_SET, "bin/teams/base/config/formations-dt", port,
                                     "localhost", "base_left", False)
