@@ -318,11 +318,19 @@ void Ingest::HandleBatch(const std::string& routing_id, proto::ActorToLearner& m
   const proto::TransitionBatch& batch = message.batch();
   Session* session = sessions_.Find(routing_id);
   if (session == nullptr) {
-    // The actor says Hello again on a fresh connection and resends (actor/delivery.h).
+    // The actor says Hello again on a fresh connection and resends (actor/delivery.h). When the
+    // actor has a session on another connection, this is most likely a batch its old
+    // connection still carried after it reconnected: expected after a network cut, and the
+    // batch is (or will be) stored through the new connection. Said so, for the operator.
+    const bool elsewhere = sessions_.FindActor(batch.actor_id()) != nullptr;
     Refuse(&routing_id, batch.actor_id(), batch.sequence(), false,
            {"unknown_actor",
-            "no session on this connection (no Hello before the batch, or the session ended or "
-            "lapsed): say Hello again"});
+            elsewhere
+                ? "no session on this connection, but actor " + std::to_string(batch.actor_id()) +
+                      " has one on another: a batch from a connection it has since "
+                      "replaced (expected after a reconnect; it resends on the new one)"
+                : "no session on this connection (no Hello before the batch, or the "
+                  "session ended or lapsed): say Hello again"});
     return;
   }
   if (session->actor_id != batch.actor_id()) {

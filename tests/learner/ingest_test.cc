@@ -241,9 +241,12 @@ TEST_F(IngestTest, RefusesBatchesOfUnknownActors) {
   EXPECT_EQ(ack.actor_id(), 5u);
   EXPECT_EQ(ack.sequence(), 1u);
   EXPECT_EQ(ack.error().rfind("unknown_actor:", 0), 0u) << ack.error();
-  // Another connection's Hello does not vouch for this one.
+  // Another connection's Hello does not vouch for this one; the refusal says the actor has a
+  // session elsewhere (what an actor's replaced connection looks like after a reconnect).
   FakeActor& actor = Connect(5);
-  EXPECT_FALSE(stranger.Deliver(MakeBatch(5, 1, 5)).accepted());
+  ack = stranger.Deliver(MakeBatch(5, 1, 5));
+  EXPECT_FALSE(ack.accepted());
+  EXPECT_NE(ack.error().find("has one on another"), std::string::npos) << ack.error();
   // A batch claiming another actor id than the connection's Hello.
   ack = actor.Deliver(MakeBatch(6, 1, 5));
   EXPECT_FALSE(ack.accepted());
