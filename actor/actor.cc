@@ -112,10 +112,13 @@ bool Actor::CollectionOver() const {
 
 bool Actor::CollectionFull() const {
   if (!delivery_) return false;
-  const LearnerView& view = delivery_->learner_view();
-  return view.collect_until > 0 &&
-         view.dataset_size + delivery_->queued_transitions() + batcher_.transitions() >=
-             view.collect_until;
+  const uint64_t until = delivery_->learner_view().collect_until;
+  return until > 0 && ProjectedDatasetSize() >= until;
+}
+
+uint64_t Actor::ProjectedDatasetSize() const {
+  return delivery_->learner_view().dataset_size + delivery_->queued_transitions() +
+         batcher_.transitions();
 }
 
 bool Actor::done() const {
@@ -184,9 +187,7 @@ bool Actor::RoundCollected() const {
   const uint32_t round = mimic_version_ > 0 ? mimic_round_ : 0;
   if (view.dagger_round > round) return true;  // the learner is ahead: wait for its snapshot
   const uint64_t until = mimic_version_ > 0 ? mimic_collect_until_ : view.round_collect_until;
-  const uint64_t projected =
-      view.dataset_size + delivery_->queued_transitions() + batcher_.transitions();
-  return projected >= until;
+  return ProjectedDatasetSize() >= until;
 }
 
 Status Actor::Hand(proto::TransitionBatch batch) {

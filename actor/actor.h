@@ -116,6 +116,9 @@ class Actor {
   bool NoMoreTrials() const;
   // What this actor holds would fill the learner's collection: no new trial starts.
   bool CollectionFull() const;
+  // The learner's dataset once what this actor holds is in: its last Ack's size, the queued
+  // batches and the batch being filled. REQUIRES a delivery.
+  uint64_t ProjectedDatasetSize() const;
   // DAgger: takes the newest snapshot; a later round's becomes the collector's mimic.
   Status TakeSnapshots();
   // DAgger: the current round's collection is full (or the learner is a round ahead).
