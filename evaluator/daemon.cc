@@ -12,7 +12,6 @@
 #include "common/env/proto_enums.h"
 #include "common/env/task.h"
 #include "common/net/kernels.h"
-#include "common/policies/factory.h"
 #include "common/policies/mimic_policy.h"
 #include "common/storage/atomic_file.h"
 #include "common/transport/snapshot_feed.h"
@@ -176,12 +175,8 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
                   LogValue(st.ToString()));
     return st;
   };
-  if (!environment_) {
-    auto made = env::TaskEnvironment::Create(options_.environment);
-    if (!made.ok()) return failed(made.status());
-    environment_ = std::move(*made);
-  }
-  environment_->set_next_trial_id(0);  // every snapshot plays the same trials
+  // Every snapshot plays the same trials.
+  if (Status st = RewindEnvironment(); !st.ok()) return failed(st);
 
   const Clock::time_point started = Clock::now();
   EvalSummary summary;
@@ -294,19 +289,22 @@ bool Daemon::KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord&
   return true;
 }
 
-Status Daemon::PlayTeacher() {
-  if (options_.teacher.empty() || teacher_summary_) return Status::Ok();
-  // Seeded as mimic-evaluator --once seeds it, so the figure is the --once figure of the seed.
-  const env::TaskOptions& task = options_.environment;
-  auto policy = policies::MakePolicy(
-      options_.teacher, env::SeedsFor(task.seed, task.stream, 0).policy, env::FieldOf(task.task));
-  if (!policy.ok()) return policy.status();
+Status Daemon::RewindEnvironment() {
   if (!environment_) {
-    auto made = env::TaskEnvironment::Create(task);
+    auto made = env::TaskEnvironment::Create(options_.environment);
     if (!made.ok()) return made.status();
     environment_ = std::move(*made);
   }
   environment_->set_next_trial_id(0);
+  return Status::Ok();
+}
+
+Status Daemon::PlayTeacher() {
+  if (options_.teacher.empty() || teacher_summary_) return Status::Ok();
+  // Seeded as mimic-evaluator --once seeds it, so the figure is the --once figure of the seed.
+  auto policy = EvaluationPolicy(options_.teacher, options_.environment);
+  if (!policy.ok()) return policy.status();
+  MIMIC_RETURN_IF_ERROR(RewindEnvironment());
   auto summary = RunTrials(*environment_, **policy, options_.trials);
   if (!summary.ok()) return summary.status();
   teacher_summary_ = *summary;

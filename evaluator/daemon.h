@@ -130,6 +130,8 @@ class Daemon {
   bool KeepIfBest(const proto::WeightSnapshot& snapshot, const EvalRecord& record);
   // Plays options_.teacher on the evaluation trials (Run, before the first snapshot).
   Status PlayTeacher();
+  // The environment (made at the first use and kept), set to start from trial 0.
+  Status RewindEnvironment();
 
   DaemonOptions options_;
   storage::FileSystem* fs_;

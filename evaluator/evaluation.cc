@@ -2,7 +2,15 @@
 
 #include <fmt/format.h>
 
+#include "common/policies/factory.h"
+
 namespace mimic::evaluator {
+
+Result<std::unique_ptr<world::Policy>> EvaluationPolicy(std::string_view name,
+                                                        const env::TaskOptions& task) {
+  return policies::MakePolicy(name, env::SeedsFor(task.seed, task.stream, 0).policy,
+                              env::FieldOf(task.task));
+}
 
 std::string EvalSummary::ToLine() const {
   return fmt::format(

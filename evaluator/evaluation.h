@@ -4,10 +4,13 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/env/environment.h"
+#include "common/env/task_environment.h"
 #include "common/world/policy.h"
 
 namespace mimic::evaluator {
@@ -41,6 +44,12 @@ using StepObserver = std::function<void(const world::WorldState&, const world::A
 
 // Called when a trial ends with its terminal state (the one after the last step) and record.
 using TrialObserver = std::function<void(const world::WorldState&, const TrialRecord&)>;
+
+// The policy `name` (a --policy name) as an evaluation plays it on every trial of `task`: one
+// object, seeded once from the first trial's policy seed (env/task.h), as --once and the
+// daemon's --teacher play it. MakePolicy's error for a name that is no policy.
+Result<std::unique_ptr<world::Policy>> EvaluationPolicy(std::string_view name,
+                                                        const env::TaskOptions& task);
 
 // Plays `trials` trials (stops early, with an error, when the environment fails).
 Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int trials,

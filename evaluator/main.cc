@@ -15,7 +15,6 @@
 #include "common/core/signals.h"
 #include "common/env/task.h"
 #include "common/env/task_environment.h"
-#include "common/policies/factory.h"
 #include "common/storage/atomic_file.h"
 #include "common/transport/curve.h"
 #include "evaluator/daemon.h"
@@ -34,9 +33,7 @@ struct OnceDrawing {
 
 int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int trials,
             const OnceDrawing& drawing) {
-  // One policy for every trial, seeded from the first trial's policy seed (env/task.h).
-  const uint64_t policy_seed = env::SeedsFor(task.seed, task.stream, 0).policy;
-  auto policy = policies::MakePolicy(policy_name, policy_seed, env::FieldOf(task.task));
+  auto policy = evaluator::EvaluationPolicy(policy_name, task);
   if (!policy.ok()) {
     std::fprintf(stderr, "mimic-evaluator: --policy (--task %s): %s\n",
                  std::string(env::TaskName(task.task)).c_str(), policy.status().message().c_str());
@@ -195,19 +192,19 @@ int main(int argc, char** argv) {
   if (paper_goal_pct >= 0) daemon.paper_goal_pct = paper_goal_pct;
   if (!daemon.teacher.empty()) {
     // A name that is no policy is a bad flag: say so now, not after the first snapshot.
-    auto probe = policies::MakePolicy(daemon.teacher, 1, env::FieldOf(task.task));
+    auto probe = evaluator::EvaluationPolicy(daemon.teacher, task);
     if (!probe.ok()) {
       std::fprintf(stderr, "mimic-evaluator: --teacher: %s\n", probe.status().message().c_str());
       return 2;
     }
   }
-  if (Status st = metrics::ValidateAddress(metrics_address); !st.ok()) {
-    std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
-    return 2;
-  }
   std::unique_ptr<metrics::Server> metrics_server;
   if (Status st = metrics::ServeIfAsked(metrics_address, &daemon.metrics, &metrics_server);
       !st.ok()) {
+    if (st.code() == Status::Code::kInvalidArgument) {  // a malformed address: a bad flag
+      std::fprintf(stderr, "mimic-evaluator: %s\n", st.message().c_str());
+      return 2;
+    }
     spdlog::error("event=metrics_failed error={}", LogValue(st.message()));
     return 1;
   }

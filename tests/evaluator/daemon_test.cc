@@ -18,7 +18,6 @@
 #include <thread>
 
 #include "common/env/task_environment.h"
-#include "common/policies/factory.h"
 #include "common/policies/mimic_policy.h"
 #include "evaluator/evaluation.h"
 #include "evaluator/report.h"
@@ -474,9 +473,7 @@ TEST_F(DaemonTest, RunPlaysTheTeacherOnceAndTheCurveDrawsIt) {
   // The same trials as --once: the stochastic teacher seeded as --once seeds it.
   auto env = env::TaskEnvironment::Create(o.environment);
   ASSERT_OK(env);
-  auto teacher = policies::MakePolicy(
-      "stochastic", env::SeedsFor(o.environment.seed, o.environment.stream, 0).policy,
-      env::FieldOf(o.environment.task));
+  auto teacher = EvaluationPolicy("stochastic", o.environment);
   ASSERT_OK(teacher);
   auto once = RunTrials(**env, **teacher, o.trials);
   ASSERT_OK(once);
