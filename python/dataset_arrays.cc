@@ -35,8 +35,7 @@ Result<DatasetArrays> ReadDatasetArrays(const std::string& path) {
         return Status::Ok();
       },
       &recovery);
-  if (!st.ok()) return st;
-  if (recovery.created) return Status::NotFound(path + ": no dataset log there");
+  if (!st.ok()) return st;  // a missing file is the reader's kNotFound
   if (recovery.tail_is_damage) {
     return Status::Corruption(path + ": " + recovery.tail_damage +
                               " (the learner recovers such a log at its next start, keeping the "

@@ -65,7 +65,7 @@ Agent::Agent(const ConnectOptions& options, features::FeatureExtractor extractor
 Result<std::unique_ptr<Agent>> Agent::Connect(const ConnectOptions& options,
                                               uint64_t first_trial_id, uint64_t trial_stride) {
   if (options.feature_set == kHighLevelFeatureSet) {
-    return Status::InvalidArgument(
+    return Status::Unimplemented(
         "HIGH_LEVEL_FEATURE_SET is not implemented: mimic has HFO's low-level features (the "
         "paper's), LOW_LEVEL_FEATURE_SET");
   }
@@ -74,7 +74,7 @@ Result<std::unique_ptr<Agent>> Agent::Connect(const ConnectOptions& options,
                                    " is neither LOW_LEVEL_FEATURE_SET (0) nor HIGH_LEVEL (1)");
   }
   if (options.play_goalie) {
-    return Status::InvalidArgument(
+    return Status::Unimplemented(
         "play_goalie is not supported: mimic's agents play offense (the keeper task's goalie "
         "is mimic's keeper)");
   }
@@ -172,7 +172,7 @@ Status Agent::Act(int action, std::span<const double> params) {
       down_ = true;
       break;
     default:
-      return Status::InvalidArgument(
+      return Status::Unimplemented(
           ActionToString(action) +
           " is not implemented: mimic has HFO's low-level actions (DASH, TURN, TACKLE, KICK), "
           "NOOP and QUIT; the mid- and high-level ones are HFO's agent2d behaviours");

@@ -82,8 +82,9 @@ struct OnBall {
 
 class Agent {
  public:
-  // The first trial starts at once: getState() is its first state. kInvalidArgument for what
-  // mimic does not have (high-level features, the goalie's seat), or the server's error.
+  // The first trial starts at once: getState() is its first state. kUnimplemented for what mimic
+  // does not have (high-level features, the goalie's seat), kInvalidArgument for a bad value
+  // (another team name, a port), or the server's error.
   static Result<std::unique_ptr<Agent>> Connect(const ConnectOptions& options,
                                                 uint64_t first_trial_id = 0,
                                                 uint64_t trial_stride = 1);
@@ -91,8 +92,8 @@ class Agent {
   int state_size() const { return extractor_.size(); }
   // The current state's features (HFO's low-level set: mimic's paper profile).
   std::span<const float> state() const { return features_; }
-  // Queues an action for step(). kInvalidArgument for a wrong parameter count, a parameter that
-  // is not a number, or an action mimic does not implement (named).
+  // Queues an action for step(). kInvalidArgument for a wrong parameter count or a parameter
+  // that is not a number; kUnimplemented for an action mimic does not implement (named).
   Status Act(int action, std::span<const double> params);
   // Queues an action in mimic's six-slot form (world::Action): the batch environment's path.
   void ActRaw(const world::Action& action) { action_ = action; }

@@ -29,10 +29,7 @@ namespace {
 // mimic does not have, RuntimeError for the rest (a server that is not there).
 [[noreturn]] void Raise(const Status& st) {
   const std::string& m = st.message();
-  if (m.find("not implemented") != std::string::npos ||
-      m.find("not supported") != std::string::npos) {
-    NotImplemented(m);
-  }
+  if (st.code() == Status::Code::kUnimplemented) NotImplemented(m);
   if (st.code() == Status::Code::kInvalidArgument) throw py::value_error(m);
   throw std::runtime_error(st.ToString());
 }
