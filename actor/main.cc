@@ -107,12 +107,12 @@ int main(int argc, char** argv) {
   o.delivery.connect_timeout =
       std::chrono::milliseconds(static_cast<int64_t>(connect_timeout_s * 1000));
   o.delivery.wake_on_shutdown = true;
-  if (Status st = metrics::ValidateAddress(metrics_address); !st.ok()) {
-    spdlog::error("event=bad_flag reason={}", LogValue(st.message()));
-    return 2;
-  }
   std::unique_ptr<metrics::Server> metrics_server;
   if (Status st = metrics::ServeIfAsked(metrics_address, &o.metrics, &metrics_server); !st.ok()) {
+    if (st.code() == Status::Code::kInvalidArgument) {  // a malformed address: a bad flag
+      spdlog::error("event=bad_flag reason={}", LogValue(st.message()));
+      return 2;
+    }
     spdlog::error("event=metrics_failed error={}", LogValue(st.message()));
     return 1;
   }

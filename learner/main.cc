@@ -230,13 +230,13 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  if (Status st = metrics::ValidateAddress(flags.metrics); !st.ok()) {
-    std::fprintf(stderr, "mimic-learner: %s\n", st.message().c_str());
-    return 2;
-  }
   std::unique_ptr<metrics::Server> metrics_server;
   if (Status st = metrics::ServeIfAsked(flags.metrics, &options->metrics, &metrics_server);
       !st.ok()) {
+    if (st.code() == Status::Code::kInvalidArgument) {  // a malformed address: a bad flag
+      std::fprintf(stderr, "mimic-learner: %s\n", st.message().c_str());
+      return 2;
+    }
     spdlog::error("event=metrics_failed error={}", LogValue(st.message()));
     return 1;
   }

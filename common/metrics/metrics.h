@@ -75,8 +75,8 @@ class Server {
 };
 
 // For a daemon's main: with an address, a fresh board served there (logged as event=metrics
-// url=...), in *board and *server; without one, both stay null. The error of a bad or busy
-// address, naming it.
+// url=...), in *board and *server; without one, both stay null. The error names the address:
+// kInvalidArgument when it is malformed (a bad flag), kUnavailable when it cannot be bound.
 Status ServeIfAsked(const std::string& address, std::shared_ptr<Board>* board,
                     std::unique_ptr<Server>* server);
 
