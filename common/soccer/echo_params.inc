@@ -9,6 +9,7 @@
 {"clang_meta_win", 15, "1"},
 {"clang_rule_win", 15, "1"},
 {"clang_win_size", 15, "300"},
+{"coach_msg_file", 999, "\"\""},  // game logs and monitors only
 {"fixed_teamname_l", 19, "\"\""},
 {"fixed_teamname_r", 19, "\"\""},
 {"freeform_send_period", 15, "20"},
@@ -19,7 +20,10 @@
 {"game_log_fixed", 15, "0"},
 {"game_log_fixed_name", 15, "\"rcssserver\""},
 {"game_log_version", 15, "6"},
-{"game_logging", 15, "1"},
+// mimic-server writes game and text logs only when asked (server::game_logging=true,
+// server::text_logging=true): rcssserver logs every run into its working directory by default,
+// which a training back end run thousands of times must not.
+{"game_logging", 15, "0"},
 {"illegal_defense_dist_x", 19, "16.5"},
 {"illegal_defense_duration", 19, "20"},
 {"illegal_defense_width", 19, "40.32"},
@@ -37,6 +41,7 @@
 {"landmark_file", 15, "\"~/.rcssserver-landmark.xml\""},
 {"log_date_format", 15, "\"%Y%m%d%H%M%S-\""},
 {"log_times", 15, "0"},
+{"max_monitors", 999, "-1"},  // game logs and monitors only
 {"old_coach_hear", 15, "0"},
 {"pen_allow_mult_kicks", 15, "1"},
 {"pen_before_setup_wait", 15, "10"},
@@ -67,6 +72,6 @@
 {"text_log_dir", 15, "\"./\""},
 {"text_log_fixed", 15, "0"},
 {"text_log_fixed_name", 15, "\"rcssserver\""},
-{"text_logging", 15, "1"},
+{"text_logging", 15, "0"},  // see game_logging
 {"verbose", 15, "0"},
 {"wind_ang", 15, "0"},

@@ -104,14 +104,78 @@ Status SetServerParam(ServerParams& params, std::string_view name, std::string_v
                                      "' has characters server_param cannot carry");
     }
     const bool quoted = echo->default_text[0] == '"';
-    params.echo_overrides[std::string(name)] =
-        quoted ? "\"" + std::string(value) + "\"" : std::string(value);
+    std::string text = quoted ? "\"" + std::string(value) + "\"" : std::string(value);
+    // A switch (default 0 or 1) goes on the wire as 0 or 1, as rcssserver sends it, however
+    // it was spelled (true, on, ...).
+    bool on = false;
+    const std::string_view def = echo->default_text;
+    if ((def == "0" || def == "1") && ParseValue(name, value, &on).ok()) text = on ? "1" : "0";
+    candidate.echo_overrides[std::string(name)] = std::move(text);
+    // The logging parameters are read by mimic-server: refuse a value it could not use now.
+    if (auto log = ReadLogSettings(candidate); !log.ok()) return log.status();
+    params = candidate;
     return Status::Ok();
   }
   MIMIC_RETURN_IF_ERROR(st);
   MIMIC_RETURN_IF_ERROR(ValidateServerParams(candidate));
   params = candidate;
   return Status::Ok();
+}
+
+Result<LogSettings> ReadLogSettings(const ServerParams& params) {
+  LogSettings s;
+  // The echo text of `name` (override or default), without the quotes of a string.
+  const auto text = [&](std::string_view name) {
+    auto it = params.echo_overrides.find(name);
+    std::string t = it != params.echo_overrides.end() ? it->second : FindEcho(name)->default_text;
+    if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
+    return t;
+  };
+  const auto read = [&](std::string_view name, auto* out) {
+    return ParseValue(name, text(name), out);
+  };
+  MIMIC_RETURN_IF_ERROR(read("game_logging", &s.game_logging));
+  MIMIC_RETURN_IF_ERROR(read("text_logging", &s.text_logging));
+  MIMIC_RETURN_IF_ERROR(read("game_log_version", &s.game_log_version));
+  MIMIC_RETURN_IF_ERROR(read("game_log_fixed", &s.game_log_fixed));
+  MIMIC_RETURN_IF_ERROR(read("text_log_fixed", &s.text_log_fixed));
+  MIMIC_RETURN_IF_ERROR(read("game_log_dated", &s.game_log_dated));
+  MIMIC_RETURN_IF_ERROR(read("text_log_dated", &s.text_log_dated));
+  MIMIC_RETURN_IF_ERROR(read("record_messages", &s.record_messages));
+  MIMIC_RETURN_IF_ERROR(read("game_log_compression", &s.game_log_compression));
+  MIMIC_RETURN_IF_ERROR(read("text_log_compression", &s.text_log_compression));
+  s.game_log_dir = text("game_log_dir");
+  s.text_log_dir = text("text_log_dir");
+  s.game_log_fixed_name = text("game_log_fixed_name");
+  s.text_log_fixed_name = text("text_log_fixed_name");
+  s.log_date_format = text("log_date_format");
+  if (s.game_log_version != 5 && s.game_log_version != 6) {
+    return Status::InvalidArgument(
+        "server::game_log_version: " + std::to_string(s.game_log_version) +
+        " is not supported (mimic-server writes versions 5 and 6)");
+  }
+  for (const auto& [name, value] :
+       {std::pair<const char*, const std::string*>{"game_log_dir", &s.game_log_dir},
+        {"text_log_dir", &s.text_log_dir},
+        {"game_log_fixed_name", &s.game_log_fixed_name},
+        {"text_log_fixed_name", &s.text_log_fixed_name}}) {
+    if (value->empty())
+      return Status::InvalidArgument(std::string("server::") + name + " is empty");
+  }
+  for (const auto& [name, value] :
+       {std::pair<const char*, const std::string*>{"game_log_fixed_name", &s.game_log_fixed_name},
+        {"text_log_fixed_name", &s.text_log_fixed_name}}) {
+    if (value->find('/') != std::string::npos) {
+      return Status::InvalidArgument(std::string("server::") + name + ": '" + *value +
+                                     "' is a file name, not a path (the folder is *_log_dir)");
+    }
+  }
+  if (s.game_log_compression < 0 || s.game_log_compression > 9 || s.text_log_compression < 0 ||
+      s.text_log_compression > 9) {
+    return Status::InvalidArgument(
+        "server::game_log_compression and text_log_compression are gzip levels 0..9");
+  }
+  return s;
 }
 
 Status ValidateServerParams(const ServerParams& p) {

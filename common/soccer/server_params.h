@@ -4,7 +4,8 @@
 // One X-macro list is the single source of truth: it declares the fields of ServerParams with
 // their defaults, and drives overriding by name (`server::name=value`) and the `server_param`
 // message. The version column is the protocol version from which rcssserver sends a parameter;
-// 999 marks parameters that it never sends.
+// 999 marks parameters that it sends to game logs and monitors only (they get every parameter),
+// 1000 one it never sends.
 #pragma once
 
 #include <map>
@@ -160,7 +161,7 @@ namespace mimic::soccer {
   X(bool, team_actuator_noise, false, 7)                       \
   X(double, slowness_on_top_for_left_team, 1.0, 8)             \
   X(double, slowness_on_top_for_right_team, 1.0, 8)            \
-  X(int, random_seed, -1, 999)
+  X(int, random_seed, -1, 1000)
 
 struct ServerParams {
 #define MIMIC_DECLARE_PARAM(type, name, def, version) type name = def;
@@ -207,6 +208,28 @@ std::vector<ParamValue> ListServerParams(const ServerParams& params);
 // true/false/on/off/1/0. Unknown names and unparsable or out-of-range values are refused with a
 // Status naming the parameter; `params` is then unchanged.
 Status SetServerParam(ServerParams& params, std::string_view name, std::string_view value);
+
+// The logging parameters (echo-only in ServerParams, typed here), as mimic-server and the
+// recorders read them. rcssserver 19's names and defaults, but logging is off unless asked.
+struct LogSettings {
+  bool game_logging = false;
+  bool text_logging = false;
+  int game_log_version = 6;  // 5 or 6 (rcssserver also has 1-4 and JSON; mimic refuses those)
+  std::string game_log_dir = "./";
+  std::string text_log_dir = "./";
+  bool game_log_fixed = false;  // true: <fixed_name>.rcg, never renamed
+  bool text_log_fixed = false;
+  std::string game_log_fixed_name = "rcssserver";
+  std::string text_log_fixed_name = "rcssserver";
+  bool game_log_dated = true;  // the final name starts with the start time in log_date_format
+  bool text_log_dated = true;
+  std::string log_date_format = "%Y%m%d%H%M%S-";
+  bool record_messages = false;  // says and referee messages as (msg ...) records
+  int game_log_compression = 0;  // gzip level; mimic writes uncompressed (and says so)
+  int text_log_compression = 0;
+};
+// kInvalidArgument naming the parameter for a value that is not what its name needs.
+Result<LogSettings> ReadLogSettings(const ServerParams& params);
 
 // Checks cross-parameter sanity (positive sizes, decays in [0, 1], ...).
 Status ValidateServerParams(const ServerParams& params);
