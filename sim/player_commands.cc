@@ -68,8 +68,11 @@ CommandReply World::Kick(PlayerId id, double power, double dir_deg) {
   p.command_done = true;
   p.kick_cycles = 1;
   power = Clamp(power, params_.minpower, params_.maxpower);
-  if (soccer::KickForbidden(play_mode_) || !BallKickable(id))
+  if (soccer::KickForbidden(play_mode_) || !BallKickable(id)) {
+    NoteEvent(p, kEventKick | kEventKickFault);
     return CommandReply::kOk;  // kick fault
+  }
+  NoteEvent(p, kEventKick);
 
   const Vec2 rpos = ball_.pos - p.pos;
   const double dir_diff = std::fabs(soccer::NormalizeAngle(rpos.Angle() - p.body_committed));
@@ -100,6 +103,8 @@ CommandReply World::Tackle(PlayerId id, double power_or_dir_deg, bool foul) {
   p.command_done = true;
   p.tackle_cycles = params_.tackle_cycles;
   ++p.counts.tackle;
+  p.events &= ~static_cast<unsigned>(kEventTackle | kEventTackleFault);
+  NoteEvent(p, kEventTackleFault);  // until it succeeds, below
 
   const Vec2 to_ball = (ball_.pos - p.pos).Rotated(-p.body_committed);
   const double reach = to_ball.x > 0.0 ? params_.tackle_dist : params_.tackle_back_dist;
@@ -118,6 +123,7 @@ CommandReply World::Tackle(PlayerId id, double power_or_dir_deg, bool foul) {
   }
   const double fail = soccer::TackleFailureProbability(params_, to_ball, exponent);
   if (fail >= 1.0 || !rng_.Bernoulli(1.0 - fail)) return CommandReply::kOk;  // tackle fault
+  p.events = (p.events & ~static_cast<unsigned>(kEventTackleFault)) | kEventTackle;
 
   if (soccer::KickForbidden(play_mode_) && play_mode_ != PlayMode::kCatchFaultL &&
       play_mode_ != PlayMode::kCatchFaultR) {
@@ -153,6 +159,8 @@ CommandReply World::Catch(PlayerId id, double dir_deg) {
   if (p.command_done) return CommandReply::kIgnored;
   const double dir = Clamp(dir_deg, params_.min_catch_angle, params_.max_catch_angle);
   p.command_done = true;
+  // A catch that does not hold the ball is a fault (in the log's state); see below.
+  NoteEvent(p, kEventCatch | kEventCatchFault);
   if (!p.goalie || p.goalie_catch_ban > 0 ||
       (play_mode_ != PlayMode::kPlayOn && !soccer::IsPenaltyShootOut(play_mode_))) {
     return CommandReply::kOk;  // catch fault
@@ -172,6 +180,7 @@ CommandReply World::Catch(PlayerId id, double dir_deg) {
     p.pos += to_ball;
     p.body = to_ball.Angle();
     p.vel = {};
+    p.events &= ~static_cast<unsigned>(kEventCatchFault);
     OnBallCaught(p);
   } else {
     // The ball is punched: its velocity component along the catch direction is reversed.

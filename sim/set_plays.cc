@@ -11,7 +11,7 @@
 namespace mimic::sim {
 
 void World::Announce(std::string text) {
-  messages_.push_back({time_, std::move(text)});
+  messages_.push_back({time_, std::move(text), stoppage_time_});
 }
 
 void World::SetPlayMode(PlayMode mode) {

@@ -70,7 +70,16 @@ std::vector<RefereeMessage> World::TakeRefereeMessages() {
   return out;
 }
 
+void World::NoteEvent(Player& p, unsigned event) {
+  if (p.events_step != steps_) {
+    p.events = p.events & (kEventTackle | kEventTackleFault);  // a tackle's shows while locked
+    p.events_step = steps_;
+  }
+  p.events |= event;
+}
+
 void World::Step() {
+  ++steps_;
   for (Player& p : players_) {
     if (!p.enabled) continue;
     ApplyDashEffect(p);

@@ -69,6 +69,16 @@ struct Leg {
 };
 
 // Counters reported in sense_body and fullstate.
+// What a player's kick, catch or tackle did, for the game log's player state (protocol only).
+enum PlayerEvent : unsigned {
+  kEventKick = 1u << 0,
+  kEventKickFault = 1u << 1,
+  kEventCatch = 1u << 2,
+  kEventCatchFault = 1u << 3,
+  kEventTackle = 1u << 4,
+  kEventTackleFault = 1u << 5,
+};
+
 struct CommandCounts {
   int kick = 0, dash = 0, turn = 0, say = 0, turn_neck = 0, catch_ball = 0, move = 0,
       change_view = 0, change_focus = 0, tackle = 0, pointto = 0, attentionto = 0;
@@ -119,6 +129,10 @@ struct Player {
   // View mode (protocol only).
   int view_width = 1;      // 0 narrow, 1 normal, 2 wide
   bool view_quality_high = true;
+  // Kick, catch and tackle events of the commands before step `events_step` (protocol only: the
+  // game log shows them after that step; a tackle's while its lock holds).
+  unsigned events = 0;
+  uint64_t events_step = 0;
   // Attention (protocol only).
   Side focus_side = Side::kNeutral;
   int focus_unum = 0;
@@ -148,6 +162,7 @@ enum class CommandReply : uint8_t {
 struct RefereeMessage {
   int64_t time;
   std::string text;
+  int64_t stoppage_time = 0;  // when it was announced (the text log's "T,S")
 };
 
 class World {
@@ -213,6 +228,8 @@ class World {
   // ---- state ---------------------------------------------------------------------------
   int64_t time() const { return time_; }
   int64_t stoppage_time() const { return stoppage_time_; }
+  // Steps taken so far (whatever the mode; the clock does not move in every step).
+  uint64_t steps() const { return steps_; }
   PlayMode play_mode() const { return play_mode_; }
   const Ball& ball() const { return ball_; }
   const Player& player(PlayerId id) const { return players_[id]; }
@@ -255,6 +272,8 @@ class World {
   void Collisions();
   void CollidePair(Vec2 a_pos, double a_size, Vec2 b_pos, double b_size, Vec2* a_out, Vec2* b_out);
   void RecoverPlayer(Player& p);
+  // Records a kick, catch or tackle event of the coming step.
+  void NoteEvent(Player& p, unsigned event);
 
   // Referees and the ball events they judge (referee.cc; SPEC.md section 7, only those listed in
   // docs/SIMULATOR.md are implemented).
@@ -294,6 +313,7 @@ class World {
   std::array<SenseFlags, kMaxPlayers> sense_flags_{};
   int64_t time_ = 0;
   int64_t stoppage_time_ = 0;
+  uint64_t steps_ = 0;
   PlayMode play_mode_ = PlayMode::kBeforeKickOff;
   Side kick_off_side_ = Side::kLeft;
   int score_left_ = 0;
