@@ -146,6 +146,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     }
     clients_[*id] = {true, version};
     const int u = world_.player(*id).unum;
+    if (log_) log_->PlayerReceived(world_, team_name(side), u, datagram);
     out->push_back({*id, rcss::ToText(rcss::InitReply{side, u, world_.play_mode()})});
     AppendInitBurst(*id, version, out);
     if (version >= 18.0) out->push_back({*id, "(ok synch_see)"});
@@ -164,6 +165,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     return std::nullopt;
   }
   clients_[id] = {true, clients_[id].version};
+  if (log_) log_->PlayerReceived(world_, team_name(*side), re.unum, datagram);
   out->push_back({id, rcss::ToText(rcss::ReconnectReply{*side, world_.play_mode()})});
   AppendInitBurst(id, clients_[id].version, out);
   return id;
@@ -184,6 +186,10 @@ void Match::HandlePlayer(sim::PlayerId id, std::string_view datagram, std::vecto
   ++counters_.player_datagrams;
   bool had_nul = false;
   datagram = StripNul(datagram, &had_nul);
+  if (log_) {
+    const sim::Player& me = world_.player(id);
+    log_->PlayerReceived(world_, team_name(me.side), me.unum, datagram);
+  }
   if (!had_nul && !datagram.empty()) out->push_back({id, std::string(kNotNullTerminated)});
   for (std::string_view piece : SplitTopLevel(datagram)) {
     if (!rcss::ParsePlayerCommands(piece, &scratch_, &commands_).ok()) {
@@ -203,6 +209,7 @@ void Match::PlayerSays(sim::PlayerId id, const std::string& message, std::vector
   const sim::Player& me = world_.player(id);
   world_.Say(id);
   says_.push_back({id, message});
+  if (log_) log_->Say(world_, me, {team_left_, team_right_}, message);
   if (trainer_.connected && trainer_.ear) {
     out->push_back({kTrainer, "(hear " + std::to_string(world_.time()) + " (p \"" +
                                   team_name(me.side) + "\" " + std::to_string(me.unum) + ") " +
@@ -333,6 +340,7 @@ bool Match::ConnectTrainer(std::string_view datagram, std::vector<Outgoing>* out
   trainer_.connected = true;
   if (parsed) {
     if (const auto* init = std::get_if<rcss::trainer::Init>(&first)) {
+      if (log_) log_->TrainerReceived(world_, body);
       trainer_.version = init->version.value_or(3.0);
       out->push_back({kTrainer, "(init ok)"});
       AppendInitBurst(kTrainer, trainer_.version < 15.0 ? 15.0 : trainer_.version, out);
@@ -356,6 +364,7 @@ void Match::HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out,
   bool had_nul = false;
   datagram = StripNul(datagram, &had_nul);
   if (datagram.empty()) return;
+  if (log_) log_->TrainerReceived(world_, datagram);
   if (!had_nul) out->push_back({kTrainer, std::string(kNotNullTerminated)});
   const auto pieces = SplitTopLevel(datagram);
   rcss::trainer::Command command;
@@ -458,6 +467,7 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
 
 void Match::FlushReferee(std::vector<Outgoing>* out) {
   for (const sim::RefereeMessage& m : world_.TakeRefereeMessages()) {
+    if (log_) log_->Referee(world_, m);
     const std::string t = std::to_string(m.time);
     for (int i = 0; i < sim::kMaxPlayers; ++i) {
       if (clients_[i].connected) out->push_back({i, "(hear " + t + " referee " + m.text + ")"});
@@ -468,9 +478,15 @@ void Match::FlushReferee(std::vector<Outgoing>* out) {
   }
 }
 
+void Match::MonitorKickOff(std::vector<Outgoing>* out) {
+  world_.KickOff();
+  FlushReferee(out);
+}
+
 void Match::Step(std::vector<Outgoing>* out) {
   world_.Step();
   FlushReferee(out);
+  if (log_) log_->AfterStep(world_, teams());
 }
 
 rcss::SenseBody Match::BuildSenseBody(sim::PlayerId id) const {
@@ -559,10 +575,10 @@ rcss::CoachVisual Match::BuildCoachVisual(bool look) const {
   return m;
 }
 
-rcss::ParamMessage Match::BuildServerParam(double version) const {
+rcss::ParamMessage ServerParamMessage(const soccer::ServerParams& params, double version) {
   rcss::ParamMessage m;
   m.group = rcss::ParamGroup::kServer;
-  for (const soccer::ParamValue& p : soccer::ListServerParams(params())) {
+  for (const soccer::ParamValue& p : soccer::ListServerParams(params)) {
     if (p.version > version) continue;
     rcss::ParamValue v = std::visit(
         [](const auto& x) -> rcss::ParamValue {
@@ -579,12 +595,12 @@ rcss::ParamMessage Match::BuildServerParam(double version) const {
   return m;
 }
 
-rcss::ParamMessage Match::BuildPlayerParam() const {
+rcss::ParamMessage PlayerParamMessage(uint64_t seed) {
   rcss::ParamMessage m;
   m.group = rcss::ParamGroup::kPlayer;
   for (const PlayerParamDefault& p : kPlayerParams) {
     if (std::string_view(p.name) == "random_seed") {
-      m.params.push_back({p.name, static_cast<int>(player_param_seed_ & 0x7fffffff)});
+      m.params.push_back({p.name, static_cast<int>(seed & 0x7fffffff)});
     } else if (std::string_view(p.name) == "allow_mult_default_type") {
       m.params.push_back({p.name, true});  // every mimic player is type 0 (C1)
     } else {
@@ -594,8 +610,7 @@ rcss::ParamMessage Match::BuildPlayerParam() const {
   return m;
 }
 
-rcss::ParamMessage Match::BuildPlayerType(int id, double version) const {
-  const soccer::ServerParams& s = params();
+rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& s, int id, double version) {
   rcss::ParamMessage m;
   m.group = rcss::ParamGroup::kPlayerType;
   // Every type is type 0 under C1, so all 18 entries carry type 0's values.

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/rcss/codec.h"
+#include "sim/protocol/game_log.h"
 #include "sim/world.h"
 
 namespace mimic::protocol {
@@ -27,6 +28,12 @@ struct Outgoing {
   int to;  // a sim::PlayerId, or kTrainer
   std::string text;
 };
+
+// The parameter messages of the init burst (and of a game log's header: version 999 sends every
+// parameter). `seed` is player_param's random_seed.
+rcss::ParamMessage ServerParamMessage(const soccer::ServerParams& params, double version);
+rcss::ParamMessage PlayerParamMessage(uint64_t seed);
+rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& params, int id, double version);
 
 struct MatchCounters {
   uint64_t player_datagrams = 0;
@@ -73,6 +80,9 @@ class Match {
   // itself (a mimic extension; rcssserver's trainer answers it unknown_command).
   void HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out, bool* done);
 
+  // A monitor's (dispstart): the kick-off, as the trainer's (start).
+  void MonitorKickOff(std::vector<Outgoing>* out);
+
   // ---- the cycle -------------------------------------------------------------------------
   // One simulation step; referee announcements of the step go to `out`.
   void Step(std::vector<Outgoing>* out);
@@ -85,13 +95,23 @@ class Match {
   rcss::SenseBody BuildSenseBody(sim::PlayerId id) const;
   rcss::Fullstate BuildFullstate(sim::PlayerId receiver) const;
   rcss::CoachVisual BuildCoachVisual(bool look) const;
-  rcss::ParamMessage BuildServerParam(double version) const;
-  rcss::ParamMessage BuildPlayerParam() const;
-  rcss::ParamMessage BuildPlayerType(int id, double version) const;
+  rcss::ParamMessage BuildServerParam(double version) const {
+    return ServerParamMessage(params(), version);
+  }
+  rcss::ParamMessage BuildPlayerParam() const { return PlayerParamMessage(player_param_seed_); }
+  rcss::ParamMessage BuildPlayerType(int id, double version) const {
+    return PlayerTypeMessage(params(), id, version);
+  }
 
   const std::string& team_name(soccer::Side side) const {
     return side == soccer::Side::kLeft ? team_left_ : team_right_;
   }
+  TeamNames teams() const { return {team_left_, team_right_}; }
+  uint64_t player_param_seed() const { return player_param_seed_; }
+
+  // Game and text logs (and monitors) see every datagram, referee message, say and step from
+  // now on. Not owned; nullptr detaches.
+  void AttachLog(GameLog* log) { log_ = log; }
 
  private:
   struct Client {
@@ -131,6 +151,7 @@ class Match {
   rcss::SexpDocument scratch_;
   std::vector<rcss::player::Command> commands_;
   uint64_t player_param_seed_;
+  GameLog* log_ = nullptr;
 };
 
 // Splits a player datagram into its top-level expressions (and a trailing rest that is not one),
