@@ -29,6 +29,12 @@ Parameters, as rcssserver takes them (a leading '-' or '--' is allowed; "NAME VA
                          server::player_rand=0 server::ball_rand=0 server::kick_rand=0
                          server::random_seed=N (the simulator's seed; -1, the default, means 1)
   player::NAME=VALUE     accepted for compatibility; every mimic player is type 0
+Logs and monitors, as rcssserver 19 (but logging is off unless asked):
+  server::game_logging=true server::game_log_dir=DIR    a .rcg game log (versions 5, 6)
+  server::text_logging=true server::text_log_dir=DIR    a .rcl text log
+  (written as incomplete.rcg/.rcl, renamed at the end to DATE-LEFT_n-vs-RIGHT_m.rcg; see
+  game_log_fixed, game_log_dated, log_date_format, record_messages)
+  A monitor (rcssmonitor, soccerwindow2) connects to server::port with (dispinit version 3..5).
 Options:
   --bind ADDRESS         IPv4 address to bind (default 127.0.0.1)
   --config FILE          read "server::NAME = VALUE" lines (# starts a comment)
@@ -196,9 +202,9 @@ int main(int argc, char** argv) {
   spdlog::info(
       "event=stop signal={} cycles={} datagrams_in={} datagrams_out={} rejected={} "
       "oversized_dropped={} "
-      "foreign_dropped={} missed_cycles={} clients_left={} clients_silent={}",
+      "foreign_dropped={} missed_cycles={} clients_left={} clients_silent={} monitors={}",
       ShutdownSignal(), s.cycles, s.datagrams_in, s.datagrams_out,
       (*srv)->match().counters().rejected_datagrams, s.oversized_dropped, s.foreign_dropped,
-      s.missed_cycles, s.clients_left, s.clients_silent);
+      s.missed_cycles, s.clients_left, s.clients_silent, s.monitors);
   return st.ok() ? 0 : 1;
 }

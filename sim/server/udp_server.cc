@@ -10,9 +10,12 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <thread>
 
+#include "common/core/logging.h"
 #include "common/core/signals.h"
 
 namespace mimic::server {
@@ -70,6 +73,31 @@ int LocalPort(int fd) {
 constexpr int kPlayerPort = -10;
 constexpr int kCoachPort = -11;
 constexpr int kTrainerSocket = -12;
+constexpr int kMonitorSocket0 = -1000;  // monitor i reads from source kMonitorSocket0 - i
+
+// "(dispinit)" or "(dispinit version N)": the monitor protocol version (1 for the bare form);
+// nullopt for anything else.
+std::optional<double> DispinitVersion(std::string_view data) {
+  while (!data.empty() && (data.back() == '\0' || data.back() == ' ' || data.back() == '\n')) {
+    data.remove_suffix(1);
+  }
+  while (!data.empty() && data.front() == ' ') data.remove_prefix(1);
+  if (data == "(dispinit)") return 1.0;
+  constexpr std::string_view kPrefix = "(dispinit version ";
+  if (data.rfind(kPrefix, 0) != 0 || data.back() != ')') return std::nullopt;
+  const std::string number(data.substr(kPrefix.size(), data.size() - kPrefix.size() - 1));
+  char* end = nullptr;
+  const double v = std::strtod(number.c_str(), &end);
+  if (number.empty() || *end != '\0') return std::nullopt;
+  return v;
+}
+
+std::string_view Trimmed(std::string_view data) {
+  while (!data.empty() && (data.back() == '\0' || data.back() == ' ' || data.back() == '\n')) {
+    data.remove_suffix(1);
+  }
+  return data;
+}
 
 }  // namespace
 
@@ -77,6 +105,8 @@ UdpServer::UdpServer(const UdpServerOptions& options)
     : options_(options), match_(options.params, options.seed), buffer_(65536) {}
 
 UdpServer::~UdpServer() {
+  CloseLogs();
+  for (Monitor& m : monitors_) close(m.peer.fd);
   for (Peer& p : players_) {
     if (p.fd >= 0) close(p.fd);
   }
@@ -88,6 +118,12 @@ UdpServer::~UdpServer() {
 Result<std::unique_ptr<UdpServer>> UdpServer::Create(const UdpServerOptions& options) {
   std::unique_ptr<UdpServer> s(new UdpServer(options));
   MIMIC_RETURN_IF_ERROR(s->Open());
+  auto settings = soccer::ReadLogSettings(options.params);
+  if (!settings.ok()) return settings.status();
+  auto logs = GameLogFiles::Create(*settings, options.params, s->match_.player_param_seed());
+  if (!logs.ok()) return logs.status();
+  s->logs_ = std::move(*logs);
+  if (s->logs_->game_logging() || s->logs_->text_logging()) s->match_.AttachLog(s->logs_->log());
   return s;
 }
 
@@ -109,6 +145,90 @@ Status UdpServer::Open() {
 Result<int> UdpServer::OpenDedicatedSocket() { return BoundSocket(bind_addr_, 0); }
 
 void UdpServer::Stop() { stop_ = true; }
+
+GameLogFiles::Paths UdpServer::CloseLogs() {
+  if (!logs_) return {};
+  match_.AttachLog(nullptr);
+  return logs_->Close(match_.world(), match_.teams());
+}
+
+void UdpServer::ConnectMonitor(const sockaddr_in& from, std::string_view data) {
+  const std::optional<double> version = DispinitVersion(data);
+  if (!version || *version < 3.0 || *version >= 6.0) {
+    // rcssserver also speaks the binary protocols 1-2 and JSON; mimic-server only 3-5.
+    SendTo(player_fd_, from, "(error illegal_client_version)");
+    spdlog::warn(
+        "event=monitor_refused from={} reason=\"monitor protocol {} (mimic-server speaks 3-5)\"",
+        AddressText(from), std::string(Trimmed(data)));
+    return;
+  }
+  if (monitors_.size() >= kMaxMonitors) {
+    SendTo(player_fd_, from, "(error no_more_monitor)");
+    return;
+  }
+  auto fd = OpenDedicatedSocket();
+  if (!fd.ok()) {
+    SendTo(player_fd_, from, "(error connection_failed)");
+    return;
+  }
+  Monitor m;
+  m.peer = {*fd, from, true, Now()};
+  m.version = static_cast<int>(*version);
+  const soccer::ServerParams& params = match_.params();
+  SendTo(m.peer.fd, from, rcss::ToText(protocol::ServerParamMessage(params, 999)));
+  SendTo(m.peer.fd, from, rcss::ToText(protocol::PlayerParamMessage(match_.player_param_seed())));
+  for (int t = 0; t < 18; ++t) {
+    SendTo(m.peer.fd, from, rcss::ToText(protocol::PlayerTypeMessage(params, t, 999)));
+  }
+  monitors_.push_back(std::move(m));
+  ++stats_.monitors;
+  spdlog::info("event=monitor_connected version={} from={}", *version, AddressText(from));
+}
+
+void UdpServer::HandleMonitor(size_t index, const sockaddr_in& from, std::string_view data) {
+  Monitor& m = monitors_[index];
+  if (!SameAddress(m.peer.addr, from)) {
+    ++stats_.foreign_dropped;
+    LogDrop("foreign_to_monitor_port", from);
+    return;
+  }
+  m.peer.last_heard = Now();
+  const std::string_view command = Trimmed(data);
+  if (command == "(dispbye)") {
+    spdlog::info("event=monitor_left from={}", AddressText(m.peer.addr));
+    close(m.peer.fd);
+    monitors_.erase(monitors_.begin() + static_cast<std::ptrdiff_t>(index));
+    return;
+  }
+  if (command == "(dispstart)") {
+    out_.clear();
+    match_.MonitorKickOff(&out_);
+    Send(out_, nullptr, -1);
+    return;
+  }
+  // (dispplayer), (dispdiscard), (dispfoul), (dispcard), (compression) and the coach commands
+  // rcssserver takes from monitors are not implemented: answered as rcssserver answers a command
+  // it cannot parse.
+  spdlog::warn("event=monitor_command_unsupported command={}", LogValue(std::string(command)));
+  SendTo(m.peer.fd, m.peer.addr,
+         protocol::GameLog::MessageRecord(match_.world().time(), protocol::kMsgBoard,
+                                          "(error illegal_command_form)"));
+}
+
+void UdpServer::AfterStep() {
+  if (logs_) logs_->Flush();
+  if (monitors_.empty()) return;
+  const sim::World& world = match_.world();
+  const protocol::TeamNames teams = match_.teams();
+  // One show text per protocol version, shared by the monitors that speak it. The show carries
+  // the play mode and the score: rcssserver 19 sends monitors no playmode or team records.
+  std::array<std::string, 6> shows;
+  for (Monitor& m : monitors_) {
+    std::string& show = shows[static_cast<size_t>(m.version)];
+    if (show.empty()) show = protocol::GameLog::MonitorShow(world, teams, m.version);
+    SendTo(m.peer.fd, m.peer.addr, show);
+  }
+}
 
 void UdpServer::SendTo(int fd, const sockaddr_in& to, std::string_view text) {
   send_buffer_.assign(text);
@@ -150,6 +270,14 @@ void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_
     return;
   }
   out_.clear();
+  if (source <= kMonitorSocket0) {
+    HandleMonitor(static_cast<size_t>(kMonitorSocket0 - source), from, data);
+    return;
+  }
+  if (source == kPlayerPort && data.rfind("(dispinit", 0) == 0) {
+    ConnectMonitor(from, data);
+    return;
+  }
   if (source == kPlayerPort) {
     for (int i = 0; i < sim::kMaxPlayers; ++i) {
       if (players_[i].connected && SameAddress(players_[i].addr, from)) {
@@ -275,8 +403,8 @@ void UdpServer::ReleaseSilentClients() {
 }
 
 void UdpServer::Drain(int timeout_ms) {
-  std::array<pollfd, sim::kMaxPlayers + 4> fds;
-  std::array<int, sim::kMaxPlayers + 4> source;
+  std::array<pollfd, sim::kMaxPlayers + kMaxMonitors + 4> fds;
+  std::array<int, sim::kMaxPlayers + kMaxMonitors + 4> source;
   int n = 0;
   fds[n] = {player_fd_, POLLIN, 0};
   source[n++] = kPlayerPort;
@@ -291,6 +419,10 @@ void UdpServer::Drain(int timeout_ms) {
       fds[n] = {players_[i].fd, POLLIN, 0};
       source[n++] = i;
     }
+  }
+  for (size_t i = 0; i < monitors_.size(); ++i) {
+    fds[n] = {monitors_[i].peer.fd, POLLIN, 0};
+    source[n++] = kMonitorSocket0 - static_cast<int>(i);
   }
   fds[n] = {ShutdownFd(), POLLIN, 0};
   source[n++] = -100;
@@ -341,6 +473,7 @@ void UdpServer::SynchCycle() {
   match_.Step(&out_);
   ++stats_.cycles;
   Send(out_, nullptr, -1);
+  AfterStep();
   out_.clear();
   match_.CycleMessages(&out_);
   Send(out_, nullptr, -1);
@@ -416,6 +549,7 @@ Status UdpServer::Loop(uint64_t max_cycles) {
       match_.Step(&out_);
       ++stats_.cycles;
       Send(out_, nullptr, -1);
+      AfterStep();
       out_.clear();
       match_.CycleMessages(&out_);
       Send(out_, nullptr, -1);
@@ -426,7 +560,11 @@ Status UdpServer::Loop(uint64_t max_cycles) {
   return Status::Ok();
 }
 
-Status UdpServer::Run() { return Loop(UINT64_MAX); }
+Status UdpServer::Run() {
+  const Status st = Loop(UINT64_MAX);
+  CloseLogs();
+  return st;
+}
 
 Status UdpServer::RunCycles(uint64_t cycles) { return Loop(stats_.cycles + cycles); }
 

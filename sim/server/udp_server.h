@@ -18,6 +18,7 @@
 
 #include "common/core/status.h"
 #include "sim/protocol/match.h"
+#include "sim/server/game_log_files.h"
 
 namespace mimic::server {
 
@@ -50,6 +51,7 @@ struct UdpServerStats {
   uint64_t missed_cycles = 0;     // synch timeouts
   uint64_t clients_left = 0;      // (bye) from a player or the trainer
   uint64_t clients_silent = 0;    // let go after client_timeout_s without a datagram
+  uint64_t monitors = 0;          // monitors that connected ((dispinit version 3..5))
 };
 
 class UdpServer {
@@ -72,6 +74,9 @@ class UdpServer {
 
   const UdpServerStats& stats() const { return stats_; }
   const protocol::Match& match() const { return match_; }
+  // Closes the game and text logs (renamed by the result, as rcssserver at its end); Run() does
+  // it when it returns. Returns their final paths.
+  GameLogFiles::Paths CloseLogs();
 
  private:
   struct Peer {
@@ -102,6 +107,17 @@ class UdpServer {
   // Releases every client silent for client_timeout_s.
   void ReleaseSilentClients();
   static constexpr int kTrainerSlot = -1;
+  // Monitors (rcssmonitor, soccerwindow2): (dispinit version N) on the player port; each gets a
+  // dedicated socket, the parameters, then a show every step. Protocol 3-5 only (text).
+  struct Monitor {
+    Peer peer;
+    int version = 5;
+  };
+  static constexpr size_t kMaxMonitors = 8;
+  void ConnectMonitor(const sockaddr_in& from, std::string_view data);
+  void HandleMonitor(size_t index, const sockaddr_in& from, std::string_view data);
+  // After a step: the logs flushed, every monitor's show.
+  void AfterStep();
 
   UdpServerOptions options_;
   protocol::Match match_;
@@ -122,6 +138,8 @@ class UdpServer {
   double last_stats_time_ = 0.0;
   uint64_t dropped_logged_ = 0;
   bool kicked_off_ = false;
+  std::unique_ptr<GameLogFiles> logs_;
+  std::vector<Monitor> monitors_;
 };
 
 }  // namespace mimic::server

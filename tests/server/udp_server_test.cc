@@ -13,6 +13,8 @@
 #include <string>
 #include <thread>
 
+#include "common/storage/file_system.h"
+#include "tests/testing/files.h"
 #include "tests/testing/status.h"
 
 namespace mimic::server {
@@ -246,6 +248,121 @@ TEST_F(UdpServerTest, SilentClientsAreLetGoAfterTheClientTimeout) {
   server_->Stop();
   thread_.join();
   EXPECT_EQ(server_->stats().clients_silent, 2u);
+}
+
+}  // namespace
+}  // namespace mimic::server
+
+namespace mimic::server {
+namespace {
+
+soccer::ServerParams LoggingParams(const std::string& dir) {
+  soccer::ServerParams p;
+  p.synch_mode = false;  // real time: the players need not answer (think)
+  p.coach = true;
+  for (const auto& [name, value] : {std::pair<const char*, std::string>{"game_logging", "true"},
+                                    {"text_logging", "on"},
+                                    {"game_log_dir", dir + "/games"},
+                                    {"text_log_dir", dir + "/texts"},
+                                    {"game_log_dated", "false"},
+                                    {"text_log_dated", "false"}}) {
+    EXPECT_OK(soccer::SetServerParam(p, name, value));
+  }
+  return p;
+}
+
+// With server::game_logging and text_logging on, the logs are written while the game runs as
+// incomplete.rcg / incomplete.rcl and renamed by the result when the server stops, as
+// rcssserver names them.
+TEST_F(UdpServerTest, GameAndTextLogsAreWrittenAndRenamedByTheResult) {
+  test::TempDir dir;
+  Start(LoggingParams(dir.path()));
+  EXPECT_OK(storage::FileSystem::Default()->FileExists(dir.File("games/incomplete.rcg")));
+  Client a(server_->player_port()), t(server_->coach_port());
+  a.Send("(init A (version 19))");
+  EXPECT_EQ(a.Receive(), "(init l 1 before_kick_off)");
+  t.Send("(init (version 15))");
+  EXPECT_EQ(t.Receive(), "(init ok)");
+  t.Send("(change_mode play_on)");
+  EXPECT_EQ(t.ReceiveUntil("(ok change_mode)"), "(ok change_mode)");
+  a.Send("(dash 50)(turn_neck 10)");
+  ASSERT_FALSE(a.ReceiveUntil("(sense_body").empty());
+  ASSERT_FALSE(a.ReceiveUntil("(sense_body").empty());
+  server_->Stop();
+  thread_.join();  // Run() closes the logs when it returns
+  const std::string game = test::ReadAll(dir.File("games/A_0-vs-null.rcg"));
+  const std::string text = test::ReadAll(dir.File("texts/A_0-vs-null.rcl"));
+  EXPECT_EQ(game.rfind("ULG6\n(server_param ", 0), 0u);
+  EXPECT_NE(game.find("\n(playmode "), std::string::npos);
+  EXPECT_NE(game.find("\n(team "), std::string::npos);
+  EXPECT_NE(game.find("\n(show "), std::string::npos);
+  EXPECT_NE(game.find("(result "), std::string::npos) << "the closing result message";
+  EXPECT_NE(text.find("\tRecv A_1: (dash 50)(turn_neck 10)\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\tRecv Coach: (change_mode play_on)\n"), std::string::npos);
+  EXPECT_NE(text.find("\t(referee play_on)\n"), std::string::npos);
+  EXPECT_NE(storage::FileSystem::Default()->FileExists(dir.File("games/incomplete.rcg")).code(),
+            Status::Code::kOk);
+}
+
+TEST(UdpServerLogs, ALogFolderThatCannotBeMadeStopsTheStartWithItsName) {
+  test::TempDir dir;
+  test::WriteAll(dir.File("file"), "x");
+  UdpServerOptions o;
+  o.params = LoggingParams(dir.File("file"));  // a folder inside a regular file
+  o.params.port = o.params.coach_port = 0;
+  auto s = UdpServer::Create(o);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find(dir.File("file") + "/games"), std::string::npos)
+      << s.status().message();
+}
+
+TEST(UdpServerLogs, LogParametersAreCheckedWhenSet) {
+  soccer::ServerParams p;
+  EXPECT_FALSE(soccer::SetServerParam(p, "game_log_version", "3").ok()) << "mimic writes 5 and 6";
+  EXPECT_FALSE(soccer::SetServerParam(p, "game_logging", "maybe").ok());
+  EXPECT_FALSE(soccer::SetServerParam(p, "game_log_fixed_name", "a/b").ok());
+  EXPECT_FALSE(soccer::SetServerParam(p, "game_log_compression", "12").ok());
+  EXPECT_OK(soccer::SetServerParam(p, "game_logging", "on"));
+  auto s = soccer::ReadLogSettings(p);
+  ASSERT_OK(s);
+  EXPECT_TRUE(s->game_logging);
+  EXPECT_FALSE(s->text_logging) << "logging is off unless asked";
+  // A switch goes on the wire as rcssserver sends it.
+  EXPECT_EQ(p.echo_overrides.at("game_logging"), "1");
+}
+
+// A monitor says (dispinit version 5) to the player port and gets, from a port of its own, the
+// parameters and then a show every step; protocols mimic does not speak are refused.
+TEST_F(UdpServerTest, MonitorsGetParametersThenShows) {
+  soccer::ServerParams p;
+  p.synch_mode = false;
+  p.coach = true;
+  Start(p);
+  Client old(server_->player_port());
+  old.Send("(dispinit)");
+  EXPECT_EQ(old.Receive(), "(error illegal_client_version)") << "the binary protocol 1";
+  Client m(server_->player_port());
+  m.Send("(dispinit version 5)");
+  EXPECT_EQ(m.Receive().rfind("(server_param (audio_cut_dist 50)", 0), 0u);
+  EXPECT_NE(m.reply_port(), server_->player_port()) << "replies come from a dedicated port";
+  EXPECT_EQ(m.Receive().rfind("(player_param ", 0), 0u);
+  EXPECT_FALSE(m.ReceiveUntil("(player_type (id 17)").empty());
+  const std::string show = m.ReceiveUntil("(show ");
+  EXPECT_EQ(show.rfind("(show 0 (pm 1) (tm null null 0 0) ((b) 0 0 0 0) ((l 1) 0 0 -3 -37 ", 0), 0u)
+      << show;
+  m.Send("(dispstart)");
+  bool kicked_off = false;
+  for (int i = 0; i < 50 && !kicked_off; ++i) {
+    kicked_off = m.ReceiveUntil("(show ").find("(pm 4)") != std::string::npos;  // kick_off_l
+  }
+  EXPECT_TRUE(kicked_off);
+  m.Send("(dispfoul 0 0 1)");
+  EXPECT_FALSE(m.ReceiveUntil("(msg ").empty()) << "an unsupported command is answered";
+  m.Send("(dispbye)");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  server_->Stop();
+  thread_.join();
+  EXPECT_EQ(server_->stats().monitors, 1u);
 }
 
 }  // namespace
