@@ -1,5 +1,6 @@
 #include "evaluator/daemon.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -177,6 +178,7 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
   };
   // Every snapshot plays the same trials.
   if (Status st = RewindEnvironment(); !st.ok()) return failed(st);
+  environment_->set_record_prefix(fmt::format("snapshot-{:06d}/", snapshot.version()));
 
   const Clock::time_point started = Clock::now();
   EvalSummary summary;
@@ -305,6 +307,7 @@ Status Daemon::PlayTeacher() {
   auto policy = EvaluationPolicy(options_.teacher, options_.environment);
   if (!policy.ok()) return policy.status();
   MIMIC_RETURN_IF_ERROR(RewindEnvironment());
+  environment_->set_record_prefix("teacher/");
   auto summary = RunTrials(*environment_, **policy, options_.trials);
   if (!summary.ok()) return summary.status();
   teacher_summary_ = *summary;

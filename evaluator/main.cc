@@ -76,6 +76,10 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
     std::fprintf(stderr, "mimic-evaluator: %s\n", summary.status().ToString().c_str());
     return 1;
   }
+  if (!(*environment)->recording_error().ok()) {
+    std::fprintf(stderr, "mimic-evaluator: %s (the trials went on unrecorded)\n",
+                 (*environment)->recording_error().message().c_str());
+  }
   if (!drawing.path.empty()) {
     const std::string title = drawing.title.empty() ? policy_name : drawing.title;
     if (Status st = storage::ReplaceFileAtomically(drawing.path,
@@ -149,6 +153,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--evaluator-id", daemon.evaluator_id, "daemon: id in EvalReports (default: host:pid)");
+  app.add_option(
+      "--record-games", task.record_games,
+      "write every trial as an rcssserver game log (.rcg) in this folder, for "
+      "rcssmonitor / soccerwindow2 / rcsslogplayer (daemon: one subfolder per snapshot)");
   app.add_option("--teacher", daemon.teacher,
                  "daemon: play this policy (a --policy name) once on the same trials and draw its "
                  "goal rate on the learning curve");

@@ -1,10 +1,29 @@
 #include "common/env/task_environment.h"
 
+#include <fmt/format.h>
+
 #include "common/env/embedded_environment.h"
 #include "common/policies/factory.h"
+#include "common/storage/atomic_file.h"
 
 namespace mimic::env {
 namespace {
+
+// A trial status in a file name: "goal", "captured", "out_of_bounds", "out_of_time".
+const char* StatusFileName(world::TrialStatus status) {
+  switch (status) {
+    case world::TrialStatus::kGoal:
+      return "goal";
+    case world::TrialStatus::kCapturedByDefense:
+      return "captured";
+    case world::TrialStatus::kOutOfBounds:
+      return "out_of_bounds";
+    case world::TrialStatus::kOutOfTime:
+      return "out_of_time";
+    default:
+      return "server_down";
+  }
+}
 
 // The connection options of --server (its address parsed), or the error of options that do not
 // fit. REQUIRES !options.server.empty().
@@ -15,6 +34,12 @@ Result<RcssOptions> ServerOptionsOf(const TaskOptions& options) {
   if (options.no_noise) {
     return Status::InvalidArgument(
         "--no-noise is a server setting with --server (server::player_rand=0 ...)");
+  }
+  if (!options.record_games.empty()) {
+    return Status::InvalidArgument(
+        "--record-games records the embedded simulator; with --server, ask the server for its "
+        "game log (mimic-server or rcssserver: server::game_logging=true "
+        "server::game_log_dir=DIR)");
   }
   return rcss;
 }
@@ -53,7 +78,47 @@ Status TaskEnvironment::Reset() {
   trial_id_ = next_trial_id_++;
   seeds_ = SeedsFor(options_.seed, options_.stream, trial_id_);
   if (options_.server.empty()) Build(seeds_);  // a fresh simulator and keeper: k depends on k
-  return env_->Reset();
+  MIMIC_RETURN_IF_ERROR(env_->Reset());
+  if (!options_.record_games.empty() && recording_error_.ok()) {
+    const sim::World& world = static_cast<const EmbeddedEnvironment&>(*env_).world();
+    recording_ = std::make_unique<protocol::GameLog>(6, false);
+    recording_->Begin(world.params(), seeds_.simulator);
+    recording_->AfterStep(world, Teams());
+  }
+  return Status::Ok();
+}
+
+world::TrialStatus TaskEnvironment::Step() {
+  const world::TrialStatus status = env_->Step();
+  if (recording_) RecordStep(status);
+  return status;
+}
+
+protocol::TeamNames TaskEnvironment::Teams() const {
+  // HFO's team names; the keeper task has a right team.
+  return {"base_left", options_.task == Task::kKeeper ? "base_right" : ""};
+}
+
+void TaskEnvironment::RecordStep(world::TrialStatus status) {
+  const sim::World& world = static_cast<const EmbeddedEnvironment&>(*env_).world();
+  recording_->AfterStep(world, Teams());
+  if (status == world::TrialStatus::kInGame) return;
+  recording_->End(world, Teams(), std::nullopt);
+  const std::string dir = options_.record_games + "/" + options_.record_prefix;
+  const std::string path =
+      fmt::format("{}trial-{:06d}-{}.rcg", dir, trial_id_, StatusFileName(status));
+  std::string text = recording_->TakeGame();
+  recording_.reset();
+  storage::FileSystem* fs = storage::FileSystem::Default();
+  Status st = fs->CreateDirs(path.substr(0, path.rfind('/')));
+  // Not acknowledged data: no fsync; the atomic rename still never leaves half a log.
+  if (st.ok()) st = storage::ReplaceFileAtomically(path, text, {.sync = false}, fs);
+  if (!st.ok()) {
+    recording_error_ = Status::IoError("--record-games: " + st.message());
+    last_recording_.clear();
+    return;
+  }
+  last_recording_ = path;
 }
 
 void TaskEnvironment::Build(const TrialSeeds& seeds) {

@@ -26,6 +26,7 @@
 #include "common/env/rcss_environment.h"
 #include "common/env/task.h"
 #include "common/world/policy.h"
+#include "sim/protocol/game_log.h"
 
 namespace mimic::env {
 
@@ -35,6 +36,11 @@ struct TaskOptions {
   uint64_t stream = kEvaluationStream;  // an actor's id; kEvaluationStream for evaluations
   std::string server;                   // "host:port"; empty: the embedded simulator
   bool no_noise = false;                // embedded only: all simulator noise off
+  // Embedded only: every trial as an rcssserver 19 game log (.rcg, version 6) in this folder,
+  // named "<record_prefix>trial-<id>-<status>.rcg" (status: goal, captured, out_of_bounds,
+  // out_of_time), written whole when the trial ends. Empty: off.
+  std::string record_games;
+  std::string record_prefix;  // e.g. a snapshot's "snapshot-000012/" (a subfolder is made)
 };
 
 // kInvalidArgument for options that do not fit: a bad server address, --no-noise with a server.
@@ -51,7 +57,7 @@ class TaskEnvironment final : public Environment {
   Status Reset() override;
   const world::WorldState& State() const override { return env_->State(); }
   void Act(const world::Action& action) override { env_->Act(action); }
-  world::TrialStatus Step() override { return env_->Step(); }
+  world::TrialStatus Step() override;
   int trial_steps() const override { return env_->trial_steps(); }
   const Status& last_error() const override { return env_->last_error(); }
   const world::WorldState* KeeperState() const override { return env_->KeeperState(); }
@@ -62,11 +68,21 @@ class TaskEnvironment final : public Environment {
   uint64_t next_trial_id() const { return next_trial_id_; }
   void set_next_trial_id(uint64_t trial_id) { next_trial_id_ = trial_id; }
   const TaskOptions& options() const { return options_; }
+  // The prefix of the next trials' game logs (with record_games).
+  void set_record_prefix(std::string prefix) { options_.record_prefix = std::move(prefix); }
+  // The game log the last finished trial went to ("" when not recording); the first write
+  // error, which stops recording (the trials go on).
+  const std::string& last_recording() const { return last_recording_; }
+  const Status& recording_error() const { return recording_error_; }
 
  private:
   explicit TaskEnvironment(const TaskOptions& options, uint64_t first_trial_id);
   // Embedded: a simulator and keeper for a trial of these seeds.
   void Build(const TrialSeeds& seeds);
+
+  // With record_games: the trial's log after Reset and after each step; written at its end.
+  void RecordStep(world::TrialStatus status);
+  protocol::TeamNames Teams() const;
 
   TaskOptions options_;
   RcssOptions rcss_;                       // the parsed server address, with --server
@@ -75,6 +91,9 @@ class TaskEnvironment final : public Environment {
   uint64_t next_trial_id_;
   uint64_t trial_id_ = 0;
   TrialSeeds seeds_;
+  std::unique_ptr<protocol::GameLog> recording_;
+  std::string last_recording_;
+  Status recording_error_;
 };
 
 }  // namespace mimic::env

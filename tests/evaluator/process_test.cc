@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -39,9 +40,10 @@ TEST(EvaluatorProcess, ExitsZeroAfterTheFinalSnapshot) {
   auto pub = transport::Socket::Create(context, transport::SocketType::kPub);
   ASSERT_OK(pub);
   ASSERT_OK(pub->Bind("tcp://127.0.0.1:*"));
-  const pid_t pid = Spawn(MIMIC_EVALUATOR_BIN,
-                          {"--snapshots", *pub->LastEndpoint(), "--reports", "", "--trials", "4",
-                           "--out", out, "--exit-on-final", "--log-level", "warn"});
+  const pid_t pid =
+      Spawn(MIMIC_EVALUATOR_BIN,
+            {"--snapshots", *pub->LastEndpoint(), "--reports", "", "--trials", "4", "--out", out,
+             "--exit-on-final", "--log-level", "warn", "--record-games", out + "/games"});
   const std::string snapshot = FinalSnapshot();
   int code = -1;
   for (int i = 0; i < 500; ++i) {  // until the subscription is through and it has played it
@@ -58,6 +60,13 @@ TEST(EvaluatorProcess, ExitsZeroAfterTheFinalSnapshot) {
   for (const char* file : {"evaluations.jsonl", "learning_curve.svg", "trials.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
+  // --record-games: each of the snapshot's trials as a game log, in the snapshot's folder.
+  int recorded = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out + "/games/snapshot-000007")) {
+    EXPECT_EQ(e.path().extension(), ".rcg");
+    ++recorded;
+  }
+  EXPECT_EQ(recorded, 4);
   std::ifstream jsonl(out + "/evaluations.jsonl");
   std::string line;
   ASSERT_TRUE(std::getline(jsonl, line));
@@ -80,6 +89,45 @@ TEST(EvaluatorProcess, BadFlagsExitTwo) {
                     milliseconds(3000)),
             2);
   EXPECT_EQ(WaitFor(Spawn(MIMIC_EVALUATOR_BIN, {"--task", "chess"}), milliseconds(3000)), 2);
+}
+
+// --once --record-games: one game log per trial, named by its outcome, the same bytes for the
+// same seed; with --server the flag is refused (the server keeps its own logs).
+TEST(EvaluatorProcess, OnceRecordsEveryTrialAsAGameLog) {
+  const std::string out = OutDir("record");
+  std::filesystem::remove_all(out);
+  for (const char* run : {"a", "b"}) {
+    EXPECT_EQ(WaitFor(Spawn(MIMIC_EVALUATOR_BIN,
+                            {"--once", "--task", "keeper", "--trials", "5", "--seed", "4",
+                             "--policy", "helios", "--record-games", out + "/" + run}),
+                      milliseconds(30000)),
+              0);
+  }
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(out + "/a")) {
+    names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), 5u);
+  for (size_t k = 0; k < names.size(); ++k) {
+    const std::string& n = names[k];
+    EXPECT_EQ(n.rfind("trial-00000" + std::to_string(k) + "-", 0), 0u) << n;
+    const bool outcome = n.ends_with("-goal.rcg") || n.ends_with("-captured.rcg") ||
+                         n.ends_with("-out_of_bounds.rcg") || n.ends_with("-out_of_time.rcg");
+    EXPECT_TRUE(outcome) << n;
+    std::ifstream a(out + "/a/" + n), b(out + "/b/" + n);
+    const std::string ta((std::istreambuf_iterator<char>(a)), {});
+    const std::string tb((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(ta.rfind("ULG6\n", 0), 0u);
+    EXPECT_NE(ta.find("(team 1 base_left base_right 0 0)"), std::string::npos);
+    EXPECT_EQ(ta, tb) << n << " differs between two runs of the same seed";
+  }
+  EXPECT_EQ(WaitFor(Spawn(MIMIC_EVALUATOR_BIN,
+                          {"--once", "--server", "127.0.0.1:6000", "--record-games", out + "/c"}),
+                    milliseconds(3000)),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(out + "/c"));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace
