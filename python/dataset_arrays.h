@@ -30,4 +30,11 @@ struct DatasetArrays {
 // recovering (named); kInvalidArgument for records of different feature sizes.
 Result<DatasetArrays> ReadDatasetArrays(const std::string& path);
 
+// A recorded stream (mimic-actor --record, what mimic-replay sends) as the same columns: every
+// transition of every valid batch in file order (batch_sequences: the batch's sequence). A frame
+// that is not a TransitionBatch is skipped and counted in skipped_batches; a torn tail ends the
+// stream (dropped_bytes). kNotFound, kCorruption (not a record file), kInvalidArgument (a record
+// file of other content, or transitions of different feature sizes).
+Result<DatasetArrays> ReadStreamArrays(const std::string& path, uint64_t* skipped_batches);
+
 }  // namespace mimic::python

@@ -199,11 +199,8 @@ py::array_t<T> Column(const std::vector<T>& v, py::ssize_t rows, py::ssize_t col
   return a;
 }
 
-py::dict LoadDataset(const std::string& path) {
-  auto read = [&] {
-    py::gil_scoped_release unlocked;
-    return mimic::python::ReadDatasetArrays(path);
-  }();
+// Columns of a dataset log or a recorded stream as numpy arrays (or the reader's error raised).
+py::dict ToColumns(const mimic::Result<mimic::python::DatasetArrays>& read) {
   if (!read.ok()) {
     if (read.status().code() == Status::Code::kNotFound) {
       PyErr_SetString(PyExc_FileNotFoundError, read.status().message().c_str());
@@ -223,6 +220,23 @@ py::dict LoadDataset(const std::string& path) {
   d["executors"] = Column(read->executors, n);
   d["batch_sequences"] = Column(read->batch_sequences, n);
   d["dropped_bytes"] = read->dropped_bytes;
+  return d;
+}
+
+py::dict LoadDataset(const std::string& path) {
+  py::gil_scoped_release unlocked;
+  auto read = mimic::python::ReadDatasetArrays(path);
+  py::gil_scoped_acquire locked;
+  return ToColumns(read);
+}
+
+py::dict LoadStream(const std::string& path) {
+  uint64_t skipped = 0;
+  py::gil_scoped_release unlocked;
+  auto read = mimic::python::ReadStreamArrays(path, &skipped);
+  py::gil_scoped_acquire locked;
+  py::dict d = ToColumns(read);
+  d["skipped_batches"] = skipped;
   return d;
 }
 
@@ -290,6 +304,10 @@ PYBIND11_MODULE(mimic_hfo, m) {
         "(0 Dash, 1 Turn, 2 Tackle, 3 Kick), params (N, 6) float32 (dash power, dash direction, "
         "turn, tackle, kick power, kick direction), actor_ids, trial_ids, steps, "
         "acting_versions, executors, batch_sequences; dropped_bytes of a torn tail cut");
+  m.def("load_stream", &LoadStream, py::arg("path"),
+        "a recorded stream (mimic-actor --record, mimic-replay's input) as the same arrays, every "
+        "transition of every batch in file order (batch_sequences: the batch's sequence); "
+        "skipped_batches: frames that are not a batch; dropped_bytes of a torn tail");
   m.def("numParams", &h::NumParams);
   m.def("actionToString", &h::ActionToString);
   m.def("statusToString", &h::StatusToString);

@@ -244,7 +244,7 @@ class Dataset(unittest.TestCase):
                  f"--publish tcp://127.0.0.1:{publish} --reports '' --hidden 16 --threads 1 "
                  f"--stop-after-tuples 3000 --epochs 1 --final-wait 0 --no-fsync > {work}/learner.log 2>&1 & "
                  f"'{os.environ['MIMIC_ACTOR_BIN']}' --learner tcp://127.0.0.1:{ingest} --batch-size 100 "
-                 f"--log-level warn --connect-timeout 60 && wait"],
+                 f"--log-level warn --connect-timeout 60 --record {work}/stream.rec && wait"],
                 timeout=240)
             self.assertEqual(learner.returncode, 0)
             with open(f"{work}/learner.log") as f:
@@ -274,8 +274,20 @@ class Dataset(unittest.TestCase):
             t = hfo.load_dataset(torn)
             self.assertGreater(t["dropped_bytes"], 0)
             np.testing.assert_array_equal(t["states"], d["states"])
+            # The actor's recorded stream: every transition it sent, in order, so the learner's
+            # records are its first n (one actor, one connection); the learner refused the rest.
+            s = hfo.load_stream(f"{work}/stream.rec")
+            self.assertGreaterEqual(len(s["actions"]), n)
+            self.assertEqual(s["skipped_batches"], 0)
+            self.assertEqual(s["dropped_bytes"], 0)
+            for column in ("states", "actions", "params", "trial_ids", "steps"):
+                np.testing.assert_array_equal(s[column][:n], d[column])
+            with self.assertRaises(ValueError):
+                hfo.load_stream(f"{work}/learner/dataset.log")  # a record file of other content
         with self.assertRaises(FileNotFoundError):
             hfo.load_dataset("/nonexistent/dataset.log")
+        with self.assertRaises(FileNotFoundError):
+            hfo.load_stream("/nonexistent/stream.rec")
 
 
 if __name__ == "__main__":
