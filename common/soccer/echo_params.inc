@@ -10,8 +10,8 @@
 {"clang_rule_win", 15, "1"},
 {"clang_win_size", 15, "300"},
 {"coach_msg_file", 999, "\"\""},  // game logs and monitors only
-{"fixed_teamname_l", 19, "\"\""},
-{"fixed_teamname_r", 19, "\"\""},
+{"fixed_teamname_l", 16, "\"\""},
+{"fixed_teamname_r", 16, "\"\""},
 {"freeform_send_period", 15, "20"},
 {"freeform_wait_period", 15, "600"},
 {"game_log_compression", 15, "0"},
@@ -24,9 +24,9 @@
 // server::text_logging=true): rcssserver logs every run into its working directory by default,
 // which a training back end run thousands of times must not.
 {"game_logging", 15, "0"},
-{"illegal_defense_dist_x", 19, "16.5"},
-{"illegal_defense_duration", 19, "20"},
-{"illegal_defense_width", 19, "40.32"},
+{"illegal_defense_dist_x", 16, "16.5"},
+{"illegal_defense_duration", 16, "20"},
+{"illegal_defense_width", 16, "40.32"},
 {"keepaway", 15, "0"},
 {"keepaway_length", 15, "20"},
 {"keepaway_log_dated", 15, "1"},

@@ -1,5 +1,6 @@
 #include "sim/protocol/match.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -99,7 +100,12 @@ std::vector<std::string_view> SplitTopLevel(std::string_view d) {
 }
 
 Match::Match(const soccer::ServerParams& params, uint64_t seed)
-    : world_(params, seed), player_param_seed_(seed) {}
+    : world_(params, seed),
+      player_param_seed_(seed),
+      hearing_rng_(Rng::DeriveSeed(seed, 0x68656172 /* "hear" */)),
+      kick_off_wait_(std::max(0, params.kick_off_wait)),
+      connect_wait_(std::max(0, params.connect_wait)),
+      game_over_wait_(params.game_over_wait) {}
 
 // ---- players ---------------------------------------------------------------------------------
 
@@ -144,7 +150,10 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
       out->push_back({kNewClient, no_more});
       return std::nullopt;
     }
-    clients_[*id] = {true, version};
+    clients_[*id] = Client{};
+    clients_[*id].connected = true;
+    clients_[*id].version = version;
+    clients_[*id].hear_from_team = clients_[*id].hear_from_opp = params().hear_max;
     const int u = world_.player(*id).unum;
     if (log_) log_->PlayerReceived(world_, team_name(side), u, datagram);
     out->push_back({*id, rcss::ToText(rcss::InitReply{side, u, world_.play_mode()})});
@@ -311,8 +320,9 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
           out->push_back({id, "(ok gaussian_see)"});
         } else if constexpr (std::is_same_v<T, pc::ChangeFocus>) {
           world_.ChangeFocus(id);
+        } else if constexpr (std::is_same_v<T, pc::Ear>) {
+          SetEar(id, c, out);
         }
-        // Ear: accepted, no reply (mimic delivers every say in range).
       },
       command);
 }
@@ -390,6 +400,7 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
           out->push_back({kTrainer, ErrorText(ErrorReply::kUnknownCommand)});
         } else if constexpr (std::is_same_v<T, tc::Start>) {
           world_.KickOff();
+          RecoverHearing();
           FlushReferee(out);
           out->push_back({kTrainer, "(ok start)"});
         } else if constexpr (std::is_same_v<T, tc::ChangeMode>) {
@@ -416,6 +427,7 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
               {kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kEar, c.on, 0})});
         } else if constexpr (std::is_same_v<T, tc::Recover>) {
           world_.RecoverAll();
+          RecoverHearing();
           out->push_back(
               {kTrainer, rcss::ToText(rcss::OkReply{rcss::OkReply::What::kRecover, false, 0})});
         } else if constexpr (std::is_same_v<T, tc::CheckBall>) {
@@ -480,12 +492,95 @@ void Match::FlushReferee(std::vector<Outgoing>* out) {
 
 void Match::MonitorKickOff(std::vector<Outgoing>* out) {
   world_.KickOff();
+  RecoverHearing();
   FlushReferee(out);
+}
+
+void Match::SetEar(sim::PlayerId id, const rcss::player::Ear& c, std::vector<Outgoing>* out) {
+  namespace pc = rcss::player;
+  const soccer::Side me = world_.player(id).side;
+  std::optional<soccer::Side> side;  // nullopt: both
+  switch (c.team) {
+    case pc::TeamRef::kOur:
+      side = me;
+      break;
+    case pc::TeamRef::kOpp:
+      side = soccer::Opposite(me);
+      break;
+    case pc::TeamRef::kLeft:
+      side = soccer::Side::kLeft;
+      break;
+    case pc::TeamRef::kRight:
+      side = soccer::Side::kRight;
+      break;
+    case pc::TeamRef::kNamed:
+      side = SideOfTeam(c.team_name);
+      if (!side) {
+        out->push_back({id, "(error no team with name " + c.team_name + ")"});
+        return;
+      }
+      break;
+    case pc::TeamRef::kNone:
+      break;
+  }
+  const bool complete = c.mode != pc::EarMode::kPartial;
+  const bool partial = c.mode != pc::EarMode::kComplete;
+  Client& cl = clients_[id];
+  if (side != soccer::Side::kRight) {
+    if (complete) cl.ear_left_complete = c.on;
+    if (partial) cl.ear_left_partial = c.on;
+  }
+  if (side != soccer::Side::kLeft) {
+    if (complete) cl.ear_right_complete = c.on;
+    if (partial) cl.ear_right_partial = c.on;
+  }
+}
+
+void Match::CheckAutoMode(std::vector<Outgoing>* out) {
+  const soccer::ServerParams& p = params();
+  if (!p.auto_mode) return;
+  const int64_t game_length = static_cast<int64_t>(p.half_time_cycles()) * p.nr_normal_halfs +
+                              static_cast<int64_t>(p.extra_half_time_cycles()) * p.nr_extra_halfs;
+  if (world_.play_mode() == soccer::PlayMode::kBeforeKickOff && world_.time() < game_length) {
+    int connected = 0;
+    for (const Client& c : clients_) connected += c.connected ? 1 : 0;
+    if (connected == sim::kMaxPlayers || world_.time() > 0) {
+      if (kick_off_wait_ > 0) --kick_off_wait_;
+    } else if (connect_wait_ > 0) {
+      --connect_wait_;
+    }
+    if (kick_off_wait_ <= 0 || connect_wait_ <= 0) {
+      world_.KickOff();
+      RecoverHearing();
+      FlushReferee(out);
+    }
+  } else {
+    kick_off_wait_ = std::max(0, p.kick_off_wait);
+    connect_wait_ = std::max(0, p.connect_wait);
+  }
+  if (world_.play_mode() == soccer::PlayMode::kTimeOver) {
+    if (game_over_wait_ > 0) --game_over_wait_;
+    if (game_over_wait_ <= 0) game_over_ = true;
+  } else {
+    game_over_wait_ = p.game_over_wait;
+  }
+}
+
+void Match::RecoverHearing() {
+  for (Client& c : clients_) c.hear_from_team = c.hear_from_opp = params().hear_max;
 }
 
 void Match::Step(std::vector<Outgoing>* out) {
   world_.Step();
+  // rcssserver's updateCapacity: every player on the field regains hear_inc, up to hear_max.
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (!world_.player(i).enabled) continue;
+    Client& c = clients_[i];
+    c.hear_from_team = std::min(c.hear_from_team + params().hear_inc, params().hear_max);
+    c.hear_from_opp = std::min(c.hear_from_opp + params().hear_inc, params().hear_max);
+  }
   FlushReferee(out);
+  CheckAutoMode(out);
   if (log_) log_->AfterStep(world_, teams());
 }
 
@@ -501,10 +596,74 @@ rcss::Fullstate Match::BuildFullstate(sim::PlayerId receiver) const {
   return m;
 }
 
+void Match::AppendHeard(sim::PlayerId listener, std::vector<Outgoing>* out) {
+  if (says_.empty()) return;
+  const std::string t = std::to_string(world_.time());
+  const sim::Player& me = world_.player(listener);
+  for (const PendingSay& s : says_) {
+    if (s.from == kTrainer)
+      out->push_back({listener, "(hear " + t + " coach " + QuoteSay(s.message) + ")"});
+  }
+  for (const PendingSay& s : says_) {
+    if (s.from == listener)
+      out->push_back({listener, "(hear " + t + " self " + QuoteSay(s.message) + ")"});
+  }
+  Client& ear = clients_[listener];
+  // The others' says within reach that some ear setting takes (rcssserver caches only those).
+  std::vector<const PendingSay*> heard;
+  for (const PendingSay& s : says_) {
+    if (s.from == kTrainer || s.from == listener) continue;
+    const sim::Player& from = world_.player(s.from);
+    const Vec2 d = from.pos - me.pos;
+    if (d.x * d.x + d.y * d.y > params().audio_cut_dist * params().audio_cut_dist) continue;
+    const bool left = from.side == soccer::Side::kLeft;
+    if (left ? !ear.ear_left_complete && !ear.ear_left_partial
+             : !ear.ear_right_complete && !ear.ear_right_partial) {
+      continue;
+    }
+    heard.push_back(&s);
+  }
+  while (!heard.empty()) {
+    // The attention target's says first (one of them at random), then any at random.
+    size_t pick = heard.size();
+    if (me.focus_side != soccer::Side::kNeutral) {
+      std::vector<size_t> focused;
+      for (size_t k = 0; k < heard.size(); ++k) {
+        const sim::Player& from = world_.player(heard[k]->from);
+        if (from.side == me.focus_side && from.unum == me.focus_unum) focused.push_back(k);
+      }
+      if (focused.size() == 1) pick = focused[0];
+      if (focused.size() > 1) pick = focused[hearing_rng_.UniformInt(focused.size())];
+    }
+    if (pick == heard.size()) {
+      pick = heard.size() == 1 ? 0 : static_cast<size_t>(hearing_rng_.UniformInt(heard.size()));
+    }
+    const PendingSay& s = *heard[pick];
+    heard.erase(heard.begin() + static_cast<std::ptrdiff_t>(pick));
+    const sim::Player& from = world_.player(s.from);
+    const bool team = from.side == me.side;
+    const bool left = from.side == soccer::Side::kLeft;
+    int& capacity = team ? ear.hear_from_team : ear.hear_from_opp;
+    if (capacity >= params().hear_decay) {
+      if (!(left ? ear.ear_left_complete : ear.ear_right_complete)) continue;
+      // Truncated degrees, as rcssserver writes them from protocol 8 on.
+      const Vec2 d = from.pos - me.pos;
+      const int dir =
+          rcss::Rad2IDeg(soccer::NormalizeAngle(d.Angle() - me.body_committed - me.neck_committed));
+      out->push_back({listener, "(hear " + t + " " + std::to_string(dir) +
+                                    (team ? " our " + std::to_string(from.unum) : " opp") + " " +
+                                    QuoteSay(s.message) + ")"});
+      capacity -= params().hear_decay;
+    } else if (left ? ear.ear_left_partial : ear.ear_right_partial) {
+      out->push_back(
+          {listener, "(hear " + t + (team ? " our " + std::to_string(from.unum) : " opp") + ")"});
+    }
+  }
+}
+
 void Match::CycleMessages(std::vector<Outgoing>* out) {
   if (trainer_.connected && trainer_.eye)
     out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(false))});
-  const std::string t = std::to_string(world_.time());
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (!clients_[i].connected) continue;
     const sim::Player& p = world_.player(i);
@@ -514,29 +673,7 @@ void Match::CycleMessages(std::vector<Outgoing>* out) {
       out->push_back({i, rcss::ToText(BuildFullstate(i))});
     }
     // Says of the previous think phase arrive now, after sense_body and fullstate.
-    for (const PendingSay& s : says_) {
-      if (s.from == kTrainer) {
-        out->push_back({i, "(hear " + t + " coach " + QuoteSay(s.message) + ")"});
-        continue;
-      }
-      const sim::Player& from = world_.player(s.from);
-      if (s.from == i) {
-        out->push_back({i, "(hear " + t + " self " + QuoteSay(s.message) + ")"});
-        continue;
-      }
-      const Vec2 d = from.pos - p.pos;
-      if (d.Length() > params().audio_cut_dist) continue;
-      // Truncated degrees, as rcssserver writes them from protocol 8 on.
-      const int dir =
-          rcss::Rad2IDeg(soccer::NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed));
-      if (from.side == p.side) {
-        out->push_back({i, "(hear " + t + " " + std::to_string(dir) + " our " +
-                               std::to_string(from.unum) + " " + QuoteSay(s.message) + ")"});
-      } else {
-        out->push_back(
-            {i, "(hear " + t + " " + std::to_string(dir) + " opp " + QuoteSay(s.message) + ")"});
-      }
-    }
+    AppendHeard(i, out);
   }
   says_.clear();
 }

@@ -80,6 +80,10 @@ class Match {
   // itself (a mimic extension; rcssserver's trainer answers it unknown_command).
   void HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out, bool* done);
 
+  // server::auto_mode: the game ended and game_over_wait cycles passed (the server should exit,
+  // as rcssserver's "Game Over. Exiting...").
+  bool game_over() const { return game_over_; }
+
   // A monitor's (dispstart): the kick-off, as the trainer's (start).
   void MonitorKickOff(std::vector<Outgoing>* out);
 
@@ -117,6 +121,12 @@ class Match {
   struct Client {
     bool connected = false;
     double version = 15.0;
+    // Hearing (rcssserver's AudioSenderPlayerv8): what (ear ...) set for each side's players,
+    // full messages (complete) and "someone spoke" notices (partial); and how many full
+    // messages it can still take from each team (hear_max, +hear_inc a step, -hear_decay each).
+    bool ear_left_complete = true, ear_left_partial = false;
+    bool ear_right_complete = true, ear_right_partial = false;
+    int hear_from_team = 1, hear_from_opp = 1;
   };
   struct Trainer {
     bool connected = false;
@@ -131,6 +141,20 @@ class Match {
 
   // (say MSG): heard by the players in the next cycle's messages, by an ear-on trainer now.
   void PlayerSays(sim::PlayerId id, const std::string& message, std::vector<Outgoing>* out);
+  // The says of the last think phase as player `listener` hears them (rcssserver 19's rules:
+  // the trainer's, its own, then the others within audio_cut_dist, the attention target's first,
+  // the rest in a random order; each in full while its team's hear capacity lasts and the ear is
+  // on for complete messages, else as a notice when the ear takes partial ones).
+  void AppendHeard(sim::PlayerId listener, std::vector<Outgoing>* out);
+  // (ear ...): kInvalidArgument's reply for a team name nobody has.
+  void SetEar(sim::PlayerId id, const rcss::player::Ear& c, std::vector<Outgoing>* out);
+  // Full hear capacity for every player (kick-off, (recover)), as rcssserver's recoverAll.
+  void RecoverHearing();
+  // server::auto_mode after a step (rcssserver's checkAutoMode): before a kick-off, kick off
+  // kick_off_wait cycles after all 22 players are there (or at once in later halves), or
+  // connect_wait cycles after the start whoever is there; game over game_over_wait cycles after
+  // time_over.
+  void CheckAutoMode(std::vector<Outgoing>* out);
   // The side (attentionto TEAM UNUM) names, if any.
   std::optional<soccer::Side> AttentionSide(const sim::Player& me,
                                             const rcss::player::AttentionTo& c) const;
@@ -151,7 +175,14 @@ class Match {
   rcss::SexpDocument scratch_;
   std::vector<rcss::player::Command> commands_;
   uint64_t player_param_seed_;
+  // Which of several says a player hears first: a stream of its own, so hearing never moves
+  // the simulator's noise (seeded from the match's seed).
+  Rng hearing_rng_;
   GameLog* log_ = nullptr;
+  int kick_off_wait_ = 0;  // auto_mode's countdowns, as rcssserver's
+  int connect_wait_ = 0;
+  int game_over_wait_ = 0;
+  bool game_over_ = false;
 };
 
 // Splits a player datagram into its top-level expressions (and a trailing rest that is not one),

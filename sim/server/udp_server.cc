@@ -556,6 +556,11 @@ Status UdpServer::Loop(uint64_t max_cycles) {
     }
     ReleaseSilentClients();
     MaybeLogStats();
+    if (match_.game_over()) {
+      spdlog::info("event=game_over time={} reason=\"auto_mode: game_over_wait after time_over\"",
+                   match_.world().time());
+      break;
+    }
   }
   return Status::Ok();
 }

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace mimic::protocol {
 namespace {
 
@@ -140,6 +142,57 @@ TEST(Match, SplitTopLevel) {
   EXPECT_EQ(parts[2], "(turn (x))");
   EXPECT_EQ(parts[3], "junk");
   EXPECT_EQ(SplitTopLevel("(dash (").size(), 1u);
+}
+
+}  // namespace
+}  // namespace mimic::protocol
+
+namespace mimic::protocol {
+namespace {
+
+// server::auto_mode, as rcssserver's checkAutoMode: kick-off connect_wait cycles after the start
+// with fewer than 22 players (kick_off_wait with all of them), the second half's kick-off
+// kick_off_wait cycles after half time, game over game_over_wait cycles after time_over.
+TEST(AutoMode, KicksOffAfterTheWaitsAndEndsTheGame) {
+  soccer::ServerParams p;
+  p.DisableNoise();
+  p.auto_mode = true;
+  p.connect_wait = 5;
+  p.kick_off_wait = 3;
+  p.game_over_wait = 2;
+  p.half_time = 2;  // seconds: 20 cycles a half
+  p.nr_normal_halfs = 2;
+  p.nr_extra_halfs = 0;
+  Match m(p, 1);
+  std::vector<Outgoing> out;
+  m.ConnectPlayer("(init A (version 19))", &out);
+  for (int step = 1; step <= 4; ++step) {
+    m.Step(&out);
+    EXPECT_EQ(m.world().play_mode(), soccer::PlayMode::kBeforeKickOff) << "step " << step;
+  }
+  out.clear();
+  m.Step(&out);
+  EXPECT_EQ(m.world().play_mode(), soccer::PlayMode::kKickOffL) << "connect_wait is over";
+  bool heard = false;
+  for (const Outgoing& o : out) heard |= o.text == "(hear 0 referee kick_off_l)";
+  EXPECT_TRUE(heard) << "the referee announces it";
+  // Through the first half, then the second half's kick-off after kick_off_wait.
+  std::vector<soccer::PlayMode> modes;
+  for (int step = 0; step < 200 && !m.game_over(); ++step) {
+    m.Step(&out);
+    if (modes.empty() || modes.back() != m.world().play_mode())
+      modes.push_back(m.world().play_mode());
+  }
+  EXPECT_TRUE(m.game_over());
+  EXPECT_NE(std::find(modes.begin(), modes.end(), soccer::PlayMode::kKickOffR), modes.end())
+      << "the second half kicks off from the right";
+  EXPECT_EQ(modes.back(), soccer::PlayMode::kTimeOver);
+  EXPECT_EQ(m.world().time(), 40);
+
+  soccer::ServerParams off;
+  Match manual(off, 1);
+  for (int step = 0; step < 400; ++step) manual.Step(&out);
+  EXPECT_EQ(manual.world().play_mode(), soccer::PlayMode::kBeforeKickOff) << "auto_mode off";
 }
 
 }  // namespace
