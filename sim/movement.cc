@@ -94,7 +94,7 @@ void World::ApplyDashEffect(Player& p) {
   double rc = rp < 0.0 ? -rp : rp * 0.5;
   double consumed = lc + rc;
   if (consumed < 1.0e-5) return;
-  consumed = std::min(consumed, p.stamina + params_.extra_stamina);
+  consumed = std::min(consumed, p.stamina + ParamsOf(p).extra_stamina);
   // As rcssserver: the right share is computed with the left share already rescaled, so a
   // stamina-limited dash has unequal legs and turns the body (verified on 19.0.0).
   const double lc_share = consumed * lc / (lc + rc);
@@ -104,7 +104,7 @@ void World::ApplyDashEffect(Player& p) {
     const double power = Clamp(leg_power < 0.0 ? -consumed_share : consumed_share * 2.0,
                                params_.min_dash_power, params_.max_dash_power);
     const double rate = soccer::DashDirectionRate(params_, leg_dir);
-    double magnitude = std::fabs(p.effort * power * rate * params_.dash_power_rate);
+    double magnitude = std::fabs(p.effort * power * rate * ParamsOf(p).dash_power_rate);
     if (p.pos.y < 0.0) {
       magnitude /= (p.side == Side::kLeft ? params_.slowness_on_top_for_left_team
                                           : params_.slowness_on_top_for_right_team);
@@ -125,7 +125,7 @@ void World::ApplyDashEffect(Player& p) {
   // rcssserver tests the left leg twice here, so only a dash with the left leg rotates (Q5).
   if (p.left_leg.command == Leg::Command::kDash) {
     const double omega =
-        (body_unit.Dot(vel_l) - body_unit.Dot(vel_r)) / (params_.player_size * 2.0);
+        (body_unit.Dot(vel_l) - body_unit.Dot(vel_r)) / (ParamsOf(p).player_size * 2.0);
     const double noise = 1.0 + rng_.Uniform(-params_.player_rand, params_.player_rand);
     p.body = soccer::NormalizeAngle(p.body_committed + noise * omega);
   }
@@ -228,8 +228,8 @@ void World::IncMovableObjects() {
     const double slowness = p.side == Side::kLeft ? params_.slowness_on_top_for_left_team
                                                   : params_.slowness_on_top_for_right_team;
     const double max_accel = params_.player_accel_max * (on_top ? slowness : 1.0);
-    const double max_speed = params_.player_speed_max * (on_top ? slowness : 1.0);
-    IntegrateObject(p.pos, p.vel, p.accel, params_.player_size, params_.player_decay,
+    const double max_speed = ParamsOf(p).player_speed_max * (on_top ? slowness : 1.0);
+    IntegrateObject(p.pos, p.vel, p.accel, ParamsOf(p).player_size, ParamsOf(p).player_decay,
                     params_.player_rand, params_.player_weight, max_accel, max_speed,
                     [&p] { p.collided_post = true; });
   }
@@ -237,12 +237,12 @@ void World::IncMovableObjects() {
   if (catcher_ >= 0) {
     const Player& g = players_[catcher_];
     // The held ball stays in front of the goalie.
-    ball_.pos = g.pos + Vec2::Polar(params_.player_size + params_.ball_size, g.body_committed);
+    ball_.pos = g.pos + Vec2::Polar(ParamsOf(g).player_size + params_.ball_size, g.body_committed);
   }
 }
 
 void World::UpdateStamina(Player& p) {
-  const ServerParams& sp = params_;
+  const ServerParams& sp = ParamsOf(p);
   if (p.stamina <= sp.recover_dec_thr * sp.stamina_max) {
     if (p.recovery > sp.recover_min) p.recovery -= sp.recover_dec;
     if (p.recovery < sp.recover_min) p.recovery = sp.recover_min;
@@ -302,17 +302,17 @@ void World::Collisions() {
       p.collision_pos_sum = {};
       p.collision_count = 0;
     }
-    const double bp = params_.ball_size + params_.player_size;
     for (int i = 0; i < kMaxPlayers; ++i) {
       Player& p = players_[i];
       if (!p.enabled || i == catcher_) continue;
+      const double bp = params_.ball_size + ParamsOf(p).player_size;
       if ((ball_.pos - p.pos).SquaredLength() >= bp * bp) continue;
       any = true;
       p.collided_ball = true;
       OnBallTouched(p);
       Vec2 ball_new, player_new;
       if (play_mode_ == PlayMode::kPlayOn) {
-        CollidePair(ball_.pos, params_.ball_size, p.pos, params_.player_size, &ball_new,
+        CollidePair(ball_.pos, params_.ball_size, p.pos, ParamsOf(p).player_size, &ball_new,
                     &player_new);
       } else {
         // Outside play_on the ball stays and only the player is pushed out (Q3).
@@ -328,17 +328,17 @@ void World::Collisions() {
       ++p.collision_count;
       p.collided = true;
     }
-    const double pp = 2.0 * params_.player_size;
     for (int i = 0; i < kMaxPlayers - 1; ++i) {
       Player& a = players_[i];
       if (!a.enabled) continue;
       for (int j = i + 1; j < kMaxPlayers; ++j) {
         Player& b = players_[j];
+        const double pp = ParamsOf(a).player_size + ParamsOf(b).player_size;
         if (!b.enabled || (a.pos - b.pos).SquaredLength() >= pp * pp) continue;
         any = true;
         a.collided_player = b.collided_player = true;
         Vec2 a_new, b_new;
-        CollidePair(a.pos, params_.player_size, b.pos, params_.player_size, &a_new, &b_new);
+        CollidePair(a.pos, ParamsOf(a).player_size, b.pos, ParamsOf(b).player_size, &a_new, &b_new);
         a.collision_pos_sum += a_new;
         ++a.collision_count;
         a.collided = true;

@@ -44,8 +44,8 @@ CommandReply World::Turn(PlayerId id, double moment_deg) {
   if (p.right_leg.command == Leg::Command::kNone) p.right_leg.command = Leg::Command::kTurn;
   const double moment = Deg2Rad(Clamp(moment_deg, params_.minmoment, params_.maxmoment));
   const double noise = 1.0 + rng_.Uniform(-params_.player_rand, params_.player_rand);
-  p.body = soccer::NormalizeAngle(p.body_committed +
-                                  noise * moment / (1.0 + params_.inertia_moment * p.vel.Length()));
+  p.body = soccer::NormalizeAngle(
+      p.body_committed + noise * moment / (1.0 + ParamsOf(p).inertia_moment * p.vel.Length()));
   ++p.counts.turn;
   p.command_done = true;
   return CommandReply::kOk;
@@ -76,14 +76,14 @@ CommandReply World::Kick(PlayerId id, double power, double dir_deg) {
 
   const Vec2 rpos = ball_.pos - p.pos;
   const double dir_diff = std::fabs(soccer::NormalizeAngle(rpos.Angle() - p.body_committed));
-  const double dist_ball = rpos.Length() - params_.player_size - params_.ball_size;
-  Vec2 accel =
-      soccer::KickAcceleration(params_, p.pos, p.body_committed, ball_.pos, power, dir_deg);
+  const ServerParams& tp = ParamsOf(p);  // the kicker's type
+  const double dist_ball = rpos.Length() - tp.player_size - params_.ball_size;
+  Vec2 accel = soccer::KickAcceleration(tp, p.pos, p.body_committed, ball_.pos, power, dir_deg);
 
-  const double pos_rate = 0.5 + 0.25 * (dir_diff / kPi + dist_ball / params_.kickable_margin);
+  const double pos_rate = 0.5 + 0.25 * (dir_diff / kPi + dist_ball / tp.kickable_margin);
   const double speed_rate =
       0.5 + 0.5 * (ball_.vel.Length() / (params_.ball_speed_max * params_.ball_decay));
-  const double max_rand = params_.kick_rand * (power / params_.maxpower) * (pos_rate + speed_rate);
+  const double max_rand = tp.kick_rand * (power / params_.maxpower) * (pos_rate + speed_rate);
   if (max_rand != 0.0) {
     const double r = rng_.Uniform(0.0, max_rand);
     accel += Vec2::Polar(r, rng_.Uniform(-kPi, kPi));
@@ -143,7 +143,8 @@ CommandReply World::Tackle(PlayerId id, double power_or_dir_deg, bool foul) {
   const double pos_rate = 0.5 + 0.5 * (1.0 - fail);
   const double speed_rate =
       0.5 + 0.5 * (ball_.vel.Length() / (params_.ball_speed_max * params_.ball_decay));
-  const double max_rand = params_.kick_rand * params_.tackle_rand_factor * (pos_rate + speed_rate);
+  const double max_rand =
+      ParamsOf(p).kick_rand * params_.tackle_rand_factor * (pos_rate + speed_rate);
   if (max_rand != 0.0) {
     const double r = rng_.Uniform(0.0, max_rand);
     accel += Vec2::Polar(r, rng_.Uniform(-kPi, kPi));
@@ -171,11 +172,14 @@ CommandReply World::Catch(PlayerId id, double dir_deg) {
       p.body_committed + Deg2Rad(Clamp(dir, params_.minmoment, params_.maxmoment));
   const Vec2 rotated = (ball_.pos - p.pos).Rotated(-catch_angle);
   const double half_w = params_.catchable_area_w * 0.5;
-  // Outside the (type 0: only) rectangle nothing else happens (Q4).
-  if (!InRect(rotated, 0.0, params_.catchable_area_l, -half_w, half_w)) return CommandReply::kOk;
-  if (rng_.Bernoulli(soccer::CatchProbability(params_, rotated))) {
+  // Outside the rectangle (stretched for a heterogeneous goalie) nothing else happens (Q4).
+  const double stretch = StretchOf(p);
+  if (!InRect(rotated, 0.0, params_.catchable_area_l * stretch, -half_w, half_w)) {
+    return CommandReply::kOk;
+  }
+  if (rng_.Bernoulli(soccer::CatchProbability(params_, rotated, stretch))) {
     Vec2 to_ball = ball_.pos - p.pos;
-    const double mag = to_ball.Length() - params_.ball_size - params_.player_size;
+    const double mag = to_ball.Length() - params_.ball_size - ParamsOf(p).player_size;
     to_ball = to_ball.WithLength(mag);
     p.pos += to_ball;
     p.body = to_ball.Angle();
@@ -205,7 +209,7 @@ CommandReply World::Move(PlayerId id, double x, double y) {
   if (play_mode_ == PlayMode::kBeforeKickOff || play_mode_ == PlayMode::kGoalL ||
       play_mode_ == PlayMode::kGoalR) {
     if (play_mode_ == PlayMode::kBeforeKickOff && params_.forbid_kick_off_offside &&
-        x >= -params_.player_size) {
+        x >= -ParamsOf(p).player_size) {
       reply = CommandReply::kWarnMovingToOpponentField;
     }
     p.pos = {x * s, y * s};

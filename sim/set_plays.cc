@@ -126,7 +126,7 @@ void World::ClearPlayersFromBall(Side side) {
       if (!p.enabled || (side != Side::kNeutral && p.side != side)) continue;
       // A defender may stand on its goal line against an indirect kick.
       if (indirect && std::fabs(p.pos.x) >= soccer::kPitchHalfLength) continue;
-      const double r = clear + params_.player_size;
+      const double r = clear + ParamsOf(p).player_size;
       if (p.pos.DistanceTo(b) > r) continue;
       Vec2 np = NearestCircleEdge(b, r + 1.0e-5, p.pos);
       if (ball_at_corner && std::fabs(np.x) > soccer::kPitchHalfLength &&
@@ -171,7 +171,7 @@ void World::PlacePlayersInTheirField() {
     const double s = static_cast<double>(p.side);
     if (s * p.pos.x > 0) {
       if (kick_off_offside) {
-        p.pos = {-s * params_.player_size, p.pos.y};
+        p.pos = {-s * ParamsOf(p).player_size, p.pos.y};
       } else {
         p.pos = {-s * rng_.Uniform(0.0, soccer::kPitchHalfLength),
                  rng_.Uniform(-soccer::kPitchHalfWidth, soccer::kPitchHalfWidth)};
@@ -180,7 +180,7 @@ void World::PlacePlayersInTheirField() {
       p.accel = {};
     }
     if (p.side != kick_off_side_) {
-      const double r = soccer::kKickOffClearDistance + params_.player_size;
+      const double r = soccer::kKickOffClearDistance + ParamsOf(p).player_size;
       if (p.pos.Length() <= r) {
         p.pos = NearestCircleEdge({}, r, p.pos);
         p.vel = {};
@@ -217,7 +217,7 @@ void World::PlacePlayersForGoalKick() {
   const double sign = left_kick ? -1.0 : 1.0;  // which penalty area
   for (Player& p : players_) {
     if (!p.enabled || p.side != opp) continue;
-    const double size = params_.player_size;
+    const double size = ParamsOf(p).player_size;
     const double x_in = sign * (soccer::kPitchHalfLength - soccer::kPenaltyAreaLength);
     const double x_out = sign * soccer::kPitchHalfLength;
     const double left = std::min(x_in, x_out) - size, right = std::max(x_in, x_out) + size;

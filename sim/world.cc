@@ -40,9 +40,24 @@ Result<PlayerId> World::AddPlayer(Side side, int unum, bool goalie) {
   p.body = p.body_committed = 0.0;  // both sides face +x on connect (verified on 19.0.0)
   RecoverPlayer(p);
   p.recovery = params_.recover_init;
-  p.effort = params_.effort_init;
+  p.effort = ParamsOf(p).effort_init;
   sense_flags_[id] = {};
   return id;
+}
+
+void World::SetPlayerTypes(std::vector<ServerParams> type_params, std::vector<double> stretch) {
+  type_params_ = std::move(type_params);
+  type_stretch_ = std::move(stretch);
+}
+
+bool World::ChangePlayerType(PlayerId id, int type) {
+  if (type < 0 || (type > 0 && type >= static_cast<int>(type_params_.size()))) return false;
+  Player& p = players_[id];
+  p.type = type;
+  // rcssserver's substitute: full recovery with the new type's effort, the state cleared.
+  RecoverPlayer(p);
+  p.card = Card::kNone;
+  return true;
 }
 
 void World::RemovePlayer(PlayerId id) {
@@ -55,12 +70,12 @@ void World::RemovePlayer(PlayerId id) {
 void World::RecoverPlayer(Player& p) {
   p.stamina = params_.stamina_max;
   p.recovery = 1.0;
-  p.effort = params_.effort_init;  // type 0: effort_max = effort_init
+  p.effort = ParamsOf(p).effort_init;  // the type's effort_max
   p.capacity = params_.stamina_capacity;
 }
 
 bool World::BallKickable(PlayerId id) const {
-  const double r = params_.kickable_area();
+  const double r = ParamsOf(players_[id]).kickable_area();
   return (players_[id].pos - ball_.pos).SquaredLength() <= r * r;
 }
 

@@ -86,6 +86,7 @@ struct CommandCounts {
 
 struct Player {
   bool enabled = false;
+  int type = 0;  // heterogeneous player type (World::SetPlayerTypes); 0: the default player
   Side side = Side::kLeft;
   int unum = 0;
   bool goalie = false;
@@ -207,6 +208,21 @@ class World {
   void AttentionToOff(PlayerId id);
   void ChangeFocus(PlayerId id);
 
+  // ---- heterogeneous players (world.cc) --------------------------------------------------
+  // The server parameters as a player of each type sees them (soccer::ParamsOfType; index 0 may
+  // be left to params()) and each type's catchable_area_l_stretch. Without types every player
+  // is type 0.
+  void SetPlayerTypes(std::vector<ServerParams> type_params, std::vector<double> stretch);
+  // A player becomes `type` (rcssserver's substitute: full recovery). false for a type there is
+  // not.
+  bool ChangePlayerType(PlayerId id, int type);
+  const ServerParams& ParamsOf(const Player& p) const {
+    return p.type == 0 || type_params_.empty() ? params_ : type_params_[p.type];
+  }
+  double StretchOf(const Player& p) const {
+    return p.type == 0 || type_stretch_.empty() ? 1.0 : type_stretch_[p.type];
+  }
+
   // ---- trainer commands (trainer.cc) -----------------------------------------------------
   // `(start)`: kick-off at the current time (kick_off_l at time 0), with full recovery.
   void KickOff();
@@ -307,6 +323,8 @@ class World {
   void PlacePlayersForGoalKick();
 
   ServerParams params_;
+  std::vector<ServerParams> type_params_;
+  std::vector<double> type_stretch_;
   Rng rng_;
   Ball ball_;
   std::array<Player, kMaxPlayers> players_{};

@@ -82,7 +82,7 @@ Status TaskEnvironment::Reset() {
   if (!options_.record_games.empty() && recording_error_.ok()) {
     const sim::World& world = static_cast<const EmbeddedEnvironment&>(*env_).world();
     recording_ = std::make_unique<protocol::GameLog>(6, false);
-    recording_->Begin(world.params(), seeds_.simulator);
+    recording_->Begin(world.params(), seeds_.simulator & 0x7fffffff);
     recording_->AfterStep(world, Teams());
   }
   return Status::Ok();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/core/status.h"
+#include "common/soccer/player_params.h"
 
 namespace mimic::soccer {
 
@@ -187,6 +188,9 @@ struct ServerParams {
   void DisableNoise() {
     player_rand = ball_rand = kick_rand = wind_rand = 0.0;
   }
+
+  // The player:: parameters (heterogeneous player types; player_params.h).
+  PlayerParams player;
 
   // Overrides of parameters mimic only echoes in server_param (logging, clang, penalties, ...):
   // name -> value text as it goes on the wire.

@@ -158,8 +158,12 @@ GameLog::GameLog(int version, bool record_messages)
 void GameLog::Begin(const soccer::ServerParams& params, uint64_t player_seed) {
   game_ += "ULG" + std::to_string(version_) + "\n";
   game_ += rcss::ToText(ServerParamMessage(params, 999)) + "\n";
-  game_ += rcss::ToText(PlayerParamMessage(player_seed)) + "\n";
-  for (int t = 0; t < 18; ++t) game_ += rcss::ToText(PlayerTypeMessage(params, t, 999)) + "\n";
+  game_ += rcss::ToText(PlayerParamMessage(params.player, player_seed)) + "\n";
+  // The types a Match of this seed draws (PlayerTypeSeed).
+  const uint32_t seed = static_cast<uint32_t>(player_seed);
+  for (const soccer::PlayerType& t : soccer::DrawPlayerTypes(params, params.player, seed)) {
+    game_ += rcss::ToText(PlayerTypeMessage(params, t, 999)) + "\n";
+  }
 }
 
 void GameLog::AfterStep(const sim::World& world, const TeamNames& teams) {

@@ -47,7 +47,8 @@ class GameLog {
 
   // ---- .rcg ------------------------------------------------------------------------------
   // The header: ULG line, server_param, player_param, the 18 player types. `player_seed` is what
-  // player_param announces as random_seed (the Match's seed).
+  // player_param announces as random_seed and the types are drawn from (Match's
+  // player_param_seed()).
   void Begin(const soccer::ServerParams& params, uint64_t player_seed);
   // After a step: the records rcssserver's writeGameLog writes for it.
   void AfterStep(const sim::World& world, const TeamNames& teams);

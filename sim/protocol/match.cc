@@ -14,14 +14,6 @@ using rcss::ErrorReply;
 
 constexpr std::string_view kNotNullTerminated = "(warning message_not_null_terminated)";
 
-struct PlayerParamDefault {
-  const char* name;
-  const char* text;
-};
-constexpr PlayerParamDefault kPlayerParams[] = {
-#include "sim/protocol/player_params.inc"
-};
-
 std::string ErrorText(ErrorReply e) {
   return "(error " + std::string(rcss::ToString(e)) + ")";
 }
@@ -101,11 +93,76 @@ std::vector<std::string_view> SplitTopLevel(std::string_view d) {
 
 Match::Match(const soccer::ServerParams& params, uint64_t seed)
     : world_(params, seed),
-      player_param_seed_(seed),
+      player_param_seed_(PlayerTypeSeed(params, seed)),
       hearing_rng_(Rng::DeriveSeed(seed, 0x68656172 /* "hear" */)),
       kick_off_wait_(std::max(0, params.kick_off_wait)),
       connect_wait_(std::max(0, params.connect_wait)),
-      game_over_wait_(params.game_over_wait) {}
+      game_over_wait_(params.game_over_wait) {
+  types_ = soccer::DrawPlayerTypes(params, params.player, player_param_seed_);
+  std::vector<soccer::ServerParams> type_params;
+  std::vector<double> stretch;
+  for (const soccer::PlayerType& t : types_) {
+    type_params.push_back(soccer::ParamsOfType(params, t));
+    stretch.push_back(t.catchable_area_l_stretch);
+  }
+  world_.SetPlayerTypes(std::move(type_params), std::move(stretch));
+}
+
+void Match::KickOff(std::vector<Outgoing>* out) {
+  const bool first = world_.time() == 0;
+  world_.KickOff();
+  RecoverHearing();
+  FlushReferee(out);
+  const soccer::PlayMode mode = world_.play_mode();
+  if (!first || params().player.allow_mult_default_type ||
+      (mode != soccer::PlayMode::kKickOffL && mode != soccer::PlayMode::kKickOffR)) {
+    return;
+  }
+  if (params().nr_normal_halfs == 0 && params().nr_extra_halfs == 0) return;
+  for (const soccer::Side side : {soccer::Side::kLeft, soccer::Side::kRight}) {
+    // The team's players, the goalie first, then by number; each keeps a type it was given by a
+    // coach unless that type is over-used, else takes the lowest type fielded < pt_max times.
+    std::vector<sim::PlayerId> team;
+    std::vector<int> used(types_.size() + 1, 0);  // [type + 1]: -1 for "never substituted"
+    for (int i = 0; i < sim::kMaxPlayers; ++i) {
+      const sim::Player& p = world_.player(i);
+      if (!p.enabled || p.side != side) continue;
+      if (p.goalie) {
+        team.insert(team.begin(), i);
+      } else {
+        team.push_back(i);
+      }
+      ++used[static_cast<size_t>((clients_[i].substituted ? p.type : -1) + 1)];
+    }
+    for (const sim::PlayerId id : team) {
+      const int old_type = clients_[id].substituted ? world_.player(id).type : -1;
+      if (old_type >= 0 && used[static_cast<size_t>(old_type + 1)] <= params().player.pt_max)
+        continue;
+      for (int type = 0; type < static_cast<int>(types_.size()); ++type) {
+        if (used[static_cast<size_t>(type + 1)] >= params().player.pt_max) continue;
+        ++used[static_cast<size_t>(type + 1)];
+        --used[static_cast<size_t>(old_type + 1)];
+        if (world_.player(id).type != type || !clients_[id].substituted) Substitute(id, type, out);
+        break;
+      }
+    }
+  }
+}
+
+void Match::Substitute(sim::PlayerId id, int type, std::vector<Outgoing>* out) {
+  const bool changed = world_.player(id).type != type;
+  world_.ChangePlayerType(id, type);
+  clients_[id].substituted = true;
+  if (!changed) return;  // rcssserver tells nobody when the type stays
+  const sim::Player& p = world_.player(id);
+  const std::string unum = std::to_string(p.unum);
+  for (int i = 0; i < sim::kMaxPlayers; ++i) {
+    if (!clients_[i].connected || !world_.player(i).enabled) continue;
+    out->push_back({i, world_.player(i).side == p.side
+                           ? "(change_player_type " + unum + " " + std::to_string(type) + ")"
+                           : "(change_player_type " + unum + ")"});
+  }
+}
 
 // ---- players ---------------------------------------------------------------------------------
 
@@ -358,8 +415,7 @@ bool Match::ConnectTrainer(std::string_view datagram, std::vector<Outgoing>* out
     }
   }
   // A first datagram that is not init runs as a command, after a kick-off (as rcssserver).
-  world_.KickOff();
-  FlushReferee(out);
+  KickOff(out);
   bool done = false;
   HandleTrainer(datagram, out, &done);
   return true;
@@ -399,9 +455,7 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
         if constexpr (std::is_same_v<T, tc::Init>) {
           out->push_back({kTrainer, ErrorText(ErrorReply::kUnknownCommand)});
         } else if constexpr (std::is_same_v<T, tc::Start>) {
-          world_.KickOff();
-          RecoverHearing();
-          FlushReferee(out);
+          KickOff(out);
           out->push_back({kTrainer, "(ok start)"});
         } else if constexpr (std::is_same_v<T, tc::ChangeMode>) {
           world_.ChangePlayMode(c.mode);
@@ -491,9 +545,7 @@ void Match::FlushReferee(std::vector<Outgoing>* out) {
 }
 
 void Match::MonitorKickOff(std::vector<Outgoing>* out) {
-  world_.KickOff();
-  RecoverHearing();
-  FlushReferee(out);
+  KickOff(out);
 }
 
 void Match::SetEar(sim::PlayerId id, const rcss::player::Ear& c, std::vector<Outgoing>* out) {
@@ -549,11 +601,7 @@ void Match::CheckAutoMode(std::vector<Outgoing>* out) {
     } else if (connect_wait_ > 0) {
       --connect_wait_;
     }
-    if (kick_off_wait_ <= 0 || connect_wait_ <= 0) {
-      world_.KickOff();
-      RecoverHearing();
-      FlushReferee(out);
-    }
+    if (kick_off_wait_ <= 0 || connect_wait_ <= 0) KickOff(out);
   } else {
     kick_off_wait_ = std::max(0, p.kick_off_wait);
     connect_wait_ = std::max(0, p.connect_wait);
@@ -732,40 +780,45 @@ rcss::ParamMessage ServerParamMessage(const soccer::ServerParams& params, double
   return m;
 }
 
-rcss::ParamMessage PlayerParamMessage(uint64_t seed) {
+uint32_t PlayerTypeSeed(const soccer::ServerParams& params, uint64_t match_seed) {
+  if (params.player.random_seed >= 0) return static_cast<uint32_t>(params.player.random_seed);
+  if (params.random_seed >= 0) return static_cast<uint32_t>(params.random_seed);
+  return static_cast<uint32_t>(match_seed & 0x7fffffff);
+}
+
+rcss::ParamMessage PlayerParamMessage(const soccer::PlayerParams& params, uint64_t seed) {
   rcss::ParamMessage m;
   m.group = rcss::ParamGroup::kPlayer;
-  for (const PlayerParamDefault& p : kPlayerParams) {
-    if (std::string_view(p.name) == "random_seed") {
-      m.params.push_back({p.name, static_cast<int>(seed & 0x7fffffff)});
-    } else if (std::string_view(p.name) == "allow_mult_default_type") {
-      m.params.push_back({p.name, true});  // every mimic player is type 0 (C1)
+  for (const auto& [name, value] : soccer::ListPlayerParams(params)) {
+    if (name == "random_seed") {
+      m.params.push_back({std::string(name), static_cast<int>(seed & 0x7fffffff)});
     } else {
-      m.params.push_back({p.name, ParseEchoValue(p.text)});
+      m.params.push_back(
+          {std::string(name), std::visit([](auto v) -> rcss::ParamValue { return v; }, value)});
     }
   }
   return m;
 }
 
-rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& s, int id, double version) {
+rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& s, const soccer::PlayerType& t,
+                                     double version) {
   rcss::ParamMessage m;
   m.group = rcss::ParamGroup::kPlayerType;
-  // Every type is type 0 under C1, so all 18 entries carry type 0's values.
-  m.params = {{"id", id},
-              {"player_speed_max", s.player_speed_max},
-              {"stamina_inc_max", s.stamina_inc_max},
-              {"player_decay", s.player_decay},
-              {"inertia_moment", s.inertia_moment},
-              {"dash_power_rate", s.dash_power_rate},
-              {"player_size", s.player_size},
-              {"kickable_margin", s.kickable_margin},
-              {"kick_rand", s.kick_rand},
-              {"extra_stamina", s.extra_stamina},
-              {"effort_max", s.effort_init},
-              {"effort_min", s.effort_min},
-              {"kick_power_rate", s.kick_power_rate},
-              {"foul_detect_probability", s.foul_detect_probability},
-              {"catchable_area_l_stretch", 1.0}};
+  m.params = {{"id", t.id},
+              {"player_speed_max", t.player_speed_max},
+              {"stamina_inc_max", t.stamina_inc_max},
+              {"player_decay", t.player_decay},
+              {"inertia_moment", t.inertia_moment},
+              {"dash_power_rate", t.dash_power_rate},
+              {"player_size", t.player_size},
+              {"kickable_margin", t.kickable_margin},
+              {"kick_rand", t.kick_rand},
+              {"extra_stamina", t.extra_stamina},
+              {"effort_max", t.effort_max},
+              {"effort_min", t.effort_min},
+              {"kick_power_rate", t.kick_power_rate},
+              {"foul_detect_probability", t.foul_detect_probability},
+              {"catchable_area_l_stretch", t.catchable_area_l_stretch}};
   if (version >= 18.0) {
     // Observation lengths of rcssserver 19's type 0 (v18+), then its noise rates (v19).
     const double max_len = 125.096;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/rcss/codec.h"
+#include "common/soccer/player_types.h"
 #include "sim/protocol/game_log.h"
 #include "sim/world.h"
 
@@ -32,8 +33,12 @@ struct Outgoing {
 // The parameter messages of the init burst (and of a game log's header: version 999 sends every
 // parameter). `seed` is player_param's random_seed.
 rcss::ParamMessage ServerParamMessage(const soccer::ServerParams& params, double version);
-rcss::ParamMessage PlayerParamMessage(uint64_t seed);
-rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& params, int id, double version);
+rcss::ParamMessage PlayerParamMessage(const soccer::PlayerParams& params, uint64_t seed);
+rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& params,
+                                     const soccer::PlayerType& type, double version);
+// The seed of the heterogeneous types, as rcssserver picks it: player::random_seed, else
+// server::random_seed, else (where rcssserver draws one) the match's seed.
+uint32_t PlayerTypeSeed(const soccer::ServerParams& params, uint64_t match_seed);
 
 struct MatchCounters {
   uint64_t player_datagrams = 0;
@@ -102,10 +107,13 @@ class Match {
   rcss::ParamMessage BuildServerParam(double version) const {
     return ServerParamMessage(params(), version);
   }
-  rcss::ParamMessage BuildPlayerParam() const { return PlayerParamMessage(player_param_seed_); }
-  rcss::ParamMessage BuildPlayerType(int id, double version) const {
-    return PlayerTypeMessage(params(), id, version);
+  rcss::ParamMessage BuildPlayerParam() const {
+    return PlayerParamMessage(params().player, player_param_seed_);
   }
+  rcss::ParamMessage BuildPlayerType(int id, double version) const {
+    return PlayerTypeMessage(params(), types_[static_cast<size_t>(id)], version);
+  }
+  const std::vector<soccer::PlayerType>& player_types() const { return types_; }
 
   const std::string& team_name(soccer::Side side) const {
     return side == soccer::Side::kLeft ? team_left_ : team_right_;
@@ -127,6 +135,7 @@ class Match {
     bool ear_left_complete = true, ear_left_partial = false;
     bool ear_right_complete = true, ear_right_partial = false;
     int hear_from_team = 1, hear_from_opp = 1;
+    bool substituted = false;  // given a type (kick-off assignment or a coach's change)
   };
   struct Trainer {
     bool connected = false;
@@ -155,6 +164,13 @@ class Match {
   // connect_wait cycles after the start whoever is there; game over game_over_wait cycles after
   // time_over.
   void CheckAutoMode(std::vector<Outgoing>* out);
+  // The kick-off's work: the world's, full hearing, and at time 0 without
+  // player::allow_mult_default_type the teams' player types (rcssserver's assignPlayerTypes:
+  // the goalie first, then by number, each to the lowest type fielded fewer than pt_max times).
+  void KickOff(std::vector<Outgoing>* out);
+  // A player's new type, told to everyone: (change_player_type UNUM TYPE) to its team,
+  // (change_player_type UNUM) to the other.
+  void Substitute(sim::PlayerId id, int type, std::vector<Outgoing>* out);
   // The side (attentionto TEAM UNUM) names, if any.
   std::optional<soccer::Side> AttentionSide(const sim::Player& me,
                                             const rcss::player::AttentionTo& c) const;
@@ -178,6 +194,7 @@ class Match {
   // Which of several says a player hears first: a stream of its own, so hearing never moves
   // the simulator's noise (seeded from the match's seed).
   Rng hearing_rng_;
+  std::vector<soccer::PlayerType> types_;  // the 18 player types, drawn at construction
   GameLog* log_ = nullptr;
   int kick_off_wait_ = 0;  // auto_mode's countdowns, as rcssserver's
   int connect_wait_ = 0;

@@ -28,7 +28,9 @@ Parameters, as rcssserver takes them (a leading '-' or '--' is allowed; "NAME VA
                          server::synch_mode=true server::fullstate_l=true server::coach=true
                          server::player_rand=0 server::ball_rand=0 server::kick_rand=0
                          server::random_seed=N (the simulator's seed; -1, the default, means 1)
-  player::NAME=VALUE     accepted for compatibility; every mimic player is type 0
+  player::NAME=VALUE     any rcssserver 19 player parameter: the heterogeneous types, drawn as
+                         rcssserver draws them (player::random_seed=N gives its very types),
+                         player::allow_mult_default_type, pt_max, subs_max
 Logs and monitors, as rcssserver 19 (but logging is off unless asked):
   server::game_logging=true server::game_log_dir=DIR    a .rcg game log (versions 5, 6)
   server::text_logging=true server::text_log_dir=DIR    a .rcl text log
@@ -64,9 +66,8 @@ Status ApplySetting(Settings& s, std::string_view key, std::string_view value) {
     return soccer::SetServerParam(s.options.params, key, value);
   }
   if (key.rfind("player::", 0) == 0) {
-    spdlog::info("event=player_param_ignored name={} value={} reason=\"every mimic player is type 0\"",
-                 key.substr(8), value);
-    return Status::Ok();
+    key.remove_prefix(8);
+    return soccer::SetPlayerParam(s.options.params.player, key, value);
   }
   return Status::InvalidArgument("unknown parameter '" + std::string(key) +
                                  "' (expected server::NAME=VALUE or player::NAME=VALUE)");

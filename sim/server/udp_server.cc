@@ -176,9 +176,9 @@ void UdpServer::ConnectMonitor(const sockaddr_in& from, std::string_view data) {
   m.version = static_cast<int>(*version);
   const soccer::ServerParams& params = match_.params();
   SendTo(m.peer.fd, from, rcss::ToText(protocol::ServerParamMessage(params, 999)));
-  SendTo(m.peer.fd, from, rcss::ToText(protocol::PlayerParamMessage(match_.player_param_seed())));
+  SendTo(m.peer.fd, from, rcss::ToText(match_.BuildPlayerParam()));
   for (int t = 0; t < 18; ++t) {
-    SendTo(m.peer.fd, from, rcss::ToText(protocol::PlayerTypeMessage(params, t, 999)));
+    SendTo(m.peer.fd, from, rcss::ToText(match_.BuildPlayerType(t, 999)));
   }
   monitors_.push_back(std::move(m));
   ++stats_.monitors;

@@ -5,8 +5,9 @@ rcssserver 19.0.0 wrote for the same scenario (tests/data/rcss19/gamelog/).
 What must hold (docs/SIMULATOR.md, "Game logs"):
   - the same header line and the same record kinds in the same order, each at the same time
     (playmode, team, show, msg; the result message's date aside);
-  - server_param, player_param and player_type carry the same parameter names; server_param and
-    type 0 the same values, except the parameters listed in KNOWN_PARAM_DIFFERENCES;
+  - server_param, player_param and the 18 player_type records carry the same parameter names and
+    values (parity_test.sh gives mimic-server rcssserver's player::random_seed, so the
+    heterogeneous types are drawn alike), except the parameters in KNOWN_PARAM_DIFFERENCES;
   - every show: the ball and the 22 players with the same state, counters, view mode and focus,
     positions and velocities within 1e-4 (the log's precision), angles within 1e-3 degrees,
     stamina, effort, recovery and capacity within the log's six digits;
@@ -32,9 +33,7 @@ KNOWN_PARAM_DIFFERENCES = {
         'random_seed',  # the run's seed
         'port', 'coach_port', 'olcoach_port',  # the run's ports
     },
-    # player_param's random_seed is the server's seed; mimic draws no heterogeneous types
-    # (every player is type 0, docs/SIMULATOR.md), so the types 1-17 differ in value.
-    'player_param': {'random_seed'},
+
 }
 
 NUM = r'-?[0-9.e+-]+'
@@ -101,8 +100,6 @@ def compare_rcg(ref_path, got_path, problems):
             if set(rp) != set(gp):
                 problems.append(f'{k} #{i}: names differ: missing {sorted(set(rp) - set(gp))}, '
                                 f'extra {sorted(set(gp) - set(rp))}')
-            if k == 'player_type' and i > 0:
-                continue  # heterogeneous types: mimic has type 0 only
             for name in sorted(set(rp) & set(gp)):
                 if name in KNOWN_PARAM_DIFFERENCES.get(k, ()):
                     continue

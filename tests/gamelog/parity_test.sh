@@ -17,13 +17,17 @@ trap 'rm -rf "$out"' EXIT
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 
+# rcssserver's player-type seed of a reference log, so mimic-server draws the same types.
+type_seed() { zcat "$1" | grep -a -o '(random_seed [0-9]*)' | head -1 | tr -dc 0-9; }
+
 run_scenario() {  # NAME [server args...]: the scenario against mimic-server, logs in $out/NAME
   local name="$1"; shift
   local port; port="$(free_ports 3)"
   [[ -n "$port" ]] || { fail "no free ports"; return 1; }
   mkdir -p "$out/$name/logs"
   "$server" server::synch_mode=true server::coach_w_referee=true server::player_rand=0 \
-    server::ball_rand=0 server::kick_rand=0 server::wind_rand=0 server::fullstate_l=true \
+    server::ball_rand=0 server::kick_rand=0 server::wind_rand=0 player::allow_mult_default_type=true \
+    server::fullstate_l=true \
     server::fullstate_r=true server::game_logging=true server::text_logging=true \
     server::game_log_dir="$out/$name/logs" server::text_log_dir="$out/$name/logs" \
     server::port="$port" server::coach_port=$((port + 1)) server::olcoach_port=$((port + 2)) \
@@ -37,7 +41,7 @@ run_scenario() {  # NAME [server args...]: the scenario against mimic-server, lo
   wait "$pid" || fail "$name: mimic-server exited $?"
 }
 
-run_scenario v6
+run_scenario v6 player::random_seed="$(type_seed "$data/scenario_v6.rcg.gz")"
 rcg=("$out"/v6/logs/*.rcg)
 rcl=("$out"/v6/logs/*.rcl)
 # rcssserver's naming: the start time, then the teams and their scores.
@@ -55,7 +59,7 @@ if cmp -s "${rcg[0]}" "$out/doctored.rcg" ||
   fail "compare_logs.py did not notice a doctored show"
 fi
 
-run_scenario v5 server::game_log_version=5
+run_scenario v5 server::game_log_version=5 player::random_seed="$(type_seed "$data/scenario_v5.rcg.gz")"
 rcg=("$out"/v5/logs/*.rcg)
 rcl=("$out"/v5/logs/*.rcl)
 "$py" "$here/compare_logs.py" "$data/scenario_v5.rcg.gz" "${rcg[0]}" "$data/scenario_v5.rcl.gz" "${rcl[0]}" ||

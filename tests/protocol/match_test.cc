@@ -197,3 +197,70 @@ TEST(AutoMode, KicksOffAfterTheWaitsAndEndsTheGame) {
 
 }  // namespace
 }  // namespace mimic::protocol
+
+namespace mimic::protocol {
+namespace {
+
+// At the first kick-off without player::allow_mult_default_type, each team's players get
+// types as rcssserver's assignPlayerTypes gives them (goalie first, then by number, each the
+// lowest type not yet fielded pt_max times), told to every player; and a player plays its type.
+TEST(PlayerTypes, KickOffAssignsTypesAndTellsEveryone) {
+  soccer::ServerParams p;
+  p.DisableNoise();
+  p.coach_w_referee = true;
+  Match m(p, 9);
+  std::vector<Outgoing> out;
+  const sim::PlayerId a1 = *m.ConnectPlayer("(init A (version 19))", &out);
+  const sim::PlayerId a2 = *m.ConnectPlayer("(init A (version 19))", &out);
+  const sim::PlayerId a3 = *m.ConnectPlayer("(init A (version 19) (goalie))", &out);
+  const sim::PlayerId b1 = *m.ConnectPlayer("(init B (version 19))", &out);
+  m.ConnectTrainer("(init (version 15))", &out);
+  out.clear();
+  bool done = false;
+  m.HandleTrainer("(start)", &out, &done);
+  EXPECT_EQ(m.world().player(a3).type, 0) << "the goalie first";
+  EXPECT_EQ(m.world().player(a1).type, 1);
+  EXPECT_EQ(m.world().player(a2).type, 2);
+  EXPECT_EQ(m.world().player(b1).type, 0);
+  const auto said = [&](sim::PlayerId to, const std::string& text) {
+    for (const Outgoing& o : out) {
+      if (o.to == to && o.text == text) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(said(a3, "(change_player_type 1 1)")) << "teammates hear the type";
+  EXPECT_TRUE(said(a1, "(change_player_type 2 2)"));
+  EXPECT_TRUE(said(b1, "(change_player_type 1)")) << "opponents hear only the number";
+  EXPECT_FALSE(said(a1, "(change_player_type 3 0)")) << "an unchanged type is not told";
+  // A player plays its type: after one full dash from rest its speed is its type's.
+  m.HandleTrainer("(change_mode play_on)", &out, &done);
+  m.HandleTrainer("(move (player A 1) -10 0 0 0 0)", &out, &done);
+  m.HandleTrainer("(move (player A 2) -10 10 0 0 0)", &out, &done);
+  bool bye = false;
+  m.HandlePlayer(a1, "(dash 100)", &out, &done, &bye);
+  m.HandlePlayer(a2, "(dash 100)", &out, &done, &bye);
+  m.Step(&out);
+  const auto& types = m.player_types();
+  const double v1 = m.world().player(a1).vel.x;
+  const double v2 = m.world().player(a2).vel.x;
+  EXPECT_NEAR(v1, 100 * types[1].dash_power_rate * types[1].effort_max * types[1].player_decay,
+              1e-9);
+  EXPECT_NEAR(v2, 100 * types[2].dash_power_rate * types[2].effort_max * types[2].player_decay,
+              1e-9);
+  // player_type messages carry the drawn types.
+  EXPECT_NE(rcss::ToText(m.BuildPlayerType(1, 19)).find("(kickable_margin "), std::string::npos);
+  EXPECT_NE(m.BuildPlayerType(1, 19).params, m.BuildPlayerType(2, 19).params);
+
+  soccer::ServerParams same = p;
+  same.player.allow_mult_default_type = true;
+  Match n(same, 9);
+  const sim::PlayerId c1 = *n.ConnectPlayer("(init A (version 19))", &out);
+  const sim::PlayerId c2 = *n.ConnectPlayer("(init A (version 19))", &out);
+  n.ConnectTrainer("(init (version 15))", &out);
+  n.HandleTrainer("(start)", &out, &done);
+  EXPECT_EQ(n.world().player(c1).type, 0) << "allow_mult_default_type: everyone stays type 0";
+  EXPECT_EQ(n.world().player(c2).type, 0);
+}
+
+}  // namespace
+}  // namespace mimic::protocol
