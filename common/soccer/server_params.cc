@@ -122,6 +122,17 @@ Status SetServerParam(ServerParams& params, std::string_view name, std::string_v
   return Status::Ok();
 }
 
+int64_t EchoInt(const ServerParams& params, std::string_view name) {
+  auto it = params.echo_overrides.find(name);
+  const EchoParam* echo = FindEcho(name);
+  const std::string text = it != params.echo_overrides.end() ? it->second
+                           : echo                            ? echo->default_text
+                                                             : "0";
+  int64_t v = 0;
+  std::from_chars(text.data(), text.data() + text.size(), v);
+  return v;
+}
+
 Result<LogSettings> ReadLogSettings(const ServerParams& params) {
   LogSettings s;
   // The echo text of `name` (override or default), without the quotes of a string.

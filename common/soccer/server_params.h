@@ -8,6 +8,7 @@
 // 1000 one it never sends.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <string_view>
@@ -234,6 +235,10 @@ struct LogSettings {
 };
 // kInvalidArgument naming the parameter for a value that is not what its name needs.
 Result<LogSettings> ReadLogSettings(const ServerParams& params);
+
+// An echo-only parameter's value as an integer (its override or rcssserver's default; 0 when it
+// is not an integer). REQUIRES an echo-only parameter's name.
+int64_t EchoInt(const ServerParams& params, std::string_view name);
 
 // Checks cross-parameter sanity (positive sizes, decays in [0, 1], ...).
 Status ValidateServerParams(const ServerParams& params);

@@ -238,6 +238,11 @@ void GameLog::TrainerReceived(const sim::World& world, std::string_view datagram
   Received(world, "Recv Coach: " + std::string(datagram));
 }
 
+void GameLog::OnlineCoachReceived(const sim::World& world, std::string_view team,
+                                  std::string_view datagram) {
+  Received(world, "Recv " + std::string(team) + "_Coach: " + std::string(datagram));
+}
+
 void GameLog::Received(const sim::World& world, const std::string& line) {
   TextLine(world, line);
   // With record_messages rcssserver also copies what it received to the game log's log board

@@ -68,6 +68,8 @@ class GameLog {
   void PlayerReceived(const sim::World& world, std::string_view team, int unum,
                       std::string_view datagram);
   void TrainerReceived(const sim::World& world, std::string_view datagram);
+  void OnlineCoachReceived(const sim::World& world, std::string_view team,
+                           std::string_view datagram);
   std::string TakeText() { return std::exchange(text_, {}); }
 
   // ---- monitors --------------------------------------------------------------------------

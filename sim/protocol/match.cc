@@ -531,6 +531,27 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
 
 // ---- the cycle -------------------------------------------------------------------------------
 
+void Match::DeliverCoachSays(std::vector<Outgoing>* out) {
+  if (world_.play_mode() == soccer::PlayMode::kPlayOn && last_mode_ != soccer::PlayMode::kPlayOn) {
+    play_on_start_ = world_.time();
+  }
+  last_mode_ = world_.play_mode();
+  const int64_t delay = soccer::EchoInt(params(), "clang_mess_delay");
+  size_t sent = 0;
+  for (; sent < coach_says_.size(); ++sent) {
+    const CoachSay& s = coach_says_[sent];
+    if (world_.play_mode() == soccer::PlayMode::kPlayOn && world_.time() - s.time < delay) break;
+    const std::string text =
+        "(hear " + std::to_string(world_.time()) +
+        (s.side == soccer::Side::kLeft ? " online_coach_left " : " online_coach_right ") +
+        s.message + ")";
+    for (int i = 0; i < sim::kMaxPlayers; ++i) {
+      if (clients_[i].connected && world_.player(i).side == s.side) out->push_back({i, text});
+    }
+  }
+  coach_says_.erase(coach_says_.begin(), coach_says_.begin() + static_cast<std::ptrdiff_t>(sent));
+}
+
 void Match::FlushReferee(std::vector<Outgoing>* out) {
   for (const sim::RefereeMessage& m : world_.TakeRefereeMessages()) {
     if (log_) log_->Referee(world_, m);
@@ -540,6 +561,12 @@ void Match::FlushReferee(std::vector<Outgoing>* out) {
     }
     if (trainer_.connected && trainer_.ear) {
       out->push_back({kTrainer, "(hear referee " + t + " " + m.text + ")"});
+    }
+    for (int k = 0; k < 2; ++k) {
+      if (coaches_[k].connected) {
+        out->push_back({k == 0 ? kOnlineCoachLeft : kOnlineCoachRight,
+                        "(hear " + t + " referee " + m.text + ")"});
+      }
     }
   }
 }
@@ -629,6 +656,7 @@ void Match::Step(std::vector<Outgoing>* out) {
   }
   FlushReferee(out);
   CheckAutoMode(out);
+  DeliverCoachSays(out);
   if (log_) log_->AfterStep(world_, teams());
 }
 
@@ -712,6 +740,7 @@ void Match::AppendHeard(sim::PlayerId listener, std::vector<Outgoing>* out) {
 void Match::CycleMessages(std::vector<Outgoing>* out) {
   if (trainer_.connected && trainer_.eye)
     out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(false))});
+  AppendOnlineCoachMessages(out);
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (!clients_[i].connected) continue;
     const sim::Player& p = world_.player(i);

@@ -23,6 +23,8 @@ namespace mimic::protocol {
 
 inline constexpr int kTrainer = -1;    // Outgoing::to for the trainer
 inline constexpr int kNewClient = -2;  // Outgoing::to for the sender of a first datagram
+inline constexpr int kOnlineCoachLeft = -3;  // Outgoing::to for the left team's online coach
+inline constexpr int kOnlineCoachRight = -4;
 
 // One datagram to send (without the NUL terminator; the transport adds it).
 struct Outgoing {
@@ -84,6 +86,23 @@ class Match {
   // parser reads one command per datagram). Sets `*done` on (done). The transport handles (bye)
   // itself (a mimic extension; rcssserver's trainer answers it unknown_command).
   void HandleTrainer(std::string_view datagram, std::vector<Outgoing>* out, bool* done);
+
+  // ---- online coaches (online_coach.cc) ---------------------------------------------------
+  // The first datagram on the online coach port: (init TEAM [NAME] (version V)) for a team that
+  // has players. On success the coach's init burst goes to its address
+  // (OnlineCoachAddress(side)); otherwise `out` gets the error for the sender.
+  std::optional<soccer::Side> ConnectOnlineCoach(std::string_view datagram,
+                                                 std::vector<Outgoing>* out);
+  void DisconnectOnlineCoach(soccer::Side side);
+  bool online_coach_connected(soccer::Side side) const {
+    return coaches_[side == soccer::Side::kLeft ? 0 : 1].connected;
+  }
+  // A datagram from a connected online coach: check_ball, look, team_names, eye,
+  // change_player_type(s), team_graphic, say (the coach language's message, passed to its
+  // players as said), compression, done. Sets `*done` on (done).
+  void HandleOnlineCoach(soccer::Side side, std::string_view datagram, std::vector<Outgoing>* out,
+                         bool* done);
+  static int OnlineCoachAddress(soccer::Side side);
 
   // server::auto_mode: the game ended and game_over_wait cycles passed (the server should exit,
   // as rcssserver's "Game Over. Exiting...").
@@ -164,6 +183,27 @@ class Match {
   // connect_wait cycles after the start whoever is there; game over game_over_wait cycles after
   // time_over.
   void CheckAutoMode(std::vector<Outgoing>* out);
+  struct OnlineCoach {
+    bool connected = false;
+    double version = 5.0;
+    bool eye = false;
+    int subs = 0;  // substitutions made (player::subs_max)
+    std::string name;
+  };
+  struct CoachSay {
+    soccer::Side side;
+    std::string message;  // the coach language's message as said, e.g. (freeform "go")
+    int64_t time = 0;     // when it was said
+  };
+  void CoachChangesType(soccer::Side side, int unum, int type, std::vector<Outgoing>* out);
+  // rcssserver's canSendFreeform: in play_on only in the freeform_send_period cycles that open
+  // every freeform_wait_period cycles of play.
+  bool FreeformWindowOpen() const;
+  // Each cycle: the coaches' queued messages their players now hear (outside play_on at once,
+  // in play_on after clang_mess_delay cycles), and see_global to an eye-on coach.
+  void DeliverCoachSays(std::vector<Outgoing>* out);
+  void AppendOnlineCoachMessages(std::vector<Outgoing>* out);
+
   // The kick-off's work: the world's, full hearing, and at time 0 without
   // player::allow_mult_default_type the teams' player types (rcssserver's assignPlayerTypes:
   // the goalie first, then by number, each to the lowest type fielded fewer than pt_max times).
@@ -195,6 +235,10 @@ class Match {
   // the simulator's noise (seeded from the match's seed).
   Rng hearing_rng_;
   std::vector<soccer::PlayerType> types_;  // the 18 player types, drawn at construction
+  std::array<OnlineCoach, 2> coaches_{};   // left, right
+  std::vector<CoachSay> coach_says_;
+  int64_t play_on_start_ = 0;  // when play_on last began (freeform windows)
+  soccer::PlayMode last_mode_ = soccer::PlayMode::kBeforeKickOff;
   GameLog* log_ = nullptr;
   int kick_off_wait_ = 0;  // auto_mode's countdowns, as rcssserver's
   int connect_wait_ = 0;

@@ -20,8 +20,9 @@ using namespace mimic;
 
 constexpr const char* kUsage = R"(usage: mimic-server [options] [server::NAME=VALUE ...]
 
-An rcssserver 19 compatible RoboCup 2D soccer server (players on server::port, the trainer on
-server::coach_port, one dedicated reply port per client; synch or real-time mode).
+An rcssserver 19 compatible RoboCup 2D soccer server (players and monitors on server::port, the
+trainer on server::coach_port, online coaches on server::olcoach_port, one dedicated reply port
+per client; synch or real-time mode).
 
 Parameters, as rcssserver takes them (a leading '-' or '--' is allowed; "NAME VALUE" also works):
   server::NAME=VALUE     any rcssserver 19 server parameter, e.g. server::port=6000
@@ -37,6 +38,7 @@ Logs and monitors, as rcssserver 19 (but logging is off unless asked):
   (written as incomplete.rcg/.rcl, renamed at the end to DATE-LEFT_n-vs-RIGHT_m.rcg; see
   game_log_fixed, game_log_dated, log_date_format, record_messages)
   A monitor (rcssmonitor, soccerwindow2) connects to server::port with (dispinit version 3..5).
+  Online coaches connect to server::olcoach_port (6002), one per team.
 Options:
   --bind ADDRESS         IPv4 address to bind (default 127.0.0.1)
   --config FILE          read "server::NAME = VALUE" lines (# starts a comment)

@@ -73,6 +73,8 @@ int LocalPort(int fd) {
 constexpr int kPlayerPort = -10;
 constexpr int kCoachPort = -11;
 constexpr int kTrainerSocket = -12;
+constexpr int kOnlineCoachPort = -13;
+constexpr int kOnlineCoachSocket0 = -20;  // the left coach's socket; the right's is -21
 constexpr int kMonitorSocket0 = -1000;  // monitor i reads from source kMonitorSocket0 - i
 
 // "(dispinit)" or "(dispinit version N)": the monitor protocol version (1 for the bare form);
@@ -113,6 +115,10 @@ UdpServer::~UdpServer() {
   if (trainer_.fd >= 0) close(trainer_.fd);
   if (player_fd_ >= 0) close(player_fd_);
   if (coach_fd_ >= 0) close(coach_fd_);
+  if (olcoach_fd_ >= 0) close(olcoach_fd_);
+  for (Peer& c : coaches_) {
+    if (c.fd >= 0) close(c.fd);
+  }
 }
 
 Result<std::unique_ptr<UdpServer>> UdpServer::Create(const UdpServerOptions& options) {
@@ -139,6 +145,16 @@ Status UdpServer::Open() {
   coach_fd_ = *c;
   player_port_ = LocalPort(player_fd_);
   coach_port_ = LocalPort(coach_fd_);
+  // The online coach port is not worth refusing to start for (rcssserver would): servers run
+  // side by side for actors are started with their player and trainer ports only.
+  auto o = BoundSocket(bind_addr_, options_.params.olcoach_port);
+  if (o.ok()) {
+    olcoach_fd_ = *o;
+    olcoach_port_ = LocalPort(olcoach_fd_);
+  } else {
+    spdlog::warn("event=olcoach_port_unavailable port={} error={} reason=\"no online coaches\"",
+                 options_.params.olcoach_port, LogValue(o.status().message()));
+  }
   return Status::Ok();
 }
 
@@ -215,6 +231,57 @@ void UdpServer::HandleMonitor(size_t index, const sockaddr_in& from, std::string
                                           "(error illegal_command_form)"));
 }
 
+void UdpServer::ConnectOnlineCoach(const sockaddr_in& from, std::string_view data) {
+  for (const Peer& c : coaches_) {
+    if (c.connected && SameAddress(c.addr, from)) {
+      SendTo(c.fd, from, "(error only_init_allowed_on_init_port)");
+      return;
+    }
+  }
+  auto fd = OpenDedicatedSocket();
+  if (!fd.ok()) {
+    spdlog::error("event=dedicated_socket_failed error={}", fd.status().ToString());
+    return;
+  }
+  out_.clear();
+  const auto side = match_.ConnectOnlineCoach(data, &out_);
+  if (!side) {
+    close(*fd);
+    Send(out_, &from, olcoach_fd_);  // errors from the shared port, as rcssserver's
+    return;
+  }
+  const int k = *side == soccer::Side::kLeft ? 0 : 1;
+  coaches_[k] = {*fd, from, true, Now()};
+  coach_done_[k] = false;
+  spdlog::info("event=online_coach_connected side={} team={} from={}", k == 0 ? "l" : "r",
+               match_.team_name(*side), AddressText(from));
+  Send(out_, nullptr, -1);
+}
+
+void UdpServer::HandleOnlineCoach(int k, const sockaddr_in& from, std::string_view data) {
+  Peer& c = coaches_[k];
+  if (!SameAddress(c.addr, from)) {
+    ++stats_.foreign_dropped;
+    LogDrop("foreign_to_online_coach_port", from);
+    return;
+  }
+  c.last_heard = Now();
+  const soccer::Side side = k == 0 ? soccer::Side::kLeft : soccer::Side::kRight;
+  if (IsBye(data)) {
+    spdlog::info("event=online_coach_left side={} reason=bye", k == 0 ? "l" : "r");
+    match_.DisconnectOnlineCoach(side);
+    close(c.fd);
+    c = Peer{};
+    ++stats_.clients_left;
+    return;
+  }
+  out_.clear();
+  bool done = false;
+  match_.HandleOnlineCoach(side, data, &out_, &done);
+  coach_done_[k] = coach_done_[k] || done;
+  Send(out_, nullptr, -1);
+}
+
 void UdpServer::AfterStep() {
   if (logs_) logs_->Flush();
   if (monitors_.empty()) return;
@@ -248,6 +315,13 @@ void UdpServer::Send(const std::vector<protocol::Outgoing>& out, const sockaddr_
       if (new_client) SendTo(new_client_fd, *new_client, o.text);
     } else if (o.to == protocol::kTrainer) {
       if (trainer_.connected) SendTo(trainer_.fd, trainer_.addr, o.text);
+    } else if (o.to == protocol::kOnlineCoachLeft || o.to == protocol::kOnlineCoachRight) {
+      const Peer& c = coaches_[o.to == protocol::kOnlineCoachLeft ? 0 : 1];
+      if (c.connected) {
+        SendTo(c.fd, c.addr, o.text);
+      } else if (new_client) {
+        SendTo(new_client_fd, *new_client, o.text);  // the init reply of a coach being connected
+      }
     } else if (o.to >= 0 && players_[o.to].connected) {
       SendTo(players_[o.to].fd, players_[o.to].addr, o.text);
     }
@@ -270,6 +344,14 @@ void UdpServer::HandleDatagram(int source, const sockaddr_in& from, std::string_
     return;
   }
   out_.clear();
+  if (source == kOnlineCoachPort) {
+    ConnectOnlineCoach(from, data);
+    return;
+  }
+  if (source == kOnlineCoachSocket0 || source == kOnlineCoachSocket0 - 1) {
+    HandleOnlineCoach(kOnlineCoachSocket0 - source, from, data);
+    return;
+  }
   if (source <= kMonitorSocket0) {
     HandleMonitor(static_cast<size_t>(kMonitorSocket0 - source), from, data);
     return;
@@ -400,16 +482,34 @@ void UdpServer::ReleaseSilentClients() {
     spdlog::warn("event=client_silent kind=trainer timeout_s={}", options_.client_timeout_s);
     Release(kTrainerSlot, "silent");
   }
+  for (int k = 0; k < 2; ++k) {
+    if (!silent(coaches_[k])) continue;
+    ++stats_.clients_silent;
+    spdlog::warn("event=client_silent kind=online_coach side={} timeout_s={}", k == 0 ? "l" : "r",
+                 options_.client_timeout_s);
+    match_.DisconnectOnlineCoach(k == 0 ? soccer::Side::kLeft : soccer::Side::kRight);
+    close(coaches_[k].fd);
+    coaches_[k] = Peer{};
+  }
 }
 
 void UdpServer::Drain(int timeout_ms) {
-  std::array<pollfd, sim::kMaxPlayers + kMaxMonitors + 4> fds;
-  std::array<int, sim::kMaxPlayers + kMaxMonitors + 4> source;
+  std::array<pollfd, sim::kMaxPlayers + kMaxMonitors + 8> fds;
+  std::array<int, sim::kMaxPlayers + kMaxMonitors + 8> source;
   int n = 0;
   fds[n] = {player_fd_, POLLIN, 0};
   source[n++] = kPlayerPort;
   fds[n] = {coach_fd_, POLLIN, 0};
   source[n++] = kCoachPort;
+  if (olcoach_fd_ >= 0) {
+    fds[n] = {olcoach_fd_, POLLIN, 0};
+    source[n++] = kOnlineCoachPort;
+  }
+  for (int k = 0; k < 2; ++k) {
+    if (!coaches_[k].connected) continue;
+    fds[n] = {coaches_[k].fd, POLLIN, 0};
+    source[n++] = kOnlineCoachSocket0 - k;
+  }
   if (trainer_.connected) {
     fds[n] = {trainer_.fd, POLLIN, 0};
     source[n++] = kTrainerSocket;
@@ -452,6 +552,9 @@ int UdpServer::DrainNow() {
     HandleDatagram(source, from, std::string_view(buffer_.data(), static_cast<size_t>(got)));
   };
   if (trainer_.connected) read_one(trainer_.fd, kTrainerSocket);
+  for (int k = 0; k < 2; ++k) {
+    if (coaches_[k].connected) read_one(coaches_[k].fd, kOnlineCoachSocket0 - k);
+  }
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (players_[i].connected) read_one(players_[i].fd, i);
   }
@@ -462,6 +565,9 @@ bool UdpServer::AllDone() const {
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (players_[i].connected && !done_[i]) return false;
   }
+  for (int k = 0; k < 2; ++k) {
+    if (coaches_[k].connected && !coach_done_[k]) return false;
+  }
   return !(trainer_.connected && match_.trainer_eye() && !trainer_done_);
 }
 
@@ -469,6 +575,7 @@ void UdpServer::SynchCycle() {
   const double cycle_start = Now();
   out_.clear();
   done_.fill(false);
+  coach_done_.fill(false);
   trainer_done_ = false;
   match_.Step(&out_);
   ++stats_.cycles;
@@ -486,6 +593,11 @@ void UdpServer::SynchCycle() {
   }
   if (trainer_.connected && match_.trainer_eye()) {
     SendTo(trainer_.fd, trainer_.addr, protocol::Match::kThink);
+    anyone = true;
+  }
+  for (const Peer& c : coaches_) {  // rcssserver waits for the online coaches' (done) too
+    if (!c.connected) continue;
+    SendTo(c.fd, c.addr, protocol::Match::kThink);
     anyone = true;
   }
   const bool idle = options_.idle_before_kick_off && match_.world().time() <= 0;

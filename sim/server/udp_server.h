@@ -64,6 +64,7 @@ class UdpServer {
 
   int player_port() const { return player_port_; }
   int coach_port() const { return coach_port_; }
+  int olcoach_port() const { return olcoach_port_; }  // 0 when it could not be bound
 
   // Runs until Stop() or ShutdownRequested() (SIGINT/SIGTERM). Thread safety: Stop() may be
   // called from another thread; everything else from the running thread.
@@ -115,6 +116,8 @@ class UdpServer {
   };
   static constexpr size_t kMaxMonitors = 8;
   void ConnectMonitor(const sockaddr_in& from, std::string_view data);
+  void ConnectOnlineCoach(const sockaddr_in& from, std::string_view data);
+  void HandleOnlineCoach(int side_index, const sockaddr_in& from, std::string_view data);
   void HandleMonitor(size_t index, const sockaddr_in& from, std::string_view data);
   // After a step: the logs flushed, every monitor's show.
   void AfterStep();
@@ -123,6 +126,10 @@ class UdpServer {
   protocol::Match match_;
   int player_fd_ = -1;
   int coach_fd_ = -1;
+  int olcoach_fd_ = -1;
+  int olcoach_port_ = 0;
+  std::array<Peer, 2> coaches_{};  // the online coaches, left and right
+  std::array<bool, 2> coach_done_{};
   int player_port_ = 0;
   int coach_port_ = 0;
   in_addr bind_addr_{};

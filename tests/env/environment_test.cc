@@ -47,7 +47,7 @@ class ServerFixture : public ::testing::Test {
  protected:
   void SetUp() override {
     server::UdpServerOptions o;
-    o.params.port = o.params.coach_port = 0;
+    o.params.port = o.params.coach_port = o.params.olcoach_port = 0;
     o.params.synch_mode = true;
     o.params.coach = true;
     o.params.fullstate_l = o.params.fullstate_r = true;
@@ -118,7 +118,7 @@ TEST_F(ServerFixture, EmbeddedAndServerGiveTheSameTrajectoryAgainstTheKeeper) {
 TEST_F(ServerFixture, RefusesAServerWithReferees) {
   // This fixture's server has coach=true; a player on a second, refereed server is refused.
   server::UdpServerOptions o;
-  o.params.port = o.params.coach_port = 0;
+  o.params.port = o.params.coach_port = o.params.olcoach_port = 0;
   o.params.synch_mode = true;
   o.params.coach_w_referee = true;
   o.params.fullstate_l = true;

@@ -504,6 +504,7 @@ TEST_F(DaemonTest, PlaysThroughAServerWithOneConnection) {
     port = first + 2 * attempt;
     so.params.port = port;
     so.params.coach_port = port + 1;
+    so.params.olcoach_port = 0;
     srv = server::UdpServer::Create(so);
     if (srv.ok()) break;
   }

@@ -73,6 +73,7 @@ class UdpServerTest : public ::testing::Test {
   void Start(soccer::ServerParams params, double client_timeout_s = 30.0) {
     params.port = 0;
     params.coach_port = 0;
+    params.olcoach_port = 0;
     UdpServerOptions o;
     o.client_timeout_s = client_timeout_s;
     o.params = params;
@@ -309,7 +310,7 @@ TEST(UdpServerLogs, ALogFolderThatCannotBeMadeStopsTheStartWithItsName) {
   test::WriteAll(dir.File("file"), "x");
   UdpServerOptions o;
   o.params = LoggingParams(dir.File("file"));  // a folder inside a regular file
-  o.params.port = o.params.coach_port = 0;
+  o.params.port = o.params.coach_port = o.params.olcoach_port = 0;
   auto s = UdpServer::Create(o);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.status().message().find(dir.File("file") + "/games"), std::string::npos)
@@ -363,6 +364,40 @@ TEST_F(UdpServerTest, MonitorsGetParametersThenShows) {
   server_->Stop();
   thread_.join();
   EXPECT_EQ(server_->stats().monitors, 1u);
+}
+
+}  // namespace
+}  // namespace mimic::server
+
+namespace mimic::server {
+namespace {
+
+// An online coach connects on server::olcoach_port for a team that has players, gets its replies
+// from a port of its own, and changes a player's type; the player hears of it.
+TEST_F(UdpServerTest, AnOnlineCoachConnectsAndSubstitutes) {
+  soccer::ServerParams p;
+  p.synch_mode = false;
+  p.coach = true;
+  p.olcoach_port = 0;
+  Start(p);
+  Client a(server_->player_port()), coach(server_->olcoach_port());
+  coach.Send("(init A (version 19))");
+  EXPECT_EQ(coach.Receive(), "(error no_such_team)") << "no team A yet";
+  a.Send("(init A (version 19))");
+  EXPECT_EQ(a.Receive(), "(init l 1 before_kick_off)");
+  Client coach2(server_->olcoach_port());
+  coach2.Send("(init A Boss (version 19))");
+  EXPECT_EQ(coach2.Receive(), "(init l ok)");
+  EXPECT_NE(coach2.reply_port(), server_->olcoach_port());
+  EXPECT_FALSE(coach2.ReceiveUntil("(player_type (id 17)").empty());
+  coach2.Send("(change_player_type 1 4)");
+  EXPECT_EQ(coach2.ReceiveUntil("(ok change_player_type"), "(ok change_player_type 1 4)");
+  EXPECT_EQ(a.ReceiveUntil("(change_player_type"), "(change_player_type 1 4)");
+  coach2.Send("(bye)");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  server_->Stop();
+  thread_.join();
+  EXPECT_EQ(server_->match().world().player(0).type, 4);
 }
 
 }  // namespace

@@ -1,0 +1,151 @@
+// The online coach as rcssserver 19's OnlineCoach: init, change_player_type and its limits, say
+// and when the players hear it, eye, look, team_names, team_graphic.
+#include <gtest/gtest.h>
+
+#include "sim/protocol/match.h"
+
+namespace mimic::protocol {
+namespace {
+
+std::string Z(std::string s) {
+  return s + '\0';
+}
+
+class OnlineCoachTest : public ::testing::Test {
+ protected:
+  OnlineCoachTest() : match_(Params(), 5) {
+    std::vector<Outgoing> out;
+    for (int i = 0; i < 3; ++i) a_[i] = *match_.ConnectPlayer(Z("(init A (version 19))"), &out);
+    b_ = *match_.ConnectPlayer(Z("(init B (version 19))"), &out);
+    match_.ConnectTrainer(Z("(init (version 15))"), &out);
+  }
+  static soccer::ServerParams Params() {
+    soccer::ServerParams p;
+    p.DisableNoise();
+    p.coach_w_referee = true;
+    p.player.allow_mult_default_type = true;
+    return p;
+  }
+  std::vector<Outgoing> Coach(const std::string& text) {
+    std::vector<Outgoing> out;
+    bool done = false;
+    match_.HandleOnlineCoach(soccer::Side::kLeft, Z(text), &out, &done);
+    return out;
+  }
+  static bool Has(const std::vector<Outgoing>& out, int to, const std::string& text) {
+    for (const Outgoing& o : out) {
+      if (o.to == to && o.text == text) return true;
+    }
+    return false;
+  }
+  void Trainer(const std::string& c) {
+    std::vector<Outgoing> out;
+    bool done = false;
+    match_.HandleTrainer(Z(c), &out, &done);
+  }
+  Match match_;
+  sim::PlayerId a_[3] = {-1, -1, -1};
+  sim::PlayerId b_ = -1;
+};
+
+TEST_F(OnlineCoachTest, ConnectsForATeamThatHasPlayers) {
+  std::vector<Outgoing> out;
+  EXPECT_FALSE(match_.ConnectOnlineCoach(Z("(init Nobody (version 19))"), &out));
+  EXPECT_TRUE(Has(out, kNewClient, "(error no_such_team)"));
+  out.clear();
+  const auto side = match_.ConnectOnlineCoach(Z("(init A Coachy (version 19))"), &out);
+  ASSERT_TRUE(side);
+  EXPECT_EQ(*side, soccer::Side::kLeft);
+  ASSERT_GE(out.size(), 21u);
+  EXPECT_EQ(out[0].text, "(init l ok)");
+  EXPECT_EQ(out[0].to, kOnlineCoachLeft);
+  EXPECT_EQ(out[1].text.rfind("(server_param ", 0), 0u);
+  EXPECT_EQ(out[2].text.rfind("(player_param ", 0), 0u);
+  EXPECT_EQ(out[20].text.rfind("(player_type (id 17)", 0), 0u);
+  out.clear();
+  EXPECT_FALSE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &out));
+  EXPECT_TRUE(Has(out, kNewClient, "(error already_have_coach)"));
+}
+
+TEST_F(OnlineCoachTest, ChangesPlayerTypesWithinRcssserversLimits) {
+  std::vector<Outgoing> init;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
+  auto out = Coach("(change_player_type 2 3)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 2 3)"));
+  EXPECT_TRUE(Has(out, a_[0], "(change_player_type 2 3)")) << "teammates hear the type";
+  EXPECT_TRUE(Has(out, b_, "(change_player_type 2)")) << "opponents only the number";
+  EXPECT_EQ(match_.world().player(a_[1]).type, 3);
+  out = Coach("(change_player_type 3 3)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning max_of_that_type_on_field)")) << "pt_max 1";
+  out = Coach("(change_player_type 3 18)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error out_of_range_player_type)"));
+  out = Coach("(change_player_type 9 4)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_such_player)"));
+  Coach("(change_player_type 1 4)");
+  Coach("(change_player_types (3 5))");
+  EXPECT_EQ(match_.world().player(a_[2]).type, 5);
+  out = Coach("(change_player_type 1 6)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)")) << "subs_max 3";
+  Trainer("(change_mode play_on)");
+  out = Coach("(change_player_type 1 7)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning cannot_sub_while_playon)"));
+}
+
+TEST_F(OnlineCoachTest, SaysReachTheTeamOutsidePlayOnAndFreeformWaitsInPlayOn) {
+  std::vector<Outgoing> init;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
+  auto out = Coach("(say (freeform \"go\"))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok say)"));
+  out.clear();
+  match_.Step(&out);
+  EXPECT_TRUE(Has(out, a_[0], "(hear 0 online_coach_left (freeform \"go\"))"));
+  EXPECT_FALSE(Has(out, b_, "(hear 0 online_coach_left (freeform \"go\"))")) << "not the opponents";
+  Trainer("(change_mode play_on)");
+  out = Coach("(say (freeform \"now\"))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error cannot_say_freeform_while_playon)"));
+  out = Coach("(say (info (6000 (true) \"MY_DIR\")))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok say)")) << "other messages queue in play_on";
+  bool heard_early = false;
+  for (int step = 0; step < 49; ++step) {
+    out.clear();
+    match_.Step(&out);
+    for (const Outgoing& o : out)
+      heard_early |= o.text.find("online_coach_left (info") != std::string::npos;
+  }
+  EXPECT_FALSE(heard_early) << "clang_mess_delay: 50 cycles in play_on";
+  out.clear();
+  match_.Step(&out);
+  bool heard = false;
+  for (const Outgoing& o : out)
+    heard |= o.to == a_[0] && o.text.find("online_coach_left (info") != std::string::npos;
+  EXPECT_TRUE(heard);
+}
+
+TEST_F(OnlineCoachTest, EyeLookTeamNamesTeamGraphicAndBadCommands) {
+  std::vector<Outgoing> init;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
+  EXPECT_TRUE(Has(Coach("(eye on)"), kOnlineCoachLeft, "(ok eye on)"));
+  std::vector<Outgoing> out;
+  match_.CycleMessages(&out);
+  bool seen = false;
+  for (const Outgoing& o : out)
+    seen |= o.to == kOnlineCoachLeft && o.text.rfind("(see_global ", 0) == 0;
+  EXPECT_TRUE(seen) << "an eye-on coach gets see_global every cycle";
+  out = Coach("(look)");
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(out[0].text.rfind("(ok look ", 0), 0u);
+  EXPECT_TRUE(
+      Has(Coach("(team_names)"), kOnlineCoachLeft, "(ok team_names (team l A) (team r B))\n"))
+      << "with rcssserver's newline";
+  EXPECT_TRUE(Has(Coach("(team_graphic (0 0 \"8 8 1 1\" \". c None\" \"........\"))"),
+                  kOnlineCoachLeft, "(ok team_graphic 0 0)"));
+  EXPECT_TRUE(Has(Coach("(dance)"), kOnlineCoachLeft, "(error illegal_command_form)"));
+  EXPECT_TRUE(Has(Coach("((("), kOnlineCoachLeft, "(error illegal_command_form)"));
+  bool done = false;
+  out.clear();
+  match_.HandleOnlineCoach(soccer::Side::kLeft, Z("(done)"), &out, &done);
+  EXPECT_TRUE(done);
+}
+
+}  // namespace
+}  // namespace mimic::protocol
