@@ -203,10 +203,22 @@ bool RcssPlayer::Absorb() {
     has_fullstate_ = true;
   } else if (auto* s = std::get_if<rcss::SenseBody>(&message_)) {
     sense_body_ = *s;
+  } else if (auto* h = std::get_if<rcss::Hear>(&message_)) {
+    // The offline coach is "coach" in rcssserver 19; older servers called it "referee" (whose
+    // play-mode words match no trainer message, so keeping them is harmless).
+    const bool trainer =
+        h->sender == rcss::Hear::Sender::kCoach || h->sender == rcss::Hear::Sender::kReferee;
+    if (trainer && h->message) heard_.push_back(*h->message);
   } else if (IsErrorOrWarning(message_)) {
     errors_.push_back(ErrorText(message_));
   }
   return false;
+}
+
+std::vector<std::string> RcssPlayer::TakeHeard() {
+  std::vector<std::string> out;
+  out.swap(heard_);
+  return out;
 }
 
 Status RcssPlayer::SendAndDone(std::string_view commands) {
@@ -223,7 +235,8 @@ std::vector<std::string> RcssPlayer::TakeErrors() {
 
 // ---- trainer ---------------------------------------------------------------------------------
 
-Result<RcssTrainer> RcssTrainer::Connect(const ConnectOptions& options) {
+Result<RcssTrainer> RcssTrainer::Connect(const ConnectOptions& options, bool* taken) {
+  if (taken) *taken = false;
   auto link = UdpLink::Open(options.host, options.port);
   if (!link.ok()) return link.status();
   RcssTrainer t;
@@ -246,7 +259,13 @@ Result<RcssTrainer> RcssTrainer::Connect(const ConnectOptions& options) {
         have_params = true;
       }
     } else if (IsErrorOrWarning(t.message_)) {
-      return Status::FailedPrecondition("the server refused the trainer: " + ErrorText(t.message_) +
+      const std::string error = ErrorText(t.message_);
+      if (error == "(error already_have_offline_coach)") {
+        if (taken) *taken = true;
+        return Status::FailedPrecondition("another trainer holds " + options.host + ":" +
+                                          std::to_string(options.port) + " " + error);
+      }
+      return Status::FailedPrecondition("the server refused the trainer: " + error +
                                         " (start it with server::coach=true)");
     }
   }

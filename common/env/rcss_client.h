@@ -74,6 +74,9 @@ class RcssPlayer {
   Status Bye() { return link_.Send("(bye)"); }
   // Error or warning replies seen since the last call (for logs and tests).
   std::vector<std::string> TakeErrors();
+  // What the trainer said (its (say MSG), heard as (hear T coach "MSG")) since the last call, in
+  // order: how a player learns of an HFO trainer's trials (hfo_messages.h).
+  std::vector<std::string> TakeHeard();
 
  private:
   UdpLink link_;
@@ -86,6 +89,7 @@ class RcssPlayer {
   rcss::SexpDocument scratch_;
   rcss::ServerMessage message_;
   std::vector<std::string> errors_;
+  std::vector<std::string> heard_;
   std::string send_buffer_;
 
   // Takes message_ in; true when it is a (think).
@@ -95,7 +99,9 @@ class RcssPlayer {
 // The trainer (offline coach) connection, eye on.
 class RcssTrainer {
  public:
-  static Result<RcssTrainer> Connect(const ConnectOptions& options);
+  // With `taken`, *taken says whether the server refused because another trainer holds its port
+  // ((error already_have_offline_coach): an HFO launcher's trainer is running the trials).
+  static Result<RcssTrainer> Connect(const ConnectOptions& options, bool* taken = nullptr);
 
   const soccer::ServerParams& server_params() const { return params_; }
   // Sends one command (rcssserver's trainer reads one command per datagram); its reply is read

@@ -33,16 +33,23 @@ RcssEnvironment::~RcssEnvironment() {
 }
 
 Result<std::unique_ptr<RcssEnvironment>> RcssEnvironment::Create(const RcssOptions& options,
-                                                                 world::Policy* keeper) {
+                                                                 world::Policy* keeper,
+                                                                 bool* trainer_taken) {
   if (options.task == Task::kKeeper && !keeper) {
     return Status::InvalidArgument("the keeper task needs a keeper policy");
   }
   std::unique_ptr<RcssEnvironment> env(new RcssEnvironment(options, keeper));
-  MIMIC_RETURN_IF_ERROR(env->Connect());
+  MIMIC_RETURN_IF_ERROR(env->Connect(trainer_taken));
   return env;
 }
 
-Status RcssEnvironment::Connect() {
+Status RcssEnvironment::Connect(bool* trainer_taken) {
+  // The trainer first: when an HFO launcher's trainer holds the port, the caller plays as a
+  // player only (RcssPlayerEnvironment) and must not have taken a player's place here.
+  auto trainer = RcssTrainer::Connect(
+      {options_.host, options_.coach_port, 15.0, options_.timeout_ms}, trainer_taken);
+  if (!trainer.ok()) return trainer.status();
+  trainer_.emplace(std::move(*trainer));
   ConnectOptions player{options_.host, options_.port, 15.0, options_.timeout_ms};
   auto offense = RcssPlayer::Connect(player, options_.offense_team, false);
   if (!offense.ok()) return offense.status();
@@ -66,9 +73,6 @@ Status RcssEnvironment::Connect() {
     if (!goalie.ok()) return goalie.status();
     goalie_.emplace(std::move(*goalie));
   }
-  auto trainer = RcssTrainer::Connect({options_.host, options_.coach_port, 15.0, options_.timeout_ms});
-  if (!trainer.ok()) return trainer.status();
-  trainer_.emplace(std::move(*trainer));
 
   // Catch up with the server. While the clients connected one by one, the server (synch mode)
   // waited for (done)s that could not come and moved on after its 1.25 s timeout, so a newer

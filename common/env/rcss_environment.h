@@ -38,8 +38,12 @@ Status ParseServerAddress(std::string_view text, RcssOptions* options);
 
 class RcssEnvironment final : public Environment {
  public:
-  // `keeper` is required for Task::kKeeper; not owned, must outlive this.
-  static Result<std::unique_ptr<RcssEnvironment>> Create(const RcssOptions& options, world::Policy* keeper);
+  // `keeper` is required for Task::kKeeper; not owned, must outlive this. The trainer connects
+  // first; with `trainer_taken`, *trainer_taken says whether another trainer (an HFO launcher's)
+  // held the trainer port, in which case nothing else was connected.
+  static Result<std::unique_ptr<RcssEnvironment>> Create(const RcssOptions& options,
+                                                         world::Policy* keeper,
+                                                         bool* trainer_taken = nullptr);
   // Says (bye) on every connection, so the server is free for the next run.
   ~RcssEnvironment() override;
 
@@ -53,7 +57,7 @@ class RcssEnvironment final : public Environment {
 
  private:
   RcssEnvironment(const RcssOptions& options, world::Policy* keeper);
-  Status Connect();
+  Status Connect(bool* trainer_taken);
   // Sends every client's commands and (done), then reads the next cycle up to each (think).
   Status Cycle(const std::string& offense_cmd, const std::string& keeper_cmd);
   Status Observe();

@@ -1,8 +1,10 @@
 #include "common/env/task_environment.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "common/env/embedded_environment.h"
+#include "common/env/rcss_player_environment.h"
 #include "common/policies/factory.h"
 #include "common/storage/atomic_file.h"
 
@@ -68,9 +70,34 @@ Result<std::unique_ptr<TaskEnvironment>> TaskEnvironment::Create(const TaskOptio
   if (!rcss.ok()) return rcss.status();
   rcss->trial.seed = first.placement;
   if (options.task == Task::kKeeper) t->keeper_ = policies::MakeKeeper(first.keeper);
-  auto remote = RcssEnvironment::Create(*rcss, t->keeper_.get());
-  if (!remote.ok()) return remote.status();
-  t->env_ = std::move(*remote);
+  bool trainer_taken = false;
+  auto remote = RcssEnvironment::Create(*rcss, t->keeper_.get(), &trainer_taken);
+  if (remote.ok()) {
+    t->env_ = std::move(*remote);
+    return t;
+  }
+  if (!trainer_taken) return remote.status();
+  // An HFO launcher's trainer holds the port: play as its offense player.
+  t->keeper_.reset();
+  RcssPlayerOptions player;
+  player.host = rcss->host;
+  player.port = rcss->port;
+  auto joined = RcssPlayerEnvironment::Create(player);
+  if (!joined.ok()) return joined.status();
+  const HfoSetup& setup = (*joined)->setup();
+  if (setup.num_offense != 1 || setup.num_defense < 0 || setup.num_defense > 1) {
+    return Status::Unimplemented("the launcher's game has " + std::to_string(setup.num_offense) +
+                                 " offense and " + std::to_string(setup.num_defense) +
+                                 " defense players; mimic's tasks are 1v0 and 1v1 (the keeper)");
+  }
+  const Task task = setup.num_defense == 1 ? Task::kKeeper : Task::kEmptyGoal;
+  if (task != options.task) {
+    spdlog::info("event=task_from_launcher asked={} launcher={}", TaskName(options.task),
+                 TaskName(task));
+  }
+  t->options_.task = task;
+  t->player_ = joined->get();
+  t->env_ = std::move(*joined);
   return t;
 }
 
@@ -84,6 +111,10 @@ Status TaskEnvironment::Reset() {
     recording_ = std::make_unique<protocol::GameLog>(6, false);
     recording_->Begin(world.params(), seeds_.simulator & 0x7fffffff);
     recording_->AfterStep(world, Teams());
+  }
+  if (player_) {  // the launcher's trainer numbers the trials
+    trial_id_ = player_->trial_id();
+    seeds_ = SeedsFor(options_.seed, options_.stream, trial_id_);
   }
   return Status::Ok();
 }

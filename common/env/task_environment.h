@@ -6,6 +6,10 @@
 //              k plays the same whatever came before it
 //   --server   one connection for every trial: placements and the keeper are seeded once, from
 //              the first trial's seeds, and the server's noise is the server's
+//   --server with an HFO launcher's trainer on it (mimic-hfo: the trainer port is taken)
+//              the agent plays as a player only (RcssPlayerEnvironment): the launcher's trainer
+//              places and ends the trials, with the launcher's seed, and decides the task
+//              (its HFO_SETUP: no defender is the empty goal, one is the keeper task)
 //
 // The acting policy is the caller's: seeds().policy is the trial's seed for it (an actor builds
 // its teacher per trial from it; an evaluation plays one policy object on all its trials).
@@ -29,6 +33,8 @@
 #include "sim/protocol/game_log.h"
 
 namespace mimic::env {
+
+class RcssPlayerEnvironment;
 
 struct TaskOptions {
   Task task = Task::kEmptyGoal;
@@ -67,6 +73,7 @@ class TaskEnvironment final : public Environment {
   const TrialSeeds& seeds() const { return seeds_; }
   uint64_t next_trial_id() const { return next_trial_id_; }
   void set_next_trial_id(uint64_t trial_id) { next_trial_id_ = trial_id; }
+  // The options, with the task the launcher's trainer decides when player_only().
   const TaskOptions& options() const { return options_; }
   // The prefix of the next trials' game logs (with record_games).
   void set_record_prefix(std::string prefix) { options_.record_prefix = std::move(prefix); }
@@ -74,6 +81,8 @@ class TaskEnvironment final : public Environment {
   // error, which stops recording (the trials go on).
   const std::string& last_recording() const { return last_recording_; }
   const Status& recording_error() const { return recording_error_; }
+  // True when an HFO launcher's trainer runs the trials (see above).
+  bool player_only() const { return player_ != nullptr; }
 
  private:
   explicit TaskEnvironment(const TaskOptions& options, uint64_t first_trial_id);
@@ -88,6 +97,7 @@ class TaskEnvironment final : public Environment {
   RcssOptions rcss_;                       // the parsed server address, with --server
   std::unique_ptr<world::Policy> keeper_;  // declared first: it outlives the environment
   std::unique_ptr<Environment> env_;
+  RcssPlayerEnvironment* player_ = nullptr;  // env_, when player_only()
   uint64_t next_trial_id_;
   uint64_t trial_id_ = 0;
   TrialSeeds seeds_;

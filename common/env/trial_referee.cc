@@ -13,6 +13,14 @@ constexpr std::array<std::array<double, 2>, 10> kOffsets = {
 
 }  // namespace
 
+void SortForReferee(std::vector<RefereePlayer>* players) {
+  std::stable_sort(
+      players->begin(), players->end(), [](const RefereePlayer& a, const RefereePlayer& b) {
+        const bool al = a.side == soccer::Side::kLeft, bl = b.side == soccer::Side::kLeft;
+        return al != bl ? al : a.unum < b.unum;
+      });
+}
+
 TrialReferee::TrialReferee(const TrialConfig& config) : config_(config), rng_(config.seed) {}
 
 Placement TrialReferee::NextPlacement(const std::vector<int>& offense,

@@ -34,6 +34,9 @@ struct RefereePlayer {
   Vec2 pos;
 };
 
+// Puts players in the order RefereeView requires.
+void SortForReferee(std::vector<RefereePlayer>* players);
+
 // REQUIRES: players ordered left team first, then right, each by unum (HFORef's scan order).
 struct RefereeView {
   int64_t time;
