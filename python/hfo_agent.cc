@@ -83,24 +83,33 @@ Result<std::unique_ptr<Agent>> Agent::Connect(const ConnectOptions& options,
                                    "': mimic's trainer plays the offense as base_left");
   }
   if (trial_stride < 1) return Status::InvalidArgument("trial stride must be at least 1");
-  auto extractor = features::FeatureExtractor::Create(
-      env::FeatureSpecOf(options.task, features::FeatureProfile::kPaper));
-  if (!extractor.ok()) return extractor.status();
-  std::unique_ptr<Agent> agent(new Agent(options, std::move(*extractor)));
   env::TaskOptions task;
   task.task = options.task;
   task.seed = options.seed;
   task.stream = env::kEvaluationStream;
+  task.no_noise = options.no_noise;
   if (options.server_addr != "embedded") {
     if (options.server_port < 1 || options.server_port > 65534) {
       return Status::InvalidArgument("server_port " + std::to_string(options.server_port) +
                                      " is not a port (the trainer takes the next one)");
+    }
+    if (options.no_noise) {
+      return Status::InvalidArgument(
+          "noise=False is for the embedded back end: a server's noise is the server's "
+          "(server::player_rand=0 ..., or mimic-hfo --deterministic)");
     }
     const std::string host = options.server_addr == "localhost" ? "127.0.0.1" : options.server_addr;
     task.server = host + ":" + std::to_string(options.server_port);
   }
   auto env = env::TaskEnvironment::Create(task, first_trial_id);
   if (!env.ok()) return env.status();
+  // With a launcher, its trainer decides the task (as HFO's agents learn theirs from HFO_SETUP).
+  ConnectOptions effective = options;
+  effective.task = (*env)->options().task;
+  auto extractor = features::FeatureExtractor::Create(
+      env::FeatureSpecOf(effective.task, features::FeatureProfile::kPaper));
+  if (!extractor.ok()) return extractor.status();
+  std::unique_ptr<Agent> agent(new Agent(effective, std::move(*extractor)));
   agent->env_ = std::move(*env);
   agent->next_trial_id_ = first_trial_id;
   agent->trial_stride_ = trial_stride;

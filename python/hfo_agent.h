@@ -4,9 +4,10 @@
 // HFO's enums (feature sets, actions, statuses, sides) are HFO's, so an agent written for HFO's
 // `hfo` module runs on `mimic_hfo` by changing its import.
 //
-// Where HFO runs the trials from a separate trainer process, mimic's environments hold the
-// trainer themselves (common/env): connectToServer with server_addr "embedded" plays in-process,
-// any other address connects a trainer, the agent and (keeper task) the keeper to that server.
+// connectToServer with server_addr "embedded" plays in-process; any other address connects a
+// trainer, the agent and (keeper task) the keeper to that server, or, when an HFO launcher's
+// trainer already holds the server's trainer port (mimic-hfo, as bin/HFO), the agent alone, as
+// a player of the launcher's game (its task, seed and trials: RcssPlayerEnvironment).
 // Trials follow HFO's loop: step() returns the trial's terminal status once, and the next
 // getState() is already the next trial's first state (mimic plays the next trial's placement
 // and dead cycle right away, as HFO's trainer does). Trial k of seed S is trial k of
@@ -71,8 +72,9 @@ struct ConnectOptions {
   std::string server_addr = "embedded";  // "embedded", or a host of mimic-server / rcssserver
   std::string team_name = "base_left";
   bool play_goalie = false;
-  env::Task task = env::Task::kEmptyGoal;
+  env::Task task = env::Task::kEmptyGoal;  // with a launcher (mimic-hfo), the launcher's
   uint64_t seed = 1;
+  bool no_noise = false;  // embedded only
 };
 
 struct OnBall {
@@ -104,6 +106,8 @@ class Agent {
   int unum() const { return 1; }
   int num_teammates() const { return 0; }
   int num_opponents() const;
+  // The task played (a launcher's, with one).
+  env::Task task() const { return options_.task; }
   OnBall player_on_ball() const { return on_ball_; }
   // Trials finished so far, and the id of the one in play.
   uint64_t trials_done() const { return trials_done_; }

@@ -43,7 +43,8 @@ mimic::env::Task ParseTask(const std::string& name) {
 // HFO's HFOEnvironment: construct, connectToServer, then the agent loop.
 class HfoEnvironment {
  public:
-  HfoEnvironment(std::string task, uint64_t seed) : task_(ParseTask(task)), seed_(seed) {}
+  HfoEnvironment(std::string task, uint64_t seed, bool noise)
+      : task_(ParseTask(task)), seed_(seed), noise_(noise) {}
 
   void Connect(int feature_set, const std::string& /*config_dir*/, int server_port,
                const std::string& server_addr, const std::string& team_name, bool play_goalie,
@@ -60,6 +61,7 @@ class HfoEnvironment {
     o.play_goalie = play_goalie;
     o.task = task_;
     o.seed = seed_;
+    o.no_noise = !noise_;
     auto agent = [&] {
       py::gil_scoped_release unlocked;  // a server connection may take a while
       return Agent::Connect(o);
@@ -106,6 +108,7 @@ class HfoEnvironment {
  private:
   mimic::env::Task task_;
   uint64_t seed_;
+  bool noise_;
   std::unique_ptr<Agent> agent_;
 };
 
@@ -270,9 +273,11 @@ PYBIND11_MODULE(mimic_hfo, m) {
       .def_readonly("unum", &h::OnBall::unum);
 
   py::class_<HfoEnvironment>(m, "HFOEnvironment")
-      .def(py::init<std::string, uint64_t>(), py::arg("task") = "empty-goal", py::arg("seed") = 1,
+      .def(py::init<std::string, uint64_t, bool>(), py::arg("task") = "empty-goal",
+           py::arg("seed") = 1, py::arg("noise") = true,
            "task: 'empty-goal' (1v0) or 'keeper' (1v1); seed: trial k is trial k of "
-           "mimic-evaluator --once --seed SEED")
+           "mimic-evaluator --once --seed SEED; noise=False: the embedded simulator without "
+           "noise (mimic-evaluator --no-noise; a server's noise is the server's)")
       .def("connectToServer", &HfoEnvironment::Connect,
            py::arg("feature_set") = int{h::kLowLevelFeatureSet},
            py::arg("config_dir") = "bin/teams/base/config/formations-dt",
@@ -280,7 +285,9 @@ PYBIND11_MODULE(mimic_hfo, m) {
            py::arg("team_name") = "base_left", py::arg("play_goalie") = false,
            py::arg("record_dir") = "",
            "server_addr 'embedded' plays in-process; a host connects the trainer, the agent and "
-           "the keeper to a mimic-server or rcssserver on server_port (the trainer on the next)")
+           "the keeper to a mimic-server or rcssserver on server_port (the trainer on the next), "
+           "or, when a launcher's trainer is there (mimic-hfo), the agent alone, in the "
+           "launcher's task and trials")
       .def("getStateSize", [](HfoEnvironment& e) { return e.agent().state_size(); })
       .def("getState", &HfoEnvironment::GetState, py::arg("state_data") = py::none())
       .def("act", &HfoEnvironment::Act)
@@ -298,7 +305,11 @@ PYBIND11_MODULE(mimic_hfo, m) {
       .def("getNumOpponents", [](HfoEnvironment& e) { return e.agent().num_opponents(); })
       .def(
           "trialsDone", [](HfoEnvironment& e) { return e.agent().trials_done(); },
-          "mimic: trials finished so far");
+          "mimic: trials finished so far")
+      .def(
+          "trialId", [](HfoEnvironment& e) { return e.agent().trial_id(); },
+          "mimic: the id of the trial in play (its seeds: trial k of the seed's evaluation "
+          "stream)");
   m.def("load_dataset", &LoadDataset, py::arg("path"),
         "a learner's dataset.log as numpy arrays: states (N, F) float32, actions (N,) uint8 "
         "(0 Dash, 1 Turn, 2 Tackle, 3 Kick), params (N, 6) float32 (dash power, dash direction, "
