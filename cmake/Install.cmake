@@ -4,7 +4,8 @@
 #   cmake --install build --prefix /usr               # onto this machine (configs to /etc/mimic)
 #   cd build && cpack -G DEB                          # mimic_VERSION_ARCH.deb
 #
-# What goes where (paths relative to the prefix, /usr in the package): the six binaries in bin/,
+# What goes where (paths relative to the prefix, /usr in the package): the eight binaries and the
+# mimic-hfo launcher in bin/,
 # the mimic_hfo Python module in lib/python3/dist-packages/,
 # the systemd units in lib/systemd/system/, the docs in share/doc/mimic/, and the example configs
 # in /etc/mimic/ (absolute: systemd units and the daemons' --config name that folder; the package
@@ -15,11 +16,16 @@ include(GNUInstallDirs)
 set(MIMIC_INSTALL_CONFIG_DIR "/etc/mimic" CACHE PATH
     "Where the example configs are installed (the systemd units read /etc/mimic)")
 
-foreach(binary mimic-learner mimic-actor mimic-replay mimic-evaluator mimic-server mimic-keygen)
+foreach(binary mimic-learner mimic-actor mimic-replay mimic-evaluator mimic-server mimic-keygen
+               mimic-hfo-trainer mimic-hfo-npc)
   if(TARGET ${binary})
     install(TARGETS ${binary} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()
+# The HFO-style launcher (a Python 3 script), beside the binaries it starts.
+if(TARGET mimic-hfo-trainer)
+  install(PROGRAMS ${PROJECT_SOURCE_DIR}/hfo/mimic-hfo DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 # The Python module, where Debian's python3 finds it (/usr/lib/python3/dist-packages).
 if(TARGET mimic_hfo)

@@ -33,6 +33,7 @@ allowed[actor]="$common_all"
 allowed[learner]="$common_all"
 allowed[evaluator]="$common_all"
 allowed[python]="$common_all"
+allowed[hfo]="$common_all"
 
 violations=0
 fail() {
@@ -46,7 +47,7 @@ while read -r cmake; do
   case "$dir" in tests* | bench* | deploy*) continue ;; esac
   grep -q "add_library" "$cmake" || continue
   [[ -v "allowed[$dir]" ]] || fail "$dir has a library but no row in the layer table of $0"
-done < <(find common proto sim actor learner evaluator python -name CMakeLists.txt | sort)
+done < <(find common proto sim actor learner evaluator python hfo -name CMakeLists.txt | sort)
 
 for dir in "${!allowed[@]}"; do
   for f in "$dir"/*.h "$dir"/*.cc "$dir"/*.inc; do
