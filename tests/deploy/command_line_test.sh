@@ -22,7 +22,7 @@ expect() {
 
 printf 'hiden = "64"\n' >"$work/misspelt.toml"
 for b in learner/mimic-learner actor/mimic-actor actor/mimic-replay evaluator/mimic-evaluator \
-         common/transport/keygen/mimic-keygen sim/server/mimic-server; do
+         common/transport/keygen/mimic-keygen sim/server/mimic-server hfo/mimic-hfo-trainer hfo/mimic-hfo-npc; do
   bin="$build/$b"
   [[ -x "$bin" ]] || fail "$bin is not built"
   expect 0 "^mimic $version\$" "$bin" --version

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Debian package (cmake/Install.cmake): `cpack -G DEB` over this build makes one
 # mimic_VERSION_ARCH.deb whose control says mimic, the project's version and its runtime
-# libraries, which holds the six binaries in /usr/bin (those of folders left out with
+# libraries, which holds the eight binaries (and the mimic-hfo launcher) in /usr/bin (those of folders left out with
 # MIMIC_SKIP_DIRS excepted), the three systemd units, the example configs in /etc/mimic marked as
 # conffiles and the docs; its binaries run (--version) and its units and configs are deploy/'s.
 # The postinst is run twice against stand-ins for getent, addgroup and adduser: the first run
@@ -20,13 +20,15 @@ done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# The binaries the package must hold: all six but those of skipped folders.
+# The binaries the package must hold: all eight but those of skipped folders.
 skip=$(sed -n 's/^MIMIC_SKIP_DIRS:[A-Z]*=//p' "$build/CMakeCache.txt")
 declare -A folder_of=([mimic-learner]=learner [mimic-actor]=actor [mimic-replay]=actor
                       [mimic-evaluator]=evaluator [mimic-server]=sim/server
-                      [mimic-keygen]=common/transport/keygen)
+                      [mimic-keygen]=common/transport/keygen [mimic-hfo-trainer]=hfo
+                      [mimic-hfo-npc]=hfo)
 binaries=()
-for b in mimic-learner mimic-actor mimic-replay mimic-evaluator mimic-server mimic-keygen; do
+for b in mimic-learner mimic-actor mimic-replay mimic-evaluator mimic-server mimic-keygen \
+         mimic-hfo-trainer mimic-hfo-npc; do
   [[ ";$skip;" == *";${folder_of[$b]};"* ]] || binaries+=("$b")
 done
 (( ${#binaries[@]} > 0 )) || fail "MIMIC_SKIP_DIRS=$skip leaves no binary to package"
@@ -69,6 +71,7 @@ has_file() {
     fail "the package has no ${1} (mode $2): $(awk '{print $2}' "$work/contents" | tr '\n' ' ')"
 }
 for b in "${binaries[@]}"; do has_file "/usr/bin/$b" "-rwxr-xr-x"; done
+if [[ " ${binaries[*]} " == *" mimic-hfo-trainer "* ]]; then has_file /usr/bin/mimic-hfo "-rwxr-xr-x"; fi
 for u in mimic-learner.service mimic-actor@.service mimic-evaluator.service; do
   has_file "/usr/lib/systemd/system/$u" "-rw-r--r--"
 done
