@@ -18,6 +18,7 @@ import os
 import signal
 import socket
 import subprocess
+import tempfile
 import threading
 import time
 import unittest
@@ -134,15 +135,14 @@ class Refusals(unittest.TestCase):
         self.refused(ok + ["--defense-npcs", "1", "--agent-play-goalie"], r"--agent-play-goalie: not supported")
         self.refused(ok + ["--defense-team", "helios"], r"--defense-team helios: not supported")
         self.refused(ok + ["--no-sync"], r"--no-sync: not supported: .*synch mode only")
-        self.refused(ok + ["--record"], r"--record: not supported yet: .*game logs")
         self.refused(ok + ["--hfo-logging"], r"--hfo-logging: not supported")
         self.refused(["--offense-agents", "1", "--headless"], r"--fullstate is required: .*no visual sensor")
         self.refused(ok + ["--port", "70000"], r"--port 70000")
         # Several at once: each is named.
-        r = subprocess.run([LAUNCHER, "--offense-agents", "1", "--no-sync", "--record"], capture_output=True,
+        r = subprocess.run([LAUNCHER, "--offense-agents", "1", "--no-sync", "--hfo-logging"], capture_output=True,
                            text=True, timeout=30)
         self.assertEqual(r.returncode, 2)
-        for flag in ("--no-sync", "--record", "--fullstate"):
+        for flag in ("--no-sync", "--hfo-logging", "--fullstate"):
             self.assertIn(flag, r.stderr)
         # argparse's own refusals (a misspelt option) exit 2 as well.
         r = subprocess.run([LAUNCHER, "--ofense-agents", "1"], capture_output=True, text=True, timeout=30)
@@ -211,6 +211,22 @@ class Games(unittest.TestCase):
 
     def test_keeper_with_noise_same_placements(self):
         self.run_game(6, 3, keeper=True, deterministic=False)
+
+    def test_record_writes_the_games_logs(self):
+        with tempfile.TemporaryDirectory() as logs:
+            launcher = Launcher("--offense-agents", "1", "--defense-npcs", "1", "--trials", "2", "--fullstate",
+                                "--headless", "--seed", "4", "--record", "--log-dir", logs).start()
+            env = HFOEnvironment()
+            env.connectToServer(LOW_LEVEL_FEATURE_SET, server_port=launcher.port, server_addr="localhost")
+            statuses, _, _ = play(env)
+            self.assertEqual(len(statuses), 2)
+            self.assertEqual(launcher.wait(), 0, launcher.output() + "".join(launcher.errors))
+            # rcssserver's names once the server closed them: START-base_left_S-vs-base_right_S.
+            names = sorted(os.listdir(logs))
+            self.assertEqual([n.rsplit(".", 1)[1] for n in names], ["rcg", "rcl"], names)
+            self.assertIn("-base_left_", names[0])
+            with open(os.path.join(logs, names[0])) as f:
+                self.assertTrue(f.read(4).startswith("ULG"))
 
     def test_sigterm_stops_everything(self):
         launcher = Launcher("--offense-agents", "1", "--defense-npcs", "1", "--fullstate", "--headless",
