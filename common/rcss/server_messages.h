@@ -296,6 +296,39 @@ struct CoachVisual {
   }
   bool operator==(const CoachVisual&) const = default;
 };
+// ---- see (the visual sensor, protocol 7+ short names) ----
+// One object of a see message, written as " (NAME [DIST] DIR [DIST_CHG DIR_CHG [BODY HEAD]]
+// [POINT] [t|k])". NAME is `name` as it stands ("(f c)", "(g r)", "(l b)", "(b)", and "(F)",
+// "(G)", "(B)", "(P)" for objects close behind the player) unless `player` is set: then it is
+// (p "TEAM" UNUM [goalie]), (p "TEAM") when unum is 0, (p) when team is empty. Text views refer to
+// storage that outlives the message (static names, the match's team names).
+struct SeenObject {
+  std::string_view name;
+  bool player = false;
+  std::string_view team;      // player: empty when the team is not told
+  int unum = 0;               // player: 0 when the number is not told
+  bool goalie = false;        // player: written with a number only
+  bool has_distance = false;  // low view quality gives directions only
+  double distance = 0.0;
+  int direction = 0;
+  bool has_change = false;  // distance change and direction change
+  double distance_change = 0.0;
+  double direction_change = 0.0;
+  bool has_body = false;  // body and head directions (players with a number)
+  int body_direction = 0;
+  int head_direction = 0;
+  std::optional<int> point_direction;         // a pointing player
+  PlayerAction action = PlayerAction::kNone;  // t or k (players); the others are not written
+  bool operator==(const SeenObject&) const = default;
+};
+// (see T OBJECTS...): what a player sees (rcssserver 19's v13+ visual serializer, which every
+// protocol 15-19 client gets). Written only; ParseServerMessage reads it as OtherMessage "see".
+struct See {
+  int time = 0;
+  std::vector<SeenObject> objects;
+  bool operator==(const See&) const = default;
+};
+
 // (ok check_ball T in_field|goal_l|goal_r|out_of_field)
 struct CheckBallReply {
   int time = 0;
@@ -373,6 +406,7 @@ void Write(const ChangePlayerTypeReply& m, std::string* out);
 void Write(const ChangePlayerTypeNotice& m, std::string* out);
 void Write(const ScoreReply& m, std::string* out);
 void Write(const ClangReply& m, std::string* out);
+void Write(const See& m, std::string* out);
 void Write(const OtherMessage& m, std::string* out);  // "(name)"
 void Write(const ServerMessage& m, std::string* out);
 

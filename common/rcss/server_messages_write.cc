@@ -407,6 +407,47 @@ void Write(const CoachVisual& m, std::string* out) {
   o.Ch(')');
 }
 
+void Write(const See& m, std::string* out) {
+  Out o(out);
+  o.Lit("(see ");
+  o.Int(m.time);
+  for (const SeenObject& s : m.objects) {
+    o.Lit(" (");
+    if (!s.player) {
+      o.Str(s.name);
+    } else if (s.team.empty()) {
+      o.Lit("(p)");
+    } else {
+      o.Lit("(p \"");
+      o.Str(s.team);
+      o.Ch('"');
+      if (s.unum > 0) {
+        o.SpInt(s.unum);
+        if (s.goalie) o.Lit(" goalie");
+      }
+      o.Ch(')');
+    }
+    if (s.has_distance) o.SpReal(s.distance);
+    o.SpInt(s.direction);
+    if (s.has_change) {
+      o.SpReal(s.distance_change);
+      o.SpReal(s.direction_change);
+    }
+    if (s.has_body) {
+      o.SpInt(s.body_direction);
+      o.SpInt(s.head_direction);
+    }
+    if (s.point_direction) o.SpInt(*s.point_direction);
+    if (s.action == PlayerAction::kTackle) {
+      o.Lit(" t");
+    } else if (s.action == PlayerAction::kKick) {
+      o.Lit(" k");
+    }
+    o.Ch(')');
+  }
+  o.Ch(')');
+}
+
 void Write(const CheckBallReply& m, std::string* out) {
   Out o(out);
   o.Lit("(ok check_ball ");

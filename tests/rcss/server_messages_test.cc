@@ -557,3 +557,66 @@ TEST(ServerMessages, TooManyPlayersIsAnError) {
 
 }  // namespace
 }  // namespace mimic::rcss
+
+namespace mimic::rcss {
+namespace {
+
+TEST(ServerMessages, SeeWritesRcssserverLayout) {
+  See m;
+  m.time = 12;
+  SeenObject flag;
+  flag.name = "(f c)";
+  flag.has_distance = true;
+  flag.distance = 10.5;
+  flag.direction = -3;
+  flag.has_change = true;
+  flag.distance_change = -0.0;
+  flag.direction_change = 0.0;
+  m.objects.push_back(flag);
+  SeenObject close;
+  close.name = "(F)";
+  close.has_distance = true;
+  close.distance = 2.2;
+  close.direction = -117;
+  m.objects.push_back(close);
+  SeenObject mate;
+  mate.player = true;
+  mate.team = "A";
+  mate.unum = 1;
+  mate.goalie = true;
+  mate.has_distance = true;
+  mate.distance = 6;
+  mate.has_change = true;
+  mate.has_body = true;
+  mate.body_direction = 180;
+  mate.head_direction = 150;
+  mate.action = PlayerAction::kKick;
+  m.objects.push_back(mate);
+  SeenObject far;
+  far.player = true;
+  far.team = "B";
+  far.has_distance = true;
+  far.distance = 30.1;
+  far.direction = 7;
+  far.point_direction = -45;
+  far.action = PlayerAction::kTackle;
+  m.objects.push_back(far);
+  SeenObject unknown;
+  unknown.player = true;
+  unknown.direction = 40;  // low quality: no distance
+  m.objects.push_back(unknown);
+  SeenObject line;
+  line.name = "(l b)";
+  line.has_distance = true;
+  line.distance = 53;
+  line.direction = -40;
+  m.objects.push_back(line);
+  EXPECT_EQ(ToText(m),
+            "(see 12 ((f c) 10.5 -3 -0 0) ((F) 2.2 -117) ((p \"A\" 1 goalie) 6 0 0 0 180 150 k) "
+            "((p \"B\") 30.1 7 -45 t) ((p) 40) ((l b) 53 -40))");
+  // mimic's clients read a see as a message they skip.
+  EXPECT_EQ(ParseAs<OtherMessage>(ToText(m)).name, "see");
+}
+
+}  // namespace
+}  // namespace mimic::rcss
