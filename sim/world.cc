@@ -38,6 +38,10 @@ Result<PlayerId> World::AddPlayer(Side side, int unum, bool goalie) {
   const double s = static_cast<double>(side);
   p.pos = {-3.0 * unum * s, -37.0};
   p.body = p.body_committed = 0.0;  // both sides face +x on connect (verified on 19.0.0)
+  // rcssserver's player objects live from the server's start and count their kick and dash
+  // cycles down in every step, so a player is not "kicked" ('k') before its first step.
+  p.kick_cycles = -1;
+  p.dash_cycles = -1;
   RecoverPlayer(p);
   p.recovery = params_.recover_init;
   p.effort = params_.effort_init;
