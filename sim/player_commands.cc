@@ -235,6 +235,10 @@ void World::ChangeView(PlayerId id, int width, bool high_quality) {
   ++p.counts.change_view;
 }
 
+void World::SetViewQuality(PlayerId id, bool high_quality) {
+  players_[id].view_quality_high = high_quality;
+}
+
 void World::Say(PlayerId id) {
   ++players_[id].counts.say;
 }

@@ -199,6 +199,8 @@ class World {
   CommandReply Move(PlayerId id, double x, double y);
   // Protocol-only commands: counters and arm/view/attention state.
   void ChangeView(PlayerId id, int width, bool high_quality);
+  // The view quality without a change_view count ((synch_see) makes it high).
+  void SetViewQuality(PlayerId id, bool high_quality);
   void Say(PlayerId id);
   // dist is clamped to +-kMaxCommandMagnitude.
   void PointTo(PlayerId id, double dist, double dir_deg);

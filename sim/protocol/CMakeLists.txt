@@ -1,5 +1,5 @@
 # protocol: the rcssserver 19 protocol over the simulator core, without sockets: Match (datagram
 # texts in, replies and each cycle's messages out) and the observations it sends, which the
-# embedded environment builds too; and the game log, text log and monitor formats (game_log.h).
-add_library(mimic_protocol match.cc observation.cc game_log.cc)
+# embedded environment builds too; the visual sensor (visual.h); and the game log, text log and monitor formats (game_log.h).
+add_library(mimic_protocol match.cc observation.cc game_log.cc visual.cc)
 target_link_libraries(mimic_protocol PUBLIC mimic_sim mimic_rcss)

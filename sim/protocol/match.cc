@@ -99,7 +99,7 @@ std::vector<std::string_view> SplitTopLevel(std::string_view d) {
 }
 
 Match::Match(const soccer::ServerParams& params, uint64_t seed)
-    : world_(params, seed), player_param_seed_(seed) {}
+    : world_(params, seed), player_param_seed_(seed), visual_(params, seed) {}
 
 // ---- players ---------------------------------------------------------------------------------
 
@@ -145,6 +145,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
       return std::nullopt;
     }
     clients_[*id] = {true, version};
+    visual_.Connect(*id, version, world_.steps());
     const int u = world_.player(*id).unum;
     if (log_) log_->PlayerReceived(world_, team_name(side), u, datagram);
     out->push_back({*id, rcss::ToText(rcss::InitReply{side, u, world_.play_mode()})});
@@ -165,6 +166,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     return std::nullopt;
   }
   clients_[id] = {true, clients_[id].version};
+  visual_.Reconnect(id);
   if (log_) log_->PlayerReceived(world_, team_name(*side), re.unum, datagram);
   out->push_back({id, rcss::ToText(rcss::ReconnectReply{*side, world_.play_mode()})});
   AppendInitBurst(id, clients_[id].version, out);
@@ -174,10 +176,12 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
 void Match::DisconnectPlayer(sim::PlayerId id) {
   // rcssserver keeps a disconnected player on the field until the game ends; so does mimic.
   clients_[id].connected = false;
+  visual_.Disconnect(id);
 }
 
 void Match::RemovePlayer(sim::PlayerId id) {
   clients_[id] = Client{};
+  visual_.Disconnect(id);
   world_.RemovePlayer(id);
 }
 
@@ -268,9 +272,12 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
           const std::string_view reply = MoveReply(world_.Move(id, c.x, c.y));
           if (!reply.empty()) out->push_back({id, std::string(reply)});
         } else if constexpr (std::is_same_v<T, pc::ChangeView>) {
-          world_.ChangeView(
-              id, static_cast<int>(c.width),
-              c.quality.value_or(rcss::ViewQuality::kHigh) == rcss::ViewQuality::kHigh);
+          std::optional<bool> high;
+          if (c.quality) high = *c.quality == rcss::ViewQuality::kHigh;
+          const int width = static_cast<int>(c.width);
+          if (const auto quality = visual_.ChangeView(id, width, high)) {
+            world_.ChangeView(id, width, *quality);
+          }
         } else if constexpr (std::is_same_v<T, pc::Say>) {
           PlayerSays(id, c.message, out);
         } else if constexpr (std::is_same_v<T, pc::SenseBodyRequest>) {
@@ -306,8 +313,11 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
         } else if constexpr (std::is_same_v<T, pc::Compression>) {
           out->push_back({id, "(warning compression_unsupported)"});
         } else if constexpr (std::is_same_v<T, pc::SynchSee>) {
+          visual_.SynchSee(id, me.view_width);
+          world_.SetViewQuality(id, true);
           out->push_back({id, "(ok synch_see)"});
         } else if constexpr (std::is_same_v<T, pc::GaussianSee>) {
+          visual_.GaussianSee(id);
           out->push_back({id, "(ok gaussian_see)"});
         } else if constexpr (std::is_same_v<T, pc::ChangeFocus>) {
           world_.ChangeFocus(id);
@@ -483,7 +493,16 @@ void Match::MonitorKickOff(std::vector<Outgoing>* out) {
   FlushReferee(out);
 }
 
+void Match::AppendSees(VisualSensor::Moment moment, std::vector<Outgoing>* out) {
+  visual_.Due(moment, world_.steps(), &due_);
+  for (const sim::PlayerId id : due_) {
+    visual_.Build(world_, id, team_left_, team_right_, &see_);
+    out->push_back({id, rcss::ToText(see_)});
+  }
+}
+
 void Match::Step(std::vector<Outgoing>* out) {
+  AppendSees(VisualSensor::Moment::kBeforeStep, out);
   world_.Step();
   FlushReferee(out);
   if (log_) log_->AfterStep(world_, teams());
@@ -539,6 +558,7 @@ void Match::CycleMessages(std::vector<Outgoing>* out) {
     }
   }
   says_.clear();
+  AppendSees(VisualSensor::Moment::kAfterStep, out);
 }
 
 // ---- message builders ------------------------------------------------------------------------

@@ -16,6 +16,7 @@
 
 #include "common/rcss/codec.h"
 #include "sim/protocol/game_log.h"
+#include "sim/protocol/visual.h"
 #include "sim/world.h"
 
 namespace mimic::protocol {
@@ -113,6 +114,10 @@ class Match {
   // now on. Not owned; nullptr detaches.
   void AttachLog(GameLog* log) { log_ = log; }
 
+  // The players' visual sensor (see messages): CycleMessages appends the sees due after the
+  // step, Step those due after the previous think (visual.h).
+  VisualSensor& visual() { return visual_; }
+
  private:
   struct Client {
     bool connected = false;
@@ -138,6 +143,7 @@ class Match {
                         std::vector<Outgoing>* out, bool* done, bool* bye);
   void RunTrainerCommand(const rcss::trainer::Command& c, std::vector<Outgoing>* out, bool* done);
   void FlushReferee(std::vector<Outgoing>* out);
+  void AppendSees(VisualSensor::Moment moment, std::vector<Outgoing>* out);
   void AppendInitBurst(int to, double version, std::vector<Outgoing>* out) const;
   std::optional<soccer::Side> SideOfTeam(std::string_view team) const;
 
@@ -152,6 +158,9 @@ class Match {
   std::vector<rcss::player::Command> commands_;
   uint64_t player_param_seed_;
   GameLog* log_ = nullptr;
+  VisualSensor visual_;
+  std::vector<sim::PlayerId> due_;
+  rcss::See see_;
 };
 
 // Splits a player datagram into its top-level expressions (and a trailing rest that is not one),

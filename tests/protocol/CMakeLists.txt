@@ -1,1 +1,1 @@
-mimic_test(protocol_test SOURCES trace_replay_test.cc match_test.cc finite_output_test.cc game_log_test.cc LIBS mimic_protocol)
+mimic_test(protocol_test SOURCES trace_replay_test.cc match_test.cc finite_output_test.cc game_log_test.cc see_replay_test.cc visual_test.cc LIBS mimic_protocol)
