@@ -185,6 +185,7 @@ std::optional<bool> VisualSensor::ChangeView(sim::PlayerId id, int width,
 
 void VisualSensor::Due(Moment moment, uint64_t steps, std::vector<sim::PlayerId>* due) {
   due->clear();
+  if (!enabled_) return;
   const auto& phase = timeline_.phases[steps % timeline_.phases.size()];
   const bool after_step = moment == Moment::kAfterStep;
   const int ticks = after_step ? phase.ticks_before_think : phase.ticks_after_think;

@@ -85,6 +85,11 @@ class VisualSensor {
   void Build(const sim::World& world, sim::PlayerId id, const std::string& left_team,
              const std::string& right_team, rcss::See* out);
 
+  // Off: nobody is due, ever (mimic-server --no-see, a mimic extension for back ends whose
+  // clients play on fullstate; rcssserver has no such switch).
+  void set_enabled(bool on) { enabled_ = on; }
+  bool enabled() const { return enabled_; }
+
   // The visual generator (tests draw from it to check the noise models).
   Rng& rng() { return rng_; }
 
@@ -112,6 +117,7 @@ class VisualSensor {
   VisualTimeline timeline_;
   Rng rng_;
   std::array<Client, sim::kMaxPlayers> clients_{};
+  bool enabled_ = true;
 };
 
 }  // namespace mimic::protocol

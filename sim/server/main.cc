@@ -44,6 +44,8 @@ Options:
   --client-timeout S     let a player or the trainer go after S seconds without a datagram:
                          a player leaves the field and frees its number (default 30; 0 never,
                          as rcssserver). A player's or the trainer's (bye) frees it at once
+  --no-see               send no see messages (a mimic extension: rcssserver always sends
+                         them; for clients that play on fullstate, it saves their cost)
   --log-level LEVEL      trace|debug|info|warn|error (default info)
   --log-file FILE        also append the log to FILE
   --version              print the version and exit
@@ -113,6 +115,8 @@ Result<Settings> ParseArgs(int argc, char** argv) {
     if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
       std::exit(0);
+    } else if (a == "--no-see") {
+      s.options.see = false;
     } else if (a == "--version") {
       std::printf("mimic %s\n", MIMIC_VERSION);
       std::exit(0);
@@ -193,10 +197,11 @@ int main(int argc, char** argv) {
   spdlog::info(
       "event=start bind={} port={} coach_port={} synch_mode={} fullstate_l={} fullstate_r={} "
       "coach={} "
-      "coach_w_referee={} player_rand={} ball_rand={} kick_rand={} seed={} client_timeout_s={}",
+      "coach_w_referee={} player_rand={} ball_rand={} kick_rand={} seed={} client_timeout_s={} "
+      "see={}",
       options.bind_address, (*srv)->player_port(), (*srv)->coach_port(), p.synch_mode,
       p.fullstate_l, p.fullstate_r, p.coach, p.coach_w_referee, p.player_rand, p.ball_rand,
-      p.kick_rand, options.seed, options.client_timeout_s);
+      p.kick_rand, options.seed, options.client_timeout_s, options.see);
   const Status st = (*srv)->Run();
   const auto& s = (*srv)->stats();
   spdlog::info(

@@ -102,7 +102,9 @@ std::string_view Trimmed(std::string_view data) {
 }  // namespace
 
 UdpServer::UdpServer(const UdpServerOptions& options)
-    : options_(options), match_(options.params, options.seed), buffer_(65536) {}
+    : options_(options), match_(options.params, options.seed), buffer_(65536) {
+  match_.visual().set_enabled(options.see);
+}
 
 UdpServer::~UdpServer() {
   CloseLogs();

@@ -39,6 +39,9 @@ struct UdpServerOptions {
   // keeps silent clients forever; then a crashed client stalls a synch-mode server for good.
   // 0: never.
   double client_timeout_s = 30.0;
+  // Players get rcssserver's see messages. false (--no-see, a mimic extension) sends none: a
+  // training back end whose clients play on fullstate saves building and sending them.
+  bool see = true;
 };
 
 struct UdpServerStats {

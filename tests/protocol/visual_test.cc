@@ -77,6 +77,9 @@ TEST(VisualSensor, SendIntervalsByViewMode) {
   // (synch_see) puts a v15 client on the cycle timer.
   m.HandlePlayer(*v15, Z("(synch_see)"), &out, &done, &bye);
   EXPECT_EQ(SeesOver(m, *v15, 30), 10);
+  // Switched off (mimic-server --no-see): nobody sees.
+  m.visual().set_enabled(false);
+  EXPECT_EQ(SeesOver(m, *v15, 30) + SeesOver(m, *v19, 30), 0);
 }
 
 TEST(VisualSensor, ConeCloseObjectsAndLowQuality) {
