@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Server benchmark (issue 2, b): mimic-server in synch mode with fullstate on, one player and a
 # trainer answering each (think) at once over loopback. Prints cycles per second.
-#   bench/server/run.sh [BUILD_DIR] [SECONDS] [PEER_SERVER_BINARY]   (env MIMIC_SERVER_FLAGS: extra flags)
+#   bench/server/run.sh [BUILD_DIR] [SECONDS] [PEER_SERVER_BINARY]   (env MIMIC_SERVER_FLAGS: extra flags;
+#   CLIENT_ARGS="PLAYERS VERSION": more players, another protocol version, e.g. "22 19")
 # With PEER_SERVER_BINARY (e.g. a locally built rcssserver 19.0.0), the same client measures it in
 # the same run, with the same arguments.
 set -euo pipefail
@@ -20,7 +21,8 @@ measure() {  # measure NAME BINARY PORT
   local pid=$!
   sleep 1
   printf '%s ' "$name"
-  "$build/bench/server/synch_client" 127.0.0.1 "$port" "$((port + 1))" "$seconds" || echo "failed"
+  # shellcheck disable=SC2086
+  "$build/bench/server/synch_client" 127.0.0.1 "$port" "$((port + 1))" "$seconds" ${CLIENT_ARGS:-} || echo "failed"
   kill "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
 }

@@ -1,7 +1,10 @@
 // Load client for the server benchmark (issue 2, benchmark b): one player and one trainer with its
 // eye on, each answering every (think) with (done) at once, over loopback, in one process.
 // Works against mimic-server and a real rcssserver alike (it speaks only the protocol).
-//   synch_client HOST PLAYER_PORT COACH_PORT SECONDS  ->  prints "cycles=N seconds=S cycles_per_s=R"
+//   synch_client HOST PLAYER_PORT COACH_PORT SECONDS [PLAYERS [VERSION]]
+//     ->  prints "cycles=N seconds=S cycles_per_s=R"
+// PLAYERS players (1 to 22, default 1; 11 a side) of protocol VERSION (default 15; 18 and up get
+// a see every other cycle in synch mode, 15 two in three).
 #include <arpa/inet.h>
 #include <poll.h>
 #include <sched.h>
@@ -13,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -54,20 +58,32 @@ struct Conn {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: synch_client HOST PLAYER_PORT COACH_PORT SECONDS\n");
+  if (argc < 5 || argc > 7) {
+    std::fprintf(stderr,
+                 "usage: synch_client HOST PLAYER_PORT COACH_PORT SECONDS [PLAYERS [VERSION]]\n");
     return 2;
   }
   const char* host = argv[1];
   const double seconds = std::atof(argv[4]);
-  Conn player, trainer;
-  player.Open(host, std::atoi(argv[2]));
-  trainer.Open(host, std::atoi(argv[3]));
-  player.Send("(init Bench (version 15))");
-  if (!player.WaitFor("(init ")) {
-    std::fprintf(stderr, "synch_client: no init reply from the server\n");
-    return 1;
+  const int num_players = argc > 5 ? std::atoi(argv[5]) : 1;
+  const int version = argc > 6 ? std::atoi(argv[6]) : 15;
+  if (num_players < 1 || num_players > 22) {
+    std::fprintf(stderr, "synch_client: PLAYERS must be 1 to 22\n");
+    return 2;
   }
+  std::vector<Conn> players(num_players);
+  Conn trainer;
+  for (int i = 0; i < num_players; ++i) {
+    players[i].Open(host, std::atoi(argv[2]));
+    const std::string init = std::string("(init ") + (i % 2 == 0 ? "Bench" : "Peer") +
+                             " (version " + std::to_string(version) + "))";
+    players[i].Send(init.c_str());
+    if (!players[i].WaitFor("(init ")) {
+      std::fprintf(stderr, "synch_client: no init reply from the server\n");
+      return 1;
+    }
+  }
+  trainer.Open(host, std::atoi(argv[3]));
   trainer.Send("(init (version 15))");
   if (!trainer.WaitFor("(init ok)")) {
     std::fprintf(stderr, "synch_client: no trainer init reply (is coach or coach_w_referee on?)\n");
@@ -81,25 +97,29 @@ int main(int argc, char** argv) {
   long cycles = 0;
   bool timing = false;
   std::chrono::steady_clock::time_point t0;
-  pollfd fds[2] = {{player.fd, POLLIN, 0}, {trainer.fd, POLLIN, 0}};
+  // The trainer first, then the players; player 0 counts the cycles.
+  std::vector<pollfd> fds;
+  fds.push_back({trainer.fd, POLLIN, 0});
+  for (const Conn& p : players) fds.push_back({p.fd, POLLIN, 0});
+  const int n = static_cast<int>(fds.size());
   for (;;) {
     // Spin on non-blocking reads first (as the server does) before blocking in poll.
     int ready = 0;
     for (int spin = 0; spin < 2000 && ready == 0; ++spin) {
-      ready = poll(fds, 2, 0);
+      ready = poll(fds.data(), n, 0);
       if (ready == 0) sched_yield();
     }
-    if (ready == 0 && poll(fds, 2, 2000) <= 0) {
+    if (ready == 0 && poll(fds.data(), n, 2000) <= 0) {
       std::fprintf(stderr, "synch_client: the server went silent\n");
       return 1;
     }
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < n; ++k) {
       if (!(fds[k].revents & POLLIN)) continue;
-      Conn& c = k == 0 ? player : trainer;
+      Conn& c = k == 0 ? trainer : players[k - 1];
       if (c.Recv(buf, sizeof buf, 0) <= 0) continue;
       if (std::strncmp(buf, "(think)", 7) != 0) continue;
       c.Send("(done)");
-      if (k != 0) continue;
+      if (k != 1) continue;
       // Count cycles from the first think after play_on; warm up for 0.5 s.
       ++cycles;
       if (!timing && cycles == 1) t0 = std::chrono::steady_clock::now();
