@@ -407,7 +407,7 @@ void VisualSensor::Build(const sim::World& world, sim::PlayerId id, const std::s
       const double head = CommittedBody(i, p, world.steps()) + p.neck_committed;
       double dir = NormalizeAngle((p.arm_target - p.pos).Angle() - head);
       dir += head - my_body - me.neck_committed;
-      double sigma = std::pow(actual / team_too_far, 4);
+      double sigma = std::pow(actual / kMaxObservation, 4);  // type 0's team_too_far_length
       const double min_noise = Deg2Rad(2.5) * 0.5;
       sigma = sigma * (kPi - min_noise) + min_noise;
       o.point_direction = Degrees(NormalizeAngle(Normal(dir, sigma)));
