@@ -113,6 +113,40 @@ TEST(VisualSensor, ConeCloseObjectsAndLowQuality) {
   EXPECT_NE(text.find(" ((l r) 90))"), std::string::npos) << text;
 }
 
+TEST(VisualSensor, PointingArmDirectionIsNoisyNearTheTruth) {
+  // A teammate 10 m ahead points 30 degrees to its left: the see tells a direction around 30 with
+  // rcssserver's sigma, 1.25 degrees plus almost nothing at 10 m.
+  Match m(SynchParams(), 5);
+  std::vector<Outgoing> out;
+  const auto a = m.ConnectPlayer(Z("(init A (version 19))"), &out);
+  const auto b = m.ConnectPlayer(Z("(init A (version 19))"), &out);
+  ASSERT_TRUE(a && b);
+  m.world().MovePlayer(soccer::Side::kLeft, 1, {0.0, 10.0}, 0.0, Vec2{});
+  m.world().MovePlayer(soccer::Side::kLeft, 2, {10.0, 10.0}, 0.0, Vec2{});
+  m.Step(&out);
+  bool done = false, bye = false;
+  m.HandlePlayer(*b, Z("(pointto 20 30)"), &out, &done, &bye);
+  rcss::See see;
+  const int n = 4000;
+  double sum = 0.0, sum2 = 0.0;
+  int seen = 0;
+  for (int i = 0; i < n; ++i) {
+    m.visual().Build(m.world(), *a, "A", "", &see);
+    for (const rcss::SeenObject& o : see.objects) {
+      if (!o.player || o.unum != 2) continue;
+      ASSERT_TRUE(o.point_direction.has_value());
+      sum += *o.point_direction;
+      sum2 += static_cast<double>(*o.point_direction) * *o.point_direction;
+      ++seen;
+    }
+  }
+  ASSERT_EQ(seen, n);
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 30.0, 0.2);
+  EXPECT_GT(sd, 1.0);  // 1.25 degrees, and the rounding to whole degrees
+  EXPECT_LT(sd, 1.6);
+}
+
 TEST(VisualSensor, FarLengthDrawsAtRcssserversProbability) {
   // A flag at 30 m: its changes are told with probability 1 - (30 - 20) / (40 - 20) = 0.5.
   Match m(SynchParams(), 7);
