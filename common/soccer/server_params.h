@@ -126,7 +126,7 @@ namespace mimic::soccer {
   X(double, catch_probability, 1.0, 7)                         \
   X(int, catch_ban_cycle, 5, 7)                                \
   X(int, goalie_max_moves, 2, 7)                               \
-  /* vision and hearing (echoed; mimic-server sends no see) */ \
+  /* vision and hearing */                                     \
   X(double, visible_angle, 90.0, 7)                            \
   X(double, visible_distance, 3.0, 7)                          \
   X(double, quantize_step, 0.1, 7)                             \

@@ -118,7 +118,7 @@ void ShowBody(const sim::World& world, int v, std::string* out) {
     out->append(p.view_quality_high ? " (v h " : " (v l ");
     Num(out, Quantize(VisibleAngleDeg(world.params(), p), kDirPrec));
     out->push_back(')');
-    if (v >= 5) out->append(" (fp 0 0)");  // mimic has no focus point (no visual sensor)
+    if (v >= 5) out->append(" (fp 0 0)");  // mimic never moves the focus point (docs/SIMULATOR.md)
     out->append(" (s ");
     Num(out, p.stamina), Sp(out), Num(out, p.effort), Sp(out), Num(out, p.recovery);
     if (v >= 4) Sp(out), Num(out, p.capacity);

@@ -97,7 +97,8 @@ Match::Match(const soccer::ServerParams& params, uint64_t seed)
       hearing_rng_(Rng::DeriveSeed(seed, 0x68656172 /* "hear" */)),
       kick_off_wait_(std::max(0, params.kick_off_wait)),
       connect_wait_(std::max(0, params.connect_wait)),
-      game_over_wait_(params.game_over_wait) {
+      game_over_wait_(params.game_over_wait),
+      visual_(params, seed) {
   types_ = soccer::DrawPlayerTypes(params, params.player, player_param_seed_);
   std::vector<soccer::ServerParams> type_params;
   std::vector<double> stretch;
@@ -211,6 +212,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     clients_[*id].connected = true;
     clients_[*id].version = version;
     clients_[*id].hear_from_team = clients_[*id].hear_from_opp = params().hear_max;
+    visual_.Connect(*id, version, world_.steps());
     const int u = world_.player(*id).unum;
     if (log_) log_->PlayerReceived(world_, team_name(side), u, datagram);
     out->push_back({*id, rcss::ToText(rcss::InitReply{side, u, world_.play_mode()})});
@@ -231,6 +233,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     return std::nullopt;
   }
   clients_[id] = {true, clients_[id].version};
+  visual_.Reconnect(id);
   if (log_) log_->PlayerReceived(world_, team_name(*side), re.unum, datagram);
   out->push_back({id, rcss::ToText(rcss::ReconnectReply{*side, world_.play_mode()})});
   AppendInitBurst(id, clients_[id].version, out);
@@ -240,10 +243,12 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
 void Match::DisconnectPlayer(sim::PlayerId id) {
   // rcssserver keeps a disconnected player on the field until the game ends; so does mimic.
   clients_[id].connected = false;
+  visual_.Disconnect(id);
 }
 
 void Match::RemovePlayer(sim::PlayerId id) {
   clients_[id] = Client{};
+  visual_.Disconnect(id);
   world_.RemovePlayer(id);
 }
 
@@ -334,9 +339,12 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
           const std::string_view reply = MoveReply(world_.Move(id, c.x, c.y));
           if (!reply.empty()) out->push_back({id, std::string(reply)});
         } else if constexpr (std::is_same_v<T, pc::ChangeView>) {
-          world_.ChangeView(
-              id, static_cast<int>(c.width),
-              c.quality.value_or(rcss::ViewQuality::kHigh) == rcss::ViewQuality::kHigh);
+          std::optional<bool> high;
+          if (c.quality) high = *c.quality == rcss::ViewQuality::kHigh;
+          const int width = static_cast<int>(c.width);
+          if (const auto quality = visual_.ChangeView(id, width, high)) {
+            world_.ChangeView(id, width, *quality);
+          }
         } else if constexpr (std::is_same_v<T, pc::Say>) {
           PlayerSays(id, c.message, out);
         } else if constexpr (std::is_same_v<T, pc::SenseBodyRequest>) {
@@ -372,8 +380,11 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
         } else if constexpr (std::is_same_v<T, pc::Compression>) {
           out->push_back({id, "(warning compression_unsupported)"});
         } else if constexpr (std::is_same_v<T, pc::SynchSee>) {
+          visual_.SynchSee(id, me.view_width);
+          world_.SetViewQuality(id, true);
           out->push_back({id, "(ok synch_see)"});
         } else if constexpr (std::is_same_v<T, pc::GaussianSee>) {
+          visual_.GaussianSee(id);
           out->push_back({id, "(ok gaussian_see)"});
         } else if constexpr (std::is_same_v<T, pc::ChangeFocus>) {
           world_.ChangeFocus(id);
@@ -645,7 +656,16 @@ void Match::RecoverHearing() {
   for (Client& c : clients_) c.hear_from_team = c.hear_from_opp = params().hear_max;
 }
 
+void Match::AppendSees(VisualSensor::Moment moment, std::vector<Outgoing>* out) {
+  visual_.Due(moment, world_.steps(), &due_);
+  for (const sim::PlayerId id : due_) {
+    visual_.Build(world_, id, team_left_, team_right_, &see_);
+    out->push_back({id, rcss::ToText(see_)});
+  }
+}
+
 void Match::Step(std::vector<Outgoing>* out) {
+  AppendSees(VisualSensor::Moment::kBeforeStep, out);
   world_.Step();
   // rcssserver's updateCapacity: every player on the field regains hear_inc, up to hear_max.
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
@@ -753,6 +773,7 @@ void Match::CycleMessages(std::vector<Outgoing>* out) {
     AppendHeard(i, out);
   }
   says_.clear();
+  AppendSees(VisualSensor::Moment::kAfterStep, out);
 }
 
 // ---- message builders ------------------------------------------------------------------------

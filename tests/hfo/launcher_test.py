@@ -136,7 +136,7 @@ class Refusals(unittest.TestCase):
         self.refused(ok + ["--defense-team", "helios"], r"--defense-team helios: not supported")
         self.refused(ok + ["--no-sync"], r"--no-sync: not supported: .*synch mode only")
         self.refused(ok + ["--hfo-logging"], r"--hfo-logging: not supported")
-        self.refused(["--offense-agents", "1", "--headless"], r"--fullstate is required: .*no visual sensor")
+        self.refused(["--offense-agents", "1", "--headless"], r"--fullstate is required: .*fullstate only")
         self.refused(ok + ["--port", "70000"], r"--port 70000")
         # Several at once: each is named.
         r = subprocess.run([LAUNCHER, "--offense-agents", "1", "--no-sync", "--hfo-logging"], capture_output=True,

@@ -248,7 +248,10 @@ TEST_F(UdpServerTest, SilentClientsAreLetGoAfterTheClientTimeout) {
   EXPECT_EQ(next.trainer.Receive(), "(init ok)");
   server_->Stop();
   thread_.join();
-  EXPECT_EQ(server_->stats().clients_silent, 2u);
+  // The first two were let go (the new ones got their slots); the new ones may be too, when the
+  // server's poll outlasts the 0.5 s timeout before it sees Stop() on a loaded machine.
+  EXPECT_GE(server_->stats().clients_silent, 2u);
+  EXPECT_LE(server_->stats().clients_silent, 4u);
 }
 
 }  // namespace
