@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "common/rcss/codec.h"
+#include "common/rcss/numbers.h"
 #include "sim/protocol/match.h"
 
 namespace mimic::protocol {
@@ -33,16 +34,11 @@ constexpr unsigned kFoulCharged = 0x20000;
 constexpr unsigned kYellowCard = 0x40000;
 constexpr unsigned kRedCard = 0x80000;
 
-// A number as rcssserver's ostream writes it (default precision: %g with 6 digits, "-0" kept).
+// A number as rcssserver's ostream writes it ("%.6g", "-0" kept), and its Quantize.
 void Num(std::string* out, double v) {
-  char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, "%g", v);
-  out->append(buf, static_cast<size_t>(n));
+  rcss::AppendDouble(v, out);
 }
-// rcssserver's Quantize: round to a multiple of q, half to even (rint).
-double Quantize(double v, double q) {
-  return std::rint(v / q) * q;
-}
+using rcss::Quantize;
 void Sp(std::string* out) {
   out->push_back(' ');
 }

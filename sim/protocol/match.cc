@@ -29,13 +29,6 @@ rcss::ParamValue ParseEchoValue(const std::string& text) {
   return d;
 }
 
-// Strips trailing NULs; reports whether there was one.
-std::string_view StripNul(std::string_view d, bool* had_nul) {
-  *had_nul = !d.empty() && d.back() == '\0';
-  while (!d.empty() && d.back() == '\0') d.remove_suffix(1);
-  return d;
-}
-
 // What a player hears back after (move X Y), or nothing.
 std::string_view MoveReply(sim::CommandReply reply) {
   switch (reply) {
@@ -58,6 +51,12 @@ std::string QuoteSay(std::string_view msg) {
 }
 
 }  // namespace
+
+std::string_view StripNul(std::string_view d, bool* had_nul) {
+  *had_nul = !d.empty() && d.back() == '\0';
+  while (!d.empty() && d.back() == '\0') d.remove_suffix(1);
+  return d;
+}
 
 std::vector<std::string_view> SplitTopLevel(std::string_view d) {
   std::vector<std::string_view> out;

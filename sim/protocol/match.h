@@ -255,6 +255,9 @@ class Match {
   rcss::See see_;
 };
 
+// A datagram without its trailing NULs; `*had_nul` says whether it ended with one.
+std::string_view StripNul(std::string_view datagram, bool* had_nul);
+
 // Splits a player datagram into its top-level expressions (and a trailing rest that is not one),
 // so commands can run one by one up to the first bad one.
 std::vector<std::string_view> SplitTopLevel(std::string_view datagram);

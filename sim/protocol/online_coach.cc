@@ -1,7 +1,6 @@
 // The online coaches (rcssserver 19's OnlineCoach): one per team on server::olcoach_port.
 // Part of Match (match.h): connection, commands, what a coach is sent each cycle.
-#include <charconv>
-
+#include "common/rcss/numbers.h"
 #include "sim/protocol/match.h"
 
 namespace mimic::protocol {
@@ -15,18 +14,9 @@ std::vector<uint32_t> Children(const rcss::SexpDocument& doc, uint32_t i) {
 }
 
 std::optional<double> Number(const rcss::SexpDocument& doc, uint32_t i) {
-  if (!doc[i].is_number()) return std::nullopt;
-  const std::string_view t = doc.Text(doc[i]);
   double v = 0;
-  auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
+  if (!doc[i].is_number() || !rcss::ParseRealToken(doc.Text(doc[i]), &v)) return std::nullopt;
   return v;
-}
-
-std::string_view StripNul(std::string_view d) {
-  while (!d.empty() && (d.back() == '\0' || d.back() == '\n' || d.back() == ' '))
-    d.remove_suffix(1);
-  return d;
 }
 
 }  // namespace
@@ -37,7 +27,8 @@ int Match::OnlineCoachAddress(soccer::Side side) {
 
 std::optional<soccer::Side> Match::ConnectOnlineCoach(std::string_view datagram,
                                                       std::vector<Outgoing>* out) {
-  const std::string_view text = StripNul(datagram);
+  bool had_nul = false;
+  const std::string_view text = StripNul(datagram, &had_nul);
   // (init TEAM [COACH_NAME] (version V))
   if (!(scratch_.Parse(text) == rcss::SexpError::kNone) || scratch_.num_top_level() != 1 ||
       !scratch_[0].is_list()) {
@@ -101,8 +92,8 @@ void Match::HandleOnlineCoach(soccer::Side side, std::string_view datagram,
                               std::vector<Outgoing>* out, bool* done) {
   OnlineCoach& c = coaches_[side == soccer::Side::kLeft ? 0 : 1];
   const int to = OnlineCoachAddress(side);
-  const bool had_nul = !datagram.empty() && datagram.back() == '\0';
-  const std::string_view text = StripNul(datagram);
+  bool had_nul = false;
+  const std::string_view text = StripNul(datagram, &had_nul);
   if (log_) log_->OnlineCoachReceived(world_, team_name(side), text);
   if (!had_nul && c.version >= 8.0) out->push_back({to, "(warning message_not_null_terminated)"});
   if (!(scratch_.Parse(text) == rcss::SexpError::kNone) || scratch_.num_top_level() < 1 ||
