@@ -1,7 +1,6 @@
 #include "sim/protocol/match.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "common/soccer/physics.h"
@@ -16,17 +15,6 @@ constexpr std::string_view kNotNullTerminated = "(warning message_not_null_termi
 
 std::string ErrorText(ErrorReply e) {
   return "(error " + std::string(rcss::ToString(e)) + ")";
-}
-
-// A wire value: quoted text is a string, a number with '.', 'e' or "inf" a real, else an integer.
-rcss::ParamValue ParseEchoValue(const std::string& text) {
-  if (!text.empty() && text.front() == '"') return text.substr(1, text.size() - 2);
-  int i = 0;
-  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), i);
-  if (ec == std::errc() && p == text.data() + text.size()) return i;
-  double d = 0.0;
-  std::from_chars(text.data(), text.data() + text.size(), d);
-  return d;
 }
 
 // What a player hears back after (move X Y), or nothing.
@@ -106,62 +94,6 @@ Match::Match(const soccer::ServerParams& params, uint64_t seed)
     stretch.push_back(t.catchable_area_l_stretch);
   }
   world_.SetPlayerTypes(std::move(type_params), std::move(stretch));
-}
-
-void Match::KickOff(std::vector<Outgoing>* out) {
-  const bool first = world_.time() == 0;
-  world_.KickOff();
-  RecoverHearing();
-  FlushReferee(out);
-  const soccer::PlayMode mode = world_.play_mode();
-  if (!first || params().player.allow_mult_default_type ||
-      (mode != soccer::PlayMode::kKickOffL && mode != soccer::PlayMode::kKickOffR)) {
-    return;
-  }
-  if (params().nr_normal_halfs == 0 && params().nr_extra_halfs == 0) return;
-  for (const soccer::Side side : {soccer::Side::kLeft, soccer::Side::kRight}) {
-    // The team's players, the goalie first, then by number; each keeps a type it was given by a
-    // coach unless that type is over-used, else takes the lowest type fielded < pt_max times.
-    std::vector<sim::PlayerId> team;
-    std::vector<int> used(types_.size() + 1, 0);  // [type + 1]: -1 for "never substituted"
-    for (int i = 0; i < sim::kMaxPlayers; ++i) {
-      const sim::Player& p = world_.player(i);
-      if (!p.enabled || p.side != side) continue;
-      if (p.goalie) {
-        team.insert(team.begin(), i);
-      } else {
-        team.push_back(i);
-      }
-      ++used[static_cast<size_t>((clients_[i].substituted ? p.type : -1) + 1)];
-    }
-    for (const sim::PlayerId id : team) {
-      const int old_type = clients_[id].substituted ? world_.player(id).type : -1;
-      if (old_type >= 0 && used[static_cast<size_t>(old_type + 1)] <= params().player.pt_max)
-        continue;
-      for (int type = 0; type < static_cast<int>(types_.size()); ++type) {
-        if (used[static_cast<size_t>(type + 1)] >= params().player.pt_max) continue;
-        ++used[static_cast<size_t>(type + 1)];
-        --used[static_cast<size_t>(old_type + 1)];
-        if (world_.player(id).type != type || !clients_[id].substituted) Substitute(id, type, out);
-        break;
-      }
-    }
-  }
-}
-
-void Match::Substitute(sim::PlayerId id, int type, std::vector<Outgoing>* out) {
-  const bool changed = world_.player(id).type != type;
-  world_.ChangePlayerType(id, type);
-  clients_[id].substituted = true;
-  if (!changed) return;  // rcssserver tells nobody when the type stays
-  const sim::Player& p = world_.player(id);
-  const std::string unum = std::to_string(p.unum);
-  for (int i = 0; i < sim::kMaxPlayers; ++i) {
-    if (!clients_[i].connected || !world_.player(i).enabled) continue;
-    out->push_back({i, world_.player(i).side == p.side
-                           ? "(change_player_type " + unum + " " + std::to_string(type) + ")"
-                           : "(change_player_type " + unum + ")"});
-  }
 }
 
 // ---- players ---------------------------------------------------------------------------------
@@ -541,27 +473,6 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
 
 // ---- the cycle -------------------------------------------------------------------------------
 
-void Match::DeliverCoachSays(std::vector<Outgoing>* out) {
-  if (world_.play_mode() == soccer::PlayMode::kPlayOn && last_mode_ != soccer::PlayMode::kPlayOn) {
-    play_on_start_ = world_.time();
-  }
-  last_mode_ = world_.play_mode();
-  const int64_t delay = soccer::EchoInt(params(), "clang_mess_delay");
-  size_t sent = 0;
-  for (; sent < coach_says_.size(); ++sent) {
-    const CoachSay& s = coach_says_[sent];
-    if (world_.play_mode() == soccer::PlayMode::kPlayOn && world_.time() - s.time < delay) break;
-    const std::string text =
-        "(hear " + std::to_string(world_.time()) +
-        (s.side == soccer::Side::kLeft ? " online_coach_left " : " online_coach_right ") +
-        s.message + ")";
-    for (int i = 0; i < sim::kMaxPlayers; ++i) {
-      if (clients_[i].connected && world_.player(i).side == s.side) out->push_back({i, text});
-    }
-  }
-  coach_says_.erase(coach_says_.begin(), coach_says_.begin() + static_cast<std::ptrdiff_t>(sent));
-}
-
 void Match::FlushReferee(std::vector<Outgoing>* out) {
   for (const sim::RefereeMessage& m : world_.TakeRefereeMessages()) {
     if (log_) log_->Referee(world_, m);
@@ -622,32 +533,6 @@ void Match::SetEar(sim::PlayerId id, const rcss::player::Ear& c, std::vector<Out
   if (side != soccer::Side::kLeft) {
     if (complete) cl.ear_right_complete = c.on;
     if (partial) cl.ear_right_partial = c.on;
-  }
-}
-
-void Match::CheckAutoMode(std::vector<Outgoing>* out) {
-  const soccer::ServerParams& p = params();
-  if (!p.auto_mode) return;
-  const int64_t game_length = static_cast<int64_t>(p.half_time_cycles()) * p.nr_normal_halfs +
-                              static_cast<int64_t>(p.extra_half_time_cycles()) * p.nr_extra_halfs;
-  if (world_.play_mode() == soccer::PlayMode::kBeforeKickOff && world_.time() < game_length) {
-    int connected = 0;
-    for (const Client& c : clients_) connected += c.connected ? 1 : 0;
-    if (connected == sim::kMaxPlayers || world_.time() > 0) {
-      if (kick_off_wait_ > 0) --kick_off_wait_;
-    } else if (connect_wait_ > 0) {
-      --connect_wait_;
-    }
-    if (kick_off_wait_ <= 0 || connect_wait_ <= 0) KickOff(out);
-  } else {
-    kick_off_wait_ = std::max(0, p.kick_off_wait);
-    connect_wait_ = std::max(0, p.connect_wait);
-  }
-  if (world_.play_mode() == soccer::PlayMode::kTimeOver) {
-    if (game_over_wait_ > 0) --game_over_wait_;
-    if (game_over_wait_ <= 0) game_over_ = true;
-  } else {
-    game_over_wait_ = p.game_over_wait;
   }
 }
 
@@ -805,89 +690,6 @@ rcss::CoachVisual Match::BuildCoachVisual(bool look) const {
                                    : rcss::PlayerAction::kNone;
       v.card = p.card;
     }
-  }
-  return m;
-}
-
-rcss::ParamMessage ServerParamMessage(const soccer::ServerParams& params, double version) {
-  rcss::ParamMessage m;
-  m.group = rcss::ParamGroup::kServer;
-  for (const soccer::ParamValue& p : soccer::ListServerParams(params)) {
-    if (p.version > version) continue;
-    rcss::ParamValue v = std::visit(
-        [](const auto& x) -> rcss::ParamValue {
-          using T = std::decay_t<decltype(x)>;
-          if constexpr (std::is_same_v<T, std::string>) {
-            return ParseEchoValue(x);
-          } else {
-            return x;
-          }
-        },
-        p.value);
-    m.params.push_back({std::string(p.name), std::move(v)});
-  }
-  return m;
-}
-
-uint32_t PlayerTypeSeed(const soccer::ServerParams& params, uint64_t match_seed) {
-  if (params.player.random_seed >= 0) return static_cast<uint32_t>(params.player.random_seed);
-  if (params.random_seed >= 0) return static_cast<uint32_t>(params.random_seed);
-  return static_cast<uint32_t>(match_seed & 0x7fffffff);
-}
-
-rcss::ParamMessage PlayerParamMessage(const soccer::PlayerParams& params, uint64_t seed) {
-  rcss::ParamMessage m;
-  m.group = rcss::ParamGroup::kPlayer;
-  for (const auto& [name, value] : soccer::ListPlayerParams(params)) {
-    if (name == "random_seed") {
-      m.params.push_back({std::string(name), static_cast<int>(seed & 0x7fffffff)});
-    } else {
-      m.params.push_back(
-          {std::string(name), std::visit([](auto v) -> rcss::ParamValue { return v; }, value)});
-    }
-  }
-  return m;
-}
-
-rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& s, const soccer::PlayerType& t,
-                                     double version) {
-  rcss::ParamMessage m;
-  m.group = rcss::ParamGroup::kPlayerType;
-  m.params = {{"id", t.id},
-              {"player_speed_max", t.player_speed_max},
-              {"stamina_inc_max", t.stamina_inc_max},
-              {"player_decay", t.player_decay},
-              {"inertia_moment", t.inertia_moment},
-              {"dash_power_rate", t.dash_power_rate},
-              {"player_size", t.player_size},
-              {"kickable_margin", t.kickable_margin},
-              {"kick_rand", t.kick_rand},
-              {"extra_stamina", t.extra_stamina},
-              {"effort_max", t.effort_max},
-              {"effort_min", t.effort_min},
-              {"kick_power_rate", t.kick_power_rate},
-              {"foul_detect_probability", t.foul_detect_probability},
-              {"catchable_area_l_stretch", t.catchable_area_l_stretch}};
-  if (version >= 18.0) {
-    // Observation lengths of rcssserver 19's type 0 (v18+), then its noise rates (v19).
-    const double max_len = 125.096;
-    m.params.insert(m.params.end(), {{"unum_far_length", 20.0},
-                                     {"unum_too_far_length", 40.0},
-                                     {"team_far_length", max_len},
-                                     {"team_too_far_length", max_len},
-                                     {"player_max_observation_length", max_len},
-                                     {"ball_vel_far_length", 20.0},
-                                     {"ball_vel_too_far_length", 40.0},
-                                     {"ball_max_observation_length", max_len},
-                                     {"flag_chg_far_length", 20.0},
-                                     {"flag_chg_too_far_length", 40.0},
-                                     {"flag_max_observation_length", max_len}});
-  }
-  if (version >= 19.0) {
-    m.params.insert(m.params.end(), {{"dist_noise_rate", s.dist_noise_rate},
-                                     {"focus_dist_noise_rate", s.focus_dist_noise_rate},
-                                     {"land_dist_noise_rate", s.land_dist_noise_rate},
-                                     {"land_focus_dist_noise_rate", s.land_focus_dist_noise_rate}});
   }
   return m;
 }

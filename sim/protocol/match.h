@@ -34,7 +34,7 @@ struct Outgoing {
 };
 
 // The parameter messages of the init burst (and of a game log's header: version 999 sends every
-// parameter). `seed` is player_param's random_seed.
+// parameter); param_messages.cc. `seed` is player_param's random_seed.
 rcss::ParamMessage ServerParamMessage(const soccer::ServerParams& params, double version);
 rcss::ParamMessage PlayerParamMessage(const soccer::PlayerParams& params, uint64_t seed);
 rcss::ParamMessage PlayerTypeMessage(const soccer::ServerParams& params,
@@ -183,8 +183,8 @@ class Match {
   void SetEar(sim::PlayerId id, const rcss::player::Ear& c, std::vector<Outgoing>* out);
   // Full hear capacity for every player (kick-off, (recover)), as rcssserver's recoverAll.
   void RecoverHearing();
-  // server::auto_mode after a step (rcssserver's checkAutoMode): before a kick-off, kick off
-  // kick_off_wait cycles after all 22 players are there (or at once in later halves), or
+  // server::auto_mode after a step (rcssserver's checkAutoMode; kick_off.cc): before a kick-off,
+  // kick off kick_off_wait cycles after all 22 players are there (or at once in later halves), or
   // connect_wait cycles after the start whoever is there; game over game_over_wait cycles after
   // time_over.
   void CheckAutoMode(std::vector<Outgoing>* out);

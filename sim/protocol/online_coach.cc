@@ -232,6 +232,27 @@ void Match::CoachChangesType(soccer::Side side, int unum, int type, std::vector<
       {to, "(ok change_player_type " + std::to_string(unum) + " " + std::to_string(type) + ")"});
 }
 
+void Match::DeliverCoachSays(std::vector<Outgoing>* out) {
+  if (world_.play_mode() == soccer::PlayMode::kPlayOn && last_mode_ != soccer::PlayMode::kPlayOn) {
+    play_on_start_ = world_.time();
+  }
+  last_mode_ = world_.play_mode();
+  const int64_t delay = soccer::EchoInt(params(), "clang_mess_delay");
+  size_t sent = 0;
+  for (; sent < coach_says_.size(); ++sent) {
+    const CoachSay& s = coach_says_[sent];
+    if (world_.play_mode() == soccer::PlayMode::kPlayOn && world_.time() - s.time < delay) break;
+    const std::string text =
+        "(hear " + std::to_string(world_.time()) +
+        (s.side == soccer::Side::kLeft ? " online_coach_left " : " online_coach_right ") +
+        s.message + ")";
+    for (int i = 0; i < sim::kMaxPlayers; ++i) {
+      if (clients_[i].connected && world_.player(i).side == s.side) out->push_back({i, text});
+    }
+  }
+  coach_says_.erase(coach_says_.begin(), coach_says_.begin() + static_cast<std::ptrdiff_t>(sent));
+}
+
 void Match::AppendOnlineCoachMessages(std::vector<Outgoing>* out) {
   for (int k = 0; k < 2; ++k) {
     const OnlineCoach& c = coaches_[k];
