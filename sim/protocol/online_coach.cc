@@ -237,6 +237,7 @@ void Match::DeliverCoachSays(std::vector<Outgoing>* out) {
     play_on_start_ = world_.time();
   }
   last_mode_ = world_.play_mode();
+  if (coach_says_.empty()) return;  // every step: no parameter lookup without a say queued
   const int64_t delay = soccer::EchoInt(params(), "clang_mess_delay");
   size_t sent = 0;
   for (; sent < coach_says_.size(); ++sent) {
