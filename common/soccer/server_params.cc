@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <tuple>
 
 namespace mimic::soccer {
 namespace {
@@ -165,18 +166,16 @@ Result<LogSettings> ReadLogSettings(const ServerParams& params) {
         "server::game_log_version: " + std::to_string(s.game_log_version) +
         " is not supported (mimic-server writes versions 5 and 6)");
   }
-  for (const auto& [name, value] :
-       {std::pair<const char*, const std::string*>{"game_log_dir", &s.game_log_dir},
-        {"text_log_dir", &s.text_log_dir},
-        {"game_log_fixed_name", &s.game_log_fixed_name},
-        {"text_log_fixed_name", &s.text_log_fixed_name}}) {
-    if (value->empty())
+  // The folders and the fixed file names must be there; a file name must not be a path.
+  for (const auto& [name, value, is_file_name] :
+       {std::tuple<const char*, const std::string*, bool>{"game_log_dir", &s.game_log_dir, false},
+        {"text_log_dir", &s.text_log_dir, false},
+        {"game_log_fixed_name", &s.game_log_fixed_name, true},
+        {"text_log_fixed_name", &s.text_log_fixed_name, true}}) {
+    if (value->empty()) {
       return Status::InvalidArgument(std::string("server::") + name + " is empty");
-  }
-  for (const auto& [name, value] :
-       {std::pair<const char*, const std::string*>{"game_log_fixed_name", &s.game_log_fixed_name},
-        {"text_log_fixed_name", &s.text_log_fixed_name}}) {
-    if (value->find('/') != std::string::npos) {
+    }
+    if (is_file_name && value->find('/') != std::string::npos) {
       return Status::InvalidArgument(std::string("server::") + name + ": '" + *value +
                                      "' is a file name, not a path (the folder is *_log_dir)");
     }
