@@ -6,8 +6,10 @@
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -300,34 +302,76 @@ void UdpServer::AfterStep() {
 }
 
 void UdpServer::SendTo(int fd, const sockaddr_in& to, std::string_view text) {
-  send_buffer_.assign(text);
-  send_buffer_.push_back('\0');  // rcssserver terminates every message with a NUL
-  if (sendto(fd, send_buffer_.data(), send_buffer_.size(), MSG_DONTWAIT,
-             reinterpret_cast<const sockaddr*>(&to), sizeof to) < 0) {
-    ++stats_.send_errors;
-  } else {
-    ++stats_.datagrams_out;
+  Queue(fd, to, text);
+  Flush();
+}
+
+void UdpServer::Queue(int fd, const sockaddr_in& to, std::string_view text) {
+  outbox_.push_back({fd, to, text});
+}
+
+void UdpServer::Flush() {
+  // One sendmmsg per socket: a system call costs microseconds in a VM, and a synch cycle sends
+  // 3 to 5 datagrams to each player. Each socket's datagrams keep the order they were queued in
+  // (what a client sees is ordered per socket only).
+  static constexpr char kNul = '\0';  // rcssserver terminates every message with a NUL
+  const size_t n = outbox_.size();
+  iovecs_.resize(2 * n);
+  headers_.resize(n);
+  order_.resize(n);
+  for (size_t k = 0; k < n; ++k) order_[k] = k;
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](size_t a, size_t b) { return outbox_[a].fd < outbox_[b].fd; });
+  for (size_t k = 0; k < n; ++k) {
+    QueuedDatagram& d = outbox_[order_[k]];
+    iovecs_[2 * k] = {const_cast<char*>(d.text.data()), d.text.size()};
+    iovecs_[2 * k + 1] = {const_cast<char*>(&kNul), 1};
+    msghdr& h = headers_[k].msg_hdr;
+    h = msghdr{};
+    h.msg_name = &d.to;
+    h.msg_namelen = sizeof d.to;
+    h.msg_iov = &iovecs_[2 * k];
+    h.msg_iovlen = 2;
   }
+  size_t k = 0;
+  while (k < n) {
+    const int fd = outbox_[order_[k]].fd;
+    size_t end = k;
+    while (end < n && outbox_[order_[end]].fd == fd) ++end;
+    while (k < end) {
+      const unsigned batch = static_cast<unsigned>(std::min<size_t>(end - k, UIO_MAXIOV));
+      const int sent = sendmmsg(fd, &headers_[k], batch, MSG_DONTWAIT);
+      if (sent <= 0) {  // the first datagram failed: count it, go on with the next
+        ++stats_.send_errors;
+        ++k;
+      } else {
+        stats_.datagrams_out += static_cast<uint64_t>(sent);
+        k += static_cast<size_t>(sent);
+      }
+    }
+  }
+  outbox_.clear();
 }
 
 void UdpServer::Send(const std::vector<protocol::Outgoing>& out, const sockaddr_in* new_client,
                      int new_client_fd) {
   for (const protocol::Outgoing& o : out) {
     if (o.to == protocol::kNewClient) {
-      if (new_client) SendTo(new_client_fd, *new_client, o.text);
+      if (new_client) Queue(new_client_fd, *new_client, o.text);
     } else if (o.to == protocol::kTrainer) {
-      if (trainer_.connected) SendTo(trainer_.fd, trainer_.addr, o.text);
+      if (trainer_.connected) Queue(trainer_.fd, trainer_.addr, o.text);
     } else if (o.to == protocol::kOnlineCoachLeft || o.to == protocol::kOnlineCoachRight) {
       const Peer& c = coaches_[o.to == protocol::kOnlineCoachLeft ? 0 : 1];
       if (c.connected) {
-        SendTo(c.fd, c.addr, o.text);
+        Queue(c.fd, c.addr, o.text);
       } else if (new_client) {
-        SendTo(new_client_fd, *new_client, o.text);  // the init reply of a coach being connected
+        Queue(new_client_fd, *new_client, o.text);  // the init reply of a coach being connected
       }
     } else if (o.to >= 0 && players_[o.to].connected) {
-      SendTo(players_[o.to].fd, players_[o.to].addr, o.text);
+      Queue(players_[o.to].fd, players_[o.to].addr, o.text);
     }
   }
+  Flush();
 }
 
 void UdpServer::LogDrop(const char* what, const sockaddr_in& from) {
@@ -581,27 +625,27 @@ void UdpServer::SynchCycle() {
   trainer_done_ = false;
   match_.Step(&out_);
   ++stats_.cycles;
-  Send(out_, nullptr, -1);
   AfterStep();
-  out_.clear();
+  // The step's replies, the cycle's messages and the thinks go out in one burst (Flush).
   match_.CycleMessages(&out_);
-  Send(out_, nullptr, -1);
   // (think) to every connected player, then to the trainer if its eye is on.
   bool anyone = false;
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (!players_[i].connected) continue;
-    SendTo(players_[i].fd, players_[i].addr, protocol::Match::kThink);
+    out_.push_back({i, std::string(protocol::Match::kThink)});
     anyone = true;
   }
   if (trainer_.connected && match_.trainer_eye()) {
-    SendTo(trainer_.fd, trainer_.addr, protocol::Match::kThink);
+    out_.push_back({protocol::kTrainer, std::string(protocol::Match::kThink)});
     anyone = true;
   }
-  for (const Peer& c : coaches_) {  // rcssserver waits for the online coaches' (done) too
-    if (!c.connected) continue;
-    SendTo(c.fd, c.addr, protocol::Match::kThink);
+  for (int k = 0; k < 2; ++k) {  // rcssserver waits for the online coaches' (done) too
+    if (!coaches_[k].connected) continue;
+    out_.push_back({k == 0 ? protocol::kOnlineCoachLeft : protocol::kOnlineCoachRight,
+                    std::string(protocol::Match::kThink)});
     anyone = true;
   }
+  Send(out_, nullptr, -1);
   const bool idle = options_.idle_before_kick_off && match_.world().time() <= 0;
   // Nobody to wait for: pace at the simulator step so an empty server does not spin.
   const double min_cycle = idle ? 0.05 : (anyone ? 0.0 : options_.params.simulator_step / 1000.0);

@@ -9,11 +9,14 @@
 #pragma once
 
 #include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/uio.h>
 
 #include <array>
 #include <atomic>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/core/status.h"
@@ -100,7 +103,11 @@ class UdpServer {
   void HandleDatagram(int fd_index, const sockaddr_in& from, std::string_view data);
   void Send(const std::vector<protocol::Outgoing>& out, const sockaddr_in* new_client,
             int new_client_fd);
+  // Sends one datagram now.
   void SendTo(int fd, const sockaddr_in& to, std::string_view text);
+  // Queues a datagram (the text must live until Flush); Flush sends what is queued.
+  void Queue(int fd, const sockaddr_in& to, std::string_view text);
+  void Flush();
   Result<int> OpenDedicatedSocket();
   bool AllDone() const;
   void MaybeLogStats();
@@ -142,7 +149,15 @@ class UdpServer {
   bool trainer_done_ = false;
   std::vector<protocol::Outgoing> out_;
   std::vector<char> buffer_;
-  std::string send_buffer_;
+  struct QueuedDatagram {
+    int fd;
+    sockaddr_in to;
+    std::string_view text;
+  };
+  std::vector<QueuedDatagram> outbox_;
+  std::vector<size_t> order_;
+  std::vector<iovec> iovecs_;
+  std::vector<mmsghdr> headers_;
   std::atomic<bool> stop_{false};
   UdpServerStats stats_;
   double last_stats_time_ = 0.0;
