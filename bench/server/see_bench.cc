@@ -1,6 +1,6 @@
 // The visual sensor's cost: building one see message (struct and text) for a player among 22 on
 // the field, and one synch-mode cycle of Match's messages for 22 players (sense_body, fullstate
-// off, sees as due), protocol 15 (real-time ticks) or 19 (synch_see).
+// off or on, sees as due), protocol 15 (real-time ticks) or 19 (synch_see).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -32,10 +32,11 @@ void Fill(Match& m, int version) {
   m.Step(&out);
 }
 
-soccer::ServerParams Params() {
+soccer::ServerParams Params(bool fullstate = false) {
   soccer::ServerParams p;  // rcssserver's defaults, noise on
   p.synch_mode = true;
   p.coach_w_referee = true;
+  p.fullstate_l = p.fullstate_r = fullstate;
   return p;
 }
 
@@ -59,7 +60,7 @@ void BM_BuildSee(benchmark::State& state) {
 BENCHMARK(BM_BuildSee)->Arg(15)->Arg(19)->ArgName("version");
 
 void BM_CycleMessages(benchmark::State& state) {
-  Match m(Params(), 1);
+  Match m(Params(state.range(1) != 0), 1);
   Fill(m, static_cast<int>(state.range(0)));
   std::vector<Outgoing> out;
   int64_t sees = 0;
@@ -75,7 +76,11 @@ void BM_CycleMessages(benchmark::State& state) {
   state.counters["sees_per_cycle"] =
       static_cast<double>(sees) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_CycleMessages)->Arg(15)->Arg(19)->ArgName("version");
+BENCHMARK(BM_CycleMessages)
+    ->Args({15, 0})
+    ->Args({19, 0})
+    ->Args({19, 1})
+    ->ArgNames({"version", "fullstate"});
 
 }  // namespace
 }  // namespace mimic::protocol

@@ -393,6 +393,11 @@ void Write(const TrainerInitReply& m, std::string* out);
 void Write(const ParamMessage& m, std::string* out);
 void Write(const SenseBody& m, std::string* out);
 void Write(const Fullstate& m, std::string* out);
+// A fullstate's text in its two parts: the receiver's own (time to score) and the ball and the
+// players, which every receiver of one cycle and protocol class gets alike (a server writes
+// them once a cycle). Write(Fullstate) is WriteFullstateOwn then WriteFullstateObjects.
+void WriteFullstateOwn(const Fullstate& m, std::string* out);
+void WriteFullstateObjects(const Fullstate& m, std::string* out);
 void Write(const Think& m, std::string* out);
 void Write(const Hear& m, std::string* out);
 void Write(const TrainerHear& m, std::string* out);

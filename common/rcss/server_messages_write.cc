@@ -189,6 +189,11 @@ void Write(const SenseBody& m, std::string* out) {
 }
 
 void Write(const Fullstate& m, std::string* out) {
+  WriteFullstateOwn(m, out);
+  WriteFullstateObjects(m, out);
+}
+
+void WriteFullstateOwn(const Fullstate& m, std::string* out) {
   Out o(out);
   o.Lit("(fullstate ");
   o.Int(m.time);
@@ -218,7 +223,12 @@ void Write(const Fullstate& m, std::string* out) {
   o.Lit(" (score ");
   o.Int(m.score_own);
   o.SpInt(m.score_opp);
-  o.Lit(") ((b) ");
+  o.Ch(')');
+}
+
+void WriteFullstateObjects(const Fullstate& m, std::string* out) {
+  Out o(out);
+  o.Lit(" ((b) ");
   o.Real(m.ball_pos.x);
   o.SpReal(m.ball_pos.y);
   o.SpReal(m.ball_vel.x);

@@ -645,13 +645,28 @@ void Match::CycleMessages(std::vector<Outgoing>* out) {
   if (trainer_.connected && trainer_.eye)
     out->push_back({kTrainer, rcss::ToText(BuildCoachVisual(false))});
   AppendOnlineCoachMessages(out);
+  // The ball and players of a fullstate are the same text for every receiver of a protocol
+  // class (18 and up add focus points): written once a cycle, they were most of its cost.
+  std::array<std::string, 2> objects;
+  rcss::Fullstate fullstate;
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (!clients_[i].connected) continue;
     const sim::Player& p = world_.player(i);
     out->push_back({i, rcss::ToText(BuildSenseBody(i))});
     if ((p.side == soccer::Side::kLeft && params().fullstate_l) ||
         (p.side == soccer::Side::kRight && params().fullstate_r)) {
-      out->push_back({i, rcss::ToText(BuildFullstate(i))});
+      const double version = clients_[i].version;
+      std::string& shared = objects[version >= 18.0 ? 1 : 0];
+      if (shared.empty()) {
+        MakeFullstateObjects(world_, version, &fullstate);
+        rcss::WriteFullstateObjects(fullstate, &shared);
+      }
+      MakeFullstateOwn(world_, i, version, &fullstate);
+      std::string text;
+      text.reserve(200 + shared.size());
+      rcss::WriteFullstateOwn(fullstate, &text);
+      text += shared;
+      out->push_back({i, std::move(text)});
     }
     // Says of the previous think phase arrive now, after sense_body and fullstate.
     AppendHeard(i, out);

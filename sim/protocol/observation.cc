@@ -56,9 +56,14 @@ void MakeSenseBody(const World& world, sim::PlayerId id, double version, rcss::S
 
 void MakeFullstate(const World& world, sim::PlayerId receiver, double version,
                    rcss::Fullstate* out) {
+  MakeFullstateOwn(world, receiver, version, out);
+  MakeFullstateObjects(world, version, out);
+}
+
+void MakeFullstateOwn(const World& world, sim::PlayerId receiver, double version,
+                      rcss::Fullstate* out) {
   const Player& me = world.player(receiver);
   rcss::Fullstate& m = *out;
-  m.num_players = 0;
   m.time = static_cast<int>(world.time());
   m.mode = world.play_mode();
   m.goalie_catch_ball = world.ball_catcher().has_value();
@@ -80,6 +85,11 @@ void MakeFullstate(const World& world, sim::PlayerId receiver, double version,
   const Side opp = soccer::Opposite(me.side);
   m.score_own = world.score(me.side);
   m.score_opp = world.score(opp);
+}
+
+void MakeFullstateObjects(const World& world, double version, rcss::Fullstate* out) {
+  rcss::Fullstate& m = *out;
+  m.num_players = 0;
   m.ball_pos = world.ball().pos;
   m.ball_vel = world.ball().vel;
   for (int i = 0; i < kMaxPlayers; ++i) {

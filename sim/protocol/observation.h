@@ -14,5 +14,10 @@ void MakeSenseBody(const sim::World& world, sim::PlayerId id, double version, rc
 // Global coordinates for every receiver; the score is the receiver's team first.
 void MakeFullstate(const sim::World& world, sim::PlayerId receiver, double version,
                    rcss::Fullstate* out);
+// The two parts of it (rcss::WriteFullstateOwn / WriteFullstateObjects): the receiver's own
+// fields, and the ball and players, the same for every receiver of one protocol class.
+void MakeFullstateOwn(const sim::World& world, sim::PlayerId receiver, double version,
+                      rcss::Fullstate* out);
+void MakeFullstateObjects(const sim::World& world, double version, rcss::Fullstate* out);
 
 }  // namespace mimic::protocol

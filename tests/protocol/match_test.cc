@@ -262,5 +262,46 @@ TEST(PlayerTypes, KickOffAssignsTypesAndTellsEveryone) {
   EXPECT_EQ(n.world().player(c2).type, 0);
 }
 
+// CycleMessages writes a fullstate's ball and players once a cycle per protocol class and each
+// receiver's own part apart: every receiver still gets exactly BuildFullstate's text, for
+// either side, for protocol versions on both sides of 18 (focus points), with moving players.
+TEST(Match, SharedFullstateTextIsEachReceiversOwnFullstate) {
+  soccer::ServerParams p;
+  p.synch_mode = true;
+  p.coach_w_referee = true;
+  p.fullstate_l = p.fullstate_r = true;
+  Match m(p, 7);
+  std::vector<Outgoing> out;
+  const int versions[] = {15, 19, 18, 17};
+  for (int i = 0; i < 8; ++i) {
+    const std::string team = i % 2 == 0 ? "Left" : "Right";
+    ASSERT_TRUE(
+        m.ConnectPlayer(Z("(init " + team + " (version " + std::to_string(versions[i % 4]) + "))"),
+                        &out)
+            .has_value());
+  }
+  m.ConnectTrainer(Z("(init (version 15))"), &out);
+  bool done = false;
+  m.HandleTrainer(Z("(start)"), &out, &done);
+  m.HandleTrainer(Z("(change_mode play_on)"), &out, &done);
+  m.world().MoveBall({3.0, -2.0}, {0.8, 0.3});
+  int checked = 0;
+  for (int cycle = 0; cycle < 5; ++cycle) {
+    bool bye = false;
+    for (int i = 0; i < 8; ++i)
+      m.HandlePlayer(i, Z("(dash 80 " + std::to_string(20 * i) + ")"), &out, &done, &bye);
+    out.clear();
+    m.Step(&out);
+    out.clear();
+    m.CycleMessages(&out);
+    for (const Outgoing& o : out) {
+      if (o.text.rfind("(fullstate ", 0) != 0) continue;
+      EXPECT_EQ(o.text, rcss::ToText(m.BuildFullstate(o.to))) << "receiver " << o.to;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 5 * 8);
+}
+
 }  // namespace
 }  // namespace mimic::protocol
