@@ -20,6 +20,16 @@
 
 namespace {
 
+// Room for up to 8 datagrams of one socket, read with one recvmmsg.
+struct Inbox {
+  static constexpr int kSlots = 8;
+  std::vector<char> data = std::vector<char>(kSlots * 65536);
+  mmsghdr headers[kSlots]{};
+  iovec iov[kSlots]{};
+  sockaddr_in from[kSlots]{};
+  const char* text(int d) const { return data.data() + d * 65536; }
+};
+
 struct Conn {
   int fd = -1;
   sockaddr_in to{};
@@ -44,6 +54,23 @@ struct Conn {
       to = from;
     }
     return got;
+  }
+  // Reads what is queued (up to Inbox::kSlots datagrams) without waiting; returns how many.
+  int RecvMany(Inbox* in) {
+    for (int d = 0; d < Inbox::kSlots; ++d) {
+      in->iov[d] = {in->data.data() + d * 65536, 65535};
+      in->headers[d].msg_hdr = msghdr{};
+      in->headers[d].msg_hdr.msg_iov = &in->iov[d];
+      in->headers[d].msg_hdr.msg_iovlen = 1;
+      in->headers[d].msg_hdr.msg_name = &in->from[d];
+      in->headers[d].msg_hdr.msg_namelen = sizeof in->from[d];
+    }
+    const int got = recvmmsg(fd, in->headers, Inbox::kSlots, MSG_DONTWAIT, nullptr);
+    for (int d = 0; d < got; ++d) {
+      in->data[d * 65536 + in->headers[d].msg_len] = 0;
+      to = in->from[d];
+    }
+    return got < 0 ? 0 : got;
   }
   bool WaitFor(const char* prefix, int timeout_ms = 5000) {
     char buf[65536];
@@ -93,7 +120,7 @@ int main(int argc, char** argv) {
   trainer.Send("(start)");
   trainer.Send("(change_mode play_on)");
 
-  char buf[65536];
+  Inbox inbox;
   long cycles = 0;
   bool timing = false;
   std::chrono::steady_clock::time_point t0;
@@ -116,21 +143,26 @@ int main(int argc, char** argv) {
     for (int k = 0; k < n; ++k) {
       if (!(fds[k].revents & POLLIN)) continue;
       Conn& c = k == 0 ? trainer : players[k - 1];
-      if (c.Recv(buf, sizeof buf, 0) <= 0) continue;
-      if (std::strncmp(buf, "(think)", 7) != 0) continue;
-      c.Send("(done)");
-      if (k != 1) continue;
-      // Count cycles from the first think after play_on; warm up for 0.5 s.
-      ++cycles;
-      if (!timing && cycles == 1) t0 = std::chrono::steady_clock::now();
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!timing && el >= 0.5) {
-        timing = true;
-        cycles = 0;
-        t0 = std::chrono::steady_clock::now();
-      } else if (timing && el >= seconds) {
-        std::printf("cycles=%ld seconds=%.2f cycles_per_s=%.0f\n", cycles, el, cycles / el);
-        return 0;
+      // All of this client's queued datagrams in one call (sense_body, fullstate, see, think):
+      // with 22 players, a call per datagram made the client the bound of the benchmark.
+      const int got = c.RecvMany(&inbox);
+      for (int d = 0; d < got; ++d) {
+        if (std::strncmp(inbox.text(d), "(think)", 7) != 0) continue;
+        c.Send("(done)");
+        if (k != 1) continue;
+        // Count cycles from the first think after play_on; warm up for 0.5 s.
+        ++cycles;
+        if (!timing && cycles == 1) t0 = std::chrono::steady_clock::now();
+        const double el =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!timing && el >= 0.5) {
+          timing = true;
+          cycles = 0;
+          t0 = std::chrono::steady_clock::now();
+        } else if (timing && el >= seconds) {
+          std::printf("cycles=%ld seconds=%.2f cycles_per_s=%.0f\n", cycles, el, cycles / el);
+          return 0;
+        }
       }
     }
   }
