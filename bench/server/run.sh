@@ -2,14 +2,16 @@
 # Server benchmark (issue 2, b): mimic-server in synch mode with fullstate on, one player and a
 # trainer answering each (think) at once over loopback. Prints cycles per second.
 #   bench/server/run.sh [BUILD_DIR] [SECONDS] [PEER_SERVER_BINARY]   (env MIMIC_SERVER_FLAGS: extra flags;
-#   CLIENT_ARGS="PLAYERS VERSION": more players, another protocol version, e.g. "22 19")
+#   CLIENT_ARGS="PLAYERS VERSION": more players, another protocol version, e.g. "22 19";
+#   FULLSTATE=false: the players get no fullstate, as sensor-driven clients play)
 # With PEER_SERVER_BINARY (e.g. a locally built rcssserver 19.0.0), the same client measures it in
 # the same run, with the same arguments.
 set -euo pipefail
 build="${1:-build}"
 seconds="${2:-10}"
 peer="${3:-}"
-args=(server::synch_mode=true server::coach_w_referee=true server::fullstate_l=true server::fullstate_r=true
+fs="${FULLSTATE:-true}"
+args=(server::synch_mode=true server::coach_w_referee=true server::fullstate_l=$fs server::fullstate_r=$fs
       server::player_rand=0 server::ball_rand=0 server::kick_rand=0
       server::game_logging=false server::text_logging=false)
 

@@ -539,7 +539,7 @@ void UdpServer::ReleaseSilentClients() {
   }
 }
 
-void UdpServer::Drain(int timeout_ms) {
+int UdpServer::Drain(int timeout_ms) {
   std::array<pollfd, sim::kMaxPlayers + kMaxMonitors + 8> fds;
   std::array<int, sim::kMaxPlayers + kMaxMonitors + 8> source;
   int n = 0;
@@ -572,7 +572,8 @@ void UdpServer::Drain(int timeout_ms) {
   }
   fds[n] = {ShutdownFd(), POLLIN, 0};
   source[n++] = -100;
-  if (poll(fds.data(), static_cast<nfds_t>(n), timeout_ms) <= 0) return;
+  if (poll(fds.data(), static_cast<nfds_t>(n), timeout_ms) <= 0) return 0;
+  int handled = 0;
   for (int k = 0; k < n; ++k) {
     if (!(fds[k].revents & POLLIN) || source[k] == -100) continue;
     // One datagram per readable socket per poll keeps the syscall count low; poll again for more.
@@ -582,27 +583,8 @@ void UdpServer::Drain(int timeout_ms) {
                                  reinterpret_cast<sockaddr*>(&from), &len);
     if (got < 0) continue;
     if (got == 0) continue;  // an empty datagram: rcssserver ignores it
-    HandleDatagram(source[k], from, std::string_view(buffer_.data(), static_cast<size_t>(got)));
-  }
-}
-
-int UdpServer::DrainNow() {
-  int handled = 0;
-  auto read_one = [&](int fd, int source) {
-    sockaddr_in from{};
-    socklen_t len = sizeof from;
-    const ssize_t got = recvfrom(fd, buffer_.data(), buffer_.size(), MSG_DONTWAIT,
-                                 reinterpret_cast<sockaddr*>(&from), &len);
-    if (got <= 0) return;
     ++handled;
-    HandleDatagram(source, from, std::string_view(buffer_.data(), static_cast<size_t>(got)));
-  };
-  if (trainer_.connected) read_one(trainer_.fd, kTrainerSocket);
-  for (int k = 0; k < 2; ++k) {
-    if (coaches_[k].connected) read_one(coaches_[k].fd, kOnlineCoachSocket0 - k);
-  }
-  for (int i = 0; i < sim::kMaxPlayers; ++i) {
-    if (players_[i].connected) read_one(players_[i].fd, i);
+    HandleDatagram(source[k], from, std::string_view(buffer_.data(), static_cast<size_t>(got)));
   }
   return handled;
 }
@@ -663,7 +645,7 @@ void UdpServer::SynchCycle() {
       const double spin_until = now + options_.spin_us * 1e-6;
       // Yield between polls: on a busy machine the client we wait for may need this core.
       while (!AllDone() && Now() < spin_until) {
-        if (DrainNow() == 0) sched_yield();
+        if (Drain(0) == 0) sched_yield();
       }
       if (AllDone()) continue;
     }

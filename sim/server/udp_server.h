@@ -96,10 +96,10 @@ class UdpServer {
   explicit UdpServer(const UdpServerOptions& options);
   Status Open();
   Status Loop(uint64_t max_cycles);
-  // Reads every pending datagram of every socket; returns false on a fatal socket error.
-  void Drain(int timeout_ms);
-  // Reads whatever is pending on the client sockets without blocking; returns how many datagrams.
-  int DrainNow();
+  // Waits up to timeout_ms (0: not at all) for any socket to be readable, then reads one
+  // datagram from each readable socket; returns how many it handled. One poll covers every
+  // socket: a read per socket per spin cost 22 system calls with 22 players.
+  int Drain(int timeout_ms);
   void HandleDatagram(int fd_index, const sockaddr_in& from, std::string_view data);
   void Send(const std::vector<protocol::Outgoing>& out, const sockaddr_in* new_client,
             int new_client_fd);
