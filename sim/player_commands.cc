@@ -232,10 +232,12 @@ CommandReply World::Move(PlayerId id, double x, double y) {
   return reply;
 }
 
-void World::ChangeView(PlayerId id, int width, bool high_quality) {
+void World::ChangeView(PlayerId id, int width, bool high_quality, double visible_angle) {
   Player& p = players_[id];
   p.view_width = width;
   p.view_quality_high = high_quality;
+  p.visible_angle = visible_angle;
+  p.focus_dir = std::clamp(p.focus_dir, -visible_angle * 0.5, visible_angle * 0.5);
   ++p.counts.change_view;
 }
 
@@ -281,8 +283,14 @@ void World::AttentionToOff(PlayerId id) {
   ++p.counts.attentionto;
 }
 
-void World::ChangeFocus(PlayerId id) {
-  ++players_[id].counts.change_focus;
+void World::ChangeFocus(PlayerId id, double moment_dist, double moment_dir_deg) {
+  Player& p = players_[id];
+  // rcssserver bounds the sum; the direction is normalised first, then bounded to the cone.
+  p.focus_dist = std::clamp(p.focus_dist + moment_dist, 0.0, 40.0);
+  const double half = p.visible_angle * 0.5;
+  p.focus_dir =
+      std::clamp(soccer::NormalizeAngle(p.focus_dir + moment_dir_deg * kPi / 180.0), -half, half);
+  ++p.counts.change_focus;
 }
 
 }  // namespace mimic::sim

@@ -130,6 +130,12 @@ struct Player {
   // View mode (protocol only).
   int view_width = 1;      // 0 narrow, 1 normal, 2 wide
   bool view_quality_high = true;
+  // The view cone's full angle, radians: the visual sensor sets it (it depends on synch_see).
+  double visible_angle = 90.0 * kPi / 180.0;
+  // The protocol-18 focus point (change_focus): its distance from the player (0 to 40) and its
+  // direction from the head, radians within half the visible angle.
+  double focus_dist = 0.0;
+  double focus_dir = 0.0;
   // Kick, catch and tackle events of the commands before step `events_step` (protocol only: the
   // game log shows them after that step; a tackle's while its lock holds).
   unsigned events = 0;
@@ -199,7 +205,13 @@ class World {
   // x and y are clamped to +-kMaxCommandMagnitude.
   CommandReply Move(PlayerId id, double x, double y);
   // Protocol-only commands: counters and arm/view/attention state.
-  void ChangeView(PlayerId id, int width, bool high_quality);
+  // A change_view the visual sensor took: `visible_angle` (radians) is the new cone, and the
+  // focus direction is bounded to it, as rcssserver does.
+  void ChangeView(PlayerId id, int width, bool high_quality, double visible_angle);
+  // The cone without a change_view (a new client, (synch_see)).
+  void SetVisibleAngle(PlayerId id, double visible_angle) {
+    players_[id].visible_angle = visible_angle;
+  }
   // The view quality without a change_view count ((synch_see) makes it high).
   void SetViewQuality(PlayerId id, bool high_quality);
   void Say(PlayerId id);
@@ -208,7 +220,9 @@ class World {
   void PointToOff(PlayerId id);
   void AttentionTo(PlayerId id, Side side, int unum);
   void AttentionToOff(PlayerId id);
-  void ChangeFocus(PlayerId id);
+  // (change_focus DIST DIR): moves the focus point by DIST metres (to within 0..40) and DIR
+  // degrees (to within half the visible angle of the head's direction).
+  void ChangeFocus(PlayerId id, double moment_dist, double moment_dir_deg);
 
   // ---- heterogeneous players (world.cc) --------------------------------------------------
   // The server parameters as a player of each type sees them (soccer::ParamsOfType; index 0 may

@@ -68,11 +68,6 @@ unsigned StateBits(const sim::World& world, const sim::Player& p) {
   return s;
 }
 
-double VisibleAngleDeg(const soccer::ServerParams& params, const sim::Player& p) {
-  const double normal = params.visible_angle;
-  return p.view_width == 0 ? normal / 2 : p.view_width == 2 ? normal * 2 : normal;
-}
-
 const char* SideChar(Side side) {
   return side == Side::kLeft ? "l" : "r";
 }
@@ -112,9 +107,14 @@ void ShowBody(const sim::World& world, int v, std::string* out) {
       Sp(out), Num(out, Quantize(p.arm_target.y, kPosPrec));
     }
     out->append(p.view_quality_high ? " (v h " : " (v l ");
-    Num(out, Quantize(VisibleAngleDeg(world.params(), p), kDirPrec));
+    Num(out, Quantize(p.visible_angle * kRadToDeg, kDirPrec));
     out->push_back(')');
-    if (v >= 5) out->append(" (fp 0 0)");  // mimic never moves the focus point (docs/SIMULATOR.md)
+    if (v >= 5) {
+      out->append(" (fp ");
+      Num(out, Quantize(p.focus_dist, kPosPrec));
+      Sp(out), Num(out, Quantize(p.focus_dir * kRadToDeg, kPosPrec));  // rcssserver's PREC both
+      out->push_back(')');
+    }
     out->append(" (s ");
     Num(out, p.stamina), Sp(out), Num(out, p.effort), Sp(out), Num(out, p.recovery);
     if (v >= 4) Sp(out), Num(out, p.capacity);

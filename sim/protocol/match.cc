@@ -144,6 +144,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     clients_[*id].version = version;
     clients_[*id].hear_from_team = clients_[*id].hear_from_opp = params().hear_max;
     visual_.Connect(*id, version, world_.steps());
+    world_.SetVisibleAngle(*id, visual_.visible_angle(*id));
     const int u = world_.player(*id).unum;
     if (log_) log_->PlayerReceived(world_, team_name(side), u, datagram);
     out->push_back({*id, rcss::ToText(rcss::InitReply{side, u, world_.play_mode()})});
@@ -274,7 +275,7 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
           if (c.quality) high = *c.quality == rcss::ViewQuality::kHigh;
           const int width = static_cast<int>(c.width);
           if (const auto quality = visual_.ChangeView(id, width, high)) {
-            world_.ChangeView(id, width, *quality);
+            world_.ChangeView(id, width, *quality, visual_.visible_angle(id));
           }
         } else if constexpr (std::is_same_v<T, pc::Say>) {
           PlayerSays(id, c.message, out);
@@ -312,13 +313,14 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
           out->push_back({id, "(warning compression_unsupported)"});
         } else if constexpr (std::is_same_v<T, pc::SynchSee>) {
           visual_.SynchSee(id, me.view_width);
+          world_.SetVisibleAngle(id, visual_.visible_angle(id));
           world_.SetViewQuality(id, true);
           out->push_back({id, "(ok synch_see)"});
         } else if constexpr (std::is_same_v<T, pc::GaussianSee>) {
           visual_.GaussianSee(id);
           out->push_back({id, "(ok gaussian_see)"});
         } else if constexpr (std::is_same_v<T, pc::ChangeFocus>) {
-          world_.ChangeFocus(id);
+          world_.ChangeFocus(id, c.distance, c.direction);
         } else if constexpr (std::is_same_v<T, pc::Ear>) {
           SetEar(id, c, out);
         }

@@ -51,7 +51,7 @@ void MakeSenseBody(const World& world, sim::PlayerId id, double version, rcss::S
   m.collision_post = f.post;
   m.foul_charged = p.foul_cycles;
   m.card = p.card;
-  if (version >= 18.0) m.focus_point = rcss::FocusPoint{0.0, 0.0};
+  if (version >= 18.0) m.focus_point = rcss::FocusPoint{p.focus_dist, Rad2Deg(p.focus_dir)};
 }
 
 void MakeFullstate(const World& world, sim::PlayerId receiver, double version,
@@ -110,7 +110,7 @@ void MakeFullstateObjects(const World& world, double version, rcss::Fullstate* o
       f.arm = rcss::PointingArm{d.Length(),
                                 NormalizeAngle(d.Angle() - p.body_committed - p.neck_committed)};
     }
-    if (version >= 18.0) f.focus_point = rcss::FocusPoint{0.0, 0.0};
+    if (version >= 18.0) f.focus_point = rcss::FocusPoint{p.focus_dist, Rad2Deg(p.focus_dir)};
     f.stamina = p.stamina;
     f.effort = p.effort;
     f.recovery = p.recovery;

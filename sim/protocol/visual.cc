@@ -315,9 +315,15 @@ void VisualSensor::Build(const sim::World& world, sim::PlayerId id, const std::s
   const bool high = me.view_quality_high;
   const double half_angle = c.visible_angle * 0.5;
   const double visible = params_.visible_distance;
-  const Vec2 focus = me.pos;  // no change_focus: rcssserver's focus point is the player itself
   const bool v18 = c.version >= 18.0;
   const double my_body = CommittedBody(id, me, world.steps());
+  // Distances are quantised about the focus point (protocol 18's change_focus); before 18 it is
+  // the player itself, as in rcssserver.
+  const Vec2 focus =
+      v18 ? me.pos +
+                Vec2::Polar(me.focus_dist, soccer::NormalizeAngle(me.body_committed +
+                                                                  me.neck_committed + me.focus_dir))
+          : me.pos;
   out->time = static_cast<int>(world.time());
   out->objects.clear();
 

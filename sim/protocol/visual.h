@@ -24,8 +24,10 @@
 // come from a generator of the visual sensor's own, seeded from the match seed: drawing from the
 // World's generator would shift the physics' noise and change every seeded trajectory.
 //
-// Not modelled: change_focus (the focus point stays at the player, where rcssserver keeps it for
-// a client that never moves it), heterogeneous players (type 0's observation lengths for all).
+// Distances are quantised about the observer's focus point from protocol 18 on (change_focus,
+// kept in sim::Player), about the observer itself before, as rcssserver's senders do.
+// Every player type has type 0's observation lengths and noise rates: rcssserver 19.0.0 gives
+// every heterogeneous type the same ones.
 //
 // Thread safety: none.
 #pragma once
@@ -66,6 +68,8 @@ class VisualSensor {
   void Disconnect(sim::PlayerId id) { clients_[id].active = false; }
   void Reconnect(sim::PlayerId id) { clients_[id].active = true; }
   bool synch_see(sim::PlayerId id) const { return clients_[id].synch_see; }
+  // The view cone's full angle, radians (by width and synch_see).
+  double visible_angle(sim::PlayerId id) const { return clients_[id].visible_angle; }
 
   // (change_view WIDTH [QUALITY]), width 0 narrow, 1 normal, 2 wide. Returns the view quality
   // to record (and count), or nullopt when rcssserver ignores the command (low quality asked in

@@ -93,7 +93,9 @@ TEST(GameLog, NothingBeforeKickOffThenModeTeamAndShowOnChangeOnly) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], "(playmode 1 play_on)");
   EXPECT_EQ(lines[1], "(team 1 A B 0 0)");
-  EXPECT_EQ(lines[2].rfind("(show 1 ((b) 30 0 0 0) ((l 1) 0 0x1 25 0 0 0 0 0 (v h 90) (fp 0 0) "
+  // A 1 is a v19 client, so in synch_see mode: rcssserver 19.0.0 logs its cone as 120 degrees
+  // (a v19 player of a real rcssserver's .rcg showed "(v h 120)"; a v15 player "(v h 90)").
+  EXPECT_EQ(lines[2].rfind("(show 1 ((b) 30 0 0 0) ((l 1) 0 0x1 25 0 0 0 0 0 (v h 120) (fp 0 0) "
                            "(s 8000 1 1 130600) (c 0 0 0 0 0 0 0 0 0 0 0 0)) ((l 2) 0 0 -6 -37 ",
                            0),
             0u)

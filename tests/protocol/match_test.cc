@@ -303,5 +303,33 @@ TEST(Match, SharedFullstateTextIsEachReceiversOwnFullstate) {
   EXPECT_EQ(checked, 5 * 8);
 }
 
+// change_focus moves a v18+ player's focus point within 40 m and half its cone; a narrower view
+// bounds it again (rcssserver's Player::change_focus and change_view). The see replay of
+// tests/data/rcss19/see/run3.capture checks the values against rcssserver 19.0.0 itself.
+TEST(Match, FocusPointIsBoundedByDistanceAndByTheViewCone) {
+  soccer::ServerParams p;
+  p.synch_mode = true;
+  Match m(p, 1);
+  std::vector<Outgoing> out;
+  const sim::PlayerId a = *m.ConnectPlayer(Z("(init A (version 19))"), &out);
+  bool done = false, bye = false;
+  const auto focus_point = [&] {
+    const std::string text = rcss::ToText(m.BuildSenseBody(a));
+    const size_t at = text.find("(focus_point ");
+    return at == std::string::npos ? std::string("none")
+                                   : text.substr(at, text.find(')', at) - at + 1);
+  };
+  EXPECT_EQ(focus_point(), "(focus_point 0 0)");
+  m.HandlePlayer(a, Z("(change_focus 10 50)"), &out, &done, &bye);
+  EXPECT_EQ(focus_point(), "(focus_point 10 50)") << "inside the 120-degree synch_see cone";
+  m.HandlePlayer(a, Z("(change_focus 45 20)"), &out, &done, &bye);
+  EXPECT_EQ(focus_point(), "(focus_point 40 60)") << "40 m at most, half the cone";
+  m.HandlePlayer(a, Z("(change_view narrow)"), &out, &done, &bye);
+  EXPECT_EQ(focus_point(), "(focus_point 40 30)") << "a 60-degree cone bounds it again";
+  m.HandlePlayer(a, Z("(change_focus -50 -200)"), &out, &done, &bye);
+  EXPECT_EQ(focus_point(), "(focus_point 0 -30)") << "-170 degrees, bounded to the cone";
+  EXPECT_NE(rcss::ToText(m.BuildSenseBody(a)).find("(change_focus 3)"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mimic::protocol

@@ -35,6 +35,8 @@ P.add_argument('--port', type=int, default=16100)
 P.add_argument('--coach-port', type=int, default=16101)
 P.add_argument('--rounds', type=int, default=60)
 P.add_argument('--out', required=True)
+P.add_argument('--focus', action='store_true',
+               help='players also move their focus points (change_focus, protocol 18)')
 args = P.parse_args()
 
 HOST = '127.0.0.1'
@@ -174,6 +176,21 @@ PLAYER = {
     42: {'A1': ['(turn 45)'], 'B1': ['(change_view wide high)']},
     50: {'A3': ['(change_view narrow)'], 'B3': ['(change_view wide)']},
 }
+# With --focus: focus points moved, bounded (40 m, half the cone) and bounded again by a
+# narrower view; A1 (v15) sends one too.
+FOCUS = {
+    3: {'B2': ['(change_focus 10 20)'], 'B1': ['(change_focus 5 -30)']},
+    6: {'B2': ['(change_focus 50 0)'], 'B3': ['(change_focus 8 10)']},
+    9: {'A1': ['(change_focus 5 5)'], 'B1': ['(change_focus 12.5 15)']},
+    15: {'B2': ['(change_focus -20 -100)']},
+    27: {'B1': ['(change_focus 3 200)'], 'B3': ['(change_focus -8 -10)']},
+    36: {'B2': ['(change_focus 15 45)']},
+}
+if args.focus:
+    for rnd, cmds in FOCUS.items():
+        for name, extra in cmds.items():
+            PLAYER.setdefault(rnd, {}).setdefault(name, [])
+            PLAYER[rnd][name] = PLAYER[rnd][name] + extra
 
 for rnd in range(args.rounds):
     # wait until every client has its (think)
