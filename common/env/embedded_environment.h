@@ -40,6 +40,8 @@ class EmbeddedEnvironment final : public Environment {
   }
 
   const sim::World& world() const { return world_; }
+  // The trial rules' view, e.g. who holds the ball (HFO's playerOnBall), for rewards.
+  const TrialReferee& referee() const { return referee_; }
 
  private:
   void Apply(sim::PlayerId id, const ServerCommand& c);
