@@ -63,7 +63,7 @@ endfunction()
 # out, e.g. one that is being rewritten.
 set(MIMIC_SKIP_DIRS "" CACHE STRING "Folders not to build")
 foreach(dir common/core common/metrics proto common/soccer common/rcss common/storage common/transport
-            common/world sim sim/protocol common/features common/net common/policies common/env
+            common/world sim sim/protocol common/features common/net common/improve common/policies common/env
             sim/server actor learner evaluator common/transport/keygen python hfo)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST MIMIC_SKIP_DIRS)
     add_subdirectory(${dir})

@@ -25,10 +25,11 @@ declare -A allowed=(
   [common/net]="common/core common/world common/features common/storage proto"
   [sim/protocol]="common/core common/soccer common/rcss sim"
   [common/policies]="common/core common/soccer common/world common/features common/net common/storage proto"
+  [common/improve]="common/core common/world common/features common/net"
   [sim/server]="common/core common/soccer common/rcss sim sim/protocol"
   [common/env]="common/core common/soccer common/rcss common/world common/features common/net common/policies common/storage proto sim sim/protocol"
 )
-common_all="common/core common/metrics common/soccer common/rcss common/world common/features common/net common/policies common/env common/storage common/transport proto"
+common_all="common/core common/metrics common/soccer common/rcss common/world common/features common/net common/improve common/policies common/env common/storage common/transport proto"
 allowed[actor]="$common_all"
 allowed[learner]="$common_all"
 allowed[evaluator]="$common_all"

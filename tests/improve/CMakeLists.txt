@@ -1,0 +1,6 @@
+# improve: the critic and the policy update (by hand and by finite differences), inverting
+# gradients, replay bounds and sampling, rewards (by hand and on scripted trials), exploration
+# (off: the mimic's actions exactly), determinism under a seed.
+mimic_test(improve_test
+  SOURCES critic_test.cc codec_test.cc
+  LIBS mimic_improve mimic_policies mimic_env)
