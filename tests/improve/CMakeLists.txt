@@ -2,5 +2,6 @@
 # gradients, replay bounds and sampling, rewards (by hand and on scripted trials), exploration
 # (off: the mimic's actions exactly), determinism under a seed.
 mimic_test(improve_test
-  SOURCES critic_test.cc codec_test.cc replay_test.cc reward_test.cc exploration_test.cc
+  SOURCES critic_test.cc codec_test.cc pa_ddpg_test.cc replay_test.cc reward_test.cc
+          exploration_test.cc
   LIBS mimic_improve mimic_policies mimic_env)

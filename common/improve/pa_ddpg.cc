@@ -1,0 +1,194 @@
+#include "common/improve/pa_ddpg.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cstring>
+
+namespace mimic::improve {
+namespace {
+
+CriticSpec CriticSpecFor(const net::Network& actor, const PaDdpgOptions& options) {
+  CriticSpec spec;
+  spec.state_size = actor.spec().input_size;
+  spec.hidden_sizes = options.critic_hidden;
+  return spec;
+}
+
+}  // namespace
+
+Result<PaDdpg> PaDdpg::Create(const net::Network& actor, const PaDdpgOptions& options,
+                              int batch_capacity) {
+  if (batch_capacity < 1) return Status::InvalidArgument("batch capacity must be >= 1");
+  if (!(options.codec.temperature > 0.0f)) {
+    return Status::InvalidArgument("action temperature must be > 0");
+  }
+  Result<Critic> critic = Critic::Create(CriticSpecFor(actor, options));
+  if (!critic.ok()) return critic.status();
+  Rng rng(options.critic_seed);
+  critic->InitUniform(rng);
+  return PaDdpg(actor, options, std::move(*critic), batch_capacity);
+}
+
+PaDdpg::PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic critic, int capacity)
+    : options_(options),
+      capacity_(capacity),
+      actor_(actor),
+      target_actor_(actor),
+      critic_(critic),
+      target_critic_(critic),
+      critic_adam_(critic.num_parameters(), options.critic_adam),
+      actor_adam_(actor.layout().total_floats(), options.actor_adam),
+      actor_ws_(actor_, capacity),
+      target_ws_(target_actor_, capacity),
+      critic_grads_(critic.num_parameters(), 0.0f),
+      actor_grads_(actor.layout().total_floats(), 0.0f) {}
+
+void PaDdpg::CriticInputs(const float* states, const float* actions, int n,
+                          std::vector<float>* out) const {
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  const size_t in = static_cast<size_t>(critic_.spec().input_size());
+  out->resize(in * n);
+  for (int j = 0; j < n; ++j) {
+    float* dst = out->data() + j * in;
+    std::copy(states + j * s, states + (j + 1) * s, dst);
+    std::copy(actions + j * kCriticActionSize, actions + (j + 1) * kCriticActionSize, dst + s);
+  }
+}
+
+void PaDdpg::Targets(const ReplayBatch& b, float* y) {
+  const int n = b.n;
+  assert(n >= 1 && n <= capacity_);
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  std::memcpy(target_ws_.input(), b.next_states.data(), s * n * sizeof(float));
+  net::ForwardOutputs(target_actor_, target_ws_, n);
+  const net::OutputLayout layout = target_actor_.spec().outputs();
+  const size_t stride = static_cast<size_t>(target_ws_.output_size());
+  actions_.resize(static_cast<size_t>(kCriticActionSize) * n);
+  for (int j = 0; j < n; ++j) {
+    EncodeOutputs(target_ws_.outputs() + j * stride, layout, b.next_states.data() + j * s,
+                  options_.codec, actions_.data() + j * kCriticActionSize);
+  }
+  CriticInputs(b.next_states.data(), actions_.data(), n, &inputs_);
+  q_.resize(n);
+  CriticPass pass;
+  target_critic_.Forward(inputs_.data(), n, q_.data(), &pass);
+  const float gamma = options_.gamma;
+  const float mix = options_.mc_mix;
+  for (int j = 0; j < n; ++j) {
+    const float bootstrap = b.terminals[j] ? 0.0f : gamma * q_[j];
+    float target = b.rewards[j] + bootstrap;
+    if (mix > 0.0f) target = mix * b.mc_returns[j] + (1.0f - mix) * target;
+    y[j] = target;
+  }
+}
+
+UpdateStats PaDdpg::UpdateCritic(const ReplayBatch& b, bool monte_carlo) {
+  const int n = b.n;
+  assert(n >= 1 && n <= capacity_);
+  UpdateStats stats;
+  y_.resize(n);
+  if (monte_carlo) {
+    std::copy(b.mc_returns.begin(), b.mc_returns.begin() + n, y_.begin());
+  } else {
+    Targets(b, y_.data());
+  }
+  CriticInputs(b.states.data(), b.actions.data(), n, &inputs_);
+  q_.resize(n);
+  critic_.Forward(inputs_.data(), n, q_.data(), &pass_);
+  dq_.resize(n);
+  double loss = 0.0, q_sum = 0.0, y_sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double e = double{q_[j]} - y_[j];
+    loss += 0.5 * e * e;
+    q_sum += q_[j];
+    y_sum += y_[j];
+    dq_[j] = static_cast<float>(e / n);
+  }
+  stats.critic_loss = loss / n;
+  stats.mean_q = q_sum / n;
+  stats.mean_target = y_sum / n;
+  critic_.Backward(pass_, dq_.data(), critic_grads_.data(), nullptr);
+  critic_adam_.Step(critic_.parameters(), critic_grads_.data());
+  ++critic_updates_;
+  return stats;
+}
+
+void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
+                           UpdateStats* stats) {
+  const int n = b.n;
+  assert(n >= 1 && n <= capacity_);
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  std::memcpy(actor_ws_.input(), b.states.data(), s * n * sizeof(float));
+  net::Forward(actor_, actor_ws_, n, net::Worker{});
+  const net::OutputLayout layout = actor_.spec().outputs();
+  const size_t stride = static_cast<size_t>(actor_ws_.output_size());
+  const float* outputs = actor_ws_.outputs();
+  actions_.resize(static_cast<size_t>(kCriticActionSize) * n);
+  for (int j = 0; j < n; ++j) {
+    EncodeOutputs(outputs + j * stride, layout, b.states.data() + j * s, options_.codec,
+                  actions_.data() + j * kCriticActionSize);
+  }
+  CriticInputs(b.states.data(), actions_.data(), n, &inputs_);
+  q_.resize(n);
+  CriticPass pass;
+  critic_.Forward(inputs_.data(), n, q_.data(), &pass);
+  double q_sum = 0.0;
+  for (int j = 0; j < n; ++j) q_sum += q_[j];
+  stats->actor_q = q_sum / n;
+  // L_mu = -mean Q: dL/dq = -1/N.
+  dq_.assign(n, -1.0f / static_cast<float>(n));
+  const size_t in = static_cast<size_t>(critic_.spec().input_size());
+  d_inputs_.resize(in * n);
+  critic_.Backward(pass, dq_.data(), nullptr, d_inputs_.data());
+  float* d_outputs = actor_ws_.d_outputs();
+  for (int j = 0; j < n; ++j) {
+    OutputGradient(outputs + j * stride, layout, d_inputs_.data() + j * in + s, options_.codec,
+                   d_outputs + j * stride);
+  }
+  stats->bc_weight = bc_weight;
+  int labelled = 0;
+  for (int j = 0; j < n; ++j) labelled += b.teacher_actions[j] != kNoTeacherLabel ? 1 : 0;
+  stats->labelled = labelled;
+  if (bc_weight > 0.0 && labelled > 0) {
+    bc_d_.resize(stride);
+    double bc_sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const uint8_t a = b.teacher_actions[j];
+      if (a == kNoTeacherLabel) continue;
+      const float* o = outputs + j * stride;
+      const float* p = b.teacher_params.data() + j * net::kNumParams;
+      bc_sum += net::DualLoss(o, layout, &a, p, 1, options_.bc_loss, nullptr, nullptr).total;
+      net::DualLossGradient(o, layout, &a, p, 1, labelled, options_.bc_loss, bc_d_.data());
+      float* d = d_outputs + j * stride;
+      for (size_t k = 0; k < stride; ++k) {
+        d[k] += static_cast<float>(bc_weight * bc_d_[k]);
+      }
+    }
+    stats->bc_loss = bc_sum / labelled;
+  }
+  net::Backward(actor_, actor_ws_, n, grads, net::Worker{});
+}
+
+UpdateStats PaDdpg::UpdateActor(const ReplayBatch& b) {
+  UpdateStats stats;
+  ActorGradient(b, options_.bc_weight.At(actor_updates_), actor_grads_.data(), &stats);
+  actor_adam_.Step(actor_.parameters(), actor_grads_.data());
+  ++actor_updates_;
+  return stats;
+}
+
+UpdateStats PaDdpg::Update(const ReplayBatch& b) {
+  UpdateStats stats = UpdateCritic(b);
+  const UpdateStats actor = UpdateActor(b);
+  stats.actor_q = actor.actor_q;
+  stats.bc_loss = actor.bc_loss;
+  stats.bc_weight = actor.bc_weight;
+  stats.labelled = actor.labelled;
+  SoftUpdate(critic_.parameters(), target_critic_.parameters(), critic_.num_parameters(),
+             options_.tau);
+  SoftUpdate(actor_.parameters(), target_actor_.parameters(), actor_.layout().total_floats(),
+             options_.tau);
+  return stats;
+}
+
+}  // namespace mimic::improve

@@ -1,0 +1,125 @@
+// PA-DDPG (Hausknecht & Stone 2016, "Deep Reinforcement Learning in Parameterized Action Space")
+// over the mimic network: the actor is the mimic network itself (4 logits, 6 parameters, any
+// kick bins), the critic a Q(s, a, x) MLP (critic.h). One update on a replay batch:
+//
+//   critic   y_j = r_j + gamma (1 - terminal_j) Q'(s'_j, mu'(s'_j))      (target networks)
+//            y_j <- mc_mix R_j + (1 - mc_mix) y_j   with R_j the trial's Monte Carlo return
+//                                                   (PA-DDPG's mixed target; 0: plain DDPG)
+//            L_Q = 1/(2N) sum_j (Q(s_j, a_j) - y_j)^2, one Adam step
+//   actor    L_mu = -1/N sum_j Q(s_j, enc(mu(s_j)))  (enc: action_codec.h, inverting gradients)
+//                   + lambda_t L_dual(mu(s_j); teacher labels)  (the mimic's own dual loss, over
+//                   the batch's labelled samples, its weight lambda_t on a schedule: behaviour
+//                   cloning toward the teacher that decays)
+//            dL_mu/d(outputs) flows through the critic to its action inputs, through the codec
+//            to the network's outputs, then net::Backward to its weights; one Adam step
+//   targets  theta' <- tau theta + (1 - tau) theta' for the critic and the actor
+//
+// Pretraining the critic before the policy moves: UpdateCritic(batch, /*monte_carlo=*/true)
+// regresses Q on the batch's Monte Carlo returns (the issue's "critic pretrained on the teacher's
+// and the mimic's trials"), the actor untouched.
+//
+// Everything is deterministic: the same options, networks and batches give the same bits.
+// Thread safety: one thread.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/core/status.h"
+#include "common/improve/action_codec.h"
+#include "common/improve/adam.h"
+#include "common/improve/critic.h"
+#include "common/improve/exploration.h"
+#include "common/improve/replay.h"
+#include "common/net/loss.h"
+#include "common/net/network.h"
+
+namespace mimic::improve {
+
+struct PaDdpgOptions {
+  // The critic's hidden layers; its state size is the actor's input size.
+  std::vector<int> critic_hidden = {256, 128, 64};
+  uint64_t critic_seed = 1;
+  AdamOptions critic_adam{1e-3f};
+  // Small: the actor starts as a mimic whose first updates should not undo the imitation.
+  AdamOptions actor_adam{1e-5f};
+  float gamma = 0.99f;
+  float tau = 0.001f;   // PA-DDPG's (dqn-hfo's --tau)
+  float mc_mix = 0.0f;  // dqn-hfo's --beta was 0.5
+  CodecOptions codec;
+  // The behaviour-cloning weight lambda by actor update (0: none).
+  LinearSchedule bc_weight{0.0, 0.0, 1};
+  net::LossOptions bc_loss;
+};
+
+struct UpdateStats {
+  double critic_loss = 0.0;  // L_Q before the step
+  double mean_q = 0.0;       // mean Q(s, a) of the batch before the step
+  double mean_target = 0.0;  // mean y
+  double actor_q = 0.0;      // mean Q(s, enc(mu(s))) before the actor's step (0: no actor step)
+  double bc_loss = 0.0;      // L_dual of the labelled samples (0 without a BC term)
+  double bc_weight = 0.0;    // lambda of this update
+  int labelled = 0;          // samples with a teacher label
+};
+
+class PaDdpg {
+ public:
+  // The actor starts as `actor` (the mimic), its target a copy; the critic from critic_seed.
+  // REQUIRES: batch_capacity >= 1. InvalidArgument for a bad critic spec.
+  static Result<PaDdpg> Create(const net::Network& actor, const PaDdpgOptions& options,
+                               int batch_capacity);
+
+  const PaDdpgOptions& options() const { return options_; }
+  const net::Network& actor() const { return actor_; }
+  const net::Network& target_actor() const { return target_actor_; }
+  const Critic& critic() const { return critic_; }
+  Critic& mutable_critic() { return critic_; }
+  const Critic& target_critic() const { return target_critic_; }
+  uint64_t actor_updates() const { return actor_updates_; }
+  uint64_t critic_updates() const { return critic_updates_; }
+
+  // The TD targets y of a batch (n values), from the target networks (see above).
+  void Targets(const ReplayBatch& batch, float* y);
+  // A critic step toward the TD targets, or toward the Monte Carlo returns (pretraining).
+  UpdateStats UpdateCritic(const ReplayBatch& batch, bool monte_carlo = false);
+  // dL_mu/d(actor parameters) of a batch into grads (actor().layout().total_floats() floats; the
+  // padding left as it is), without a step; fills the actor's stats.
+  void ActorGradient(const ReplayBatch& batch, double bc_weight, float* grads, UpdateStats* stats);
+  // An actor step alone (the critic and the targets untouched): ActorGradient with the
+  // schedule's BC weight, then Adam.
+  UpdateStats UpdateActor(const ReplayBatch& batch);
+  // The whole update: critic step, actor step, soft target updates.
+  UpdateStats Update(const ReplayBatch& batch);
+
+  // Critic inputs of a batch's states with the given action inputs (kCriticActionSize x n).
+  void CriticInputs(const float* states, const float* actions, int n,
+                    std::vector<float>* out) const;
+
+ private:
+  PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic critic, int capacity);
+
+  PaDdpgOptions options_;
+  int capacity_;
+  net::Network actor_;
+  net::Network target_actor_;
+  Critic critic_;
+  Critic target_critic_;
+  Adam critic_adam_;
+  Adam actor_adam_;
+  net::Workspace actor_ws_;
+  net::Workspace target_ws_;
+  CriticPass pass_;
+  std::vector<float> inputs_;
+  std::vector<float> q_;
+  std::vector<float> y_;
+  std::vector<float> dq_;
+  std::vector<float> critic_grads_;
+  std::vector<float> d_inputs_;
+  std::vector<float> actions_;
+  std::vector<float> actor_grads_;
+  std::vector<float> bc_d_;
+  uint64_t actor_updates_ = 0;
+  uint64_t critic_updates_ = 0;
+};
+
+}  // namespace mimic::improve

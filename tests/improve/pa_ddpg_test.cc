@@ -1,0 +1,316 @@
+#include "common/improve/pa_ddpg.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "common/core/rng.h"
+#include "common/net/network.h"
+#include "tests/testing/status.h"
+
+namespace mimic::improve {
+namespace {
+
+constexpr int kStateSize = 6;
+
+net::Network TinyActor(uint64_t seed, int direction_bins = 0) {
+  net::NetworkSpec spec = net::NetworkSpec::Unified(kStateSize, {8});
+  spec.kick_direction_bins = direction_bins;
+  Result<net::Network> net = net::Network::Create(spec);
+  EXPECT_OK(net);
+  Rng rng(seed);
+  net->InitGaussian(0.3f, rng);
+  // Parameter outputs near the middle of their ranges: biases 50 on the powers.
+  for (const net::TensorLayout& t : net->layout().tensors()) {
+    if (t.name != "param.bias") continue;
+    net->parameters()[net->layout().Offset(t, world::kDashPower, 0)] = 50.0f;
+    net->parameters()[net->layout().Offset(t, world::kKickPower, 0)] = 50.0f;
+  }
+  return std::move(*net);
+}
+
+PaDdpgOptions TinyOptions() {
+  PaDdpgOptions o;
+  o.critic_hidden = {12, 8};
+  o.critic_seed = 7;
+  o.codec.invert_gradients = false;
+  return o;
+}
+
+// A replay of random transitions over the tiny state.
+Replay RandomReplay(int count, uint64_t seed) {
+  Replay replay(kStateSize, 256);
+  Rng rng(seed);
+  std::vector<float> s(kStateSize), s2(kStateSize);
+  for (int i = 0; i < count; ++i) {
+    for (float& v : s) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (float& v : s2) v = static_cast<float>(rng.Uniform(-1, 1));
+    Transition t;
+    t.state = s.data();
+    t.next_state = s2.data();
+    for (float& v : t.action) v = static_cast<float>(rng.Uniform(-1, 1));
+    t.reward = static_cast<float>(rng.Uniform(-1, 1));
+    t.terminal = i % 5 == 4;
+    t.mc_return = static_cast<float>(rng.Uniform(-2, 2));
+    t.teacher_action = static_cast<uint8_t>(i % 3 == 0 ? kNoTeacherLabel : rng.UniformInt(4));
+    t.teacher_params[world::kDashPower] = 80.0f;
+    t.teacher_params[world::kDashDirection] = 10.0f;
+    t.teacher_params[world::kTurnDirection] = -30.0f;
+    t.teacher_params[world::kTackleDirection] = 5.0f;
+    t.teacher_params[world::kKickPower] = 100.0f;
+    t.teacher_params[world::kKickDirection] = 20.0f;
+    t.policy_version = static_cast<uint64_t>(i / 10);
+    replay.Insert(t);
+  }
+  return replay;
+}
+
+// n transitions sampled (seed sample_seed) from RandomReplay(count, replay_seed).
+ReplayBatch SampleOf(int count, uint64_t replay_seed, uint64_t sample_seed, int n) {
+  Replay replay = RandomReplay(count, replay_seed);
+  Rng rng(sample_seed);
+  ReplayBatch b;
+  replay.Sample(n, rng, &b);
+  return b;
+}
+
+void ScaleCriticOutput(Critic& c, float by) {
+  const Critic::Layer& last = c.layers().back();
+  for (int i = 0; i < last.in; ++i) c.parameters()[last.weight_offset + i] *= by;
+}
+
+double ActorObjective(PaDdpg& ddpg, const net::Network& actor, const ReplayBatch& b) {
+  // -mean Q(s, enc(mu(s))) with this actor's parameters, from scratch.
+  net::Workspace ws(actor, b.n);
+  std::memcpy(ws.input(), b.states.data(), b.states.size() * sizeof(float));
+  net::ForwardOutputs(actor, ws, b.n);
+  std::vector<float> actions(static_cast<size_t>(kCriticActionSize) * b.n);
+  const size_t stride = static_cast<size_t>(ws.output_size());
+  for (int j = 0; j < b.n; ++j) {
+    EncodeOutputs(ws.outputs() + j * stride, actor.spec().outputs(),
+                  b.states.data() + j * kStateSize, ddpg.options().codec,
+                  actions.data() + j * kCriticActionSize);
+  }
+  std::vector<float> inputs, q(b.n);
+  ddpg.CriticInputs(b.states.data(), actions.data(), b.n, &inputs);
+  CriticPass pass;
+  ddpg.critic().Forward(inputs.data(), b.n, q.data(), &pass);
+  double sum = 0.0;
+  for (float v : q) sum += v;
+  return -sum / b.n;
+}
+
+TEST(PaDdpg, TargetsByHand) {
+  net::Network actor = TinyActor(1);
+  Result<PaDdpg> ddpg = PaDdpg::Create(actor, TinyOptions(), 32);
+  ASSERT_OK(ddpg);
+  ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+  const ReplayBatch b = SampleOf(40, 2, 3, 16);
+  std::vector<float> y(16);
+  ddpg->Targets(b, y.data());
+  // Q'(s', mu'(s')) by hand: the target networks start as copies (the critic's before scaling).
+  net::Workspace ws(ddpg->target_actor(), 16);
+  std::memcpy(ws.input(), b.next_states.data(), b.next_states.size() * sizeof(float));
+  net::ForwardOutputs(ddpg->target_actor(), ws, 16);
+  int terminals = 0;
+  for (int j = 0; j < 16; ++j) {
+    float a[kCriticActionSize];
+    EncodeOutputs(ws.outputs() + j * ws.output_size(), actor.spec().outputs(), nullptr,
+                  ddpg->options().codec, a);
+    std::vector<float> in(b.next_states.begin() + j * kStateSize,
+                          b.next_states.begin() + (j + 1) * kStateSize);
+    in.insert(in.end(), a, a + kCriticActionSize);
+    float q = 0.0f;
+    CriticPass pass;
+    ddpg->target_critic().Forward(in.data(), 1, &q, &pass);
+    const float expected = b.terminals[j] ? b.rewards[j] : b.rewards[j] + 0.99f * q;
+    EXPECT_NEAR(y[j], expected, 1e-6) << "sample " << j;
+    terminals += b.terminals[j];
+  }
+  EXPECT_GT(terminals, 0);
+  EXPECT_LT(terminals, 16);
+  // The mixed target: mc_mix R + (1 - mc_mix) y.
+  PaDdpgOptions mixed = TinyOptions();
+  mixed.mc_mix = 0.5f;
+  Result<PaDdpg> m = PaDdpg::Create(actor, mixed, 32);
+  ASSERT_OK(m);
+  std::vector<float> ym(16);
+  m->Targets(b, ym.data());
+  std::vector<float> y0(16);
+  Result<PaDdpg> plain = PaDdpg::Create(actor, TinyOptions(), 32);
+  plain->Targets(b, y0.data());
+  for (int j = 0; j < 16; ++j) EXPECT_NEAR(ym[j], 0.5f * b.mc_returns[j] + 0.5f * y0[j], 1e-6);
+}
+
+TEST(PaDdpg, CriticStepLowersItsLoss) {
+  net::Network actor = TinyActor(1);
+  Result<PaDdpg> ddpg = PaDdpg::Create(actor, TinyOptions(), 64);
+  ASSERT_OK(ddpg);
+  const ReplayBatch b = SampleOf(64, 5, 6, 64);
+  const double first = ddpg->UpdateCritic(b, /*monte_carlo=*/true).critic_loss;
+  double last = first;
+  for (int i = 0; i < 300; ++i) last = ddpg->UpdateCritic(b, true).critic_loss;
+  EXPECT_LT(last, 0.5 * first);
+  EXPECT_EQ(ddpg->critic_updates(), 301u);
+  EXPECT_EQ(ddpg->actor_updates(), 0u);
+}
+
+TEST(PaDdpg, ActorGradientMatchesFiniteDifferences) {
+  for (int bins : {0, 4}) {
+    net::Network actor = TinyActor(11, bins);
+    Result<PaDdpg> ddpg = PaDdpg::Create(actor, TinyOptions(), 16);
+    ASSERT_OK(ddpg);
+    ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+    const ReplayBatch b = SampleOf(40, 12, 13, 8);
+    std::vector<float> grads(actor.layout().total_floats(), 0.0f);
+    UpdateStats stats;
+    ddpg->ActorGradient(b, 0.0, grads.data(), &stats);
+    EXPECT_NEAR(stats.actor_q, -ActorObjective(*ddpg, actor, b), 1e-5);
+    net::Network probe = actor;
+    int checked = 0, nonzero = 0;
+    const double h = 1e-3;
+    for (const net::TensorLayout& t : actor.layout().tensors()) {
+      for (int r = 0; r < t.rows; ++r) {
+        for (int col = 0; col < (t.is_bias ? 1 : t.cols); col += 2) {
+          const size_t i = actor.layout().Offset(t, r, col);
+          const float keep = probe.parameters()[i];
+          probe.parameters()[i] = static_cast<float>(keep + h);
+          const double up = ActorObjective(*ddpg, probe, b);
+          probe.parameters()[i] = static_cast<float>(keep - h);
+          const double down = ActorObjective(*ddpg, probe, b);
+          probe.parameters()[i] = keep;
+          const double numeric = (up - down) / (2 * h);
+          EXPECT_NEAR(grads[i], numeric, 1e-4 + 3e-2 * std::fabs(numeric))
+              << t.name << " row " << r << " col " << col << " bins " << bins;
+          ++checked;
+          nonzero += grads[i] != 0.0f;
+        }
+      }
+    }
+    EXPECT_GT(checked, 40);
+    EXPECT_GT(nonzero, checked / 2);
+  }
+}
+
+TEST(PaDdpg, BehaviourCloningTermIsTheDualLossGradient) {
+  // With a critic that is constant in the action (its first layer's action columns zero), the
+  // actor's gradient is lambda times the dual loss's over the labelled samples.
+  net::Network actor = TinyActor(21);
+  Result<PaDdpg> ddpg = PaDdpg::Create(actor, TinyOptions(), 16);
+  ASSERT_OK(ddpg);
+  Critic& c = ddpg->mutable_critic();
+  const Critic::Layer& first = c.layers().front();
+  for (int col = kStateSize; col < first.in; ++col) {
+    for (int r = 0; r < first.out; ++r) {
+      c.parameters()[first.weight_offset + static_cast<size_t>(col) * first.out + r] = 0.0f;
+    }
+  }
+  const ReplayBatch b = SampleOf(40, 22, 23, 12);
+  std::vector<float> grads(actor.layout().total_floats(), 0.0f);
+  UpdateStats stats;
+  ddpg->ActorGradient(b, 0.25, grads.data(), &stats);
+  ASSERT_GT(stats.labelled, 0);
+  ASSERT_LT(stats.labelled, 12);
+  // The dual loss on the labelled samples alone, through net::Backward.
+  std::vector<int> labelled;
+  for (int j = 0; j < b.n; ++j) {
+    if (b.teacher_actions[j] != kNoTeacherLabel) labelled.push_back(j);
+  }
+  const int m = static_cast<int>(labelled.size());
+  net::Workspace ws(actor, m);
+  std::vector<uint8_t> actions(m);
+  std::vector<float> params(static_cast<size_t>(net::kNumParams) * m);
+  for (int k = 0; k < m; ++k) {
+    const int j = labelled[k];
+    std::memcpy(ws.input() + k * kStateSize, b.states.data() + j * kStateSize,
+                kStateSize * sizeof(float));
+    actions[k] = b.teacher_actions[j];
+    std::memcpy(params.data() + k * net::kNumParams, b.teacher_params.data() + j * net::kNumParams,
+                net::kNumParams * sizeof(float));
+  }
+  net::Forward(actor, ws, m, net::Worker{});
+  net::DualLossGradient(ws.outputs(), ws.output_layout(), actions.data(), params.data(), m, m,
+                        net::LossOptions{}, ws.d_outputs());
+  std::vector<float> expected(actor.layout().total_floats(), 0.0f);
+  net::Backward(actor, ws, m, expected.data(), net::Worker{});
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR(grads[i], 0.25f * expected[i], 1e-6 + 1e-4 * std::fabs(expected[i])) << i;
+  }
+  EXPECT_GT(stats.bc_loss, 0.0);
+  EXPECT_EQ(stats.bc_weight, 0.25);
+}
+
+TEST(PaDdpg, BehaviourCloningWeightFollowsItsSchedule) {
+  PaDdpgOptions o = TinyOptions();
+  o.bc_weight = LinearSchedule{1.0, 0.0, 4};
+  Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(31), o, 16);
+  ASSERT_OK(ddpg);
+  Replay replay = RandomReplay(40, 32);
+  Rng rng(33);
+  ReplayBatch b;
+  std::vector<double> weights;
+  for (int i = 0; i < 6; ++i) {
+    replay.Sample(16, rng, &b);
+    weights.push_back(ddpg->Update(b).bc_weight);
+  }
+  EXPECT_EQ(weights, (std::vector<double>{1.0, 0.75, 0.5, 0.25, 0.0, 0.0}));
+}
+
+TEST(PaDdpg, UpdatesAreDeterministicUnderASeed) {
+  auto run = [](uint64_t critic_seed, uint64_t sample_seed) {
+    PaDdpgOptions o = TinyOptions();
+    o.critic_seed = critic_seed;
+    o.codec.invert_gradients = true;
+    o.bc_weight = LinearSchedule{0.5, 0.0, 10};
+    o.actor_adam.learning_rate = 1e-3f;
+    Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(41), o, 32);
+    EXPECT_OK(ddpg);
+    Replay replay = RandomReplay(100, 42);
+    Rng rng(sample_seed);
+    ReplayBatch b;
+    for (int i = 0; i < 20; ++i) {
+      replay.Sample(32, rng, &b);
+      ddpg->Update(b);
+    }
+    const net::Network& a = ddpg->actor();
+    std::vector<float> out(a.parameters(), a.parameters() + a.layout().total_floats());
+    const Critic& c = ddpg->target_critic();
+    out.insert(out.end(), c.parameters(), c.parameters() + c.num_parameters());
+    return out;
+  };
+  const std::vector<float> first = run(1, 2);
+  EXPECT_EQ(first, run(1, 2));  // bit for bit
+  EXPECT_NE(first, run(3, 2));
+  EXPECT_NE(first, run(1, 4));
+  // And the actor moved from the mimic.
+  net::Network start = TinyActor(41);
+  EXPECT_NE(
+      std::vector<float>(first.begin(), first.begin() + start.layout().total_floats()),
+      std::vector<float>(start.parameters(), start.parameters() + start.layout().total_floats()));
+}
+
+TEST(PaDdpg, ActorClimbsAFixedCritic) {
+  // With the critic held (actor steps only), the batch's mean Q(s, enc(mu(s))) rises.
+  PaDdpgOptions o = TinyOptions();
+  o.actor_adam.learning_rate = 1e-2f;
+  o.codec.invert_gradients = true;
+  Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(51), o, 32);
+  ASSERT_OK(ddpg);
+  ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+  const ReplayBatch b = SampleOf(64, 52, 53, 32);
+  const std::vector<float> critic(ddpg->critic().parameters(),
+                                  ddpg->critic().parameters() + ddpg->critic().num_parameters());
+  const double before = -ActorObjective(*ddpg, ddpg->actor(), b);
+  for (int i = 0; i < 50; ++i) ddpg->UpdateActor(b);
+  const double after = -ActorObjective(*ddpg, ddpg->actor(), b);
+  EXPECT_GT(after, before + 1e-3);
+  EXPECT_EQ(std::vector<float>(ddpg->critic().parameters(),
+                               ddpg->critic().parameters() + ddpg->critic().num_parameters()),
+            critic);
+  EXPECT_EQ(ddpg->actor_updates(), 50u);
+}
+
+}  // namespace
+}  // namespace mimic::improve
