@@ -152,6 +152,10 @@ void TaskEnvironment::RecordStep(world::TrialStatus status) {
   last_recording_ = path;
 }
 
+const EmbeddedEnvironment* TaskEnvironment::embedded() const {
+  return options_.server.empty() ? static_cast<const EmbeddedEnvironment*>(env_.get()) : nullptr;
+}
+
 void TaskEnvironment::Build(const TrialSeeds& seeds) {
   env_.reset();  // before the keeper it points to
   keeper_ = options_.task == Task::kKeeper ? policies::MakeKeeper(seeds.keeper) : nullptr;

@@ -34,6 +34,7 @@
 
 namespace mimic::env {
 
+class EmbeddedEnvironment;
 class RcssPlayerEnvironment;
 
 struct TaskOptions {
@@ -83,6 +84,9 @@ class TaskEnvironment final : public Environment {
   const Status& recording_error() const { return recording_error_; }
   // True when an HFO launcher's trainer runs the trials (see above).
   bool player_only() const { return player_ != nullptr; }
+  // The embedded simulator of the trial in progress (its trial rules: who holds the ball); null
+  // with a server.
+  const EmbeddedEnvironment* embedded() const;
 
  private:
   explicit TaskEnvironment(const TaskOptions& options, uint64_t first_trial_id);
