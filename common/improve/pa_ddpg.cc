@@ -135,8 +135,8 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
   double q_sum = 0.0;
   for (int j = 0; j < n; ++j) q_sum += q_[j];
   stats->actor_q = q_sum / n;
-  // L_mu = -mean Q: dL/dq = -1/N.
-  dq_.assign(n, -1.0f / static_cast<float>(n));
+  // L_mu = -w_Q mean Q: dL/dq = -w_Q / N.
+  dq_.assign(n, -options_.q_weight / static_cast<float>(n));
   const size_t in = static_cast<size_t>(critic_.spec().input_size());
   d_inputs_.resize(in * n);
   critic_.Backward(pass, dq_.data(), nullptr, d_inputs_.data());

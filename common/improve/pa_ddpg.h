@@ -6,7 +6,8 @@
 //            y_j <- mc_mix R_j + (1 - mc_mix) y_j   with R_j the trial's Monte Carlo return
 //                                                   (PA-DDPG's mixed target; 0: plain DDPG)
 //            L_Q = 1/(2N) sum_j (Q(s_j, a_j) - y_j)^2, one Adam step
-//   actor    L_mu = -1/N sum_j Q(s_j, enc(mu(s_j)))  (enc: action_codec.h, inverting gradients)
+//   actor    L_mu = -w_Q/N sum_j Q(s_j, enc(mu(s_j)))  (enc: action_codec.h, inverting gradients;
+//                                                       w_Q = q_weight, 1)
 //                   + lambda_t L_dual(mu(s_j); teacher labels)  (the mimic's own dual loss, over
 //                   the batch's labelled samples, its weight lambda_t on a schedule: behaviour
 //                   cloning toward the teacher that decays)
@@ -47,6 +48,9 @@ struct PaDdpgOptions {
   float tau = 0.001f;   // PA-DDPG's (dqn-hfo's --tau)
   float mc_mix = 0.0f;  // dqn-hfo's --beta was 0.5
   CodecOptions codec;
+  // The weight of -Q in the actor's loss: 1 is PA-DDPG; 0 leaves the behaviour-cloning term alone
+  // (an ablation: DAgger's labels on the replay's states, no critic).
+  float q_weight = 1.0f;
   // The behaviour-cloning weight lambda by actor update (0: none).
   LinearSchedule bc_weight{0.0, 0.0, 1};
   net::LossOptions bc_loss;

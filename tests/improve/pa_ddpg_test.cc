@@ -242,6 +242,29 @@ TEST(PaDdpg, BehaviourCloningTermIsTheDualLossGradient) {
   EXPECT_EQ(stats.bc_weight, 0.25);
 }
 
+TEST(PaDdpg, TheQTermScalesWithItsWeight) {
+  const ReplayBatch b = SampleOf(40, 24, 25, 12);
+  auto gradient = [&](float q_weight) {
+    PaDdpgOptions o = TinyOptions();
+    o.q_weight = q_weight;
+    Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(26), o, 16);
+    EXPECT_OK(ddpg);
+    ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+    std::vector<float> grads(ddpg->actor().layout().total_floats(), 0.0f);
+    UpdateStats stats;
+    ddpg->ActorGradient(b, 0.0, grads.data(), &stats);
+    return grads;
+  };
+  const std::vector<float> one = gradient(1.0f), two = gradient(2.0f), none = gradient(0.0f);
+  int nonzero = 0;
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_NEAR(two[i], 2.0f * one[i], 1e-6f + 1e-5f * std::fabs(one[i])) << i;
+    EXPECT_EQ(none[i], 0.0f) << i;  // no BC term either: nothing moves the actor
+    nonzero += one[i] != 0.0f;
+  }
+  EXPECT_GT(nonzero, 10);
+}
+
 TEST(PaDdpg, BehaviourCloningWeightFollowsItsSchedule) {
   PaDdpgOptions o = TinyOptions();
   o.bc_weight = LinearSchedule{1.0, 0.0, 4};
