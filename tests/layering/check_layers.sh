@@ -35,6 +35,7 @@ allowed[learner]="$common_all"
 allowed[evaluator]="$common_all"
 allowed[python]="$common_all"
 allowed[hfo]="$common_all"
+allowed[tools/improve]="$common_all"
 
 violations=0
 fail() {
@@ -48,7 +49,7 @@ while read -r cmake; do
   case "$dir" in tests* | bench* | deploy*) continue ;; esac
   grep -q "add_library" "$cmake" || continue
   [[ -v "allowed[$dir]" ]] || fail "$dir has a library but no row in the layer table of $0"
-done < <(find common proto sim actor learner evaluator python hfo -name CMakeLists.txt | sort)
+done < <(find common proto sim actor learner evaluator python hfo tools -name CMakeLists.txt | sort)
 
 for dir in "${!allowed[@]}"; do
   for f in "$dir"/*.h "$dir"/*.cc "$dir"/*.inc; do
