@@ -70,8 +70,7 @@ void PaDdpg::Targets(const ReplayBatch& b, float* y) {
   }
   CriticInputs(b.next_states.data(), actions_.data(), n, &inputs_);
   q_.resize(n);
-  CriticPass pass;
-  target_critic_.Forward(inputs_.data(), n, q_.data(), &pass);
+  target_critic_.Forward(inputs_.data(), n, q_.data(), &target_pass_);
   const float gamma = options_.gamma;
   const float mix = options_.mc_mix;
   for (int j = 0; j < n; ++j) {
@@ -130,8 +129,7 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
   }
   CriticInputs(b.states.data(), actions_.data(), n, &inputs_);
   q_.resize(n);
-  CriticPass pass;
-  critic_.Forward(inputs_.data(), n, q_.data(), &pass);
+  critic_.Forward(inputs_.data(), n, q_.data(), &actor_pass_);
   double q_sum = 0.0;
   for (int j = 0; j < n; ++j) q_sum += q_[j];
   stats->actor_q = q_sum / n;
@@ -139,7 +137,7 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
   dq_.assign(n, -options_.q_weight / static_cast<float>(n));
   const size_t in = static_cast<size_t>(critic_.spec().input_size());
   d_inputs_.resize(in * n);
-  critic_.Backward(pass, dq_.data(), nullptr, d_inputs_.data());
+  critic_.Backward(actor_pass_, dq_.data(), nullptr, d_inputs_.data());
   float* d_outputs = actor_ws_.d_outputs();
   for (int j = 0; j < n; ++j) {
     OutputGradient(outputs + j * stride, layout, d_inputs_.data() + j * in + s, options_.codec,

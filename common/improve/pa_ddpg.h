@@ -112,7 +112,9 @@ class PaDdpg {
   Adam actor_adam_;
   net::Workspace actor_ws_;
   net::Workspace target_ws_;
-  CriticPass pass_;
+  CriticPass pass_;         // the critic step's
+  CriticPass target_pass_;  // the TD targets'
+  CriticPass actor_pass_;   // the actor step's
   std::vector<float> inputs_;
   std::vector<float> q_;
   std::vector<float> y_;
