@@ -314,6 +314,9 @@ class Collector {
   }
 
   int64_t env_steps() const { return env_steps_; }
+  // The exploration the next acting step uses.
+  double epsilon() const { return explore_.epsilon.At(acting_steps_); }
+  double sigma() const { return explore_.sigma.At(acting_steps_); }
 
  private:
   struct Step {
@@ -424,14 +427,16 @@ int Run(const DemoOptions& o) {
         const Clock::time_point e0 = Clock::now();
         const Score s = EvaluateNetwork(ddpg->actor(), o);
         std::printf(
-            "event=improve updates=%lld env_steps=%lld version=%llu critic_loss=%.5f mean_q=%.4f "
+            "event=improve updates=%lld env_steps=%lld version=%llu epsilon=%.4f sigma=%.4f "
+            "critic_loss=%.5f mean_q=%.4f "
             "actor_q=%.4f bc_weight=%.3f bc_loss=%.4f samples_per_insert=%.3f lag_mean=%.2f "
             "lag_max=%llu played_goal_rate=%.4f eval_goal_rate=%.4f eval_steps_per_goal=%.2f "
             "updates_per_second=%.1f eval_seconds=%.2f\n",
             static_cast<long long>(updates), static_cast<long long>(collector.env_steps()),
-            static_cast<unsigned long long>(version), stats.critic_loss, stats.mean_q,
-            stats.actor_q, stats.bc_weight, stats.bc_loss, replay.samples_per_insert(),
-            lag_sum / updates, static_cast<unsigned long long>(lag_max),
+            static_cast<unsigned long long>(version), collector.epsilon(), collector.sigma(),
+            stats.critic_loss, stats.mean_q, stats.actor_q, stats.bc_weight, stats.bc_loss,
+            replay.samples_per_insert(), lag_sum / updates,
+            static_cast<unsigned long long>(lag_max),
             double(played.goals) / std::max(1, played.trials), double(s.goals) / s.trials,
             s.steps_per_goal(), updates / update_seconds, Seconds(e0));
         std::fflush(stdout);
