@@ -9,6 +9,7 @@
 #include "common/features/feature_extractor.h"
 #include "common/features/feature_index.h"
 #include "common/policies/deterministic_teacher.h"
+#include "common/policies/factory.h"
 
 namespace mimic::improve {
 namespace {
@@ -184,6 +185,49 @@ TEST(Reward, ScriptedEmptyGoalTrials) {
     EXPECT_NEAR(move - bonuses, proximity_before_last - start_proximity, 1e-4);
   }
   EXPECT_GE(goals, 8);  // the deterministic teacher scores almost always on the empty goal
+}
+
+// The keeper task with the paper's deterministic teacher, whose shots at the goal centre the
+// keeper stops almost always: a captured trial's last step earns nothing (the deltas are zeroed,
+// there is no goal), and the keeper holds the ball then. (In these trials the keeper holds it on
+// the last step only, so the rule that the approach and the kick count only while nobody else
+// holds the ball is checked by hand above, in ShapedTermsByHand.)
+TEST(Reward, ScriptedKeeperTrials) {
+  const features::FeatureSpec spec =
+      env::FeatureSpecOf(env::Task::kKeeper, features::FeatureProfile::kPaper);
+  features::FeatureExtractor extractor(spec);
+  std::vector<float> f(extractor.size());
+  policies::DeterministicTeacher teacher;
+  int captured = 0;
+  for (uint64_t trial = 0; trial < 10; ++trial) {
+    std::unique_ptr<world::Policy> keeper = policies::MakeKeeper(100 + trial);
+    env::EmbeddedOptions options;
+    options.task = env::Task::kKeeper;
+    options.trial.seed = 7 + trial;
+    options.sim_seed = 8 + trial;
+    env::EmbeddedEnvironment env(options, keeper.get());
+    ASSERT_TRUE(env.Reset().ok());
+    extractor.Extract(env.State(), f.data());
+    Reward shaped(RewardKind::kShaped);
+    shaped.BeginTrial(f.data());
+    TrialStatus status = TrialStatus::kInGame;
+    RewardTerms last;
+    BallHolder holder = BallHolder::kNobody;
+    while (status == TrialStatus::kInGame) {
+      env.Act(teacher.Act(env.State()));
+      status = env.Step();
+      extractor.Extract(env.State(), f.data());
+      holder = HolderOf(env);
+      last = shaped.Step(f.data(), status, holder);
+    }
+    if (status != TrialStatus::kCapturedByDefense) continue;
+    ++captured;
+    EXPECT_EQ(holder, BallHolder::kOther);
+    EXPECT_EQ(last.move_to_ball, 0.0);
+    EXPECT_EQ(last.kick_to_goal, 0.0);
+    EXPECT_EQ(last.goal, 0.0);
+  }
+  EXPECT_GE(captured, 5);
 }
 
 }  // namespace
