@@ -1,5 +1,7 @@
 // Adam (Kingma & Ba 2015) over one flat parameter buffer, the optimizer PA-DDPG trained its actor
-// and critic with (Hausknecht & Stone 2016: learning rates 1e-3):
+// and critic with (mhauskn/dqn-hfo's defaults: learning rates 1e-5 for the actor and 1e-3 for the
+// critic, beta1 0.95, beta2 0.999, gradients clipped at 10; here beta1 is Adam's 0.9 and nothing
+// is clipped):
 //   m  = beta1 m + (1 - beta1) g
 //   v  = beta2 v + (1 - beta2) g^2
 //   w -= lr (m / (1 - beta1^t)) / (sqrt(v / (1 - beta2^t)) + epsilon)

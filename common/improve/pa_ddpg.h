@@ -42,7 +42,8 @@ struct PaDdpgOptions {
   std::vector<int> critic_hidden = {256, 128, 64};
   uint64_t critic_seed = 1;
   AdamOptions critic_adam{1e-3f};
-  // Small: the actor starts as a mimic whose first updates should not undo the imitation.
+  // dqn-hfo's rates (adam.h). The actor's is small, and the demo's first runs say it is still
+  // too large for a mimic (docs/IMPROVEMENT.md).
   AdamOptions actor_adam{1e-5f};
   float gamma = 0.99f;
   float tau = 0.001f;   // PA-DDPG's (dqn-hfo's --tau)
