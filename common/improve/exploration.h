@@ -30,7 +30,8 @@ struct LinearSchedule {
 };
 
 struct ExplorationOptions {
-  // PA-DDPG annealed epsilon from 1 to 0.1 over 10,000 updates; from a mimic a small one suffices.
+  // dqn-hfo anneals epsilon from 1 to 0.1 over its first 10,000 iterations (--explore); from a
+  // mimic a small one, so the imitation is what the actor plays.
   LinearSchedule epsilon{0.1, 0.01, 100'000};
   LinearSchedule sigma{0.05, 0.01, 100'000};
 };
