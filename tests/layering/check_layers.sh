@@ -25,15 +25,17 @@ declare -A allowed=(
   [common/net]="common/core common/world common/features common/storage proto"
   [sim/protocol]="common/core common/soccer common/rcss sim"
   [common/policies]="common/core common/soccer common/world common/features common/net common/storage proto"
+  [common/improve]="common/core common/world common/features common/net"
   [sim/server]="common/core common/soccer common/rcss sim sim/protocol"
   [common/env]="common/core common/soccer common/rcss common/world common/features common/net common/policies common/storage proto sim sim/protocol"
 )
-common_all="common/core common/metrics common/soccer common/rcss common/world common/features common/net common/policies common/env common/storage common/transport proto"
+common_all="common/core common/metrics common/soccer common/rcss common/world common/features common/net common/improve common/policies common/env common/storage common/transport proto"
 allowed[actor]="$common_all"
 allowed[learner]="$common_all"
 allowed[evaluator]="$common_all"
 allowed[python]="$common_all"
 allowed[hfo]="$common_all"
+allowed[tools/improve]="$common_all"
 
 violations=0
 fail() {
@@ -47,7 +49,7 @@ while read -r cmake; do
   case "$dir" in tests* | bench* | deploy*) continue ;; esac
   grep -q "add_library" "$cmake" || continue
   [[ -v "allowed[$dir]" ]] || fail "$dir has a library but no row in the layer table of $0"
-done < <(find common proto sim actor learner evaluator python hfo -name CMakeLists.txt | sort)
+done < <(find common proto sim actor learner evaluator python hfo tools -name CMakeLists.txt | sort)
 
 for dir in "${!allowed[@]}"; do
   for f in "$dir"/*.h "$dir"/*.cc "$dir"/*.inc; do
