@@ -7,6 +7,7 @@ add_library(mimic_rcss
   player_commands.cc
   server_messages_parse.cc
   server_messages_write.cc
+  see_parse.cc
   sexp.cc
   trainer_commands.cc)
 target_link_libraries(mimic_rcss PUBLIC mimic_core mimic_soccer)

@@ -322,12 +322,18 @@ struct SeenObject {
   bool operator==(const SeenObject&) const = default;
 };
 // (see T OBJECTS...): what a player sees (rcssserver 19's v13+ visual serializer, which every
-// protocol 15-19 client gets). Written only; ParseServerMessage reads it as OtherMessage "see".
+// protocol 15-19 client gets). ParseServerMessage reads it as OtherMessage "see"; ParseSee
+// decodes it (a client that plays without fullstate asks for that).
 struct See {
   int time = 0;
   std::vector<SeenObject> objects;
   bool operator==(const See&) const = default;
 };
+// Decodes a (see T ...) datagram into `*out`. The names and teams of its objects are views into
+// `datagram`, which must outlive them. Reads high-quality sees (DIST DIR ...) and low-quality
+// ones of one number (DIR); a low-quality object with a pointing arm (DIR POINT) reads as DIST
+// DIR (mimic's client never asks for low quality). kInvalidArgument says where it is wrong.
+Status ParseSee(std::string_view datagram, SexpDocument* scratch, See* out);
 
 // (ok check_ball T in_field|goal_l|goal_r|out_of_field)
 struct CheckBallReply {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -616,6 +617,82 @@ TEST(ServerMessages, SeeWritesRcssserverLayout) {
             "((p \"B\") 30.1 7 -45 t) ((p) 40) ((l b) 53 -40))");
   // mimic's clients read a see as a message they skip.
   EXPECT_EQ(ParseAs<OtherMessage>(ToText(m)).name, "see");
+}
+
+}  // namespace
+}  // namespace mimic::rcss
+
+namespace mimic::rcss {
+namespace {
+
+// Every see a real rcssserver 19.0.0 sent in the recorded captures (tests/data/rcss19/see/, all
+// protocol versions 15-19) parses, and writes back to the very same text.
+TEST(ServerMessages, SeeFromRcssserverParsesAndWritesBack) {
+  int sees = 0, objects = 0, players = 0;
+  for (const char* path :
+       {"tests/data/rcss19/see/run1.capture", "tests/data/rcss19/see/run2.capture"}) {
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << path << " (tests run from the repository root)";
+    std::string line;
+    SexpDocument scratch;
+    while (std::getline(in, line)) {
+      const size_t at = line.find("(see ");
+      if (at == std::string::npos || line[0] != 'R') continue;
+      const std::string text = line.substr(at);
+      See see;
+      ASSERT_OK(ParseSee(text, &scratch, &see)) << text;
+      std::string back;
+      Write(see, &back);
+      EXPECT_EQ(back, text);
+      ++sees;
+      objects += static_cast<int>(see.objects.size());
+      for (const SeenObject& o : see.objects) players += o.player;
+    }
+  }
+  EXPECT_GT(sees, 400);
+  EXPECT_GT(players, 100);
+  EXPECT_GT(objects, 10 * sees);
+}
+
+TEST(ServerMessages, SeeFieldsAndRefusals) {
+  SexpDocument scratch;
+  See see;
+  const std::string text =
+      "(see 12 ((f c) 10.2 -3 0.2 0.1) ((b) 1.1 5 -0.44 12.3) ((p \"base_right\" 1 goalie) 8.2 -10 "
+      "0.16 -1.5 170 -160 45 k) ((p \"base_right\") 30 4) ((p) 50.1 2) ((P) 2.1 170) ((B) 0.9 "
+      "-170) "
+      "((l r) 40.5 -80))";
+  ASSERT_OK(ParseSee(text, &scratch, &see));
+  EXPECT_EQ(see.time, 12);
+  ASSERT_EQ(see.objects.size(), 8u);
+  const SeenObject& keeper = see.objects[2];
+  EXPECT_TRUE(keeper.player);
+  EXPECT_EQ(keeper.team, "base_right");
+  EXPECT_EQ(keeper.unum, 1);
+  EXPECT_TRUE(keeper.goalie);
+  EXPECT_DOUBLE_EQ(keeper.distance, 8.2);
+  EXPECT_EQ(keeper.direction, -10);
+  EXPECT_DOUBLE_EQ(keeper.distance_change, 0.16);
+  EXPECT_DOUBLE_EQ(keeper.direction_change, -1.5);
+  EXPECT_EQ(keeper.body_direction, 170);
+  EXPECT_EQ(keeper.head_direction, -160);
+  EXPECT_EQ(keeper.point_direction, 45);
+  EXPECT_EQ(keeper.action, PlayerAction::kKick);
+  EXPECT_EQ(see.objects[3].team, "base_right");
+  EXPECT_EQ(see.objects[3].unum, 0);
+  EXPECT_FALSE(see.objects[3].has_change);
+  EXPECT_TRUE(see.objects[4].player);
+  EXPECT_TRUE(see.objects[4].team.empty());
+  EXPECT_EQ(see.objects[5].name, "(P)");
+  EXPECT_FALSE(see.objects[5].player);
+  EXPECT_EQ(see.objects[7].name, "(l r)");
+  EXPECT_DOUBLE_EQ(see.objects[7].distance, 40.5);
+  for (const char* bad :
+       {"(see)", "(see x ((b) 1 2))", "(see 1 (b 1 2))", "(see 1 ((b)))", "(see 1 ((b) 1 2 x))",
+        "(see 1 ((p \"a\" 0) 1 2))", "(see 1 ((p \"a\" 2 keeper) 1 2))", "(sense_body 1)",
+        "(see 1 ((b) 1 2 3 4 5 6 7 8 9))", "(see 1 ((b) 1 2)"}) {
+    EXPECT_FALSE(ParseSee(bad, &scratch, &see).ok()) << bad;
+  }
 }
 
 }  // namespace
