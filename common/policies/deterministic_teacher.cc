@@ -3,11 +3,13 @@
 #include <cmath>
 
 #include "common/core/geometry.h"
+#include "common/policies/motion.h"
 #include "common/soccer/field.h"
 
 namespace mimic::policies {
 
 world::Action DeterministicTeacher::Act(const world::WorldState& s) {
+  if (std::optional<world::Action> look = LookForBall(s)) return *look;
   const Vec2 to_ball = s.ball.pos - s.self.pos;
   if (to_ball.Length() <= options_.kickable_distance) {
     const Vec2 to_goal = Vec2(soccer::kPitchHalfLength, 0.0) - s.self.pos;

@@ -58,6 +58,7 @@ void HeliosTeacher::BeginTrial() {
 }
 
 world::Action HeliosTeacher::Act(const world::WorldState& s) {
+  if (std::optional<world::Action> look = LookForBall(s)) return *look;
   const world::PlayerState* keeper = nullptr;
   for (int i = 0; i < s.num_opponents; ++i) {
     if (s.opponents[i].goalie || !keeper) keeper = &s.opponents[i];

@@ -66,6 +66,7 @@ Vec2 Keeper::GuardPoint(Vec2 ball) const {
 
 world::Action Keeper::Act(const world::WorldState& s) {
   if (s.Frozen()) return world::Action::Noop();
+  if (std::optional<world::Action> look = LookForBall(s)) return *look;
   const soccer::ServerParams& p = options_.params;
   View v{s,       s.ball.pos, s.ball.vel, s.ball.pos.DistanceTo(s.self.pos),
          nullptr, {},         kNoReach,   kNoReach};

@@ -99,4 +99,10 @@ Interception Motion::Intercept(const Mover& m, Vec2 ball_pos, Vec2 ball_vel, dou
   return {-1, BallAfter(ball_pos, ball_vel, kHorizon)};
 }
 
+std::optional<world::Action> LookForBall(const world::WorldState& s) {
+  if (s.ball.pos_valid) return std::nullopt;
+  const double rel = NormalizeDeg(Rad2Deg((s.ball.pos - s.self.pos).Angle()) - s.self.body_deg);
+  return world::Action::Turn(std::fabs(rel) > 60.0 ? rel : 180.0);
+}
+
 }  // namespace mimic::policies

@@ -6,9 +6,11 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include "common/core/geometry.h"
 #include "common/soccer/server_params.h"
+#include "common/world/action.h"
 #include "common/world/world_state.h"
 
 namespace mimic::policies {
@@ -100,5 +102,12 @@ inline Vec2 DribbleClearOfBody(Vec2 ball, Vec2 self, Vec2 self_next, double head
   }
   return Vec2::Polar(speed, heading);
 }
+
+// Without fullstate the ball can be out of sight (ball.pos_valid false, common/env/world_model.h):
+// a policy that needs it turns its body to look for it, as agent2d's players search for the ball
+// (the neck scans on its own): toward where it was last thought to be when that is off to the
+// side or behind, else round to look behind. Nullopt while the ball's position is valid (always
+// with fullstate, so the policies play as before there).
+std::optional<world::Action> LookForBall(const world::WorldState& s);
 
 }  // namespace mimic::policies

@@ -19,6 +19,7 @@ StochasticTeacher::StochasticTeacher(uint64_t seed, const Options& options)
     : options_(options), motion_(options.params), rng_(seed) {}
 
 world::Action StochasticTeacher::Act(const world::WorldState& s) {
+  if (std::optional<world::Action> look = LookForBall(s)) return *look;
   const world::PlayerState* keeper = nullptr;
   for (int i = 0; i < s.num_opponents; ++i) {
     if (s.opponents[i].goalie || !keeper) keeper = &s.opponents[i];

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/core/rng.h"
+#include "common/policies/factory.h"
 
 namespace mimic::policies {
 namespace {
@@ -95,6 +96,42 @@ TEST(MotionTest, InterceptIsTheEarliestReachableCycle) {
     }
     EXPECT_EQ(motion.Intercept(p, ball, vel, 1.0).cycles, expected) << k;
   }
+}
+
+}  // namespace
+}  // namespace mimic::policies
+
+namespace mimic::policies {
+namespace {
+
+// Without fullstate the ball can be out of sight: every hand-coded policy then turns to look
+// for it (toward its last place when that is off to the side or behind, else round), and plays
+// as before while the ball's position is valid.
+TEST(MotionTest, PoliciesLookForABallOutOfSight) {
+  world::WorldState s;
+  s.mode = world::GameMode::kPlayOn;
+  s.self.pos = {30.0, 0.0};
+  s.self.body_deg = 0.0;
+  s.ball.pos = {30.0, 10.0};  // 90 degrees to the right, last seen
+  s.ball.pos_valid = s.ball.vel_valid = s.ball.seen_this_cycle = false;
+  std::vector<std::unique_ptr<world::Policy>> policies;
+  for (const char* name : {"deterministic", "stochastic", "helios"}) {
+    auto p = MakeTeacher(name, 3);
+    ASSERT_TRUE(p.ok()) << name;
+    policies.push_back(std::move(*p));
+  }
+  policies.push_back(MakeKeeper(3));
+  for (auto& p : policies) {
+    p->BeginTrial();
+    const world::Action a = p->Act(s);
+    EXPECT_EQ(a.type, world::ActionType::kTurn);
+    EXPECT_NEAR(a.params[world::kTurnDirection], 90.0, 1e-9);
+  }
+  s.ball.pos = {40.0, 1.0};  // ahead, where the agent looks: not there, so look behind
+  EXPECT_NEAR(LookForBall(s)->params[world::kTurnDirection], 180.0, 1e-9);
+  s.ball.pos_valid = true;
+  EXPECT_FALSE(LookForBall(s).has_value());
+  EXPECT_EQ(policies[0]->Act(s).type, world::ActionType::kDash);  // the deterministic teacher's
 }
 
 }  // namespace
