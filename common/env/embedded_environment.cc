@@ -1,5 +1,8 @@
 #include "common/env/embedded_environment.h"
 
+#include <algorithm>
+
+#include "sim/protocol/observation.h"
 
 namespace mimic::env {
 namespace {
@@ -20,6 +23,23 @@ EmbeddedEnvironment::EmbeddedEnvironment(const EmbeddedOptions& options, world::
   offense_ = *world_.AddPlayer(soccer::Side::kLeft, false);
   if (keeper_) goalie_ = *world_.AddPlayer(soccer::Side::kRight, true);
   world_.ChangePlayMode(soccer::PlayMode::kPlayOn);
+  if (!options.fullstate) {
+    // As mimic's UDP client asks without fullstate: protocol 15, (synch_see), narrow view.
+    sensor_.emplace(world_.params(), options.sim_seed);
+    auto sighted = [&](sim::PlayerId id, bool goalie, const std::string& team) {
+      sensor_->Connect(id, 15.0, world_.steps());
+      sensor_->SynchSee(id, 0);
+      world_.ChangeView(id, 0, true);
+      WorldModelOptions o;
+      o.side = world_.player(id).side;
+      o.unum = world_.player(id).unum;
+      o.goalie = goalie;
+      o.team = team;
+      return WorldModel(world_.params(), o);
+    };
+    offense_model_.emplace(sighted(offense_, false, offense_team_));
+    if (keeper_) keeper_model_.emplace(sighted(goalie_, true, defense_team_));
+  }
 }
 
 Status EmbeddedEnvironment::Reset() {
@@ -38,6 +58,8 @@ Status EmbeddedEnvironment::Reset() {
   world_.MoveBall(placement.ball, {});
   world_.RecoverAll();
   world_.TakeRefereeMessages();
+  if (offense_model_) offense_model_->Commanded(ServerCommand{}, 0.0);
+  if (keeper_model_) keeper_model_->Commanded(ServerCommand{}, 0.0);
   world_.Step();
   referee_.BeginTrial(world_.time(), world_.ball().pos);
   if (keeper_) keeper_->BeginTrial();
@@ -69,8 +91,8 @@ world::TrialStatus EmbeddedEnvironment::Step() {
   const ServerCommand offense_cmd = ToServerCommand(action_, state_, world_.params(), &success);
   ServerCommand keeper_cmd;
   if (keeper_) keeper_cmd = ToServerCommand(keeper_->Act(keeper_state_), keeper_state_, world_.params());
-  Apply(offense_, offense_cmd);
-  if (keeper_) Apply(goalie_, keeper_cmd);
+  Command(offense_, offense_cmd, offense_model_ ? &*offense_model_ : nullptr);
+  if (keeper_) Command(goalie_, keeper_cmd, keeper_model_ ? &*keeper_model_ : nullptr);
   world_.Step();
   world_.TakeRefereeMessages();
   ++trial_steps_;
@@ -92,11 +114,33 @@ world::TrialStatus EmbeddedEnvironment::Step() {
   return status;
 }
 
+void EmbeddedEnvironment::Command(sim::PlayerId id, const ServerCommand& c, WorldModel* model) {
+  Apply(id, c);
+  if (!model) return;
+  const double neck = model->NeckMoment(c);
+  if (neck != 0.0) world_.TurnNeck(id, neck);
+  model->Commanded(c, neck);
+}
+
+void EmbeddedEnvironment::See(sim::PlayerId id, WorldModel* model, world::WorldState* out) {
+  protocol::MakeSenseBody(world_, id, 15.0, &sense_body_);
+  const bool seen = std::find(due_.begin(), due_.end(), id) != due_.end();
+  if (seen) sensor_->Build(world_, id, offense_team_, defense_team_, &see_);
+  model->Update(sense_body_, seen ? &see_ : nullptr, ToGameMode(world_.play_mode()), out);
+}
+
 void EmbeddedEnvironment::Observe() {
   const bool last = state_.last_action_success;
-  ObserveWorld(world_, offense_, options_.precision, &state_);
+  if (sensor_) {
+    // The sees of synch_see clients come right after the step (visual.h).
+    sensor_->Due(protocol::VisualSensor::Moment::kAfterStep, world_.steps(), &due_);
+    See(offense_, &*offense_model_, &state_);
+    if (keeper_) See(goalie_, &*keeper_model_, &keeper_state_);
+  } else {
+    ObserveWorld(world_, offense_, options_.precision, &state_);
+    if (keeper_) ObserveWorld(world_, goalie_, options_.precision, &keeper_state_);
+  }
   state_.last_action_success = last;
-  if (keeper_) ObserveWorld(world_, goalie_, options_.precision, &keeper_state_);
 }
 
 }  // namespace mimic::env
