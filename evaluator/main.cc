@@ -144,6 +144,9 @@ int main(int argc, char** argv) {
   app.add_option("--server", task.server,
                  "host:port of mimic-server or rcssserver (default: embedded)");
   app.add_flag("--no-noise", task.no_noise, "turn all simulator noise off");
+  app.add_flag("--no-fullstate", task.no_fullstate,
+               "the agents observe from see and sense_body through a world model, as HFO's "
+               "agents do by default (embedded: the visual sensor in-process)");
   app.add_option("--snapshots", daemon.snapshots, "daemon: SUB endpoint of the learner's snapshots")->capture_default_str();
   app.add_option("--reports", daemon.reports, "daemon: PUSH endpoint for EvalReports (empty: off)")->capture_default_str();
   app.add_option("--out", daemon.out_dir, "daemon: folder of evaluations.jsonl, learning_curve.svg, trials.svg")->capture_default_str();

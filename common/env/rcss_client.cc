@@ -149,6 +149,7 @@ Result<RcssPlayer> RcssPlayer::Connect(const ConnectOptions& options, const std:
     if (const auto* r = std::get_if<rcss::InitReply>(&p.message_)) {
       p.side_ = r->side;
       p.unum_ = r->unum;
+      p.play_mode_ = r->mode;
       have_init = true;
     } else if (const auto* m = std::get_if<rcss::ParamMessage>(&p.message_)) {
       if (m->group == rcss::ParamGroup::kServer) {
@@ -159,6 +160,11 @@ Result<RcssPlayer> RcssPlayer::Connect(const ConnectOptions& options, const std:
       return Status::FailedPrecondition("the server refused " + init + ": " + ErrorText(p.message_));
     }
   }
+  if (options.see) {
+    p.parse_see_ = true;
+    MIMIC_RETURN_IF_ERROR(p.link_.Send("(synch_see)"));
+    MIMIC_RETURN_IF_ERROR(p.link_.Send("(change_view narrow)"));
+  }
   return p;
 }
 
@@ -168,7 +174,7 @@ namespace {
 // up to wait_ms for a (think), then takes what is queued or arrives within quiet_ms. After a
 // (think) it does not wait for more: if the server timed out on us a newer cycle may be queued,
 // and answering an old (think) would leave us a cycle behind for good. Returns whether a (think)
-// came. Unparsable datagrams (e.g. see messages, unused) are skipped.
+// came. Unparsable datagrams are skipped.
 template <typename Absorb>
 Result<bool> ReadCycle(UdpLink& link, rcss::SexpDocument& scratch, rcss::ServerMessage& message, int wait_ms,
                        int quiet_ms, Absorb absorb) {
@@ -179,40 +185,60 @@ Result<bool> ReadCycle(UdpLink& link, rcss::SexpDocument& scratch, rcss::ServerM
     if (!d.ok()) return d.status();
     if (!d->has_value()) return thought;
     if (!rcss::ParseServerMessage(**d, &scratch, &message).ok()) continue;
-    thought |= absorb();
+    thought |= absorb(**d);
   }
 }
 
 }  // namespace
 
 Status RcssPlayer::AwaitThink(int timeout_ms, int quiet_ms) {
-  auto thought = ReadCycle(link_, scratch_, message_, timeout_ms, quiet_ms, [this] { return Absorb(); });
+  auto thought = ReadCycle(link_, scratch_, message_, timeout_ms, quiet_ms,
+                           [this](std::string_view d) { return Absorb(d); });
   if (!thought.ok()) return thought.status();
   if (!*thought) return Status::Unavailable("no (think) from the server within " + std::to_string(timeout_ms) + " ms");
   return Status::Ok();
 }
 
 Result<bool> RcssPlayer::TakeQueued() {
-  return ReadCycle(link_, scratch_, message_, 0, 0, [this] { return Absorb(); });
+  return ReadCycle(link_, scratch_, message_, 0, 0,
+                   [this](std::string_view d) { return Absorb(d); });
 }
 
-bool RcssPlayer::Absorb() {
+bool RcssPlayer::Absorb(std::string_view datagram) {
   if (std::holds_alternative<rcss::Think>(message_)) return true;
   if (auto* f = std::get_if<rcss::Fullstate>(&message_)) {
     fullstate_ = *f;
     has_fullstate_ = true;
+    play_mode_ = f->mode;
   } else if (auto* s = std::get_if<rcss::SenseBody>(&message_)) {
     sense_body_ = *s;
+  } else if (auto* o = std::get_if<rcss::OtherMessage>(&message_);
+             o && parse_see_ && o->name == "see") {
+    see_text_.assign(datagram);
+    if (rcss::ParseSee(see_text_, &see_scratch_, &see_).ok()) {
+      see_fresh_ = true;
+    } else {
+      errors_.push_back("(unparsable see)");
+    }
   } else if (auto* h = std::get_if<rcss::Hear>(&message_)) {
     // The offline coach is "coach" in rcssserver 19; older servers called it "referee" (whose
     // play-mode words match no trainer message, so keeping them is harmless).
     const bool trainer =
         h->sender == rcss::Hear::Sender::kCoach || h->sender == rcss::Hear::Sender::kReferee;
     if (trainer && h->message) heard_.push_back(*h->message);
+    if (h->sender == rcss::Hear::Sender::kReferee && h->message) {
+      if (const auto mode = rcss::ParsePlayMode(*h->message)) play_mode_ = *mode;
+    }
   } else if (IsErrorOrWarning(message_)) {
     errors_.push_back(ErrorText(message_));
   }
   return false;
+}
+
+const rcss::See* RcssPlayer::TakeSee() {
+  if (!see_fresh_) return nullptr;
+  see_fresh_ = false;
+  return &see_;
 }
 
 std::vector<std::string> RcssPlayer::TakeHeard() {
@@ -276,17 +302,19 @@ Result<RcssTrainer> RcssTrainer::Connect(const ConnectOptions& options, bool* ta
 Status RcssTrainer::Command(std::string_view command) { return link_.Send(command); }
 
 Status RcssTrainer::AwaitThink(int timeout_ms, int quiet_ms) {
-  auto thought = ReadCycle(link_, scratch_, message_, timeout_ms, quiet_ms, [this] { return Absorb(); });
+  auto thought = ReadCycle(link_, scratch_, message_, timeout_ms, quiet_ms,
+                           [this](std::string_view d) { return Absorb(d); });
   if (!thought.ok()) return thought.status();
   if (!*thought) return Status::Unavailable("no (think) for the trainer within " + std::to_string(timeout_ms) + " ms");
   return Status::Ok();
 }
 
 Result<bool> RcssTrainer::TakeQueued() {
-  return ReadCycle(link_, scratch_, message_, 0, 0, [this] { return Absorb(); });
+  return ReadCycle(link_, scratch_, message_, 0, 0,
+                   [this](std::string_view d) { return Absorb(d); });
 }
 
-bool RcssTrainer::Absorb() {
+bool RcssTrainer::Absorb(std::string_view /*datagram*/) {
   if (std::holds_alternative<rcss::Think>(message_)) return true;
   if (auto* v = std::get_if<rcss::CoachVisual>(&message_)) {
     if (!v->look) see_global_ = *v;

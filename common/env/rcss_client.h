@@ -1,8 +1,8 @@
 // The rcssserver client: UDP connections of a player and of the trainer to any rcssserver 19
 // compatible server (mimic-server or a real rcssserver) in synch mode. It does the init
 // handshake, follows the dedicated reply port, parses sense_body / fullstate / see_global with
-// the codec, reads server_param into soccer::ServerParams (the announced values, C4), and sends
-// commands followed by (done).
+// the codec (and see, when asked: ConnectOptions::see), reads server_param into
+// soccer::ServerParams (the announced values, C4), and sends commands followed by (done).
 //
 // Thread safety: none; one object per thread.
 #pragma once
@@ -48,6 +48,9 @@ struct ConnectOptions {
   int port = 6000;
   double version = 15.0;
   int timeout_ms = 5000;
+  // Players: parse see messages, and ask for them as HFO's agents do (librcsc's View_Synch):
+  // (synch_see), then a narrow view (60 degrees, a see every cycle right after the step).
+  bool see = false;
 };
 
 // A player connection.
@@ -68,6 +71,11 @@ class RcssPlayer {
   const rcss::Fullstate& fullstate() const { return fullstate_; }
   const rcss::SenseBody& sense_body() const { return sense_body_; }
   bool has_fullstate() const { return has_fullstate_; }
+  // The see that came since the last call (with ConnectOptions::see), else null; valid until
+  // the next read.
+  const rcss::See* TakeSee();
+  // The play mode as the player last heard it (the init reply, the referee's words, fullstate).
+  soccer::PlayMode play_mode() const { return play_mode_; }
   // Sends `commands` (possibly empty) and (done) in one datagram.
   Status SendAndDone(std::string_view commands);
   // Leaves the game: the server takes the player off the field.
@@ -86,14 +94,20 @@ class RcssPlayer {
   rcss::Fullstate fullstate_;
   rcss::SenseBody sense_body_;
   bool has_fullstate_ = false;
+  bool parse_see_ = false;
+  std::string see_text_;  // the see's names are views into it
+  rcss::SexpDocument see_scratch_;
+  rcss::See see_;
+  bool see_fresh_ = false;
+  soccer::PlayMode play_mode_ = soccer::PlayMode::kBeforeKickOff;
   rcss::SexpDocument scratch_;
   rcss::ServerMessage message_;
   std::vector<std::string> errors_;
   std::vector<std::string> heard_;
   std::string send_buffer_;
 
-  // Takes message_ in; true when it is a (think).
-  bool Absorb();
+  // Takes message_ (parsed from `datagram`) in; true when it is a (think).
+  bool Absorb(std::string_view datagram);
 };
 
 // The trainer (offline coach) connection, eye on.
@@ -125,7 +139,7 @@ class RcssTrainer {
   rcss::ServerMessage message_;
   std::vector<std::string> errors_;
 
-  bool Absorb();  // see RcssPlayer
+  bool Absorb(std::string_view datagram);  // see RcssPlayer
 };
 
 // Reads a server_param message into `params` (unknown names are ignored: they only echo).

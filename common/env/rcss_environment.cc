@@ -50,7 +50,8 @@ Status RcssEnvironment::Connect(bool* trainer_taken) {
       {options_.host, options_.coach_port, 15.0, options_.timeout_ms}, trainer_taken);
   if (!trainer.ok()) return trainer.status();
   trainer_.emplace(std::move(*trainer));
-  ConnectOptions player{options_.host, options_.port, 15.0, options_.timeout_ms};
+  ConnectOptions player{options_.host, options_.port, 15.0, options_.timeout_ms,
+                        !options_.fullstate};
   auto offense = RcssPlayer::Connect(player, options_.offense_team, false);
   if (!offense.ok()) return offense.status();
   offense_.emplace(std::move(*offense));
@@ -66,12 +67,22 @@ Status RcssEnvironment::Connect(bool* trainer_taken) {
   MIMIC_RETURN_IF_ERROR(require(params_.synch_mode, "server::synch_mode=true"));
   MIMIC_RETURN_IF_ERROR(require(params_.coach && !params_.coach_w_referee,
                                 "server::coach=true server::coach_w_referee=false (no referees)"));
-  MIMIC_RETURN_IF_ERROR(require(params_.fullstate_l, "server::fullstate_l=true"));
+  if (options_.fullstate)
+    MIMIC_RETURN_IF_ERROR(require(params_.fullstate_l, "server::fullstate_l=true"));
   if (keeper_) {
-    MIMIC_RETURN_IF_ERROR(require(params_.fullstate_r, "server::fullstate_r=true"));
+    if (options_.fullstate)
+      MIMIC_RETURN_IF_ERROR(require(params_.fullstate_r, "server::fullstate_r=true"));
     auto goalie = RcssPlayer::Connect(player, options_.defense_team, true);
     if (!goalie.ok()) return goalie.status();
     goalie_.emplace(std::move(*goalie));
+  }
+  if (!options_.fullstate) {
+    offense_model_.emplace(params_, WorldModelOptions{offense_->side(), offense_->unum(), false,
+                                                      options_.offense_team, true});
+    if (goalie_) {
+      keeper_model_.emplace(params_, WorldModelOptions{goalie_->side(), goalie_->unum(), true,
+                                                       options_.defense_team, true});
+    }
   }
 
   // Catch up with the server. While the clients connected one by one, the server (synch mode)
@@ -119,6 +130,15 @@ Status RcssEnvironment::Cycle(const std::string& offense_cmd, const std::string&
 }
 
 Status RcssEnvironment::Observe() {
+  if (offense_model_) {
+    offense_model_->Update(offense_->sense_body(), offense_->TakeSee(),
+                           ToGameMode(offense_->play_mode()), &state_);
+    if (keeper_model_) {
+      keeper_model_->Update(goalie_->sense_body(), goalie_->TakeSee(),
+                            ToGameMode(goalie_->play_mode()), &keeper_state_);
+    }
+    return Status::Ok();
+  }
   if (!offense_->has_fullstate() ||
       !ToWorldState(offense_->fullstate(), offense_->sense_body(), offense_->side(), offense_->unum(), &state_)) {
     return Status::FailedPrecondition("no fullstate of the offense player: is server::fullstate_l on?");
@@ -150,10 +170,18 @@ Status RcssEnvironment::Reset() {
   for (const Placement::Player& p : placement.players) {
     const bool left = p.side == soccer::Side::kLeft;
     const RcssPlayer& client = left ? *offense_ : *goalie_;
-    // Keep the body angle, as HFO's referee does: the fullstate's global body in degrees.
+    // Keep the body angle, as HFO's referee does: the fullstate's global body in degrees (the
+    // trainer's see_global without fullstate).
     double body = 0.0;
-    for (const rcss::FullstatePlayer& f : client.fullstate().active_players()) {
-      if (f.side == client.side() && f.unum == client.unum()) body = f.body;
+    if (options_.fullstate) {
+      for (const rcss::FullstatePlayer& f : client.fullstate().active_players()) {
+        if (f.side == client.side() && f.unum == client.unum()) body = f.body;
+      }
+    } else {
+      const std::string& team = left ? options_.offense_team : options_.defense_team;
+      for (const rcss::VisualPlayer& v : trainer_->see_global().active_players()) {
+        if (v.team == team && v.unum == client.unum()) body = v.body;
+      }
     }
     rcss::trainer::MovePlayer move{left ? options_.offense_team : options_.defense_team, p.unum, p.pos, body,
                                    Vec2{}};
@@ -162,9 +190,11 @@ Status RcssEnvironment::Reset() {
   const rcss::trainer::MoveBall ball{placement.ball, 0.0, Vec2{}};
   MIMIC_RETURN_IF_ERROR(trainer_->Command(rcss::ToText(rcss::trainer::Command(ball))));
   MIMIC_RETURN_IF_ERROR(trainer_->Command("(recover)"));
+  if (offense_model_) offense_model_->Commanded(ServerCommand{}, 0.0);
+  if (keeper_model_) keeper_model_->Commanded(ServerCommand{}, 0.0);
   MIMIC_RETURN_IF_ERROR(Cycle("", ""));  // the dead cycle
   MIMIC_RETURN_IF_ERROR(Observe());
-  referee_.BeginTrial(state_.cycle, offense_->fullstate().ball_pos);
+  referee_.BeginTrial(state_.cycle, Truth().ball);
   if (keeper_) keeper_->BeginTrial();
   trial_steps_ = 0;
   in_trial_ = true;
@@ -177,9 +207,15 @@ Status RcssEnvironment::Reset() {
 world::TrialStatus RcssEnvironment::Step() {
   if (!in_trial_) return Fail(Status::FailedPrecondition("Step() outside a trial: call Reset() first"));
   bool success = false;
-  const std::string offense_cmd = FormatCommand(ToServerCommand(action_, state_, params_, &success));
+  const ServerCommand offense = ToServerCommand(action_, state_, params_, &success);
+  const std::string offense_cmd =
+      offense_model_ ? CommandWithNeck(offense, &*offense_model_) : FormatCommand(offense);
   std::string keeper_cmd;
-  if (keeper_) keeper_cmd = FormatCommand(ToServerCommand(keeper_->Act(keeper_state_), keeper_state_, params_));
+  if (keeper_) {
+    const ServerCommand keeper =
+        ToServerCommand(keeper_->Act(keeper_state_), keeper_state_, params_);
+    keeper_cmd = keeper_model_ ? CommandWithNeck(keeper, &*keeper_model_) : FormatCommand(keeper);
+  }
   if (Status st = Cycle(offense_cmd, keeper_cmd); !st.ok()) return Fail(st);
   if (Status st = Observe(); !st.ok()) return Fail(st);
   ++trial_steps_;
@@ -189,16 +225,30 @@ world::TrialStatus RcssEnvironment::Step() {
                 state_.ball.pos.y);
   action_ = world::Action::Noop();
 
-  const rcss::Fullstate& fs = offense_->fullstate();
-  referee_players_.clear();
-  for (const rcss::FullstatePlayer& p : fs.active_players()) {
-    referee_players_.push_back({p.side, p.unum, p.goalie, p.pos});
-  }
-  const RefereeView view{fs.time, fs.mode == soccer::PlayMode::kPlayOn, fs.ball_pos,
-                         referee_players_.data(), static_cast<int>(referee_players_.size())};
-  const world::TrialStatus status = referee_.Analyse(view);
+  const world::TrialStatus status = referee_.Analyse(Truth());
   if (status != world::TrialStatus::kInGame) in_trial_ = false;
   return status;
+}
+
+RefereeView RcssEnvironment::Truth() {
+  referee_players_.clear();
+  if (options_.fullstate) {
+    const rcss::Fullstate& fs = offense_->fullstate();
+    for (const rcss::FullstatePlayer& p : fs.active_players()) {
+      referee_players_.push_back({p.side, p.unum, p.goalie, p.pos});
+    }
+    return {fs.time, fs.mode == soccer::PlayMode::kPlayOn, fs.ball_pos, referee_players_.data(),
+            static_cast<int>(referee_players_.size())};
+  }
+  const rcss::CoachVisual& v = trainer_->see_global();
+  for (const rcss::VisualPlayer& p : v.active_players()) {
+    const soccer::Side side =
+        p.team == options_.offense_team ? soccer::Side::kLeft : soccer::Side::kRight;
+    referee_players_.push_back({side, p.unum, p.goalie, p.pos});
+  }
+  SortForReferee(&referee_players_);  // as fullstate lists them
+  return {v.time, offense_->play_mode() == soccer::PlayMode::kPlayOn, v.ball_pos,
+          referee_players_.data(), static_cast<int>(referee_players_.size())};
 }
 
 }  // namespace mimic::env

@@ -7,6 +7,12 @@
 // The server must run with server::synch_mode=true, server::coach=true (no referees: the trial
 // rules end trials), server::fullstate_l=true and, for the keeper task, server::fullstate_r=true;
 // Create() checks the announced parameters and says which one is wrong.
+//
+// Without fullstate (RcssOptions::fullstate false) the players ask for see messages instead
+// (rcss_client.h) and each builds its WorldState with a WorldModel (world_model.h), turning its
+// neck to the ball beside the policy's command; the server's fullstate settings do not matter.
+// The trial rules then judge from the trainer's see_global (its true, unquantised view, as
+// HFO's trainer judges), and the play mode is the one the players heard.
 #pragma once
 
 #include <memory>
@@ -18,6 +24,7 @@
 #include "common/env/rcss_client.h"
 #include "common/env/task.h"
 #include "common/env/trial_referee.h"
+#include "common/env/world_model.h"
 #include "common/world/policy.h"
 
 namespace mimic::env {
@@ -31,6 +38,7 @@ struct RcssOptions {
   int timeout_ms = 5000;  // per cycle; a silent server ends with kServerDown
   std::string offense_team = "base_left";
   std::string defense_team = "base_right";
+  bool fullstate = true;  // false: see and sense_body through a WorldModel (above)
 };
 
 // Parses "host:port" (the trainer port is port + 1, as rcssserver's defaults).
@@ -62,12 +70,17 @@ class RcssEnvironment final : public Environment {
   Status Cycle(const std::string& offense_cmd, const std::string& keeper_cmd);
   Status Observe();
   world::TrialStatus Fail(Status st);
+  // What the trial rules judge: the offense player's fullstate, or without it the trainer's
+  // see_global.
+  RefereeView Truth();
 
   RcssOptions options_;
   world::Policy* keeper_;
   std::optional<RcssPlayer> offense_;
   std::optional<RcssPlayer> goalie_;
   std::optional<RcssTrainer> trainer_;
+  std::optional<WorldModel> offense_model_;  // without fullstate
+  std::optional<WorldModel> keeper_model_;
   soccer::ServerParams params_;  // as the server announced them
   TrialReferee referee_;
   world::WorldState state_;

@@ -30,8 +30,9 @@ Result<std::unique_ptr<RcssPlayerEnvironment>> RcssPlayerEnvironment::Create(
 }
 
 Status RcssPlayerEnvironment::Connect() {
-  auto player = RcssPlayer::Connect({options_.host, options_.port, 15.0, options_.timeout_ms},
-                                    options_.team, options_.goalie);
+  auto player = RcssPlayer::Connect(
+      {options_.host, options_.port, 15.0, options_.timeout_ms, !options_.fullstate}, options_.team,
+      options_.goalie);
   if (!player.ok()) return player.status();
   player_.emplace(std::move(*player));
   params_ = player_->server_params();
@@ -44,7 +45,10 @@ Status RcssPlayerEnvironment::Connect() {
                                       (left ? "left" : "right") +
                                       " side: the offense must connect before the defense");
   }
-  if (!(left ? params_.fullstate_l : params_.fullstate_r)) {
+  if (!options_.fullstate) {
+    model_.emplace(params_, WorldModelOptions{player_->side(), player_->unum(), options_.goalie,
+                                              options_.team, true});
+  } else if (!(left ? params_.fullstate_l : params_.fullstate_r)) {
     return Status::FailedPrecondition(std::string("the server must run with server::fullstate_") +
                                       (left ? "l" : "r") + "=true");
   }
@@ -112,6 +116,11 @@ void RcssPlayerEnvironment::Listen() {
 }
 
 Status RcssPlayerEnvironment::Observe() {
+  if (model_) {
+    model_->Update(player_->sense_body(), player_->TakeSee(), ToGameMode(player_->play_mode()),
+                   &state_);
+    return Status::Ok();
+  }
   if (!player_->has_fullstate() || !ToWorldState(player_->fullstate(), player_->sense_body(),
                                                  player_->side(), player_->unum(), &state_)) {
     return Status::FailedPrecondition(
@@ -131,8 +140,10 @@ void RcssPlayerEnvironment::BeginTrial() {
   TrialConfig config;
   config.max_trial_time = pending_start_->frames_per_trial;
   config.max_untouched_time = pending_start_->untouched_time;
-  referee_.emplace(config);
-  referee_->BeginTrial(player_->fullstate().time, player_->fullstate().ball_pos);
+  if (!model_) {  // without fullstate the trainer's word ends the trial
+    referee_.emplace(config);
+    referee_->BeginTrial(player_->fullstate().time, player_->fullstate().ball_pos);
+  }
   trial_id_ = pending_start_->trial_id;
   pending_start_.reset();
   heard_end_.reset();  // a status heard with the start belongs to the trial before
@@ -172,7 +183,8 @@ world::TrialStatus RcssPlayerEnvironment::Step() {
   if (!in_trial_)
     return Fail(Status::FailedPrecondition("Step() outside a trial: call Reset() first"));
   bool success = false;
-  const std::string command = FormatCommand(ToServerCommand(action_, state_, params_, &success));
+  const ServerCommand body = ToServerCommand(action_, state_, params_, &success);
+  const std::string command = model_ ? CommandWithNeck(body, &*model_) : FormatCommand(body);
   if (Status st = Cycle(command); !st.ok()) return Fail(st);
   if (Status st = Observe(); !st.ok()) return Fail(st);
   ++trial_steps_;
@@ -184,8 +196,10 @@ world::TrialStatus RcssPlayerEnvironment::Step() {
     // word (its status, said with the start), late.
     ++late_statuses_;
     const world::TrialStatus status = heard_end_.value_or(world::TrialStatus::kOutOfTime);
-    spdlog::warn("event=status_late trial={} status={} late_statuses={}", trial_id_,
-                 world::TrialStatusName(status), late_statuses_);
+    // Without fullstate this is how every trial ends.
+    spdlog::log(model_ ? spdlog::level::debug : spdlog::level::warn,
+                "event=status_late trial={} status={} late_statuses={}", trial_id_,
+                world::TrialStatusName(status), late_statuses_);
     heard_end_.reset();
     in_trial_ = false;
     return status;
@@ -195,6 +209,7 @@ world::TrialStatus RcssPlayerEnvironment::Step() {
         Status::Unavailable("the trainer said HFO_FINISHED (its --frames ran out) during trial " +
                             std::to_string(trial_id_)));
   }
+  if (!referee_) return world::TrialStatus::kInGame;  // the trainer's word, heard later
   const rcss::Fullstate& fs = player_->fullstate();
   referee_players_.clear();
   for (const rcss::FullstatePlayer& p : fs.active_players()) {

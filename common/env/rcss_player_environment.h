@@ -13,8 +13,14 @@
 // the next trial's start. Should the trainer end a trial the player's referee did not, the
 // player takes the trainer's word one cycle late (counted as late_statuses()).
 //
+// Without fullstate (RcssPlayerOptions::fullstate false) the player builds its WorldState from
+// see and sense_body with a WorldModel (world_model.h) and has no true state to judge a trial
+// by, so the trainer's word decides, as for HFO's agents: a trial ends in the cycle the player
+// hears the trainer's status with the next trial's start, one cycle after it ended (the player
+// acts once more in a trial that is over; late_statuses() counts these, as expected here).
+//
 // The offense (base_left) or, with `goalie`, the defense's keeper (base_right). The server must
-// run in synch mode with the player's side in fullstate.
+// run in synch mode, with the player's side in fullstate unless fullstate is off.
 #pragma once
 
 #include <memory>
@@ -26,6 +32,7 @@
 #include "common/env/hfo_messages.h"
 #include "common/env/rcss_client.h"
 #include "common/env/trial_referee.h"
+#include "common/env/world_model.h"
 
 namespace mimic::env {
 
@@ -36,6 +43,7 @@ struct RcssPlayerOptions {
   std::string team;                // empty: base_left, or base_right for the goalie
   int timeout_ms = 5000;           // per cycle; a silent server ends with kServerDown
   int trainer_timeout_ms = 30000;  // for the trainer's setup and each trial's start; <= 0: forever
+  bool fullstate = true;           // false: see and sense_body through a WorldModel (above)
 };
 
 class RcssPlayerEnvironment final : public Environment {
@@ -80,6 +88,7 @@ class RcssPlayerEnvironment final : public Environment {
   std::optional<RcssPlayer> player_;
   soccer::ServerParams params_;
   std::optional<TrialReferee> referee_;
+  std::optional<WorldModel> model_;  // without fullstate
   HfoSetup setup_;
   bool have_setup_ = false;
   std::optional<TrialStart> pending_start_;      // heard, not begun

@@ -32,6 +32,7 @@ const char* StatusFileName(world::TrialStatus status) {
 Result<RcssOptions> ServerOptionsOf(const TaskOptions& options) {
   RcssOptions rcss;
   rcss.task = options.task;
+  rcss.fullstate = !options.no_fullstate;
   MIMIC_RETURN_IF_ERROR(ParseServerAddress(options.server, &rcss));
   if (options.no_noise) {
     return Status::InvalidArgument(
@@ -82,6 +83,7 @@ Result<std::unique_ptr<TaskEnvironment>> TaskEnvironment::Create(const TaskOptio
   RcssPlayerOptions player;
   player.host = rcss->host;
   player.port = rcss->port;
+  player.fullstate = rcss->fullstate;
   auto joined = RcssPlayerEnvironment::Create(player);
   if (!joined.ok()) return joined.status();
   const HfoSetup& setup = (*joined)->setup();
@@ -160,6 +162,7 @@ void TaskEnvironment::Build(const TrialSeeds& seeds) {
   embedded.trial.seed = seeds.placement;
   embedded.sim_seed = seeds.simulator;
   if (options_.no_noise) embedded.params.DisableNoise();
+  embedded.fullstate = !options_.no_fullstate;
   env_ = std::make_unique<EmbeddedEnvironment>(embedded, keeper_.get());
 }
 

@@ -42,6 +42,11 @@ struct TaskOptions {
   uint64_t stream = kEvaluationStream;  // an actor's id; kEvaluationStream for evaluations
   std::string server;                   // "host:port"; empty: the embedded simulator
   bool no_noise = false;                // embedded only: all simulator noise off
+  // The agents observe without fullstate: from see and sense_body through a WorldModel
+  // (world_model.h), embedded through the visual sensor in-process, with --server from the
+  // server's see messages (the server need not send fullstate). Off: fullstate, as HFO's
+  // --fullstate.
+  bool no_fullstate = false;
   // Embedded only: every trial as an rcssserver 19 game log (.rcg, version 6) in this folder,
   // named "<record_prefix>trial-<id>-<status>.rcg" (status: goal, captured, out_of_bounds,
   // out_of_time), written whole when the trial ends. Empty: off.

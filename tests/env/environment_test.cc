@@ -2,6 +2,7 @@
 // trajectories with noise off for the same seeds; trials end with HFO's statuses.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
 #include "common/env/embedded_environment.h"
@@ -50,7 +51,7 @@ class ServerFixture : public ::testing::Test {
     o.params.port = o.params.coach_port = o.params.olcoach_port = 0;
     o.params.synch_mode = true;
     o.params.coach = true;
-    o.params.fullstate_l = o.params.fullstate_r = true;
+    o.params.fullstate_l = o.params.fullstate_r = Fullstate();
     o.params.DisableNoise();
     o.stats_interval_s = 0;
     auto s = server::UdpServer::Create(o);
@@ -62,6 +63,7 @@ class ServerFixture : public ::testing::Test {
     server_->Stop();
     thread_.join();
   }
+  virtual bool Fullstate() const { return true; }
   RcssOptions Remote(Task task, uint64_t seed) const {
     RcssOptions o;
     o.task = task;
@@ -134,6 +136,75 @@ TEST_F(ServerFixture, RefusesAServerWithReferees) {
   t.join();
   ASSERT_FALSE(env.ok());
   EXPECT_NE(env.status().message().find("server::coach=true"), std::string::npos) << env.status().ToString();
+}
+
+// A server that sends no fullstate (fullstate_l and fullstate_r off): the players build their
+// WorldState from the server's see messages (world_model.h), the trial rules judge from the
+// trainer's see_global.
+class NoFullstateServer : public ServerFixture {
+ protected:
+  bool Fullstate() const override { return false; }
+};
+
+TEST_F(NoFullstateServer, FullstateClientsAreRefused) {
+  auto env = RcssEnvironment::Create(Remote(Task::kEmptyGoal, 5), nullptr);
+  ASSERT_FALSE(env.ok());
+  EXPECT_NE(env.status().message().find("server::fullstate_l=true"), std::string::npos);
+}
+
+TEST_F(NoFullstateServer, TeacherScoresFromSeesAlone) {
+  RcssOptions o = Remote(Task::kEmptyGoal, 5);
+  o.fullstate = false;
+  auto remote = RcssEnvironment::Create(o, nullptr);
+  ASSERT_OK(remote);
+  auto teacher = policies::MakeTeacher("stochastic", 1);
+  ASSERT_OK(teacher);
+  int goals = 0, localised = 0, steps = 0;
+  for (int t = 0; t < 10; ++t) {
+    ASSERT_OK((*remote)->Reset());
+    world::TrialStatus s = world::TrialStatus::kInGame;
+    while (s == world::TrialStatus::kInGame) {
+      const world::WorldState& st = (*remote)->State();
+      localised += !st.self_invalidated && st.self_pos_valid;
+      ++steps;
+      ASSERT_LT(std::fabs(st.self.pos.x), 60.0);
+      ASSERT_LT(std::fabs(st.self.pos.y), 45.0);
+      (*remote)->Act((*teacher)->Act(st));
+      s = (*remote)->Step();
+    }
+    ASSERT_NE(s, world::TrialStatus::kServerDown) << (*remote)->last_error().ToString();
+    goals += s == world::TrialStatus::kGoal;
+  }
+  EXPECT_GE(goals, 8);
+  EXPECT_EQ(localised, steps);  // a see in the dead cycle already localises
+}
+
+TEST_F(NoFullstateServer, KeeperTaskWithBothPlayersOnSees) {
+  auto keeper = policies::MakeKeeper(3);
+  RcssOptions o = Remote(Task::kKeeper, 9);
+  o.fullstate = false;
+  auto remote = RcssEnvironment::Create(o, keeper.get());
+  ASSERT_OK(remote);
+  auto teacher = policies::MakeTeacher("stochastic", 4);
+  ASSERT_OK(teacher);
+  int keeper_sees_ball = 0, keeper_sees_striker = 0, steps = 0;
+  const PlayedTrial r = Play(**remote, **teacher, 6);
+  ASSERT_EQ(r.statuses.size(), 6u);
+  for (world::TrialStatus s : r.statuses) EXPECT_NE(s, world::TrialStatus::kServerDown);
+  // Once more, looking at the keeper's view: the striker (an opponent, its own frame) and the ball.
+  ASSERT_OK((*remote)->Reset());
+  for (world::TrialStatus s = world::TrialStatus::kInGame; s == world::TrialStatus::kInGame;
+       ++steps) {
+    const world::WorldState* k = (*remote)->KeeperState();
+    ASSERT_NE(k, nullptr);
+    keeper_sees_ball += k->ball.pos_valid;
+    keeper_sees_striker += k->num_opponents == 1 && k->opponents[0].unum == 1;
+    EXPECT_LT(k->self.pos.x, -30.0);  // the keeper's own goal is at x = -52.5 in its frame
+    (*remote)->Act((*teacher)->Act((*remote)->State()));
+    s = (*remote)->Step();
+  }
+  EXPECT_GT(keeper_sees_ball, steps / 2);
+  EXPECT_GT(keeper_sees_striker, steps / 2);
 }
 
 TEST(EmbeddedEnvironment, DeterministicTeacherScoresOnTheEmptyGoal) {
