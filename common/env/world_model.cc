@@ -596,9 +596,28 @@ double WorldModel::NeckMoment(const ServerCommand& body) {
     next_body += Deg2Rad(body.direction) / (1.0 + params_.inertia_moment * speed_);
   }
   double target;  // the neck angle wanted, degrees
-  if (ball_.known && ball_.pos_age < kBallPosValidCycles) {
-    const Vec2 next_self = pos_ + vel_;
-    const Vec2 next_ball = ball_.pos + ball_.vel;
+  const Vec2 next_self = pos_ + vel_;
+  const Vec2 next_ball = ball_.pos + ball_.vel;
+  const bool ball_valid = ball_.known && ball_.pos_age < kBallPosValidCycles;
+  if (ball_valid && (next_ball - next_self).Length() < params_.visible_distance - 0.7 &&
+      cycle_ % 2 == 0) {
+    // The ball is seen all around this close (without its change information, though): every
+    // other cycle look at the nearest opponent (the keeper), or at the goal to attack when none
+    // is known, as librcsc's Neck_TurnToBallOrScan scans while the ball is near and seen.
+    const soccer::Side other =
+        options_.side == soccer::Side::kLeft ? soccer::Side::kRight : soccer::Side::kLeft;
+    Vec2 look{
+        options_.side == soccer::Side::kLeft ? soccer::kPitchHalfLength : -soccer::kPitchHalfLength,
+        0.0};
+    double best = 1e9;
+    for (const Track& t : players_) {
+      if (t.known && t.side_known && t.side == other && (t.pos - next_self).Length() < best) {
+        best = (t.pos - next_self).Length();
+        look = t.pos + t.vel;
+      }
+    }
+    target = Rad2Deg(NormalizeRad((look - next_self).Angle() - next_body));
+  } else if (ball_valid) {
     target = Rad2Deg(NormalizeRad((next_ball - next_self).Angle() - next_body));
   } else {
     // Scan: sweep the neck from one end of its range to the other, a view width at a time.

@@ -72,8 +72,9 @@ class WorldModel {
   // The commands sent in answer to the last Update, for the next prediction.
   void Commanded(const ServerCommand& body, double neck_moment);
   // The (integral) neck moment that turns the head to the ball's next place, given the body
-  // command about to be sent; while the ball is unknown, a scan across the neck's range (HFO's
-  // agents: Neck_TurnToBallOrScan).
+  // command about to be sent; every other cycle while the ball is within visible_distance (seen
+  // all around), to the nearest opponent instead; while the ball is unknown, a scan across the
+  // neck's range (HFO's agents: Neck_TurnToBallOrScan).
   double NeckMoment(const ServerCommand& body);
 
   // Diagnostics.
