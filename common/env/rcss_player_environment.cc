@@ -191,9 +191,9 @@ world::TrialStatus RcssPlayerEnvironment::Step() {
   state_.last_action_success = success;
   action_ = world::Action::Noop();
 
-  if (pending_start_) {
-    // The trainer ended the trial a cycle ago and this cycle is the next trial's first: take its
-    // word (its status, said with the start), late.
+  if (pending_start_ || (finished_ && !referee_ && heard_end_)) {
+    // The trainer ended the trial a cycle ago and this cycle is the next trial's first (or, the
+    // last trial, its run is over): take its word (its status, said with the start), late.
     ++late_statuses_;
     const world::TrialStatus status = heard_end_.value_or(world::TrialStatus::kOutOfTime);
     // Without fullstate this is how every trial ends.

@@ -7,9 +7,12 @@
 
 #include "common/env/embedded_environment.h"
 #include "common/env/rcss_environment.h"
+#include "common/env/rcss_player_environment.h"
 #include "common/policies/factory.h"
 #include "evaluator/evaluation.h"
+#include "hfo/trainer.h"
 #include "sim/server/udp_server.h"
+#include "tests/testing/ports.h"
 #include "tests/testing/status.h"
 
 namespace mimic::env {
@@ -205,6 +208,71 @@ TEST_F(NoFullstateServer, KeeperTaskWithBothPlayersOnSees) {
   }
   EXPECT_GT(keeper_sees_ball, steps / 2);
   EXPECT_GT(keeper_sees_striker, steps / 2);
+}
+
+TEST(NoFullstatePlayer, PlayerUnderAnHfoTrainerTakesItsWord) {
+  // An HFO launcher's trainer runs the trials (hfo/trainer.h); the player, on sees alone, has no
+  // true state to judge by: each trial ends when it hears the trainer's status, one cycle late.
+  // The trainer takes the port after the players', as an HFO launcher's server has it.
+  std::unique_ptr<server::UdpServer> server;
+  for (int attempt = 0; attempt < 5 && !server; ++attempt) {
+    server::UdpServerOptions o;
+    o.params.port = test::FreeTcpPort();
+    o.params.coach_port = o.params.port + 1;
+    o.params.olcoach_port = o.params.port + 2;
+    o.params.synch_mode = true;
+    o.params.coach = true;
+    // mimic-hfo's trainer asks the server for fullstate (its keeper NPC and Python agents play
+    // on it); this player does not read it.
+    o.params.fullstate_l = o.params.fullstate_r = true;
+    o.params.DisableNoise();
+    o.stats_interval_s = 0;
+    if (auto s = server::UdpServer::Create(o); s.ok()) server = std::move(*s);
+  }
+  ASSERT_TRUE(server);
+  std::thread serve([&] { server->Run(); });
+  struct Stop {
+    server::UdpServer* server;
+    std::thread* thread;
+    ~Stop() {
+      server->Stop();
+      thread->join();
+    }
+  } stop{server.get(), &serve};
+  launch::TrainerOptions t;
+  t.port = server->player_port();
+  t.trials = 6;
+  t.seed = 3;
+  t.wait_timeout_s = 10;
+  auto trainer = launch::Trainer::Connect(t);
+  ASSERT_OK(trainer);
+  std::thread run([&] { EXPECT_OK((*trainer)->Run([] { return false; }, nullptr)); });
+  RcssPlayerOptions p;
+  p.port = server->player_port();
+  p.fullstate = false;
+  auto player = RcssPlayerEnvironment::Create(p);
+  ASSERT_OK(player);
+  auto teacher = policies::MakeTeacher("stochastic", 2);
+  ASSERT_OK(teacher);
+  int goals = 0, trials = 0;
+  while ((*player)->Reset().ok()) {
+    world::TrialStatus s = world::TrialStatus::kInGame;
+    while (s == world::TrialStatus::kInGame) {
+      (*player)->Act((*teacher)->Act((*player)->State()));
+      s = (*player)->Step();
+    }
+    EXPECT_NE(s, world::TrialStatus::kServerDown) << (*player)->last_error().ToString();
+    if (s == world::TrialStatus::kServerDown) break;
+    goals += s == world::TrialStatus::kGoal;
+    ++trials;
+  }
+  run.join();
+  EXPECT_TRUE((*player)->finished());
+  EXPECT_EQ(trials, 6);
+  EXPECT_EQ(goals, (*trainer)->counts().goals);  // the trainer's word, trial for trial
+  EXPECT_GE(goals, 4);
+  EXPECT_EQ((*player)->late_statuses(), 6);
+  EXPECT_EQ((*player)->disagreements(), 0);
 }
 
 TEST(EmbeddedEnvironment, DeterministicTeacherScoresOnTheEmptyGoal) {
