@@ -403,10 +403,11 @@ void WorldModel::Fuse(Track* t, const Observation& z) {
   t->seen_this_cycle = true;
 }
 
-bool WorldModel::ShouldSee(Vec2 pos) const {
+bool WorldModel::ShouldSee(Vec2 pos, const Cov& cov) const {
   const Vec2 rel = pos - pos_;
   const double d = rel.Length();
-  if (d < params_.visible_distance - 0.5) return true;  // seen as (B) or (P) all around
+  const double sd = std::sqrt(std::max(0.0, cov[0] + cov[2]));
+  if (d + 2.0 * sd < params_.visible_distance - 0.5) return true;  // seen as (B) or (P) all around
   if (d >= kMaxObservation) return false;
   static constexpr double kSynch[3] = {60.0, 120.0, 180.0};
   static constexpr double kTimer[3] = {45.0, 90.0, 180.0};
@@ -414,7 +415,7 @@ bool WorldModel::ShouldSee(Vec2 pos) const {
   const double width = (options_.synch_see ? kSynch : kTimer)[w];
   const double half = Deg2Rad(width * params_.visible_angle / 90.0 * 0.5);
   const double off = std::fabs(NormalizeRad(rel.Angle() - body_ - neck_));
-  return off < half - Deg2Rad(5.0) - std::atan2(1.0, d);
+  return off < half - Deg2Rad(5.0) - std::atan2(1.0 + 2.0 * sd, d);
 }
 
 void WorldModel::SeeBall(const rcss::See& see) {
@@ -423,7 +424,7 @@ void WorldModel::SeeBall(const rcss::See& see) {
     Fuse(&ball_, Observe(o));
     return;
   }
-  if (ball_.known && ShouldSee(ball_.pos)) {
+  if (ball_.known && ShouldSee(ball_.pos, ball_.pos_cov)) {
     // Not where we thought: forget where it is (its velocity goes with it).
     ball_.known = false;
     ball_.pos_age = ball_.vel_age = 1000;
@@ -487,7 +488,9 @@ void WorldModel::SeePlayers(const rcss::See& see) {
     Fuse(match, z);
   }
   for (Track& t : players_) {
-    if (t.known && !t.seen_this_cycle && ShouldSee(t.pos)) t.known = false;
+    if (!t.known) continue;
+    t.missed = t.seen_this_cycle ? 0 : t.missed + ShouldSee(t.pos, t.pos_cov);
+    if (t.missed >= 2) t.known = false;
   }
 }
 
@@ -520,7 +523,11 @@ void WorldModel::Update(const rcss::SenseBody& sb, const rcss::See* see, world::
     ball_.vel_cov = Add(ball_.vel_cov, Isotropic(std::pow(params_.kick_rand * 0.5 + 0.05, 2)));
   }
   Predict(&ball_, params_.ball_decay, 0.02, 0.02);
-  for (Track& t : players_) Predict(&t, params_.player_decay, 0.2, 0.2);
+  // A player's process noise per cycle: what a positioning player typically changes (0.1 m,
+  // 0.05 m/cycle), not a full dash's 0.24 m/cycle (the filter follows within a few sees). Larger
+  // values follow the change information's noise (0.006 of the distance per cycle) and cost the
+  // stochastic teacher 8 points against the keeper (an overrated keeper speed).
+  for (Track& t : players_) Predict(&t, params_.player_decay, 0.1, 0.05);
   PredictSelf(sb);
   last_body_ = ServerCommand{};
   if (see != nullptr && see->time == sb.time) {

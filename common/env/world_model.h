@@ -15,8 +15,9 @@
 //              it can be (same team when told, within a gate its speed allows), or kept with
 //              unum 0, which the features skip (SPEC.md 11.4)
 //
-// Forgetting: an object that should be in the view cone this see and is not (librcsc's "ghost"
-// check) is forgotten at once; a player not seen for kPlayerMemoryCycles (30 cycles, 3 s, in which
+// Forgetting: a player that should be in the view cone (inside it by more than its uncertainty)
+// and is not in two sees in a row (librcsc's "ghost" check) is forgotten, the ball at the first
+// such see; a player not seen for kPlayerMemoryCycles (30 cycles, 3 s, in which
 // a player at full speed goes some 30 m, so the estimate says nothing any more) is dropped. The
 // ball is never dropped, only marked invalid: pos_valid while it was seen within the last 5
 // cycles, vel_valid within 10 (HFO's thresholds, SPEC.md 11.2); the self position is valid within
@@ -98,6 +99,7 @@ class WorldModel {
     double body = 0.0;  // global, radians
     bool body_known = false;
     bool seen_this_cycle = false;
+    int missed = 0;  // sees in a row it should have been in and was not
   };
   struct Observation {
     Vec2 pos;
@@ -114,7 +116,8 @@ class WorldModel {
   static void Fuse(Track* t, const Observation& z);
   void SeeBall(const rcss::See& see);
   void SeePlayers(const rcss::See& see);
-  bool ShouldSee(Vec2 pos) const;
+  // Whether a see now shows an object believed at `pos` (covariance `cov`) for certain.
+  bool ShouldSee(Vec2 pos, const std::array<double, 3>& cov) const;
   void Write(world::GameMode mode, const rcss::SenseBody& sb, world::WorldState* out) const;
 
   soccer::ServerParams params_;

@@ -190,7 +190,7 @@ TEST_F(NoFullstateServer, KeeperTaskWithBothPlayersOnSees) {
   ASSERT_OK(remote);
   auto teacher = policies::MakeTeacher("stochastic", 4);
   ASSERT_OK(teacher);
-  int keeper_sees_ball = 0, keeper_sees_striker = 0, steps = 0;
+  int keeper_sees_ball = 0, keeper_sees_striker = 0, keeper_knows_number = 0, steps = 0;
   const PlayedTrial r = Play(**remote, **teacher, 6);
   ASSERT_EQ(r.statuses.size(), 6u);
   for (world::TrialStatus s : r.statuses) EXPECT_NE(s, world::TrialStatus::kServerDown);
@@ -201,13 +201,17 @@ TEST_F(NoFullstateServer, KeeperTaskWithBothPlayersOnSees) {
     const world::WorldState* k = (*remote)->KeeperState();
     ASSERT_NE(k, nullptr);
     keeper_sees_ball += k->ball.pos_valid;
-    keeper_sees_striker += k->num_opponents == 1 && k->opponents[0].unum == 1;
+    // Tracked; its number only within 20 to 40 m (protocol 15's unum_far_length and
+    // unum_too_far_length), so not from the first cycles of a trial.
+    keeper_sees_striker += k->num_opponents >= 1;
+    keeper_knows_number += k->num_opponents >= 1 && k->opponents[0].unum == 1;
     EXPECT_LT(k->self.pos.x, -30.0);  // the keeper's own goal is at x = -52.5 in its frame
     (*remote)->Act((*teacher)->Act((*remote)->State()));
     s = (*remote)->Step();
   }
   EXPECT_GT(keeper_sees_ball, steps / 2);
-  EXPECT_GT(keeper_sees_striker, steps / 2);
+  EXPECT_GT(keeper_sees_striker, steps * 9 / 10);
+  EXPECT_GT(keeper_knows_number, steps / 4);
 }
 
 TEST(NoFullstatePlayer, PlayerUnderAnHfoTrainerTakesItsWord) {

@@ -268,13 +268,16 @@ TEST(WorldModelTest, ForgetsWhatIsNotThere) {
   scene.Place({20.0, 0.0}, 0.0, 0.0);
   ASSERT_EQ(scene.state().num_opponents, 1);
   ASSERT_TRUE(scene.state().ball.pos_valid);
-  // Taken away where the agent looks: gone at the next see (it should have been seen).
+  // Taken away where the agent looks: the ball is forgotten at the next see, the player at the
+  // second (it should have been seen in both).
   w.RemovePlayer(other);
   w.MoveBall({30.0, 30.0}, Vec2{});  // out of the cone
   scene.Step(true);
-  EXPECT_EQ(scene.state().num_opponents, 0);
+  EXPECT_EQ(scene.state().num_opponents, 1);
   EXPECT_FALSE(scene.state().ball.pos_valid);
   EXPECT_FALSE(scene.state().ball.vel_valid);
+  scene.Step(true);
+  EXPECT_EQ(scene.state().num_opponents, 0);
 
   // Out of sight behind the agent: a player is kept (predicted) for kPlayerMemoryCycles.
   Scene back;
