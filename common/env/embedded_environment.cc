@@ -58,8 +58,8 @@ Status EmbeddedEnvironment::Reset() {
   world_.MoveBall(placement.ball, {});
   world_.RecoverAll();
   world_.TakeRefereeMessages();
-  if (offense_model_) offense_model_->Commanded(ServerCommand{}, 0.0);
-  if (keeper_model_) keeper_model_->Commanded(ServerCommand{}, 0.0);
+  if (offense_model_) offense_model_->Commanded(ServerCommand{});
+  if (keeper_model_) keeper_model_->Commanded(ServerCommand{});
   world_.Step();
   referee_.BeginTrial(world_.time(), world_.ball().pos);
   if (keeper_) keeper_->BeginTrial();
@@ -119,7 +119,7 @@ void EmbeddedEnvironment::Command(sim::PlayerId id, const ServerCommand& c, Worl
   if (!model) return;
   const double neck = model->NeckMoment(c);
   if (neck != 0.0) world_.TurnNeck(id, neck);
-  model->Commanded(c, neck);
+  model->Commanded(c);
 }
 
 void EmbeddedEnvironment::See(sim::PlayerId id, WorldModel* model, world::WorldState* out) {

@@ -190,8 +190,8 @@ Status RcssEnvironment::Reset() {
   const rcss::trainer::MoveBall ball{placement.ball, 0.0, Vec2{}};
   MIMIC_RETURN_IF_ERROR(trainer_->Command(rcss::ToText(rcss::trainer::Command(ball))));
   MIMIC_RETURN_IF_ERROR(trainer_->Command("(recover)"));
-  if (offense_model_) offense_model_->Commanded(ServerCommand{}, 0.0);
-  if (keeper_model_) keeper_model_->Commanded(ServerCommand{}, 0.0);
+  if (offense_model_) offense_model_->Commanded(ServerCommand{});
+  if (keeper_model_) keeper_model_->Commanded(ServerCommand{});
   MIMIC_RETURN_IF_ERROR(Cycle("", ""));  // the dead cycle
   MIMIC_RETURN_IF_ERROR(Observe());
   referee_.BeginTrial(state_.cycle, Truth().ball);

@@ -151,9 +151,8 @@ std::optional<Vec2> LandmarkPosition(std::string_view name) {
 WorldModel::WorldModel(const soccer::ServerParams& params, const WorldModelOptions& options)
     : params_(params), options_(options) {}
 
-void WorldModel::Commanded(const ServerCommand& body, double neck_moment) {
+void WorldModel::Commanded(const ServerCommand& body) {
   last_body_ = body;
-  last_neck_moment_ = neck_moment;
   kick_pos_ = pos_;
   kick_body_ = body_;
 }
@@ -645,7 +644,7 @@ std::string CommandWithNeck(const ServerCommand& body, WorldModel* model) {
   std::string text = FormatCommand(body);
   const double neck = model->NeckMoment(body);
   if (neck != 0.0) text += rcss::ToText(rcss::player::Command(rcss::player::TurnNeck{neck}));
-  model->Commanded(body, neck);
+  model->Commanded(body);
   return text;
 }
 

@@ -70,8 +70,9 @@ class WorldModel {
   // (last_action_success is left as it is).
   void Update(const rcss::SenseBody& sense_body, const rcss::See* see, world::GameMode mode,
               world::WorldState* out);
-  // The commands sent in answer to the last Update, for the next prediction.
-  void Commanded(const ServerCommand& body, double neck_moment);
+  // The body command sent in answer to the last Update, for the next prediction (the neck is
+  // read back from sense_body: NeckMoment's moments are integral, so its head_angle is exact).
+  void Commanded(const ServerCommand& body);
   // The (integral) neck moment that turns the head to the ball's next place, given the body
   // command about to be sent; every other cycle while the ball is within visible_distance (seen
   // all around), to the nearest opponent instead; while the ball is unknown, a scan across the
@@ -137,7 +138,6 @@ class WorldModel {
   int view_width_ = 1;
   // the last commands
   ServerCommand last_body_;
-  double last_neck_moment_ = 0.0;
   Vec2 kick_pos_;  // own position when the kick was sent
   double kick_body_ = 0.0;
   Track ball_;
@@ -148,7 +148,7 @@ class WorldModel {
 };
 
 // The text of `body` followed by the model's neck turn, e.g. "(dash 100 0)(turn_neck 12)", and
-// tells the model both were sent (the UDP clients without fullstate).
+// tells the model the body command was sent (the UDP clients without fullstate).
 std::string CommandWithNeck(const ServerCommand& body, WorldModel* model);
 
 }  // namespace mimic::env

@@ -56,7 +56,7 @@ class Scene {
   void Place(Vec2 pos, double body_deg, double neck_deg) {
     world_.MovePlayer(truth().side, truth().unum, pos, body_deg, Vec2{});
     world_.TurnNeck(me_, neck_deg - Rad2Deg(truth().neck_committed));
-    model_->Commanded(ServerCommand{}, 0.0);
+    model_->Commanded(ServerCommand{});
     Step(true);
   }
   // A step (the agent's command already given), then the cycle's senses into the model.
@@ -177,7 +177,7 @@ TEST(WorldModelTest, NeverLocalisedUntilItSeesAndTracksWhileRunning) {
   int n = 0;
   for (int t = 0; t < 40; ++t) {
     scene.world().Dash(scene.me(), 100.0, 0.0);
-    scene.model().Commanded({ServerCommand::Kind::kDash, 100.0, 0.0, false}, 0.0);
+    scene.model().Commanded({ServerCommand::Kind::kDash, 100.0, 0.0, false});
     scene.Step(true);
     EXPECT_FALSE(scene.state().self_invalidated);
     if (t >= 10) {
@@ -235,7 +235,7 @@ TEST(WorldModelTest, BallAndPlayersFromTheSeeAgainstTheTruth) {
     w.Dash(keeper, 40.0, 0.0);
     const double neck = scene.model().NeckMoment(ServerCommand{});
     w.TurnNeck(scene.me(), neck);
-    scene.model().Commanded(ServerCommand{}, neck);
+    scene.model().Commanded(ServerCommand{});
     scene.Step(true);
     const world::WorldState& s = scene.state();
     ASSERT_TRUE(s.ball.pos_valid) << t;
@@ -311,7 +311,7 @@ TEST(WorldModelTest, FarPlayersWithoutNumbersAreMatchedOrKeptUnknown) {
   // Walking up to it: the number comes, on the same track (one opponent, never two).
   for (int t = 0; t < 40 && scene.state().opponents[0].unum == 0; ++t) {
     w.MovePlayer(soccer::Side::kLeft, 1, scene.truth().pos + Vec2{1.0, 0.0}, 0.0, Vec2{});
-    scene.model().Commanded(ServerCommand{}, 0.0);
+    scene.model().Commanded(ServerCommand{});
     scene.Step(true);
     ASSERT_EQ(scene.state().num_opponents, 1) << t;
   }
@@ -328,7 +328,7 @@ TEST(WorldModelTest, AFailedKickMovesTheBallBeyondReach) {
   scene.Place({20.0, 0.0}, 0.0, 0.0);
   const ServerCommand kick{ServerCommand::Kind::kKick, 50.0, 0.0, false};
   w.Kick(scene.me(), 50.0, 0.0);
-  scene.model().Commanded(kick, 0.0);
+  scene.model().Commanded(kick);
   scene.Step(false);
   EXPECT_GT((scene.state().ball.pos - scene.state().self.pos).Length(), reach);
   EXPECT_LT(w.ball().vel.Length(), 1e-9);  // the server did not kick
