@@ -2,13 +2,17 @@
 // trajectories with noise off for the same seeds; trials end with HFO's statuses.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
 #include "common/env/embedded_environment.h"
 #include "common/env/rcss_environment.h"
+#include "common/env/rcss_player_environment.h"
 #include "common/policies/factory.h"
 #include "evaluator/evaluation.h"
+#include "hfo/trainer.h"
 #include "sim/server/udp_server.h"
+#include "tests/testing/ports.h"
 #include "tests/testing/status.h"
 
 namespace mimic::env {
@@ -50,7 +54,7 @@ class ServerFixture : public ::testing::Test {
     o.params.port = o.params.coach_port = o.params.olcoach_port = 0;
     o.params.synch_mode = true;
     o.params.coach = true;
-    o.params.fullstate_l = o.params.fullstate_r = true;
+    o.params.fullstate_l = o.params.fullstate_r = Fullstate();
     o.params.DisableNoise();
     o.stats_interval_s = 0;
     auto s = server::UdpServer::Create(o);
@@ -62,6 +66,7 @@ class ServerFixture : public ::testing::Test {
     server_->Stop();
     thread_.join();
   }
+  virtual bool Fullstate() const { return true; }
   RcssOptions Remote(Task task, uint64_t seed) const {
     RcssOptions o;
     o.task = task;
@@ -134,6 +139,144 @@ TEST_F(ServerFixture, RefusesAServerWithReferees) {
   t.join();
   ASSERT_FALSE(env.ok());
   EXPECT_NE(env.status().message().find("server::coach=true"), std::string::npos) << env.status().ToString();
+}
+
+// A server that sends no fullstate (fullstate_l and fullstate_r off): the players build their
+// WorldState from the server's see messages (world_model.h), the trial rules judge from the
+// trainer's see_global.
+class NoFullstateServer : public ServerFixture {
+ protected:
+  bool Fullstate() const override { return false; }
+};
+
+TEST_F(NoFullstateServer, FullstateClientsAreRefused) {
+  auto env = RcssEnvironment::Create(Remote(Task::kEmptyGoal, 5), nullptr);
+  ASSERT_FALSE(env.ok());
+  EXPECT_NE(env.status().message().find("server::fullstate_l=true"), std::string::npos);
+}
+
+TEST_F(NoFullstateServer, TeacherScoresFromSeesAlone) {
+  RcssOptions o = Remote(Task::kEmptyGoal, 5);
+  o.fullstate = false;
+  auto remote = RcssEnvironment::Create(o, nullptr);
+  ASSERT_OK(remote);
+  auto teacher = policies::MakeTeacher("stochastic", 1);
+  ASSERT_OK(teacher);
+  int goals = 0, localised = 0, steps = 0;
+  for (int t = 0; t < 10; ++t) {
+    ASSERT_OK((*remote)->Reset());
+    world::TrialStatus s = world::TrialStatus::kInGame;
+    while (s == world::TrialStatus::kInGame) {
+      const world::WorldState& st = (*remote)->State();
+      localised += !st.self_invalidated && st.self_pos_valid;
+      ++steps;
+      ASSERT_LT(std::fabs(st.self.pos.x), 60.0);
+      ASSERT_LT(std::fabs(st.self.pos.y), 45.0);
+      (*remote)->Act((*teacher)->Act(st));
+      s = (*remote)->Step();
+    }
+    ASSERT_NE(s, world::TrialStatus::kServerDown) << (*remote)->last_error().ToString();
+    goals += s == world::TrialStatus::kGoal;
+  }
+  EXPECT_GE(goals, 8);
+  EXPECT_EQ(localised, steps);  // a see in the dead cycle already localises
+}
+
+TEST_F(NoFullstateServer, KeeperTaskWithBothPlayersOnSees) {
+  auto keeper = policies::MakeKeeper(3);
+  RcssOptions o = Remote(Task::kKeeper, 9);
+  o.fullstate = false;
+  auto remote = RcssEnvironment::Create(o, keeper.get());
+  ASSERT_OK(remote);
+  auto teacher = policies::MakeTeacher("stochastic", 4);
+  ASSERT_OK(teacher);
+  int keeper_sees_ball = 0, keeper_sees_striker = 0, keeper_knows_number = 0, steps = 0;
+  const PlayedTrial r = Play(**remote, **teacher, 6);
+  ASSERT_EQ(r.statuses.size(), 6u);
+  for (world::TrialStatus s : r.statuses) EXPECT_NE(s, world::TrialStatus::kServerDown);
+  // Once more, looking at the keeper's view: the striker (an opponent, its own frame) and the ball.
+  ASSERT_OK((*remote)->Reset());
+  for (world::TrialStatus s = world::TrialStatus::kInGame; s == world::TrialStatus::kInGame;
+       ++steps) {
+    const world::WorldState* k = (*remote)->KeeperState();
+    ASSERT_NE(k, nullptr);
+    keeper_sees_ball += k->ball.pos_valid;
+    // Tracked; its number only within 20 to 40 m (protocol 15's unum_far_length and
+    // unum_too_far_length), so not from the first cycles of a trial.
+    keeper_sees_striker += k->num_opponents >= 1;
+    keeper_knows_number += k->num_opponents >= 1 && k->opponents[0].unum == 1;
+    EXPECT_LT(k->self.pos.x, -30.0);  // the keeper's own goal is at x = -52.5 in its frame
+    (*remote)->Act((*teacher)->Act((*remote)->State()));
+    s = (*remote)->Step();
+  }
+  EXPECT_GT(keeper_sees_ball, steps / 2);
+  EXPECT_GT(keeper_sees_striker, steps * 9 / 10);
+  EXPECT_GT(keeper_knows_number, steps / 4);
+}
+
+TEST(NoFullstatePlayer, PlayerUnderAnHfoTrainerTakesItsWord) {
+  // An HFO launcher's trainer runs the trials (hfo/trainer.h); the player, on sees alone, has no
+  // true state to judge by: each trial ends when it hears the trainer's status, one cycle late.
+  // The trainer takes the port after the players', as an HFO launcher's server has it.
+  std::unique_ptr<server::UdpServer> server;
+  for (int attempt = 0; attempt < 5 && !server; ++attempt) {
+    server::UdpServerOptions o;
+    o.params.port = test::FreeTcpPort();
+    o.params.coach_port = o.params.port + 1;
+    o.params.olcoach_port = o.params.port + 2;
+    o.params.synch_mode = true;
+    o.params.coach = true;
+    // mimic-hfo's trainer asks the server for fullstate (its keeper NPC and Python agents play
+    // on it); this player does not read it.
+    o.params.fullstate_l = o.params.fullstate_r = true;
+    o.params.DisableNoise();
+    o.stats_interval_s = 0;
+    if (auto s = server::UdpServer::Create(o); s.ok()) server = std::move(*s);
+  }
+  ASSERT_TRUE(server);
+  std::thread serve([&] { server->Run(); });
+  struct Stop {
+    server::UdpServer* server;
+    std::thread* thread;
+    ~Stop() {
+      server->Stop();
+      thread->join();
+    }
+  } stop{server.get(), &serve};
+  launch::TrainerOptions t;
+  t.port = server->player_port();
+  t.trials = 6;
+  t.seed = 3;
+  t.wait_timeout_s = 10;
+  auto trainer = launch::Trainer::Connect(t);
+  ASSERT_OK(trainer);
+  std::thread run([&] { EXPECT_OK((*trainer)->Run([] { return false; }, nullptr)); });
+  RcssPlayerOptions p;
+  p.port = server->player_port();
+  p.fullstate = false;
+  auto player = RcssPlayerEnvironment::Create(p);
+  ASSERT_OK(player);
+  auto teacher = policies::MakeTeacher("stochastic", 2);
+  ASSERT_OK(teacher);
+  int goals = 0, trials = 0;
+  while ((*player)->Reset().ok()) {
+    world::TrialStatus s = world::TrialStatus::kInGame;
+    while (s == world::TrialStatus::kInGame) {
+      (*player)->Act((*teacher)->Act((*player)->State()));
+      s = (*player)->Step();
+    }
+    EXPECT_NE(s, world::TrialStatus::kServerDown) << (*player)->last_error().ToString();
+    if (s == world::TrialStatus::kServerDown) break;
+    goals += s == world::TrialStatus::kGoal;
+    ++trials;
+  }
+  run.join();
+  EXPECT_TRUE((*player)->finished());
+  EXPECT_EQ(trials, 6);
+  EXPECT_EQ(goals, (*trainer)->counts().goals);  // the trainer's word, trial for trial
+  EXPECT_GE(goals, 4);
+  EXPECT_EQ((*player)->late_statuses(), 6);
+  EXPECT_EQ((*player)->disagreements(), 0);
 }
 
 TEST(EmbeddedEnvironment, DeterministicTeacherScoresOnTheEmptyGoal) {
