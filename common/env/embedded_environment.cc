@@ -29,7 +29,7 @@ EmbeddedEnvironment::EmbeddedEnvironment(const EmbeddedOptions& options, world::
     auto sighted = [&](sim::PlayerId id, bool goalie, const std::string& team) {
       sensor_->Connect(id, 15.0, world_.steps());
       sensor_->SynchSee(id, 0);
-      world_.ChangeView(id, 0, true);
+      world_.ChangeView(id, 0, true, sensor_->visible_angle(id));
       WorldModelOptions o;
       o.side = world_.player(id).side;
       o.unum = world_.player(id).unum;

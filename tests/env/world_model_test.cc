@@ -30,7 +30,7 @@ class Scene {
     world_.ChangePlayMode(soccer::PlayMode::kPlayOn);
     sensor_.Connect(me_, 15.0, world_.steps());
     sensor_.SynchSee(me_, 0);
-    world_.ChangeView(me_, 0, true);
+    world_.ChangeView(me_, 0, true, sensor_.visible_angle(me_));
     WorldModelOptions o;
     o.side = side;
     o.unum = world_.player(me_).unum;
