@@ -13,16 +13,18 @@ void Match::KickOff(std::vector<Outgoing>* out) {
   RecoverHearing();
   FlushReferee(out);
   const soccer::PlayMode mode = world_.play_mode();
-  if (!first || params().player.allow_mult_default_type ||
-      (mode != soccer::PlayMode::kKickOffL && mode != soccer::PlayMode::kKickOffR)) {
+  if (!first || (mode != soccer::PlayMode::kKickOffL && mode != soccer::PlayMode::kKickOffR)) {
     return;
   }
-  if (params().nr_normal_halfs == 0 && params().nr_extra_halfs == 0) return;
+  const bool assign = !params().player.allow_mult_default_type &&
+                      (params().nr_normal_halfs != 0 || params().nr_extra_halfs != 0);
   for (const soccer::Side side : {soccer::Side::kLeft, soccer::Side::kRight}) {
     // The team's players, the goalie first, then by number; each keeps a type it was given by a
     // coach unless that type is over-used, else takes the lowest type fielded < pt_max times.
+    // The counts stay with the team (rcssserver resets them here even when it assigns no types).
     std::vector<sim::PlayerId> team;
-    std::vector<int> used(types_.size() + 1, 0);  // [type + 1]: -1 for "never substituted"
+    std::vector<int>& used = team_subs_[side == soccer::Side::kLeft ? 0 : 1].type_used;
+    used.assign(types_.size() + 1, 0);  // [type + 1]: -1 for "never substituted"
     for (int i = 0; i < sim::kMaxPlayers; ++i) {
       const sim::Player& p = world_.player(i);
       if (!p.enabled || p.side != side) continue;
@@ -33,6 +35,7 @@ void Match::KickOff(std::vector<Outgoing>* out) {
       }
       ++used[static_cast<size_t>((clients_[i].substituted ? p.type : -1) + 1)];
     }
+    if (!assign) continue;
     for (const sim::PlayerId id : team) {
       const int old_type = clients_[id].substituted ? world_.player(id).type : -1;
       if (old_type >= 0 && used[static_cast<size_t>(old_type + 1)] <= params().player.pt_max)
@@ -41,7 +44,8 @@ void Match::KickOff(std::vector<Outgoing>* out) {
         if (used[static_cast<size_t>(type + 1)] >= params().player.pt_max) continue;
         ++used[static_cast<size_t>(type + 1)];
         --used[static_cast<size_t>(old_type + 1)];
-        if (world_.player(id).type != type || !clients_[id].substituted) Substitute(id, type, out);
+        // rcssserver substitutes (and tells) only a player whose type changes.
+        if (world_.player(id).type != type) Substitute(id, type, out);
         break;
       }
     }
@@ -49,17 +53,30 @@ void Match::KickOff(std::vector<Outgoing>* out) {
 }
 
 void Match::Substitute(sim::PlayerId id, int type, std::vector<Outgoing>* out) {
-  const bool changed = world_.player(id).type != type;
   world_.ChangePlayerType(id, type);
   clients_[id].substituted = true;
-  if (!changed) return;  // rcssserver tells nobody when the type stays
   const sim::Player& p = world_.player(id);
+  // rcssserver's Team::substitute counts it from the first kick-off on (the kick-off's own
+  // assignment comes at time 0).
+  TeamSubs& team = team_subs_[p.side == soccer::Side::kLeft ? 0 : 1];
+  if (world_.time() > 0) {
+    ++team.subs;
+    const size_t slot = static_cast<size_t>(type + 1);
+    if (slot < team.type_used.size()) ++team.type_used[slot];
+  }
+  // Its broadcastSubstitution: the type to the team and its coach, the number to the others.
   const std::string unum = std::to_string(p.unum);
+  const std::string ally = "(change_player_type " + unum + " " + std::to_string(type) + ")";
+  const std::string enemy = "(change_player_type " + unum + ")";
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     if (!clients_[i].connected || !world_.player(i).enabled) continue;
-    out->push_back({i, world_.player(i).side == p.side
-                           ? "(change_player_type " + unum + " " + std::to_string(type) + ")"
-                           : "(change_player_type " + unum + ")"});
+    out->push_back({i, world_.player(i).side == p.side ? ally : enemy});
+  }
+  for (const soccer::Side side : {soccer::Side::kLeft, soccer::Side::kRight}) {
+    const OnlineCoach& c = coaches_[side == soccer::Side::kLeft ? 0 : 1];
+    if (c.connected && c.version >= 7.0) {
+      out->push_back({OnlineCoachAddress(side), side == p.side ? ally : enemy});
+    }
   }
 }
 

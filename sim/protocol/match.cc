@@ -447,22 +447,18 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
         } else if constexpr (std::is_same_v<T, tc::Compression>) {
           out->push_back({kTrainer, "(warning compression_unsupported)"});
         } else if constexpr (std::is_same_v<T, tc::ChangePlayerType>) {
-          // Every mimic player stays type 0 (C1); the change is acknowledged as rcssserver does.
+          // As rcssserver's Coach::change_player_type: no limits but these, the substitution
+          // applied and told (and counted for the team after the first kick-off).
           const auto side = SideOfTeam(c.team);
-          if (c.type < 0 || c.type >= 18) {
-            out->push_back({kTrainer, "(error out_of_range_player_type)"});
-          } else if (!side) {
+          if (!side) {
             out->push_back({kTrainer, "(warning no_team_found)"});
+          } else if (c.type < 0 || c.type >= params().player.player_types) {
+            out->push_back({kTrainer, "(error out_of_range_player_type)"});
           } else if (c.unum < 1 || c.unum > soccer::kMaxPlayersPerSide ||
                      !world_.player(sim::PlayerIndex(*side, c.unum)).enabled) {
             out->push_back({kTrainer, "(warning no_such_player)"});
           } else {
-            for (int i = 0; i < sim::kMaxPlayers; ++i) {
-              if (!clients_[i].connected) continue;
-              rcss::ChangePlayerTypeNotice n{c.unum, std::nullopt};
-              if (world_.player(i).side == *side) n.type = c.type;
-              out->push_back({i, rcss::ToText(n)});
-            }
+            Substitute(sim::PlayerIndex(*side, c.unum), c.type, out);
             out->push_back(
                 {kTrainer, rcss::ToText(rcss::ChangePlayerTypeReply{c.team, c.unum, c.type})});
           }

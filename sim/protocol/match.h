@@ -192,8 +192,16 @@ class Match {
     bool connected = false;
     double version = 5.0;
     bool eye = false;
-    int subs = 0;  // substitutions made (player::subs_max)
     std::string name;
+  };
+  // A team's substitutions, as rcssserver's Team keeps them (a coach that leaves and comes back
+  // finds them as they were).
+  struct TeamSubs {
+    int subs = 0;  // substitutions made after the first kick-off (player::subs_max)
+    // rcssserver's ptype_used_count: [type + 1] (0 for "never substituted"), set from the field
+    // at the first kick-off, then one more for each type a substitution brings on (never less):
+    // a type used pt_max times is "no_left_of_that_type". Empty (all 0) before the kick-off.
+    std::vector<int> type_used;
   };
   struct CoachSay {
     soccer::Side side;
@@ -213,8 +221,9 @@ class Match {
   // player::allow_mult_default_type the teams' player types (rcssserver's assignPlayerTypes:
   // the goalie first, then by number, each to the lowest type fielded fewer than pt_max times).
   void KickOff(std::vector<Outgoing>* out);
-  // A player's new type, told to everyone: (change_player_type UNUM TYPE) to its team,
-  // (change_player_type UNUM) to the other.
+  // A player's new type (rcssserver's Stadium::substitute), told to everyone:
+  // (change_player_type UNUM TYPE) to its team and their coach, (change_player_type UNUM) to the
+  // others; counted against the team's subs_max and pt_max after the first kick-off.
   void Substitute(sim::PlayerId id, int type, std::vector<Outgoing>* out);
   // The side (attentionto TEAM UNUM) names, if any.
   std::optional<soccer::Side> AttentionSide(const sim::Player& me,
@@ -242,6 +251,7 @@ class Match {
   Rng hearing_rng_;
   std::vector<soccer::PlayerType> types_;  // the 18 player types, drawn at construction
   std::array<OnlineCoach, 2> coaches_{};   // left, right
+  std::array<TeamSubs, 2> team_subs_{};    // left, right
   std::vector<CoachSay> coach_says_;
   int64_t play_on_start_ = 0;  // when play_on last began (freeform windows)
   soccer::PlayMode last_mode_ = soccer::PlayMode::kBeforeKickOff;

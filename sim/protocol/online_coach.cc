@@ -195,12 +195,21 @@ bool Match::FreeformWindowOpen() const {
 
 void Match::CoachChangesType(soccer::Side side, int unum, int type, std::vector<Outgoing>* out) {
   const int to = OnlineCoachAddress(side);
-  OnlineCoach& c = coaches_[side == soccer::Side::kLeft ? 0 : 1];
+  TeamSubs& c = team_subs_[side == soccer::Side::kLeft ? 0 : 1];
   const soccer::PlayerParams& pp = params().player;
   if (world_.play_mode() == soccer::PlayMode::kPlayOn) {
     out->push_back({to, "(warning cannot_sub_while_playon)"});
     return;
   }
+  const int64_t game_length =
+      static_cast<int64_t>(params().half_time_cycles()) * params().nr_normal_halfs +
+      static_cast<int64_t>(params().extra_half_time_cycles()) * params().nr_extra_halfs;
+  if (params().half_time >= 0 && world_.time() >= game_length) {
+    out->push_back({to, "(warning cannot_sub_while_penalty_shootouts)"});
+    return;
+  }
+  // Substitutions count from the first kick-off on, as rcssserver's Team::substitute counts them
+  // (only once the time is past 0): before it a coach may change every player.
   if (c.subs >= pp.subs_max) {
     out->push_back({to, "(warning no_subs_left)"});
     return;
@@ -210,6 +219,12 @@ void Match::CoachChangesType(soccer::Side side, int unum, int type, std::vector<
     return;
   }
   const bool default_unlimited = type == 0 && pp.allow_mult_default_type;
+  const size_t slot = static_cast<size_t>(type + 1);
+  const int used_ever = slot < c.type_used.size() ? c.type_used[slot] : 0;
+  if (!default_unlimited && used_ever > 0 && used_ever >= pp.pt_max) {
+    out->push_back({to, "(warning no_left_of_that_type)"});
+    return;
+  }
   int used = 0;
   for (int i = 0; i < sim::kMaxPlayers; ++i) {
     const sim::Player& p = world_.player(i);
@@ -227,7 +242,6 @@ void Match::CoachChangesType(soccer::Side side, int unum, int type, std::vector<
     return;
   }
   Substitute(id, type, out);
-  ++c.subs;
   out->push_back(
       {to, "(ok change_player_type " + std::to_string(unum) + " " + std::to_string(type) + ")"});
 }

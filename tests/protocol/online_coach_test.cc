@@ -85,10 +85,54 @@ TEST_F(OnlineCoachTest, ChangesPlayerTypesWithinRcssserversLimits) {
   Coach("(change_player_types (3 5))");
   EXPECT_EQ(match_.world().player(a_[2]).type, 5);
   out = Coach("(change_player_type 1 6)");
-  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)")) << "subs_max 3";
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 1 6)"))
+      << "before the kick-off substitutions are not counted";
   Trainer("(change_mode play_on)");
   out = Coach("(change_player_type 1 7)");
   EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning cannot_sub_while_playon)"));
+}
+
+// rcssserver's Team::substitute counts a substitution (subs_max) and the type it brings on
+// (pt_max, "no_left_of_that_type") only once the time is past 0: helios-base's coach changes all
+// eleven players before the kick-off, and on rcssserver all eleven get their types.
+TEST_F(OnlineCoachTest, SubstitutionsCountFromTheFirstKickOffOn) {
+  std::vector<Outgoing> init;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
+  for (const char* change : {"1 4", "2 5", "3 6", "1 7"}) {
+    const auto out = Coach(std::string("(change_player_type ") + change + ")");
+    EXPECT_TRUE(Has(out, kOnlineCoachLeft, std::string("(ok change_player_type ") + change + ")"))
+        << change << ": not counted before the kick-off";
+  }
+  EXPECT_EQ(match_.world().player(a_[0]).type, 7);
+  Trainer("(start)");
+  std::vector<Outgoing> out;
+  match_.Step(&out);
+  ASSERT_GT(match_.world().time(), 0);
+  ASSERT_NE(match_.world().play_mode(), soccer::PlayMode::kPlayOn);
+  init.clear();
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init B (version 19))"), &init));
+  out = Coach("(change_player_type 2 8)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 2 8)"));
+  // Both coaches are told, as rcssserver's broadcastSubstitution tells them (helios-base's coach
+  // guesses the opponents' types from these).
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(change_player_type 2 8)"));
+  EXPECT_TRUE(Has(out, kOnlineCoachRight, "(change_player_type 2)"));
+  out = Coach("(change_player_type 3 5)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_left_of_that_type)"))
+      << "type 5 was on the field at the kick-off (pt_max 1), though no one plays it now";
+  EXPECT_EQ(match_.world().player(a_[2]).type, 6);
+  out = Coach("(change_player_type 3 9)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 3 9)"));
+  out = Coach("(change_player_type 1 10)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 1 10)"));
+  out = Coach("(change_player_type 1 11)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)")) << "subs_max 3";
+  // A coach that comes back finds the team's count as it was.
+  match_.DisconnectOnlineCoach(soccer::Side::kLeft);
+  init.clear();
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
+  out = Coach("(change_player_type 1 11)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)"));
 }
 
 TEST_F(OnlineCoachTest, SaysReachTheTeamOutsidePlayOnAndFreeformWaitsInPlayOn) {
