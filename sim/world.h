@@ -130,6 +130,9 @@ struct Player {
   // View mode (protocol only).
   int view_width = 1;      // 0 narrow, 1 normal, 2 wide
   bool view_quality_high = true;
+  // synch_see mode's view angles (60, 120, 180 degrees for the visible_angle 90; the protocol's
+  // visual sensor keeps the mode, the game log shows the angle).
+  bool synch_see_view = false;
   // Kick, catch and tackle events of the commands before step `events_step` (protocol only: the
   // game log shows them after that step; a tackle's while its lock holds).
   unsigned events = 0;
@@ -202,6 +205,7 @@ class World {
   void ChangeView(PlayerId id, int width, bool high_quality);
   // The view quality without a change_view count ((synch_see) makes it high).
   void SetViewQuality(PlayerId id, bool high_quality);
+  void SetSynchSeeView(PlayerId id, bool on) { players_[id].synch_see_view = on; }
   void Say(PlayerId id);
   // dist is clamped to +-kMaxCommandMagnitude.
   void PointTo(PlayerId id, double dist, double dir_deg);

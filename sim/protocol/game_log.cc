@@ -68,8 +68,15 @@ unsigned StateBits(const sim::World& world, const sim::Player& p) {
   return s;
 }
 
+// rcssserver's Player::visibleAngle: narrow, normal and wide are 1/2, 1 and 2 times
+// visible_angle, or 2/3, 4/3 and 2 times it in synch_see mode (60, 120, 180 by default).
 double VisibleAngleDeg(const soccer::ServerParams& params, const sim::Player& p) {
   const double normal = params.visible_angle;
+  if (p.synch_see_view) {
+    return p.view_width == 0   ? normal * 2.0 / 3.0
+           : p.view_width == 2 ? normal * 2
+                               : normal * 4.0 / 3.0;
+  }
   return p.view_width == 0 ? normal / 2 : p.view_width == 2 ? normal * 2 : normal;
 }
 
@@ -96,9 +103,9 @@ void ShowBody(const sim::World& world, int v, std::string* out) {
     const Side side = id < soccer::kMaxPlayersPerSide ? Side::kLeft : Side::kRight;
     const int unum = id % soccer::kMaxPlayersPerSide + 1;
     char head[48];
-    // The type id is always 0 (every mimic player is type 0); the state in hex with 0x.
+    // The player's type id, then the state in hex with 0x.
     const unsigned state = p.enabled ? StateBits(world, p) : 0;
-    std::snprintf(head, sizeof head, " ((%s %d) 0 %s%x", SideChar(side), unum,
+    std::snprintf(head, sizeof head, " ((%s %d) %d %s%x", SideChar(side), unum, p.type,
                   state == 0 ? "" : "0x", state);
     out->append(head);
     const double bench_x = (side == Side::kLeft ? -3.0 : 3.0) * unum;

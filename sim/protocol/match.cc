@@ -144,6 +144,7 @@ std::optional<sim::PlayerId> Match::ConnectPlayer(std::string_view datagram,
     clients_[*id].version = version;
     clients_[*id].hear_from_team = clients_[*id].hear_from_opp = params().hear_max;
     visual_.Connect(*id, version, world_.steps());
+    world_.SetSynchSeeView(*id, visual_.synch_see(*id));
     const int u = world_.player(*id).unum;
     if (log_) log_->PlayerReceived(world_, team_name(side), u, datagram);
     out->push_back({*id, rcss::ToText(rcss::InitReply{side, u, world_.play_mode()})});
@@ -312,6 +313,7 @@ void Match::RunPlayerCommand(sim::PlayerId id, const rcss::player::Command& comm
           out->push_back({id, "(warning compression_unsupported)"});
         } else if constexpr (std::is_same_v<T, pc::SynchSee>) {
           visual_.SynchSee(id, me.view_width);
+          world_.SetSynchSeeView(id, true);
           world_.SetViewQuality(id, true);
           out->push_back({id, "(ok synch_see)"});
         } else if constexpr (std::is_same_v<T, pc::GaussianSee>) {

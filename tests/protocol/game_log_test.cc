@@ -93,7 +93,8 @@ TEST(GameLog, NothingBeforeKickOffThenModeTeamAndShowOnChangeOnly) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], "(playmode 1 play_on)");
   EXPECT_EQ(lines[1], "(team 1 A B 0 0)");
-  EXPECT_EQ(lines[2].rfind("(show 1 ((b) 30 0 0 0) ((l 1) 0 0x1 25 0 0 0 0 0 (v h 90) (fp 0 0) "
+  // A protocol 19 player is in synch_see mode from its init: the normal view is 120 degrees.
+  EXPECT_EQ(lines[2].rfind("(show 1 ((b) 30 0 0 0) ((l 1) 0 0x1 25 0 0 0 0 0 (v h 120) (fp 0 0) "
                            "(s 8000 1 1 130600) (c 0 0 0 0 0 0 0 0 0 0 0 0)) ((l 2) 0 0 -6 -37 ",
                            0),
             0u)
@@ -105,6 +106,48 @@ TEST(GameLog, NothingBeforeKickOffThenModeTeamAndShowOnChangeOnly) {
   lines = Lines(m.log.TakeGame());
   ASSERT_EQ(lines.size(), 1u) << "no mode or team change: a show alone";
   EXPECT_EQ(lines[0].rfind("(show 2 ", 0), 0u);
+}
+
+// The show has what rcssserver's Player has: its type id (0 was written for every player, so a
+// replay of helios-base's game showed no heterogeneous player) and its visible angle, which in
+// synch_see mode (protocols 18+, or after (synch_see)) is 60, 120 or 180 degrees, else 45, 90
+// or 180 (helios-base's players showed 45/90 on mimic-server, 60/120 on rcssserver).
+TEST(GameLog, ShowHasThePlayersTypeAndItsSynchSeeViewAngle) {
+  LoggedMatch m;
+  std::vector<Outgoing> out;
+  const sim::PlayerId old = *m.match.ConnectPlayer(Z("(init A (version 15))"), &out);
+  // One player's record of a show: "((l 1) TYPE STATE ... (v h ANGLE) ...)".
+  const auto record = [](const std::string& show, const std::string& who) {
+    const size_t at = show.find("((" + who + ")");
+    if (at == std::string::npos) return std::string();
+    return show.substr(at, show.find(" ((", at + 1) - at);
+  };
+  const auto view = [&](const std::string& show, const std::string& who) {
+    const std::string r = record(show, who);
+    const size_t v = r.find("(v ");
+    return v == std::string::npos ? r : r.substr(v, r.find(')', v) - v + 1);
+  };
+  m.Trainer("(change_player_type A 1 3)");
+  m.Trainer("(change_mode play_on)");
+  m.Step();
+  std::string show = Lines(m.log.TakeGame()).back();
+  EXPECT_EQ(record(show, "l 1").rfind("((l 1) 3 0x1 ", 0), 0u) << show;
+  EXPECT_EQ(record(show, "l 2").rfind("((l 2) 0 0x1 ", 0), 0u) << show;
+  EXPECT_EQ(view(show, "l 1"), "(v h 120)") << "protocol 19: synch_see from the init";
+  EXPECT_EQ(view(show, "r 1"), "(v h 120)");
+  EXPECT_EQ(view(show, "l 2"), "(v h 90)") << "protocol 15: no synch_see";
+  m.Player(m.a, "(change_view narrow)");
+  m.Player(m.b, "(change_view wide)");
+  m.Player(old, "(synch_see)");
+  m.Step();
+  show = Lines(m.log.TakeGame()).back();
+  EXPECT_EQ(view(show, "l 1"), "(v h 60)");
+  EXPECT_EQ(view(show, "r 1"), "(v h 180)");
+  EXPECT_EQ(view(show, "l 2"), "(v h 120)") << "(synch_see) from protocol 15";
+  // A monitor's show says the same.
+  const std::string monitor = GameLog::MonitorShow(m.match.world(), m.match.teams(), 5);
+  EXPECT_EQ(record(monitor, "l 1").rfind("((l 1) 3 0x1 ", 0), 0u) << monitor;
+  EXPECT_EQ(view(monitor, "l 1"), "(v h 60)");
 }
 
 TEST(GameLog, StateBitsOfKicksAndFaults) {
