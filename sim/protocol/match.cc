@@ -213,10 +213,17 @@ void Match::PlayerSays(sim::PlayerId id, const std::string& message, std::vector
   world_.Say(id);
   says_.push_back({id, message});
   if (log_) log_->Say(world_, me, {team_left_, team_right_}, message);
-  if (trainer_.connected && trainer_.ear) {
-    out->push_back({kTrainer, "(hear " + std::to_string(world_.time()) + " (p \"" +
-                                  team_name(me.side) + "\" " + std::to_string(me.unum) + ") " +
-                                  QuoteSay(message) + ")"});
+  // The coaches hear every say at once, wherever the player is (rcssserver's AudioSenderCoachv7
+  // and AudioSenderOnlineCoachv7): (hear T (p "TEAM" UNUM[ goalie]) "msg"), the player's short
+  // name as see messages name it.
+  std::string heard = "(hear " + std::to_string(world_.time()) + " (p \"";
+  heard.append(team_name(me.side)).append("\" ").append(std::to_string(me.unum));
+  heard.append(me.goalie ? " goalie) " : ") ").append(QuoteSay(message)).push_back(')');
+  if (trainer_.connected && trainer_.ear) out->push_back({kTrainer, heard});
+  for (const soccer::Side side : {soccer::Side::kLeft, soccer::Side::kRight}) {
+    if (coaches_[side == soccer::Side::kLeft ? 0 : 1].connected) {
+      out->push_back({OnlineCoachAddress(side), heard});
+    }
   }
 }
 

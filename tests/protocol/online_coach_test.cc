@@ -135,6 +135,32 @@ TEST_F(OnlineCoachTest, SubstitutionsCountFromTheFirstKickOffOn) {
   EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)"));
 }
 
+// rcssserver's online coaches (and the trainer with its ear on) hear every player's say at once,
+// wherever the player is: helios-base's coach heard 52,748 says in a game on rcssserver 19.0.0,
+// none on mimic-server.
+TEST_F(OnlineCoachTest, CoachesHearEveryPlayersSay) {
+  std::vector<Outgoing> out;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &out));
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init B (version 19))"), &out));
+  const sim::PlayerId keeper = *match_.ConnectPlayer(Z("(init B (version 19) (goalie))"), &out);
+  Trainer("(ear on)");
+  Trainer("(move (player A 1) -50 30 0 0 0)");
+  out.clear();
+  bool done = false, bye = false;
+  match_.HandlePlayer(a_[0], Z("(say hello)"), &out, &done, &bye);
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(hear 0 (p \"A\" 1) \"hello\")"));
+  EXPECT_TRUE(Has(out, kOnlineCoachRight, "(hear 0 (p \"A\" 1) \"hello\")"));
+  EXPECT_TRUE(Has(out, kTrainer, "(hear 0 (p \"A\" 1) \"hello\")"));
+  out.clear();
+  match_.HandlePlayer(keeper, Z("(say mine)"), &out, &done, &bye);
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(hear 0 (p \"B\" 2 goalie) \"mine\")"));
+  EXPECT_TRUE(Has(out, kTrainer, "(hear 0 (p \"B\" 2 goalie) \"mine\")"));
+  out.clear();
+  match_.HandlePlayer(a_[1], Z("(say waytoolongmessage)"), &out, &done, &bye);
+  EXPECT_FALSE(Has(out, kOnlineCoachLeft, "(hear 0 (p \"A\" 2) \"waytoolongmessage\")"))
+      << "longer than say_msg_size: dropped for everyone";
+}
+
 TEST_F(OnlineCoachTest, SaysReachTheTeamOutsidePlayOnAndFreeformWaitsInPlayOn) {
   std::vector<Outgoing> init;
   ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
