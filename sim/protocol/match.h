@@ -209,6 +209,10 @@ class Match {
     int64_t time = 0;     // when it was said
   };
   void CoachChangesType(soccer::Side side, int unum, int type, std::vector<Outgoing>* out);
+  // (change_player_types (UNUM TYPE) ...), as rcssserver: before the kick-off only, all checked
+  // first (an empty list: the form was wrong).
+  void CoachChangesTypes(soccer::Side side, const std::vector<std::pair<int, int>>& pairs,
+                         std::vector<Outgoing>* out);
   // rcssserver's canSendFreeform: in play_on only in the freeform_send_period cycles that open
   // every freeform_wait_period cycles of play.
   bool FreeformWindowOpen() const;

@@ -1,5 +1,8 @@
 // The online coaches (rcssserver 19's OnlineCoach): one per team on server::olcoach_port.
 // Part of Match (match.h): connection, commands, what a coach is sent each cycle.
+#include <algorithm>
+#include <utility>
+
 #include "common/rcss/numbers.h"
 #include "sim/protocol/match.h"
 
@@ -135,17 +138,19 @@ void Match::HandleOnlineCoach(soccer::Side side, std::string_view datagram,
       CoachChangesType(side, *unum, *type, out);
     }
   } else if (command == "change_player_types") {
-    // (change_player_types (UNUM TYPE) ...): each pair as change_player_type.
+    // (change_player_types (UNUM TYPE) ...): the whole assignment, checked first.
+    std::vector<std::pair<int, int>> pairs;
     for (size_t k = 1; k < args.size(); ++k) {
       const auto pair = Children(scratch_, args[k]);
       const auto u = pair.size() == 2 ? Number(scratch_, pair[0]) : std::nullopt;
       const auto t = pair.size() == 2 ? Number(scratch_, pair[1]) : std::nullopt;
       if (!u || !t) {
-        out->push_back({to, "(error illegal_command_form)"});
-        return;
+        pairs.clear();
+        break;
       }
-      CoachChangesType(side, static_cast<int>(*u), static_cast<int>(*t), out);
+      pairs.emplace_back(static_cast<int>(*u), static_cast<int>(*t));
     }
+    CoachChangesTypes(side, pairs, out);
   } else if (command == "team_graphic") {
     // (team_graphic (X Y "XPM line" ...)): accepted (monitors would draw it; mimic's do not).
     const auto tile = args.size() == 2 ? Children(scratch_, args[1]) : std::vector<uint32_t>{};
@@ -244,6 +249,67 @@ void Match::CoachChangesType(soccer::Side side, int unum, int type, std::vector<
   Substitute(id, type, out);
   out->push_back(
       {to, "(ok change_player_type " + std::to_string(unum) + " " + std::to_string(type) + ")"});
+}
+
+void Match::CoachChangesTypes(soccer::Side side, const std::vector<std::pair<int, int>>& pairs,
+                              std::vector<Outgoing>* out) {
+  // rcssserver's OnlineCoach::change_player_types: only before the kick-off; each pair a type in
+  // range for a player that is there (a goalie only to type 0), the first pair for a player
+  // counting; then no type beyond pt_max on the field once the others keep theirs; then each
+  // substituted, in the team's order.
+  const int to = OnlineCoachAddress(side);
+  const soccer::PlayerParams& pp = params().player;
+  if (world_.time() > 0) {
+    out->push_back({to, "(warning only_before_kick_off)"});
+    return;
+  }
+  if (team_subs_[side == soccer::Side::kLeft ? 0 : 1].subs >= pp.subs_max) {
+    out->push_back({to, "(warning no_subs_left)"});
+    return;
+  }
+  std::array<int, soccer::kMaxPlayersPerSide + 1> asked;  // [unum]: the type, or -1
+  asked.fill(-1);
+  for (const auto& [unum, type] : pairs) {
+    if (type < 0 || type >= pp.player_types) {
+      out->push_back({to, "(error out_of_range_player_type)"});
+      return;
+    }
+    if (unum < 1 || unum > soccer::kMaxPlayersPerSide ||
+        !world_.player(sim::PlayerIndex(side, unum)).enabled) {
+      out->push_back({to, "(error no_such_player)"});
+      return;
+    }
+    if (world_.player(sim::PlayerIndex(side, unum)).goalie && type != 0) {
+      out->push_back({to, "(warning cannot_change_goalie)"});
+      return;
+    }
+    if (asked[static_cast<size_t>(unum)] < 0) asked[static_cast<size_t>(unum)] = type;
+  }
+  if (pairs.empty()) {
+    out->push_back({to, "(error illegal_command_form)"});
+    return;
+  }
+  std::vector<int> count(static_cast<size_t>(std::max(pp.player_types, 1)), 0);
+  for (int unum = 1; unum <= soccer::kMaxPlayersPerSide; ++unum) {
+    const sim::Player& p = world_.player(sim::PlayerIndex(side, unum));
+    const int type = asked[static_cast<size_t>(unum)] >= 0 ? asked[static_cast<size_t>(unum)]
+                                                           : (p.enabled ? p.type : -1);
+    if (type >= 0 && type < static_cast<int>(count.size())) ++count[static_cast<size_t>(type)];
+  }
+  for (size_t type = 0; type < count.size(); ++type) {
+    if (type == 0 && pp.allow_mult_default_type) continue;
+    if (count[type] > pp.pt_max) {
+      out->push_back({to, "(warning max_of_type_" + std::to_string(type) + "_on_field)"});
+      return;
+    }
+  }
+  for (int unum = 1; unum <= soccer::kMaxPlayersPerSide; ++unum) {
+    const int type = asked[static_cast<size_t>(unum)];
+    if (type < 0) continue;
+    Substitute(sim::PlayerIndex(side, unum), type, out);
+    out->push_back(
+        {to, "(ok change_player_type " + std::to_string(unum) + " " + std::to_string(type) + ")"});
+  }
 }
 
 void Match::DeliverCoachSays(std::vector<Outgoing>* out) {

@@ -135,6 +135,38 @@ TEST_F(OnlineCoachTest, SubstitutionsCountFromTheFirstKickOffOn) {
   EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)"));
 }
 
+// rcssserver's change_player_types takes the whole assignment or none of it, only before the
+// kick-off, and its own replies (mimic ran it pair by pair, as change_player_type).
+TEST_F(OnlineCoachTest, ChangePlayerTypesIsCheckedWholeAndOnlyBeforeTheKickOff) {
+  std::vector<Outgoing> out;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &out));
+  const sim::PlayerId keeper = *match_.ConnectPlayer(Z("(init A (version 19) (goalie))"), &out);
+  out = Coach("(change_player_types (1 3) (2 3))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning max_of_type_3_on_field)"));
+  EXPECT_EQ(match_.world().player(a_[0]).type, 0) << "nothing of a refused assignment applies";
+  out = Coach("(change_player_types (1 3) (2 4) (1 5))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 1 3)"));
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 2 4)"));
+  EXPECT_EQ(match_.world().player(a_[0]).type, 3) << "a player's first pair counts";
+  EXPECT_EQ(match_.world().player(a_[1]).type, 4);
+  out = Coach("(change_player_types (3 4))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning max_of_type_4_on_field)"))
+      << "player 2 keeps type 4";
+  out = Coach("(change_player_types (9 4))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error no_such_player)"));
+  out = Coach("(change_player_types (3 18))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error out_of_range_player_type)"));
+  out = Coach("(change_player_types (4 2))");
+  EXPECT_EQ(match_.world().player(keeper).unum, 4);
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning cannot_change_goalie)"));
+  out = Coach("(change_player_types)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error illegal_command_form)"));
+  Trainer("(start)");
+  match_.Step(&out);
+  out = Coach("(change_player_types (3 6))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning only_before_kick_off)"));
+}
+
 // rcssserver's online coaches (and the trainer with its ear on) hear every player's say at once,
 // wherever the player is: helios-base's coach heard 52,748 says in a game on rcssserver 19.0.0,
 // none on mimic-server.
