@@ -91,9 +91,9 @@ void ShowBody(const sim::World& world, int v, std::string* out) {
     const Side side = id < soccer::kMaxPlayersPerSide ? Side::kLeft : Side::kRight;
     const int unum = id % soccer::kMaxPlayersPerSide + 1;
     char head[48];
-    // The type id is always 0 (every mimic player is type 0); the state in hex with 0x.
+    // The player's type id, then the state in hex with 0x.
     const unsigned state = p.enabled ? StateBits(world, p) : 0;
-    std::snprintf(head, sizeof head, " ((%s %d) 0 %s%x", SideChar(side), unum,
+    std::snprintf(head, sizeof head, " ((%s %d) %d %s%x", SideChar(side), unum, p.type,
                   state == 0 ? "" : "0x", state);
     out->append(head);
     const double bench_x = (side == Side::kLeft ? -3.0 : 3.0) * unum;

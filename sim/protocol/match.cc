@@ -213,10 +213,17 @@ void Match::PlayerSays(sim::PlayerId id, const std::string& message, std::vector
   world_.Say(id);
   says_.push_back({id, message});
   if (log_) log_->Say(world_, me, {team_left_, team_right_}, message);
-  if (trainer_.connected && trainer_.ear) {
-    out->push_back({kTrainer, "(hear " + std::to_string(world_.time()) + " (p \"" +
-                                  team_name(me.side) + "\" " + std::to_string(me.unum) + ") " +
-                                  QuoteSay(message) + ")"});
+  // The coaches hear every say at once, wherever the player is (rcssserver's AudioSenderCoachv7
+  // and AudioSenderOnlineCoachv7): (hear T (p "TEAM" UNUM[ goalie]) "msg"), the player's short
+  // name as see messages name it.
+  std::string heard = "(hear " + std::to_string(world_.time()) + " (p \"";
+  heard.append(team_name(me.side)).append("\" ").append(std::to_string(me.unum));
+  heard.append(me.goalie ? " goalie) " : ") ").append(QuoteSay(message)).push_back(')');
+  if (trainer_.connected && trainer_.ear) out->push_back({kTrainer, heard});
+  for (const soccer::Side side : {soccer::Side::kLeft, soccer::Side::kRight}) {
+    if (coaches_[side == soccer::Side::kLeft ? 0 : 1].connected) {
+      out->push_back({OnlineCoachAddress(side), heard});
+    }
   }
 }
 
@@ -449,22 +456,18 @@ void Match::RunTrainerCommand(const rcss::trainer::Command& command, std::vector
         } else if constexpr (std::is_same_v<T, tc::Compression>) {
           out->push_back({kTrainer, "(warning compression_unsupported)"});
         } else if constexpr (std::is_same_v<T, tc::ChangePlayerType>) {
-          // Every mimic player stays type 0 (C1); the change is acknowledged as rcssserver does.
+          // As rcssserver's Coach::change_player_type: no limits but these, the substitution
+          // applied and told (and counted for the team after the first kick-off).
           const auto side = SideOfTeam(c.team);
-          if (c.type < 0 || c.type >= 18) {
-            out->push_back({kTrainer, "(error out_of_range_player_type)"});
-          } else if (!side) {
+          if (!side) {
             out->push_back({kTrainer, "(warning no_team_found)"});
+          } else if (c.type < 0 || c.type >= params().player.player_types) {
+            out->push_back({kTrainer, "(error out_of_range_player_type)"});
           } else if (c.unum < 1 || c.unum > soccer::kMaxPlayersPerSide ||
                      !world_.player(sim::PlayerIndex(*side, c.unum)).enabled) {
             out->push_back({kTrainer, "(warning no_such_player)"});
           } else {
-            for (int i = 0; i < sim::kMaxPlayers; ++i) {
-              if (!clients_[i].connected) continue;
-              rcss::ChangePlayerTypeNotice n{c.unum, std::nullopt};
-              if (world_.player(i).side == *side) n.type = c.type;
-              out->push_back({i, rcss::ToText(n)});
-            }
+            Substitute(sim::PlayerIndex(*side, c.unum), c.type, out);
             out->push_back(
                 {kTrainer, rcss::ToText(rcss::ChangePlayerTypeReply{c.team, c.unum, c.type})});
           }

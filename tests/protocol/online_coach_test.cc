@@ -85,10 +85,112 @@ TEST_F(OnlineCoachTest, ChangesPlayerTypesWithinRcssserversLimits) {
   Coach("(change_player_types (3 5))");
   EXPECT_EQ(match_.world().player(a_[2]).type, 5);
   out = Coach("(change_player_type 1 6)");
-  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)")) << "subs_max 3";
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 1 6)"))
+      << "before the kick-off substitutions are not counted";
   Trainer("(change_mode play_on)");
   out = Coach("(change_player_type 1 7)");
   EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning cannot_sub_while_playon)"));
+}
+
+// rcssserver's Team::substitute counts a substitution (subs_max) and the type it brings on
+// (pt_max, "no_left_of_that_type") only once the time is past 0: helios-base's coach changes all
+// eleven players before the kick-off, and on rcssserver all eleven get their types.
+TEST_F(OnlineCoachTest, SubstitutionsCountFromTheFirstKickOffOn) {
+  std::vector<Outgoing> init;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
+  for (const char* change : {"1 4", "2 5", "3 6", "1 7"}) {
+    const auto out = Coach(std::string("(change_player_type ") + change + ")");
+    EXPECT_TRUE(Has(out, kOnlineCoachLeft, std::string("(ok change_player_type ") + change + ")"))
+        << change << ": not counted before the kick-off";
+  }
+  EXPECT_EQ(match_.world().player(a_[0]).type, 7);
+  Trainer("(start)");
+  std::vector<Outgoing> out;
+  match_.Step(&out);
+  ASSERT_GT(match_.world().time(), 0);
+  ASSERT_NE(match_.world().play_mode(), soccer::PlayMode::kPlayOn);
+  init.clear();
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init B (version 19))"), &init));
+  out = Coach("(change_player_type 2 8)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 2 8)"));
+  // Both coaches are told, as rcssserver's broadcastSubstitution tells them (helios-base's coach
+  // guesses the opponents' types from these).
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(change_player_type 2 8)"));
+  EXPECT_TRUE(Has(out, kOnlineCoachRight, "(change_player_type 2)"));
+  out = Coach("(change_player_type 3 5)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_left_of_that_type)"))
+      << "type 5 was on the field at the kick-off (pt_max 1), though no one plays it now";
+  EXPECT_EQ(match_.world().player(a_[2]).type, 6);
+  out = Coach("(change_player_type 3 9)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 3 9)"));
+  out = Coach("(change_player_type 1 10)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 1 10)"));
+  out = Coach("(change_player_type 1 11)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)")) << "subs_max 3";
+  // A coach that comes back finds the team's count as it was.
+  match_.DisconnectOnlineCoach(soccer::Side::kLeft);
+  init.clear();
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &init));
+  out = Coach("(change_player_type 1 11)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning no_subs_left)"));
+}
+
+// rcssserver's change_player_types takes the whole assignment or none of it, only before the
+// kick-off, and its own replies (mimic ran it pair by pair, as change_player_type).
+TEST_F(OnlineCoachTest, ChangePlayerTypesIsCheckedWholeAndOnlyBeforeTheKickOff) {
+  std::vector<Outgoing> out;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &out));
+  const sim::PlayerId keeper = *match_.ConnectPlayer(Z("(init A (version 19) (goalie))"), &out);
+  out = Coach("(change_player_types (1 3) (2 3))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning max_of_type_3_on_field)"));
+  EXPECT_EQ(match_.world().player(a_[0]).type, 0) << "nothing of a refused assignment applies";
+  out = Coach("(change_player_types (1 3) (2 4) (1 5))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 1 3)"));
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(ok change_player_type 2 4)"));
+  EXPECT_EQ(match_.world().player(a_[0]).type, 3) << "a player's first pair counts";
+  EXPECT_EQ(match_.world().player(a_[1]).type, 4);
+  out = Coach("(change_player_types (3 4))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning max_of_type_4_on_field)"))
+      << "player 2 keeps type 4";
+  out = Coach("(change_player_types (9 4))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error no_such_player)"));
+  out = Coach("(change_player_types (3 18))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error out_of_range_player_type)"));
+  out = Coach("(change_player_types (4 2))");
+  EXPECT_EQ(match_.world().player(keeper).unum, 4);
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning cannot_change_goalie)"));
+  out = Coach("(change_player_types)");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(error illegal_command_form)"));
+  Trainer("(start)");
+  match_.Step(&out);
+  out = Coach("(change_player_types (3 6))");
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(warning only_before_kick_off)"));
+}
+
+// rcssserver's online coaches (and the trainer with its ear on) hear every player's say at once,
+// wherever the player is: helios-base's coach heard 52,748 says in a game on rcssserver 19.0.0,
+// none on mimic-server.
+TEST_F(OnlineCoachTest, CoachesHearEveryPlayersSay) {
+  std::vector<Outgoing> out;
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init A (version 19))"), &out));
+  ASSERT_TRUE(match_.ConnectOnlineCoach(Z("(init B (version 19))"), &out));
+  const sim::PlayerId keeper = *match_.ConnectPlayer(Z("(init B (version 19) (goalie))"), &out);
+  Trainer("(ear on)");
+  Trainer("(move (player A 1) -50 30 0 0 0)");
+  out.clear();
+  bool done = false, bye = false;
+  match_.HandlePlayer(a_[0], Z("(say hello)"), &out, &done, &bye);
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(hear 0 (p \"A\" 1) \"hello\")"));
+  EXPECT_TRUE(Has(out, kOnlineCoachRight, "(hear 0 (p \"A\" 1) \"hello\")"));
+  EXPECT_TRUE(Has(out, kTrainer, "(hear 0 (p \"A\" 1) \"hello\")"));
+  out.clear();
+  match_.HandlePlayer(keeper, Z("(say mine)"), &out, &done, &bye);
+  EXPECT_TRUE(Has(out, kOnlineCoachLeft, "(hear 0 (p \"B\" 2 goalie) \"mine\")"));
+  EXPECT_TRUE(Has(out, kTrainer, "(hear 0 (p \"B\" 2 goalie) \"mine\")"));
+  out.clear();
+  match_.HandlePlayer(a_[1], Z("(say waytoolongmessage)"), &out, &done, &bye);
+  EXPECT_FALSE(Has(out, kOnlineCoachLeft, "(hear 0 (p \"A\" 2) \"waytoolongmessage\")"))
+      << "longer than say_msg_size: dropped for everyone";
 }
 
 TEST_F(OnlineCoachTest, SaysReachTheTeamOutsidePlayOnAndFreeformWaitsInPlayOn) {
