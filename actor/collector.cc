@@ -27,6 +27,7 @@ env::TaskOptions TaskOptionsOf(const CollectorOptions& options) {
   t.seed = options.seed;
   t.stream = options.actor_id;
   t.server = options.server;
+  t.no_fullstate = options.no_fullstate;
   return t;
 }
 

@@ -32,6 +32,9 @@ struct CollectorOptions {
   uint64_t seed = 1;
   uint64_t actor_id = 1;
   std::string server;  // "host:port" of mimic-server or rcssserver; empty: the embedded simulator
+  // The teacher (and the keeper) observe from see and sense_body through a world model, as HFO's
+  // agents do by default, instead of fullstate (env::TaskOptions::no_fullstate).
+  bool no_fullstate = false;
 };
 
 // The options' teacher name, actor id and server address are well formed (nothing is connected).

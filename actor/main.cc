@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_option("--trials", o.trials, "play trial ids 0..N-1 of this actor id (0: forever)")
       ->capture_default_str();
   app.add_option("--server", o.collect.server, "host:port of mimic-server or rcssserver (default: embedded)");
+  app.add_flag("--no-fullstate", o.collect.no_fullstate,
+               "the teacher observes from see and sense_body through a world model, as HFO's "
+               "agents do by default (embedded: the visual sensor in-process)");
   app.add_option("--batch-size", o.batch_size, "transitions per batch")->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--queue", o.queue, "unacknowledged batches held; play pauses while full")

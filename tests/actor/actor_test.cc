@@ -159,6 +159,19 @@ TEST(Collector, SameSeedSameStreamBitForBit) {
   EXPECT_NE(a, PlayTrials(o, 0, 5));
 }
 
+// Without fullstate the teacher plays from its world model: other tuples than with fullstate
+// (the features are the model's, and it looks for the ball), the same ones again for one seed.
+TEST(Collector, WithoutFullstateTheTeacherPlaysFromItsWorldModelDeterministically) {
+  CollectorOptions o;
+  o.task = env::Task::kKeeper;
+  const auto full = PlayTrials(o, 0, 3);
+  o.no_fullstate = true;
+  const auto partial = PlayTrials(o, 0, 3);
+  ASSERT_EQ(partial.size(), 3u);
+  EXPECT_NE(partial, full);
+  EXPECT_EQ(partial, PlayTrials(o, 0, 3));
+}
+
 TEST(Collector, ContinuingFromATrialIdPlaysTheSameTrials) {
   CollectorOptions o;
   o.task = env::Task::kKeeper;
