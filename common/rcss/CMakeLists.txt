@@ -5,6 +5,7 @@ add_library(mimic_rcss
   errors.cc
   numbers.cc
   player_commands.cc
+  body_parse.cc
   server_messages_parse.cc
   server_messages_write.cc
   see_parse.cc
