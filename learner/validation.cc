@@ -57,6 +57,56 @@ std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations&
   return std::nullopt;
 }
 
+std::optional<Refusal> CheckPlayed(const proto::PlayedStep& played, const std::string& at) {
+  const std::string where = at + ".played";
+  const int action = static_cast<int>(played.action());
+  if (action < 0 || action >= world::kNumLearnedActions) {
+    return Refusal{"played_action",
+                   where + ".action is " + std::to_string(action) + "; learned actions are 0..3"};
+  }
+  if (played.params_size() != world::kNumParams) {
+    return Refusal{"played_param",
+                   where + " has " + std::to_string(played.params_size()) + " params; 6 required"};
+  }
+  for (int p = 0; p < world::kNumParams; ++p) {
+    const double v = played.params(p);
+    const world::ParamRange range = world::kParamRanges[p];
+    if (!std::isfinite(v) || v < range.lo - kParamSlack || v > range.hi + kParamSlack) {
+      return Refusal{"played_param", where + ".params[" + std::to_string(p) + "] = " + Num(v) +
+                                         " is not within [" + Num(range.lo) + ", " + Num(range.hi) +
+                                         "]"};
+    }
+  }
+  if (played.weights_size() != 4) {
+    return Refusal{"played_weights", where + " has " + std::to_string(played.weights_size()) +
+                                         " weights; 4 required"};
+  }
+  double sum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const float w = played.weights(k);
+    if (!std::isfinite(w) || w < 0.0f || w > 1.0f) {
+      return Refusal{"played_weights", where + ".weights[" + std::to_string(k) + "] = " + Num(w) +
+                                           " is not within [0, 1]"};
+    }
+    sum += w;
+  }
+  if (std::abs(sum - 1.0) > kWeightSumSlack) {
+    return Refusal{"played_weights", where + ".weights sum to " + Num(sum) + "; 1 required"};
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (played.weights(k) > played.weights(action)) {
+      return Refusal{"played_weights", where + ".weights[" + std::to_string(k) +
+                                           "] exceeds the played action's (" +
+                                           std::to_string(action) + ")"};
+    }
+  }
+  if (!std::isfinite(played.reward()) || std::abs(played.reward()) > kMaxAbsReward) {
+    return Refusal{"reward", where + ".reward is " + Num(played.reward()) + "; finite, within " +
+                                 Num(kMaxAbsReward) + " either way"};
+  }
+  return std::nullopt;
+}
+
 std::optional<Refusal> CheckBatch(const proto::TransitionBatch& batch, const Expectations& expect) {
   if (batch.sequence() == 0) return Refusal{"sequence", "batch.sequence is 0; sequences start at 1"};
   for (int i = 0; i < batch.transitions_size(); ++i) {
@@ -110,6 +160,9 @@ std::optional<Refusal> CheckBatch(const proto::TransitionBatch& batch, const Exp
     if (t.executor() == proto::EXECUTOR_MIMIC && t.acting_version() == 0) {
       return Refusal{"acting_version",
                      at + " was executed by the mimic but names no snapshot (acting_version 0)"};
+    }
+    if (t.has_played()) {
+      if (auto r = CheckPlayed(t.played(), at)) return r;
     }
     if (t.actor_id() != batch.actor_id()) {
       return Refusal{"actor_mismatch", at + ".actor_id is " + std::to_string(t.actor_id()) +

@@ -36,9 +36,22 @@ inline constexpr size_t kMaxHelloHostBytes = 255;
 // stream (actor_id); its max_queue, where set, within the sequence window (sequence_window).
 std::optional<Refusal> CheckHello(const proto::Hello& hello, const Expectations& expect);
 
+// Improvement mode's bounds on a PlayedStep (proto/mimic.proto): |reward| at most this (the
+// shaped reward of a step is a few units; 1000 leaves room for other shapings, not for garbage),
+// and the four weights summing to 1 within kWeightSumSlack (a float softmax's rounding).
+inline constexpr float kMaxAbsReward = 1000.0f;
+inline constexpr float kWeightSumSlack = 1e-3f;
+
+// A transition's PlayedStep, where set: played action in [0, 4) (played_action), exactly 6
+// played params, finite, within world::kParamRanges (played_param), exactly 4 weights, each
+// finite in [0, 1], summing to 1, the played action's the largest (played_weights), a finite
+// reward within kMaxAbsReward (reward). `at` prefixes the detail ("transitions[3]").
+std::optional<Refusal> CheckPlayed(const proto::PlayedStep& played, const std::string& at);
+
 // Every transition: exactly feature_size finite features in [-1, 1], the profile (where set),
 // an action in [0, 4), exactly 6 finite parameters within world::kParamRanges, a known executor
-// (a mimic step with its acting_version), the batch's actor id. The batch: sequence >= 1.
+// (a mimic step with its acting_version), the batch's actor id, and its PlayedStep where set
+// (CheckPlayed). The batch: sequence >= 1.
 std::optional<Refusal> CheckBatch(const proto::TransitionBatch& batch, const Expectations& expect);
 
 }  // namespace mimic::learner

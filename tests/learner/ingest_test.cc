@@ -233,6 +233,16 @@ TEST_F(IngestTest, RefusesOutOfRangeParams) {
   ExpectRefusedBetweenGoodBatches(bad, "param_range");
 }
 
+TEST_F(IngestTest, RefusesAForgedPlayedStepAndGoesOn) {
+  auto bad = MakeBatch(1, 2, 5);
+  proto::PlayedStep& p = *bad.mutable_transitions(1)->mutable_played();
+  p.set_action(proto::ACTION_DASH);
+  for (int k = 0; k < 6; ++k) p.add_params(0.0f);
+  for (float w : {1.0f, 0.0f, 0.0f, 0.0f}) p.add_weights(w);
+  p.set_reward(std::numeric_limits<float>::quiet_NaN());
+  ExpectRefusedBetweenGoodBatches(bad, "reward");
+}
+
 TEST_F(IngestTest, RefusesBatchesOfUnknownActors) {
   Open();
   FakeActor stranger(context_, learner_->ingest_endpoint());

@@ -157,5 +157,90 @@ TEST(CheckHello, BoundsWhatASessionKeepsAndRefusesTheEvaluationsStream) {
   EXPECT_FALSE(CheckHello(hello, kExpect).has_value());
 }
 
+// Improvement mode: a batch whose transitions carry a PlayedStep (proto/mimic.proto).
+proto::TransitionBatch PlayedBatch() {
+  auto b = MakeBatch(1, 1, 3);
+  for (proto::Transition& t : *b.mutable_transitions()) {
+    proto::PlayedStep& p = *t.mutable_played();
+    p.set_action(proto::ACTION_KICK);
+    for (float v : {50.0f, -10.0f, 170.0f, 0.0f, 100.0f, -180.0f}) p.add_params(v);
+    for (float w : {0.1f, 0.2f, 0.05f, 0.65f}) p.add_weights(w);
+    p.set_reward(0.25f);
+  }
+  b.mutable_transitions(2)->mutable_played()->set_terminal(true);
+  return b;
+}
+
+TEST(CheckPlayed, AcceptsPlayedStepsAndTransitionsWithout) {
+  EXPECT_EQ(ReasonOf(PlayedBatch()), "accepted");
+  auto b = PlayedBatch();
+  b.mutable_transitions(1)->clear_played();  // a teacher-only tuple beside them: as before
+  EXPECT_EQ(ReasonOf(b), "accepted");
+  auto one_hot = PlayedBatch();
+  proto::PlayedStep& p = *one_hot.mutable_transitions(0)->mutable_played();
+  p.set_action(proto::ACTION_DASH);
+  for (int k = 0; k < 4; ++k) p.set_weights(k, k == 0 ? 1.0f : 0.0f);
+  p.set_reward(-kMaxAbsReward);
+  EXPECT_EQ(ReasonOf(one_hot), "accepted");
+}
+
+TEST(CheckPlayed, RefusesANonFiniteOrUnboundedReward) {
+  for (float r : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                  -std::numeric_limits<float>::infinity(), kMaxAbsReward * 1.01f}) {
+    auto b = PlayedBatch();
+    b.mutable_transitions(1)->mutable_played()->set_reward(r);
+    auto refusal = CheckBatch(b, kExpect);
+    ASSERT_TRUE(refusal.has_value()) << r;
+    EXPECT_EQ(refusal->reason, "reward");
+    EXPECT_NE(refusal->detail.find("transitions[1].played.reward"), std::string::npos)
+        << refusal->detail;
+  }
+}
+
+TEST(CheckPlayed, RefusesWeightsThatAreNotADistributionOrDisagreeWithTheAction) {
+  auto sum = PlayedBatch();
+  sum.mutable_transitions(0)->mutable_played()->set_weights(0, 0.3f);  // sums to 1.2
+  EXPECT_EQ(ReasonOf(sum), "played_weights");
+  auto negative = PlayedBatch();
+  negative.mutable_transitions(0)->mutable_played()->set_weights(0, -0.1f);
+  negative.mutable_transitions(0)->mutable_played()->set_weights(3, 0.85f);
+  EXPECT_EQ(ReasonOf(negative), "played_weights");
+  auto nan = PlayedBatch();
+  nan.mutable_transitions(0)->mutable_played()->set_weights(
+      2, std::numeric_limits<float>::quiet_NaN());
+  EXPECT_EQ(ReasonOf(nan), "played_weights");
+  auto three = PlayedBatch();
+  three.mutable_transitions(0)->mutable_played()->mutable_weights()->RemoveLast();
+  EXPECT_EQ(ReasonOf(three), "played_weights");
+  auto five = PlayedBatch();
+  five.mutable_transitions(0)->mutable_played()->add_weights(0.0f);
+  EXPECT_EQ(ReasonOf(five), "played_weights");
+  auto argmax = PlayedBatch();  // the kick was played, but the dash holds the largest weight
+  argmax.mutable_transitions(0)->mutable_played()->set_action(proto::ACTION_TURN);
+  EXPECT_EQ(ReasonOf(argmax), "played_weights");
+}
+
+TEST(CheckPlayed, RefusesAPlayedActionOutOfTheEnumAndWrongParams) {
+  auto action = PlayedBatch();
+  action.mutable_transitions(2)->mutable_played()->set_action(static_cast<proto::ActionType>(4));
+  EXPECT_EQ(ReasonOf(action), "played_action");
+  auto negative = PlayedBatch();
+  negative.mutable_transitions(2)->mutable_played()->set_action(static_cast<proto::ActionType>(-1));
+  EXPECT_EQ(ReasonOf(negative), "played_action");
+  auto count = PlayedBatch();
+  count.mutable_transitions(0)->mutable_played()->mutable_params()->RemoveLast();
+  EXPECT_EQ(ReasonOf(count), "played_param");
+  auto none = PlayedBatch();
+  none.mutable_transitions(0)->mutable_played()->clear_params();
+  EXPECT_EQ(ReasonOf(none), "played_param");
+  auto range = PlayedBatch();
+  range.mutable_transitions(0)->mutable_played()->set_params(4, 100.5f);  // kick power
+  EXPECT_EQ(ReasonOf(range), "played_param");
+  auto nan = PlayedBatch();
+  nan.mutable_transitions(0)->mutable_played()->set_params(1,
+                                                           std::numeric_limits<float>::quiet_NaN());
+  EXPECT_EQ(ReasonOf(nan), "played_param");
+}
+
 }  // namespace
 }  // namespace mimic::learner
