@@ -37,6 +37,13 @@ Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
     return Status::InvalidArgument(
         "--mimic-from needs --learner (DAgger's rounds are the learner's)");
   }
+  if (options.collect.improve.on && options.dagger.snapshots.empty()) {
+    return Status::InvalidArgument(
+        "--improve needs --mimic-from (the improving policy's snapshots)");
+  }
+  if (options.improve.lockstep && !options.collect.improve.on) {
+    return Status::InvalidArgument("--improve-lockstep needs --improve");
+  }
   std::unique_ptr<Actor> actor(new Actor(options));
   if (!dagger.snapshots.empty()) {
     auto feed = transport::SnapshotFeed::Connect(context, dagger.snapshots, options.delivery.curve);
@@ -90,6 +97,14 @@ Status Actor::Start(const StopFn& stop) {
       env::TaskName(options_.collect.task), options_.collect.teacher,
       options_.delivery.curve.role == transport::CurveOptions::Role::kNone ? "off" : "on");
   spdlog::info("event=cpu {} {}", DescribeCpu(ThisCpu()), net::DescribeKernels());
+  const ImproveCollectOptions& im = options_.collect.improve;
+  if (im.on) {
+    spdlog::info(
+        "event=improve_start reward={} epsilon_start={} epsilon_end={} sigma_start={} "
+        "sigma_end={} schedule_trials={} teacher_trials={} lockstep={}",
+        improve::RewardKindName(im.reward), im.epsilon.start, im.epsilon.end, im.sigma.start,
+        im.sigma.end, im.epsilon.steps, im.teacher_trials, options_.improve.lockstep);
+  }
   return Status::Ok();
 }
 
@@ -133,6 +148,7 @@ Status Actor::TakeSnapshots() {
   if (!*taken) return Status::Ok();
   const proto::WeightSnapshot& snapshot = **taken;
   if (snapshot.final()) final_seen_ = true;
+  if (options_.collect.improve.on) return TakeActingSnapshot(snapshot);
   // A DAgger learner (one that says where rounds end) numbers its rounds: a round-0 snapshot is
   // behaviour cloning still training, and the teacher collects round 0 alone; each later round's
   // first snapshot is that round's mimic. From a plain learner every newer snapshot plays, as
@@ -179,6 +195,28 @@ Status Actor::TakeSnapshots() {
   return Status::Ok();
 }
 
+Status Actor::TakeActingSnapshot(const proto::WeightSnapshot& snapshot) {
+  if (snapshot.version() <= mimic_version_) return Status::Ok();
+  auto net = net::InferenceNet::FromSnapshot(snapshot, collector_->feature_size(), 1);
+  if (!net.ok()) {
+    ++bad_snapshots_;
+    spdlog::warn("event=bad_snapshot version={} bad_snapshots={} reason={}", snapshot.version(),
+                 bad_snapshots_, LogValue(net.status().ToString()));
+    return Status::Ok();
+  }
+  mimic_version_ = snapshot.version();
+  collector_->SetActing(
+      ActingNet{std::make_shared<net::InferenceNet>(std::move(*net)), snapshot.version()});
+  spdlog::info("event=acting version={} epsilon={:.4f} sigma={:.4f} next_trial_id={}",
+               mimic_version_, collector_->epsilon(), collector_->sigma(),
+               collector_->next_trial_id());
+  return Status::Ok();
+}
+
+bool Actor::WaitingForLockstep() const {
+  return options_.improve.lockstep && mimic_version_ < batches_ + 1;
+}
+
 bool Actor::RoundCollected() const {
   if (!delivery_) return false;
   const LearnerView& view = delivery_->learner_view();
@@ -208,8 +246,23 @@ Status Actor::Turn(int cycles, milliseconds wait) {
       }
       MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
     }
+    if (options_.collect.improve.on && !collector_->in_trial()) {
+      // Improvement: each trial's tuples go on at its end (the learner pairs a trial's steps
+      // and needs its terminal one), and with lockstep the next waits for the learner.
+      if (!batcher_.empty()) {
+        if (!Room()) {
+          paused = true;
+          break;
+        }
+        MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
+      }
+      if (!NoMoreTrials() && WaitingForLockstep()) {
+        paused = true;
+        break;
+      }
+    }
     if (NoMoreTrials()) break;
-    if (feed_ && !collector_->in_trial()) {
+    if (feed_ && !options_.collect.improve.on && !collector_->in_trial()) {
       const bool collected = RoundCollected();
       if (collected != waiting_for_round_) {
         spdlog::info("event={} round={} dataset={} queued_tuples={}",
@@ -259,11 +312,12 @@ void Actor::LogStats(double seconds) {
   spdlog::info(
       "event=stats trials={} trials_per_s={:.2f} tuples={} tuples_per_s={:.1f} acked={} "
       "batches={} queued={} resent={} duplicates={} refused={} reconnects={} garbage={} "
-      "skipped={} clamped={} next_trial_id={} mimic_version={} mimic_round={} mimic_steps={}",
+      "skipped={} clamped={} next_trial_id={} mimic_version={} mimic_round={} mimic_steps={} "
+      "explored_actions={} epsilon={:.4f} sigma={:.4f}",
       c.trials, trials_per_s, c.transitions, tuples_per_s, d.acked_transitions, batches_,
       delivery_ ? delivery_->queued() : 0, d.resent, d.duplicates, d.refused, d.reconnects,
       d.garbage, c.skipped, c.clamped, collector_->next_trial_id(), mimic_version_, mimic_round_,
-      c.mimic_steps);
+      c.mimic_steps, c.explored_actions, collector_->epsilon(), collector_->sigma());
 }
 
 void Actor::ExportMetrics() {

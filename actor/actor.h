@@ -42,6 +42,16 @@ struct DaggerOptions {
   policies::MimicPrecision precision = policies::FastestMimicPrecision();
 };
 
+// Improvement mode (collect.improve.on; docs/IMPROVEMENT.md "The daemons' improvement mode"):
+// every newer snapshot from dagger.snapshots becomes the acting network at the next trial, and
+// each trial's batch is handed on at its end. lockstep (for determinism tests with one actor and
+// a learner with --improve-lockstep): a trial starts only once the snapshot the learner publishes
+// after every batch handed so far is in (version >= batches + 1), so the version that acts in
+// each trial is fixed by the data alone.
+struct ImproveActorOptions {
+  bool lockstep = false;
+};
+
 struct ActorOptions {
   CollectorOptions collect;                      // collect.actor_id 0: assigned by the learner
   std::string learner = "tcp://127.0.0.1:5555";  // empty: no learner (record only)
@@ -57,6 +67,7 @@ struct ActorOptions {
   // The file system under the record file (null: POSIX).
   storage::FileSystem* file_system = nullptr;
   DaggerOptions dagger;
+  ImproveActorOptions improve;
   // --metrics: the board the counters are copied to, every second and at the end (null: none).
   std::shared_ptr<metrics::Board> metrics;
 };
@@ -121,6 +132,10 @@ class Actor {
   uint64_t ProjectedDatasetSize() const;
   // DAgger: takes the newest snapshot; a later round's becomes the collector's mimic.
   Status TakeSnapshots();
+  // Improvement: a newer snapshot becomes the acting network (from the next trial).
+  Status TakeActingSnapshot(const proto::WeightSnapshot& snapshot);
+  // Improvement with lockstep: the learner's snapshot after every handed batch is not in yet.
+  bool WaitingForLockstep() const;
   // DAgger: the current round's collection is full (or the learner is a round ahead).
   bool RoundCollected() const;
   // Records and queues one batch. REQUIRES Room().

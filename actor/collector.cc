@@ -43,6 +43,10 @@ Status CheckOptions(const CollectorOptions& options) {
                                    " is the evaluators' seed stream; take another id");
   }
   MIMIC_RETURN_IF_ERROR(env::CheckTaskOptions(TaskOptionsOf(options)));
+  if (options.improve.on && !options.server.empty()) {
+    // The shaped reward needs who holds the ball (the embedded referee's playerOnBall).
+    return Status::InvalidArgument("--improve plays the embedded simulator only (no --server yet)");
+  }
   return env::FeatureSpecOf(options.task, options.profile).Validate();
 }
 
@@ -105,53 +109,33 @@ Status Collector::BeginTrial() {
   return Status::Ok();
 }
 
-Status Collector::Step(Batcher& batch) {
-  if (!in_trial_) MIMIC_RETURN_IF_ERROR(BeginTrial());
-  const world::WorldState& state = env_->State();
-  const world::Action action = teacher_->Act(state);  // the label, executed or not
-  world::Action executed = action;
-  bool mimic_acts = false;
-  if (mix_.policy) {
-    mimic_acts = mix_.per_trial ? !teacher_plays_trial_ : !(mix_rng_.Uniform01() < mix_.beta);
-    if (mimic_acts) {
-      executed = mix_.policy->Act(state);
-      ++counters_.mimic_steps;
-    }
+bool Collector::Recordable(const world::Action& label) {
+  const bool ok = IsLearned(label.type) && ParamsFinite(label) && features::AllInRange(features_);
+  if (!ok) ++counters_.skipped;
+  return ok;
+}
+
+void Collector::FillLabel(const world::Action& action, int step, proto::Transition* t) {
+  t->mutable_features()->Add(features_.begin(), features_.end());
+  t->set_profile(features::ToProto(options_.profile));
+  t->set_action(static_cast<proto::ActionType>(static_cast<int>(action.type)));
+  for (int i = 0; i < world::kNumParams; ++i) {
+    // The teacher's jitter can step just past a range (a turn of -181 degrees); the learner
+    // refuses a whole batch for one such value, so the label is clamped as the server would.
+    const world::ParamRange r = world::kParamRanges[static_cast<size_t>(i)];
+    const double p = action.params[static_cast<size_t>(i)];
+    const double clamped = std::clamp(p, r.lo, r.hi);
+    if (clamped != p) ++counters_.clamped;
+    t->add_params(static_cast<float>(clamped));
   }
-  const int step = env_->trial_steps();
-  bool recorded = false;
-  if (IsLearned(action.type) && ParamsFinite(action)) {
-    extractor_.Extract(state, features_);
-    if (features::AllInRange(features_)) {
-      proto::Transition* t = batch.AddTransition();
-      t->mutable_features()->Add(features_.begin(), features_.end());
-      t->set_profile(features::ToProto(options_.profile));
-      t->set_action(static_cast<proto::ActionType>(static_cast<int>(action.type)));
-      for (int i = 0; i < world::kNumParams; ++i) {
-        // The teacher's jitter can step just past a range (a turn of -181 degrees); the learner
-        // refuses a whole batch for one such value, so the label is clamped as the server would.
-        const world::ParamRange r = world::kParamRanges[static_cast<size_t>(i)];
-        const double p = action.params[static_cast<size_t>(i)];
-        const double clamped = std::clamp(p, r.lo, r.hi);
-        if (clamped != p) ++counters_.clamped;
-        t->add_params(static_cast<float>(clamped));
-      }
-      t->set_trial_id(env_->trial_id());
-      t->set_step(static_cast<uint32_t>(step));
-      t->set_teacher(teacher_kind_);
-      t->set_task(env::ToProto(options_.task));
-      if (mix_.policy) {
-        t->set_acting_version(mix_.version);
-        t->set_dagger_round(mix_.round);
-        if (mimic_acts) t->set_executor(proto::EXECUTOR_MIMIC);
-      }
-      recorded = true;
-      ++counters_.transitions;
-    }
-  }
-  if (!recorded) ++counters_.skipped;
-  env_->Act(executed);
-  const world::TrialStatus status = env_->Step();
+  t->set_trial_id(env_->trial_id());
+  t->set_step(static_cast<uint32_t>(step));
+  t->set_teacher(teacher_kind_);
+  t->set_task(env::ToProto(options_.task));
+  ++counters_.transitions;
+}
+
+Status Collector::EndStep(world::TrialStatus status, Batcher& batch) {
   ++counters_.cycles;
   if (status == world::TrialStatus::kServerDown) {
     in_trial_ = false;
@@ -166,6 +150,35 @@ Status Collector::Step(Batcher& batch) {
     ++counters_.trials;
   }
   return Status::Ok();
+}
+
+Status Collector::Step(Batcher& batch) {
+  if (options_.improve.on) return StepImproving(batch);
+  if (!in_trial_) MIMIC_RETURN_IF_ERROR(BeginTrial());
+  const world::WorldState& state = env_->State();
+  const world::Action action = teacher_->Act(state);  // the label, executed or not
+  world::Action executed = action;
+  bool mimic_acts = false;
+  if (mix_.policy) {
+    mimic_acts = mix_.per_trial ? !teacher_plays_trial_ : !(mix_rng_.Uniform01() < mix_.beta);
+    if (mimic_acts) {
+      executed = mix_.policy->Act(state);
+      ++counters_.mimic_steps;
+    }
+  }
+  const int step = env_->trial_steps();
+  extractor_.Extract(state, features_);
+  if (Recordable(action)) {
+    proto::Transition* t = batch.AddTransition();
+    FillLabel(action, step, t);
+    if (mix_.policy) {
+      t->set_acting_version(mix_.version);
+      t->set_dagger_round(mix_.round);
+      if (mimic_acts) t->set_executor(proto::EXECUTOR_MIMIC);
+    }
+  }
+  env_->Act(executed);
+  return EndStep(env_->Step(), batch);
 }
 
 }  // namespace mimic::actor

@@ -19,11 +19,30 @@
 #include "common/core/status.h"
 #include "common/env/task_environment.h"
 #include "common/features/feature_extractor.h"
+#include "common/improve/exploration.h"
+#include "common/improve/reward.h"
+#include "common/net/inference.h"
 #include "common/policies/mimic_policy.h"
 #include "common/world/policy.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::actor {
+
+// Improvement mode (docs/IMPROVEMENT.md, "The daemons' improvement mode"): the newest snapshot
+// of the improving policy acts, with improve::Exploration around its decisions, the teacher
+// labels every state, and each recorded step carries a PlayedStep (proto/mimic.proto): the played
+// action, parameters and critic weights, the reward and whether the trial ended with it.
+// Exploration's schedules run over the trial id (so a restarted actor goes on where it was);
+// its draws come from a generator seeded per trial from the trial's policy seed. Trials below
+// teacher_trials, and every trial before the first snapshot arrives, are played by the teacher
+// (executor teacher, one-hot weights, acting_version 0).
+struct ImproveCollectOptions {
+  bool on = false;
+  improve::RewardKind reward = improve::RewardKind::kShaped;
+  improve::LinearSchedule epsilon{0.05, 0.01, 2000};  // by trial id
+  improve::LinearSchedule sigma{0.02, 0.005, 2000};
+  uint64_t teacher_trials = 0;
+};
 
 struct CollectorOptions {
   env::Task task = env::Task::kEmptyGoal;
@@ -35,6 +54,7 @@ struct CollectorOptions {
   // The teacher (and the keeper) observe from see and sense_body through a world model, as HFO's
   // agents do by default, instead of fullstate (env::TaskOptions::no_fullstate).
   bool no_fullstate = false;
+  ImproveCollectOptions improve;
 };
 
 // The options' teacher name, actor id and server address are well formed (nothing is connected).
@@ -62,6 +82,13 @@ struct CollectorCounters {
   // Parameters pulled back into their legal range (world::kParamRanges) before recording.
   uint64_t clamped = 0;
   uint64_t mimic_steps = 0;  // cycles whose executed action was the mimic's
+  uint64_t explored_actions = 0;  // improvement: steps whose discrete action epsilon replaced
+};
+
+// Improvement: the network that acts (a snapshot's) and its version.
+struct ActingNet {
+  std::shared_ptr<net::InferenceNet> net;
+  uint64_t version = 0;
 };
 
 // Thread safety: one thread at a time.
@@ -82,6 +109,12 @@ class Collector {
   // teacher alone again.
   void SetMimic(MimicMix mix);
   const MimicMix& mimic() const { return mix_; }
+  // Improvement: acts with this network from the next trial on.
+  void SetActing(ActingNet acting);
+  // The version acting in the trial in progress (0: the teacher), and the exploration it uses.
+  uint64_t acting_version() const { return acting_.version; }
+  double epsilon() const;
+  double sigma() const;
 
   // Renumbers the trials from here on. REQUIRES !in_trial().
   void set_next_trial_id(uint64_t trial_id);
@@ -93,6 +126,14 @@ class Collector {
  private:
   Collector(const CollectorOptions& options, features::FeatureExtractor extractor);
   Status BeginTrial();
+  // Improvement's Step (improving.cc).
+  Status StepImproving(Batcher& batch);
+  // The teacher's label and the trial's bookkeeping into t (not the played step).
+  void FillLabel(const world::Action& label, int step, proto::Transition* t);
+  // Whether the label and the features are recordable (counts a skipped cycle otherwise).
+  bool Recordable(const world::Action& label);
+  // A finished trial's TrialEnd (or kUnavailable when the server went down).
+  Status EndStep(world::TrialStatus status, Batcher& batch);
 
   CollectorOptions options_;
   features::FeatureExtractor extractor_;
@@ -106,6 +147,12 @@ class Collector {
   bool mix_pending_ = false;
   Rng mix_rng_;
   bool teacher_plays_trial_ = true;  // per_trial's draw for the trial in progress
+  // Improvement.
+  ActingNet acting_, next_acting_;
+  bool acting_pending_ = false;
+  improve::Reward reward_{improve::RewardKind::kShaped};
+  Rng explore_rng_;
+  std::vector<float> outputs_, next_features_;
 };
 
 }  // namespace mimic::actor

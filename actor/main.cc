@@ -69,6 +69,33 @@ int main(int argc, char** argv) {
          "--mimic-precision", precision,
          "DAgger: auto (int8 where the CPU has AVX-512 VNNI, else bf16) | int8 | bf16 | exact")
       ->capture_default_str();
+  // Improvement mode (docs/IMPROVEMENT.md "The daemons' improvement mode").
+  actor::ImproveCollectOptions& im = o.collect.improve;
+  std::string reward = "shaped";
+  app.add_flag("--improve", im.on,
+               "improvement: the newest snapshot from --mimic-from acts with exploration, the "
+               "teacher labels, and every step carries its played action and reward");
+  app.add_option("--reward", reward, "improvement: shaped | sparse")->capture_default_str();
+  app.add_option("--epsilon", im.epsilon.start,
+                 "improvement: probability of a uniformly drawn discrete action, at trial 0")
+      ->capture_default_str();
+  app.add_option("--epsilon-end", im.epsilon.end, "improvement: epsilon from --explore-trials on")
+      ->capture_default_str();
+  app.add_option("--sigma", im.sigma.start,
+                 "improvement: parameter noise (a fraction of each half range), at trial 0")
+      ->capture_default_str();
+  app.add_option("--sigma-end", im.sigma.end, "improvement: sigma from --explore-trials on")
+      ->capture_default_str();
+  uint64_t explore_trials = im.epsilon.steps;
+  app.add_option("--explore-trials", explore_trials,
+                 "improvement: trial ids over which epsilon and sigma go linearly to their ends")
+      ->capture_default_str();
+  app.add_option("--teacher-trials", im.teacher_trials,
+                 "improvement: trial ids below this are played by the teacher (one-hot weights)")
+      ->capture_default_str();
+  app.add_flag("--improve-lockstep", o.improve.lockstep,
+               "improvement, for determinism tests: start a trial only once the learner's "
+               "snapshot after every batch sent is in (the learner's --improve-lockstep)");
   app.add_option("--curve-key", curve_key, "CURVE: this actor's secret key file (mimic-keygen)");
   app.add_option("--learner-key", learner_key, "CURVE: the learner's public key file");
   app.add_option("--metrics", metrics_address,
@@ -104,6 +131,23 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.dagger.precision = *parsed_precision;
+  auto parsed_reward = improve::ParseRewardKind(reward);
+  if (!parsed_reward.ok()) {
+    spdlog::error("event=bad_flag reason={}",
+                  LogValue("--reward: " + parsed_reward.status().message()));
+    return 2;
+  }
+  im.reward = *parsed_reward;
+  im.epsilon.steps = explore_trials;
+  im.sigma.steps = explore_trials;
+  const auto in01 = [](double v) { return v >= 0 && v <= 1; };
+  if (!in01(im.epsilon.start) || !in01(im.epsilon.end) || !(im.sigma.start >= 0) ||
+      !(im.sigma.end >= 0)) {
+    spdlog::error("event=bad_flag reason={}",
+                  LogValue("--epsilon and --epsilon-end must be in [0, 1], --sigma and "
+                           "--sigma-end at least 0"));
+    return 2;
+  }
   o.collect.task = *parsed_task;
   o.collect.profile = *parsed_profile;
   o.delivery.ack_timeout = std::chrono::milliseconds(static_cast<int64_t>(ack_timeout_s * 1000));
