@@ -597,6 +597,7 @@ void Ingest::Feed() {
                                t.params().data());
         if (!status.ok()) break;
       }
+      if (status.ok() && options_.on_stored) options_.on_stored(feeding_[i].batch());
     }
     lock.lock();
     if (!status.ok()) {

@@ -62,6 +62,9 @@ struct IngestOptions {
   // --stop-after-tuples: batches arriving once the dataset holds this many tuples are refused as
   // collection_done (the one that crosses it is stored whole); told in every Ack. 0: no limit.
   uint64_t collect_until = 0;
+  // Improvement mode: each stored batch, once durable, on the feeder thread (after the Dataset
+  // took it). Null: none.
+  std::function<void(const proto::TransitionBatch&)> on_stored;
 };
 
 struct IngestCounters {

@@ -57,6 +57,12 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   // The checkpoint first: what it covers decides what the dataset log's tail was.
   auto checkpoint = l->folder_->ReadCheckpoint();
   if (!checkpoint.ok()) return checkpoint.status();
+  if (options.improve.on) {
+    // Before the dataset log is read: its records refill the replay.
+    auto improvement = Improvement::Create(options, l->folder_.get());
+    if (!improvement.ok()) return improvement.status();
+    l->improvement_ = std::move(*improvement);
+  }
   IngestState state;
   MIMIC_RETURN_IF_ERROR(l->OpenDataset(*capacity, &*checkpoint, &state));
   auto last_assigned = l->folder_->ReadLastAssignedActorId();
@@ -93,18 +99,25 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   ingest.stats_every_s = options.stats_every_s;
   ingest.dagger = options.Dagger();
   ingest.collect_until = options.stop_after_tuples;
+  if (Improvement* improvement = l->improvement_.get()) {
+    ingest.on_stored = [improvement](const proto::TransitionBatch& b) { improvement->Offer(b); };
+  }
   Learner* self = l.get();
   ingest.dagger_round = [self] { return self->training_ ? self->training_->dagger_round() : 0; };
   l->ingest_ = std::make_unique<Ingest>(ingest, l->folder_.get(), l->log_.get(), l->dataset_.get(),
                                         std::move(state), std::move(*sockets.router),
                                         std::move(sockets.reports));
   Ingest* ingest_ptr = l->ingest_.get();
-  auto training =
-      Training::Create(options, l->folder_.get(), l->dataset_.get(), std::move(*sockets.publisher),
-                       [ingest_ptr] { return ingest_ptr->committed(); });
-  if (!training.ok()) return training.status();
-  l->training_ = std::move(*training);
-  MIMIC_RETURN_IF_ERROR(l->training_->Resume(*checkpoint));
+  if (l->improvement_) {
+    l->improvement_->Attach(std::move(*sockets.publisher));
+  } else {
+    auto training = Training::Create(options, l->folder_.get(), l->dataset_.get(),
+                                     std::move(*sockets.publisher),
+                                     [ingest_ptr] { return ingest_ptr->committed(); });
+    if (!training.ok()) return training.status();
+    l->training_ = std::move(*training);
+    MIMIC_RETURN_IF_ERROR(l->training_->Resume(*checkpoint));
+  }
 
   spdlog::info(
       "event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
@@ -173,6 +186,7 @@ Status Learner::OpenDataset(size_t capacity, std::optional<proto::Checkpoint>* c
         if (record.batch_sequence() > state->stored.Highest(t.actor_id())) {
           state->stored.Add(t.actor_id(), record.batch_sequence());
         }
+        if (improvement_) improvement_->Refill(t);
         return Status::Ok();
       },
       folder_->fs());
@@ -283,7 +297,8 @@ void Learner::Start() {
     }
   });
   training_thread_ = std::thread([this] {
-    training_status_ = training_->Run(stop_training_);
+    training_status_ =
+        improvement_ ? improvement_->Run(stop_training_) : training_->Run(stop_training_);
     if (!training_status_.ok()) {
       spdlog::error("event=training_failed error={}", LogValue(training_status_.ToString()));
       thread_failed_.store(true);
@@ -343,7 +358,9 @@ void Learner::ExportMetrics() {
   board->Set("mimic_learner_dataset_tuples", static_cast<double>(dataset_->size()));
   board->Set("mimic_learner_sessions", static_cast<double>(c.sessions));
   board->Set("mimic_learner_collection_done", c.collection_done ? 1.0 : 0.0);
-  const uint64_t samples = training_->samples_trained();
+  const uint64_t samples = training_
+                               ? training_->samples_trained()
+                               : improvement_->updates() * static_cast<uint64_t>(options_.batch);
   board->Set("mimic_learner_training_samples_total", static_cast<double>(samples));
   if (exported_at_ != std::chrono::steady_clock::time_point{}) {
     const double dt = std::chrono::duration<double>(now - exported_at_).count();
@@ -352,8 +369,9 @@ void Learner::ExportMetrics() {
                  static_cast<double>(samples - std::min(samples, exported_samples_)) / dt);
     }
   }
-  board->Set("mimic_learner_epochs", static_cast<double>(training_->epochs_trained()));
-  board->Set("mimic_learner_snapshot_version", static_cast<double>(training_->snapshot_version()));
+  board->Set("mimic_learner_epochs",
+             training_ ? static_cast<double>(training_->epochs_trained()) : 0.0);
+  board->Set("mimic_learner_snapshot_version", static_cast<double>(snapshot_version()));
   exported_at_ = now;
   exported_samples_ = samples;
 }
@@ -362,7 +380,7 @@ Status Learner::Run(int wake_fd) {
   Start();
   ExportMetrics();
   auto next_export = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  while (!stop_requested_.load() && !thread_failed_.load() && !training_->done()) {
+  while (!stop_requested_.load() && !thread_failed_.load() && !training_done()) {
     if (std::chrono::steady_clock::now() >= next_export) {
       ExportMetrics();
       next_export += std::chrono::seconds(1);
@@ -389,12 +407,13 @@ Status Learner::Stop() {
   ExportMetrics();  // the final counts, for a scrape before the process exits
   Status checkpoint = Status::Ok();
   // A failed commit stops the learner without a new checkpoint: the last one stays valid.
-  if (ingest_status_.ok()) checkpoint = training_->Checkpoint();
+  // (--improve writes none: learner/improvement.h, not built.)
+  if (ingest_status_.ok() && training_) checkpoint = training_->Checkpoint();
   const IngestCounters c = ingest_->counters();
-  spdlog::info("event=stopped dataset={} tuples={} batches={} refused={} duplicates={} "
-               "snapshot_version={}",
-               log_->record_count(), c.tuples, c.batches, c.refused, c.duplicates,
-               training_->snapshot_version());
+  spdlog::info(
+      "event=stopped dataset={} tuples={} batches={} refused={} duplicates={} "
+      "snapshot_version={}",
+      log_->record_count(), c.tuples, c.batches, c.refused, c.duplicates, snapshot_version());
   if (!ingest_status_.ok()) return ingest_status_;
   if (!training_status_.ok()) return training_status_;
   return checkpoint;

@@ -32,6 +32,7 @@
 #include "common/storage/dataset_log.h"
 #include "common/transport/curve.h"
 #include "common/transport/zmq_socket.h"
+#include "learner/improvement.h"
 #include "learner/ingest.h"
 #include "learner/options.h"
 #include "learner/state_folder.h"
@@ -75,8 +76,12 @@ class Learner {
   CommitPoint committed() const { return ingest_->committed(); }
   size_t dataset_size() const { return dataset_->size(); }
   size_t dataset_capacity() const { return dataset_->capacity(); }
-  uint64_t snapshot_version() const { return training_->snapshot_version(); }
-  bool training_done() const { return training_->done(); }
+  uint64_t snapshot_version() const {
+    return improvement_ ? improvement_->snapshot_version() : training_->snapshot_version();
+  }
+  bool training_done() const { return improvement_ ? improvement_->done() : training_->done(); }
+  // --improve: the improvement mode's trainer (null otherwise).
+  const Improvement* improvement() const { return improvement_.get(); }
 
  private:
   struct Sockets {
@@ -101,7 +106,8 @@ class Learner {
   std::unique_ptr<net::Dataset> dataset_;
   std::unique_ptr<storage::DatasetLog> log_;
   std::unique_ptr<Ingest> ingest_;
-  std::unique_ptr<Training> training_;
+  std::unique_ptr<Training> training_;        // imitation (null with --improve)
+  std::unique_ptr<Improvement> improvement_;  // --improve (null otherwise)
   std::string ingest_endpoint_, publish_endpoint_, reports_endpoint_;
 
   std::thread ingest_thread_, training_thread_;

@@ -33,7 +33,58 @@ struct Flags {
   // Set by a flag or a config key (ApplyStopConditions needs to know).
   bool epochs_given = false, min_samples_given = false;
   std::string metrics;  // --metrics HOST:PORT
+  std::string critic_hidden = "256,128,64";
 };
+
+// Improvement mode's flags (docs/SERVICE.md, "mimic-learner --improve").
+void AddImproveFlags(CLI::App& app, Flags* f) {
+  learner::ImproveOptions& im = f->options.improve;
+  app.add_flag("--improve", im.on,
+               "improvement: PA-DDPG from --improve-from on the actors' played steps instead of "
+               "imitation (docs/IMPROVEMENT.md)");
+  app.add_option("--improve-from", im.from,
+                 "improvement: the mimic to start from (a snapshot .pb, or a checkpoint.pb)");
+  app.add_option("--critic-hidden", f->critic_hidden, "improvement: the critic's hidden sizes")
+      ->capture_default_str();
+  app.add_option("--replay", im.replay_capacity, "improvement: transitions the replay holds")
+      ->capture_default_str();
+  app.add_option("--samples-per-insert", im.samples_per_insert,
+                 "improvement: updates sample only while sampled <= this x inserted")
+      ->capture_default_str();
+  app.add_option("--max-lag", im.max_lag,
+                 "improvement: transitions more versions behind are not sampled (0: no bound)")
+      ->capture_default_str();
+  app.add_option("--pretrain-trials", im.pretrain_trials,
+                 "improvement: trials in the replay before the critic's pretraining")
+      ->capture_default_str();
+  app.add_option("--pretrain-updates", im.pretrain_updates,
+                 "improvement: critic updates on Monte Carlo returns before the policy moves")
+      ->capture_default_str();
+  app.add_option("--bc-weight", im.bc_weight, "improvement: behaviour cloning's weight at first")
+      ->capture_default_str();
+  app.add_option("--bc-decay-updates", im.bc_decay_updates,
+                 "improvement: updates over which it falls linearly to 0")
+      ->capture_default_str();
+  app.add_option("--q-weight", im.q_weight, "improvement: weight of -Q in the actor's loss")
+      ->capture_default_str();
+  app.add_option("--actor-lr", im.actor_lr, "improvement: the actor's Adam rate")
+      ->capture_default_str();
+  app.add_option("--critic-lr", im.critic_lr, "improvement: the critic's Adam rate")
+      ->capture_default_str();
+  app.add_option("--gamma", im.gamma, "improvement: the reward discount")->capture_default_str();
+  app.add_option("--tau", im.tau, "improvement: soft target update rate")->capture_default_str();
+  app.add_option("--mc-mix", im.mc_mix, "improvement: Monte Carlo share of the critic's target")
+      ->capture_default_str();
+  app.add_option("--publish-every", im.publish_every, "improvement: updates between snapshots")
+      ->capture_default_str();
+  app.add_option("--improve-updates", im.updates,
+                 "improvement: updates, then a final snapshot (0: forever)")
+      ->capture_default_str();
+  app.add_option("--improve-lockstep", im.lockstep_updates,
+                 "improvement, for determinism tests with one actor: exactly K updates and one "
+                 "snapshot per batch received (0: off)")
+      ->capture_default_str();
+}
 
 void AddFlags(CLI::App& app, Flags* f) {
   learner::LearnerOptions& o = f->options;
@@ -154,6 +205,7 @@ void AddFlags(CLI::App& app, Flags* f) {
                  "default: off)");
   app.add_option("--log-level", f->log_level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--log-file", f->log_file, "also append the log to this file");
+  AddImproveFlags(app, f);
   app.set_config("--config", "", "TOML/INI file with the same options");
 }
 
@@ -195,6 +247,11 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
   } else if (!f.curve_actors.empty() || !f.curve_evaluators.empty()) {
     return Status::InvalidArgument("--curve-actors and --curve-evaluators need --curve-key");
   }
+  auto critic_hidden = learner::ParseHiddenSizes(f.critic_hidden);
+  if (!critic_hidden.ok()) {
+    return Status::InvalidArgument("--critic-hidden: " + critic_hidden.status().message());
+  }
+  o.improve.critic_hidden = *critic_hidden;
   o.task = *task;
   o.profile = *profile;
   o.network = *network;

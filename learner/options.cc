@@ -107,6 +107,38 @@ Status LearnerOptions::Validate() const {
     if (round_tuples < 1) return Status::InvalidArgument("--round-tuples must be >= 1");
     if (min_samples < 1) return Status::InvalidArgument("--dagger-rounds needs --min-samples >= 1");
   }
+  if (improve.on) {
+    const ImproveOptions& im = improve;
+    if (im.from.empty()) {
+      return Status::InvalidArgument("--improve needs --improve-from (the mimic to start from)");
+    }
+    if (dagger_rounds > 0 || stop_after_tuples > 0 || stop_after_epochs > 0) {
+      return Status::InvalidArgument(
+          "--improve runs alone: not with --dagger-rounds, --stop-after-tuples or "
+          "--stop-after-epochs (its stop is --improve-updates)");
+    }
+    if (im.replay_capacity < 1) return Status::InvalidArgument("--replay must be >= 1");
+    if (!(im.samples_per_insert > 0)) {
+      return Status::InvalidArgument("--samples-per-insert must be > 0");
+    }
+    if (im.pretrain_updates < 0 || im.updates < 0 || im.lockstep_updates < 0) {
+      return Status::InvalidArgument(
+          "--pretrain-updates, --improve-updates and --improve-lockstep must be >= 0");
+    }
+    if (im.publish_every < 1) return Status::InvalidArgument("--publish-every must be >= 1");
+    if (!(im.gamma >= 0 && im.gamma <= 1) || !(im.tau > 0 && im.tau <= 1) ||
+        !(im.mc_mix >= 0 && im.mc_mix <= 1)) {
+      return Status::InvalidArgument(
+          "--gamma must be in [0, 1], --tau in (0, 1], --mc-mix in [0, 1]");
+    }
+    if (!(im.actor_lr >= 0) || !(im.critic_lr > 0) || !(im.bc_weight >= 0) || !(im.q_weight >= 0)) {
+      return Status::InvalidArgument(
+          "--actor-lr and --bc-weight and --q-weight must be >= 0, --critic-lr > 0");
+    }
+    for (int h : im.critic_hidden) {
+      if (h < 1 || h > 4096) return Status::InvalidArgument("--critic-hidden sizes in [1, 4096]");
+    }
+  }
   if (!(final_wait_s >= 0 && final_wait_s <= 86400)) {
     return Status::InvalidArgument("--final-wait must be in [0, 86400] seconds");
   }

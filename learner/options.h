@@ -20,6 +20,7 @@
 #include "common/net/trainer.h"
 #include "common/storage/file_system.h"
 #include "learner/dagger_schedule.h"
+#include "learner/improve_options.h"
 #include "proto/mimic.pb.h"
 
 namespace mimic::learner {
@@ -95,6 +96,9 @@ struct LearnerOptions {
   int dagger_rounds = 0;
   uint64_t round_tuples = 20000;
   int round_epochs = 3;
+  // Improvement mode (--improve; learner/improvement.h): PA-DDPG from a mimic instead of
+  // imitation. The network comes from improve.from, not from --hidden and --network.
+  ImproveOptions improve;
 
   // Ingest.
   // Tuples the in-memory dataset can hold (at most 2^32 - 1); 0: as many as memory_budget holds

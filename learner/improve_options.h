@@ -1,0 +1,46 @@
+// mimic-learner --improve: the options of the improvement mode (learner/improvement.h,
+// docs/IMPROVEMENT.md "The daemons' improvement mode"). One field per flag of docs/SERVICE.md.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mimic::learner {
+
+struct ImproveOptions {
+  bool on = false;
+  // The policy to start from: a WeightSnapshot file (a behaviour-cloning or DAgger learner's
+  // snapshots/final.pb or latest.pb) or a learner's checkpoint.pb (its weights).
+  std::string from;
+  std::vector<int> critic_hidden = {256, 128, 64};
+  // Transitions the in-memory replay holds (improve::Replay; 546 bytes each on the empty goal).
+  size_t replay_capacity = 200'000;
+  // Reverb's SampleToInsertRatio: PA-DDPG samples only while sampled <= limit x inserted.
+  double samples_per_insert = 8.0;
+  // Transitions more than this many versions behind the learner's are not sampled (rejection
+  // from the uniform draw); 0: no bound.
+  uint64_t max_lag = 1000;
+  // Critic pretraining on Monte Carlo returns once this many trials are in the replay.
+  uint64_t pretrain_trials = 50;
+  int64_t pretrain_updates = 2000;
+  // The behaviour-cloning weight, linear from bc_weight to 0 over bc_decay_updates actor updates.
+  double bc_weight = 1.0;
+  uint64_t bc_decay_updates = 20'000;
+  float q_weight = 1.0f;
+  float actor_lr = 1e-6f;
+  float critic_lr = 1e-3f;
+  float gamma = 0.99f;  // the reward discount
+  float tau = 0.001f;
+  float mc_mix = 0.0f;
+  int64_t publish_every = 100;  // PA-DDPG updates between snapshots
+  // PA-DDPG updates to run, then a final snapshot (with --exit-when-done the learner exits); 0:
+  // forever.
+  int64_t updates = 0;
+  // Determinism with one actor (the actor's --improve-lockstep): after each batch received, run
+  // exactly this many updates (no rate limit) and publish one snapshot. 0: off.
+  int lockstep_updates = 0;
+};
+
+}  // namespace mimic::learner

@@ -1,0 +1,350 @@
+#include "learner/improvement.h"
+
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <thread>
+
+#include "common/core/logging.h"
+#include "common/net/snapshot.h"
+#include "common/storage/file_system.h"
+#include "common/transport/snapshot_feed.h"
+#include "proto/codec.h"
+
+namespace mimic::learner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Seed streams (Rng::DeriveSeed of --seed).
+constexpr uint64_t kCriticStream = 0xC417C;
+constexpr uint64_t kSampleStream = 0x5A3B1E;
+// Draws of a lag-bounded batch before it is taken as it is (rejection sampling).
+constexpr int kLagDraws = 8;
+constexpr auto kGreetInterval = std::chrono::milliseconds(200);
+
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+uint64_t UnixMs() {
+  return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count());
+}
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+Result<net::Network> ReadStart(const std::string& path, storage::FileSystem* fs) {
+  auto bytes = storage::ReadFileToString(fs, path);
+  if (!bytes.ok()) return bytes.status();
+  proto::WeightSnapshot snapshot;
+  if (EndsWith(path, "checkpoint.pb")) {
+    auto checkpoint = proto::Decode<proto::Checkpoint>(*bytes, proto::kMaxCheckpointBytes);
+    if (!checkpoint.ok()) return Status::Corruption(path + ": " + checkpoint.status().message());
+    snapshot = checkpoint->weights();
+  } else {
+    auto parsed = net::ParseSnapshot(*bytes);
+    if (!parsed.ok()) return Status::Corruption(path + ": " + parsed.status().message());
+    snapshot = std::move(*parsed);
+  }
+  auto network = net::ReadSnapshot(snapshot);
+  if (!network.ok()) {
+    const std::string message = path + ": " + network.status().message();
+    return network.status().code() == Status::Code::kCorruption ? Status::Corruption(message)
+                                                                : Status::InvalidArgument(message);
+  }
+  return network;
+}
+
+// Sample j of `from` into slot k of `to` (both sized).
+void CopySample(const improve::ReplayBatch& from, int j, int state_size, improve::ReplayBatch* to,
+                int k) {
+  const size_t s = static_cast<size_t>(state_size);
+  const size_t a = improve::kCriticActionSize, p = net::kNumParams;
+  std::copy_n(from.states.begin() + j * s, s, to->states.begin() + k * s);
+  std::copy_n(from.next_states.begin() + j * s, s, to->next_states.begin() + k * s);
+  std::copy_n(from.actions.begin() + j * a, a, to->actions.begin() + k * a);
+  std::copy_n(from.teacher_params.begin() + j * p, p, to->teacher_params.begin() + k * p);
+  to->rewards[k] = from.rewards[j];
+  to->terminals[k] = from.terminals[j];
+  to->mc_returns[k] = from.mc_returns[j];
+  to->teacher_actions[k] = from.teacher_actions[j];
+  to->policy_versions[k] = from.policy_versions[j];
+  to->indices[k] = from.indices[j];
+}
+
+improve::PaDdpgOptions DdpgOptions(const LearnerOptions& options) {
+  const ImproveOptions& o = options.improve;
+  improve::PaDdpgOptions p;
+  p.critic_hidden = o.critic_hidden;
+  p.critic_seed = Rng::DeriveSeed(options.seed, kCriticStream);
+  p.critic_adam.learning_rate = o.critic_lr;
+  p.actor_adam.learning_rate = o.actor_lr;
+  p.gamma = o.gamma;
+  p.tau = o.tau;
+  p.mc_mix = o.mc_mix;
+  p.q_weight = o.q_weight;
+  p.bc_weight = improve::LinearSchedule{o.bc_weight, 0.0, o.bc_decay_updates};
+  p.bc_loss.circular_directions = options.circular_directions;
+  return p;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Improvement>> Improvement::Create(const LearnerOptions& options,
+                                                         const StateFolder* folder) {
+  auto start = ReadStart(options.improve.from, folder->fs());
+  if (!start.ok()) return start.status();
+  const int features = options.Features().Size();
+  if (start->spec().input_size != features) {
+    return Status::InvalidArgument(
+        options.improve.from + " takes " + std::to_string(start->spec().input_size) +
+        " features; this learner (--task, --profile) gives " + std::to_string(features));
+  }
+  auto ddpg = improve::PaDdpg::Create(*start, DdpgOptions(options), options.batch);
+  if (!ddpg.ok()) return ddpg.status();
+  return std::unique_ptr<Improvement>(new Improvement(options, folder, std::move(*ddpg)));
+}
+
+Improvement::Improvement(const LearnerOptions& options, const StateFolder* folder,
+                         improve::PaDdpg ddpg)
+    : options_(options),
+      o_(options.improve),
+      folder_(folder),
+      ddpg_(std::move(ddpg)),
+      replay_(options.Features().Size(), options.improve.replay_capacity),
+      pairer_(options.improve.gamma, ddpg_.actor().spec().outputs()),
+      sample_rng_(Rng::DeriveSeed(options.seed, kSampleStream)) {}
+
+void Improvement::Refill(const proto::Transition& t) {
+  pairer_.Add(t, &replay_);
+}
+
+void Improvement::Attach(transport::Socket publisher) {
+  publisher_.emplace(std::move(publisher));
+  replay_size_.store(replay_.size());
+  const PairerCounters& c = pairer_.counters();
+  spdlog::info(
+      "event=improve_refill replay={} inserted={} trials={} unpaired={} unplayed={} "
+      "pending_trials={} max_acting_version={} replay_capacity={} replay_bytes={}",
+      replay_.size(), c.inserted, c.trials, c.unpaired, c.unplayed, c.pending_trials,
+      pairer_.max_acting_version(), replay_.capacity(),
+      improve::Replay::BytesFor(replay_.state_size(), replay_.capacity()));
+  spdlog::warn(
+      "event=improve_not_checkpointed reason={}",
+      LogValue("the critic, the actor and Adam's moments are not checkpointed (not built): a "
+               "restart refills the replay from the dataset log but starts the policy again "
+               "from --improve-from"));
+}
+
+void Improvement::Offer(const proto::TransitionBatch& batch) {
+  std::lock_guard lock(mu_);
+  offered_.push_back(batch);
+}
+
+void Improvement::Take(const proto::TransitionBatch& batch) {
+  for (const proto::Transition& t : batch.transitions()) pairer_.Add(t, &replay_);
+  ++batches_;
+  replay_size_.store(replay_.size());
+}
+
+void Improvement::Pretrain() {
+  const Clock::time_point start = Clock::now();
+  improve::UpdateStats s;
+  for (int64_t u = 0; u < o_.pretrain_updates; ++u) {
+    replay_.Sample(options_.batch, sample_rng_, &batch_);
+    s = ddpg_.UpdateCritic(batch_, /*monte_carlo=*/true);
+  }
+  pretrained_ = true;
+  spdlog::info(
+      "event=critic_pretrained trials={} replay={} updates={} last_loss={:.5f} mean_q={:.4f} "
+      "seconds={:.2f}",
+      pairer_.counters().trials, replay_.size(), o_.pretrain_updates, s.critic_loss, s.mean_q,
+      Since(start));
+}
+
+bool Improvement::Update() {
+  const int n = options_.batch;
+  const uint64_t version = snapshot_version_.load();
+  if (o_.max_lag == 0) {
+    replay_.Sample(n, sample_rng_, &batch_);
+  } else {
+    // Rejection: uniform over the transitions within the bound.
+    replay_.Sample(n, sample_rng_, &batch_);  // sizes batch_
+    int kept = 0;
+    for (int d = 0; d < kLagDraws && kept < n; ++d) {
+      replay_.Sample(n, sample_rng_, &drawn_);
+      for (int j = 0; j < n && kept < n; ++j) {
+        const uint64_t v = drawn_.policy_versions[j];
+        if (version - std::min(version, v) > o_.max_lag) {
+          ++lag_rejected_;
+          continue;
+        }
+        CopySample(drawn_, j, replay_.state_size(), &batch_, kept++);
+      }
+    }
+    if (kept == 0) {
+      ++lag_starved_;
+      return false;
+    }
+    batch_.n = kept;
+  }
+  const improve::PolicyLag lag = improve::LagOf(batch_, version);
+  lag_sum_ += lag.mean;
+  lag_max_ = std::max(lag_max_, lag.max);
+  const Clock::time_point t = Clock::now();
+  stats_ = ddpg_.Update(batch_);
+  update_seconds_ += Since(t);
+  ++interval_updates_;
+  updates_.fetch_add(1);
+  return true;
+}
+
+Status Improvement::Publish(bool final) {
+  net::SnapshotInfo info;
+  info.version = snapshot_version_.load() + 1;
+  info.samples_seen = updates_.load() * static_cast<uint64_t>(options_.batch);
+  info.created_unix_ms = UnixMs();
+  proto::WeightSnapshot snapshot;
+  net::WriteSnapshot(ddpg_.actor(), info, &snapshot);
+  snapshot.set_final(final);
+  MIMIC_RETURN_IF_ERROR(proto::Encode(snapshot, &scratch_));
+  MIMIC_RETURN_IF_ERROR(folder_->WriteSnapshot(scratch_, final));
+  auto sent = publisher_->Send({transport::kSnapshotTopic, scratch_}, transport::Wait::kDontWait);
+  if (!sent.ok()) return sent.status();
+  last_published_.swap(scratch_);
+  snapshot_version_.store(info.version);
+  if (final) {
+    final_published_ = true;
+    final_seen_ = subscribed_;
+  }
+  spdlog::info("event=snapshot version={} updates={} final={} bytes={} checksum={}", info.version,
+               updates_.load(), final, last_published_.size(), snapshot.checksum());
+  return Status::Ok();
+}
+
+Status Improvement::GreetSubscribers() {
+  for (;;) {
+    auto received = publisher_->Recv(transport::Wait::kDontWait);
+    if (!received.ok()) return received.status();
+    if (!received->has_value()) break;
+    const std::string_view frame = (*received)->frame(0);
+    if (frame.empty()) continue;
+    subscribed_ = frame[0] != 0;  // 0: the last subscriber of a topic left
+    if (subscribed_) greet_pending_ = true;
+  }
+  if (!greet_pending_ || last_published_.empty()) return Status::Ok();
+  if (last_greet_ && Clock::now() - *last_greet_ < kGreetInterval) return Status::Ok();
+  auto sent =
+      publisher_->Send({transport::kSnapshotTopic, last_published_}, transport::Wait::kDontWait);
+  if (!sent.ok()) return sent.status();
+  greet_pending_ = false;
+  last_greet_ = Clock::now();
+  if (final_published_) final_seen_ = true;
+  spdlog::info("event=subscriber_greeted version={} final={}", snapshot_version_.load(),
+               final_published_);
+  return Status::Ok();
+}
+
+void Improvement::LogStats(double seconds) {
+  const PairerCounters& c = pairer_.counters();
+  const double n = static_cast<double>(std::max<uint64_t>(1, interval_updates_));
+  spdlog::info(
+      "event=improve updates={} version={} critic_loss={:.5f} q_mean={:.4f} target_mean={:.4f} "
+      "actor_q={:.4f} bc_weight={:.4f} bc_loss={:.4f} samples_per_insert={:.3f} lag_mean={:.2f} "
+      "lag_max={} lag_rejected={} lag_starved={} updates_per_s={:.1f} update_seconds={:.2f} "
+      "replay={} inserted={} trials={} unpaired={} pending_trials={} batches={} pretrained={}",
+      updates_.load(), snapshot_version_.load(), stats_.critic_loss, stats_.mean_q,
+      stats_.mean_target, stats_.actor_q, stats_.bc_weight, stats_.bc_loss,
+      replay_.samples_per_insert(), lag_sum_ / n, lag_max_, lag_rejected_, lag_starved_,
+      seconds > 0 ? static_cast<double>(interval_updates_) / seconds : 0.0, update_seconds_,
+      replay_.size(), c.inserted, c.trials, c.unpaired, c.pending_trials, batches_, pretrained_);
+  interval_updates_ = 0;
+  lag_sum_ = 0.0;
+  lag_max_ = 0;
+  update_seconds_ = 0.0;
+}
+
+Status Improvement::Run(const std::atomic<bool>& stop) {
+  // The start mimic (or, after a restart, the policy starting again) as the first version.
+  snapshot_version_.store(pairer_.max_acting_version());
+  MIMIC_RETURN_IF_ERROR(Publish(/*final=*/false));
+  spdlog::info(
+      "event=improve_start from={} critic_hidden={} replay_capacity={} batch={} "
+      "samples_per_insert={} max_lag={} pretrain_trials={} pretrain_updates={} bc_weight={} "
+      "bc_decay_updates={} actor_lr={} critic_lr={} gamma={} tau={} publish_every={} updates={} "
+      "lockstep_updates={}",
+      LogValue(o_.from), fmt::join(o_.critic_hidden, ","), o_.replay_capacity, options_.batch,
+      o_.samples_per_insert, o_.max_lag, o_.pretrain_trials, o_.pretrain_updates, o_.bc_weight,
+      o_.bc_decay_updates, o_.actor_lr, o_.critic_lr, o_.gamma, o_.tau, o_.publish_every,
+      o_.updates, o_.lockstep_updates);
+  Clock::time_point last_stats = Clock::now();
+  std::optional<Clock::time_point> final_at;
+  const auto limit_reached = [&] {
+    return o_.updates > 0 && updates_.load() >= uint64_t(o_.updates);
+  };
+  const auto maybe_pretrain = [&] {
+    if (!pretrained_ && pairer_.counters().trials >= o_.pretrain_trials && replay_.size() > 0) {
+      Pretrain();
+    }
+  };
+  while (!stop.load()) {
+    MIMIC_RETURN_IF_ERROR(GreetSubscribers());
+    {
+      std::lock_guard lock(mu_);
+      taking_.swap(offered_);
+    }
+    bool worked = !taking_.empty();
+    for (const proto::TransitionBatch& b : taking_) {
+      Take(b);
+      if (o_.lockstep_updates > 0 && !final_published_) {
+        // Exactly K updates per batch, then one snapshot: the same data gives the same bits.
+        maybe_pretrain();
+        if (pretrained_) {
+          for (int k = 0; k < o_.lockstep_updates && !limit_reached(); ++k) Update();
+        }
+        MIMIC_RETURN_IF_ERROR(Publish(limit_reached()));
+      }
+    }
+    taking_.clear();
+    if (o_.lockstep_updates == 0 && !final_published_) {
+      maybe_pretrain();
+      // A slice of updates while the rate limit allows, then back to the inbox.
+      for (int k = 0; k < 64 && pretrained_ && !limit_reached() &&
+                      replay_.CanSample(options_.batch, o_.samples_per_insert);
+           ++k) {
+        if (!Update()) break;
+        worked = true;
+        if (updates_.load() % static_cast<uint64_t>(o_.publish_every) == 0) {
+          MIMIC_RETURN_IF_ERROR(Publish(false));
+        }
+      }
+      if (limit_reached()) MIMIC_RETURN_IF_ERROR(Publish(/*final=*/true));
+    }
+    if (final_published_) {
+      if (!final_at) {
+        final_at = Clock::now();
+        LogStats(Since(last_stats));
+        last_stats = Clock::now();
+      }
+      // As imitation's: once the final snapshot went out to a subscriber, or --final-wait after.
+      if (options_.exit_when_done && (final_seen_ || Since(*final_at) >= options_.final_wait_s)) {
+        done_.store(true);
+        return Status::Ok();
+      }
+    }
+    if (options_.stats_every_s > 0 && Since(last_stats) >= options_.stats_every_s) {
+      LogStats(Since(last_stats));
+      last_stats = Clock::now();
+    }
+    if (!worked) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  LogStats(Since(last_stats));
+  return Status::Ok();
+}
+
+}  // namespace mimic::learner

@@ -1,0 +1,124 @@
+// mimic-learner --improve: PA-DDPG from a mimic (common/improve) in the learner's training thread,
+// in place of imitation's Training (docs/IMPROVEMENT.md "The daemons' improvement mode").
+//
+//   ingest (unchanged: validated, stored in the dataset log, acknowledged)
+//     -> Offer(batch), from the ingest's feeder thread, once the batch is durable
+//     -> Run's thread: TrialPairer (next states, Monte Carlo returns) -> improve::Replay
+//     -> critic pretraining on Monte Carlo returns once --pretrain-trials trials are in
+//     -> PA-DDPG updates while the replay's samples-per-insert stays within the limit; batches
+//        rejection-sampled to transitions at most --max-lag versions behind
+//     -> a WeightSnapshot of the actor every --publish-every updates (XPUB, snapshots/latest.pb)
+//
+// The rate limit waits one way only: training waits for inserts (Reverb's SampleToInsertRatio
+// without its error buffer). Actors are not throttled when training falls behind: they play on
+// with the newest snapshot they have, so the lag of what they send grows, and --max-lag keeps
+// transitions that lag too far out of the batches (counted as lag_rejected; a batch with none
+// within the bound is skipped, lag_starved).
+//
+// Version 1 of a fresh run is the start mimic, published before any update (a restart numbers
+// its first snapshot above the largest acting_version in the dataset log). Lockstep
+// (--improve-lockstep K): per batch received, exactly K updates (no rate limit) and one
+// snapshot, so one actor with --improve-lockstep makes a run bit-identical under a seed.
+//
+// Not built: a checkpoint of the critic, the actor, the targets and Adam's moments. A restart
+// refills the replay from the dataset log, then starts the policy again from --improve-from and
+// pretrains the critic again (event=improve_not_checkpointed says so at every start).
+//
+// Thread safety: Create, Refill and Attach before Run, from one thread; Offer from any thread;
+// Run on one thread; the accessors from any.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/core/rng.h"
+#include "common/core/status.h"
+#include "common/improve/pa_ddpg.h"
+#include "common/improve/replay.h"
+#include "common/transport/zmq_socket.h"
+#include "learner/options.h"
+#include "learner/state_folder.h"
+#include "learner/trial_pairer.h"
+#include "proto/mimic.pb.h"
+
+namespace mimic::learner {
+
+class Improvement {
+ public:
+  // Reads options.improve.from (a WeightSnapshot file, or a checkpoint.pb's weights when the
+  // name ends in checkpoint.pb), checks it takes this learner's features, builds the critic and
+  // the replay. kInvalidArgument / kNotFound / kCorruption naming the file.
+  static Result<std::unique_ptr<Improvement>> Create(const LearnerOptions& options,
+                                                     const StateFolder* folder);
+
+  // A record of the dataset log at open (before Run): into the replay as Offer would.
+  void Refill(const proto::Transition& t);
+  // The publisher (bound XPUB) and the log line of what Refill put in.
+  void Attach(transport::Socket publisher);
+
+  // A stored batch (called by ingest once it is durable). Copied; Run takes it in order.
+  void Offer(const proto::TransitionBatch& batch);
+
+  // Trains until stop, or (options.improve.updates > 0 with exit_when_done) until the final
+  // snapshot is out (then done()). Returns a publish or file error.
+  Status Run(const std::atomic<bool>& stop);
+
+  uint64_t snapshot_version() const { return snapshot_version_.load(); }
+  uint64_t updates() const { return updates_.load(); }
+  bool done() const { return done_.load(); }
+  size_t replay_size() const { return replay_size_.load(); }
+
+ private:
+  Improvement(const LearnerOptions& options, const StateFolder* folder, improve::PaDdpg ddpg);
+  void Take(const proto::TransitionBatch& batch);
+  // A PA-DDPG update on a lag-bounded batch; false when no transition was within the lag.
+  bool Update();
+  void Pretrain();
+  Status Publish(bool final);
+  Status GreetSubscribers();
+  void LogStats(double seconds);
+
+  const LearnerOptions options_;
+  const ImproveOptions o_;
+  const StateFolder* const folder_;
+  improve::PaDdpg ddpg_;
+  improve::Replay replay_;
+  TrialPairer pairer_;
+  Rng sample_rng_;
+  improve::ReplayBatch drawn_, batch_;
+  std::optional<transport::Socket> publisher_;
+
+  std::mutex mu_;  // guards offered_
+  std::vector<proto::TransitionBatch> offered_;
+  std::vector<proto::TransitionBatch> taking_;
+
+  bool pretrained_ = false;
+  improve::UpdateStats stats_;
+  // Since the last stats line.
+  uint64_t interval_updates_ = 0;
+  double lag_sum_ = 0.0;
+  uint64_t lag_max_ = 0;
+  double update_seconds_ = 0.0;
+  uint64_t lag_rejected_ = 0, lag_starved_ = 0;
+  uint64_t batches_ = 0;
+
+  std::string last_published_, scratch_;
+  bool greet_pending_ = false;
+  std::optional<std::chrono::steady_clock::time_point> last_greet_;
+  bool final_published_ = false;
+  bool subscribed_ = false;  // someone is subscribed (as far as XPUB tells)
+  bool final_seen_ = false;  // the final snapshot went out while someone was subscribed
+
+  std::atomic<uint64_t> snapshot_version_{0};
+  std::atomic<uint64_t> updates_{0};
+  std::atomic<bool> done_{false};
+  std::atomic<size_t> replay_size_{0};
+};
+
+}  // namespace mimic::learner

@@ -1,0 +1,216 @@
+// mimic-learner --improve and mimic-actor --improve as child processes (this build's binaries)
+// on the embedded empty goal with a tiny mimic: in lockstep (one actor) two runs give the same
+// snapshots bit for bit, the learner logs its rate limit and lag, and a restart refills the
+// replay from the dataset log.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "common/core/rng.h"
+#include "common/net/network.h"
+#include "common/net/snapshot.h"
+#include "common/storage/file_system.h"
+#include "proto/codec.h"
+#include "tests/actor/child_process.h"
+#include "tests/actor/learner_process.h"
+#include "tests/learner/learner_test_util.h"
+#include "tests/testing/ports.h"
+#include "tests/testing/status.h"
+
+namespace mimic::learner {
+namespace {
+
+using mimic::testing::FileText;
+using mimic::testing::kDaemonLimit;
+using mimic::testing::LoopbackEndpoint;
+using mimic::testing::ReadDatasetRecords;
+using mimic::testing::Spawn;
+using mimic::testing::WaitFor;
+using mimic::testing::WaitForText;
+
+// A tiny mimic (unified, one hidden layer of 16), Gaussian weights from a fixed seed, with a
+// bias toward dashing so it reaches the ball now and then.
+void WriteTinyMimic(const std::string& path) {
+  net::NetworkSpec spec = net::NetworkSpec::Unified(58, {16});
+  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  Result<net::Network> network = net::Network::Create(spec);
+  ASSERT_OK(network);
+  Rng rng(7);
+  network->InitGaussian(0.1f, rng);
+  proto::WeightSnapshot s;
+  net::WriteSnapshot(*network, net::SnapshotInfo{1, 0, 0, 0}, &s);
+  std::string bytes;
+  ASSERT_OK(proto::Encode(s, &bytes));
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+std::vector<std::string> LearnerArgs(const std::string& dir, const std::string& mimic,
+                                     const std::string& ingest, const std::string& publish) {
+  return {"--dir",
+          dir,
+          "--ingest",
+          ingest,
+          "--publish",
+          publish,
+          "--reports",
+          "",
+          "--improve",
+          "--improve-from",
+          mimic,
+          "--critic-hidden",
+          "16,16",
+          "--batch",
+          "16",
+          "--seed",
+          "5",
+          "--replay",
+          "20000",
+          "--capacity",
+          "100000",
+          "--pretrain-trials",
+          "2",
+          "--pretrain-updates",
+          "20",
+          "--improve-lockstep",
+          "4",
+          "--improve-updates",
+          "120",
+          "--publish-every",
+          "10",
+          "--exit-when-done",
+          "--final-wait",
+          "5",
+          "--checkpoint-every",
+          "0",
+          "--stats-every",
+          "1",
+          "--log-level",
+          "info",
+          "--log-file",
+          dir + "/learner.log"};
+}
+
+struct RunResult {
+  proto::WeightSnapshot final_snapshot;
+  std::vector<proto::DatasetRecord> records;
+  std::string learner_log, actor_log;
+};
+
+// One lockstep run into a fresh folder under root.
+RunResult RunOnce(const std::string& root, const std::string& mimic) {
+  RunResult run;
+  const std::string dir = root + "/state";
+  std::filesystem::create_directories(dir);
+  const std::string ingest = LoopbackEndpoint(test::FreeTcpPort());
+  const std::string publish = LoopbackEndpoint(test::FreeTcpPort());
+  const pid_t learner = Spawn(MIMIC_LEARNER_BINARY, LearnerArgs(dir, mimic, ingest, publish));
+  const pid_t actor = Spawn(MIMIC_ACTOR_BINARY, {"--learner",        ingest,
+                                                 "--mimic-from",     publish,
+                                                 "--improve",        "--improve-lockstep",
+                                                 "--actor-id",       "1",
+                                                 "--seed",           "11",
+                                                 "--teacher-trials", "1",
+                                                 "--epsilon",        "0.2",
+                                                 "--sigma",          "0.05",
+                                                 "--explore-trials", "20",
+                                                 "--batch-size",     "256",
+                                                 "--stats-every",    "0",
+                                                 "--log-level",      "info",
+                                                 "--log-file",       root + "/actor.log"});
+  EXPECT_EQ(WaitFor(learner, kDaemonLimit), 0) << FileText(dir + "/learner.log");
+  EXPECT_EQ(WaitFor(actor, kDaemonLimit), 0) << FileText(root + "/actor.log");
+  auto bytes =
+      storage::ReadFileToString(storage::FileSystem::Default(), dir + "/snapshots/final.pb");
+  EXPECT_OK(bytes);
+  if (bytes.ok()) {
+    auto parsed = net::ParseSnapshot(*bytes);
+    EXPECT_OK(parsed);
+    if (parsed.ok()) run.final_snapshot = *parsed;
+  }
+  run.records = ReadDatasetRecords(dir + "/dataset.log");
+  run.learner_log = FileText(dir + "/learner.log");
+  run.actor_log = FileText(root + "/actor.log");
+  return run;
+}
+
+// The last value of key= in the lines of `log` holding `event`.
+std::string LastValue(const std::string& log, const std::string& event, const std::string& key) {
+  const std::regex re(event + "(?:.* )?" + key + "=([^ \n]+)");
+  std::string value;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator();
+       ++it) {
+    value = (*it)[1];
+  }
+  return value;
+}
+
+TEST(ImproveDaemons, LockstepRunsAreBitIdenticalAndARestartRefillsTheReplay) {
+  test::TempDir root;
+  const std::string mimic = root.path() + "/mimic.pb";
+  WriteTinyMimic(mimic);
+  std::filesystem::create_directories(root.path() + "/a");
+  std::filesystem::create_directories(root.path() + "/b");
+  const RunResult a = RunOnce(root.path() + "/a", mimic);
+  const RunResult b = RunOnce(root.path() + "/b", mimic);
+
+  // The run went through every stage.
+  EXPECT_NE(a.learner_log.find("event=critic_pretrained"), std::string::npos) << a.learner_log;
+  EXPECT_EQ(LastValue(a.learner_log, "event=snapshot", "final"), "true");
+  EXPECT_EQ(LastValue(a.learner_log, "event=improve ", "updates"), "120");
+  EXPECT_NE(LastValue(a.learner_log, "event=improve ", "lag_max"), "");
+  EXPECT_NE(LastValue(a.learner_log, "event=improve ", "samples_per_insert"), "");
+  EXPECT_NE(a.actor_log.find("event=improve_start"), std::string::npos) << a.actor_log;
+  ASSERT_GT(a.final_snapshot.version(), 1u);
+  ASSERT_FALSE(a.records.empty());
+  int played = 0, mimic_played = 0;
+  for (const proto::DatasetRecord& r : a.records) {
+    played += r.transition().has_played();
+    mimic_played += r.transition().executor() == proto::EXECUTOR_MIMIC;
+  }
+  EXPECT_EQ(played, static_cast<int>(a.records.size())) << "every tuple carries its played step";
+  EXPECT_GT(mimic_played, 0);
+
+  // Bit-identical: the same tuples stored, the same final weights.
+  ASSERT_EQ(a.records.size(), b.records.size());
+  for (size_t i = 0; i < a.records.size(); ++i) {
+    ASSERT_EQ(a.records[i].SerializeAsString(), b.records[i].SerializeAsString()) << i;
+  }
+  EXPECT_EQ(a.final_snapshot.version(), b.final_snapshot.version());
+  EXPECT_EQ(a.final_snapshot.checksum(), b.final_snapshot.checksum());
+  proto::WeightSnapshot wa = a.final_snapshot, wb = b.final_snapshot;
+  wa.clear_created_unix_ms();
+  wb.clear_created_unix_ms();
+  EXPECT_EQ(wa.SerializeAsString(), wb.SerializeAsString());
+  // And the policy moved from the start.
+  auto start = storage::ReadFileToString(storage::FileSystem::Default(), mimic);
+  ASSERT_OK(start);
+  EXPECT_NE(a.final_snapshot.checksum(), net::ParseSnapshot(*start)->checksum());
+
+  // A restart on run a's folder (no actor) refills the replay from the dataset log to what the
+  // run held, and numbers its snapshots above every acting version stored.
+  const std::string replay = LastValue(a.learner_log, "event=improve ", "replay");
+  ASSERT_NE(replay, "");
+  const std::string dir = root.path() + "/a/state";
+  std::filesystem::remove(dir + "/learner.log");
+  std::vector<std::string> args = LearnerArgs(dir, mimic, LoopbackEndpoint(test::FreeTcpPort()),
+                                              LoopbackEndpoint(test::FreeTcpPort()));
+  const pid_t learner = Spawn(MIMIC_LEARNER_BINARY, args);
+  ASSERT_TRUE(WaitForText(dir + "/learner.log", "event=improve_start"))
+      << FileText(dir + "/learner.log");
+  kill(learner, SIGTERM);
+  EXPECT_EQ(WaitFor(learner, kDaemonLimit), 0);
+  const std::string log = FileText(dir + "/learner.log");
+  EXPECT_EQ(LastValue(log, "event=improve_refill", "replay"), replay) << log;
+  EXPECT_NE(log.find("event=improve_not_checkpointed"), std::string::npos);
+  const uint64_t max_version =
+      std::stoull(LastValue(log, "event=improve_refill", "max_acting_version"));
+  EXPECT_GT(max_version, 0u);
+  EXPECT_EQ(LastValue(log, "event=snapshot", "version"), std::to_string(max_version + 1));
+}
+
+}  // namespace
+}  // namespace mimic::learner
