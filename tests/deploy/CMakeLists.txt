@@ -35,3 +35,9 @@ add_test(NAME deploy.prometheus
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/prometheus_test.sh ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.prometheus PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# deploy/improve.sh --quick: behaviour cloning, then the improvement mode (one actor), the table.
+add_test(NAME deploy.improve
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/improve_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.improve PROPERTIES TIMEOUT 300 PROCESSORS 2)

@@ -1,0 +1,242 @@
+#!/usr/bin/env bash
+# Imitation, then improvement, over the real daemons (issue 17; docs/IMPROVEMENT.md, "The
+# daemons' improvement mode"), for one seed:
+#   bc       a learner with --stop-after-tuples trains a behaviour-cloning mimic on the teacher's
+#            tuples from one actor; an evaluator daemon scores each snapshot
+#   improve  a learner with --improve starts from the BC mimic's final snapshot, one actor with
+#            --improve plays it with exploration (the teacher labels), PA-DDPG runs
+#            --improve-updates updates; an evaluator daemon scores each snapshot
+# then the BC mimic, the improved policy and the teacher on the same --eval-trials held-out
+# trials (mimic-evaluator --once, the evaluations' seed stream), in table.md with each stage's
+# wall time, and the learning curve across both stages (every snapshot's score, in order).
+# DAgger is not run here: deploy/dagger.sh is its command (start the improvement from its
+# final snapshot with --improve-from on the learner by hand). A rerun with the same --run-dir
+# skips every stage already done.
+#
+# Usage: deploy/improve.sh [options]     (deploy/improve.sh --help lists them)
+set -euo pipefail
+source "$(dirname "$0")/lib.sh"
+cd "$mimic_root"
+
+task=empty-goal teacher=stochastic hidden=256,128,64 bc_tuples=50000 bc_epochs=10
+eval_trials=1000 seed=1 updates=20000 critic_hidden=256,128,64 pretrain_trials=50
+pretrain_updates=2000 publish_every=1000 actor_lr=1e-6 bc_weight=1 bc_decay_updates=20000
+reward=shaped samples_per_insert=8 base_port=5900 run_dir="" build_dir="${BUILD_DIR:-build}"
+build=1
+
+usage() {
+  cat <<EOF
+Usage: deploy/improve.sh [options]
+  --quick                  a small version (30000 BC tuples, 10 epochs, a 64-unit mimic, 3000
+                           updates, 100 evaluation trials): what the test runs, under a minute
+  --task T                 empty-goal | keeper (default $task)
+  --teacher T              stochastic | stochastic-decisive | helios | deterministic (default $teacher)
+  --hidden LIST            the BC mimic's hidden sizes (default $hidden)
+  --bc-tuples N            the teacher's tuples behaviour cloning learns from (default $bc_tuples)
+  --bc-epochs N            (default $bc_epochs)
+  --updates N              PA-DDPG updates (default $updates)
+  --critic-hidden LIST     (default $critic_hidden)
+  --pretrain-trials N      trials before the critic's pretraining; the first N/2 are the teacher's
+                           (default $pretrain_trials)
+  --pretrain-updates N     (default $pretrain_updates)
+  --publish-every N        updates between snapshots (default $publish_every)
+  --actor-lr R             (default $actor_lr)
+  --bc-weight W            the behaviour-cloning term's weight at first (default $bc_weight)
+  --bc-decay-updates N     (default $bc_decay_updates)
+  --samples-per-insert R   (default $samples_per_insert)
+  --reward R               shaped | sparse (default $reward)
+  --eval-trials N          held-out trials per evaluation and in the table (default $eval_trials)
+  --seed N                 (default $seed)
+  --base-port P            ports P .. P+1 on 127.0.0.1 (default $base_port)
+  --run-dir DIR            run folder (default runs/improve-<date>-<time>); reused: continues
+  --build-dir DIR          build folder (default $build_dir)
+  --no-build               use the binaries already built
+EOF
+}
+
+die() { echo "improve: $*" >&2; exit 2; }
+for a in "$@"; do
+  if [[ "$a" == --quick ]]; then
+    bc_tuples=30000 bc_epochs=10 hidden=64 eval_trials=100 updates=3000 critic_hidden=64,64
+    pretrain_trials=10 pretrain_updates=500 publish_every=500 bc_decay_updates=3000
+  fi
+done
+need() { [[ $# -ge 2 && -n "$2" ]] || die "$1 needs a value"; }
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --quick) shift ;;
+    --task) need "$@"; task="$2"; shift 2 ;;
+    --teacher) need "$@"; teacher="$2"; shift 2 ;;
+    --hidden) need "$@"; hidden="$2"; shift 2 ;;
+    --bc-tuples) need "$@"; bc_tuples="$2"; shift 2 ;;
+    --bc-epochs) need "$@"; bc_epochs="$2"; shift 2 ;;
+    --updates) need "$@"; updates="$2"; shift 2 ;;
+    --critic-hidden) need "$@"; critic_hidden="$2"; shift 2 ;;
+    --pretrain-trials) need "$@"; pretrain_trials="$2"; shift 2 ;;
+    --pretrain-updates) need "$@"; pretrain_updates="$2"; shift 2 ;;
+    --publish-every) need "$@"; publish_every="$2"; shift 2 ;;
+    --actor-lr) need "$@"; actor_lr="$2"; shift 2 ;;
+    --bc-weight) need "$@"; bc_weight="$2"; shift 2 ;;
+    --bc-decay-updates) need "$@"; bc_decay_updates="$2"; shift 2 ;;
+    --samples-per-insert) need "$@"; samples_per_insert="$2"; shift 2 ;;
+    --reward) need "$@"; reward="$2"; shift 2 ;;
+    --eval-trials) need "$@"; eval_trials="$2"; shift 2 ;;
+    --seed) need "$@"; seed="$2"; shift 2 ;;
+    --base-port) need "$@"; base_port="$2"; shift 2 ;;
+    --run-dir) need "$@"; run_dir="$2"; shift 2 ;;
+    --build-dir) need "$@"; build_dir="$2"; shift 2 ;;
+    --no-build) build=0; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage >&2; die "unknown option '$1'" ;;
+  esac
+done
+for n in bc_tuples bc_epochs updates pretrain_trials pretrain_updates publish_every \
+  bc_decay_updates eval_trials seed base_port; do
+  [[ "${!n}" =~ ^[0-9]+$ ]] || die "--${n//_/-} must be a whole number, not '${!n}'"
+done
+(( bc_tuples >= 1 && bc_epochs >= 1 && updates >= 1 && eval_trials >= 1 && publish_every >= 1 )) ||
+  die "--bc-tuples, --bc-epochs, --updates, --eval-trials and --publish-every must be at least 1"
+[[ "$task" == keeper || "$task" == empty-goal ]] || die "--task must be keeper or empty-goal"
+[[ "$teacher" =~ ^(stochastic|stochastic-decisive|helios|deterministic)$ ]] ||
+  die "--teacher must be stochastic, stochastic-decisive, helios or deterministic"
+[[ "$reward" == shaped || "$reward" == sparse ]] || die "--reward must be shaped or sparse"
+for n in actor_lr bc_weight samples_per_insert; do
+  [[ "${!n}" =~ ^[0-9.]+(e-?[0-9]+)?$ ]] || die "--${n//_/-} must be a number, not '${!n}'"
+done
+
+mimic_install_packages deploy/debian-packages.txt
+if (( build )); then
+  echo "improve: building (Release) in $build_dir ..."
+  mimic_build_daemons "$build_dir" >/dev/null
+fi
+mimic_find_daemons improve "$build_dir"
+mimic_require_free_ports improve "$base_port" $((base_port + 1))
+ingest="tcp://127.0.0.1:$base_port"
+publish="tcp://127.0.0.1:$((base_port + 1))"
+eval_seed=$((seed + 1000))  # the held-out trials: the same for every snapshot and the table
+
+run_dir="${run_dir:-runs/improve-$(date +%Y%m%d-%H%M%S)}"
+mkdir -p "$run_dir"
+run_dir="$(cd "$run_dir" && pwd)"
+echo "improve: run folder $run_dir"
+
+pids=()
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  pids=()
+}
+trap 'echo "improve: interrupted; stopping the daemons"; cleanup; exit 130' INT
+trap 'echo "improve: terminated; stopping the daemons"; cleanup; exit 143' TERM
+trap cleanup EXIT
+
+# run_stage NAME LEARNER_ARGS... -- ACTOR_ARGS...: an evaluator daemon (subscribed first), the
+# learner and one actor; waits for the three; writes the stage's wall time.
+run_stage() {
+  local stage=$1 dir="$run_dir/$1"
+  shift
+  local learner_args=() actor_args=()
+  while [[ $# -gt 0 && "$1" != -- ]]; do learner_args+=("$1"); shift; done
+  shift
+  actor_args=("$@")
+  if [[ -f "$dir/done" ]]; then echo "improve: $stage: done already"; return 0; fi
+  rm -rf "$dir"
+  mkdir -p "$dir/learner" "$dir/evaluator"
+  local start_ms
+  start_ms=$(date +%s%3N)
+  local common=(--task "$task" --log-level info)
+  "$evaluator_bin" "${common[@]}" --snapshots "$publish" --reports "" --trials "$eval_trials" \
+    --seed "$eval_seed" --out "$dir/evaluator" --exit-on-final --draw-trials 3 \
+    --log-file "$dir/evaluator.log" >"$dir/evaluator.out" 2>&1 &
+  local evaluator_pid=$!
+  pids+=("$evaluator_pid")
+  for _ in $(seq 1 100); do
+    grep -q "event=start" "$dir/evaluator.log" 2>/dev/null && break
+    sleep 0.05
+  done
+  "$learner_bin" "${common[@]}" --dir "$dir/learner" --ingest "$ingest" --publish "$publish" \
+    --reports "" --seed "$seed" --threads 1 --exit-when-done --final-wait 60 \
+    "${learner_args[@]}" --log-file "$dir/learner.log" >"$dir/learner.out" 2>&1 &
+  local learner_pid=$!
+  pids+=("$learner_pid")
+  "$actor_bin" "${common[@]}" --learner "$ingest" --actor-id 1 --teacher "$teacher" \
+    --seed "$seed" "${actor_args[@]}" --log-file "$dir/actor.log" >"$dir/actor.out" 2>&1 &
+  local actor_pid=$!
+  pids+=("$actor_pid")
+  echo "improve: $stage: learner $learner_pid, evaluator $evaluator_pid, actor $actor_pid"
+  wait "$learner_pid" || { echo "improve: $stage: the learner failed; see $dir/learner.log" >&2; cleanup; exit 1; }
+  wait "$evaluator_pid" || { echo "improve: $stage: the evaluator failed; see $dir/evaluator.log" >&2; cleanup; exit 1; }
+  wait "$actor_pid" || { echo "improve: $stage: the actor failed; see $dir/actor.log" >&2; cleanup; exit 1; }
+  pids=()
+  echo $(( $(date +%s%3N) - start_ms )) >"$dir/wall_ms"
+  touch "$dir/done"
+  grep -h "event=eval " "$dir/evaluator.log" |
+    sed -E 's/.*(version=[0-9]+).*(goal_pct=[0-9.]+).*(mean_goal_steps=[0-9.]+).*/  \1 \2 \3/'
+}
+
+run_stage bc --stop-after-tuples "$bc_tuples" --epochs "$bc_epochs" --hidden "$hidden" \
+  --average-decay 0 --checkpoint-every 0 -- --batch-size 256
+
+bc_snapshot="$run_dir/bc/learner/snapshots/final.pb"
+[[ -s "$bc_snapshot" ]] || die "the BC stage left no $bc_snapshot"
+run_stage improve --improve --improve-from "$bc_snapshot" --improve-updates "$updates" \
+  --critic-hidden "$critic_hidden" --pretrain-trials "$pretrain_trials" \
+  --pretrain-updates "$pretrain_updates" --publish-every "$publish_every" --actor-lr "$actor_lr" \
+  --bc-weight "$bc_weight" --bc-decay-updates "$bc_decay_updates" \
+  --samples-per-insert "$samples_per_insert" --stats-every 5 -- \
+  --mimic-from "$publish" --improve --reward "$reward" --teacher-trials $((pretrain_trials / 2))
+
+# The table: the same held-out trials for every row.
+score() {
+  local out="$run_dir/$1.txt"
+  shift
+  [[ -s "$out" ]] || "$evaluator_bin" --once "$@" --task "$task" --trials "$eval_trials" \
+    --seed "$eval_seed" >"$out"
+  cat "$out"
+}
+field() { sed -nE "s/.*(^| )$1=([^ ]+).*/\\2/p" <<<"$2"; }
+secs() { awk -v ms="$(cat "$run_dir/$1/wall_ms")" 'BEGIN { printf "%.1f", ms / 1000 }'; }
+bc_line=$(score bc_final --policy "mimic:$bc_snapshot")
+improved_line=$(score improved_final --policy "mimic:$run_dir/improve/learner/snapshots/final.pb")
+teacher_line=$(score teacher --policy "$teacher")
+row() {
+  local name=$1 line=$2 wall=$3
+  local trials goal_pct
+  trials=$(field trials "$line")
+  goal_pct=$(field goal_pct "$line")
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$goal_pct" \
+    "$(awk -v p="$goal_pct" -v n="$trials" 'BEGIN { printf "%d", p * n / 100 + 0.5 }')" \
+    "$(field captured "$line")" "$(field out_of_bounds "$line")" "$(field out_of_time "$line")" \
+    "$(field mean_goal_steps "$line")" "$wall"
+}
+{
+  echo "# mimic improvement run $(basename "$run_dir")"
+  echo
+  echo "Task $task, teacher $teacher, seed $seed; a $hidden BC mimic on $bc_tuples tuples"
+  echo "($bc_epochs epochs), then $updates PA-DDPG updates ($reward reward, critic $critic_hidden,"
+  echo "actor lr $actor_lr, BC weight $bc_weight decaying over $bc_decay_updates updates). Every row on"
+  echo "the same $eval_trials held-out trials (mimic-evaluator --once --seed $eval_seed)."
+  echo
+  echo "| policy | goal % | goals | captured | out of bounds | out of time | steps per goal | stage wall time (s) |"
+  echo "|---|---|---|---|---|---|---|---|"
+  row "BC mimic" "$bc_line" "$(secs bc)"
+  echo "| DAgger mimic | not run (deploy/dagger.sh) | | | | | | |"
+  row "improved (PA-DDPG)" "$improved_line" "$(secs improve)"
+  row "teacher ($teacher)" "$teacher_line" "-"
+  echo
+  echo "Learning curve: every snapshot the evaluator daemons scored, in order (stage, version,"
+  echo "goal %, steps per goal); evaluator/learning_curve.svg in each stage's folder draws it."
+  echo
+  echo "| stage | version | goal % | steps per goal |"
+  echo "|---|---|---|---|"
+  for stage in bc improve; do
+    grep -h "event=eval " "$run_dir/$stage/evaluator.log" | while read -r l; do
+      echo "| $stage | $(field version "$l") | $(field goal_pct "$l") | $(field mean_goal_steps "$l") |"
+    done
+  done
+  echo
+  echo "The improvement learner's last interval: $(grep -h "event=improve " "$run_dir/improve/learner.log" | tail -1 | sed -E 's/.*event=improve //')"
+} >"$run_dir/table.md"
+echo
+cat "$run_dir/table.md"

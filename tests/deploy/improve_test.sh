@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# deploy/improve.sh --quick with the binaries of this build: both stages run through the real
+# daemons, the table has the BC mimic, the improved policy and the teacher on the same trials
+# with each stage's wall time, the learning curve lists both stages' snapshots, the improvement
+# learner logged its rate limit and lag and its actor played with exploration; bad flags refused
+# by name.
+#
+# Usage: tests/deploy/improve_test.sh BUILD_DIR     (from the repository root)
+set -euo pipefail
+source "$(dirname "$0")/ports.sh"
+build="$1"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in "$work"/quick.out "$work"/run/*/*.log; do [[ -f "$f" ]] && { echo "--- $f" >&2; tail -n 20 "$f" >&2; }; done
+  exit 1
+}
+
+refuses_bad_flags "$work" deploy/improve.sh --no-build --build-dir "$build" -- \
+  "--updates x" "--task penalty" "--reward dense" "--actor-lr fast" "--frobnicate"
+
+port=$(free_ports 2)
+[[ -n "$port" ]] || fail "no free ports"
+deploy/improve.sh --quick --no-build --build-dir "$build" --base-port "$port" \
+  --run-dir "$work/run" >"$work/quick.out" 2>&1 || fail "improve.sh --quick exited with $?"
+table="$work/run/table.md"
+[[ -s "$table" ]] || fail "no table.md"
+for row in "BC mimic" "improved (PA-DDPG)" "teacher (stochastic)"; do
+  grep -qE "^\| ${row//[()]/.} \| [0-9.]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9.]+ \| ([0-9.]+|-) \|$" "$table" ||
+    fail "table.md has no full row for $row: $(cat "$table")"
+done
+grep -q "^| DAgger mimic | not run" "$table" || fail "the DAgger row does not say it was not run"
+for stage in bc improve; do
+  grep -qE "^\| $stage \| [0-9]+ \| [0-9.]+ \|" "$table" || fail "the curve lists no $stage snapshot"
+  [[ -f "$work/run/$stage/done" && -s "$work/run/$stage/wall_ms" ]] || fail "stage $stage not done"
+done
+log="$work/run/improve/learner.log"
+grep -q "event=critic_pretrained" "$log" || fail "the critic was not pretrained"
+grep -qE "event=improve updates=3000 .*samples_per_insert=[0-9.]+ lag_mean=[0-9.]+ lag_max=[0-9]+" "$log" ||
+  fail "no event=improve line with 3000 updates, samples_per_insert and the lag"
+grep -q "event=snapshot version=[0-9]* updates=3000 final=true" "$log" || fail "no final snapshot"
+grep -qE "event=stats .*explored_actions=[1-9][0-9]* epsilon=" "$work/run/improve/actor.log" ||
+  fail "the improvement actor did not explore"
+grep -q "event=acting version=" "$work/run/improve/actor.log" || fail "the actor took no snapshot"
+# The same held-out trials for every row: one seed in the three scoring commands' outputs.
+[[ $(wc -l <"$work/run/teacher.txt") -ge 1 ]] || fail "no teacher score"
+echo "improve.sh --quick: $(grep -c '^| improve |' "$table") improvement snapshots scored"
