@@ -205,16 +205,30 @@ Status Actor::TakeActingSnapshot(const proto::WeightSnapshot& snapshot) {
     return Status::Ok();
   }
   mimic_version_ = snapshot.version();
+  // The learner's rate limit: at most this many tuples with this version (0: no cap).
+  tuples_per_version_ = snapshot.improve_tuples_per_version();
+  version_tuples_from_ = collector_->counters().transitions;
   collector_->SetActing(
       ActingNet{std::make_shared<net::InferenceNet>(std::move(*net)), snapshot.version()});
-  spdlog::info("event=acting version={} epsilon={:.4f} sigma={:.4f} next_trial_id={}",
-               mimic_version_, collector_->epsilon(), collector_->sigma(),
-               collector_->next_trial_id());
+  spdlog::info(
+      "event=acting version={} epsilon={:.4f} sigma={:.4f} next_trial_id={} tuples_per_version={}",
+      mimic_version_, collector_->epsilon(), collector_->sigma(), collector_->next_trial_id(),
+      tuples_per_version_);
   return Status::Ok();
 }
 
-bool Actor::WaitingForLockstep() const {
-  return options_.improve.lockstep && mimic_version_ < batches_ + 1;
+bool Actor::WaitingForLearner() {
+  if (options_.improve.lockstep) return mimic_version_ < batches_ + 1;
+  const bool capped =
+      tuples_per_version_ > 0 &&
+      collector_->counters().transitions - version_tuples_from_ >= tuples_per_version_;
+  if (capped && !throttled_) {
+    ++throttles_;
+    spdlog::debug("event=throttled version={} tuples_per_version={} throttles={}", mimic_version_,
+                  tuples_per_version_, throttles_);
+  }
+  throttled_ = capped;
+  return capped;
 }
 
 bool Actor::RoundCollected() const {
@@ -256,7 +270,7 @@ Status Actor::Turn(int cycles, milliseconds wait) {
         }
         MIMIC_RETURN_IF_ERROR(Hand(batcher_.Take()));
       }
-      if (!NoMoreTrials() && WaitingForLockstep()) {
+      if (!NoMoreTrials() && WaitingForLearner()) {
         paused = true;
         break;
       }
@@ -313,11 +327,11 @@ void Actor::LogStats(double seconds) {
       "event=stats trials={} trials_per_s={:.2f} tuples={} tuples_per_s={:.1f} acked={} "
       "batches={} queued={} resent={} duplicates={} refused={} reconnects={} garbage={} "
       "skipped={} clamped={} next_trial_id={} mimic_version={} mimic_round={} mimic_steps={} "
-      "explored_actions={} epsilon={:.4f} sigma={:.4f}",
+      "explored_actions={} epsilon={:.4f} sigma={:.4f} throttles={}",
       c.trials, trials_per_s, c.transitions, tuples_per_s, d.acked_transitions, batches_,
       delivery_ ? delivery_->queued() : 0, d.resent, d.duplicates, d.refused, d.reconnects,
       d.garbage, c.skipped, c.clamped, collector_->next_trial_id(), mimic_version_, mimic_round_,
-      c.mimic_steps, c.explored_actions, collector_->epsilon(), collector_->sigma());
+      c.mimic_steps, c.explored_actions, collector_->epsilon(), collector_->sigma(), throttles_);
 }
 
 void Actor::ExportMetrics() {

@@ -47,7 +47,9 @@ struct DaggerOptions {
 // each trial's batch is handed on at its end. lockstep (for determinism tests with one actor and
 // a learner with --improve-lockstep): a trial starts only once the snapshot the learner publishes
 // after every batch handed so far is in (version >= batches + 1), so the version that acts in
-// each trial is fixed by the data alone.
+// each trial is fixed by the data alone. Without lockstep, the learner's rate limit: a trial
+// starts only while fewer tuples than the newest snapshot's improve_tuples_per_version were
+// played since it arrived (event=stats throttles= counts the waits).
 struct ImproveActorOptions {
   bool lockstep = false;
 };
@@ -134,8 +136,10 @@ class Actor {
   Status TakeSnapshots();
   // Improvement: a newer snapshot becomes the acting network (from the next trial).
   Status TakeActingSnapshot(const proto::WeightSnapshot& snapshot);
-  // Improvement with lockstep: the learner's snapshot after every handed batch is not in yet.
-  bool WaitingForLockstep() const;
+  // Improvement: the next trial waits for a newer snapshot: with lockstep, the learner's snapshot
+  // after every handed batch is not in yet; otherwise, the learner's rate limit (its snapshots'
+  // improve_tuples_per_version) is played with the current version.
+  bool WaitingForLearner();
   // DAgger: the current round's collection is full (or the learner is a round ahead).
   bool RoundCollected() const;
   // Records and queues one batch. REQUIRES Room().
@@ -157,6 +161,12 @@ class Actor {
   bool final_seen_ = false;
   bool waiting_for_round_ = false;
   uint64_t bad_snapshots_ = 0;
+  // Improvement's rate limit: the current version's cap, the tuple count when it arrived, and
+  // how often play waited for it.
+  uint64_t tuples_per_version_ = 0;
+  uint64_t version_tuples_from_ = 0;
+  bool throttled_ = false;
+  uint64_t throttles_ = 0;
   // Counts at the last stats line, for the rates.
   uint64_t last_trials_ = 0;
   uint64_t last_tuples_ = 0;

@@ -19,6 +19,11 @@ struct ImproveOptions {
   size_t replay_capacity = 200'000;
   // Reverb's SampleToInsertRatio: PA-DDPG samples only while sampled <= limit x inserted.
   double samples_per_insert = 8.0;
+  // The actors' side of the rate limit (learner/improvement.h): snapshots tell actors to play
+  // at most this many tuples per version; 0: publish_every x batch / samples_per_insert. Off
+  // (throttle false): actors play as fast as they can.
+  bool throttle = true;
+  uint64_t tuples_per_version = 0;
   // Transitions more than this many versions behind the learner's are not sampled (rejection
   // from the uniform draw); 0: no bound.
   uint64_t max_lag = 1000;

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "common/core/logging.h"
@@ -23,6 +24,8 @@ constexpr uint64_t kSampleStream = 0x5A3B1E;
 // Draws of a lag-bounded batch before it is taken as it is (rejection sampling).
 constexpr int kLagDraws = 8;
 constexpr auto kGreetInterval = std::chrono::milliseconds(200);
+// Seconds without an insert or a publication, unable to sample, before a starved republish.
+constexpr double kStarvedRepublish = 0.5;
 
 double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -141,15 +144,33 @@ void Improvement::Attach(transport::Socket publisher) {
                "from --improve-from"));
 }
 
+uint64_t Improvement::TuplesPerVersion() const {
+  if (!o_.throttle || o_.lockstep_updates > 0) return 0;
+  if (o_.tuples_per_version > 0) return o_.tuples_per_version;
+  // What one version's updates sample, over the ratio: an actor that plays this many per version
+  // keeps the ratio at --samples-per-insert, and always gives the next version's updates their
+  // inserts (it plays on until the next version arrives).
+  const double tuples =
+      static_cast<double>(o_.publish_every) * options_.batch / o_.samples_per_insert;
+  return std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(tuples)));
+}
+
+bool Improvement::CanSample(int n) const {
+  return rate_on_.load() && static_cast<double>(rate_sampled_.load() + static_cast<uint64_t>(n)) <=
+                                o_.samples_per_insert * static_cast<double>(rate_inserted_.load());
+}
+
 void Improvement::Offer(const proto::TransitionBatch& batch) {
   std::lock_guard lock(mu_);
   offered_.push_back(batch);
 }
 
 void Improvement::Take(const proto::TransitionBatch& batch) {
+  last_insert_ = Clock::now();
   for (const proto::Transition& t : batch.transitions()) pairer_.Add(t, &replay_);
   ++batches_;
   replay_size_.store(replay_.size());
+  if (rate_on_.load()) rate_inserted_.store(replay_.inserted() - rate_base_.load());
 }
 
 void Improvement::Pretrain() {
@@ -160,6 +181,10 @@ void Improvement::Pretrain() {
     s = ddpg_.UpdateCritic(batch_, /*monte_carlo=*/true);
   }
   pretrained_ = true;
+  rate_base_.store(replay_.inserted());
+  rate_inserted_.store(0);
+  rate_sampled_.store(0);
+  rate_on_.store(true);
   spdlog::info(
       "event=critic_pretrained trials={} replay={} updates={} last_loss={:.5f} mean_q={:.4f} "
       "seconds={:.2f}",
@@ -172,12 +197,14 @@ bool Improvement::Update() {
   const uint64_t version = snapshot_version_.load();
   if (o_.max_lag == 0) {
     replay_.Sample(n, sample_rng_, &batch_);
+    rate_sampled_.fetch_add(static_cast<uint64_t>(n));
   } else {
     // Rejection: uniform over the transitions within the bound.
     replay_.Sample(n, sample_rng_, &batch_);  // sizes batch_
     int kept = 0;
     for (int d = 0; d < kLagDraws && kept < n; ++d) {
       replay_.Sample(n, sample_rng_, &drawn_);
+      rate_sampled_.fetch_add(static_cast<uint64_t>(n));
       for (int j = 0; j < n && kept < n; ++j) {
         const uint64_t v = drawn_.policy_versions[j];
         if (version - std::min(version, v) > o_.max_lag) {
@@ -212,12 +239,14 @@ Status Improvement::Publish(bool final) {
   proto::WeightSnapshot snapshot;
   net::WriteSnapshot(ddpg_.actor(), info, &snapshot);
   snapshot.set_final(final);
+  snapshot.set_improve_tuples_per_version(TuplesPerVersion());
   MIMIC_RETURN_IF_ERROR(proto::Encode(snapshot, &scratch_));
   MIMIC_RETURN_IF_ERROR(folder_->WriteSnapshot(scratch_, final));
   auto sent = publisher_->Send({transport::kSnapshotTopic, scratch_}, transport::Wait::kDontWait);
   if (!sent.ok()) return sent.status();
   last_published_.swap(scratch_);
   snapshot_version_.store(info.version);
+  last_publish_ = Clock::now();
   if (final) {
     final_published_ = true;
     final_seen_ = subscribed_;
@@ -252,15 +281,21 @@ Status Improvement::GreetSubscribers() {
 
 void Improvement::LogStats(double seconds) {
   const PairerCounters& c = pairer_.counters();
+
   const double n = static_cast<double>(std::max<uint64_t>(1, interval_updates_));
   spdlog::info(
       "event=improve updates={} version={} critic_loss={:.5f} q_mean={:.4f} target_mean={:.4f} "
       "actor_q={:.4f} bc_weight={:.4f} bc_loss={:.4f} samples_per_insert={:.3f} lag_mean={:.2f} "
-      "lag_max={} lag_rejected={} lag_starved={} updates_per_s={:.1f} update_seconds={:.2f} "
+      "lag_max={} lag_rejected={} lag_starved={} tuples_per_version={} republished={} "
+      "updates_per_s={:.1f} "
+      "update_seconds={:.2f} "
       "replay={} inserted={} trials={} unpaired={} pending_trials={} batches={} pretrained={}",
       updates_.load(), snapshot_version_.load(), stats_.critic_loss, stats_.mean_q,
       stats_.mean_target, stats_.actor_q, stats_.bc_weight, stats_.bc_loss,
-      replay_.samples_per_insert(), lag_sum_ / n, lag_max_, lag_rejected_, lag_starved_,
+      rate_on_.load() && rate_inserted_.load() > 0
+          ? static_cast<double>(rate_sampled_.load()) / static_cast<double>(rate_inserted_.load())
+          : 0.0,
+      lag_sum_ / n, lag_max_, lag_rejected_, lag_starved_, TuplesPerVersion(), republished_,
       seconds > 0 ? static_cast<double>(interval_updates_) / seconds : 0.0, update_seconds_,
       replay_.size(), c.inserted, c.trials, c.unpaired, c.pending_trials, batches_, pretrained_);
   interval_updates_ = 0;
@@ -312,11 +347,13 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
     }
     taking_.clear();
     if (o_.lockstep_updates == 0 && !final_published_) {
-      maybe_pretrain();
+      if (!pretrained_) {
+        maybe_pretrain();
+        // The same weights as a new version, now carrying the actors' tuple cap.
+        if (pretrained_) MIMIC_RETURN_IF_ERROR(Publish(false));
+      }
       // A slice of updates while the rate limit allows, then back to the inbox.
-      for (int k = 0; k < 64 && pretrained_ && !limit_reached() &&
-                      replay_.CanSample(options_.batch, o_.samples_per_insert);
-           ++k) {
+      for (int k = 0; k < 64 && pretrained_ && !limit_reached() && CanSample(options_.batch); ++k) {
         if (!Update()) break;
         worked = true;
         if (updates_.load() % static_cast<uint64_t>(o_.publish_every) == 0) {
@@ -324,6 +361,15 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
         }
       }
       if (limit_reached()) MIMIC_RETURN_IF_ERROR(Publish(/*final=*/true));
+      // Liveness of the actors' cap: data-starved (no update possible, nothing new for a while,
+      // after some batch came), the same weights go out as a new version, which lets capped
+      // actors play on (e.g. before the pretraining's trials are in).
+      const Clock::time_point quiet = std::max(last_insert_, last_publish_);
+      if (!final_published_ && TuplesPerVersion() > 0 && batches_ > 0 &&
+          !(pretrained_ && CanSample(options_.batch)) && Since(quiet) >= kStarvedRepublish) {
+        ++republished_;
+        MIMIC_RETURN_IF_ERROR(Publish(false));
+      }
     }
     if (final_published_) {
       if (!final_at) {

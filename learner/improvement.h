@@ -9,11 +9,20 @@
 //        rejection-sampled to transitions at most --max-lag versions behind
 //     -> a WeightSnapshot of the actor every --publish-every updates (XPUB, snapshots/latest.pb)
 //
-// The rate limit waits one way only: training waits for inserts (Reverb's SampleToInsertRatio
-// without its error buffer). Actors are not throttled when training falls behind: they play on
-// with the newest snapshot they have, so the lag of what they send grows, and --max-lag keeps
-// transitions that lag too far out of the batches (counted as lag_rejected; a batch with none
-// within the bound is skipped, lag_starved).
+// The rate limit works both ways, counted from the end of the critic's pretraining (its own
+// samples left out). Training samples only while sampled + batch <= samples_per_insert x
+// inserted (Reverb's SampleToInsertRatio). Actors are told to wait: every snapshot after the
+// pretraining carries improve_tuples_per_version = publish_every x batch / samples_per_insert
+// (or --tuples-per-version), and an improvement actor plays at most that many tuples with one
+// version before it waits for the next (actor.h), so one actor keeps the ratio near the limit and
+// the learner never waits long (the version's updates need exactly those inserts). With K actors
+// the ratio is limit / K. The cap holds from version 1 on; when the learner cannot update and
+// nothing arrived for half a second (the actors wait on their cap, e.g. before the pretraining's
+// trials are in), it publishes the same weights as a new version (republished=), so they play
+// on. Draws refused by --max-lag count
+// as sampled; a batch with no draw within the bound is skipped (lag_starved). Blocking the
+// ingest instead would stall its heartbeats and Hellos (a first version of this did: sessions
+// lapsed).
 //
 // Version 1 of a fresh run is the start mimic, published before any update (a restart numbers
 // its first snapshot above the largest acting_version in the dataset log). Lockstep
@@ -94,8 +103,18 @@ class Improvement {
   improve::ReplayBatch drawn_, batch_;
   std::optional<transport::Socket> publisher_;
 
+  // Whether the rate limit lets `n` more samples be drawn.
+  bool CanSample(int n) const;
+  // The tuples an actor may play per version (0: no cap): see above.
+  uint64_t TuplesPerVersion() const;
+
   std::mutex mu_;  // guards offered_
   std::vector<proto::TransitionBatch> offered_;
+  // The rate limit's counts.
+  std::atomic<bool> rate_on_{false};        // after the pretraining
+  std::atomic<uint64_t> rate_base_{0};      // replay inserts at the pretraining's end
+  std::atomic<uint64_t> rate_inserted_{0};  // replay inserts since
+  std::atomic<uint64_t> rate_sampled_{0};   // draws since (lag-refused ones included)
   std::vector<proto::TransitionBatch> taking_;
 
   bool pretrained_ = false;
@@ -107,6 +126,8 @@ class Improvement {
   double update_seconds_ = 0.0;
   uint64_t lag_rejected_ = 0, lag_starved_ = 0;
   uint64_t batches_ = 0;
+  uint64_t republished_ = 0;  // starved republishes
+  std::chrono::steady_clock::time_point last_insert_{}, last_publish_{};
 
   std::string last_published_, scratch_;
   bool greet_pending_ = false;

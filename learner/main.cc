@@ -51,6 +51,12 @@ void AddImproveFlags(CLI::App& app, Flags* f) {
   app.add_option("--samples-per-insert", im.samples_per_insert,
                  "improvement: updates sample only while sampled <= this x inserted")
       ->capture_default_str();
+  app.add_option("--tuples-per-version", im.tuples_per_version,
+                 "improvement: actors play at most this many tuples per snapshot version (0: "
+                 "--publish-every x --batch / --samples-per-insert)")
+      ->capture_default_str();
+  app.add_flag("!--no-throttle", im.throttle,
+               "improvement: actors play as fast as they can (snapshots carry no tuple cap)");
   app.add_option("--max-lag", im.max_lag,
                  "improvement: transitions more versions behind are not sampled (0: no bound)")
       ->capture_default_str();

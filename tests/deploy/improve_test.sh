@@ -43,6 +43,10 @@ grep -q "event=snapshot version=[0-9]* updates=3000 final=true" "$log" || fail "
 grep -qE "event=stats .*explored_actions=[1-9][0-9]* epsilon=" "$work/run/improve/actor.log" ||
   fail "the improvement actor did not explore"
 grep -q "event=acting version=" "$work/run/improve/actor.log" || fail "the actor took no snapshot"
+# The rate limit's actor side: snapshots carry a tuple cap and the actor waited on it.
+grep -qE "event=acting version=[0-9]+ .*tuples_per_version=[1-9]" "$work/run/improve/actor.log" ||
+  fail "no snapshot carried a tuple cap"
+grep -qE "event=stats .* throttles=[1-9]" "$work/run/improve/actor.log" || fail "the actor never waited on the cap"
 # The same held-out trials for every row: one seed in the three scoring commands' outputs.
 [[ $(wc -l <"$work/run/teacher.txt") -ge 1 ]] || fail "no teacher score"
 echo "improve.sh --quick: $(grep -c '^| improve |' "$table") improvement snapshots scored"
