@@ -21,7 +21,7 @@ cd "$mimic_root"
 task=empty-goal teacher=stochastic hidden=256,128,64 bc_tuples=50000 bc_epochs=10
 eval_trials=1000 seed=1 updates=20000 critic_hidden=256,128,64 pretrain_trials=50
 pretrain_updates=2000 publish_every=1000 actor_lr=1e-6 bc_weight=1 bc_decay_updates=20000
-reward=shaped samples_per_insert=8 base_port=5900 run_dir="" build_dir="${BUILD_DIR:-build}"
+reward=shaped samples_per_insert=8 q_weight=1 base_port=5900 run_dir="" build_dir="${BUILD_DIR:-build}"
 build=1
 
 usage() {
@@ -42,6 +42,7 @@ Usage: deploy/improve.sh [options]
   --publish-every N        updates between snapshots (default $publish_every)
   --actor-lr R             (default $actor_lr)
   --bc-weight W            the behaviour-cloning term's weight at first (default $bc_weight)
+  --q-weight W             the weight of -Q in the actor's loss; 0: the BC term alone (default $q_weight)
   --bc-decay-updates N     (default $bc_decay_updates)
   --samples-per-insert R   (default $samples_per_insert)
   --reward R               shaped | sparse (default $reward)
@@ -78,6 +79,7 @@ while [[ $# -gt 0 ]]; do
     --actor-lr) need "$@"; actor_lr="$2"; shift 2 ;;
     --bc-weight) need "$@"; bc_weight="$2"; shift 2 ;;
     --bc-decay-updates) need "$@"; bc_decay_updates="$2"; shift 2 ;;
+    --q-weight) need "$@"; q_weight="$2"; shift 2 ;;
     --samples-per-insert) need "$@"; samples_per_insert="$2"; shift 2 ;;
     --reward) need "$@"; reward="$2"; shift 2 ;;
     --eval-trials) need "$@"; eval_trials="$2"; shift 2 ;;
@@ -100,7 +102,7 @@ done
 [[ "$teacher" =~ ^(stochastic|stochastic-decisive|helios|deterministic)$ ]] ||
   die "--teacher must be stochastic, stochastic-decisive, helios or deterministic"
 [[ "$reward" == shaped || "$reward" == sparse ]] || die "--reward must be shaped or sparse"
-for n in actor_lr bc_weight samples_per_insert; do
+for n in actor_lr bc_weight q_weight samples_per_insert; do
   [[ "${!n}" =~ ^[0-9.]+(e-?[0-9]+)?$ ]] || die "--${n//_/-} must be a number, not '${!n}'"
 done
 
@@ -183,7 +185,7 @@ bc_snapshot="$run_dir/bc/learner/snapshots/final.pb"
 run_stage improve --improve --improve-from "$bc_snapshot" --improve-updates "$updates" \
   --critic-hidden "$critic_hidden" --pretrain-trials "$pretrain_trials" \
   --pretrain-updates "$pretrain_updates" --publish-every "$publish_every" --actor-lr "$actor_lr" \
-  --bc-weight "$bc_weight" --bc-decay-updates "$bc_decay_updates" \
+  --bc-weight "$bc_weight" --bc-decay-updates "$bc_decay_updates" --q-weight "$q_weight" \
   --samples-per-insert "$samples_per_insert" --stats-every 5 -- \
   --mimic-from "$publish" --improve --reward "$reward" --teacher-trials $((pretrain_trials / 2))
 
@@ -215,7 +217,7 @@ row() {
   echo
   echo "Task $task, teacher $teacher, seed $seed; a $hidden BC mimic on $bc_tuples tuples"
   echo "($bc_epochs epochs), then $updates PA-DDPG updates ($reward reward, critic $critic_hidden,"
-  echo "actor lr $actor_lr, BC weight $bc_weight decaying over $bc_decay_updates updates). Every row on"
+  echo "actor lr $actor_lr, BC weight $bc_weight decaying over $bc_decay_updates updates, Q weight $q_weight). Every row on"
   echo "the same $eval_trials held-out trials (mimic-evaluator --once --seed $eval_seed)."
   echo
   echo "| policy | goal % | goals | captured | out of bounds | out of time | steps per goal | stage wall time (s) |"
