@@ -9,9 +9,10 @@
 # then the BC mimic, the improved policy and the teacher on the same --eval-trials held-out
 # trials (mimic-evaluator --once, the evaluations' seed stream), in table.md with each stage's
 # wall time, and the learning curve across both stages (every snapshot's score, in order).
-# DAgger is not run here: deploy/dagger.sh is its command (start the improvement from its
-# final snapshot with --improve-from on the learner by hand). A rerun with the same --run-dir
-# skips every stage already done.
+#   dagger   (with --dagger-rounds R > 0) a learner with --dagger-rounds on a copy of the BC
+#            stage's dataset log (so its round 0 is the same behaviour cloning) and one actor
+#            with --mimic-from; the improvement then starts from its final snapshot
+# A rerun with the same --run-dir skips every stage already done.
 #
 # Usage: deploy/improve.sh [options]     (deploy/improve.sh --help lists them)
 set -euo pipefail
@@ -21,7 +22,7 @@ cd "$mimic_root"
 task=empty-goal teacher=stochastic hidden=256,128,64 bc_tuples=50000 bc_epochs=10
 eval_trials=1000 seed=1 updates=20000 critic_hidden=256,128,64 pretrain_trials=50
 pretrain_updates=2000 publish_every=1000 actor_lr=1e-6 bc_weight=1 bc_decay_updates=20000
-reward=shaped samples_per_insert=8 q_weight=1 base_port=5900 run_dir="" build_dir="${BUILD_DIR:-build}"
+reward=shaped samples_per_insert=8 q_weight=1 dagger_rounds=2 round_tuples=25000 round_epochs=3 base_port=5900 run_dir="" build_dir="${BUILD_DIR:-build}"
 build=1
 
 usage() {
@@ -34,6 +35,10 @@ Usage: deploy/improve.sh [options]
   --hidden LIST            the BC mimic's hidden sizes (default $hidden)
   --bc-tuples N            the teacher's tuples behaviour cloning learns from (default $bc_tuples)
   --bc-epochs N            (default $bc_epochs)
+  --dagger-rounds N        DAgger rounds after behaviour cloning, before the improvement (0: none;
+                           default $dagger_rounds)
+  --round-tuples N         new tuples per DAgger round (default $round_tuples)
+  --round-epochs N         epochs over the aggregate per round (default $round_epochs)
   --updates N              PA-DDPG updates (default $updates)
   --critic-hidden LIST     (default $critic_hidden)
   --pretrain-trials N      trials before the critic's pretraining; the first N/2 are the teacher's
@@ -59,6 +64,7 @@ die() { echo "improve: $*" >&2; exit 2; }
 for a in "$@"; do
   if [[ "$a" == --quick ]]; then
     bc_tuples=30000 bc_epochs=10 hidden=64 eval_trials=100 updates=3000 critic_hidden=64,64
+    dagger_rounds=1 round_tuples=10000 round_epochs=2
     pretrain_trials=10 pretrain_updates=500 publish_every=500 bc_decay_updates=3000
   fi
 done
@@ -72,6 +78,9 @@ while [[ $# -gt 0 ]]; do
     --bc-tuples) need "$@"; bc_tuples="$2"; shift 2 ;;
     --bc-epochs) need "$@"; bc_epochs="$2"; shift 2 ;;
     --updates) need "$@"; updates="$2"; shift 2 ;;
+    --dagger-rounds) need "$@"; dagger_rounds="$2"; shift 2 ;;
+    --round-tuples) need "$@"; round_tuples="$2"; shift 2 ;;
+    --round-epochs) need "$@"; round_epochs="$2"; shift 2 ;;
     --critic-hidden) need "$@"; critic_hidden="$2"; shift 2 ;;
     --pretrain-trials) need "$@"; pretrain_trials="$2"; shift 2 ;;
     --pretrain-updates) need "$@"; pretrain_updates="$2"; shift 2 ;;
@@ -92,12 +101,13 @@ while [[ $# -gt 0 ]]; do
     *) usage >&2; die "unknown option '$1'" ;;
   esac
 done
-for n in bc_tuples bc_epochs updates pretrain_trials pretrain_updates publish_every \
+for n in bc_tuples bc_epochs dagger_rounds round_tuples round_epochs updates pretrain_trials pretrain_updates publish_every \
   bc_decay_updates eval_trials seed base_port; do
   [[ "${!n}" =~ ^[0-9]+$ ]] || die "--${n//_/-} must be a whole number, not '${!n}'"
 done
-(( bc_tuples >= 1 && bc_epochs >= 1 && updates >= 1 && eval_trials >= 1 && publish_every >= 1 )) ||
-  die "--bc-tuples, --bc-epochs, --updates, --eval-trials and --publish-every must be at least 1"
+(( bc_tuples >= 1 && bc_epochs >= 1 && updates >= 1 && eval_trials >= 1 && publish_every >= 1 &&
+   round_tuples >= 1 && round_epochs >= 1 )) ||
+  die "--bc-tuples, --bc-epochs, --updates, --eval-trials, --publish-every, --round-tuples and --round-epochs must be at least 1"
 [[ "$task" == keeper || "$task" == empty-goal ]] || die "--task must be keeper or empty-goal"
 [[ "$teacher" =~ ^(stochastic|stochastic-decisive|helios|deterministic)$ ]] ||
   die "--teacher must be stochastic, stochastic-decisive, helios or deterministic"
@@ -145,6 +155,8 @@ run_stage() {
   if [[ -f "$dir/done" ]]; then echo "improve: $stage: done already"; return 0; fi
   rm -rf "$dir"
   mkdir -p "$dir/learner" "$dir/evaluator"
+  # DAgger's round 0 is the BC stage's behaviour cloning: the same tuples.
+  [[ "$stage" == dagger ]] && cp "$run_dir/bc/learner/dataset.log" "$dir/learner/dataset.log"
   local start_ms
   start_ms=$(date +%s%3N)
   local common=(--task "$task" --log-level info)
@@ -182,7 +194,16 @@ run_stage bc --stop-after-tuples "$bc_tuples" --epochs "$bc_epochs" --hidden "$h
 
 bc_snapshot="$run_dir/bc/learner/snapshots/final.pb"
 [[ -s "$bc_snapshot" ]] || die "the BC stage left no $bc_snapshot"
-run_stage improve --improve --improve-from "$bc_snapshot" --improve-updates "$updates" \
+start_snapshot="$bc_snapshot"
+if (( dagger_rounds > 0 )); then
+  run_stage dagger --dagger-rounds "$dagger_rounds" --min-samples "$bc_tuples" \
+    --epochs "$bc_epochs" --round-tuples "$round_tuples" --round-epochs "$round_epochs" \
+    --hidden "$hidden" --average-decay 0 --checkpoint-every 0 -- --mimic-from "$publish" \
+    --batch-size 256
+  start_snapshot="$run_dir/dagger/learner/snapshots/final.pb"
+  [[ -s "$start_snapshot" ]] || die "the DAgger stage left no $start_snapshot"
+fi
+run_stage improve --improve --improve-from "$start_snapshot" --improve-updates "$updates" \
   --critic-hidden "$critic_hidden" --pretrain-trials "$pretrain_trials" \
   --pretrain-updates "$pretrain_updates" --publish-every "$publish_every" --actor-lr "$actor_lr" \
   --bc-weight "$bc_weight" --bc-decay-updates "$bc_decay_updates" --q-weight "$q_weight" \
@@ -200,6 +221,7 @@ score() {
 field() { sed -nE "s/.*(^| )$1=([^ ]+).*/\\2/p" <<<"$2"; }
 secs() { awk -v ms="$(cat "$run_dir/$1/wall_ms")" 'BEGIN { printf "%.1f", ms / 1000 }'; }
 bc_line=$(score bc_final --policy "mimic:$bc_snapshot")
+(( dagger_rounds > 0 )) && dagger_line=$(score dagger_final --policy "mimic:$start_snapshot")
 improved_line=$(score improved_final --policy "mimic:$run_dir/improve/learner/snapshots/final.pb")
 teacher_line=$(score teacher --policy "$teacher")
 row() {
@@ -216,14 +238,19 @@ row() {
   echo "# mimic improvement run $(basename "$run_dir")"
   echo
   echo "Task $task, teacher $teacher, seed $seed; a $hidden BC mimic on $bc_tuples tuples"
-  echo "($bc_epochs epochs), then $updates PA-DDPG updates ($reward reward, critic $critic_hidden,"
+  echo "($bc_epochs epochs), $dagger_rounds DAgger rounds of $round_tuples tuples ($round_epochs epochs each),"
+  echo "then $updates PA-DDPG updates from the last mimic ($reward reward, critic $critic_hidden,"
   echo "actor lr $actor_lr, BC weight $bc_weight decaying over $bc_decay_updates updates, Q weight $q_weight). Every row on"
   echo "the same $eval_trials held-out trials (mimic-evaluator --once --seed $eval_seed)."
   echo
   echo "| policy | goal % | goals | captured | out of bounds | out of time | steps per goal | stage wall time (s) |"
   echo "|---|---|---|---|---|---|---|---|"
   row "BC mimic" "$bc_line" "$(secs bc)"
-  echo "| DAgger mimic | not run (deploy/dagger.sh) | | | | | | |"
+  if (( dagger_rounds > 0 )); then
+    row "DAgger mimic ($dagger_rounds rounds)" "$dagger_line" "$(secs dagger)"
+  else
+    echo "| DAgger mimic | not run (--dagger-rounds 0) | | | | | | |"
+  fi
   row "improved (PA-DDPG)" "$improved_line" "$(secs improve)"
   row "teacher ($teacher)" "$teacher_line" "-"
   echo
@@ -232,7 +259,10 @@ row() {
   echo
   echo "| stage | version | goal % | steps per goal |"
   echo "|---|---|---|---|"
-  for stage in bc improve; do
+  stages=(bc)
+  (( dagger_rounds > 0 )) && stages+=(dagger)
+  stages+=(improve)
+  for stage in "${stages[@]}"; do
     grep -h "event=eval " "$run_dir/$stage/evaluator.log" | while read -r l; do
       echo "| $stage | $(field version "$l") | $(field goal_pct "$l") | $(field mean_goal_steps "$l") |"
     done

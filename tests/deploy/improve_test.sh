@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# deploy/improve.sh --quick with the binaries of this build: both stages run through the real
-# daemons, the table has the BC mimic, the improved policy and the teacher on the same trials
+# deploy/improve.sh --quick with the binaries of this build: the three stages run through the real
+# daemons, the table has the BC mimic, the DAgger mimic, the improved policy and the teacher on the same trials
 # with each stage's wall time, the learning curve lists both stages' snapshots, the improvement
 # learner logged its rate limit and lag and its actor played with exploration; bad flags refused
 # by name.
@@ -26,12 +26,14 @@ deploy/improve.sh --quick --no-build --build-dir "$build" --base-port "$port" \
   --run-dir "$work/run" >"$work/quick.out" 2>&1 || fail "improve.sh --quick exited with $?"
 table="$work/run/table.md"
 [[ -s "$table" ]] || fail "no table.md"
-for row in "BC mimic" "improved (PA-DDPG)" "teacher (stochastic)"; do
+for row in "BC mimic" "DAgger mimic (1 rounds)" "improved (PA-DDPG)" "teacher (stochastic)"; do
   grep -qE "^\| ${row//[()]/.} \| [0-9.]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9.]+ \| ([0-9.]+|-) \|$" "$table" ||
     fail "table.md has no full row for $row: $(cat "$table")"
 done
-grep -q "^| DAgger mimic | not run" "$table" || fail "the DAgger row does not say it was not run"
-for stage in bc improve; do
+grep -q "event=round_done round=1" "$work/run/dagger/learner.log" || fail "the DAgger stage ran no round"
+grep -q "improve_start from=$work/run/dagger/learner/snapshots/final.pb" "$work/run/improve/learner.log" ||
+  fail "the improvement did not start from the DAgger mimic"
+for stage in bc dagger improve; do
   grep -qE "^\| $stage \| [0-9]+ \| [0-9.]+ \|" "$table" || fail "the curve lists no $stage snapshot"
   [[ -f "$work/run/$stage/done" && -s "$work/run/$stage/wall_ms" ]] || fail "stage $stage not done"
 done
