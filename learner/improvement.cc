@@ -41,7 +41,12 @@ bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-Result<net::Network> ReadStart(const std::string& path, storage::FileSystem* fs) {
+struct Start {
+  net::Network network;
+  uint64_t version = 0;  // the snapshot's
+};
+
+Result<Start> ReadStart(const std::string& path, storage::FileSystem* fs) {
   auto bytes = storage::ReadFileToString(fs, path);
   if (!bytes.ok()) return bytes.status();
   proto::WeightSnapshot snapshot;
@@ -60,7 +65,13 @@ Result<net::Network> ReadStart(const std::string& path, storage::FileSystem* fs)
     return network.status().code() == Status::Code::kCorruption ? Status::Corruption(message)
                                                                 : Status::InvalidArgument(message);
   }
-  return network;
+  return Start{std::move(*network), snapshot.version()};
+}
+
+std::string ArchitectureBytes(const net::NetworkSpec& spec) {
+  proto::Architecture a;
+  net::SpecToArchitecture(spec, &a);
+  return a.SerializeAsString();
 }
 
 // Sample j of `from` into slot k of `to` (both sized).
@@ -103,14 +114,35 @@ Result<std::unique_ptr<Improvement>> Improvement::Create(const LearnerOptions& o
   auto start = ReadStart(options.improve.from, folder->fs());
   if (!start.ok()) return start.status();
   const int features = options.Features().Size();
-  if (start->spec().input_size != features) {
+  if (start->network.spec().input_size != features) {
     return Status::InvalidArgument(
-        options.improve.from + " takes " + std::to_string(start->spec().input_size) +
+        options.improve.from + " takes " + std::to_string(start->network.spec().input_size) +
         " features; this learner (--task, --profile) gives " + std::to_string(features));
   }
-  auto ddpg = improve::PaDdpg::Create(*start, DdpgOptions(options), options.batch);
+  // A restart goes on from the policy it last published (snapshots/latest.pb), when that is the
+  // same architecture; the critic, the targets and Adam start afresh (not checkpointed).
+  uint64_t resumed_version = 0;
+  const std::string latest = folder->latest_snapshot();
+  if (folder->fs()->FileExists(latest).ok()) {
+    auto last = ReadStart(latest, folder->fs());
+    if (!last.ok()) {
+      spdlog::warn("event=improve_resume_refused path={} reason={}", LogValue(latest),
+                   LogValue(last.status().ToString()));
+    } else if (ArchitectureBytes(last->network.spec()) !=
+               ArchitectureBytes(start->network.spec())) {
+      spdlog::warn("event=improve_resume_refused path={} reason={}", LogValue(latest),
+                   LogValue("another architecture than --improve-from's"));
+    } else {
+      resumed_version = last->version;
+      spdlog::info("event=improve_resume path={} version={}", LogValue(latest), resumed_version);
+      start = std::move(last);
+    }
+  }
+  auto ddpg = improve::PaDdpg::Create(start->network, DdpgOptions(options), options.batch);
   if (!ddpg.ok()) return ddpg.status();
-  return std::unique_ptr<Improvement>(new Improvement(options, folder, std::move(*ddpg)));
+  std::unique_ptr<Improvement> improvement(new Improvement(options, folder, std::move(*ddpg)));
+  improvement->resumed_version_ = resumed_version;
+  return improvement;
 }
 
 Improvement::Improvement(const LearnerOptions& options, const StateFolder* folder,
@@ -139,9 +171,9 @@ void Improvement::Attach(transport::Socket publisher) {
       improve::Replay::BytesFor(replay_.state_size(), replay_.capacity()));
   spdlog::warn(
       "event=improve_not_checkpointed reason={}",
-      LogValue("the critic, the actor and Adam's moments are not checkpointed (not built): a "
-               "restart refills the replay from the dataset log but starts the policy again "
-               "from --improve-from"));
+      LogValue("the critic, the target networks and Adam's moments are not checkpointed (not "
+               "built): a restart refills the replay from the dataset log and goes on from the "
+               "policy of snapshots/latest.pb, but pretrains a fresh critic again"));
 }
 
 uint64_t Improvement::TuplesPerVersion() const {
@@ -306,7 +338,7 @@ void Improvement::LogStats(double seconds) {
 
 Status Improvement::Run(const std::atomic<bool>& stop) {
   // The start mimic (or, after a restart, the policy starting again) as the first version.
-  snapshot_version_.store(pairer_.max_acting_version());
+  snapshot_version_.store(std::max(pairer_.max_acting_version(), resumed_version_));
   MIMIC_RETURN_IF_ERROR(Publish(/*final=*/false));
   spdlog::info(
       "event=improve_start from={} critic_hidden={} replay_capacity={} batch={} "

@@ -24,14 +24,16 @@
 // ingest instead would stall its heartbeats and Hellos (a first version of this did: sessions
 // lapsed).
 //
-// Version 1 of a fresh run is the start mimic, published before any update (a restart numbers
-// its first snapshot above the largest acting_version in the dataset log). Lockstep
+// Version 1 of a fresh run is the start mimic, published before any update. A restart goes on
+// from snapshots/latest.pb (the policy it last published, when of --improve-from's
+// architecture; event=improve_resume) and numbers its snapshots above that version and every
+// acting_version in the dataset log; its update count starts at 0 again. Lockstep
 // (--improve-lockstep K): per batch received, exactly K updates (no rate limit) and one
 // snapshot, so one actor with --improve-lockstep makes a run bit-identical under a seed.
 //
-// Not built: a checkpoint of the critic, the actor, the targets and Adam's moments. A restart
-// refills the replay from the dataset log, then starts the policy again from --improve-from and
-// pretrains the critic again (event=improve_not_checkpointed says so at every start).
+// Not built: a checkpoint of the critic, the target networks and Adam's moments. A restart
+// refills the replay from the dataset log and resumes the actor's weights from latest.pb, but
+// pretrains a fresh critic (event=improve_not_checkpointed says so at every start).
 //
 // Thread safety: Create, Refill and Attach before Run, from one thread; Offer from any thread;
 // Run on one thread; the accessors from any.
@@ -61,8 +63,9 @@ namespace mimic::learner {
 class Improvement {
  public:
   // Reads options.improve.from (a WeightSnapshot file, or a checkpoint.pb's weights when the
-  // name ends in checkpoint.pb), checks it takes this learner's features, builds the critic and
-  // the replay. kInvalidArgument / kNotFound / kCorruption naming the file.
+  // name ends in checkpoint.pb), checks it takes this learner's features, takes the folder's
+  // snapshots/latest.pb instead when it is there with the same architecture (a restart), builds
+  // the critic and the replay. kInvalidArgument / kNotFound / kCorruption naming the file.
   static Result<std::unique_ptr<Improvement>> Create(const LearnerOptions& options,
                                                      const StateFolder* folder);
 
@@ -136,6 +139,7 @@ class Improvement {
   bool subscribed_ = false;  // someone is subscribed (as far as XPUB tells)
   bool final_seen_ = false;  // the final snapshot went out while someone was subscribed
 
+  uint64_t resumed_version_ = 0;  // snapshots/latest.pb's version at a restart (0: none)
   std::atomic<uint64_t> snapshot_version_{0};
   std::atomic<uint64_t> updates_{0};
   std::atomic<bool> done_{false};

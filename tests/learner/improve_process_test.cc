@@ -191,7 +191,7 @@ TEST(ImproveDaemons, LockstepRunsAreBitIdenticalAndARestartRefillsTheReplay) {
   EXPECT_NE(a.final_snapshot.checksum(), net::ParseSnapshot(*start)->checksum());
 
   // A restart on run a's folder (no actor) refills the replay from the dataset log to what the
-  // run held, and numbers its snapshots above every acting version stored.
+  // run held, goes on from its last policy and numbers its snapshots above every version.
   const std::string replay = LastValue(a.learner_log, "event=improve ", "replay");
   ASSERT_NE(replay, "");
   const std::string dir = root.path() + "/a/state";
@@ -209,7 +209,15 @@ TEST(ImproveDaemons, LockstepRunsAreBitIdenticalAndARestartRefillsTheReplay) {
   const uint64_t max_version =
       std::stoull(LastValue(log, "event=improve_refill", "max_acting_version"));
   EXPECT_GT(max_version, 0u);
-  EXPECT_EQ(LastValue(log, "event=snapshot", "version"), std::to_string(max_version + 1));
+  // The policy goes on from the last one published (the final snapshot, latest.pb), numbered
+  // above it.
+  EXPECT_EQ(LastValue(log, "event=improve_resume", "version"),
+            std::to_string(a.final_snapshot.version()));
+  const uint64_t first = std::max(max_version, a.final_snapshot.version()) + 1;
+  EXPECT_EQ(LastValue(log, "event=snapshot", "version"), std::to_string(first));
+  EXPECT_EQ(LastValue(log, "event=snapshot", "checksum"),
+            std::to_string(a.final_snapshot.checksum()))
+      << "the same weights as the run's last snapshot";
 }
 
 }  // namespace
