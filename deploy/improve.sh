@@ -180,6 +180,13 @@ run_stage() {
   pids+=("$actor_pid")
   echo "improve: $stage: learner $learner_pid, evaluator $evaluator_pid, actor $actor_pid"
   wait "$learner_pid" || { echo "improve: $stage: the learner failed; see $dir/learner.log" >&2; cleanup; exit 1; }
+  # The evaluator exits once it scored the final snapshot; one that missed it (a subscriber's queue
+  # drops snapshots while it is busy) is stopped after 120 s: the table's rows do not need it.
+  for _ in $(seq 1 1200); do kill -0 "$evaluator_pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$evaluator_pid" 2>/dev/null; then
+    echo "improve: $stage: the evaluator did not score the final snapshot in 120 s; stopping it" >&2
+    kill -TERM "$evaluator_pid" 2>/dev/null || true
+  fi
   wait "$evaluator_pid" || { echo "improve: $stage: the evaluator failed; see $dir/evaluator.log" >&2; cleanup; exit 1; }
   wait "$actor_pid" || { echo "improve: $stage: the actor failed; see $dir/actor.log" >&2; cleanup; exit 1; }
   pids=()

@@ -11,6 +11,7 @@
 #include "common/net/snapshot.h"
 #include "common/storage/file_system.h"
 #include "common/transport/snapshot_feed.h"
+#include "learner/validation.h"
 #include "proto/codec.h"
 
 namespace mimic::learner {
@@ -156,6 +157,12 @@ Improvement::Improvement(const LearnerOptions& options, const StateFolder* folde
       sample_rng_(Rng::DeriveSeed(options.seed, kSampleStream)) {}
 
 void Improvement::Refill(const proto::Transition& t) {
+  // The log holds what ingest validated; checked again, as nothing read from disk is trusted.
+  if (t.has_played() &&
+      (t.params_size() != net::kNumParams || CheckPlayed(t.played(), "record").has_value())) {
+    ++refill_refused_;
+    return;
+  }
   pairer_.Add(t, &replay_);
 }
 
@@ -164,10 +171,10 @@ void Improvement::Attach(transport::Socket publisher) {
   replay_size_.store(replay_.size());
   const PairerCounters& c = pairer_.counters();
   spdlog::info(
-      "event=improve_refill replay={} inserted={} trials={} unpaired={} unplayed={} "
+      "event=improve_refill replay={} inserted={} trials={} unpaired={} unplayed={} refused={} "
       "pending_trials={} max_acting_version={} replay_capacity={} replay_bytes={}",
-      replay_.size(), c.inserted, c.trials, c.unpaired, c.unplayed, c.pending_trials,
-      pairer_.max_acting_version(), replay_.capacity(),
+      replay_.size(), c.inserted, c.trials, c.unpaired, c.unplayed, refill_refused_,
+      c.pending_trials, pairer_.max_acting_version(), replay_.capacity(),
       improve::Replay::BytesFor(replay_.state_size(), replay_.capacity()));
   spdlog::warn(
       "event=improve_not_checkpointed reason={}",

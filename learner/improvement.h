@@ -78,7 +78,8 @@ class Improvement {
   void Offer(const proto::TransitionBatch& batch);
 
   // Trains until stop, or (options.improve.updates > 0 with exit_when_done) until the final
-  // snapshot is out (then done()). Returns a publish or file error.
+  // snapshot is out (then done(); Learner::Run then waits for the actors' sessions to end, so
+  // their last batches are stored and acknowledged). Returns a publish or file error.
   Status Run(const std::atomic<bool>& stop);
 
   uint64_t snapshot_version() const { return snapshot_version_.load(); }
@@ -130,6 +131,7 @@ class Improvement {
   uint64_t lag_rejected_ = 0, lag_starved_ = 0;
   uint64_t batches_ = 0;
   uint64_t republished_ = 0;  // starved republishes
+  uint64_t refill_refused_ = 0;  // dataset log records whose played step fails CheckPlayed
   std::chrono::steady_clock::time_point last_insert_{}, last_publish_{};
 
   std::string last_published_, scratch_;

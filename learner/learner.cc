@@ -380,7 +380,20 @@ Status Learner::Run(int wake_fd) {
   Start();
   ExportMetrics();
   auto next_export = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-  while (!stop_requested_.load() && !thread_failed_.load() && !training_done()) {
+  std::optional<std::chrono::steady_clock::time_point> done_at;
+  while (!stop_requested_.load() && !thread_failed_.load()) {
+    if (training_done()) {
+      // --improve: improvement actors play until they see the final snapshot, so batches may
+      // still be on their way; the learner stores and acknowledges them until every actor said
+      // Bye (or its session lapsed), at most --final-wait more.
+      if (!improvement_) break;
+      const auto now = std::chrono::steady_clock::now();
+      if (!done_at) done_at = now;
+      if (ingest_->counters().sessions == 0 ||
+          std::chrono::duration<double>(now - *done_at).count() >= options_.final_wait_s) {
+        break;
+      }
+    }
     if (std::chrono::steady_clock::now() >= next_export) {
       ExportMetrics();
       next_export += std::chrono::seconds(1);

@@ -10,10 +10,10 @@ set -euo pipefail
 source "$(dirname "$0")/ports.sh"
 build="$1"
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+trap '[[ -n "${KEEP_WORK:-}" ]] || rm -rf "$work"' EXIT
 fail() {
   echo "FAIL: $*" >&2
-  for f in "$work"/quick.out "$work"/run/*/*.log; do [[ -f "$f" ]] && { echo "--- $f" >&2; tail -n 20 "$f" >&2; }; done
+  for f in "$work"/bad.log "$work"/quick.out "$work"/run/*/*.log; do [[ -f "$f" ]] && { echo "--- $f" >&2; tail -n 20 "$f" >&2; }; done
   exit 1
 }
 
@@ -22,7 +22,8 @@ refuses_bad_flags "$work" deploy/improve.sh --no-build --build-dir "$build" -- \
 
 port=$(free_ports 2)
 [[ -n "$port" ]] || fail "no free ports"
-deploy/improve.sh --quick --no-build --build-dir "$build" --base-port "$port" \
+# Bounded below ctest's timeout, so a hang fails with the daemons' logs instead of silently.
+timeout 240 deploy/improve.sh --quick --no-build --build-dir "$build" --base-port "$port" \
   --run-dir "$work/run" >"$work/quick.out" 2>&1 || fail "improve.sh --quick exited with $?"
 table="$work/run/table.md"
 [[ -s "$table" ]] || fail "no table.md"
