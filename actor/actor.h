@@ -42,6 +42,18 @@ struct DaggerOptions {
   policies::MimicPrecision precision = policies::FastestMimicPrecision();
 };
 
+// Improvement mode (collect.improve.on; docs/IMPROVEMENT.md "The daemons' improvement mode"):
+// every newer snapshot from dagger.snapshots becomes the acting network at the next trial, and
+// each trial's batch is handed on at its end. lockstep (for determinism tests with one actor and
+// a learner with --improve-lockstep): a trial starts only once the snapshot the learner publishes
+// after every batch handed so far is in (version >= batches + 1), so the version that acts in
+// each trial is fixed by the data alone. Without lockstep, the learner's rate limit: a trial
+// starts only while fewer tuples than the newest snapshot's improve_tuples_per_version were
+// played since it arrived (event=stats throttles= counts the waits).
+struct ImproveActorOptions {
+  bool lockstep = false;
+};
+
 struct ActorOptions {
   CollectorOptions collect;                      // collect.actor_id 0: assigned by the learner
   std::string learner = "tcp://127.0.0.1:5555";  // empty: no learner (record only)
@@ -57,6 +69,7 @@ struct ActorOptions {
   // The file system under the record file (null: POSIX).
   storage::FileSystem* file_system = nullptr;
   DaggerOptions dagger;
+  ImproveActorOptions improve;
   // --metrics: the board the counters are copied to, every second and at the end (null: none).
   std::shared_ptr<metrics::Board> metrics;
 };
@@ -121,6 +134,12 @@ class Actor {
   uint64_t ProjectedDatasetSize() const;
   // DAgger: takes the newest snapshot; a later round's becomes the collector's mimic.
   Status TakeSnapshots();
+  // Improvement: a newer snapshot becomes the acting network (from the next trial).
+  Status TakeActingSnapshot(const proto::WeightSnapshot& snapshot);
+  // Improvement: the next trial waits for a newer snapshot: with lockstep, the learner's snapshot
+  // after every handed batch is not in yet; otherwise, the learner's rate limit (its snapshots'
+  // improve_tuples_per_version) is played with the current version.
+  bool WaitingForLearner();
   // DAgger: the current round's collection is full (or the learner is a round ahead).
   bool RoundCollected() const;
   // Records and queues one batch. REQUIRES Room().
@@ -142,6 +161,12 @@ class Actor {
   bool final_seen_ = false;
   bool waiting_for_round_ = false;
   uint64_t bad_snapshots_ = 0;
+  // Improvement's rate limit: the current version's cap, the tuple count when it arrived, and
+  // how often play waited for it.
+  uint64_t tuples_per_version_ = 0;
+  uint64_t version_tuples_from_ = 0;
+  bool throttled_ = false;
+  uint64_t throttles_ = 0;
   // Counts at the last stats line, for the rates.
   uint64_t last_trials_ = 0;
   uint64_t last_tuples_ = 0;

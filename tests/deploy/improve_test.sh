@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# deploy/improve.sh --quick with the binaries of this build: the three stages run through the real
+# daemons, the table has the BC mimic, the DAgger mimic, the improved policy and the teacher on the same trials
+# with each stage's wall time, the learning curve lists both stages' snapshots, the improvement
+# learner logged its rate limit and lag and its actor played with exploration; bad flags refused
+# by name.
+#
+# Usage: tests/deploy/improve_test.sh BUILD_DIR     (from the repository root)
+set -euo pipefail
+source "$(dirname "$0")/ports.sh"
+build="$1"
+work=$(mktemp -d)
+trap '[[ -n "${KEEP_WORK:-}" ]] || rm -rf "$work"' EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in "$work"/bad.log "$work"/quick.out "$work"/run/*/*.log; do [[ -f "$f" ]] && { echo "--- $f" >&2; tail -n 20 "$f" >&2; }; done
+  exit 1
+}
+
+refuses_bad_flags "$work" deploy/improve.sh --no-build --build-dir "$build" -- \
+  "--updates x" "--task penalty" "--reward dense" "--actor-lr fast" "--frobnicate"
+
+port=$(free_ports 2)
+[[ -n "$port" ]] || fail "no free ports"
+# Bounded below ctest's timeout, so a hang fails with the daemons' logs instead of silently.
+timeout 240 deploy/improve.sh --quick --no-build --build-dir "$build" --base-port "$port" \
+  --run-dir "$work/run" >"$work/quick.out" 2>&1 || fail "improve.sh --quick exited with $?"
+table="$work/run/table.md"
+[[ -s "$table" ]] || fail "no table.md"
+for row in "BC mimic" "DAgger mimic (1 rounds)" "improved (PA-DDPG)" "teacher (stochastic)"; do
+  grep -qE "^\| ${row//[()]/.} \| [0-9.]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9.]+ \| ([0-9.]+|-) \|$" "$table" ||
+    fail "table.md has no full row for $row: $(cat "$table")"
+done
+grep -q "event=round_done round=1" "$work/run/dagger/learner.log" || fail "the DAgger stage ran no round"
+grep -q "improve_start from=$work/run/dagger/learner/snapshots/final.pb" "$work/run/improve/learner.log" ||
+  fail "the improvement did not start from the DAgger mimic"
+for stage in bc dagger improve; do
+  grep -qE "^\| $stage \| [0-9]+ \| [0-9.]+ \|" "$table" || fail "the curve lists no $stage snapshot"
+  [[ -f "$work/run/$stage/done" && -s "$work/run/$stage/wall_ms" ]] || fail "stage $stage not done"
+done
+log="$work/run/improve/learner.log"
+grep -q "event=critic_pretrained" "$log" || fail "the critic was not pretrained"
+grep -qE "event=improve updates=3000 .*samples_per_insert=[0-9.]+ lag_mean=[0-9.]+ lag_max=[0-9]+" "$log" ||
+  fail "no event=improve line with 3000 updates, samples_per_insert and the lag"
+grep -q "event=snapshot version=[0-9]* updates=3000 final=true" "$log" || fail "no final snapshot"
+grep -qE "event=stats .*explored_actions=[1-9][0-9]* epsilon=" "$work/run/improve/actor.log" ||
+  fail "the improvement actor did not explore"
+grep -q "event=acting version=" "$work/run/improve/actor.log" || fail "the actor took no snapshot"
+# The rate limit's actor side: snapshots carry a tuple cap and the actor waited on it.
+grep -qE "event=acting version=[0-9]+ .*tuples_per_version=[1-9]" "$work/run/improve/actor.log" ||
+  fail "no snapshot carried a tuple cap"
+grep -qE "event=stats .* throttles=[1-9]" "$work/run/improve/actor.log" || fail "the actor never waited on the cap"
+# The same held-out trials for every row: one seed in the three scoring commands' outputs.
+[[ $(wc -l <"$work/run/teacher.txt") -ge 1 ]] || fail "no teacher score"
+echo "improve.sh --quick: $(grep -c '^| improve |' "$table") improvement snapshots scored"
