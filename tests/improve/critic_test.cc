@@ -192,5 +192,40 @@ TEST(Adam, FirstStepsByHand) {
   EXPECT_EQ(adam.steps(), 2u);
 }
 
+TEST(Adam, ClipsTheWholeGradientsNorm) {
+  // clip_norm 1: g1 = (3, 4) has norm 5 and is scaled to (0.6, 0.8); g2 = (0.3, 0.4), norm 0.5,
+  // is left alone. Adam's first step does not see the scale, its second does.
+  AdamOptions o{0.1f, 0.95f, 0.999f, 1e-8f};
+  o.clip_norm = 1.0f;
+  Adam adam(2, o);
+  std::vector<float> w = {0.0f, 0.0f};
+  const std::vector<float> g1 = {3.0f, 4.0f}, g2 = {0.3f, 0.4f};
+  adam.Step(w.data(), g1.data());
+  EXPECT_NEAR(adam.last_norm(), 5.0, 1e-6);
+  EXPECT_NEAR(w[0], -0.1f, 1e-6);
+  adam.Step(w.data(), g2.data());
+  EXPECT_NEAR(adam.last_norm(), 0.5, 1e-6);
+  const double c1 = 1 - 0.95 * 0.95, c2 = 1 - 0.999 * 0.999;
+  for (int i = 0; i < 2; ++i) {
+    const double a = i == 0 ? 0.6 : 0.8, b = i == 0 ? 0.3 : 0.4;
+    const double m = (0.95 * 0.05 * a + 0.05 * b) / c1;
+    const double v = (0.999 * 0.001 * a * a + 0.001 * b * b) / c2;
+    EXPECT_NEAR(w[i], -0.1 - 0.1 * m / std::sqrt(v), 1e-5) << i;
+  }
+  // Without clipping the second step differs (g1 unscaled), and clip_norm 0 is no clipping.
+  Adam plain(2, AdamOptions{0.1f, 0.95f, 0.999f, 1e-8f});
+  std::vector<float> p = {0.0f, 0.0f};
+  plain.Step(p.data(), g1.data());
+  plain.Step(p.data(), g2.data());
+  EXPECT_GT(std::fabs(p[0] - w[0]), 1e-3);
+  AdamOptions huge = o;
+  huge.clip_norm = 100.0f;
+  Adam loose(2, huge);
+  std::vector<float> q = {0.0f, 0.0f};
+  loose.Step(q.data(), g1.data());
+  loose.Step(q.data(), g2.data());
+  EXPECT_EQ(q, p);  // below the clip: bit for bit the unclipped step
+}
+
 }  // namespace
 }  // namespace mimic::improve
