@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstring>
 
 namespace mimic::improve {
@@ -22,14 +23,22 @@ Result<PaDdpg> PaDdpg::Create(const net::Network& actor, const PaDdpgOptions& op
   if (!(options.codec.temperature > 0.0f)) {
     return Status::InvalidArgument("action temperature must be > 0");
   }
+  if (options.actor_every < 1) return Status::InvalidArgument("actor_every must be >= 1");
+  if (!(options.target_noise >= 0.0f) || !(options.target_noise_clip >= 0.0f)) {
+    return Status::InvalidArgument("target noise and its clip must be >= 0");
+  }
   Result<Critic> critic = Critic::Create(CriticSpecFor(actor, options));
   if (!critic.ok()) return critic.status();
   Rng rng(options.critic_seed);
   critic->InitUniform(rng);
-  return PaDdpg(actor, options, std::move(*critic), batch_capacity);
+  Critic critic2 = *critic;
+  Rng rng2(Rng::DeriveSeed(options.critic_seed, 2));
+  critic2.InitUniform(rng2);
+  return PaDdpg(actor, options, std::move(*critic), std::move(critic2), batch_capacity);
 }
 
-PaDdpg::PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic critic, int capacity)
+PaDdpg::PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic critic,
+               Critic critic2, int capacity)
     : options_(options),
       capacity_(capacity),
       actor_(actor),
@@ -37,6 +46,10 @@ PaDdpg::PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic c
       critic_(critic),
       target_critic_(critic),
       critic_adam_(critic.num_parameters(), options.critic_adam),
+      critic2_(critic2),
+      target_critic2_(critic2),
+      critic2_adam_(critic2.num_parameters(), options.critic_adam),
+      noise_rng_(options.noise_seed),
       actor_adam_(actor.layout().total_floats(), options.actor_adam),
       actor_ws_(actor_, capacity),
       target_ws_(target_actor_, capacity),
@@ -68,9 +81,24 @@ void PaDdpg::Targets(const ReplayBatch& b, float* y) {
     EncodeOutputs(target_ws_.outputs() + j * stride, layout, b.next_states.data() + j * s,
                   options_.codec, actions_.data() + j * kCriticActionSize);
   }
+  if (options_.target_noise > 0.0f) {
+    const double c = options_.target_noise_clip;
+    for (int j = 0; j < n; ++j) {
+      float* x = actions_.data() + j * kCriticActionSize + kActionWeights;
+      for (int p = 0; p < net::kNumParams; ++p) {
+        const double e = std::clamp(options_.target_noise * StandardNormal(noise_rng_), -c, c);
+        x[p] = static_cast<float>(std::clamp(x[p] + e, -1.0, 1.0));
+      }
+    }
+  }
   CriticInputs(b.next_states.data(), actions_.data(), n, &inputs_);
   q_.resize(n);
   target_critic_.Forward(inputs_.data(), n, q_.data(), &target_pass_);
+  if (options_.twin_critics) {
+    q2_.resize(n);
+    target_critic2_.Forward(inputs_.data(), n, q2_.data(), &target_pass2_);
+    for (int j = 0; j < n; ++j) q_[j] = std::min(q_[j], q2_[j]);
+  }
   const float gamma = options_.gamma;
   const float mix = options_.mc_mix;
   for (int j = 0; j < n; ++j) {
@@ -108,6 +136,14 @@ UpdateStats PaDdpg::UpdateCritic(const ReplayBatch& b, bool monte_carlo) {
   stats.mean_target = y_sum / n;
   critic_.Backward(pass_, dq_.data(), critic_grads_.data(), nullptr);
   critic_adam_.Step(critic_.parameters(), critic_grads_.data());
+  stats.critic_grad_norm = critic_adam_.last_norm();
+  if (options_.twin_critics) {
+    q2_.resize(n);
+    critic2_.Forward(inputs_.data(), n, q2_.data(), &pass2_);
+    for (int j = 0; j < n; ++j) dq_[j] = static_cast<float>((double{q2_[j]} - y_[j]) / n);
+    critic2_.Backward(pass2_, dq_.data(), critic_grads_.data(), nullptr);
+    critic2_adam_.Step(critic2_.parameters(), critic_grads_.data());
+  }
   ++critic_updates_;
   return stats;
 }
@@ -130,11 +166,17 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
   CriticInputs(b.states.data(), actions_.data(), n, &inputs_);
   q_.resize(n);
   critic_.Forward(inputs_.data(), n, q_.data(), &actor_pass_);
-  double q_sum = 0.0;
-  for (int j = 0; j < n; ++j) q_sum += q_[j];
+  double q_sum = 0.0, q_abs = 0.0;
+  for (int j = 0; j < n; ++j) {
+    q_sum += q_[j];
+    q_abs += std::fabs(q_[j]);
+  }
   stats->actor_q = q_sum / n;
+  float w_q = options_.q_weight;
+  if (options_.normalize_q) w_q = static_cast<float>(w_q / std::max(q_abs / n, 1e-6));
+  stats->q_scale = w_q;
   // L_mu = -w_Q mean Q: dL/dq = -w_Q / N.
-  dq_.assign(n, -options_.q_weight / static_cast<float>(n));
+  dq_.assign(n, -w_q / static_cast<float>(n));
   const size_t in = static_cast<size_t>(critic_.spec().input_size());
   d_inputs_.resize(in * n);
   critic_.Backward(actor_pass_, dq_.data(), nullptr, d_inputs_.data());
@@ -171,19 +213,32 @@ UpdateStats PaDdpg::UpdateActor(const ReplayBatch& b) {
   UpdateStats stats;
   ActorGradient(b, options_.bc_weight.At(actor_updates_), actor_grads_.data(), &stats);
   actor_adam_.Step(actor_.parameters(), actor_grads_.data());
+  stats.actor_grad_norm = actor_adam_.last_norm();
+  stats.actor_stepped = true;
   ++actor_updates_;
   return stats;
 }
 
 UpdateStats PaDdpg::Update(const ReplayBatch& b) {
   UpdateStats stats = UpdateCritic(b);
-  const UpdateStats actor = UpdateActor(b);
-  stats.actor_q = actor.actor_q;
-  stats.bc_loss = actor.bc_loss;
-  stats.bc_weight = actor.bc_weight;
-  stats.labelled = actor.labelled;
+  const uint64_t k = update_calls_++;
+  const uint64_t start = options_.actor_start;
+  if (k >= start && (k - start) % static_cast<uint64_t>(options_.actor_every) == 0) {
+    const UpdateStats actor = UpdateActor(b);
+    stats.actor_q = actor.actor_q;
+    stats.bc_loss = actor.bc_loss;
+    stats.bc_weight = actor.bc_weight;
+    stats.labelled = actor.labelled;
+    stats.q_scale = actor.q_scale;
+    stats.actor_grad_norm = actor.actor_grad_norm;
+    stats.actor_stepped = true;
+  }
   SoftUpdate(critic_.parameters(), target_critic_.parameters(), critic_.num_parameters(),
              options_.tau);
+  if (options_.twin_critics) {
+    SoftUpdate(critic2_.parameters(), target_critic2_.parameters(), critic2_.num_parameters(),
+               options_.tau);
+  }
   SoftUpdate(actor_.parameters(), target_actor_.parameters(), actor_.layout().total_floats(),
              options_.tau);
   return stats;

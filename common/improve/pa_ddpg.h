@@ -15,6 +15,21 @@
 //            to the network's outputs, then net::Backward to its weights; one Adam step
 //   targets  theta' <- tau theta + (1 - tau) theta' for the critic and the actor
 //
+// Stability options, all off by default (the update above, bit for bit):
+//   Adam's clip_norm and beta1 (adam.h; dqn-hfo's were 10 and 0.95)
+//   twin_critics     TD3's clipped double Q (Fujimoto et al. 2018): a second critic Q_2 trained
+//                    on the same targets, y_j = r_j + gamma (1 - terminal_j) min_i Q'_i(s'_j, .);
+//                    the actor climbs Q_1
+//   target_noise     TD3's target policy smoothing: N(0, sigma^2) clipped to +-c on the target
+//                    action's six normalised parameters, then clamped to [-1, 1]
+//   actor_every      TD3's delayed policy updates: Update() steps the actor every d-th call
+//   actor_start      a critic warm-up with the actor frozen: Update() leaves the actor alone for
+//                    its first K calls (TD targets from the frozen mimic)
+//   normalize_q      TD3+BC (Fujimoto & Gu 2021): w_Q = q_weight / mean_j |Q(s_j, enc(mu(s_j)))|
+//                    (the mean held constant), so q_weight is their alpha and the Q term's size
+//                    against the BC term does not depend on the reward's scale
+// The soft target updates run on every Update() call whichever of these is on.
+//
 // Pretraining the critic before the policy moves: UpdateCritic(batch, /*monte_carlo=*/true)
 // regresses Q on the batch's Monte Carlo returns (the issue's "critic pretrained on the teacher's
 // and the mimic's trials"), the actor untouched.
@@ -55,6 +70,15 @@ struct PaDdpgOptions {
   // The behaviour-cloning weight lambda by actor update (0: none).
   LinearSchedule bc_weight{0.0, 0.0, 1};
   net::LossOptions bc_loss;
+
+  // Stability (see the top of this file); the defaults change nothing.
+  bool twin_critics = false;
+  float target_noise = 0.0f;
+  float target_noise_clip = 0.5f;
+  uint64_t noise_seed = 2;
+  int actor_every = 1;
+  uint64_t actor_start = 0;
+  bool normalize_q = false;
 };
 
 struct UpdateStats {
@@ -65,6 +89,10 @@ struct UpdateStats {
   double bc_loss = 0.0;      // L_dual of the labelled samples (0 without a BC term)
   double bc_weight = 0.0;    // lambda of this update
   int labelled = 0;          // samples with a teacher label
+  double q_scale = 0.0;      // the Q term's weight w_Q of the actor's step (normalize_q: scaled)
+  double critic_grad_norm = 0.0;  // L2 norm of the critic's gradient before clipping
+  double actor_grad_norm = 0.0;   // the actor's (0: no actor step)
+  bool actor_stepped = false;
 };
 
 class PaDdpg {
@@ -80,6 +108,10 @@ class PaDdpg {
   const Critic& critic() const { return critic_; }
   Critic& mutable_critic() { return critic_; }
   const Critic& target_critic() const { return target_critic_; }
+  // The second critic (twin_critics; created, and left untrained, otherwise).
+  const Critic& critic2() const { return critic2_; }
+  Critic& mutable_critic2() { return critic2_; }
+  const Critic& target_critic2() const { return target_critic2_; }
   uint64_t actor_updates() const { return actor_updates_; }
   uint64_t critic_updates() const { return critic_updates_; }
 
@@ -101,7 +133,8 @@ class PaDdpg {
                     std::vector<float>* out) const;
 
  private:
-  PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic critic, int capacity);
+  PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic critic, Critic critic2,
+         int capacity);
 
   PaDdpgOptions options_;
   int capacity_;
@@ -110,6 +143,14 @@ class PaDdpg {
   Critic critic_;
   Critic target_critic_;
   Adam critic_adam_;
+  Critic critic2_;
+  Critic target_critic2_;
+  Adam critic2_adam_;
+  CriticPass pass2_;
+  CriticPass target_pass2_;
+  std::vector<float> q2_;
+  Rng noise_rng_;
+  uint64_t update_calls_ = 0;
   Adam actor_adam_;
   net::Workspace actor_ws_;
   net::Workspace target_ws_;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/core/rng.h"
+#include "common/improve/exploration.h"
 #include "common/net/network.h"
 #include "tests/testing/status.h"
 
@@ -102,6 +103,17 @@ double ActorObjective(PaDdpg& ddpg, const net::Network& actor, const ReplayBatch
   return -sum / b.n;
 }
 
+// Q'_i(s'_j, x) of a target critic on one sample.
+float TargetQ(const Critic& c, const ReplayBatch& b, int j, const float* a) {
+  std::vector<float> in(b.next_states.begin() + j * kStateSize,
+                        b.next_states.begin() + (j + 1) * kStateSize);
+  in.insert(in.end(), a, a + kCriticActionSize);
+  float q = 0.0f;
+  CriticPass pass;
+  c.Forward(in.data(), 1, &q, &pass);
+  return q;
+}
+
 TEST(PaDdpg, TargetsByHand) {
   net::Network actor = TinyActor(1);
   Result<PaDdpg> ddpg = PaDdpg::Create(actor, TinyOptions(), 32);
@@ -119,12 +131,7 @@ TEST(PaDdpg, TargetsByHand) {
     float a[kCriticActionSize];
     EncodeOutputs(ws.outputs() + j * ws.output_size(), actor.spec().outputs(), nullptr,
                   ddpg->options().codec, a);
-    std::vector<float> in(b.next_states.begin() + j * kStateSize,
-                          b.next_states.begin() + (j + 1) * kStateSize);
-    in.insert(in.end(), a, a + kCriticActionSize);
-    float q = 0.0f;
-    CriticPass pass;
-    ddpg->target_critic().Forward(in.data(), 1, &q, &pass);
+    const float q = TargetQ(ddpg->target_critic(), b, j, a);
     const float expected = b.terminals[j] ? b.rewards[j] : b.rewards[j] + 0.99f * q;
     EXPECT_NEAR(y[j], expected, 1e-6) << "sample " << j;
     terminals += b.terminals[j];
@@ -333,6 +340,140 @@ TEST(PaDdpg, ActorClimbsAFixedCritic) {
                                ddpg->critic().parameters() + ddpg->critic().num_parameters()),
             critic);
   EXPECT_EQ(ddpg->actor_updates(), 50u);
+}
+
+TEST(PaDdpg, NormalizedQTermIsDividedByMeanAbsoluteQ) {
+  // TD3+BC's lambda = alpha / mean |Q|: the gradient is the plain one over mean |Q|.
+  const ReplayBatch b = SampleOf(40, 61, 62, 12);
+  auto gradient = [&](bool normalize, UpdateStats* stats) {
+    PaDdpgOptions o = TinyOptions();
+    o.normalize_q = normalize;
+    o.q_weight = 2.5f;
+    Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(63), o, 16);
+    EXPECT_OK(ddpg);
+    ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+    std::vector<float> grads(ddpg->actor().layout().total_floats(), 0.0f);
+    ddpg->ActorGradient(b, 0.0, grads.data(), stats);
+    return grads;
+  };
+  UpdateStats plain_stats, norm_stats;
+  const std::vector<float> plain = gradient(false, &plain_stats);
+  const std::vector<float> norm = gradient(true, &norm_stats);
+  // mean |Q| by hand from the critic's values.
+  PaDdpgOptions o = TinyOptions();
+  Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(63), o, 16);
+  ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+  net::Workspace ws(ddpg->actor(), b.n);
+  std::memcpy(ws.input(), b.states.data(), b.states.size() * sizeof(float));
+  net::ForwardOutputs(ddpg->actor(), ws, b.n);
+  double abs_sum = 0.0;
+  for (int j = 0; j < b.n; ++j) {
+    float a[kCriticActionSize];
+    EncodeOutputs(ws.outputs() + j * ws.output_size(), ddpg->actor().spec().outputs(), nullptr,
+                  o.codec, a);
+    std::vector<float> in(b.states.begin() + j * kStateSize,
+                          b.states.begin() + (j + 1) * kStateSize);
+    in.insert(in.end(), a, a + kCriticActionSize);
+    float q = 0.0f;
+    CriticPass pass;
+    ddpg->critic().Forward(in.data(), 1, &q, &pass);
+    abs_sum += std::fabs(q);
+  }
+  const double mean_abs = abs_sum / b.n;
+  ASSERT_GT(mean_abs, 1e-3);
+  EXPECT_NEAR(plain_stats.q_scale, 2.5, 1e-9);
+  EXPECT_NEAR(norm_stats.q_scale, 2.5 / mean_abs, 1e-4 * (2.5 / mean_abs));
+  int nonzero = 0;
+  for (size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_NEAR(norm[i], plain[i] / mean_abs, 1e-6 + 1e-4 * std::fabs(plain[i] / mean_abs)) << i;
+    nonzero += plain[i] != 0.0f;
+  }
+  EXPECT_GT(nonzero, 10);
+}
+
+TEST(PaDdpg, ActorWaitsForItsStartAndStepsEveryDth) {
+  PaDdpgOptions o = TinyOptions();
+  o.actor_start = 3;
+  o.actor_every = 2;
+  o.actor_adam.learning_rate = 1e-3f;
+  const net::Network start = TinyActor(71);
+  Result<PaDdpg> ddpg = PaDdpg::Create(start, o, 16);
+  ASSERT_OK(ddpg);
+  Replay replay = RandomReplay(40, 72);
+  Rng rng(73);
+  ReplayBatch b;
+  const size_t count = start.layout().total_floats();
+  std::vector<bool> stepped;
+  for (int i = 0; i < 10; ++i) {
+    replay.Sample(16, rng, &b);
+    stepped.push_back(ddpg->Update(b).actor_stepped);
+    if (i == 2) {  // three calls: the actor has not moved, the critic has
+      EXPECT_EQ(std::vector<float>(ddpg->actor().parameters(), ddpg->actor().parameters() + count),
+                std::vector<float>(start.parameters(), start.parameters() + count));
+    }
+  }
+  EXPECT_EQ(stepped,
+            (std::vector<bool>{false, false, false, true, false, true, false, true, false, true}));
+  EXPECT_EQ(ddpg->actor_updates(), 4u);
+  EXPECT_EQ(ddpg->critic_updates(), 10u);
+  o.actor_every = 0;
+  EXPECT_FALSE(PaDdpg::Create(start, o, 16).ok());
+}
+
+TEST(PaDdpg, TwinTargetsTakeTheSmallerQAndSmoothingIsClipped) {
+  net::Network actor = TinyActor(81);
+  PaDdpgOptions o = TinyOptions();
+  o.twin_critics = true;
+  o.target_noise = 0.3f;
+  o.target_noise_clip = 0.2f;
+  o.noise_seed = 82;
+  Result<PaDdpg> ddpg = PaDdpg::Create(actor, o, 32);
+  ASSERT_OK(ddpg);
+  const ReplayBatch b = SampleOf(40, 83, 84, 16);
+  std::vector<float> y(16);
+  ddpg->Targets(b, y.data());
+  // By hand: the target action plus the same draws (sample by sample, parameter by parameter).
+  net::Workspace ws(ddpg->target_actor(), 16);
+  std::memcpy(ws.input(), b.next_states.data(), b.next_states.size() * sizeof(float));
+  net::ForwardOutputs(ddpg->target_actor(), ws, 16);
+  Rng noise(82);
+  int first_smaller = 0, clipped = 0;
+  for (int j = 0; j < 16; ++j) {
+    float a[kCriticActionSize];
+    EncodeOutputs(ws.outputs() + j * ws.output_size(), actor.spec().outputs(), nullptr, o.codec, a);
+    for (int p = 0; p < net::kNumParams; ++p) {
+      double e = 0.3 * StandardNormal(noise);
+      if (std::fabs(e) > 0.2) ++clipped;
+      e = std::max(-0.2, std::min(0.2, e));
+      a[kActionWeights + p] =
+          static_cast<float>(std::max(-1.0, std::min(1.0, double{a[kActionWeights + p]} + e)));
+    }
+    const float q1 = TargetQ(ddpg->target_critic(), b, j, a);
+    const float q2 = TargetQ(ddpg->target_critic2(), b, j, a);
+    first_smaller += q1 < q2;
+    const float q = std::min(q1, q2);
+    const float expected = b.terminals[j] ? b.rewards[j] : b.rewards[j] + 0.99f * q;
+    EXPECT_NEAR(y[j], expected, 1e-6) << "sample " << j;
+  }
+  EXPECT_GT(clipped, 0);  // the clip acted
+  // Here Q'_2 is the smaller on every sample: a target of Q'_1 alone, or of the larger, fails.
+  EXPECT_LT(first_smaller, 16);
+  // Both critics learn from the targets.
+  const std::vector<float> c2(ddpg->critic2().parameters(),
+                              ddpg->critic2().parameters() + ddpg->critic2().num_parameters());
+  ddpg->UpdateCritic(b);
+  EXPECT_NE(c2,
+            std::vector<float>(ddpg->critic2().parameters(),
+                               ddpg->critic2().parameters() + ddpg->critic2().num_parameters()));
+  // A zero clip is no smoothing: the targets of the unsmoothed twin, bit for bit.
+  o.target_noise_clip = 0.0f;
+  Result<PaDdpg> zero = PaDdpg::Create(actor, o, 32);
+  o.target_noise = 0.0f;
+  Result<PaDdpg> off = PaDdpg::Create(actor, o, 32);
+  std::vector<float> yz(16), yo(16);
+  zero->Targets(b, yz.data());
+  off->Targets(b, yo.data());
+  EXPECT_EQ(yz, yo);
 }
 
 }  // namespace
