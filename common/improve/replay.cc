@@ -61,6 +61,11 @@ void Replay::Insert(const Transition& t) {
 }
 
 void Replay::Sample(int n, Rng& rng, ReplayBatch* b) {
+  Peek(n, rng, b);
+  sampled_ += static_cast<uint64_t>(n);
+}
+
+void Replay::Peek(int n, Rng& rng, ReplayBatch* b) const {
   assert(size_ > 0 && n >= 1);
   const size_t s = static_cast<size_t>(state_size_);
   b->n = n;
@@ -90,7 +95,6 @@ void Replay::Sample(int n, Rng& rng, ReplayBatch* b) {
     b->policy_versions[j] = versions_[i];
     b->indices[j] = i;
   }
-  sampled_ += static_cast<uint64_t>(n);
 }
 
 }  // namespace mimic::improve

@@ -99,9 +99,13 @@ class Replay {
   void Insert(const Transition& t);
   // n transitions drawn uniformly with replacement from those held. REQUIRES: size() > 0, n >= 1.
   void Sample(int n, Rng& rng, ReplayBatch* batch);
+  // The same draw without counting it in sampled() (a measurement that must not move the
+  // samples-per-insert limit).
+  void Peek(int n, Rng& rng, ReplayBatch* batch) const;
 
  private:
   float* Slot(size_t i) { return data_.data() + i * TransitionFloats(state_size_); }
+  const float* Slot(size_t i) const { return data_.data() + i * TransitionFloats(state_size_); }
   int state_size_;
   size_t capacity_;
   std::vector<float> data_;

@@ -102,6 +102,15 @@ TEST(Replay, CountsSamplesPerInsertAndLimitsThem) {
   InsertNumbered(replay, 4);
   EXPECT_TRUE(replay.CanSample(8, 8.0));
   EXPECT_DOUBLE_EQ(replay.samples_per_insert(), 32.0 / 5.0);
+  // Peek draws as Sample does (the same indices from the same generator) and counts nothing.
+  Rng a(9), c(9);
+  ReplayBatch peeked, sampled;
+  replay.Peek(20, a, &peeked);
+  EXPECT_EQ(replay.sampled(), 32u);
+  replay.Sample(20, c, &sampled);
+  EXPECT_EQ(peeked.indices, sampled.indices);
+  EXPECT_EQ(peeked.states, sampled.states);
+  EXPECT_EQ(replay.sampled(), 52u);
 }
 
 TEST(Replay, PolicyLagOfABatch) {
