@@ -19,6 +19,22 @@ done
 # 600 updates published every 50: the acting version is 13 at the end, and the lag is counted.
 grep -q "event=improve updates=600 .* version=13 " "$work/a" || { cat "$work/a"; echo "demo: version" >&2; exit 1; }
 grep -q "event=improve updates=600 .* lag_max=[1-9]" "$work/a" || { cat "$work/a"; echo "demo: lag" >&2; exit 1; }
+# The keeper task with every stability option, the gradient probe and the from-scratch arm: also
+# the same lines twice.
+more=(--task keeper --beta1 0.95 --clip-norm 10 --twin-critics --target-noise 0.2 --normalize-q
+      --actor-start 100 --actor-every 2 --probe-batches 2 --probe-trials 10)
+"$demo" "${args[@]}" "${more[@]}" | strip > "$work/k1"
+"$demo" "${args[@]}" "${more[@]}" | strip > "$work/k2"
+cmp "$work/k1" "$work/k2" || { diff "$work/k1" "$work/k2" | head -20; echo "demo: keeper not deterministic" >&2; exit 1; }
+for line in "event=probe when=pretrained" "event=probe_step when=improved direction=q" \
+            "direction=bc" "policy=improved"; do
+  grep -q -- "$line" "$work/k1" || { cat "$work/k1"; echo "demo: no '$line'" >&2; exit 1; }
+done
+cmp -s "$work/a" "$work/k1" && { echo "demo: --task keeper changed nothing" >&2; exit 1; }
+"$demo" "${args[@]}" --from-scratch | strip > "$work/f"
+grep -q "policy=fresh_actor" "$work/f" || { cat "$work/f"; echo "demo: no fresh actor" >&2; exit 1; }
+grep -q "event=improve updates=600 .* bc_weight=0.000" "$work/f" || { cat "$work/f"; echo "demo: BC term from scratch" >&2; exit 1; }
+if "$demo" --task 2v2 > "$work/c" 2>&1; then echo "demo: --task 2v2 accepted" >&2; exit 1; fi
 # A bad reward is refused by name.
 if "$demo" --reward dense > "$work/c" 2>&1; then echo "demo: --reward dense accepted" >&2; exit 1; fi
 grep -q "shaped or sparse" "$work/c" || { cat "$work/c"; exit 1; }

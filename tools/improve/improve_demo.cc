@@ -1,14 +1,19 @@
 // mimic-improve-demo: the improvement mode's pieces moving together in one process, without the
-// daemons (docs/IMPROVEMENT.md, "The in-process demo"). On the embedded empty goal it
+// daemons (docs/IMPROVEMENT.md, "The in-process demo"). On the embedded empty goal (or, with
+// --task keeper, against the keeper) it
 //   1. collects a teacher's trials and trains a BC mimic on them (net::Trainer, as the learner),
 //   2. plays trials with the mimic plus exploration, the teacher labelling every state, and keeps
 //      the transitions (rewards, Monte Carlo returns, the acting snapshot version) in a Replay,
 //   3. pretrains the critic on Monte Carlo returns, then runs PA-DDPG updates under a
 //      samples-per-insert limit, publishing the actor to the acting copy every K updates,
 //   4. evaluates the teacher, the BC mimic and the improved actor on the same held-out trials.
+// --from-scratch starts PA-DDPG from a freshly initialised actor instead (no BC term, no teacher
+// trials), at the same budget; --probe-batches measures whether the critic's policy gradient
+// points uphill in the true goal rate (a finite difference along it, on held-out trials).
 // Every figure it prints is a key=value line. Deterministic for a seed (one thread).
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -42,6 +47,10 @@ double Seconds(Clock::time_point since) {
 
 struct DemoOptions {
   std::string teacher = "stochastic";
+  std::string task = "empty-goal";
+  env::Task task_kind = env::Task::kEmptyGoal;
+  bool from_scratch = false;
+  bool pretrain_teacher = true;  // half the pretraining trials played by the teacher
   uint64_t seed = 1;
   int bc_trials = 100;
   int bc_epochs = 5;
@@ -69,6 +78,20 @@ struct DemoOptions {
   float q_weight = 1.0f;
   uint64_t bc_decay_updates = 20000;
   bool invert_gradients = true;
+  // Stability (pa_ddpg.h, adam.h); the defaults change nothing.
+  float beta1 = 0.9f;
+  float clip_norm = 0.0f;
+  bool twin_critics = false;
+  float target_noise = 0.0f;
+  float target_noise_clip = 0.5f;
+  int actor_every = 1;
+  uint64_t actor_start = 0;
+  bool normalize_q = false;
+  // The gradient probe (0 batches: none).
+  int probe_batches = 0;
+  int probe_trials = 500;
+  std::vector<double> probe_steps = {0.001, 0.003};
+  std::vector<double> probe_sign_steps = {1e-4, 3e-4};
 };
 
 struct Score {
@@ -109,29 +132,28 @@ void PrintScore(const char* who, const Score& s, double seconds) {
   std::fflush(stdout);
 }
 
-// The empty goal's trials of a stream (an actor's id; the evaluations' by default).
-env::TaskOptions EmptyGoal(uint64_t seed, uint64_t stream = env::kEvaluationStream) {
+// The task's trials of a stream (an actor's id; the evaluations' by default).
+env::TaskOptions TaskOf(const DemoOptions& o, uint64_t stream = env::kEvaluationStream) {
   env::TaskOptions t;
-  t.task = env::Task::kEmptyGoal;
-  t.seed = seed;
+  t.task = o.task_kind;
+  t.seed = o.seed;
   t.stream = stream;
   return t;
 }
 
-const features::FeatureSpec& Spec() {
-  static const features::FeatureSpec spec =
-      env::FeatureSpecOf(env::Task::kEmptyGoal, features::FeatureProfile::kPaper);
-  return spec;
+features::FeatureSpec Spec(const DemoOptions& o) {
+  return env::FeatureSpecOf(o.task_kind, features::FeatureProfile::kPaper);
 }
 
-// The held-out trials (the evaluation stream) played by a network, greedily.
-Score EvaluateNetwork(const net::Network& network, const DemoOptions& o) {
+// The held-out trials (the evaluation stream) played by a network, greedily; the first `trials`
+// of them (0: --eval-trials).
+Score EvaluateNetwork(const net::Network& network, const DemoOptions& o, int trials = 0) {
   net::InferenceNet net = net::InferenceNet::FromNetwork(network, {}, 1);
-  features::FeatureExtractor extractor(Spec());
+  features::FeatureExtractor extractor(Spec(o));
   std::vector<float> f(extractor.size());
-  auto env = env::TaskEnvironment::Create(EmptyGoal(o.seed));
+  auto env = env::TaskEnvironment::Create(TaskOf(o));
   Score s;
-  for (int k = 0; k < o.eval_trials; ++k) {
+  for (int k = 0; k < (trials > 0 ? trials : o.eval_trials); ++k) {
     if (!(*env)->Reset().ok()) break;
     world::TrialStatus status = world::TrialStatus::kInGame;
     while (status == world::TrialStatus::kInGame) {
@@ -151,7 +173,7 @@ Score EvaluateNetwork(const net::Network& network, const DemoOptions& o) {
 }
 
 Score EvaluateTeacher(const DemoOptions& o) {
-  auto env = env::TaskEnvironment::Create(EmptyGoal(o.seed));
+  auto env = env::TaskEnvironment::Create(TaskOf(o));
   Score s;
   for (int k = 0; k < o.eval_trials; ++k) {
     if (!(*env)->Reset().ok()) break;
@@ -167,10 +189,10 @@ Score EvaluateTeacher(const DemoOptions& o) {
 }
 
 Result<net::Network> TrainBcMimic(const DemoOptions& o) {
-  features::FeatureExtractor extractor(Spec());
+  features::FeatureExtractor extractor(Spec(o));
   std::vector<float> f(extractor.size());
   net::Dataset data(extractor.size(), 1'000'000);
-  auto env = env::TaskEnvironment::Create(EmptyGoal(o.seed, 0));
+  auto env = env::TaskEnvironment::Create(TaskOf(o, 0));
   if (!env.ok()) return env.status();
   for (int k = 0; k < o.bc_trials; ++k) {
     MIMIC_RETURN_IF_ERROR((*env)->Reset());
@@ -227,12 +249,11 @@ class Collector {
   Collector(const DemoOptions& o, improve::RewardKind reward)
       : o_(o),
         reward_(reward),
-        extractor_(Spec()),
+        extractor_(Spec(o)),
         rng_(Rng::DeriveSeed(o.seed, 10)),
         explore_{improve::LinearSchedule{o.epsilon, o.epsilon_end, o.explore_steps},
                  improve::LinearSchedule{o.sigma, o.sigma_end, o.explore_steps}} {
-    Result<std::unique_ptr<env::TaskEnvironment>> env =
-        env::TaskEnvironment::Create(EmptyGoal(o.seed, 1));
+    Result<std::unique_ptr<env::TaskEnvironment>> env = env::TaskEnvironment::Create(TaskOf(o, 1));
     env_ = std::move(*env);
   }
 
@@ -338,6 +359,86 @@ class Collector {
   int64_t env_steps_ = 0;
 };
 
+// A fresh actor of the mimic's shape (the Trainer's initialisation: Gaussian weights of 0.01,
+// zero biases), from its own seed.
+Result<net::Network> FreshActor(const DemoOptions& o) {
+  net::NetworkSpec spec = net::NetworkSpec::Unified(Spec(o).Size(), o.hidden);
+  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  Result<net::Network> net = net::Network::Create(spec);
+  if (!net.ok()) return net.status();
+  Rng rng(Rng::DeriveSeed(o.seed, 30));
+  net->InitGaussian(net::TrainerOptions{}.init_stddev, rng);
+  return net;
+}
+
+// The gradient probe: is the critic's policy gradient an ascent direction of the true goal rate?
+// The actor's gradient of -mean Q (the Q term alone) and of the BC term alone (the gradient with
+// lambda 1 minus the one with lambda 0), each averaged over --probe-batches replay batches; then
+// for each direction d and step eta the actor theta - eta |theta| d / |d| (downhill in the loss)
+// and theta + eta |theta| d / |d| play the same --probe-trials held-out trials as theta; and
+// theta -+ delta sign(d), every weight moved by delta (about delta / lr Adam steps of a steady
+// gradient, the way Adam moves them).
+void Probe(const char* when, improve::PaDdpg& ddpg, const improve::Replay& replay,
+           const DemoOptions& o) {
+  const net::Network& actor = ddpg.actor();
+  const size_t count = actor.layout().total_floats();
+  Rng rng(Rng::DeriveSeed(o.seed, 40));
+  improve::ReplayBatch batch;
+  std::vector<double> q_dir(count, 0.0), bc_dir(count, 0.0);
+  std::vector<float> g0(count, 0.0f), g1(count, 0.0f);
+  for (int k = 0; k < o.probe_batches; ++k) {
+    replay.Peek(o.batch, rng, &batch);
+    improve::UpdateStats stats;
+    ddpg.ActorGradient(batch, 0.0, g0.data(), &stats);
+    ddpg.ActorGradient(batch, 1.0, g1.data(), &stats);
+    for (size_t i = 0; i < count; ++i) {
+      q_dir[i] += g0[i];
+      bc_dir[i] += double{g1[i]} - g0[i];
+    }
+  }
+  double theta = 0.0, qn = 0.0, bn = 0.0, dot = 0.0;
+  for (size_t i = 0; i < count; ++i) {
+    theta += double{actor.parameters()[i]} * actor.parameters()[i];
+    qn += q_dir[i] * q_dir[i];
+    bn += bc_dir[i] * bc_dir[i];
+    dot += q_dir[i] * bc_dir[i];
+  }
+  theta = std::sqrt(theta), qn = std::sqrt(qn), bn = std::sqrt(bn);
+  const Score base = EvaluateNetwork(actor, o, o.probe_trials);
+  std::printf(
+      "event=probe when=%s batches=%d trials=%d theta_norm=%.4f q_grad_norm=%.6g bc_grad_norm=%.6g "
+      "cosine_q_bc=%.4f base_goal_rate=%.4f\n",
+      when, o.probe_batches, o.probe_trials, theta, qn / o.probe_batches, bn / o.probe_batches,
+      qn > 0 && bn > 0 ? dot / (qn * bn) : 0.0, double(base.goals) / base.trials);
+  for (int which = 0; which < 2; ++which) {
+    const std::vector<double>& d = which == 0 ? q_dir : bc_dir;
+    const double norm = which == 0 ? qn : bn;
+    if (!(norm > 0.0)) continue;
+    const size_t l2_steps = o.probe_steps.size();
+    for (size_t k = 0; k < l2_steps + o.probe_sign_steps.size(); ++k) {
+      const bool by_sign = k >= l2_steps;
+      const double eta = by_sign ? o.probe_sign_steps[k - l2_steps] : o.probe_steps[k];
+      Score scores[2];
+      for (int sign = 0; sign < 2; ++sign) {
+        net::Network moved = actor;
+        const double step = (sign == 0 ? -1.0 : 1.0) * (by_sign ? eta : eta * theta / norm);
+        for (size_t i = 0; i < count; ++i) {
+          const double di = by_sign ? (d[i] > 0.0) - (d[i] < 0.0) : d[i];
+          moved.parameters()[i] = static_cast<float>(moved.parameters()[i] + step * di);
+        }
+        scores[sign] = EvaluateNetwork(moved, o, o.probe_trials);
+      }
+      std::printf(
+          "event=probe_step when=%s direction=%s step=%s eta=%.5g downhill_goal_rate=%.4f "
+          "uphill_goal_rate=%.4f base_goal_rate=%.4f downhill_steps_per_goal=%.2f\n",
+          when, which == 0 ? "q" : "bc", by_sign ? "sign" : "l2", eta,
+          double(scores[0].goals) / scores[0].trials, double(scores[1].goals) / scores[1].trials,
+          double(base.goals) / base.trials, scores[0].steps_per_goal());
+    }
+  }
+  std::fflush(stdout);
+}
+
 int Run(const DemoOptions& o) {
   Result<improve::RewardKind> reward = improve::ParseRewardKind(o.reward);
   if (!reward.ok()) {
@@ -359,38 +460,59 @@ int Run(const DemoOptions& o) {
   t = Clock::now();
   const Score bc = EvaluateNetwork(*mimic, o);
   PrintScore("bc_mimic", bc, Seconds(t));
+  if (o.from_scratch) {
+    mimic = FreshActor(o);
+    if (!mimic.ok()) {
+      std::fprintf(stderr, "mimic-improve-demo: %s\n", mimic.status().message().c_str());
+      return 1;
+    }
+    const Score fresh = EvaluateNetwork(*mimic, o);
+    PrintScore("fresh_actor", fresh, 0.0);
+  }
 
   improve::PaDdpgOptions p;
   p.critic_hidden = o.critic_hidden;
   p.critic_seed = Rng::DeriveSeed(o.seed, 20);
   p.critic_adam.learning_rate = o.critic_lr;
   p.actor_adam.learning_rate = o.actor_lr;
+  p.critic_adam.beta1 = p.actor_adam.beta1 = o.beta1;
+  p.critic_adam.clip_norm = p.actor_adam.clip_norm = o.clip_norm;
+  p.twin_critics = o.twin_critics;
+  p.target_noise = o.target_noise;
+  p.target_noise_clip = o.target_noise_clip;
+  p.noise_seed = Rng::DeriveSeed(o.seed, 21);
+  p.actor_every = o.actor_every;
+  p.actor_start = o.actor_start;
+  p.normalize_q = o.normalize_q;
   p.gamma = o.gamma;
   p.tau = o.tau;
   p.mc_mix = o.mc_mix;
   p.q_weight = o.q_weight;
   p.codec.invert_gradients = o.invert_gradients;
-  p.bc_weight = improve::LinearSchedule{o.bc_weight, 0.0, o.bc_decay_updates};
+  p.bc_weight =
+      improve::LinearSchedule{o.from_scratch ? 0.0 : o.bc_weight, 0.0, o.bc_decay_updates};
   p.bc_loss.circular_directions = true;
   Result<improve::PaDdpg> ddpg = improve::PaDdpg::Create(*mimic, p, o.batch);
   if (!ddpg.ok()) {
     std::fprintf(stderr, "mimic-improve-demo: %s\n", ddpg.status().message().c_str());
     return 1;
   }
-  improve::Replay replay(Spec().Size(), o.replay_capacity);
+  improve::Replay replay(Spec(o).Size(), o.replay_capacity);
   std::printf("event=replay capacity=%zu bytes=%zu\n", replay.capacity(),
-              improve::Replay::BytesFor(Spec().Size(), replay.capacity()));
+              improve::Replay::BytesFor(Spec(o).Size(), replay.capacity()));
   Collector collector(o, *reward);
   uint64_t version = 1;
   net::InferenceNet acting = net::InferenceNet::FromNetwork(ddpg->actor(), {version}, 1);
   Rng sample_rng(Rng::DeriveSeed(o.seed, 11));
   improve::ReplayBatch batch;
 
-  // Critic pretraining on the teacher's and the mimic's trials (Monte Carlo returns).
+  // Critic pretraining on the teacher's and the mimic's trials (Monte Carlo returns); from
+  // scratch, on the fresh actor's alone.
   t = Clock::now();
   Score pretrain_play;
   for (int k = 0; k < o.pretrain_trials; ++k) {
-    collector.PlayTrial(acting, version, /*teacher_acts=*/k % 2 == 0, &replay, &pretrain_play);
+    const bool teacher_acts = o.pretrain_teacher && !o.from_scratch && k % 2 == 0;
+    collector.PlayTrial(acting, version, teacher_acts, &replay, &pretrain_play);
   }
   double loss = 0.0;
   for (int u = 0; u < o.pretrain_updates; ++u) {
@@ -400,6 +522,7 @@ int Run(const DemoOptions& o) {
   std::printf(
       "event=critic_pretrained trials=%d transitions=%zu updates=%d last_loss=%.5f seconds=%.2f\n",
       o.pretrain_trials, replay.size(), o.pretrain_updates, loss, Seconds(t));
+  if (o.probe_batches > 0) Probe("pretrained", *ddpg, replay, o);
 
   // PA-DDPG.
   t = Clock::now();
@@ -428,13 +551,14 @@ int Run(const DemoOptions& o) {
         const Score s = EvaluateNetwork(ddpg->actor(), o);
         std::printf(
             "event=improve updates=%lld env_steps=%lld version=%llu epsilon=%.4f sigma=%.4f "
-            "critic_loss=%.5f mean_q=%.4f "
+            "critic_loss=%.5f mean_q=%.4f critic_grad_norm=%.4g actor_grad_norm=%.4g q_scale=%.4g "
             "actor_q=%.4f bc_weight=%.3f bc_loss=%.4f samples_per_insert=%.3f lag_mean=%.2f "
             "lag_max=%llu played_goal_rate=%.4f eval_goal_rate=%.4f eval_steps_per_goal=%.2f "
             "updates_per_second=%.1f eval_seconds=%.2f\n",
             static_cast<long long>(updates), static_cast<long long>(collector.env_steps()),
             static_cast<unsigned long long>(version), collector.epsilon(), collector.sigma(),
-            stats.critic_loss, stats.mean_q, stats.actor_q, stats.bc_weight, stats.bc_loss,
+            stats.critic_loss, stats.mean_q, stats.critic_grad_norm, stats.actor_grad_norm,
+            stats.q_scale, stats.actor_q, stats.bc_weight, stats.bc_loss,
             replay.samples_per_insert(), lag_sum / updates,
             static_cast<unsigned long long>(lag_max),
             double(played.goals) / std::max(1, played.trials), double(s.goals) / s.trials,
@@ -445,6 +569,7 @@ int Run(const DemoOptions& o) {
   }
   std::printf("event=improved updates=%lld seconds=%.2f update_seconds=%.2f\n",
               static_cast<long long>(updates), Seconds(t), update_seconds);
+  if (o.probe_batches > 0) Probe("improved", *ddpg, replay, o);
   const Score improved = EvaluateNetwork(ddpg->actor(), o);
   PrintScore("teacher", teacher, 0.0);
   PrintScore("bc_mimic", bc, 0.0);
@@ -459,11 +584,14 @@ int Run(const DemoOptions& o) {
 int main(int argc, char** argv) {
   mimic::DemoOptions o;
   CLI::App app{
-      "mimic-improve-demo: PA-DDPG from a BC mimic on the embedded empty goal, in one "
-      "process (docs/IMPROVEMENT.md)"};
+      "mimic-improve-demo: PA-DDPG from a BC mimic on the embedded empty goal or keeper task, "
+      "in one process (docs/IMPROVEMENT.md)"};
   app.add_option("--teacher", o.teacher, "deterministic | stochastic | helios")
       ->capture_default_str();
   app.add_option("--seed", o.seed)->capture_default_str();
+  app.add_option("--task", o.task, "empty-goal | keeper")->capture_default_str();
+  app.add_flag("--from-scratch", o.from_scratch,
+               "PA-DDPG from a fresh actor: no BC term, no teacher trials");
   app.add_option("--bc-trials", o.bc_trials, "teacher trials the BC mimic learns from")
       ->capture_default_str();
   app.add_option("--bc-epochs", o.bc_epochs)->capture_default_str();
@@ -475,6 +603,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--pretrain-trials", o.pretrain_trials, "half teacher, half mimic")
       ->capture_default_str();
+  app.add_flag("!--no-pretrain-teacher", o.pretrain_teacher,
+               "every pretraining trial played by the mimic (with exploration)");
   app.add_option("--pretrain-updates", o.pretrain_updates,
                  "critic-only updates on Monte Carlo returns")
       ->capture_default_str();
@@ -505,7 +635,38 @@ int main(int argc, char** argv) {
   app.add_option("--bc-decay-updates", o.bc_decay_updates, "updates until it reaches 0")
       ->capture_default_str();
   app.add_flag("!--no-invert-gradients", o.invert_gradients);
+  app.add_option("--beta1", o.beta1, "Adam's, both optimizers (dqn-hfo: 0.95)")
+      ->capture_default_str();
+  app.add_option("--clip-norm", o.clip_norm,
+                 "both gradients' L2 norm clipped to this (0: none; dqn-hfo: 10)")
+      ->capture_default_str();
+  app.add_flag("--twin-critics", o.twin_critics, "TD3's clipped double Q");
+  app.add_option("--target-noise", o.target_noise, "TD3's target smoothing sigma (0: none)")
+      ->capture_default_str();
+  app.add_option("--target-noise-clip", o.target_noise_clip)->capture_default_str();
+  app.add_option("--actor-every", o.actor_every, "TD3's delayed policy updates")
+      ->capture_default_str();
+  app.add_option("--actor-start", o.actor_start, "updates with the actor frozen first")
+      ->capture_default_str();
+  app.add_flag("--normalize-q", o.normalize_q,
+               "TD3+BC: the Q term's weight over the batch's mean |Q|");
+  app.add_option("--probe-batches", o.probe_batches,
+                 "replay batches for the gradient probe (0: no probe)")
+      ->capture_default_str();
+  app.add_option("--probe-trials", o.probe_trials)->capture_default_str();
+  app.add_option("--probe-steps", o.probe_steps, "relative L2 step sizes eta")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--probe-sign-steps", o.probe_sign_steps, "per-weight steps along the sign")
+      ->delimiter(',')
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  mimic::Result<mimic::env::Task> task = mimic::env::ParseTask(o.task);
+  if (!task.ok()) {
+    std::fprintf(stderr, "mimic-improve-demo: %s\n", task.status().message().c_str());
+    return 2;
+  }
+  o.task_kind = *task;
   if (o.eval_trials < 1 || o.batch < 1 || o.publish_every < 1 || o.eval_every < 1 ||
       o.replay_capacity < 1) {
     std::fprintf(stderr,
