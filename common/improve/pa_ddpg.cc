@@ -180,6 +180,13 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
   const size_t in = static_cast<size_t>(critic_.spec().input_size());
   d_inputs_.resize(in * n);
   critic_.Backward(actor_pass_, dq_.data(), nullptr, d_inputs_.data());
+  if (!options_.q_to_weights || !options_.q_to_params) {
+    for (int j = 0; j < n; ++j) {
+      float* da = d_inputs_.data() + j * in + s;
+      if (!options_.q_to_weights) std::fill(da, da + kActionWeights, 0.0f);
+      if (!options_.q_to_params) std::fill(da + kActionWeights, da + kCriticActionSize, 0.0f);
+    }
+  }
   float* d_outputs = actor_ws_.d_outputs();
   for (int j = 0; j < n; ++j) {
     OutputGradient(outputs + j * stride, layout, d_inputs_.data() + j * in + s, options_.codec,

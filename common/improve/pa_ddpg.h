@@ -25,6 +25,9 @@
 //   actor_every      TD3's delayed policy updates: Update() steps the actor every d-th call
 //   actor_start      a critic warm-up with the actor frozen: Update() leaves the actor alone for
 //                    its first K calls (TD targets from the frozen mimic)
+//   q_to_weights, q_to_params   which of the action's inputs the Q term's gradient flows through
+//                    (both: PA-DDPG; the parameters alone leave the discrete choices to the BC
+//                    term, as P-DQN's actor, which outputs only parameters)
 //   normalize_q      TD3+BC (Fujimoto & Gu 2021): w_Q = q_weight / mean_j |Q(s_j, enc(mu(s_j)))|
 //                    (the mean held constant), so q_weight is their alpha and the Q term's size
 //                    against the BC term does not depend on the reward's scale
@@ -79,6 +82,8 @@ struct PaDdpgOptions {
   int actor_every = 1;
   uint64_t actor_start = 0;
   bool normalize_q = false;
+  bool q_to_weights = true;
+  bool q_to_params = true;
 };
 
 struct UpdateStats {

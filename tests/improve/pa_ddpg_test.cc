@@ -391,6 +391,35 @@ TEST(PaDdpg, NormalizedQTermIsDividedByMeanAbsoluteQ) {
   EXPECT_GT(nonzero, 10);
 }
 
+TEST(PaDdpg, TheQTermThroughWeightsAndThroughParametersAddUp) {
+  // The Q term's gradient through the action weights alone plus the one through the parameters
+  // alone is the whole (the critic's input gradient split in two); each is nonzero.
+  const ReplayBatch b = SampleOf(40, 91, 92, 12);
+  auto gradient = [&](bool weights, bool params) {
+    PaDdpgOptions o = TinyOptions();
+    o.q_to_weights = weights;
+    o.q_to_params = params;
+    Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(93), o, 16);
+    EXPECT_OK(ddpg);
+    ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+    std::vector<float> grads(ddpg->actor().layout().total_floats(), 0.0f);
+    UpdateStats stats;
+    ddpg->ActorGradient(b, 0.0, grads.data(), &stats);
+    return grads;
+  };
+  const std::vector<float> all = gradient(true, true), w = gradient(true, false),
+                           p = gradient(false, true), none = gradient(false, false);
+  int w_nonzero = 0, p_nonzero = 0;
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_NEAR(w[i] + p[i], all[i], 1e-6f + 1e-5f * std::fabs(all[i])) << i;
+    EXPECT_EQ(none[i], 0.0f) << i;
+    w_nonzero += w[i] != 0.0f;
+    p_nonzero += p[i] != 0.0f;
+  }
+  EXPECT_GT(w_nonzero, 10);
+  EXPECT_GT(p_nonzero, 10);
+}
+
 TEST(PaDdpg, ActorWaitsForItsStartAndStepsEveryDth) {
   PaDdpgOptions o = TinyOptions();
   o.actor_start = 3;

@@ -87,6 +87,7 @@ struct DemoOptions {
   int actor_every = 1;
   uint64_t actor_start = 0;
   bool normalize_q = false;
+  std::string q_through = "both";  // both | params | weights
   // The gradient probe (0 batches: none).
   int probe_batches = 0;
   int probe_trials = 500;
@@ -484,6 +485,8 @@ int Run(const DemoOptions& o) {
   p.actor_every = o.actor_every;
   p.actor_start = o.actor_start;
   p.normalize_q = o.normalize_q;
+  p.q_to_weights = o.q_through != "params";
+  p.q_to_params = o.q_through != "weights";
   p.gamma = o.gamma;
   p.tau = o.tau;
   p.mc_mix = o.mc_mix;
@@ -650,6 +653,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--normalize-q", o.normalize_q,
                "TD3+BC: the Q term's weight over the batch's mean |Q|");
+  app.add_option("--q-through", o.q_through,
+                 "the action inputs the Q term's gradient flows through: both | params | weights")
+      ->check(CLI::IsMember({"both", "params", "weights"}))
+      ->capture_default_str();
   app.add_option("--probe-batches", o.probe_batches,
                  "replay batches for the gradient probe (0: no probe)")
       ->capture_default_str();
