@@ -22,14 +22,16 @@ grep -q "event=improve updates=600 .* lag_max=[1-9]" "$work/a" || { cat "$work/a
 # The keeper task with every stability option, the gradient probe and the from-scratch arm: also
 # the same lines twice.
 more=(--task keeper --beta1 0.95 --clip-norm 10 --twin-critics --target-noise 0.2 --normalize-q
-      --actor-start 100 --actor-every 2 --probe-batches 2 --probe-trials 10)
+      --actor-start 100 --actor-every 2 --probe-batches 2 --probe-trials 10 --check-states 4)
 "$demo" "${args[@]}" "${more[@]}" | strip > "$work/k1"
 "$demo" "${args[@]}" "${more[@]}" | strip > "$work/k2"
 cmp "$work/k1" "$work/k2" || { diff "$work/k1" "$work/k2" | head -20; echo "demo: keeper not deterministic" >&2; exit 1; }
 for line in "event=probe when=pretrained" "event=probe_step when=improved direction=q" \
-            "direction=bc" "policy=improved"; do
+            "direction=bc" "event=critic_check when=improved slot=all" "policy=improved"; do
   grep -q -- "$line" "$work/k1" || { cat "$work/k1"; echo "demo: no '$line'" >&2; exit 1; }
 done
+# The check's replays are the trials they replay (the simulator deterministic for a trial's seeds).
+grep "event=critic_check" "$work/k1" | grep -qv "replay_mismatches=0" && { echo "demo: replay mismatch" >&2; exit 1; }
 cmp -s "$work/a" "$work/k1" && { echo "demo: --task keeper changed nothing" >&2; exit 1; }
 "$demo" "${args[@]}" --from-scratch | strip > "$work/f"
 grep -q "policy=fresh_actor" "$work/f" || { cat "$work/f"; echo "demo: no fresh actor" >&2; exit 1; }

@@ -8,8 +8,8 @@
 //      samples-per-insert limit, publishing the actor to the acting copy every K updates,
 //   4. evaluates the teacher, the BC mimic and the improved actor on the same held-out trials.
 // --from-scratch starts PA-DDPG from a freshly initialised actor instead (no BC term, no teacher
-// trials), at the same budget; --probe-batches measures whether the critic's policy gradient
-// points uphill in the true goal rate (a finite difference along it, on held-out trials).
+// trials), at the same budget; --probe-batches and --check-states measure whether the critic's
+// policy gradient points uphill in the true goal rate and returns (gradient_check.h).
 // Every figure it prints is a key=value line. Deterministic for a seed (one thread).
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -35,6 +35,7 @@
 #include "common/net/trainer.h"
 #include "common/policies/factory.h"
 #include "proto/mimic.pb.h"
+#include "tools/improve/gradient_check.h"
 
 namespace mimic {
 namespace {
@@ -93,6 +94,8 @@ struct DemoOptions {
   int probe_trials = 500;
   std::vector<double> probe_steps = {0.001, 0.003};
   std::vector<double> probe_sign_steps = {1e-4, 3e-4};
+  int check_states = 0;  // the critic's gradient against finite-difference returns
+  double check_delta = 0.05;
 };
 
 struct Score {
@@ -372,74 +375,6 @@ Result<net::Network> FreshActor(const DemoOptions& o) {
   return net;
 }
 
-// The gradient probe: is the critic's policy gradient an ascent direction of the true goal rate?
-// The actor's gradient of -mean Q (the Q term alone) and of the BC term alone (the gradient with
-// lambda 1 minus the one with lambda 0), each averaged over --probe-batches replay batches; then
-// for each direction d and step eta the actor theta - eta |theta| d / |d| (downhill in the loss)
-// and theta + eta |theta| d / |d| play the same --probe-trials held-out trials as theta; and
-// theta -+ delta sign(d), every weight moved by delta (about delta / lr Adam steps of a steady
-// gradient, the way Adam moves them).
-void Probe(const char* when, improve::PaDdpg& ddpg, const improve::Replay& replay,
-           const DemoOptions& o) {
-  const net::Network& actor = ddpg.actor();
-  const size_t count = actor.layout().total_floats();
-  Rng rng(Rng::DeriveSeed(o.seed, 40));
-  improve::ReplayBatch batch;
-  std::vector<double> q_dir(count, 0.0), bc_dir(count, 0.0);
-  std::vector<float> g0(count, 0.0f), g1(count, 0.0f);
-  for (int k = 0; k < o.probe_batches; ++k) {
-    replay.Peek(o.batch, rng, &batch);
-    improve::UpdateStats stats;
-    ddpg.ActorGradient(batch, 0.0, g0.data(), &stats);
-    ddpg.ActorGradient(batch, 1.0, g1.data(), &stats);
-    for (size_t i = 0; i < count; ++i) {
-      q_dir[i] += g0[i];
-      bc_dir[i] += double{g1[i]} - g0[i];
-    }
-  }
-  double theta = 0.0, qn = 0.0, bn = 0.0, dot = 0.0;
-  for (size_t i = 0; i < count; ++i) {
-    theta += double{actor.parameters()[i]} * actor.parameters()[i];
-    qn += q_dir[i] * q_dir[i];
-    bn += bc_dir[i] * bc_dir[i];
-    dot += q_dir[i] * bc_dir[i];
-  }
-  theta = std::sqrt(theta), qn = std::sqrt(qn), bn = std::sqrt(bn);
-  const Score base = EvaluateNetwork(actor, o, o.probe_trials);
-  std::printf(
-      "event=probe when=%s batches=%d trials=%d theta_norm=%.4f q_grad_norm=%.6g bc_grad_norm=%.6g "
-      "cosine_q_bc=%.4f base_goal_rate=%.4f\n",
-      when, o.probe_batches, o.probe_trials, theta, qn / o.probe_batches, bn / o.probe_batches,
-      qn > 0 && bn > 0 ? dot / (qn * bn) : 0.0, double(base.goals) / base.trials);
-  for (int which = 0; which < 2; ++which) {
-    const std::vector<double>& d = which == 0 ? q_dir : bc_dir;
-    const double norm = which == 0 ? qn : bn;
-    if (!(norm > 0.0)) continue;
-    const size_t l2_steps = o.probe_steps.size();
-    for (size_t k = 0; k < l2_steps + o.probe_sign_steps.size(); ++k) {
-      const bool by_sign = k >= l2_steps;
-      const double eta = by_sign ? o.probe_sign_steps[k - l2_steps] : o.probe_steps[k];
-      Score scores[2];
-      for (int sign = 0; sign < 2; ++sign) {
-        net::Network moved = actor;
-        const double step = (sign == 0 ? -1.0 : 1.0) * (by_sign ? eta : eta * theta / norm);
-        for (size_t i = 0; i < count; ++i) {
-          const double di = by_sign ? (d[i] > 0.0) - (d[i] < 0.0) : d[i];
-          moved.parameters()[i] = static_cast<float>(moved.parameters()[i] + step * di);
-        }
-        scores[sign] = EvaluateNetwork(moved, o, o.probe_trials);
-      }
-      std::printf(
-          "event=probe_step when=%s direction=%s step=%s eta=%.5g downhill_goal_rate=%.4f "
-          "uphill_goal_rate=%.4f base_goal_rate=%.4f downhill_steps_per_goal=%.2f\n",
-          when, which == 0 ? "q" : "bc", by_sign ? "sign" : "l2", eta,
-          double(scores[0].goals) / scores[0].trials, double(scores[1].goals) / scores[1].trials,
-          double(base.goals) / base.trials, scores[0].steps_per_goal());
-    }
-  }
-  std::fflush(stdout);
-}
-
 int Run(const DemoOptions& o) {
   Result<improve::RewardKind> reward = improve::ParseRewardKind(o.reward);
   if (!reward.ok()) {
@@ -525,7 +460,15 @@ int Run(const DemoOptions& o) {
   std::printf(
       "event=critic_pretrained trials=%d transitions=%zu updates=%d last_loss=%.5f seconds=%.2f\n",
       o.pretrain_trials, replay.size(), o.pretrain_updates, loss, Seconds(t));
-  if (o.probe_batches > 0) Probe("pretrained", *ddpg, replay, o);
+  improve_demo::ProbeOptions probe{o.probe_batches, o.batch,       o.probe_trials,
+                                   o.seed,          o.probe_steps, o.probe_sign_steps};
+  const improve_demo::Evaluate evaluate = [&](const net::Network& n) {
+    const Score s = EvaluateNetwork(n, o, o.probe_trials);
+    return improve_demo::Rate{double(s.goals) / std::max(1, s.trials), s.steps_per_goal()};
+  };
+  const improve_demo::CheckOptions check{o.check_states, o.check_delta, *reward, o.gamma};
+  if (o.probe_batches > 0) ProbeGradient("pretrained", *ddpg, replay, probe, evaluate);
+  CheckCriticGradient("pretrained", *ddpg, TaskOf(o), Spec(o), check);
 
   // PA-DDPG.
   t = Clock::now();
@@ -572,7 +515,8 @@ int Run(const DemoOptions& o) {
   }
   std::printf("event=improved updates=%lld seconds=%.2f update_seconds=%.2f\n",
               static_cast<long long>(updates), Seconds(t), update_seconds);
-  if (o.probe_batches > 0) Probe("improved", *ddpg, replay, o);
+  if (o.probe_batches > 0) ProbeGradient("improved", *ddpg, replay, probe, evaluate);
+  CheckCriticGradient("improved", *ddpg, TaskOf(o), Spec(o), check);
   const Score improved = EvaluateNetwork(ddpg->actor(), o);
   PrintScore("teacher", teacher, 0.0);
   PrintScore("bc_mimic", bc, 0.0);
@@ -661,6 +605,11 @@ int main(int argc, char** argv) {
                  "replay batches for the gradient probe (0: no probe)")
       ->capture_default_str();
   app.add_option("--probe-trials", o.probe_trials)->capture_default_str();
+  app.add_option("--check-states", o.check_states,
+                 "states where dQ/dx is checked against finite-difference returns (0: none)")
+      ->capture_default_str();
+  app.add_option("--check-delta", o.check_delta, "the check's step, normalised units")
+      ->capture_default_str();
   app.add_option("--probe-steps", o.probe_steps, "relative L2 step sizes eta")
       ->delimiter(',')
       ->capture_default_str();
