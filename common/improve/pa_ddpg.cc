@@ -197,11 +197,15 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
   for (int j = 0; j < n; ++j) labelled += b.teacher_actions[j] != kNoTeacherLabel ? 1 : 0;
   stats->labelled = labelled;
   if (bc_weight > 0.0 && labelled > 0) {
+    if (options_.q_filter) TeacherQ(b);
     bc_d_.resize(stride);
     double bc_sum = 0.0;
+    int kept = 0;
     for (int j = 0; j < n; ++j) {
       const uint8_t a = b.teacher_actions[j];
       if (a == kNoTeacherLabel) continue;
+      if (options_.q_filter && !(q_teacher_[j] > q_[j])) continue;
+      ++kept;
       const float* o = outputs + j * stride;
       const float* p = b.teacher_params.data() + j * net::kNumParams;
       bc_sum += net::DualLoss(o, layout, &a, p, 1, options_.bc_loss, nullptr, nullptr).total;
@@ -212,8 +216,35 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
       }
     }
     stats->bc_loss = bc_sum / labelled;
+    stats->bc_kept = kept;
   }
   net::Backward(actor_, actor_ws_, n, grads, net::Worker{});
+}
+
+void PaDdpg::TeacherQ(const ReplayBatch& b) {
+  const int n = b.n;
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  const net::OutputLayout layout = actor_.spec().outputs();
+  std::vector<float>& teacher = bc_d_;  // scratch until the BC loop
+  teacher.assign(static_cast<size_t>(kCriticActionSize) * n, 0.0f);
+  for (int j = 0; j < n; ++j) {
+    const uint8_t a = b.teacher_actions[j];
+    if (a == kNoTeacherLabel) continue;
+    float* x = teacher.data() + j * kCriticActionSize;
+    x[a] = 1.0f;
+    const float* p = b.teacher_params.data() + j * net::kNumParams;
+    for (int k = 0; k < net::kNumParams; ++k) {
+      double v = p[k];
+      if (k == world::kKickDirection) {  // the label back in the body's frame
+        v = net::WrapDegrees(v + net::KickFrameDirection(b.states.data() + j * s, layout));
+      }
+      x[kActionWeights + k] = NormalizeParam(k, v);
+    }
+  }
+  std::vector<float> inputs;
+  CriticInputs(b.states.data(), teacher.data(), n, &inputs);
+  q_teacher_.resize(n);
+  critic_.Forward(inputs.data(), n, q_teacher_.data(), &filter_pass_);
 }
 
 UpdateStats PaDdpg::UpdateActor(const ReplayBatch& b) {
@@ -239,6 +270,7 @@ UpdateStats PaDdpg::Update(const ReplayBatch& b) {
     stats.q_scale = actor.q_scale;
     stats.actor_grad_norm = actor.actor_grad_norm;
     stats.actor_stepped = true;
+    stats.bc_kept = actor.bc_kept;
   }
   SoftUpdate(critic_.parameters(), target_critic_.parameters(), critic_.num_parameters(),
              options_.tau);

@@ -28,6 +28,11 @@
 //   q_to_weights, q_to_params   which of the action's inputs the Q term's gradient flows through
 //                    (both: PA-DDPG; the parameters alone leave the discrete choices to the BC
 //                    term, as P-DQN's actor, which outputs only parameters)
+//   q_filter         Nair et al. 2018's Q-filter: a labelled sample's BC term counts only where
+//                    the critic prefers the teacher's action, Q(s, teacher) > Q(s, enc(mu(s)))
+//                    (the teacher's action encoded as a teacher-played step: one-hot weights and
+//                    its parameters; still divided by all the labelled samples), so the actor may
+//                    leave the teacher where the critic says it does better
 //   normalize_q      TD3+BC (Fujimoto & Gu 2021): w_Q = q_weight / mean_j |Q(s_j, enc(mu(s_j)))|
 //                    (the mean held constant), so q_weight is their alpha and the Q term's size
 //                    against the BC term does not depend on the reward's scale
@@ -84,6 +89,7 @@ struct PaDdpgOptions {
   bool normalize_q = false;
   bool q_to_weights = true;
   bool q_to_params = true;
+  bool q_filter = false;
 };
 
 struct UpdateStats {
@@ -98,6 +104,7 @@ struct UpdateStats {
   double critic_grad_norm = 0.0;  // L2 norm of the critic's gradient before clipping
   double actor_grad_norm = 0.0;   // the actor's (0: no actor step)
   bool actor_stepped = false;
+  int bc_kept = 0;  // labelled samples whose BC term counted (q_filter: where the teacher won)
 };
 
 class PaDdpg {
@@ -140,6 +147,8 @@ class PaDdpg {
  private:
   PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic critic, Critic critic2,
          int capacity);
+  // Q(s_j, teacher's action_j) into q_teacher_ (the unlabelled samples' from a zero action).
+  void TeacherQ(const ReplayBatch& batch);
 
   PaDdpgOptions options_;
   int capacity_;
@@ -162,6 +171,8 @@ class PaDdpg {
   CriticPass pass_;         // the critic step's
   CriticPass target_pass_;  // the TD targets'
   CriticPass actor_pass_;   // the actor step's
+  CriticPass filter_pass_;  // the Q-filter's
+  std::vector<float> q_teacher_;
   std::vector<float> inputs_;
   std::vector<float> q_;
   std::vector<float> y_;

@@ -22,7 +22,7 @@ grep -q "event=improve updates=600 .* lag_max=[1-9]" "$work/a" || { cat "$work/a
 # The keeper task with every stability option, the gradient probe and the from-scratch arm: also
 # the same lines twice.
 more=(--task keeper --beta1 0.95 --clip-norm 10 --twin-critics --target-noise 0.2 --normalize-q
-      --actor-start 100 --actor-every 2 --probe-batches 2 --probe-trials 10 --check-states 4)
+      --actor-start 100 --actor-every 2 --probe-batches 2 --probe-trials 10 --check-states 4 --q-filter)
 "$demo" "${args[@]}" "${more[@]}" | strip > "$work/k1"
 "$demo" "${args[@]}" "${more[@]}" | strip > "$work/k2"
 cmp "$work/k1" "$work/k2" || { diff "$work/k1" "$work/k2" | head -20; echo "demo: keeper not deterministic" >&2; exit 1; }

@@ -249,6 +249,73 @@ TEST(PaDdpg, BehaviourCloningTermIsTheDualLossGradient) {
   EXPECT_EQ(stats.bc_weight, 0.25);
 }
 
+TEST(PaDdpg, QFilterKeepsTheBcTermWhereTheTeacherWins) {
+  // q_weight 0 isolates the BC term; the kept samples are those with Q(s, teacher) > Q(s, mu(s))
+  // by hand, and the gradient is the dual loss's over them, divided by all labelled samples.
+  net::Network actor = TinyActor(95);
+  PaDdpgOptions o = TinyOptions();
+  o.q_weight = 0.0f;
+  o.q_filter = true;
+  Result<PaDdpg> ddpg = PaDdpg::Create(actor, o, 32);
+  ASSERT_OK(ddpg);
+  ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+  ReplayBatch b = SampleOf(60, 96, 97, 32);
+  Rng rng(98);  // teachers' parameters that differ by sample, so the critic prefers some
+  for (float& p : b.teacher_params) p = static_cast<float>(rng.Uniform(-90.0, 90.0));
+  std::vector<float> grads(actor.layout().total_floats(), 0.0f);
+  UpdateStats stats;
+  ddpg->ActorGradient(b, 0.25, grads.data(), &stats);
+  net::Workspace all(actor, b.n);
+  std::memcpy(all.input(), b.states.data(), b.states.size() * sizeof(float));
+  net::ForwardOutputs(actor, all, b.n);
+  auto q_of = [&](int j, const float* a) {
+    std::vector<float> in(b.states.begin() + j * kStateSize,
+                          b.states.begin() + (j + 1) * kStateSize);
+    in.insert(in.end(), a, a + kCriticActionSize);
+    float q = 0.0f;
+    CriticPass pass;
+    ddpg->critic().Forward(in.data(), 1, &q, &pass);
+    return q;
+  };
+  std::vector<int> kept;
+  int labelled = 0;
+  for (int j = 0; j < b.n; ++j) {
+    if (b.teacher_actions[j] == kNoTeacherLabel) continue;
+    ++labelled;
+    float mine[kCriticActionSize], teacher[kCriticActionSize] = {};
+    EncodeOutputs(all.outputs() + j * all.output_size(), actor.spec().outputs(), nullptr, o.codec,
+                  mine);
+    teacher[b.teacher_actions[j]] = 1.0f;
+    for (int k = 0; k < net::kNumParams; ++k) {
+      teacher[kActionWeights + k] = NormalizeParam(k, b.teacher_params[j * net::kNumParams + k]);
+    }
+    if (q_of(j, teacher) > q_of(j, mine)) kept.push_back(j);
+  }
+  const int m = static_cast<int>(kept.size());
+  ASSERT_GT(m, 0);
+  ASSERT_LT(m, labelled);
+  EXPECT_EQ(stats.bc_kept, m);
+  net::Workspace ws(actor, m);
+  std::vector<uint8_t> actions(m);
+  std::vector<float> params(static_cast<size_t>(net::kNumParams) * m);
+  for (int k = 0; k < m; ++k) {
+    const int j = kept[k];
+    std::memcpy(ws.input() + k * kStateSize, b.states.data() + j * kStateSize,
+                kStateSize * sizeof(float));
+    actions[k] = b.teacher_actions[j];
+    std::memcpy(params.data() + k * net::kNumParams, b.teacher_params.data() + j * net::kNumParams,
+                net::kNumParams * sizeof(float));
+  }
+  net::Forward(actor, ws, m, net::Worker{});
+  net::DualLossGradient(ws.outputs(), ws.output_layout(), actions.data(), params.data(), m,
+                        labelled, net::LossOptions{}, ws.d_outputs());
+  std::vector<float> expected(actor.layout().total_floats(), 0.0f);
+  net::Backward(actor, ws, m, expected.data(), net::Worker{});
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR(grads[i], 0.25f * expected[i], 1e-6 + 1e-4 * std::fabs(expected[i])) << i;
+  }
+}
+
 TEST(PaDdpg, TheQTermScalesWithItsWeight) {
   const ReplayBatch b = SampleOf(40, 24, 25, 12);
   auto gradient = [&](float q_weight) {

@@ -88,7 +88,8 @@ struct DemoOptions {
   int actor_every = 1;
   uint64_t actor_start = 0;
   bool normalize_q = false;
-  std::string q_through = "both";  // both | params | weights
+  std::string q_through = "both";
+  bool q_filter = false;  // both | params | weights
   // The gradient probe (0 batches: none).
   int probe_batches = 0;
   int probe_trials = 500;
@@ -422,6 +423,7 @@ int Run(const DemoOptions& o) {
   p.normalize_q = o.normalize_q;
   p.q_to_weights = o.q_through != "params";
   p.q_to_params = o.q_through != "weights";
+  p.q_filter = o.q_filter;
   p.gamma = o.gamma;
   p.tau = o.tau;
   p.mc_mix = o.mc_mix;
@@ -498,13 +500,14 @@ int Run(const DemoOptions& o) {
         std::printf(
             "event=improve updates=%lld env_steps=%lld version=%llu epsilon=%.4f sigma=%.4f "
             "critic_loss=%.5f mean_q=%.4f critic_grad_norm=%.4g actor_grad_norm=%.4g q_scale=%.4g "
-            "actor_q=%.4f bc_weight=%.3f bc_loss=%.4f samples_per_insert=%.3f lag_mean=%.2f "
+            "actor_q=%.4f bc_weight=%.3f bc_loss=%.4f bc_kept=%d samples_per_insert=%.3f "
+            "lag_mean=%.2f "
             "lag_max=%llu played_goal_rate=%.4f eval_goal_rate=%.4f eval_steps_per_goal=%.2f "
             "updates_per_second=%.1f eval_seconds=%.2f\n",
             static_cast<long long>(updates), static_cast<long long>(collector.env_steps()),
             static_cast<unsigned long long>(version), collector.epsilon(), collector.sigma(),
             stats.critic_loss, stats.mean_q, stats.critic_grad_norm, stats.actor_grad_norm,
-            stats.q_scale, stats.actor_q, stats.bc_weight, stats.bc_loss,
+            stats.q_scale, stats.actor_q, stats.bc_weight, stats.bc_loss, stats.bc_kept,
             replay.samples_per_insert(), lag_sum / updates,
             static_cast<unsigned long long>(lag_max),
             double(played.goals) / std::max(1, played.trials), double(s.goals) / s.trials,
@@ -597,6 +600,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--normalize-q", o.normalize_q,
                "TD3+BC: the Q term's weight over the batch's mean |Q|");
+  app.add_flag("--q-filter", o.q_filter, "the BC term only where Q prefers the teacher's action");
   app.add_option("--q-through", o.q_through,
                  "the action inputs the Q term's gradient flows through: both | params | weights")
       ->check(CLI::IsMember({"both", "params", "weights"}))
