@@ -201,6 +201,30 @@ TEST(PaDdpg, ActorGradientMatchesFiniteDifferences) {
   }
 }
 
+// The dual loss's gradient over the batch's samples `which` (their teacher labels), divided by
+// `divisor`, through net::Backward: what the BC term should be.
+std::vector<float> DualLossGradientOver(const net::Network& actor, const ReplayBatch& b,
+                                        const std::vector<int>& which, int divisor) {
+  const int m = static_cast<int>(which.size());
+  net::Workspace ws(actor, m);
+  std::vector<uint8_t> actions(m);
+  std::vector<float> params(static_cast<size_t>(net::kNumParams) * m);
+  for (int k = 0; k < m; ++k) {
+    const int j = which[k];
+    std::memcpy(ws.input() + k * kStateSize, b.states.data() + j * kStateSize,
+                kStateSize * sizeof(float));
+    actions[k] = b.teacher_actions[j];
+    std::memcpy(params.data() + k * net::kNumParams, b.teacher_params.data() + j * net::kNumParams,
+                net::kNumParams * sizeof(float));
+  }
+  net::Forward(actor, ws, m, net::Worker{});
+  net::DualLossGradient(ws.outputs(), ws.output_layout(), actions.data(), params.data(), m, divisor,
+                        net::LossOptions{}, ws.d_outputs());
+  std::vector<float> expected(actor.layout().total_floats(), 0.0f);
+  net::Backward(actor, ws, m, expected.data(), net::Worker{});
+  return expected;
+}
+
 TEST(PaDdpg, BehaviourCloningTermIsTheDualLossGradient) {
   // With a critic that is constant in the action (its first layer's action columns zero), the
   // actor's gradient is lambda times the dual loss's over the labelled samples.
@@ -226,22 +250,7 @@ TEST(PaDdpg, BehaviourCloningTermIsTheDualLossGradient) {
     if (b.teacher_actions[j] != kNoTeacherLabel) labelled.push_back(j);
   }
   const int m = static_cast<int>(labelled.size());
-  net::Workspace ws(actor, m);
-  std::vector<uint8_t> actions(m);
-  std::vector<float> params(static_cast<size_t>(net::kNumParams) * m);
-  for (int k = 0; k < m; ++k) {
-    const int j = labelled[k];
-    std::memcpy(ws.input() + k * kStateSize, b.states.data() + j * kStateSize,
-                kStateSize * sizeof(float));
-    actions[k] = b.teacher_actions[j];
-    std::memcpy(params.data() + k * net::kNumParams, b.teacher_params.data() + j * net::kNumParams,
-                net::kNumParams * sizeof(float));
-  }
-  net::Forward(actor, ws, m, net::Worker{});
-  net::DualLossGradient(ws.outputs(), ws.output_layout(), actions.data(), params.data(), m, m,
-                        net::LossOptions{}, ws.d_outputs());
-  std::vector<float> expected(actor.layout().total_floats(), 0.0f);
-  net::Backward(actor, ws, m, expected.data(), net::Worker{});
+  const std::vector<float> expected = DualLossGradientOver(actor, b, labelled, m);
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_NEAR(grads[i], 0.25f * expected[i], 1e-6 + 1e-4 * std::fabs(expected[i])) << i;
   }
@@ -295,22 +304,7 @@ TEST(PaDdpg, QFilterKeepsTheBcTermWhereTheTeacherWins) {
   ASSERT_GT(m, 0);
   ASSERT_LT(m, labelled);
   EXPECT_EQ(stats.bc_kept, m);
-  net::Workspace ws(actor, m);
-  std::vector<uint8_t> actions(m);
-  std::vector<float> params(static_cast<size_t>(net::kNumParams) * m);
-  for (int k = 0; k < m; ++k) {
-    const int j = kept[k];
-    std::memcpy(ws.input() + k * kStateSize, b.states.data() + j * kStateSize,
-                kStateSize * sizeof(float));
-    actions[k] = b.teacher_actions[j];
-    std::memcpy(params.data() + k * net::kNumParams, b.teacher_params.data() + j * net::kNumParams,
-                net::kNumParams * sizeof(float));
-  }
-  net::Forward(actor, ws, m, net::Worker{});
-  net::DualLossGradient(ws.outputs(), ws.output_layout(), actions.data(), params.data(), m,
-                        labelled, net::LossOptions{}, ws.d_outputs());
-  std::vector<float> expected(actor.layout().total_floats(), 0.0f);
-  net::Backward(actor, ws, m, expected.data(), net::Worker{});
+  const std::vector<float> expected = DualLossGradientOver(actor, b, kept, labelled);
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_NEAR(grads[i], 0.25f * expected[i], 1e-6 + 1e-4 * std::fabs(expected[i])) << i;
   }
