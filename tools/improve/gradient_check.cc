@@ -9,6 +9,7 @@
 #include "common/env/embedded_environment.h"
 #include "common/improve/action_codec.h"
 #include "common/net/inference.h"
+#include "common/policies/factory.h"
 
 namespace mimic::improve_demo {
 
@@ -88,10 +89,12 @@ struct Played {
   int steps = 0;
   double return_from_t = 0.0;
   std::vector<double> rewards;
+  double base_x = 0.0;    // the actor's normalised value at t
   double moved_to = 0.0;  // the normalised value played at t
   std::vector<float> state_t;
   std::vector<float> outputs_t;
   world::ActionType action_t = world::ActionType::kDash;
+  world::Action teacher_t;  // the teacher's label of s_t (it labels every state, as in DAgger)
 };
 
 Played Play(env::TaskEnvironment& env, uint64_t trial, net::InferenceNet& net,
@@ -101,6 +104,7 @@ Played Play(env::TaskEnvironment& env, uint64_t trial, net::InferenceNet& net,
   env.set_next_trial_id(trial);
   if (!env.Reset().ok()) return p;
   improve::Reward reward(o.reward);
+  auto teacher = policies::MakeTeacher(o.teacher, env.seeds().policy);
   std::vector<float> f(extractor.size());
   std::vector<float> outputs(net.spec().outputs().size());
   std::vector<double> rewards;
@@ -110,12 +114,17 @@ Played Play(env::TaskEnvironment& env, uint64_t trial, net::InferenceNet& net,
   while (status == world::TrialStatus::kInGame) {
     const int step = static_cast<int>(rewards.size());
     net::Decision d = net.Act(f.data());
+    if (teacher.ok()) {
+      const world::Action label = (*teacher)->Act(env.State());
+      if (step == t) p.teacher_t = label;
+    }
     if (step == t) {
       p.state_t = f;
       net.Outputs(f.data(), 1, outputs.data());
       p.outputs_t = outputs;
       p.action_t = d.action;
-      double x = improve::NormalizeParam(slot, d.params[slot]) + offset;
+      p.base_x = improve::NormalizeParam(slot, d.params[slot]);
+      double x = p.base_x + offset;
       const bool power = world::kParamRanges[slot].hi <= 100.0;
       if (power) x = std::clamp(x, -1.0, 1.0);
       p.moved_to = x;
@@ -157,6 +166,7 @@ void CheckCriticGradient(const char* when, const improve::PaDdpg& ddpg, env::Tas
   // Per slot: pairs, nonzero finite differences, sign agreements, and sums for the correlation.
   struct Tally {
     int pairs = 0, nonzero = 0, agree = 0;
+    int teacher_pairs = 0, teacher_agree = 0;  // the control: toward the teacher's value
     double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
   };
   Tally slots[net::kNumParams], all;
@@ -185,11 +195,22 @@ void CheckCriticGradient(const char* when, const improve::PaDdpg& ddpg, env::Tas
       if (!(width > 0.0)) continue;
       const double fd = (up.return_from_t - down.return_from_t) / width;
       const double g = d_input[static_cast<size_t>(s + improve::kActionWeights + slot)];
+      // The control: does moving toward the teacher's value raise the return? (the teacher's
+      // action of the same type only; a direction's difference wrapped)
+      double toward = 0.0;
+      if (at.teacher_t.type == at.action_t) {
+        toward = improve::NormalizeParam(slot, at.teacher_t.params[slot]) - up.base_x;
+        if (world::kParamRanges[slot].hi > 100.0) toward = std::remainder(toward, 2.0);
+      }
       for (Tally* k : {&slots[slot], &all}) {
         ++k->pairs;
         if (fd == 0.0) continue;
         ++k->nonzero;
         k->agree += (fd > 0.0) == (g > 0.0);
+        if (toward != 0.0) {
+          ++k->teacher_pairs;
+          k->teacher_agree += (fd > 0.0) == (toward > 0.0);
+        }
         k->sx += g, k->sy += fd, k->sxx += g * g, k->syy += fd * fd, k->sxy += g * fd;
       }
     }
@@ -201,9 +222,11 @@ void CheckCriticGradient(const char* when, const improve::PaDdpg& ddpg, env::Tas
     const double vy = k.syy - k.sy * k.sy / std::max(n, 1.0);
     std::printf(
         "event=critic_check when=%s slot=%s states=%d delta=%.3f pairs=%d nonzero=%d "
-        "sign_agreement=%.4f correlation=%.4f replay_mismatches=%d\n",
+        "sign_agreement=%.4f correlation=%.4f teacher_pairs=%d teacher_agreement=%.4f "
+        "replay_mismatches=%d\n",
         when, slot, o.states, o.delta, k.pairs, k.nonzero, n > 0 ? k.agree / n : 0.0,
-        vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0, mismatches);
+        vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : 0.0, k.teacher_pairs,
+        k.teacher_pairs > 0 ? double(k.teacher_agree) / k.teacher_pairs : 0.0, mismatches);
   };
   static const char* kNames[net::kNumParams] = {"dash_power",     "dash_direction",
                                                 "turn_direction", "tackle_direction",

@@ -16,11 +16,15 @@
 // the finite difference of the discounted returns from t, (R+ - R-) / (2 delta), is compared
 // with the critic's dQ/dx_slot at (s_t, enc(mu(s_t))). The sign agreement over the pairs whose
 // finite difference is not 0 (50% for a gradient uncorrelated with the returns) and the
-// correlation of the two are reported, per slot and overall.
+// correlation of the two are reported, per slot and overall. The control, where the teacher's
+// label of s_t (the teacher labelling every state of the trial, as in DAgger) is of the played
+// action's type: the agreement of the finite difference's sign with the direction toward the
+// teacher's value (above 50% if the finite differences carry signal and the teacher is better).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "common/env/task_environment.h"
@@ -60,6 +64,7 @@ struct CheckOptions {
   double delta = 0.05;  // in normalised units (action_codec.h): 2.5 power, 9 degrees
   improve::RewardKind reward = improve::RewardKind::kShaped;
   float gamma = 0.99f;
+  std::string teacher = "stochastic";
 };
 
 // Prints event=critic_check lines (see above). `task` gives the seed and task; its stream is

@@ -468,7 +468,8 @@ int Run(const DemoOptions& o) {
     const Score s = EvaluateNetwork(n, o, o.probe_trials);
     return improve_demo::Rate{double(s.goals) / std::max(1, s.trials), s.steps_per_goal()};
   };
-  const improve_demo::CheckOptions check{o.check_states, o.check_delta, *reward, o.gamma};
+  const improve_demo::CheckOptions check{o.check_states, o.check_delta, *reward, o.gamma,
+                                         o.teacher};
   if (o.probe_batches > 0) ProbeGradient("pretrained", *ddpg, replay, probe, evaluate);
   CheckCriticGradient("pretrained", *ddpg, TaskOf(o), Spec(o), check);
 
