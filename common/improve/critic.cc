@@ -12,7 +12,6 @@ namespace {
 using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
 using MatrixMap = Eigen::Map<Matrix>;
 using ConstMatrixMap = Eigen::Map<const Matrix>;
-using VectorMap = Eigen::Map<Eigen::VectorXf>;
 using ConstVectorMap = Eigen::Map<const Eigen::VectorXf>;
 
 }  // namespace
@@ -92,13 +91,21 @@ void Critic::Forward(const float* inputs, int n, float* q, CriticPass* pass) con
     MatrixMap z(pass->pre[l].data(), layer.out, n);
     ConstMatrixMap w(params_.data() + layer.weight_offset, layer.out, layer.in);
     ConstVectorMap b(params_.data() + layer.bias_offset, layer.out);
-    z.noalias() = w * ConstMatrixMap(x, in, n);
-    z.colwise() += b;
     const bool last = l + 1 == depth;
     if (last) {
-      for (int j = 0; j < n; ++j) q[j] = z(0, j);
+      // One output: the dot products written out (in order), because Eigen's matrix-vector
+      // kernels peel by the data's alignment, so their sums would depend on the heap's layout.
+      for (int j = 0; j < n; ++j) {
+        const float* xj = x + static_cast<size_t>(j) * in;
+        float sum = 0.0f;
+        for (int k = 0; k < in; ++k) sum += w(0, k) * xj[k];
+        z(0, j) = sum + b(0);
+        q[j] = z(0, j);
+      }
       break;
     }
+    z.noalias() = w * ConstMatrixMap(x, in, n);
+    z.colwise() += b;
     pass->act[l].resize(pass->pre[l].size());
     for (size_t i = 0; i < pass->pre[l].size(); ++i) {
       const float v = pass->pre[l][i];
@@ -122,9 +129,22 @@ void Critic::Backward(CriticPass& pass, const float* dq, float* grads, float* d_
     ConstMatrixMap input(x, layer.in, n);
     if (grads != nullptr) {
       MatrixMap dw(grads + layer.weight_offset, layer.out, layer.in);
-      dw.noalias() = dz * input.transpose();
-      VectorMap db(grads + layer.bias_offset, layer.out);
-      db = dz.rowwise().sum();
+      if (layer.out == 1) {  // a matrix-vector product: written out, as in Forward
+        for (int k = 0; k < layer.in; ++k) {
+          float sum = 0.0f;
+          for (int j = 0; j < n; ++j) sum += dz(0, j) * input(k, j);
+          dw(0, k) = sum;
+        }
+      } else {
+        dw.noalias() = dz * input.transpose();
+      }
+      // The biases' sums over the batch, in order (a reduction: not left to Eigen's peeling).
+      float* db = grads + layer.bias_offset;
+      for (int r = 0; r < layer.out; ++r) {
+        float sum = 0.0f;
+        for (int j = 0; j < n; ++j) sum += dz(r, j);
+        db[r] = sum;
+      }
     }
     if (li == 0 && d_inputs == nullptr) break;
     ConstMatrixMap w(params_.data() + layer.weight_offset, layer.out, layer.in);

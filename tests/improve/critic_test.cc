@@ -173,6 +173,37 @@ TEST(Critic, SoftUpdateByHand) {
   EXPECT_EQ(target, source);
 }
 
+TEST(Critic, ResultsDoNotDependOnWhereItsBuffersLie) {
+  // The same critic copied into buffers at every float offset modulo 16 (64 bytes), each with its
+  // own pass and gradient buffer at that offset: Q, the parameters' and the inputs' gradients
+  // are the same bits (the demo gave other results when its path's length moved the heap).
+  const Critic base = MakeCritic(58, {64, 32}, 5);
+  const std::vector<float> inputs = RandomInputs(base, 32, 6);
+  std::vector<float> dq(32);
+  for (int j = 0; j < 32; ++j) dq[j] = 0.01f * static_cast<float>(j % 7) - 0.02f;
+  std::vector<float> q0, g0, d0;
+  for (int shift = 0; shift < 16; ++shift) {
+    std::vector<std::vector<float>> pad(1, std::vector<float>(static_cast<size_t>(shift) + 1));
+    Critic c = base;  // a fresh parameter buffer after the pad
+    std::vector<float> in(inputs.size() + 16), grads(c.num_parameters() + 16);
+    std::vector<float> d_in(inputs.size() + 16);
+    std::copy(inputs.begin(), inputs.end(), in.begin() + shift);
+    CriticPass pass;
+    std::vector<float> q(32);
+    c.Forward(in.data() + shift, 32, q.data(), &pass);
+    c.Backward(pass, dq.data(), grads.data() + shift, d_in.data() + shift);
+    std::vector<float> g(grads.begin() + shift, grads.begin() + shift + c.num_parameters());
+    std::vector<float> d(d_in.begin() + shift, d_in.begin() + shift + inputs.size());
+    if (shift == 0) {
+      q0 = q, g0 = g, d0 = d;
+      continue;
+    }
+    EXPECT_EQ(q, q0) << "shift " << shift;
+    EXPECT_EQ(g, g0) << "shift " << shift;
+    EXPECT_EQ(d, d0) << "shift " << shift;
+  }
+}
+
 TEST(Adam, FirstStepsByHand) {
   // After the first step m / c1 = g and v / c2 = g^2: each weight moves lr g / (|g| + eps).
   Adam adam(3, AdamOptions{0.1f, 0.9f, 0.999f, 1e-8f});
