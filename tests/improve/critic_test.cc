@@ -173,6 +173,37 @@ TEST(Critic, SoftUpdateByHand) {
   EXPECT_EQ(target, source);
 }
 
+TEST(Critic, ResultsDoNotDependOnWhereItsBuffersLie) {
+  // The same critic copied into buffers at every float offset modulo 16 (64 bytes), each with its
+  // own pass and gradient buffer at that offset: Q, the parameters' and the inputs' gradients
+  // are the same bits (the demo gave other results when its path's length moved the heap).
+  const Critic base = MakeCritic(58, {64, 32}, 5);
+  const std::vector<float> inputs = RandomInputs(base, 32, 6);
+  std::vector<float> dq(32);
+  for (int j = 0; j < 32; ++j) dq[j] = 0.01f * static_cast<float>(j % 7) - 0.02f;
+  std::vector<float> q0, g0, d0;
+  for (int shift = 0; shift < 16; ++shift) {
+    std::vector<std::vector<float>> pad(1, std::vector<float>(static_cast<size_t>(shift) + 1));
+    Critic c = base;  // a fresh parameter buffer after the pad
+    std::vector<float> in(inputs.size() + 16), grads(c.num_parameters() + 16);
+    std::vector<float> d_in(inputs.size() + 16);
+    std::copy(inputs.begin(), inputs.end(), in.begin() + shift);
+    CriticPass pass;
+    std::vector<float> q(32);
+    c.Forward(in.data() + shift, 32, q.data(), &pass);
+    c.Backward(pass, dq.data(), grads.data() + shift, d_in.data() + shift);
+    std::vector<float> g(grads.begin() + shift, grads.begin() + shift + c.num_parameters());
+    std::vector<float> d(d_in.begin() + shift, d_in.begin() + shift + inputs.size());
+    if (shift == 0) {
+      q0 = q, g0 = g, d0 = d;
+      continue;
+    }
+    EXPECT_EQ(q, q0) << "shift " << shift;
+    EXPECT_EQ(g, g0) << "shift " << shift;
+    EXPECT_EQ(d, d0) << "shift " << shift;
+  }
+}
+
 TEST(Adam, FirstStepsByHand) {
   // After the first step m / c1 = g and v / c2 = g^2: each weight moves lr g / (|g| + eps).
   Adam adam(3, AdamOptions{0.1f, 0.9f, 0.999f, 1e-8f});
@@ -190,6 +221,41 @@ TEST(Adam, FirstStepsByHand) {
   EXPECT_NEAR(w[0], 0.9 - 0.1 * m / std::sqrt(v), 1e-5);
   EXPECT_NEAR(w[1], 1.2f, 1e-5);
   EXPECT_EQ(adam.steps(), 2u);
+}
+
+TEST(Adam, ClipsTheWholeGradientsNorm) {
+  // clip_norm 1: g1 = (3, 4) has norm 5 and is scaled to (0.6, 0.8); g2 = (0.3, 0.4), norm 0.5,
+  // is left alone. Adam's first step does not see the scale, its second does.
+  AdamOptions o{0.1f, 0.95f, 0.999f, 1e-8f};
+  o.clip_norm = 1.0f;
+  Adam adam(2, o);
+  std::vector<float> w = {0.0f, 0.0f};
+  const std::vector<float> g1 = {3.0f, 4.0f}, g2 = {0.3f, 0.4f};
+  adam.Step(w.data(), g1.data());
+  EXPECT_NEAR(adam.last_norm(), 5.0, 1e-6);
+  EXPECT_NEAR(w[0], -0.1f, 1e-6);
+  adam.Step(w.data(), g2.data());
+  EXPECT_NEAR(adam.last_norm(), 0.5, 1e-6);
+  const double c1 = 1 - 0.95 * 0.95, c2 = 1 - 0.999 * 0.999;
+  for (int i = 0; i < 2; ++i) {
+    const double a = i == 0 ? 0.6 : 0.8, b = i == 0 ? 0.3 : 0.4;
+    const double m = (0.95 * 0.05 * a + 0.05 * b) / c1;
+    const double v = (0.999 * 0.001 * a * a + 0.001 * b * b) / c2;
+    EXPECT_NEAR(w[i], -0.1 - 0.1 * m / std::sqrt(v), 1e-5) << i;
+  }
+  // Without clipping the second step differs (g1 unscaled), and clip_norm 0 is no clipping.
+  Adam plain(2, AdamOptions{0.1f, 0.95f, 0.999f, 1e-8f});
+  std::vector<float> p = {0.0f, 0.0f};
+  plain.Step(p.data(), g1.data());
+  plain.Step(p.data(), g2.data());
+  EXPECT_GT(std::fabs(p[0] - w[0]), 1e-3);
+  AdamOptions huge = o;
+  huge.clip_norm = 100.0f;
+  Adam loose(2, huge);
+  std::vector<float> q = {0.0f, 0.0f};
+  loose.Step(q.data(), g1.data());
+  loose.Step(q.data(), g2.data());
+  EXPECT_EQ(q, p);  // below the clip: bit for bit the unclipped step
 }
 
 }  // namespace
