@@ -134,7 +134,18 @@ Result<std::optional<proto::WeightSnapshot>> Daemon::NextSnapshot(milliseconds w
   if (options_.wake_on_shutdown && !ShutdownRequested()) poller.AddFd(ShutdownFd());
   auto ready = poller.Wait(pending_.empty() ? wait : milliseconds(0));
   if (!ready.ok()) return ready.status();
+  MIMIC_RETURN_IF_ERROR(DrainFeed());
+  if (pending_.empty()) return std::optional<proto::WeightSnapshot>();
+  std::optional<proto::WeightSnapshot> next(std::move(pending_.front()));
+  pending_.pop_front();
+  if (last_evaluated_ && *last_evaluated_ == std::make_pair(next->version(), next->checksum())) {
+    ++counters_.repeats;
+    return std::optional<proto::WeightSnapshot>();
+  }
+  return next;
+}
 
+Status Daemon::DrainFeed() {
   auto taken = snapshots_->TakeAll([this](const std::string& reason) { CountGarbage(reason); });
   if (!taken.ok()) return taken.status();
   // The feed is this daemon's alone: its received count is the daemon's.
@@ -153,14 +164,7 @@ Result<std::optional<proto::WeightSnapshot>> Daemon::NextSnapshot(milliseconds w
     }
     pending_.push_back(std::move(s));
   }
-  if (pending_.empty()) return std::optional<proto::WeightSnapshot>();
-  std::optional<proto::WeightSnapshot> next(std::move(pending_.front()));
-  pending_.pop_front();
-  if (last_evaluated_ && *last_evaluated_ == std::make_pair(next->version(), next->checksum())) {
-    ++counters_.repeats;
-    return std::optional<proto::WeightSnapshot>();
-  }
-  return next;
+  return Status::Ok();
 }
 
 Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const StopFn& stop) {
@@ -192,6 +196,11 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
   };
   for (int t = 0; t < options_.trials; ++t) {
     if (stop && stop()) return Status::Unavailable("stopped during an evaluation");
+    // Snapshots that come meanwhile are taken now, not left in the sockets' queues (16 on each
+    // side of the learner's XPUB): a learner publishing faster than one evaluation would fill
+    // them, and the one ZeroMQ then drops may be the final snapshot, which an --exit-on-final
+    // evaluator would wait for forever.
+    if (Status st = DrainFeed(); !st.ok()) return failed(st);
     auto played = RunTrials(*environment_, **policy, 1, on_step, on_end);
     if (!played.ok()) {
       environment_.reset();  // a server that failed is reconnected for the next snapshot

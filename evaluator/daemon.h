@@ -122,6 +122,9 @@ class Daemon {
  private:
   Daemon(transport::Context& context, DaemonOptions options);
   void CountGarbage(const std::string& reason);
+  // Takes every snapshot waiting on the socket into pending_ (a newer one supersedes the one
+  // before it, but for DAgger rounds), without waiting. Also between an evaluation's trials.
+  Status DrainFeed();
   // Copies the counters, the outcome totals and the latest evaluation to options_.metrics.
   void ExportMetrics();
   void SendReport(const EvalRecord& record);

@@ -458,6 +458,59 @@ TEST_F(DaemonTest, RunExitsAfterTheFinalSnapshot) {
   EXPECT_EQ(d->history().back().version, 2u);
 }
 
+// A learner publishes faster than one evaluation (the improvement mode: a snapshot every few
+// milliseconds). The snapshots that come during an evaluation must not fill the queues on both
+// sides (16 snapshots each, as the learner's XPUB) and make ZeroMQ drop the final one, which an
+// --exit-on-final evaluator would then wait for forever.
+TEST_F(DaemonTest, TheFinalSnapshotSurvivesABurstDuringAnEvaluation) {
+  transport::SocketOptions learner_like;
+  learner_like.send_hwm = 16;
+  auto pub = transport::Socket::Create(context_, transport::SocketType::kPub, learner_like);
+  ASSERT_OK(pub);
+  ASSERT_OK(pub->Bind("tcp://127.0.0.1:*"));
+  publish_endpoint_ = *pub->LastEndpoint();
+  pub_.emplace(std::move(*pub));
+  DaemonOptions o = Options();
+  o.exit_on_final = true;
+  o.trials = 400;  // a big snapshot's evaluation outlasts the burst
+  auto d = Make(o);
+  Subscribed(*d);
+  // About 1.3 MB each, so 60 of them are far more than the queues and the socket buffers hold.
+  net::NetworkSpec spec = net::NetworkSpec::Unified(58, {1024, 256});
+  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  auto big = net::Network::Create(spec);
+  ASSERT_OK(big);
+  Rng rng(7);
+  big->InitGaussian(0.1f, rng);
+  std::vector<std::string> burst;
+  for (uint64_t v = 2; v <= 61; ++v) {
+    proto::WeightSnapshot s;
+    net::WriteSnapshot(*big, {v, 1000 * v, 1, 0}, &s);
+    burst.push_back(Encoded(s));
+  }
+  const uint64_t final_version = 62;
+  burst.push_back(Encoded(TinySnapshot(final_version, /*final=*/true)));
+
+  Status result;
+  std::thread runner([&] {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    result = d->Run([&] { return std::chrono::steady_clock::now() > give_up; });
+  });
+  // The first big snapshot is played (about a second) while the rest come, paced as a fast
+  // learner publishes them (a burst sent in one go would overflow the PUB's own queue at once,
+  // whatever the subscriber does).
+  for (const std::string& bytes : burst) {
+    Publish(bytes);
+    std::this_thread::sleep_for(milliseconds(3));
+  }
+  runner.join();
+  EXPECT_OK(result);
+  ASSERT_FALSE(d->history().empty());
+  EXPECT_TRUE(d->history().back().final) << "Run gave up without the final snapshot";
+  EXPECT_EQ(d->history().back().version, final_version);
+  EXPECT_LE(d->history().size(), 3u);  // the burst's middle was superseded, not played
+}
+
 // With --teacher, Run plays the teacher on the same trials before the first snapshot (the
 // figure --once gives for that seed) and the learning curve draws it; the best snapshot's
 // trials are kept in best-trials.svg.
