@@ -120,17 +120,19 @@ Result<std::unique_ptr<Learner>> Learner::Open(const LearnerOptions& options) {
   }
 
   spdlog::info(
-      "event=start dir={} ingest={} publish={} reports={} dataset={} input_size={} "
+      "event=start mode={} dir={} ingest={} publish={} reports={} dataset={} input_size={} "
       "network={} epochs={} epoch_order={} holdout_split={} min_samples={} capacity={} "
       "capacity_from={} bytes_per_tuple={} stop_after_tuples={} exit_when_done={} "
       "session_timeout_s={} sequence_window={} last_assigned_actor_id={} curve={}",
-      LogValue(options.dir), l->ingest_endpoint_, l->publish_endpoint_,
-      l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_, l->dataset_->size(),
-      ingest.expect.feature_size, net::NetworkKindName(options.network), options.epochs,
-      EpochOrderName(options.epoch_order), HoldoutSplitName(options.holdout_split),
-      options.min_samples, l->dataset_->capacity(), capacity_source,
-      BytesPerTuple(ingest.expect.feature_size), options.stop_after_tuples, options.exit_when_done,
-      options.session_timeout_s, options.sequence_window, *last_assigned,
+      l->improvement_ ? "improve" : "imitation", LogValue(options.dir), l->ingest_endpoint_,
+      l->publish_endpoint_, l->reports_endpoint_.empty() ? "off" : l->reports_endpoint_,
+      l->dataset_->size(), ingest.expect.feature_size,
+      // Improving, the network is --improve-from's and there are no epochs (event=improve_start).
+      l->improvement_ ? "improve_from" : net::NetworkKindName(options.network),
+      l->improvement_ ? 0 : options.epochs, EpochOrderName(options.epoch_order),
+      HoldoutSplitName(options.holdout_split), options.min_samples, l->dataset_->capacity(),
+      capacity_source, BytesPerTuple(ingest.expect.feature_size), options.stop_after_tuples,
+      options.exit_when_done, options.session_timeout_s, options.sequence_window, *last_assigned,
       l->authenticator_ ? "on" : "off");
   spdlog::info("event=cpu {} {} team_spin_us={}", DescribeCpu(ThisCpu()), net::DescribeKernels(),
                net::Team::DefaultSpinNs(options.threads) / 1000);
