@@ -472,7 +472,7 @@ TEST_F(DaemonTest, TheFinalSnapshotSurvivesABurstDuringAnEvaluation) {
   pub_.emplace(std::move(*pub));
   DaemonOptions o = Options();
   o.exit_on_final = true;
-  o.trials = 400;  // a big snapshot's evaluation outlasts the burst
+  o.trials = 1000;  // a big snapshot's evaluation (2 s or more) outlasts the burst
   auto d = Make(o);
   Subscribed(*d);
   // About 1.3 MB each, so 60 of them are far more than the queues and the socket buffers hold.
@@ -496,12 +496,12 @@ TEST_F(DaemonTest, TheFinalSnapshotSurvivesABurstDuringAnEvaluation) {
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     result = d->Run([&] { return std::chrono::steady_clock::now() > give_up; });
   });
-  // The first big snapshot is played (about a second) while the rest come, paced as a fast
+  // The first big snapshot is played while the rest come (0.6 s), paced as a fast
   // learner publishes them (a burst sent in one go would overflow the PUB's own queue at once,
   // whatever the subscriber does).
   for (const std::string& bytes : burst) {
     Publish(bytes);
-    std::this_thread::sleep_for(milliseconds(3));
+    std::this_thread::sleep_for(milliseconds(10));
   }
   runner.join();
   EXPECT_OK(result);
