@@ -4,6 +4,7 @@
 // conversions to doubles and integers below are written out rather than left to <random>.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <utility>
 
@@ -71,6 +72,13 @@ class Rng {
   static uint64_t DeriveSeed(uint64_t base, uint64_t id) {
     uint64_t z = base ^ (0x9E3779B97F4A7C15ULL * (id + 1));
     return SplitMix64(z);
+  }
+
+  // The generator's whole state (a checkpoint's): SetState(state()) continues the same sequence.
+  // REQUIRES for SetState: not all four words zero (xoshiro's one forbidden state).
+  std::array<uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void SetState(const std::array<uint64_t, 4>& state) {
+    for (int i = 0; i < 4; ++i) s_[i] = state[i];
   }
 
  private:

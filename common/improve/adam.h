@@ -40,6 +40,18 @@ class Adam {
   // The L2 norm of the last step's gradient before any clipping (0 before the first step).
   double last_norm() const { return last_norm_; }
 
+  // The learning state (a checkpoint's): the moments and the step count. SetState refuses
+  // (returns false, the state untouched) moments of another size.
+  const std::vector<float>& first_moments() const { return m_; }
+  const std::vector<float>& second_moments() const { return v_; }
+  bool SetState(const std::vector<float>& m, const std::vector<float>& v, uint64_t steps) {
+    if (m.size() != m_.size() || v.size() != v_.size()) return false;
+    m_ = m;
+    v_ = v;
+    steps_ = steps;
+    return true;
+  }
+
   // One step on params[0, size()) from grads[0, size()).
   void Step(float* params, const float* grads) {
     ++steps_;

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 namespace mimic::improve {
 namespace {
@@ -55,6 +56,86 @@ PaDdpg::PaDdpg(const net::Network& actor, const PaDdpgOptions& options, Critic c
       target_ws_(target_actor_, capacity),
       critic_grads_(critic.num_parameters(), 0.0f),
       actor_grads_(actor.layout().total_floats(), 0.0f) {}
+
+namespace {
+
+AdamState AdamStateOf(const Adam& adam) {
+  return AdamState{adam.first_moments(), adam.second_moments(), adam.steps()};
+}
+
+Status CheckSize(const char* what, size_t got, size_t want) {
+  if (got == want) return Status::Ok();
+  return Status::InvalidArgument(std::string("improvement state: ") + what + " has " +
+                                 std::to_string(got) + " floats, this learner's has " +
+                                 std::to_string(want));
+}
+
+}  // namespace
+
+PaDdpgState PaDdpg::SaveState() const {
+  const size_t na = actor_.layout().total_floats();
+  const size_t nc = critic_.num_parameters();
+  const size_t nc2 = critic2_.num_parameters();
+  PaDdpgState s;
+  s.actor.assign(actor_.parameters(), actor_.parameters() + na);
+  s.target_actor.assign(target_actor_.parameters(), target_actor_.parameters() + na);
+  s.critic.assign(critic_.parameters(), critic_.parameters() + nc);
+  s.target_critic.assign(target_critic_.parameters(), target_critic_.parameters() + nc);
+  s.critic2.assign(critic2_.parameters(), critic2_.parameters() + nc2);
+  s.target_critic2.assign(target_critic2_.parameters(), target_critic2_.parameters() + nc2);
+  s.actor_adam = AdamStateOf(actor_adam_);
+  s.critic_adam = AdamStateOf(critic_adam_);
+  s.critic2_adam = AdamStateOf(critic2_adam_);
+  s.noise_rng = noise_rng_.state();
+  s.update_calls = update_calls_;
+  s.actor_updates = actor_updates_;
+  s.critic_updates = critic_updates_;
+  return s;
+}
+
+Status PaDdpg::RestoreState(const PaDdpgState& s) {
+  const size_t na = actor_.layout().total_floats();
+  const size_t nc = critic_.num_parameters();
+  const size_t nc2 = critic2_.num_parameters();
+  const struct {
+    const char* what;
+    size_t got, want;
+  } checks[] = {
+      {"the actor", s.actor.size(), na},
+      {"the target actor", s.target_actor.size(), na},
+      {"the critic", s.critic.size(), nc},
+      {"the target critic", s.target_critic.size(), nc},
+      {"the second critic", s.critic2.size(), nc2},
+      {"the second target critic", s.target_critic2.size(), nc2},
+      {"the actor's Adam first moments", s.actor_adam.m.size(), na},
+      {"the actor's Adam second moments", s.actor_adam.v.size(), na},
+      {"the critic's Adam first moments", s.critic_adam.m.size(), nc},
+      {"the critic's Adam second moments", s.critic_adam.v.size(), nc},
+      {"the second critic's Adam first moments", s.critic2_adam.m.size(), nc2},
+      {"the second critic's Adam second moments", s.critic2_adam.v.size(), nc2},
+  };
+  for (const auto& c : checks) {
+    Status status = CheckSize(c.what, c.got, c.want);
+    if (!status.ok()) return status;
+  }
+  if (s.noise_rng[0] == 0 && s.noise_rng[1] == 0 && s.noise_rng[2] == 0 && s.noise_rng[3] == 0) {
+    return Status::InvalidArgument("improvement state: the noise Rng's state is all zero");
+  }
+  std::copy(s.actor.begin(), s.actor.end(), actor_.parameters());
+  std::copy(s.target_actor.begin(), s.target_actor.end(), target_actor_.parameters());
+  std::copy(s.critic.begin(), s.critic.end(), critic_.parameters());
+  std::copy(s.target_critic.begin(), s.target_critic.end(), target_critic_.parameters());
+  std::copy(s.critic2.begin(), s.critic2.end(), critic2_.parameters());
+  std::copy(s.target_critic2.begin(), s.target_critic2.end(), target_critic2_.parameters());
+  actor_adam_.SetState(s.actor_adam.m, s.actor_adam.v, s.actor_adam.steps);
+  critic_adam_.SetState(s.critic_adam.m, s.critic_adam.v, s.critic_adam.steps);
+  critic2_adam_.SetState(s.critic2_adam.m, s.critic2_adam.v, s.critic2_adam.steps);
+  noise_rng_.SetState(s.noise_rng);
+  update_calls_ = s.update_calls;
+  actor_updates_ = s.actor_updates;
+  critic_updates_ = s.critic_updates;
+  return Status::Ok();
+}
 
 void PaDdpg::CriticInputs(const float* states, const float* actions, int n,
                           std::vector<float>* out) const {

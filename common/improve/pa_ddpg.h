@@ -46,6 +46,7 @@
 // Thread safety: one thread.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -92,6 +93,32 @@ struct PaDdpgOptions {
   bool q_filter = false;
 };
 
+// One Adam's learning state (adam.h).
+struct AdamState {
+  std::vector<float> m;
+  std::vector<float> v;
+  uint64_t steps = 0;
+};
+
+// Everything Update()'s results depend on beyond the options and the batches: a checkpoint.
+// A PaDdpg created with the same options and actor architecture, then Restore()d from
+// SaveState()'s result, gives the same bits on the same batches as the saved object would have.
+struct PaDdpgState {
+  std::vector<float> actor;  // actor().layout().total_floats() floats each
+  std::vector<float> target_actor;
+  std::vector<float> critic;  // critic().num_parameters() floats each
+  std::vector<float> target_critic;
+  std::vector<float> critic2;  // the twin's (kept whether or not twin_critics is on)
+  std::vector<float> target_critic2;
+  AdamState actor_adam;
+  AdamState critic_adam;
+  AdamState critic2_adam;
+  std::array<uint64_t, 4> noise_rng{};
+  uint64_t update_calls = 0;
+  uint64_t actor_updates = 0;
+  uint64_t critic_updates = 0;
+};
+
 struct UpdateStats {
   double critic_loss = 0.0;  // L_Q before the step
   double mean_q = 0.0;       // mean Q(s, a) of the batch before the step
@@ -126,6 +153,13 @@ class PaDdpg {
   const Critic& target_critic2() const { return target_critic2_; }
   uint64_t actor_updates() const { return actor_updates_; }
   uint64_t critic_updates() const { return critic_updates_; }
+
+  // The whole learning state (see PaDdpgState).
+  PaDdpgState SaveState() const;
+  // Replaces the learning state with `state`. InvalidArgument, naming the buffer and both sizes,
+  // when a buffer's size is not this object's (another architecture or critic), or the noise
+  // Rng's state is all zero; the object is untouched then.
+  Status RestoreState(const PaDdpgState& state);
 
   // The TD targets y of a batch (n values), from the target networks (see above).
   void Targets(const ReplayBatch& batch, float* y);

@@ -566,5 +566,79 @@ TEST(PaDdpg, TwinTargetsTakeTheSmallerQAndSmoothingIsClipped) {
   EXPECT_EQ(yz, yo);
 }
 
+// A checkpoint: SaveState then RestoreState into a fresh object (created from another actor of
+// the same architecture) continues bit for bit, with every stability option that keeps state on.
+TEST(PaDdpg, RestoredStateContinuesBitForBit) {
+  PaDdpgOptions o = TinyOptions();
+  o.twin_critics = true;
+  o.target_noise = 0.3f;
+  o.actor_every = 2;
+  o.actor_start = 1;
+  o.normalize_q = true;
+  o.bc_weight = LinearSchedule{1.0, 0.1, 6};
+  o.critic_adam.clip_norm = 1.0f;
+  Result<PaDdpg> a = PaDdpg::Create(TinyActor(1), o, 16);
+  ASSERT_OK(a);
+  for (int i = 0; i < 5; ++i) a->Update(SampleOf(40, 2, 10 + i, 16));
+  const PaDdpgState saved = a->SaveState();
+  Result<PaDdpg> b = PaDdpg::Create(TinyActor(99), o, 16);
+  ASSERT_OK(b);
+  ASSERT_OK(b->RestoreState(saved));
+  EXPECT_EQ(b->actor_updates(), a->actor_updates());
+  EXPECT_EQ(b->critic_updates(), a->critic_updates());
+  for (int i = 0; i < 6; ++i) {
+    const ReplayBatch batch = SampleOf(40, 2, 100 + i, 16);
+    const UpdateStats sa = a->Update(batch);
+    const UpdateStats sb = b->Update(batch);
+    EXPECT_EQ(sa.critic_loss, sb.critic_loss) << "update " << i;
+    EXPECT_EQ(sa.actor_q, sb.actor_q) << "update " << i;
+    EXPECT_EQ(sa.bc_weight, sb.bc_weight) << "update " << i;
+    EXPECT_EQ(sa.actor_stepped, sb.actor_stepped) << "update " << i;
+  }
+  const PaDdpgState ea = a->SaveState(), eb = b->SaveState();
+  EXPECT_EQ(ea.actor, eb.actor);
+  EXPECT_EQ(ea.target_actor, eb.target_actor);
+  EXPECT_EQ(ea.critic, eb.critic);
+  EXPECT_EQ(ea.target_critic, eb.target_critic);
+  EXPECT_EQ(ea.critic2, eb.critic2);
+  EXPECT_EQ(ea.target_critic2, eb.target_critic2);
+  EXPECT_EQ(ea.actor_adam.m, eb.actor_adam.m);
+  EXPECT_EQ(ea.critic_adam.v, eb.critic_adam.v);
+  EXPECT_EQ(ea.critic2_adam.steps, eb.critic2_adam.steps);
+  EXPECT_EQ(ea.noise_rng, eb.noise_rng);
+  EXPECT_EQ(ea.update_calls, eb.update_calls);
+  // And the saved state differs from the fresh one's: the test compares something.
+  EXPECT_NE(saved.critic, eb.critic);
+}
+
+TEST(PaDdpg, RestoreRefusesAnotherArchitecture) {
+  Result<PaDdpg> a = PaDdpg::Create(TinyActor(1), TinyOptions(), 16);
+  ASSERT_OK(a);
+  a->Update(SampleOf(40, 2, 3, 16));
+  const PaDdpgState saved = a->SaveState();
+  PaDdpgOptions wider = TinyOptions();
+  wider.critic_hidden = {16, 8};
+  Result<PaDdpg> b = PaDdpg::Create(TinyActor(1), wider, 16);
+  ASSERT_OK(b);
+  const PaDdpgState before = b->SaveState();
+  const Status status = b->RestoreState(saved);
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(status.message().find("the critic has"), std::string::npos) << status.message();
+  EXPECT_EQ(b->SaveState().critic, before.critic);  // untouched
+
+  PaDdpgState truncated = saved;
+  truncated.actor_adam.v.pop_back();
+  Result<PaDdpg> c = PaDdpg::Create(TinyActor(1), TinyOptions(), 16);
+  ASSERT_OK(c);
+  const Status s2 = c->RestoreState(truncated);
+  EXPECT_EQ(s2.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s2.message().find("actor's Adam second moments"), std::string::npos) << s2.message();
+
+  PaDdpgState zero_rng = saved;
+  zero_rng.noise_rng = {0, 0, 0, 0};
+  EXPECT_EQ(c->RestoreState(zero_rng).code(), Status::Code::kInvalidArgument);
+  EXPECT_OK(c->RestoreState(saved));
+}
+
 }  // namespace
 }  // namespace mimic::improve
