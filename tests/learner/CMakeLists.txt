@@ -3,7 +3,7 @@ add_library(mimic_learner_test_util STATIC learner_test_util.cc)
 target_link_libraries(mimic_learner_test_util PUBLIC mimic_learner mimic_testing GTest::gtest)
 mimic_test(learner_test
   SOURCES validation_test.cc ingest_test.cc sessions_test.cc end_to_end_test.cc curve_test.cc
-          dagger_schedule_test.cc options_test.cc trial_pairer_test.cc
+          dagger_schedule_test.cc options_test.cc trial_pairer_test.cc improve_checkpoint_test.cc
   LIBS mimic_learner_test_util)
 # Runs the real daemon: needs the binary built first.
 mimic_test(learner_process_test SOURCES process_test.cc LIBS mimic_learner_test_util)
