@@ -11,6 +11,7 @@
 #include "common/net/snapshot.h"
 #include "common/storage/file_system.h"
 #include "common/transport/snapshot_feed.h"
+#include "learner/improve_checkpoint.h"
 #include "learner/validation.h"
 #include "proto/codec.h"
 
@@ -108,6 +109,9 @@ improve::PaDdpgOptions DdpgOptions(const LearnerOptions& options) {
   return p;
 }
 
+constexpr const char* kMoveAside =
+    "the improvement checkpoint is derived state: move the file aside to start the critic afresh";
+
 }  // namespace
 
 Result<std::unique_ptr<Improvement>> Improvement::Create(const LearnerOptions& options,
@@ -143,6 +147,35 @@ Result<std::unique_ptr<Improvement>> Improvement::Create(const LearnerOptions& o
   if (!ddpg.ok()) return ddpg.status();
   std::unique_ptr<Improvement> improvement(new Improvement(options, folder, std::move(*ddpg)));
   improvement->resumed_version_ = resumed_version;
+  // The learning state (the critic, the targets, Adam, the counters) from improve_checkpoint.pb.
+  // A damaged or mismatched one refuses the start: it is derived state, so nothing acknowledged
+  // is lost by moving it aside, but a silent fresh critic would hide the operator's mistake.
+  const std::string path = ImproveCheckpointPath(*folder);
+  auto checkpoint = ReadImproveCheckpoint(*folder);
+  if (!checkpoint.ok()) {
+    return Status::Corruption(checkpoint.status().message() + " (" + kMoveAside + ")");
+  }
+  if (checkpoint->has_value()) {
+    ImproveLearnerState s;
+    Status restored = RestoreImproveCheckpoint(**checkpoint, &improvement->ddpg_, &s);
+    if (!restored.ok()) {
+      std::string m = path + ": " + restored.message() + " (" + kMoveAside + ")";
+      return restored.code() == Status::Code::kCorruption ? Status::Corruption(std::move(m))
+                                                          : Status::InvalidArgument(std::move(m));
+    }
+    improvement->sample_rng_.SetState(s.sample_rng);
+    improvement->updates_.store(s.updates);
+    improvement->pretrained_ = s.pretrained;
+    improvement->rate_on_.store(s.pretrained);
+    improvement->rate_base_.store(s.rate_base);
+    improvement->rate_sampled_.store(s.rate_sampled);
+    improvement->resumed_version_ = std::max(resumed_version, s.snapshot_version);
+    spdlog::info(
+        "event=improve_resume_checkpoint path={} updates={} version={} pretrained={} "
+        "critic_updates={}",
+        LogValue(path), s.updates, s.snapshot_version, s.pretrained,
+        improvement->ddpg_.critic_updates());
+  }
   return improvement;
 }
 
@@ -176,11 +209,9 @@ void Improvement::Attach(transport::Socket publisher) {
       replay_.size(), c.inserted, c.trials, c.unpaired, c.unplayed, refill_refused_,
       c.pending_trials, pairer_.max_acting_version(), replay_.capacity(),
       improve::Replay::BytesFor(replay_.state_size(), replay_.capacity()));
-  spdlog::warn(
-      "event=improve_not_checkpointed reason={}",
-      LogValue("the critic, the target networks and Adam's moments are not checkpointed (not "
-               "built): a restart refills the replay from the dataset log and goes on from the "
-               "policy of snapshots/latest.pb, but pretrains a fresh critic again"));
+  if (rate_on_.load()) {
+    rate_inserted_.store(replay_.inserted() - std::min(replay_.inserted(), rate_base_.load()));
+  }
 }
 
 uint64_t Improvement::TuplesPerVersion() const {
@@ -292,7 +323,13 @@ Status Improvement::Publish(bool final) {
   }
   spdlog::info("event=snapshot version={} updates={} final={} bytes={} checksum={}", info.version,
                updates_.load(), final, last_published_.size(), snapshot.checksum());
-  return Status::Ok();
+  return Checkpoint();
+}
+
+Status Improvement::Checkpoint() {
+  const ImproveLearnerState s{sample_rng_.state(), updates_.load(),   snapshot_version_.load(),
+                              pretrained_,         rate_base_.load(), rate_sampled_.load()};
+  return WriteImproveCheckpoint(*folder_, MakeImproveCheckpoint(ddpg_, s));
 }
 
 Status Improvement::GreetSubscribers() {
@@ -429,7 +466,7 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
     if (!worked) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   LogStats(Since(last_stats));
-  return Status::Ok();
+  return Checkpoint();  // a clean stop (SIGINT, SIGTERM)
 }
 
 }  // namespace mimic::learner

@@ -27,13 +27,16 @@
 // Version 1 of a fresh run is the start mimic, published before any update. A restart goes on
 // from snapshots/latest.pb (the policy it last published, when of --improve-from's
 // architecture; event=improve_resume) and numbers its snapshots above that version and every
-// acting_version in the dataset log; its update count starts at 0 again. Lockstep
+// acting_version in the dataset log. Lockstep
 // (--improve-lockstep K): per batch received, exactly K updates (no rate limit) and one
 // snapshot, so one actor with --improve-lockstep makes a run bit-identical under a seed.
 //
-// Not built: a checkpoint of the critic, the target networks and Adam's moments. A restart
-// refills the replay from the dataset log and resumes the actor's weights from latest.pb, but
-// pretrains a fresh critic (event=improve_not_checkpointed says so at every start).
+// Checkpoint: after every snapshot and at a clean stop, the learning state (PA-DDPG's networks,
+// targets, Adams and counts, the sample Rng, the update count, the rate limit's counters, the
+// snapshot version, whether it pretrained) goes to the folder's improve_checkpoint.pb
+// (learner/improve_checkpoint.h). A restart refills the replay from the dataset log and goes on
+// from it (event=improve_resume_checkpoint; no second pretraining, the update count goes on); a
+// damaged or mismatched one refuses the start, naming the file (move it aside to start afresh).
 //
 // Thread safety: Create, Refill and Attach before Run, from one thread; Offer from any thread;
 // Run on one thread; the accessors from any.
@@ -93,7 +96,10 @@ class Improvement {
   // A PA-DDPG update on a lag-bounded batch; false when no transition was within the lag.
   bool Update();
   void Pretrain();
+  // Publishes, then checkpoints.
   Status Publish(bool final);
+  // improve_checkpoint.pb (learner/improve_checkpoint.h) of the learning state now.
+  Status Checkpoint();
   Status GreetSubscribers();
   void LogStats(double seconds);
 

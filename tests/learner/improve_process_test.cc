@@ -18,6 +18,7 @@
 #include "tests/actor/child_process.h"
 #include "tests/actor/learner_process.h"
 #include "tests/learner/learner_test_util.h"
+#include "tests/testing/files.h"
 #include "tests/testing/ports.h"
 #include "tests/testing/status.h"
 
@@ -205,7 +206,11 @@ TEST(ImproveDaemons, LockstepRunsAreBitIdenticalAndARestartRefillsTheReplay) {
   EXPECT_EQ(WaitFor(learner, kDaemonLimit), 0);
   const std::string log = FileText(dir + "/learner.log");
   EXPECT_EQ(LastValue(log, "event=improve_refill", "replay"), replay) << log;
-  EXPECT_NE(log.find("event=improve_not_checkpointed"), std::string::npos);
+  // The learning state goes on from improve_checkpoint.pb (written at the final snapshot): the
+  // update count continues and the critic is not pretrained again.
+  EXPECT_EQ(LastValue(log, "event=improve_resume_checkpoint", "updates"), "120") << log;
+  EXPECT_EQ(LastValue(log, "event=improve_resume_checkpoint", "pretrained"), "true") << log;
+  EXPECT_EQ(log.find("event=critic_pretrained"), std::string::npos) << log;
   const uint64_t max_version =
       std::stoull(LastValue(log, "event=improve_refill", "max_acting_version"));
   EXPECT_GT(max_version, 0u);
@@ -218,6 +223,24 @@ TEST(ImproveDaemons, LockstepRunsAreBitIdenticalAndARestartRefillsTheReplay) {
   EXPECT_EQ(LastValue(log, "event=snapshot", "checksum"),
             std::to_string(a.final_snapshot.checksum()))
       << "the same weights as the run's last snapshot";
+
+  // A damaged checkpoint (a flipped byte, then a truncated file) refuses the start, naming the
+  // file, instead of crashing or silently starting a fresh critic.
+  const std::string checkpoint = dir + "/improve_checkpoint.pb";
+  const std::string good = test::ReadAll(checkpoint);
+  ASSERT_GT(good.size(), 64u);
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x01;
+  for (const std::string& damaged : {flipped, good.substr(0, good.size() / 2)}) {
+    test::WriteAll(checkpoint, damaged);
+    std::filesystem::remove(dir + "/learner.log");
+    const pid_t refused = Spawn(MIMIC_LEARNER_BINARY, args);
+    EXPECT_NE(WaitFor(refused, kDaemonLimit), 0);
+    const std::string text = FileText(dir + "/learner.log");
+    EXPECT_NE(text.find("improve_checkpoint.pb"), std::string::npos) << text;
+    EXPECT_NE(text.find("move the file aside"), std::string::npos) << text;
+    EXPECT_EQ(text.find("event=improve_start"), std::string::npos) << text;
+  }
 }
 
 }  // namespace
