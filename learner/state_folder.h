@@ -1,7 +1,11 @@
 // The learner's state folder: the one place that knows its files and how each is written.
 //
 //   dataset.log           every acknowledged tuple (common/storage/dataset_log.h); opened by
-//   Learner checkpoint.pb         one Checkpoint (record file "CKPT"), replaced atomically
+//                         Learner
+//   checkpoint.pb         one Checkpoint (record file "CKPT"), replaced atomically
+//   improve_checkpoint.pb --improve's learning state (record file "IMPC" of one
+//                         ImproveCheckpoint; learner/improve_checkpoint.h, which names it),
+//                         replaced atomically after every snapshot
 //   train.jsonl           one JSON line per finished epoch
 //   reports.jsonl         one JSON line per EvalReport received
 //   snapshots/latest.pb   the newest WeightSnapshot, replaced atomically
