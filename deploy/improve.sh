@@ -23,6 +23,7 @@ task=empty-goal teacher=stochastic hidden=256,128,64 bc_tuples=50000 bc_epochs=1
 eval_trials=1000 seed=1 updates=20000 critic_hidden=256,128,64 pretrain_trials=50
 pretrain_updates=2000 publish_every=1000 actor_lr=1e-6 bc_weight=1 bc_decay_updates=20000
 reward=shaped samples_per_insert=8 q_weight=1 dagger_rounds=2 round_tuples=25000 round_epochs=3 base_port=5900 run_dir="" build_dir="${BUILD_DIR:-build}"
+learner_args=()
 build=1
 
 usage() {
@@ -51,6 +52,9 @@ Usage: deploy/improve.sh [options]
   --bc-decay-updates N     (default $bc_decay_updates)
   --samples-per-insert R   (default $samples_per_insert)
   --reward R               shaped | sparse (default $reward)
+  --learner-args "ARGS"    more mimic-learner flags for the improvement stage, e.g. the stability
+                           options "--actor-start 20000 --twin-critics --clip-norm 10"
+                           (docs/SERVICE.md)
   --eval-trials N          held-out trials per evaluation and in the table (default $eval_trials)
   --seed N                 (default $seed)
   --base-port P            ports P .. P+1 on 127.0.0.1 (default $base_port)
@@ -91,6 +95,7 @@ while [[ $# -gt 0 ]]; do
     --q-weight) need "$@"; q_weight="$2"; shift 2 ;;
     --samples-per-insert) need "$@"; samples_per_insert="$2"; shift 2 ;;
     --reward) need "$@"; reward="$2"; shift 2 ;;
+    --learner-args) need "$@"; read -r -a learner_args <<<"$2"; shift 2 ;;
     --eval-trials) need "$@"; eval_trials="$2"; shift 2 ;;
     --seed) need "$@"; seed="$2"; shift 2 ;;
     --base-port) need "$@"; base_port="$2"; shift 2 ;;
@@ -214,7 +219,7 @@ run_stage improve --improve --improve-from "$start_snapshot" --improve-updates "
   --critic-hidden "$critic_hidden" --pretrain-trials "$pretrain_trials" \
   --pretrain-updates "$pretrain_updates" --publish-every "$publish_every" --actor-lr "$actor_lr" \
   --bc-weight "$bc_weight" --bc-decay-updates "$bc_decay_updates" --q-weight "$q_weight" \
-  --samples-per-insert "$samples_per_insert" --stats-every 5 -- \
+  --samples-per-insert "$samples_per_insert" --stats-every 5 "${learner_args[@]}" -- \
   --mimic-from "$publish" --improve --reward "$reward" --teacher-trials $((pretrain_trials / 2))
 
 # The table: the same held-out trials for every row.

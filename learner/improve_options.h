@@ -46,6 +46,17 @@ struct ImproveOptions {
   // Determinism with one actor (the actor's --improve-lockstep): after each batch received, run
   // exactly this many updates (no rate limit) and publish one snapshot. 0: off.
   int lockstep_updates = 0;
+  // Stability (common/improve/pa_ddpg.h; docs/IMPROVEMENT.md "Stability options"), as the demo's
+  // flags; the defaults change nothing.
+  float beta1 = 0.9f;         // both Adams' (dqn-hfo: 0.95)
+  float clip_norm = 0.0f;     // both gradients' L2 norm clipped to this (0: none; dqn-hfo: 10)
+  bool twin_critics = false;  // TD3's clipped double Q
+  float target_noise = 0.0f;  // TD3's target policy smoothing sigma (0: none)
+  float target_noise_clip = 0.5f;
+  int actor_every = 1;       // TD3's delayed policy updates
+  uint64_t actor_start = 0;  // updates with the actor frozen first (a TD warm-up of the critic)
+  bool normalize_q = false;  // TD3+BC: the Q term over the batch's mean |Q|
+  bool q_filter = false;     // Nair et al.: the BC term only where Q prefers the teacher's action
 };
 
 }  // namespace mimic::learner

@@ -23,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 // Seed streams (Rng::DeriveSeed of --seed).
 constexpr uint64_t kCriticStream = 0xC417C;
 constexpr uint64_t kSampleStream = 0x5A3B1E;
+constexpr uint64_t kTargetNoiseStream = 0x7A4637;
 // Draws of a lag-bounded batch before it is taken as it is (rejection sampling).
 constexpr int kLagDraws = 8;
 constexpr auto kGreetInterval = std::chrono::milliseconds(200);
@@ -106,6 +107,16 @@ improve::PaDdpgOptions DdpgOptions(const LearnerOptions& options) {
   p.q_weight = o.q_weight;
   p.bc_weight = improve::LinearSchedule{o.bc_weight, 0.0, o.bc_decay_updates};
   p.bc_loss.circular_directions = options.circular_directions;
+  p.critic_adam.beta1 = p.actor_adam.beta1 = o.beta1;
+  p.critic_adam.clip_norm = p.actor_adam.clip_norm = o.clip_norm;
+  p.twin_critics = o.twin_critics;
+  p.target_noise = o.target_noise;
+  p.target_noise_clip = o.target_noise_clip;
+  p.noise_seed = Rng::DeriveSeed(options.seed, kTargetNoiseStream);
+  p.actor_every = o.actor_every;
+  p.actor_start = o.actor_start;
+  p.normalize_q = o.normalize_q;
+  p.q_filter = o.q_filter;
   return p;
 }
 
@@ -388,11 +399,13 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
       "event=improve_start from={} critic_hidden={} replay_capacity={} batch={} "
       "samples_per_insert={} max_lag={} pretrain_trials={} pretrain_updates={} bc_weight={} "
       "bc_decay_updates={} actor_lr={} critic_lr={} gamma={} tau={} publish_every={} updates={} "
-      "lockstep_updates={}",
+      "lockstep_updates={} beta1={} clip_norm={} twin_critics={} target_noise={} "
+      "target_noise_clip={} actor_every={} actor_start={} normalize_q={} q_filter={}",
       LogValue(o_.from), fmt::join(o_.critic_hidden, ","), o_.replay_capacity, options_.batch,
       o_.samples_per_insert, o_.max_lag, o_.pretrain_trials, o_.pretrain_updates, o_.bc_weight,
       o_.bc_decay_updates, o_.actor_lr, o_.critic_lr, o_.gamma, o_.tau, o_.publish_every,
-      o_.updates, o_.lockstep_updates);
+      o_.updates, o_.lockstep_updates, o_.beta1, o_.clip_norm, o_.twin_critics, o_.target_noise,
+      o_.target_noise_clip, o_.actor_every, o_.actor_start, o_.normalize_q, o_.q_filter);
   Clock::time_point last_stats = Clock::now();
   std::optional<Clock::time_point> final_at;
   const auto limit_reached = [&] {

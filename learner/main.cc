@@ -86,6 +86,28 @@ void AddImproveFlags(CLI::App& app, Flags* f) {
   app.add_option("--improve-updates", im.updates,
                  "improvement: updates, then a final snapshot (0: forever)")
       ->capture_default_str();
+  app.add_option("--beta1", im.beta1, "improvement: both Adams' beta1 (dqn-hfo: 0.95)")
+      ->capture_default_str();
+  app.add_option("--clip-norm", im.clip_norm,
+                 "improvement: both gradients' L2 norm clipped to this (0: none; dqn-hfo: 10)")
+      ->capture_default_str();
+  app.add_flag("--twin-critics", im.twin_critics, "improvement: TD3's clipped double Q");
+  app.add_option("--target-noise", im.target_noise,
+                 "improvement: TD3's target smoothing sigma on the parameters (0: none)")
+      ->capture_default_str();
+  app.add_option("--target-noise-clip", im.target_noise_clip,
+                 "improvement: the smoothing noise's clip")
+      ->capture_default_str();
+  app.add_option("--actor-every", im.actor_every,
+                 "improvement: one actor step per this many critic steps (TD3's delay)")
+      ->capture_default_str();
+  app.add_option("--actor-start", im.actor_start,
+                 "improvement: updates with the actor frozen first (the critic's TD warm-up)")
+      ->capture_default_str();
+  app.add_flag("--normalize-q", im.normalize_q,
+               "improvement: TD3+BC, the Q term's weight over the batch's mean |Q|");
+  app.add_flag("--q-filter", im.q_filter,
+               "improvement: the BC term only where Q prefers the teacher's action");
   app.add_option("--improve-lockstep", im.lockstep_updates,
                  "improvement, for determinism tests with one actor: exactly K updates and one "
                  "snapshot per batch received (0: off)")

@@ -126,6 +126,12 @@ Status LearnerOptions::Validate() const {
           "--pretrain-updates, --improve-updates and --improve-lockstep must be >= 0");
     }
     if (im.publish_every < 1) return Status::InvalidArgument("--publish-every must be >= 1");
+    if (!(im.beta1 >= 0 && im.beta1 < 1) || !(im.clip_norm >= 0) || !(im.target_noise >= 0) ||
+        !(im.target_noise_clip >= 0) || im.actor_every < 1) {
+      return Status::InvalidArgument(
+          "--beta1 must be in [0, 1), --clip-norm, --target-noise and --target-noise-clip >= 0, "
+          "--actor-every >= 1");
+    }
     if (!(im.gamma >= 0 && im.gamma <= 1) || !(im.tau > 0 && im.tau <= 1) ||
         !(im.mc_mix >= 0 && im.mc_mix <= 1)) {
       return Status::InvalidArgument(

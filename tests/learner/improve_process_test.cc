@@ -102,13 +102,16 @@ struct RunResult {
 };
 
 // One lockstep run into a fresh folder under root.
-RunResult RunOnce(const std::string& root, const std::string& mimic) {
+RunResult RunOnce(const std::string& root, const std::string& mimic,
+                  const std::vector<std::string>& extra_learner_args = {}) {
   RunResult run;
   const std::string dir = root + "/state";
   std::filesystem::create_directories(dir);
   const std::string ingest = LoopbackEndpoint(test::FreeTcpPort());
   const std::string publish = LoopbackEndpoint(test::FreeTcpPort());
-  const pid_t learner = Spawn(MIMIC_LEARNER_BINARY, LearnerArgs(dir, mimic, ingest, publish));
+  std::vector<std::string> learner_args = LearnerArgs(dir, mimic, ingest, publish);
+  learner_args.insert(learner_args.end(), extra_learner_args.begin(), extra_learner_args.end());
+  const pid_t learner = Spawn(MIMIC_LEARNER_BINARY, learner_args);
   const pid_t actor = Spawn(MIMIC_ACTOR_BINARY, {"--learner",        ingest,
                                                  "--mimic-from",     publish,
                                                  "--improve",        "--improve-lockstep",
@@ -243,5 +246,41 @@ TEST(ImproveDaemons, LockstepRunsAreBitIdenticalAndARestartRefillsTheReplay) {
   }
 }
 
+// The demo's stability options are the learner's flags too: they reach the update (the improve
+// start line names them, and the same seed ends at other weights), and a run with them on is
+// still bit-identical under a seed.
+TEST(ImproveDaemons, TheStabilityFlagsReachTheUpdateAndStayDeterministic) {
+  test::TempDir root;
+  const std::string mimic = root.path() + "/mimic.pb";
+  WriteTinyMimic(mimic);
+  const std::vector<std::string> stable = {"--twin-critics",
+                                           "--target-noise",
+                                           "0.1",
+                                           "--actor-every",
+                                           "2",
+                                           "--actor-start",
+                                           "40",
+                                           "--clip-norm",
+                                           "10",
+                                           "--beta1",
+                                           "0.95",
+                                           "--normalize-q"};
+  for (const char* sub : {"/plain", "/a", "/b"}) {
+    std::filesystem::create_directories(root.path() + sub);
+  }
+  const RunResult plain = RunOnce(root.path() + "/plain", mimic);
+  const RunResult a = RunOnce(root.path() + "/a", mimic, stable);
+  const RunResult b = RunOnce(root.path() + "/b", mimic, stable);
+  EXPECT_EQ(LastValue(a.learner_log, "event=improve_start", "twin_critics"), "true");
+  EXPECT_EQ(LastValue(a.learner_log, "event=improve_start", "actor_start"), "40");
+  EXPECT_EQ(LastValue(a.learner_log, "event=improve_start", "beta1"), "0.95");
+  EXPECT_EQ(LastValue(a.learner_log, "event=improve ", "updates"), "120") << a.learner_log;
+  EXPECT_NE(a.final_snapshot.checksum(), plain.final_snapshot.checksum());
+  EXPECT_EQ(a.final_snapshot.checksum(), b.final_snapshot.checksum());
+  ASSERT_EQ(a.records.size(), b.records.size());
+  for (size_t i = 0; i < a.records.size(); ++i) {
+    ASSERT_EQ(a.records[i].SerializeAsString(), b.records[i].SerializeAsString()) << i;
+  }
+}
 }  // namespace
 }  // namespace mimic::learner

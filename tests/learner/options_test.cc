@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "tests/testing/status.h"
 
 namespace mimic::learner {
@@ -160,5 +163,30 @@ TEST(StopConditionsTest, StopConditionsDoNotCombineWithDagger) {
   }
 }
 
+TEST(ImproveOptionsTest, StabilityOptionsOutOfRangeAreRefusedByName) {
+  LearnerOptions o;
+  o.dir = "/tmp/unused";
+  o.improve.on = true;
+  o.improve.from = "/tmp/unused/mimic.pb";
+  o.improve.beta1 = 0.95f;
+  o.improve.clip_norm = 10.0f;
+  o.improve.twin_critics = true;
+  o.improve.target_noise = 0.1f;
+  o.improve.actor_every = 2;
+  o.improve.actor_start = 1000;
+  ASSERT_TRUE(o.Validate().ok()) << o.Validate().ToString();
+  for (auto breaks : std::vector<void (*)(ImproveOptions&)>{
+           [](ImproveOptions& b) { b.beta1 = 1.0f; }, [](ImproveOptions& b) { b.beta1 = -0.1f; },
+           [](ImproveOptions& b) { b.clip_norm = -1.0f; },
+           [](ImproveOptions& b) { b.target_noise = -0.1f; },
+           [](ImproveOptions& b) { b.target_noise_clip = std::nanf(""); },
+           [](ImproveOptions& b) { b.actor_every = 0; }}) {
+    LearnerOptions bad = o;
+    breaks(bad.improve);
+    const Status st = bad.Validate();
+    EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+    EXPECT_NE(st.message().find("--beta1"), std::string::npos) << st.message();
+  }
+}
 }  // namespace
 }  // namespace mimic::learner
