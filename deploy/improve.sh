@@ -254,6 +254,9 @@ row() {
   echo "then $updates PA-DDPG updates from the last mimic ($reward reward, critic $critic_hidden,"
   echo "actor lr $actor_lr, BC weight $bc_weight decaying over $bc_decay_updates updates, Q weight $q_weight). Every row on"
   echo "the same $eval_trials held-out trials (mimic-evaluator --once --seed $eval_seed)."
+  if (( ${#learner_args[@]} )); then
+    echo "The improvement learner's further flags: \`${learner_args[*]}\`."
+  fi
   echo
   echo "| policy | goal % | goals | captured | out of bounds | out of time | steps per goal | stage wall time (s) |"
   echo "|---|---|---|---|---|---|---|---|"
