@@ -143,16 +143,7 @@ cat >"$run_dir/config.json" <<EOF
  "cpu": "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"}
 EOF
 
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  pids=()
-}
-trap 'echo "dagger: interrupted; stopping the daemons"; cleanup; exit 130' INT
-trap 'echo "dagger: terminated; stopping the daemons"; cleanup; exit 143' TERM
-trap cleanup EXIT
+mimic_stop_daemons_on_exit dagger
 
 # The evaluators' trials: the same for every snapshot, arm and the teacher of a seed.
 eval_seed() { echo $(($1 + 1000)); }
@@ -171,7 +162,7 @@ run_arm() {
     --seed "$(eval_seed "$seed")" --out "$dir/evaluator" --exit-on-final --draw-trials 3 \
     --log-file "$dir/evaluator.log" >"$dir/evaluator.out" 2>&1 &
   local evaluator_pid=$!
-  pids+=("$evaluator_pid")
+  mimic_pids+=("$evaluator_pid")
   # Subscribed before the learner publishes anything, so no round's snapshot goes by unseen.
   for _ in $(seq 1 100); do
     grep -q "event=start" "$dir/evaluator.log" 2>/dev/null && break
@@ -186,26 +177,26 @@ run_arm() {
     --round-tuples "$round_tuples" --round-epochs "$round_epochs" --exit-when-done \
     --final-wait 60 --log-file "$dir/learner.log" >"$dir/learner.out" 2>&1 &
   local learner_pid=$!
-  pids+=("$learner_pid")
+  mimic_pids+=("$learner_pid")
   local trial_flag=()
   (( per_trial )) && trial_flag=(--beta-per-trial)
   "$actor_bin" "${common[@]}" --learner "$ingest" --mimic-from "$publish" --actor-id 1 \
     --teacher "$teacher" --seed "$seed" --beta-p "$p" "${trial_flag[@]}" \
     --log-file "$dir/actor.log" >"$dir/actor.out" 2>&1 &
   local actor_pid=$!
-  pids+=("$actor_pid")
+  mimic_pids+=("$actor_pid")
   echo "dagger: seed $seed $arm (beta_p $p): learner $learner_pid, evaluator $evaluator_pid, actor $actor_pid"
   local status=0
   wait "$learner_pid" || status=$?
   if (( status != 0 )); then
     echo "dagger: seed $seed $arm: the learner failed (exit $status); see $dir/learner.log" >&2
-    cleanup
+    mimic_stop_daemons
     return 1
   fi
   # The evaluator scores the final snapshot, then exits; the actor exits once it saw it.
-  wait "$evaluator_pid" || { echo "dagger: seed $seed $arm: the evaluator failed; see $dir/evaluator.log" >&2; cleanup; return 1; }
-  wait "$actor_pid" || { echo "dagger: seed $seed $arm: the actor failed; see $dir/actor.log" >&2; cleanup; return 1; }
-  pids=()
+  wait "$evaluator_pid" || { echo "dagger: seed $seed $arm: the evaluator failed; see $dir/evaluator.log" >&2; mimic_stop_daemons; return 1; }
+  wait "$actor_pid" || { echo "dagger: seed $seed $arm: the actor failed; see $dir/actor.log" >&2; mimic_stop_daemons; return 1; }
+  mimic_pids=()
   echo "$(date +%s%3N)" >"$dir/end_ms"
   touch "$dir/done"
   grep -h "event=eval " "$dir/evaluator.log" | sed -E 's/.*(version=[0-9]+).*(goal_pct=[0-9.]+).*(dagger_round=[0-9]+).*/  \1 \3 \2/'

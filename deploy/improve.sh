@@ -137,16 +137,7 @@ mkdir -p "$run_dir"
 run_dir="$(cd "$run_dir" && pwd)"
 echo "improve: run folder $run_dir"
 
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  pids=()
-}
-trap 'echo "improve: interrupted; stopping the daemons"; cleanup; exit 130' INT
-trap 'echo "improve: terminated; stopping the daemons"; cleanup; exit 143' TERM
-trap cleanup EXIT
+mimic_stop_daemons_on_exit improve
 
 # run_stage NAME LEARNER_ARGS... -- ACTOR_ARGS...: an evaluator daemon (subscribed first), the
 # learner and one actor; waits for the three; writes the stage's wall time.
@@ -169,7 +160,7 @@ run_stage() {
     --seed "$eval_seed" --out "$dir/evaluator" --exit-on-final --draw-trials 3 \
     --log-file "$dir/evaluator.log" >"$dir/evaluator.out" 2>&1 &
   local evaluator_pid=$!
-  pids+=("$evaluator_pid")
+  mimic_pids+=("$evaluator_pid")
   for _ in $(seq 1 100); do
     grep -q "event=start" "$dir/evaluator.log" 2>/dev/null && break
     sleep 0.05
@@ -178,23 +169,19 @@ run_stage() {
     --reports "" --seed "$seed" --threads 1 --exit-when-done --final-wait 60 \
     "${learner_args[@]}" --log-file "$dir/learner.log" >"$dir/learner.out" 2>&1 &
   local learner_pid=$!
-  pids+=("$learner_pid")
+  mimic_pids+=("$learner_pid")
   "$actor_bin" "${common[@]}" --learner "$ingest" --actor-id 1 --teacher "$teacher" \
     --seed "$seed" "${actor_args[@]}" --log-file "$dir/actor.log" >"$dir/actor.out" 2>&1 &
   local actor_pid=$!
-  pids+=("$actor_pid")
+  mimic_pids+=("$actor_pid")
   echo "improve: $stage: learner $learner_pid, evaluator $evaluator_pid, actor $actor_pid"
-  wait "$learner_pid" || { echo "improve: $stage: the learner failed; see $dir/learner.log" >&2; cleanup; exit 1; }
-  # The evaluator exits once it scored the final snapshot; one that missed it (a subscriber's queue
-  # drops snapshots while it is busy) is stopped after 120 s: the table's rows do not need it.
-  for _ in $(seq 1 1200); do kill -0 "$evaluator_pid" 2>/dev/null || break; sleep 0.1; done
-  if kill -0 "$evaluator_pid" 2>/dev/null; then
-    echo "improve: $stage: the evaluator did not score the final snapshot in 120 s; stopping it" >&2
-    kill -TERM "$evaluator_pid" 2>/dev/null || true
-  fi
-  wait "$evaluator_pid" || { echo "improve: $stage: the evaluator failed; see $dir/evaluator.log" >&2; cleanup; exit 1; }
-  wait "$actor_pid" || { echo "improve: $stage: the actor failed; see $dir/actor.log" >&2; cleanup; exit 1; }
-  pids=()
+  wait "$learner_pid" || { echo "improve: $stage: the learner failed; see $dir/learner.log" >&2; mimic_stop_daemons; exit 1; }
+  # The evaluator scores the final snapshot, then exits (it takes the snapshots that come while it
+  # plays between its trials, so the final one is not lost behind them); the actor exits once it
+  # saw it.
+  wait "$evaluator_pid" || { echo "improve: $stage: the evaluator failed; see $dir/evaluator.log" >&2; mimic_stop_daemons; exit 1; }
+  wait "$actor_pid" || { echo "improve: $stage: the actor failed; see $dir/actor.log" >&2; mimic_stop_daemons; exit 1; }
+  mimic_pids=()
   echo $(( $(date +%s%3N) - start_ms )) >"$dir/wall_ms"
   touch "$dir/done"
   grep -h "event=eval " "$dir/evaluator.log" |

@@ -77,3 +77,21 @@ mimic_find_daemons() {
     [[ -x "$b" ]] || { echo "$name: $b is missing; build first (or drop --no-build)" >&2; exit 1; }
   done
 }
+
+# Daemons a script starts go into mimic_pids (mimic_pids+=("$!")). mimic_stop_daemons stops them
+# (SIGTERM, then waits for each) and empties the list; mimic_stop_daemons_on_exit NAME also does so
+# when the script exits, and on SIGINT (exit 130) and SIGTERM (exit 143) with a line saying so.
+mimic_pids=()
+mimic_stop_daemons() {
+  local p
+  for p in "${mimic_pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${mimic_pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  mimic_pids=()
+}
+mimic_stop_daemons_on_exit() {
+  # shellcheck disable=SC2064  # NAME is meant to be expanded now
+  trap "echo '$1: interrupted; stopping the daemons'; mimic_stop_daemons; exit 130" INT
+  # shellcheck disable=SC2064
+  trap "echo '$1: terminated; stopping the daemons'; mimic_stop_daemons; exit 143" TERM
+  trap mimic_stop_daemons EXIT
+}
