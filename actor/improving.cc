@@ -17,14 +17,7 @@ constexpr uint64_t kExploreStream = 0xE8A10E;
 improve::BallHolder HolderOf(const env::TaskEnvironment& env) {
   const env::EmbeddedEnvironment* embedded = env.embedded();
   if (embedded == nullptr) return improve::BallHolder::kNobody;  // not reached: CheckOptions
-  switch (embedded->referee().holder_side()) {
-    case soccer::Side::kLeft:
-      return improve::BallHolder::kSelf;
-    case soccer::Side::kRight:
-      return improve::BallHolder::kOther;
-    default:
-      return improve::BallHolder::kNobody;
-  }
+  return improve::HolderOf(embedded->referee().holder_side());
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include "common/core/status.h"
+#include "common/soccer/types.h"
 #include "common/world/action.h"
 
 namespace mimic::improve {
@@ -34,6 +35,12 @@ Result<RewardKind> ParseRewardKind(std::string_view name);
 
 // HFO's playerOnBall after the step: the last player within kickable distance of the ball.
 enum class BallHolder : uint8_t { kNobody, kSelf, kOther };
+// From the trial referee's holder side (env::TrialReferee::holder_side()): the agent plays left.
+inline BallHolder HolderOf(soccer::Side side) {
+  if (side == soccer::Side::kLeft) return BallHolder::kSelf;
+  if (side == soccer::Side::kRight) return BallHolder::kOther;
+  return BallHolder::kNobody;
+}
 
 // One step's reward and its terms (the terms as they enter the sum, weights applied).
 struct RewardTerms {

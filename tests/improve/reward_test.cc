@@ -111,17 +111,6 @@ TEST(Reward, SparseIsOneForAGoal) {
       0.0);
 }
 
-BallHolder HolderOf(const env::EmbeddedEnvironment& env) {
-  switch (env.referee().holder_side()) {
-    case soccer::Side::kLeft:
-      return BallHolder::kSelf;
-    case soccer::Side::kRight:
-      return BallHolder::kOther;
-    default:
-      return BallHolder::kNobody;
-  }
-}
-
 // Scripted empty-goal trials: the paper's deterministic teacher from placements the trial rules
 // draw, the ball placed by the embedded environment. The rewards must add up as the formula says.
 TEST(Reward, ScriptedEmptyGoalTrials) {
@@ -158,7 +147,7 @@ TEST(Reward, ScriptedEmptyGoalTrials) {
       if (f[features::kBallProximity] > -1.0f && f[features::kGoalCenterProximity] > -1.0f) {
         EXPECT_NEAR(BallGoalDistance(f.data()), truth, 2e-3);
       }
-      const BallHolder holder = HolderOf(env);
+      const BallHolder holder = HolderOf(env.referee().holder_side());
       const RewardTerms t = shaped.Step(f.data(), status, holder);
       if (status == TrialStatus::kInGame) proximity_before_last = f[features::kBallProximity];
       if (t.move_to_ball > 0.5) ++bonuses;
@@ -217,7 +206,7 @@ TEST(Reward, ScriptedKeeperTrials) {
       env.Act(teacher.Act(env.State()));
       status = env.Step();
       extractor.Extract(env.State(), f.data());
-      holder = HolderOf(env);
+      holder = HolderOf(env.referee().holder_side());
       last = shaped.Step(f.data(), status, holder);
     }
     if (status != TrialStatus::kCapturedByDefense) continue;

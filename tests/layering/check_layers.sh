@@ -25,7 +25,7 @@ declare -A allowed=(
   [common/net]="common/core common/world common/features common/storage proto"
   [sim/protocol]="common/core common/soccer common/rcss sim"
   [common/policies]="common/core common/soccer common/world common/features common/net common/storage proto"
-  [common/improve]="common/core common/world common/features common/net"
+  [common/improve]="common/core common/soccer common/world common/features common/net"
   [sim/server]="common/core common/soccer common/rcss sim sim/protocol"
   [common/env]="common/core common/soccer common/rcss common/world common/features common/net common/policies common/storage proto sim sim/protocol"
 )

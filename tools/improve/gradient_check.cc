@@ -75,13 +75,6 @@ void ProbeGradient(const char* when, improve::PaDdpg& ddpg, const improve::Repla
 
 namespace {
 
-improve::BallHolder HolderOf(const env::TaskEnvironment& env) {
-  const soccer::Side side = env.embedded()->referee().holder_side();
-  if (side == soccer::Side::kLeft) return improve::BallHolder::kSelf;
-  if (side == soccer::Side::kRight) return improve::BallHolder::kOther;
-  return improve::BallHolder::kNobody;
-}
-
 // One greedy trial of the actor, replayed from its reset; at step t (t >= 0) the slot's
 // normalised parameter moved by `offset` (clamped to [-1, 1] for a power, wrapped for a
 // direction).
@@ -140,7 +133,9 @@ Played Play(env::TaskEnvironment& env, uint64_t trial, net::InferenceNet& net,
     env.Act(a);
     status = env.Step();
     extractor.Extract(env.State(), f.data());
-    rewards.push_back(reward.Step(f.data(), status, HolderOf(env)).total);
+    rewards.push_back(
+        reward.Step(f.data(), status, improve::HolderOf(env.embedded()->referee().holder_side()))
+            .total);
   }
   p.steps = static_cast<int>(rewards.size());
   p.rewards = rewards;

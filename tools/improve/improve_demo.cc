@@ -236,17 +236,6 @@ Result<net::Network> TrainBcMimic(const DemoOptions& o) {
   return net::ReadSnapshot(snapshot);
 }
 
-improve::BallHolder HolderOf(const env::TaskEnvironment& env) {
-  switch (env.embedded()->referee().holder_side()) {
-    case soccer::Side::kLeft:
-      return improve::BallHolder::kSelf;
-    case soccer::Side::kRight:
-      return improve::BallHolder::kOther;
-    default:
-      return improve::BallHolder::kNobody;
-  }
-}
-
 // Plays trials into the replay: with the acting network and exploration, or (teacher_acts) with
 // the teacher itself; the teacher labels every state either way.
 class Collector {
@@ -310,7 +299,10 @@ class Collector {
       env_->Act(played);
       status = env_->Step();
       extractor_.Extract(env_->State(), f.data());
-      step.reward = static_cast<float>(reward_.Step(f.data(), status, HolderOf(*env_)).total);
+      step.reward = static_cast<float>(
+          reward_
+              .Step(f.data(), status, improve::HolderOf(env_->embedded()->referee().holder_side()))
+              .total);
       step.terminal = status != world::TrialStatus::kInGame;
       steps_.push_back(step);
     }
