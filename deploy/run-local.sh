@@ -132,15 +132,7 @@ if [[ -n "$dataset" && ! -f "$run_dir/learner/dataset.log" ]]; then
   cp "$dataset" "$run_dir/learner/dataset.log"
 fi
 
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-}
-trap 'echo "run-local: interrupted (SIGINT); stopping the daemons"; cleanup; exit 130' INT
-trap 'echo "run-local: terminated (SIGTERM); stopping the daemons"; cleanup; exit 143' TERM
-trap cleanup EXIT
+mimic_stop_daemons_on_exit run-local  # deploy/lib.sh: SIGINT, SIGTERM and exit stop them
 
 common=(--task "$task" --log-level info)
 # Training starts once most of the teacher's tuples are in (about 68 steps per trial on the empty
@@ -157,7 +149,7 @@ min_samples=$((actors * trials * 40))
   --min-samples "$min_samples" --exit-when-done \
   --log-file "$run_dir/learner.log" >"$run_dir/learner.out" 2>&1 &
 learner_pid=$!
-pids+=("$learner_pid")
+mimic_pids+=("$learner_pid")
 
 evaluator_pid=""
 if (( ! collect_only )); then
@@ -165,7 +157,7 @@ if (( ! collect_only )); then
     --trials "$eval_trials" --seed "$((seed + 1000))" --out "$run_dir/evaluator" --exit-on-final \
     --teacher "$teacher" --log-file "$run_dir/evaluator.log" >"$run_dir/evaluator.out" 2>&1 &
   evaluator_pid=$!
-  pids+=("$evaluator_pid")
+  mimic_pids+=("$evaluator_pid")
 fi
 actor_pids=()
 
@@ -173,7 +165,7 @@ for ((i = 1; i <= actors; ++i)); do
   "$actor_bin" "${common[@]}" --learner "$ingest" --actor-id "$i" --teacher "$teacher" \
     --seed "$seed" --trials "$trials" --log-file "$run_dir/actor-$i.log" \
     >"$run_dir/actor-$i.out" 2>&1 &
-  pids+=("$!")
+  mimic_pids+=("$!")
   actor_pids+=("$!")
 done
 echo "run-local: learner (pid $learner_pid), evaluator (pid ${evaluator_pid:-none}), $actors actors started"
@@ -247,7 +239,7 @@ while kill -0 "$evaluator_pid" 2>/dev/null || { (( ! learner_done )) && kill -0 
   sleep 1
 done
 show_progress
-cleanup
+mimic_stop_daemons
 trap - EXIT
 train_s=$((SECONDS - start_s))
 # A failed or stopped run gets no table: snapshots left in a reused run folder by an earlier run
