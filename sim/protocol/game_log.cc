@@ -151,13 +151,12 @@ std::string ResultName(const sim::World& world, const TeamNames& teams) {
 GameLog::GameLog(int version, bool record_messages)
     : version_(version), record_messages_(record_messages) {}
 
-void GameLog::Begin(const soccer::ServerParams& params, uint64_t player_seed) {
+void GameLog::Begin(const soccer::ServerParams& params, uint64_t player_seed,
+                    const std::vector<soccer::PlayerType>& types) {
   game_ += "ULG" + std::to_string(version_) + "\n";
   game_ += rcss::ToText(ServerParamMessage(params, 999)) + "\n";
   game_ += rcss::ToText(PlayerParamMessage(params.player, player_seed)) + "\n";
-  // The types a Match of this seed draws (PlayerTypeSeed).
-  const uint32_t seed = static_cast<uint32_t>(player_seed);
-  for (const soccer::PlayerType& t : soccer::DrawPlayerTypes(params, params.player, seed)) {
+  for (const soccer::PlayerType& t : types) {
     game_ += rcss::ToText(PlayerTypeMessage(params, t, 999)) + "\n";
   }
 }

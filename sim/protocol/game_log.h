@@ -21,7 +21,9 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "common/soccer/player_types.h"
 #include "common/soccer/server_params.h"
 #include "sim/world.h"
 
@@ -46,10 +48,12 @@ class GameLog {
   GameLog(int version, bool record_messages);
 
   // ---- .rcg ------------------------------------------------------------------------------
-  // The header: ULG line, server_param, player_param, the 18 player types. `player_seed` is what
-  // player_param announces as random_seed and the types are drawn from (Match's
-  // player_param_seed()).
-  void Begin(const soccer::ServerParams& params, uint64_t player_seed);
+  // The header: ULG line, server_param, player_param, the player types. `player_seed` is what
+  // player_param announces as random_seed (Match's player_param_seed()); `types` are the types
+  // the match plays with (Match's player_types()), taken as they are so that the log cannot
+  // disagree with the match.
+  void Begin(const soccer::ServerParams& params, uint64_t player_seed,
+             const std::vector<soccer::PlayerType>& types);
   // After a step: the records rcssserver's writeGameLog writes for it.
   void AfterStep(const sim::World& world, const TeamNames& teams);
   // A referee message ("play_on", "goal_l_1", ...): always in the text log; in the game log

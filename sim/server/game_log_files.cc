@@ -41,9 +41,9 @@ GameLogFiles::GameLogFiles(const soccer::LogSettings& settings)
       log_(settings.game_log_version, settings.record_messages),
       start_(std::time(nullptr)) {}
 
-Result<std::unique_ptr<GameLogFiles>> GameLogFiles::Create(const soccer::LogSettings& settings,
-                                                           const soccer::ServerParams& params,
-                                                           uint64_t player_seed) {
+Result<std::unique_ptr<GameLogFiles>> GameLogFiles::Create(
+    const soccer::LogSettings& settings, const soccer::ServerParams& params, uint64_t player_seed,
+    const std::vector<soccer::PlayerType>& types) {
   std::unique_ptr<GameLogFiles> files(new GameLogFiles(settings));
   if (settings.game_log_compression > 0 || settings.text_log_compression > 0) {
     spdlog::warn("event=log_compression_ignored reason=\"mimic-server writes uncompressed logs\"");
@@ -54,7 +54,7 @@ Result<std::unique_ptr<GameLogFiles>> GameLogFiles::Create(const soccer::LogSett
     auto f = OpenLog(settings.game_log_dir, name, &files->game_path_);
     if (!f.ok()) return f.status();
     files->game_ = *f;
-    files->log_.Begin(params, player_seed);
+    files->log_.Begin(params, player_seed, types);
   }
   if (settings.text_logging) {
     const std::string name =

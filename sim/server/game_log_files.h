@@ -12,8 +12,10 @@
 #include <ctime>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/core/status.h"
+#include "common/soccer/player_types.h"
 #include "common/soccer/server_params.h"
 #include "sim/protocol/game_log.h"
 
@@ -25,7 +27,8 @@ class GameLogFiles {
   // the game log's header.
   static Result<std::unique_ptr<GameLogFiles>> Create(const soccer::LogSettings& settings,
                                                       const soccer::ServerParams& params,
-                                                      uint64_t player_seed);
+                                                      uint64_t player_seed,
+                                                      const std::vector<soccer::PlayerType>& types);
   ~GameLogFiles();  // Close() if not closed
 
   protocol::GameLog* log() { return &log_; }

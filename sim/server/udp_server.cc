@@ -130,7 +130,8 @@ Result<std::unique_ptr<UdpServer>> UdpServer::Create(const UdpServerOptions& opt
   MIMIC_RETURN_IF_ERROR(s->Open());
   auto settings = soccer::ReadLogSettings(options.params);
   if (!settings.ok()) return settings.status();
-  auto logs = GameLogFiles::Create(*settings, options.params, s->match_.player_param_seed());
+  auto logs = GameLogFiles::Create(*settings, options.params, s->match_.player_param_seed(),
+                                   s->match_.player_types());
   if (!logs.ok()) return logs.status();
   s->logs_ = std::move(*logs);
   if (s->logs_->game_logging() || s->logs_->text_logging()) s->match_.AttachLog(s->logs_->log());

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/rcss/codec.h"
 #include "sim/protocol/match.h"
 
 namespace mimic::protocol {
@@ -61,7 +62,8 @@ struct LoggedMatch {
 
 TEST(GameLog, HeaderCarriesEveryParameterAsRcssserverLogsThem) {
   GameLog log(6, false);
-  log.Begin(soccer::ServerParams{}, 42);
+  const soccer::ServerParams params;
+  log.Begin(params, 42, soccer::DrawPlayerTypes(params, params.player, 42));
   const auto lines = Lines(log.TakeGame());
   ASSERT_EQ(lines.size(), 21u);  // ULG6, server_param, player_param, 18 player_type
   EXPECT_EQ(lines[0], "ULG6");
@@ -76,8 +78,26 @@ TEST(GameLog, HeaderCarriesEveryParameterAsRcssserverLogsThem) {
   // Type records carry the v18 and v19 fields (a log is read by any monitor version).
   EXPECT_NE(lines[3].find("(land_focus_dist_noise_rate"), std::string::npos);
   GameLog v5(5, false);
-  v5.Begin(soccer::ServerParams{}, 1);
+  v5.Begin(params, 1, soccer::DrawPlayerTypes(params, params.player, 1));
   EXPECT_EQ(Lines(v5.TakeGame())[0], "ULG5");
+}
+
+TEST(GameLog, HeaderTypesAreTheOnesTheMatchPlaysWith) {
+  // Seeds 7 and 8 draw different types; the header must carry the match's, whatever seed is
+  // announced beside them.
+  Match match(LoggedMatch::Params(), 7);
+  const std::vector<soccer::PlayerType> other =
+      soccer::DrawPlayerTypes(match.params(), match.params().player, match.player_param_seed() + 1);
+  GameLog log(6, false);
+  log.Begin(match.params(), match.player_param_seed(), match.player_types());
+  const auto lines = Lines(log.TakeGame());
+  ASSERT_EQ(lines.size(), 3 + match.player_types().size());
+  bool differs = false;
+  for (size_t id = 0; id < match.player_types().size(); ++id) {
+    EXPECT_EQ(lines[3 + id], rcss::ToText(match.BuildPlayerType(static_cast<int>(id), 999))) << id;
+    differs |= lines[3 + id] != rcss::ToText(PlayerTypeMessage(match.params(), other[id], 999));
+  }
+  EXPECT_TRUE(differs) << "another seed's types should not give the same header";
 }
 
 TEST(GameLog, NothingBeforeKickOffThenModeTeamAndShowOnChangeOnly) {
