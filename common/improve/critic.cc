@@ -164,6 +164,18 @@ void Critic::Backward(CriticPass& pass, const float* dq, float* grads, float* d_
   }
 }
 
+RegressionLoss SquaredErrorGradient(const float* q, const float* y, int n, float* dq) {
+  double loss = 0.0, q_sum = 0.0, y_sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double e = double{q[j]} - y[j];
+    loss += 0.5 * e * e;
+    q_sum += q[j];
+    y_sum += y[j];
+    dq[j] = static_cast<float>(e / n);
+  }
+  return RegressionLoss{loss / n, q_sum / n, y_sum / n};
+}
+
 void SoftUpdate(const float* source, float* target, size_t count, float tau) {
   const float keep = 1.0f - tau;
   for (size_t i = 0; i < count; ++i) target[i] = tau * source[i] + keep * target[i];

@@ -96,6 +96,15 @@ class Critic {
   std::vector<float> params_;
 };
 
+// The regression loss L = 1/(2n) sum_j (q_j - y_j)^2 of n values toward targets y: dL/dq_j =
+// (q_j - y_j) / n into dq, and what the logs report (each sum in double, in sample order).
+struct RegressionLoss {
+  double loss = 0.0;
+  double mean_q = 0.0;
+  double mean_target = 0.0;
+};
+RegressionLoss SquaredErrorGradient(const float* q, const float* y, int n, float* dq);
+
 // target <- tau source + (1 - tau) target, element by element (DDPG's soft target update).
 // REQUIRES: both count floats; tau in [0, 1].
 void SoftUpdate(const float* source, float* target, size_t count, float tau);

@@ -204,17 +204,10 @@ UpdateStats PaDdpg::UpdateCritic(const ReplayBatch& b, bool monte_carlo) {
   q_.resize(n);
   critic_.Forward(inputs_.data(), n, q_.data(), &pass_);
   dq_.resize(n);
-  double loss = 0.0, q_sum = 0.0, y_sum = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double e = double{q_[j]} - y_[j];
-    loss += 0.5 * e * e;
-    q_sum += q_[j];
-    y_sum += y_[j];
-    dq_[j] = static_cast<float>(e / n);
-  }
-  stats.critic_loss = loss / n;
-  stats.mean_q = q_sum / n;
-  stats.mean_target = y_sum / n;
+  const RegressionLoss regression = SquaredErrorGradient(q_.data(), y_.data(), n, dq_.data());
+  stats.critic_loss = regression.loss;
+  stats.mean_q = regression.mean_q;
+  stats.mean_target = regression.mean_target;
   critic_.Backward(pass_, dq_.data(), critic_grads_.data(), nullptr);
   critic_adam_.Step(critic_.parameters(), critic_grads_.data());
   stats.critic_grad_norm = critic_adam_.last_norm();

@@ -162,6 +162,18 @@ TEST(Critic, BackwardWithoutInputGradientGivesTheSameWeightGradients) {
   EXPECT_EQ(a, b);
 }
 
+TEST(Critic, SquaredErrorGradientByHand) {
+  const float q[2] = {1.0f, 2.0f};
+  const float y[2] = {0.0f, 4.0f};
+  float dq[2];
+  const RegressionLoss r = SquaredErrorGradient(q, y, 2, dq);
+  EXPECT_DOUBLE_EQ(r.loss, (0.5 * 1 + 0.5 * 4) / 2);
+  EXPECT_DOUBLE_EQ(r.mean_q, 1.5);
+  EXPECT_DOUBLE_EQ(r.mean_target, 2.0);
+  EXPECT_EQ(dq[0], 0.5f);
+  EXPECT_EQ(dq[1], -1.0f);
+}
+
 TEST(Critic, SoftUpdateByHand) {
   std::vector<float> source = {1.0f, 2.0f, -4.0f};
   std::vector<float> target = {0.0f, 2.0f, 4.0f};
