@@ -9,6 +9,7 @@
 #include "common/core/rng.h"
 #include "common/improve/exploration.h"
 #include "common/net/network.h"
+#include "tests/improve/tiny_networks.h"
 #include "tests/testing/status.h"
 
 namespace mimic::improve {
@@ -17,19 +18,7 @@ namespace {
 constexpr int kStateSize = 6;
 
 net::Network TinyActor(uint64_t seed, int direction_bins = 0) {
-  net::NetworkSpec spec = net::NetworkSpec::Unified(kStateSize, {8});
-  spec.kick_direction_bins = direction_bins;
-  Result<net::Network> net = net::Network::Create(spec);
-  EXPECT_OK(net);
-  Rng rng(seed);
-  net->InitGaussian(0.3f, rng);
-  // Parameter outputs near the middle of their ranges: biases 50 on the powers.
-  for (const net::TensorLayout& t : net->layout().tensors()) {
-    if (t.name != "param.bias") continue;
-    net->parameters()[net->layout().Offset(t, world::kDashPower, 0)] = 50.0f;
-    net->parameters()[net->layout().Offset(t, world::kKickPower, 0)] = 50.0f;
-  }
-  return std::move(*net);
+  return TinyMimic(kStateSize, seed, direction_bins);
 }
 
 PaDdpgOptions TinyOptions() {
@@ -75,11 +64,6 @@ ReplayBatch SampleOf(int count, uint64_t replay_seed, uint64_t sample_seed, int 
   ReplayBatch b;
   replay.Sample(n, rng, &b);
   return b;
-}
-
-void ScaleCriticOutput(Critic& c, float by) {
-  const Critic::Layer& last = c.layers().back();
-  for (int i = 0; i < last.in; ++i) c.parameters()[last.weight_offset + i] *= by;
 }
 
 double ActorObjective(PaDdpg& ddpg, const net::Network& actor, const ReplayBatch& b) {
