@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # mimic-improve-demo on a tiny run, twice with the same seed: both runs print the same lines (the
-# wall times aside), and every stage reports (tests/improve/CMakeLists.txt: improve.demo).
+# wall times aside), and every stage reports, for PA-DDPG and MP-DQN (tests/improve/CMakeLists.txt:
+# improve.demo).
 # Usage: tests/improve/demo_test.sh PATH_TO_mimic-improve-demo
 set -euo pipefail
 demo="$1"
@@ -36,6 +37,24 @@ cmp -s "$work/a" "$work/k1" && { echo "demo: --task keeper changed nothing" >&2;
 "$demo" "${args[@]}" --from-scratch | strip > "$work/f"
 grep -q "policy=fresh_actor" "$work/f" || { cat "$work/f"; echo "demo: no fresh actor" >&2; exit 1; }
 grep -q "event=improve updates=600 .* bc_weight=0.000" "$work/f" || { cat "$work/f"; echo "demo: BC term from scratch" >&2; exit 1; }
+# --algo pa-ddpg is the default, bit for bit; MP-DQN twice (with the margin term) the same lines,
+# every stage reported; from scratch too; an unknown algorithm refused.
+"$demo" "${args[@]}" --algo pa-ddpg | strip > "$work/p"
+cmp "$work/a" "$work/p" || { diff "$work/a" "$work/p" | head -20; echo "demo: --algo pa-ddpg is not the default" >&2; exit 1; }
+"$demo" "${args[@]}" --algo mp-dqn --q-margin 1 | strip > "$work/m1"
+"$demo" "${args[@]}" --algo mp-dqn --q-margin 1 | strip > "$work/m2"
+cmp "$work/m1" "$work/m2" || { diff "$work/m1" "$work/m2" | head -20; echo "demo: mp-dqn not deterministic" >&2; exit 1; }
+for line in "policy=bc_mimic" "event=critic_pretrained" "event=q_agreement when=pretrained" \
+            "policy=mp_dqn_pretrained" "event=improve updates=300 " "event=q_agreement when=improved" \
+            "policy=improved" "event=done"; do
+  grep -q -- "$line" "$work/m1" || { cat "$work/m1"; echo "demo: mp-dqn: no '$line'" >&2; exit 1; }
+done
+grep -q "event=improve updates=600 .* version=13 .* margin_weight=0.970 " "$work/m1" || { cat "$work/m1"; echo "demo: mp-dqn version or margin" >&2; exit 1; }
+cmp -s "$work/a" "$work/m1" && { echo "demo: --algo mp-dqn changed nothing" >&2; exit 1; }
+"$demo" "${args[@]}" --algo mp-dqn --q-margin 1 --from-scratch | strip > "$work/mf"
+grep -q "policy=fresh_actor" "$work/mf" || { cat "$work/mf"; echo "demo: mp-dqn: no fresh actor" >&2; exit 1; }
+grep -q "event=improve updates=600 .* margin_weight=0.000 " "$work/mf" || { cat "$work/mf"; echo "demo: mp-dqn margin from scratch" >&2; exit 1; }
+if "$demo" --algo p-dqn > "$work/c" 2>&1; then echo "demo: --algo p-dqn accepted" >&2; exit 1; fi
 if "$demo" --task 2v2 > "$work/c" 2>&1; then echo "demo: --task 2v2 accepted" >&2; exit 1; fi
 # A bad reward is refused by name.
 if "$demo" --reward dense > "$work/c" 2>&1; then echo "demo: --reward dense accepted" >&2; exit 1; fi

@@ -1,4 +1,4 @@
 # tools/improve: mimic-improve-demo, the improvement mode in one process (docs/IMPROVEMENT.md).
-add_executable(mimic-improve-demo improve_demo.cc gradient_check.cc)
+add_executable(mimic-improve-demo improve_demo.cc demo_parts.cc gradient_check.cc mp_dqn_arm.cc)
 target_link_libraries(mimic-improve-demo PRIVATE mimic_improve mimic_env mimic_policies mimic_net
                       CLI11::CLI11)
