@@ -14,6 +14,10 @@ struct ImproveOptions {
   // The policy to start from: a WeightSnapshot file (a behaviour-cloning or DAgger learner's
   // snapshots/final.pb or latest.pb) or a learner's checkpoint.pb (its weights).
   std::string from;
+  // Instead of `from`: a freshly initialised network of the learner's --network, --hidden and
+  // kick options (LearnerOptions::Network()), weights N(0, the trainer's init stddev) from --seed:
+  // the from-scratch arm at the mimic's shape.
+  bool from_scratch = false;
   std::vector<int> critic_hidden = {256, 128, 64};
   // Transitions the in-memory replay holds (improve::Replay; 546 bytes each on the empty goal).
   size_t replay_capacity = 200'000;

@@ -9,6 +9,7 @@
 
 #include "common/core/logging.h"
 #include "common/net/snapshot.h"
+#include "common/net/trainer.h"
 #include "common/storage/file_system.h"
 #include "common/transport/snapshot_feed.h"
 #include "learner/improve_checkpoint.h"
@@ -24,6 +25,7 @@ using Clock = std::chrono::steady_clock;
 constexpr uint64_t kCriticStream = 0xC417C;
 constexpr uint64_t kSampleStream = 0x5A3B1E;
 constexpr uint64_t kTargetNoiseStream = 0x7A4637;
+constexpr uint64_t kScratchStream = 0x5C4A7C;  // --improve-from-scratch's initial weights
 // Draws of a lag-bounded batch before it is taken as it is (rejection sampling).
 constexpr int kLagDraws = 8;
 constexpr auto kGreetInterval = std::chrono::milliseconds(200);
@@ -69,6 +71,16 @@ Result<Start> ReadStart(const std::string& path, storage::FileSystem* fs) {
                                                                 : Status::InvalidArgument(message);
   }
   return Start{std::move(*network), snapshot.version()};
+}
+
+// --improve-from-scratch: the learner's own network spec (its --network, --hidden and kick
+// options, as an imitation learner would build), initialised as the trainer initialises one.
+Result<Start> FreshStart(const LearnerOptions& options) {
+  auto network = net::Network::Create(options.Network());
+  if (!network.ok()) return network.status();
+  Rng rng(Rng::DeriveSeed(options.seed, kScratchStream));
+  network->InitGaussian(net::TrainerOptions{}.init_stddev, rng);
+  return Start{std::move(*network), 0};
 }
 
 std::string ArchitectureBytes(const net::NetworkSpec& spec) {
@@ -127,7 +139,8 @@ constexpr const char* kMoveAside =
 
 Result<std::unique_ptr<Improvement>> Improvement::Create(const LearnerOptions& options,
                                                          const StateFolder* folder) {
-  auto start = ReadStart(options.improve.from, folder->fs());
+  auto start = options.improve.from_scratch ? FreshStart(options)
+                                            : ReadStart(options.improve.from, folder->fs());
   if (!start.ok()) return start.status();
   const int features = options.Features().Size();
   if (start->network.spec().input_size != features) {
@@ -147,7 +160,7 @@ Result<std::unique_ptr<Improvement>> Improvement::Create(const LearnerOptions& o
     } else if (ArchitectureBytes(last->network.spec()) !=
                ArchitectureBytes(start->network.spec())) {
       spdlog::warn("event=improve_resume_refused path={} reason={}", LogValue(latest),
-                   LogValue("another architecture than --improve-from's"));
+                   LogValue("another architecture than the start's"));
     } else {
       resumed_version = last->version;
       spdlog::info("event=improve_resume path={} version={}", LogValue(latest), resumed_version);
@@ -401,10 +414,11 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
       "bc_decay_updates={} actor_lr={} critic_lr={} gamma={} tau={} publish_every={} updates={} "
       "lockstep_updates={} beta1={} clip_norm={} twin_critics={} target_noise={} "
       "target_noise_clip={} actor_every={} actor_start={} normalize_q={} q_filter={}",
-      LogValue(o_.from), fmt::join(o_.critic_hidden, ","), o_.replay_capacity, options_.batch,
-      o_.samples_per_insert, o_.max_lag, o_.pretrain_trials, o_.pretrain_updates, o_.bc_weight,
-      o_.bc_decay_updates, o_.actor_lr, o_.critic_lr, o_.gamma, o_.tau, o_.publish_every,
-      o_.updates, o_.lockstep_updates, o_.beta1, o_.clip_norm, o_.twin_critics, o_.target_noise,
+      LogValue(o_.from_scratch ? std::string("scratch") : o_.from),
+      fmt::join(o_.critic_hidden, ","), o_.replay_capacity, options_.batch, o_.samples_per_insert,
+      o_.max_lag, o_.pretrain_trials, o_.pretrain_updates, o_.bc_weight, o_.bc_decay_updates,
+      o_.actor_lr, o_.critic_lr, o_.gamma, o_.tau, o_.publish_every, o_.updates,
+      o_.lockstep_updates, o_.beta1, o_.clip_norm, o_.twin_critics, o_.target_noise,
       o_.target_noise_clip, o_.actor_every, o_.actor_start, o_.normalize_q, o_.q_filter);
   Clock::time_point last_stats = Clock::now();
   std::optional<Clock::time_point> final_at;

@@ -44,6 +44,9 @@ void AddImproveFlags(CLI::App& app, Flags* f) {
                "imitation (docs/IMPROVEMENT.md)");
   app.add_option("--improve-from", im.from,
                  "improvement: the mimic to start from (a snapshot .pb, or a checkpoint.pb)");
+  app.add_flag("--improve-from-scratch", im.from_scratch,
+               "improvement: start from a fresh network of --network/--hidden/--kick-* (seeded "
+               "by --seed) instead of --improve-from");
   app.add_option("--critic-hidden", f->critic_hidden, "improvement: the critic's hidden sizes")
       ->capture_default_str();
   app.add_option("--replay", im.replay_capacity, "improvement: transitions the replay holds")

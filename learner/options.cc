@@ -109,8 +109,10 @@ Status LearnerOptions::Validate() const {
   }
   if (improve.on) {
     const ImproveOptions& im = improve;
-    if (im.from.empty()) {
-      return Status::InvalidArgument("--improve needs --improve-from (the mimic to start from)");
+    if (im.from.empty() == !im.from_scratch) {
+      return Status::InvalidArgument(
+          "--improve needs one of --improve-from (the mimic to start from) and "
+          "--improve-from-scratch");
     }
     if (dagger_rounds > 0 || stop_after_tuples > 0 || stop_after_epochs > 0) {
       return Status::InvalidArgument(

@@ -1,7 +1,8 @@
 // mimic-learner --improve and mimic-actor --improve as child processes (this build's binaries)
 // on the embedded empty goal with a tiny mimic: in lockstep (one actor) two runs give the same
 // snapshots bit for bit, the learner logs its rate limit and lag, and a restart refills the
-// replay from the dataset log.
+// replay from the dataset log; a run from scratch (a fresh kick tower, against the keeper) is
+// deterministic too.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -103,7 +104,8 @@ struct RunResult {
 
 // One lockstep run into a fresh folder under root.
 RunResult RunOnce(const std::string& root, const std::string& mimic,
-                  const std::vector<std::string>& extra_learner_args = {}) {
+                  const std::vector<std::string>& extra_learner_args = {},
+                  const std::vector<std::string>& extra_actor_args = {}) {
   RunResult run;
   const std::string dir = root + "/state";
   std::filesystem::create_directories(dir);
@@ -112,19 +114,21 @@ RunResult RunOnce(const std::string& root, const std::string& mimic,
   std::vector<std::string> learner_args = LearnerArgs(dir, mimic, ingest, publish);
   learner_args.insert(learner_args.end(), extra_learner_args.begin(), extra_learner_args.end());
   const pid_t learner = Spawn(MIMIC_LEARNER_BINARY, learner_args);
-  const pid_t actor = Spawn(MIMIC_ACTOR_BINARY, {"--learner",        ingest,
-                                                 "--mimic-from",     publish,
-                                                 "--improve",        "--improve-lockstep",
-                                                 "--actor-id",       "1",
-                                                 "--seed",           "11",
-                                                 "--teacher-trials", "1",
-                                                 "--epsilon",        "0.2",
-                                                 "--sigma",          "0.05",
-                                                 "--explore-trials", "20",
-                                                 "--batch-size",     "256",
-                                                 "--stats-every",    "0",
-                                                 "--log-level",      "info",
-                                                 "--log-file",       root + "/actor.log"});
+  std::vector<std::string> actor_args = {"--learner",        ingest,
+                                         "--mimic-from",     publish,
+                                         "--improve",        "--improve-lockstep",
+                                         "--actor-id",       "1",
+                                         "--seed",           "11",
+                                         "--teacher-trials", "1",
+                                         "--epsilon",        "0.2",
+                                         "--sigma",          "0.05",
+                                         "--explore-trials", "20",
+                                         "--batch-size",     "256",
+                                         "--stats-every",    "0",
+                                         "--log-level",      "info",
+                                         "--log-file",       root + "/actor.log"};
+  actor_args.insert(actor_args.end(), extra_actor_args.begin(), extra_actor_args.end());
+  const pid_t actor = Spawn(MIMIC_ACTOR_BINARY, actor_args);
   EXPECT_EQ(WaitFor(learner, kDaemonLimit), 0) << FileText(dir + "/learner.log");
   EXPECT_EQ(WaitFor(actor, kDaemonLimit), 0) << FileText(root + "/actor.log");
   auto bytes =
@@ -282,5 +286,48 @@ TEST(ImproveDaemons, TheStabilityFlagsReachTheUpdateAndStayDeterministic) {
     ASSERT_EQ(a.records[i].SerializeAsString(), b.records[i].SerializeAsString()) << i;
   }
 }
+
+// deploy/improve.sh --from-scratch's learner: a fresh network of the learner's own --network,
+// --hidden and kick options (here a kick tower with binned kicks in the goal's frame, against the
+// keeper), seeded: two runs give the same bits, and its first
+// snapshot is that architecture.
+TEST(ImproveDaemons, AFreshKickTowerAgainstTheKeeperIsDeterministic) {
+  test::TempDir root;
+  // --improve-from "" beside it: the learner takes the empty path as no path.
+  const std::vector<std::string> scratch = {"--improve-from-scratch",
+                                            "--task",
+                                            "keeper",
+                                            "--network",
+                                            "kick-tower",
+                                            "--hidden",
+                                            "16",
+                                            "--kick-direction-bins",
+                                            "8",
+                                            "--kick-power-bins",
+                                            "4",
+                                            "--kick-direction-frame",
+                                            "goal",
+                                            "--bc-weight",
+                                            "0"};
+  const std::vector<std::string> keeper = {"--task", "keeper"};
+  for (const char* sub : {"/a", "/b"}) std::filesystem::create_directories(root.path() + sub);
+  const RunResult a = RunOnce(root.path() + "/a", "", scratch, keeper);
+  const RunResult b = RunOnce(root.path() + "/b", "", scratch, keeper);
+  EXPECT_EQ(LastValue(a.learner_log, "event=improve_start", "from"), "scratch") << a.learner_log;
+  EXPECT_EQ(LastValue(a.learner_log, "event=improve ", "updates"), "120") << a.learner_log;
+  EXPECT_NE(a.actor_log.find("event=acting version="), std::string::npos) << a.actor_log;
+  const proto::Architecture& arch = a.final_snapshot.architecture();
+  EXPECT_EQ(arch.kind(), proto::NETWORK_KICK_TOWER);
+  EXPECT_EQ(arch.kick_direction_bins(), 8u);
+  EXPECT_EQ(arch.kick_power_bins(), 4u);
+  EXPECT_EQ(arch.kick_direction_frame(), proto::KICK_FRAME_GOAL);
+  EXPECT_EQ(a.final_snapshot.checksum(), b.final_snapshot.checksum());
+  ASSERT_FALSE(a.records.empty());
+  ASSERT_EQ(a.records.size(), b.records.size());
+  for (size_t i = 0; i < a.records.size(); ++i) {
+    ASSERT_EQ(a.records[i].SerializeAsString(), b.records[i].SerializeAsString()) << i;
+  }
+}
+
 }  // namespace
 }  // namespace mimic::learner
