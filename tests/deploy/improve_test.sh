@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# deploy/improve.sh --quick with the binaries of this build: the three stages run through the real
-# daemons, the table has the BC mimic, the DAgger mimic, the improved policy and the teacher on the same trials
-# with each stage's wall time, the learning curve lists both stages' snapshots, the improvement
+# deploy/improve.sh --quick --from-scratch with the binaries of this build: the four stages run
+# through the real daemons, the table has the BC mimic, the DAgger mimic, the improved policy, the
+# from-scratch one and the teacher on the same trials with each stage's wall time and
+# environment steps, the learning curve lists every stage's snapshots, the improvement
 # learner logged its rate limit and lag and its actor played with exploration; bad flags refused
 # by name.
 #
@@ -18,23 +19,27 @@ fail() {
 }
 
 refuses_bad_flags "$work" deploy/improve.sh --no-build --build-dir "$build" -- \
-  "--updates x" "--task penalty" "--reward dense" "--actor-lr fast" "--frobnicate"
+  "--updates x" "--task penalty" "--reward dense" "--actor-lr fast" "--frobnicate" \
+  "--network tower" "--kick-direction-frame feet" "--scratch-updates 0" "--hidden 64,x"
 
 port=$(free_ports 2)
 [[ -n "$port" ]] || fail "no free ports"
 # Bounded below ctest's timeout, so a hang fails with the daemons' logs instead of silently.
-timeout 240 deploy/improve.sh --quick --no-build --build-dir "$build" --base-port "$port" \
+timeout 280 deploy/improve.sh --quick --from-scratch --no-build --build-dir "$build" --base-port "$port" \
   --run-dir "$work/run" >"$work/quick.out" 2>&1 || fail "improve.sh --quick exited with $?"
 table="$work/run/table.md"
 [[ -s "$table" ]] || fail "no table.md"
-for row in "BC mimic" "DAgger mimic (1 rounds)" "improved (PA-DDPG)" "teacher (stochastic)"; do
-  grep -qE "^\| ${row//[()]/.} \| [0-9.]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9.]+ \| ([0-9.]+|-) \|$" "$table" ||
+for row in "BC mimic" "DAgger mimic (1 rounds)" "improved (PA-DDPG)" "from scratch (PA-DDPG, no mimic)" "teacher (stochastic)"; do
+  grep -qE "^\| ${row//[(),]/.} \| [0-9.]+ \| [0-9.]+-[0-9.]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9]+ \| [0-9.]+ \| ([0-9.]+|-) \| ([0-9]+|-) \|$" "$table" ||
     fail "table.md has no full row for $row: $(cat "$table")"
 done
 grep -q "event=round_done round=1" "$work/run/dagger/learner.log" || fail "the DAgger stage ran no round"
 grep -q "improve_start from=$work/run/dagger/learner/snapshots/final.pb" "$work/run/improve/learner.log" ||
   fail "the improvement did not start from the DAgger mimic"
-for stage in bc dagger improve; do
+grep -q "improve_start from=scratch" "$work/run/scratch/learner.log" ||
+  fail "the from-scratch arm did not start from a fresh network"
+grep -q "bc_weight=0 " "$work/run/scratch/learner.log" || fail "the from-scratch arm has a BC term"
+for stage in bc dagger improve scratch; do
   grep -qE "^\| $stage \| [0-9]+ \| [0-9.]+ \|" "$table" || fail "the curve lists no $stage snapshot"
   [[ -f "$work/run/$stage/done" && -s "$work/run/$stage/wall_ms" ]] || fail "stage $stage not done"
 done
