@@ -6,6 +6,7 @@
 #include "common/env/embedded_environment.h"
 #include "common/env/rcss_player_environment.h"
 #include "common/policies/factory.h"
+#include "common/soccer/player_types.h"
 #include "common/storage/atomic_file.h"
 
 namespace mimic::env {
@@ -111,7 +112,12 @@ Status TaskEnvironment::Reset() {
   if (!options_.record_games.empty() && recording_error_.ok()) {
     const sim::World& world = static_cast<const EmbeddedEnvironment&>(*env_).world();
     recording_ = std::make_unique<protocol::GameLog>(6, false);
-    recording_->Begin(world.params(), seeds_.simulator & 0x7fffffff);
+    // The embedded world plays the default type; the header lists the 18 types a server of
+    // this seed would draw, as rcssserver's logs always do.
+    const uint64_t player_seed = seeds_.simulator & 0x7fffffff;
+    recording_->Begin(world.params(), player_seed,
+                      soccer::DrawPlayerTypes(world.params(), world.params().player,
+                                              static_cast<uint32_t>(player_seed)));
     recording_->AfterStep(world, Teams());
   }
   if (player_) {  // the launcher's trainer numbers the trials
