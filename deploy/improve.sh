@@ -342,7 +342,10 @@ row() {
   else
     echo "| DAgger mimic | not run (--dagger-rounds 0) | | | | | | | | |"
   fi
-  row "improved (PA-DDPG)" "$improved_line" "$(secs improve)" "$(steps improve)"
+  # With --q-weight 0 the critic does not move the policy: the row is the BC term's alone.
+  improved_name="improved (PA-DDPG)"
+  awk -v w="$q_weight" 'BEGIN { exit !(w == 0) }' && improved_name="BC term alone (Q weight 0)"
+  row "$improved_name" "$improved_line" "$(secs improve)" "$(steps improve)"
   (( from_scratch )) && row "from scratch (PA-DDPG, no mimic)" "$scratch_line" "$(secs scratch)" "$(steps scratch)"
   row "teacher ($teacher)" "$teacher_line" "-" "-"
   echo
