@@ -4,7 +4,7 @@
 # from-scratch one and the teacher on the same trials with each stage's wall time and
 # environment steps, the learning curve lists every stage's snapshots, the improvement
 # learner logged its rate limit and lag and its actor played with exploration; bad flags refused
-# by name.
+# by name; deploy/improve_seeds.py over the run (given twice) agrees with its table.
 #
 # Usage: tests/deploy/improve_test.sh BUILD_DIR     (from the repository root)
 set -euo pipefail
@@ -57,4 +57,17 @@ grep -qE "event=acting version=[0-9]+ .*tuples_per_version=[1-9]" "$work/run/imp
 grep -qE "event=stats .* throttles=[1-9]" "$work/run/improve/actor.log" || fail "the actor never waited on the cap"
 # The same held-out trials for every row: one seed in the three scoring commands' outputs.
 [[ $(wc -l <"$work/run/teacher.txt") -ge 1 ]] || fail "no teacher score"
+# The seeds' table: the run given twice is two identical seeds (zero spread, twice the goals).
+seeds=$(python3 deploy/improve_seeds.py "$work/run" "$work/run") || fail "improve_seeds.py failed"
+improved_row='^\| improved \(PA-DDPG\) \| ([0-9.]+) \| [0-9.]+-[0-9.]+ \| ([0-9]+) \|.*'
+pct=$(sed -nE "s/$improved_row/\\1/p" "$table")
+goals=$(sed -nE "s/$improved_row/\\2/p" "$table")
+expect=$(awk -v p="$pct" 'BEGIN { printf "%.1f ± 0.0", p }')
+grep -qF "| improved (PA-DDPG) | " <<<"$seeds" || fail "improve_seeds.py has no improvement row: $seeds"
+grep -F "| improved (PA-DDPG) | " <<<"$seeds" | grep -qF "| $expect | $((2 * goals))/" ||
+  fail "improve_seeds.py's improvement row is not $expect with $((2 * goals)) goals: $seeds"
+if python3 deploy/improve_seeds.py "$work/run" "$work/nowhere" >"$work/seeds.err" 2>&1; then
+  fail "improve_seeds.py took a folder that is no run"
+fi
+grep -q "nowhere: no table.md" "$work/seeds.err" || fail "improve_seeds.py's refusal names no folder: $(cat "$work/seeds.err")"
 echo "improve.sh --quick: $(grep -c '^| improve |' "$table") improvement snapshots scored"
