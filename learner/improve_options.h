@@ -61,6 +61,11 @@ struct ImproveOptions {
   uint64_t actor_start = 0;  // updates with the actor frozen first (a TD warm-up of the critic)
   bool normalize_q = false;  // TD3+BC: the Q term over the batch's mean |Q|
   bool q_filter = false;     // Nair et al.: the BC term only where Q prefers the teacher's action
+  // Critic-chosen kick bins (pa_ddpg.h): the CE toward the critic's best bins on the mimic's
+  // kicks, where it beats the mimic's bin by more than the margin; 0: off.
+  float bin_q_weight = 0.0f;
+  float bin_q_margin = 0.0f;
+  int bin_q_top_k = 0;  // b_Q among the mimic's k most likely bins only; 0: all bins
 };
 
 }  // namespace mimic::learner

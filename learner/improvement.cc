@@ -129,6 +129,9 @@ improve::PaDdpgOptions DdpgOptions(const LearnerOptions& options) {
   p.actor_start = o.actor_start;
   p.normalize_q = o.normalize_q;
   p.q_filter = o.q_filter;
+  p.bin_q_weight = o.bin_q_weight;
+  p.bin_q_margin = o.bin_q_margin;
+  p.bin_q_top_k = o.bin_q_top_k;
   return p;
 }
 
@@ -320,6 +323,9 @@ bool Improvement::Update() {
   const Clock::time_point t = Clock::now();
   stats_ = ddpg_.Update(batch_);
   update_seconds_ += Since(t);
+  bin_q_kicks_ += static_cast<uint64_t>(stats_.bin_q_kicks);
+  bin_q_differs_ += static_cast<uint64_t>(stats_.bin_q_differs);
+  bin_q_applied_ += static_cast<uint64_t>(stats_.bin_q_applied);
   ++interval_updates_;
   updates_.fetch_add(1);
   return true;
@@ -389,7 +395,8 @@ void Improvement::LogStats(double seconds) {
       "lag_max={} lag_rejected={} lag_starved={} tuples_per_version={} republished={} "
       "updates_per_s={:.1f} "
       "update_seconds={:.2f} "
-      "replay={} inserted={} trials={} unpaired={} pending_trials={} batches={} pretrained={}",
+      "replay={} inserted={} trials={} unpaired={} pending_trials={} batches={} pretrained={} "
+      "bin_q_kicks={} bin_q_differs={} bin_q_applied={}",
       updates_.load(), snapshot_version_.load(), stats_.critic_loss, stats_.mean_q,
       stats_.mean_target, stats_.actor_q, stats_.bc_weight, stats_.bc_loss,
       rate_on_.load() && rate_inserted_.load() > 0
@@ -397,8 +404,10 @@ void Improvement::LogStats(double seconds) {
           : 0.0,
       lag_sum_ / n, lag_max_, lag_rejected_, lag_starved_, TuplesPerVersion(), republished_,
       seconds > 0 ? static_cast<double>(interval_updates_) / seconds : 0.0, update_seconds_,
-      replay_.size(), c.inserted, c.trials, c.unpaired, c.pending_trials, batches_, pretrained_);
+      replay_.size(), c.inserted, c.trials, c.unpaired, c.pending_trials, batches_, pretrained_,
+      bin_q_kicks_, bin_q_differs_, bin_q_applied_);
   interval_updates_ = 0;
+  bin_q_kicks_ = bin_q_differs_ = bin_q_applied_ = 0;
   lag_sum_ = 0.0;
   lag_max_ = 0;
   update_seconds_ = 0.0;
@@ -413,13 +422,15 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
       "samples_per_insert={} max_lag={} pretrain_trials={} pretrain_updates={} bc_weight={} "
       "bc_decay_updates={} actor_lr={} critic_lr={} gamma={} tau={} publish_every={} updates={} "
       "lockstep_updates={} beta1={} clip_norm={} twin_critics={} target_noise={} "
-      "target_noise_clip={} actor_every={} actor_start={} normalize_q={} q_filter={}",
+      "target_noise_clip={} actor_every={} actor_start={} normalize_q={} q_filter={} "
+      "bin_q_weight={} bin_q_margin={} bin_q_top_k={}",
       LogValue(o_.from_scratch ? std::string("scratch") : o_.from),
       fmt::join(o_.critic_hidden, ","), o_.replay_capacity, options_.batch, o_.samples_per_insert,
       o_.max_lag, o_.pretrain_trials, o_.pretrain_updates, o_.bc_weight, o_.bc_decay_updates,
       o_.actor_lr, o_.critic_lr, o_.gamma, o_.tau, o_.publish_every, o_.updates,
       o_.lockstep_updates, o_.beta1, o_.clip_norm, o_.twin_critics, o_.target_noise,
-      o_.target_noise_clip, o_.actor_every, o_.actor_start, o_.normalize_q, o_.q_filter);
+      o_.target_noise_clip, o_.actor_every, o_.actor_start, o_.normalize_q, o_.q_filter,
+      o_.bin_q_weight, o_.bin_q_margin, o_.bin_q_top_k);
   Clock::time_point last_stats = Clock::now();
   std::optional<Clock::time_point> final_at;
   const auto limit_reached = [&] {

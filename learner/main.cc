@@ -111,6 +111,15 @@ void AddImproveFlags(CLI::App& app, Flags* f) {
                "improvement: TD3+BC, the Q term's weight over the batch's mean |Q|");
   app.add_flag("--q-filter", im.q_filter,
                "improvement: the BC term only where Q prefers the teacher's action");
+  app.add_option("--bin-q-weight", im.bin_q_weight,
+                 "improvement: CE toward the critic's best kick bins on the mimic's kicks (0: off)")
+      ->capture_default_str();
+  app.add_option("--bin-q-margin", im.bin_q_margin,
+                 "improvement: that CE only where Q(best bin) - Q(mimic's bin) exceeds this")
+      ->capture_default_str();
+  app.add_option("--bin-q-top-k", im.bin_q_top_k,
+                 "improvement: the best bin among the mimic's k most likely bins only (0: all)")
+      ->capture_default_str();
   app.add_option("--improve-lockstep", im.lockstep_updates,
                  "improvement, for determinism tests with one actor: exactly K updates and one "
                  "snapshot per batch received (0: off)")

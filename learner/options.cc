@@ -143,6 +143,10 @@ Status LearnerOptions::Validate() const {
       return Status::InvalidArgument(
           "--actor-lr and --bc-weight and --q-weight must be >= 0, --critic-lr > 0");
     }
+    if (!(im.bin_q_weight >= 0) || !(im.bin_q_margin >= 0) || im.bin_q_top_k < 0) {
+      return Status::InvalidArgument(
+          "--bin-q-weight, --bin-q-margin and --bin-q-top-k must be >= 0");
+    }
     for (int h : im.critic_hidden) {
       if (h < 1 || h > 4096) return Status::InvalidArgument("--critic-hidden sizes in [1, 4096]");
     }

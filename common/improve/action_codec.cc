@@ -8,20 +8,7 @@
 #include "common/world/action.h"
 
 namespace mimic::improve {
-namespace {
-
 using world::kParamRanges;
-
-// The bin with the largest logit, the lowest on ties and NaN (as net::DecodeKickDirection).
-int BestBin(const float* logits, int bins) {
-  int best = 0;
-  for (int b = 1; b < bins; ++b) {
-    if (logits[b] > logits[best]) best = b;
-  }
-  return best;
-}
-
-}  // namespace
 
 double HalfRange(int slot) {
   return 0.5 * (kParamRanges[slot].hi - kParamRanges[slot].lo);
@@ -65,6 +52,26 @@ void EncodeOutputs(const float* outputs, const net::OutputLayout& layout, const 
   }
 }
 
+void EncodeOutputsWithBins(const float* outputs, const net::OutputLayout& layout,
+                           const float* features, const CodecOptions& options, int direction_bin,
+                           int power_bin, float* scratch, float* action) {
+  std::copy(outputs, outputs + layout.size(), scratch);
+  // The forced bin's logit above every other's: Decide then decodes that bin with its own
+  // residual (and turns the goal frame back into the body's), as it would had the network chosen
+  // it.
+  if (direction_bin >= 0) {
+    float* logits = scratch + layout.bin_logits();
+    std::fill(logits, logits + layout.kick_direction_bins, 0.0f);
+    logits[direction_bin] = 1.0f;
+  }
+  if (power_bin >= 0) {
+    float* logits = scratch + layout.power_bin_logits();
+    std::fill(logits, logits + layout.kick_power_bins, 0.0f);
+    logits[power_bin] = 1.0f;
+  }
+  EncodeOutputs(scratch, layout, features, options, action);
+}
+
 void OutputGradient(const float* outputs, const net::OutputLayout& layout, const float* d_action,
                     const CodecOptions& options, float* d_outputs) {
   std::fill(d_outputs, d_outputs + layout.size(), 0.0f);
@@ -85,7 +92,7 @@ void OutputGradient(const float* outputs, const net::OutputLayout& layout, const
       const int residuals =
           binned_direction ? layout.bin_residuals() : layout.power_bin_residuals();
       const double width = binned_direction ? layout.bin_width() : layout.power_bin_width();
-      const int b = BestBin(outputs + logits, bins);
+      const int b = net::ChosenBin(outputs + logits, bins);
       float d = static_cast<float>(d_param * width);
       if (options.invert_gradients) d = InvertGradient(d, outputs[residuals + b], -0.5f, 0.5f);
       d_outputs[residuals + b] = d;

@@ -54,6 +54,14 @@ void ActionWeights(const float* logits, float temperature, float* weights);
 void EncodeOutputs(const float* outputs, const net::OutputLayout& layout, const float* features,
                    const CodecOptions& options, float* action);
 
+// EncodeOutputs as if the network had chosen kick-direction bin direction_bin and kick-power bin
+// power_bin (-1: the network's own choice), each decoded with that bin's own residual, in the
+// layout's frame, as Decide would. The action weights are the network's own. scratch:
+// layout.size() floats. REQUIRES: a forced bin within the layout's bins.
+void EncodeOutputsWithBins(const float* outputs, const net::OutputLayout& layout,
+                           const float* features, const CodecOptions& options, int direction_bin,
+                           int power_bin, float* scratch, float* action);
+
 // dL/d(outputs) (layout.size() floats, overwritten) from dL/d(action input) of the same sample.
 void OutputGradient(const float* outputs, const net::OutputLayout& layout, const float* d_action,
                     const CodecOptions& options, float* d_outputs);

@@ -28,6 +28,10 @@ Result<PaDdpg> PaDdpg::Create(const net::Network& actor, const PaDdpgOptions& op
   if (!(options.target_noise >= 0.0f) || !(options.target_noise_clip >= 0.0f)) {
     return Status::InvalidArgument("target noise and its clip must be >= 0");
   }
+  if (!(options.bin_q_weight >= 0.0f) || !(options.bin_q_margin >= 0.0f) ||
+      options.bin_q_top_k < 0) {
+    return Status::InvalidArgument("bin_q_weight, bin_q_margin and bin_q_top_k must be >= 0");
+  }
   Result<Critic> critic = Critic::Create(CriticSpecFor(actor, options));
   if (!critic.ok()) return critic.status();
   Rng rng(options.critic_seed);
@@ -266,6 +270,7 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
     OutputGradient(outputs + j * stride, layout, d_inputs_.data() + j * in + s, options_.codec,
                    d_outputs + j * stride);
   }
+  if (options_.bin_q_weight > 0.0f || options_.bin_q_stats) BinQ(b, d_outputs, stats);
   stats->bc_weight = bc_weight;
   int labelled = 0;
   for (int j = 0; j < n; ++j) labelled += b.teacher_actions[j] != kNoTeacherLabel ? 1 : 0;
@@ -293,6 +298,102 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
     stats->bc_kept = kept;
   }
   net::Backward(actor_, actor_ws_, n, grads, net::Worker{});
+}
+
+void PaDdpg::BinQ(const ReplayBatch& b, float* d_outputs, UpdateStats* stats) {
+  const net::OutputLayout layout = actor_.spec().outputs();
+  const int direction_bins = layout.kick_direction_bins;
+  const int power_bins = layout.kick_power_bins;
+  if (direction_bins + power_bins == 0) return;
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  const size_t stride = static_cast<size_t>(actor_ws_.output_size());
+  const float* outputs = actor_ws_.outputs();
+  std::vector<int> kicks;
+  for (int j = 0; j < b.n; ++j) {
+    if (net::ArgmaxAction(outputs + j * stride) == static_cast<int>(world::ActionType::kKick)) {
+      kicks.push_back(j);
+    }
+  }
+  stats->bin_q_kicks = static_cast<int>(kicks.size());
+  if (kicks.empty()) return;
+  // The candidates of each kick, its direction bins then its power bins: every bin in order, or
+  // (bin_q_top_k) the k the mimic ranks highest, its own bin first (so ties keep it).
+  const int k = options_.bin_q_top_k;
+  std::vector<int> candidates;
+  std::vector<int> order;
+  for (int j : kicks) {
+    for (int set = 0; set < 2; ++set) {
+      const int bins = set == 0 ? direction_bins : power_bins;
+      if (bins == 0) continue;
+      const float* logits =
+          outputs + j * stride + (set == 0 ? layout.bin_logits() : layout.power_bin_logits());
+      order.resize(bins);
+      for (int c = 0; c < bins; ++c) order[c] = c;
+      const int keep = k > 0 ? std::min(k, bins) : bins;
+      if (k > 0) {
+        std::stable_sort(order.begin(), order.end(),
+                         [&](int x, int y) { return logits[x] > logits[y]; });
+        // The mimic's own bin first (a NaN logit could have sorted it elsewhere).
+        const auto own = std::find(order.begin(), order.end(), net::ChosenBin(logits, bins));
+        std::rotate(order.begin(), own, own + 1);
+      }
+      candidates.insert(candidates.end(), order.begin(), order.begin() + keep);
+    }
+  }
+  const size_t rows = candidates.size();
+  bin_states_.resize(rows * s);
+  bin_actions_.resize(rows * kCriticActionSize);
+  std::vector<float> scratch(layout.size());
+  size_t row = 0;
+  for (int j : kicks) {
+    const float* state = b.states.data() + j * s;
+    for (int set = 0; set < 2; ++set) {
+      const int bins = set == 0 ? direction_bins : power_bins;
+      const int keep = k > 0 ? std::min(k, bins) : bins;
+      for (int c = 0; c < keep; ++c, ++row) {
+        std::copy(state, state + s, bin_states_.data() + row * s);
+        const int bin = candidates[row];
+        EncodeOutputsWithBins(outputs + j * stride, layout, state, options_.codec,
+                              set == 0 ? bin : -1, set == 0 ? -1 : bin, scratch.data(),
+                              bin_actions_.data() + row * kCriticActionSize);
+      }
+    }
+  }
+  std::vector<float> inputs;
+  CriticInputs(bin_states_.data(), bin_actions_.data(), static_cast<int>(rows), &inputs);
+  bin_q_.resize(rows);
+  critic_.Forward(inputs.data(), static_cast<int>(rows), bin_q_.data(), &bin_pass_);
+  const double scale = double{options_.bin_q_weight} / b.n;
+  double loss = 0.0;  // CE's value, unreported: SoftmaxCrossEntropy adds it
+  row = 0;
+  for (int j : kicks) {
+    const float* o = outputs + j * stride;
+    float* d = d_outputs + j * stride;
+    // The direction bins, then the power bins: b_Q, the counters, the CE past the margin.
+    for (int set = 0; set < 2; ++set) {
+      const bool direction = set == 0;
+      const int bins = direction ? direction_bins : power_bins;
+      if (bins == 0) continue;
+      const int keep = k > 0 ? std::min(k, bins) : bins;
+      const int at = direction ? layout.bin_logits() : layout.power_bin_logits();
+      const float* q = bin_q_.data() + row;
+      const int* bin = candidates.data() + row;
+      row += keep;
+      const int mine = net::ChosenBin(o + at, bins);
+      int best = 0, at_mine = 0;
+      for (int c = 0; c < keep; ++c) {
+        if (q[c] > q[best]) best = c;
+        if (bin[c] == mine) at_mine = c;
+      }
+      const double gain = double{q[best]} - q[at_mine];
+      (direction ? stats->bin_q_gain : stats->power_q_gain) += gain;
+      if (bin[best] != mine) ++(direction ? stats->bin_q_differs : stats->power_q_differs);
+      if (!(options_.bin_q_weight > 0.0f) || !(gain > options_.bin_q_margin)) continue;
+      ++(direction ? stats->bin_q_applied : stats->power_q_applied);
+      net::SoftmaxCrossEntropy(o + at, bins, bin[best], scale, &loss, scratch.data());
+      for (int c = 0; c < bins; ++c) d[at + c] += scratch[c];
+    }
+  }
 }
 
 void PaDdpg::TeacherQ(const ReplayBatch& b) {
@@ -345,6 +446,13 @@ UpdateStats PaDdpg::Update(const ReplayBatch& b) {
     stats.actor_grad_norm = actor.actor_grad_norm;
     stats.actor_stepped = true;
     stats.bc_kept = actor.bc_kept;
+    stats.bin_q_kicks = actor.bin_q_kicks;
+    stats.bin_q_differs = actor.bin_q_differs;
+    stats.bin_q_applied = actor.bin_q_applied;
+    stats.bin_q_gain = actor.bin_q_gain;
+    stats.power_q_differs = actor.power_q_differs;
+    stats.power_q_applied = actor.power_q_applied;
+    stats.power_q_gain = actor.power_q_gain;
   }
   SoftUpdate(critic_.parameters(), target_critic_.parameters(), critic_.num_parameters(),
              options_.tau);

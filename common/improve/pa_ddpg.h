@@ -38,6 +38,18 @@
 //                    against the BC term does not depend on the reward's scale
 // The soft target updates run on every Update() call whichever of these is on.
 //
+// Critic-chosen kick bins (bin_q_weight; off by default): the codec gives a binned kick's bin
+// logits no gradient (the bin is a discrete choice), so the Q term can move a kick within its bin
+// but never change the bin. With bin_q_weight w > 0, on each sample where the mimic's action is
+// Kick, the critic scores every direction bin b, Q(s, enc(mu(s)) with the direction decoded from
+// b and b's own residual), takes b_Q = argmax_b Q (the lowest on ties), and where
+// Q(b_Q) - Q(b*) > bin_q_margin (b* the mimic's bin) the actor's loss gains
+//            w/N CE(direction-bin logits, b_Q)
+// and the same over the power bins (the direction the mimic's own). N is the batch size, as the
+// Q term's 1/N. Only kicks: on other samples the bin is never played and the critic has not seen
+// the states' kicks. bin_q_top_k = k > 0 takes b_Q among the mimic's k most likely bins only.
+
+//
 // Pretraining the critic before the policy moves: UpdateCritic(batch, /*monte_carlo=*/true)
 // regresses Q on the batch's Monte Carlo returns (the issue's "critic pretrained on the teacher's
 // and the mimic's trials"), the actor untouched.
@@ -91,6 +103,16 @@ struct PaDdpgOptions {
   bool q_to_weights = true;
   bool q_to_params = true;
   bool q_filter = false;
+
+  // Critic-chosen kick bins (see the top of this file); 0: off, the update bit for bit as without.
+  float bin_q_weight = 0.0f;
+  float bin_q_margin = 0.0f;  // Q(b_Q) - Q(b*) must exceed this; >= 0
+  // b_Q among the k bins of largest logit only (the mimic's own and its runners-up; 0: all
+  // bins): the critic chooses among kicks the mimic finds plausible, not in bins it never plays.
+  int bin_q_top_k = 0;
+  // Score the bins and count disagreements (UpdateStats) even at weight 0 (costs the critic's
+  // pass over the bins; changes no bit of the update).
+  bool bin_q_stats = false;
 };
 
 // One Adam's learning state (adam.h).
@@ -132,6 +154,16 @@ struct UpdateStats {
   double actor_grad_norm = 0.0;   // the actor's (0: no actor step)
   bool actor_stepped = false;
   int bc_kept = 0;  // labelled samples whose BC term counted (q_filter: where the teacher won)
+  // Critic-chosen kick bins (bin_q_weight or bin_q_stats; else 0): the samples scored (the
+  // mimic's action is Kick), those whose b_Q is not the mimic's bin, those whose CE counted (past
+  // the margin, weight > 0), the sum over the scored of Q(b_Q) - Q(b*); then the power bins'.
+  int bin_q_kicks = 0;
+  int bin_q_differs = 0;
+  int bin_q_applied = 0;
+  double bin_q_gain = 0.0;
+  int power_q_differs = 0;
+  int power_q_applied = 0;
+  double power_q_gain = 0.0;
 };
 
 class PaDdpg {
@@ -183,6 +215,9 @@ class PaDdpg {
          int capacity);
   // Q(s_j, teacher's action_j) into q_teacher_ (the unlabelled samples' from a zero action).
   void TeacherQ(const ReplayBatch& batch);
+  // The critic-chosen bins' CE into d_outputs (the actor's forward pass in actor_ws_), and
+  // their counts into *stats.
+  void BinQ(const ReplayBatch& batch, float* d_outputs, UpdateStats* stats);
 
   PaDdpgOptions options_;
   int capacity_;
@@ -206,6 +241,10 @@ class PaDdpg {
   CriticPass target_pass_;  // the TD targets'
   CriticPass actor_pass_;   // the actor step's
   CriticPass filter_pass_;  // the Q-filter's
+  CriticPass bin_pass_;     // the critic-chosen bins'
+  std::vector<float> bin_states_;
+  std::vector<float> bin_actions_;
+  std::vector<float> bin_q_;
   std::vector<float> q_teacher_;
   std::vector<float> inputs_;
   std::vector<float> q_;

@@ -92,15 +92,20 @@ int KickDirectionBin(double direction, const OutputLayout& layout, double* resid
   return b;
 }
 
-namespace {
-
-// Where binned outputs point, in bin widths from the range's start: the bin with the largest logit
-// (the lowest on ties and NaN) plus 0.5 plus its residual, clamped to the bin (NaN: its centre).
-double BinPlace(const float* logits, const float* residuals, int bins) {
+int ChosenBin(const float* logits, int bins) {
   int best = 0;
   for (int b = 1; b < bins; ++b) {
     if (logits[b] > logits[best]) best = b;
   }
+  return best;
+}
+
+namespace {
+
+// Where binned outputs point, in bin widths from the range's start: the chosen bin (ChosenBin)
+// plus 0.5 plus its residual, clamped to the bin (NaN: its centre).
+double BinPlace(const float* logits, const float* residuals, int bins) {
+  const int best = ChosenBin(logits, bins);
   const float r = residuals[best];
   const double residual = std::isnan(r) ? 0.0 : std::clamp(double{r}, -0.5, 0.5);
   return best + 0.5 + residual;
@@ -146,10 +151,6 @@ float KickDirectionLabel(float direction, const float* features, const OutputLay
   return static_cast<float>(WrapDegrees(direction - KickFrameDirection(features, layout)));
 }
 
-namespace {
-
-// Adds the log-softmax of logits[0, k) at `target` to *loss (negated) and, when d is not null,
-// writes scale * (softmax - onehot) to d[0, k). In double, the max subtracted.
 void SoftmaxCrossEntropy(const float* logits, int k, int target, double scale, double* loss,
                          float* d) {
   double max_logit = logits[0];
@@ -163,6 +164,8 @@ void SoftmaxCrossEntropy(const float* logits, int k, int target, double scale, d
     d[i] = static_cast<float>(scale * (p - (i == target ? 1.0 : 0.0)));
   }
 }
+
+namespace {
 
 // DualLoss over n samples with the gradient scaled for a batch of batch_n.
 BatchLoss Loss(const float* outputs, const OutputLayout& layout, const uint8_t* actions,

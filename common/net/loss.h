@@ -135,6 +135,14 @@ int KickPowerBin(double power, const OutputLayout& layout, double* residual);
 // The kick power binned outputs decode to (in [0, 100]): the bin with the largest logit (the
 // lowest on ties and NaN) and its residual, clamped to the bin (NaN: its centre).
 double DecodeKickPower(const float* outputs, const OutputLayout& layout);
+// The bin with the largest of logits[0, bins), the lowest on ties and NaN: the bin binned outputs
+// decode from (DecodeKickDirection, DecodeKickPower).
+int ChosenBin(const float* logits, int bins);
+// Adds the softmax cross-entropy of logits[0, k) at `target` to *loss and, when d is not null,
+// writes its gradient times scale, scale (softmax - onehot(target)), to d[0, k). In double, the
+// largest logit subtracted. The dual loss's action and bin terms.
+void SoftmaxCrossEntropy(const float* logits, int k, int target, double scale, double* loss,
+                         float* d);
 // The kick direction binned outputs decode to (degrees in [-180, 180)): the bin with the largest
 // logit (the lowest on ties and NaN) and its residual, clamped to the bin (NaN: its centre).
 double DecodeKickDirection(const float* outputs, const OutputLayout& layout);

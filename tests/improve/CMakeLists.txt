@@ -4,7 +4,7 @@
 # gradients, its mask, its target, its greedy play.
 mimic_test(improve_test
   SOURCES critic_test.cc codec_test.cc pa_ddpg_test.cc replay_test.cc reward_test.cc
-          exploration_test.cc mp_dqn_test.cc
+          exploration_test.cc mp_dqn_test.cc bin_q_test.cc
   LIBS mimic_improve mimic_policies mimic_env)
 # The in-process demo twice with one seed: the same lines, every stage (about 6 s).
 if(TARGET mimic-improve-demo)

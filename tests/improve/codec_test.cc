@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "common/core/rng.h"
+#include "common/features/feature_index.h"
 #include "common/improve/action_codec.h"
 #include "common/net/inference.h"
 #include "common/net/loss.h"
@@ -151,6 +154,54 @@ TEST(Codec, EncodesWhatTheMimicPlays) {
   for (int s = 0; s < net::kNumParams; ++s) {
     EXPECT_FLOAT_EQ(a[kActionWeights + s], NormalizeParam(s, d.params[s]));
   }
+}
+
+TEST(Codec, ForcedBinsDecodeTheirOwnResidualInTheGoalFrame) {
+  // 8 direction bins (45 degrees) in the goal frame, 5 power bins (20 each).
+  net::OutputLayout layout;
+  layout.kick_direction_bins = 8;
+  layout.kick_power_bins = 5;
+  layout.kick_direction_frame = net::KickDirectionFrame::kGoal;
+  Rng rng(7);
+  std::vector<float> o(layout.size());
+  for (float& v : o) v = static_cast<float>(rng.Uniform(-0.8, 0.8));  // residuals past +-0.5 too
+  o[world::kKickPower + net::kNumActions] = 70.0f;
+  std::vector<float> features(20, 0.0f);
+  const double goal = 30.0;  // the goal centre 30 degrees from the body's heading
+  features[features::kGoalCenterSin] = static_cast<float>(std::sin(goal * std::numbers::pi / 180));
+  features[features::kGoalCenterCos] = static_cast<float>(std::cos(goal * std::numbers::pi / 180));
+  const CodecOptions codec;
+  std::vector<float> scratch(layout.size());
+  float own[kCriticActionSize], forced[kCriticActionSize];
+  EncodeOutputs(o.data(), layout, features.data(), codec, own);
+  // -1, -1: the network's own choice, to the bit.
+  EncodeOutputsWithBins(o.data(), layout, features.data(), codec, -1, -1, scratch.data(), forced);
+  for (int i = 0; i < kCriticActionSize; ++i) EXPECT_EQ(forced[i], own[i]) << i;
+  const int own_power = net::ChosenBin(o.data() + layout.power_bin_logits(), 5);
+  for (int b = 0; b < 8; ++b) {
+    EncodeOutputsWithBins(o.data(), layout, features.data(), codec, b, -1, scratch.data(), forced);
+    const double r = std::clamp(double{o[layout.bin_residuals() + b]}, -0.5, 0.5);
+    const double body = net::WrapDegrees(-180.0 + (b + 0.5 + r) * 45.0 + goal);
+    EXPECT_NEAR(forced[kActionWeights + world::kKickDirection], body / 180.0, 1e-5) << b;
+    for (int i = 0; i < kCriticActionSize; ++i) {
+      if (i != kActionWeights + world::kKickDirection)
+        EXPECT_EQ(forced[i], own[i]) << b << " " << i;
+    }
+  }
+  for (int b = 0; b < 5; ++b) {
+    EncodeOutputsWithBins(o.data(), layout, features.data(), codec, -1, b, scratch.data(), forced);
+    const double r = std::clamp(double{o[layout.power_bin_residuals() + b]}, -0.5, 0.5);
+    EXPECT_NEAR(forced[kActionWeights + world::kKickPower], ((b + 0.5 + r) * 20.0 - 50.0) / 50.0,
+                1e-5)
+        << b;
+    for (int i = 0; i < kCriticActionSize; ++i) {
+      if (i != kActionWeights + world::kKickPower) EXPECT_EQ(forced[i], own[i]) << b << " " << i;
+    }
+  }
+  // Forcing the network's own power bin changes nothing.
+  EncodeOutputsWithBins(o.data(), layout, features.data(), codec, -1, own_power, scratch.data(),
+                        forced);
+  for (int i = 0; i < kCriticActionSize; ++i) EXPECT_EQ(forced[i], own[i]) << i;
 }
 
 }  // namespace

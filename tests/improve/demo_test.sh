@@ -54,6 +54,20 @@ cmp -s "$work/a" "$work/m1" && { echo "demo: --algo mp-dqn changed nothing" >&2;
 "$demo" "${args[@]}" --algo mp-dqn --q-margin 1 --from-scratch | strip > "$work/mf"
 grep -q "policy=fresh_actor" "$work/mf" || { cat "$work/mf"; echo "demo: mp-dqn: no fresh actor" >&2; exit 1; }
 grep -q "event=improve updates=600 .* margin_weight=0.000 " "$work/mf" || { cat "$work/mf"; echo "demo: mp-dqn margin from scratch" >&2; exit 1; }
+# A binned goal-frame kick tower with critic-chosen bins against the keeper: the same lines twice,
+# the bins' counts reported; a negative weight refused.
+# (A mimic that kicks needs more teacher trials and epochs than the tiny runs above.)
+bins=(--bc-trials 300 --bc-epochs 12 --eval-trials 30 --pretrain-trials 6 --pretrain-updates 100
+      --updates 600 --eval-every 300 --publish-every 50 --seed 4 --task keeper --network kick-tower
+      --kick-direction-bins 12 --kick-power-bins 4 --kick-direction-frame goal --bin-q-weight 0.5
+      --bin-q-margin 0.001)
+"$demo" "${bins[@]}" | strip > "$work/q1"
+"$demo" "${bins[@]}" | strip > "$work/q2"
+cmp "$work/q1" "$work/q2" || { diff "$work/q1" "$work/q2" | head -20; echo "demo: bin-q not deterministic" >&2; exit 1; }
+grep -qE "event=improve updates=600 .* bin_q_kicks=[1-9][0-9]* bin_q_differ_rate=[01].[0-9]* bin_q_applied_rate=(0.[0-9]*[1-9]|1.0000)" "$work/q1" ||
+  { cat "$work/q1"; echo "demo: no bin-q counts" >&2; exit 1; }
+if "$demo" --bin-q-weight -1 > "$work/c" 2>&1; then echo "demo: --bin-q-weight -1 accepted" >&2; exit 1; fi
+grep -q -- "--bin-q-weight, --bin-q-margin and --bin-q-top-k must be >= 0" "$work/c" || { cat "$work/c"; exit 1; }
 if "$demo" --algo p-dqn > "$work/c" 2>&1; then echo "demo: --algo p-dqn accepted" >&2; exit 1; fi
 if "$demo" --task 2v2 > "$work/c" 2>&1; then echo "demo: --task 2v2 accepted" >&2; exit 1; fi
 # A bad reward is refused by name.

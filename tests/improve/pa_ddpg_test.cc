@@ -159,27 +159,11 @@ TEST(PaDdpg, ActorGradientMatchesFiniteDifferences) {
     UpdateStats stats;
     ddpg->ActorGradient(b, 0.0, grads.data(), &stats);
     EXPECT_NEAR(stats.actor_q, -ActorObjective(*ddpg, actor, b), 1e-5);
-    net::Network probe = actor;
-    int checked = 0, nonzero = 0;
-    const double h = 1e-3;
-    for (const net::TensorLayout& t : actor.layout().tensors()) {
-      for (int r = 0; r < t.rows; ++r) {
-        for (int col = 0; col < (t.is_bias ? 1 : t.cols); col += 2) {
-          const size_t i = actor.layout().Offset(t, r, col);
-          const float keep = probe.parameters()[i];
-          probe.parameters()[i] = static_cast<float>(keep + h);
-          const double up = ActorObjective(*ddpg, probe, b);
-          probe.parameters()[i] = static_cast<float>(keep - h);
-          const double down = ActorObjective(*ddpg, probe, b);
-          probe.parameters()[i] = keep;
-          const double numeric = (up - down) / (2 * h);
-          EXPECT_NEAR(grads[i], numeric, 1e-4 + 3e-2 * std::fabs(numeric))
-              << t.name << " row " << r << " col " << col << " bins " << bins;
-          ++checked;
-          nonzero += grads[i] != 0.0f;
-        }
-      }
-    }
+    SCOPED_TRACE(bins);
+    int nonzero = 0;
+    const int checked = ExpectGradientMatches(
+        actor, grads, [&](const net::Network& n) { return ActorObjective(*ddpg, n, b); }, 1e-4,
+        3e-2, &nonzero);
     EXPECT_GT(checked, 40);
     EXPECT_GT(nonzero, checked / 2);
   }

@@ -1,7 +1,10 @@
 // Tiny networks the improvement tests share (pa_ddpg_test.cc, mp_dqn_test.cc).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "common/core/rng.h"
 #include "common/improve/critic.h"
@@ -14,9 +17,13 @@ namespace mimic::improve {
 // A unified mimic network of one hidden layer of 8 over state_size features, Gaussian weights of
 // 0.3 from `seed`, with the powers' biases at 50 (the middle of their range, so no clamp is hit:
 // Decide's clamp is taken straight through, which finite differences would not see).
-inline net::Network TinyMimic(int state_size, uint64_t seed, int direction_bins = 0) {
+inline net::Network TinyMimic(int state_size, uint64_t seed, int direction_bins = 0,
+                              int power_bins = 0,
+                              net::KickDirectionFrame frame = net::KickDirectionFrame::kBody) {
   net::NetworkSpec spec = net::NetworkSpec::Unified(state_size, {8});
   spec.kick_direction_bins = direction_bins;
+  spec.kick_power_bins = power_bins;
+  spec.kick_direction_frame = frame;
   Result<net::Network> net = net::Network::Create(spec);
   EXPECT_OK(net);
   Rng rng(seed);
@@ -27,6 +34,37 @@ inline net::Network TinyMimic(int state_size, uint64_t seed, int direction_bins 
     net->parameters()[net->layout().Offset(t, world::kKickPower, 0)] = 50.0f;
   }
   return std::move(*net);
+}
+
+// Central differences (step 1e-3) of objective(network) over every other weight of `actor`
+// (every bias), each against grads within abs + rel |numeric|. Returns how many were checked and,
+// in *nonzero, how many of grads were not 0.
+inline int ExpectGradientMatches(const net::Network& actor, const std::vector<float>& grads,
+                                 const std::function<double(const net::Network&)>& objective,
+                                 double abs, double rel, int* nonzero) {
+  net::Network probe = actor;
+  const double h = 1e-3;
+  int checked = 0;
+  *nonzero = 0;
+  for (const net::TensorLayout& t : actor.layout().tensors()) {
+    for (int r = 0; r < t.rows; ++r) {
+      for (int col = 0; col < (t.is_bias ? 1 : t.cols); col += 2) {
+        const size_t i = actor.layout().Offset(t, r, col);
+        const float keep = probe.parameters()[i];
+        probe.parameters()[i] = static_cast<float>(keep + h);
+        const double up = objective(probe);
+        probe.parameters()[i] = static_cast<float>(keep - h);
+        const double down = objective(probe);
+        probe.parameters()[i] = keep;
+        const double numeric = (up - down) / (2 * h);
+        EXPECT_NEAR(grads[i], numeric, abs + rel * std::fabs(numeric))
+            << t.name << " row " << r << " col " << col;
+        ++checked;
+        *nonzero += grads[i] != 0.0f;
+      }
+    }
+  }
+  return checked;
 }
 
 // The critic's output weights times `by`: Q values far from 0, so gradients are not all tiny.

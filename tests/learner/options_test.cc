@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "tests/testing/status.h"
@@ -163,6 +164,21 @@ TEST(StopConditionsTest, StopConditionsDoNotCombineWithDagger) {
   }
 }
 
+// `valid` passes Validate; each of `breaks` applied to it alone is refused with a message that
+// names `flag`.
+void ExpectEachRefusedByName(const LearnerOptions& valid,
+                             const std::vector<void (*)(ImproveOptions&)>& breaks,
+                             const std::string& flag) {
+  ASSERT_TRUE(valid.Validate().ok()) << valid.Validate().ToString();
+  for (auto b : breaks) {
+    LearnerOptions bad = valid;
+    b(bad.improve);
+    const Status st = bad.Validate();
+    EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+    EXPECT_NE(st.message().find(flag), std::string::npos) << st.message();
+  }
+}
+
 TEST(ImproveOptionsTest, StabilityOptionsOutOfRangeAreRefusedByName) {
   LearnerOptions o;
   o.dir = "/tmp/unused";
@@ -174,19 +190,29 @@ TEST(ImproveOptionsTest, StabilityOptionsOutOfRangeAreRefusedByName) {
   o.improve.target_noise = 0.1f;
   o.improve.actor_every = 2;
   o.improve.actor_start = 1000;
-  ASSERT_TRUE(o.Validate().ok()) << o.Validate().ToString();
-  for (auto breaks : std::vector<void (*)(ImproveOptions&)>{
-           [](ImproveOptions& b) { b.beta1 = 1.0f; }, [](ImproveOptions& b) { b.beta1 = -0.1f; },
-           [](ImproveOptions& b) { b.clip_norm = -1.0f; },
-           [](ImproveOptions& b) { b.target_noise = -0.1f; },
-           [](ImproveOptions& b) { b.target_noise_clip = std::nanf(""); },
-           [](ImproveOptions& b) { b.actor_every = 0; }}) {
-    LearnerOptions bad = o;
-    breaks(bad.improve);
-    const Status st = bad.Validate();
-    EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
-    EXPECT_NE(st.message().find("--beta1"), std::string::npos) << st.message();
-  }
+  ExpectEachRefusedByName(
+      o,
+      {[](ImproveOptions& b) { b.beta1 = 1.0f; }, [](ImproveOptions& b) { b.beta1 = -0.1f; },
+       [](ImproveOptions& b) { b.clip_norm = -1.0f; },
+       [](ImproveOptions& b) { b.target_noise = -0.1f; },
+       [](ImproveOptions& b) { b.target_noise_clip = std::nanf(""); },
+       [](ImproveOptions& b) { b.actor_every = 0; }},
+      "--beta1");
+}
+
+TEST(ImproveOptionsTest, NegativeBinQWeightOrMarginIsRefusedByName) {
+  LearnerOptions o;
+  o.dir = "/tmp/unused";
+  o.improve.on = true;
+  o.improve.from = "/tmp/unused/mimic.pb";
+  o.improve.bin_q_weight = 0.5f;
+  o.improve.bin_q_margin = 0.01f;
+  ExpectEachRefusedByName(o,
+                          {[](ImproveOptions& b) { b.bin_q_weight = -0.1f; },
+                           [](ImproveOptions& b) { b.bin_q_margin = -1.0f; },
+                           [](ImproveOptions& b) { b.bin_q_weight = std::nanf(""); },
+                           [](ImproveOptions& b) { b.bin_q_top_k = -1; }},
+                          "--bin-q-weight");
 }
 }  // namespace
 }  // namespace mimic::learner

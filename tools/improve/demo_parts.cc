@@ -121,8 +121,7 @@ Result<net::Network> TrainBcMimic(const DemoOptions& o) {
     }
   }
   net::TrainerOptions t;
-  t.network = net::NetworkSpec::Unified(extractor.size(), o.hidden);
-  t.network.feature_profile = proto::FEATURE_PROFILE_PAPER;
+  t.network = MimicSpec(o);
   t.seed = o.seed;
   t.epochs = o.bc_epochs;
   t.loss.circular_directions = true;
@@ -309,10 +308,18 @@ void Improve(const DemoOptions& o, Improver& improver, Collector* collector,
               static_cast<long long>(updates), Seconds(t), update_seconds);
 }
 
-Result<net::Network> FreshActor(const DemoOptions& o) {
+net::NetworkSpec MimicSpec(const DemoOptions& o) {
   net::NetworkSpec spec = net::NetworkSpec::Unified(Spec(o).Size(), o.hidden);
+  spec.kind = o.network_kind;
   spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
-  Result<net::Network> net = net::Network::Create(spec);
+  spec.kick_direction_bins = o.kick_direction_bins;
+  spec.kick_power_bins = o.kick_power_bins;
+  spec.kick_direction_frame = o.frame;
+  return spec;
+}
+
+Result<net::Network> FreshActor(const DemoOptions& o) {
+  Result<net::Network> net = net::Network::Create(MimicSpec(o));
   if (!net.ok()) return net.status();
   Rng rng(Rng::DeriveSeed(o.seed, 30));
   net->InitGaussian(net::TrainerOptions{}.init_stddev, rng);

@@ -39,6 +39,13 @@ struct DemoOptions {
   int bc_trials = 100;
   int bc_epochs = 5;
   std::vector<int> hidden = {256, 128, 64};
+  // The mimic's network (net/spec.h): its kind and kick bins; the flags are parsed into the kinds.
+  std::string network = "unified";
+  net::NetworkKind network_kind = net::NetworkKind::kUnified;
+  int kick_direction_bins = 0;
+  int kick_power_bins = 0;
+  std::string kick_direction_frame = "body";
+  net::KickDirectionFrame frame = net::KickDirectionFrame::kBody;
   std::vector<int> critic_hidden = {256, 128, 64};
   int eval_trials = 200;
   int pretrain_trials = 50;
@@ -77,6 +84,11 @@ struct DemoOptions {
   bool normalize_q = false;
   std::string q_through = "both";
   bool q_filter = false;  // both | params | weights
+  // Critic-chosen kick bins (pa_ddpg.h); 0: off. bin_q_stats: counted even at weight 0.
+  float bin_q_weight = 0.0f;
+  float bin_q_margin = 0.0f;
+  int bin_q_top_k = 0;
+  bool bin_q_stats = false;
   // The gradient probe (0 batches: none).
   int probe_batches = 0;
   int probe_trials = 500;
@@ -187,6 +199,9 @@ struct Improver {
 // and event=improved at the end. *version is the acting version, advanced by the loop.
 void Improve(const DemoOptions& o, Improver& improver, Collector* collector,
              improve::Replay* replay, Rng* sample_rng, uint64_t* version);
+
+// The mimic's network spec: --network, --hidden, the kick bins and frame, the paper's features.
+net::NetworkSpec MimicSpec(const DemoOptions& o);
 
 // A fresh actor of the mimic's shape (the Trainer's initialisation: Gaussian weights of 0.01,
 // zero biases), from its own seed.

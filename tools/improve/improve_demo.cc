@@ -67,6 +67,10 @@ int Run(const DemoOptions& o) {
   p.q_to_weights = o.q_through != "params";
   p.q_to_params = o.q_through != "weights";
   p.q_filter = o.q_filter;
+  p.bin_q_weight = o.bin_q_weight;
+  p.bin_q_margin = o.bin_q_margin;
+  p.bin_q_top_k = o.bin_q_top_k;
+  p.bin_q_stats = o.bin_q_stats;
   p.gamma = o.gamma;
   p.tau = o.tau;
   p.mc_mix = o.mc_mix;
@@ -112,11 +116,25 @@ int Run(const DemoOptions& o) {
   if (o.probe_batches > 0) ProbeGradient("pretrained", *ddpg, replay, probe, evaluate);
   CheckCriticGradient("pretrained", *ddpg, TaskOf(o), Spec(o), check);
 
-  // PA-DDPG.
+  // PA-DDPG. The critic-chosen bins' counts are summed between log lines (a batch holds few
+  // kicks); the rate is over the kicks scored.
   improve::UpdateStats stats;
+  struct BinCounts {
+    int64_t kicks = 0, differs = 0, applied = 0, power_differs = 0, power_applied = 0;
+    double gain = 0.0, power_gain = 0.0;
+  } bins;
   Improver improver{
       [&] { return ActingNetwork(acting); },
-      [&](const improve::ReplayBatch& b) { stats = ddpg->Update(b); },
+      [&](const improve::ReplayBatch& b) {
+        stats = ddpg->Update(b);
+        bins.kicks += stats.bin_q_kicks;
+        bins.differs += stats.bin_q_differs;
+        bins.applied += stats.bin_q_applied;
+        bins.power_differs += stats.power_q_differs;
+        bins.power_applied += stats.power_q_applied;
+        bins.gain += stats.bin_q_gain;
+        bins.power_gain += stats.power_q_gain;
+      },
       [&](uint64_t v) { acting = net::InferenceNet::FromNetwork(ddpg->actor(), {v}, 1); },
       [&] { return EvaluateNetwork(ddpg->actor(), o); },
       [&] {
@@ -127,7 +145,20 @@ int Run(const DemoOptions& o) {
                       stats.critic_loss, stats.mean_q, stats.critic_grad_norm,
                       stats.actor_grad_norm, stats.q_scale, stats.actor_q, stats.bc_weight,
                       stats.bc_loss, stats.bc_kept);
-        return std::string(line);
+        std::string out(line);
+        if (o.bin_q_weight > 0.0f || o.bin_q_stats) {
+          const double k = static_cast<double>(std::max<int64_t>(1, bins.kicks));
+          std::snprintf(line, sizeof line,
+                        " bin_q_kicks=%lld bin_q_differ_rate=%.4f bin_q_applied_rate=%.4f "
+                        "bin_q_gain=%.5f power_q_differ_rate=%.4f power_q_applied_rate=%.4f "
+                        "power_q_gain=%.5f",
+                        static_cast<long long>(bins.kicks), bins.differs / k, bins.applied / k,
+                        bins.gain / k, bins.power_differs / k, bins.power_applied / k,
+                        bins.power_gain / k);
+          out += line;
+          bins = BinCounts{};
+        }
+        return out;
       }};
   Improve(o, improver, &collector, &replay, &sample_rng, &version);
   if (o.probe_batches > 0) ProbeGradient("improved", *ddpg, replay, probe, evaluate);
@@ -164,6 +195,16 @@ int main(int argc, char** argv) {
   app.add_option("--bc-epochs", o.bc_epochs)->capture_default_str();
   app.add_option("--hidden", o.hidden, "the mimic's hidden sizes")
       ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--network", o.network, "the mimic's: unified | separated | kick-tower")
+      ->capture_default_str();
+  app.add_option("--kick-direction-bins", o.kick_direction_bins,
+                 "the mimic's kick direction as this many bins (0: regressed)")
+      ->capture_default_str();
+  app.add_option("--kick-power-bins", o.kick_power_bins,
+                 "the mimic's kick power as this many bins (0: regressed)")
+      ->capture_default_str();
+  app.add_option("--kick-direction-frame", o.kick_direction_frame, "body | goal")
       ->capture_default_str();
   app.add_option("--critic-hidden", o.critic_hidden)->delimiter(',')->capture_default_str();
   app.add_option("--eval-trials", o.eval_trials, "held-out trials per evaluation")
@@ -223,6 +264,17 @@ int main(int argc, char** argv) {
   app.add_flag("--normalize-q", o.normalize_q,
                "TD3+BC: the Q term's weight over the batch's mean |Q|");
   app.add_flag("--q-filter", o.q_filter, "the BC term only where Q prefers the teacher's action");
+  app.add_option("--bin-q-weight", o.bin_q_weight,
+                 "the CE toward the critic's best kick bins on the mimic's kicks (0: off)")
+      ->capture_default_str();
+  app.add_option("--bin-q-margin", o.bin_q_margin,
+                 "that CE only where Q(best bin) - Q(mimic's bin) exceeds this")
+      ->capture_default_str();
+  app.add_option("--bin-q-top-k", o.bin_q_top_k,
+                 "the critic's best bin among the mimic's k most likely bins only (0: all)")
+      ->capture_default_str();
+  app.add_flag("--bin-q-stats", o.bin_q_stats,
+               "score the kick bins and log how often the critic's best differs, at any weight");
   app.add_option("--q-through", o.q_through,
                  "the action inputs the Q term's gradient flows through: both | params | weights")
       ->check(CLI::IsMember({"both", "params", "weights"}))
@@ -249,6 +301,26 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.task_kind = *task;
+  mimic::Result<mimic::net::NetworkKind> kind = mimic::net::ParseNetworkKind(o.network);
+  mimic::Result<mimic::net::KickDirectionFrame> frame =
+      mimic::net::ParseKickDirectionFrame(o.kick_direction_frame);
+  if (!kind.ok() || !frame.ok()) {
+    std::fprintf(stderr, "mimic-improve-demo: %s\n",
+                 (!kind.ok() ? kind.status() : frame.status()).message().c_str());
+    return 2;
+  }
+  o.network_kind = *kind;
+  o.frame = *frame;
+  if (!(o.bin_q_weight >= 0.0f) || !(o.bin_q_margin >= 0.0f) || o.bin_q_top_k < 0) {
+    std::fprintf(stderr,
+                 "mimic-improve-demo: --bin-q-weight, --bin-q-margin and --bin-q-top-k must be "
+                 ">= 0\n");
+    return 2;
+  }
+  if (o.algo == "mp-dqn" && (o.kick_direction_bins > 0 || o.kick_power_bins > 0)) {
+    std::fprintf(stderr, "mimic-improve-demo: --algo mp-dqn takes no kick bins\n");
+    return 2;
+  }
   if (o.eval_trials < 1 || o.batch < 1 || o.publish_every < 1 || o.eval_every < 1 ||
       o.replay_capacity < 1) {
     std::fprintf(stderr,
