@@ -2,6 +2,7 @@
 // and the defenders start. The statuses and their order are in trial_referee_test.cc.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <utility>
@@ -13,6 +14,22 @@ namespace mimic::env {
 namespace {
 
 using soccer::Side;
+
+// The smallest box holding every point added: where placements landed over many draws.
+struct Extent {
+  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+  void Add(Vec2 v) {
+    lo_x = std::min(lo_x, v.x), hi_x = std::max(hi_x, v.x);
+    lo_y = std::min(lo_y, v.y), hi_y = std::max(hi_y, v.y);
+  }
+};
+
+// Where the ball of n placements (one attacker, no defenders) landed.
+Extent BallExtent(TrialReferee& r, int n) {
+  Extent e;
+  for (int i = 0; i < n; ++i) e.Add(r.NextPlacement({11}, {}).ball);
+  return e;
+}
 
 TEST(TrialReferee, PlacementsFollowHfoRanges) {
   TrialReferee r(TrialConfig{});
@@ -102,20 +119,15 @@ TEST(TrialReferee, BallIsDrawnFromTheConfiguredFractionsOfTheHalfField) {
   c.min_ball_y = 0.1, c.max_ball_y = 0.3;  // [3.4, 10.2]
   c.seed = 11;
   TrialReferee r(c);
-  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
-  for (int i = 0; i < 2000; ++i) {
-    const Vec2 b = r.NextPlacement({11}, {}).ball;
-    lo_x = std::min(lo_x, b.x), hi_x = std::max(hi_x, b.x);
-    lo_y = std::min(lo_y, b.y), hi_y = std::max(hi_y, b.y);
-  }
-  EXPECT_GE(lo_x, 10.5);
-  EXPECT_LT(lo_x, 11.5);
-  EXPECT_LE(hi_x, 31.5);
-  EXPECT_GT(hi_x, 30.5);
-  EXPECT_GE(lo_y, 3.4);
-  EXPECT_LT(lo_y, 3.9);
-  EXPECT_LE(hi_y, 10.2);
-  EXPECT_GT(hi_y, 9.7);
+  const Extent e = BallExtent(r, 2000);
+  EXPECT_GE(e.lo_x, 10.5);
+  EXPECT_LT(e.lo_x, 11.5);
+  EXPECT_LE(e.hi_x, 31.5);
+  EXPECT_GT(e.hi_x, 30.5);
+  EXPECT_GE(e.lo_y, 3.4);
+  EXPECT_LT(e.lo_y, 3.9);
+  EXPECT_LE(e.hi_y, 10.2);
+  EXPECT_GT(e.hi_y, 9.7);
 }
 
 TEST(TrialReferee, BallFractionsAreClampedToTheHalfField) {
@@ -124,20 +136,15 @@ TEST(TrialReferee, BallFractionsAreClampedToTheHalfField) {
   c.min_ball_y = -2.0, c.max_ball_y = 2.0;  // clamped to [-1, 1] of 34
   c.seed = 12;
   TrialReferee r(c);
-  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
-  for (int i = 0; i < 2000; ++i) {
-    const Vec2 b = r.NextPlacement({11}, {}).ball;
-    lo_x = std::min(lo_x, b.x), hi_x = std::max(hi_x, b.x);
-    lo_y = std::min(lo_y, b.y), hi_y = std::max(hi_y, b.y);
-  }
-  EXPECT_GE(lo_x, 0.0);
-  EXPECT_LT(lo_x, 2.5);
-  EXPECT_LE(hi_x, 52.5);
-  EXPECT_GT(hi_x, 50.0);
-  EXPECT_GE(lo_y, -34.0);
-  EXPECT_LT(lo_y, -32.0);
-  EXPECT_LE(hi_y, 34.0);
-  EXPECT_GT(hi_y, 32.0);
+  const Extent e = BallExtent(r, 2000);
+  EXPECT_GE(e.lo_x, 0.0);
+  EXPECT_LT(e.lo_x, 2.5);
+  EXPECT_LE(e.hi_x, 52.5);
+  EXPECT_GT(e.hi_x, 50.0);
+  EXPECT_GE(e.lo_y, -34.0);
+  EXPECT_LT(e.lo_y, -32.0);
+  EXPECT_LE(e.hi_y, 34.0);
+  EXPECT_GT(e.hi_y, 32.0);
 }
 
 // HFORef raises the maximum to the minimum (max_ball_x = max(max_ball_x, min_ball_x), same for
@@ -274,7 +281,7 @@ TEST(TrialReferee, AttackerOnTheBallStillTakesItsOffsetSlot) {
 
 TEST(TrialReferee, DefendersStartNearTheirGoalAndTheKeeperOnTheLine) {
   TrialReferee r(TrialConfig{});
-  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+  Extent e;
   for (int i = 0; i < 2000; ++i) {
     const Placement p = r.NextPlacement({11}, {{1, true}, {2, false}, {3, false}});
     ASSERT_EQ(p.players.size(), 4u);
@@ -284,21 +291,17 @@ TEST(TrialReferee, DefendersStartNearTheirGoalAndTheKeeperOnTheLine) {
       EXPECT_EQ(p.players[k].side, Side::kRight);
       EXPECT_EQ(p.players[k].unum, static_cast<int>(k));
     }
-    for (size_t k = 2; k < 4; ++k) {
-      const Vec2 d = p.players[k].pos;
-      lo_x = std::min(lo_x, d.x), hi_x = std::max(hi_x, d.x);
-      lo_y = std::min(lo_y, d.y), hi_y = std::max(hi_y, d.y);
-    }
+    for (size_t k = 2; k < 4; ++k) e.Add(p.players[k].pos);
   }
   // Non-goalie defenders: x = U(42, 52.5), y = U(-27.2, 27.2).
-  EXPECT_GE(lo_x, 42.0);
-  EXPECT_LT(lo_x, 43.0);
-  EXPECT_LE(hi_x, 52.5);
-  EXPECT_GT(hi_x, 51.5);
-  EXPECT_GE(lo_y, -27.2 - 1e-9);
-  EXPECT_LT(lo_y, -25.0);
-  EXPECT_LE(hi_y, 27.2 + 1e-9);
-  EXPECT_GT(hi_y, 25.0);
+  EXPECT_GE(e.lo_x, 42.0);
+  EXPECT_LT(e.lo_x, 43.0);
+  EXPECT_LE(e.hi_x, 52.5);
+  EXPECT_GT(e.hi_x, 51.5);
+  EXPECT_GE(e.lo_y, -27.2 - 1e-9);
+  EXPECT_LT(e.lo_y, -25.0);
+  EXPECT_LE(e.hi_y, 27.2 + 1e-9);
+  EXPECT_GT(e.hi_y, 25.0);
 }
 
 TEST(TrialReferee, TheGoalieFlagPicksWhoStartsOnTheGoalLine) {

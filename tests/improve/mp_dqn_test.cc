@@ -32,39 +32,21 @@ MpDqnOptions TinyOptions() {
   return o;
 }
 
-// Random transitions over the tiny state; stored actions one-hot (MP-DQN's) or a softmax-like
-// vector whose argmax is the executed action (PA-DDPG's), with random parameters.
+// Random transitions over the tiny state (tiny_networks.h); stored actions one-hot (MP-DQN's) or
+// a softmax-like vector whose argmax is the executed action (PA-DDPG's), with random parameters.
 Replay RandomReplay(int count, uint64_t seed) {
-  Replay replay(kStateSize, 256);
-  Rng rng(seed);
-  std::vector<float> s(kStateSize), s2(kStateSize);
-  for (int i = 0; i < count; ++i) {
-    for (float& v : s) v = static_cast<float>(rng.Uniform(-1, 1));
-    for (float& v : s2) v = static_cast<float>(rng.Uniform(-1, 1));
-    Transition t;
-    t.state = s.data();
-    t.next_state = s2.data();
+  return RandomTransitions(kStateSize, count, seed, [](Rng& rng, int i, Transition* t) {
     const int k = static_cast<int>(rng.UniformInt(4));
-    for (int a = 0; a < kActionWeights; ++a) t.action[a] = i % 2 == 0 ? 0.0f : 0.1f;
-    t.action[k] = i % 2 == 0 ? 1.0f : 0.7f;
+    for (int a = 0; a < kActionWeights; ++a) t->action[a] = i % 2 == 0 ? 0.0f : 0.1f;
+    t->action[k] = i % 2 == 0 ? 1.0f : 0.7f;
     for (int p = 0; p < net::kNumParams; ++p) {
-      t.action[kActionWeights + p] = static_cast<float>(rng.Uniform(-1, 1));
+      t->action[kActionWeights + p] = static_cast<float>(rng.Uniform(-1, 1));
     }
-    t.reward = static_cast<float>(rng.Uniform(-1, 1));
-    t.terminal = i % 5 == 4;
-    t.mc_return = static_cast<float>(rng.Uniform(-2, 2));
-    t.teacher_action = static_cast<uint8_t>(i % 3 == 0 ? kNoTeacherLabel : rng.UniformInt(4));
-    replay.Insert(t);
-  }
-  return replay;
+  });
 }
 
 ReplayBatch SampleOf(int count, uint64_t replay_seed, uint64_t sample_seed, int n) {
-  Replay replay = RandomReplay(count, replay_seed);
-  Rng rng(sample_seed);
-  ReplayBatch b;
-  replay.Sample(n, rng, &b);
-  return b;
+  return SampleBatch(RandomReplay(count, replay_seed), sample_seed, n);
 }
 
 // Q of one state and action; with `pattern`, appends which hidden units are above their kink

@@ -29,41 +29,24 @@ PaDdpgOptions TinyOptions() {
   return o;
 }
 
-// A replay of random transitions over the tiny state.
+// A replay of random transitions over the tiny state (tiny_networks.h), with random action
+// inputs, fixed teacher parameters and ten transitions per policy version.
 Replay RandomReplay(int count, uint64_t seed) {
-  Replay replay(kStateSize, 256);
-  Rng rng(seed);
-  std::vector<float> s(kStateSize), s2(kStateSize);
-  for (int i = 0; i < count; ++i) {
-    for (float& v : s) v = static_cast<float>(rng.Uniform(-1, 1));
-    for (float& v : s2) v = static_cast<float>(rng.Uniform(-1, 1));
-    Transition t;
-    t.state = s.data();
-    t.next_state = s2.data();
-    for (float& v : t.action) v = static_cast<float>(rng.Uniform(-1, 1));
-    t.reward = static_cast<float>(rng.Uniform(-1, 1));
-    t.terminal = i % 5 == 4;
-    t.mc_return = static_cast<float>(rng.Uniform(-2, 2));
-    t.teacher_action = static_cast<uint8_t>(i % 3 == 0 ? kNoTeacherLabel : rng.UniformInt(4));
-    t.teacher_params[world::kDashPower] = 80.0f;
-    t.teacher_params[world::kDashDirection] = 10.0f;
-    t.teacher_params[world::kTurnDirection] = -30.0f;
-    t.teacher_params[world::kTackleDirection] = 5.0f;
-    t.teacher_params[world::kKickPower] = 100.0f;
-    t.teacher_params[world::kKickDirection] = 20.0f;
-    t.policy_version = static_cast<uint64_t>(i / 10);
-    replay.Insert(t);
-  }
-  return replay;
+  return RandomTransitions(kStateSize, count, seed, [](Rng& rng, int i, Transition* t) {
+    for (float& v : t->action) v = static_cast<float>(rng.Uniform(-1, 1));
+    t->teacher_params[world::kDashPower] = 80.0f;
+    t->teacher_params[world::kDashDirection] = 10.0f;
+    t->teacher_params[world::kTurnDirection] = -30.0f;
+    t->teacher_params[world::kTackleDirection] = 5.0f;
+    t->teacher_params[world::kKickPower] = 100.0f;
+    t->teacher_params[world::kKickDirection] = 20.0f;
+    t->policy_version = static_cast<uint64_t>(i / 10);
+  });
 }
 
 // n transitions sampled (seed sample_seed) from RandomReplay(count, replay_seed).
 ReplayBatch SampleOf(int count, uint64_t replay_seed, uint64_t sample_seed, int n) {
-  Replay replay = RandomReplay(count, replay_seed);
-  Rng rng(sample_seed);
-  ReplayBatch b;
-  replay.Sample(n, rng, &b);
-  return b;
+  return SampleBatch(RandomReplay(count, replay_seed), sample_seed, n);
 }
 
 double ActorObjective(PaDdpg& ddpg, const net::Network& actor, const ReplayBatch& b) {

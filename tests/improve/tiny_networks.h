@@ -1,4 +1,4 @@
-// Tiny networks the improvement tests share (pa_ddpg_test.cc, mp_dqn_test.cc).
+// Tiny networks and random replays the improvement tests share (pa_ddpg_test.cc, mp_dqn_test.cc).
 #pragma once
 
 #include <cmath>
@@ -8,6 +8,7 @@
 
 #include "common/core/rng.h"
 #include "common/improve/critic.h"
+#include "common/improve/replay.h"
 #include "common/net/network.h"
 #include "common/world/action.h"
 #include "tests/testing/status.h"
@@ -71,6 +72,39 @@ inline int ExpectGradientMatches(const net::Network& actor, const std::vector<fl
 inline void ScaleCriticOutput(Critic& c, float by) {
   const Critic::Layer& last = c.layers().back();
   for (int i = 0; i < last.in; ++i) c.parameters()[last.weight_offset + i] *= by;
+}
+
+// `count` random transitions over a state of state_size features: the state and the next one
+// uniform in [-1, 1], then fill(rng, i, &t) for the action (each test stores its algorithm's),
+// then a reward in [-1, 1], every fifth terminal, a Monte Carlo return in [-2, 2] and a teacher
+// label on two samples of three; drawn in that order from `seed`.
+inline Replay RandomTransitions(int state_size, int count, uint64_t seed,
+                                const std::function<void(Rng&, int, Transition*)>& fill) {
+  Replay replay(state_size, 256);
+  Rng rng(seed);
+  std::vector<float> s(state_size), s2(state_size);
+  for (int i = 0; i < count; ++i) {
+    for (float& v : s) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (float& v : s2) v = static_cast<float>(rng.Uniform(-1, 1));
+    Transition t;
+    t.state = s.data();
+    t.next_state = s2.data();
+    fill(rng, i, &t);
+    t.reward = static_cast<float>(rng.Uniform(-1, 1));
+    t.terminal = i % 5 == 4;
+    t.mc_return = static_cast<float>(rng.Uniform(-2, 2));
+    t.teacher_action = static_cast<uint8_t>(i % 3 == 0 ? kNoTeacherLabel : rng.UniformInt(4));
+    replay.Insert(t);
+  }
+  return replay;
+}
+
+// n transitions sampled from `replay` with the seed sample_seed.
+inline ReplayBatch SampleBatch(Replay replay, uint64_t sample_seed, int n) {
+  Rng rng(sample_seed);
+  ReplayBatch b;
+  replay.Sample(n, rng, &b);
+  return b;
 }
 
 }  // namespace mimic::improve
