@@ -323,9 +323,7 @@ bool Improvement::Update() {
   const Clock::time_point t = Clock::now();
   stats_ = ddpg_.Update(batch_);
   update_seconds_ += Since(t);
-  bin_q_kicks_ += static_cast<uint64_t>(stats_.bin_q_kicks);
-  bin_q_differs_ += static_cast<uint64_t>(stats_.bin_q_differs);
-  bin_q_applied_ += static_cast<uint64_t>(stats_.bin_q_applied);
+  bin_q_.Add(stats_);
   ++interval_updates_;
   updates_.fetch_add(1);
   return true;
@@ -405,9 +403,9 @@ void Improvement::LogStats(double seconds) {
       lag_sum_ / n, lag_max_, lag_rejected_, lag_starved_, TuplesPerVersion(), republished_,
       seconds > 0 ? static_cast<double>(interval_updates_) / seconds : 0.0, update_seconds_,
       replay_.size(), c.inserted, c.trials, c.unpaired, c.pending_trials, batches_, pretrained_,
-      bin_q_kicks_, bin_q_differs_, bin_q_applied_);
+      bin_q_.kicks, bin_q_.differs, bin_q_.applied);
   interval_updates_ = 0;
-  bin_q_kicks_ = bin_q_differs_ = bin_q_applied_ = 0;
+  bin_q_ = {};
   lag_sum_ = 0.0;
   lag_max_ = 0;
   update_seconds_ = 0.0;

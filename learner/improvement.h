@@ -135,9 +135,7 @@ class Improvement {
   uint64_t lag_max_ = 0;
   double update_seconds_ = 0.0;
   // The critic-chosen kick bins' counts since the last stats line (bin_q_weight > 0).
-  uint64_t bin_q_kicks_ = 0;
-  uint64_t bin_q_differs_ = 0;
-  uint64_t bin_q_applied_ = 0;
+  improve::BinQCounts bin_q_;
   uint64_t lag_rejected_ = 0, lag_starved_ = 0;
   uint64_t batches_ = 0;
   uint64_t republished_ = 0;  // starved republishes

@@ -166,6 +166,18 @@ struct UpdateStats {
   double power_q_gain = 0.0;
 };
 
+// The critic-chosen bins' counts of UpdateStats summed over updates (a batch holds few kicks, so
+// the learner and the demo report them per interval).
+struct BinQCounts {
+  int64_t kicks = 0, differs = 0, applied = 0, power_differs = 0, power_applied = 0;
+  double gain = 0.0, power_gain = 0.0;
+  void Add(const UpdateStats& s) {
+    kicks += s.bin_q_kicks, differs += s.bin_q_differs, applied += s.bin_q_applied;
+    power_differs += s.power_q_differs, power_applied += s.power_q_applied;
+    gain += s.bin_q_gain, power_gain += s.power_q_gain;
+  }
+};
+
 class PaDdpg {
  public:
   // The actor starts as `actor` (the mimic), its target a copy; the critic from critic_seed.

@@ -164,9 +164,9 @@ Acting ActingNetwork(net::InferenceNet& network) {
                 [&network](const float* f, float* out) { network.Outputs(f, 1, out); }, false};
 }
 
-Collector::Collector(const DemoOptions& o, improve::RewardKind reward)
+Collector::Collector(const DemoOptions& o)
     : o_(o),
-      reward_(reward),
+      reward_(o.reward_kind),
       extractor_(Spec(o)),
       rng_(Rng::DeriveSeed(o.seed, 10)),
       explore_{improve::LinearSchedule{o.epsilon, o.epsilon_end, o.explore_steps},

@@ -57,6 +57,7 @@ struct DemoOptions {
   int eval_every = 5000;
   size_t replay_capacity = improve::Replay::kDefaultCapacity;
   std::string reward = "shaped";
+  improve::RewardKind reward_kind = improve::RewardKind::kShaped;  // parsed from `reward`
   double epsilon = 0.05, epsilon_end = 0.01;
   double sigma = 0.02, sigma_end = 0.005;
   uint64_t explore_steps = 200'000;
@@ -149,7 +150,7 @@ Acting ActingNetwork(net::InferenceNet& network);
 // the teacher itself; the teacher labels every state either way.
 class Collector {
  public:
-  Collector(const DemoOptions& o, improve::RewardKind reward);
+  explicit Collector(const DemoOptions& o);
 
   // One trial; returns its status.
   world::TrialStatus PlayTrial(const Acting& acting, uint64_t version, bool teacher_acts,

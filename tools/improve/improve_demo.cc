@@ -34,11 +34,6 @@ namespace {
 using namespace improve_demo;  // NOLINT: the demo's own pieces
 
 int Run(const DemoOptions& o) {
-  Result<improve::RewardKind> reward = improve::ParseRewardKind(o.reward);
-  if (!reward.ok()) {
-    std::fprintf(stderr, "mimic-improve-demo: %s\n", reward.status().message().c_str());
-    return 2;
-  }
   const Clock::time_point start = Clock::now();
   Result<DemoStart> begun = Begin(o);
   if (!begun.ok()) {
@@ -87,7 +82,7 @@ int Run(const DemoOptions& o) {
   improve::Replay replay(Spec(o).Size(), o.replay_capacity);
   std::printf("event=replay capacity=%zu bytes=%zu\n", replay.capacity(),
               improve::Replay::BytesFor(Spec(o).Size(), replay.capacity()));
-  Collector collector(o, *reward);
+  Collector collector(o);
   uint64_t version = 1;
   net::InferenceNet acting = net::InferenceNet::FromNetwork(ddpg->actor(), {version}, 1);
   Rng sample_rng(Rng::DeriveSeed(o.seed, 11));
@@ -111,7 +106,7 @@ int Run(const DemoOptions& o) {
     const Score s = EvaluateNetwork(n, o, o.probe_trials);
     return improve_demo::Rate{double(s.goals) / std::max(1, s.trials), s.steps_per_goal()};
   };
-  const improve_demo::CheckOptions check{o.check_states, o.check_delta, *reward, o.gamma,
+  const improve_demo::CheckOptions check{o.check_states, o.check_delta, o.reward_kind, o.gamma,
                                          o.teacher};
   if (o.probe_batches > 0) ProbeGradient("pretrained", *ddpg, replay, probe, evaluate);
   CheckCriticGradient("pretrained", *ddpg, TaskOf(o), Spec(o), check);
@@ -119,21 +114,12 @@ int Run(const DemoOptions& o) {
   // PA-DDPG. The critic-chosen bins' counts are summed between log lines (a batch holds few
   // kicks); the rate is over the kicks scored.
   improve::UpdateStats stats;
-  struct BinCounts {
-    int64_t kicks = 0, differs = 0, applied = 0, power_differs = 0, power_applied = 0;
-    double gain = 0.0, power_gain = 0.0;
-  } bins;
+  improve::BinQCounts bins;
   Improver improver{
       [&] { return ActingNetwork(acting); },
       [&](const improve::ReplayBatch& b) {
         stats = ddpg->Update(b);
-        bins.kicks += stats.bin_q_kicks;
-        bins.differs += stats.bin_q_differs;
-        bins.applied += stats.bin_q_applied;
-        bins.power_differs += stats.power_q_differs;
-        bins.power_applied += stats.power_q_applied;
-        bins.gain += stats.bin_q_gain;
-        bins.power_gain += stats.power_q_gain;
+        bins.Add(stats);
       },
       [&](uint64_t v) { acting = net::InferenceNet::FromNetwork(ddpg->actor(), {v}, 1); },
       [&] { return EvaluateNetwork(ddpg->actor(), o); },
@@ -156,7 +142,7 @@ int Run(const DemoOptions& o) {
                         bins.gain / k, bins.power_differs / k, bins.power_applied / k,
                         bins.power_gain / k);
           out += line;
-          bins = BinCounts{};
+          bins = {};
         }
         return out;
       }};
@@ -301,6 +287,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.task_kind = *task;
+  mimic::Result<mimic::improve::RewardKind> reward = mimic::improve::ParseRewardKind(o.reward);
+  if (!reward.ok()) {
+    std::fprintf(stderr, "mimic-improve-demo: %s\n", reward.status().message().c_str());
+    return 2;
+  }
+  o.reward_kind = *reward;
   mimic::Result<mimic::net::NetworkKind> kind = mimic::net::ParseNetworkKind(o.network);
   mimic::Result<mimic::net::KickDirectionFrame> frame =
       mimic::net::ParseKickDirectionFrame(o.kick_direction_frame);

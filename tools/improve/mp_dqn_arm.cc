@@ -14,7 +14,6 @@
 #include "common/core/rng.h"
 #include "common/improve/mp_dqn.h"
 #include "common/improve/replay.h"
-#include "common/improve/reward.h"
 #include "common/net/inference.h"
 #include "tools/improve/demo_parts.h"
 
@@ -76,11 +75,6 @@ Score EvaluatePolicy(const improve::MpDqn& dqn, const DemoOptions& o) {
 }  // namespace
 
 int RunMpDqn(const DemoOptions& o) {
-  Result<improve::RewardKind> reward = improve::ParseRewardKind(o.reward);
-  if (!reward.ok()) {
-    std::fprintf(stderr, "mimic-improve-demo: %s\n", reward.status().message().c_str());
-    return 2;
-  }
   const Clock::time_point start = Clock::now();
   Result<DemoStart> begun = Begin(o);
   if (!begun.ok()) {
@@ -110,7 +104,7 @@ int RunMpDqn(const DemoOptions& o) {
   improve::Replay replay(Spec(o).Size(), o.replay_capacity);
   std::printf("event=replay capacity=%zu bytes=%zu\n", replay.capacity(),
               improve::Replay::BytesFor(Spec(o).Size(), replay.capacity()));
-  Collector collector(o, *reward);
+  Collector collector(o);
   uint64_t version = 1;
   // The start's own action head: it plays the pretraining's non-teacher trials from the mimic
   // (the same trials as PA-DDPG's pretraining), and is what argmax_k Q is compared with.
