@@ -16,8 +16,8 @@ import os
 import re
 import sys
 
-T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
-       9: 2.262, 10: 2.228}
+from dagger_table import mean_ci  # the mean and 95% t half-width over seeds, as dagger.sh's
+
 ROWS = [("BC mimic", "bc_final.txt", "bc"), ("DAgger mimic", "dagger_final.txt", "dagger"),
         ("improvement", "improved_final.txt", "improve"),
         ("from scratch", "scratch_final.txt", "scratch"), ("teacher", "teacher.txt", None)]
@@ -35,15 +35,6 @@ def read_score(path):
     except (KeyError, ValueError):
         sys.exit(f"improve_seeds: {path}: not an evaluator's score line "
                  "(trials=, goal_pct=, mean_goal_steps=)")
-
-
-def mean_t(values):
-    n = len(values)
-    m = sum(values) / n
-    if n == 1:
-        return m, None
-    sd = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1))
-    return m, T95.get(n - 1, 1.96) * sd / math.sqrt(n)
 
 
 def wilson(goals, n, z=1.96):
@@ -92,7 +83,7 @@ def main():
             continue
         cells = [(f"{s['goal_pct']:.1f} ({s['steps']:.1f})" if s['goal_pct'] > 0 else "0.0 (-)")
                  if s else "-" for s in scores]
-        m, hw = mean_t([s["goal_pct"] for s in present])
+        m, hw = mean_ci([s["goal_pct"] for s in present])
         goals = sum(round(s["goal_pct"] * s["trials"] / 100) for s in present)
         trials = sum(s["trials"] for s in present)
         lo, hi = wilson(goals, trials)
