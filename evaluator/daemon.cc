@@ -187,7 +187,8 @@ Result<EvalRecord> Daemon::Evaluate(const proto::WeightSnapshot& snapshot, const
   const Clock::time_point started = Clock::now();
   EvalSummary summary;
   PathRecorder drawn(options_.drawn_trials);
-  const StepObserver on_step = [&](const world::WorldState& s, const world::Action&) {
+  const StepObserver on_step = [&](const world::WorldState& s, const world::Action& a) {
+    summary.Observe(a);
     drawn.OnStep(s);
   };
   const TrialObserver on_end = [&](const world::WorldState& s, const TrialRecord& r) {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "common/policies/factory.h"
 
 namespace mimic::evaluator {
@@ -29,6 +31,42 @@ std::string EvalSummary::ActionMixLine() const {
   return fmt::format("actions={} dash={:.2f}% turn={:.2f}% tackle={:.2f}% kick={:.2f}%", total,
                      pct(ActionType::kDash), pct(ActionType::kTurn), pct(ActionType::kTackle),
                      pct(ActionType::kKick));
+}
+
+double EvalSummary::ParamMean(int k) const {
+  for (int a = 0; a < world::kNumLearnedActions; ++a) {
+    const auto type = static_cast<world::ActionType>(a);
+    if (!world::ParamBelongsTo(type, k)) continue;
+    const int64_t n = actions[static_cast<size_t>(a)];
+    return n > 0 ? param_sums[static_cast<size_t>(k)] / static_cast<double>(n) : 0.0;
+  }
+  return 0.0;
+}
+
+double EvalSummary::KicksPerTrial() const {
+  return trials > 0
+             ? static_cast<double>(actions[static_cast<size_t>(world::ActionType::kKick)]) / trials
+             : 0.0;
+}
+
+std::string EvalSummary::PlayLine() const {
+  using namespace world;
+  return fmt::format(
+      "dash_power={:.2f} dash_abs_dir={:.2f} turn_abs_dir={:.2f} tackle_abs_dir={:.2f} "
+      "kick_power={:.2f} kick_abs_dir={:.2f} kicks_per_trial={:.2f}",
+      ParamMean(kDashPower), ParamMean(kDashDirection), ParamMean(kTurnDirection),
+      ParamMean(kTackleDirection), ParamMean(kKickPower), ParamMean(kKickDirection),
+      KicksPerTrial());
+}
+
+void EvalSummary::Observe(const world::Action& a) {
+  ++actions[static_cast<size_t>(a.type)];
+  for (int k = 0; k < world::kNumParams; ++k) {
+    if (!world::ParamBelongsTo(a.type, k)) continue;
+    const bool direction = world::kParamRanges[static_cast<size_t>(k)].lo < 0.0;
+    const double v = a.params[static_cast<size_t>(k)];
+    param_sums[static_cast<size_t>(k)] += direction ? std::fabs(v) : v;
+  }
 }
 
 void EvalSummary::Add(const TrialRecord& r) {
@@ -61,7 +99,7 @@ Result<EvalSummary> RunTrials(env::Environment& env, world::Policy& policy, int 
     while (status == world::TrialStatus::kInGame) {
       const world::Action action = policy.Act(env.State());
       if (observer) observer(env.State(), action);
-      ++summary.actions[static_cast<size_t>(action.type)];
+      summary.Observe(action);
       env.Act(action);
       status = env.Step();
     }

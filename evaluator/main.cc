@@ -89,7 +89,8 @@ int RunOnce(const env::TaskOptions& task, const std::string& policy_name, int tr
       return 1;
     }
   }
-  std::printf("%s %s\n", summary->ToLine().c_str(), summary->ActionMixLine().c_str());
+  std::printf("%s %s %s\n", summary->ToLine().c_str(), summary->ActionMixLine().c_str(),
+              summary->PlayLine().c_str());
   return 0;
 }
 

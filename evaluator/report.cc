@@ -50,12 +50,38 @@ std::string LogLine(const EvalRecord& r) {
   return fmt::format(
       "event=eval version={} samples_seen={} epoch={} goal_pct={:.2f} captured={} "
       "out_of_bounds={} out_of_time={} mean_steps={:.2f} mean_goal_steps={:.2f} eval_s={:.3f} "
-      "trials={} final={} dagger_round={}",
+      "trials={} final={} dagger_round={} {} {}",
       r.version, r.samples_seen, r.epoch, s.goal_pct(), s.captured, s.out_of_bounds, s.out_of_time,
-      s.mean_steps, s.mean_goal_steps, r.eval_s, s.trials, r.final, r.dagger_round);
+      s.mean_steps, s.mean_goal_steps, r.eval_s, s.trials, r.final, r.dagger_round,
+      s.ActionMixLine(), s.PlayLine());
 }
 
 namespace {
+
+constexpr const char* kActionKeys[] = {"dash", "turn", "tackle", "kick", "catch", "noop"};
+constexpr const char* kParamSumKeys[] = {"dash_power_sum",   "dash_abs_dir_sum",
+                                         "turn_abs_dir_sum", "tackle_abs_dir_sum",
+                                         "kick_power_sum",   "kick_abs_dir_sum"};
+
+// What the policy played: the count of each action and the sum of each parameter slot over the
+// actions owning it (exact, so a record reads back bit for bit; the log line has the means).
+json PlayJson(const EvalSummary& s) {
+  json j = json::object();
+  for (size_t a = 0; a < s.actions.size(); ++a) j[kActionKeys[a]] = s.actions[a];
+  for (size_t k = 0; k < s.param_sums.size(); ++k) j[kParamSumKeys[k]] = s.param_sums[k];
+  return j;
+}
+
+// The inverse of PlayJson (at() throws for a non-object); a record of an older version has no
+// "play" and keeps zeros.
+void PlayFromJson(const json& j, EvalSummary* s) {
+  for (size_t a = 0; a < s->actions.size(); ++a) {
+    s->actions[a] = j.at(kActionKeys[a]).get<int64_t>();
+  }
+  for (size_t k = 0; k < s->param_sums.size(); ++k) {
+    s->param_sums[k] = j.at(kParamSumKeys[k]).get<double>();
+  }
+}
 
 json RecordJson(const EvalRecord& r) {
   const EvalSummary& s = r.summary;
@@ -75,7 +101,8 @@ json RecordJson(const EvalRecord& r) {
           {"eval_s", r.eval_s},
           {"unix_ms", r.unix_ms},
           {"train", LossesJson(r.train)},
-          {"heldout", LossesJson(r.heldout)}};
+          {"heldout", LossesJson(r.heldout)},
+          {"play", PlayJson(s)}};
 }
 
 // No exceptions escape: an object that lacks a field, or holds one of another type, is refused.
@@ -98,6 +125,7 @@ Result<EvalRecord> RecordFromJson(const json& j) {
     r.unix_ms = j.at("unix_ms").get<uint64_t>();
     r.train = LossesFromJson(j.at("train"));
     r.heldout = LossesFromJson(j.at("heldout"));
+    if (const auto play = j.find("play"); play != j.end()) PlayFromJson(*play, &r.summary);
     return r;
   } catch (const json::exception& e) {
     return Status::InvalidArgument(std::string("evaluation record: ") + e.what());

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -410,10 +411,13 @@ TEST_F(DaemonTest, PushesAnEvalReportPerSnapshot) {
 }
 
 TEST_F(DaemonTest, RestartedDaemonKeepsItsCurveAndSkipsATornLine) {
+  EvalRecord second;
   {
     auto d = Make(Options());
     ASSERT_OK(d->Evaluate(TinySnapshot(1), {}));
-    ASSERT_OK(d->Evaluate(TinySnapshot(2), {}));
+    auto r = d->Evaluate(TinySnapshot(2), {});
+    ASSERT_OK(r);
+    second = *r;
   }
   {
     std::ofstream torn(out_ + "/evaluations.jsonl", std::ios::app);
@@ -422,6 +426,14 @@ TEST_F(DaemonTest, RestartedDaemonKeepsItsCurveAndSkipsATornLine) {
   auto d = Make(Options());
   ASSERT_EQ(d->history().size(), 2u);
   EXPECT_EQ(d->history()[1].version, 2u);
+  // What each snapshot played came back with it: one action per step of its trials.
+  const EvalSummary& played = d->history()[1].summary;
+  int64_t actions = 0;
+  for (int64_t n : played.actions) actions += n;
+  EXPECT_EQ(static_cast<double>(actions), std::round(played.mean_steps * played.trials));
+  EXPECT_GT(actions, 0);
+  EXPECT_EQ(played.actions, second.summary.actions);
+  EXPECT_EQ(played.param_sums, second.summary.param_sums);
 }
 
 // With no learner publishing, Run says it is waiting, every waiting_log_every, and stops saying
@@ -600,6 +612,52 @@ TEST(Report, JsonLineRoundTripsAndGarbageIsRefused) {
   }
   EXPECT_NE(LogLine(r).find("event=eval version=9 samples_seen=123456 epoch=3 goal_pct=50.00"),
             std::string::npos);
+}
+
+// What the policy played: the action counts and the parameter means, in the log line and in the
+// record (which reads back exactly; one of an older version, without them, still loads).
+TEST(Report, ThePlayedActionsAndParametersAreCountedAndKept) {
+  EvalSummary s;
+  s.Observe(world::Action::Dash(80.0, -30.0));
+  s.Observe(world::Action::Dash(40.0, 10.0));
+  s.Observe(world::Action::Turn(-90.0));
+  s.Observe(world::Action::Kick(100.0, -20.0));
+  s.Observe(world::Action::Kick(50.0, 40.0));
+  s.Add({world::TrialStatus::kGoal, 5});
+  EXPECT_DOUBLE_EQ(s.ParamMean(world::kDashPower), 60.0);
+  EXPECT_DOUBLE_EQ(s.ParamMean(world::kDashDirection), 20.0);  // |-30| and |10|
+  EXPECT_DOUBLE_EQ(s.ParamMean(world::kTurnDirection), 90.0);
+  EXPECT_DOUBLE_EQ(s.ParamMean(world::kTackleDirection), 0.0);  // none played
+  EXPECT_DOUBLE_EQ(s.ParamMean(world::kKickPower), 75.0);
+  EXPECT_DOUBLE_EQ(s.ParamMean(world::kKickDirection), 30.0);
+  EXPECT_DOUBLE_EQ(s.KicksPerTrial(), 2.0);
+  EXPECT_EQ(s.PlayLine(),
+            "dash_power=60.00 dash_abs_dir=20.00 turn_abs_dir=90.00 tackle_abs_dir=0.00 "
+            "kick_power=75.00 kick_abs_dir=30.00 kicks_per_trial=2.00");
+
+  EvalRecord r;
+  r.version = 4;
+  r.summary = s;
+  EXPECT_NE(LogLine(r).find("actions=5 dash=40.00% turn=20.00% tackle=0.00% kick=40.00% "
+                            "dash_power=60.00"),
+            std::string::npos)
+      << LogLine(r);
+  auto back = ParseJsonLine(JsonLine(r));
+  ASSERT_OK(back);
+  EXPECT_EQ(back->summary.actions, s.actions);
+  EXPECT_EQ(back->summary.param_sums, s.param_sums);
+
+  nlohmann::json old = nlohmann::json::parse(JsonLine(r));
+  old.erase("play");
+  auto older = ParseJsonLine(old.dump());
+  ASSERT_OK(older);
+  EXPECT_EQ(older->summary.goals, 1);
+  EXPECT_EQ(older->summary.actions[0], 0);
+  for (const char* bad : {"\"x\"", "{\"dash\": 1}", "[1, 2]"}) {
+    nlohmann::json broken = nlohmann::json::parse(JsonLine(r));
+    broken["play"] = nlohmann::json::parse(bad);
+    EXPECT_FALSE(ParseJsonLine(broken.dump()).ok()) << bad;
+  }
 }
 
 // The drawn sample shows every outcome that happened, not just the first trials (usually all
