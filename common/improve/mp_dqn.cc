@@ -179,6 +179,10 @@ MpDqnStats MpDqn::UpdateQ(const ReplayBatch& b, bool monte_carlo) {
   QGradient(b, monte_carlo, options_.margin_weight.At(update_calls_), q_grads_.data(), &stats);
   q_adam_.Step(q_.parameters(), q_grads_.data());
   stats.q_grad_norm = q_adam_.last_norm();
+  // As PaDdpg's pretraining: the target Q follows it, so TD starts from the pretrained values.
+  if (monte_carlo) {
+    std::copy(q_.parameters(), q_.parameters() + q_.num_parameters(), target_q_.parameters());
+  }
   ++q_updates_;
   return stats;
 }

@@ -23,7 +23,8 @@
 //            the binned kick's chosen residual); the logits get none. One Adam step.
 //   targets  theta' <- tau theta + (1 - tau) theta' for both networks
 // Pretraining: UpdateQ(batch, /*monte_carlo=*/true) regresses Q(s_j, k_j, x_j) on the Monte Carlo
-// returns, the parameter network untouched (as PaDdpg::UpdateCritic does).
+// returns, the parameter network untouched, and sets the target Q to Q (as PaDdpg::UpdateCritic
+// does).
 //
 // The teacher's discrete choices, optionally: DQfD's large-margin loss (Hester et al. 2018) on
 // the labelled samples, added to L_Q with a weight w_E on a schedule (as PA-DDPG's BC term):

@@ -222,6 +222,18 @@ UpdateStats PaDdpg::UpdateCritic(const ReplayBatch& b, bool monte_carlo) {
     critic2_.Backward(pass2_, dq_.data(), critic_grads_.data(), nullptr);
     critic2_adam_.Step(critic2_.parameters(), critic_grads_.data());
   }
+  if (monte_carlo) {
+    // The target critics follow the pretraining exactly, so the first TD targets bootstrap from
+    // the pretrained values: left at their initial weights (Q about 0) they pulled the critic
+    // down to the rewards within a thousand updates, and at tau 0.001 it then took the whole
+    // run to climb back (docs/IMPROVEMENT.md, "The target critic was not pretrained").
+    std::copy(critic_.parameters(), critic_.parameters() + critic_.num_parameters(),
+              target_critic_.parameters());
+    if (options_.twin_critics) {
+      std::copy(critic2_.parameters(), critic2_.parameters() + critic2_.num_parameters(),
+                target_critic2_.parameters());
+    }
+  }
   ++critic_updates_;
   return stats;
 }

@@ -52,7 +52,8 @@
 //
 // Pretraining the critic before the policy moves: UpdateCritic(batch, /*monte_carlo=*/true)
 // regresses Q on the batch's Monte Carlo returns (the issue's "critic pretrained on the teacher's
-// and the mimic's trials"), the actor untouched.
+// and the mimic's trials"), the actor untouched; the target critics are set to the critics after
+// each such step, so the TD updates that follow bootstrap from the pretrained values.
 //
 // Everything is deterministic: the same options, networks and batches give the same bits.
 // Thread safety: one thread.

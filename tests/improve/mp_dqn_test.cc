@@ -395,6 +395,27 @@ TEST(MpDqn, ExplorationOffPlaysArgmaxQWithTheParameterNetworksParameters) {
   EXPECT_GT(std::count_if(picked, picked + kPasses, [](int c) { return c > 0; }), 1);
 }
 
+// As PA-DDPG's: the Monte Carlo pretraining sets the target Q to Q, so TD starts from it.
+TEST(MpDqn, PretrainingCarriesTheTargetQAlong) {
+  Result<MpDqn> dqn = MpDqn::Create(TinyParamNet(31), TinyOptions(), 16);
+  ASSERT_OK(dqn);
+  Replay replay = RandomReplay(100, 32);
+  Rng rng(33);
+  ReplayBatch b;
+  for (int u = 0; u < 10; ++u) {
+    replay.Sample(16, rng, &b);
+    dqn->UpdateQ(b, /*monte_carlo=*/true);
+  }
+  const Critic& q = dqn->q();
+  EXPECT_EQ(
+      std::memcmp(q.parameters(), dqn->target_q().parameters(), q.num_parameters() * sizeof(float)),
+      0);
+  dqn->Update(b);
+  EXPECT_NE(
+      std::memcmp(q.parameters(), dqn->target_q().parameters(), q.num_parameters() * sizeof(float)),
+      0);
+}
+
 TEST(MpDqn, SameSeedSameBitsAfterUpdates) {
   MpDqnOptions o = TinyOptions();
   o.codec.invert_gradients = true;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -129,6 +131,33 @@ TEST(PaDdpg, CriticStepLowersItsLoss) {
   EXPECT_LT(last, 0.5 * first);
   EXPECT_EQ(ddpg->critic_updates(), 301u);
   EXPECT_EQ(ddpg->actor_updates(), 0u);
+}
+
+// The Monte Carlo pretraining carries the target critics along, so the TD targets that follow
+// bootstrap from the pretrained values (left behind at their initial weights, Q about 0, they
+// undid the pretraining within a thousand updates); TD steps then move them by tau alone.
+TEST(PaDdpg, PretrainingCarriesTheTargetCriticsAlong) {
+  for (bool twin : {false, true}) {
+    PaDdpgOptions o = TinyOptions();
+    o.twin_critics = twin;
+    Result<PaDdpg> ddpg = PaDdpg::Create(TinyActor(1), o, 32);
+    ASSERT_OK(ddpg);
+    const ReplayBatch b = SampleOf(64, 5, 6, 32);
+    const std::vector<float> initial(
+        ddpg->target_critic().parameters(),
+        ddpg->target_critic().parameters() + ddpg->target_critic().num_parameters());
+    for (int i = 0; i < 20; ++i) ddpg->UpdateCritic(b, /*monte_carlo=*/true);
+    const auto same = [](const Critic& a, const Critic& c) {
+      return std::memcmp(a.parameters(), c.parameters(), a.num_parameters() * sizeof(float)) == 0;
+    };
+    EXPECT_TRUE(same(ddpg->critic(), ddpg->target_critic())) << "twin " << twin;
+    if (twin) EXPECT_TRUE(same(ddpg->critic2(), ddpg->target_critic2()));
+    EXPECT_NE(std::memcmp(initial.data(), ddpg->target_critic().parameters(),
+                          initial.size() * sizeof(float)),
+              0);
+    ddpg->Update(b);  // a TD step: the critic moves, its target by tau of the way
+    EXPECT_FALSE(same(ddpg->critic(), ddpg->target_critic()));
+  }
 }
 
 TEST(PaDdpg, ActorGradientMatchesFiniteDifferences) {
