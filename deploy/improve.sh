@@ -350,18 +350,33 @@ row() {
   row "teacher ($teacher)" "$teacher_line" "-" "-"
   echo
   echo "Learning curve: every snapshot the evaluator daemons scored, in order (stage, version,"
-  echo "goal %, steps per goal); evaluator/learning_curve.svg in each stage's folder draws it."
+  echo "goal %, steps per goal, and what it played: mean dash and kick power, kicks per trial);"
+  echo "evaluator/learning_curve.svg in each stage's folder draws it."
   echo
-  echo "| stage | version | goal % | steps per goal |"
-  echo "|---|---|---|---|"
+  echo "| stage | version | goal % | steps per goal | dash power | kick power | kicks per trial |"
+  echo "|---|---|---|---|---|---|---|"
   stages=(bc)
   (( dagger_rounds > 0 )) && stages+=(dagger)
   stages+=(improve)
   (( from_scratch )) && stages+=(scratch)
   for stage in "${stages[@]}"; do
     grep -h "event=eval " "$run_dir/$stage/evaluator.log" | while read -r l; do
-      echo "| $stage | $(field version "$l") | $(field goal_pct "$l") | $(field mean_goal_steps "$l") |"
+      echo "| $stage | $(field version "$l") | $(field goal_pct "$l") | $(field mean_goal_steps "$l") |" \
+        "$(field dash_power "$l") | $(field kick_power "$l") | $(field kicks_per_trial "$l") |"
     done
+  done
+  echo
+  echo "The critic against the returns, per stats interval of the improvement learner: Q of the"
+  echo "actions played and the discounted Monte Carlo return over the replay's latest transitions"
+  echo "(bias = Q - return), and the critic's mean dQ/dx at the actor's action on the dash and kick"
+  echo "power inputs (negative: it asks for softer)."
+  echo
+  echo "| updates | BC weight | Q (played) | return | bias | dQ/d dash power | dQ/d kick power |"
+  echo "|---|---|---|---|---|---|---|"
+  grep -h "event=improve " "$run_dir/improve/learner.log" | while read -r l; do
+    echo "| $(field updates "$l") | $(field bc_weight "$l") | $(field fresh_q_played "$l") |" \
+      "$(field fresh_return "$l") | $(field fresh_bias "$l") | $(field push_dash_power "$l") |" \
+      "$(field push_kick_power "$l") |"
   done
   echo
   echo "The improvement learner's last interval: $(grep -h "event=improve " "$run_dir/improve/learner.log" | tail -1 | sed -E 's/.*event=improve //')"

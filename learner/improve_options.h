@@ -61,6 +61,9 @@ struct ImproveOptions {
   uint64_t actor_start = 0;  // updates with the actor frozen first (a TD warm-up of the critic)
   bool normalize_q = false;  // TD3+BC: the Q term over the batch's mean |Q|
   bool q_filter = false;     // Nair et al.: the BC term only where Q prefers the teacher's action
+  bool invert_gradients = true;  // PA-DDPG's inverting gradients on the bounded parameters
+  float sil_weight = 0.0f;  // self-imitation of the replay's better-than-expected steps (0: off)
+  float sil_clip = 1.0f;    // its advantage's cap
   // Critic-chosen kick bins (pa_ddpg.h): the CE toward the critic's best bins on the mimic's
   // kicks, where it beats the mimic's bin by more than the margin; 0: off.
   float bin_q_weight = 0.0f;

@@ -28,6 +28,9 @@ constexpr uint64_t kTargetNoiseStream = 0x7A4637;
 constexpr uint64_t kScratchStream = 0x5C4A7C;  // --improve-from-scratch's initial weights
 // Draws of a lag-bounded batch before it is taken as it is (rejection sampling).
 constexpr int kLagDraws = 8;
+// The value check reads the replay's latest transitions: about a quarter of a version's tuples,
+// a few trials of the current policy.
+constexpr size_t kFreshTransitions = 1024;
 constexpr auto kGreetInterval = std::chrono::milliseconds(200);
 // Seconds without an insert or a publication, unable to sample, before a starved republish.
 constexpr double kStarvedRepublish = 0.5;
@@ -129,6 +132,9 @@ improve::PaDdpgOptions DdpgOptions(const LearnerOptions& options) {
   p.actor_start = o.actor_start;
   p.normalize_q = o.normalize_q;
   p.q_filter = o.q_filter;
+  p.codec.invert_gradients = o.invert_gradients;
+  p.sil_weight = o.sil_weight;
+  p.sil_clip = o.sil_clip;
   p.bin_q_weight = o.bin_q_weight;
   p.bin_q_margin = o.bin_q_margin;
   p.bin_q_top_k = o.bin_q_top_k;
@@ -324,6 +330,9 @@ bool Improvement::Update() {
   stats_ = ddpg_.Update(batch_);
   update_seconds_ += Since(t);
   bin_q_.Add(stats_);
+  q_push_.Add(stats_);
+  sil_kept_ += stats_.sil_kept;
+  sil_advantage_ += stats_.sil_advantage * stats_.sil_kept;
   ++interval_updates_;
   updates_.fetch_add(1);
   return true;
@@ -385,6 +394,12 @@ Status Improvement::GreetSubscribers() {
 
 void Improvement::LogStats(double seconds) {
   const PairerCounters& c = pairer_.counters();
+  // The critic against the returns of the freshest transitions (nearly the current policy's).
+  improve::ValueCheck fresh;
+  if (replay_.size() > 0) {
+    replay_.Latest(static_cast<int>(std::min<size_t>(replay_.size(), kFreshTransitions)), &fresh_);
+    fresh = ddpg_.CheckValues(fresh_);
+  }
 
   const double n = static_cast<double>(std::max<uint64_t>(1, interval_updates_));
   spdlog::info(
@@ -394,7 +409,11 @@ void Improvement::LogStats(double seconds) {
       "updates_per_s={:.1f} "
       "update_seconds={:.2f} "
       "replay={} inserted={} trials={} unpaired={} pending_trials={} batches={} pretrained={} "
-      "bin_q_kicks={} bin_q_differs={} bin_q_applied={}",
+      "bin_q_kicks={} bin_q_differs={} bin_q_applied={} "
+      "fresh_n={} fresh_q_played={:.4f} fresh_q_policy={:.4f} fresh_return={:.4f} "
+      "fresh_bias={:.4f} push_dash={:.4g} push_turn={:.4g} push_tackle={:.4g} push_kick={:.4g} "
+      "push_dash_power={:.4g} push_dash_dir={:.4g} push_turn_dir={:.4g} push_tackle_dir={:.4g} "
+      "push_kick_power={:.4g} push_kick_dir={:.4g} sil_kept={:.4f} sil_advantage={:.4f}",
       updates_.load(), snapshot_version_.load(), stats_.critic_loss, stats_.mean_q,
       stats_.mean_target, stats_.actor_q, stats_.bc_weight, stats_.bc_loss,
       rate_on_.load() && rate_inserted_.load() > 0
@@ -403,9 +422,17 @@ void Improvement::LogStats(double seconds) {
       lag_sum_ / n, lag_max_, lag_rejected_, lag_starved_, TuplesPerVersion(), republished_,
       seconds > 0 ? static_cast<double>(interval_updates_) / seconds : 0.0, update_seconds_,
       replay_.size(), c.inserted, c.trials, c.unpaired, c.pending_trials, batches_, pretrained_,
-      bin_q_.kicks, bin_q_.differs, bin_q_.applied);
+      bin_q_.kicks, bin_q_.differs, bin_q_.applied, fresh.n, fresh.q_played, fresh.q_policy,
+      fresh.mc_return, fresh.bias(), q_push_.Mean(0), q_push_.Mean(1), q_push_.Mean(2),
+      q_push_.Mean(3), q_push_.Mean(4), q_push_.Mean(5), q_push_.Mean(6), q_push_.Mean(7),
+      q_push_.Mean(8), q_push_.Mean(9),
+      static_cast<double>(sil_kept_) / (n * static_cast<double>(options_.batch)),
+      sil_kept_ > 0 ? sil_advantage_ / static_cast<double>(sil_kept_) : 0.0);
   interval_updates_ = 0;
   bin_q_ = {};
+  q_push_ = {};
+  sil_kept_ = 0;
+  sil_advantage_ = 0.0;
   lag_sum_ = 0.0;
   lag_max_ = 0;
   update_seconds_ = 0.0;
@@ -421,6 +448,7 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
       "bc_decay_updates={} actor_lr={} critic_lr={} gamma={} tau={} publish_every={} updates={} "
       "lockstep_updates={} beta1={} clip_norm={} twin_critics={} target_noise={} "
       "target_noise_clip={} actor_every={} actor_start={} normalize_q={} q_filter={} "
+      "invert_gradients={} sil_weight={} sil_clip={} "
       "bin_q_weight={} bin_q_margin={} bin_q_top_k={}",
       LogValue(o_.from_scratch ? std::string("scratch") : o_.from),
       fmt::join(o_.critic_hidden, ","), o_.replay_capacity, options_.batch, o_.samples_per_insert,
@@ -428,7 +456,8 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
       o_.actor_lr, o_.critic_lr, o_.gamma, o_.tau, o_.publish_every, o_.updates,
       o_.lockstep_updates, o_.beta1, o_.clip_norm, o_.twin_critics, o_.target_noise,
       o_.target_noise_clip, o_.actor_every, o_.actor_start, o_.normalize_q, o_.q_filter,
-      o_.bin_q_weight, o_.bin_q_margin, o_.bin_q_top_k);
+      o_.invert_gradients, o_.sil_weight, o_.sil_clip, o_.bin_q_weight, o_.bin_q_margin,
+      o_.bin_q_top_k);
   Clock::time_point last_stats = Clock::now();
   std::optional<Clock::time_point> final_at;
   const auto limit_reached = [&] {

@@ -136,6 +136,10 @@ class Improvement {
   double update_seconds_ = 0.0;
   // The critic-chosen kick bins' counts since the last stats line (bin_q_weight > 0).
   improve::BinQCounts bin_q_;
+  improve::QPushMeans q_push_;  // where the critic pushed the actor
+  int64_t sil_kept_ = 0;        // self-imitation's samples, and the sum of their advantages
+  double sil_advantage_ = 0.0;
+  improve::ReplayBatch fresh_;  // the replay's latest transitions, for the value check
   uint64_t lag_rejected_ = 0, lag_starved_ = 0;
   uint64_t batches_ = 0;
   uint64_t republished_ = 0;  // starved republishes

@@ -111,6 +111,15 @@ void AddImproveFlags(CLI::App& app, Flags* f) {
                "improvement: TD3+BC, the Q term's weight over the batch's mean |Q|");
   app.add_flag("--q-filter", im.q_filter,
                "improvement: the BC term only where Q prefers the teacher's action");
+  app.add_flag("!--no-invert-gradients", im.invert_gradients,
+               "improvement: the plain chain rule on the bounded parameters instead of "
+               "PA-DDPG's inverting gradients");
+  app.add_option("--sil-weight", im.sil_weight,
+                 "improvement: self-imitation, the dual loss toward the played action where the "
+                 "trial's return beat the critic's value of the policy (0: off)")
+      ->capture_default_str();
+  app.add_option("--sil-clip", im.sil_clip, "improvement: the self-imitation advantage's cap")
+      ->capture_default_str();
   app.add_option("--bin-q-weight", im.bin_q_weight,
                  "improvement: CE toward the critic's best kick bins on the mimic's kicks (0: off)")
       ->capture_default_str();

@@ -143,6 +143,9 @@ Status LearnerOptions::Validate() const {
       return Status::InvalidArgument(
           "--actor-lr and --bc-weight and --q-weight must be >= 0, --critic-lr > 0");
     }
+    if (!(im.sil_weight >= 0) || !(im.sil_clip > 0)) {
+      return Status::InvalidArgument("--sil-weight must be >= 0 and --sil-clip > 0");
+    }
     if (!(im.bin_q_weight >= 0) || !(im.bin_q_margin >= 0) || im.bin_q_top_k < 0) {
       return Status::InvalidArgument(
           "--bin-q-weight, --bin-q-margin and --bin-q-top-k must be >= 0");

@@ -270,6 +270,14 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
   const size_t in = static_cast<size_t>(critic_.spec().input_size());
   d_inputs_.resize(in * n);
   critic_.Backward(actor_pass_, dq_.data(), nullptr, d_inputs_.data());
+  if (w_q != 0.0f) {  // d_inputs = -w_Q/N dQ/dx: the mean dQ/dx is -sum / w_Q
+    stats->q_push_measured = true;
+    for (int j = 0; j < n; ++j) {
+      const float* dx = d_inputs_.data() + j * in + s;
+      for (int k = 0; k < kCriticActionSize; ++k) stats->q_push[k] += dx[k];
+    }
+    for (double& p : stats->q_push) p /= -static_cast<double>(w_q);
+  }
   if (!options_.q_to_weights || !options_.q_to_params) {
     for (int j = 0; j < n; ++j) {
       float* da = d_inputs_.data() + j * in + s;
@@ -283,6 +291,7 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
                    d_outputs + j * stride);
   }
   if (options_.bin_q_weight > 0.0f || options_.bin_q_stats) BinQ(b, d_outputs, stats);
+  if (options_.sil_weight > 0.0f) SelfImitation(b, d_outputs, stats);
   stats->bc_weight = bc_weight;
   int labelled = 0;
   for (int j = 0; j < n; ++j) labelled += b.teacher_actions[j] != kNoTeacherLabel ? 1 : 0;
@@ -445,27 +454,18 @@ UpdateStats PaDdpg::UpdateActor(const ReplayBatch& b) {
 }
 
 UpdateStats PaDdpg::Update(const ReplayBatch& b) {
-  UpdateStats stats = UpdateCritic(b);
+  const UpdateStats critic = UpdateCritic(b);
   const uint64_t k = update_calls_++;
   const uint64_t start = options_.actor_start;
-  if (k >= start && (k - start) % static_cast<uint64_t>(options_.actor_every) == 0) {
-    const UpdateStats actor = UpdateActor(b);
-    stats.actor_q = actor.actor_q;
-    stats.bc_loss = actor.bc_loss;
-    stats.bc_weight = actor.bc_weight;
-    stats.labelled = actor.labelled;
-    stats.q_scale = actor.q_scale;
-    stats.actor_grad_norm = actor.actor_grad_norm;
-    stats.actor_stepped = true;
-    stats.bc_kept = actor.bc_kept;
-    stats.bin_q_kicks = actor.bin_q_kicks;
-    stats.bin_q_differs = actor.bin_q_differs;
-    stats.bin_q_applied = actor.bin_q_applied;
-    stats.bin_q_gain = actor.bin_q_gain;
-    stats.power_q_differs = actor.power_q_differs;
-    stats.power_q_applied = actor.power_q_applied;
-    stats.power_q_gain = actor.power_q_gain;
-  }
+  const bool actor_step =
+      k >= start && (k - start) % static_cast<uint64_t>(options_.actor_every) == 0;
+  // The actor's fields from its step (none without one), the critic's from the critic's.
+  UpdateStats stats = actor_step ? UpdateActor(b) : UpdateStats{};
+  stats.actor_stepped = actor_step;
+  stats.critic_loss = critic.critic_loss;
+  stats.mean_q = critic.mean_q;
+  stats.mean_target = critic.mean_target;
+  stats.critic_grad_norm = critic.critic_grad_norm;
   SoftUpdate(critic_.parameters(), target_critic_.parameters(), critic_.num_parameters(),
              options_.tau);
   if (options_.twin_critics) {
@@ -475,6 +475,81 @@ UpdateStats PaDdpg::Update(const ReplayBatch& b) {
   SoftUpdate(actor_.parameters(), target_actor_.parameters(), actor_.layout().total_floats(),
              options_.tau);
   return stats;
+}
+
+void PaDdpg::SelfImitation(const ReplayBatch& b, float* d_outputs, UpdateStats* stats) {
+  const int n = b.n;
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  const net::OutputLayout layout = actor_.spec().outputs();
+  const size_t stride = static_cast<size_t>(actor_ws_.output_size());
+  const float* outputs = actor_ws_.outputs();
+  std::vector<float>& d = bc_d_;  // scratch (the BC term's loop refills it)
+  d.resize(stride);
+  double advantage_sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const float r = b.mc_returns[j];
+    if (std::isnan(r) || !(r > q_[j])) continue;
+    const double advantage = std::min(static_cast<double>(r) - q_[j], double{options_.sil_clip});
+    const float* played = b.actions.data() + j * kCriticActionSize;
+    const uint8_t a =
+        static_cast<uint8_t>(std::max_element(played, played + kActionWeights) - played);
+    float params[net::kNumParams];
+    for (int k = 0; k < net::kNumParams; ++k) {
+      double v = DenormalizeParam(k, played[kActionWeights + k]);
+      if (k == world::kKickDirection) {  // the body's frame back to the network's
+        v = net::WrapDegrees(v - net::KickFrameDirection(b.states.data() + j * s, layout));
+      }
+      params[k] = static_cast<float>(v);
+    }
+    net::DualLossGradient(outputs + j * stride, layout, &a, params, 1, n, options_.bc_loss,
+                          d.data());
+    const double w = options_.sil_weight * advantage;
+    float* out = d_outputs + j * stride;
+    for (size_t k = 0; k < stride; ++k) out[k] += static_cast<float>(w * d[k]);
+    ++stats->sil_kept;
+    advantage_sum += advantage;
+  }
+  if (stats->sil_kept > 0) stats->sil_advantage = advantage_sum / stats->sil_kept;
+}
+
+ValueCheck PaDdpg::CheckValues(const ReplayBatch& b) {
+  ValueCheck check;
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  const net::OutputLayout layout = actor_.spec().outputs();
+  const size_t stride = static_cast<size_t>(actor_ws_.output_size());
+  double played = 0.0, policy = 0.0, returns = 0.0;
+  std::vector<float> q_played, q_policy, inputs;
+  for (int first = 0; first < b.n; first += capacity_) {
+    const int n = std::min(capacity_, b.n - first);
+    const float* states = b.states.data() + first * s;
+    CriticInputs(states, b.actions.data() + first * kCriticActionSize, n, &inputs);
+    q_played.resize(n);
+    critic_.Forward(inputs.data(), n, q_played.data(), &check_pass_);
+    std::memcpy(actor_ws_.input(), states, s * n * sizeof(float));
+    net::ForwardOutputs(actor_, actor_ws_, n);
+    std::vector<float> own(static_cast<size_t>(kCriticActionSize) * n);
+    for (int j = 0; j < n; ++j) {
+      EncodeOutputs(actor_ws_.outputs() + j * stride, layout, states + j * s, options_.codec,
+                    own.data() + j * kCriticActionSize);
+    }
+    CriticInputs(states, own.data(), n, &inputs);
+    q_policy.resize(n);
+    critic_.Forward(inputs.data(), n, q_policy.data(), &check_pass_);
+    for (int j = 0; j < n; ++j) {
+      const float r = b.mc_returns[first + j];
+      if (std::isnan(r)) continue;
+      ++check.n;
+      played += q_played[j];
+      policy += q_policy[j];
+      returns += r;
+    }
+  }
+  if (check.n > 0) {
+    check.q_played = played / check.n;
+    check.q_policy = policy / check.n;
+    check.mc_return = returns / check.n;
+  }
+  return check;
 }
 
 }  // namespace mimic::improve

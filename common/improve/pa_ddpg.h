@@ -36,6 +36,16 @@
 //   normalize_q      TD3+BC (Fujimoto & Gu 2021): w_Q = q_weight / mean_j |Q(s_j, enc(mu(s_j)))|
 //                    (the mean held constant), so q_weight is their alpha and the Q term's size
 //                    against the BC term does not depend on the reward's scale
+//   sil_weight       self-imitation (Oh et al. 2018) on the replay's own trials: each sample
+//                    whose Monte Carlo return R_j beats the critic's value of the current policy
+//                    there, A_j = R_j - Q(s_j, enc(mu(s_j))) > 0, adds
+//                        sil_weight/N min(A_j, sil_clip) L_dual(mu(s_j); a_j, x_j)
+//                    with a_j the action played (the argmax of the stored weights, exploration's
+//                    replacement included: exploration.h) and x_j its parameters as played (the
+//                    kick direction back in the network's frame): the actor imitates what was
+//                    played where it paid better than the critic expects of the policy, the
+//                    teacher's trials and the explored ones alike, instead of following dQ/dx,
+//                    which the data's little action variety leaves to extrapolation
 // The soft target updates run on every Update() call whichever of these is on.
 //
 // Critic-chosen kick bins (bin_q_weight; off by default): the codec gives a binned kick's bin
@@ -104,6 +114,8 @@ struct PaDdpgOptions {
   bool q_to_weights = true;
   bool q_to_params = true;
   bool q_filter = false;
+  float sil_weight = 0.0f;  // self-imitation (above); 0: off, the update bit for bit as without
+  float sil_clip = 1.0f;    // the advantage's cap; > 0
 
   // Critic-chosen kick bins (see the top of this file); 0: off, the update bit for bit as without.
   float bin_q_weight = 0.0f;
@@ -155,6 +167,10 @@ struct UpdateStats {
   double actor_grad_norm = 0.0;   // the actor's (0: no actor step)
   bool actor_stepped = false;
   int bc_kept = 0;  // labelled samples whose BC term counted (q_filter: where the teacher won)
+  // Self-imitation (sil_weight > 0): the samples whose return beat the critic's value, and
+  // their mean clipped advantage.
+  int sil_kept = 0;
+  double sil_advantage = 0.0;
   // Critic-chosen kick bins (bin_q_weight or bin_q_stats; else 0): the samples scored (the
   // mimic's action is Kick), those whose b_Q is not the mimic's bin, those whose CE counted (past
   // the margin, weight > 0), the sum over the scored of Q(b_Q) - Q(b*); then the power bins'.
@@ -165,6 +181,37 @@ struct UpdateStats {
   int power_q_differs = 0;
   int power_q_applied = 0;
   double power_q_gain = 0.0;
+  // Where the critic pushes the actor: the batch's mean dQ/dx of each action input x (the four
+  // action weights, then the six parameters on their [-1, 1] scale) at the actor's own action;
+  // a negative dash power entry asks for softer dashes. Measured when the Q term has a weight
+  // (q_push_measured; its gradient is what holds it).
+  std::array<double, kCriticActionSize> q_push{};
+  bool q_push_measured = false;
+};
+
+// A check of the critic against what the acting policy got: over transitions whose discounted
+// Monte Carlo return R is known (replay.h), the mean Q(s, a) of the action played, the mean
+// Q(s, enc(mu(s))) of the actor's own action, and the mean R. Q(s, a) above R on the freshest
+// transitions (played by nearly the current policy) is overestimation, which the actor's
+// gradient then climbs (Fujimoto et al. 2018 measured DDPG's the same way).
+struct ValueCheck {
+  int n = 0;
+  double q_played = 0.0;
+  double q_policy = 0.0;
+  double mc_return = 0.0;
+  double bias() const { return q_played - mc_return; }
+};
+
+// The per-update means of UpdateStats::q_push over the updates that measured it.
+struct QPushMeans {
+  std::array<double, kCriticActionSize> sum{};
+  int64_t updates = 0;
+  void Add(const UpdateStats& s) {
+    if (!s.q_push_measured) return;
+    for (int k = 0; k < kCriticActionSize; ++k) sum[k] += s.q_push[k];
+    ++updates;
+  }
+  double Mean(int k) const { return updates > 0 ? sum[k] / static_cast<double>(updates) : 0.0; }
 };
 
 // The critic-chosen bins' counts of UpdateStats summed over updates (a batch holds few kicks, so
@@ -218,6 +265,9 @@ class PaDdpg {
   UpdateStats UpdateActor(const ReplayBatch& batch);
   // The whole update: critic step, actor step, soft target updates.
   UpdateStats Update(const ReplayBatch& batch);
+  // The ValueCheck of a batch (any size: run in pieces of the batch capacity); samples whose
+  // Monte Carlo return is NaN are left out. Changes no learning state.
+  ValueCheck CheckValues(const ReplayBatch& batch);
 
   // Critic inputs of a batch's states with the given action inputs (kCriticActionSize x n).
   void CriticInputs(const float* states, const float* actions, int n,
@@ -231,6 +281,9 @@ class PaDdpg {
   // The critic-chosen bins' CE into d_outputs (the actor's forward pass in actor_ws_), and
   // their counts into *stats.
   void BinQ(const ReplayBatch& batch, float* d_outputs, UpdateStats* stats);
+  // The self-imitation term's gradient into d_outputs (the actor's outputs in actor_ws_, its
+  // Q(s, enc(mu(s))) in q_), and its counts into *stats.
+  void SelfImitation(const ReplayBatch& batch, float* d_outputs, UpdateStats* stats);
 
   PaDdpgOptions options_;
   int capacity_;
@@ -255,6 +308,7 @@ class PaDdpg {
   CriticPass actor_pass_;   // the actor step's
   CriticPass filter_pass_;  // the Q-filter's
   CriticPass bin_pass_;     // the critic-chosen bins'
+  CriticPass check_pass_;   // CheckValues'
   std::vector<float> bin_states_;
   std::vector<float> bin_actions_;
   std::vector<float> bin_q_;

@@ -67,6 +67,19 @@ void Replay::Sample(int n, Rng& rng, ReplayBatch* b) {
 
 void Replay::Peek(int n, Rng& rng, ReplayBatch* b) const {
   assert(size_ > 0 && n >= 1);
+  Resize(n, b);
+  for (int j = 0; j < n; ++j) CopySlot(rng.UniformInt(size_), j, b);
+}
+
+void Replay::Latest(int n, ReplayBatch* b) const {
+  assert(n >= 1 && static_cast<size_t>(n) <= size_);
+  Resize(n, b);
+  // next_ is the slot after the newest; the oldest of the n is n slots before it, around the ring.
+  const size_t first = (next_ + capacity_ - static_cast<size_t>(n)) % capacity_;
+  for (int j = 0; j < n; ++j) CopySlot((first + static_cast<size_t>(j)) % capacity_, j, b);
+}
+
+void Replay::Resize(int n, ReplayBatch* b) const {
   const size_t s = static_cast<size_t>(state_size_);
   b->n = n;
   b->states.resize(s * n);
@@ -79,22 +92,23 @@ void Replay::Peek(int n, Rng& rng, ReplayBatch* b) const {
   b->teacher_params.resize(static_cast<size_t>(net::kNumParams) * n);
   b->policy_versions.resize(n);
   b->indices.resize(n);
-  for (int j = 0; j < n; ++j) {
-    const size_t i = rng.UniformInt(size_);
-    const float* slot = Slot(i);
-    const float* rest = slot + 2 * s;
-    std::copy(slot, slot + s, b->states.data() + j * s);
-    std::copy(slot + s, slot + 2 * s, b->next_states.data() + j * s);
-    std::copy(rest, rest + kCriticActionSize, b->actions.data() + j * kCriticActionSize);
-    b->rewards[j] = rest[kCriticActionSize];
-    b->mc_returns[j] = rest[kCriticActionSize + 1];
-    std::copy(rest + kCriticActionSize + 2, rest + kCriticActionSize + 2 + net::kNumParams,
-              b->teacher_params.data() + j * net::kNumParams);
-    b->terminals[j] = terminal_[i];
-    b->teacher_actions[j] = teacher_[i];
-    b->policy_versions[j] = versions_[i];
-    b->indices[j] = i;
-  }
+}
+
+void Replay::CopySlot(size_t i, int j, ReplayBatch* b) const {
+  const size_t s = static_cast<size_t>(state_size_);
+  const float* slot = Slot(i);
+  const float* rest = slot + 2 * s;
+  std::copy(slot, slot + s, b->states.data() + j * s);
+  std::copy(slot + s, slot + 2 * s, b->next_states.data() + j * s);
+  std::copy(rest, rest + kCriticActionSize, b->actions.data() + j * kCriticActionSize);
+  b->rewards[j] = rest[kCriticActionSize];
+  b->mc_returns[j] = rest[kCriticActionSize + 1];
+  std::copy(rest + kCriticActionSize + 2, rest + kCriticActionSize + 2 + net::kNumParams,
+            b->teacher_params.data() + j * net::kNumParams);
+  b->terminals[j] = terminal_[i];
+  b->teacher_actions[j] = teacher_[i];
+  b->policy_versions[j] = versions_[i];
+  b->indices[j] = i;
 }
 
 }  // namespace mimic::improve

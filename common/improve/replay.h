@@ -102,10 +102,15 @@ class Replay {
   // The same draw without counting it in sampled() (a measurement that must not move the
   // samples-per-insert limit).
   void Peek(int n, Rng& rng, ReplayBatch* batch) const;
+  // The n transitions inserted last, oldest first (the freshest data, for a check of the critic
+  // against the acting policy's returns); not counted in sampled(). REQUIRES: 1 <= n <= size().
+  void Latest(int n, ReplayBatch* batch) const;
 
  private:
   float* Slot(size_t i) { return data_.data() + i * TransitionFloats(state_size_); }
   const float* Slot(size_t i) const { return data_.data() + i * TransitionFloats(state_size_); }
+  void Resize(int n, ReplayBatch* batch) const;
+  void CopySlot(size_t i, int j, ReplayBatch* batch) const;  // slot i into the batch's sample j
   int state_size_;
   size_t capacity_;
   std::vector<float> data_;

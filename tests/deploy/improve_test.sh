@@ -43,8 +43,15 @@ for stage in bc dagger improve scratch; do
   grep -qE "^\| $stage \| [0-9]+ \| [0-9.]+ \|" "$table" || fail "the curve lists no $stage snapshot"
   [[ -f "$work/run/$stage/done" && -s "$work/run/$stage/wall_ms" ]] || fail "stage $stage not done"
 done
+# What each snapshot played (the evaluator's parameter means), and the critic against the returns.
+grep -qE "^\| improve \| [0-9]+ \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \|$" "$table" ||
+  fail "the curve has no dash power, kick power and kicks per trial: $(grep '^| improve |' "$table" | head -2)"
+grep -qE "^\| 3000 \| [0-9.]+ \| -?[0-9.]+ \| -?[0-9.]+ \| -?[0-9.]+ \| -?[0-9.e+-]+ \| -?[0-9.e+-]+ \|$" "$table" ||
+  fail "no critic check row at 3000 updates: $(grep -A3 'Q (played)' "$table")"
 log="$work/run/improve/learner.log"
 grep -q "event=critic_pretrained" "$log" || fail "the critic was not pretrained"
+grep -qE "event=improve updates=3000 .*fresh_n=[1-9][0-9]* .*fresh_bias=-?[0-9.]+ .*push_dash_power=" "$log" ||
+  fail "the learner's stats line has no value check or critic push"
 grep -qE "event=improve updates=3000 .*samples_per_insert=[0-9.]+ lag_mean=[0-9.]+ lag_max=[0-9]+" "$log" ||
   fail "no event=improve line with 3000 updates, samples_per_insert and the lag"
 grep -q "event=snapshot version=[0-9]* updates=3000 final=true" "$log" || fail "no final snapshot"

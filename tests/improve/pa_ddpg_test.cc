@@ -160,6 +160,95 @@ TEST(PaDdpg, PretrainingCarriesTheTargetCriticsAlong) {
   }
 }
 
+// The value check: Q of the played actions and of the actor's own against the Monte Carlo
+// returns, by hand, over a batch larger than the object's batch capacity, NaN returns left out.
+TEST(PaDdpg, TheValueCheckComparesQWithTheReturnsByHand) {
+  net::Network actor = TinyActor(3);
+  Result<PaDdpg> ddpg = PaDdpg::Create(actor, TinyOptions(), 8);
+  ASSERT_OK(ddpg);
+  ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+  ReplayBatch b = SampleOf(60, 21, 22, 20);
+  b.mc_returns[7] = std::nanf("");
+  const ValueCheck check = ddpg->CheckValues(b);
+  double played = 0.0, policy = 0.0, returns = 0.0;
+  net::Workspace ws(actor, 1);
+  for (int j = 0; j < b.n; ++j) {
+    if (j == 7) continue;
+    const float* s = b.states.data() + j * kStateSize;
+    std::vector<float> in(s, s + kStateSize);
+    in.insert(in.end(), b.actions.begin() + j * kCriticActionSize,
+              b.actions.begin() + (j + 1) * kCriticActionSize);
+    CriticPass pass;
+    float q = 0.0f;
+    ddpg->critic().Forward(in.data(), 1, &q, &pass);
+    played += q;
+    std::memcpy(ws.input(), s, kStateSize * sizeof(float));
+    net::ForwardOutputs(actor, ws, 1);
+    EncodeOutputs(ws.outputs(), actor.spec().outputs(), s, ddpg->options().codec,
+                  in.data() + kStateSize);
+    ddpg->critic().Forward(in.data(), 1, &q, &pass);
+    policy += q;
+    returns += b.mc_returns[j];
+  }
+  EXPECT_EQ(check.n, 19);
+  EXPECT_NEAR(check.q_played, played / 19, 1e-4 * (1 + std::fabs(played / 19)));
+  EXPECT_NEAR(check.q_policy, policy / 19, 1e-4 * (1 + std::fabs(policy / 19)));
+  EXPECT_NEAR(check.mc_return, returns / 19, 1e-6);
+  EXPECT_NE(check.q_played, check.q_policy);
+  EXPECT_DOUBLE_EQ(check.bias(), check.q_played - check.mc_return);
+  EXPECT_EQ(ddpg->critic_updates(), 0u);  // a measurement, not a step
+}
+
+// Where the critic pushes the actor: the batch's mean dQ/dx at the actor's own action, by central
+// differences on each of the ten action inputs; the same whatever the Q weight, and not
+// measured without one.
+TEST(PaDdpg, TheQPushIsTheMeanCriticGradientAtTheActorsAction) {
+  net::Network actor = TinyActor(4);
+  const ReplayBatch b = SampleOf(60, 23, 24, 16);
+  std::vector<std::array<double, kCriticActionSize>> pushes;
+  for (float w : {1.0f, 3.0f, 0.0f}) {
+    PaDdpgOptions o = TinyOptions();
+    o.q_weight = w;
+    Result<PaDdpg> ddpg = PaDdpg::Create(actor, o, 16);
+    ASSERT_OK(ddpg);
+    ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+    std::vector<float> grads(actor.layout().total_floats());
+    UpdateStats stats;
+    ddpg->ActorGradient(b, 0.0, grads.data(), &stats);
+    EXPECT_EQ(stats.q_push_measured, w != 0.0f);
+    if (w == 0.0f) continue;
+    pushes.push_back(stats.q_push);
+    if (w != 1.0f) continue;
+    net::Workspace ws(actor, 1);
+    for (int k = 0; k < kCriticActionSize; ++k) {
+      double numeric = 0.0;
+      for (int j = 0; j < b.n; ++j) {
+        const float* s = b.states.data() + j * kStateSize;
+        std::vector<float> in(s, s + kStateSize);
+        in.resize(kStateSize + kCriticActionSize);
+        std::memcpy(ws.input(), s, kStateSize * sizeof(float));
+        net::ForwardOutputs(actor, ws, 1);
+        EncodeOutputs(ws.outputs(), actor.spec().outputs(), s, ddpg->options().codec,
+                      in.data() + kStateSize);
+        const float h = 1e-3f, x = in[kStateSize + k];
+        CriticPass pass;
+        float up = 0.0f, down = 0.0f;
+        in[kStateSize + k] = x + h;
+        ddpg->critic().Forward(in.data(), 1, &up, &pass);
+        in[kStateSize + k] = x - h;
+        ddpg->critic().Forward(in.data(), 1, &down, &pass);
+        numeric += (double{up} - down) / (2.0 * h);
+      }
+      numeric /= b.n;
+      EXPECT_NEAR(stats.q_push[k], numeric, 2e-2 * std::fabs(numeric) + 2e-3) << "input " << k;
+    }
+  }
+  ASSERT_EQ(pushes.size(), 2u);
+  for (int k = 0; k < kCriticActionSize; ++k) {
+    EXPECT_NEAR(pushes[0][k], pushes[1][k], 1e-5 * (1 + std::fabs(pushes[0][k]))) << k;
+  }
+}
+
 TEST(PaDdpg, ActorGradientMatchesFiniteDifferences) {
   for (int bins : {0, 4}) {
     net::Network actor = TinyActor(11, bins);
@@ -236,6 +325,70 @@ TEST(PaDdpg, BehaviourCloningTermIsTheDualLossGradient) {
   }
   EXPECT_GT(stats.bc_loss, 0.0);
   EXPECT_EQ(stats.bc_weight, 0.25);
+}
+
+// Self-imitation by hand: with the Q and BC terms off, the actor's gradient is, over the samples
+// whose return beats Q(s, enc(mu(s))), sil_weight min(A_j, clip) times the dual loss's gradient
+// toward the action played (the argmax of its stored weights, its parameters denormalized),
+// divided by the batch size; the others add nothing.
+TEST(PaDdpg, SelfImitationIsTheDualLossTowardTheBetterThanExpectedPlays) {
+  net::Network actor = TinyActor(41);
+  PaDdpgOptions o = TinyOptions();
+  o.q_weight = 0.0f;
+  o.sil_weight = 0.5f;
+  o.sil_clip = 1.0f;
+  Result<PaDdpg> ddpg = PaDdpg::Create(actor, o, 16);
+  ASSERT_OK(ddpg);
+  ScaleCriticOutput(ddpg->mutable_critic(), 100.0f);
+  const ReplayBatch b = SampleOf(60, 42, 43, 16);
+  std::vector<float> grads(actor.layout().total_floats(), 0.0f);
+  UpdateStats stats;
+  ddpg->ActorGradient(b, 0.0, grads.data(), &stats);
+  // The played actions as labels, and the advantages by hand.
+  ReplayBatch played = b;
+  std::vector<float> expected(grads.size(), 0.0f);
+  int kept = 0, clipped = 0;
+  for (int j = 0; j < b.n; ++j) {
+    const float* x = b.actions.data() + j * kCriticActionSize;
+    played.teacher_actions[j] = static_cast<uint8_t>(std::max_element(x, x + kActionWeights) - x);
+    for (int k = 0; k < net::kNumParams; ++k) {
+      played.teacher_params[j * net::kNumParams + k] =
+          static_cast<float>(DenormalizeParam(k, x[kActionWeights + k]));
+    }
+    ReplayBatch one = SampleOf(60, 42, 43, 16);  // sample j alone, for -Q(s_j, enc(mu(s_j)))
+    one.n = 1;
+    one.states.assign(b.states.begin() + j * kStateSize, b.states.begin() + (j + 1) * kStateSize);
+    const double q = -ActorObjective(*ddpg, actor, one);
+    const double advantage = b.mc_returns[j] - q;
+    if (!(advantage > 0.0)) continue;
+    ++kept;
+    clipped += advantage > 1.0;
+    const std::vector<float> g = DualLossGradientOver(actor, played, {j}, b.n);
+    for (size_t i = 0; i < g.size(); ++i) {
+      expected[i] += static_cast<float>(0.5 * std::min(advantage, 1.0) * g[i]);
+    }
+  }
+  ASSERT_GT(kept, 2);
+  ASSERT_LT(kept, b.n);
+  ASSERT_GT(clipped, 0);
+  EXPECT_EQ(stats.sil_kept, kept);
+  int nonzero = 0;
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR(grads[i], expected[i], 1e-5 + 1e-3 * std::fabs(expected[i])) << i;
+    nonzero += expected[i] != 0.0f;
+  }
+  EXPECT_GT(nonzero, static_cast<int>(expected.size()) / 2);
+  // Off, nothing of it.
+  PaDdpgOptions off = o;
+  off.sil_weight = 0.0f;
+  Result<PaDdpg> plain = PaDdpg::Create(actor, off, 16);
+  ASSERT_OK(plain);
+  ScaleCriticOutput(plain->mutable_critic(), 100.0f);
+  std::vector<float> none(grads.size(), 0.0f);
+  UpdateStats none_stats;
+  plain->ActorGradient(b, 0.0, none.data(), &none_stats);
+  EXPECT_EQ(none_stats.sil_kept, 0);
+  for (float v : none) EXPECT_EQ(v, 0.0f);
 }
 
 TEST(PaDdpg, QFilterKeepsTheBcTermWhereTheTeacherWins) {

@@ -34,6 +34,27 @@ TEST(Replay, StatesItsMemory) {
   EXPECT_EQ(Replay::BytesFor(58, Replay::kDefaultCapacity), 109'200'000u);
 }
 
+// The latest transitions, oldest first, across the ring's wrap, not counted as samples.
+TEST(Replay, LatestGivesTheNewestInInsertOrder) {
+  Replay replay(3, 5);
+  for (int i = 0; i < 7; ++i) InsertNumbered(replay, i);  // slots hold 5 6 2 3 4
+  ReplayBatch b;
+  replay.Latest(4, &b);
+  ASSERT_EQ(b.n, 4);
+  for (int j = 0; j < 4; ++j) {
+    const int i = 3 + j;
+    EXPECT_EQ(b.states[j * 3], static_cast<float>(i));
+    EXPECT_EQ(b.next_states[j * 3 + 2], static_cast<float>(i) + 0.5f);
+    EXPECT_EQ(b.mc_returns[j], static_cast<float>(2 * i));
+    EXPECT_EQ(b.policy_versions[j], static_cast<uint64_t>(i));
+    EXPECT_EQ(b.teacher_params[j * net::kNumParams + 1], static_cast<float>(i * 10 + 1));
+  }
+  replay.Latest(5, &b);
+  EXPECT_EQ(b.states[0], 2.0f);
+  EXPECT_EQ(b.states[4 * 3], 6.0f);
+  EXPECT_EQ(replay.sampled(), 0u);
+}
+
 TEST(Replay, HoldsTheLastCapacityTransitions) {
   Replay replay(3, 5);
   for (int i = 0; i < 12; ++i) InsertNumbered(replay, i, i == 11);

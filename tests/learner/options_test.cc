@@ -214,5 +214,19 @@ TEST(ImproveOptionsTest, NegativeBinQWeightOrMarginIsRefusedByName) {
                            [](ImproveOptions& b) { b.bin_q_top_k = -1; }},
                           "--bin-q-weight");
 }
+
+TEST(ImproveOptionsTest, BadSelfImitationWeightOrClipIsRefusedByName) {
+  LearnerOptions o;
+  o.dir = "/tmp/unused";
+  o.improve.on = true;
+  o.improve.from = "/tmp/unused/mimic.pb";
+  o.improve.sil_weight = 1.0f;
+  ExpectEachRefusedByName(o,
+                          {[](ImproveOptions& b) { b.sil_weight = -0.5f; },
+                           [](ImproveOptions& b) { b.sil_weight = std::nanf(""); },
+                           [](ImproveOptions& b) { b.sil_clip = 0.0f; },
+                           [](ImproveOptions& b) { b.sil_clip = std::nanf(""); }},
+                          "--sil-weight");
+}
 }  // namespace
 }  // namespace mimic::learner
