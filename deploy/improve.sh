@@ -40,6 +40,8 @@ build=1 from_scratch=0 scratch_updates=""
 # the first 500 trials (about half of 20,000 updates' trials), with wider parameter noise than a
 # mimic needs (the actor's defaults, 0.05 and 0.02, are for a start that already plays).
 scratch_explore="--epsilon 1 --epsilon-end 0.1 --sigma 0.2 --sigma-end 0.05 --explore-trials 500"
+# The improvement arm's: empty is the actor's defaults (epsilon 0.05 to 0.01, sigma 0.02 to 0.005).
+improve_explore=""
 
 usage() {
   cat <<EOF
@@ -82,6 +84,8 @@ Usage: deploy/improve.sh [options]
                            of the mimic's shape, --bc-weight 0, --q-weight 1, no teacher trials
   --scratch-updates N      that arm's PA-DDPG updates (default: --updates)
   --scratch-explore "ARGS" that arm's actor exploration flags (default "$scratch_explore")
+  --improve-explore "ARGS" the improvement arm's actor exploration flags (default: the actor's,
+                           epsilon 0.05 to 0.01 and sigma 0.02 to 0.005 over 2000 trials)
   --learner-args "ARGS"    more mimic-learner flags for the improvement stage, e.g. the stability
                            options "--actor-start 20000 --twin-critics --clip-norm 10"
                            (docs/SERVICE.md)
@@ -123,6 +127,7 @@ while [[ $# -gt 0 ]]; do
     --from-scratch) from_scratch=1; shift ;;
     --scratch-updates) need "$@"; scratch_updates="$2"; shift 2 ;;
     --scratch-explore) need "$@"; scratch_explore="$2"; shift 2 ;;
+    --improve-explore) need "$@"; improve_explore="$2"; shift 2 ;;
     --bc-tuples) need "$@"; bc_tuples="$2"; shift 2 ;;
     --bc-epochs) need "$@"; bc_epochs="$2"; shift 2 ;;
     --updates) need "$@"; updates="$2"; shift 2 ;;
@@ -269,10 +274,12 @@ improve_flags=(--improve --critic-hidden "$critic_hidden" --pretrain-trials "$pr
   --pretrain-updates "$pretrain_updates" --publish-every "$publish_every" --actor-lr "$actor_lr"
   --bc-decay-updates "$bc_decay_updates" --samples-per-insert "$samples_per_insert"
   --stats-every 5)
+read -r -a improve_explore_args <<<"$improve_explore"
 run_stage improve "${improve_flags[@]}" --improve-from "$start_snapshot" --directions "$directions" \
   --improve-updates "$updates" \
   --bc-weight "$bc_weight" --q-weight "$q_weight" "${learner_args[@]}" -- \
-  --mimic-from "$publish" --improve --reward "$reward" --teacher-trials $((pretrain_trials / 2))
+  --mimic-from "$publish" --improve --reward "$reward" --teacher-trials $((pretrain_trials / 2)) \
+  "${improve_explore_args[@]}"
 read -r -a scratch_explore_args <<<"$scratch_explore"
 if (( from_scratch )); then
   # No mimic: a fresh network of its shape, no BC term, every trial the fresh policy's own.
@@ -329,6 +336,9 @@ row() {
     echo "From scratch: $scratch_updates PA-DDPG updates from a fresh $network $hidden network (seed $seed),"
     echo "BC weight 0, Q weight 1, no teacher-played trials, exploration \`$scratch_explore\`;"
     echo "otherwise as the improvement."
+  fi
+  if [[ -n "$improve_explore" ]]; then
+    echo "The improvement actor's exploration: \`$improve_explore\`."
   fi
   if (( ${#learner_args[@]} )); then
     echo "The improvement learner's further flags: \`${learner_args[*]}\`."

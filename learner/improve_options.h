@@ -2,10 +2,13 @@
 // docs/IMPROVEMENT.md "The daemons' improvement mode"). One field per flag of docs/SERVICE.md.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "common/net/spec.h"
 
 namespace mimic::learner {
 
@@ -61,6 +64,9 @@ struct ImproveOptions {
   uint64_t actor_start = 0;  // updates with the actor frozen first (a TD warm-up of the critic)
   bool normalize_q = false;  // TD3+BC: the Q term over the batch's mean |Q|
   bool q_filter = false;     // Nair et al.: the BC term only where Q prefers the teacher's action
+  // The parameter slots the Q term's gradient reaches (ParseQParams; the rest left to the BC
+  // term): all six by default, PA-DDPG's.
+  std::array<bool, net::kNumParams> q_params = {true, true, true, true, true, true};
   bool invert_gradients = true;  // PA-DDPG's inverting gradients on the bounded parameters
   float sil_weight = 0.0f;  // self-imitation of the replay's better-than-expected steps (0: off)
   float sil_clip = 1.0f;    // its advantage's cap

@@ -133,6 +133,7 @@ improve::PaDdpgOptions DdpgOptions(const LearnerOptions& options) {
   p.normalize_q = o.normalize_q;
   p.q_filter = o.q_filter;
   p.codec.invert_gradients = o.invert_gradients;
+  p.q_to_param = o.q_params;
   p.sil_weight = o.sil_weight;
   p.sil_clip = o.sil_clip;
   p.bin_q_weight = o.bin_q_weight;
@@ -448,7 +449,7 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
       "bc_decay_updates={} actor_lr={} critic_lr={} gamma={} tau={} publish_every={} updates={} "
       "lockstep_updates={} beta1={} clip_norm={} twin_critics={} target_noise={} "
       "target_noise_clip={} actor_every={} actor_start={} normalize_q={} q_filter={} "
-      "invert_gradients={} sil_weight={} sil_clip={} "
+      "q_params={} invert_gradients={} sil_weight={} sil_clip={} "
       "bin_q_weight={} bin_q_margin={} bin_q_top_k={}",
       LogValue(o_.from_scratch ? std::string("scratch") : o_.from),
       fmt::join(o_.critic_hidden, ","), o_.replay_capacity, options_.batch, o_.samples_per_insert,
@@ -456,8 +457,8 @@ Status Improvement::Run(const std::atomic<bool>& stop) {
       o_.actor_lr, o_.critic_lr, o_.gamma, o_.tau, o_.publish_every, o_.updates,
       o_.lockstep_updates, o_.beta1, o_.clip_norm, o_.twin_critics, o_.target_noise,
       o_.target_noise_clip, o_.actor_every, o_.actor_start, o_.normalize_q, o_.q_filter,
-      o_.invert_gradients, o_.sil_weight, o_.sil_clip, o_.bin_q_weight, o_.bin_q_margin,
-      o_.bin_q_top_k);
+      QParamsName(o_.q_params), o_.invert_gradients, o_.sil_weight, o_.sil_clip, o_.bin_q_weight,
+      o_.bin_q_margin, o_.bin_q_top_k);
   Clock::time_point last_stats = Clock::now();
   std::optional<Clock::time_point> final_at;
   const auto limit_reached = [&] {

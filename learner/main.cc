@@ -34,6 +34,7 @@ struct Flags {
   bool epochs_given = false, min_samples_given = false;
   std::string metrics;  // --metrics HOST:PORT
   std::string critic_hidden = "256,128,64";
+  std::string q_params = "all";
 };
 
 // Improvement mode's flags (docs/SERVICE.md, "mimic-learner --improve").
@@ -111,6 +112,11 @@ void AddImproveFlags(CLI::App& app, Flags* f) {
                "improvement: TD3+BC, the Q term's weight over the batch's mean |Q|");
   app.add_flag("--q-filter", im.q_filter,
                "improvement: the BC term only where Q prefers the teacher's action");
+  app.add_option("--q-params", f->q_params,
+                 "improvement: the parameter slots the Q term's gradient reaches, all or a list "
+                 "of dash_power, dash_direction, turn_direction, tackle_direction, kick_power, "
+                 "kick_direction (the others left to the BC term)")
+      ->capture_default_str();
   app.add_flag("!--no-invert-gradients", im.invert_gradients,
                "improvement: the plain chain rule on the bounded parameters instead of "
                "PA-DDPG's inverting gradients");
@@ -301,6 +307,9 @@ Result<learner::LearnerOptions> ToOptions(const Flags& f) {
     return Status::InvalidArgument("--critic-hidden: " + critic_hidden.status().message());
   }
   o.improve.critic_hidden = *critic_hidden;
+  auto q_params = learner::ParseQParams(f.q_params);
+  if (!q_params.ok()) return q_params.status();
+  o.improve.q_params = *q_params;
   o.task = *task;
   o.profile = *profile;
   o.network = *network;

@@ -1,5 +1,6 @@
 #include "learner/options.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -273,6 +274,47 @@ Result<std::array<float, net::kNumParams>> ParseParamLossWeights(std::string_vie
     if (comma != std::string_view::npos) text.remove_prefix(comma + 1);
   }
   return weights;
+}
+
+namespace {
+constexpr const char* kParamSlotNames[net::kNumParams] = {"dash_power",     "dash_direction",
+                                                          "turn_direction", "tackle_direction",
+                                                          "kick_power",     "kick_direction"};
+}  // namespace
+
+Result<std::array<bool, net::kNumParams>> ParseQParams(std::string_view text) {
+  std::array<bool, net::kNumParams> slots{};
+  if (text == "all") {
+    slots.fill(true);
+    return slots;
+  }
+  const std::string all(text);
+  for (;;) {
+    const size_t comma = text.find(',');
+    const std::string_view item = text.substr(0, comma);
+    const auto* found = std::find(std::begin(kParamSlotNames), std::end(kParamSlotNames), item);
+    if (found == std::end(kParamSlotNames)) {
+      return Status::InvalidArgument("--q-params: '" + std::string(item) + "' in '" + all +
+                                     "' is not a parameter slot (dash_power, dash_direction, "
+                                     "turn_direction, tackle_direction, kick_power, "
+                                     "kick_direction) or all");
+    }
+    slots[static_cast<size_t>(found - std::begin(kParamSlotNames))] = true;
+    if (comma == std::string_view::npos) break;
+    text.remove_prefix(comma + 1);
+  }
+  return slots;
+}
+
+std::string QParamsName(const std::array<bool, net::kNumParams>& slots) {
+  if (std::all_of(slots.begin(), slots.end(), [](bool b) { return b; })) return "all";
+  std::string names;
+  for (int k = 0; k < net::kNumParams; ++k) {
+    if (!slots[k]) continue;
+    if (!names.empty()) names += ",";
+    names += kParamSlotNames[k];
+  }
+  return names.empty() ? "none" : names;
 }
 
 const char* DirectionsName(bool circular) {

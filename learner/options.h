@@ -155,6 +155,11 @@ const char* HoldoutSplitName(net::HoldoutSplit split);
 Result<std::vector<int>> ParseHiddenSizes(std::string_view text);
 // Six comma-separated weights in [0, 1e6], "1,1,1,1,10,10".
 Result<std::array<float, net::kNumParams>> ParseParamLossWeights(std::string_view text);
+// "all", or a comma-separated list of parameter slots (dash_power, dash_direction,
+// turn_direction, tackle_direction, kick_power, kick_direction): which the Q term's gradient
+// reaches. QParamsName gives the list back.
+Result<std::array<bool, net::kNumParams>> ParseQParams(std::string_view text);
+std::string QParamsName(const std::array<bool, net::kNumParams>& slots);
 // "circular" -> true, "raw" -> false; DirectionsName gives them back.
 Result<bool> ParseDirections(std::string_view name);
 const char* DirectionsName(bool circular);

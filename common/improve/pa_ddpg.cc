@@ -278,11 +278,15 @@ void PaDdpg::ActorGradient(const ReplayBatch& b, double bc_weight, float* grads,
     }
     for (double& p : stats->q_push) p /= -static_cast<double>(w_q);
   }
-  if (!options_.q_to_weights || !options_.q_to_params) {
+  bool every_param = options_.q_to_params;
+  for (bool to : options_.q_to_param) every_param = every_param && to;
+  if (!options_.q_to_weights || !every_param) {
     for (int j = 0; j < n; ++j) {
       float* da = d_inputs_.data() + j * in + s;
       if (!options_.q_to_weights) std::fill(da, da + kActionWeights, 0.0f);
-      if (!options_.q_to_params) std::fill(da + kActionWeights, da + kCriticActionSize, 0.0f);
+      for (int k = 0; k < net::kNumParams; ++k) {
+        if (!options_.q_to_params || !options_.q_to_param[k]) da[kActionWeights + k] = 0.0f;
+      }
     }
   }
   float* d_outputs = actor_ws_.d_outputs();

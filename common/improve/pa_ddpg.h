@@ -27,7 +27,9 @@
 //                    its first K calls (TD targets from the frozen mimic)
 //   q_to_weights, q_to_params   which of the action's inputs the Q term's gradient flows through
 //                    (both: PA-DDPG; the parameters alone leave the discrete choices to the BC
-//                    term, as P-DQN's actor, which outputs only parameters)
+//                    term, as P-DQN's actor, which outputs only parameters); q_to_param, per
+//                    parameter slot (world::Param), narrows q_to_params to some of the six (e.g.
+//                    the kick's alone, the dash left to the BC term)
 //   q_filter         Nair et al. 2018's Q-filter: a labelled sample's BC term counts only where
 //                    the critic prefers the teacher's action, Q(s, teacher) > Q(s, enc(mu(s)))
 //                    (the teacher's action encoded as a teacher-played step: one-hot weights and
@@ -113,6 +115,7 @@ struct PaDdpgOptions {
   bool normalize_q = false;
   bool q_to_weights = true;
   bool q_to_params = true;
+  std::array<bool, net::kNumParams> q_to_param = {true, true, true, true, true, true};
   bool q_filter = false;
   float sil_weight = 0.0f;  // self-imitation (above); 0: off, the update bit for bit as without
   float sil_clip = 1.0f;    // the advantage's cap; > 0

@@ -3,7 +3,8 @@
 # through the real daemons, the table has the BC mimic, the DAgger mimic, the improved policy, the
 # from-scratch one and the teacher on the same trials with each stage's wall time and
 # environment steps, the learning curve lists every stage's snapshots, the improvement
-# learner logged its rate limit and lag and its actor played with exploration; bad flags refused
+# learner logged its rate limit and lag and its actor played with the exploration given
+# (--improve-explore); bad flags refused
 # by name; deploy/improve_seeds.py over the run (given twice) agrees with its table.
 #
 # Usage: tests/deploy/improve_test.sh BUILD_DIR     (from the repository root)
@@ -26,7 +27,8 @@ port=$(free_ports 2)
 [[ -n "$port" ]] || fail "no free ports"
 # Bounded below ctest's timeout, so a hang fails with the daemons' logs instead of silently.
 timeout 280 deploy/improve.sh --quick --from-scratch --no-build --build-dir "$build" --base-port "$port" \
-  --run-dir "$work/run" >"$work/quick.out" 2>&1 || fail "improve.sh --quick exited with $?"
+  --run-dir "$work/run" --improve-explore "--sigma 0.03 --sigma-end 0.03" >"$work/quick.out" 2>&1 ||
+  fail "improve.sh --quick exited with $?"
 table="$work/run/table.md"
 [[ -s "$table" ]] || fail "no table.md"
 for row in "BC mimic" "DAgger mimic (1 rounds)" "improved (PA-DDPG)" "from scratch (PA-DDPG, no mimic)" "teacher (stochastic)"; do
@@ -58,6 +60,9 @@ grep -q "event=snapshot version=[0-9]* updates=3000 final=true" "$log" || fail "
 grep -qE "event=stats .*explored_actions=[1-9][0-9]* epsilon=" "$work/run/improve/actor.log" ||
   fail "the improvement actor did not explore"
 grep -q "event=acting version=" "$work/run/improve/actor.log" || fail "the actor took no snapshot"
+# --improve-explore reached the improvement actor, and only it.
+grep -q "sigma_end=0.03 " "$work/run/improve/actor.log" || fail "--improve-explore did not reach the actor"
+! grep -q "sigma_end=0.03 " "$work/run/scratch/actor.log" || fail "--improve-explore reached the scratch arm"
 # The rate limit's actor side: snapshots carry a tuple cap and the actor waited on it.
 grep -qE "event=acting version=[0-9]+ .*tuples_per_version=[1-9]" "$work/run/improve/actor.log" ||
   fail "no snapshot carried a tuple cap"

@@ -249,6 +249,48 @@ TEST(PaDdpg, TheQPushIsTheMeanCriticGradientAtTheActorsAction) {
   }
 }
 
+// q_to_param narrows the Q term to some parameter slots: none of them is q_to_params off, bit for
+// bit; and since the backward pass is linear in dQ/dx, the six slots' gradients (each over the
+// weights' share) add up to the whole one.
+TEST(PaDdpg, TheQTermReachesOnlyTheParameterSlotsAskedFor) {
+  net::Network actor = TinyActor(51);
+  const ReplayBatch b = SampleOf(60, 52, 53, 16);
+  const auto gradient = [&](std::array<bool, net::kNumParams> slots, bool to_params,
+                            bool to_weights) {
+    PaDdpgOptions o = TinyOptions();
+    o.q_to_param = slots;
+    o.q_to_params = to_params;
+    o.q_to_weights = to_weights;
+    Result<PaDdpg> ddpg = PaDdpg::Create(actor, o, 16);
+    EXPECT_OK(ddpg);
+    ScaleCriticOutput(ddpg->mutable_critic(), 300.0f);
+    std::vector<float> grads(actor.layout().total_floats(), 0.0f);
+    UpdateStats stats;
+    ddpg->ActorGradient(b, 0.0, grads.data(), &stats);
+    return grads;
+  };
+  const std::array<bool, net::kNumParams> none{}, all = {true, true, true, true, true, true};
+  EXPECT_EQ(gradient(none, true, true), gradient(all, false, true));
+  const std::vector<float> weights_only = gradient(none, true, true);
+  const std::vector<float> whole = gradient(all, true, true);
+  std::vector<double> sum(weights_only.begin(), weights_only.end());
+  for (int k = 0; k < net::kNumParams; ++k) {
+    std::array<bool, net::kNumParams> one{};
+    one[k] = true;
+    const std::vector<float> g = gradient(one, true, true);
+    EXPECT_NE(g, weights_only) << "slot " << k << " adds nothing";
+    for (size_t i = 0; i < sum.size(); ++i) sum[i] += double{g[i]} - weights_only[i];
+  }
+  for (size_t i = 0; i < sum.size(); ++i) {
+    EXPECT_NEAR(sum[i], whole[i], 1e-5 + 1e-4 * std::fabs(whole[i])) << i;
+  }
+  // With the weights off too, a slot's gradient alone.
+  std::array<bool, net::kNumParams> kick{};
+  kick[world::kKickPower] = true;
+  EXPECT_NE(gradient(kick, true, false), std::vector<float>(whole.size(), 0.0f));
+  EXPECT_EQ(gradient(none, true, false), std::vector<float>(whole.size(), 0.0f));
+}
+
 TEST(PaDdpg, ActorGradientMatchesFiniteDifferences) {
   for (int bins : {0, 4}) {
     net::Network actor = TinyActor(11, bins);

@@ -215,6 +215,23 @@ TEST(ImproveOptionsTest, NegativeBinQWeightOrMarginIsRefusedByName) {
                           "--bin-q-weight");
 }
 
+TEST(ImproveOptionsTest, QParamsAreSlotNamesOrAll) {
+  auto all = ParseQParams("all");
+  ASSERT_OK(all);
+  EXPECT_EQ(QParamsName(*all), "all");
+  auto kick = ParseQParams("kick_direction,kick_power");
+  ASSERT_OK(kick);
+  EXPECT_TRUE((*kick)[world::kKickPower] && (*kick)[world::kKickDirection]);
+  EXPECT_FALSE((*kick)[world::kDashPower] || (*kick)[world::kDashDirection]);
+  EXPECT_EQ(QParamsName(*kick), "kick_power,kick_direction");
+  for (const char* bad :
+       {"", "feet", "kick_power,", ",kick_power", "Kick_Power", "all,kick_power"}) {
+    auto r = ParseQParams(bad);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.status().message().find("--q-params"), std::string::npos) << r.status().message();
+  }
+}
+
 TEST(ImproveOptionsTest, BadSelfImitationWeightOrClipIsRefusedByName) {
   LearnerOptions o;
   o.dir = "/tmp/unused";
