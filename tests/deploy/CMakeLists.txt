@@ -41,3 +41,9 @@ add_test(NAME deploy.improve
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/improve_test.sh ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(deploy.improve PROPERTIES TIMEOUT 300 PROCESSORS 2)
+
+# deploy/shots.py over a short evaluation's game logs agrees with the evaluator's counts.
+add_test(NAME deploy.shots
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shots_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.shots PROPERTIES TIMEOUT 120)
