@@ -333,7 +333,7 @@ bool Improvement::Update() {
   bin_q_.Add(stats_);
   q_push_.Add(stats_);
   sil_kept_ += stats_.sil_kept;
-  sil_advantage_ += stats_.sil_advantage * stats_.sil_kept;
+  sil_advantage_ += stats_.sil_advantage_sum;
   ++interval_updates_;
   updates_.fetch_add(1);
   return true;

@@ -156,16 +156,7 @@ void PaDdpg::CriticInputs(const float* states, const float* actions, int n,
 void PaDdpg::Targets(const ReplayBatch& b, float* y) {
   const int n = b.n;
   assert(n >= 1 && n <= capacity_);
-  const size_t s = static_cast<size_t>(critic_.spec().state_size);
-  std::memcpy(target_ws_.input(), b.next_states.data(), s * n * sizeof(float));
-  net::ForwardOutputs(target_actor_, target_ws_, n);
-  const net::OutputLayout layout = target_actor_.spec().outputs();
-  const size_t stride = static_cast<size_t>(target_ws_.output_size());
-  actions_.resize(static_cast<size_t>(kCriticActionSize) * n);
-  for (int j = 0; j < n; ++j) {
-    EncodeOutputs(target_ws_.outputs() + j * stride, layout, b.next_states.data() + j * s,
-                  options_.codec, actions_.data() + j * kCriticActionSize);
-  }
+  OwnActions(target_actor_, target_ws_, b.next_states.data(), n, &actions_);
   if (options_.target_noise > 0.0f) {
     const double c = options_.target_noise_clip;
     for (int j = 0; j < n; ++j) {
@@ -489,7 +480,6 @@ void PaDdpg::SelfImitation(const ReplayBatch& b, float* d_outputs, UpdateStats* 
   const float* outputs = actor_ws_.outputs();
   std::vector<float>& d = bc_d_;  // scratch (the BC term's loop refills it)
   d.resize(stride);
-  double advantage_sum = 0.0;
   for (int j = 0; j < n; ++j) {
     const float r = b.mc_returns[j];
     if (std::isnan(r) || !(r > q_[j])) continue;
@@ -511,31 +501,36 @@ void PaDdpg::SelfImitation(const ReplayBatch& b, float* d_outputs, UpdateStats* 
     float* out = d_outputs + j * stride;
     for (size_t k = 0; k < stride; ++k) out[k] += static_cast<float>(w * d[k]);
     ++stats->sil_kept;
-    advantage_sum += advantage;
+    stats->sil_advantage_sum += advantage;
   }
-  if (stats->sil_kept > 0) stats->sil_advantage = advantage_sum / stats->sil_kept;
+}
+
+void PaDdpg::OwnActions(const net::Network& actor, net::Workspace& ws, const float* states, int n,
+                        std::vector<float>* actions) const {
+  const size_t s = static_cast<size_t>(critic_.spec().state_size);
+  std::memcpy(ws.input(), states, s * n * sizeof(float));
+  net::ForwardOutputs(actor, ws, n);
+  const net::OutputLayout layout = actor.spec().outputs();
+  const size_t stride = static_cast<size_t>(ws.output_size());
+  actions->resize(static_cast<size_t>(kCriticActionSize) * n);
+  for (int j = 0; j < n; ++j) {
+    EncodeOutputs(ws.outputs() + j * stride, layout, states + j * s, options_.codec,
+                  actions->data() + j * kCriticActionSize);
+  }
 }
 
 ValueCheck PaDdpg::CheckValues(const ReplayBatch& b) {
   ValueCheck check;
   const size_t s = static_cast<size_t>(critic_.spec().state_size);
-  const net::OutputLayout layout = actor_.spec().outputs();
-  const size_t stride = static_cast<size_t>(actor_ws_.output_size());
   double played = 0.0, policy = 0.0, returns = 0.0;
-  std::vector<float> q_played, q_policy, inputs;
+  std::vector<float> q_played, q_policy, inputs, own;
   for (int first = 0; first < b.n; first += capacity_) {
     const int n = std::min(capacity_, b.n - first);
     const float* states = b.states.data() + first * s;
     CriticInputs(states, b.actions.data() + first * kCriticActionSize, n, &inputs);
     q_played.resize(n);
     critic_.Forward(inputs.data(), n, q_played.data(), &check_pass_);
-    std::memcpy(actor_ws_.input(), states, s * n * sizeof(float));
-    net::ForwardOutputs(actor_, actor_ws_, n);
-    std::vector<float> own(static_cast<size_t>(kCriticActionSize) * n);
-    for (int j = 0; j < n; ++j) {
-      EncodeOutputs(actor_ws_.outputs() + j * stride, layout, states + j * s, options_.codec,
-                    own.data() + j * kCriticActionSize);
-    }
+    OwnActions(actor_, actor_ws_, states, n, &own);
     CriticInputs(states, own.data(), n, &inputs);
     q_policy.resize(n);
     critic_.Forward(inputs.data(), n, q_policy.data(), &check_pass_);

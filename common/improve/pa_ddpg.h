@@ -171,9 +171,9 @@ struct UpdateStats {
   bool actor_stepped = false;
   int bc_kept = 0;  // labelled samples whose BC term counted (q_filter: where the teacher won)
   // Self-imitation (sil_weight > 0): the samples whose return beat the critic's value, and
-  // their mean clipped advantage.
+  // the sum of their clipped advantages.
   int sil_kept = 0;
-  double sil_advantage = 0.0;
+  double sil_advantage_sum = 0.0;
   // Critic-chosen kick bins (bin_q_weight or bin_q_stats; else 0): the samples scored (the
   // mimic's action is Kick), those whose b_Q is not the mimic's bin, those whose CE counted (past
   // the margin, weight > 0), the sum over the scored of Q(b_Q) - Q(b*); then the power bins'.
@@ -287,6 +287,10 @@ class PaDdpg {
   // The self-imitation term's gradient into d_outputs (the actor's outputs in actor_ws_, its
   // Q(s, enc(mu(s))) in q_), and its counts into *stats.
   void SelfImitation(const ReplayBatch& batch, float* d_outputs, UpdateStats* stats);
+  // enc(mu(s)) of n states through `actor` (forward pass in `ws`): kCriticActionSize x n into
+  // *actions, the TD targets' and the value check's action inputs.
+  void OwnActions(const net::Network& actor, net::Workspace& ws, const float* states, int n,
+                  std::vector<float>* actions) const;
 
   PaDdpgOptions options_;
   int capacity_;
