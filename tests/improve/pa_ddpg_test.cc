@@ -72,15 +72,29 @@ double ActorObjective(PaDdpg& ddpg, const net::Network& actor, const ReplayBatch
   return -sum / b.n;
 }
 
-// Q'_i(s'_j, x) of a target critic on one sample.
-float TargetQ(const Critic& c, const ReplayBatch& b, int j, const float* a) {
-  std::vector<float> in(b.next_states.begin() + j * kStateSize,
-                        b.next_states.begin() + (j + 1) * kStateSize);
+// Q(s, x) of a critic on one state (kStateSize features) and action input.
+float QOf(const Critic& c, const float* state, const float* a) {
+  std::vector<float> in(state, state + kStateSize);
   in.insert(in.end(), a, a + kCriticActionSize);
   float q = 0.0f;
   CriticPass pass;
   c.Forward(in.data(), 1, &q, &pass);
   return q;
+}
+
+// Q'_i(s'_j, x) of a target critic on one sample.
+float TargetQ(const Critic& c, const ReplayBatch& b, int j, const float* a) {
+  return QOf(c, b.next_states.data() + j * kStateSize, a);
+}
+
+// enc(mu(s)): the critic's action input for the actor's own action on one state.
+std::vector<float> OwnAction(const PaDdpg& ddpg, const net::Network& actor, const float* state) {
+  net::Workspace ws(actor, 1);
+  std::memcpy(ws.input(), state, kStateSize * sizeof(float));
+  net::ForwardOutputs(actor, ws, 1);
+  std::vector<float> a(kCriticActionSize);
+  EncodeOutputs(ws.outputs(), actor.spec().outputs(), state, ddpg.options().codec, a.data());
+  return a;
 }
 
 TEST(PaDdpg, TargetsByHand) {
@@ -171,23 +185,11 @@ TEST(PaDdpg, TheValueCheckComparesQWithTheReturnsByHand) {
   b.mc_returns[7] = std::nanf("");
   const ValueCheck check = ddpg->CheckValues(b);
   double played = 0.0, policy = 0.0, returns = 0.0;
-  net::Workspace ws(actor, 1);
   for (int j = 0; j < b.n; ++j) {
     if (j == 7) continue;
     const float* s = b.states.data() + j * kStateSize;
-    std::vector<float> in(s, s + kStateSize);
-    in.insert(in.end(), b.actions.begin() + j * kCriticActionSize,
-              b.actions.begin() + (j + 1) * kCriticActionSize);
-    CriticPass pass;
-    float q = 0.0f;
-    ddpg->critic().Forward(in.data(), 1, &q, &pass);
-    played += q;
-    std::memcpy(ws.input(), s, kStateSize * sizeof(float));
-    net::ForwardOutputs(actor, ws, 1);
-    EncodeOutputs(ws.outputs(), actor.spec().outputs(), s, ddpg->options().codec,
-                  in.data() + kStateSize);
-    ddpg->critic().Forward(in.data(), 1, &q, &pass);
-    policy += q;
+    played += QOf(ddpg->critic(), s, b.actions.data() + j * kCriticActionSize);
+    policy += QOf(ddpg->critic(), s, OwnAction(*ddpg, actor, s).data());
     returns += b.mc_returns[j];
   }
   EXPECT_EQ(check.n, 19);
@@ -219,24 +221,16 @@ TEST(PaDdpg, TheQPushIsTheMeanCriticGradientAtTheActorsAction) {
     if (w == 0.0f) continue;
     pushes.push_back(stats.q_push);
     if (w != 1.0f) continue;
-    net::Workspace ws(actor, 1);
     for (int k = 0; k < kCriticActionSize; ++k) {
       double numeric = 0.0;
       for (int j = 0; j < b.n; ++j) {
         const float* s = b.states.data() + j * kStateSize;
-        std::vector<float> in(s, s + kStateSize);
-        in.resize(kStateSize + kCriticActionSize);
-        std::memcpy(ws.input(), s, kStateSize * sizeof(float));
-        net::ForwardOutputs(actor, ws, 1);
-        EncodeOutputs(ws.outputs(), actor.spec().outputs(), s, ddpg->options().codec,
-                      in.data() + kStateSize);
-        const float h = 1e-3f, x = in[kStateSize + k];
-        CriticPass pass;
-        float up = 0.0f, down = 0.0f;
-        in[kStateSize + k] = x + h;
-        ddpg->critic().Forward(in.data(), 1, &up, &pass);
-        in[kStateSize + k] = x - h;
-        ddpg->critic().Forward(in.data(), 1, &down, &pass);
+        std::vector<float> a = OwnAction(*ddpg, actor, s);
+        const float h = 1e-3f, x = a[k];
+        a[k] = x + h;
+        const float up = QOf(ddpg->critic(), s, a.data());
+        a[k] = x - h;
+        const float down = QOf(ddpg->critic(), s, a.data());
         numeric += (double{up} - down) / (2.0 * h);
       }
       numeric /= b.n;
@@ -397,10 +391,8 @@ TEST(PaDdpg, SelfImitationIsTheDualLossTowardTheBetterThanExpectedPlays) {
       played.teacher_params[j * net::kNumParams + k] =
           static_cast<float>(DenormalizeParam(k, x[kActionWeights + k]));
     }
-    ReplayBatch one = SampleOf(60, 42, 43, 16);  // sample j alone, for -Q(s_j, enc(mu(s_j)))
-    one.n = 1;
-    one.states.assign(b.states.begin() + j * kStateSize, b.states.begin() + (j + 1) * kStateSize);
-    const double q = -ActorObjective(*ddpg, actor, one);
+    const float* s = b.states.data() + j * kStateSize;
+    const double q = QOf(ddpg->critic(), s, OwnAction(*ddpg, actor, s).data());
     const double advantage = b.mc_returns[j] - q;
     if (!(advantage > 0.0)) continue;
     ++kept;

@@ -179,11 +179,17 @@ void ExpectEachRefusedByName(const LearnerOptions& valid,
   }
 }
 
-TEST(ImproveOptionsTest, StabilityOptionsOutOfRangeAreRefusedByName) {
+// Valid options of the improvement mode, for the tests below to vary.
+LearnerOptions Improving() {
   LearnerOptions o;
   o.dir = "/tmp/unused";
   o.improve.on = true;
   o.improve.from = "/tmp/unused/mimic.pb";
+  return o;
+}
+
+TEST(ImproveOptionsTest, StabilityOptionsOutOfRangeAreRefusedByName) {
+  LearnerOptions o = Improving();
   o.improve.beta1 = 0.95f;
   o.improve.clip_norm = 10.0f;
   o.improve.twin_critics = true;
@@ -201,10 +207,7 @@ TEST(ImproveOptionsTest, StabilityOptionsOutOfRangeAreRefusedByName) {
 }
 
 TEST(ImproveOptionsTest, NegativeBinQWeightOrMarginIsRefusedByName) {
-  LearnerOptions o;
-  o.dir = "/tmp/unused";
-  o.improve.on = true;
-  o.improve.from = "/tmp/unused/mimic.pb";
+  LearnerOptions o = Improving();
   o.improve.bin_q_weight = 0.5f;
   o.improve.bin_q_margin = 0.01f;
   ExpectEachRefusedByName(o,
@@ -233,10 +236,7 @@ TEST(ImproveOptionsTest, QParamsAreSlotNamesOrAll) {
 }
 
 TEST(ImproveOptionsTest, BadSelfImitationWeightOrClipIsRefusedByName) {
-  LearnerOptions o;
-  o.dir = "/tmp/unused";
-  o.improve.on = true;
-  o.improve.from = "/tmp/unused/mimic.pb";
+  LearnerOptions o = Improving();
   o.improve.sil_weight = 1.0f;
   ExpectEachRefusedByName(o,
                           {[](ImproveOptions& b) { b.sil_weight = -0.5f; },
