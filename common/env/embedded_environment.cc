@@ -42,6 +42,11 @@ EmbeddedEnvironment::EmbeddedEnvironment(const EmbeddedOptions& options, world::
   }
 }
 
+EmbeddedEnvironment::EmbeddedEnvironment(const EmbeddedEnvironment& other, world::Policy* keeper)
+    : EmbeddedEnvironment(other) {
+  keeper_ = other.keeper_ ? keeper : nullptr;
+}
+
 Status EmbeddedEnvironment::Reset() {
   std::vector<std::pair<int, bool>> defense;
   if (keeper_) defense.push_back({1, true});

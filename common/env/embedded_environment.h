@@ -41,6 +41,9 @@ class EmbeddedEnvironment final : public Environment {
  public:
   // `keeper` is required for Task::kKeeper and ignored otherwise; not owned, must outlive this.
   EmbeddedEnvironment(const EmbeddedOptions& options, world::Policy* keeper);
+  // A copy of `other` mid-trial (simulator, trial rules, world models, generators) whose keeper
+  // is `keeper` (a copy of other's, for the keeper task): stepping one leaves the other as it was.
+  EmbeddedEnvironment(const EmbeddedEnvironment& other, world::Policy* keeper);
 
   Status Reset() override;
   const world::WorldState& State() const override { return state_; }
@@ -53,6 +56,8 @@ class EmbeddedEnvironment final : public Environment {
   }
 
   const sim::World& world() const { return world_; }
+  // Draws the simulator's noise from here on from `seed` (another sample of the same future).
+  void ReseedNoise(uint64_t seed) { world_.rng().Seed(seed); }
   // The trial rules' view, e.g. who holds the ball (HFO's playerOnBall), for rewards.
   const TrialReferee& referee() const { return referee_; }
   // Without fullstate: the offense agent's world model.

@@ -6,6 +6,7 @@
 #include "common/env/embedded_environment.h"
 #include "common/env/rcss_player_environment.h"
 #include "common/policies/factory.h"
+#include "common/policies/keeper.h"
 #include "common/soccer/player_types.h"
 #include "common/storage/atomic_file.h"
 
@@ -158,6 +159,28 @@ void TaskEnvironment::RecordStep(world::TrialStatus status) {
     return;
   }
   last_recording_ = path;
+}
+
+std::unique_ptr<TaskEnvironment> TaskEnvironment::Fork(std::optional<uint64_t> noise_seed) const {
+  const EmbeddedEnvironment* here = embedded();
+  if (here == nullptr) return nullptr;
+  std::unique_ptr<TaskEnvironment> fork(new TaskEnvironment(options_, next_trial_id_));
+  fork->options_.record_games.clear();
+  fork->trial_id_ = trial_id_;
+  fork->seeds_ = seeds_;
+  if (keeper_) {
+    // The only keeper the embedded task builds (Build); its state is a plain value.
+    fork->keeper_ =
+        std::make_unique<policies::Keeper>(static_cast<const policies::Keeper&>(*keeper_));
+  }
+  auto env = std::make_unique<EmbeddedEnvironment>(*here, fork->keeper_.get());
+  if (noise_seed) env->ReseedNoise(*noise_seed);
+  fork->env_ = std::move(env);
+  return fork;
+}
+
+void TaskEnvironment::ReseedNoise(uint64_t seed) {
+  if (options_.server.empty()) static_cast<EmbeddedEnvironment&>(*env_).ReseedNoise(seed);
 }
 
 const EmbeddedEnvironment* TaskEnvironment::embedded() const {

@@ -84,7 +84,8 @@ MimicPolicy::MimicPolicy(const features::FeatureSpec& spec, net::InferenceNet ne
 
 world::Action MimicPolicy::Act(const world::WorldState& state) {
   extractor_.Extract(state, features_.data());
-  const net::Decision d = fast_ ? fast_->Act(features_.data()) : net_.Act(features_.data());
+  decision_ = fast_ ? fast_->Act(features_.data()) : net_.Act(features_.data());
+  const net::Decision& d = decision_;
   world::Action a;
   a.type = d.action;
   // Only the chosen action's slots are carried (world::Action's convention: the others are 0).

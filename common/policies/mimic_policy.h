@@ -70,6 +70,8 @@ class MimicPolicy final : public world::Policy {
   const features::FeatureSpec& feature_spec() const { return extractor_.spec(); }
   // Version, samples seen and epoch of the snapshot being played.
   const net::SnapshotInfo& info() const { return net_.info(); }
+  // The last Act's decision, every parameter slot (the other actions' parameters too).
+  const net::Decision& last_decision() const { return decision_; }
   // The features of the last Act (for logs and tests).
   const std::vector<float>& last_features() const { return features_; }
   MimicPrecision precision() const { return precision_; }
@@ -78,6 +80,7 @@ class MimicPolicy final : public world::Policy {
   features::FeatureExtractor extractor_;
   net::InferenceNet net_;
   MimicPrecision precision_;
+  net::Decision decision_;
   std::optional<net::SingleStateNet> fast_;  // with kBf16 or kInt8
   std::vector<float> features_;
 };

@@ -99,6 +99,73 @@ TEST(TaskEnvironment, TrialKPlaysTheSameWhateverCameBefore) {
   EXPECT_NE(Trajectory(other_stream, 3, 0), alone);
 }
 
+// Plays `env` to its trial's end with the deterministic teacher, recording as Trajectory does.
+std::vector<double> PlayOut(TaskEnvironment* env) {
+  auto teacher = policies::MakeTeacher("deterministic", 0);
+  EXPECT_OK(teacher);
+  std::vector<double> out;
+  world::TrialStatus status = world::TrialStatus::kInGame;
+  for (int step = 0; step < 400 && status == world::TrialStatus::kInGame; ++step) {
+    const world::WorldState& s = env->State();
+    out.insert(out.end(), {s.self.pos.x, s.self.pos.y, s.ball.pos.x, s.ball.pos.y});
+    if (const world::WorldState* k = env->KeeperState()) out.push_back(k->self.pos.x);
+    env->Act((*teacher)->Act(s));
+    status = env->Step();
+  }
+  out.push_back(static_cast<double>(status));
+  out.push_back(env->trial_steps());
+  return out;
+}
+
+// A fork mid-trial plays on exactly as the original does, and playing it leaves the original as
+// it was: the original then plays on as an environment that was never forked. Keeper task
+// (the keeper and its generator are copied), with and without fullstate (the world models).
+TEST(TaskEnvironment, AForkPlaysOnAsTheOriginalAndLeavesItUntouched) {
+  for (bool no_fullstate : {false, true}) {
+    SCOPED_TRACE(no_fullstate ? "world models" : "fullstate");
+    TaskOptions o;
+    o.task = Task::kKeeper;
+    o.seed = 4;
+    o.no_fullstate = no_fullstate;
+    auto teacher = policies::MakeTeacher("deterministic", 0);
+    ASSERT_OK(teacher);
+    auto played = TaskEnvironment::Create(o, 2);
+    auto never_forked = TaskEnvironment::Create(o, 2);
+    ASSERT_OK(played);
+    ASSERT_OK(never_forked);
+    for (TaskEnvironment* env : {played->get(), never_forked->get()}) {
+      ASSERT_OK(env->Reset());
+      for (int step = 0; step < 15; ++step) {
+        env->Act((*teacher)->Act(env->State()));
+        ASSERT_EQ(env->Step(), world::TrialStatus::kInGame);
+      }
+    }
+    std::unique_ptr<TaskEnvironment> fork = (*played)->Fork();
+    ASSERT_NE(fork, nullptr);
+    EXPECT_EQ(fork->trial_id(), (*played)->trial_id());
+    EXPECT_EQ(fork->trial_steps(), 15);
+    const std::vector<double> forked = PlayOut(fork.get());
+    ASSERT_GT(forked.size(), 20u);
+    EXPECT_EQ(PlayOut(played->get()), forked);
+    EXPECT_EQ(PlayOut(never_forked->get()), forked);
+  }
+}
+
+// With a noise seed the fork is another sample of the future: the same seed the same sample.
+TEST(TaskEnvironment, AForkWithANoiseSeedDrawsThatSeedsNoise) {
+  TaskOptions o;
+  o.seed = 6;
+  auto env = TaskEnvironment::Create(o);
+  ASSERT_OK(env);
+  ASSERT_OK((*env)->Reset());
+  const std::vector<double> same = PlayOut((*env)->Fork().get());
+  const std::vector<double> a = PlayOut((*env)->Fork(11).get());
+  EXPECT_EQ(PlayOut((*env)->Fork(11).get()), a);
+  EXPECT_NE(a, same);
+  EXPECT_NE(PlayOut((*env)->Fork(12).get()), a);
+  EXPECT_EQ(PlayOut(env->get()), same);
+}
+
 TEST(TaskEnvironment, SeedsAreThoseOfTheTrialInProgress) {
   TaskOptions o;
   o.seed = 5;
