@@ -64,6 +64,7 @@ endfunction()
 set(MIMIC_SKIP_DIRS "" CACHE STRING "Folders not to build")
 foreach(dir common/core common/metrics proto common/soccer common/rcss common/storage common/transport
             common/world sim sim/protocol common/features common/net common/improve common/policies common/env
+            common/rollout
             sim/server actor learner evaluator common/transport/keygen python hfo tools/improve)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST MIMIC_SKIP_DIRS)
     add_subdirectory(${dir})

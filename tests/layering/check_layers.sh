@@ -28,8 +28,9 @@ declare -A allowed=(
   [common/improve]="common/core common/soccer common/world common/features common/net"
   [sim/server]="common/core common/soccer common/rcss sim sim/protocol"
   [common/env]="common/core common/soccer common/rcss common/world common/features common/net common/policies common/storage proto sim sim/protocol"
+  [common/rollout]="common/core common/soccer common/world common/net common/improve common/env"
 )
-common_all="common/core common/metrics common/soccer common/rcss common/world common/features common/net common/improve common/policies common/env common/storage common/transport proto"
+common_all="common/core common/metrics common/soccer common/rcss common/world common/features common/net common/improve common/policies common/env common/rollout common/storage common/transport proto"
 allowed[actor]="$common_all"
 allowed[learner]="$common_all"
 allowed[evaluator]="$common_all"
