@@ -327,11 +327,12 @@ void Actor::LogStats(double seconds) {
       "event=stats trials={} trials_per_s={:.2f} tuples={} tuples_per_s={:.1f} acked={} "
       "batches={} queued={} resent={} duplicates={} refused={} reconnects={} garbage={} "
       "skipped={} clamped={} next_trial_id={} mimic_version={} mimic_round={} mimic_steps={} "
-      "explored_actions={} epsilon={:.4f} sigma={:.4f} throttles={}",
+      "explored_actions={} rollout_labels={} epsilon={:.4f} sigma={:.4f} throttles={}",
       c.trials, trials_per_s, c.transitions, tuples_per_s, d.acked_transitions, batches_,
       delivery_ ? delivery_->queued() : 0, d.resent, d.duplicates, d.refused, d.reconnects,
       d.garbage, c.skipped, c.clamped, collector_->next_trial_id(), mimic_version_, mimic_round_,
-      c.mimic_steps, c.explored_actions, collector_->epsilon(), collector_->sigma(), throttles_);
+      c.mimic_steps, c.explored_actions, c.rollout_labels, collector_->epsilon(),
+      collector_->sigma(), throttles_);
 }
 
 void Actor::ExportMetrics() {

@@ -43,6 +43,24 @@ Status CheckOptions(const CollectorOptions& options) {
                                    " is the evaluators' seed stream; take another id");
   }
   MIMIC_RETURN_IF_ERROR(env::CheckTaskOptions(TaskOptionsOf(options)));
+  if (!options.improve.rollout_shot_y.empty()) {
+    if (!options.improve.on) {
+      return Status::InvalidArgument("--rollout-shot-y improves the labels of --improve only");
+    }
+    if (options.improve.rollout_samples < 1) {
+      return Status::InvalidArgument("--rollout-samples must be at least 1, not " +
+                                     std::to_string(options.improve.rollout_samples));
+    }
+    if (!(options.improve.rollout_confidence >= 0.0)) {
+      return Status::InvalidArgument("--rollout-confidence must be 0 or more");
+    }
+    for (double y : options.improve.rollout_shot_y) {
+      if (!(std::abs(y) <= 34.0)) {
+        return Status::InvalidArgument("--rollout-shot-y: " + std::to_string(y) +
+                                       " is off the goal line (|y| <= 34)");
+      }
+    }
+  }
   if (options.improve.on && !options.server.empty()) {
     // The shaped reward needs who holds the ball (the embedded referee's playerOnBall).
     return Status::InvalidArgument("--improve plays the embedded simulator only (no --server yet)");

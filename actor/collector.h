@@ -23,6 +23,7 @@
 #include "common/improve/reward.h"
 #include "common/net/inference.h"
 #include "common/policies/mimic_policy.h"
+#include "common/rollout/rollout.h"
 #include "common/world/policy.h"
 #include "proto/mimic.pb.h"
 
@@ -38,6 +39,15 @@ namespace mimic::actor {
 // (executor teacher, one-hot weights, acting_version 0).
 struct ImproveCollectOptions {
   bool on = false;
+  // Labels improved by rollouts (common/rollout, docs/IMPROVEMENT.md "Policy improvement by
+  // rollouts"): once a snapshot acts, at every kickable state the teacher's label is compared
+  // with full-power shots at these points of the goal line, each played out by the acting
+  // network (without exploration) in forks of the simulator; a shot that beats the teacher's
+  // action by rollout_confidence standard errors over rollout_samples futures is the label.
+  // Empty: the teacher's labels.
+  std::vector<double> rollout_shot_y;
+  int rollout_samples = 8;
+  double rollout_confidence = 1.0;
   improve::RewardKind reward = improve::RewardKind::kShaped;
   improve::LinearSchedule epsilon{0.05, 0.01, 2000};  // by trial id
   improve::LinearSchedule sigma{0.02, 0.005, 2000};
@@ -83,6 +93,7 @@ struct CollectorCounters {
   uint64_t clamped = 0;
   uint64_t mimic_steps = 0;  // cycles whose executed action was the mimic's
   uint64_t explored_actions = 0;  // improvement: steps whose discrete action epsilon replaced
+  uint64_t rollout_labels = 0;    // improvement: labels a shot replaced (rollout_shot_y)
 };
 
 // Improvement: the network that acts (a snapshot's) and its version.
@@ -151,6 +162,9 @@ class Collector {
   ActingNet acting_, next_acting_;
   bool acting_pending_ = false;
   improve::Reward reward_{improve::RewardKind::kShaped};
+  // rollout_shot_y: the acting network as the rollouts' policy, and the improver.
+  std::unique_ptr<policies::MimicPolicy> rollout_base_;
+  std::unique_ptr<rollout::Improver> rollout_;
   Rng explore_rng_;
   std::vector<float> outputs_, next_features_;
 };

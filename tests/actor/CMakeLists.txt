@@ -1,4 +1,5 @@
 mimic_test(actor_test SOURCES actor_test.cc dagger_test.cc delivery_timers_test.cc fake_learner.cc
+           rollout_labels_test.cc
            LIBS mimic_actor)
 # The executables themselves, run as child processes against the fake learner.
 mimic_test(actor_process_test SOURCES process_test.cc fake_learner.cc LIBS mimic_actor)

@@ -12,6 +12,7 @@
 #include "common/net/network.h"
 #include "common/net/snapshot.h"
 #include "common/policies/mimic_policy.h"
+#include "tests/actor/always_turn.h"
 #include "tests/testing/status.h"
 
 namespace mimic::actor {
@@ -19,18 +20,8 @@ namespace {
 
 // A mimic that always turns by +40 degrees, whatever the state: linear heads, zero weights.
 proto::WeightSnapshot AlwaysTurnSnapshot(uint64_t version, uint32_t round) {
-  net::NetworkSpec spec = net::NetworkSpec::Unified(58, {});
-  spec.feature_profile = proto::FEATURE_PROFILE_PAPER;
-  Result<net::Network> net = net::Network::Create(spec);
-  EXPECT_OK(net);
-  for (const net::TensorLayout& t : net->layout().tensors()) {
-    if (t.name == "action.bias") net->parameters()[net->layout().Offset(t, 1, 0)] = 5.0f;
-    if (t.name == "param.bias") {
-      net->parameters()[net->layout().Offset(t, world::kTurnDirection, 0)] = 40.0f;
-    }
-  }
   proto::WeightSnapshot s;
-  net::WriteSnapshot(*net, net::SnapshotInfo{version, 1000, 1, 0}, &s);
+  net::WriteSnapshot(AlwaysTurnNetwork(40.0f), net::SnapshotInfo{version, 1000, 1, 0}, &s);
   s.set_dagger_round(round);
   return s;
 }
