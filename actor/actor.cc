@@ -1,5 +1,6 @@
 #include "actor/actor.h"
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -40,6 +41,10 @@ Result<std::unique_ptr<Actor>> Actor::Create(transport::Context& context,
   if (options.collect.improve.on && options.dagger.snapshots.empty()) {
     return Status::InvalidArgument(
         "--improve needs --mimic-from (the improving policy's snapshots)");
+  }
+  if (!options.collect.rollout.shot_y.empty() && options.dagger.snapshots.empty()) {
+    return Status::InvalidArgument(
+        "--rollout-shot-y needs --mimic-from (the mimic that plays the rollouts)");
   }
   if (options.improve.lockstep && !options.collect.improve.on) {
     return Status::InvalidArgument("--improve-lockstep needs --improve");
@@ -92,10 +97,14 @@ Status Actor::Start(const StopFn& stop) {
   collector_ = std::move(*collector);
   spdlog::info(
       "event=start actor_id={} assigned={} next_sequence={} next_trial_id={} task={} teacher={} "
-      "curve={}",
+      "curve={} rollout_shot_y={} rollout_samples={} rollout_confidence={}",
       options_.collect.actor_id, assigned, next_sequence, next_trial_id,
       env::TaskName(options_.collect.task), options_.collect.teacher,
-      options_.delivery.curve.role == transport::CurveOptions::Role::kNone ? "off" : "on");
+      options_.delivery.curve.role == transport::CurveOptions::Role::kNone ? "off" : "on",
+      options_.collect.rollout.shot_y.empty()
+          ? "none"
+          : fmt::format("{}", fmt::join(options_.collect.rollout.shot_y, ",")),
+      options_.collect.rollout.samples, options_.collect.rollout.confidence);
   spdlog::info("event=cpu {} {}", DescribeCpu(ThisCpu()), net::DescribeKernels());
   const ImproveCollectOptions& im = options_.collect.improve;
   if (im.on) {

@@ -43,18 +43,20 @@ Status CheckOptions(const CollectorOptions& options) {
                                    " is the evaluators' seed stream; take another id");
   }
   MIMIC_RETURN_IF_ERROR(env::CheckTaskOptions(TaskOptionsOf(options)));
-  if (!options.improve.rollout_shot_y.empty()) {
-    if (!options.improve.on) {
-      return Status::InvalidArgument("--rollout-shot-y improves the labels of --improve only");
+  const RolloutLabelOptions& rollout = options.rollout;
+  if (!rollout.shot_y.empty()) {
+    if (!options.server.empty()) {
+      return Status::InvalidArgument(
+          "--rollout-shot-y forks the embedded simulator (a server cannot be forked)");
     }
-    if (options.improve.rollout_samples < 1) {
+    if (rollout.samples < 1) {
       return Status::InvalidArgument("--rollout-samples must be at least 1, not " +
-                                     std::to_string(options.improve.rollout_samples));
+                                     std::to_string(rollout.samples));
     }
-    if (!(options.improve.rollout_confidence >= 0.0)) {
+    if (!(rollout.confidence >= 0.0)) {
       return Status::InvalidArgument("--rollout-confidence must be 0 or more");
     }
-    for (double y : options.improve.rollout_shot_y) {
+    for (double y : rollout.shot_y) {
       if (!(std::abs(y) <= 34.0)) {
         return Status::InvalidArgument("--rollout-shot-y: " + std::to_string(y) +
                                        " is off the goal line (|y| <= 34)");
@@ -112,10 +114,12 @@ Status Collector::BeginTrial() {
     mix_ = std::move(next_mix_);
     next_mix_ = MimicMix{};
     mix_pending_ = false;
+    if (mix_.policy) SetRolloutBase(mix_.policy.get());
   }
   // Its own stream, so the teacher's draws are the same whatever beta is.
   mix_rng_.Seed(Rng::DeriveSeed(env_->seeds().policy, kMixStream));
   teacher_plays_trial_ = !mix_.policy || mix_rng_.Uniform01() < mix_.beta;
+  if (rollout_) rollout_->Reseed(Rng::DeriveSeed(env_->seeds().policy, kRolloutStream));
   if (options_.server.empty()) {
     // A fresh teacher per trial, so trial k depends on k alone.
     auto teacher = policies::MakeTeacher(options_.teacher, env_->seeds().policy);
@@ -125,6 +129,25 @@ Status Collector::BeginTrial() {
   teacher_->BeginTrial();
   in_trial_ = true;
   return Status::Ok();
+}
+
+void Collector::SetRolloutBase(world::Policy* base) {
+  if (options_.rollout.shot_y.empty()) return;
+  if (!rollout_) {
+    rollout::Options o;
+    o.samples = options_.rollout.samples;
+    o.confidence = options_.rollout.confidence;
+    rollout_ = std::make_unique<rollout::Improver>(o, base);
+  }
+  rollout_->set_base(base);
+}
+
+world::Action Collector::ImproveLabel(const world::WorldState& state, const world::Action& label) {
+  const std::vector<world::Action> shots = rollout::ShotsAtTheGoal(state, options_.rollout.shot_y);
+  if (shots.empty()) return label;
+  const world::Action improved = rollout_->Improve(*env_, label, shots);
+  if (improved.type != label.type || improved.params != label.params) ++counters_.rollout_labels;
+  return improved;
 }
 
 bool Collector::Recordable(const world::Action& label) {
@@ -174,7 +197,8 @@ Status Collector::Step(Batcher& batch) {
   if (options_.improve.on) return StepImproving(batch);
   if (!in_trial_) MIMIC_RETURN_IF_ERROR(BeginTrial());
   const world::WorldState& state = env_->State();
-  const world::Action action = teacher_->Act(state);  // the label, executed or not
+  world::Action action = teacher_->Act(state);  // the label, executed or not
+  if (mix_.policy && !options_.rollout.shot_y.empty()) action = ImproveLabel(state, action);
   world::Action executed = action;
   bool mimic_acts = false;
   if (mix_.policy) {

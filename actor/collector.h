@@ -39,19 +39,23 @@ namespace mimic::actor {
 // (executor teacher, one-hot weights, acting_version 0).
 struct ImproveCollectOptions {
   bool on = false;
-  // Labels improved by rollouts (common/rollout, docs/IMPROVEMENT.md "Policy improvement by
-  // rollouts"): once a snapshot acts, at every kickable state the teacher's label is compared
-  // with full-power shots at these points of the goal line, each played out by the acting
-  // network (without exploration) in forks of the simulator; a shot that beats the teacher's
-  // action by rollout_confidence standard errors over rollout_samples futures is the label.
-  // Empty: the teacher's labels.
-  std::vector<double> rollout_shot_y;
-  int rollout_samples = 8;
-  double rollout_confidence = 1.0;
   improve::RewardKind reward = improve::RewardKind::kShaped;
   improve::LinearSchedule epsilon{0.05, 0.01, 2000};  // by trial id
   improve::LinearSchedule sigma{0.02, 0.005, 2000};
   uint64_t teacher_trials = 0;
+};
+
+// Labels improved by rollouts (common/rollout, docs/IMPROVEMENT.md "Policy improvement by
+// rollouts"), in DAgger (the round's mimic plays the rollouts) and improvement mode (the acting
+// network, without exploration): once such a network is in, at every kickable state the
+// teacher's label is compared with full-power shots at these points of the goal line, each played
+// out in forks of the embedded simulator, and a shot that beats the teacher's action by
+// `confidence` standard errors over `samples` futures is the label. Empty shot_y: the teacher's
+// labels.
+struct RolloutLabelOptions {
+  std::vector<double> shot_y;
+  int samples = 8;
+  double confidence = 1.0;
 };
 
 struct CollectorOptions {
@@ -65,6 +69,7 @@ struct CollectorOptions {
   // agents do by default, instead of fullstate (env::TaskOptions::no_fullstate).
   bool no_fullstate = false;
   ImproveCollectOptions improve;
+  RolloutLabelOptions rollout;
 };
 
 // The options' teacher name, actor id and server address are well formed (nothing is connected).
@@ -93,7 +98,7 @@ struct CollectorCounters {
   uint64_t clamped = 0;
   uint64_t mimic_steps = 0;  // cycles whose executed action was the mimic's
   uint64_t explored_actions = 0;  // improvement: steps whose discrete action epsilon replaced
-  uint64_t rollout_labels = 0;    // improvement: labels a shot replaced (rollout_shot_y)
+  uint64_t rollout_labels = 0;    // labels a shot replaced (RolloutLabelOptions)
 };
 
 // Improvement: the network that acts (a snapshot's) and its version.
@@ -101,6 +106,9 @@ struct ActingNet {
   std::shared_ptr<net::InferenceNet> net;
   uint64_t version = 0;
 };
+
+// The seed stream of the rollouts' draws (Rng::DeriveSeed of the trial's policy seed).
+inline constexpr uint64_t kRolloutStream = 0x4011007;
 
 // Thread safety: one thread at a time.
 class Collector {
@@ -162,9 +170,12 @@ class Collector {
   ActingNet acting_, next_acting_;
   bool acting_pending_ = false;
   improve::Reward reward_{improve::RewardKind::kShaped};
-  // rollout_shot_y: the acting network as the rollouts' policy, and the improver.
+  // RolloutLabelOptions: the network the rollouts play (improvement: a copy of the acting one;
+  // DAgger: the mix's), the improver, and the label it makes of the teacher's.
   std::unique_ptr<policies::MimicPolicy> rollout_base_;
   std::unique_ptr<rollout::Improver> rollout_;
+  void SetRolloutBase(world::Policy* base);
+  world::Action ImproveLabel(const world::WorldState& state, const world::Action& label);
   Rng explore_rng_;
   std::vector<float> outputs_, next_features_;
 };

@@ -11,10 +11,8 @@
 namespace mimic::actor {
 namespace {
 
-// The seed streams of exploration's and the rollouts' draws (Rng::DeriveSeed of the trial's
-// policy seed).
+// The seed stream of exploration's draws (Rng::DeriveSeed of the trial's policy seed).
 constexpr uint64_t kExploreStream = 0xE8A10E;
-constexpr uint64_t kRolloutStream = 0x4011007;
 
 improve::BallHolder HolderOf(const env::TaskEnvironment& env) {
   const env::EmbeddedEnvironment* embedded = env.embedded();
@@ -43,19 +41,14 @@ Status Collector::StepImproving(Batcher& batch) {
     if (acting_pending_) {
       acting_ = std::move(next_acting_);
       acting_pending_ = false;
-      if (!o.rollout_shot_y.empty() && acting_.net) {
+      if (!options_.rollout.shot_y.empty() && acting_.net) {
         rollout_base_ = std::make_unique<policies::MimicPolicy>(extractor_.spec(), *acting_.net);
-        if (!rollout_) {
-          rollout::Options ro;
-          ro.samples = o.rollout_samples;
-          ro.confidence = o.rollout_confidence;
-          rollout_ = std::make_unique<rollout::Improver>(ro, rollout_base_.get());
-        }
-        rollout_->set_base(rollout_base_.get());
+        SetRolloutBase(rollout_base_.get());
+        // BeginTrial reseeded before the improver existed: this trial's draws, as every later one.
+        rollout_->Reseed(Rng::DeriveSeed(env_->seeds().policy, kRolloutStream));
       }
     }
     explore_rng_.Seed(Rng::DeriveSeed(env_->seeds().policy, kExploreStream));
-    if (rollout_) rollout_->Reseed(Rng::DeriveSeed(env_->seeds().policy, kRolloutStream));
     reward_ = improve::Reward(o.reward);
     extractor_.Extract(env_->State(), features_);
     reward_.BeginTrial(features_.data());
@@ -63,15 +56,7 @@ Status Collector::StepImproving(Batcher& batch) {
   const bool teacher_acts = !acting_.net || env_->trial_id() < o.teacher_trials;
   const world::WorldState& state = env_->State();
   world::Action label = teacher_->Act(state);
-  if (rollout_) {
-    const std::vector<world::Action> shots = rollout::ShotsAtTheGoal(state, o.rollout_shot_y);
-    if (!shots.empty()) {
-      const world::Action improved = rollout_->Improve(*env_, label, shots);
-      if (improved.type != label.type || improved.params != label.params)
-        ++counters_.rollout_labels;
-      label = improved;
-    }
-  }
+  if (rollout_) label = ImproveLabel(state, label);
   const int step = env_->trial_steps();
   extractor_.Extract(state, features_);
   proto::PlayedStep played;

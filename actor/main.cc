@@ -93,16 +93,16 @@ int main(int argc, char** argv) {
   app.add_option("--teacher-trials", im.teacher_trials,
                  "improvement: trial ids below this are played by the teacher (one-hot weights)")
       ->capture_default_str();
-  app.add_option("--rollout-shot-y", im.rollout_shot_y,
-                 "improvement: at kickable states, full-power shots at these points of the goal "
-                 "line (metres) replace the teacher's label when rollouts of the acting network "
-                 "say they score better (docs/IMPROVEMENT.md \"Policy improvement by rollouts\"; "
-                 "default: none)");
-  app.add_option("--rollout-samples", im.rollout_samples,
-                 "improvement: rollouts per candidate of --rollout-shot-y")
+  actor::RolloutLabelOptions& ro = o.collect.rollout;
+  app.add_option("--rollout-shot-y", ro.shot_y,
+                 "DAgger and improvement: at kickable states, full-power shots at these points of "
+                 "the goal line (metres) replace the teacher's label when rollouts of the mimic "
+                 "(the round's, or the acting one) say they score better (docs/IMPROVEMENT.md "
+                 "\"Policy improvement by rollouts\"; default: none)");
+  app.add_option("--rollout-samples", ro.samples, "rollouts per candidate of --rollout-shot-y")
       ->capture_default_str();
-  app.add_option("--rollout-confidence", im.rollout_confidence,
-                 "improvement: standard errors a shot must beat the teacher's label by")
+  app.add_option("--rollout-confidence", ro.confidence,
+                 "standard errors a shot must beat the teacher's label by")
       ->capture_default_str();
   app.add_flag("--improve-lockstep", o.improve.lockstep,
                "improvement, for determinism tests: start a trial only once the learner's "

@@ -42,6 +42,9 @@ build=1 from_scratch=0 scratch_updates=""
 scratch_explore="--epsilon 1 --epsilon-end 0.1 --sigma 0.2 --sigma-end 0.05 --explore-trials 500"
 # The improvement arm's: empty is the actor's defaults (epsilon 0.05 to 0.01, sigma 0.02 to 0.005).
 improve_explore=""
+# More mimic-actor flags for the DAgger stage, e.g. "--rollout-shot-y -5 0 5" (labels improved by
+# rollouts of each round's mimic, docs/IMPROVEMENT.md "Policy improvement by rollouts").
+dagger_actor_args=""
 
 usage() {
   cat <<EOF
@@ -85,7 +88,10 @@ Usage: deploy/improve.sh [options]
   --scratch-updates N      that arm's PA-DDPG updates (default: --updates)
   --scratch-explore "ARGS" that arm's actor exploration flags (default "$scratch_explore")
   --improve-explore "ARGS" the improvement arm's actor exploration flags (default: the actor's,
-                           epsilon 0.05 to 0.01 and sigma 0.02 to 0.005 over 2000 trials)
+                           epsilon 0.05 to 0.01 and sigma 0.02 to 0.005 over 2000 trials), or
+                           its other flags, e.g. "--rollout-shot-y -5 0 5"
+  --dagger-actor-args "ARGS" more mimic-actor flags for the DAgger stage, e.g.
+                           "--rollout-shot-y -5 0 5" (labels improved by rollouts)
   --learner-args "ARGS"    more mimic-learner flags for the improvement stage, e.g. the stability
                            options "--actor-start 20000 --twin-critics --clip-norm 10"
                            (docs/SERVICE.md)
@@ -128,6 +134,7 @@ while [[ $# -gt 0 ]]; do
     --scratch-updates) need "$@"; scratch_updates="$2"; shift 2 ;;
     --scratch-explore) need "$@"; scratch_explore="$2"; shift 2 ;;
     --improve-explore) need "$@"; improve_explore="$2"; shift 2 ;;
+    --dagger-actor-args) need "$@"; dagger_actor_args="$2"; shift 2 ;;
     --bc-tuples) need "$@"; bc_tuples="$2"; shift 2 ;;
     --bc-epochs) need "$@"; bc_epochs="$2"; shift 2 ;;
     --updates) need "$@"; updates="$2"; shift 2 ;;
@@ -262,10 +269,12 @@ run_stage bc --stop-after-tuples "$bc_tuples" --epochs "$bc_epochs" "${imitation
 bc_snapshot="$run_dir/bc/learner/snapshots/final.pb"
 [[ -s "$bc_snapshot" ]] || die "the BC stage left no $bc_snapshot"
 start_snapshot="$bc_snapshot"
+read -r -a dagger_actor_extra <<<"$dagger_actor_args"
 if (( dagger_rounds > 0 )); then
   run_stage dagger --dagger-rounds "$dagger_rounds" --min-samples "$bc_tuples" \
     --epochs "$bc_epochs" --round-tuples "$round_tuples" --round-epochs "$round_epochs" \
-    "${imitation_flags[@]}" -- --mimic-from "$publish" --beta-p "$beta_p" --batch-size 256
+    "${imitation_flags[@]}" -- --mimic-from "$publish" --beta-p "$beta_p" --batch-size 256 \
+    "${dagger_actor_extra[@]}"
   start_snapshot="$run_dir/dagger/learner/snapshots/final.pb"
   [[ -s "$start_snapshot" ]] || die "the DAgger stage left no $start_snapshot"
 fi
@@ -339,6 +348,9 @@ row() {
   fi
   if [[ -n "$improve_explore" ]]; then
     echo "The improvement actor's exploration: \`$improve_explore\`."
+  fi
+  if [[ -n "$dagger_actor_args" ]]; then
+    echo "The DAgger actor's further flags: \`$dagger_actor_args\`."
   fi
   if (( ${#learner_args[@]} )); then
     echo "The improvement learner's further flags: \`${learner_args[*]}\`."

@@ -1,7 +1,7 @@
-// Improvement mode's labels improved by rollouts (collector.h ImproveCollectOptions
-// rollout_shot_y): at kickable states a full-power shot replaces the teacher's label when the
-// acting network's rollouts score it better; the labels are the teacher's elsewhere and without
-// the option; the same seed plays the same stream; options that do not fit are refused by name.
+// Labels improved by rollouts (collector.h RolloutLabelOptions), in improvement mode and in
+// DAgger: at kickable states a full-power shot replaces the teacher's label when the mimic's
+// rollouts score it better; the labels are the teacher's elsewhere and without the option; the
+// same seed plays the same stream; options that do not fit are refused by name.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -11,6 +11,7 @@
 #include "actor/collector.h"
 #include "common/net/network.h"
 #include "common/net/snapshot.h"
+#include "common/policies/mimic_policy.h"
 #include "tests/actor/always_turn.h"
 #include "tests/testing/status.h"
 
@@ -31,8 +32,8 @@ CollectorOptions Improving(std::vector<double> shot_y) {
   o.actor_id = 2;
   o.improve.on = true;
   o.improve.teacher_trials = 1000;  // the teacher plays (and reaches the ball); the net rolls out
-  o.improve.rollout_shot_y = std::move(shot_y);
-  o.improve.rollout_samples = 2;
+  o.rollout.shot_y = std::move(shot_y);
+  o.rollout.samples = 2;
   return o;
 }
 
@@ -68,12 +69,46 @@ TEST(RolloutLabels, AShotThatScoresByItselfReplacesTheTeachersLabel) {
   EXPECT_EQ(again.batch.SerializeAsString(), improved.batch.SerializeAsString());
 }
 
+// DAgger with beta 1 (the teacher executes; the always-turning mimic plays the rollouts).
+Played PlayDagger(std::vector<double> shot_y, int trials) {
+  CollectorOptions o;
+  o.seed = 5;
+  o.actor_id = 2;
+  o.rollout.shot_y = std::move(shot_y);
+  o.rollout.samples = 2;
+  auto c = Collector::Create(o, 0);
+  EXPECT_OK(c);
+  proto::WeightSnapshot snapshot;
+  net::WriteSnapshot(AlwaysTurnNetwork(0.0f), net::SnapshotInfo{4, 1000, 1, 0}, &snapshot);
+  auto policy = policies::MakeMimicPolicy(snapshot);
+  EXPECT_OK(policy);
+  MimicMix mix;
+  mix.policy = std::move(*policy);
+  mix.version = 4;
+  mix.beta = 1.0;
+  (*c)->SetMimic(std::move(mix));
+  Batcher batcher(o.actor_id, 1 << 30, 1);
+  while ((*c)->counters().trials < static_cast<uint64_t>(trials)) EXPECT_OK((*c)->Step(batcher));
+  return {batcher.Take(), (*c)->counters()};
+}
+
+TEST(RolloutLabels, DaggerLabelsAreImprovedByTheRoundsMimicsRollouts) {
+  const Played teacher = PlayDagger({}, 4);
+  const Played improved = PlayDagger({-4.0, 0.0, 4.0}, 4);
+  EXPECT_EQ(teacher.counters.rollout_labels, 0u);
+  ASSERT_GT(improved.counters.rollout_labels, 0u);
+  EXPECT_LT(improved.counters.transitions, teacher.counters.transitions);  // beta 1 plays them
+  EXPECT_EQ(PlayDagger({-4.0, 0.0, 4.0}, 4).batch.SerializeAsString(),
+            improved.batch.SerializeAsString());
+}
+
 TEST(RolloutLabels, OptionsThatDoNotFitAreRefusedByName) {
-  CollectorOptions no_improve = Improving({0.0});
-  no_improve.improve.on = false;
-  EXPECT_NE(CheckOptions(no_improve).message().find("--rollout-shot-y"), std::string::npos);
+  CollectorOptions server = Improving({0.0});
+  server.improve.on = false;
+  server.server = "127.0.0.1:6000";
+  EXPECT_NE(CheckOptions(server).message().find("cannot be forked"), std::string::npos);
   CollectorOptions no_samples = Improving({0.0});
-  no_samples.improve.rollout_samples = 0;
+  no_samples.rollout.samples = 0;
   EXPECT_NE(CheckOptions(no_samples).message().find("--rollout-samples"), std::string::npos);
   CollectorOptions off_goal = Improving({40.0});
   EXPECT_NE(CheckOptions(off_goal).message().find("off the goal line"), std::string::npos);

@@ -4,7 +4,7 @@
 # from-scratch one and the teacher on the same trials with each stage's wall time and
 # environment steps, the learning curve lists every stage's snapshots, the improvement
 # learner logged its rate limit and lag and its actor played with the exploration given
-# (--improve-explore); bad flags refused
+# (--improve-explore), the DAgger actor its own (--dagger-actor-args); bad flags refused
 # by name; deploy/improve_seeds.py over the run (given twice) agrees with its table.
 #
 # Usage: tests/deploy/improve_test.sh BUILD_DIR     (from the repository root)
@@ -27,7 +27,8 @@ port=$(free_ports 2)
 [[ -n "$port" ]] || fail "no free ports"
 # Bounded below ctest's timeout, so a hang fails with the daemons' logs instead of silently.
 timeout 280 deploy/improve.sh --quick --from-scratch --no-build --build-dir "$build" --base-port "$port" \
-  --run-dir "$work/run" --improve-explore "--sigma 0.03 --sigma-end 0.03" >"$work/quick.out" 2>&1 ||
+  --run-dir "$work/run" --improve-explore "--sigma 0.03 --sigma-end 0.03" \
+  --dagger-actor-args "--rollout-shot-y -3 3 --rollout-samples 2" >"$work/quick.out" 2>&1 ||
   fail "improve.sh --quick exited with $?"
 table="$work/run/table.md"
 [[ -s "$table" ]] || fail "no table.md"
@@ -57,12 +58,17 @@ grep -qE "event=improve updates=3000 .*fresh_n=[1-9][0-9]* .*fresh_bias=-?[0-9.]
 grep -qE "event=improve updates=3000 .*samples_per_insert=[0-9.]+ lag_mean=[0-9.]+ lag_max=[0-9]+" "$log" ||
   fail "no event=improve line with 3000 updates, samples_per_insert and the lag"
 grep -q "event=snapshot version=[0-9]* updates=3000 final=true" "$log" || fail "no final snapshot"
-grep -qE "event=stats .*explored_actions=[1-9][0-9]* epsilon=" "$work/run/improve/actor.log" ||
+grep -qE "event=stats .*explored_actions=[1-9][0-9]* rollout_labels=0 epsilon=" "$work/run/improve/actor.log" ||
   fail "the improvement actor did not explore"
 grep -q "event=acting version=" "$work/run/improve/actor.log" || fail "the actor took no snapshot"
 # --improve-explore reached the improvement actor, and only it.
 grep -q "sigma_end=0.03 " "$work/run/improve/actor.log" || fail "--improve-explore did not reach the actor"
 ! grep -q "sigma_end=0.03 " "$work/run/scratch/actor.log" || fail "--improve-explore reached the scratch arm"
+# --dagger-actor-args reached the DAgger actor (its labels improved by rollouts), and only it.
+grep -q "rollout_shot_y=-3,3 rollout_samples=2 " "$work/run/dagger/actor.log" ||
+  fail "--dagger-actor-args did not reach the DAgger actor"
+grep -qE "event=stats .*rollout_labels=[0-9]+ " "$work/run/dagger/actor.log" || fail "the DAgger actor counts no rollout labels"
+grep -q "rollout_shot_y=none " "$work/run/improve/actor.log" || fail "--dagger-actor-args reached the improvement actor"
 # The rate limit's actor side: snapshots carry a tuple cap and the actor waited on it.
 grep -qE "event=acting version=[0-9]+ .*tuples_per_version=[1-9]" "$work/run/improve/actor.log" ||
   fail "no snapshot carried a tuple cap"
