@@ -161,7 +161,7 @@ void TaskEnvironment::RecordStep(world::TrialStatus status) {
   last_recording_ = path;
 }
 
-std::unique_ptr<TaskEnvironment> TaskEnvironment::Fork(std::optional<uint64_t> noise_seed) const {
+std::unique_ptr<TaskEnvironment> TaskEnvironment::Fork() const {
   const EmbeddedEnvironment* here = embedded();
   if (here == nullptr) return nullptr;
   std::unique_ptr<TaskEnvironment> fork(new TaskEnvironment(options_, next_trial_id_));
@@ -173,9 +173,7 @@ std::unique_ptr<TaskEnvironment> TaskEnvironment::Fork(std::optional<uint64_t> n
     fork->keeper_ =
         std::make_unique<policies::Keeper>(static_cast<const policies::Keeper&>(*keeper_));
   }
-  auto env = std::make_unique<EmbeddedEnvironment>(*here, fork->keeper_.get());
-  if (noise_seed) env->ReseedNoise(*noise_seed);
-  fork->env_ = std::move(env);
+  fork->env_ = std::make_unique<EmbeddedEnvironment>(*here, fork->keeper_.get());
   return fork;
 }
 

@@ -24,7 +24,6 @@
 
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "common/env/environment.h"
@@ -92,11 +91,11 @@ class TaskEnvironment final : public Environment {
   bool player_only() const { return player_ != nullptr; }
   // Embedded only (null with a server): an independent copy of the trial in progress, its
   // simulator, trial rules, keeper and their generators, not recording. Played with the same
-  // actions it steps exactly as this one would; stepping it leaves this one untouched. With
-  // `noise_seed` the simulator's noise from here on is drawn from that seed instead (another
-  // sample of the same future). For lookahead (improve/rollout.h).
-  std::unique_ptr<TaskEnvironment> Fork(std::optional<uint64_t> noise_seed = std::nullopt) const;
-  // Embedded only (nothing with a server): the simulator's noise from here on from `seed`.
+  // actions it steps exactly as this one would; stepping it leaves this one untouched. For
+  // lookahead (common/rollout/rollout.h).
+  std::unique_ptr<TaskEnvironment> Fork() const;
+  // Embedded only (nothing with a server): the simulator's noise from here on from `seed`; on a
+  // fork, another sample of the same future.
   void ReseedNoise(uint64_t seed);
   // The embedded simulator of the trial in progress (its trial rules: who holds the ball); null
   // with a server.

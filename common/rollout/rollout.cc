@@ -60,7 +60,7 @@ Improver::Improver(const Options& options, world::Policy* base)
 
 double Improver::Rollout(const env::TaskEnvironment& env, const world::Action& first,
                          uint64_t noise) {
-  std::unique_ptr<env::TaskEnvironment> fork = env.Fork(noise);
+  std::unique_ptr<env::TaskEnvironment> fork = env.Fork();
   // Every step's noise from its own seed: candidates that draw different amounts of noise
   // (a kick's, a dash's) still meet the same noise on the same later step.
   Rng step_seeds(noise);
@@ -101,7 +101,7 @@ world::Action Improver::Improve(const env::TaskEnvironment& env, const world::Ac
   const int samples = std::max(options_.samples, 1);
   std::vector<uint64_t> noise(samples);
   for (uint64_t& n : noise) n = rng_.NextU64();
-  std::vector<double> base_scores(samples), scores(samples);
+  std::vector<double> base_scores(samples);
   for (int m = 0; m < samples; ++m) base_scores[m] = Rollout(env, base_action, noise[m]);
   double base_value = 0.0;
   for (double v : base_scores) base_value += v / samples;

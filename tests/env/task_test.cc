@@ -151,18 +151,23 @@ TEST(TaskEnvironment, AForkPlaysOnAsTheOriginalAndLeavesItUntouched) {
   }
 }
 
-// With a noise seed the fork is another sample of the future: the same seed the same sample.
-TEST(TaskEnvironment, AForkWithANoiseSeedDrawsThatSeedsNoise) {
+// A fork reseeded (ReseedNoise) is another sample of the future: the same seed the same sample.
+TEST(TaskEnvironment, AReseededForkDrawsThatSeedsNoise) {
   TaskOptions o;
   o.seed = 6;
   auto env = TaskEnvironment::Create(o);
   ASSERT_OK(env);
   ASSERT_OK((*env)->Reset());
+  auto reseeded = [&](uint64_t seed) {
+    std::unique_ptr<TaskEnvironment> fork = (*env)->Fork();
+    fork->ReseedNoise(seed);
+    return PlayOut(fork.get());
+  };
   const std::vector<double> same = PlayOut((*env)->Fork().get());
-  const std::vector<double> a = PlayOut((*env)->Fork(11).get());
-  EXPECT_EQ(PlayOut((*env)->Fork(11).get()), a);
+  const std::vector<double> a = reseeded(11);
+  EXPECT_EQ(reseeded(11), a);
   EXPECT_NE(a, same);
-  EXPECT_NE(PlayOut((*env)->Fork(12).get()), a);
+  EXPECT_NE(reseeded(12), a);
   EXPECT_EQ(PlayOut(env->get()), same);
 }
 

@@ -14,6 +14,7 @@
 #include "common/policies/factory.h"
 #include "common/policies/mimic_policy.h"
 #include "common/rollout/rollout.h"
+#include "tools/improve/demo_parts.h"
 
 namespace mimic {
 namespace {
@@ -32,9 +33,9 @@ struct CheckOptions {
   rollout::Options rollout;
 };
 
+// The outcome counts (the demo's Score), and the verified switches.
 struct Tally {
-  int trials = 0, goals = 0, captured = 0, out_of_bounds = 0, out_of_time = 0;
-  int64_t goal_steps = 0;
+  improve_demo::Score score;
   int64_t verified = 0;
   double verified_gain = 0.0;
 };
@@ -99,23 +100,9 @@ int Run(const CheckOptions& o) {
       (*env)->Act(action);
       status = (*env)->Step();
     }
-    ++t.trials;
-    switch (status) {
-      case world::TrialStatus::kGoal:
-        ++t.goals;
-        t.goal_steps += (*env)->trial_steps();
-        break;
-      case world::TrialStatus::kCapturedByDefense:
-        ++t.captured;
-        break;
-      case world::TrialStatus::kOutOfBounds:
-        ++t.out_of_bounds;
-        break;
-      default:
-        ++t.out_of_time;
-        break;
-    }
-    if (t.trials % 10 == 0 || t.trials == o.trials) {
+    improve_demo::Count(status, (*env)->trial_steps(), &t.score);
+    const improve_demo::Score& sc = t.score;
+    if (sc.trials % 10 == 0 || sc.trials == o.trials) {
       const rollout::Stats& s = improver.stats();
       const double compared = s.compared > 0 ? static_cast<double>(s.compared) : 1.0;
       std::printf(
@@ -123,11 +110,11 @@ int Run(const CheckOptions& o) {
           "steps_per_goal=%.2f decisions=%ld compared=%ld changed=%ld alternative=%ld "
           "base_value=%.4f best_value=%.4f verified=%ld verified_gain=%.5f rollout_steps=%ld "
           "seconds=%.1f\n",
-          o.play.c_str(), t.trials, 100.0 * t.goals / t.trials, t.captured, t.out_of_bounds,
-          t.out_of_time, t.goals > 0 ? static_cast<double>(t.goal_steps) / t.goals : 0.0,
-          static_cast<long>(s.decisions), static_cast<long>(s.compared),
-          static_cast<long>(s.changed), static_cast<long>(s.alternative),
-          s.base_value_sum / compared, s.best_value_sum / compared, static_cast<long>(t.verified),
+          o.play.c_str(), sc.trials, 100.0 * sc.goals / sc.trials, sc.captured, sc.out_of_bounds,
+          sc.out_of_time, sc.steps_per_goal(), static_cast<long>(s.decisions),
+          static_cast<long>(s.compared), static_cast<long>(s.changed),
+          static_cast<long>(s.alternative), s.base_value_sum / compared,
+          s.best_value_sum / compared, static_cast<long>(t.verified),
           t.verified > 0 ? t.verified_gain / static_cast<double>(t.verified) : 0.0,
           static_cast<long>(s.rollout_steps),
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
